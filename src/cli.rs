@@ -1,0 +1,176 @@
+//! Command-line definitions (clap derive) and their validation into a [`Config`].
+//!
+//! The same flag means the same thing in every command: `--config`, the mechanism and design
+//! flags, `--accel`, `--fmin`, `--fmax`, `--backend`, `-o/--output`, `--quiet`, `--json`,
+//! `--force`.
+
+use crate::backend::BackendChoice;
+use crate::error::{Error, Result};
+use crate::model::{Accel, Config};
+use crate::physics::Directions;
+use crate::workspace::directions::{fibonacci_sphere, read_directions};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "wsmap",
+    version,
+    about = "Workspace maps and spring design for the 3T cable-driven parallel robot of ZHU et al. 2021"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+// Parsed once per run: the size of the largest variant does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Evaluate tensions, acceleration capability and flags at positions read from a CSV file.
+    Eval(EvalArgs),
+    /// Print the full default configuration file (TOML, units in comments).
+    Config,
+}
+
+/// Mechanism, design and requirement flags shared by every computing command. Each overrides
+/// the value from `--config FILE`, which overrides the defaults (paper Table 1).
+#[derive(Debug, Clone, Args)]
+pub struct ModelArgs {
+    /// TOML configuration file (see `wsmap config`).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Spring stiffness k, N/m [default 1300].
+    #[arg(long, value_name = "N/m", allow_negative_numbers = true)]
+    pub k: Option<f64>,
+    /// Spring free length L_s, m [default 0.6].
+    #[arg(long, value_name = "m", allow_negative_numbers = true)]
+    pub ls: Option<f64>,
+    /// Acceleration magnitude required in every direction: `5g` or a number in m/s² [default 5g].
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub accel: Option<Accel>,
+    /// Least group tension f_min, N [default 10].
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub fmin: Option<f64>,
+    /// Largest group tension f_max, N [default: none].
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub fmax: Option<f64>,
+    /// Base circle radius R, m [default 0.3].
+    #[arg(long, value_name = "m", allow_negative_numbers = true)]
+    pub base_radius: Option<f64>,
+    /// Platform radius r, m [default 0.1].
+    #[arg(long, value_name = "m", allow_negative_numbers = true)]
+    pub platform_radius: Option<f64>,
+    /// Platform mass m, kg [default 0.6].
+    #[arg(long, value_name = "kg", allow_negative_numbers = true)]
+    pub mass: Option<f64>,
+    /// Guide rod length S, m [default 0.4].
+    #[arg(long, value_name = "m", allow_negative_numbers = true)]
+    pub rod_length: Option<f64>,
+    /// Gravitational acceleration g, m/s² [default 9.81].
+    #[arg(long, value_name = "m/s²", allow_negative_numbers = true)]
+    pub gravity: Option<f64>,
+    /// Leg swing limit from the z axis, degrees [default 45].
+    #[arg(long, value_name = "deg", allow_negative_numbers = true)]
+    pub swing_limit: Option<f64>,
+    /// Largest spring compression, fraction of L_s [default 0.5].
+    #[arg(long, value_name = "fraction", allow_negative_numbers = true)]
+    pub compression_limit: Option<f64>,
+}
+
+impl ModelArgs {
+    /// Defaults, then the config file, then the flags; validated.
+    pub fn to_config(&self) -> Result<Config> {
+        let mut c = match &self.config {
+            Some(p) => Config::from_file(p)?,
+            None => Config::default(),
+        };
+        let m = &mut c.mechanism;
+        set(&mut m.base_radius, self.base_radius);
+        set(&mut m.platform_radius, self.platform_radius);
+        set(&mut m.mass, self.mass);
+        set(&mut m.rod_length, self.rod_length);
+        set(&mut m.gravity, self.gravity);
+        set(&mut m.swing_limit_deg, self.swing_limit);
+        set(&mut m.compression_limit, self.compression_limit);
+        set(&mut c.design.k, self.k);
+        set(&mut c.design.ls, self.ls);
+        set(&mut c.requirements.accel, self.accel);
+        set(&mut c.requirements.fmin, self.fmin);
+        if self.fmax.is_some() {
+            c.requirements.fmax = self.fmax;
+        }
+        c.validate()?;
+        Ok(c)
+    }
+}
+
+fn set<T>(slot: &mut T, v: Option<T>) {
+    if let Some(v) = v {
+        *slot = v;
+    }
+}
+
+/// Output and run-control flags shared by every command.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Compute backend.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// No progress or informational output on stderr (warnings and errors still print).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print a machine-readable summary (JSON) on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Acceleration direction set flags.
+#[derive(Debug, Clone, Args)]
+pub struct DirArgs {
+    /// Directions for the tension bounds: `exact` (every direction, closed form) or a number N
+    /// of Fibonacci-sphere samples.
+    #[arg(long, value_name = "N|exact", default_value = "exact")]
+    pub dirs: String,
+    /// CSV file (header x,y,z) of acceleration directions to use instead (normalised on read).
+    #[arg(long, value_name = "FILE", conflicts_with = "dirs")]
+    pub dirs_file: Option<PathBuf>,
+}
+
+impl DirArgs {
+    pub fn to_directions(&self) -> Result<Directions> {
+        if let Some(f) = &self.dirs_file {
+            return Ok(Directions::Sampled(read_directions(f)?));
+        }
+        if self.dirs.eq_ignore_ascii_case("exact") {
+            return Ok(Directions::Exact);
+        }
+        match self.dirs.parse::<usize>() {
+            Ok(n) if n > 0 => Ok(Directions::Sampled(fibonacci_sphere(n))),
+            _ => Err(Error::input(format!(
+                "invalid --dirs `{}` (write `exact` or a number of directions ≥ 1)",
+                self.dirs
+            ))),
+        }
+    }
+}
+
+/// `wsmap eval`.
+#[derive(Debug, Clone, Args)]
+pub struct EvalArgs {
+    /// Positions: CSV with header x,y,z (m, z down); `-` reads standard input.
+    #[arg(long, value_name = "FILE")]
+    pub points: PathBuf,
+    /// Output CSV file (default: standard output).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub dirs: DirArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+}

@@ -1,0 +1,40 @@
+//! The library's error type. Every variant carries the context a user needs (which input,
+//! which file, which line); `main` prints it once and exits with status 2.
+
+use std::path::{Path, PathBuf};
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter, flag or input value that makes no sense.
+    #[error("{0}")]
+    Input(String),
+    /// A file that cannot be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// No GPU adapter or device could be had, or a GPU operation failed.
+    #[error("GPU: {0}")]
+    Gpu(String),
+}
+
+impl Error {
+    pub fn input(msg: impl Into<String>) -> Self {
+        Error::Input(msg.into())
+    }
+
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    pub fn gpu(msg: impl Into<String>) -> Self {
+        Error::Gpu(msg.into())
+    }
+}

@@ -1,0 +1,94 @@
+//! Reading platform positions from CSV (`x,y,z` header, metres, z down).
+
+use crate::error::{Error, Result};
+use crate::physics::Vec3;
+use std::io::Read;
+use std::path::Path;
+
+/// Reads positions from `path` (`-` is standard input). The header must name the columns
+/// `x`, `y` and `z` (in any order; other columns are ignored). Every value must be a finite
+/// number; the error names the file, line and column.
+pub fn read_points(path: &Path) -> Result<Vec<Vec3>> {
+    let name = if path.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    };
+    let reader: Box<dyn Read> = if path.as_os_str() == "-" {
+        Box::new(std::io::stdin().lock())
+    } else {
+        Box::new(std::fs::File::open(path).map_err(|e| Error::io(path, e))?)
+    };
+    parse_points(reader, &name)
+}
+
+/// Parses position CSV from any reader; `name` is used in error messages.
+pub fn parse_points(reader: impl Read, name: &str) -> Result<Vec<Vec3>> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let header = rdr
+        .headers()
+        .map_err(|e| Error::input(format!("{name}: cannot read the CSV header: {e}")))?
+        .clone();
+    let col = |c: &str| -> Result<usize> {
+        header
+            .iter()
+            .position(|h| h.eq_ignore_ascii_case(c))
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "{name}: missing column `{c}` (the header must name x,y,z; found `{}`)",
+                    header.iter().collect::<Vec<_>>().join(",")
+                ))
+            })
+    };
+    let idx = [col("x")?, col("y")?, col("z")?];
+    let mut out = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::input(format!("{name}: {e}")))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let mut v = [0.0; 3];
+        for (k, &i) in idx.iter().enumerate() {
+            let field = rec.get(i).unwrap_or("");
+            let c = ["x", "y", "z"][k];
+            let x: f64 = field.parse().map_err(|_| {
+                Error::input(format!(
+                    "{name}:{line}: column `{c}`: `{field}` is not a number"
+                ))
+            })?;
+            if !x.is_finite() {
+                return Err(Error::input(format!(
+                    "{name}:{line}: column `{c}`: `{field}` is not a finite number"
+                )));
+            }
+            v[k] = x;
+        }
+        out.push(Vec3::from(v));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_columns_in_any_order_and_names_bad_fields() {
+        let p = parse_points("z, x ,y,note\n0.9,0.1,-0.2,a\n".as_bytes(), "f").unwrap();
+        assert_eq!(p, vec![Vec3::new(0.1, -0.2, 0.9)]);
+        let e = parse_points("x,y\n1,2\n".as_bytes(), "f")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing column `z`"), "{e}");
+        let e = parse_points("x,y,z\n1,2,3\n1,abc,3\n".as_bytes(), "f")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("f:3: column `y`: `abc`"), "{e}");
+        let e = parse_points("x,y,z\n1,NaN,3\n".as_bytes(), "f")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a finite number"), "{e}");
+        assert!(parse_points("x,y,z\n1,2\n".as_bytes(), "f").is_err());
+        assert!(parse_points("".as_bytes(), "f").is_err());
+    }
+}

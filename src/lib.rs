@@ -1,0 +1,19 @@
+//! wsmap: workspace maps and spring design for the 3-DOF translational cable-driven parallel
+//! robot of ZHU et al. 2021 (see `MODEL.md` in the shared folder for the model).
+//!
+//! - [`model`]: mechanism parameters, designs, requirements, the TOML configuration;
+//! - [`physics`]: the f64 reference equations (the single source of truth);
+//! - [`workspace`]: direction sets and the task workspace;
+//! - [`backend`]: CPU (rayon) and GPU (wgpu) batch evaluation;
+//! - [`eval`]: the `wsmap eval` command; [`cli`]: flags.
+
+pub mod backend;
+pub mod cli;
+pub mod error;
+pub mod eval;
+pub mod io;
+pub mod model;
+pub mod physics;
+pub mod workspace;
+
+pub use error::{Error, Result};

@@ -1,0 +1,47 @@
+//! The `wsmap` binary: parse flags, call the library, own the exit codes (0 ok, 2 failure).
+
+use clap::Parser;
+use std::process::ExitCode;
+use wsmap::cli::{Cli, Command};
+
+fn main() -> ExitCode {
+    // Usage errors print one line (clap's first line, without the usage block) and exit 2.
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind::*;
+            if matches!(
+                e.kind(),
+                DisplayHelp | DisplayVersion | DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return if e.kind() == DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
+            }
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            eprintln!("wsmap: {}", first.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("wsmap: error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> wsmap::Result<()> {
+    match cli.command {
+        Command::Eval(a) => wsmap::eval::run(&a),
+        Command::Config => {
+            print!("{}", wsmap::model::config::default_toml());
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,189 @@
+//! The TOML configuration file (`--config FILE`) and its validation.
+//!
+//! A file may set any subset of the fields; the rest keep the defaults. Flags given on the
+//! command line override the file. [`Config::validate`] runs before any work starts and names
+//! the offending parameter.
+
+use super::{Design, Mechanism, Requirements};
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Everything that defines one computation: the robot, the spring and the requirements.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    pub mechanism: Mechanism,
+    pub design: Design,
+    pub requirements: Requirements,
+}
+
+impl Config {
+    /// Reads a TOML file; unknown keys are errors (a typo must not be silently ignored).
+    pub fn from_file(path: &Path) -> Result<Config> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Config::from_toml(&text).map_err(|msg| Error::input(format!("{}: {msg}", path.display())))
+    }
+
+    /// Parses TOML text; the error is a one-line message.
+    pub fn from_toml(text: &str) -> std::result::Result<Config, String> {
+        toml::from_str(text).map_err(|e| e.message().replace('\n', " ").to_string())
+    }
+
+    /// Checks every parameter for physical sense; the error names the parameter.
+    pub fn validate(&self) -> Result<()> {
+        let m = &self.mechanism;
+        positive("mechanism.base_radius (R, m)", m.base_radius)?;
+        non_negative("mechanism.platform_radius (r, m)", m.platform_radius)?;
+        positive("mechanism.mass (m, kg)", m.mass)?;
+        non_negative("mechanism.rod_length (S, m)", m.rod_length)?;
+        non_negative("mechanism.gravity (g, m/s²)", m.gravity)?;
+        positive("mechanism.swing_limit_deg (degrees)", m.swing_limit_deg)?;
+        if m.swing_limit_deg >= 90.0 {
+            return Err(bad(
+                "mechanism.swing_limit_deg (degrees)",
+                m.swing_limit_deg,
+                "must be < 90",
+            ));
+        }
+        positive(
+            "mechanism.compression_limit (fraction of L_s)",
+            m.compression_limit,
+        )?;
+        if m.compression_limit >= 1.0 {
+            return Err(bad(
+                "mechanism.compression_limit (fraction of L_s)",
+                m.compression_limit,
+                "must be < 1",
+            ));
+        }
+        validate_design(&self.design)?;
+        let r = &self.requirements;
+        non_negative("accel (m/s²)", r.accel.value)?;
+        finite("fmin (N)", r.fmin)?;
+        if let Some(fmax) = r.fmax {
+            finite("fmax (N)", fmax)?;
+            if fmax <= r.fmin {
+                return Err(bad(
+                    "fmax (N)",
+                    fmax,
+                    &format!("must be > fmin = {}", r.fmin),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Checks one design candidate (k > 0, L_s > 0, both finite).
+pub fn validate_design(d: &Design) -> Result<()> {
+    positive("k (spring stiffness, N/m)", d.k)?;
+    positive("ls (spring free length L_s, m)", d.ls)
+}
+
+fn bad(name: &str, v: f64, why: &str) -> Error {
+    Error::input(format!("invalid {name}: {v} ({why})"))
+}
+
+fn finite(name: &str, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(bad(name, v, "must be a finite number"))
+    }
+}
+
+fn positive(name: &str, v: f64) -> Result<()> {
+    finite(name, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(name, v, "must be > 0"))
+    }
+}
+
+fn non_negative(name: &str, v: f64) -> Result<()> {
+    finite(name, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(name, v, "must be ≥ 0"))
+    }
+}
+
+/// The full default configuration file with units, printed by `wsmap config`.
+pub fn default_toml() -> String {
+    let c = Config::default();
+    let (m, d, r) = (c.mechanism, c.design, c.requirements);
+    format!(
+        "# wsmap configuration (defaults: ZHU et al. 2021, Table 1). Frame: origin at the base\n\
+         # centre O, x towards winch C1, z pointing down. Every key is optional.\n\
+         \n\
+         [mechanism]\n\
+         base_radius = {:?}        # R: radius of the circle of winch points C_i, m\n\
+         platform_radius = {:?}    # r: platform radius (half the spacing of a group's cables), m\n\
+         mass = {:?}               # m: platform mass, kg\n\
+         rod_length = {:?}         # S: guide rod length of the middle leg, m\n\
+         gravity = {:?}           # g: gravitational acceleration along +z (down), m/s^2\n\
+         swing_limit_deg = {:?}   # largest angle of the leg from the z axis, degrees\n\
+         compression_limit = {:?}  # largest spring compression, fraction of L_s\n\
+         \n\
+         [design]\n\
+         k = {:?}   # spring stiffness, N/m\n\
+         ls = {:?}     # spring free length L_s, m\n\
+         \n\
+         [requirements]\n\
+         accel = \"{}\"     # acceleration magnitude in every direction: \"5g\" or a number in m/s^2\n\
+         fmin = {:?}    # least group tension f_min, N\n\
+         # fmax = 280.0  # largest group tension f_max, N (default: no limit)\n",
+        m.base_radius,
+        m.platform_radius,
+        m.mass,
+        m.rod_length,
+        m.gravity,
+        m.swing_limit_deg,
+        m.compression_limit,
+        d.k,
+        d.ls,
+        r.accel,
+        r.fmin,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_file_parses_back_to_the_defaults() {
+        let c = Config::from_toml(&default_toml()).unwrap();
+        assert_eq!(c, Config::default());
+        c.validate().unwrap();
+    }
+
+    #[test]
+    fn partial_file_keeps_other_defaults_and_unknown_keys_fail() {
+        let c =
+            Config::from_toml("[design]\nk = 900.0\n[requirements]\naccel = 20.0\nfmax = 300.0")
+                .unwrap();
+        assert_eq!(c.design.k, 900.0);
+        assert_eq!(c.design.ls, 0.6);
+        assert_eq!(c.requirements.accel.value, 20.0);
+        assert_eq!(c.requirements.fmax, Some(300.0));
+        assert!(Config::from_toml("[design]\nkk = 1.0").is_err());
+    }
+
+    #[test]
+    fn validation_names_the_parameter() {
+        let mut c = Config::default();
+        c.design.k = -5.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("k (spring stiffness"), "{e}");
+        let mut c = Config::default();
+        c.design.ls = f64::NAN;
+        assert!(c.validate().unwrap_err().to_string().contains("ls"));
+        let mut c = Config::default();
+        c.requirements.fmax = Some(5.0);
+        assert!(c.validate().unwrap_err().to_string().contains("fmax"));
+    }
+}

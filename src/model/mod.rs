@@ -1,0 +1,109 @@
+//! Mechanism parameters, the spring design and the requirements (plain data, SI units).
+//!
+//! Defaults are the paper's Table 1 (ZHU et al. 2021) and its chosen design; every field can be
+//! set from a TOML file (`--config FILE`, see [`config`]) and overridden by command-line flags.
+
+pub mod accel;
+pub mod config;
+
+pub use accel::Accel;
+pub use config::Config;
+
+use serde::{Deserialize, Serialize};
+
+/// Fixed geometry and inertia of the robot (paper Table 1).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Mechanism {
+    /// Base circle radius R on which the winch points C_i lie, m.
+    pub base_radius: f64,
+    /// Moving-platform radius r (half the spacing of a group's two cables), m.
+    pub platform_radius: f64,
+    /// Platform mass m, kg.
+    pub mass: f64,
+    /// Guide rod length S of the middle leg, m.
+    pub rod_length: f64,
+    /// Gravitational acceleration g, m/s² (acts along +z, which points down).
+    pub gravity: f64,
+    /// Largest angle between the leg and the z axis, degrees.
+    pub swing_limit_deg: f64,
+    /// Largest spring compression as a fraction of its free length L_s (0.5 = 50 %).
+    pub compression_limit: f64,
+}
+
+impl Default for Mechanism {
+    fn default() -> Self {
+        Mechanism {
+            base_radius: 0.3,
+            platform_radius: 0.1,
+            mass: 0.6,
+            rod_length: 0.4,
+            gravity: 9.81,
+            swing_limit_deg: 45.0,
+            compression_limit: 0.5,
+        }
+    }
+}
+
+/// One spring design candidate.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Design {
+    /// Spring stiffness k, N/m.
+    pub k: f64,
+    /// Spring free length L_s, m.
+    pub ls: f64,
+}
+
+impl Default for Design {
+    /// The paper's chosen design: k = 1300 N/m, L_s = 0.6 m.
+    fn default() -> Self {
+        Design { k: 1300.0, ls: 0.6 }
+    }
+}
+
+impl Design {
+    /// Shortest leg length allowed by the compression limit, p_min = (1 − c) L_s + S, m (eq. 9).
+    pub fn leg_min(&self, mech: &Mechanism) -> f64 {
+        (1.0 - mech.compression_limit) * self.ls + mech.rod_length
+    }
+
+    /// Leg length at which the spring is free, p_max = L_s + S, m (eq. 9).
+    pub fn leg_max(&self, mech: &Mechanism) -> f64 {
+        self.ls + mech.rod_length
+    }
+}
+
+/// What the design must deliver.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Requirements {
+    /// Acceleration magnitude that must be reachable in every direction, m/s².
+    pub accel: Accel,
+    /// Least group tension f_min, N.
+    pub fmin: f64,
+    /// Largest group tension f_max, N (`None`: no upper limit).
+    pub fmax: Option<f64>,
+}
+
+impl Default for Requirements {
+    fn default() -> Self {
+        Requirements {
+            accel: Accel::from_g(5.0),
+            fmin: 10.0,
+            fmax: None,
+        }
+    }
+}
+
+impl Mechanism {
+    /// Gravity vector g = (0, 0, +g) in the frame of MODEL.md (z down), m/s².
+    pub fn gravity_vector(&self) -> [f64; 3] {
+        [0.0, 0.0, self.gravity]
+    }
+
+    /// Cosine of the swing limit: a pose is inside it when z / |p| ≥ this value.
+    pub fn swing_cos(&self) -> f64 {
+        self.swing_limit_deg.to_radians().cos()
+    }
+}

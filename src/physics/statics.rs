@@ -1,0 +1,370 @@
+//! Statics: inverse of U, spring force, tensions, their bounds over acceleration directions,
+//! acceleration capability and the reachable / feasible classification (MODEL.md §3–5,
+//! paper eq. 9, 14–22, 24–27).
+//!
+//! The work is split the way the GPU kernels split it: [`pose_terms`] computes everything that
+//! does not depend on the spring design (group lengths, w_i · g, the direction support of each
+//! row w_i of U⁻¹) once per position, and [`evaluate_candidate`] turns those terms into
+//! tensions for one design (k, L_s) with a few multiply-adds.
+//! WGSL twin: `shaders/common.wgsl` (same function names, same order of operations).
+
+use super::kinematics::{group_lengths, group_vectors, leg_length, swing_cos, unit_vectors};
+use super::Vec3;
+use crate::model::{Design, Mechanism, Requirements};
+
+/// Poses with a leg or group length below this are singular (u_p or u_i undefined), m.
+pub const LENGTH_EPS: f64 = 1e-9;
+
+/// Poses with |det U| below this are singular (U not invertible). U has unit columns, so
+/// |det U| ≤ 1; for the paper's base it equals |z| · 3√3 R² / (2 ρ_1 ρ_2 ρ_3), i.e. the rule
+/// flags positions within about 4·10⁻¹⁰ m of the base plane z = 0.
+pub const DET_EPS: f64 = 1e-9;
+
+/// Why a pose has no tension solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Singularity {
+    /// |p| < [`LENGTH_EPS`]: the leg direction u_p is undefined.
+    LegZero,
+    /// ρ_i < [`LENGTH_EPS`] for some group: the platform centre sits on a winch point.
+    AtWinch,
+    /// |det U| < [`DET_EPS`]: the three cables are coplanar (the base plane z = 0).
+    Coplanar,
+}
+
+/// Everything about one position that does not depend on the spring design.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseGeometry {
+    pub p: Vec3,
+    /// Leg length |p|, m.
+    pub leg: f64,
+    /// Group vectors ρ_i = c_i − p, m.
+    pub rho: [Vec3; 3],
+    /// Group lengths ρ_i, m.
+    pub len: [f64; 3],
+    /// Unit vectors u_i (columns of U).
+    pub u: [Vec3; 3],
+    /// Rows w_i of U⁻¹, 1 (see [`inverse_rows`]).
+    pub w: [Vec3; 3],
+    /// det U (dimensionless, |det U| ≤ 1).
+    pub det_u: f64,
+    /// `Some` when the pose is singular by the rule of [`singularity`]; `w` is then NaN.
+    pub singular: Option<Singularity>,
+}
+
+/// Rows w_i of U⁻¹ for U = [u_1 u_2 u_3], and det U.
+///
+/// With P = [ρ_1 ρ_2 ρ_3] = U diag(ρ_i), U⁻¹ = diag(ρ_i) P⁻¹ and the rows of P⁻¹ are
+/// (ρ_j × ρ_k) / det P for (i, j, k) cyclic. Working with the unnormalised ρ_i keeps the
+/// result accurate close to the base plane (every term of det P is proportional to z there).
+/// WGSL twin: `inverse_rows` in `shaders/common.wgsl`.
+pub fn inverse_rows(rho: &[Vec3; 3], len: &[f64; 3]) -> ([Vec3; 3], f64) {
+    let c0 = rho[1].cross(&rho[2]);
+    let c1 = rho[2].cross(&rho[0]);
+    let c2 = rho[0].cross(&rho[1]);
+    let det_p = rho[0].dot(&c0);
+    let w = [
+        c0 * (len[0] / det_p),
+        c1 * (len[1] / det_p),
+        c2 * (len[2] / det_p),
+    ];
+    let det_u = det_p / (len[0] * len[1] * len[2]);
+    (w, det_u)
+}
+
+/// The singularity rule: a pose is singular when |p| < [`LENGTH_EPS`], some ρ_i <
+/// [`LENGTH_EPS`], or |det U| < [`DET_EPS`] (checked in that order).
+/// WGSL twin: `singularity` in `shaders/common.wgsl`.
+pub fn singularity(leg: f64, len: &[f64; 3], det_u: f64) -> Option<Singularity> {
+    if leg.is_nan() || leg < LENGTH_EPS {
+        Some(Singularity::LegZero)
+    } else if len.iter().any(|&l| l.is_nan() || l < LENGTH_EPS) {
+        Some(Singularity::AtWinch)
+    } else if det_u.is_nan() || det_u.abs() < DET_EPS {
+        Some(Singularity::Coplanar)
+    } else {
+        None
+    }
+}
+
+/// Geometry of the pose at `p` for winch points `winches` (eq. 2–8).
+pub fn pose_geometry(winches: &[Vec3; 3], p: &Vec3) -> PoseGeometry {
+    let rho = group_vectors(winches, p);
+    let len = group_lengths(&rho);
+    let leg = leg_length(p);
+    let (mut w, det_u) = inverse_rows(&rho, &len);
+    let singular = singularity(leg, &len, det_u);
+    if singular.is_some() {
+        w = [Vec3::repeat(f64::NAN); 3];
+    }
+    let u = unit_vectors(&rho, &len);
+    PoseGeometry {
+        p: *p,
+        leg,
+        rho,
+        len,
+        u,
+        w,
+        det_u,
+        singular,
+    }
+}
+
+/// The range of w_i · ε over a set of acceleration directions ε, per group.
+///
+/// Over every direction (the exact case) it is [−|w_i|, +|w_i|]; over a finite set {e_j} it is
+/// [min_j w_i · e_j, max_j w_i · e_j], which lies inside the exact range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Support {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+}
+
+/// Acceleration directions over which tension bounds are taken.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Directions {
+    /// Every direction on the unit sphere (closed form, eq. 20–22).
+    Exact,
+    /// A finite list of unit vectors.
+    Sampled(Vec<Vec3>),
+}
+
+/// Support of every row over the whole unit sphere: lo = −|w_i|, hi = |w_i| (eq. 20–22).
+/// WGSL twin: `exact_support` in `shaders/common.wgsl`.
+pub fn exact_support(w: &[Vec3; 3]) -> Support {
+    let n = [w[0].norm(), w[1].norm(), w[2].norm()];
+    Support {
+        lo: [-n[0], -n[1], -n[2]],
+        hi: n,
+    }
+}
+
+/// Support of every row over a finite direction set: lo_i = min_j w_i·e_j, hi_i = max_j w_i·e_j.
+/// An empty set gives lo = +∞, hi = −∞ (no direction, no constraint).
+/// WGSL twin: `pose_geometry.wgsl` (the direction loop).
+pub fn sampled_support(w: &[Vec3; 3], dirs: &[Vec3]) -> Support {
+    let mut s = Support {
+        lo: [f64::INFINITY; 3],
+        hi: [f64::NEG_INFINITY; 3],
+    };
+    for e in dirs {
+        for i in 0..3 {
+            let d = w[i].dot(e);
+            s.lo[i] = s.lo[i].min(d);
+            s.hi[i] = s.hi[i].max(d);
+        }
+    }
+    s
+}
+
+/// The design-independent terms of one position: what a candidate evaluation needs.
+/// Rust twin of the WGSL struct `PoseTerms` in `shaders/common.wgsl`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseTerms {
+    /// Leg length |p|, m.
+    pub leg: f64,
+    /// Group lengths ρ_i, m.
+    pub len: [f64; 3],
+    /// w_i · g, m/s² (g the gravity vector).
+    pub w_dot_g: [f64; 3],
+    /// Direction support of each w_i.
+    pub support: Support,
+    /// Leg within the swing limit (z / |p| ≥ cos limit).
+    pub swing_ok: bool,
+    pub singular: Option<Singularity>,
+}
+
+/// Terms of position `p` for the direction set `dirs`.
+pub fn pose_terms(mech: &Mechanism, winches: &[Vec3; 3], dirs: &Directions, p: &Vec3) -> PoseTerms {
+    let geom = pose_geometry(winches, p);
+    terms_from_geometry(mech, &geom, dirs)
+}
+
+/// [`PoseTerms`] from an already computed [`PoseGeometry`].
+pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directions) -> PoseTerms {
+    let g = Vec3::from(mech.gravity_vector());
+    let w = &geom.w;
+    let support = match dirs {
+        Directions::Exact => exact_support(w),
+        Directions::Sampled(e) => sampled_support(w, e),
+    };
+    PoseTerms {
+        leg: geom.leg,
+        len: geom.len,
+        w_dot_g: [w[0].dot(&g), w[1].dot(&g), w[2].dot(&g)],
+        support,
+        swing_ok: swing_cos(&geom.p, geom.leg) >= mech.swing_cos(),
+        singular: geom.singular,
+    }
+}
+
+/// Spring force magnitude F_k = k (L_s + S − |p|), N (positive = pushing P away from O).
+/// The linear law as printed; it turns negative beyond the free length p > L_s + S.
+/// WGSL twin: `spring_force` in `shaders/common.wgsl`.
+pub fn spring_force(mech: &Mechanism, design: &Design, leg: f64) -> f64 {
+    design.k * (design.ls + mech.rod_length - leg)
+}
+
+/// Group tensions at rest, T⁰_i = F_k ρ_i / (3p) − m w_i · g, N (eq. 19 with a = 0).
+/// WGSL twin: `rest_tension` in `shaders/common.wgsl`.
+pub fn rest_tension(fk: f64, len_i: f64, leg: f64, mass: f64, w_dot_g_i: f64) -> f64 {
+    fk * len_i / (3.0 * leg) - mass * w_dot_g_i
+}
+
+/// Full tension decomposition for acceleration `accel` = a ε (m/s²):
+/// T_i = F_k ρ_i / (3p) + w_i · (m a ε − m g), N (the correct form of eq. 19).
+pub fn tensions(mech: &Mechanism, design: &Design, geom: &PoseGeometry, accel: &Vec3) -> [f64; 3] {
+    let fk = spring_force(mech, design, geom.leg);
+    let f = (accel - Vec3::from(mech.gravity_vector())) * mech.mass;
+    std::array::from_fn(|i| fk * geom.len[i] / (3.0 * geom.leg) + geom.w[i].dot(&f))
+}
+
+/// Newton's law residual U T + F_k u_p + m g − m a ε, N: zero for the right tensions (eq. 14).
+pub fn newton_residual(
+    mech: &Mechanism,
+    design: &Design,
+    geom: &PoseGeometry,
+    t: &[f64; 3],
+    accel: &Vec3,
+) -> Vec3 {
+    let fk = spring_force(mech, design, geom.leg);
+    let u_p = geom.p / geom.leg;
+    let g = Vec3::from(mech.gravity_vector());
+    geom.u[0] * t[0] + geom.u[1] * t[1] + geom.u[2] * t[2] + u_p * fk + (g - accel) * mech.mass
+}
+
+/// Bounds of T_i for accelerations of magnitude `a` over the directions behind `support`:
+/// T⁰_i + m a lo_i ≤ T_i ≤ T⁰_i + m a hi_i, N (eq. 20–22 in the exact case).
+/// WGSL twin: `tension_bounds` in `shaders/common.wgsl`.
+pub fn tension_bounds(t0: f64, mass: f64, accel: f64, lo: f64, hi: f64) -> (f64, f64) {
+    (t0 + mass * accel * lo, t0 + mass * accel * hi)
+}
+
+/// How far the acceleration magnitude can grow before a tension limit is reached, given the
+/// tension margin at rest (≥ 0 when rest is inside the limit) and the rate at which the
+/// tension approaches the limit per m/s² in the worst direction, N/(m/s²). A limit that no
+/// direction approaches (rate ≤ 0) never binds: +∞ when rest meets it, −∞ when rest does not.
+/// WGSL twin: `capability_term` in `shaders/common.wgsl`.
+pub fn capability_term(margin: f64, rate: f64) -> f64 {
+    if rate > 0.0 {
+        margin / rate
+    } else if margin >= 0.0 {
+        f64::INFINITY
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
+/// Acceleration capability (eq. 24–27): the largest magnitude a for which f_min ≤ T_i
+/// (and T_i ≤ f_max when given) holds for every direction, m/s². With the exact support,
+/// a_i^n = (T⁰_i − f_min) / (m |w_i|) and a_i^m = (f_max − T⁰_i) / (m |w_i|), and
+/// a_max = min_i min(a_i^n, a_i^m); negative when rest already violates a limit.
+/// WGSL twin: `accel_capability` in `shaders/common.wgsl`.
+pub fn accel_capability(
+    t0: &[f64; 3],
+    mass: f64,
+    s: &Support,
+    fmin: f64,
+    fmax: Option<f64>,
+) -> f64 {
+    let mut a = f64::INFINITY;
+    for i in 0..3 {
+        a = a.min(capability_term(t0[i] - fmin, -mass * s.lo[i]));
+        if let Some(fmax) = fmax {
+            a = a.min(capability_term(fmax - t0[i], mass * s.hi[i]));
+        }
+    }
+    a
+}
+
+/// Spring range of eq. (9): p_min ≤ |p| ≤ p_max.
+/// WGSL twin: `in_spring_range` in `shaders/common.wgsl`.
+pub fn in_spring_range(mech: &Mechanism, design: &Design, leg: f64) -> bool {
+    leg >= design.leg_min(mech) && leg <= design.leg_max(mech)
+}
+
+/// Everything `eval` reports about one position for one design.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseEval {
+    /// |p|, m.
+    pub leg: f64,
+    /// k (L_s + S − |p|), N.
+    pub spring_force: f64,
+    /// Group lengths ρ_i, m.
+    pub len: [f64; 3],
+    /// Least and largest T_i over the directions, N (NaN when singular).
+    pub t_lo: [f64; 3],
+    pub t_hi: [f64; 3],
+    /// min_i t_lo, max_i t_hi, N.
+    pub t_min: f64,
+    pub t_max: f64,
+    /// Least rest tension min_i T⁰_i, N.
+    pub t_rest_min: f64,
+    /// Acceleration capability, m/s².
+    pub accel_max: f64,
+    /// Spring range, swing limit and T_i > 0 at rest all hold.
+    pub reachable: bool,
+    /// Reachable and f_min ≤ T_i at rest (and ≤ f_max when given).
+    pub static_feasible: bool,
+    /// Reachable, t_min ≥ f_min and (no f_max or t_max ≤ f_max).
+    pub feasible: bool,
+    pub singular: Option<Singularity>,
+}
+
+/// Tensions, capability and flags of one design at one position.
+/// WGSL twin: `evaluate_candidate` in `shaders/common.wgsl`.
+pub fn evaluate_candidate(
+    mech: &Mechanism,
+    design: &Design,
+    req: &Requirements,
+    terms: &PoseTerms,
+) -> PoseEval {
+    let fk = spring_force(mech, design, terms.leg);
+    let mut out = PoseEval {
+        leg: terms.leg,
+        spring_force: fk,
+        len: terms.len,
+        t_lo: [f64::NAN; 3],
+        t_hi: [f64::NAN; 3],
+        t_min: f64::NAN,
+        t_max: f64::NAN,
+        t_rest_min: f64::NAN,
+        accel_max: f64::NAN,
+        reachable: false,
+        static_feasible: false,
+        feasible: false,
+        singular: terms.singular,
+    };
+    if terms.singular.is_some() {
+        return out;
+    }
+    let m = mech.mass;
+    let s = &terms.support;
+    let t0: [f64; 3] =
+        std::array::from_fn(|i| rest_tension(fk, terms.len[i], terms.leg, m, terms.w_dot_g[i]));
+    for i in 0..3 {
+        (out.t_lo[i], out.t_hi[i]) = tension_bounds(t0[i], m, req.accel.value, s.lo[i], s.hi[i]);
+    }
+    out.t_min = out.t_lo.iter().copied().fold(f64::INFINITY, f64::min);
+    out.t_max = out.t_hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    out.t_rest_min = t0.iter().copied().fold(f64::INFINITY, f64::min);
+    let t_rest_max = t0.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    out.accel_max = accel_capability(&t0, m, s, req.fmin, req.fmax);
+    out.reachable =
+        in_spring_range(mech, design, terms.leg) && terms.swing_ok && out.t_rest_min > 0.0;
+    let under_fmax = |t: f64| req.fmax.is_none_or(|f| t <= f);
+    out.static_feasible = out.reachable && out.t_rest_min >= req.fmin && under_fmax(t_rest_max);
+    out.feasible = out.reachable && out.t_min >= req.fmin && under_fmax(out.t_max);
+    out
+}
+
+/// One design at one position, from scratch (pose terms and candidate evaluation together).
+pub fn evaluate(
+    mech: &Mechanism,
+    design: &Design,
+    req: &Requirements,
+    dirs: &Directions,
+    p: &Vec3,
+) -> PoseEval {
+    let winches = super::winch_points(mech);
+    evaluate_candidate(mech, design, req, &pose_terms(mech, &winches, dirs, p))
+}

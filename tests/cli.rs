@@ -1,0 +1,228 @@
+//! The real `wsmap` binary in a temporary directory: header exactness, `5g` parsing, stdin,
+//! and bad input (one clear stderr line, exit status 2, no output file left behind).
+
+use std::io::Write;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+const HEADER: &str = "x,y,z,leg_length,spring_force,rho1,rho2,rho3,t1_min,t2_min,t3_min,t1_max,t2_max,t3_max,t_min,t_max,accel_max,reachable,feasible";
+
+fn wsmap(args: &[&str], stdin: Option<&str>, dir: &Path) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wsmap"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut input = child.stdin.take().unwrap();
+    input.write_all(stdin.unwrap_or("").as_bytes()).unwrap();
+    drop(input);
+    child.wait_with_output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+const POINTS: &str = "x,y,z\n0,0,0.95\n0.1,0.05,0.8\n0,0,0\n";
+
+#[test]
+fn header_is_exact_and_rows_parse_at_full_precision() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = wsmap(
+        &["eval", "--points", "-", "--backend", "cpu"],
+        Some(POINTS),
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    let mut lines = s.lines();
+    assert_eq!(lines.next().unwrap(), HEADER);
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    for r in &rows {
+        assert_eq!(r.len(), 19);
+        for f in r {
+            f.parse::<f64>().unwrap();
+        }
+    }
+    // h = 0.95 on the axis for the paper's design: T_min = −41.18 N at 5 g (hand-derived).
+    let t_min: f64 = rows[0][14].parse().unwrap();
+    assert!((t_min + 41.1826).abs() < 1e-3);
+    assert_eq!(&rows[0][17..], ["1", "0"]);
+    // The singular origin: NaN tensions, flags 0, one warning line.
+    assert_eq!(rows[2][8], "NaN");
+    assert_eq!(&rows[2][17..], ["0", "0"]);
+    let err = text(&out.stderr);
+    assert_eq!(
+        err.lines().filter(|l| l.contains("singular")).count(),
+        1,
+        "{err}"
+    );
+}
+
+#[test]
+fn accel_in_g_equals_accel_in_mps2_and_dirs_change_bounds() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        let mut a = vec!["eval", "--points", "-", "--backend", "cpu", "--quiet"];
+        a.extend_from_slice(extra);
+        let o = wsmap(&a, Some(POINTS), dir.path());
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        text(&o.stdout)
+    };
+    assert_eq!(run(&["--accel", "2g"]), run(&["--accel", "19.62"]));
+    assert_ne!(run(&["--accel", "2g"]), run(&["--accel", "3g"]));
+    assert_ne!(run(&[]), run(&["--dirs", "64"]));
+    assert_eq!(run(&[]), run(&["--dirs", "exact"]));
+}
+
+#[test]
+fn config_file_and_flags_combine_and_config_prints_a_parsable_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = wsmap(&["config"], None, dir.path());
+    assert!(out.status.success());
+    std::fs::write(
+        dir.path().join("c.toml"),
+        text(&out.stdout).replace("k = 1300.0", "k = 900.0"),
+    )
+    .unwrap();
+    let a = wsmap(
+        &[
+            "eval",
+            "--points",
+            "-",
+            "--config",
+            "c.toml",
+            "--backend",
+            "cpu",
+        ],
+        Some(POINTS),
+        dir.path(),
+    );
+    let b = wsmap(
+        &["eval", "--points", "-", "--k", "900", "--backend", "cpu"],
+        Some(POINTS),
+        dir.path(),
+    );
+    let c = wsmap(
+        &[
+            "eval",
+            "--points",
+            "-",
+            "--config",
+            "c.toml",
+            "--k",
+            "1300",
+            "--backend",
+            "cpu",
+        ],
+        Some(POINTS),
+        dir.path(),
+    );
+    let d = wsmap(
+        &["eval", "--points", "-", "--backend", "cpu"],
+        Some(POINTS),
+        dir.path(),
+    );
+    assert!(a.status.success(), "{}", text(&a.stderr));
+    assert_eq!(a.stdout, b.stdout);
+    assert_eq!(c.stdout, d.stdout);
+}
+
+#[test]
+fn output_file_is_written_and_not_overwritten_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "eval",
+        "--points",
+        "-",
+        "-o",
+        "out.csv",
+        "--backend",
+        "cpu",
+        "--json",
+    ];
+    let o = wsmap(&args, Some(POINTS), dir.path());
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["rows"], 3);
+    assert_eq!(v["singular"], 1);
+    assert_eq!(v["backend"]["kind"], "cpu");
+    let first = std::fs::read_to_string(dir.path().join("out.csv")).unwrap();
+    assert!(first.starts_with(HEADER));
+    let o = wsmap(&args, Some("x,y,z\n0,0,0.9\n"), dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("out.csv")).unwrap(),
+        first
+    );
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    assert!(wsmap(&forced, Some("x,y,z\n0,0,0.9\n"), dir.path())
+        .status
+        .success());
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("out.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        2
+    );
+}
+
+#[test]
+fn bad_input_gives_one_line_exit_2_and_no_output_file() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("nocol.csv"), "x,y\n1,2\n").unwrap();
+    std::fs::write(dir.path().join("text.csv"), "x,y,z\n0,0,0.9\n0,zero,0.9\n").unwrap();
+    std::fs::write(dir.path().join("ok.csv"), POINTS).unwrap();
+    std::fs::write(dir.path().join("bad.toml"), "[design]\nk = \"stiff\"\n").unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--points", "nocol.csv"], "missing column `z`"),
+        (
+            &["--points", "text.csv"],
+            "text.csv:3: column `y`: `zero` is not a number",
+        ),
+        (&["--points", "ok.csv", "--k", "-5"], "invalid k"),
+        (&["--points", "ok.csv", "--ls", "-0.6"], "invalid ls"),
+        (&["--points", "ok.csv", "--k", "NaN"], "invalid k"),
+        (&["--points", "ok.csv", "--accel", "fast"], "fast"),
+        (&["--points", "ok.csv", "--dirs", "0"], "--dirs"),
+        (&["--points", "ok.csv", "--fmax", "5"], "fmax"),
+        (&["--points", "ok.csv", "--bogus"], "--bogus"),
+        (&["--points", "missing.csv"], "missing.csv"),
+        (&["--points", "ok.csv", "--config", "bad.toml"], "bad.toml"),
+        (
+            &["--points", "ok.csv", "-o", "no/such/dir/out.csv"],
+            "out.csv",
+        ),
+    ];
+    for (extra, needle) in cases {
+        let mut args = vec!["eval", "--backend", "cpu"];
+        args.extend_from_slice(extra);
+        if !extra.contains(&"-o") {
+            args.extend_from_slice(&["-o", "out.csv"]);
+        }
+        let o = wsmap(&args, None, dir.path());
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(
+            err.lines().count(),
+            1,
+            "{args:?}: more than one line: {err}"
+        );
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in `{err}`");
+        assert!(o.stdout.is_empty());
+        let left: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.contains("out"))
+            .collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+}
