@@ -31,6 +31,35 @@ pub enum Command {
     Eval(EvalArgs),
     /// Print the full default configuration file (TOML, units in comments).
     Config,
+    /// List the GPU adapters wgpu can see (name, backend, type, driver, key limits).
+    Devices {
+        /// JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Throughput of the sweep-shaped workload on every available backend.
+    Bench(BenchArgs),
+}
+
+/// `wsmap bench`.
+#[derive(Debug, Clone, Args)]
+pub struct BenchArgs {
+    /// Design candidates (a block of (k, L_s) around the configured design).
+    #[arg(long, default_value_t = 64)]
+    pub candidates: usize,
+    /// Grid points per axis (positions = grid³).
+    #[arg(long, default_value_t = 64)]
+    pub grid: usize,
+    /// Sampled directions for the sampled-bounds run.
+    #[arg(long, default_value_t = 256)]
+    pub dirs: usize,
+    /// Runs per measurement (the best is reported).
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
 }
 
 /// Mechanism, design and requirement flags shared by every computing command. Each overrides

@@ -1,6 +1,6 @@
 //! `wsmap eval`: tensions, acceleration capability and flags at positions from a CSV file.
 
-use crate::backend::{self, EvalJob};
+use crate::backend::{self, EvalJob, Poses};
 use crate::cli::EvalArgs;
 use crate::error::{Error, Result};
 use crate::io::{num, points::read_points, AtomicFile};
@@ -59,7 +59,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         req: &cfg.requirements,
         dirs: &dirs,
         designs: &designs,
-        points: &points,
+        poses: Poses::Points {
+            points: &points,
+            mask: None,
+        },
     };
     let evals = be.evaluate(&job)?;
     let write_err = |e: std::io::Error| match &args.output {

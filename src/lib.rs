@@ -8,6 +8,7 @@
 //! - [`eval`]: the `wsmap eval` command; [`cli`]: flags.
 
 pub mod backend;
+pub mod bench;
 pub mod cli;
 pub mod error;
 pub mod eval;

@@ -39,6 +39,8 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> wsmap::Result<()> {
     match cli.command {
         Command::Eval(a) => wsmap::eval::run(&a),
+        Command::Devices { json } => wsmap::bench::devices(json),
+        Command::Bench(a) => wsmap::bench::run(&a),
         Command::Config => {
             print!("{}", wsmap::model::config::default_toml());
             Ok(())

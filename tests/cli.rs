@@ -17,7 +17,8 @@ fn wsmap(args: &[&str], stdin: Option<&str>, dir: &Path) -> Output {
         .spawn()
         .unwrap();
     let mut input = child.stdin.take().unwrap();
-    input.write_all(stdin.unwrap_or("").as_bytes()).unwrap();
+    // The binary may exit (bad input) before reading its input: ignore a broken pipe.
+    let _ = input.write_all(stdin.unwrap_or("").as_bytes());
     drop(input);
     child.wait_with_output().unwrap()
 }

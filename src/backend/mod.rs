@@ -1,13 +1,19 @@
 //! Compute backends: the CPU (rayon over the f64 reference) and the GPU (wgpu, WGSL f32).
 //!
 //! Both split the work the same way: design-independent pose terms once per position, then a
-//! few multiply-adds per (position, candidate) pair.
+//! few multiply-adds per (position, candidate) pair; both offer the full per-pair result
+//! ([`Backend::evaluate`]) and per-candidate reductions ([`Backend::reduce`]).
 
 pub mod cpu;
+pub mod gpu;
+pub mod reduce;
 
-use crate::error::Result;
+pub use reduce::CandidateReduction;
+
+use crate::error::{Error, Result};
 use crate::model::{Design, Mechanism, Requirements};
 use crate::physics::{Directions, PoseEval, Vec3};
+use crate::workspace::grid::Grid;
 use serde::Serialize;
 
 /// `--backend auto|gpu|cpu`.
@@ -36,6 +42,45 @@ pub struct BackendInfo {
     pub adapter: Option<serde_json::Value>,
 }
 
+/// Where a batch's positions come from.
+#[derive(Clone, Copy, Debug)]
+pub enum Poses<'a> {
+    /// Arbitrary positions; `mask` (same length) selects those that count in reductions.
+    Points {
+        points: &'a [Vec3],
+        mask: Option<&'a [bool]>,
+    },
+    /// A regular grid, generated where it is used (no position buffer on the GPU).
+    Grid(&'a Grid),
+}
+
+impl Poses<'_> {
+    pub fn len(&self) -> usize {
+        match self {
+            Poses::Points { points, .. } => points.len(),
+            Poses::Grid(g) => g.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn point(&self, j: usize) -> Vec3 {
+        match self {
+            Poses::Points { points, .. } => points[j],
+            Poses::Grid(g) => g.point(j),
+        }
+    }
+
+    pub fn masked(&self, j: usize) -> bool {
+        match self {
+            Poses::Points { mask, .. } => mask.is_none_or(|m| m[j]),
+            Poses::Grid(g) => g.masked(j),
+        }
+    }
+}
+
 /// One batch: every design at every position.
 #[derive(Clone, Copy, Debug)]
 pub struct EvalJob<'a> {
@@ -43,7 +88,32 @@ pub struct EvalJob<'a> {
     pub req: &'a Requirements,
     pub dirs: &'a Directions,
     pub designs: &'a [Design],
-    pub points: &'a [Vec3],
+    pub poses: Poses<'a>,
+}
+
+impl EvalJob<'_> {
+    /// Checks the batch shape (pose indices must fit the u32 indices of the kernels).
+    pub fn check(&self) -> Result<()> {
+        if self.poses.len() >= u32::MAX as usize {
+            return Err(Error::input(format!(
+                "{} positions in one batch: at most {} are supported",
+                self.poses.len(),
+                u32::MAX - 1
+            )));
+        }
+        if let Poses::Points {
+            points,
+            mask: Some(m),
+        } = self.poses
+        {
+            if m.len() != points.len() {
+                return Err(Error::input(
+                    "mask length differs from the number of points",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A compute backend.
@@ -51,8 +121,12 @@ pub trait Backend {
     fn info(&self) -> BackendInfo;
 
     /// Evaluates every design at every position; the result is candidate-major:
-    /// index `c * points.len() + j` holds design `c` at position `j`.
+    /// index `c * poses.len() + j` holds design `c` at position `j`.
     fn evaluate(&mut self, job: &EvalJob) -> Result<Vec<PoseEval>>;
+
+    /// Per design, the extremes and counts over the masked positions (pose indices are
+    /// indices into `job.poses`).
+    fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>>;
 }
 
 /// Chooses the backend for `choice`; with `auto`, says on stderr (unless `quiet`) which one it
@@ -60,18 +134,24 @@ pub trait Backend {
 pub fn select(choice: BackendChoice, quiet: bool) -> Result<Box<dyn Backend>> {
     match choice {
         BackendChoice::Cpu => Ok(Box::new(cpu::CpuBackend::new())),
-        BackendChoice::Gpu => Err(crate::error::Error::gpu(
-            "this build has no GPU backend yet; use --backend cpu",
-        )),
-        BackendChoice::Auto => {
-            let b = cpu::CpuBackend::new();
-            if !quiet {
-                eprintln!(
-                    "wsmap: backend auto: using {} (no GPU backend in this build)",
-                    b.info().name
-                );
+        BackendChoice::Gpu => Ok(Box::new(gpu::GpuBackend::new()?)),
+        BackendChoice::Auto => match gpu::GpuBackend::new() {
+            Ok(g) => {
+                if !quiet {
+                    eprintln!("wsmap: backend auto: using the GPU, {}", g.info().name);
+                }
+                Ok(Box::new(g))
             }
-            Ok(Box::new(b))
-        }
+            Err(e) => {
+                let c = cpu::CpuBackend::new();
+                if !quiet {
+                    eprintln!(
+                        "wsmap: backend auto: using the {} because no GPU could be used ({e})",
+                        c.info().name
+                    );
+                }
+                Ok(Box::new(c))
+            }
+        },
     }
 }

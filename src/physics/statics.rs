@@ -3,9 +3,10 @@
 //! paper eq. 9, 14–22, 24–27).
 //!
 //! The work is split the way the GPU kernels split it: [`pose_terms`] computes everything that
-//! does not depend on the spring design (group lengths, w_i · g, the direction support of each
-//! row w_i of U⁻¹) once per position, and [`evaluate_candidate`] turns those terms into
-//! tensions for one design (k, L_s) with a few multiply-adds.
+//! does not depend on the spring design (group lengths, spring shares ρ_i/(3p), weight terms
+//! m w_i · g, the direction support of each row w_i of U⁻¹ and its reciprocal) once per
+//! position, and [`evaluate_candidate`] turns those terms into tensions for one design
+//! (k, L_s) with a few multiply-adds.
 //! WGSL twin: `shaders/common.wgsl` (same function names, same order of operations).
 
 use super::kinematics::{group_lengths, group_vectors, leg_length, swing_cos, unit_vectors};
@@ -156,7 +157,8 @@ pub fn sampled_support(w: &[Vec3; 3], dirs: &[Vec3]) -> Support {
     s
 }
 
-/// The design-independent terms of one position: what a candidate evaluation needs.
+/// The design-independent terms of one position: what a candidate evaluation needs, arranged
+/// so that a candidate costs only multiply-adds (no division, no square root).
 /// Rust twin of the WGSL struct `PoseTerms` in `shaders/common.wgsl`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PoseTerms {
@@ -164,10 +166,18 @@ pub struct PoseTerms {
     pub leg: f64,
     /// Group lengths ρ_i, m.
     pub len: [f64; 3],
-    /// w_i · g, m/s² (g the gravity vector).
-    pub w_dot_g: [f64; 3],
-    /// Direction support of each w_i.
-    pub support: Support,
+    /// Spring share ρ_i / (3p) of group i: T_i gets F_k times this (eq. 19), 1.
+    pub share: [f64; 3],
+    /// Weight term m w_i · g, N: T_i at rest gets minus this.
+    pub weight: [f64; 3],
+    /// m lo_i and m hi_i (the direction support of w_i times the mass), kg: T_i ranges over
+    /// [T⁰_i + a m lo_i, T⁰_i + a m hi_i] for accelerations of magnitude a.
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// Reciprocal rates 1 / (−m lo_i) and 1 / (m hi_i), 1/kg; 0 where the rate is ≤ 0 (no
+    /// direction moves T_i towards that limit).
+    pub inv_lo: [f64; 3],
+    pub inv_hi: [f64; 3],
     /// Leg within the swing limit (z / |p| ≥ cos limit).
     pub swing_ok: bool,
     pub singular: Option<Singularity>,
@@ -179,19 +189,37 @@ pub fn pose_terms(mech: &Mechanism, winches: &[Vec3; 3], dirs: &Directions, p: &
     terms_from_geometry(mech, &geom, dirs)
 }
 
+/// 1 / rate, or 0 when the rate is not positive (the limit then never binds).
+/// WGSL twin: `reciprocal_rate` in `shaders/common.wgsl`.
+pub fn reciprocal_rate(rate: f64) -> f64 {
+    if rate > 0.0 {
+        1.0 / rate
+    } else {
+        0.0
+    }
+}
+
 /// [`PoseTerms`] from an already computed [`PoseGeometry`].
+/// WGSL twin: the body of `shaders/pose_terms.wgsl`.
 pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directions) -> PoseTerms {
     let g = Vec3::from(mech.gravity_vector());
+    let m = mech.mass;
     let w = &geom.w;
     let support = match dirs {
         Directions::Exact => exact_support(w),
         Directions::Sampled(e) => sampled_support(w, e),
     };
+    let lo = support.lo.map(|v| m * v);
+    let hi = support.hi.map(|v| m * v);
     PoseTerms {
         leg: geom.leg,
         len: geom.len,
-        w_dot_g: [w[0].dot(&g), w[1].dot(&g), w[2].dot(&g)],
-        support,
+        share: geom.len.map(|l| l / (3.0 * geom.leg)),
+        weight: [m * w[0].dot(&g), m * w[1].dot(&g), m * w[2].dot(&g)],
+        lo,
+        hi,
+        inv_lo: lo.map(|v| reciprocal_rate(-v)),
+        inv_hi: hi.map(reciprocal_rate),
         swing_ok: swing_cos(&geom.p, geom.leg) >= mech.swing_cos(),
         singular: geom.singular,
     }
@@ -200,14 +228,17 @@ pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directi
 /// Spring force magnitude F_k = k (L_s + S − |p|), N (positive = pushing P away from O).
 /// The linear law as printed; it turns negative beyond the free length p > L_s + S.
 /// WGSL twin: `spring_force` in `shaders/common.wgsl`.
+#[inline]
 pub fn spring_force(mech: &Mechanism, design: &Design, leg: f64) -> f64 {
     design.k * (design.ls + mech.rod_length - leg)
 }
 
-/// Group tensions at rest, T⁰_i = F_k ρ_i / (3p) − m w_i · g, N (eq. 19 with a = 0).
+/// Group tension at rest, T⁰_i = F_k ρ_i / (3p) − m w_i · g, N (eq. 19 with a = 0), from the
+/// spring share ρ_i / (3p) and the weight term m w_i · g.
 /// WGSL twin: `rest_tension` in `shaders/common.wgsl`.
-pub fn rest_tension(fk: f64, len_i: f64, leg: f64, mass: f64, w_dot_g_i: f64) -> f64 {
-    fk * len_i / (3.0 * leg) - mass * w_dot_g_i
+#[inline]
+pub fn rest_tension(fk: f64, share_i: f64, weight_i: f64) -> f64 {
+    fk * share_i - weight_i
 }
 
 /// Full tension decomposition for acceleration `accel` = a ε (m/s²):
@@ -232,21 +263,24 @@ pub fn newton_residual(
     geom.u[0] * t[0] + geom.u[1] * t[1] + geom.u[2] * t[2] + u_p * fk + (g - accel) * mech.mass
 }
 
-/// Bounds of T_i for accelerations of magnitude `a` over the directions behind `support`:
-/// T⁰_i + m a lo_i ≤ T_i ≤ T⁰_i + m a hi_i, N (eq. 20–22 in the exact case).
+/// Bounds of T_i for accelerations of magnitude `accel` over the directions behind the
+/// mass-scaled support [m lo_i, m hi_i]: T⁰_i + a m lo_i ≤ T_i ≤ T⁰_i + a m hi_i, N
+/// (eq. 20–22 in the exact case, where m lo_i = −m |w_i| and m hi_i = m |w_i|).
 /// WGSL twin: `tension_bounds` in `shaders/common.wgsl`.
-pub fn tension_bounds(t0: f64, mass: f64, accel: f64, lo: f64, hi: f64) -> (f64, f64) {
-    (t0 + mass * accel * lo, t0 + mass * accel * hi)
+#[inline]
+pub fn tension_bounds(t0: f64, accel: f64, m_lo: f64, m_hi: f64) -> (f64, f64) {
+    (t0 + accel * m_lo, t0 + accel * m_hi)
 }
 
-/// How far the acceleration magnitude can grow before a tension limit is reached, given the
-/// tension margin at rest (≥ 0 when rest is inside the limit) and the rate at which the
-/// tension approaches the limit per m/s² in the worst direction, N/(m/s²). A limit that no
-/// direction approaches (rate ≤ 0) never binds: +∞ when rest meets it, −∞ when rest does not.
+/// How far the acceleration magnitude can grow before one tension limit is reached: the
+/// tension margin at rest (≥ 0 when rest is inside the limit) times the reciprocal of the
+/// rate at which the worst direction moves the tension towards it, m/s². A limit no
+/// direction approaches (reciprocal 0) never binds: +∞ when rest meets it, −∞ when not.
 /// WGSL twin: `capability_term` in `shaders/common.wgsl`.
-pub fn capability_term(margin: f64, rate: f64) -> f64 {
-    if rate > 0.0 {
-        margin / rate
+#[inline]
+pub fn capability_term(margin: f64, inv_rate: f64) -> f64 {
+    if inv_rate > 0.0 {
+        margin * inv_rate
     } else if margin >= 0.0 {
         f64::INFINITY
     } else {
@@ -259,18 +293,13 @@ pub fn capability_term(margin: f64, rate: f64) -> f64 {
 /// a_i^n = (T⁰_i − f_min) / (m |w_i|) and a_i^m = (f_max − T⁰_i) / (m |w_i|), and
 /// a_max = min_i min(a_i^n, a_i^m); negative when rest already violates a limit.
 /// WGSL twin: `accel_capability` in `shaders/common.wgsl`.
-pub fn accel_capability(
-    t0: &[f64; 3],
-    mass: f64,
-    s: &Support,
-    fmin: f64,
-    fmax: Option<f64>,
-) -> f64 {
+#[inline]
+pub fn accel_capability(t0: &[f64; 3], terms: &PoseTerms, fmin: f64, fmax: Option<f64>) -> f64 {
     let mut a = f64::INFINITY;
     for i in 0..3 {
-        a = a.min(capability_term(t0[i] - fmin, -mass * s.lo[i]));
+        a = a.min(capability_term(t0[i] - fmin, terms.inv_lo[i]));
         if let Some(fmax) = fmax {
-            a = a.min(capability_term(fmax - t0[i], mass * s.hi[i]));
+            a = a.min(capability_term(fmax - t0[i], terms.inv_hi[i]));
         }
     }
     a
@@ -278,6 +307,7 @@ pub fn accel_capability(
 
 /// Spring range of eq. (9): p_min ≤ |p| ≤ p_max.
 /// WGSL twin: `in_spring_range` in `shaders/common.wgsl`.
+#[inline]
 pub fn in_spring_range(mech: &Mechanism, design: &Design, leg: f64) -> bool {
     leg >= design.leg_min(mech) && leg <= design.leg_max(mech)
 }
@@ -310,8 +340,30 @@ pub struct PoseEval {
     pub singular: Option<Singularity>,
 }
 
+impl PoseEval {
+    /// All fields NaN / false: a placeholder before a result is written.
+    pub fn nan() -> PoseEval {
+        PoseEval {
+            leg: f64::NAN,
+            spring_force: f64::NAN,
+            len: [f64::NAN; 3],
+            t_lo: [f64::NAN; 3],
+            t_hi: [f64::NAN; 3],
+            t_min: f64::NAN,
+            t_max: f64::NAN,
+            t_rest_min: f64::NAN,
+            accel_max: f64::NAN,
+            reachable: false,
+            static_feasible: false,
+            feasible: false,
+            singular: None,
+        }
+    }
+}
+
 /// Tensions, capability and flags of one design at one position.
 /// WGSL twin: `evaluate_candidate` in `shaders/common.wgsl`.
+#[inline]
 pub fn evaluate_candidate(
     mech: &Mechanism,
     design: &Design,
@@ -323,32 +375,22 @@ pub fn evaluate_candidate(
         leg: terms.leg,
         spring_force: fk,
         len: terms.len,
-        t_lo: [f64::NAN; 3],
-        t_hi: [f64::NAN; 3],
-        t_min: f64::NAN,
-        t_max: f64::NAN,
-        t_rest_min: f64::NAN,
-        accel_max: f64::NAN,
-        reachable: false,
-        static_feasible: false,
-        feasible: false,
         singular: terms.singular,
+        ..PoseEval::nan()
     };
     if terms.singular.is_some() {
         return out;
     }
-    let m = mech.mass;
-    let s = &terms.support;
-    let t0: [f64; 3] =
-        std::array::from_fn(|i| rest_tension(fk, terms.len[i], terms.leg, m, terms.w_dot_g[i]));
+    let t0: [f64; 3] = std::array::from_fn(|i| rest_tension(fk, terms.share[i], terms.weight[i]));
     for i in 0..3 {
-        (out.t_lo[i], out.t_hi[i]) = tension_bounds(t0[i], m, req.accel.value, s.lo[i], s.hi[i]);
+        (out.t_lo[i], out.t_hi[i]) =
+            tension_bounds(t0[i], req.accel.value, terms.lo[i], terms.hi[i]);
     }
     out.t_min = out.t_lo.iter().copied().fold(f64::INFINITY, f64::min);
     out.t_max = out.t_hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     out.t_rest_min = t0.iter().copied().fold(f64::INFINITY, f64::min);
     let t_rest_max = t0.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    out.accel_max = accel_capability(&t0, m, s, req.fmin, req.fmax);
+    out.accel_max = accel_capability(&t0, terms, req.fmin, req.fmax);
     out.reachable =
         in_spring_range(mech, design, terms.leg) && terms.swing_ok && out.t_rest_min > 0.0;
     let under_fmax = |t: f64| req.fmax.is_none_or(|f| t <= f);

@@ -1,4 +1,6 @@
-//! Workspace shapes and direction sets: acceleration direction samples and the task cylinder.
+//! Workspace shapes and direction sets: acceleration direction samples, position grids and
+//! the task cylinder.
 
 pub mod directions;
+pub mod grid;
 pub mod task;

@@ -1,0 +1,224 @@
+// common.wgsl: the structs shared with the host and the tension math, in f32.
+//
+// Rust twins: the functions of src/physics/statics.rs (same names, same order of operations)
+// and the #[repr(C)] structs of src/backend/gpu/layout.rs (keep in sync; a naga test holds
+// their offsets equal). The host prepends the constants WG, LENGTH_EPS, DET_EPS and the flag
+// bits (generated from Rust, so the two cannot drift) and then one kernel file.
+
+// Keep in sync with `GpuParams` in src/backend/gpu/layout.rs.
+struct Params {
+    winch0: vec4<f32>,
+    winch1: vec4<f32>,
+    winch2: vec4<f32>,
+    // Regular grid of positions (used when grid_dims.w != 0): origin + (ix, iy, iz) * step.
+    grid_origin: vec4<f32>,
+    grid_step: vec4<f32>,
+    grid_dims: vec4<u32>,
+    // Mask cylinder for grid poses (x² + y² ≤ r², top ≤ z ≤ bottom): (r, top, bottom, on).
+    mask_cylinder: vec4<f32>,
+    gravity: f32,
+    mass: f32,
+    rod_length: f32,
+    swing_cos: f32,
+    compression_limit: f32,
+    accel: f32,
+    fmin: f32,
+    fmax: f32,
+    // +∞, passed at run time (WGSL has no infinity literal).
+    inf: f32,
+    has_fmax: u32,
+    n_poses: u32,
+    n_candidates: u32,
+    n_dirs: u32,
+    exact_dirs: u32,
+    pose_offset: u32,
+    pad0: u32,
+}
+
+// Keep in sync with `GpuPoseTerms` (Rust twin of physics::PoseTerms; see its field docs).
+struct PoseTerms {
+    leg: f32,
+    len: array<f32, 3>,
+    share: array<f32, 3>,
+    weight: array<f32, 3>,
+    lo: array<f32, 3>,
+    hi: array<f32, 3>,
+    inv_lo: array<f32, 3>,
+    inv_hi: array<f32, 3>,
+    // Bits 0–1: singularity (0 none); POSE_SWING_OK; POSE_IN_MASK.
+    flags: u32,
+    pad0: u32,
+}
+
+// Keep in sync with `GpuCandidate` (Rust twin of model::Design).
+struct Candidate {
+    k: f32,
+    ls: f32,
+}
+
+// Keep in sync with `GpuEvalOut` (Rust twin of physics::PoseEval).
+struct EvalOut {
+    t_lo: array<f32, 3>,
+    t_hi: array<f32, 3>,
+    t_min: f32,
+    t_max: f32,
+    t_rest_min: f32,
+    accel_max: f32,
+    spring_force: f32,
+    // REACHABLE, STATIC_FEASIBLE, FEASIBLE, SINGULAR.
+    flags: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+
+// Thread index over a 2-D dispatch (x up to 65 535 workgroups, then rows in y).
+fn linear_id(wid: vec3<u32>, lid: u32, nwg: vec3<u32>) -> u32 {
+    return (wid.y * nwg.x + wid.x) * WG + lid;
+}
+
+// Twin of `Grid::point` (src/workspace/grid.rs).
+fn grid_point(g: u32) -> vec3<f32> {
+    let nx = params.grid_dims.x;
+    let ny = params.grid_dims.y;
+    let i = vec3<f32>(f32(g % nx), f32((g / nx) % ny), f32(g / (nx * ny)));
+    return params.grid_origin.xyz + i * params.grid_step.xyz;
+}
+
+// Twin of `Cylinder::contains` (src/workspace/grid.rs).
+fn in_mask_cylinder(p: vec3<f32>) -> bool {
+    let c = params.mask_cylinder;
+    if c.w == 0.0 {
+        return true;
+    }
+    return p.x * p.x + p.y * p.y <= c.x * c.x && p.z >= c.y && p.z <= c.z;
+}
+
+struct InverseRows {
+    w0: vec3<f32>,
+    w1: vec3<f32>,
+    w2: vec3<f32>,
+    det_u: f32,
+}
+
+// Twin of `inverse_rows`: w_i = ρ_i (ρ_j × ρ_k) / det[ρ_1 ρ_2 ρ_3], det U = det P / Π ρ_i.
+fn inverse_rows(rho0: vec3<f32>, rho1: vec3<f32>, rho2: vec3<f32>, len: vec3<f32>) -> InverseRows {
+    let c0 = cross(rho1, rho2);
+    let c1 = cross(rho2, rho0);
+    let c2 = cross(rho0, rho1);
+    let det_p = dot(rho0, c0);
+    var r: InverseRows;
+    r.w0 = c0 * (len.x / det_p);
+    r.w1 = c1 * (len.y / det_p);
+    r.w2 = c2 * (len.z / det_p);
+    r.det_u = det_p / (len.x * len.y * len.z);
+    return r;
+}
+
+// Twin of `singularity`: 0 none, SING_LEG, SING_WINCH, SING_COPLANAR (checked in that order).
+fn singularity(leg: f32, len: vec3<f32>, det_u: f32) -> u32 {
+    if !(leg >= LENGTH_EPS) {
+        return SING_LEG;
+    }
+    if !(min(min(len.x, len.y), len.z) >= LENGTH_EPS) {
+        return SING_WINCH;
+    }
+    if !(abs(det_u) >= DET_EPS) {
+        return SING_COPLANAR;
+    }
+    return 0u;
+}
+
+// Twin of `spring_force`: F_k = k (L_s + S − |p|).
+fn spring_force(k: f32, ls: f32, leg: f32) -> f32 {
+    return k * (ls + params.rod_length - leg);
+}
+
+// The tension functions below work on vec3s holding the three groups' values at once; each
+// component follows its Rust twin (which works on one group) operation for operation.
+
+fn load3(a: array<f32, 3>) -> vec3<f32> {
+    return vec3<f32>(a[0], a[1], a[2]);
+}
+
+fn min3(v: vec3<f32>) -> f32 {
+    return min(min(v.x, v.y), v.z);
+}
+
+fn max3(v: vec3<f32>) -> f32 {
+    return max(max(v.x, v.y), v.z);
+}
+
+// Twin of `reciprocal_rate`: 1 / rate, or 0 when the rate is not positive.
+fn reciprocal_rate(rate: vec3<f32>) -> vec3<f32> {
+    return select(vec3<f32>(0.0), 1.0 / rate, rate > vec3<f32>(0.0));
+}
+
+// Twin of `rest_tension`: T⁰_i = F_k ρ_i / (3p) − m w_i · g.
+fn rest_tension(fk: f32, share: vec3<f32>, weight: vec3<f32>) -> vec3<f32> {
+    return fk * share - weight;
+}
+
+// Twin of `tension_bounds`: [T⁰ + a m lo, T⁰ + a m hi].
+struct Bounds {
+    lo: vec3<f32>,
+    hi: vec3<f32>,
+}
+
+fn tension_bounds(t0: vec3<f32>, accel: f32, m_lo: vec3<f32>, m_hi: vec3<f32>) -> Bounds {
+    return Bounds(t0 + accel * m_lo, t0 + accel * m_hi);
+}
+
+// Twin of `capability_term`: margin / rate, or ±∞ when no direction approaches the limit.
+fn capability_term(margin: vec3<f32>, inv_rate: vec3<f32>) -> vec3<f32> {
+    let never = select(vec3<f32>(-params.inf), vec3<f32>(params.inf), margin >= vec3<f32>(0.0));
+    return select(never, margin * inv_rate, inv_rate > vec3<f32>(0.0));
+}
+
+// Twin of `accel_capability`: min over groups of the f_min (and f_max) terms.
+fn accel_capability(t0: vec3<f32>, t: PoseTerms) -> f32 {
+    var a = min3(capability_term(t0 - params.fmin, load3(t.inv_lo)));
+    if params.has_fmax != 0u {
+        a = min(a, min3(capability_term(params.fmax - t0, load3(t.inv_hi))));
+    }
+    return a;
+}
+
+// Twin of `in_spring_range`: (1 − c) L_s + S ≤ |p| ≤ L_s + S.
+fn in_spring_range(ls: f32, leg: f32) -> bool {
+    return leg >= (1.0 - params.compression_limit) * ls + params.rod_length && leg <= ls + params.rod_length;
+}
+
+// Twin of `evaluate_candidate`.
+fn evaluate_candidate(t: PoseTerms, c: Candidate) -> EvalOut {
+    var out: EvalOut;
+    let fk = spring_force(c.k, c.ls, t.leg);
+    out.spring_force = fk;
+    if (t.flags & SING_MASK) != 0u {
+        out.flags = OUT_SINGULAR;
+        return out;
+    }
+    let t0 = rest_tension(fk, load3(t.share), load3(t.weight));
+    let b = tension_bounds(t0, params.accel, load3(t.lo), load3(t.hi));
+    out.t_lo = array<f32, 3>(b.lo.x, b.lo.y, b.lo.z);
+    out.t_hi = array<f32, 3>(b.hi.x, b.hi.y, b.hi.z);
+    out.t_min = min3(b.lo);
+    out.t_max = max3(b.hi);
+    let rest_min = min3(t0);
+    let rest_max = max3(t0);
+    out.t_rest_min = rest_min;
+    out.accel_max = accel_capability(t0, t);
+    let reachable = in_spring_range(c.ls, t.leg) && (t.flags & POSE_SWING_OK) != 0u && rest_min > 0.0;
+    let no_fmax = params.has_fmax == 0u;
+    var flags = 0u;
+    if reachable {
+        flags |= OUT_REACHABLE;
+        if rest_min >= params.fmin && (no_fmax || rest_max <= params.fmax) {
+            flags |= OUT_STATIC_FEASIBLE;
+        }
+        if out.t_min >= params.fmin && (no_fmax || out.t_max <= params.fmax) {
+            flags |= OUT_FEASIBLE;
+        }
+    }
+    out.flags = flags;
+    return out;
+}

@@ -1,0 +1,176 @@
+//! `#[repr(C)]` Pod mirrors of the WGSL structs in `shaders/common.wgsl` and
+//! `shaders/reduce.wgsl` (keep in sync; `tests/gpu_layout.rs` parses the WGSL with naga and
+//! holds every offset and size equal), the constants prepended to every kernel, and the
+//! assembly of each kernel's source.
+
+use crate::backend::reduce::NO_INDEX;
+use crate::physics::{DET_EPS, LENGTH_EPS};
+use bytemuck::{Pod, Zeroable};
+
+/// Invocations per workgroup (1-D), `WG` in WGSL.
+pub const WG: u32 = 256;
+/// Most workgroups per dispatch dimension (WebGPU / Vulkan minimum limit).
+pub const MAX_WORKGROUPS_PER_DIM: u32 = 65_535;
+
+/// Pose flags (`PoseTerms.flags`): bits 0–1 the singularity (0 none).
+pub const SING_LEG: u32 = 1;
+pub const SING_WINCH: u32 = 2;
+pub const SING_COPLANAR: u32 = 3;
+pub const SING_MASK: u32 = 3;
+pub const POSE_SWING_OK: u32 = 4;
+pub const POSE_IN_MASK: u32 = 8;
+/// Result flags (`EvalOut.flags`).
+pub const OUT_REACHABLE: u32 = 1;
+pub const OUT_STATIC_FEASIBLE: u32 = 2;
+pub const OUT_FEASIBLE: u32 = 4;
+pub const OUT_SINGULAR: u32 = 8;
+
+/// Keep in sync with `Params` in shaders/common.wgsl (a uniform buffer).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuParams {
+    pub winch0: [f32; 4],
+    pub winch1: [f32; 4],
+    pub winch2: [f32; 4],
+    pub grid_origin: [f32; 4],
+    pub grid_step: [f32; 4],
+    pub grid_dims: [u32; 4],
+    pub mask_cylinder: [f32; 4],
+    pub gravity: f32,
+    pub mass: f32,
+    pub rod_length: f32,
+    pub swing_cos: f32,
+    pub compression_limit: f32,
+    pub accel: f32,
+    pub fmin: f32,
+    pub fmax: f32,
+    pub inf: f32,
+    pub has_fmax: u32,
+    pub n_poses: u32,
+    pub n_candidates: u32,
+    pub n_dirs: u32,
+    pub exact_dirs: u32,
+    pub pose_offset: u32,
+    pub pad0: u32,
+}
+
+/// Keep in sync with `PoseTerms` in shaders/common.wgsl (twin of `physics::PoseTerms`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuPoseTerms {
+    pub leg: f32,
+    pub len: [f32; 3],
+    pub share: [f32; 3],
+    pub weight: [f32; 3],
+    pub lo: [f32; 3],
+    pub hi: [f32; 3],
+    pub inv_lo: [f32; 3],
+    pub inv_hi: [f32; 3],
+    pub flags: u32,
+    pub pad0: u32,
+}
+
+/// Keep in sync with `Candidate` in shaders/common.wgsl (twin of `model::Design`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuCandidate {
+    pub k: f32,
+    pub ls: f32,
+}
+
+/// Keep in sync with `EvalOut` in shaders/common.wgsl (twin of `physics::PoseEval`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuEvalOut {
+    pub t_lo: [f32; 3],
+    pub t_hi: [f32; 3],
+    pub t_min: f32,
+    pub t_max: f32,
+    pub t_rest_min: f32,
+    pub accel_max: f32,
+    pub spring_force: f32,
+    pub flags: u32,
+}
+
+/// Keep in sync with `ReducePartial` in shaders/reduce.wgsl (twin of `CandidateReduction`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuReducePartial {
+    pub t_min: f32,
+    pub t_min_at: u32,
+    pub t_max: f32,
+    pub t_max_at: u32,
+    pub accel_min: f32,
+    pub accel_min_at: u32,
+    pub n_masked: u32,
+    pub n_reachable: u32,
+    pub n_feasible: u32,
+    pub n_singular: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+}
+
+const _: () = assert!(std::mem::size_of::<GpuParams>() == 176);
+const _: () = assert!(std::mem::size_of::<GpuPoseTerms>() == 96);
+const _: () = assert!(std::mem::size_of::<GpuCandidate>() == 8);
+const _: () = assert!(std::mem::size_of::<GpuEvalOut>() == 48);
+const _: () = assert!(std::mem::size_of::<GpuReducePartial>() == 48);
+
+/// The compute kernels, one WGSL file each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    PoseTerms,
+    Evaluate,
+    Reduce,
+}
+
+impl Kernel {
+    pub const ALL: [Kernel; 3] = [Kernel::PoseTerms, Kernel::Evaluate, Kernel::Reduce];
+
+    pub fn file(self) -> &'static str {
+        match self {
+            Kernel::PoseTerms => "pose_terms.wgsl",
+            Kernel::Evaluate => "evaluate.wgsl",
+            Kernel::Reduce => "reduce.wgsl",
+        }
+    }
+
+    fn body(self) -> &'static str {
+        match self {
+            Kernel::PoseTerms => include_str!("../../../shaders/pose_terms.wgsl"),
+            Kernel::Evaluate => include_str!("../../../shaders/evaluate.wgsl"),
+            Kernel::Reduce => include_str!("../../../shaders/reduce.wgsl"),
+        }
+    }
+}
+
+/// The shared WGSL (`shaders/common.wgsl`).
+pub const COMMON_WGSL: &str = include_str!("../../../shaders/common.wgsl");
+
+/// The constants every kernel sees, generated from the Rust definitions.
+pub fn constants_wgsl() -> String {
+    let u = |name: &str, v: u32| format!("const {name}: u32 = {v}u;\n");
+    let f = |name: &str, v: f64| format!("const {name}: f32 = {v:e};\n");
+    [
+        u("WG", WG),
+        f("LENGTH_EPS", LENGTH_EPS),
+        f("DET_EPS", DET_EPS),
+        u("SING_LEG", SING_LEG),
+        u("SING_WINCH", SING_WINCH),
+        u("SING_COPLANAR", SING_COPLANAR),
+        u("SING_MASK", SING_MASK),
+        u("POSE_SWING_OK", POSE_SWING_OK),
+        u("POSE_IN_MASK", POSE_IN_MASK),
+        u("OUT_REACHABLE", OUT_REACHABLE),
+        u("OUT_STATIC_FEASIBLE", OUT_STATIC_FEASIBLE),
+        u("OUT_FEASIBLE", OUT_FEASIBLE),
+        u("OUT_SINGULAR", OUT_SINGULAR),
+        u("NO_INDEX", NO_INDEX),
+    ]
+    .concat()
+}
+
+/// Full source of one kernel: constants, common.wgsl, the kernel file.
+pub fn shader_source(kernel: Kernel) -> String {
+    format!("{}\n{}\n{}", constants_wgsl(), COMMON_WGSL, kernel.body())
+}

@@ -1,0 +1,335 @@
+//! The GPU backend: WGSL compute kernels (f32) run by wgpu.
+//!
+//! Per pose chunk, `pose_terms.wgsl` computes the design-independent terms once (positions
+//! from a buffer or generated from a grid description); then `evaluate.wgsl` (every pair) or
+//! `reduce.wgsl` (per-candidate extremes, reduced on the GPU) runs over candidate chunks.
+//! Chunks are sized so every binding fits `max_storage_buffer_binding_size` and
+//! `max_buffer_size`, and dispatches are 2-D so none exceeds 65 535 workgroups per dimension.
+
+pub mod context;
+pub mod layout;
+
+use super::{Backend, BackendInfo, CandidateReduction, EvalJob, Poses};
+use crate::error::Result;
+use crate::model::Design;
+use crate::physics::{winch_points, Directions, PoseEval, Singularity};
+use context::{workgroups_2d, Context};
+use layout::*;
+
+/// wgpu device and pipelines; see the module docs.
+pub struct GpuBackend {
+    ctx: Context,
+    max_binding_override: Option<u64>,
+}
+
+impl GpuBackend {
+    /// Opens the adapter chosen by `WGPU_BACKEND` / `WGPU_ADAPTER_NAME` (else the best one)
+    /// and compiles the kernels.
+    pub fn new() -> Result<GpuBackend> {
+        Ok(GpuBackend {
+            ctx: Context::new()?,
+            max_binding_override: None,
+        })
+    }
+
+    /// Caps the bytes of one binding below the device limit, to exercise chunking in tests.
+    pub fn with_max_binding(mut self, bytes: u64) -> Self {
+        self.max_binding_override = Some(bytes);
+        self
+    }
+
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+
+    fn max_binding(&self) -> u64 {
+        let dev = self.ctx.max_binding();
+        self.max_binding_override.map_or(dev, |o| o.min(dev))
+    }
+
+    /// Poses per chunk: the terms buffer (96 B each) must fit one binding.
+    fn pose_chunk(&self) -> usize {
+        (self.max_binding() / std::mem::size_of::<GpuPoseTerms>() as u64).max(1) as usize
+    }
+
+    fn base_params(job: &EvalJob) -> GpuParams {
+        let (m, r) = (job.mech, job.req);
+        let w = winch_points(m);
+        let v4 = |v: &crate::physics::Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0];
+        let mut p = GpuParams {
+            winch0: v4(&w[0]),
+            winch1: v4(&w[1]),
+            winch2: v4(&w[2]),
+            gravity: m.gravity as f32,
+            mass: m.mass as f32,
+            rod_length: m.rod_length as f32,
+            swing_cos: m.swing_cos() as f32,
+            compression_limit: m.compression_limit as f32,
+            accel: r.accel.value as f32,
+            fmin: r.fmin as f32,
+            fmax: r.fmax.unwrap_or(0.0) as f32,
+            has_fmax: u32::from(r.fmax.is_some()),
+            inf: f32::INFINITY,
+            ..Default::default()
+        };
+        match job.dirs {
+            Directions::Exact => p.exact_dirs = 1,
+            Directions::Sampled(d) => p.n_dirs = d.len() as u32,
+        }
+        if let Poses::Grid(g) = job.poses {
+            p.grid_origin = [
+                g.origin[0] as f32,
+                g.origin[1] as f32,
+                g.origin[2] as f32,
+                0.0,
+            ];
+            p.grid_step = [g.step[0] as f32, g.step[1] as f32, g.step[2] as f32, 0.0];
+            p.grid_dims = [g.dims[0] as u32, g.dims[1] as u32, g.dims[2] as u32, 1];
+            if let Some(c) = g.mask {
+                p.mask_cylinder = [c.radius as f32, c.top as f32, c.bottom as f32, 1.0];
+            }
+        }
+        p
+    }
+
+    fn directions_buffer(&self, dirs: &Directions) -> wgpu::Buffer {
+        let data: Vec<[f32; 4]> = match dirs {
+            Directions::Exact => Vec::new(),
+            Directions::Sampled(d) => d
+                .iter()
+                .map(|e| [e.x as f32, e.y as f32, e.z as f32, 0.0])
+                .collect(),
+        };
+        self.ctx
+            .storage_init("directions", bytemuck::cast_slice(&data))
+    }
+
+    /// Records the pose-terms kernel for poses [offset, offset + count) and returns the
+    /// terms buffer.
+    fn pose_terms(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        job: &EvalJob,
+        base: &GpuParams,
+        dirs: &wgpu::Buffer,
+        offset: usize,
+        count: usize,
+    ) -> wgpu::Buffer {
+        let points: Vec<[f32; 4]> = match job.poses {
+            Poses::Points { points, .. } => (offset..offset + count)
+                .map(|j| {
+                    let p = points[j];
+                    [
+                        p.x as f32,
+                        p.y as f32,
+                        p.z as f32,
+                        if job.poses.masked(j) { 1.0 } else { 0.0 },
+                    ]
+                })
+                .collect(),
+            Poses::Grid(_) => Vec::new(),
+        };
+        let points = self
+            .ctx
+            .storage_init("points", bytemuck::cast_slice(&points));
+        let terms = self.ctx.storage_out(
+            "pose terms",
+            (count * std::mem::size_of::<GpuPoseTerms>()) as u64,
+        );
+        let params = GpuParams {
+            n_poses: count as u32,
+            pose_offset: offset as u32,
+            ..*base
+        };
+        let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+        let wgs = workgroups_2d((count as u32).div_ceil(WG), self.max_wg());
+        self.ctx.dispatch(
+            enc,
+            Kernel::PoseTerms,
+            &[&params, &points, dirs, &terms],
+            wgs,
+        );
+        terms
+    }
+
+    fn max_wg(&self) -> u32 {
+        self.ctx
+            .limits
+            .max_compute_workgroups_per_dimension
+            .min(MAX_WORKGROUPS_PER_DIM)
+    }
+
+    fn candidates(designs: &[Design]) -> Vec<GpuCandidate> {
+        designs
+            .iter()
+            .map(|d| GpuCandidate {
+                k: d.k as f32,
+                ls: d.ls as f32,
+            })
+            .collect()
+    }
+}
+
+/// f32 kernel output to the f64 result type (singular poses get NaN as on the CPU).
+fn to_pose_eval(t: &GpuPoseTerms, o: &GpuEvalOut) -> PoseEval {
+    let singular = match t.flags & SING_MASK {
+        0 => None,
+        SING_LEG => Some(Singularity::LegZero),
+        SING_WINCH => Some(Singularity::AtWinch),
+        _ => Some(Singularity::Coplanar),
+    };
+    let f = |v: f32| {
+        if singular.is_some() {
+            f64::NAN
+        } else {
+            f64::from(v)
+        }
+    };
+    PoseEval {
+        leg: f64::from(t.leg),
+        spring_force: f64::from(o.spring_force),
+        len: t.len.map(f64::from),
+        t_lo: o.t_lo.map(f),
+        t_hi: o.t_hi.map(f),
+        t_min: f(o.t_min),
+        t_max: f(o.t_max),
+        t_rest_min: f(o.t_rest_min),
+        accel_max: f(o.accel_max),
+        reachable: o.flags & OUT_REACHABLE != 0,
+        static_feasible: o.flags & OUT_STATIC_FEASIBLE != 0,
+        feasible: o.flags & OUT_FEASIBLE != 0,
+        singular,
+    }
+}
+
+fn from_partial(p: &GpuReducePartial) -> CandidateReduction {
+    CandidateReduction {
+        t_min: f64::from(p.t_min),
+        t_min_at: p.t_min_at,
+        t_max: f64::from(p.t_max),
+        t_max_at: p.t_max_at,
+        accel_min: f64::from(p.accel_min),
+        accel_min_at: p.accel_min_at,
+        n_masked: u64::from(p.n_masked),
+        n_reachable: u64::from(p.n_reachable),
+        n_feasible: u64::from(p.n_feasible),
+        n_singular: u64::from(p.n_singular),
+    }
+}
+
+impl Backend for GpuBackend {
+    fn info(&self) -> BackendInfo {
+        let i = self.ctx.adapter.get_info();
+        BackendInfo {
+            kind: "gpu",
+            name: format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type),
+            precision: "f32",
+            adapter: Some(context::describe_adapter(&self.ctx.adapter)),
+        }
+    }
+
+    fn evaluate(&mut self, job: &EvalJob) -> Result<Vec<PoseEval>> {
+        job.check()?;
+        let n = job.poses.len();
+        let nc = job.designs.len();
+        let mut out = vec![PoseEval::nan(); n * nc];
+        let base = Self::base_params(job);
+        let dirs = self.directions_buffer(job.dirs);
+        let cands = Self::candidates(job.designs);
+        let pairs_per_binding =
+            (self.max_binding() / std::mem::size_of::<GpuEvalOut>() as u64).max(1) as usize;
+        let mut offset = 0;
+        while offset < n {
+            let count = self.pose_chunk().min(pairs_per_binding).min(n - offset);
+            let mut enc = self.ctx.encoder();
+            let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
+            let terms: Vec<GpuPoseTerms> = self.ctx.read_back(enc, &terms_buf, count)?;
+            let per = (pairs_per_binding / count).max(1);
+            for c0 in (0..nc).step_by(per) {
+                let c1 = (c0 + per).min(nc);
+                let pairs = count * (c1 - c0);
+                let mut enc = self.ctx.encoder();
+                let cand_buf = self
+                    .ctx
+                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
+                let res_buf = self.ctx.storage_out(
+                    "results",
+                    (pairs * std::mem::size_of::<GpuEvalOut>()) as u64,
+                );
+                let params = GpuParams {
+                    n_poses: count as u32,
+                    n_candidates: (c1 - c0) as u32,
+                    pose_offset: offset as u32,
+                    ..base
+                };
+                let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+                let wgs = workgroups_2d((pairs as u32).div_ceil(WG), self.max_wg());
+                self.ctx.dispatch(
+                    &mut enc,
+                    Kernel::Evaluate,
+                    &[&params, &terms_buf, &cand_buf, &res_buf],
+                    wgs,
+                );
+                let res: Vec<GpuEvalOut> = self.ctx.read_back(enc, &res_buf, pairs)?;
+                for (k, r) in res.iter().enumerate() {
+                    let (c, j) = (c0 + k / count, k % count);
+                    out[c * n + offset + j] = to_pose_eval(&terms[j], r);
+                }
+            }
+            offset += count;
+        }
+        Ok(out)
+    }
+
+    fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>> {
+        job.check()?;
+        let n = job.poses.len();
+        let nc = job.designs.len();
+        let mut out = vec![CandidateReduction::default(); nc];
+        let base = Self::base_params(job);
+        let dirs = self.directions_buffer(job.dirs);
+        let cands = Self::candidates(job.designs);
+        let part_size = std::mem::size_of::<GpuReducePartial>() as u64;
+        let mut offset = 0;
+        while offset < n {
+            let count = self.pose_chunk().min(n - offset);
+            // Pose workgroups per candidate: enough to fill a device, few enough that the
+            // partials stay small (each thread then strides over several poses).
+            let gx = (count as u32).div_ceil(WG * 4).clamp(1, 256);
+            let per = ((self.max_binding() / (part_size * u64::from(gx))).max(1) as usize)
+                .min(self.max_wg() as usize);
+            let mut enc = self.ctx.encoder();
+            let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
+            self.ctx.queue.submit([enc.finish()]);
+            for c0 in (0..nc).step_by(per) {
+                let c1 = (c0 + per).min(nc);
+                let parts = (c1 - c0) * gx as usize;
+                let mut enc = self.ctx.encoder();
+                let cand_buf = self
+                    .ctx
+                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
+                let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
+                let params = GpuParams {
+                    n_poses: count as u32,
+                    n_candidates: (c1 - c0) as u32,
+                    pose_offset: offset as u32,
+                    ..base
+                };
+                let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+                self.ctx.dispatch(
+                    &mut enc,
+                    Kernel::Reduce,
+                    &[&params, &terms_buf, &cand_buf, &part_buf],
+                    [gx, (c1 - c0) as u32],
+                );
+                let res: Vec<GpuReducePartial> = self.ctx.read_back(enc, &part_buf, parts)?;
+                for (k, p) in res.iter().enumerate() {
+                    let c = c0 + k / gx as usize;
+                    out[c] = out[c].merge(from_partial(p));
+                }
+            }
+            offset += count;
+        }
+        Ok(out)
+    }
+}

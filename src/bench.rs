@@ -1,0 +1,229 @@
+//! `wsmap bench`: the sweep-shaped workload (candidates × grid positions, exact bounds and
+//! sampled directions) on every available backend in one run, with throughput and the
+//! f32-vs-f64 difference it saw. A benchmark, not a test: it asserts nothing.
+
+use crate::backend::{
+    cpu::CpuBackend, gpu::GpuBackend, Backend, CandidateReduction, EvalJob, Poses,
+};
+use crate::cli::BenchArgs;
+use crate::error::{Error, Result};
+use crate::model::{Config, Design};
+use crate::physics::Directions;
+use crate::workspace::directions::fibonacci_sphere;
+use crate::workspace::grid::Grid;
+use serde_json::json;
+use std::time::Instant;
+
+/// Largest relative difference between two reductions' extremes (denominator ≥ 1 N or m/s²).
+fn max_rel_diff(a: &[CandidateReduction], b: &[CandidateReduction]) -> f64 {
+    let rel = |x: f64, y: f64| {
+        if x.is_finite() && y.is_finite() {
+            (x - y).abs() / y.abs().max(1.0)
+        } else {
+            0.0
+        }
+    };
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| {
+            rel(a.t_min, b.t_min)
+                .max(rel(a.t_max, b.t_max))
+                .max(rel(a.accel_min, b.accel_min))
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Runs the benchmark and prints a table (or JSON with `--json`).
+pub fn run(args: &BenchArgs) -> Result<()> {
+    let cfg: Config = args.model.to_config()?;
+    if args.candidates == 0 || args.grid < 2 || args.dirs == 0 || args.repeat == 0 {
+        return Err(Error::input(
+            "bench: --candidates, --dirs and --repeat must be ≥ 1 and --grid ≥ 2",
+        ));
+    }
+    let mech = cfg.mechanism;
+    let d0 = cfg.design;
+    // Candidates: a √n × √n block of (k, L_s) around the configured design.
+    let side = (args.candidates as f64).sqrt().ceil() as usize;
+    let designs: Vec<Design> = (0..args.candidates)
+        .map(|i| Design {
+            k: d0.k * (0.5 + (i % side) as f64 / side as f64),
+            ls: d0.ls * (0.8 + 0.4 * (i / side) as f64 / side as f64),
+        })
+        .collect();
+    // Positions: the bounding box of the spring range and swing cone of the configured design.
+    let pmax = d0.leg_max(&mech);
+    let s = mech.swing_limit_deg.to_radians().sin() * pmax;
+    let zlo = d0.leg_min(&mech) * mech.swing_cos();
+    let n = args.grid;
+    let grid = Grid::spanning([-s, -s, zlo], [s, s, pmax], [n, n, n]);
+    let poses = Poses::Grid(&grid);
+    let sampled = Directions::Sampled(fibonacci_sphere(args.dirs));
+
+    let mut backends: Vec<Box<dyn Backend>> = Vec::new();
+    let want = args.run.backend;
+    use crate::backend::BackendChoice::*;
+    if matches!(want, Auto | Cpu) {
+        backends.push(Box::new(CpuBackend::new()));
+    }
+    if matches!(want, Auto | Gpu) {
+        match GpuBackend::new() {
+            Ok(g) => backends.push(Box::new(g)),
+            Err(e) if want == Gpu => return Err(e),
+            Err(e) => {
+                if !args.run.quiet {
+                    eprintln!("wsmap: bench: no GPU backend ({e}); CPU only");
+                }
+            }
+        }
+    }
+    let pairs = (designs.len() * grid.len()) as f64;
+    let mut rows = Vec::new();
+    let mut reference: Vec<Vec<CandidateReduction>> = Vec::new();
+    for be in backends.iter_mut() {
+        let info = be.info();
+        let mut row = json!({ "backend": info });
+        for (label, dirs) in [("exact", &Directions::Exact), ("sampled", &sampled)] {
+            let job = EvalJob {
+                mech: &mech,
+                req: &cfg.requirements,
+                dirs,
+                designs: &designs,
+                poses,
+            };
+            let mut best = f64::INFINITY;
+            let mut out = Vec::new();
+            for _ in 0..args.repeat {
+                let t = Instant::now();
+                out = be.reduce(&job)?;
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            let slot = usize::from(label == "sampled");
+            let err = if info.kind == "cpu" {
+                reference.push(out);
+                None
+            } else {
+                reference.get(slot).map(|r| max_rel_diff(&out, r))
+            };
+            let mut r = json!({
+                "seconds": best,
+                "candidate_positions_per_s": pairs / best,
+            });
+            if label == "sampled" {
+                r["candidate_position_directions_per_s"] = json!(pairs * args.dirs as f64 / best);
+            }
+            if let Some(e) = err {
+                r["max_rel_diff_vs_f64"] = json!(e);
+            }
+            row[label] = r;
+        }
+        rows.push(row);
+    }
+    let summary = json!({
+        "workload": {
+            "candidates": designs.len(),
+            "positions": grid.len(),
+            "grid": [n, n, n],
+            "sampled_directions": args.dirs,
+            "operation": "per-candidate reduction (min t_min, max t_max, min accel_max with positions) over every grid position",
+            "repeat": args.repeat,
+            "timing": "best of repeat, wall clock, including pose terms and readback",
+        },
+        "results": rows,
+    });
+    if args.run.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?
+        );
+        return Ok(());
+    }
+    println!(
+        "workload: {} candidates x {} positions ({n}^3 grid), exact bounds and {} sampled directions, best of {}",
+        designs.len(),
+        grid.len(),
+        args.dirs,
+        args.repeat
+    );
+    println!(
+        "{:<44} {:>9} {:>14} {:>9} {:>14} {:>18} {:>12}",
+        "backend",
+        "exact s",
+        "cand*pos/s",
+        "sampled s",
+        "cand*pos/s",
+        "cand*pos*dir/s",
+        "f32 vs f64"
+    );
+    for r in &rows {
+        let e = &r["exact"];
+        let s = &r["sampled"];
+        let diff = e["max_rel_diff_vs_f64"]
+            .as_f64()
+            .map_or("reference".to_string(), |d| {
+                format!(
+                    "{:.1e}",
+                    d.max(s["max_rel_diff_vs_f64"].as_f64().unwrap_or(0.0))
+                )
+            });
+        println!(
+            "{:<44} {:>9.4} {:>14.3e} {:>9.4} {:>14.3e} {:>18.3e} {:>12}",
+            r["backend"]["name"].as_str().unwrap_or("?"),
+            e["seconds"].as_f64().unwrap_or(f64::NAN),
+            e["candidate_positions_per_s"].as_f64().unwrap_or(f64::NAN),
+            s["seconds"].as_f64().unwrap_or(f64::NAN),
+            s["candidate_positions_per_s"].as_f64().unwrap_or(f64::NAN),
+            s["candidate_position_directions_per_s"]
+                .as_f64()
+                .unwrap_or(f64::NAN),
+            diff
+        );
+    }
+    if rows.len() == 2 {
+        let ratio = |k: &str| {
+            rows[1][k]["candidate_positions_per_s"]
+                .as_f64()
+                .unwrap_or(0.0)
+                / rows[0][k]["candidate_positions_per_s"]
+                    .as_f64()
+                    .unwrap_or(1.0)
+        };
+        println!(
+            "gpu/cpu throughput ratio: exact {:.2}, sampled {:.2}",
+            ratio("exact"),
+            ratio("sampled")
+        );
+    }
+    Ok(())
+}
+
+/// `wsmap devices`: every adapter wgpu sees, with its key limits.
+pub fn devices(json_out: bool) -> Result<()> {
+    let list = crate::backend::gpu::context::list_adapters();
+    if json_out {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&list).map_err(|e| Error::input(e.to_string()))?
+        );
+        return Ok(());
+    }
+    if list.is_empty() {
+        eprintln!("wsmap: no GPU adapter found (WGPU_BACKEND={}); install a driver, e.g. lavapipe: apt-get install mesa-vulkan-drivers libvulkan1", std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "unset".into()));
+    }
+    for a in &list {
+        println!(
+            "{}\n  backend {}, type {}, driver {} {}\n  shader_f64 {}, max storage binding {} B, max buffer {} B, max workgroups/dim {}, max invocations/workgroup {}",
+            a["name"].as_str().unwrap_or("?"),
+            a["backend"].as_str().unwrap_or("?"),
+            a["device_type"].as_str().unwrap_or("?"),
+            a["driver"].as_str().unwrap_or(""),
+            a["driver_info"].as_str().unwrap_or(""),
+            a["shader_f64"],
+            a["max_storage_buffer_binding_size"],
+            a["max_buffer_size"],
+            a["max_compute_workgroups_per_dimension"],
+            a["max_compute_invocations_per_workgroup"],
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,86 @@
+//! Regular 3-D grids of platform positions and the vertical cylinders used as masks.
+//! WGSL twins: `grid_point` and `in_mask_cylinder` in `shaders/common.wgsl`.
+
+use crate::physics::Vec3;
+use serde::Serialize;
+
+/// A vertical cylinder on the z axis: x² + y² ≤ radius², top ≤ z ≤ bottom (z down), m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Cylinder {
+    pub radius: f64,
+    pub top: f64,
+    pub bottom: f64,
+}
+
+impl Cylinder {
+    /// Twin of `in_mask_cylinder` in `shaders/common.wgsl`.
+    pub fn contains(&self, p: &Vec3) -> bool {
+        p.x * p.x + p.y * p.y <= self.radius * self.radius && p.z >= self.top && p.z <= self.bottom
+    }
+}
+
+/// Points origin + (ix, iy, iz) ∘ step for ix < nx, iy < ny, iz < nz; index g = ix + nx (iy + ny iz).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Grid {
+    pub origin: [f64; 3],
+    pub step: [f64; 3],
+    pub dims: [usize; 3],
+    /// Poses outside this cylinder are left out of reductions (all poses count when `None`).
+    pub mask: Option<Cylinder>,
+}
+
+impl Grid {
+    /// `n` points per axis spanning [lo, hi] on each axis, ends included.
+    pub fn spanning(lo: [f64; 3], hi: [f64; 3], n: [usize; 3]) -> Grid {
+        let step = std::array::from_fn(|a| {
+            if n[a] > 1 {
+                (hi[a] - lo[a]) / (n[a] - 1) as f64
+            } else {
+                0.0
+            }
+        });
+        Grid {
+            origin: lo,
+            step,
+            dims: n,
+            mask: None,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Twin of `grid_point` in `shaders/common.wgsl`.
+    pub fn point(&self, g: usize) -> Vec3 {
+        let [nx, ny, _] = self.dims;
+        let i = [g % nx, (g / nx) % ny, g / (nx * ny)];
+        Vec3::from(std::array::from_fn(|a| {
+            self.origin[a] + i[a] as f64 * self.step[a]
+        }))
+    }
+
+    /// Whether pose `g` counts in reductions.
+    pub fn masked(&self, g: usize) -> bool {
+        self.mask.is_none_or(|c| c.contains(&self.point(g)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_index_order_and_ends() {
+        let g = Grid::spanning([-1.0, 0.0, 2.0], [1.0, 1.0, 3.0], [3, 2, 5]);
+        assert_eq!(g.len(), 30);
+        assert_eq!(g.point(0), Vec3::new(-1.0, 0.0, 2.0));
+        assert_eq!(g.point(1), Vec3::new(0.0, 0.0, 2.0));
+        assert_eq!(g.point(3), Vec3::new(-1.0, 1.0, 2.0));
+        assert_eq!(g.point(29), Vec3::new(1.0, 1.0, 3.0));
+    }
+}
