@@ -363,7 +363,7 @@ impl PoseEval {
 
 /// Tensions, capability and flags of one design at one position.
 /// WGSL twin: `evaluate_candidate` in `shaders/common.wgsl`.
-#[inline]
+#[inline(always)]
 pub fn evaluate_candidate(
     mech: &Mechanism,
     design: &Design,
