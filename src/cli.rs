@@ -12,21 +12,27 @@ use crate::workspace::directions::{fibonacci_sphere, read_directions};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
+/// Without a subcommand, wsmap maps one design (`wsmap --k 1300 --ls 0.6`).
 #[derive(Debug, Parser)]
 #[command(
     name = "wsmap",
     version,
-    about = "Workspace maps and spring design for the 3T cable-driven parallel robot of ZHU et al. 2021"
+    about = "Workspace maps and spring design for the 3T cable-driven parallel robot of ZHU et al. 2021",
+    args_conflicts_with_subcommands = true
 )]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    #[command(flatten)]
+    pub map: MapArgs,
 }
 
 // Parsed once per run: the size of the largest variant does not matter.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Map one design's workspace (the default command): PNG slices, .npy/.vti fields, summary.json.
+    Map(MapArgs),
     /// Evaluate tensions, acceleration capability and flags at positions read from a CSV file.
     Eval(EvalArgs),
     /// Print the full default configuration file (TOML, units in comments).
@@ -195,6 +201,26 @@ pub struct EvalArgs {
     pub points: PathBuf,
     /// Output CSV file (default: standard output).
     #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub dirs: DirArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// `wsmap [map]`: one design's workspace on a dense 3-D grid.
+#[derive(Debug, Clone, Args)]
+pub struct MapArgs {
+    /// Grid points per axis of the 3-D grid over the reachable workspace's bounding box.
+    #[arg(long, default_value_t = 128)]
+    pub grid: usize,
+    /// Samples per axis of each slice image.
+    #[arg(long, default_value_t = 200)]
+    pub slice_res: usize,
+    /// Output folder [default: outputs/k<k>_ls<L_s>].
+    #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,

@@ -13,8 +13,10 @@ pub mod cli;
 pub mod error;
 pub mod eval;
 pub mod io;
+pub mod map;
 pub mod model;
 pub mod physics;
+pub mod render;
 pub mod workspace;
 
 pub use error::{Error, Result};

@@ -38,10 +38,12 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> wsmap::Result<()> {
     match cli.command {
-        Command::Eval(a) => wsmap::eval::run(&a),
-        Command::Devices { json } => wsmap::bench::devices(json),
-        Command::Bench(a) => wsmap::bench::run(&a),
-        Command::Config => {
+        None => wsmap::map::run(&cli.map),
+        Some(Command::Map(a)) => wsmap::map::run(&a),
+        Some(Command::Eval(a)) => wsmap::eval::run(&a),
+        Some(Command::Devices { json }) => wsmap::bench::devices(json),
+        Some(Command::Bench(a)) => wsmap::bench::run(&a),
+        Some(Command::Config) => {
             print!("{}", wsmap::model::config::default_toml());
             Ok(())
         }

@@ -1,7 +1,10 @@
 //! File formats and safe output: position CSV input, atomic writes.
 
 pub mod atomic;
+pub mod npy;
+pub mod outdir;
 pub mod points;
+pub mod vti;
 
 pub use atomic::AtomicFile;
 

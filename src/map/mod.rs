@@ -1,0 +1,368 @@
+//! `wsmap --k 1300 --ls 0.6`: map one design's workspace over a dense 3-D grid, explain where
+//! the task cylinder fails, and write PNG slices, `.npy` / `.vti` fields, a slice CSV and
+//! `summary.json`.
+
+pub mod slices;
+pub mod why;
+
+use crate::backend::{self, Backend, CandidateReduction, EvalJob, Poses};
+use crate::cli::MapArgs;
+use crate::error::{Error, Result};
+use crate::io::npy::write_npy;
+use crate::io::outdir::OutputDir;
+use crate::io::vti::{write_vti, VtiArray};
+use crate::model::{Config, Design, Mechanism};
+use crate::physics::{Directions, Vec3};
+use crate::workspace::grid::{Cylinder, Grid};
+use crate::workspace::task::{initial_height, task_height, task_height_eq12};
+use serde_json::{json, Value};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Bytes of memory per grid point the map keeps (six fields) plus working space per point of
+/// a slab being evaluated.
+const BYTES_PER_POINT: u64 = 3 + 3 * 8;
+/// Positions evaluated per slab (bounds the working memory, independent of the grid size).
+const SLAB_POINTS: usize = 1 << 20;
+
+/// The bounding box of the spring range and swing limit (MODEL.md §3): the reachable
+/// workspace lies inside it. Returns (lo, hi), m.
+pub fn reachable_box(mech: &Mechanism, design: &Design) -> ([f64; 3], [f64; 3]) {
+    let (pmin, pmax) = (design.leg_min(mech), design.leg_max(mech));
+    let th = mech.swing_limit_deg.to_radians();
+    let s = pmax * th.sin();
+    ([-s, -s, pmin * th.cos()], [s, s, pmax])
+}
+
+/// The paper's task cylinder for a design: radius 2H, top face at p_min, bottom at p_min + H,
+/// H from eq. (11) solved exactly.
+pub fn task_cylinder(mech: &Mechanism, design: &Design) -> Cylinder {
+    let h = task_height(mech, design);
+    let top = design.leg_min(mech);
+    Cylinder {
+        radius: 2.0 * h,
+        top,
+        bottom: top + h,
+    }
+}
+
+/// The grid of the task cylinder used for its extremes: `n` points from −r to r on x and y
+/// and from the top to the bottom face on z (ends included), masked to x² + y² ≤ r².
+pub fn task_grid(c: &Cylinder, n: usize) -> Grid {
+    let mut g = Grid::spanning(
+        [-c.radius, -c.radius, c.top],
+        [c.radius, c.radius, c.bottom],
+        [n, n, n],
+    );
+    g.mask = Some(*c);
+    g
+}
+
+/// Memory (bytes) the map of an n³ grid needs; refuses grids that do not fit.
+pub fn check_memory(n: usize) -> Result<u64> {
+    let points = (n as u64)
+        .checked_pow(3)
+        .ok_or_else(|| Error::input(format!("--grid {n}: too large")))?;
+    if points >= u64::from(u32::MAX) {
+        return Err(Error::input(format!(
+            "--grid {n}: {points} positions exceed the {} a map supports",
+            u32::MAX - 1
+        )));
+    }
+    let need = points * BYTES_PER_POINT + (SLAB_POINTS as u64) * 512;
+    if let Some(avail) = available_memory() {
+        if need > avail / 10 * 8 {
+            return Err(Error::input(format!(
+                "--grid {n}: the map needs about {:.1} GiB of memory and only {:.1} GiB is available",
+                need as f64 / (1u64 << 30) as f64,
+                avail as f64 / (1u64 << 30) as f64
+            )));
+        }
+    }
+    Ok(need)
+}
+
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// The full 3-D fields of one design on a grid (x index fastest, then y, then z).
+pub struct Fields {
+    pub grid: Grid,
+    pub reachable: Vec<u8>,
+    pub static_feasible: Vec<u8>,
+    pub feasible: Vec<u8>,
+    pub t_min: Vec<f64>,
+    pub t_max: Vec<f64>,
+    pub accel_max: Vec<f64>,
+}
+
+impl Fields {
+    /// Volume of the cells whose flag is set, m³ (each grid point stands for one cell).
+    pub fn volume(&self, flags: &[u8]) -> f64 {
+        let cell: f64 = self.grid.step.iter().product();
+        flags.iter().filter(|&&f| f != 0).count() as f64 * cell
+    }
+}
+
+/// Evaluates `design` on `grid` slab by slab (so memory stays O(grid), not O(grid × result)).
+pub fn evaluate_fields(
+    be: &mut dyn Backend,
+    cfg: &Config,
+    dirs: &Directions,
+    grid: &Grid,
+    progress: &indicatif::ProgressBar,
+) -> Result<Fields> {
+    let [nx, ny, nz] = grid.dims;
+    let n = grid.len();
+    let mut f = Fields {
+        grid: *grid,
+        reachable: Vec::with_capacity(n),
+        static_feasible: Vec::with_capacity(n),
+        feasible: Vec::with_capacity(n),
+        t_min: Vec::with_capacity(n),
+        t_max: Vec::with_capacity(n),
+        accel_max: Vec::with_capacity(n),
+    };
+    let planes = (SLAB_POINTS / (nx * ny)).max(1);
+    let designs = [cfg.design];
+    for z0 in (0..nz).step_by(planes) {
+        let z1 = (z0 + planes).min(nz);
+        let slab = Grid {
+            origin: [
+                grid.origin[0],
+                grid.origin[1],
+                grid.origin[2] + z0 as f64 * grid.step[2],
+            ],
+            dims: [nx, ny, z1 - z0],
+            ..*grid
+        };
+        let job = EvalJob {
+            mech: &cfg.mechanism,
+            req: &cfg.requirements,
+            dirs,
+            designs: &designs,
+            poses: Poses::Grid(&slab),
+        };
+        for e in be.evaluate(&job)? {
+            f.reachable.push(u8::from(e.reachable));
+            f.static_feasible.push(u8::from(e.static_feasible));
+            f.feasible.push(u8::from(e.feasible));
+            f.t_min.push(e.t_min);
+            f.t_max.push(e.t_max);
+            f.accel_max.push(e.accel_max);
+        }
+        progress.inc((z1 - z0) as u64);
+    }
+    Ok(f)
+}
+
+fn xyz(v: &Vec3) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// JSON of one extreme over the task cylinder.
+fn extreme(value: f64, at: u32, grid: &Grid) -> Value {
+    if at == backend::reduce::NO_INDEX {
+        return json!({ "value": null, "at": null });
+    }
+    json!({ "value": value, "at": xyz(&grid.point(at as usize)) })
+}
+
+/// The default output folder for a design: `outputs/k<k>_ls<L_s>`.
+pub fn default_dir(d: &Design) -> PathBuf {
+    PathBuf::from(format!("outputs/k{}_ls{}", d.k, d.ls))
+}
+
+pub(crate) fn progress_bar(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(len);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    pb.set_message(what.to_string());
+    pb
+}
+
+/// Runs the map.
+pub fn run(args: &MapArgs) -> Result<()> {
+    let t_start = Instant::now();
+    let cfg = args.model.to_config()?;
+    let dirs = args.dirs.to_directions()?;
+    if args.grid < 2 {
+        return Err(Error::input(format!(
+            "--grid {}: need at least 2 points per axis",
+            args.grid
+        )));
+    }
+    if args.slice_res < 8 || args.slice_res > 2000 {
+        return Err(Error::input(format!(
+            "--slice-res {}: must be between 8 and 2000",
+            args.slice_res
+        )));
+    }
+    let memory = check_memory(args.grid)?;
+    let (mech, design, req) = (cfg.mechanism, cfg.design, cfg.requirements);
+    let target = args.output.clone().unwrap_or_else(|| default_dir(&design));
+    let out = OutputDir::create(&target, args.run.force)?;
+    let mut be = backend::select(args.run.backend, args.run.quiet)?;
+
+    // 1. The dense grid over the reachable box.
+    let (lo, hi) = reachable_box(&mech, &design);
+    let n = args.grid;
+    let grid = Grid::spanning(lo, hi, [n, n, n]);
+    let pb = progress_bar(n as u64, args.run.quiet, "grid planes");
+    let t = Instant::now();
+    let fields = evaluate_fields(be.as_mut(), &cfg, &dirs, &grid, &pb)?;
+    pb.finish_and_clear();
+    let t_grid = t.elapsed().as_secs_f64();
+
+    // 2. The task cylinder: extremes and where they occur (reduced on the backend).
+    let t = Instant::now();
+    let cyl = task_cylinder(&mech, &design);
+    let tgrid = task_grid(&cyl, n.clamp(8, 96));
+    let designs = [design];
+    let job = EvalJob {
+        mech: &mech,
+        req: &req,
+        dirs: &dirs,
+        designs: &designs,
+        poses: Poses::Grid(&tgrid),
+    };
+    let red: CandidateReduction = be.reduce(&job)?[0];
+    let why = why::explain(&cfg, &dirs, &tgrid, &red);
+    let t_task = t.elapsed().as_secs_f64();
+
+    // 3. Slices, rendered.
+    let t = Instant::now();
+    let specs = slices::standard_slices(&mech, &design, &cyl);
+    let pb = progress_bar(specs.len() as u64, args.run.quiet, "slices");
+    let rendered = slices::render_all(
+        be.as_mut(),
+        &cfg,
+        &dirs,
+        &cyl,
+        &specs,
+        args.slice_res,
+        &out,
+        &pb,
+    )?;
+    pb.finish_and_clear();
+    let t_slices = t.elapsed().as_secs_f64();
+
+    // 4. Data files.
+    let t = Instant::now();
+    let shape = [n, n, n];
+    let write = |name: &str,
+                 f: &dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>|
+     -> Result<()> {
+        let path = out.file(name);
+        let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+        let mut w = std::io::BufWriter::new(file);
+        f(&mut w)
+            .and_then(|_| std::io::Write::flush(&mut w))
+            .map_err(|e| Error::io(&path, e))
+    };
+    for (name, data) in [
+        ("reachable", &fields.reachable),
+        ("static_feasible", &fields.static_feasible),
+        ("feasible", &fields.feasible),
+    ] {
+        write(&format!("{name}.npy"), &|w| write_npy(w, &shape, data))?;
+    }
+    for (name, data) in [
+        ("t_min", &fields.t_min),
+        ("t_max", &fields.t_max),
+        ("accel_max", &fields.accel_max),
+    ] {
+        write(&format!("{name}.npy"), &|w| write_npy(w, &shape, data))?;
+    }
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        let axis: Vec<f64> = (0..n)
+            .map(|i| grid.origin[a] + i as f64 * grid.step[a])
+            .collect();
+        write(&format!("{name}.npy"), &|w| write_npy(w, &[n], &axis))?;
+    }
+    write("workspace.vti", &|w| {
+        write_vti(
+            w,
+            grid.dims,
+            grid.origin,
+            grid.step,
+            &[
+                VtiArray::U8("reachable", &fields.reachable),
+                VtiArray::U8("static_feasible", &fields.static_feasible),
+                VtiArray::U8("feasible", &fields.feasible),
+                VtiArray::F64("t_min", &fields.t_min),
+                VtiArray::F64("t_max", &fields.t_max),
+                VtiArray::F64("accel_max", &fields.accel_max),
+            ],
+        )
+    })?;
+    let t_write = t.elapsed().as_secs_f64();
+
+    let summary = json!({
+        "command": "map",
+        "wsmap_version": env!("CARGO_PKG_VERSION"),
+        "inputs": {
+            "config": cfg,
+            "directions": slices::directions_label(&dirs),
+            "grid": { "points_per_axis": n, "origin": grid.origin, "step": grid.step, "dims": grid.dims,
+                      "box": { "lo": lo, "hi": hi }, "note": "bounding box of the spring range and swing limit; arrays are indexed [iz][iy][ix]" },
+            "slice_resolution": args.slice_res,
+            "memory_estimate_bytes": memory,
+        },
+        "backend": be.info(),
+        "timings_s": { "grid": t_grid, "task": t_task, "slices": t_slices, "write": t_write, "total": t_start.elapsed().as_secs_f64() },
+        "results": {
+            "volumes_m3": {
+                "reachable": fields.volume(&fields.reachable),
+                "static_feasible": fields.volume(&fields.static_feasible),
+                "feasible": fields.volume(&fields.feasible),
+            },
+            "task_cylinder": {
+                "height_eq11": task_height(&mech, &design),
+                "height_eq12_as_printed": task_height_eq12(&design),
+                "radius": cyl.radius,
+                "top": cyl.top,
+                "bottom": cyl.bottom,
+                "initial_height_h": initial_height(&mech, &design, task_height(&mech, &design)),
+                "grid_points_per_axis": tgrid.dims[0],
+                "points": red.n_masked,
+                "reachable_points": red.n_reachable,
+                "feasible_points": red.n_feasible,
+                "feasible": red.all_feasible(),
+                "t_min": extreme(red.t_min, red.t_min_at, &tgrid),
+                "t_max": extreme(red.t_max, red.t_max_at, &tgrid),
+                "accel_min": extreme(red.accel_min, red.accel_min_at, &tgrid),
+            },
+            "why": why,
+        },
+        "slices": rendered,
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
+    crate::io::outdir::write_file(&out.file("summary.json"), text.as_bytes())?;
+    let files = out.commit()?;
+    if !args.run.quiet {
+        eprintln!(
+            "wsmap: wrote {} files to {} in {:.1} s",
+            files.len(),
+            target.display(),
+            t_start.elapsed().as_secs_f64()
+        );
+    }
+    for line in why::lines(&summary["results"]["why"]) {
+        eprintln!("wsmap: {line}");
+    }
+    if args.run.json {
+        println!("{text}");
+    }
+    Ok(())
+}

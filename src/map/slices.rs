@@ -1,0 +1,389 @@
+//! The map's slices: vertical planes through the axis and horizontal planes at the task
+//! cylinder's faces, the initial height and more depths; each evaluated directly on its own
+//! 2-D grid (no interpolation of the 3-D grid) and rendered as T_min, T_max, accel_max and
+//! category images, plus a contact sheet and `slices.csv`.
+
+use crate::backend::{Backend, EvalJob, Poses};
+use crate::error::{Error, Result};
+use crate::io::num;
+use crate::io::outdir::OutputDir;
+use crate::model::{Config, Design, Mechanism};
+use crate::physics::{winch_points, Directions, PoseEval, Vec3};
+use crate::render::colormap::ColorScale;
+use crate::render::contour::boundary_segments;
+use crate::render::{contact_sheet, render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::workspace::grid::Cylinder;
+use serde_json::{json, Value};
+use std::io::Write;
+
+/// A slice plane.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Plane {
+    /// x–z plane at this y.
+    Xz(f64),
+    /// y–z plane at this x.
+    Yz(f64),
+    /// x–y plane at this depth z.
+    Xy(f64),
+}
+
+#[derive(Clone, Debug)]
+pub struct SliceSpec {
+    /// File-name stem, e.g. `xz_y0` or `xy_z0.7000`.
+    pub name: String,
+    /// What the plane is, for titles (e.g. "task top face").
+    pub what: String,
+    pub plane: Plane,
+    /// Ranges of the in-plane axes (u, v), m.
+    pub u_range: (f64, f64),
+    pub v_range: (f64, f64),
+}
+
+impl SliceSpec {
+    fn point(&self, u: f64, v: f64) -> Vec3 {
+        match self.plane {
+            Plane::Xz(y) => Vec3::new(u, y, v),
+            Plane::Yz(x) => Vec3::new(x, u, v),
+            Plane::Xy(z) => Vec3::new(u, v, z),
+        }
+    }
+
+    fn labels(&self) -> (&'static str, &'static str, bool) {
+        match self.plane {
+            Plane::Xz(_) => ("x (m)", "z (m, down)", true),
+            Plane::Yz(_) => ("y (m)", "z (m, down)", true),
+            Plane::Xy(_) => ("x (m)", "y (m)", false),
+        }
+    }
+
+    fn plane_text(&self) -> String {
+        match self.plane {
+            Plane::Xz(y) => format!("x–z plane, y = {y:.3} m"),
+            Plane::Yz(x) => format!("y–z plane, x = {x:.3} m"),
+            Plane::Xy(z) => format!("x–y plane, z = {z:.4} m"),
+        }
+    }
+}
+
+/// The slices every map draws.
+pub fn standard_slices(mech: &Mechanism, design: &Design, cyl: &Cylinder) -> Vec<SliceSpec> {
+    let (lo, hi) = super::reachable_box(mech, design);
+    let s = hi[0];
+    let vz = (0.0, hi[2] * 1.02);
+    let mut out = vec![
+        SliceSpec {
+            name: "xz_y0".into(),
+            what: "through the axis".into(),
+            plane: Plane::Xz(0.0),
+            u_range: (-s, s),
+            v_range: vz,
+        },
+        SliceSpec {
+            name: "yz_x0".into(),
+            what: "through the axis".into(),
+            plane: Plane::Yz(0.0),
+            u_range: (-s, s),
+            v_range: vz,
+        },
+    ];
+    let depths = [
+        (lo[2] + 0.5 * (cyl.top - lo[2]), "above the task cylinder"),
+        (cyl.top, "task cylinder top face (z = p_min)"),
+        (0.5 * (cyl.top + cyl.bottom), "task cylinder mid-height"),
+        (cyl.bottom, "task cylinder bottom face = initial height h"),
+        (0.5 * (cyl.bottom + hi[2]), "below the task cylinder"),
+        (hi[2] - 0.02 * (hi[2] - lo[2]), "near p_max"),
+    ];
+    for (z, what) in depths {
+        out.push(SliceSpec {
+            name: format!("xy_z{z:.4}"),
+            what: what.into(),
+            plane: Plane::Xy(z),
+            u_range: (-s, s),
+            v_range: (-s, s),
+        });
+    }
+    out
+}
+
+pub fn directions_label(dirs: &Directions) -> Value {
+    match dirs {
+        Directions::Exact => json!("exact"),
+        Directions::Sampled(d) => json!({ "sampled": d.len() }),
+    }
+}
+
+fn dirs_text(dirs: &Directions) -> String {
+    match dirs {
+        Directions::Exact => "all directions".into(),
+        Directions::Sampled(d) => format!("{} directions", d.len()),
+    }
+}
+
+/// Outline of the task cylinder in a slice, as closed polylines in (u, v).
+fn outlines(spec: &SliceSpec, c: &Cylinder) -> Vec<Vec<(f64, f64)>> {
+    match spec.plane {
+        Plane::Xz(off) | Plane::Yz(off) if off.abs() < c.radius => {
+            let hw = (c.radius * c.radius - off * off).sqrt();
+            vec![vec![
+                (-hw, c.top),
+                (hw, c.top),
+                (hw, c.bottom),
+                (-hw, c.bottom),
+                (-hw, c.top),
+            ]]
+        }
+        Plane::Xy(z) if z >= c.top - 1e-12 && z <= c.bottom + 1e-12 => {
+            vec![(0..=128)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / 128.0;
+                    (c.radius * a.cos(), c.radius * a.sin())
+                })
+                .collect()]
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// Winch points as seen in a slice (projected onto it; the label says where they lie).
+/// Points that project onto the same spot share one marker.
+fn markers(spec: &SliceSpec, mech: &Mechanism) -> Vec<((f64, f64), String)> {
+    let mut out: Vec<((f64, f64), Vec<String>)> = Vec::new();
+    for (i, c) in winch_points(mech).iter().enumerate() {
+        let (uv, note) = match spec.plane {
+            Plane::Xz(y) => (
+                (c.x, c.z),
+                ((c.y - y).abs() > 1e-9).then(|| format!("y = {:+.2} m", c.y)),
+            ),
+            Plane::Yz(x) => (
+                (c.y, c.z),
+                ((c.x - x).abs() > 1e-9).then(|| format!("x = {:+.2} m", c.x)),
+            ),
+            Plane::Xy(_) => ((c.x, c.y), Some("z = 0".to_string())),
+        };
+        let (vlo, vhi) = (
+            spec.v_range.0.min(spec.v_range.1),
+            spec.v_range.0.max(spec.v_range.1),
+        );
+        if uv.0 < spec.u_range.0 || uv.0 > spec.u_range.1 || uv.1 < vlo || uv.1 > vhi {
+            continue;
+        }
+        let label = match note {
+            Some(n) => format!("C{} ({n})", i + 1),
+            None => format!("C{}", i + 1),
+        };
+        match out
+            .iter_mut()
+            .find(|(p, _)| (p.0 - uv.0).abs() < 1e-9 && (p.1 - uv.1).abs() < 1e-9)
+        {
+            Some((_, labels)) => labels.push(label),
+            None => out.push((uv, vec![label])),
+        }
+    }
+    out.into_iter()
+        .map(|(uv, l)| (uv, format!(" {}", l.join(", "))))
+        .collect()
+}
+
+/// Evaluates, renders and writes every slice; returns their manifest.
+#[allow(clippy::too_many_arguments)]
+pub fn render_all(
+    be: &mut dyn Backend,
+    cfg: &Config,
+    dirs: &Directions,
+    cyl: &Cylinder,
+    specs: &[SliceSpec],
+    res: usize,
+    out: &OutputDir,
+    pb: &indicatif::ProgressBar,
+) -> Result<Value> {
+    let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+    let csv_path = out.file("slices.csv");
+    let file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
+    let mut csv = std::io::BufWriter::new(file);
+    let werr = |e: std::io::Error| Error::io(&csv_path, e);
+    writeln!(
+        csv,
+        "slice,x,y,z,reachable,static_feasible,feasible,t_min,t_max,accel_max"
+    )
+    .map_err(werr)?;
+    let mut sheet: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut manifest = Vec::new();
+    let designs = [*design];
+    let design_text = format!(
+        "k = {} N/m, L_s = {} m, a = {} over {}",
+        design.k,
+        design.ls,
+        req.accel,
+        dirs_text(dirs)
+    );
+    for spec in specs {
+        let (nu, nv) = (res, res);
+        let coord =
+            |i: usize, n: usize, r: (f64, f64)| r.0 + (r.1 - r.0) * i as f64 / (n - 1) as f64;
+        let points: Vec<Vec3> = (0..nu * nv)
+            .map(|k| {
+                spec.point(
+                    coord(k % nu, nu, spec.u_range),
+                    coord(k / nu, nv, spec.v_range),
+                )
+            })
+            .collect();
+        let job = EvalJob {
+            mech,
+            req,
+            dirs,
+            designs: &designs,
+            poses: Poses::Points {
+                points: &points,
+                mask: None,
+            },
+        };
+        let evals: Vec<PoseEval> = be.evaluate(&job)?;
+        for (p, e) in points.iter().zip(&evals) {
+            writeln!(
+                csv,
+                "{},{},{},{},{},{},{},{},{},{}",
+                spec.name,
+                num(p.x),
+                num(p.y),
+                num(p.z),
+                u8::from(e.reachable),
+                u8::from(e.static_feasible),
+                u8::from(e.feasible),
+                num(e.t_min),
+                num(e.t_max),
+                num(e.accel_max)
+            )
+            .map_err(werr)?;
+        }
+        let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
+        let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
+        let range = |f: &dyn Fn(&PoseEval) -> f64| {
+            evals
+                .iter()
+                .filter(|e| e.reachable)
+                .map(f)
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                })
+        };
+        let (u_label, v_label, v_down) = spec.labels();
+        let mut view = SliceView {
+            title: String::new(),
+            u_label: u_label.into(),
+            v_label: v_label.into(),
+            u_range: spec.u_range,
+            v_range: spec.v_range,
+            v_down,
+            boundary: Vec::new(),
+            outlines: outlines(spec, cyl),
+            markers: markers(spec, mech),
+        };
+        let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {
+            nu,
+            nv,
+            values: evals.iter().map(f).collect(),
+            shown: shown.clone(),
+        };
+        view.segments_from_samples(
+            &boundary_segments(&feasible, nu, nv),
+            &raster_of(&|e| e.t_min),
+        );
+        let (tmin_lo, tmin_hi) = range(&|e| e.t_min);
+        let (tmax_lo, tmax_hi) = range(&|e| e.t_max);
+        let (acc_lo, acc_hi) = range(&|e| e.accel_max);
+        let reachable_count = shown.iter().filter(|&&s| s).count();
+        let images: [(&str, &str, Raster, Legend); 4] = [
+            (
+                "t_min",
+                "T_min",
+                raster_of(&|e| e.t_min),
+                Legend::Scale {
+                    scale: ColorScale::Diverging {
+                        min: tmin_lo.min(req.fmin),
+                        max: tmin_hi.max(req.fmin),
+                        center: req.fmin,
+                    },
+                    label: format!("T_min (N), white: {} N", req.fmin),
+                },
+            ),
+            (
+                "t_max",
+                "T_max",
+                raster_of(&|e| e.t_max),
+                Legend::Scale {
+                    scale: ColorScale::Sequential {
+                        min: tmax_lo,
+                        max: tmax_hi,
+                    },
+                    label: "T_max (N)".into(),
+                },
+            ),
+            (
+                "accel_max",
+                "accel_max",
+                raster_of(&|e| e.accel_max),
+                Legend::Scale {
+                    scale: ColorScale::Sequential {
+                        min: acc_lo,
+                        max: acc_hi,
+                    },
+                    label: "accel_max (m/s²)".into(),
+                },
+            ),
+            (
+                "category",
+                "feasibility",
+                raster_of(&|e| {
+                    if !e.reachable {
+                        0.0
+                    } else if e.feasible {
+                        2.0
+                    } else {
+                        1.0
+                    }
+                }),
+                Legend::Categories,
+            ),
+        ];
+        let mut files = Vec::new();
+        for (metric, what, mut raster, legend) in images {
+            if metric == "category" {
+                raster.shown = vec![true; nu * nv];
+            }
+            view.title = format!(
+                "{what} | {design_text} | {} ({})",
+                spec.plane_text(),
+                spec.what
+            );
+            let rgb = render_slice(&view, &raster, &legend)?;
+            let fname = format!("{}_{metric}.png", spec.name);
+            save_png(&out.file(&fname), &rgb, SLICE_SIZE)?;
+            sheet.push((format!("{} {metric}", spec.name), rgb));
+            files.push(fname);
+        }
+        manifest.push(json!({
+            "name": spec.name, "what": spec.what, "plane": spec.plane_text(), "resolution": [nu, nv],
+            "u_range": [spec.u_range.0, spec.u_range.1], "v_range": [spec.v_range.0, spec.v_range.1],
+            "reachable_fraction": reachable_count as f64 / (nu * nv) as f64,
+            "t_min_range": [tmin_lo, tmin_hi], "t_max_range": [tmax_lo, tmax_hi], "accel_max_range": [acc_lo, acc_hi],
+            "images": files,
+        }));
+        pb.inc(1);
+    }
+    csv.flush().map_err(werr)?;
+    let refs: Vec<(String, &[u8])> = sheet
+        .iter()
+        .map(|(n, b)| (n.clone(), b.as_slice()))
+        .collect();
+    let (rgb, size) = contact_sheet(
+        &refs,
+        SLICE_SIZE,
+        4,
+        &format!("wsmap slices — {design_text}"),
+    )?;
+    save_png(&out.file("index.png"), &rgb, size)?;
+    Ok(Value::Array(manifest))
+}

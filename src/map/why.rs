@@ -1,0 +1,178 @@
+//! Why a task workspace fails: where, which cable group, in which acceleration direction, and
+//! the physical reason where one applies. Worked in f64 at the failing positions, whatever
+//! backend found them.
+
+use crate::backend::reduce::NO_INDEX;
+use crate::backend::CandidateReduction;
+use crate::model::Config;
+use crate::physics::*;
+use crate::workspace::grid::Grid;
+use serde_json::{json, Value};
+
+fn v3(v: &Vec3) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// The direction among `dirs` that makes w · ε least (sign −1) or largest (sign +1).
+fn worst_direction(w: &Vec3, dirs: &Directions, sign: f64) -> Vec3 {
+    match dirs {
+        Directions::Exact => w.normalize() * sign,
+        Directions::Sampled(d) => *d
+            .iter()
+            .max_by(|a, b| (sign * w.dot(a)).total_cmp(&(sign * w.dot(b))))
+            .unwrap_or(&Vec3::zeros()),
+    }
+}
+
+/// Why position `p` is outside the reachable workspace.
+pub fn unreachable_reason(cfg: &Config, p: &Vec3) -> String {
+    let (m, d) = (&cfg.mechanism, &cfg.design);
+    let e = evaluate(m, d, &cfg.requirements, &Directions::Exact, p);
+    if let Some(s) = e.singular {
+        return format!("singular pose ({s:?})");
+    }
+    let (pmin, pmax) = (d.leg_min(m), d.leg_max(m));
+    if e.leg < pmin {
+        return format!("leg |p| = {:.4} m is shorter than p_min = {pmin:.4} m (spring compressed beyond {:.0} % of L_s)", e.leg, 100.0 * m.compression_limit);
+    }
+    if e.leg > pmax {
+        return format!("leg |p| = {:.4} m is longer than p_max = L_s + S = {pmax:.4} m (spring would be stretched)", e.leg);
+    }
+    let ang = (p.z / e.leg).clamp(-1.0, 1.0).acos().to_degrees();
+    if ang > m.swing_limit_deg {
+        return format!(
+            "leg swing {ang:.2}° exceeds the {}° limit",
+            m.swing_limit_deg
+        );
+    }
+    format!(
+        "a cable group is slack at rest (least rest tension {:.4} N ≤ 0)",
+        e.t_rest_min
+    )
+}
+
+/// One failing bound at pose `at` of `grid`: group, direction, tensions and the reason.
+fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Value {
+    let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+    let winches = winch_points(mech);
+    let geom = pose_geometry(&winches, p);
+    let terms = terms_from_geometry(mech, &geom, dirs);
+    let e = evaluate_candidate(mech, design, req, &terms);
+    let vals = if lower { e.t_lo } else { e.t_hi };
+    let pick = |a: &f64, b: &f64| {
+        if lower {
+            a.total_cmp(b)
+        } else {
+            b.total_cmp(a)
+        }
+    };
+    let i = (0..3)
+        .min_by(|&a, &b| pick(&vals[a], &vals[b]))
+        .unwrap_or(0);
+    let eps = worst_direction(&geom.w[i], dirs, if lower { -1.0 } else { 1.0 });
+    let fk = spring_force(mech, design, geom.leg);
+    let t0 = rest_tension(fk, terms.share[i], terms.weight[i]);
+    let a = req.accel.value;
+    let inertial = mech.mass * a * geom.w[i].dot(&eps);
+    let (pmin, pmax) = (design.leg_min(mech), design.leg_max(mech));
+    let mut reason = if lower {
+        format!(
+            "group {} would need T = {:.3} N < f_min = {} N: at rest it carries {t0:.3} N (spring share {:.3} N of F_k = {fk:.3} N, weight term {:.3} N), and accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) removes {:.3} N",
+            i + 1, vals[i], req.fmin, fk * terms.share[i], -terms.weight[i], eps.x, eps.y, eps.z, -inertial
+        )
+    } else {
+        format!(
+            "group {} would need T = {:.3} N > f_max = {} N: at rest it carries {t0:.3} N and accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) adds {:.3} N",
+            i + 1, vals[i], req.fmax.unwrap_or(f64::NAN), eps.x, eps.y, eps.z, inertial
+        )
+    };
+    if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) {
+        reason.push_str(&format!(
+            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push every cable pulls towards the base (upwards) and only gravity pulls down, so no downward acceleration larger than g = {} m/s² can be produced there (a = {a:.4} m/s² is asked in every direction); the task cylinder of eq. (11) touches p_max at its bottom rim",
+            geom.leg, mech.gravity
+        ));
+    }
+    json!({
+        "kind": if lower { "t_min below f_min" } else { "t_max above f_max" },
+        "at": v3(p),
+        "group": i + 1,
+        "tension": vals[i],
+        "direction": v3(&eps),
+        "spring_force": fk,
+        "leg_length": geom.leg,
+        "reason": reason,
+    })
+}
+
+/// Findings (possibly empty) explaining why the task grid's masked poses are not all feasible.
+pub fn explain(cfg: &Config, dirs: &Directions, grid: &Grid, red: &CandidateReduction) -> Value {
+    let req = &cfg.requirements;
+    let mut out = Vec::new();
+    if red.n_masked > red.n_reachable {
+        let first = (0..grid.len()).find(|&j| {
+            grid.masked(j)
+                && !evaluate(
+                    &cfg.mechanism,
+                    &cfg.design,
+                    req,
+                    &Directions::Exact,
+                    &grid.point(j),
+                )
+                .reachable
+        });
+        if let Some(j) = first {
+            let p = grid.point(j);
+            out.push(json!({
+                "kind": "unreachable task points",
+                "count": red.n_masked - red.n_reachable,
+                "of": red.n_masked,
+                "at": v3(&p),
+                "reason": unreachable_reason(cfg, &p),
+            }));
+        }
+    }
+    if red.t_min_at != NO_INDEX && red.t_min < req.fmin {
+        out.push(bound_failure(
+            cfg,
+            dirs,
+            &grid.point(red.t_min_at as usize),
+            true,
+        ));
+    }
+    if let Some(fmax) = req.fmax {
+        if red.t_max_at != NO_INDEX && red.t_max > fmax {
+            out.push(bound_failure(
+                cfg,
+                dirs,
+                &grid.point(red.t_max_at as usize),
+                false,
+            ));
+        }
+    }
+    Value::Array(out)
+}
+
+/// Human lines for stderr.
+pub fn lines(why: &Value) -> Vec<String> {
+    why.as_array()
+        .map(|a| {
+            a.iter()
+                .map(|f| {
+                    let at = &f["at"];
+                    format!(
+                        "task workspace infeasible: {} at ({}, {}, {}): {}",
+                        f["kind"].as_str().unwrap_or("?"),
+                        fmt(&at[0]),
+                        fmt(&at[1]),
+                        fmt(&at[2]),
+                        f["reason"].as_str().unwrap_or("")
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn fmt(v: &Value) -> String {
+    v.as_f64().map_or("?".into(), |x| format!("{x:.4}"))
+}

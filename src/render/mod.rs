@@ -1,0 +1,367 @@
+//! Offscreen PNG rendering (no display, no window, no fontconfig): slice heat maps with axes,
+//! ticks, titles, colour bars with units, the feasibility boundary, the task cylinder's
+//! outline and the winch points; categorical maps; contact sheets; line plots.
+//! Text uses DejaVu Sans embedded in the binary.
+
+pub mod colormap;
+pub mod contour;
+pub mod lines;
+
+use crate::error::{Error, Result};
+use colormap::{ColorScale, Rgb, CATEGORY_COLOURS, CATEGORY_NAMES, GREY};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Image size of one slice plot, pixels.
+pub const SLICE_SIZE: (u32, u32) = (960, 720);
+
+/// Registers the embedded font once (plotters' `sans-serif`).
+pub fn ensure_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let font = dejavu::sans::regular();
+        for style in [
+            FontStyle::Normal,
+            FontStyle::Bold,
+            FontStyle::Italic,
+            FontStyle::Oblique,
+        ] {
+            let _ = plotters::style::register_font("sans-serif", style, font);
+        }
+    });
+}
+
+pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> Error {
+    Error::input(format!("rendering failed: {e}"))
+}
+
+/// A 2-D field on a regular grid of a slice plane, row-major (`v * nu + u`).
+#[derive(Clone, Debug)]
+pub struct Raster {
+    pub nu: usize,
+    pub nv: usize,
+    /// Values; NaN where undefined.
+    pub values: Vec<f64>,
+    /// Cells drawn in colour (the rest in neutral grey): the reachable workspace.
+    pub shown: Vec<bool>,
+}
+
+/// Geometry and annotations of one slice plot.
+#[derive(Clone, Debug)]
+pub struct SliceView {
+    pub title: String,
+    pub u_label: String,
+    pub v_label: String,
+    /// Data ranges of the sample centres on each axis, m.
+    pub u_range: (f64, f64),
+    pub v_range: (f64, f64),
+    /// The v axis is z (down): drawn increasing downwards, as the robot hangs.
+    pub v_down: bool,
+    /// Feasibility boundary segments in (u, v) data coordinates.
+    pub boundary: Vec<[(f64, f64); 2]>,
+    /// Task cylinder outline(s) as closed polylines, (u, v).
+    pub outlines: Vec<Vec<(f64, f64)>>,
+    /// Labelled markers (winch points), (u, v).
+    pub markers: Vec<((f64, f64), String)>,
+}
+
+impl SliceView {
+    fn step(&self, r: &Raster) -> (f64, f64) {
+        let du = if r.nu > 1 {
+            (self.u_range.1 - self.u_range.0) / (r.nu - 1) as f64
+        } else {
+            1.0
+        };
+        let dv = if r.nv > 1 {
+            (self.v_range.1 - self.v_range.0) / (r.nv - 1) as f64
+        } else {
+            1.0
+        };
+        (du, dv)
+    }
+
+    /// Maps a data v to the plotted coordinate (negated when drawn downwards).
+    fn pv(&self, v: f64) -> f64 {
+        if self.v_down {
+            -v
+        } else {
+            v
+        }
+    }
+
+    /// Converts marching-squares segments (sample coordinates) into data coordinates.
+    pub fn segments_from_samples(&mut self, segs: &[[(f64, f64); 2]], r: &Raster) {
+        let (du, dv) = self.step(r);
+        let (u0, v0) = (self.u_range.0, self.v_range.0);
+        self.boundary = segs
+            .iter()
+            .map(|s| s.map(|(a, b)| (u0 + a * du, v0 + b * dv)))
+            .collect();
+    }
+}
+
+/// What the colours mean.
+#[derive(Clone, Debug)]
+pub enum Legend {
+    /// A continuous field with a colour bar labelled `label` (with units).
+    Scale { scale: ColorScale, label: String },
+    /// Categories 0, 1, 2 of [`CATEGORY_NAMES`] (values are the category index).
+    Categories,
+}
+
+fn rgb(c: Rgb) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
+
+/// Renders one slice plot into an RGB buffer of [`SLICE_SIZE`].
+pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Result<Vec<u8>> {
+    ensure_font();
+    let (w, h) = SLICE_SIZE;
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (main, side) = root.split_horizontally(w - 190);
+        let (du, dv) = view.step(raster);
+        let (u0, u1) = (view.u_range.0 - du / 2.0, view.u_range.1 + du / 2.0);
+        let (va, vb) = (
+            view.pv(view.v_range.0 - dv / 2.0),
+            view.pv(view.v_range.1 + dv / 2.0),
+        );
+        let (v0, v1) = (va.min(vb), va.max(vb));
+        let mut chart = ChartBuilder::on(&main)
+            .caption(&view.title, ("sans-serif", 14))
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(64)
+            .build_cartesian_2d(u0..u1, v0..v1)
+            .map_err(draw_err)?;
+        let down = view.v_down;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(&view.u_label)
+            .y_desc(&view.v_label)
+            .x_label_formatter(&|x| format!("{x:.2}"))
+            .y_label_formatter(&|y| format!("{:.2}", if down { -*y } else { *y }))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
+            .draw()
+            .map_err(draw_err)?;
+        let color_of = |k: usize| -> RGBColor {
+            let v = raster.values[k];
+            if !raster.shown[k] || v.is_nan() {
+                return rgb(GREY);
+            }
+            match legend {
+                Legend::Scale { scale, .. } => rgb(scale.color(v)),
+                Legend::Categories => rgb(CATEGORY_COLOURS[(v as usize).min(2)]),
+            }
+        };
+        chart
+            .draw_series((0..raster.nu * raster.nv).map(|k| {
+                let (iu, iv) = (k % raster.nu, k / raster.nu);
+                let u = view.u_range.0 + iu as f64 * du;
+                let v = view.v_range.0 + iv as f64 * dv;
+                let (pa, pb) = (view.pv(v - dv / 2.0), view.pv(v + dv / 2.0));
+                Rectangle::new(
+                    [(u - du / 2.0, pa), (u + du / 2.0, pb)],
+                    color_of(k).filled(),
+                )
+            }))
+            .map_err(draw_err)?;
+        let pv = |p: &(f64, f64)| (p.0, view.pv(p.1));
+        if !view.boundary.is_empty() {
+            chart
+                .draw_series(
+                    view.boundary.iter().map(|s| {
+                        PathElement::new(vec![pv(&s[0]), pv(&s[1])], BLACK.stroke_width(2))
+                    }),
+                )
+                .map_err(draw_err)?
+                .label("feasibility boundary")
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2))
+                });
+        }
+        if !view.outlines.is_empty() {
+            let magenta = RGBColor(200, 0, 160);
+            chart
+                .draw_series(view.outlines.iter().map(|o| {
+                    PathElement::new(
+                        o.iter().map(pv).collect::<Vec<_>>(),
+                        magenta.stroke_width(2),
+                    )
+                }))
+                .map_err(draw_err)?
+                .label("task cylinder")
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], magenta.stroke_width(2))
+                });
+        }
+        if !view.markers.is_empty() {
+            let red = RGBColor(220, 0, 0);
+            chart
+                .draw_series(
+                    view.markers
+                        .iter()
+                        .map(|(p, _)| TriangleMarker::new(pv(p), 7, red.filled())),
+                )
+                .map_err(draw_err)?
+                .label("winch points C_i")
+                .legend(move |(x, y)| TriangleMarker::new((x + 9, y), 6, red.filled()));
+            chart
+                .draw_series(view.markers.iter().map(|(p, name)| {
+                    Text::new(
+                        name.clone(),
+                        (pv(p).0, pv(p).1),
+                        ("sans-serif", 14).into_font(),
+                    )
+                }))
+                .map_err(draw_err)?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(draw_err)?;
+        draw_legend(&side, legend)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(buf)
+}
+
+/// The colour bar (with ticks and units) or the category key, in the side panel.
+fn draw_legend(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    legend: &Legend,
+) -> Result<()> {
+    match legend {
+        Legend::Scale { scale, label } => {
+            let (lo, hi) = scale.range();
+            let (lo, hi) = if hi > lo {
+                (lo, hi)
+            } else {
+                (lo - 1.0, lo + 1.0)
+            };
+            let mut bar = ChartBuilder::on(area)
+                .margin_top(60)
+                .margin_bottom(60)
+                .margin_right(12)
+                .y_label_area_size(70)
+                .caption(label, ("sans-serif", 13))
+                .build_cartesian_2d(0.0..1.0, lo..hi)
+                .map_err(draw_err)?;
+            bar.configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_labels(8)
+                .y_label_formatter(&|v| {
+                    format!("{v:.4}")
+                        .trim_end_matches('0')
+                        .trim_end_matches('.')
+                        .to_string()
+                })
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(draw_err)?;
+            let steps = 200;
+            bar.draw_series((0..steps).map(|i| {
+                let a = lo + (hi - lo) * i as f64 / steps as f64;
+                let b = lo + (hi - lo) * (i + 1) as f64 / steps as f64;
+                Rectangle::new(
+                    [(0.0, a), (1.0, b)],
+                    rgb(scale.color(0.5 * (a + b))).filled(),
+                )
+            }))
+            .map_err(draw_err)?;
+        }
+        Legend::Categories => {
+            for (i, (name, c)) in CATEGORY_NAMES.iter().zip(CATEGORY_COLOURS).enumerate() {
+                let y = 120 + 40 * i as i32;
+                area.draw(&Rectangle::new([(10, y), (34, y + 24)], rgb(c).filled()))
+                    .map_err(draw_err)?;
+                area.draw(&Rectangle::new([(10, y), (34, y + 24)], BLACK))
+                    .map_err(draw_err)?;
+                area.draw(&Text::new(
+                    name.to_string(),
+                    (40, y + 4),
+                    ("sans-serif", 13).into_font(),
+                ))
+                .map_err(draw_err)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes an RGB buffer as PNG.
+pub fn save_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<()> {
+    image::save_buffer(path, rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| Error::input(format!("{}: cannot write PNG: {e}", path.display())))
+}
+
+/// A contact sheet: thumbnails of `images` (each `size`), `cols` per row, with captions.
+pub fn contact_sheet(
+    images: &[(String, &[u8])],
+    size: (u32, u32),
+    cols: usize,
+    title: &str,
+) -> Result<(Vec<u8>, (u32, u32))> {
+    ensure_font();
+    let scale = 3u32;
+    let (tw, th) = (size.0 / scale, size.1 / scale);
+    let rows = images.len().div_ceil(cols.max(1)) as u32;
+    let (w, h) = (tw * cols as u32 + 20, (th + 24) * rows + 60);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    for (n, (_, img)) in images.iter().enumerate() {
+        let (cx, cy) = (
+            (n % cols) as u32 * tw + 10,
+            (n / cols) as u32 * (th + 24) + 60,
+        );
+        for y in 0..th {
+            for x in 0..tw {
+                // Box filter over scale × scale source pixels.
+                let mut acc = [0u32; 3];
+                for sy in 0..scale {
+                    for sx in 0..scale {
+                        let s = (((y * scale + sy) * size.0 + x * scale + sx) * 3) as usize;
+                        for c in 0..3 {
+                            acc[c] += img[s + c] as u32;
+                        }
+                    }
+                }
+                let d = (((cy + y) * w + cx + x) * 3) as usize;
+                for c in 0..3 {
+                    buf[d + c] = (acc[c] / (scale * scale)) as u8;
+                }
+            }
+        }
+    }
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.draw(&Text::new(
+            title.to_string(),
+            (10, 15),
+            ("sans-serif", 22).into_font(),
+        ))
+        .map_err(draw_err)?;
+        for (n, (name, _)) in images.iter().enumerate() {
+            let (cx, cy) = (
+                (n % cols) as u32 * tw + 10,
+                (n / cols) as u32 * (th + 24) + 60 + th + 4,
+            );
+            root.draw(&Text::new(
+                name.clone(),
+                (cx as i32, cy as i32),
+                ("sans-serif", 13).into_font(),
+            ))
+            .map_err(draw_err)?;
+        }
+        root.present().map_err(draw_err)?;
+    }
+    Ok((buf, (w, h)))
+}

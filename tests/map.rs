@@ -1,0 +1,316 @@
+//! The map (`wsmap --k … --ls …`): grid coverage, volume convergence against a closed form,
+//! images, `.npy` / `.vti` read back by small independent parsers, CPU vs GPU flags, and the
+//! command's refusals.
+
+mod common;
+
+use base64::Engine;
+use common::Rng;
+use std::path::Path;
+use std::process::Command;
+use wsmap::backend::cpu::CpuBackend;
+use wsmap::map::{evaluate_fields, reachable_box};
+use wsmap::model::{Accel, Config, Design};
+use wsmap::physics::{evaluate, Directions, Vec3};
+use wsmap::workspace::grid::Grid;
+
+fn fields(cfg: &Config, n: usize, be: &mut dyn wsmap::backend::Backend) -> wsmap::map::Fields {
+    let (lo, hi) = reachable_box(&cfg.mechanism, &cfg.design);
+    let grid = Grid::spanning(lo, hi, [n, n, n]);
+    evaluate_fields(
+        be,
+        cfg,
+        &Directions::Exact,
+        &grid,
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_box_covers_every_reachable_position() {
+    let cfg = Config::default();
+    let (lo, hi) = reachable_box(&cfg.mechanism, &cfg.design);
+    let mut rng = Rng::new(21);
+    let mut reachable = 0;
+    for _ in 0..200_000 {
+        let p = Vec3::new(
+            rng.uniform(-1.5, 1.5),
+            rng.uniform(-1.5, 1.5),
+            rng.uniform(-0.5, 1.5),
+        );
+        if evaluate(
+            &cfg.mechanism,
+            &cfg.design,
+            &cfg.requirements,
+            &Directions::Exact,
+            &p,
+        )
+        .reachable
+        {
+            reachable += 1;
+            for a in 0..3 {
+                assert!(
+                    p[a] >= lo[a] && p[a] <= hi[a],
+                    "reachable {p} outside the box"
+                );
+            }
+        }
+    }
+    assert!(reachable > 1000);
+}
+
+#[test]
+fn reachable_volume_converges_to_the_spherical_shell_sector() {
+    // Without gravity every cable is taut at rest wherever the spring pushes (T⁰ = F_k ρ/(3p)),
+    // so the reachable set is the spring range within the swing cone:
+    // V = (2π/3)(1 − cos θ)(p_max³ − p_min³).
+    let mut cfg = Config::default();
+    cfg.mechanism.gravity = 0.0;
+    cfg.requirements.accel = Accel::from_mps2(0.0);
+    let (m, d) = (cfg.mechanism, cfg.design);
+    let th = m.swing_limit_deg.to_radians();
+    let exact = 2.0 * std::f64::consts::PI / 3.0
+        * (1.0 - th.cos())
+        * (d.leg_max(&m).powi(3) - d.leg_min(&m).powi(3));
+    let mut cpu = CpuBackend::new();
+    // Point counting is exact to O(1/n) (the boundary layer of cells); lattice effects make
+    // the error non-monotone, so each refinement is held to a bound that halves.
+    for n in [24, 48, 96] {
+        let f = fields(&cfg, n, &mut cpu);
+        let err = (f.volume(&f.reachable) - exact).abs() / exact;
+        assert!(err < 0.5 / n as f64, "n = {n}: relative error {err}");
+    }
+}
+
+#[test]
+fn feasible_volumes_converge_with_gravity() {
+    let cfg = Config::default();
+    let mut cpu = CpuBackend::new();
+    let v: Vec<[f64; 3]> = [20, 40, 80]
+        .iter()
+        .map(|&n| {
+            let f = fields(&cfg, n, &mut cpu);
+            [
+                f.volume(&f.reachable),
+                f.volume(&f.static_feasible),
+                f.volume(&f.feasible),
+            ]
+        })
+        .collect();
+    for k in 0..3 {
+        assert!(
+            (v[2][k] - v[1][k]).abs() < (v[1][k] - v[0][k]).abs() + 1e-3 * v[2][k],
+            "{v:?}"
+        );
+        assert!(v[2][k] > 0.0);
+    }
+    assert!(
+        v[2][0] >= v[2][1] && v[2][1] >= v[2][2],
+        "reachable ⊇ statically feasible ⊇ feasible: {v:?}"
+    );
+}
+
+#[test]
+fn cpu_and_gpu_fields_agree_on_flags() {
+    let Ok(gpu) = wsmap::backend::gpu::GpuBackend::new() else {
+        assert!(
+            std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
+            "WSMAP_REQUIRE_GPU is set but no GPU"
+        );
+        eprintln!("GPU TEST SKIPPED (no adapter)");
+        return;
+    };
+    let mut gpu = gpu;
+    let cfg = Config {
+        design: Design { k: 1700.0, ls: 0.7 },
+        ..Config::default()
+    };
+    let c = fields(&cfg, 40, &mut CpuBackend::new());
+    let g = fields(&cfg, 40, &mut gpu);
+    for (name, a, b) in [
+        ("reachable", &c.reachable, &g.reachable),
+        ("static", &c.static_feasible, &g.static_feasible),
+        ("feasible", &c.feasible, &g.feasible),
+    ] {
+        let diff = a.iter().zip(b.iter()).filter(|(x, y)| x != y).count();
+        // Differences only where a value sits on a threshold (see tests/gpu.rs for the margins).
+        assert!(
+            diff <= a.len() / 2000,
+            "{name}: {diff} of {} differ",
+            a.len()
+        );
+    }
+}
+
+fn read_npy(path: &Path) -> (String, Vec<usize>, Vec<u8>) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[..8], b"\x93NUMPY\x01\x00");
+    let hlen = u16::from_le_bytes([b[8], b[9]]) as usize;
+    let header = std::str::from_utf8(&b[10..10 + hlen]).unwrap();
+    let descr = header
+        .split("'descr': '")
+        .nth(1)
+        .unwrap()
+        .split('\'')
+        .next()
+        .unwrap()
+        .to_string();
+    let shape_txt = header
+        .split("'shape': (")
+        .nth(1)
+        .unwrap()
+        .split(')')
+        .next()
+        .unwrap();
+    let shape: Vec<usize> = shape_txt
+        .split(',')
+        .filter_map(|s| s.trim().parse().ok())
+        .collect();
+    (descr, shape, b[10 + hlen..].to_vec())
+}
+
+fn vti_array(text: &str, name: &str) -> Vec<u8> {
+    let tag = format!("Name=\"{name}\" format=\"binary\">");
+    let body = text
+        .split(&tag)
+        .nth(1)
+        .unwrap()
+        .split("</DataArray>")
+        .next()
+        .unwrap()
+        .trim();
+    let raw = base64::engine::general_purpose::STANDARD
+        .decode(body)
+        .unwrap();
+    let n = u32::from_le_bytes(raw[..4].try_into().unwrap()) as usize;
+    assert_eq!(raw.len(), 4 + n);
+    raw[4..].to_vec()
+}
+
+#[test]
+fn main_command_writes_images_fields_and_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("map");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "--k",
+            "1300",
+            "--ls",
+            "0.6",
+            "--grid",
+            "20",
+            "--slice-res",
+            "40",
+            "--backend",
+            "cpu",
+            "-o",
+        ];
+        args.push(out.to_str().unwrap());
+        args.extend_from_slice(extra);
+        Command::new(env!("CARGO_BIN_EXE_wsmap"))
+            .args(&args)
+            .output()
+            .unwrap()
+    };
+    let o = run(&["--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let on_disk: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["results"], on_disk["results"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("p_max") && err.contains("group"),
+        "the why is on stderr: {err}"
+    );
+    assert_eq!(summary["results"]["task_cylinder"]["feasible"], false);
+    assert!(
+        (summary["results"]["task_cylinder"]["height_eq11"]
+            .as_f64()
+            .unwrap()
+            - 0.20871)
+            .abs()
+            < 1e-4
+    );
+
+    // Images: every slice has four of the stated size, none blank.
+    let slices = summary["slices"].as_array().unwrap();
+    assert!(slices.len() >= 8);
+    for s in slices {
+        for f in s["images"].as_array().unwrap() {
+            let img = image::open(out.join(f.as_str().unwrap()))
+                .unwrap()
+                .to_rgb8();
+            assert_eq!(img.dimensions(), wsmap::render::SLICE_SIZE);
+            let colours: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+            assert!(colours.len() > 20, "{f}: only {} colours", colours.len());
+        }
+    }
+    assert!(out.join("index.png").exists() && out.join("slices.csv").exists());
+
+    // .npy read back: counts match the volumes in the summary.
+    let (descr, shape, data) = read_npy(&out.join("reachable.npy"));
+    assert_eq!(
+        (descr.as_str(), shape.as_slice()),
+        ("|u1", &[20usize, 20, 20][..])
+    );
+    let step: Vec<f64> = summary["inputs"]["grid"]["step"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let vol = data.iter().filter(|&&b| b == 1).count() as f64 * step.iter().product::<f64>();
+    assert!(
+        (vol - summary["results"]["volumes_m3"]["reachable"]
+            .as_f64()
+            .unwrap())
+        .abs()
+            < 1e-12
+    );
+    let (descr, _, tmin) = read_npy(&out.join("t_min.npy"));
+    assert_eq!(descr, "<f8");
+    assert_eq!(tmin.len(), 8 * 8000);
+
+    // .vti holds the same arrays.
+    let vti = std::fs::read_to_string(out.join("workspace.vti")).unwrap();
+    assert!(vti.contains(r#"WholeExtent="0 19 0 19 0 19""#));
+    assert_eq!(vti_array(&vti, "reachable"), data);
+    assert_eq!(vti_array(&vti, "t_min"), tmin);
+
+    // An existing, non-empty folder is refused without --force, accepted with it.
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    assert!(run(&["--force", "--quiet"]).status.success());
+}
+
+#[test]
+fn refuses_huge_grids_and_unwritable_folders_before_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_wsmap"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let o = run(&["--grid", "1600", "--backend", "cpu"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--grid 1600") && err.contains("GiB"), "{err}");
+    assert_eq!(err.lines().count(), 1);
+    let o = run(&["--grid", "2000", "--backend", "cpu"]);
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::write(dir.path().join("file"), "x").unwrap();
+    let o = run(&["--grid", "8", "--backend", "cpu", "-o", "file/sub"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = run(&["--k", "-1", "--grid", "8"]);
+    assert_eq!(o.status.code(), Some(2));
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "{left:?}");
+}
