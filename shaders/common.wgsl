@@ -90,7 +90,8 @@ fn in_mask_cylinder(p: vec3<f32>) -> bool {
     if c.w == 0.0 {
         return true;
     }
-    return p.x * p.x + p.y * p.y <= c.x * c.x && p.z >= c.y && p.z <= c.z;
+    let t = CYLINDER_TOL;
+    return p.x * p.x + p.y * p.y <= c.x * c.x * (1.0 + t) && p.z >= c.y - t * abs(c.y) && p.z <= c.z + t * abs(c.z);
 }
 
 struct InverseRows {

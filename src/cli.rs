@@ -35,6 +35,10 @@ pub enum Command {
     Map(MapArgs),
     /// Evaluate tensions, acceleration capability and flags at positions read from a CSV file.
     Eval(EvalArgs),
+    /// Evaluate many (k, L_s) candidates over a task workspace and choose the design.
+    Sweep(SweepArgs),
+    /// Combine sweep shards (shard-*.json) into sweep.csv, summary.json and plots.
+    Merge(MergeArgs),
     /// Print the full default configuration file (TOML, units in comments).
     Config,
     /// List the GPU adapters wgpu can see (name, backend, type, driver, key limits).
@@ -72,15 +76,34 @@ pub struct BenchArgs {
 /// the value from `--config FILE`, which overrides the defaults (paper Table 1).
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
-    /// TOML configuration file (see `wsmap config`).
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
     /// Spring stiffness k, N/m [default 1300].
     #[arg(long, value_name = "N/m", allow_negative_numbers = true)]
     pub k: Option<f64>,
     /// Spring free length L_s, m [default 0.6].
     #[arg(long, value_name = "m", allow_negative_numbers = true)]
     pub ls: Option<f64>,
+    #[command(flatten)]
+    pub common: CommonModelArgs,
+}
+
+impl ModelArgs {
+    /// Defaults, then the config file, then the flags; validated.
+    pub fn to_config(&self) -> Result<Config> {
+        let mut c = self.common.load()?;
+        set(&mut c.design.k, self.k);
+        set(&mut c.design.ls, self.ls);
+        c.validate()?;
+        Ok(c)
+    }
+}
+
+/// The flags of [`ModelArgs`] other than the design (k, L_s), for commands that take many
+/// designs (`sweep`).
+#[derive(Debug, Clone, Args)]
+pub struct CommonModelArgs {
+    /// TOML configuration file (see `wsmap config`).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
     /// Acceleration magnitude required in every direction: `5g` or a number in m/s² [default 5g].
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub accel: Option<Accel>,
@@ -113,9 +136,9 @@ pub struct ModelArgs {
     pub compression_limit: Option<f64>,
 }
 
-impl ModelArgs {
-    /// Defaults, then the config file, then the flags; validated.
-    pub fn to_config(&self) -> Result<Config> {
+impl CommonModelArgs {
+    /// Defaults, then the config file, then these flags (not validated yet).
+    pub fn load(&self) -> Result<Config> {
         let mut c = match &self.config {
             Some(p) => Config::from_file(p)?,
             None => Config::default(),
@@ -128,14 +151,11 @@ impl ModelArgs {
         set(&mut m.gravity, self.gravity);
         set(&mut m.swing_limit_deg, self.swing_limit);
         set(&mut m.compression_limit, self.compression_limit);
-        set(&mut c.design.k, self.k);
-        set(&mut c.design.ls, self.ls);
         set(&mut c.requirements.accel, self.accel);
         set(&mut c.requirements.fmin, self.fmin);
         if self.fmax.is_some() {
             c.requirements.fmax = self.fmax;
         }
-        c.validate()?;
         Ok(c)
     }
 }
@@ -226,6 +246,71 @@ pub struct MapArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub dirs: DirArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// `wsmap sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// Stiffness candidates, N/m: `a..=b` (with --k-num or --k-step), `a,b,c` or one value
+    /// [default 200..=6000, 96 points].
+    #[arg(long, value_name = "SPEC")]
+    pub k: Option<String>,
+    /// Points in the k range (ends included).
+    #[arg(long, value_name = "N")]
+    pub k_num: Option<usize>,
+    /// Step of the k range, N/m.
+    #[arg(long, value_name = "N/m")]
+    pub k_step: Option<f64>,
+    /// Free-length candidates, m (as --k) [default 0.3..=1.5, 64 points].
+    #[arg(long, value_name = "SPEC")]
+    pub ls: Option<String>,
+    /// Points in the L_s range (ends included).
+    #[arg(long, value_name = "N")]
+    pub ls_num: Option<usize>,
+    /// Step of the L_s range, m.
+    #[arg(long, value_name = "m")]
+    pub ls_step: Option<f64>,
+    /// Task workspace: inscribed | inscribed:h=H | cylinder:r=R,top=T,bottom=B | path:paper |
+    /// points:FILE [default inscribed].
+    #[arg(long, value_name = "TASK")]
+    pub task: Option<String>,
+    /// Task grid points per axis (x and y from −r to r, z from top to bottom) [default 24].
+    #[arg(long, value_name = "N")]
+    pub grid: Option<usize>,
+    /// Least task height for the design rule, m [default 0.25, the paper's].
+    #[arg(long, value_name = "m")]
+    pub min_height: Option<f64>,
+    /// Refine the optimum on a finer local grid (9 × 9, one step either side).
+    #[arg(long)]
+    pub refine: bool,
+    /// Run only shard I of N (default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT, or
+    /// JOB_COMPLETION_INDEX with --shard-count); writes shard-IIII-of-NNNN.json.
+    #[arg(long, value_name = "I")]
+    pub shard_index: Option<usize>,
+    #[arg(long, value_name = "N")]
+    pub shard_count: Option<usize>,
+    /// Output folder [default outputs/sweep].
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: CommonModelArgs,
+    #[command(flatten)]
+    pub dirs: DirArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// `wsmap merge`.
+#[derive(Debug, Clone, Args)]
+pub struct MergeArgs {
+    /// Folders holding shard-*.json files of one sweep.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Output folder [default: DIR/merged for the first DIR].
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
     #[command(flatten)]
     pub run: RunArgs,
 }

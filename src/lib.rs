@@ -17,6 +17,8 @@ pub mod map;
 pub mod model;
 pub mod physics;
 pub mod render;
+pub mod sweep;
+pub mod traj;
 pub mod workspace;
 
 pub use error::{Error, Result};

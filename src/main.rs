@@ -41,6 +41,8 @@ fn run(cli: Cli) -> wsmap::Result<()> {
         None => wsmap::map::run(&cli.map),
         Some(Command::Map(a)) => wsmap::map::run(&a),
         Some(Command::Eval(a)) => wsmap::eval::run(&a),
+        Some(Command::Sweep(a)) => wsmap::sweep::run(&a),
+        Some(Command::Merge(a)) => wsmap::sweep::merge(&a),
         Some(Command::Devices { json }) => wsmap::bench::devices(json),
         Some(Command::Bench(a)) => wsmap::bench::run(&a),
         Some(Command::Config) => {

@@ -237,7 +237,7 @@ pub fn run(args: &MapArgs) -> Result<()> {
         poses: Poses::Grid(&tgrid),
     };
     let red: CandidateReduction = be.reduce(&job)?[0];
-    let why = why::explain(&cfg, &dirs, &tgrid, &red);
+    let why = why::explain(&cfg, &dirs, &Poses::Grid(&tgrid), &red);
     let t_task = t.elapsed().as_secs_f64();
 
     // 3. Slices, rendered.

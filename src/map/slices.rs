@@ -280,6 +280,8 @@ pub fn render_all(
             boundary: Vec::new(),
             outlines: outlines(spec, cyl),
             markers: markers(spec, mech),
+            boundary_label: "feasibility boundary".into(),
+            markers_label: "winch points C_i".into(),
         };
         let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {
             nu,

@@ -4,9 +4,9 @@
 
 use crate::backend::reduce::NO_INDEX;
 use crate::backend::CandidateReduction;
+use crate::backend::Poses;
 use crate::model::Config;
 use crate::physics::*;
-use crate::workspace::grid::Grid;
 use serde_json::{json, Value};
 
 fn v3(v: &Vec3) -> [f64; 3] {
@@ -104,8 +104,8 @@ fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Valu
     })
 }
 
-/// Findings (possibly empty) explaining why the task grid's masked poses are not all feasible.
-pub fn explain(cfg: &Config, dirs: &Directions, grid: &Grid, red: &CandidateReduction) -> Value {
+/// Findings (possibly empty) explaining why the task's masked poses are not all feasible.
+pub fn explain(cfg: &Config, dirs: &Directions, grid: &Poses, red: &CandidateReduction) -> Value {
     let req = &cfg.requirements;
     let mut out = Vec::new();
     if red.n_masked > red.n_reachable {

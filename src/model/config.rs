@@ -10,12 +10,54 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Everything that defines one computation: the robot, the spring and the requirements.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
     pub mechanism: Mechanism,
     pub design: Design,
     pub requirements: Requirements,
+    /// Candidate ranges and task of `wsmap sweep` (flags override).
+    #[serde(skip_serializing_if = "SweepFile::is_empty")]
+    pub sweep: SweepFile,
+}
+
+/// A list of values as written in TOML: `"200..=6000"`, `"800,1000"`, `1300` or `[800, 1000]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ValuesSpec {
+    Number(f64),
+    List(Vec<f64>),
+    Text(String),
+}
+
+/// The `[sweep]` table of the configuration file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweepFile {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k: Option<ValuesSpec>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k_num: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k_step: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ls: Option<ValuesSpec>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ls_num: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ls_step: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub task: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grid: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_height: Option<f64>,
+}
+
+impl SweepFile {
+    pub fn is_empty(&self) -> bool {
+        *self == SweepFile::default()
+    }
 }
 
 impl Config {
@@ -135,7 +177,16 @@ pub fn default_toml() -> String {
          [requirements]\n\
          accel = \"{}\"     # acceleration magnitude in every direction: \"5g\" or a number in m/s^2\n\
          fmin = {:?}    # least group tension f_min, N\n\
-         # fmax = 280.0  # largest group tension f_max, N (default: no limit)\n",
+         # fmax = 280.0  # largest group tension f_max, N (default: no limit)\n\
+         \n\
+         # [sweep]              # wsmap sweep (flags override); values: \"a..=b\", \"a,b,c\", a number or a list\n\
+         # k = \"200..=6000\"   # spring stiffness candidates, N/m\n\
+         # k_num = 96           # points in the k range (or k_step = 50.0, N/m)\n\
+         # ls = \"0.3..=1.5\"   # free length candidates, m\n\
+         # ls_num = 64          # points in the L_s range (or ls_step = 0.01, m)\n\
+         # task = \"inscribed\" # inscribed | inscribed:h=0.25 | cylinder:r=0.2,top=0.8,bottom=0.95 | path:paper | points:FILE\n\
+         # grid = 24            # task grid points per axis\n\
+         # min_height = 0.25    # least task height for the design rule, m\n",
         m.base_radius,
         m.platform_radius,
         m.mass,

@@ -63,6 +63,9 @@ pub struct SliceView {
     pub outlines: Vec<Vec<(f64, f64)>>,
     /// Labelled markers (winch points), (u, v).
     pub markers: Vec<((f64, f64), String)>,
+    /// Legend names of the boundary and the markers.
+    pub boundary_label: String,
+    pub markers_label: String,
 }
 
 impl SliceView {
@@ -113,6 +116,16 @@ fn rgb(c: Rgb) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
 }
 
+/// Decimals that resolve ticks over an axis span (about ten ticks).
+fn tick_decimals(span: f64) -> usize {
+    let step = span.abs() / 10.0;
+    if step >= 1.0 || step == 0.0 || !step.is_finite() {
+        0
+    } else {
+        (-step.log10().floor()) as usize
+    }
+}
+
 /// Renders one slice plot into an RGB buffer of [`SLICE_SIZE`].
 pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Result<Vec<u8>> {
     ensure_font();
@@ -137,13 +150,14 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
             .build_cartesian_2d(u0..u1, v0..v1)
             .map_err(draw_err)?;
         let down = view.v_down;
+        let (xd, yd) = (tick_decimals(u1 - u0), tick_decimals(v1 - v0));
         chart
             .configure_mesh()
             .disable_mesh()
             .x_desc(&view.u_label)
             .y_desc(&view.v_label)
-            .x_label_formatter(&|x| format!("{x:.2}"))
-            .y_label_formatter(&|y| format!("{:.2}", if down { -*y } else { *y }))
+            .x_label_formatter(&|x| format!("{x:.xd$}"))
+            .y_label_formatter(&|y| format!("{:.yd$}", if down { -*y } else { *y }))
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .draw()
@@ -179,7 +193,7 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
                     }),
                 )
                 .map_err(draw_err)?
-                .label("feasibility boundary")
+                .label(view.boundary_label.as_str())
                 .legend(|(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2))
                 });
@@ -208,7 +222,7 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
                         .map(|(p, _)| TriangleMarker::new(pv(p), 7, red.filled())),
                 )
                 .map_err(draw_err)?
-                .label("winch points C_i")
+                .label(view.markers_label.as_str())
                 .legend(move |(x, y)| TriangleMarker::new((x + 9, y), 6, red.filled()));
             chart
                 .draw_series(view.markers.iter().map(|(p, name)| {
@@ -220,14 +234,16 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
                 }))
                 .map_err(draw_err)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(draw_err)?;
+        if !(view.boundary.is_empty() && view.outlines.is_empty() && view.markers.is_empty()) {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .position(SeriesLabelPosition::LowerRight)
+                .draw()
+                .map_err(draw_err)?;
+        }
         draw_legend(&side, legend)?;
         root.present().map_err(draw_err)?;
     }

@@ -12,10 +12,18 @@ pub struct Cylinder {
     pub bottom: f64,
 }
 
+/// Relative tolerance of [`Cylinder::contains`]: grid points generated on the faces and the
+/// rim (in f64 on the CPU, in f32 on the GPU) count as inside on both.
+pub const CYLINDER_TOL: f64 = 1e-6;
+
 impl Cylinder {
+    /// Inside or on the boundary (to [`CYLINDER_TOL`] relative).
     /// Twin of `in_mask_cylinder` in `shaders/common.wgsl`.
     pub fn contains(&self, p: &Vec3) -> bool {
-        p.x * p.x + p.y * p.y <= self.radius * self.radius && p.z >= self.top && p.z <= self.bottom
+        let t = CYLINDER_TOL;
+        p.x * p.x + p.y * p.y <= self.radius * self.radius * (1.0 + t)
+            && p.z >= self.top - t * self.top.abs()
+            && p.z <= self.bottom + t * self.bottom.abs()
     }
 }
 

@@ -155,6 +155,7 @@ pub fn constants_wgsl() -> String {
         u("WG", WG),
         f("LENGTH_EPS", LENGTH_EPS),
         f("DET_EPS", DET_EPS),
+        f("CYLINDER_TOL", crate::workspace::grid::CYLINDER_TOL),
         u("SING_LEG", SING_LEG),
         u("SING_WINCH", SING_WINCH),
         u("SING_COPLANAR", SING_COPLANAR),

@@ -1,0 +1,310 @@
+//! `wsmap sweep`: many (k, L_s) candidates at once over a task workspace, the paper's design
+//! rule and the Pareto front, contour maps, and sharded runs merged by `wsmap merge`.
+//!
+//! Candidates are the product L_s × k in a fixed order (L_s outer, k inner); candidate c is
+//! row c of `sweep.csv`. Shards take contiguous blocks of that order, so `merge` rebuilds the
+//! unsharded `sweep.csv` byte for byte.
+
+pub mod output;
+pub mod task;
+pub mod values;
+
+use crate::backend::{self, Backend, EvalJob};
+use crate::cli::SweepArgs;
+use crate::error::{Error, Result};
+use crate::model::config::ValuesSpec;
+use crate::model::{Config, Design};
+use crate::physics::{Directions, Vec3};
+use output::Row;
+use serde_json::{json, Value};
+use std::time::Instant;
+use task::TaskSpec;
+
+/// Everything that defines a sweep's rows (the shard fingerprint covers all of it).
+#[derive(Clone, Debug)]
+pub struct SweepPlan {
+    pub cfg: Config,
+    pub dirs: Directions,
+    pub ks: Vec<f64>,
+    pub lss: Vec<f64>,
+    pub task_text: String,
+    pub task: TaskSpec,
+    pub grid: usize,
+    pub min_height: f64,
+}
+
+impl SweepPlan {
+    pub fn n_candidates(&self) -> usize {
+        self.ks.len() * self.lss.len()
+    }
+
+    /// Candidate c: L_s index c / n_k, k index c % n_k.
+    pub fn design(&self, c: usize) -> Design {
+        Design {
+            k: self.ks[c % self.ks.len()],
+            ls: self.lss[c / self.ks.len()],
+        }
+    }
+
+    /// The inputs as JSON (stored in shards and summaries; hashed for the fingerprint).
+    pub fn inputs_json(&self) -> Value {
+        json!({
+            "mechanism": self.cfg.mechanism,
+            "requirements": self.cfg.requirements,
+            "directions": match &self.dirs { Directions::Exact => json!("exact"), Directions::Sampled(d) => json!(d.iter().map(|e| [e.x, e.y, e.z]).collect::<Vec<_>>()) },
+            "k": self.ks,
+            "ls": self.lss,
+            "task": self.task_text,
+            "task_points": match &self.task { TaskSpec::Points(_, p) => json!(p.iter().map(|e| [e.x, e.y, e.z]).collect::<Vec<_>>()), _ => Value::Null },
+            "grid": self.grid,
+            "min_height": self.min_height,
+        })
+    }
+
+    /// FNV-1a 64 of the canonical inputs JSON, as 16 hex digits.
+    pub fn fingerprint(&self) -> String {
+        let text = serde_json::to_string(&self.inputs_json()).unwrap_or_default();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+}
+
+/// Flags, then the `[sweep]` table, then defaults.
+pub fn plan(args: &SweepArgs) -> Result<SweepPlan> {
+    let cfg = args.model.load()?;
+    cfg.validate()?;
+    let f = &cfg.sweep;
+    let spec = |flag: &Option<String>, file: &Option<ValuesSpec>, default: &str| -> ValuesSpec {
+        match (flag, file) {
+            (Some(t), _) => ValuesSpec::Text(t.clone()),
+            (None, Some(v)) => v.clone(),
+            (None, None) => ValuesSpec::Text(default.into()),
+        }
+    };
+    let k_spec = spec(&args.k, &f.k, "200..=6000");
+    let ls_spec = spec(&args.ls, &f.ls, "0.3..=1.5");
+    let pick = |a: Option<usize>,
+                b: Option<usize>,
+                step_a: Option<f64>,
+                step_b: Option<f64>,
+                default: usize|
+     -> (Option<usize>, Option<f64>) {
+        match (a, step_a) {
+            (None, None) => match (b, step_b) {
+                (None, None) => (Some(default), None),
+                other => other,
+            },
+            other => other,
+        }
+    };
+    let (k_num, k_step) = pick(args.k_num, f.k_num, args.k_step, f.k_step, 96);
+    let (ls_num, ls_step) = pick(args.ls_num, f.ls_num, args.ls_step, f.ls_step, 64);
+    let ks = values::expand(&k_spec, k_num, k_step, "k")?;
+    let lss = values::expand(&ls_spec, ls_num, ls_step, "ls")?;
+    let task_text = args
+        .task
+        .clone()
+        .or_else(|| f.task.clone())
+        .unwrap_or_else(|| "inscribed".into());
+    let task = TaskSpec::parse(&task_text)?;
+    let grid = args.grid.or(f.grid).unwrap_or(24);
+    if !(2..=512).contains(&grid) {
+        return Err(Error::input(format!(
+            "--grid {grid}: must be between 2 and 512"
+        )));
+    }
+    let min_height = args.min_height.or(f.min_height).unwrap_or(0.25);
+    if !(min_height >= 0.0 && min_height.is_finite()) {
+        return Err(Error::input(format!(
+            "--min-height {min_height}: must be a finite number ≥ 0"
+        )));
+    }
+    let n = ks.len() * lss.len();
+    if n > 50_000_000 {
+        return Err(Error::input(format!(
+            "{n} candidates: at most 50 000 000 per sweep (shard the range)"
+        )));
+    }
+    Ok(SweepPlan {
+        cfg,
+        dirs: args.dirs.to_directions()?,
+        ks,
+        lss,
+        task_text,
+        task,
+        grid,
+        min_height,
+    })
+}
+
+/// Evaluates candidates [c0, c1) of `plan` on `be`; `progress` counts candidates.
+pub fn evaluate(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    c0: usize,
+    c1: usize,
+    progress: &indicatif::ProgressBar,
+) -> Result<Vec<Row>> {
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+    let mut rows = Vec::with_capacity(c1 - c0);
+    // Groups of candidates that share their task positions: one L_s each for the inscribed
+    // task, everything at once otherwise (in blocks, to keep progress moving).
+    let nk = plan.ks.len();
+    let mut c = c0;
+    while c < c1 {
+        let end = if plan.task.depends_on_ls() {
+            ((c / nk + 1) * nk).min(c1)
+        } else {
+            (c + 4096).min(c1)
+        };
+        let designs: Vec<Design> = (c..end).map(|i| plan.design(i)).collect();
+        let tp = plan.task.poses(mech, &designs[0], plan.grid);
+        let poses = tp.as_poses();
+        let job = EvalJob {
+            mech,
+            req,
+            dirs: &plan.dirs,
+            designs: &designs,
+            poses,
+        };
+        let reds = be.reduce(&job)?;
+        for (d, r) in designs.iter().zip(&reds) {
+            let at = |i: u32| {
+                if i == backend::reduce::NO_INDEX {
+                    Vec3::repeat(f64::NAN)
+                } else {
+                    poses.point(i as usize)
+                }
+            };
+            rows.push(Row::new(
+                d,
+                plan.task.height(mech, d),
+                r,
+                req,
+                [at(r.t_min_at), at(r.t_max_at), at(r.accel_min_at)],
+            ));
+        }
+        progress.inc((end - c) as u64);
+        c = end;
+    }
+    Ok(rows)
+}
+
+/// The shard this process runs: flags, else SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT
+/// (minus SLURM_ARRAY_TASK_MIN), else JOB_COMPLETION_INDEX with --shard-count.
+pub fn shard_of(args: &SweepArgs) -> Result<Option<(usize, usize)>> {
+    let env = |k: &str| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+    };
+    let (index, count) = match (args.shard_index, args.shard_count) {
+        (Some(i), Some(n)) => (i, n),
+        (None, None)
+            if env("SLURM_ARRAY_TASK_ID").is_some() && env("SLURM_ARRAY_TASK_COUNT").is_some() =>
+        {
+            let id = env("SLURM_ARRAY_TASK_ID").unwrap_or(0);
+            (
+                id - env("SLURM_ARRAY_TASK_MIN").unwrap_or(0).min(id),
+                env("SLURM_ARRAY_TASK_COUNT").unwrap_or(1),
+            )
+        }
+        (None, Some(n)) if env("JOB_COMPLETION_INDEX").is_some() => {
+            (env("JOB_COMPLETION_INDEX").unwrap_or(0), n)
+        }
+        (None, None) => return Ok(None),
+        (Some(_), None) | (None, Some(_)) => {
+            return Err(Error::input("--shard-index and --shard-count go together"))
+        }
+    };
+    if count == 0 || index >= count {
+        return Err(Error::input(format!(
+            "shard {index} of {count}: need 0 ≤ index < count"
+        )));
+    }
+    Ok(Some((index, count)))
+}
+
+/// Runs `wsmap sweep`.
+pub fn run(args: &SweepArgs) -> Result<()> {
+    let t_start = Instant::now();
+    let plan = plan(args)?;
+    let shard = shard_of(args)?;
+    let target = args
+        .output
+        .clone()
+        .unwrap_or_else(|| "outputs/sweep".into());
+    let n = plan.n_candidates();
+    if let Some((i, count)) = shard {
+        if args.refine {
+            return Err(Error::input("--refine needs the whole sweep: run it on the merged result's range instead of a shard"));
+        }
+        let (c0, c1) = (i * n / count, (i + 1) * n / count);
+        let path = target.join(output::shard_name(i, count));
+        if let Some(existing) = output::read_shard(&path)
+            .ok()
+            .filter(|s| s.fingerprint == plan.fingerprint())
+        {
+            if !args.run.quiet {
+                eprintln!("wsmap: shard {i} of {count} is already complete in {} ({} candidates); skipping", path.display(), existing.rows.len());
+            }
+            return Ok(());
+        }
+        std::fs::create_dir_all(&target).map_err(|e| Error::io(&target, e))?;
+        let file = crate::io::AtomicFile::create(&path, true)?;
+        let mut be = backend::select(args.run.backend, args.run.quiet)?;
+        let pb = crate::map::progress_bar((c1 - c0) as u64, args.run.quiet, "candidates");
+        let rows = evaluate(&plan, be.as_mut(), c0, c1, &pb)?;
+        pb.finish_and_clear();
+        output::write_shard(
+            file,
+            &plan,
+            i,
+            count,
+            c0,
+            c1,
+            &rows,
+            &be.info(),
+            t_start.elapsed().as_secs_f64(),
+        )?;
+        if !args.run.quiet {
+            eprintln!(
+                "wsmap: shard {i} of {count}: candidates {c0}..{c1} written to {}",
+                path.display()
+            );
+        }
+        return Ok(());
+    }
+    let out = crate::io::outdir::OutputDir::create(&target, args.run.force)?;
+    let mut be = backend::select(args.run.backend, args.run.quiet)?;
+    let pb = crate::map::progress_bar(n as u64, args.run.quiet, "candidates");
+    let t = Instant::now();
+    let rows = evaluate(&plan, be.as_mut(), 0, n, &pb)?;
+    pb.finish_and_clear();
+    let t_eval = t.elapsed().as_secs_f64();
+    let refined = if args.refine {
+        output::refine(&plan, be.as_mut(), &rows)?
+    } else {
+        Value::Null
+    };
+    let timings = json!({ "evaluate": t_eval, "total": t_start.elapsed().as_secs_f64(),
+                          "candidate_positions_per_s": rows.iter().map(|r| r.n_points as f64).sum::<f64>() / t_eval });
+    output::finish(
+        &plan,
+        &rows,
+        out,
+        &json!([be.info()]),
+        timings,
+        refined,
+        &args.run,
+    )
+}
+
+/// Runs `wsmap merge DIR…`.
+pub fn merge(args: &crate::cli::MergeArgs) -> Result<()> {
+    output::merge(args)
+}

@@ -1,0 +1,685 @@
+//! Sweep rows, `sweep.csv`, the design rule and Pareto front, contour maps, `summary.json`,
+//! shard files and their merge.
+
+use super::task::TaskSpec;
+use super::{values::evenly_spaced, SweepPlan};
+use crate::backend::{Backend, BackendInfo, CandidateReduction};
+use crate::cli::{MergeArgs, RunArgs};
+use crate::error::{Error, Result};
+use crate::io::num;
+use crate::io::outdir::{write_file, OutputDir};
+use crate::model::{Design, Requirements};
+use crate::physics::{Directions, Vec3};
+use crate::render::colormap::ColorScale;
+use crate::render::contour::level_segments;
+use crate::render::lines::{render_lines, LinePlot, Series};
+use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use serde_json::{json, Value};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The exact header of `sweep.csv` (users' scripts depend on its first eight columns).
+pub const SWEEP_HEADER: &str = "k,ls,task_height,t_min,t_max,accel_min,task_reachable,feasible,n_points,n_reachable,n_feasible,t_min_x,t_min_y,t_min_z,t_max_x,t_max_y,t_max_z,accel_min_x,accel_min_y,accel_min_z";
+
+/// One candidate's result over the task workspace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    pub k: f64,
+    pub ls: f64,
+    pub task_height: f64,
+    pub t_min: f64,
+    pub t_max: f64,
+    pub accel_min: f64,
+    /// Every task point is reachable.
+    pub task_reachable: bool,
+    /// task_reachable, t_min ≥ f_min and (no f_max or t_max ≤ f_max).
+    pub feasible: bool,
+    pub n_points: u64,
+    pub n_reachable: u64,
+    pub n_feasible: u64,
+    /// Where t_min, t_max and accel_min occur (NaN when the task has no usable point).
+    pub at: [Vec3; 3],
+}
+
+impl Row {
+    pub fn new(
+        d: &Design,
+        task_height: f64,
+        r: &CandidateReduction,
+        req: &Requirements,
+        at: [Vec3; 3],
+    ) -> Row {
+        let task_reachable = r.all_reachable();
+        Row {
+            k: d.k,
+            ls: d.ls,
+            task_height,
+            t_min: r.t_min,
+            t_max: r.t_max,
+            accel_min: r.accel_min,
+            task_reachable,
+            feasible: task_reachable
+                && r.t_min >= req.fmin
+                && req.fmax.is_none_or(|f| r.t_max <= f),
+            n_points: r.n_masked,
+            n_reachable: r.n_reachable,
+            n_feasible: r.n_feasible,
+            at,
+        }
+    }
+
+    /// The CSV line (no newline), numbers in shortest round-trip form.
+    pub fn to_csv(&self) -> String {
+        let mut f = vec![
+            num(self.k),
+            num(self.ls),
+            num(self.task_height),
+            num(self.t_min),
+            num(self.t_max),
+            num(self.accel_min),
+        ];
+        f.push(u8::from(self.task_reachable).to_string());
+        f.push(u8::from(self.feasible).to_string());
+        f.extend([
+            self.n_points.to_string(),
+            self.n_reachable.to_string(),
+            self.n_feasible.to_string(),
+        ]);
+        for p in &self.at {
+            f.extend([num(p.x), num(p.y), num(p.z)]);
+        }
+        f.join(",")
+    }
+
+    /// Parses a line written by [`Row::to_csv`] (exact: shortest round-trip numbers).
+    pub fn from_csv(line: &str) -> Option<Row> {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 20 {
+            return None;
+        }
+        let x = |i: usize| f[i].parse::<f64>().ok();
+        let u = |i: usize| f[i].parse::<u64>().ok();
+        let b = |i: usize| match f[i] {
+            "1" => Some(true),
+            "0" => Some(false),
+            _ => None,
+        };
+        let v = |i: usize| Some(Vec3::new(x(i)?, x(i + 1)?, x(i + 2)?));
+        Some(Row {
+            k: x(0)?,
+            ls: x(1)?,
+            task_height: x(2)?,
+            t_min: x(3)?,
+            t_max: x(4)?,
+            accel_min: x(5)?,
+            task_reachable: b(6)?,
+            feasible: b(7)?,
+            n_points: u(8)?,
+            n_reachable: u(9)?,
+            n_feasible: u(10)?,
+            at: [v(11)?, v(14)?, v(17)?],
+        })
+    }
+}
+
+/// The paper's rule: among feasible candidates with task height ≥ `min_height`, the least
+/// T_max (the first in candidate order on ties).
+pub fn optimum(rows: &[Row], min_height: f64) -> Option<usize> {
+    rows.iter()
+        .enumerate()
+        .filter(|(_, r)| r.feasible && r.task_height >= min_height)
+        .min_by(|a, b| a.1.t_max.total_cmp(&b.1.t_max).then(a.0.cmp(&b.0)))
+        .map(|(i, _)| i)
+}
+
+/// Feasible candidates not dominated in (least T_max, largest task height), by height.
+pub fn pareto(rows: &[Row]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].feasible).collect();
+    idx.sort_by(|&a, &b| {
+        rows[b]
+            .task_height
+            .total_cmp(&rows[a].task_height)
+            .then(rows[a].t_max.total_cmp(&rows[b].t_max))
+            .then(a.cmp(&b))
+    });
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for i in idx {
+        if rows[i].t_max < best {
+            best = rows[i].t_max;
+            front.push(i);
+        }
+    }
+    front
+}
+
+fn row_json(r: &Row, i: usize) -> Value {
+    let p = |v: &Vec3| {
+        if v.x.is_nan() {
+            Value::Null
+        } else {
+            json!([v.x, v.y, v.z])
+        }
+    };
+    json!({ "index": i, "k": r.k, "ls": r.ls, "task_height": r.task_height, "t_min": r.t_min, "t_max": r.t_max,
+            "accel_min": r.accel_min, "task_reachable": r.task_reachable, "feasible": r.feasible,
+            "t_min_at": p(&r.at[0]), "t_max_at": p(&r.at[1]), "accel_min_at": p(&r.at[2]) })
+}
+
+/// Why no candidate meets the rule: how many fail each constraint, and the "why" at the
+/// candidate with the largest T_min.
+fn diagnose(plan: &SweepPlan, rows: &[Row]) -> Value {
+    let req = &plan.cfg.requirements;
+    let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| f(r)).count();
+    let best = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.t_min.is_finite())
+        .max_by(|a, b| a.1.t_min.total_cmp(&b.1.t_min))
+        .map(|(i, _)| i);
+    let why = best.map(|i| {
+        let d = Design { k: rows[i].k, ls: rows[i].ls };
+        let cfg = crate::model::Config { design: d, ..plan.cfg.clone() };
+        let tp = plan.task.poses(&cfg.mechanism, &d, plan.grid);
+        let job = crate::backend::EvalJob { mech: &cfg.mechanism, req, dirs: &plan.dirs, designs: &[d], poses: tp.as_poses() };
+        match crate::backend::cpu::CpuBackend::new().reduce(&job) {
+            Ok(r) => json!({ "candidate": row_json(&rows[i], i), "findings": crate::map::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &r[0]) }),
+            Err(e) => json!({ "error": e.to_string() }),
+        }
+    });
+    json!({
+        "candidates": rows.len(),
+        "task_not_reachable": count(&|r| !r.task_reachable),
+        "t_min_below_fmin": count(&|r| r.t_min.is_nan() || r.t_min < req.fmin),
+        "t_max_above_fmax": req.fmax.map(|f| count(&|r| r.t_max > f)),
+        "height_below_min": count(&|r| r.task_height < plan.min_height),
+        "feasible_but_too_low": count(&|r| r.feasible && r.task_height < plan.min_height),
+        "largest_t_min": best.map(|i| row_json(&rows[i], i)),
+        "why_at_largest_t_min": why,
+    })
+}
+
+/// Refines the optimum on a 9 × 9 local grid one original step either side.
+pub fn refine(plan: &SweepPlan, be: &mut dyn Backend, rows: &[Row]) -> Result<Value> {
+    let Some(o) = optimum(rows, plan.min_height) else {
+        return Ok(json!({ "note": "no optimum to refine" }));
+    };
+    let step = |v: &[f64], x: f64| -> f64 {
+        let i = v.iter().position(|&y| y == x).unwrap_or(0);
+        let l = if i > 0 { x - v[i - 1] } else { 0.0 };
+        let r = if i + 1 < v.len() { v[i + 1] - x } else { 0.0 };
+        l.max(r)
+    };
+    let (dk, dl) = (step(&plan.ks, rows[o].k), step(&plan.lss, rows[o].ls));
+    let around = |x: f64, d: f64| -> Vec<f64> {
+        (0..9)
+            .map(|i| x - d + 2.0 * d * i as f64 / 8.0)
+            .filter(|v| *v > 0.0)
+            .collect()
+    };
+    let sub = SweepPlan {
+        ks: around(rows[o].k, dk),
+        lss: around(rows[o].ls, dl),
+        ..plan.clone()
+    };
+    let sub_rows = super::evaluate(
+        &sub,
+        be,
+        0,
+        sub.n_candidates(),
+        &indicatif::ProgressBar::hidden(),
+    )?;
+    Ok(match optimum(&sub_rows, plan.min_height) {
+        Some(i) => {
+            json!({ "grid": [sub.ks.len(), sub.lss.len()], "k_range": [sub.ks[0], sub.ks[sub.ks.len() - 1]], "ls_range": [sub.lss[0], sub.lss[sub.lss.len() - 1]], "optimum": row_json(&sub_rows[i], i) })
+        }
+        None => json!({ "note": "no feasible candidate on the refined grid" }),
+    })
+}
+
+/// A contour map over (k, L_s) of one column, with the T_min = f_min contour and the optimum.
+fn contour_map(
+    plan: &SweepPlan,
+    rows: &[Row],
+    metric: &str,
+    opt: Option<usize>,
+    path: &Path,
+) -> Result<()> {
+    let req = &plan.cfg.requirements;
+    let (nu, nv) = (plan.ks.len(), plan.lss.len());
+    let value = |r: &Row| if metric == "t_min" { r.t_min } else { r.t_max };
+    let values: Vec<f64> = rows.iter().map(value).collect();
+    let shown: Vec<bool> = values.iter().map(|v| v.is_finite()).collect();
+    let (lo, hi) = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let tmin: Vec<f64> = rows.iter().map(|r| r.t_min).collect();
+    let raster = Raster {
+        nu,
+        nv,
+        values,
+        shown,
+    };
+    let mut view = SliceView {
+        title: format!(
+            "{} over the task workspace | a = {} | f_min = {} N | task: {}",
+            if metric == "t_min" { "T_min" } else { "T_max" },
+            req.accel,
+            req.fmin,
+            plan.task_text
+        ),
+        u_label: "spring stiffness k (N/m)".into(),
+        v_label: "spring free length L_s (m)".into(),
+        u_range: (plan.ks[0], plan.ks[nu - 1]),
+        v_range: (plan.lss[0], plan.lss[nv - 1]),
+        v_down: false,
+        boundary: Vec::new(),
+        outlines: Vec::new(),
+        markers: opt
+            .map(|i| {
+                (
+                    (rows[i].k, rows[i].ls),
+                    format!(
+                        " optimum k = {:.0} N/m, L_s = {:.3} m, T_max = {:.1} N",
+                        rows[i].k, rows[i].ls, rows[i].t_max
+                    ),
+                )
+            })
+            .into_iter()
+            .collect(),
+        boundary_label: format!("T_min = f_min = {} N", req.fmin),
+        markers_label: "design rule optimum".into(),
+    };
+    view.segments_from_samples(&level_segments(&tmin, nu, nv, req.fmin), &raster);
+    let legend = if metric == "t_min" {
+        Legend::Scale {
+            scale: ColorScale::Diverging {
+                min: lo.min(req.fmin),
+                max: hi.max(req.fmin),
+                center: req.fmin,
+            },
+            label: format!("T_min (N), white: {} N", req.fmin),
+        }
+    } else {
+        Legend::Scale {
+            scale: ColorScale::Sequential { min: lo, max: hi },
+            label: "T_max (N)".into(),
+        }
+    };
+    let rgb = render_slice(&view, &raster, &legend)?;
+    save_png(path, &rgb, SLICE_SIZE)
+}
+
+fn pareto_plot(
+    plan: &SweepPlan,
+    rows: &[Row],
+    front: &[usize],
+    opt: Option<usize>,
+    path: &Path,
+) -> Result<()> {
+    let feasible: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.feasible)
+        .map(|r| (r.task_height, r.t_max))
+        .collect();
+    let mut series = vec![
+        Series {
+            name: "feasible candidates".into(),
+            data: feasible,
+            points_only: true,
+        },
+        Series {
+            name: "Pareto front".into(),
+            data: front
+                .iter()
+                .map(|&i| (rows[i].task_height, rows[i].t_max))
+                .collect(),
+            points_only: false,
+        },
+    ];
+    if let Some(i) = opt {
+        series.push(Series {
+            name: format!(
+                "optimum (k = {:.0} N/m, L_s = {:.3} m)",
+                rows[i].k, rows[i].ls
+            ),
+            data: vec![(rows[i].task_height, rows[i].t_max)],
+            points_only: true,
+        });
+    }
+    let plot = LinePlot {
+        title: format!(
+            "T_max against task height, feasible designs (a = {}, f_min = {} N)",
+            plan.cfg.requirements.accel, plan.cfg.requirements.fmin
+        ),
+        x_label: "task height H (m)".into(),
+        y_label: "T_max over the task (N)".into(),
+        series,
+        hlines: Vec::new(),
+        vlines: vec![(
+            plan.min_height,
+            format!(" min height {} m", plan.min_height),
+        )],
+    };
+    let size = (900, 640);
+    save_png(path, &render_lines(&plot, size)?, size)
+}
+
+/// Writes `sweep.csv`, plots and `summary.json` into `out`; prints the summary with `--json`.
+pub fn finish(
+    plan: &SweepPlan,
+    rows: &[Row],
+    out: OutputDir,
+    backends: &Value,
+    timings: Value,
+    refined: Value,
+    run: &RunArgs,
+) -> Result<()> {
+    let req = &plan.cfg.requirements;
+    let mut csv = String::with_capacity(rows.len() * 200);
+    csv.push_str(SWEEP_HEADER);
+    csv.push('\n');
+    for r in rows {
+        csv.push_str(&r.to_csv());
+        csv.push('\n');
+    }
+    write_file(&out.file("sweep.csv"), csv.as_bytes())?;
+    let opt = optimum(rows, plan.min_height);
+    let front = pareto(rows);
+    let mut plots = Vec::new();
+    let mut notes = Vec::new();
+    if evenly_spaced(&plan.ks) && evenly_spaced(&plan.lss) {
+        for m in ["t_min", "t_max"] {
+            contour_map(plan, rows, m, opt, &out.file(&format!("{m}.png")))?;
+            plots.push(format!("{m}.png"));
+        }
+    } else {
+        notes.push(
+            "contour maps need at least two evenly spaced values of both k and L_s; none drawn"
+                .to_string(),
+        );
+    }
+    pareto_plot(plan, rows, &front, opt, &out.file("pareto.png"))?;
+    plots.push("pareto.png".into());
+    let optimum_json = opt.map(|i| {
+        let r = &rows[i];
+        json!({ "candidate": row_json(r, i), "margins": {
+            "t_min_minus_fmin": r.t_min - req.fmin,
+            "height_minus_min_height": r.task_height - plan.min_height,
+            "fmax_minus_t_max": req.fmax.map(|f| f - r.t_max),
+        }})
+    });
+    let summary = json!({
+        "command": "sweep",
+        "wsmap_version": env!("CARGO_PKG_VERSION"),
+        "inputs": plan.inputs_json(),
+        "task": plan.task.describe(),
+        "fingerprint": plan.fingerprint(),
+        "backend": backends,
+        "timings_s": timings,
+        "rule": format!("feasible (every task point reachable, T_min ≥ f_min = {} N{}) and task height ≥ {} m; least T_max", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height),
+        "candidates": rows.len(),
+        "feasible": rows.iter().filter(|r| r.feasible).count(),
+        "optimum": optimum_json,
+        "no_feasible_design": if opt.is_none() { diagnose(plan, rows) } else { Value::Null },
+        "pareto_front": front.iter().map(|&i| row_json(&rows[i], i)).collect::<Vec<_>>(),
+        "refined": refined,
+        "plots": plots,
+        "notes": notes,
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
+    write_file(&out.file("summary.json"), text.as_bytes())?;
+    let target = out.target().to_path_buf();
+    out.commit()?;
+    if !run.quiet {
+        eprintln!(
+            "wsmap: sweep of {} candidates written to {}",
+            rows.len(),
+            target.display()
+        );
+    }
+    match opt {
+        Some(i) => eprintln!(
+            "wsmap: design rule optimum: k = {} N/m, L_s = {} m (T_min = {:.4} N, T_max = {:.4} N, task height {:.4} m)",
+            rows[i].k, rows[i].ls, rows[i].t_min, rows[i].t_max, rows[i].task_height
+        ),
+        None => {
+            let d = &summary["no_feasible_design"];
+            eprintln!(
+                "wsmap: no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points unreachable, {} have task height < {} m{}",
+                d["t_min_below_fmin"], rows.len(), d["task_not_reachable"], d["height_below_min"], plan.min_height,
+                d["t_max_above_fmax"].as_u64().map_or(String::new(), |n| format!(", {n} have T_max > f_max"))
+            );
+            for line in crate::map::why::lines(&d["why_at_largest_t_min"]["findings"]) {
+                eprintln!("wsmap: at the candidate with the largest T_min: {line}");
+            }
+        }
+    }
+    if run.json {
+        println!("{text}");
+    }
+    Ok(())
+}
+
+/// `shard-IIII-of-NNNN.json`.
+pub fn shard_name(i: usize, n: usize) -> String {
+    format!("shard-{i:04}-of-{n:04}.json")
+}
+
+/// A shard file's content.
+pub struct Shard {
+    pub fingerprint: String,
+    pub index: usize,
+    pub count: usize,
+    pub range: (usize, usize),
+    pub inputs: Value,
+    pub rows: Vec<Row>,
+    pub lines: Vec<String>,
+    pub backend: Value,
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn write_shard(
+    mut file: crate::io::AtomicFile,
+    plan: &SweepPlan,
+    i: usize,
+    n: usize,
+    c0: usize,
+    c1: usize,
+    rows: &[Row],
+    be: &BackendInfo,
+    seconds: f64,
+) -> Result<()> {
+    let v = json!({
+        "wsmap_shard": 1,
+        "fingerprint": plan.fingerprint(),
+        "shard_index": i,
+        "shard_count": n,
+        "candidates": [c0, c1],
+        "inputs": plan.inputs_json(),
+        "backend": be,
+        "seconds": seconds,
+        "header": SWEEP_HEADER,
+        "rows": rows.iter().map(Row::to_csv).collect::<Vec<_>>(),
+    });
+    let text = serde_json::to_string(&v).map_err(|e| Error::input(e.to_string()))?;
+    file.write_all(text.as_bytes())
+        .map_err(|e| Error::input(format!("writing shard: {e}")))?;
+    file.commit()
+}
+
+pub fn read_shard(path: &Path) -> Result<Shard> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let bad = |m: &str| {
+        Error::input(format!(
+            "{}: not a complete wsmap shard ({m})",
+            path.display()
+        ))
+    };
+    let v: Value = serde_json::from_str(&text).map_err(|e| bad(&e.to_string()))?;
+    let us = |k: &str| v[k].as_u64().map(|x| x as usize).ok_or_else(|| bad(k));
+    let lines: Vec<String> = v["rows"]
+        .as_array()
+        .ok_or_else(|| bad("rows"))?
+        .iter()
+        .map(|l| l.as_str().unwrap_or("").to_string())
+        .collect();
+    let rows: Vec<Row> = lines
+        .iter()
+        .map(|l| Row::from_csv(l))
+        .collect::<Option<_>>()
+        .ok_or_else(|| bad("malformed row"))?;
+    let range = (
+        v["candidates"][0]
+            .as_u64()
+            .ok_or_else(|| bad("candidates"))? as usize,
+        v["candidates"][1]
+            .as_u64()
+            .ok_or_else(|| bad("candidates"))? as usize,
+    );
+    if rows.len() != range.1 - range.0 || v["header"] != SWEEP_HEADER {
+        return Err(bad("row count or header"));
+    }
+    Ok(Shard {
+        fingerprint: v["fingerprint"]
+            .as_str()
+            .ok_or_else(|| bad("fingerprint"))?
+            .to_string(),
+        index: us("shard_index")?,
+        count: us("shard_count")?,
+        range,
+        inputs: v["inputs"].clone(),
+        rows,
+        lines,
+        backend: v["backend"].clone(),
+    })
+}
+
+/// Rebuilds the plan from a shard's stored inputs.
+fn plan_from_inputs(v: &Value) -> Result<SweepPlan> {
+    let bad = |k: &str| Error::input(format!("shard inputs: bad `{k}`"));
+    let f64s = |k: &str| -> Result<Vec<f64>> {
+        v[k].as_array()
+            .ok_or_else(|| bad(k))?
+            .iter()
+            .map(|x| x.as_f64().ok_or_else(|| bad(k)))
+            .collect()
+    };
+    let vecs = |x: &Value| -> Option<Vec<Vec3>> {
+        x.as_array()?
+            .iter()
+            .map(|p| Some(Vec3::new(p[0].as_f64()?, p[1].as_f64()?, p[2].as_f64()?)))
+            .collect()
+    };
+    let task_text = v["task"].as_str().ok_or_else(|| bad("task"))?.to_string();
+    let task = match task_text.strip_prefix("points:") {
+        Some(p) => TaskSpec::Points(
+            PathBuf::from(p),
+            vecs(&v["task_points"]).ok_or_else(|| bad("task_points"))?,
+        ),
+        None => TaskSpec::parse(&task_text)?,
+    };
+    let dirs = match &v["directions"] {
+        Value::String(s) if s == "exact" => Directions::Exact,
+        d => Directions::Sampled(vecs(d).ok_or_else(|| bad("directions"))?),
+    };
+    let cfg = crate::model::Config {
+        mechanism: serde_json::from_value(v["mechanism"].clone()).map_err(|_| bad("mechanism"))?,
+        requirements: serde_json::from_value(v["requirements"].clone())
+            .map_err(|_| bad("requirements"))?,
+        ..Default::default()
+    };
+    Ok(SweepPlan {
+        cfg,
+        dirs,
+        ks: f64s("k")?,
+        lss: f64s("ls")?,
+        task_text,
+        task,
+        grid: v["grid"].as_u64().ok_or_else(|| bad("grid"))? as usize,
+        min_height: v["min_height"].as_f64().ok_or_else(|| bad("min_height"))?,
+    })
+}
+
+/// `wsmap merge DIR…`: every shard of one sweep, checked and combined.
+pub fn merge(args: &MergeArgs) -> Result<()> {
+    let mut shards = Vec::new();
+    for d in &args.dirs {
+        let entries = std::fs::read_dir(d).map_err(|e| Error::io(d, e))?;
+        for e in entries {
+            let p = e.map_err(|e| Error::io(d, e))?.path();
+            let name = p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            if name.starts_with("shard-") && name.ends_with(".json") {
+                shards.push(read_shard(&p)?);
+            }
+        }
+    }
+    let first = shards
+        .first()
+        .ok_or_else(|| Error::input("merge: no shard files (shard-*.json) in the given folders"))?;
+    let (fp, count, inputs) = (first.fingerprint.clone(), first.count, first.inputs.clone());
+    if let Some(s) = shards.iter().find(|s| s.fingerprint != fp) {
+        return Err(Error::input(format!("merge: shards from different inputs (fingerprints {fp} and {}); refusing to combine them", s.fingerprint)));
+    }
+    if let Some(s) = shards.iter().find(|s| s.count != count) {
+        return Err(Error::input(format!(
+            "merge: shard counts differ ({count} and {})",
+            s.count
+        )));
+    }
+    shards.sort_by_key(|s| s.index);
+    shards.dedup_by(|a, b| a.index == b.index && a.lines == b.lines);
+    let missing: Vec<usize> = (0..count)
+        .filter(|i| shards.iter().filter(|s| s.index == *i).count() != 1)
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::input(format!(
+            "merge: shards {missing:?} of {count} are missing or conflicting"
+        )));
+    }
+    let plan = plan_from_inputs(&inputs)?;
+    if plan.fingerprint() != fp {
+        return Err(Error::input(
+            "merge: the shards' stored inputs do not match their fingerprint",
+        ));
+    }
+    let mut rows = Vec::new();
+    let mut expect = 0;
+    for s in &shards {
+        if s.range.0 != expect {
+            return Err(Error::input(format!(
+                "merge: shard {} starts at candidate {} but {expect} was expected",
+                s.index, s.range.0
+            )));
+        }
+        expect = s.range.1;
+        rows.extend(s.rows.iter().cloned());
+    }
+    if expect != plan.n_candidates() {
+        return Err(Error::input(format!(
+            "merge: shards cover {expect} of {} candidates",
+            plan.n_candidates()
+        )));
+    }
+    let target = args
+        .output
+        .clone()
+        .unwrap_or_else(|| args.dirs[0].join("merged"));
+    let out = OutputDir::create(&target, args.run.force)?;
+    let backends = Value::Array(shards.iter().map(|s| s.backend.clone()).collect());
+    finish(
+        &plan,
+        &rows,
+        out,
+        &backends,
+        json!({ "shards": count }),
+        Value::Null,
+        &args.run,
+    )
+}

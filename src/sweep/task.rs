@@ -1,0 +1,171 @@
+//! Task workspaces of a sweep (`--task`): the paper's inscribed cylinder (changes with L_s),
+//! the same with a fixed height, a fixed cylinder, the eq. (44) path, or points from a file.
+
+use crate::error::{Error, Result};
+use crate::map::{task_cylinder, task_grid};
+use crate::model::{Design, Mechanism};
+use crate::physics::Vec3;
+use crate::traj::path::{sample, PaperPath};
+use crate::workspace::grid::{Cylinder, Grid};
+use std::path::PathBuf;
+
+/// A parsed `--task` value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TaskSpec {
+    /// Radius 2H, top at p_min, bottom at p_min + H; H from eq. (11) or fixed.
+    Inscribed { height: Option<f64> },
+    /// A fixed cylinder (the same for every candidate).
+    Cylinder(Cylinder),
+    /// The positions of the eq. (44) trajectory, sampled every millisecond.
+    PaperPath,
+    /// Positions from a CSV file (header x,y,z).
+    Points(PathBuf, Vec<Vec3>),
+}
+
+fn params(text: &str, keys: &[&str]) -> Result<Vec<f64>> {
+    let mut vals = vec![None; keys.len()];
+    for kv in text.split(',') {
+        let (k, v) = kv
+            .split_once('=')
+            .ok_or_else(|| Error::input(format!("--task: `{kv}` is not key=value")))?;
+        let i = keys.iter().position(|&kk| kk == k.trim()).ok_or_else(|| {
+            Error::input(format!(
+                "--task: unknown key `{}` (expected {})",
+                k.trim(),
+                keys.join(", ")
+            ))
+        })?;
+        let x: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| Error::input(format!("--task: `{v}` is not a number")))?;
+        if !x.is_finite() {
+            return Err(Error::input(format!(
+                "--task: `{v}` is not a finite number"
+            )));
+        }
+        vals[i] = Some(x);
+    }
+    keys.iter()
+        .zip(vals)
+        .map(|(k, v)| v.ok_or_else(|| Error::input(format!("--task: missing `{k}=`"))))
+        .collect()
+}
+
+impl TaskSpec {
+    pub fn parse(text: &str) -> Result<TaskSpec> {
+        let (kind, rest) = text.split_once(':').unwrap_or((text, ""));
+        match kind.trim() {
+            "inscribed" if rest.is_empty() => Ok(TaskSpec::Inscribed { height: None }),
+            "inscribed" => {
+                let h = params(rest, &["h"])?[0];
+                if h <= 0.0 {
+                    return Err(Error::input(format!("--task inscribed:h={h}: the height must be > 0")));
+                }
+                Ok(TaskSpec::Inscribed { height: Some(h) })
+            }
+            "cylinder" => {
+                let v = params(rest, &["r", "top", "bottom"])?;
+                if v[0] <= 0.0 || v[2] < v[1] {
+                    return Err(Error::input(format!("--task {text}: need r > 0 and bottom ≥ top (z down)")));
+                }
+                Ok(TaskSpec::Cylinder(Cylinder { radius: v[0], top: v[1], bottom: v[2] }))
+            }
+            "path" if rest == "paper" => Ok(TaskSpec::PaperPath),
+            "points" if !rest.is_empty() => {
+                let p = PathBuf::from(rest);
+                let pts = crate::io::points::read_points(&p)?;
+                if pts.is_empty() {
+                    return Err(Error::input(format!("--task points:{rest}: no positions")));
+                }
+                Ok(TaskSpec::Points(p, pts))
+            }
+            _ => Err(Error::input(format!(
+                "--task `{text}`: expected inscribed, inscribed:h=H, cylinder:r=R,top=T,bottom=B, path:paper or points:FILE"
+            ))),
+        }
+    }
+
+    /// Whether the task's positions change with the candidate's L_s.
+    pub fn depends_on_ls(&self) -> bool {
+        matches!(self, TaskSpec::Inscribed { .. })
+    }
+
+    /// The task cylinder for `design` (inscribed / fixed cylinder tasks).
+    pub fn cylinder(&self, mech: &Mechanism, design: &Design) -> Option<Cylinder> {
+        match self {
+            TaskSpec::Inscribed { height: None } => Some(task_cylinder(mech, design)),
+            TaskSpec::Inscribed { height: Some(h) } => {
+                let top = design.leg_min(mech);
+                Some(Cylinder {
+                    radius: 2.0 * h,
+                    top,
+                    bottom: top + h,
+                })
+            }
+            TaskSpec::Cylinder(c) => Some(*c),
+            _ => None,
+        }
+    }
+
+    /// The task's positions for `design`: a masked grid for cylinders, points otherwise.
+    pub fn poses(&self, mech: &Mechanism, design: &Design, grid: usize) -> TaskPoses {
+        match self {
+            TaskSpec::PaperPath => {
+                TaskPoses::Points(sample(&PaperPath, 1e-3).iter().map(|s| s.p).collect())
+            }
+            TaskSpec::Points(_, p) => TaskPoses::Points(p.clone()),
+            _ => TaskPoses::Grid(task_grid(
+                &self.cylinder(mech, design).expect("cylinder task"),
+                grid,
+            )),
+        }
+    }
+
+    /// The task height for `design`, m: the cylinder's height, or the z extent of the points.
+    pub fn height(&self, mech: &Mechanism, design: &Design) -> f64 {
+        match self.cylinder(mech, design) {
+            Some(c) => c.bottom - c.top,
+            None => match self.poses(mech, design, 2) {
+                TaskPoses::Points(p) => {
+                    let (lo, hi) = p
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                            (a.min(q.z), b.max(q.z))
+                        });
+                    hi - lo
+                }
+                TaskPoses::Grid(g) => g.step[2] * (g.dims[2] - 1) as f64,
+            },
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            TaskSpec::Inscribed { height: None } => "inscribed cylinder of eq. (11): radius 2H, top z = p_min, bottom z = p_min + H, H solved exactly".into(),
+            TaskSpec::Inscribed { height: Some(h) } => format!("inscribed placement with fixed H = {h} m: radius {} m, top z = p_min, bottom z = p_min + H", 2.0 * h),
+            TaskSpec::Cylinder(c) => format!("fixed cylinder r = {} m, top z = {} m, bottom z = {} m", c.radius, c.top, c.bottom),
+            TaskSpec::PaperPath => "positions of the eq. (44) trajectory, every 1 ms".into(),
+            TaskSpec::Points(p, v) => format!("{} positions from {}", v.len(), p.display()),
+        }
+    }
+}
+
+/// Task positions, as the backends take them.
+#[derive(Clone, Debug)]
+pub enum TaskPoses {
+    Grid(Grid),
+    Points(Vec<Vec3>),
+}
+
+impl TaskPoses {
+    pub fn as_poses(&self) -> crate::backend::Poses<'_> {
+        match self {
+            TaskPoses::Grid(g) => crate::backend::Poses::Grid(g),
+            TaskPoses::Points(p) => crate::backend::Poses::Points {
+                points: p,
+                mask: None,
+            },
+        }
+    }
+}

@@ -1,0 +1,125 @@
+//! Candidate value lists: `a..=b` with a number of points or a step, comma lists, single
+//! values (flags or the `[sweep]` table of the configuration file).
+
+use crate::error::{Error, Result};
+use crate::model::config::ValuesSpec;
+
+/// Expands a value spec. `a..=b` (or `a..b`, the same: both ends are candidates) needs
+/// `num` (evenly spaced, ends included) or `step` (a, a + step, … ≤ b); a list or a single
+/// value takes neither. `what` names the flag in errors.
+pub fn expand(
+    spec: &ValuesSpec,
+    num: Option<usize>,
+    step: Option<f64>,
+    what: &str,
+) -> Result<Vec<f64>> {
+    let bad = |m: String| Error::input(format!("--{what}: {m}"));
+    let parse = |t: &str| -> Result<f64> {
+        t.trim()
+            .parse::<f64>()
+            .map_err(|_| bad(format!("`{t}` is not a number")))
+    };
+    let values = match spec {
+        ValuesSpec::Number(v) => vec![*v],
+        ValuesSpec::List(l) => l.clone(),
+        ValuesSpec::Text(t) if t.contains("..") => {
+            let (a, b) = t.split_once("..").ok_or_else(|| bad(format!("`{t}`")))?;
+            let b = b.strip_prefix('=').unwrap_or(b);
+            let (a, b) = (parse(a)?, parse(b)?);
+            if b < a {
+                return Err(bad(format!("range `{t}` is empty (end below start)")));
+            }
+            match (num, step) {
+                (Some(_), Some(_)) => {
+                    return Err(bad(format!("give --{what}-num or --{what}-step, not both")))
+                }
+                (Some(n), None) => {
+                    if n == 0 || (n == 1 && a != b) {
+                        return Err(bad(format!(
+                            "--{what}-num {n}: need at least 2 points for a range"
+                        )));
+                    }
+                    if n == 1 {
+                        vec![a]
+                    } else {
+                        (0..n)
+                            .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                            .collect()
+                    }
+                }
+                (None, Some(s)) => {
+                    if s <= 0.0 || !s.is_finite() {
+                        return Err(bad(format!("--{what}-step {s}: must be > 0")));
+                    }
+                    let n = ((b - a) / s * (1.0 + 1e-12)).floor() as usize + 1;
+                    if n > 10_000_000 {
+                        return Err(bad(format!("--{what}-step {s}: {n} values is too many")));
+                    }
+                    (0..n).map(|i| a + s * i as f64).collect()
+                }
+                (None, None) => {
+                    return Err(bad(format!(
+                        "range `{t}` needs --{what}-num N or --{what}-step S"
+                    )))
+                }
+            }
+        }
+        ValuesSpec::Text(t) => t
+            .split(',')
+            .filter(|s| !s.trim().is_empty())
+            .map(parse)
+            .collect::<Result<Vec<_>>>()?,
+    };
+    if values.is_empty() {
+        return Err(bad("no values".into()));
+    }
+    if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+        return Err(bad(format!("{v} is not a finite value > 0")));
+    }
+    Ok(values)
+}
+
+/// Whether `v` is evenly spaced (for contour maps), to 1e-9 relative.
+pub fn evenly_spaced(v: &[f64]) -> bool {
+    if v.len() < 2 {
+        return false;
+    }
+    let d = (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64;
+    d > 0.0
+        && v.windows(2)
+            .all(|w| ((w[1] - w[0]) - d).abs() <= 1e-9 * d.abs().max(1e-300) + 1e-12 * w[1].abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(s: &str) -> ValuesSpec {
+        ValuesSpec::Text(s.into())
+    }
+
+    #[test]
+    fn ranges_lists_and_errors() {
+        assert_eq!(
+            expand(&t("200..=6000"), Some(3), None, "k").unwrap(),
+            vec![200.0, 3100.0, 6000.0]
+        );
+        assert_eq!(
+            expand(&t("0.3..1.5"), None, Some(0.4), "ls").unwrap().len(),
+            4
+        );
+        assert_eq!(
+            expand(&t("800, 1000,1300"), None, None, "k").unwrap(),
+            vec![800.0, 1000.0, 1300.0]
+        );
+        assert_eq!(
+            expand(&ValuesSpec::Number(1300.0), None, None, "k").unwrap(),
+            vec![1300.0]
+        );
+        assert!(expand(&t("1..=2"), None, None, "k").is_err());
+        assert!(expand(&t("2..=1"), Some(3), None, "k").is_err());
+        assert!(expand(&t("-1,2"), None, None, "k").is_err());
+        assert!(expand(&t("1,x"), None, None, "k").is_err());
+        assert!(evenly_spaced(&[1.0, 2.0, 3.0]) && !evenly_spaced(&[1.0, 2.0, 4.0]));
+    }
+}

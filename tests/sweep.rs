@@ -1,0 +1,350 @@
+//! `wsmap sweep` / `wsmap merge`: rows equal per-candidate evaluation, sharded + merged equals
+//! unsharded byte for byte, the optimum obeys the rule, GPU and CPU agree, shards from other
+//! inputs are refused, reruns skip complete shards.
+
+use std::path::Path;
+use std::process::{Command, Output};
+use wsmap::backend::cpu::CpuBackend;
+use wsmap::model::{Design, Mechanism, Requirements};
+use wsmap::physics::{evaluate, Directions};
+use wsmap::sweep::output::{optimum, Row, SWEEP_HEADER};
+
+fn wsmap(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_wsmap"));
+    c.args(args)
+        .current_dir(dir)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env_remove("JOB_COMPLETION_INDEX");
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().unwrap()
+}
+
+fn ok(o: &Output) {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn rows(path: &Path) -> Vec<Row> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), SWEEP_HEADER);
+    lines.map(|l| Row::from_csv(l).unwrap()).collect()
+}
+
+const POINTS: &str =
+    "x,y,z\n0,0,0.8\n0.1,0,0.8\n0.05,-0.1,0.85\n-0.1,0.1,0.75\n0,0,0.9\n0.15,0.05,0.82\n";
+
+#[test]
+fn sweep_rows_equal_per_candidate_evaluation() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("pts.csv"), POINTS).unwrap();
+    let o = wsmap(
+        &[
+            "sweep",
+            "--k",
+            "800,1300,2000",
+            "--ls",
+            "0.5,0.6,0.8",
+            "--task",
+            "points:pts.csv",
+            "--backend",
+            "cpu",
+            "--min-height",
+            "0",
+            "-o",
+            "out",
+            "--quiet",
+        ],
+        dir.path(),
+        &[],
+    );
+    ok(&o);
+    let rows = rows(&dir.path().join("out/sweep.csv"));
+    assert_eq!(rows.len(), 9);
+    let pts = wsmap::io::points::parse_points(POINTS.as_bytes(), "pts").unwrap();
+    let (mech, req) = (Mechanism::default(), Requirements::default());
+    for (c, r) in rows.iter().enumerate() {
+        // Order: L_s outer, k inner.
+        assert_eq!(
+            (r.k, r.ls),
+            ([800.0, 1300.0, 2000.0][c % 3], [0.5, 0.6, 0.8][c / 3])
+        );
+        let d = Design { k: r.k, ls: r.ls };
+        let e: Vec<_> = pts
+            .iter()
+            .map(|p| evaluate(&mech, &d, &req, &Directions::Exact, p))
+            .collect();
+        let t_min = e.iter().map(|e| e.t_min).fold(f64::INFINITY, f64::min);
+        let t_max = e.iter().map(|e| e.t_max).fold(f64::NEG_INFINITY, f64::max);
+        let a_min = e.iter().map(|e| e.accel_max).fold(f64::INFINITY, f64::min);
+        assert_eq!(
+            (r.t_min, r.t_max, r.accel_min),
+            (t_min, t_max, a_min),
+            "candidate {c}"
+        );
+        let at = e.iter().position(|e| e.t_min == t_min).unwrap();
+        assert_eq!(r.at[0], pts[at]);
+        assert_eq!(r.task_reachable, e.iter().all(|e| e.reachable));
+        assert_eq!(r.feasible, r.task_reachable && t_min >= req.fmin);
+        assert_eq!(
+            r.n_feasible as usize,
+            e.iter().filter(|e| e.feasible).count()
+        );
+        let (zmin, zmax) = (0.75, 0.9);
+        assert!((r.task_height - (zmax - zmin)).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn sharded_and_merged_equals_unsharded_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "sweep",
+        "--k",
+        "600..=3000",
+        "--k-num",
+        "7",
+        "--ls",
+        "0.5..=1.0",
+        "--ls-num",
+        "5",
+        "--task",
+        "cylinder:r=0.12,top=0.75,bottom=0.85",
+        "--grid",
+        "10",
+        "--backend",
+        "cpu",
+        "--quiet",
+    ];
+    let with = |extra: &[&str]| -> Vec<String> {
+        base.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let run = |extra: &[&str], env: &[(&str, &str)]| {
+        let a = with(extra);
+        let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
+        wsmap(&a, dir.path(), env)
+    };
+    ok(&run(&["-o", "whole"], &[]));
+    for i in 0..3 {
+        ok(&run(
+            &[
+                "-o",
+                "shards",
+                "--shard-index",
+                &i.to_string(),
+                "--shard-count",
+                "3",
+            ],
+            &[],
+        ));
+    }
+    assert!(dir.path().join("shards/shard-0002-of-0003.json").exists());
+    // A rerun skips a complete shard (Slurm variables pick the shard).
+    let o = run(
+        &["-o", "shards"],
+        &[
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ],
+    );
+    ok(&o);
+    let o = wsmap(
+        &["merge", "shards", "-o", "merged", "--quiet"],
+        dir.path(),
+        &[],
+    );
+    ok(&o);
+    let a = std::fs::read(dir.path().join("whole/sweep.csv")).unwrap();
+    let b = std::fs::read(dir.path().join("merged/sweep.csv")).unwrap();
+    assert_eq!(a, b, "merged sweep.csv differs from the unsharded one");
+    for f in ["t_min.png", "t_max.png", "pareto.png", "summary.json"] {
+        assert!(dir.path().join("merged").join(f).exists(), "{f}");
+    }
+    let sa: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("whole/summary.json")).unwrap())
+            .unwrap();
+    let sb: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("merged/summary.json")).unwrap())
+            .unwrap();
+    for k in [
+        "optimum",
+        "pareto_front",
+        "fingerprint",
+        "inputs",
+        "feasible",
+    ] {
+        assert_eq!(sa[k], sb[k], "{k}");
+    }
+    // A shard of a different sweep in the same folder is refused.
+    let o = run(
+        &[
+            "-o",
+            "shards",
+            "--shard-index",
+            "0",
+            "--shard-count",
+            "2",
+            "--fmin",
+            "12",
+        ],
+        &[],
+    );
+    ok(&o);
+    let o = wsmap(&["merge", "shards", "-o", "merged2"], dir.path(), &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different inputs"));
+    assert!(!dir.path().join("merged2").exists());
+}
+
+#[test]
+fn the_optimum_obeys_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = wsmap(
+        &[
+            "sweep",
+            "--k",
+            "500..=3000",
+            "--k-num",
+            "11",
+            "--ls",
+            "0.45..=1.2",
+            "--ls-num",
+            "11",
+            "--task",
+            "cylinder:r=0.15,top=0.75,bottom=0.85",
+            "--grid",
+            "12",
+            "--min-height",
+            "0.05",
+            "--backend",
+            "cpu",
+            "--quiet",
+            "--json",
+            "-o",
+            "o",
+        ],
+        dir.path(),
+        &[],
+    );
+    ok(&o);
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows(&dir.path().join("o/sweep.csv"));
+    let i = optimum(&rows, 0.05).expect("a feasible design exists");
+    assert_eq!(s["optimum"]["candidate"]["index"], i);
+    for (j, r) in rows.iter().enumerate() {
+        if r.feasible && r.task_height >= 0.05 {
+            assert!(rows[i].t_max <= r.t_max, "candidate {j} has lower T_max");
+        }
+    }
+    assert!(rows[i].t_min >= 10.0 && rows[i].task_reachable);
+    // Raising the acceleration to an impossible level leaves no design, and says why.
+    let o = wsmap(
+        &[
+            "sweep",
+            "--k",
+            "500..=3000",
+            "--k-num",
+            "4",
+            "--ls",
+            "0.5..=1.2",
+            "--ls-num",
+            "4",
+            "--accel",
+            "50g",
+            "--task",
+            "cylinder:r=0.15,top=0.75,bottom=0.85",
+            "--grid",
+            "8",
+            "--backend",
+            "cpu",
+            "--json",
+            "-o",
+            "none",
+        ],
+        dir.path(),
+        &[],
+    );
+    ok(&o);
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(s["optimum"].is_null());
+    let d = &s["no_feasible_design"];
+    assert_eq!(d["candidates"], 16);
+    assert!(
+        d["t_min_below_fmin"].as_u64().unwrap() + d["task_not_reachable"].as_u64().unwrap() >= 16,
+        "{d}"
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no candidate meets the rule"));
+}
+
+#[test]
+fn gpu_and_cpu_sweeps_agree() {
+    let Ok(mut gpu) = wsmap::backend::gpu::GpuBackend::new() else {
+        assert!(
+            std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
+            "WSMAP_REQUIRE_GPU is set but no GPU"
+        );
+        return;
+    };
+    use clap::Parser;
+    let cli = wsmap::cli::Cli::parse_from([
+        "wsmap",
+        "sweep",
+        "--k",
+        "300..=5000",
+        "--k-num",
+        "12",
+        "--ls",
+        "0.3..=1.4",
+        "--ls-num",
+        "10",
+        "--grid",
+        "16",
+    ]);
+    let Some(wsmap::cli::Command::Sweep(args)) = cli.command else {
+        panic!("not a sweep")
+    };
+    let plan = wsmap::sweep::plan(&args).unwrap();
+    let pb = indicatif::ProgressBar::hidden();
+    let c =
+        wsmap::sweep::evaluate(&plan, &mut CpuBackend::new(), 0, plan.n_candidates(), &pb).unwrap();
+    let g = wsmap::sweep::evaluate(&plan, &mut gpu, 0, plan.n_candidates(), &pb).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= (1e-4 * b.abs()).max(1e-3) + 4e-6 * 6000.0 * 3.0;
+    for (a, b) in g.iter().zip(&c) {
+        assert!(
+            close(a.t_min, b.t_min) && close(a.t_max, b.t_max),
+            "{a:?} vs {b:?}"
+        );
+        assert_eq!(a.n_points, b.n_points);
+        assert!(a.n_reachable.abs_diff(b.n_reachable) <= 2, "{a:?} vs {b:?}");
+        if a.feasible != b.feasible {
+            assert!(
+                (b.t_min - 10.0).abs() < 1e-2,
+                "feasibility differs away from the threshold: {a:?} vs {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_sweep_input_is_one_line_and_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        &["sweep", "--k", "1..=2", "--k-num", "3", "--k-step", "0.5"][..],
+        &["sweep", "--k", "2..=1", "--k-num", "3"],
+        &["sweep", "--task", "cone:r=1"],
+        &["sweep", "--task", "cylinder:r=0.1,top=0.9"],
+        &["sweep", "--shard-index", "3", "--shard-count", "2"],
+        &["merge", "nowhere"],
+    ] {
+        let o = wsmap(args, dir.path(), &[]);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert_eq!(
+            String::from_utf8_lossy(&o.stderr).lines().count(),
+            1,
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
