@@ -37,6 +37,8 @@ pub enum Command {
     Eval(EvalArgs),
     /// Evaluate many (k, L_s) candidates over a task workspace and choose the design.
     Sweep(SweepArgs),
+    /// Inverse dynamics along a trajectory, with a forward-dynamics cross-check.
+    Traj(TrajArgs),
     /// Combine sweep shards (shard-*.json) into sweep.csv, summary.json and plots.
     Merge(MergeArgs),
     /// Print the full default configuration file (TOML, units in comments).
@@ -311,6 +313,40 @@ pub struct MergeArgs {
     /// Output folder [default: DIR/merged for the first DIR].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// `wsmap traj`.
+#[derive(Debug, Clone, Args)]
+pub struct TrajArgs {
+    /// paper (eq. 44) | door (Table 2, quintic segments) | FILE.csv (samples t,x,y,z) |
+    /// waypoints:FILE.csv (x,y,z joined by quintic segments).
+    #[arg(long, default_value = "paper")]
+    pub path: String,
+    /// Total duration of a waypoint path, s [default 2], shared in proportion to segment length.
+    #[arg(long, value_name = "s")]
+    pub duration: Option<f64>,
+    /// Speed limit that times each waypoint segment (with --amax), m/s.
+    #[arg(long, value_name = "m/s")]
+    pub vmax: Option<f64>,
+    /// Acceleration limit that times each waypoint segment (with --vmax), m/s².
+    #[arg(long, value_name = "m/s²")]
+    pub amax: Option<f64>,
+    /// Sample step of traj.csv, s.
+    #[arg(long, default_value_t = 1e-3)]
+    pub dt: f64,
+    /// Largest RK4 step of the forward-dynamics check, s.
+    #[arg(long, default_value_t = 1e-4)]
+    pub fd_dt: f64,
+    /// Leg parameter m_r of eq. (42), kg (see README: the printed m + m_r/l mixes units).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub leg_mass: f64,
+    /// Output folder [default outputs/traj_<path>].
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
     #[command(flatten)]
     pub run: RunArgs,
 }

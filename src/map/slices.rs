@@ -282,6 +282,7 @@ pub fn render_all(
             markers: markers(spec, mech),
             boundary_label: "feasibility boundary".into(),
             markers_label: "winch points C_i".into(),
+            outlines_label: "task cylinder".into(),
         };
         let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {
             nu,

@@ -66,6 +66,7 @@ pub struct SliceView {
     /// Legend names of the boundary and the markers.
     pub boundary_label: String,
     pub markers_label: String,
+    pub outlines_label: String,
 }
 
 impl SliceView {
@@ -156,8 +157,9 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
             .disable_mesh()
             .x_desc(&view.u_label)
             .y_desc(&view.v_label)
-            .x_label_formatter(&|x| format!("{x:.xd$}"))
-            .y_label_formatter(&|y| format!("{:.yd$}", if down { -*y } else { *y }))
+            // `+ 0.0` turns −0.0 into 0.0.
+            .x_label_formatter(&|x| format!("{:.xd$}", *x + 0.0))
+            .y_label_formatter(&|y| format!("{:.yd$}", if down { -*y } else { *y } + 0.0))
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .draw()
@@ -208,7 +210,7 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
                     )
                 }))
                 .map_err(draw_err)?
-                .label("task cylinder")
+                .label(view.outlines_label.as_str())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], magenta.stroke_width(2))
                 });

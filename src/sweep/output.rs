@@ -292,6 +292,7 @@ fn contour_map(
             .collect(),
         boundary_label: format!("T_min = f_min = {} N", req.fmin),
         markers_label: "design rule optimum".into(),
+        outlines_label: String::new(),
     };
     view.segments_from_samples(&level_segments(&tmin, nu, nv, req.fmin), &raster);
     let legend = if metric == "t_min" {

@@ -1,3 +1,603 @@
-//! Trajectories, inverse and forward dynamics (MODEL.md §8–9, paper eq. 28–44).
+//! `wsmap traj`: trajectories, inverse dynamics along them, a forward-dynamics cross-check,
+//! discontinuities, workspace and tension limits, and plots (MODEL.md §8–9, paper eq. 28–44).
 
+pub mod dynamics;
 pub mod path;
+pub mod sampled;
+
+use crate::cli::TrajArgs;
+use crate::error::{Error, Result};
+use crate::io::num;
+use crate::io::outdir::{write_file, OutputDir};
+use crate::model::Config;
+use crate::physics::{cable_rates, in_spring_range, Directions, Vec3};
+use crate::render::lines::{render_lines, LinePlot, Series};
+use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use dynamics::{rk4_step, Dynamics};
+use path::{door_points, PaperPath, Path, State, Waypoints};
+use serde_json::{json, Value};
+
+/// The exact leading columns of `traj.csv`.
+pub const TRAJ_HEADER: &str = "t,x,y,z,vx,vy,vz,ax,ay,az,rho1,rho2,rho3,rho1_rate,rho2_rate,rho3_rate,tension1,tension2,tension3,leg_length,spring_force,cable_tension1,cable_tension2,cable_tension3,margin_fmin,margin_fmax,in_workspace,fd_x,fd_y,fd_z,fd_error";
+
+/// Tracking tolerance of the forward-dynamics check on smooth stretches, m.
+pub const FD_TOLERANCE: f64 = 1e-6;
+
+/// Builds the path named by `--path`.
+pub fn make_path(args: &TrajArgs) -> Result<Box<dyn Path>> {
+    let p = args.path.as_str();
+    let door_timed = |name: &str, pts: Vec<Vec3>| -> Result<Waypoints> {
+        match (args.duration, args.vmax, args.amax) {
+            (Some(d), None, None) if d > 0.0 && d.is_finite() => {
+                Ok(Waypoints::with_duration(name, pts, d))
+            }
+            (None, Some(v), Some(a)) if v > 0.0 && a > 0.0 && v.is_finite() && a.is_finite() => {
+                Ok(Waypoints::with_limits(name, pts, v, a))
+            }
+            (None, None, None) => Ok(Waypoints::with_duration(name, pts, 2.0)),
+            _ => Err(Error::input(
+                "--duration S, or --vmax V with --amax A (all > 0), not both",
+            )),
+        }
+    };
+    match p {
+        "paper" => Ok(Box::new(PaperPath)),
+        "door" => Ok(Box::new(door_timed("door", door_points())?)),
+        _ => {
+            if let Some(f) = p.strip_prefix("waypoints:") {
+                let pts = crate::io::points::read_points(std::path::Path::new(f))?;
+                if pts.len() < 2 {
+                    return Err(Error::input(format!(
+                        "--path {p}: need at least 2 waypoints"
+                    )));
+                }
+                let stem = std::path::Path::new(f)
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "waypoints".into());
+                Ok(Box::new(door_timed(&stem, pts)?))
+            } else if p.ends_with(".csv") {
+                Ok(Box::new(sampled::SampledPath::from_csv(
+                    std::path::Path::new(p),
+                )?))
+            } else {
+                Err(Error::input(format!("--path `{p}`: expected paper, door, FILE.csv (t,x,y,z samples) or waypoints:FILE.csv")))
+            }
+        }
+    }
+}
+
+/// Sample times: a uniform grid of step `dt` plus every breakpoint (so no integration step
+/// straddles a segment boundary).
+pub fn sample_times(path: &dyn Path, dt: f64) -> Vec<f64> {
+    let (t0, t1) = path.span();
+    let n = ((t1 - t0) / dt).round().max(1.0) as usize;
+    let mut ts: Vec<f64> = (0..=n)
+        .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
+        .collect();
+    ts.extend(path.breakpoints());
+    ts.sort_by(f64::total_cmp);
+    ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    ts
+}
+
+/// The state on [.., t_end] as the stretch ending at `t_end` sees it.
+fn state_in(path: &dyn Path, t: f64, t_end: f64) -> State {
+    if t >= t_end {
+        path.state_before(t_end)
+    } else {
+        path.state(t)
+    }
+}
+
+/// One sample of the inverse dynamics.
+#[derive(Clone, Debug)]
+pub struct Sample {
+    pub s: State,
+    pub len: [f64; 3],
+    pub rates: [f64; 3],
+    pub tension: [f64; 3],
+    pub leg: f64,
+    pub spring_force: f64,
+    pub in_workspace: bool,
+    pub fd: Vec3,
+}
+
+/// Inverse dynamics at one state.
+pub fn inverse_sample(dy: &Dynamics, s: State) -> Sample {
+    let (tension, geom) = dy.inverse(&s.p, &s.a);
+    let swing_ok = s.p.z / geom.leg >= dy.mech.swing_cos();
+    Sample {
+        s,
+        len: geom.len,
+        rates: cable_rates(&geom.u, &s.v),
+        tension,
+        leg: geom.leg,
+        spring_force: crate::physics::spring_force(&dy.mech, &dy.design, geom.leg),
+        in_workspace: geom.singular.is_none()
+            && in_spring_range(&dy.mech, &dy.design, geom.leg)
+            && swing_ok
+            && tension.iter().all(|&t| t > 0.0),
+        fd: Vec3::repeat(f64::NAN),
+    }
+}
+
+/// Jumps at the breakpoints (from rest before the start, to rest after the end).
+pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Value> {
+    let (t0, t1) = path.span();
+    let mut out = Vec::new();
+    for b in path.breakpoints() {
+        let after = if b >= t1 {
+            State {
+                v: Vec3::zeros(),
+                a: Vec3::zeros(),
+                ..path.state_before(b)
+            }
+        } else {
+            path.state(b)
+        };
+        let before = if b <= t0 {
+            State {
+                v: Vec3::zeros(),
+                a: Vec3::zeros(),
+                ..after
+            }
+        } else {
+            path.state_before(b)
+        };
+        let (dv, da) = (after.v - before.v, after.a - before.a);
+        if dv.norm() < 1e-9 && da.norm() < 1e-9 {
+            continue;
+        }
+        let (_, geom) = dy.inverse(&after.p, &after.a);
+        let w = |f: Vec3| [geom.w[0].dot(&f), geom.w[1].dot(&f), geom.w[2].dot(&f)];
+        let mut j = json!({ "t": b, "at": [after.p.x, after.p.y, after.p.z],
+                            "accel_jump": [da.x, da.y, da.z], "accel_jump_norm": da.norm(),
+                            "tension_jump": w(da * dy.inertia()) });
+        if dv.norm() >= 1e-9 {
+            let imp = w(dv * dy.inertia());
+            j["velocity_jump"] = json!([dv.x, dv.y, dv.z]);
+            j["velocity_jump_norm"] = json!(dv.norm());
+            j["impulse"] = json!(dv.norm() * dy.inertia());
+            j["group_impulses"] = json!(imp);
+            j["meaning"] = json!(format!(
+                "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s (groups: {:.4}, {:.4}, {:.4} N·s): unbounded tension for an instant; spread over 10 ms it still needs about {:.0} N extra in the worst group",
+                dv.norm(), dv.norm() * dy.inertia(), imp[0], imp[1], imp[2], imp.iter().fold(0.0f64, |m, v| m.max(v.abs())) / 0.01
+            ));
+        } else {
+            let tj = w(da * dy.inertia());
+            j["meaning"] = json!(format!("an acceleration jump of {:.3} m/s² makes the group tensions jump by {:.3}, {:.3}, {:.3} N instantly", da.norm(), tj[0], tj[1], tj[2]));
+        }
+        out.push(j);
+    }
+    out
+}
+
+/// Forward dynamics driven by the inverse-dynamics tensions, sample to sample with RK4
+/// substeps of at most `h`; resynchronised to the trajectory at velocity jumps (finite
+/// tensions cannot follow them). Fills `fd` in the samples; returns per-stretch errors.
+pub fn forward_check(
+    dy: &Dynamics,
+    path: &dyn Path,
+    samples: &mut [Sample],
+    h: f64,
+    velocity_jumps: &[f64],
+) -> Vec<Value> {
+    let mut q = samples[0].s.p;
+    let mut v = samples[0].s.v;
+    samples[0].fd = q;
+    let mut stretches = Vec::new();
+    let mut start = samples[0].s.t;
+    let mut worst = 0.0f64;
+    for i in 1..samples.len() {
+        let (ta, tb) = (samples[i - 1].s.t, samples[i].s.t);
+        let n = ((tb - ta) / h).ceil().max(1.0) as usize;
+        let step = (tb - ta) / n as f64;
+        let f = |t: f64, q: &Vec3| {
+            let s = state_in(path, t, tb);
+            dy.acceleration(q, &dy.inverse(&s.p, &s.a).0)
+        };
+        for k in 0..n {
+            (q, v) = rk4_step(&f, ta + k as f64 * step, q, v, step);
+        }
+        samples[i].fd = q;
+        worst = worst.max((q - samples[i].s.p).norm());
+        let at_jump =
+            velocity_jumps.iter().any(|&j| (j - tb).abs() < 1e-12) && i + 1 < samples.len();
+        if at_jump || i + 1 == samples.len() {
+            stretches.push(json!({ "t0": start, "t1": tb, "max_error_m": worst, "within_tolerance": worst <= FD_TOLERANCE }));
+            if at_jump {
+                // Resynchronise after the velocity jump.
+                q = path.state(tb).p;
+                v = path.state(tb).v;
+                start = tb;
+                worst = 0.0;
+            }
+        }
+    }
+    stretches
+}
+
+fn line(x: &Sample, fmin: f64, fmax: Option<f64>) -> String {
+    let s = &x.s;
+    let tmin = x.tension.iter().copied().fold(f64::INFINITY, f64::min);
+    let tmax = x.tension.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut f: Vec<String> = vec![num(s.t)];
+    for v in [s.p, s.v, s.a] {
+        f.extend([num(v.x), num(v.y), num(v.z)]);
+    }
+    f.extend(x.len.iter().map(|&v| num(v)));
+    f.extend(x.rates.iter().map(|&v| num(v)));
+    f.extend(x.tension.iter().map(|&v| num(v)));
+    f.extend([num(x.leg), num(x.spring_force)]);
+    f.extend(x.tension.iter().map(|&v| num(v / 2.0)));
+    f.extend([
+        num(tmin - fmin),
+        num(fmax.map_or(f64::NAN, |m| m - tmax)),
+        u8::from(x.in_workspace).to_string(),
+    ]);
+    f.extend([
+        num(x.fd.x),
+        num(x.fd.y),
+        num(x.fd.z),
+        num((x.fd - s.p).norm()),
+    ]);
+    f.join(",")
+}
+
+/// The path drawn over the feasibility categories of a slice (x–z at y = y0 or x–y at z = z0).
+fn path_projection(
+    cfg: &Config,
+    samples: &[Sample],
+    xz: bool,
+    at: f64,
+    out: &std::path::Path,
+) -> Result<()> {
+    let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+    let (lo, hi) = crate::map::reachable_box(mech, design);
+    let res = 150;
+    let (ur, vr) = if xz {
+        ((lo[0], hi[0]), (lo[2].min(0.5), hi[2]))
+    } else {
+        ((lo[0], hi[0]), (lo[1], hi[1]))
+    };
+    let pt = |u: f64, v: f64| {
+        if xz {
+            Vec3::new(u, at, v)
+        } else {
+            Vec3::new(u, v, at)
+        }
+    };
+    let coord = |i: usize, r: (f64, f64)| r.0 + (r.1 - r.0) * i as f64 / (res - 1) as f64;
+    let values: Vec<f64> = (0..res * res)
+        .map(|k| {
+            let e = crate::physics::evaluate(
+                mech,
+                design,
+                req,
+                &Directions::Exact,
+                &pt(coord(k % res, ur), coord(k / res, vr)),
+            );
+            if !e.reachable {
+                0.0
+            } else if e.feasible {
+                2.0
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let raster = Raster {
+        nu: res,
+        nv: res,
+        values,
+        shown: vec![true; res * res],
+    };
+    let track: Vec<(f64, f64)> = samples
+        .iter()
+        .map(|s| {
+            if xz {
+                (s.s.p.x, s.s.p.z)
+            } else {
+                (s.s.p.x, s.s.p.y)
+            }
+        })
+        .collect();
+    let view = SliceView {
+        title: format!(
+            "path over the {} (k = {} N/m, L_s = {} m, a = {})",
+            if xz {
+                format!("x–z slice at y = {at} m")
+            } else {
+                format!("x–y slice at z = {at} m")
+            },
+            design.k,
+            design.ls,
+            req.accel
+        ),
+        u_label: "x (m)".into(),
+        v_label: if xz {
+            "z (m, down)".into()
+        } else {
+            "y (m)".into()
+        },
+        u_range: ur,
+        v_range: vr,
+        v_down: xz,
+        boundary: Vec::new(),
+        outlines: vec![track],
+        markers: Vec::new(),
+        boundary_label: String::new(),
+        markers_label: String::new(),
+        outlines_label: "path (projected)".into(),
+    };
+    let rgb = render_slice(&view, &raster, &Legend::Categories)?;
+    save_png(out, &rgb, SLICE_SIZE)
+}
+
+/// Runs `wsmap traj`.
+pub fn run(args: &TrajArgs) -> Result<()> {
+    let cfg = args.model.to_config()?;
+    let positive = |v: f64| v > 0.0 && v.is_finite();
+    if !positive(args.dt) || !positive(args.fd_dt) {
+        return Err(Error::input("--dt and --fd-dt must be > 0"));
+    }
+    if !(args.leg_mass >= 0.0 && args.leg_mass.is_finite()) {
+        return Err(Error::input(format!(
+            "--leg-mass {}: must be a finite number ≥ 0 (kg)",
+            args.leg_mass
+        )));
+    }
+    let path = make_path(args)?;
+    let (t0, t1) = path.span();
+    if ((t1 - t0) / args.dt) > 5e6 {
+        return Err(Error::input(format!(
+            "--dt {}: {:.0} samples is too many",
+            args.dt,
+            (t1 - t0) / args.dt
+        )));
+    }
+    let target = args
+        .output
+        .clone()
+        .unwrap_or_else(|| format!("outputs/traj_{}", path.name()).into());
+    let out = OutputDir::create(&target, args.run.force)?;
+    let dy = Dynamics {
+        mech: cfg.mechanism,
+        design: cfg.design,
+        leg_mass: args.leg_mass,
+    };
+    let req = cfg.requirements;
+    let mut samples: Vec<Sample> = sample_times(path.as_ref(), args.dt)
+        .iter()
+        .map(|&t| inverse_sample(&dy, path.state(t)))
+        .collect();
+    let jumps = jumps(&dy, path.as_ref());
+    let vjumps: Vec<f64> = jumps
+        .iter()
+        .filter(|j| j.get("velocity_jump").is_some())
+        .filter_map(|j| j["t"].as_f64())
+        .collect();
+    let stretches = forward_check(&dy, path.as_ref(), &mut samples, args.fd_dt, &vjumps);
+
+    // Limits: first violation and worst margins.
+    let tmin = |x: &Sample| x.tension.iter().copied().fold(f64::INFINITY, f64::min);
+    let tmax = |x: &Sample| x.tension.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let worst = |f: &dyn Fn(&Sample) -> f64| {
+        samples
+            .iter()
+            .map(|x| (f(x), x.s.t))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(v, t)| json!({ "margin": v, "t": t }))
+    };
+    let violation = |x: &Sample| -> Option<String> {
+        if !x.in_workspace {
+            return Some(format!(
+                "outside the workspace (leg {:.4} m, tensions {:.3}, {:.3}, {:.3} N)",
+                x.leg, x.tension[0], x.tension[1], x.tension[2]
+            ));
+        }
+        if tmin(x) < req.fmin {
+            return Some(format!("T_min = {:.3} N < f_min = {} N", tmin(x), req.fmin));
+        }
+        req.fmax
+            .filter(|&f| tmax(x) > f)
+            .map(|f| format!("T_max = {:.3} N > f_max = {f} N", tmax(x)))
+    };
+    let first = samples.iter().find_map(|x| {
+        violation(x).map(|w| json!({ "t": x.s.t, "at": [x.s.p.x, x.s.p.y, x.s.p.z], "what": w }))
+    });
+    let (pmin, pmax) = (
+        cfg.design.leg_min(&cfg.mechanism),
+        cfg.design.leg_max(&cfg.mechanism),
+    );
+
+    // traj.csv
+    let mut csv = String::from(TRAJ_HEADER);
+    csv.push('\n');
+    for x in &samples {
+        csv.push_str(&line(x, req.fmin, req.fmax));
+        csv.push('\n');
+    }
+    write_file(&out.file("traj.csv"), csv.as_bytes())?;
+
+    // Plots.
+    let vlines: Vec<(f64, String)> = jumps
+        .iter()
+        .filter_map(|j| {
+            j["t"].as_f64().map(|t| {
+                (
+                    t,
+                    if j.get("velocity_jump").is_some() {
+                        " v jump".to_string()
+                    } else {
+                        " a jump".to_string()
+                    },
+                )
+            })
+        })
+        .collect();
+    let ts = |f: &dyn Fn(&Sample) -> f64| samples.iter().map(|x| (x.s.t, f(x))).collect::<Vec<_>>();
+    let mut hl = vec![(req.fmin, format!("f_min = {} N", req.fmin))];
+    if let Some(f) = req.fmax {
+        hl.push((f, format!("f_max = {f} N")));
+    }
+    let size = (1000, 620);
+    let tension_plot = LinePlot {
+        title: format!(
+            "group tensions along the {} path (inverse dynamics, k = {} N/m, L_s = {} m)",
+            path.name(),
+            cfg.design.k,
+            cfg.design.ls
+        ),
+        x_label: "t (s)".into(),
+        y_label: "group tension T_i (N)".into(),
+        series: (0..3)
+            .map(|i| Series {
+                name: format!("T{}", i + 1),
+                data: ts(&|x| x.tension[i]),
+                points_only: false,
+            })
+            .collect(),
+        hlines: hl,
+        vlines: vlines.clone(),
+    };
+    save_png(
+        &out.file("tensions.png"),
+        &render_lines(&tension_plot, size)?,
+        size,
+    )?;
+    let length_plot = LinePlot {
+        title: format!("cable group lengths along the {} path", path.name()),
+        x_label: "t (s)".into(),
+        y_label: "group length ρ_i (m)".into(),
+        series: (0..3)
+            .map(|i| Series {
+                name: format!("ρ{}", i + 1),
+                data: ts(&|x| x.len[i]),
+                points_only: false,
+            })
+            .collect(),
+        hlines: Vec::new(),
+        vlines,
+    };
+    save_png(
+        &out.file("lengths.png"),
+        &render_lines(&length_plot, size)?,
+        size,
+    )?;
+    let mid_z = samples[samples.len() / 2].s.p.z;
+    path_projection(&cfg, &samples, true, 0.0, &out.file("path_xz.png"))?;
+    path_projection(&cfg, &samples, false, mid_z, &out.file("path_xy.png"))?;
+
+    // Group lengths at the waypoints (Table 2 / Fig. 13 for the door path).
+    let winches = crate::physics::winch_points(&cfg.mechanism);
+    let mut waypoint_lengths = Value::Null;
+    if args.path == "door" || args.path.starts_with("waypoints:") {
+        let pts: Vec<Vec3> = path
+            .breakpoints()
+            .iter()
+            .map(|&t| path.state(t).p)
+            .collect();
+        let rows: Vec<Value> = pts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let l = crate::physics::group_lengths(&crate::physics::group_vectors(&winches, p));
+                json!({ "point": format!("N{i}"), "at": [p.x, p.y, p.z], "rho": l })
+            })
+            .collect();
+        let plot = LinePlot {
+            title: format!(
+                "group lengths at the waypoints of the {} path (inverse kinematics, eq. 5)",
+                path.name()
+            ),
+            x_label: "waypoint N_h (index)".into(),
+            y_label: "group length ρ_i (m)".into(),
+            series: (0..3)
+                .map(|g| Series {
+                    name: format!("ρ{}", g + 1),
+                    data: pts
+                        .iter()
+                        .enumerate()
+                        .map(|(i, p)| {
+                            (
+                                i as f64,
+                                crate::physics::group_lengths(&crate::physics::group_vectors(
+                                    &winches, p,
+                                ))[g],
+                            )
+                        })
+                        .collect(),
+                    points_only: false,
+                })
+                .collect(),
+            ..Default::default()
+        };
+        save_png(
+            &out.file("waypoint_lengths.png"),
+            &render_lines(&plot, size)?,
+            size,
+        )?;
+        waypoint_lengths = Value::Array(rows);
+    }
+
+    let smooth_ok = stretches.iter().all(|s| s["within_tolerance"] == true);
+    let summary = json!({
+        "command": "traj",
+        "wsmap_version": env!("CARGO_PKG_VERSION"),
+        "inputs": { "config": cfg, "path": args.path, "span_s": [t0, t1], "dt": args.dt, "fd_dt": args.fd_dt, "leg_mass": args.leg_mass,
+                    "duration": args.duration, "vmax": args.vmax, "amax": args.amax,
+                    "leg_mass_note": "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0" },
+        "samples": samples.len(),
+        "jumps": jumps,
+        "limits": {
+            "first_violation": first,
+            "worst_margin_fmin": worst(&|x| tmin(x) - req.fmin),
+            "worst_margin_fmax": req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
+            "worst_margin_leg_min": worst(&|x| x.leg - pmin),
+            "worst_margin_leg_max": worst(&|x| pmax - x.leg),
+            "worst_margin_swing_deg": worst(&|x| cfg.mechanism.swing_limit_deg - (x.s.p.z / x.leg).clamp(-1.0, 1.0).acos().to_degrees()),
+            "samples_outside_workspace": samples.iter().filter(|x| !x.in_workspace).count(),
+        },
+        "peak_tension": samples.iter().map(|x| (tmax(x), x.s.t)).max_by(|a, b| a.0.total_cmp(&b.0)).map(|(v, t)| json!({ "value": v, "t": t })),
+        "least_tension": samples.iter().map(|x| (tmin(x), x.s.t)).min_by(|a, b| a.0.total_cmp(&b.0)).map(|(v, t)| json!({ "value": v, "t": t })),
+        "forward_dynamics": { "integrator": "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints",
+                              "tolerance_m": FD_TOLERANCE, "stretches": stretches, "smooth_stretches_within_tolerance": smooth_ok,
+                              "resynchronised_at_velocity_jumps": vjumps },
+        "waypoint_lengths": waypoint_lengths,
+        "files": ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"],
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
+    write_file(&out.file("summary.json"), text.as_bytes())?;
+    out.commit()?;
+    if !args.run.quiet {
+        eprintln!(
+            "wsmap: {} samples of the {} path written to {}",
+            samples.len(),
+            path.name(),
+            target.display()
+        );
+    }
+    for j in &jumps {
+        eprintln!(
+            "wsmap: discontinuity at t = {} s: {}",
+            j["t"],
+            j["meaning"].as_str().unwrap_or("")
+        );
+    }
+    if let Some(f) = &summary["limits"]["first_violation"].as_object() {
+        eprintln!(
+            "wsmap: first limit violation at t = {} s: {}",
+            f["t"],
+            f["what"].as_str().unwrap_or("")
+        );
+    }
+    if !smooth_ok {
+        eprintln!("wsmap: warning: forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch");
+    }
+    if args.run.json {
+        println!("{text}");
+    }
+    Ok(())
+}

@@ -1,0 +1,170 @@
+//! Paths from CSV samples `t,x,y,z`: velocities and accelerations by a Savitzky–Golay
+//! differentiator (a least-squares quadratic in t over the 2W + 1 samples around each one,
+//! W = 3, fewer at the ends), then linear interpolation between samples.
+
+use super::path::{Path, State};
+use crate::error::{Error, Result};
+use crate::physics::Vec3;
+
+/// Half-width W of the smoothing window, samples.
+pub const SG_HALF_WIDTH: usize = 3;
+
+#[derive(Clone, Debug)]
+pub struct SampledPath {
+    pub name: String,
+    pub states: Vec<State>,
+}
+
+/// Least-squares quadratic p(t) ≈ c0 + c1 (t − t_i) + c2 (t − t_i)² over the window; returns
+/// (p, ṗ, p̈) at t_i for one coordinate.
+fn quadratic_fit(ts: &[f64], ys: &[f64], ti: f64) -> (f64, f64, f64) {
+    // Normal equations of the 3-parameter fit.
+    let mut a = [[0.0f64; 3]; 3];
+    let mut b = [0.0f64; 3];
+    for (&t, &y) in ts.iter().zip(ys) {
+        let d = t - ti;
+        let phi = [1.0, d, d * d];
+        for r in 0..3 {
+            for c in 0..3 {
+                a[r][c] += phi[r] * phi[c];
+            }
+            b[r] += phi[r] * y;
+        }
+    }
+    let m = nalgebra::Matrix3::from_fn(|r, c| a[r][c]);
+    match m.lu().solve(&nalgebra::Vector3::from(b)) {
+        Some(c) => (c[0], c[1], 2.0 * c[2]),
+        None => (ys[ys.len() / 2], 0.0, 0.0),
+    }
+}
+
+impl SampledPath {
+    /// Reads `t,x,y,z` (header required; t strictly increasing, at least 3 rows).
+    pub fn from_csv(path: &std::path::Path) -> Result<SampledPath> {
+        let name = path.display().to_string();
+        let mut rdr = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| Error::input(format!("{name}: {e}")))?;
+        let header = rdr
+            .headers()
+            .map_err(|e| Error::input(format!("{name}: {e}")))?
+            .clone();
+        let col = |c: &str| {
+            header
+                .iter()
+                .position(|h| h.eq_ignore_ascii_case(c))
+                .ok_or_else(|| Error::input(format!("{name}: missing column `{c}` (need t,x,y,z)")))
+        };
+        let idx = [col("t")?, col("x")?, col("y")?, col("z")?];
+        let mut rows: Vec<[f64; 4]> = Vec::new();
+        for rec in rdr.records() {
+            let rec = rec.map_err(|e| Error::input(format!("{name}: {e}")))?;
+            let line = rec.position().map_or(0, |p| p.line());
+            let mut v = [0.0; 4];
+            for (k, &i) in idx.iter().enumerate() {
+                let f = rec.get(i).unwrap_or("");
+                v[k] = f
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        Error::input(format!(
+                            "{name}:{line}: column `{}`: `{f}` is not a finite number",
+                            ["t", "x", "y", "z"][k]
+                        ))
+                    })?;
+            }
+            if let Some(last) = rows.last() {
+                if v[0] <= last[0] {
+                    return Err(Error::input(format!(
+                        "{name}:{line}: t = {} does not increase",
+                        v[0]
+                    )));
+                }
+            }
+            rows.push(v);
+        }
+        if rows.len() < 3 {
+            return Err(Error::input(format!("{name}: need at least 3 samples")));
+        }
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "file".into());
+        Ok(SampledPath::from_samples(&stem, &rows))
+    }
+
+    pub fn from_samples(name: &str, rows: &[[f64; 4]]) -> SampledPath {
+        let n = rows.len();
+        let states = (0..n)
+            .map(|i| {
+                let lo = i.saturating_sub(SG_HALF_WIDTH);
+                let hi = (i + SG_HALF_WIDTH + 1).min(n);
+                let ts: Vec<f64> = rows[lo..hi].iter().map(|r| r[0]).collect();
+                let mut p = [0.0; 3];
+                let mut v = [0.0; 3];
+                let mut a = [0.0; 3];
+                for c in 0..3 {
+                    let ys: Vec<f64> = rows[lo..hi].iter().map(|r| r[c + 1]).collect();
+                    (p[c], v[c], a[c]) = quadratic_fit(&ts, &ys, rows[i][0]);
+                }
+                // Keep the measured position; the fit supplies the derivatives.
+                State {
+                    t: rows[i][0],
+                    p: Vec3::new(rows[i][1], rows[i][2], rows[i][3]),
+                    v: Vec3::from(v),
+                    a: Vec3::from(a),
+                }
+            })
+            .collect();
+        SampledPath {
+            name: name.into(),
+            states,
+        }
+    }
+}
+
+impl Path for SampledPath {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+    fn span(&self) -> (f64, f64) {
+        (self.states[0].t, self.states[self.states.len() - 1].t)
+    }
+    fn state(&self, t: f64) -> State {
+        let s = &self.states;
+        let i = s.partition_point(|x| x.t <= t).clamp(1, s.len() - 1);
+        let (a, b) = (&s[i - 1], &s[i]);
+        let f = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
+        State {
+            t,
+            p: a.p + (b.p - a.p) * f,
+            v: a.v + (b.v - a.v) * f,
+            a: a.a + (b.a - a.a) * f,
+        }
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![self.span().0, self.span().1]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn differentiator_recovers_a_quadratic_exactly() {
+        let rows: Vec<[f64; 4]> = (0..20)
+            .map(|i| {
+                let t = 0.01 * i as f64;
+                [t, 1.0 + 2.0 * t + 3.0 * t * t, -t, 0.5]
+            })
+            .collect();
+        let p = SampledPath::from_samples("q", &rows);
+        for s in &p.states {
+            assert!((s.v.x - (2.0 + 6.0 * s.t)).abs() < 1e-9, "{s:?}");
+            assert!((s.a.x - 6.0).abs() < 1e-6 && (s.v.y + 1.0).abs() < 1e-9);
+        }
+    }
+}
