@@ -39,6 +39,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Inverse dynamics along a trajectory, with a forward-dynamics cross-check.
     Traj(TrajArgs),
+    /// Reproduce the paper's analysis and write report.md beside its printed numbers.
+    Paper(PaperArgs),
     /// Combine sweep shards (shard-*.json) into sweep.csv, summary.json and plots.
     Merge(MergeArgs),
     /// Print the full default configuration file (TOML, units in comments).
@@ -347,6 +349,25 @@ pub struct TrajArgs {
     pub output: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// `wsmap paper`.
+#[derive(Debug, Clone, Args)]
+pub struct PaperArgs {
+    /// Task and map grid points per axis.
+    #[arg(long, default_value_t = 32)]
+    pub grid: usize,
+    /// Stiffness values of the sweeps (200..=6000 N/m; 59 gives a 100 N/m step).
+    #[arg(long, default_value_t = 59)]
+    pub sweep_k_num: usize,
+    /// Free-length values of the sweeps (0.3..=1.5 m; 61 gives a 0.02 m step).
+    #[arg(long, default_value_t = 61)]
+    pub sweep_ls_num: usize,
+    /// Output folder [default outputs/paper].
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
     #[command(flatten)]
     pub run: RunArgs,
 }

@@ -15,6 +15,7 @@ pub mod eval;
 pub mod io;
 pub mod map;
 pub mod model;
+pub mod paper;
 pub mod physics;
 pub mod render;
 pub mod sweep;

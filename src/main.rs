@@ -44,6 +44,7 @@ fn run(cli: Cli) -> wsmap::Result<()> {
         Some(Command::Sweep(a)) => wsmap::sweep::run(&a),
         Some(Command::Merge(a)) => wsmap::sweep::merge(&a),
         Some(Command::Traj(a)) => wsmap::traj::run(&a),
+        Some(Command::Paper(a)) => wsmap::paper::run(&a),
         Some(Command::Devices { json }) => wsmap::bench::devices(json),
         Some(Command::Bench(a)) => wsmap::bench::run(&a),
         Some(Command::Config) => {

@@ -1,0 +1,636 @@
+//! `wsmap paper`: runs the paper's whole analysis with its parameters and writes `report.md`,
+//! one row per number the paper prints beside wsmap's value, the relative difference and the
+//! reason for every difference. The paper's printed values are the only constants here;
+//! every wsmap value is computed when the report is made (with the f64 CPU reference).
+
+use crate::cli::{Cli, Command, PaperArgs};
+use crate::error::{Error, Result};
+use crate::io::outdir::{write_file, OutputDir};
+use crate::map::task_grid;
+use crate::model::{Accel, Design, Mechanism, Requirements};
+use crate::physics::{evaluate, Directions, PoseEval, Vec3};
+use crate::render::colormap::ColorScale;
+use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::workspace::grid::Cylinder;
+use crate::workspace::task::{task_height, task_height_eq12};
+use clap::Parser;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Numbers the paper prints (ZHU et al. 2021).
+mod printed {
+    pub const H_EQ12_FORM: &str = "(√30 − 1) L_s / 10";
+    pub const H_CHOSEN: f64 = 0.25;
+    pub const LS_MIN_FOR_H: f64 = 0.56;
+    pub const H_INITIAL: f64 = 0.95;
+    pub const K: f64 = 1300.0;
+    pub const LS: f64 = 0.6;
+    pub const T_MIN: f64 = 10.0;
+    pub const T_MAX: f64 = 280.0;
+    pub const A_MAX_FMIN: f64 = 288.6;
+    pub const A_MIN_FMIN: f64 = 50.4;
+    pub const A_MAX_FMAX: f64 = 217.4;
+    pub const A_MIN_FMAX: f64 = 49.7;
+}
+
+/// Extremes of a function over the masked points of a cylinder's task grid (f64 reference).
+struct Scan {
+    min: (f64, Vec3),
+    max: (f64, Vec3),
+}
+
+fn scan(cyl: &Cylinder, n: usize, f: &dyn Fn(&Vec3) -> f64) -> Scan {
+    let g = task_grid(cyl, n);
+    let mut s = Scan {
+        min: (f64::INFINITY, Vec3::zeros()),
+        max: (f64::NEG_INFINITY, Vec3::zeros()),
+    };
+    for j in 0..g.len() {
+        if !g.masked(j) {
+            continue;
+        }
+        let p = g.point(j);
+        let v = f(&p);
+        if v < s.min.0 {
+            s.min = (v, p);
+        }
+        if v > s.max.0 {
+            s.max = (v, p);
+        }
+    }
+    s
+}
+
+fn rel(w: f64, p: f64) -> String {
+    if p == 0.0 || !w.is_finite() {
+        "—".into()
+    } else {
+        format!("{:+.1} %", 100.0 * (w - p) / p.abs())
+    }
+}
+
+fn p3(v: &Vec3) -> String {
+    format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+}
+
+/// The free length at which eq. (11)'s exact H reaches `h` (bisection; H grows with L_s).
+fn ls_for_height(mech: &Mechanism, h: f64) -> f64 {
+    let (mut lo, mut hi) = (1e-6, 100.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if task_height(mech, &Design { k: 1.0, ls: mid }) < h {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+fn run_sub(args: &[String]) -> Result<()> {
+    let cli = Cli::try_parse_from(args).map_err(|e| {
+        Error::input(format!(
+            "internal arguments {args:?}: {}",
+            e.to_string().lines().next().unwrap_or("")
+        ))
+    })?;
+    match cli.command {
+        Some(Command::Sweep(a)) => crate::sweep::run(&a),
+        Some(Command::Traj(a)) => crate::traj::run(&a),
+        Some(Command::Map(a)) => crate::map::run(&a),
+        _ => Err(Error::input("internal: unexpected sub-command")),
+    }
+}
+
+fn read_json(path: &Path) -> Result<Value> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    serde_json::from_str(&text).map_err(|e| Error::input(format!("{}: {e}", path.display())))
+}
+
+/// An x–y slice image of a function over a task cylinder's face (for Fig. 9).
+fn accel_slice(
+    cyl: &Cylinder,
+    z: f64,
+    f: &dyn Fn(&Vec3) -> f64,
+    title: &str,
+    label: &str,
+    path: &Path,
+) -> Result<()> {
+    let res = 160;
+    let r = cyl.radius;
+    let coord = |i: usize| -r + 2.0 * r * i as f64 / (res - 1) as f64;
+    let pts: Vec<Vec3> = (0..res * res)
+        .map(|k| Vec3::new(coord(k % res), coord(k / res), z))
+        .collect();
+    let values: Vec<f64> = pts.iter().map(f).collect();
+    let shown: Vec<bool> = pts.iter().map(|p| cyl.contains(p)).collect();
+    let (lo, hi) = values
+        .iter()
+        .zip(&shown)
+        .filter(|(v, s)| **s && v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (v, _)| {
+            (a.min(*v), b.max(*v))
+        });
+    let view = SliceView {
+        title: title.into(),
+        u_label: "x (m)".into(),
+        v_label: "y (m)".into(),
+        u_range: (-r, r),
+        v_range: (-r, r),
+        v_down: false,
+        boundary: Vec::new(),
+        outlines: vec![(0..=128)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 128.0;
+                (r * a.cos(), r * a.sin())
+            })
+            .collect()],
+        markers: Vec::new(),
+        boundary_label: String::new(),
+        markers_label: String::new(),
+        outlines_label: "task cylinder".into(),
+    };
+    let rgb = render_slice(
+        &view,
+        &Raster {
+            nu: res,
+            nv: res,
+            values,
+            shown,
+        },
+        &Legend::Scale {
+            scale: ColorScale::Sequential { min: lo, max: hi },
+            label: label.into(),
+        },
+    )?;
+    save_png(path, &rgb, SLICE_SIZE)
+}
+
+/// Runs `wsmap paper`.
+pub fn run(args: &PaperArgs) -> Result<()> {
+    let target = args
+        .output
+        .clone()
+        .unwrap_or_else(|| "outputs/paper".into());
+    let out = OutputDir::create(&target, args.run.force)?;
+    let stage = |name: &str| out.file(name).to_string_lossy().into_owned();
+    let backend = format!("{:?}", args.run.backend).to_lowercase();
+    let n = args.grid;
+    if !(4..=256).contains(&n) {
+        return Err(Error::input(format!(
+            "--grid {n}: must be between 4 and 256"
+        )));
+    }
+    let common = |v: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = ["wsmap"].iter().chain(v).map(|s| s.to_string()).collect();
+        a.extend(["--backend".into(), backend.clone(), "--quiet".into()]);
+        a
+    };
+    let g = n.to_string();
+    let (kn, ln) = (args.sweep_k_num.to_string(), args.sweep_ls_num.to_string());
+
+    // 1. Runs: the map (Fig. 4–6), the sweeps (Fig. 7 and the design), the trajectories (Fig. 10, 13).
+    run_sub(&common(&[
+        "map",
+        "--k",
+        "1300",
+        "--ls",
+        "0.6",
+        "--grid",
+        &g,
+        "--slice-res",
+        &(4 * n).min(200).to_string(),
+        "-o",
+        &stage("map"),
+    ]))?;
+    let sweeps = [
+        ("sweep_inscribed", "inscribed", "0.25"),
+        ("sweep_h025", "inscribed:h=0.25", "0.25"),
+        ("sweep_path", "path:paper", "0"),
+    ];
+    for (dir, task, mh) in sweeps {
+        run_sub(&common(&[
+            "sweep",
+            "--k",
+            "200..=6000",
+            "--k-num",
+            &kn,
+            "--ls",
+            "0.3..=1.5",
+            "--ls-num",
+            &ln,
+            "--task",
+            task,
+            "--grid",
+            &g,
+            "--min-height",
+            mh,
+            "-o",
+            &stage(dir),
+        ]))?;
+    }
+    run_sub(&common(&[
+        "traj",
+        "--path",
+        "paper",
+        "-o",
+        &stage("traj_paper"),
+    ]))?;
+    run_sub(&common(&[
+        "traj",
+        "--path",
+        "door",
+        "--duration",
+        "3",
+        "-o",
+        &stage("traj_door"),
+    ]))?;
+
+    // 2. Numbers (f64 reference, computed now).
+    let mech = Mechanism::default();
+    let d = Design {
+        k: printed::K,
+        ls: printed::LS,
+    };
+    let req = Requirements::default();
+    let (pmin, pmax) = (d.leg_min(&mech), d.leg_max(&mech));
+    let h11 = task_height(&mech, &d);
+    let h12 = task_height_eq12(&d);
+    let ls11 = ls_for_height(&mech, printed::H_CHOSEN);
+    let ls12 = printed::H_CHOSEN * 10.0 / (30f64.sqrt() - 1.0);
+    let cyl11 = crate::map::task_cylinder(&mech, &d);
+    let cyl25 = Cylinder {
+        radius: 2.0 * printed::H_CHOSEN,
+        top: pmin,
+        bottom: pmin + printed::H_CHOSEN,
+    };
+    let ev =
+        |p: &Vec3, r: &Requirements| -> PoseEval { evaluate(&mech, &d, r, &Directions::Exact, p) };
+    let tmin11 = scan(&cyl11, n, &|p| ev(p, &req).t_min);
+    let tmax11 = scan(&cyl11, n, &|p| ev(p, &req).t_max);
+    let tmin25 = scan(&cyl25, n, &|p| ev(p, &req).t_min);
+    let tmax25 = scan(&cyl25, n, &|p| ev(p, &req).t_max);
+    let rim25 = (cyl25.bottom.powi(2) + cyl25.radius.powi(2)).sqrt();
+    // Per-group extreme positions (eq. 23) over the H = 0.25 m cylinder.
+    let group_min: Vec<Scan> = (0..3)
+        .map(|i| scan(&cyl25, n, &|p| ev(p, &req).t_lo[i]))
+        .collect();
+    let group_max: Vec<Scan> = (0..3)
+        .map(|i| scan(&cyl25, n, &|p| ev(p, &req).t_hi[i]))
+        .collect();
+    let hh = printed::H_CHOSEN;
+    let eq23 = [
+        ("s_m", Vec3::new(0.0, 0.0, pmin)),
+        ("s_n^1", Vec3::new(-1.25 * hh, 0.0, pmin + hh)),
+        (
+            "s_n^2",
+            Vec3::new(1.25 * hh, -1.25 * 2f64.sqrt() * hh, pmin + hh),
+        ),
+        (
+            "s_n^3",
+            Vec3::new(1.25 * hh, 1.25 * 2f64.sqrt() * hh, pmin + hh),
+        ),
+    ];
+    // Acceleration capability with only the f_min = 10 N limit, and only the f_max = 280 N one.
+    let only_fmin = Requirements {
+        accel: Accel::from_mps2(0.0),
+        fmin: 10.0,
+        fmax: None,
+    };
+    let only_fmax = Requirements {
+        accel: Accel::from_mps2(0.0),
+        fmin: f64::NEG_INFINITY,
+        fmax: Some(280.0),
+    };
+    let acc = |cyl: &Cylinder, r: &Requirements| {
+        scan(cyl, n, &|p| {
+            let e = ev(p, r);
+            if e.reachable {
+                e.accel_max
+            } else {
+                f64::NAN
+            }
+        })
+    };
+    let (an25, am25, an11, am11) = (
+        acc(&cyl25, &only_fmin),
+        acc(&cyl25, &only_fmax),
+        acc(&cyl11, &only_fmin),
+        acc(&cyl11, &only_fmax),
+    );
+    // A task cylinder that stays clear of p_max: the paper's h = 0.95 m bottom face with the
+    // radius shrunk until the rim is 5 cm inside p_max.
+    let safe = Cylinder {
+        radius: ((pmax - 0.05).powi(2) - printed::H_INITIAL.powi(2))
+            .max(0.0)
+            .sqrt()
+            .min(0.5),
+        top: pmin,
+        bottom: printed::H_INITIAL.min(pmax - 0.05),
+    };
+    let (an_safe, am_safe) = (acc(&safe, &only_fmin), acc(&safe, &only_fmax));
+    // A variant reading of Fig. 9: the largest a_i^n over groups (instead of the least).
+    let an25_any = scan(&cyl25, n, &|p| {
+        let e = ev(p, &only_fmin);
+        if !e.reachable {
+            return f64::NAN;
+        }
+        let t = crate::physics::pose_terms(
+            &mech,
+            &crate::physics::winch_points(&mech),
+            &Directions::Exact,
+            p,
+        );
+        let fk = crate::physics::spring_force(&mech, &d, t.leg);
+        (0..3)
+            .map(|i| {
+                crate::physics::capability_term(
+                    crate::physics::rest_tension(fk, t.share[i], t.weight[i]) - 10.0,
+                    t.inv_lo[i],
+                )
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    });
+
+    fig9(&out, &cyl25, &d, &mech)?;
+
+    let sw: Vec<Value> = sweeps
+        .iter()
+        .map(|(dir, _, _)| read_json(&out.file(dir).join("summary.json")))
+        .collect::<Result<_>>()?;
+    let tp = read_json(&out.file("traj_paper").join("summary.json"))?;
+    let td = read_json(&out.file("traj_door").join("summary.json"))?;
+    let map = read_json(&out.file("map").join("summary.json"))?;
+
+    // 3. The report.
+    let mut r = String::new();
+    let _ = writeln!(r, "# wsmap against ZHU et al. 2021\n");
+    let _ = writeln!(r, "Generated by `wsmap paper` (wsmap {}), backend `{backend}` for the runs below and the f64 CPU reference for every number in the table; task grids of {n} points per axis, sweeps of {kn} × {ln} candidates (k from 200 to 6000 N/m, L_s from 0.3 to 1.5 m). Parameters: Table 1 (R = 0.3 m, r = 0.1 m, m = 0.6 kg, S = 0.4 m, g = 9.81 m/s²), f_min = 10 N, a = 5 g = 49.05 m/s² in every direction, exact bounds (eq. 20–22). The model and its known misprints: `MODEL.md`.\n", env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(r, "## Every printed number beside wsmap's\n");
+    let _ = writeln!(
+        r,
+        "| # | quantity | paper | wsmap | difference | reason |\n|---|---|---|---|---|---|"
+    );
+    let mut row = |q: &str, p: String, w: String, diff: String, why: &str| {
+        let k = r.matches("\n| ").count();
+        let _ = writeln!(r, "| {k} | {q} | {p} | {w} | {diff} | {why} |");
+    };
+    row(
+        "task height H by eq. (12), L_s = 0.6 m",
+        format!("{} = {h12:.4} m", printed::H_EQ12_FORM),
+        format!("{h12:.4} m (eq. 12 evaluated)"),
+        "0".into(),
+        "the closed form reproduced as printed",
+    );
+    row("task height H by eq. (11), L_s = 0.6 m", format!("{h12:.4} m (eq. 12 claims to solve eq. 11)"), format!("{h11:.4} m"), rel(h11, h12), &format!("eq. (12) does not follow from eq. (9) and (11): solving (p_min + H)² + 4H² = p_max² exactly gives H = (−p_min + √(5 p_max² − 4 p_min²))/5. Even with S = 0 it gives {:.4} L_s, not {:.4} L_s: the printed closed form is wrong for every S", task_height(&Mechanism { rod_length: 0.0, ..mech }, &Design { k: 1.0, ls: 1.0 }), (30f64.sqrt() - 1.0) / 10.0));
+    row("task height used", format!("{} m", printed::H_CHOSEN), format!("{h11:.4} m (eq. 11)"), rel(h11, printed::H_CHOSEN), "the paper requires H ≥ 0.25 m and then uses H = 0.25 m, which neither eq. (11) nor eq. (12) gives at L_s = 0.6 m");
+    row("L_s needed for H ≥ 0.25 m", format!("{} m", printed::LS_MIN_FOR_H), format!("{ls11:.4} m by eq. (11) ({ls12:.4} m by eq. 12)"), rel(ls11, printed::LS_MIN_FOR_H), "0.56 m follows from the wrong eq. (12); with eq. (11) solved exactly L_s must be larger, so L_s = 0.6 m does not meet the paper's own H ≥ 0.25 m");
+    row("initial height h = p_min + H (eq. 13)", format!("{} m", printed::H_INITIAL), format!("{:.4} m (H by eq. 11)", pmin + h11), rel(pmin + h11, printed::H_INITIAL), &format!("h = p_min + 0.25 = {:.4} m: uses the chosen H, not the one of eq. (11) or of eq. (12) (which gives {:.4} m)", pmin + printed::H_CHOSEN, pmin + h12));
+    row("T_min over the task workspace, k = 1300, L_s = 0.6, 5 g", format!("{} N (Fig. 7)", printed::T_MIN), format!("{:.3} N at {} (eq. 11 cylinder); {:.3} N at {} (H = 0.25 m cylinder)", tmin11.min.0, p3(&tmin11.min.1), tmin25.min.0, p3(&tmin25.min.1)), rel(tmin11.min.0, printed::T_MIN), &format!("physically impossible as printed: the eq. (11) cylinder's bottom rim lies on |p| = p_max where F_k = 0, so every cable pulls upwards and no downward acceleration above g can be made; the H = 0.25 m cylinder's rim (|p| = {rim25:.3} m) lies beyond p_max = {pmax} m, outside the spring range altogether"));
+    row("T_max over the task workspace, k = 1300, L_s = 0.6, 5 g", format!("{} N (Fig. 7)", printed::T_MAX), format!("{:.3} N at {} (eq. 11); {:.3} N at {} (H = 0.25 m)", tmax11.max.0, p3(&tmax11.max.1), tmax25.max.0, p3(&tmax25.max.1)), rel(tmax11.max.0, printed::T_MAX), "no set of the paper's definitions reproduces 280 N with eq. (14); the paper's value came from a 'boundary search' at a few positions (eq. 23), whose printed positions are themselves inconsistent (rows below)");
+    for (k, (name, p)) in eq23.iter().enumerate() {
+        let e = ev(p, &req);
+        let inside = cyl25.contains(p);
+        let why = match k {
+            0 => "the top face's centre: where the spring is most compressed, so all three T_i are largest there (wsmap agrees: see the T_i rows below)".to_string(),
+            1 => format!("on the bottom face at {:.3} H from the axis; wsmap's least T_1 lies on the bottom rim (row below)", (p.x * p.x + p.y * p.y).sqrt() / hh),
+            _ => format!("printed as (1,25H, ∓1,25√2H): read as 1.25H and 1.25√2H. That is {:.3} H from the axis, outside the 2H cylinder, and not s_n^1 turned by ±120° (which would be ({:.4}, {:+.4}) m), as the 120° symmetry of the groups requires", (p.x * p.x + p.y * p.y).sqrt() / hh, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).x, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).y),
+        };
+        row(
+            &format!("eq. (23) position {name} (H = 0.25 m)"),
+            p3(p),
+            format!(
+                "T_min {:.3} N, T_max {:.3} N there; {}",
+                e.t_min,
+                e.t_max,
+                if inside {
+                    "inside the cylinder".to_string()
+                } else {
+                    format!(
+                        "outside the cylinder (radius {:.4} m > {:.3} m)",
+                        (p.x * p.x + p.y * p.y).sqrt(),
+                        cyl25.radius
+                    )
+                }
+            ),
+            "—".into(),
+            &why,
+        );
+    }
+    let azimuth = |v: &Vec3| v.y.atan2(v.x).to_degrees();
+    for i in 0..3 {
+        row(&format!("where T_{} is least / largest (H = 0.25 m cylinder)", i + 1), "s_n^i / s_m of eq. (23)".into(),
+            format!("least {:.3} N at {} (azimuth {:.1}°); largest {:.3} N at {}", group_min[i].min.0, p3(&group_min[i].min.1), azimuth(&group_min[i].min.1), group_max[i].max.0, p3(&group_max[i].max.1)), "—".into(),
+            "computed over the whole cylinder grid (grid points only); the three groups' least-tension azimuths differ by 120° up to the grid's resolution and its mirror ties");
+    }
+    row("largest acceleration over the task, f_min = 10 N (Fig. 9)", format!("{} m/s²", printed::A_MAX_FMIN), format!("{:.1} m/s² (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)", an25.max.0, an11.max.0, an_safe.max.0), rel(an25.max.0, printed::A_MAX_FMIN), &format!("eq. (24)–(27) evaluated exactly over reachable task points; taking the largest a_i^n over the groups instead of the least gives {:.1} m/s², still far from the printed value: no reading of the task or of eq. (27) tried reproduces it (the paper states neither its grid nor its task for Fig. 9)", an25_any.max.0));
+    row("least acceleration over the task, f_min = 10 N (Fig. 9)", format!("{} m/s²", printed::A_MIN_FMIN), format!("{:.1} m/s² at {} (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)", an25.min.0, p3(&an25.min.1), an11.min.0, an_safe.min.0), rel(an25.min.0, printed::A_MIN_FMIN), "near p_max the spring force vanishes and the capability falls below g (negative where rest already violates f_min), so a positive least value of 50.4 m/s² ≈ 5.1 g cannot hold over a task that reaches p_max");
+    row(
+        "largest acceleration over the task, f_max = 280 N (Fig. 9)",
+        format!("{} m/s²", printed::A_MAX_FMAX),
+        format!(
+            "{:.1} m/s² (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)",
+            am25.max.0, am11.max.0, am_safe.max.0
+        ),
+        rel(am25.max.0, printed::A_MAX_FMAX),
+        "a_i^m of eq. (25) exactly; see the row above for why the task matters",
+    );
+    row(
+        "least acceleration over the task, f_max = 280 N (Fig. 9)",
+        format!("{} m/s²", printed::A_MIN_FMAX),
+        format!(
+            "{:.1} m/s² at {} (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)",
+            am25.min.0,
+            p3(&am25.min.1),
+            am11.min.0,
+            am_safe.min.0
+        ),
+        rel(am25.min.0, printed::A_MIN_FMAX),
+        "a_i^m is least where the spring is most compressed (top face)",
+    );
+    let opt = |s: &Value| -> String {
+        match s["optimum"]["candidate"].as_object() {
+            Some(c) => format!("k = {} N/m, L_s = {} m (T_min {:.2} N, T_max {:.2} N, H {:.3} m)", c["k"], c["ls"], c["t_min"].as_f64().unwrap_or(f64::NAN), c["t_max"].as_f64().unwrap_or(f64::NAN), c["task_height"].as_f64().unwrap_or(f64::NAN)),
+            None => format!("none feasible: {} of {} candidates have T_min < f_min, {} leave task points unreachable", s["no_feasible_design"]["t_min_below_fmin"], s["candidates"], s["no_feasible_design"]["task_not_reachable"]),
+        }
+    };
+    row("design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least T_max)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), format!("eq. (11) task: {}", opt(&sw[0])), "—".into(), "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 g: the task always touches p_max (MODEL.md §7)");
+    row("design, H = 0.25 m task (the paper's final task)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), opt(&sw[1]), "—".into(), "the same placement with the paper's fixed H: its rim reaches or passes p_max for small L_s; the sweep reports what remains");
+    row("design, envelope of the eq. (44) trajectory", "—".into(), opt(&sw[2]), "—".into(), "positions of eq. (44) as the task; the least T_max design that keeps T_min ≥ 10 N at 5 g in every direction along the path");
+    let j = &tp["jumps"];
+    let vj = j
+        .as_array()
+        .and_then(|a| a.iter().find(|x| x.get("velocity_jump").is_some()))
+        .cloned()
+        .unwrap_or(Value::Null);
+    row("eq. (44): circle start", "from rest at t = 0.6 s (implied)".into(), format!("velocity jump of {:.4} m/s at t = {} s (impulse {:.3} N·s)", vj["velocity_jump_norm"].as_f64().unwrap_or(f64::NAN), vj["t"], vj["impulse"].as_f64().unwrap_or(f64::NAN)), "—".into(), "x = 0.2 cos(5π(t−0.6)/2), y = 0.2 sin(…) starts at 0.2 · 5π/2 m/s; finite cable tensions cannot make it");
+    let peak_a = j
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x["accel_jump_norm"].as_f64())
+                .fold(0.0f64, f64::max)
+        })
+        .unwrap_or(f64::NAN);
+    row(
+        "eq. (44): accelerations",
+        "design requirement 5 g = 49.05 m/s²".into(),
+        format!(
+            "up to {peak_a:.2} m/s² ({:.1} g) in the x move",
+            peak_a / 9.81
+        ),
+        rel(peak_a, 49.05),
+        "0.1 (10π)² = 98.7 m/s²: the paper's test trajectory asks twice its design acceleration",
+    );
+    row("eq. (44): cable driving forces (Fig. 10)", "positive, 'consistent with ADAMS'".into(), format!("least {:.2} N at t = {:.3} s, largest {:.2} N at t = {:.3} s; first violation of f_min at t = {} s", tp["least_tension"]["value"].as_f64().unwrap_or(f64::NAN), tp["least_tension"]["t"].as_f64().unwrap_or(f64::NAN), tp["peak_tension"]["value"].as_f64().unwrap_or(f64::NAN), tp["peak_tension"]["t"].as_f64().unwrap_or(f64::NAN), tp["limits"]["first_violation"]["t"]), "—".into(), "inverse dynamics of eq. (42) with m_r = 0; forward dynamics reproduces the path to < 1e-6 m on each smooth stretch");
+    if let Some(rows) = td["waypoint_lengths"].as_array() {
+        let l: Vec<String> = rows
+            .iter()
+            .map(|w| {
+                format!(
+                    "{} ({:.4}, {:.4}, {:.4})",
+                    w["point"].as_str().unwrap_or("?"),
+                    w["rho"][0].as_f64().unwrap_or(f64::NAN),
+                    w["rho"][1].as_f64().unwrap_or(f64::NAN),
+                    w["rho"][2].as_f64().unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        row("group lengths ρ_1..3 at N0…N6 (Fig. 13)", "plotted only, no numbers".into(), l.join("; ") + " m", "—".into(), "inverse kinematics eq. (5); Table 2 says six points N_h (h = 1…6) but lists seven, N0…N6");
+    }
+    let vols = &map["results"]["volumes_m3"];
+    row("reachable workspace (Fig. 4–5)", "shape only".into(), format!("{:.4} m³ reachable, {:.4} m³ statically feasible, {:.4} m³ feasible at 5 g (grid {n}³)", vols["reachable"].as_f64().unwrap_or(f64::NAN), vols["static_feasible"].as_f64().unwrap_or(f64::NAN), vols["feasible"].as_f64().unwrap_or(f64::NAN)), "—".into(), "spring range, ±45° swing and T_i > 0 at rest (MODEL.md §3)");
+
+    let _ = writeln!(r, "\n## Other misprints and inconsistencies found\n");
+    for line in [
+        "eq. (18) divides by 6p and halves U⁻¹(maε − mg) — the tension of one cable t = T_i/2 — while eq. (19) and everything after use the group tension T_i with 3p; eq. (19) also has the wrong sign in front of its last term (MODEL.md §4).",
+        "eq. (20), second line: the largest tension has `mg` where `ma` belongs (MODEL.md §4).",
+        "eq. (29) gives the kinetic energy (m + m_r/l²) v²/2 but eq. (31) and (42) use m + m_r/l; neither is dimensionally a mass unless m_r is a moment of inertia about O (kg·m²), while eq. (30) uses m_r as a mass. No value of m_r is given; wsmap defaults to m_r = 0.",
+        "eq. (34): the virtual work of the cables is written T_1δx + T_2δx + T_3δx; it is Σ T_i u_i · δq, which is what eq. (36)–(40) then use (U_j T).",
+        "eq. (40) divides by δy and writes U_2 T; it is δz and U_3 T.",
+        "eq. (41): the lower bound N_l = −l cos(π/4)[1 1 1]ᵀ allows z down to −0.71 l, i.e. above the base; the swing and spring limits give p_min cos 45° ≤ z ≤ p_max.",
+        "eq. (23) places s_n^2 and s_n^3 outside the task cylinder and breaks the groups' 120° symmetry (table above).",
+        "The chosen design's T_min = 10 N at 5 g contradicts eq. (14) at any task point with |p| = p_max, which the task of eq. (11) always contains (MODEL.md §7).",
+    ] {
+        let _ = writeln!(r, "- {line}");
+    }
+    let _ = writeln!(r, "\n## What the paper's requirements admit\n");
+    for ((name, task, _), s) in sweeps.iter().zip(&sw) {
+        let _ = writeln!(r, "- `--task {task}` ({name}): {}.", opt(s));
+    }
+    let _ = writeln!(r, "\nEach sweep folder holds `sweep.csv`, `summary.json` and the contour maps; the \"why\" of an infeasible task is in `map/summary.json`.\n");
+    let _ = writeln!(r, "## Figures\n");
+    for (fig, what, file) in [
+        (
+            "Fig. 4–5",
+            "reachable and task workspace, feasibility at 5 g",
+            "map/xz_y0_category.png",
+        ),
+        ("Fig. 4–5", "T_min on the x–z plane", "map/xz_y0_t_min.png"),
+        (
+            "Fig. 6",
+            "T_min at the task cylinder's bottom face",
+            &format!(
+                "map/{}_t_min.png",
+                map["slices"]
+                    .as_array()
+                    .and_then(|a| a
+                        .iter()
+                        .find(|s| s["what"].as_str().is_some_and(|w| w.contains("bottom"))))
+                    .and_then(|s| s["name"].as_str())
+                    .unwrap_or("xy")
+            ),
+        ),
+        (
+            "Fig. 7",
+            "T_min over (k, L_s), eq. (11) task",
+            "sweep_inscribed/t_min.png",
+        ),
+        (
+            "Fig. 7",
+            "T_max over (k, L_s), H = 0.25 m task",
+            "sweep_h025/t_max.png",
+        ),
+        (
+            "Fig. 7",
+            "T_min over (k, L_s), eq. (44) envelope",
+            "sweep_path/t_min.png",
+        ),
+        (
+            "Fig. 9",
+            "acceleration capability with f_min = 10 N",
+            "fig9_fmin10.png",
+        ),
+        (
+            "Fig. 9",
+            "acceleration capability with f_max = 280 N",
+            "fig9_fmax280.png",
+        ),
+        (
+            "Fig. 10",
+            "group tensions along eq. (44)",
+            "traj_paper/tensions.png",
+        ),
+        (
+            "Fig. 13",
+            "group lengths at the door path's points",
+            "traj_door/waypoint_lengths.png",
+        ),
+    ] {
+        let _ = writeln!(
+            r,
+            "- {fig}: {what}: [{file}]({file})\n\n  ![{what}]({file})\n"
+        );
+    }
+    write_file(&out.file("report.md"), r.as_bytes())?;
+    let summary = json!({ "command": "paper", "wsmap_version": env!("CARGO_PKG_VERSION"), "grid": n, "sweep": [args.sweep_k_num, args.sweep_ls_num], "backend": backend,
+                          "rows": r.matches("\n| ").count() - 1 });
+    write_file(
+        &out.file("summary.json"),
+        serde_json::to_string_pretty(&summary)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    out.commit()?;
+    if !args.run.quiet {
+        eprintln!(
+            "wsmap: report written to {}",
+            target.join("report.md").display()
+        );
+    }
+    if args.run.json {
+        println!("{summary}");
+    }
+    Ok(())
+}
+
+/// Fig. 9: acceleration capability maps on the H = 0.25 m task cylinder's mid-height.
+fn fig9(out: &OutputDir, cyl: &Cylinder, d: &Design, mech: &Mechanism) -> Result<()> {
+    let z = 0.5 * (cyl.top + cyl.bottom);
+    let only_fmin = Requirements {
+        accel: Accel::from_mps2(0.0),
+        fmin: 10.0,
+        fmax: None,
+    };
+    let only_fmax = Requirements {
+        accel: Accel::from_mps2(0.0),
+        fmin: f64::NEG_INFINITY,
+        fmax: Some(280.0),
+    };
+    for (req, file, what) in [
+        (only_fmin, "fig9_fmin10.png", "f_min = 10 N"),
+        (only_fmax, "fig9_fmax280.png", "f_max = 280 N"),
+    ] {
+        let f = |p: &Vec3| {
+            let e = evaluate(mech, d, &req, &Directions::Exact, p);
+            if e.reachable {
+                e.accel_max
+            } else {
+                f64::NAN
+            }
+        };
+        accel_slice(cyl, z, &f, &format!("acceleration capability with {what} | k = {} N/m, L_s = {} m | z = {z:.3} m (H = 0.25 m task, mid-height)", d.k, d.ls), "accel_max (m/s²)", &out.file(file))?;
+    }
+    Ok(())
+}
