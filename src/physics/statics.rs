@@ -289,20 +289,113 @@ pub fn capability_term(margin: f64, inv_rate: f64) -> f64 {
 }
 
 /// Acceleration capability (eq. 24–27): the largest magnitude a for which f_min ≤ T_i
-/// (and T_i ≤ f_max when given) holds for every direction, m/s². With the exact support,
-/// a_i^n = (T⁰_i − f_min) / (m |w_i|) and a_i^m = (f_max − T⁰_i) / (m |w_i|), and
-/// a_max = min_i min(a_i^n, a_i^m); negative when rest already violates a limit.
+/// (and T_i ≤ f_max; pass +∞ for no upper limit) holds for every direction, m/s². With the
+/// exact support, a_i^n = (T⁰_i − f_min) / (m |w_i|) and a_i^m = (f_max − T⁰_i) / (m |w_i|),
+/// and a_max = min_i min(a_i^n, a_i^m); negative when rest already violates a limit.
 /// WGSL twin: `accel_capability` in `shaders/common.wgsl`.
-#[inline]
-pub fn accel_capability(t0: &[f64; 3], terms: &PoseTerms, fmin: f64, fmax: Option<f64>) -> f64 {
+#[inline(always)]
+pub fn accel_capability(
+    t0: &[f64; 3],
+    inv_lo: &[f64; 3],
+    inv_hi: &[f64; 3],
+    fmin: f64,
+    fmax: f64,
+) -> f64 {
     let mut a = f64::INFINITY;
     for i in 0..3 {
-        a = a.min(capability_term(t0[i] - fmin, terms.inv_lo[i]));
-        if let Some(fmax) = fmax {
-            a = a.min(capability_term(fmax - t0[i], terms.inv_hi[i]));
-        }
+        a = min2(a, capability_term(t0[i] - fmin, inv_lo[i]));
+        a = min2(a, capability_term(fmax - t0[i], inv_hi[i]));
     }
     a
+}
+
+/// min(a, b) as one compare-and-select (vectorises to a single instruction). The tension
+/// chain never sees NaN: singular poses are handled before it.
+#[inline(always)]
+fn min2(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// max(a, b) as one compare-and-select; see [`min2`].
+#[inline(always)]
+fn max2(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// What one candidate makes of one pose's terms, before the flags: the per-group bounds,
+/// their extremes, the rest tensions' extremes and the acceleration capability.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CandidateTensions {
+    pub t_lo: [f64; 3],
+    pub t_hi: [f64; 3],
+    pub t_min: f64,
+    pub t_max: f64,
+    pub rest_min: f64,
+    pub rest_max: f64,
+    pub accel_max: f64,
+}
+
+/// The tension chain of eq. (19)–(27) for spring force `fk` on the groups' design-independent
+/// terms (each argument holds the three groups' values); `fmax` = +∞ for no upper limit.
+/// The single composition of the tension functions: [`evaluate_candidate`] and the CPU
+/// backend's vectorised reduction both call it.
+/// WGSL twin: the body of `evaluate_candidate` in `shaders/common.wgsl`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn candidate_tensions(
+    fk: f64,
+    share: [f64; 3],
+    weight: [f64; 3],
+    m_lo: [f64; 3],
+    m_hi: [f64; 3],
+    inv_lo: [f64; 3],
+    inv_hi: [f64; 3],
+    accel: f64,
+    fmin: f64,
+    fmax: f64,
+) -> CandidateTensions {
+    let t0: [f64; 3] = std::array::from_fn(|i| rest_tension(fk, share[i], weight[i]));
+    let mut c = CandidateTensions {
+        t_lo: [0.0; 3],
+        t_hi: [0.0; 3],
+        t_min: f64::INFINITY,
+        t_max: f64::NEG_INFINITY,
+        rest_min: f64::INFINITY,
+        rest_max: f64::NEG_INFINITY,
+        accel_max: accel_capability(&t0, &inv_lo, &inv_hi, fmin, fmax),
+    };
+    for i in 0..3 {
+        (c.t_lo[i], c.t_hi[i]) = tension_bounds(t0[i], accel, m_lo[i], m_hi[i]);
+        c.t_min = min2(c.t_min, c.t_lo[i]);
+        c.t_max = max2(c.t_max, c.t_hi[i]);
+        c.rest_min = min2(c.rest_min, t0[i]);
+        c.rest_max = max2(c.rest_max, t0[i]);
+    }
+    c
+}
+
+/// The flags (reachable, statically feasible, feasible) from the spring-range and swing tests
+/// and a candidate's tensions; `fmax` = +∞ for no upper limit.
+#[inline(always)]
+pub fn classify(
+    in_range: bool,
+    swing_ok: bool,
+    c: &CandidateTensions,
+    fmin: f64,
+    fmax: f64,
+) -> (bool, bool, bool) {
+    let reachable = in_range & swing_ok & (c.rest_min > 0.0);
+    let static_feasible = reachable & (c.rest_min >= fmin) & (c.rest_max <= fmax);
+    let feasible = reachable & (c.t_min >= fmin) & (c.t_max <= fmax);
+    (reachable, static_feasible, feasible)
 }
 
 /// Spring range of eq. (9): p_min ≤ |p| ≤ p_max.
@@ -381,21 +474,32 @@ pub fn evaluate_candidate(
     if terms.singular.is_some() {
         return out;
     }
-    let t0: [f64; 3] = std::array::from_fn(|i| rest_tension(fk, terms.share[i], terms.weight[i]));
-    for i in 0..3 {
-        (out.t_lo[i], out.t_hi[i]) =
-            tension_bounds(t0[i], req.accel.value, terms.lo[i], terms.hi[i]);
-    }
-    out.t_min = out.t_lo.iter().copied().fold(f64::INFINITY, f64::min);
-    out.t_max = out.t_hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    out.t_rest_min = t0.iter().copied().fold(f64::INFINITY, f64::min);
-    let t_rest_max = t0.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    out.accel_max = accel_capability(&t0, terms, req.fmin, req.fmax);
-    out.reachable =
-        in_spring_range(mech, design, terms.leg) && terms.swing_ok && out.t_rest_min > 0.0;
-    let under_fmax = |t: f64| req.fmax.is_none_or(|f| t <= f);
-    out.static_feasible = out.reachable && out.t_rest_min >= req.fmin && under_fmax(t_rest_max);
-    out.feasible = out.reachable && out.t_min >= req.fmin && under_fmax(out.t_max);
+    let fmax = req.fmax.unwrap_or(f64::INFINITY);
+    let c = candidate_tensions(
+        fk,
+        terms.share,
+        terms.weight,
+        terms.lo,
+        terms.hi,
+        terms.inv_lo,
+        terms.inv_hi,
+        req.accel.value,
+        req.fmin,
+        fmax,
+    );
+    (out.reachable, out.static_feasible, out.feasible) = classify(
+        in_spring_range(mech, design, terms.leg),
+        terms.swing_ok,
+        &c,
+        req.fmin,
+        fmax,
+    );
+    out.t_lo = c.t_lo;
+    out.t_hi = c.t_hi;
+    out.t_min = c.t_min;
+    out.t_max = c.t_max;
+    out.t_rest_min = c.rest_min;
+    out.accel_max = c.accel_max;
     out
 }
 

@@ -293,9 +293,16 @@ impl Backend for GpuBackend {
         let mut offset = 0;
         while offset < n {
             let count = self.pose_chunk().min(n - offset);
-            // Pose workgroups per candidate: enough to fill a device, few enough that the
-            // partials stay small (each thread then strides over several poses).
-            let gx = (count as u32).div_ceil(WG * 4).clamp(1, 256);
+            // Pose workgroups per candidate: enough in all to fill the device (a few per core
+            // on a CPU adapter such as lavapipe, thousands on a GPU), few enough that each
+            // thread strides over many poses and the closing tree reduction is cheap.
+            let target: u32 = if self.ctx.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+                32
+            } else {
+                8192
+            };
+            let gx =
+                (target / (nc as u32).max(1)).clamp(1, (count as u32).div_ceil(WG).clamp(1, 1024));
             let per = ((self.max_binding() / (part_size * u64::from(gx))).max(1) as usize)
                 .min(self.max_wg() as usize);
             let mut enc = self.ctx.encoder();
