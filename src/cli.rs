@@ -323,7 +323,9 @@ pub struct MergeArgs {
 #[derive(Debug, Clone, Args)]
 pub struct TrajArgs {
     /// paper (eq. 44) | door (Table 2, quintic segments) | FILE.csv (samples t,x,y,z) |
-    /// waypoints:FILE.csv (x,y,z joined by quintic segments).
+    /// waypoints:FILE.csv (x,y,z joined by quintic segments; with a t column, at those times).
+    /// --backend chooses where the workspace slices behind the path are evaluated; the
+    /// dynamics always run in f64 on the CPU.
     #[arg(long, default_value = "paper")]
     pub path: String,
     /// Total duration of a waypoint path, s [default 2], shared in proportion to segment length.

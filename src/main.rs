@@ -5,6 +5,11 @@ use std::process::ExitCode;
 use wsmap::cli::{Cli, Command};
 
 fn main() -> ExitCode {
+    // Mesa's Vulkan drivers print "XDG_RUNTIME_DIR is invalid" when it is unset; point it at
+    // the temporary folder before any thread starts.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
     // Usage errors print one line (clap's first line, without the usage block) and exit 2.
     let cli = match Cli::try_parse() {
         Ok(c) => c,

@@ -177,6 +177,36 @@ fn sampled_csv_paths_give_the_analytic_tensions() {
 }
 
 #[test]
+fn waypoints_with_times_keep_their_times() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("wp.csv"),
+        "t,x,y,z\n0,0,0,0.9\n0.5,0.1,0,0.85\n1.25,0.1,0.1,0.8\n",
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
+        .args([
+            "traj",
+            "--path",
+            "waypoints:wp.csv",
+            "-o",
+            "w",
+            "--json",
+            "--quiet",
+            "--backend",
+            "cpu",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(s["inputs"]["span_s"], serde_json::json!([0.0, 1.25]));
+    assert_eq!(s["waypoint_lengths"].as_array().unwrap().len(), 3);
+    assert_eq!(s["backend"]["workspace_slices"]["kind"], "cpu");
+}
+
+#[test]
 fn bad_traj_input_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     for args in [

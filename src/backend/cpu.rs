@@ -350,17 +350,46 @@ mod tests {
             s ^= s << 17;
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
-        let mut points: Vec<Vec3> = (0..5000).map(|_| Vec3::new(r() - 0.5, r() - 0.5, 1.3 * r() - 0.1)).collect();
-        points.extend([Vec3::zeros(), Vec3::new(0.1, 0.1, 0.0), Vec3::new(0.0, 0.0, 0.9), Vec3::new(0.0, 0.0, 0.9)]);
+        let mut points: Vec<Vec3> = (0..5000)
+            .map(|_| Vec3::new(r() - 0.5, r() - 0.5, 1.3 * r() - 0.1))
+            .collect();
+        points.extend([
+            Vec3::zeros(),
+            Vec3::new(0.1, 0.1, 0.0),
+            Vec3::new(0.0, 0.0, 0.9),
+            Vec3::new(0.0, 0.0, 0.9),
+        ]);
         let mask: Vec<bool> = (0..points.len()).map(|j| j % 7 != 3).collect();
-        let designs = [Design { k: 900.0, ls: 0.5 }, Design::default(), Design { k: 4000.0, ls: 1.1 }];
-        for (dirs, fmax) in [(Directions::Exact, None), (Directions::Sampled(fibonacci_sphere(40)), Some(150.0))] {
-            let req = Requirements { accel: Accel::from_g(3.0), fmin: 10.0, fmax };
-            let job = EvalJob { mech: &mech, req: &req, dirs: &dirs, designs: &designs, poses: Poses::Points { points: &points, mask: Some(&mask) } };
+        let designs = [
+            Design { k: 900.0, ls: 0.5 },
+            Design::default(),
+            Design { k: 4000.0, ls: 1.1 },
+        ];
+        for (dirs, fmax) in [
+            (Directions::Exact, None),
+            (Directions::Sampled(fibonacci_sphere(40)), Some(150.0)),
+        ] {
+            let req = Requirements {
+                accel: Accel::from_g(3.0),
+                fmin: 10.0,
+                fmax,
+            };
+            let job = EvalJob {
+                mech: &mech,
+                req: &req,
+                dirs: &dirs,
+                designs: &designs,
+                poses: Poses::Points {
+                    points: &points,
+                    mask: Some(&mask),
+                },
+            };
             let fast = CpuBackend::new().reduce(&job).unwrap();
             let full = CpuBackend::new().evaluate(&job).unwrap();
             for (c, f) in fast.iter().enumerate() {
-                let slow = (0..points.len()).fold(CandidateReduction::default(), |a, j| a.fold(j as u32, mask[j], &full[c * points.len() + j]));
+                let slow = (0..points.len()).fold(CandidateReduction::default(), |a, j| {
+                    a.fold(j as u32, mask[j], &full[c * points.len() + j])
+                });
                 assert_eq!(*f, slow, "design {c}");
             }
         }

@@ -130,12 +130,14 @@ pub trait Backend {
 }
 
 /// Chooses the backend for `choice`; with `auto`, says on stderr (unless `quiet`) which one it
-/// chose and why.
+/// chose and why. `auto` passes over software adapters (device type Cpu, e.g. lavapipe): the
+/// native CPU backend is faster than a software GPU on the same cores (BENCHMARKS.md); name
+/// one with `WGPU_ADAPTER_NAME` or use `--backend gpu` to run on it anyway.
 pub fn select(choice: BackendChoice, quiet: bool) -> Result<Box<dyn Backend>> {
     match choice {
         BackendChoice::Cpu => Ok(Box::new(cpu::CpuBackend::new())),
         BackendChoice::Gpu => Ok(Box::new(gpu::GpuBackend::new()?)),
-        BackendChoice::Auto => match gpu::GpuBackend::new() {
+        BackendChoice::Auto => match gpu::GpuBackend::new_unless_software() {
             Ok(g) => {
                 if !quiet {
                     eprintln!("wsmap: backend auto: using the GPU, {}", g.info().name);

@@ -45,7 +45,26 @@ pub fn make_path(args: &TrajArgs) -> Result<Box<dyn Path>> {
         "door" => Ok(Box::new(door_timed("door", door_points())?)),
         _ => {
             if let Some(f) = p.strip_prefix("waypoints:") {
-                let pts = crate::io::points::read_points(std::path::Path::new(f))?;
+                let file = std::path::Path::new(f);
+                if sampled::has_column(file, "t")? {
+                    // Waypoints with their own arrival times.
+                    let rows = sampled::read_txyz(file)?;
+                    if rows.len() < 2 {
+                        return Err(Error::input(format!(
+                            "--path {p}: need at least 2 waypoints"
+                        )));
+                    }
+                    let stem = file
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_else(|| "waypoints".into());
+                    return Ok(Box::new(Waypoints {
+                        name: stem,
+                        points: rows.iter().map(|r| Vec3::new(r[1], r[2], r[3])).collect(),
+                        times: rows.iter().map(|r| r[0]).collect(),
+                    }));
+                }
+                let pts = crate::io::points::read_points(file)?;
                 if pts.len() < 2 {
                     return Err(Error::input(format!(
                         "--path {p}: need at least 2 waypoints"
@@ -245,8 +264,10 @@ fn line(x: &Sample, fmin: f64, fmax: Option<f64>) -> String {
     f.join(",")
 }
 
-/// The path drawn over the feasibility categories of a slice (x–z at y = y0 or x–y at z = z0).
+/// The path drawn over the feasibility categories of a slice (x–z at y = y0 or x–y at z = z0),
+/// the slice evaluated on the chosen backend.
 fn path_projection(
+    be: &mut dyn crate::backend::Backend,
     cfg: &Config,
     samples: &[Sample],
     xz: bool,
@@ -269,24 +290,29 @@ fn path_projection(
         }
     };
     let coord = |i: usize, r: (f64, f64)| r.0 + (r.1 - r.0) * i as f64 / (res - 1) as f64;
-    let values: Vec<f64> = (0..res * res)
-        .map(|k| {
-            let e = crate::physics::evaluate(
-                mech,
-                design,
-                req,
-                &Directions::Exact,
-                &pt(coord(k % res, ur), coord(k / res, vr)),
-            );
-            if !e.reachable {
-                0.0
-            } else if e.feasible {
-                2.0
-            } else {
-                1.0
-            }
-        })
+    let points: Vec<Vec3> = (0..res * res)
+        .map(|k| pt(coord(k % res, ur), coord(k / res, vr)))
         .collect();
+    let job = crate::backend::EvalJob {
+        mech,
+        req,
+        dirs: &Directions::Exact,
+        designs: &[*design],
+        poses: crate::backend::Poses::Points {
+            points: &points,
+            mask: None,
+        },
+    };
+    let category = |e: &crate::physics::PoseEval| {
+        if !e.reachable {
+            0.0
+        } else if e.feasible {
+            2.0
+        } else {
+            1.0
+        }
+    };
+    let values: Vec<f64> = be.evaluate(&job)?.iter().map(category).collect();
     let raster = Raster {
         nu: res,
         nv: res,
@@ -487,8 +513,23 @@ pub fn run(args: &TrajArgs) -> Result<()> {
         size,
     )?;
     let mid_z = samples[samples.len() / 2].s.p.z;
-    path_projection(&cfg, &samples, true, 0.0, &out.file("path_xz.png"))?;
-    path_projection(&cfg, &samples, false, mid_z, &out.file("path_xy.png"))?;
+    let mut be = crate::backend::select(args.run.backend, args.run.quiet)?;
+    path_projection(
+        be.as_mut(),
+        &cfg,
+        &samples,
+        true,
+        0.0,
+        &out.file("path_xz.png"),
+    )?;
+    path_projection(
+        be.as_mut(),
+        &cfg,
+        &samples,
+        false,
+        mid_z,
+        &out.file("path_xy.png"),
+    )?;
 
     // Group lengths at the waypoints (Table 2 / Fig. 13 for the door path).
     let winches = crate::physics::winch_points(&cfg.mechanism);
@@ -550,6 +591,7 @@ pub fn run(args: &TrajArgs) -> Result<()> {
                     "duration": args.duration, "vmax": args.vmax, "amax": args.amax,
                     "leg_mass_note": "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0" },
         "samples": samples.len(),
+        "backend": { "dynamics": "f64 CPU reference (per sample)", "workspace_slices": be.info() },
         "jumps": jumps,
         "limits": {
             "first_violation": first,

@@ -39,54 +39,14 @@ fn quadratic_fit(ts: &[f64], ys: &[f64], ti: f64) -> (f64, f64, f64) {
 }
 
 impl SampledPath {
-    /// Reads `t,x,y,z` (header required; t strictly increasing, at least 3 rows).
+    /// Reads `t,x,y,z` samples (see [`read_txyz`]; at least 3 rows).
     pub fn from_csv(path: &std::path::Path) -> Result<SampledPath> {
-        let name = path.display().to_string();
-        let mut rdr = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| Error::input(format!("{name}: {e}")))?;
-        let header = rdr
-            .headers()
-            .map_err(|e| Error::input(format!("{name}: {e}")))?
-            .clone();
-        let col = |c: &str| {
-            header
-                .iter()
-                .position(|h| h.eq_ignore_ascii_case(c))
-                .ok_or_else(|| Error::input(format!("{name}: missing column `{c}` (need t,x,y,z)")))
-        };
-        let idx = [col("t")?, col("x")?, col("y")?, col("z")?];
-        let mut rows: Vec<[f64; 4]> = Vec::new();
-        for rec in rdr.records() {
-            let rec = rec.map_err(|e| Error::input(format!("{name}: {e}")))?;
-            let line = rec.position().map_or(0, |p| p.line());
-            let mut v = [0.0; 4];
-            for (k, &i) in idx.iter().enumerate() {
-                let f = rec.get(i).unwrap_or("");
-                v[k] = f
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| {
-                        Error::input(format!(
-                            "{name}:{line}: column `{}`: `{f}` is not a finite number",
-                            ["t", "x", "y", "z"][k]
-                        ))
-                    })?;
-            }
-            if let Some(last) = rows.last() {
-                if v[0] <= last[0] {
-                    return Err(Error::input(format!(
-                        "{name}:{line}: t = {} does not increase",
-                        v[0]
-                    )));
-                }
-            }
-            rows.push(v);
-        }
+        let rows = read_txyz(path)?;
         if rows.len() < 3 {
-            return Err(Error::input(format!("{name}: need at least 3 samples")));
+            return Err(Error::input(format!(
+                "{}: need at least 3 samples",
+                path.display()
+            )));
         }
         let stem = path
             .file_stem()
@@ -123,6 +83,68 @@ impl SampledPath {
             states,
         }
     }
+}
+
+/// Whether the CSV file's header names a column `name` (case-insensitive).
+pub fn has_column(path: &std::path::Path, name: &str) -> Result<bool> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+    let header = rdr
+        .headers()
+        .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+    Ok(header.iter().any(|h| h.eq_ignore_ascii_case(name)))
+}
+
+/// Reads rows `t,x,y,z` (header required, columns in any order; every value finite; t
+/// strictly increasing). The error names the file, line and column.
+pub fn read_txyz(path: &std::path::Path) -> Result<Vec<[f64; 4]>> {
+    let name = path.display().to_string();
+    let mut rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| Error::input(format!("{name}: {e}")))?;
+    let header = rdr
+        .headers()
+        .map_err(|e| Error::input(format!("{name}: {e}")))?
+        .clone();
+    let col = |c: &str| {
+        header
+            .iter()
+            .position(|h| h.eq_ignore_ascii_case(c))
+            .ok_or_else(|| Error::input(format!("{name}: missing column `{c}` (need t,x,y,z)")))
+    };
+    let idx = [col("t")?, col("x")?, col("y")?, col("z")?];
+    let mut rows: Vec<[f64; 4]> = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::input(format!("{name}: {e}")))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let mut v = [0.0; 4];
+        for (k, &i) in idx.iter().enumerate() {
+            let f = rec.get(i).unwrap_or("");
+            v[k] = f
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "{name}:{line}: column `{}`: `{f}` is not a finite number",
+                        ["t", "x", "y", "z"][k]
+                    ))
+                })?;
+        }
+        if let Some(last) = rows.last() {
+            if v[0] <= last[0] {
+                return Err(Error::input(format!(
+                    "{name}:{line}: t = {} does not increase",
+                    v[0]
+                )));
+            }
+        }
+        rows.push(v);
+    }
+    Ok(rows)
 }
 
 impl Path for SampledPath {

@@ -85,6 +85,11 @@ fn choose_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter> {
     Ok(adapters.remove(0))
 }
 
+/// The adapter [`Context::new`] would choose, without opening it (None when there is none).
+pub fn preferred_adapter_info() -> Option<wgpu::AdapterInfo> {
+    choose_adapter(&instance()).ok().map(|a| a.get_info())
+}
+
 /// A device with the compute pipelines of every kernel.
 pub struct Context {
     pub adapter: wgpu::Adapter,

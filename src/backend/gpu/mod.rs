@@ -32,6 +32,22 @@ impl GpuBackend {
         })
     }
 
+    /// As [`GpuBackend::new`], but refuses a software adapter (device type Cpu) unless
+    /// `WGPU_ADAPTER_NAME` asked for it: what `--backend auto` wants.
+    pub fn new_unless_software() -> Result<GpuBackend> {
+        if std::env::var_os("WGPU_ADAPTER_NAME").is_none() {
+            if let Some(info) = context::preferred_adapter_info() {
+                if info.device_type == wgpu::DeviceType::Cpu {
+                    return Err(crate::error::Error::gpu(format!(
+                        "the best adapter found, {}, is a software implementation on the CPU (slower than the CPU backend; --backend gpu uses it anyway)",
+                        info.name
+                    )));
+                }
+            }
+        }
+        GpuBackend::new()
+    }
+
     /// Caps the bytes of one binding below the device limit, to exercise chunking in tests.
     pub fn with_max_binding(mut self, bytes: u64) -> Self {
         self.max_binding_override = Some(bytes);
