@@ -293,16 +293,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         ),
     ];
     // Acceleration capability with only the f_min = 10 N limit, and only the f_max = 280 N one.
-    let only_fmin = Requirements {
-        accel: Accel::from_mps2(0.0),
-        fmin: 10.0,
-        fmax: None,
-    };
-    let only_fmax = Requirements {
-        accel: Accel::from_mps2(0.0),
-        fmin: f64::NEG_INFINITY,
-        fmax: Some(280.0),
-    };
+    let (only_fmin, only_fmax) = fig9_limits();
     let acc = |cyl: &Cylinder, r: &Requirements| {
         scan(cyl, n, &|p| {
             let e = ev(p, r);
@@ -346,7 +337,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         (0..3)
             .map(|i| {
                 crate::physics::capability_term(
-                    crate::physics::rest_tension(fk, t.share[i], t.weight[i]) - 10.0,
+                    crate::physics::rest_tension(fk, t.share[i], t.weight[i]) - only_fmin.fmin,
                     t.inv_lo[i],
                 )
             })
@@ -605,19 +596,27 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     Ok(())
 }
 
+/// Fig. 9's two limits, each alone: T_i ≥ 10 N (no upper limit), and T_i ≤ 280 N (no lower).
+fn fig9_limits() -> (Requirements, Requirements) {
+    let base = Requirements {
+        accel: Accel::from_mps2(0.0),
+        fmin: printed::T_MIN,
+        fmax: None,
+    };
+    (
+        base,
+        Requirements {
+            fmin: f64::NEG_INFINITY,
+            fmax: Some(printed::T_MAX),
+            ..base
+        },
+    )
+}
+
 /// Fig. 9: acceleration capability maps on the H = 0.25 m task cylinder's mid-height.
 fn fig9(out: &OutputDir, cyl: &Cylinder, d: &Design, mech: &Mechanism) -> Result<()> {
     let z = 0.5 * (cyl.top + cyl.bottom);
-    let only_fmin = Requirements {
-        accel: Accel::from_mps2(0.0),
-        fmin: 10.0,
-        fmax: None,
-    };
-    let only_fmax = Requirements {
-        accel: Accel::from_mps2(0.0),
-        fmin: f64::NEG_INFINITY,
-        fmax: Some(280.0),
-    };
+    let (only_fmin, only_fmax) = fig9_limits();
     for (req, file, what) in [
         (only_fmin, "fig9_fmin10.png", "f_min = 10 N"),
         (only_fmax, "fig9_fmax280.png", "f_max = 280 N"),

@@ -24,6 +24,20 @@ pub fn read_points(path: &Path) -> Result<Vec<Vec3>> {
 
 /// Parses position CSV from any reader; `name` is used in error messages.
 pub fn parse_points(reader: impl Read, name: &str) -> Result<Vec<Vec3>> {
+    Ok(parse_columns(reader, name, ["x", "y", "z"])?
+        .into_iter()
+        .map(Vec3::from)
+        .collect())
+}
+
+/// Parses the named columns (any order, other columns ignored, case-insensitive header) of
+/// CSV from any reader. Every value must be a finite number; errors name `name`, the line
+/// and the column.
+pub fn parse_columns<const N: usize>(
+    reader: impl Read,
+    name: &str,
+    cols: [&str; N],
+) -> Result<Vec<[f64; N]>> {
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(reader);
@@ -31,26 +45,27 @@ pub fn parse_points(reader: impl Read, name: &str) -> Result<Vec<Vec3>> {
         .headers()
         .map_err(|e| Error::input(format!("{name}: cannot read the CSV header: {e}")))?
         .clone();
-    let col = |c: &str| -> Result<usize> {
-        header
+    let mut idx = [0usize; N];
+    for (k, c) in cols.iter().enumerate() {
+        idx[k] = header
             .iter()
             .position(|h| h.eq_ignore_ascii_case(c))
             .ok_or_else(|| {
                 Error::input(format!(
-                    "{name}: missing column `{c}` (the header must name x,y,z; found `{}`)",
+                    "{name}: missing column `{c}` (the header must name {}; found `{}`)",
+                    cols.join(","),
                     header.iter().collect::<Vec<_>>().join(",")
                 ))
-            })
-    };
-    let idx = [col("x")?, col("y")?, col("z")?];
+            })?;
+    }
     let mut out = Vec::new();
     for rec in rdr.records() {
         let rec = rec.map_err(|e| Error::input(format!("{name}: {e}")))?;
         let line = rec.position().map_or(0, |p| p.line());
-        let mut v = [0.0; 3];
+        let mut v = [0.0; N];
         for (k, &i) in idx.iter().enumerate() {
             let field = rec.get(i).unwrap_or("");
-            let c = ["x", "y", "z"][k];
+            let c = cols[k];
             let x: f64 = field.parse().map_err(|_| {
                 Error::input(format!(
                     "{name}:{line}: column `{c}`: `{field}` is not a number"
@@ -63,7 +78,7 @@ pub fn parse_points(reader: impl Read, name: &str) -> Result<Vec<Vec3>> {
             }
             v[k] = x;
         }
-        out.push(Vec3::from(v));
+        out.push(v);
     }
     Ok(out)
 }

@@ -101,48 +101,14 @@ pub fn has_column(path: &std::path::Path, name: &str) -> Result<bool> {
 /// strictly increasing). The error names the file, line and column.
 pub fn read_txyz(path: &std::path::Path) -> Result<Vec<[f64; 4]>> {
     let name = path.display().to_string();
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| Error::input(format!("{name}: {e}")))?;
-    let header = rdr
-        .headers()
-        .map_err(|e| Error::input(format!("{name}: {e}")))?
-        .clone();
-    let col = |c: &str| {
-        header
-            .iter()
-            .position(|h| h.eq_ignore_ascii_case(c))
-            .ok_or_else(|| Error::input(format!("{name}: missing column `{c}` (need t,x,y,z)")))
-    };
-    let idx = [col("t")?, col("x")?, col("y")?, col("z")?];
-    let mut rows: Vec<[f64; 4]> = Vec::new();
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::input(format!("{name}: {e}")))?;
-        let line = rec.position().map_or(0, |p| p.line());
-        let mut v = [0.0; 4];
-        for (k, &i) in idx.iter().enumerate() {
-            let f = rec.get(i).unwrap_or("");
-            v[k] = f
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    Error::input(format!(
-                        "{name}:{line}: column `{}`: `{f}` is not a finite number",
-                        ["t", "x", "y", "z"][k]
-                    ))
-                })?;
-        }
-        if let Some(last) = rows.last() {
-            if v[0] <= last[0] {
-                return Err(Error::input(format!(
-                    "{name}:{line}: t = {} does not increase",
-                    v[0]
-                )));
-            }
-        }
-        rows.push(v);
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let rows = crate::io::points::parse_columns(file, &name, ["t", "x", "y", "z"])?;
+    if let Some(i) = rows.windows(2).position(|w| w[1][0] <= w[0][0]) {
+        return Err(Error::input(format!(
+            "{name}: row {}: t = {} does not increase",
+            i + 2,
+            rows[i + 1][0]
+        )));
     }
     Ok(rows)
 }

@@ -168,6 +168,23 @@ impl GpuBackend {
         terms
     }
 
+    /// The uniform of one (pose chunk, candidate chunk) dispatch.
+    fn chunk_params(
+        &self,
+        base: &GpuParams,
+        poses: usize,
+        candidates: usize,
+        offset: usize,
+    ) -> wgpu::Buffer {
+        let p = GpuParams {
+            n_poses: poses as u32,
+            n_candidates: candidates as u32,
+            pose_offset: offset as u32,
+            ..*base
+        };
+        self.ctx.uniform(bytemuck::bytes_of(&p))
+    }
+
     fn max_wg(&self) -> u32 {
         self.ctx
             .limits
@@ -272,13 +289,7 @@ impl Backend for GpuBackend {
                     "results",
                     (pairs * std::mem::size_of::<GpuEvalOut>()) as u64,
                 );
-                let params = GpuParams {
-                    n_poses: count as u32,
-                    n_candidates: (c1 - c0) as u32,
-                    pose_offset: offset as u32,
-                    ..base
-                };
-                let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+                let params = self.chunk_params(&base, count, c1 - c0, offset);
                 let wgs = workgroups_2d((pairs as u32).div_ceil(WG), self.max_wg());
                 self.ctx.dispatch(
                     &mut enc,
@@ -332,13 +343,7 @@ impl Backend for GpuBackend {
                     .ctx
                     .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
                 let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
-                let params = GpuParams {
-                    n_poses: count as u32,
-                    n_candidates: (c1 - c0) as u32,
-                    pose_offset: offset as u32,
-                    ..base
-                };
-                let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+                let params = self.chunk_params(&base, count, c1 - c0, offset);
                 self.ctx.dispatch(
                     &mut enc,
                     Kernel::Reduce,
