@@ -227,3 +227,25 @@ fn bad_input_gives_one_line_exit_2_and_no_output_file() {
         assert!(left.is_empty(), "{args:?} left {left:?}");
     }
 }
+
+#[test]
+fn readme_eval_example_is_current() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let cmd = "$ wsmap eval --points examples/door.csv --backend cpu | cut -d, -f1-3,15-19\n";
+    let start = readme.find(cmd).expect("README example") + cmd.len();
+    let block = &readme[start..start + readme[start..].find("```").unwrap()];
+    let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
+        .args(["eval", "--points", "examples/door.csv", "--backend", "cpu"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let cut: String = text(&o.stdout)
+        .lines()
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            [&f[0..3], &f[14..19]].concat().join(",") + "\n"
+        })
+        .collect();
+    assert_eq!(block, cut, "README's eval example is stale");
+}
