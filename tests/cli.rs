@@ -230,7 +230,8 @@ fn bad_input_gives_one_line_exit_2_and_no_output_file() {
 
 #[test]
 fn readme_eval_example_is_current() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let cmd = "$ wsmap eval --points examples/door.csv --backend cpu | cut -d, -f1-3,15-19\n";
     let start = readme.find(cmd).expect("README example") + cmd.len();
     let block = &readme[start..start + readme[start..].find("```").unwrap()];
