@@ -133,7 +133,7 @@ fn block_min(v: &[f64]) -> f64 {
 /// pose order, so a strictly better value is the only one that moves an extreme: ties keep
 /// the lower index). Inlined into the generic, AVX2 and AVX-512 entry points.
 #[inline(always)]
-fn reduce_block_body(
+fn reduce_block_body<const UPPER: bool>(
     b: &Block,
     mech: &Mechanism,
     d: &Design,
@@ -162,7 +162,7 @@ fn reduce_block_body(
     for j in 0..n {
         let g = |c: &[&[f64]; 3]| [c[0][j], c[1][j], c[2][j]];
         let fk = spring_force(mech, d, leg[j]);
-        let c = candidate_tensions(
+        let c = candidate_tensions::<UPPER>(
             fk,
             g(&share),
             g(&weight),
@@ -209,7 +209,7 @@ fn reduce_block_body(
     acc
 }
 
-fn reduce_block_generic(
+fn reduce_block_generic<const UPPER: bool>(
     b: &Block,
     mech: &Mechanism,
     d: &Design,
@@ -217,14 +217,14 @@ fn reduce_block_generic(
     s: &mut [Vec<f64>; 3],
     acc: CandidateReduction,
 ) -> CandidateReduction {
-    reduce_block_body(b, mech, d, req, s, acc)
+    reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
 }
 
 /// # Safety
 /// The CPU must support AVX-512 F/DQ (checked by the caller).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx2,fma")]
-unsafe fn reduce_block_avx512(
+unsafe fn reduce_block_avx512<const UPPER: bool>(
     b: &Block,
     mech: &Mechanism,
     d: &Design,
@@ -232,14 +232,14 @@ unsafe fn reduce_block_avx512(
     s: &mut [Vec<f64>; 3],
     acc: CandidateReduction,
 ) -> CandidateReduction {
-    reduce_block_body(b, mech, d, req, s, acc)
+    reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
 }
 
 /// # Safety
 /// The CPU must support AVX2 and FMA (checked by the caller).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn reduce_block_avx2(
+unsafe fn reduce_block_avx2<const UPPER: bool>(
     b: &Block,
     mech: &Mechanism,
     d: &Design,
@@ -247,10 +247,25 @@ unsafe fn reduce_block_avx2(
     s: &mut [Vec<f64>; 3],
     acc: CandidateReduction,
 ) -> CandidateReduction {
-    reduce_block_body(b, mech, d, req, s, acc)
+    reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
 }
 
 fn reduce_block(
+    b: &Block,
+    mech: &Mechanism,
+    d: &Design,
+    req: &Requirements,
+    s: &mut [Vec<f64>; 3],
+    acc: CandidateReduction,
+) -> CandidateReduction {
+    match req.fmax {
+        Some(_) => reduce_block_dispatch::<true>(b, mech, d, req, s, acc),
+        None => reduce_block_dispatch::<false>(b, mech, d, req, s, acc),
+    }
+}
+
+/// The widest build of the block loop this CPU runs.
+fn reduce_block_dispatch<const UPPER: bool>(
     b: &Block,
     mech: &Mechanism,
     d: &Design,
@@ -263,14 +278,14 @@ fn reduce_block(
         && std::arch::is_x86_feature_detected!("avx512dq")
     {
         // SAFETY: the features were just detected.
-        return unsafe { reduce_block_avx512(b, mech, d, req, s, acc) };
+        return unsafe { reduce_block_avx512::<UPPER>(b, mech, d, req, s, acc) };
     }
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the features were just detected.
-        return unsafe { reduce_block_avx2(b, mech, d, req, s, acc) };
+        return unsafe { reduce_block_avx2::<UPPER>(b, mech, d, req, s, acc) };
     }
-    reduce_block_generic(b, mech, d, req, s, acc)
+    reduce_block_generic::<UPPER>(b, mech, d, req, s, acc)
 }
 
 impl Backend for CpuBackend {

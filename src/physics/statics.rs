@@ -292,9 +292,10 @@ pub fn capability_term(margin: f64, inv_rate: f64) -> f64 {
 /// (and T_i ≤ f_max; pass +∞ for no upper limit) holds for every direction, m/s². With the
 /// exact support, a_i^n = (T⁰_i − f_min) / (m |w_i|) and a_i^m = (f_max − T⁰_i) / (m |w_i|),
 /// and a_max = min_i min(a_i^n, a_i^m); negative when rest already violates a limit.
+/// `UPPER = false` leaves out the f_max terms (the same result as f_max = +∞, less work).
 /// WGSL twin: `accel_capability` in `shaders/common.wgsl`.
 #[inline(always)]
-pub fn accel_capability(
+pub fn accel_capability<const UPPER: bool>(
     t0: &[f64; 3],
     inv_lo: &[f64; 3],
     inv_hi: &[f64; 3],
@@ -304,7 +305,9 @@ pub fn accel_capability(
     let mut a = f64::INFINITY;
     for i in 0..3 {
         a = min2(a, capability_term(t0[i] - fmin, inv_lo[i]));
-        a = min2(a, capability_term(fmax - t0[i], inv_hi[i]));
+        if UPPER {
+            a = min2(a, capability_term(fmax - t0[i], inv_hi[i]));
+        }
     }
     a
 }
@@ -344,13 +347,14 @@ pub struct CandidateTensions {
 }
 
 /// The tension chain of eq. (19)–(27) for spring force `fk` on the groups' design-independent
-/// terms (each argument holds the three groups' values); `fmax` = +∞ for no upper limit.
+/// terms (each argument holds the three groups' values); `fmax` = +∞ for no upper limit, and
+/// `UPPER` whether there is one (see [`accel_capability`]).
 /// The single composition of the tension functions: [`evaluate_candidate`] and the CPU
 /// backend's vectorised reduction both call it.
 /// WGSL twin: the body of `evaluate_candidate` in `shaders/common.wgsl`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub fn candidate_tensions(
+pub fn candidate_tensions<const UPPER: bool>(
     fk: f64,
     share: [f64; 3],
     weight: [f64; 3],
@@ -370,7 +374,7 @@ pub fn candidate_tensions(
         t_max: f64::NEG_INFINITY,
         rest_min: f64::INFINITY,
         rest_max: f64::NEG_INFINITY,
-        accel_max: accel_capability(&t0, &inv_lo, &inv_hi, fmin, fmax),
+        accel_max: accel_capability::<UPPER>(&t0, &inv_lo, &inv_hi, fmin, fmax),
     };
     for i in 0..3 {
         (c.t_lo[i], c.t_hi[i]) = tension_bounds(t0[i], accel, m_lo[i], m_hi[i]);
@@ -475,7 +479,12 @@ pub fn evaluate_candidate(
         return out;
     }
     let fmax = req.fmax.unwrap_or(f64::INFINITY);
-    let c = candidate_tensions(
+    let chain = if req.fmax.is_some() {
+        candidate_tensions::<true>
+    } else {
+        candidate_tensions::<false>
+    };
+    let c = chain(
         fk,
         terms.share,
         terms.weight,
