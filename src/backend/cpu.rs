@@ -209,46 +209,29 @@ fn reduce_block_body<const UPPER: bool>(
     acc
 }
 
-fn reduce_block_generic<const UPPER: bool>(
-    b: &Block,
-    mech: &Mechanism,
-    d: &Design,
-    req: &Requirements,
-    s: &mut [Vec<f64>; 3],
-    acc: CandidateReduction,
-) -> CandidateReduction {
-    reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
+/// One entry point per instruction set, each a copy of [`reduce_block_body`] compiled with
+/// those target features (`unsafe`: the caller must have detected them).
+macro_rules! block_entry {
+    ($name:ident $(, $unsafety:ident $features:literal)?) => {
+        $(#[target_feature(enable = $features)])?
+        $($unsafety)? fn $name<const UPPER: bool>(
+            b: &Block,
+            mech: &Mechanism,
+            d: &Design,
+            req: &Requirements,
+            s: &mut [Vec<f64>; 3],
+            acc: CandidateReduction,
+        ) -> CandidateReduction {
+            reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
+        }
+    };
 }
 
-/// # Safety
-/// The CPU must support AVX-512 F/DQ (checked by the caller).
+block_entry!(reduce_block_generic);
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx2,fma")]
-unsafe fn reduce_block_avx512<const UPPER: bool>(
-    b: &Block,
-    mech: &Mechanism,
-    d: &Design,
-    req: &Requirements,
-    s: &mut [Vec<f64>; 3],
-    acc: CandidateReduction,
-) -> CandidateReduction {
-    reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
-}
-
-/// # Safety
-/// The CPU must support AVX2 and FMA (checked by the caller).
+block_entry!(reduce_block_avx512, unsafe "avx512f,avx512dq,avx2,fma");
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn reduce_block_avx2<const UPPER: bool>(
-    b: &Block,
-    mech: &Mechanism,
-    d: &Design,
-    req: &Requirements,
-    s: &mut [Vec<f64>; 3],
-    acc: CandidateReduction,
-) -> CandidateReduction {
-    reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
-}
+block_entry!(reduce_block_avx2, unsafe "avx2,fma");
 
 fn reduce_block(
     b: &Block,

@@ -9,7 +9,7 @@ use crate::io::num;
 use crate::io::outdir::OutputDir;
 use crate::model::{Config, Design, Mechanism};
 use crate::physics::{winch_points, Directions, PoseEval, Vec3};
-use crate::render::colormap::ColorScale;
+use crate::render::colormap::{category, ColorScale};
 use crate::render::contour::boundary_segments;
 use crate::render::{contact_sheet, render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
 use crate::workspace::grid::Cylinder;
@@ -339,15 +339,7 @@ pub fn render_all(
             (
                 "category",
                 "feasibility",
-                raster_of(&|e| {
-                    if !e.reachable {
-                        0.0
-                    } else if e.feasible {
-                        2.0
-                    } else {
-                        1.0
-                    }
-                }),
+                raster_of(&category),
                 Legend::Categories,
             ),
         ];

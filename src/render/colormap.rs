@@ -11,6 +11,17 @@ pub const GREY: Rgb = [189, 189, 189];
 pub const CATEGORY_COLOURS: [Rgb; 3] = [GREY, [253, 174, 97], [26, 152, 80]];
 pub const CATEGORY_NAMES: [&str; 3] = ["unreachable", "reachable, infeasible", "feasible"];
 
+/// The category index of an evaluation (see [`CATEGORY_NAMES`]), as a raster value.
+pub fn category(e: &crate::physics::PoseEval) -> f64 {
+    if !e.reachable {
+        0.0
+    } else if e.feasible {
+        2.0
+    } else {
+        1.0
+    }
+}
+
 /// matplotlib's viridis at nine evenly spaced anchors (interpolated linearly between them).
 const VIRIDIS: [Rgb; 9] = [
     [68, 1, 84],

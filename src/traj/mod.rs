@@ -303,16 +303,11 @@ fn path_projection(
             mask: None,
         },
     };
-    let category = |e: &crate::physics::PoseEval| {
-        if !e.reachable {
-            0.0
-        } else if e.feasible {
-            2.0
-        } else {
-            1.0
-        }
-    };
-    let values: Vec<f64> = be.evaluate(&job)?.iter().map(category).collect();
+    let values: Vec<f64> = be
+        .evaluate(&job)?
+        .iter()
+        .map(crate::render::colormap::category)
+        .collect();
     let raster = Raster {
         nu: res,
         nv: res,
