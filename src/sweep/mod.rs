@@ -172,6 +172,8 @@ pub fn evaluate(
             poses,
         };
         let reds = be.reduce(&job)?;
+        // The group shares its task, hence its height (one L_s, or a fixed task).
+        let height = plan.task.height_of(mech, &designs[0], &tp);
         for (d, r) in designs.iter().zip(&reds) {
             let at = |i: u32| {
                 if i == backend::reduce::NO_INDEX {
@@ -182,7 +184,7 @@ pub fn evaluate(
             };
             rows.push(Row::new(
                 d,
-                plan.task.height(mech, d),
+                height,
                 r,
                 req,
                 [at(r.t_min_at), at(r.t_max_at), at(r.accel_min_at)],

@@ -122,11 +122,12 @@ impl TaskSpec {
         }
     }
 
-    /// The task height for `design`, m: the cylinder's height, or the z extent of the points.
-    pub fn height(&self, mech: &Mechanism, design: &Design) -> f64 {
+    /// The task height for `design`, m, given its generated positions `tp`: the cylinder's
+    /// height, or the z extent of the points.
+    pub fn height_of(&self, mech: &Mechanism, design: &Design, tp: &TaskPoses) -> f64 {
         match self.cylinder(mech, design) {
             Some(c) => c.bottom - c.top,
-            None => match self.poses(mech, design, 2) {
+            None => match tp {
                 TaskPoses::Points(p) => {
                     let (lo, hi) = p
                         .iter()
