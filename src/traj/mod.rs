@@ -125,7 +125,7 @@ pub struct Sample {
 /// Inverse dynamics at one state.
 pub fn inverse_sample(dy: &Dynamics, s: State) -> Sample {
     let (tension, geom) = dy.inverse(&s.p, &s.a);
-    let swing_ok = s.p.z / geom.leg >= dy.mech.swing_cos();
+    let swing_ok = crate::physics::swing_cos(&s.p, geom.leg) >= dy.mech.swing_cos();
     Sample {
         s,
         len: geom.len,
