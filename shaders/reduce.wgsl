@@ -1,9 +1,10 @@
 // reduce.wgsl: per candidate, the extremes over the masked poses of a chunk, without writing
 // candidates × poses values: least t_min, largest t_max, least accel_max (each with the pose
 // index where it occurs, least index on ties) and counts of masked / reachable / feasible /
-// singular poses. One workgroup row (y) per candidate; the x workgroups stride over the poses
-// and each writes one partial, which the host merges.
-// Rust twin: `CandidateReduction::fold` / `merge` (src/backend/reduce.rs).
+// singular poses. Lanes are candidates, so every lane of a workgroup reads the same pose
+// terms at once; each x workgroup covers a contiguous run of poses and writes one partial per
+// candidate, which the host merges (`CandidateReduction::merge`, ties to the lower index).
+// Rust twin: `CandidateReduction::fold` (src/backend/reduce.rs).
 
 // Keep in sync with `GpuReducePartial` in src/backend/gpu/layout.rs.
 struct ReducePartial {
@@ -25,34 +26,18 @@ struct ReducePartial {
 @group(0) @binding(2) var<storage, read> candidates: array<Candidate>;
 @group(0) @binding(3) var<storage, read_write> partials: array<ReducePartial>;
 
-var<workgroup> s: array<ReducePartial, WG>;
-
-// The better of two partials for each extreme (ties: the lower pose index), counts summed.
-fn combine(a: ReducePartial, b: ReducePartial) -> ReducePartial {
-    var r = a;
-    if b.t_min < a.t_min || (b.t_min == a.t_min && b.t_min_at < a.t_min_at) {
-        r.t_min = b.t_min;
-        r.t_min_at = b.t_min_at;
-    }
-    if b.t_max > a.t_max || (b.t_max == a.t_max && b.t_max_at < a.t_max_at) {
-        r.t_max = b.t_max;
-        r.t_max_at = b.t_max_at;
-    }
-    if b.accel_min < a.accel_min || (b.accel_min == a.accel_min && b.accel_min_at < a.accel_min_at) {
-        r.accel_min = b.accel_min;
-        r.accel_min_at = b.accel_min_at;
-    }
-    r.n_masked = a.n_masked + b.n_masked;
-    r.n_reachable = a.n_reachable + b.n_reachable;
-    r.n_feasible = a.n_feasible + b.n_feasible;
-    r.n_singular = a.n_singular + b.n_singular;
-    return r;
-}
-
-@compute @workgroup_size(WG)
+// Lane = candidate (RWG candidates per workgroup row y); the x workgroups split the poses into
+// contiguous runs. All lanes read the same pose at the same time (a broadcast, no gather),
+// and each lane walks its run in increasing order, so a strictly better value is the only
+// one that moves an extreme (ties keep the lower index, as on the CPU).
+@compute @workgroup_size(RWG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
-    let c = wid.y;
+    let c = wid.y * RWG + lid;
+    if c >= params.n_candidates {
+        return;
+    }
+    let cand = candidates[c];
     var acc: ReducePartial;
     acc.t_min = params.inf;
     acc.t_max = -params.inf;
@@ -60,49 +45,39 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     acc.t_min_at = NO_INDEX;
     acc.t_max_at = NO_INDEX;
     acc.accel_min_at = NO_INDEX;
-    if c < params.n_candidates {
-        let cand = candidates[c];
-        for (var j = wid.x * WG + lid; j < params.n_poses; j += nwg.x * WG) {
-            let t = terms[j];
-            if (t.flags & POSE_IN_MASK) == 0u {
-                continue;
-            }
-            acc.n_masked += 1u;
-            if (t.flags & SING_MASK) != 0u {
-                acc.n_singular += 1u;
-                continue;
-            }
-            let e = evaluate_candidate(t, cand);
-            let at = params.pose_offset + j;
-            if e.t_min < acc.t_min {
-                acc.t_min = e.t_min;
-                acc.t_min_at = at;
-            }
-            if e.t_max > acc.t_max {
-                acc.t_max = e.t_max;
-                acc.t_max_at = at;
-            }
-            if e.accel_max < acc.accel_min {
-                acc.accel_min = e.accel_max;
-                acc.accel_min_at = at;
-            }
-            if (e.flags & OUT_REACHABLE) != 0u {
-                acc.n_reachable += 1u;
-            }
-            if (e.flags & OUT_FEASIBLE) != 0u {
-                acc.n_feasible += 1u;
-            }
+    let per = (params.n_poses + nwg.x - 1u) / nwg.x;
+    let start = wid.x * per;
+    let end = min(start + per, params.n_poses);
+    for (var j = start; j < end; j++) {
+        let t = terms[j];
+        if (t.flags & POSE_IN_MASK) == 0u {
+            continue;
+        }
+        acc.n_masked += 1u;
+        if (t.flags & SING_MASK) != 0u {
+            acc.n_singular += 1u;
+            continue;
+        }
+        let e = evaluate_candidate(t, cand);
+        let at = params.pose_offset + j;
+        if e.t_min < acc.t_min {
+            acc.t_min = e.t_min;
+            acc.t_min_at = at;
+        }
+        if e.t_max > acc.t_max {
+            acc.t_max = e.t_max;
+            acc.t_max_at = at;
+        }
+        if e.accel_max < acc.accel_min {
+            acc.accel_min = e.accel_max;
+            acc.accel_min_at = at;
+        }
+        if (e.flags & OUT_REACHABLE) != 0u {
+            acc.n_reachable += 1u;
+        }
+        if (e.flags & OUT_FEASIBLE) != 0u {
+            acc.n_feasible += 1u;
         }
     }
-    s[lid] = acc;
-    workgroupBarrier();
-    for (var stride = WG / 2u; stride > 0u; stride /= 2u) {
-        if lid < stride {
-            s[lid] = combine(s[lid], s[lid + stride]);
-        }
-        workgroupBarrier();
-    }
-    if lid == 0u && c < params.n_candidates {
-        partials[c * nwg.x + wid.x] = s[0];
-    }
+    partials[c * nwg.x + wid.x] = acc;
 }

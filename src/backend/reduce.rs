@@ -74,7 +74,7 @@ impl CandidateReduction {
         self
     }
 
-    /// Combines two reductions of disjoint pose sets (twin of `combine` in reduce.wgsl).
+    /// Combines two reductions of disjoint pose sets (the GPU's partials are merged with it).
     pub fn merge(self, b: Self) -> Self {
         let (t_min, t_min_at) = better((self.t_min, self.t_min_at), (b.t_min, b.t_min_at), true);
         let (t_max, t_max_at) = better((self.t_max, self.t_max_at), (b.t_max, b.t_max_at), false);

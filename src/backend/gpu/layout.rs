@@ -9,6 +9,9 @@ use bytemuck::{Pod, Zeroable};
 
 /// Invocations per workgroup (1-D), `WG` in WGSL.
 pub const WG: u32 = 256;
+/// Candidate lanes per workgroup of the reduction kernel, `RWG` in WGSL (two warps: sweeps
+/// group candidates by L_s, often fewer than 256 at a time).
+pub const RWG: u32 = 64;
 /// Most workgroups per dispatch dimension (WebGPU / Vulkan minimum limit).
 pub const MAX_WORKGROUPS_PER_DIM: u32 = 65_535;
 
@@ -153,6 +156,7 @@ pub fn constants_wgsl() -> String {
     let f = |name: &str, v: f64| format!("const {name}: f32 = {v:e};\n");
     [
         u("WG", WG),
+        u("RWG", RWG),
         f("LENGTH_EPS", LENGTH_EPS),
         f("DET_EPS", DET_EPS),
         f("CYLINDER_TOL", crate::workspace::grid::CYLINDER_TOL),

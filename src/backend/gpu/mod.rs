@@ -320,18 +320,23 @@ impl Backend for GpuBackend {
         let mut offset = 0;
         while offset < n {
             let count = self.pose_chunk().min(n - offset);
-            // Pose workgroups per candidate: enough in all to fill the device (a few per core
-            // on a CPU adapter such as lavapipe, thousands on a GPU), few enough that each
-            // thread strides over many poses and the closing tree reduction is cheap.
+            // Workgroups: rows of RWG candidate lanes (y) × pose runs (x). Enough in all to
+            // fill the device (a few per core on a CPU adapter such as lavapipe, thousands on
+            // a GPU), few enough that each lane walks a long run per partial.
             let target: u32 = if self.ctx.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
                 32
             } else {
-                8192
+                4096
             };
-            let gx =
-                (target / (nc as u32).max(1)).clamp(1, (count as u32).div_ceil(WG).clamp(1, 1024));
+            let rows = (nc as u32).div_ceil(RWG);
+            let fit = (self.max_binding() / (part_size * u64::from(RWG))).clamp(1, 65_535) as u32;
+            let gx = (target / rows.max(1)).clamp(1, (count as u32).div_ceil(64).clamp(1, fit));
+            // Candidates per dispatch: the partials must fit a binding and the rows 65 535.
             let per = ((self.max_binding() / (part_size * u64::from(gx))).max(1) as usize)
-                .min(self.max_wg() as usize);
+                .min(self.max_wg() as usize * RWG as usize)
+                .max(RWG as usize)
+                / RWG as usize
+                * RWG as usize;
             let mut enc = self.ctx.encoder();
             let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
             self.ctx.queue.submit([enc.finish()]);
@@ -348,7 +353,7 @@ impl Backend for GpuBackend {
                     &mut enc,
                     Kernel::Reduce,
                     &[&params, &terms_buf, &cand_buf, &part_buf],
-                    [gx, (c1 - c0) as u32],
+                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
                 );
                 let res: Vec<GpuReducePartial> = self.ctx.read_back(enc, &part_buf, parts)?;
                 for (k, p) in res.iter().enumerate() {
