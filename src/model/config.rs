@@ -225,6 +225,17 @@ mod tests {
     }
 
     #[test]
+    fn sweep_table_takes_ranges_lists_and_numbers() {
+        let c = Config::from_toml("[sweep]\nk = \"200..=6000\"\nk_num = 12\nls = [0.5, 0.6]\ntask = \"inscribed:h=0.25\"\ngrid = 16").unwrap();
+        assert_eq!(c.sweep.k, Some(ValuesSpec::Text("200..=6000".into())));
+        assert_eq!(c.sweep.ls, Some(ValuesSpec::List(vec![0.5, 0.6])));
+        assert_eq!((c.sweep.k_num, c.sweep.grid), (Some(12), Some(16)));
+        let c = Config::from_toml("[sweep]\nk = 1300").unwrap();
+        assert_eq!(c.sweep.k, Some(ValuesSpec::Number(1300.0)));
+        assert!(Config::from_toml("[sweep]\nkk = 1").is_err());
+    }
+
+    #[test]
     fn validation_names_the_parameter() {
         let mut c = Config::default();
         c.design.k = -5.0;
