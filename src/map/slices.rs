@@ -145,21 +145,15 @@ fn outlines(spec: &SliceSpec, c: &Cylinder) -> Vec<Vec<(f64, f64)>> {
     }
 }
 
-/// Winch points as seen in a slice (projected onto it; the label says where they lie).
+/// Winch points as seen in a slice; a `*` marks one projected onto the plane from off it.
 /// Points that project onto the same spot share one marker.
 fn markers(spec: &SliceSpec, mech: &Mechanism) -> Vec<((f64, f64), String)> {
     let mut out: Vec<((f64, f64), Vec<String>)> = Vec::new();
     for (i, c) in winch_points(mech).iter().enumerate() {
-        let (uv, note) = match spec.plane {
-            Plane::Xz(y) => (
-                (c.x, c.z),
-                ((c.y - y).abs() > 1e-9).then(|| format!("y = {:+.2} m", c.y)),
-            ),
-            Plane::Yz(x) => (
-                (c.y, c.z),
-                ((c.x - x).abs() > 1e-9).then(|| format!("x = {:+.2} m", c.x)),
-            ),
-            Plane::Xy(_) => ((c.x, c.y), Some("z = 0".to_string())),
+        let (uv, off) = match spec.plane {
+            Plane::Xz(y) => ((c.x, c.z), c.y - y),
+            Plane::Yz(x) => ((c.y, c.z), c.x - x),
+            Plane::Xy(z) => ((c.x, c.y), c.z - z),
         };
         let (vlo, vhi) = (
             spec.v_range.0.min(spec.v_range.1),
@@ -168,10 +162,7 @@ fn markers(spec: &SliceSpec, mech: &Mechanism) -> Vec<((f64, f64), String)> {
         if uv.0 < spec.u_range.0 || uv.0 > spec.u_range.1 || uv.1 < vlo || uv.1 > vhi {
             continue;
         }
-        let label = match note {
-            Some(n) => format!("C{} ({n})", i + 1),
-            None => format!("C{}", i + 1),
-        };
+        let label = format!("C{}{}", i + 1, if off.abs() > 1e-9 { "*" } else { "" });
         match out
             .iter_mut()
             .find(|(p, _)| (p.0 - uv.0).abs() < 1e-9 && (p.1 - uv.1).abs() < 1e-9)
@@ -281,7 +272,7 @@ pub fn render_all(
             outlines: outlines(spec, cyl),
             markers: markers(spec, mech),
             boundary_label: "feasibility boundary".into(),
-            markers_label: "winch points C_i".into(),
+            markers_label: "winch points C_i (* projected)".into(),
             outlines_label: "task cylinder".into(),
         };
         let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {

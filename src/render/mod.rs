@@ -117,6 +117,15 @@ fn rgb(c: Rgb) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
 }
 
+/// A tick label with `d` decimals; values that round to zero print without a sign.
+fn tick(v: f64, d: usize) -> String {
+    let s = format!("{v:.d$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
 /// Decimals that resolve ticks over an axis span (about ten ticks).
 fn tick_decimals(span: f64) -> usize {
     let step = span.abs() / 10.0;
@@ -157,9 +166,8 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
             .disable_mesh()
             .x_desc(&view.u_label)
             .y_desc(&view.v_label)
-            // `+ 0.0` turns −0.0 into 0.0.
-            .x_label_formatter(&|x| format!("{:.xd$}", *x + 0.0))
-            .y_label_formatter(&|y| format!("{:.yd$}", if down { -*y } else { *y } + 0.0))
+            .x_label_formatter(&|x| tick(*x, xd))
+            .y_label_formatter(&|y| tick(if down { -*y } else { *y }, yd))
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .draw()
@@ -382,4 +390,69 @@ pub fn contact_sheet(
         root.present().map_err(draw_err)?;
     }
     Ok((buf, (w, h)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_have_no_negative_zero_and_enough_decimals() {
+        assert_eq!(tick(-1e-17, 1), "0.0");
+        assert_eq!(tick(-0.0, 2), "0.00");
+        assert_eq!(tick(-0.25, 2), "-0.25");
+        assert_eq!(tick_decimals(1.4), 1);
+        assert_eq!(tick_decimals(5800.0), 0);
+        assert_eq!(tick_decimals(0.04), 3);
+    }
+
+    #[test]
+    fn a_slice_renders_to_the_stated_size_with_its_colours() {
+        let n = 20;
+        let view = SliceView {
+            title: "test".into(),
+            u_label: "x (m)".into(),
+            v_label: "z (m)".into(),
+            u_range: (-1.0, 1.0),
+            v_range: (0.0, 1.0),
+            v_down: true,
+            boundary: vec![[(0.0, 0.2), (0.5, 0.7)]],
+            outlines: vec![vec![
+                (-0.5, 0.2),
+                (0.5, 0.2),
+                (0.5, 0.8),
+                (-0.5, 0.8),
+                (-0.5, 0.2),
+            ]],
+            markers: vec![((0.3, 0.0), " C1".into())],
+            boundary_label: "b".into(),
+            markers_label: "m".into(),
+            outlines_label: "o".into(),
+        };
+        let raster = Raster {
+            nu: n,
+            nv: n,
+            values: (0..n * n).map(|k| k as f64).collect(),
+            shown: (0..n * n).map(|k| k % 3 != 0).collect(),
+        };
+        let legend = Legend::Scale {
+            scale: ColorScale::Sequential {
+                min: 0.0,
+                max: (n * n) as f64,
+            },
+            label: "v (N)".into(),
+        };
+        let rgb = render_slice(&view, &raster, &legend).unwrap();
+        assert_eq!(rgb.len(), (SLICE_SIZE.0 * SLICE_SIZE.1 * 3) as usize);
+        let has = |c: [u8; 3]| rgb.chunks(3).any(|p| p == c);
+        assert!(has(GREY), "hidden cells are grey");
+        let scale = ColorScale::Sequential {
+            min: 0.0,
+            max: (n * n) as f64,
+        };
+        assert!(
+            has(scale.color(200.0)) && has(scale.color(301.0)),
+            "shown cells carry their colour"
+        );
+    }
 }
