@@ -245,8 +245,11 @@ pub fn rest_tension(fk: f64, share_i: f64, weight_i: f64) -> f64 {
 /// T_i = F_k ρ_i / (3p) + w_i · (m a ε − m g), N (the correct form of eq. 19).
 pub fn tensions(mech: &Mechanism, design: &Design, geom: &PoseGeometry, accel: &Vec3) -> [f64; 3] {
     let fk = spring_force(mech, design, geom.leg);
-    let f = (accel - Vec3::from(mech.gravity_vector())) * mech.mass;
-    std::array::from_fn(|i| fk * geom.len[i] / (3.0 * geom.leg) + geom.w[i].dot(&f))
+    let (m, g) = (mech.mass, Vec3::from(mech.gravity_vector()));
+    std::array::from_fn(|i| {
+        let t0 = rest_tension(fk, geom.len[i] / (3.0 * geom.leg), m * geom.w[i].dot(&g));
+        t0 + m * geom.w[i].dot(accel)
+    })
 }
 
 /// Newton's law residual U T + F_k u_p + m g − m a ε, N: zero for the right tensions (eq. 14).
