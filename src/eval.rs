@@ -83,11 +83,11 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     }
     let singular = evals.iter().filter(|e| e.singular.is_some()).count();
     if singular > 0 {
-        eprintln!(
-            "wsmap: warning: {singular} of {} positions are singular (|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the base plane z = 0); their tension fields are NaN",
+        crate::log::Log::new(args.run.quiet).warn(format!(
+            "{singular} of {} positions are singular (|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the base plane z = 0); their tension fields are NaN",
             points.len(),
             crate::physics::DET_EPS
-        );
+        ));
     }
     if args.run.json {
         let count = |f: fn(&PoseEval) -> bool| evals.iter().filter(|e| f(e)).count();

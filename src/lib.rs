@@ -13,12 +13,14 @@ pub mod cli;
 pub mod error;
 pub mod eval;
 pub mod io;
+pub mod log;
 pub mod map;
 pub mod model;
 pub mod paper;
 pub mod physics;
 pub mod render;
 pub mod sweep;
+pub mod threads;
 pub mod traj;
 pub mod workspace;
 

@@ -32,6 +32,11 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    wsmap::io::staging::install_signal_cleanup();
+    if let Err(e) = wsmap::threads::configure() {
+        eprintln!("wsmap: error: {e}");
+        return ExitCode::from(2);
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

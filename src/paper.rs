@@ -584,12 +584,10 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             .as_bytes(),
     )?;
     out.commit()?;
-    if !args.run.quiet {
-        eprintln!(
-            "wsmap: report written to {}",
-            target.join("report.md").display()
-        );
-    }
+    crate::log::Log::new(args.run.quiet).info(format!(
+        "report written to {}",
+        target.join("report.md").display()
+    ));
     if args.run.json {
         println!("{summary}");
     }

@@ -183,9 +183,11 @@ fn vti_array(text: &str, name: &str) -> Vec<u8> {
     let raw = base64::engine::general_purpose::STANDARD
         .decode(body)
         .unwrap();
-    let n = u32::from_le_bytes(raw[..4].try_into().unwrap()) as usize;
-    assert_eq!(raw.len(), 4 + n);
-    raw[4..].to_vec()
+    // header_type="UInt64": an 8-byte byte count (no truncation above 4 GiB).
+    assert!(text.contains(r#"header_type="UInt64""#));
+    let n = u64::from_le_bytes(raw[..8].try_into().unwrap()) as usize;
+    assert_eq!(raw.len(), 8 + n);
+    raw[8..].to_vec()
 }
 
 #[test]

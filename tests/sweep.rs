@@ -15,6 +15,9 @@ fn wsmap(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> Output {
         .current_dir(dir)
         .env_remove("SLURM_ARRAY_TASK_ID")
         .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env_remove("SLURM_ARRAY_TASK_MIN")
+        .env_remove("SLURM_ARRAY_TASK_MAX")
+        .env_remove("SLURM_ARRAY_TASK_STEP")
         .env_remove("JOB_COMPLETION_INDEX");
     for (k, v) in env {
         c.env(k, v);
@@ -146,6 +149,8 @@ fn sharded_and_merged_equals_unsharded_byte_for_byte() {
         &["-o", "shards"],
         &[
             ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_MIN", "0"),
+            ("SLURM_ARRAY_TASK_MAX", "2"),
             ("SLURM_ARRAY_TASK_COUNT", "3"),
         ],
     );
@@ -177,24 +182,25 @@ fn sharded_and_merged_equals_unsharded_byte_for_byte() {
     ] {
         assert_eq!(sa[k], sb[k], "{k}");
     }
-    // A shard of a different sweep in the same folder is refused.
-    let o = run(
-        &[
-            "-o",
-            "shards",
-            "--shard-index",
-            "0",
-            "--shard-count",
-            "2",
-            "--fmin",
-            "12",
-        ],
-        &[],
-    );
-    ok(&o);
+    // A shard of a different sweep in the same folder is refused when written (without
+    // --force) and, forced in, when merged.
+    let other = [
+        "-o",
+        "shards",
+        "--shard-index",
+        "0",
+        "--shard-count",
+        "2",
+        "--fmin",
+        "12",
+    ];
+    let o = run(&other, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("other inputs"));
+    ok(&run(&[&other[..], &["--force"]].concat(), &[]));
     let o = wsmap(&["merge", "shards", "-o", "merged2"], dir.path(), &[]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("different inputs"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("other inputs"));
     assert!(!dir.path().join("merged2").exists());
 }
 

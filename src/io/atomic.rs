@@ -1,63 +1,118 @@
-//! Atomic file output: write to a hidden temporary file beside the target, rename on commit.
-//! A run that fails half-way leaves no partial file behind (the temporary is removed on drop).
+//! Atomic file output: write to a uniquely named hidden temporary file beside the target,
+//! rename it over the target on commit. A run that fails, is interrupted (SIGINT/SIGTERM) or
+//! whose commit fails leaves no partial file and no temporary behind; one killed outright
+//! leaves a temporary that the next run into the same folder removes.
+//!
+//! Only regular files are ever replaced: a symlink is followed (the file it points to is
+//! replaced, the link stays); a FIFO, device node, socket or folder is refused.
 
+use super::staging;
 use crate::error::{Error, Result};
-use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use tempfile::NamedTempFile;
 
 /// A file being written; it appears under its final name only on [`AtomicFile::commit`].
 pub struct AtomicFile {
     target: PathBuf,
-    tmp: PathBuf,
-    writer: Option<BufWriter<File>>,
+    writer: Option<BufWriter<NamedTempFile>>,
+}
+
+/// The regular file that writing `target` replaces (through symlinks), or a refusal.
+fn resolve_target(target: &Path, force: bool) -> Result<PathBuf> {
+    let Ok(m) = std::fs::symlink_metadata(target) else {
+        return Ok(target.to_path_buf());
+    };
+    if !force {
+        return Err(Error::input(format!(
+            "{}: output exists (use --force to overwrite)",
+            target.display()
+        )));
+    }
+    let real = if m.file_type().is_symlink() {
+        std::fs::canonicalize(target).map_err(|_| {
+            Error::input(format!(
+                "{}: a symlink to nothing; refusing to replace it",
+                target.display()
+            ))
+        })?
+    } else {
+        target.to_path_buf()
+    };
+    let m = std::fs::metadata(&real).map_err(|e| Error::io(target, e))?;
+    if let Some(kind) = staging::special_kind(&m) {
+        return Err(Error::input(format!(
+            "{}: is {kind}, not a regular file; refusing to replace it",
+            target.display()
+        )));
+    }
+    if m.is_dir() {
+        return Err(Error::input(format!(
+            "{}: is a folder, not a file",
+            target.display()
+        )));
+    }
+    Ok(real)
 }
 
 impl AtomicFile {
-    /// Opens the temporary file now, so an unwritable folder or an existing target (without
-    /// `force`) is refused before any work is done.
+    /// Opens the temporary file now, so an unwritable folder, an existing target (without
+    /// `force`) or a non-regular target is refused before any work is done.
     pub fn create(target: &Path, force: bool) -> Result<AtomicFile> {
-        if target.exists() && !force {
-            return Err(Error::input(format!(
-                "{}: output exists (use --force to overwrite)",
-                target.display()
-            )));
-        }
-        let name = target
+        let real = resolve_target(target, force)?;
+        let name = real
             .file_name()
-            .ok_or_else(|| Error::input(format!("{}: not a file name", target.display())))?;
-        let dir = target
+            .ok_or_else(|| Error::input(format!("{}: not a file name", target.display())))?
+            .to_os_string();
+        let dir = real
             .parent()
             .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let tmp = dir.join(format!(
-            ".{}.tmp-{}",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = File::create(&tmp).map_err(|e| Error::io(target, e))?;
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        if !dir.is_dir() {
+            return Err(Error::input(format!(
+                "{}: the folder {} does not exist",
+                target.display(),
+                dir.display()
+            )));
+        }
+        staging::remove_stale(&dir);
+        use std::os::unix::fs::PermissionsExt;
+        let tmp = tempfile::Builder::new()
+            .prefix(&staging::prefix(&name))
+            // As File::create would (the umask applies), not tempfile's private 0600.
+            .permissions(std::fs::Permissions::from_mode(0o666))
+            .tempfile_in(&dir)
+            .map_err(|e| staging::io_error(target, e))?;
+        staging::register(tmp.path());
         Ok(AtomicFile {
-            target: target.to_path_buf(),
-            tmp,
-            writer: Some(BufWriter::new(file)),
+            target: real,
+            writer: Some(BufWriter::new(tmp)),
         })
     }
 
     /// The buffered writer of the temporary file.
-    pub fn writer(&mut self) -> &mut BufWriter<File> {
+    pub fn writer(&mut self) -> &mut BufWriter<NamedTempFile> {
         self.writer
             .as_mut()
             .expect("writer is present until commit")
     }
 
-    /// Flushes, syncs and renames the temporary file to the target.
+    /// Flushes, syncs and renames the temporary file to the target. On failure the temporary
+    /// is removed.
     pub fn commit(mut self) -> Result<()> {
         let w = self.writer.take().expect("writer is present until commit");
-        let file = w
+        let tmp = w
             .into_inner()
             .map_err(|e| Error::io(&self.target, e.into_error()))?;
-        file.sync_all().map_err(|e| Error::io(&self.target, e))?;
-        std::fs::rename(&self.tmp, &self.target).map_err(|e| Error::io(&self.target, e))
+        staging::unregister(tmp.path());
+        tmp.as_file()
+            .sync_all()
+            .map_err(|e| Error::io(&self.target, e))?;
+        // On error `persist` hands the temporary back; dropping it removes the file.
+        tmp.persist(&self.target)
+            .map(|_| ())
+            .map_err(|e| staging::io_error(&self.target, e.error))
     }
 }
 
@@ -72,15 +127,20 @@ impl Write for AtomicFile {
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if self.writer.take().is_some() {
-            let _ = std::fs::remove_file(&self.tmp);
+        if let Some(w) = &self.writer {
+            staging::unregister(w.get_ref().path());
         }
+        // Dropping the NamedTempFile removes the temporary.
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn entries(d: &Path) -> usize {
+        std::fs::read_dir(d).unwrap().count()
+    }
 
     #[test]
     fn nothing_appears_until_commit_and_drop_cleans_up() {
@@ -91,12 +151,60 @@ mod tests {
             writeln!(f, "half").unwrap();
         }
         assert!(!target.exists());
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        assert_eq!(entries(dir.path()), 0);
         let mut f = AtomicFile::create(&target, false).unwrap();
         writeln!(f, "whole").unwrap();
         f.commit().unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "whole\n");
         assert!(AtomicFile::create(&target, false).is_err());
         assert!(AtomicFile::create(&target, true).is_ok());
+        assert_eq!(entries(dir.path()), 1);
+    }
+
+    #[test]
+    fn a_failed_commit_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("out.csv");
+        let mut f = AtomicFile::create(&target, false).unwrap();
+        writeln!(f, "x").unwrap();
+        // The target becomes a non-empty folder: the rename must fail.
+        std::fs::create_dir(&target).unwrap();
+        std::fs::write(target.join("inside"), "y").unwrap();
+        assert!(f.commit().is_err());
+        assert_eq!(entries(dir.path()), 1, "only the folder remains");
+    }
+
+    #[test]
+    fn symlinks_are_followed_and_special_files_refused() {
+        use std::os::unix::fs::symlink;
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real.csv");
+        std::fs::write(&real, "old").unwrap();
+        let link = dir.path().join("link.csv");
+        symlink(&real, &link).unwrap();
+        let mut f = AtomicFile::create(&link, true).unwrap();
+        write!(f, "new").unwrap();
+        f.commit().unwrap();
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(std::fs::read_to_string(&real).unwrap(), "new");
+        // A FIFO made here (never under /dev) is refused, and stays a FIFO.
+        let fifo = dir.path().join("pipe");
+        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+        // SAFETY: c is a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0);
+        let e = AtomicFile::create(&fifo, true).err().unwrap().to_string();
+        assert!(e.contains("FIFO"), "{e}");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo());
+        // A dangling symlink is refused.
+        let dangling = dir.path().join("dangling");
+        symlink(dir.path().join("nowhere"), &dangling).unwrap();
+        assert!(AtomicFile::create(&dangling, true).is_err());
     }
 }

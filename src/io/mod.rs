@@ -4,11 +4,40 @@ pub mod atomic;
 pub mod npy;
 pub mod outdir;
 pub mod points;
+pub mod staging;
 pub mod vti;
 
 pub use atomic::AtomicFile;
 
-/// Formats an f64 in its shortest round-trip form (`NaN`, `inf`, `-inf` for non-finite).
+/// Formats an f64 in its shortest round-trip form (`NaN`, `inf`, `-inf` for non-finite), with
+/// an exponent where that is shorter (`1e300`, `2.5e-12`, not 300 digits).
 pub fn num(v: f64) -> String {
-    format!("{v}")
+    let plain = format!("{v}");
+    let exp = format!("{v:e}");
+    if exp.len() < plain.len() {
+        exp
+    } else {
+        plain
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_are_short_and_round_trip() {
+        for (v, s) in [
+            (1e300, "1e300"),
+            (-2.5e-12, "-2.5e-12"),
+            (0.1, "0.1"),
+            (1300.0, "1300"),
+            (-41.18262700326492, "-41.18262700326492"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(super::num(v), s);
+            if v.is_finite() {
+                assert_eq!(s.parse::<f64>().unwrap(), v);
+            }
+        }
+        assert!(super::num(f64::MAX).len() < 30);
+    }
 }

@@ -1,56 +1,110 @@
-//! Output folders written all at once: files go to a hidden staging folder beside the target
-//! and are moved in only when the whole run succeeded, so a failure leaves no half-written
-//! output. An existing non-empty target is refused before any work unless `force`.
+//! Output folders written all at once. Files go to a uniquely named hidden staging folder
+//! beside the target (same file system); on commit the complete staged folder takes the
+//! target's place by rename — with `--force` over an existing result by an atomic exchange
+//! (`renameat2(RENAME_EXCHANGE)`), so at every instant the target holds the complete old or
+//! the complete new result, never a mix, and no stale file of the old run survives.
+//!
+//! A target that is itself a mount point (a tmpfs, a container volume) cannot be renamed; then
+//! the staging folder lives inside it and the entries are swapped in one by one (each entry
+//! atomically; the folder as a whole is not — the only case where it cannot be).
+//!
+//! A run that fails or is interrupted (SIGINT/SIGTERM) removes its staging folder; one killed
+//! outright leaves it, and the next run into the same parent removes it ([`super::staging`]).
 
+use super::staging;
 use crate::error::{Error, Result};
+use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 
 pub struct OutputDir {
+    /// The folder the user named (for messages).
     target: PathBuf,
+    /// The real folder (through a symlink).
+    real: PathBuf,
     stage: PathBuf,
-    force: bool,
+    /// The target is a mount point: the stage is inside it.
+    inside: bool,
     committed: bool,
 }
 
+/// The permission bits a plain `mkdir` would give (0777 less the umask).
+fn dir_mode() -> u32 {
+    let umask = std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("Umask:"))
+                .and_then(|v| u32::from_str_radix(v.trim(), 8).ok())
+        })
+        .unwrap_or(0o022);
+    0o777 & !umask
+}
+
+fn is_mount_point(dir: &Path) -> bool {
+    let parent = dir.join("..");
+    match (std::fs::metadata(dir), std::fs::metadata(parent)) {
+        (Ok(a), Ok(b)) => a.dev() != b.dev() || a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
 impl OutputDir {
-    /// Checks the target and creates the staging folder (so an unwritable location fails now).
+    /// Checks the target and creates the staging folder (so an unwritable or read-only
+    /// location fails now, before any work).
     pub fn create(target: &Path, force: bool) -> Result<OutputDir> {
-        if target.exists() {
-            if !target.is_dir() {
+        let shown = target.to_path_buf();
+        let mut real = target.to_path_buf();
+        if let Ok(m) = std::fs::symlink_metadata(target) {
+            if m.file_type().is_symlink() {
+                real = std::fs::canonicalize(target).map_err(|_| {
+                    Error::input(format!(
+                        "{}: a symlink to nothing; refusing to replace it",
+                        target.display()
+                    ))
+                })?;
+            }
+            let m = std::fs::metadata(&real).map_err(|e| Error::io(target, e))?;
+            if !m.is_dir() {
                 return Err(Error::input(format!(
                     "{}: exists and is not a folder",
                     target.display()
                 )));
             }
-            let non_empty = std::fs::read_dir(target)
-                .map_err(|e| Error::io(target, e))?
-                .next()
-                .is_some();
+            let non_empty = std::fs::read_dir(&real)
+                .map_err(|e| staging::io_error(target, e))?
+                .flatten()
+                .any(|e| !is_our_stale(&e.file_name().to_string_lossy()));
             if non_empty && !force {
                 return Err(Error::input(format!(
-                    "{}: output folder exists and is not empty (use --force to overwrite its files, or -o another folder)",
+                    "{}: output folder exists and is not empty (use --force to replace it, or -o another folder)",
                     target.display()
                 )));
             }
         }
-        let name = target
+        let name = real
             .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
+            .map(|n| n.to_os_string())
             .unwrap_or_else(|| "out".into());
-        let parent = target
+        let parent = real
             .parent()
             .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        let stage = parent.join(format!(".{name}.tmp-{}", std::process::id()));
-        if stage.exists() {
-            let _ = std::fs::remove_dir_all(&stage);
-        }
-        std::fs::create_dir(&stage).map_err(|e| Error::io(target, e))?;
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        std::fs::create_dir_all(&parent).map_err(|e| staging::io_error(&parent, e))?;
+        let inside = real.is_dir() && is_mount_point(&real);
+        let home = if inside { real.clone() } else { parent };
+        staging::remove_stale(&home);
+        let stage = tempfile::Builder::new()
+            .prefix(&staging::prefix(&name))
+            .tempdir_in(&home)
+            .map_err(|e| staging::io_error(target, e))?
+            .keep();
+        staging::register(&stage);
         Ok(OutputDir {
-            target: target.to_path_buf(),
+            target: shown,
+            real,
             stage,
-            force,
+            inside,
             committed: false,
         })
     }
@@ -60,32 +114,127 @@ impl OutputDir {
         self.stage.join(name)
     }
 
-    /// The final folder.
+    /// The final folder, as the user named it.
     pub fn target(&self) -> &Path {
         &self.target
     }
 
-    /// Moves every staged file into the target folder.
+    /// Puts the staged folder in the target's place; returns the file names.
     pub fn commit(mut self) -> Result<Vec<String>> {
-        std::fs::create_dir_all(&self.target).map_err(|e| Error::io(&self.target, e))?;
-        let mut names = Vec::new();
-        let entries = std::fs::read_dir(&self.stage).map_err(|e| Error::io(&self.stage, e))?;
-        for e in entries {
-            let e = e.map_err(|e| Error::io(&self.stage, e))?;
-            let dest = self.target.join(e.file_name());
-            if dest.exists() && !self.force {
-                return Err(Error::input(format!(
-                    "{}: exists (use --force)",
-                    dest.display()
-                )));
+        use std::os::unix::fs::PermissionsExt;
+        let mut names: Vec<String> = std::fs::read_dir(&self.stage)
+            .map_err(|e| Error::io(&self.stage, e))?
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        if self.inside {
+            self.swap_entries()?;
+        } else {
+            std::fs::set_permissions(&self.stage, std::fs::Permissions::from_mode(dir_mode()))
+                .map_err(|e| Error::io(&self.stage, e))?;
+            // Flush the staged files' data before they become visible under the target.
+            for n in &names {
+                if let Ok(f) = std::fs::File::open(self.stage.join(n)) {
+                    let _ = f.sync_all();
+                }
             }
-            std::fs::rename(e.path(), &dest).map_err(|err| Error::io(&dest, err))?;
-            names.push(e.file_name().to_string_lossy().into_owned());
+            self.swap_folder()?;
+        }
+        staging::unregister(&self.stage);
+        self.committed = true;
+        Ok(names)
+    }
+
+    /// The staged folder takes the target's place; the old result (if any) is removed after.
+    fn swap_folder(&self) -> Result<()> {
+        if !self.real.exists() {
+            return std::fs::rename(&self.stage, &self.real)
+                .map_err(|e| staging::io_error(&self.target, e));
+        }
+        match exchange(&self.stage, &self.real) {
+            Ok(()) => {
+                // The stage now holds the old result.
+                let _ = std::fs::remove_dir_all(&self.stage);
+                Ok(())
+            }
+            Err(e) if matches!(e.raw_os_error(), Some(libc::EINVAL) | Some(libc::ENOSYS)) => {
+                // No atomic exchange on this file system: two renames (the target is missing
+                // only between them).
+                let old = PathBuf::from(format!("{}-old", self.stage.display()));
+                std::fs::rename(&self.real, &old)
+                    .map_err(|e| staging::io_error(&self.target, e))?;
+                staging::register(&old);
+                if let Err(e) = std::fs::rename(&self.stage, &self.real) {
+                    let _ = std::fs::rename(&old, &self.real);
+                    staging::unregister(&old);
+                    return Err(staging::io_error(&self.target, e));
+                }
+                let _ = std::fs::remove_dir_all(&old);
+                staging::unregister(&old);
+                Ok(())
+            }
+            Err(e) => Err(staging::io_error(&self.target, e)),
+        }
+    }
+
+    /// Mount-point target: the old entries move into a hidden folder, the new ones move in,
+    /// the old ones are removed.
+    fn swap_entries(&self) -> Result<()> {
+        let old = PathBuf::from(format!("{}-old", self.stage.display()));
+        std::fs::create_dir(&old).map_err(|e| staging::io_error(&self.target, e))?;
+        staging::register(&old);
+        let stage_name = self.stage.file_name().unwrap_or_default().to_os_string();
+        let old_name = old.file_name().unwrap_or_default().to_os_string();
+        for e in std::fs::read_dir(&self.real)
+            .map_err(|e| Error::io(&self.target, e))?
+            .flatten()
+        {
+            let n = e.file_name();
+            if n != stage_name && n != old_name {
+                std::fs::rename(e.path(), old.join(&n)).map_err(|e| Error::io(&self.target, e))?;
+            }
+        }
+        for e in std::fs::read_dir(&self.stage)
+            .map_err(|e| Error::io(&self.stage, e))?
+            .flatten()
+        {
+            std::fs::rename(e.path(), self.real.join(e.file_name()))
+                .map_err(|e| Error::io(&self.target, e))?;
         }
         let _ = std::fs::remove_dir(&self.stage);
-        self.committed = true;
-        names.sort();
-        Ok(names)
+        let _ = std::fs::remove_dir_all(&old);
+        staging::unregister(&old);
+        Ok(())
+    }
+}
+
+/// Is `name` a staging entry of a dead process of this host (ignored when deciding whether a
+/// target folder is empty; removed by [`staging::remove_stale`])?
+fn is_our_stale(name: &str) -> bool {
+    name.starts_with('.') && name.contains(".wsmap-")
+}
+
+/// Atomically exchanges two paths (Linux `renameat2(RENAME_EXCHANGE)`).
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::os::unix::ffi::OsStrExt;
+    let ca = std::ffi::CString::new(a.as_os_str().as_bytes())?;
+    let cb = std::ffi::CString::new(b.as_os_str().as_bytes())?;
+    // SAFETY: both are valid NUL-terminated paths; AT_FDCWD resolves them as given.
+    let rc = unsafe {
+        libc::syscall(
+            libc::SYS_renameat2,
+            libc::AT_FDCWD,
+            ca.as_ptr(),
+            libc::AT_FDCWD,
+            cb.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    if rc == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
     }
 }
 
@@ -93,6 +242,7 @@ impl Drop for OutputDir {
     fn drop(&mut self) {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.stage);
+            staging::unregister(&self.stage);
         }
     }
 }
@@ -100,4 +250,100 @@ impl Drop for OutputDir {
 /// Writes `bytes` to `path` (inside a staging folder), naming the file on error.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::write(path, bytes).map_err(|e| Error::io(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(d: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn force_replaces_the_whole_folder_and_leaves_nothing_stale() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = dir.path().join("out");
+        let o = OutputDir::create(&t, false).unwrap();
+        write_file(&o.file("a"), b"1").unwrap();
+        write_file(&o.file("old_only"), b"1").unwrap();
+        assert!(!t.exists(), "nothing before commit");
+        o.commit().unwrap();
+        assert_eq!(names(&t), ["a", "old_only"]);
+        assert!(OutputDir::create(&t, false).is_err());
+        let o = OutputDir::create(&t, true).unwrap();
+        write_file(&o.file("a"), b"2").unwrap();
+        assert_eq!(
+            std::fs::read(t.join("a")).unwrap(),
+            b"1",
+            "old until commit"
+        );
+        o.commit().unwrap();
+        assert_eq!(names(&t), ["a"], "the old run's other files are gone");
+        assert_eq!(std::fs::read(t.join("a")).unwrap(), b"2");
+        assert_eq!(names(dir.path()), ["out"], "no staging left");
+    }
+
+    #[test]
+    fn failure_leaves_the_old_result_and_no_staging() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = dir.path().join("out");
+        std::fs::create_dir(&t).unwrap();
+        std::fs::write(t.join("keep"), b"old").unwrap();
+        {
+            let o = OutputDir::create(&t, true).unwrap();
+            write_file(&o.file("new"), b"x").unwrap();
+            // dropped without commit: a failed run
+        }
+        assert_eq!(names(&t), ["keep"]);
+        assert_eq!(names(dir.path()), ["out"]);
+    }
+
+    #[test]
+    fn a_symlinked_target_is_written_through() {
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real");
+        std::fs::create_dir(&real).unwrap();
+        std::fs::write(real.join("stale"), b"old").unwrap();
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        let o = OutputDir::create(&link, true).unwrap();
+        write_file(&o.file("new"), b"x").unwrap();
+        o.commit().unwrap();
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(names(&real), ["new"]);
+    }
+
+    #[test]
+    fn stale_staging_of_a_dead_process_is_removed() {
+        let dir = tempfile::tempdir().unwrap();
+        // A pid that cannot exist (above the kernel's pid_max of 2^22).
+        let host = staging::prefix(std::ffi::OsStr::new("x"));
+        let host = host
+            .split(".wsmap-")
+            .nth(1)
+            .unwrap()
+            .rsplitn(3, '-')
+            .nth(2)
+            .unwrap()
+            .to_string();
+        let stale = dir.path().join(format!(".out.wsmap-{host}-99999999-abc"));
+        std::fs::create_dir(&stale).unwrap();
+        std::fs::write(stale.join("big.npy"), b"x").unwrap();
+        let other_host = dir.path().join(".out.wsmap-elsewhere-99999999-abc");
+        std::fs::create_dir(&other_host).unwrap();
+        let o = OutputDir::create(&dir.path().join("out"), false).unwrap();
+        o.commit().unwrap();
+        assert!(!stale.exists());
+        assert!(other_host.exists(), "another node's staging is left alone");
+    }
 }

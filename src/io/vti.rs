@@ -1,5 +1,6 @@
 //! VTK XML ImageData (`.vti`) writer for ParaView: point data arrays on a regular grid,
-//! inline binary (base64 with a UInt32 byte-count header per array).
+//! inline binary (base64 with a UInt64 byte-count header per array, so fields above 4 GiB are
+//! not truncated).
 
 use base64::Engine;
 use std::io::Write;
@@ -23,7 +24,7 @@ pub fn write_vti(
     writeln!(w, r#"<?xml version="1.0"?>"#)?;
     writeln!(
         w,
-        r#"<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt32">"#
+        r#"<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#
     )?;
     writeln!(
         w,
@@ -41,7 +42,7 @@ pub fn write_vti(
             ),
             VtiArray::U8(n, d) => (n, "UInt8", d.to_vec()),
         };
-        let mut blob = (bytes.len() as u32).to_le_bytes().to_vec();
+        let mut blob = (bytes.len() as u64).to_le_bytes().to_vec();
         blob.extend_from_slice(&bytes);
         writeln!(
             w,

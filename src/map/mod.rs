@@ -320,6 +320,7 @@ pub fn run(args: &MapArgs) -> Result<()> {
             "memory_estimate_bytes": memory,
         },
         "backend": be.info(),
+        "threads": rayon::current_num_threads(),
         "timings_s": { "grid": t_grid, "task": t_task, "slices": t_slices, "write": t_write, "total": t_start.elapsed().as_secs_f64() },
         "results": {
             "volumes_m3": {
@@ -350,16 +351,15 @@ pub fn run(args: &MapArgs) -> Result<()> {
     let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
     crate::io::outdir::write_file(&out.file("summary.json"), text.as_bytes())?;
     let files = out.commit()?;
-    if !args.run.quiet {
-        eprintln!(
-            "wsmap: wrote {} files to {} in {:.1} s",
-            files.len(),
-            target.display(),
-            t_start.elapsed().as_secs_f64()
-        );
-    }
+    let log = crate::log::Log::new(args.run.quiet);
+    log.info(format!(
+        "wrote {} files to {} in {:.1} s",
+        files.len(),
+        target.display(),
+        t_start.elapsed().as_secs_f64()
+    ));
     for line in why::lines(&summary["results"]["why"]) {
-        eprintln!("wsmap: {line}");
+        log.info(line);
     }
     if args.run.json {
         println!("{text}");

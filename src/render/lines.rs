@@ -42,8 +42,8 @@ fn finite_range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
-    let pad = ((hi - lo) * 0.05).max(1e-9 + lo.abs() * 1e-3);
-    (lo - pad, hi + pad)
+    let pad = (0.05 * hi - 0.05 * lo).max(1e-9 + lo.abs() * 1e-3);
+    super::axis_range(lo - pad, hi + pad)
 }
 
 /// Renders the plot into an RGB buffer of `size`.

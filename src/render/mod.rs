@@ -151,7 +151,8 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
             view.pv(view.v_range.0 - dv / 2.0),
             view.pv(view.v_range.1 + dv / 2.0),
         );
-        let (v0, v1) = (va.min(vb), va.max(vb));
+        let (v0, v1) = axis_range(va, vb);
+        let (u0, u1) = axis_range(u0, u1);
         let mut chart = ChartBuilder::on(&main)
             .caption(&view.title, ("sans-serif", 14))
             .margin(12)
@@ -261,6 +262,27 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
 }
 
 /// The colour bar (with ticks and units) or the category key, in the side panel.
+/// An axis range plotters can draw: finite, increasing, and wider than rounding at its
+/// magnitude. (A degenerate range — equal ends, an end at ±inf or NaN, or a width below the
+/// spacing of f64 at that magnitude — makes plotters' tick search loop forever: `--dirs 1`,
+/// `--ls 0.02` and one-row sweeps produced such colour bars.)
+pub(crate) fn axis_range(lo: f64, hi: f64) -> (f64, f64) {
+    let (lo, hi) = match (lo.is_finite(), hi.is_finite()) {
+        (true, true) => (lo.min(hi), lo.max(hi)),
+        (true, false) => (lo, lo),
+        (false, true) => (hi, hi),
+        (false, false) => (0.0, 1.0),
+    };
+    let (lo, hi) = (lo.clamp(-1e300, 1e300), hi.clamp(-1e300, 1e300));
+    let width = (lo.abs().max(hi.abs()) * 1e-6).max(1e-9);
+    if hi - lo >= width {
+        (lo, hi)
+    } else {
+        let mid = 0.5 * lo + 0.5 * hi;
+        (mid - width, mid + width)
+    }
+}
+
 fn draw_legend(
     area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
     legend: &Legend,
@@ -268,11 +290,7 @@ fn draw_legend(
     match legend {
         Legend::Scale { scale, label } => {
             let (lo, hi) = scale.range();
-            let (lo, hi) = if hi > lo {
-                (lo, hi)
-            } else {
-                (lo - 1.0, lo + 1.0)
-            };
+            let (lo, hi) = axis_range(lo, hi);
             let mut bar = ChartBuilder::on(area)
                 .margin_top(60)
                 .margin_bottom(60)

@@ -6,6 +6,7 @@
 //! unsharded `sweep.csv` byte for byte.
 
 pub mod output;
+pub mod shard;
 pub mod task;
 pub mod values;
 
@@ -46,30 +47,14 @@ impl SweepPlan {
         }
     }
 
-    /// The inputs as JSON (stored in shards and summaries; hashed for the fingerprint).
-    pub fn inputs_json(&self) -> Value {
-        json!({
-            "mechanism": self.cfg.mechanism,
-            "requirements": self.cfg.requirements,
-            "directions": match &self.dirs { Directions::Exact => json!("exact"), Directions::Sampled(d) => json!(d.iter().map(|e| [e.x, e.y, e.z]).collect::<Vec<_>>()) },
-            "k": self.ks,
-            "ls": self.lss,
-            "task": self.task_text,
-            "task_points": match &self.task { TaskSpec::Points(_, p) => json!(p.iter().map(|e| [e.x, e.y, e.z]).collect::<Vec<_>>()), _ => Value::Null },
-            "grid": self.grid,
-            "min_height": self.min_height,
-        })
+    /// The inputs as stored in shards and summaries.
+    pub fn inputs(&self) -> shard::SweepInputs {
+        shard::SweepInputs::of(self)
     }
 
-    /// FNV-1a 64 of the canonical inputs JSON, as 16 hex digits.
+    /// The inputs' fingerprint (over their values, see [`shard::SweepInputs::fingerprint`]).
     pub fn fingerprint(&self) -> String {
-        let text = serde_json::to_string(&self.inputs_json()).unwrap_or_default();
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in text.bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-        format!("{h:016x}")
+        self.inputs().fingerprint()
     }
 }
 
@@ -196,90 +181,96 @@ pub fn evaluate(
     Ok(rows)
 }
 
-/// The shard this process runs: flags, else SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT
-/// (minus SLURM_ARRAY_TASK_MIN), else JOB_COMPLETION_INDEX with --shard-count.
-pub fn shard_of(args: &SweepArgs) -> Result<Option<(usize, usize)>> {
-    let env = |k: &str| {
-        std::env::var(k)
-            .ok()
-            .and_then(|v| v.trim().parse::<usize>().ok())
-    };
-    let (index, count) = match (args.shard_index, args.shard_count) {
-        (Some(i), Some(n)) => (i, n),
-        (None, None)
-            if env("SLURM_ARRAY_TASK_ID").is_some() && env("SLURM_ARRAY_TASK_COUNT").is_some() =>
-        {
-            let id = env("SLURM_ARRAY_TASK_ID").unwrap_or(0);
-            (
-                id - env("SLURM_ARRAY_TASK_MIN").unwrap_or(0).min(id),
-                env("SLURM_ARRAY_TASK_COUNT").unwrap_or(1),
-            )
-        }
-        (None, Some(n)) if env("JOB_COMPLETION_INDEX").is_some() => {
-            (env("JOB_COMPLETION_INDEX").unwrap_or(0), n)
-        }
-        (None, None) => return Ok(None),
-        (Some(_), None) | (None, Some(_)) => {
-            return Err(Error::input("--shard-index and --shard-count go together"))
-        }
-    };
-    if count == 0 || index >= count {
-        return Err(Error::input(format!(
-            "shard {index} of {count}: need 0 ≤ index < count"
-        )));
+/// The shard this process runs, if any (see [`shard::select`] for the rules).
+fn shard_selection(
+    args: &SweepArgs,
+    plan: &SweepPlan,
+    target: &std::path::Path,
+) -> Result<Option<shard::Selection>> {
+    let env = |k: &str| std::env::var(k).ok();
+    let sharded = args.shard_index.is_some()
+        || args.shard_count.is_some()
+        || env("SLURM_ARRAY_TASK_ID").is_some()
+        || env("JOB_COMPLETION_INDEX").is_some();
+    if !sharded {
+        return Ok(None);
     }
-    Ok(Some((index, count)))
+    let fixed = shard::fixed_by_folder(target, &plan.fingerprint(), args.run.force)?;
+    shard::select(args.shard_index, args.shard_count, &env, fixed.as_ref())
+}
+
+/// Computes one shard into `target/shard-IIII-of-NNNN.json`, unless a complete shard of the
+/// same inputs is already there; a shard of other inputs under that name is refused (without
+/// `--force`).
+fn run_shard(
+    args: &SweepArgs,
+    plan: &SweepPlan,
+    target: &std::path::Path,
+    sel: shard::Selection,
+    t_start: Instant,
+) -> Result<()> {
+    let log = crate::log::Log::new(args.run.quiet);
+    if args.refine {
+        return Err(Error::input("--refine needs the whole sweep: run it on the merged result's range instead of a shard"));
+    }
+    let (i, count) = (sel.index, sel.count);
+    let (c0, c1) = shard::block(i, count, plan.n_candidates());
+    let path = target.join(shard::shard_name(i, count));
+    let fp = plan.fingerprint();
+    if path.exists() {
+        match shard::read_shard(&path) {
+            Ok((s, _)) if s.fingerprint == fp => {
+                log.info(format!(
+                    "shard {i} of {count} is already complete in {} ({} candidates); skipping",
+                    path.display(),
+                    s.rows.len()
+                ));
+                return Ok(());
+            }
+            Ok((s, _)) if !args.run.force => {
+                return Err(Error::input(format!(
+                    "{}: a complete shard of other inputs (fingerprint {}, this sweep's is {fp}); use another -o folder, or --force to replace it",
+                    path.display(),
+                    s.fingerprint
+                )));
+            }
+            Ok(_) => {}
+            Err(e) => log.info(format!("{e}; computing it again")),
+        }
+    }
+    std::fs::create_dir_all(target).map_err(|e| Error::io(target, e))?;
+    let file = crate::io::AtomicFile::create(&path, true)?;
+    let mut be = backend::select(args.run.backend, args.run.quiet)?;
+    let pb = crate::map::progress_bar((c1 - c0) as u64, args.run.quiet, "candidates");
+    let rows = evaluate(plan, be.as_mut(), c0, c1, &pb)?;
+    pb.finish_and_clear();
+    output::write_shard(
+        file,
+        plan,
+        sel,
+        (c0, c1),
+        &rows,
+        &be.info(),
+        t_start.elapsed().as_secs_f64(),
+    )?;
+    log.info(format!(
+        "shard {i} of {count}: candidates {c0}..{c1} written to {}",
+        path.display()
+    ));
+    Ok(())
 }
 
 /// Runs `wsmap sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
     let t_start = Instant::now();
     let plan = plan(args)?;
-    let shard = shard_of(args)?;
     let target = args
         .output
         .clone()
         .unwrap_or_else(|| "outputs/sweep".into());
     let n = plan.n_candidates();
-    if let Some((i, count)) = shard {
-        if args.refine {
-            return Err(Error::input("--refine needs the whole sweep: run it on the merged result's range instead of a shard"));
-        }
-        let (c0, c1) = (i * n / count, (i + 1) * n / count);
-        let path = target.join(output::shard_name(i, count));
-        if let Some(existing) = output::read_shard(&path)
-            .ok()
-            .filter(|s| s.fingerprint == plan.fingerprint())
-        {
-            if !args.run.quiet {
-                eprintln!("wsmap: shard {i} of {count} is already complete in {} ({} candidates); skipping", path.display(), existing.rows.len());
-            }
-            return Ok(());
-        }
-        std::fs::create_dir_all(&target).map_err(|e| Error::io(&target, e))?;
-        let file = crate::io::AtomicFile::create(&path, true)?;
-        let mut be = backend::select(args.run.backend, args.run.quiet)?;
-        let pb = crate::map::progress_bar((c1 - c0) as u64, args.run.quiet, "candidates");
-        let rows = evaluate(&plan, be.as_mut(), c0, c1, &pb)?;
-        pb.finish_and_clear();
-        output::write_shard(
-            file,
-            &plan,
-            i,
-            count,
-            c0,
-            c1,
-            &rows,
-            &be.info(),
-            t_start.elapsed().as_secs_f64(),
-        )?;
-        if !args.run.quiet {
-            eprintln!(
-                "wsmap: shard {i} of {count}: candidates {c0}..{c1} written to {}",
-                path.display()
-            );
-        }
-        return Ok(());
+    if let Some(sel) = shard_selection(args, &plan, &target)? {
+        return run_shard(args, &plan, &target, sel, t_start);
     }
     let out = crate::io::outdir::OutputDir::create(&target, args.run.force)?;
     let mut be = backend::select(args.run.backend, args.run.quiet)?;

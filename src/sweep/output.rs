@@ -1,7 +1,6 @@
 //! Sweep rows, `sweep.csv`, the design rule and Pareto front, contour maps, `summary.json`,
 //! shard files and their merge.
 
-use super::task::TaskSpec;
 use super::{values::evenly_spaced, SweepPlan};
 use crate::backend::{Backend, BackendInfo, CandidateReduction};
 use crate::cli::{MergeArgs, RunArgs};
@@ -9,14 +8,13 @@ use crate::error::{Error, Result};
 use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
 use crate::model::{Design, Requirements};
-use crate::physics::{Directions, Vec3};
+use crate::physics::Vec3;
 use crate::render::colormap::ColorScale;
 use crate::render::contour::level_segments;
 use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
 use serde_json::{json, Value};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The exact header of `sweep.csv` (users' scripts depend on its first eight columns).
 pub const SWEEP_HEADER: &str = "k,ls,task_height,t_min,t_max,accel_min,task_reachable,feasible,n_points,n_reachable,n_feasible,t_min_x,t_min_y,t_min_z,t_max_x,t_max_y,t_max_z,accel_min_x,accel_min_y,accel_min_z";
@@ -416,7 +414,8 @@ pub fn finish(
     let summary = json!({
         "command": "sweep",
         "wsmap_version": env!("CARGO_PKG_VERSION"),
-        "inputs": plan.inputs_json(),
+        "inputs": plan.inputs(),
+        "threads": rayon::current_num_threads(),
         "task": plan.task.describe(),
         "fingerprint": plan.fingerprint(),
         "backend": backends,
@@ -435,27 +434,26 @@ pub fn finish(
     write_file(&out.file("summary.json"), text.as_bytes())?;
     let target = out.target().to_path_buf();
     out.commit()?;
-    if !run.quiet {
-        eprintln!(
-            "wsmap: sweep of {} candidates written to {}",
-            rows.len(),
-            target.display()
-        );
-    }
+    let log = crate::log::Log::new(run.quiet);
+    log.info(format!(
+        "sweep of {} candidates written to {}",
+        rows.len(),
+        target.display()
+    ));
     match opt {
-        Some(i) => eprintln!(
-            "wsmap: design rule optimum: k = {} N/m, L_s = {} m (T_min = {:.4} N, T_max = {:.4} N, task height {:.4} m)",
+        Some(i) => log.info(format!(
+            "design rule optimum: k = {} N/m, L_s = {} m (T_min = {:.4} N, T_max = {:.4} N, task height {:.4} m)",
             rows[i].k, rows[i].ls, rows[i].t_min, rows[i].t_max, rows[i].task_height
-        ),
+        )),
         None => {
             let d = &summary["no_feasible_design"];
-            eprintln!(
-                "wsmap: no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points unreachable, {} have task height < {} m{}",
+            log.info(format!(
+                "no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points unreachable, {} have task height < {} m{}",
                 d["t_min_below_fmin"], rows.len(), d["task_not_reachable"], d["height_below_min"], plan.min_height,
                 d["t_max_above_fmax"].as_u64().map_or(String::new(), |n| format!(", {n} have T_max > f_max"))
-            );
+            ));
             for line in crate::map::why::lines(&d["why_at_largest_t_min"]["findings"]) {
-                eprintln!("wsmap: at the candidate with the largest T_min: {line}");
+                log.info(format!("at the candidate with the largest T_min: {line}"));
             }
         }
     }
@@ -465,221 +463,51 @@ pub fn finish(
     Ok(())
 }
 
-/// `shard-IIII-of-NNNN.json`.
-pub fn shard_name(i: usize, n: usize) -> String {
-    format!("shard-{i:04}-of-{n:04}.json")
-}
-
-/// A shard file's content.
-pub struct Shard {
-    pub fingerprint: String,
-    pub index: usize,
-    pub count: usize,
-    pub range: (usize, usize),
-    pub inputs: Value,
-    pub rows: Vec<Row>,
-    pub lines: Vec<String>,
-    pub backend: Value,
-}
-
-#[allow(clippy::too_many_arguments)]
+/// Writes one shard file (typed: [`super::shard::ShardFile`]).
 pub fn write_shard(
     mut file: crate::io::AtomicFile,
     plan: &SweepPlan,
-    i: usize,
-    n: usize,
-    c0: usize,
-    c1: usize,
+    sel: super::shard::Selection,
+    (c0, c1): (usize, usize),
     rows: &[Row],
     be: &BackendInfo,
     seconds: f64,
 ) -> Result<()> {
-    let v = json!({
-        "wsmap_shard": 1,
-        "fingerprint": plan.fingerprint(),
-        "shard_index": i,
-        "shard_count": n,
-        "candidates": [c0, c1],
-        "inputs": plan.inputs_json(),
-        "backend": be,
-        "seconds": seconds,
-        "header": SWEEP_HEADER,
-        "rows": rows.iter().map(Row::to_csv).collect::<Vec<_>>(),
-    });
-    let text = serde_json::to_string(&v).map_err(|e| Error::input(e.to_string()))?;
-    file.write_all(text.as_bytes())
+    let s = super::shard::ShardFile {
+        wsmap_shard: super::shard::SHARD_FORMAT,
+        fingerprint: plan.fingerprint(),
+        shard_index: sel.index,
+        shard_count: sel.count,
+        candidates: [c0, c1],
+        array: sel.array,
+        inputs: plan.inputs(),
+        backend: serde_json::to_value(be)
+            .map_err(|e| Error::input(format!("shard backend record: {e}")))?,
+        threads: rayon::current_num_threads(),
+        seconds,
+        header: SWEEP_HEADER.to_string(),
+        rows: rows.iter().map(Row::to_csv).collect(),
+    };
+    serde_json::to_writer(file.writer(), &s)
         .map_err(|e| Error::input(format!("writing shard: {e}")))?;
     file.commit()
 }
 
-pub fn read_shard(path: &Path) -> Result<Shard> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let bad = |m: &str| {
-        Error::input(format!(
-            "{}: not a complete wsmap shard ({m})",
-            path.display()
-        ))
-    };
-    let v: Value = serde_json::from_str(&text).map_err(|e| bad(&e.to_string()))?;
-    let us = |k: &str| v[k].as_u64().map(|x| x as usize).ok_or_else(|| bad(k));
-    let lines: Vec<String> = v["rows"]
-        .as_array()
-        .ok_or_else(|| bad("rows"))?
-        .iter()
-        .map(|l| l.as_str().unwrap_or("").to_string())
-        .collect();
-    let rows: Vec<Row> = lines
-        .iter()
-        .map(|l| Row::from_csv(l))
-        .collect::<Option<_>>()
-        .ok_or_else(|| bad("malformed row"))?;
-    let range = (
-        v["candidates"][0]
-            .as_u64()
-            .ok_or_else(|| bad("candidates"))? as usize,
-        v["candidates"][1]
-            .as_u64()
-            .ok_or_else(|| bad("candidates"))? as usize,
-    );
-    if rows.len() != range.1 - range.0 || v["header"] != SWEEP_HEADER {
-        return Err(bad("row count or header"));
-    }
-    Ok(Shard {
-        fingerprint: v["fingerprint"]
-            .as_str()
-            .ok_or_else(|| bad("fingerprint"))?
-            .to_string(),
-        index: us("shard_index")?,
-        count: us("shard_count")?,
-        range,
-        inputs: v["inputs"].clone(),
-        rows,
-        lines,
-        backend: v["backend"].clone(),
-    })
-}
-
-/// Rebuilds the plan from a shard's stored inputs.
-fn plan_from_inputs(v: &Value) -> Result<SweepPlan> {
-    let bad = |k: &str| Error::input(format!("shard inputs: bad `{k}`"));
-    let f64s = |k: &str| -> Result<Vec<f64>> {
-        v[k].as_array()
-            .ok_or_else(|| bad(k))?
-            .iter()
-            .map(|x| x.as_f64().ok_or_else(|| bad(k)))
-            .collect()
-    };
-    let vecs = |x: &Value| -> Option<Vec<Vec3>> {
-        x.as_array()?
-            .iter()
-            .map(|p| Some(Vec3::new(p[0].as_f64()?, p[1].as_f64()?, p[2].as_f64()?)))
-            .collect()
-    };
-    let task_text = v["task"].as_str().ok_or_else(|| bad("task"))?.to_string();
-    let task = match task_text.strip_prefix("points:") {
-        Some(p) => TaskSpec::Points(
-            PathBuf::from(p),
-            vecs(&v["task_points"]).ok_or_else(|| bad("task_points"))?,
-        ),
-        None => TaskSpec::parse(&task_text)?,
-    };
-    let dirs = match &v["directions"] {
-        Value::String(s) if s == "exact" => Directions::Exact,
-        d => Directions::Sampled(vecs(d).ok_or_else(|| bad("directions"))?),
-    };
-    let cfg = crate::model::Config {
-        mechanism: serde_json::from_value(v["mechanism"].clone()).map_err(|_| bad("mechanism"))?,
-        requirements: serde_json::from_value(v["requirements"].clone())
-            .map_err(|_| bad("requirements"))?,
-        ..Default::default()
-    };
-    Ok(SweepPlan {
-        cfg,
-        dirs,
-        ks: f64s("k")?,
-        lss: f64s("ls")?,
-        task_text,
-        task,
-        grid: v["grid"].as_u64().ok_or_else(|| bad("grid"))? as usize,
-        min_height: v["min_height"].as_f64().ok_or_else(|| bad("min_height"))?,
-    })
-}
-
 /// `wsmap merge DIR…`: every shard of one sweep, checked and combined.
 pub fn merge(args: &MergeArgs) -> Result<()> {
-    let mut shards = Vec::new();
-    for d in &args.dirs {
-        let entries = std::fs::read_dir(d).map_err(|e| Error::io(d, e))?;
-        for e in entries {
-            let p = e.map_err(|e| Error::io(d, e))?.path();
-            let name = p
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            if name.starts_with("shard-") && name.ends_with(".json") {
-                shards.push(read_shard(&p)?);
-            }
-        }
-    }
-    let first = shards
-        .first()
-        .ok_or_else(|| Error::input("merge: no shard files (shard-*.json) in the given folders"))?;
-    let (fp, count, inputs) = (first.fingerprint.clone(), first.count, first.inputs.clone());
-    if let Some(s) = shards.iter().find(|s| s.fingerprint != fp) {
-        return Err(Error::input(format!("merge: shards from different inputs (fingerprints {fp} and {}); refusing to combine them", s.fingerprint)));
-    }
-    if let Some(s) = shards.iter().find(|s| s.count != count) {
-        return Err(Error::input(format!(
-            "merge: shard counts differ ({count} and {})",
-            s.count
-        )));
-    }
-    shards.sort_by_key(|s| s.index);
-    shards.dedup_by(|a, b| a.index == b.index && a.lines == b.lines);
-    let missing: Vec<usize> = (0..count)
-        .filter(|i| shards.iter().filter(|s| s.index == *i).count() != 1)
-        .collect();
-    if !missing.is_empty() {
-        return Err(Error::input(format!(
-            "merge: shards {missing:?} of {count} are missing or conflicting"
-        )));
-    }
-    let plan = plan_from_inputs(&inputs)?;
-    if plan.fingerprint() != fp {
-        return Err(Error::input(
-            "merge: the shards' stored inputs do not match their fingerprint",
-        ));
-    }
-    let mut rows = Vec::new();
-    let mut expect = 0;
-    for s in &shards {
-        if s.range.0 != expect {
-            return Err(Error::input(format!(
-                "merge: shard {} starts at candidate {} but {expect} was expected",
-                s.index, s.range.0
-            )));
-        }
-        expect = s.range.1;
-        rows.extend(s.rows.iter().cloned());
-    }
-    if expect != plan.n_candidates() {
-        return Err(Error::input(format!(
-            "merge: shards cover {expect} of {} candidates",
-            plan.n_candidates()
-        )));
-    }
+    let g = super::shard::gather(&args.dirs)?;
     let target = args
         .output
         .clone()
         .unwrap_or_else(|| args.dirs[0].join("merged"));
     let out = OutputDir::create(&target, args.run.force)?;
-    let backends = Value::Array(shards.iter().map(|s| s.backend.clone()).collect());
+    debug_assert_eq!(g.fingerprint, g.plan.fingerprint());
     finish(
-        &plan,
-        &rows,
+        &g.plan,
+        &g.rows,
         out,
-        &backends,
-        json!({ "shards": count }),
+        &Value::Array(g.backends),
+        json!({ "shards": g.count, "threads_per_shard": g.threads }),
         Value::Null,
         &args.run,
     )

@@ -608,30 +608,29 @@ pub fn run(args: &TrajArgs) -> Result<()> {
     let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
     write_file(&out.file("summary.json"), text.as_bytes())?;
     out.commit()?;
-    if !args.run.quiet {
-        eprintln!(
-            "wsmap: {} samples of the {} path written to {}",
-            samples.len(),
-            path.name(),
-            target.display()
-        );
-    }
+    let log = crate::log::Log::new(args.run.quiet);
+    log.info(format!(
+        "{} samples of the {} path written to {}",
+        samples.len(),
+        path.name(),
+        target.display()
+    ));
     for j in &jumps {
-        eprintln!(
-            "wsmap: discontinuity at t = {} s: {}",
+        log.info(format!(
+            "discontinuity at t = {} s: {}",
             j["t"],
             j["meaning"].as_str().unwrap_or("")
-        );
+        ));
     }
     if let Some(f) = &summary["limits"]["first_violation"].as_object() {
-        eprintln!(
-            "wsmap: first limit violation at t = {} s: {}",
+        log.warn(format!(
+            "first limit violation at t = {} s: {}",
             f["t"],
             f["what"].as_str().unwrap_or("")
-        );
+        ));
     }
     if !smooth_ok {
-        eprintln!("wsmap: warning: forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch");
+        log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
     }
     if args.run.json {
         println!("{text}");

@@ -1,0 +1,143 @@
+//! Staging names, the registry of what a run has staged (removed on SIGINT/SIGTERM), and the
+//! removal of stale staging left by a killed process (SIGKILL, a node that went down).
+//!
+//! Every staged file or folder is named `.<target name>.wsmap-<host>-<pid>-<random>`, beside
+//! its target. A later run into the same folder removes the staging of processes of *this*
+//! host that no longer exist (the host name keeps nodes sharing a file system apart).
+
+use crate::error::Error;
+use std::ffi::OsStr;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+static STAGED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// This host's name, made safe for a file name.
+fn host() -> String {
+    let mut buf = [0u8; 256];
+    // SAFETY: gethostname writes at most buf.len() bytes into buf.
+    let rc = unsafe { libc::gethostname(buf.as_mut_ptr().cast(), buf.len()) };
+    let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
+    let name = if rc == 0 {
+        String::from_utf8_lossy(&buf[..end]).into_owned()
+    } else {
+        "host".into()
+    };
+    name.chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect()
+}
+
+/// The prefix of this process's staging names for `target_name`.
+pub fn prefix(target_name: &OsStr) -> String {
+    format!(
+        ".{}.wsmap-{}-{}-",
+        target_name.to_string_lossy(),
+        host(),
+        std::process::id()
+    )
+}
+
+/// Remembers `path` for removal on SIGINT/SIGTERM.
+pub fn register(path: &Path) {
+    if let Ok(mut v) = STAGED.lock() {
+        v.push(path.to_path_buf());
+    }
+}
+
+/// Forgets `path` (committed or removed).
+pub fn unregister(path: &Path) {
+    if let Ok(mut v) = STAGED.lock() {
+        v.retain(|p| p != path);
+    }
+}
+
+fn remove(path: &Path) {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => {
+            let _ = std::fs::remove_dir_all(path);
+        }
+        Ok(_) => {
+            let _ = std::fs::remove_file(path);
+        }
+        Err(_) => {}
+    }
+}
+
+/// Installs the SIGINT/SIGTERM handler: removes everything staged, then exits with 130.
+pub fn install_signal_cleanup() {
+    let _ = ctrlc::set_handler(|| {
+        // try_lock: the signal may arrive while the main thread holds the lock.
+        for _ in 0..100 {
+            if let Ok(v) = STAGED.try_lock() {
+                v.iter().for_each(|p| remove(p));
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        eprintln!("wsmap: interrupted; staged output removed, nothing was written");
+        std::process::exit(130);
+    });
+}
+
+fn alive(pid: i32) -> bool {
+    // SAFETY: kill with signal 0 only checks whether the process exists.
+    let rc = unsafe { libc::kill(pid, 0) };
+    rc == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
+}
+
+/// Removes, in `dir`, staging entries of this host's processes that have died.
+pub fn remove_stale(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let tag = format!(".wsmap-{}-", host());
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !name.starts_with('.') {
+            continue;
+        }
+        let Some(at) = name.rfind(&tag) else {
+            continue;
+        };
+        let rest = &name[at + tag.len()..];
+        let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<i32>().ok()) else {
+            continue;
+        };
+        if pid != std::process::id() as i32 && !alive(pid) {
+            remove(&e.path());
+        }
+    }
+}
+
+/// A clearer error for an output location: read-only file systems and permissions named.
+pub fn io_error(path: &Path, e: std::io::Error) -> Error {
+    match e.raw_os_error() {
+        Some(libc::EROFS) => Error::input(format!(
+            "{}: the file system is read-only; choose another -o",
+            path.display()
+        )),
+        Some(libc::EACCES) | Some(libc::EPERM) => Error::input(format!(
+            "{}: permission denied (not writable); choose another -o",
+            path.display()
+        )),
+        _ => Error::io(path, e),
+    }
+}
+
+/// What is at `path` when it is not a regular file or a folder, in words.
+pub fn special_kind(m: &std::fs::Metadata) -> Option<&'static str> {
+    use std::os::unix::fs::FileTypeExt;
+    let t = m.file_type();
+    if t.is_fifo() {
+        Some("a FIFO (named pipe)")
+    } else if t.is_char_device() {
+        Some("a character device")
+    } else if t.is_block_device() {
+        Some("a block device")
+    } else if t.is_socket() {
+        Some("a socket")
+    } else {
+        None
+    }
+}

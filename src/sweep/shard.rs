@@ -1,0 +1,785 @@
+//! Sharded sweeps: which shard this process runs (flags, Slurm job arrays, indexed jobs), the
+//! typed shard file, its fingerprint, and the checks `wsmap merge` makes before combining.
+//!
+//! The fingerprint hashes the *values* of the inputs (the bits of every f64), never their text,
+//! and shard files are read with serde_json's exact float parser, so a shard read back always
+//! reproduces the fingerprint it was written with.
+
+use super::output::{Row, SWEEP_HEADER};
+use super::task::TaskSpec;
+use super::SweepPlan;
+use crate::error::{Error, Result};
+use crate::model::{Config, Mechanism, Requirements};
+use crate::physics::{Directions, Vec3};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// Version of the shard file format (2: typed inputs, array geometry, thread count).
+pub const SHARD_FORMAT: u32 = 2;
+
+/// Everything that defines a sweep's rows, as stored in shards and summaries (fields in
+/// alphabetical order, as `summary.json` has always listed them).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepInputs {
+    /// `"exact"` or the unit vectors of the direction set.
+    pub directions: DirectionsInput,
+    pub grid: usize,
+    pub k: Vec<f64>,
+    pub ls: Vec<f64>,
+    pub mechanism: Mechanism,
+    pub min_height: f64,
+    pub requirements: Requirements,
+    /// The `--task` text as given.
+    pub task: String,
+    /// The positions of a `points:FILE` task (the file itself may be gone at merge time).
+    pub task_points: Option<Vec<[f64; 3]>>,
+}
+
+/// A direction set as stored: the word `exact` or the vectors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum DirectionsInput {
+    Named(String),
+    Vectors(Vec<[f64; 3]>),
+}
+
+fn triples(v: &[Vec3]) -> Vec<[f64; 3]> {
+    v.iter().map(|e| [e.x, e.y, e.z]).collect()
+}
+
+fn vectors(v: &[[f64; 3]]) -> Vec<Vec3> {
+    v.iter().map(|e| Vec3::new(e[0], e[1], e[2])).collect()
+}
+
+impl SweepInputs {
+    pub fn of(plan: &SweepPlan) -> SweepInputs {
+        SweepInputs {
+            directions: match &plan.dirs {
+                Directions::Exact => DirectionsInput::Named("exact".into()),
+                Directions::Sampled(d) => DirectionsInput::Vectors(triples(d)),
+            },
+            grid: plan.grid,
+            k: plan.ks.clone(),
+            ls: plan.lss.clone(),
+            mechanism: plan.cfg.mechanism,
+            min_height: plan.min_height,
+            requirements: plan.cfg.requirements,
+            task: plan.task_text.clone(),
+            task_points: match &plan.task {
+                TaskSpec::Points(_, p) => Some(triples(p)),
+                _ => None,
+            },
+        }
+    }
+
+    /// The plan these inputs describe (what `merge` summarises).
+    pub fn to_plan(&self) -> Result<SweepPlan> {
+        let bad = |k: &str| Error::input(format!("shard inputs: bad `{k}`"));
+        let task = match (self.task.strip_prefix("points:"), &self.task_points) {
+            (Some(p), Some(pts)) => TaskSpec::Points(PathBuf::from(p), vectors(pts)),
+            (Some(_), None) => return Err(bad("task_points")),
+            (None, _) => TaskSpec::parse(&self.task)?,
+        };
+        let dirs = match &self.directions {
+            DirectionsInput::Named(s) if s == "exact" => Directions::Exact,
+            DirectionsInput::Named(_) => return Err(bad("directions")),
+            DirectionsInput::Vectors(v) => Directions::Sampled(vectors(v)),
+        };
+        Ok(SweepPlan {
+            cfg: Config {
+                mechanism: self.mechanism,
+                requirements: self.requirements,
+                ..Default::default()
+            },
+            dirs,
+            ks: self.k.clone(),
+            lss: self.ls.clone(),
+            task_text: self.task.clone(),
+            task,
+            grid: self.grid,
+            min_height: self.min_height,
+        })
+    }
+
+    /// FNV-1a 64 over the inputs' values (f64 bits, integers, strings, structure), as 16 hex
+    /// digits. Independent of how any number is written as text.
+    pub fn fingerprint(&self) -> String {
+        let v = serde_json::to_value(self).expect("sweep inputs are plain data");
+        let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+        h.value(&v);
+        format!("{:016x}", h.0)
+    }
+}
+
+struct Fnv(u64);
+
+impl Fnv {
+    fn bytes(&mut self, b: &[u8]) {
+        for &x in b {
+            self.0 ^= u64::from(x);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn tag(&mut self, t: u8, len: usize) {
+        self.bytes(&[t]);
+        self.bytes(&(len as u64).to_le_bytes());
+    }
+    fn value(&mut self, v: &Value) {
+        match v {
+            Value::Null => self.tag(0, 0),
+            Value::Bool(b) => self.tag(1, usize::from(*b)),
+            Value::Number(n) => {
+                if let Some(u) = n.as_u64() {
+                    self.tag(2, 8);
+                    self.bytes(&u.to_le_bytes());
+                } else if let Some(i) = n.as_i64() {
+                    self.tag(3, 8);
+                    self.bytes(&i.to_le_bytes());
+                } else {
+                    self.tag(4, 8);
+                    let x = n.as_f64().unwrap_or(f64::NAN);
+                    self.bytes(&x.to_bits().to_le_bytes());
+                }
+            }
+            Value::String(s) => {
+                self.tag(5, s.len());
+                self.bytes(s.as_bytes());
+            }
+            Value::Array(a) => {
+                self.tag(6, a.len());
+                a.iter().for_each(|x| self.value(x));
+            }
+            Value::Object(m) => {
+                self.tag(7, m.len());
+                for (k, x) in m {
+                    self.tag(5, k.len());
+                    self.bytes(k.as_bytes());
+                    self.value(x);
+                }
+            }
+        }
+    }
+}
+
+/// How a Slurm job array numbers its elements: IDs `min, min + step, …`; shard index
+/// (ID − min) / step. Recorded in every shard so that a resubmitted element (whose own
+/// SLURM_ARRAY_TASK_MIN is its ID) finds its place in the original array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ArrayGeometry {
+    pub min: u64,
+    pub step: u64,
+}
+
+/// A shard file: one contiguous block of candidates of one sweep.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ShardFile {
+    pub wsmap_shard: u32,
+    pub fingerprint: String,
+    pub shard_index: usize,
+    pub shard_count: usize,
+    /// Candidates [c0, c1).
+    pub candidates: [usize; 2],
+    /// The job array this shard was computed in, if any.
+    pub array: Option<ArrayGeometry>,
+    pub inputs: SweepInputs,
+    /// What ran it (a record, not read back).
+    pub backend: Value,
+    /// Worker threads used.
+    pub threads: usize,
+    pub seconds: f64,
+    pub header: String,
+    /// `sweep.csv` lines of the block, in candidate order.
+    pub rows: Vec<String>,
+}
+
+/// The part of a shard file that says which sweep and which block it is (the rows are skipped).
+#[derive(Clone, Debug, Deserialize)]
+pub struct ShardHead {
+    pub fingerprint: String,
+    pub shard_index: usize,
+    pub shard_count: usize,
+    pub array: Option<ArrayGeometry>,
+}
+
+/// `shard-IIII-of-NNNN.json`.
+pub fn shard_name(i: usize, n: usize) -> String {
+    format!("shard-{i:04}-of-{n:04}.json")
+}
+
+/// (index, count) from a file name written by [`shard_name`].
+pub fn parse_shard_name(name: &str) -> Option<(usize, usize)> {
+    let rest = name.strip_prefix("shard-")?.strip_suffix(".json")?;
+    let (i, n) = rest.split_once("-of-")?;
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    if !digits(i) || !digits(n) {
+        return None;
+    }
+    Some((i.parse().ok()?, n.parse().ok()?))
+}
+
+/// Reads and checks a whole shard file: format, header, row count, rows parse, and the
+/// fingerprint recomputed from the stored inputs.
+pub fn read_shard(path: &Path) -> Result<(ShardFile, Vec<Row>)> {
+    let bad = |m: &str| {
+        Error::input(format!(
+            "{}: not a complete wsmap shard ({m})",
+            path.display()
+        ))
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let s: ShardFile = serde_json::from_str(&text).map_err(|e| bad(&e.to_string()))?;
+    if s.wsmap_shard != SHARD_FORMAT {
+        return Err(bad(&format!(
+            "format {} where this wsmap writes {SHARD_FORMAT}; rerun that shard",
+            s.wsmap_shard
+        )));
+    }
+    if s.header != SWEEP_HEADER {
+        return Err(bad("header"));
+    }
+    let [c0, c1] = s.candidates;
+    if c1 < c0 || s.rows.len() != c1 - c0 {
+        return Err(bad("row count"));
+    }
+    let rows: Vec<Row> = s
+        .rows
+        .iter()
+        .map(|l| Row::from_csv(l))
+        .collect::<Option<_>>()
+        .ok_or_else(|| bad("malformed row"))?;
+    if s.inputs.fingerprint() != s.fingerprint {
+        return Err(bad("its stored inputs do not match its fingerprint"));
+    }
+    Ok((s, rows))
+}
+
+/// Reads only the identifying part of a shard file.
+pub fn read_head(path: &Path) -> Result<ShardHead> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    serde_json::from_str(&text).map_err(|e| {
+        Error::input(format!(
+            "{}: not a complete wsmap shard ({e})",
+            path.display()
+        ))
+    })
+}
+
+/// The shard files in `dir` (by name), sorted by name.
+pub fn list(dir: &Path) -> Result<Vec<(PathBuf, usize, usize)>> {
+    let mut out = Vec::new();
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(out),
+        Err(e) => return Err(Error::io(dir, e)),
+    };
+    for e in entries {
+        let p = e.map_err(|e| Error::io(dir, e))?.path();
+        let name = p
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if let Some((i, n)) = parse_shard_name(&name) {
+            out.push((p, i, n));
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// What an output folder's existing shards of *this* sweep fix: the shard count and the
+/// array geometry of the first shard written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fixed {
+    pub count: usize,
+    pub array: Option<ArrayGeometry>,
+}
+
+/// Looks at the shards already in `dir`: `Ok(None)` when there are none; refuses a folder that
+/// mixes shard counts, or (without `force`) holds shards of other inputs.
+pub fn fixed_by_folder(dir: &Path, fingerprint: &str, force: bool) -> Result<Option<Fixed>> {
+    let files = list(dir)?;
+    let mut counts: Vec<usize> = files.iter().map(|f| f.2).collect();
+    counts.sort_unstable();
+    counts.dedup();
+    if counts.len() > 1 && !force {
+        return Err(Error::input(format!(
+            "{}: holds shards of {} different shard counts ({counts:?}); use another -o folder",
+            dir.display(),
+            counts.len()
+        )));
+    }
+    // The oldest shard of this sweep fixes the geometry.
+    let mut heads = Vec::new();
+    for (p, _, _) in &files {
+        let modified = std::fs::metadata(p).and_then(|m| m.modified()).ok();
+        match read_head(p) {
+            Ok(h) if h.fingerprint == fingerprint => heads.push((modified, h)),
+            Ok(h) if !force => {
+                return Err(Error::input(format!(
+                    "{}: a shard of other inputs (fingerprint {}, this sweep's is {fingerprint}); use another -o folder, or --force to replace it",
+                    p.display(),
+                    h.fingerprint
+                )))
+            }
+            // Unreadable files are reported by merge; they fix nothing here.
+            _ => {}
+        }
+    }
+    heads.sort_by_key(|(m, h)| (*m, h.shard_index));
+    Ok(heads.into_iter().next().map(|(_, h)| Fixed {
+        count: h.shard_count,
+        array: h.array,
+    }))
+}
+
+/// The shard this process runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Selection {
+    pub index: usize,
+    pub count: usize,
+    pub array: Option<ArrayGeometry>,
+}
+
+/// Chooses the shard from the flags, the environment (`env` reads a variable) and what the
+/// output folder already fixes. In order:
+///
+/// 1. `--shard-index I` (with `--shard-count N`, or the folder's count).
+/// 2. `SLURM_ARRAY_TASK_ID`: the count is the folder's (its first shard's), else
+///    `--shard-count`, else this array's (`SLURM_ARRAY_TASK_COUNT`, checked against MIN, MAX and
+///    STEP); the index is (ID − MIN) / STEP with the folder's MIN and STEP when it has shards.
+///    A one-element array (a resubmitted element) with nothing to fix the count is refused.
+/// 3. `JOB_COMPLETION_INDEX` (Kubernetes indexed jobs) with the count as above.
+///
+/// Every inconsistency or malformed variable is refused with one line.
+pub fn select(
+    index_flag: Option<usize>,
+    count_flag: Option<usize>,
+    env: &dyn Fn(&str) -> Option<String>,
+    fixed: Option<&Fixed>,
+) -> Result<Option<Selection>> {
+    let num = |k: &str| -> Result<Option<u64>> {
+        match env(k) {
+            None => Ok(None),
+            Some(v) => v.trim().parse::<u64>().map(Some).map_err(|_| {
+                Error::input(format!(
+                    "{k}={v}: not a whole number ≥ 0 (is this a Slurm job array element?)"
+                ))
+            }),
+        }
+    };
+    if let (Some(n), Some(f)) = (count_flag, fixed) {
+        if n != f.count {
+            return Err(Error::input(format!(
+                "--shard-count {n}: the output folder already holds shards of {} for these inputs",
+                f.count
+            )));
+        }
+    }
+    let fixed_count = fixed.map(|f| f.count).or(count_flag);
+    let checked = |index: usize, count: usize, array: Option<ArrayGeometry>, what: &str| {
+        if count == 0 {
+            return Err(Error::input("--shard-count 0: need at least one shard"));
+        }
+        if index >= count {
+            return Err(Error::input(format!(
+                "{what}: shard index {index} is not below the shard count {count}"
+            )));
+        }
+        Ok(Some(Selection {
+            index,
+            count,
+            array,
+        }))
+    };
+    if let Some(i) = index_flag {
+        let n = fixed_count.ok_or_else(|| {
+            Error::input("--shard-index needs --shard-count (or a folder that already holds shards of this sweep)")
+        })?;
+        return checked(i, n, None, &format!("--shard-index {i}"));
+    }
+    if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+        let need = |k: &str| -> Result<u64> {
+            num(k)?.ok_or_else(|| {
+                Error::input(format!("SLURM_ARRAY_TASK_ID={id} is set but {k} is not"))
+            })
+        };
+        let (min, max) = (need("SLURM_ARRAY_TASK_MIN")?, need("SLURM_ARRAY_TASK_MAX")?);
+        let step = num("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
+        let n_env = need("SLURM_ARRAY_TASK_COUNT")?;
+        if step == 0 {
+            return Err(Error::input(
+                "SLURM_ARRAY_TASK_STEP=0: not a valid array step",
+            ));
+        }
+        if !(min <= id && id <= max) {
+            return Err(Error::input(format!(
+                "SLURM_ARRAY_TASK_ID={id} lies outside SLURM_ARRAY_TASK_MIN={min} .. SLURM_ARRAY_TASK_MAX={max}"
+            )));
+        }
+        // A stepped array 0-15:2 runs IDs 0, 2, …, 14: COUNT = (MAX − MIN) / STEP + 1.
+        // (Slurm gives no STEP for an irregular list such as 1,4,9; its COUNT then differs.)
+        let regular = (max - min) % step == 0 && (max - min) / step + 1 == n_env;
+        let this_array = ArrayGeometry { min, step };
+        let geometry = match fixed.and_then(|f| f.array) {
+            Some(g) => g,
+            None if fixed_count.is_some_and(|n| n as u64 != n_env) => {
+                // A partial resubmission with --shard-count into a folder with no array
+                // shards: array IDs count from 0.
+                ArrayGeometry { min: 0, step }
+            }
+            None => this_array,
+        };
+        let count = match fixed_count {
+            Some(n) => n,
+            None => {
+                if !regular {
+                    return Err(Error::input(format!(
+                        "SLURM_ARRAY_TASK_COUNT={n_env} does not match MIN={min}, MAX={max}, STEP={step}: for an irregular array give --shard-count N"
+                    )));
+                }
+                if n_env == 1 && id > 0 {
+                    return Err(Error::input(format!(
+                        "SLURM_ARRAY_TASK_ID={id} is the only element of its array (a resubmitted element?) and the output folder holds no shards of this sweep to fix the shard count: give --shard-count N, the original array's count"
+                    )));
+                }
+                n_env as usize
+            }
+        };
+        if id < geometry.min || (id - geometry.min) % geometry.step != 0 {
+            return Err(Error::input(format!(
+                "SLURM_ARRAY_TASK_ID={id} is not an element of the original array (IDs {}, {}, … step {}) that wrote this folder's shards",
+                geometry.min,
+                geometry.min + geometry.step,
+                geometry.step
+            )));
+        }
+        let index = ((id - geometry.min) / geometry.step) as usize;
+        return checked(
+            index,
+            count,
+            Some(geometry),
+            &format!("SLURM_ARRAY_TASK_ID={id}"),
+        );
+    }
+    if let Some(j) = num("JOB_COMPLETION_INDEX")? {
+        let n = fixed_count.ok_or_else(|| {
+            Error::input(format!(
+                "JOB_COMPLETION_INDEX={j} needs --shard-count N (the job's completions)"
+            ))
+        })?;
+        return checked(j as usize, n, None, &format!("JOB_COMPLETION_INDEX={j}"));
+    }
+    if count_flag.is_some() {
+        return Err(Error::input(
+            "--shard-count needs --shard-index, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX",
+        ));
+    }
+    Ok(None)
+}
+
+/// Candidates [c0, c1) of shard `index` of `count` over `n` candidates.
+pub fn block(index: usize, count: usize, n: usize) -> (usize, usize) {
+    let at = |i: usize| ((i as u128 * n as u128) / count as u128) as usize;
+    (at(index), at(index + 1))
+}
+
+/// The shards of one sweep gathered from folders, checked to cover every candidate once.
+pub struct Gathered {
+    pub plan: SweepPlan,
+    pub fingerprint: String,
+    pub count: usize,
+    pub rows: Vec<Row>,
+    pub backends: Vec<Value>,
+    pub threads: Vec<usize>,
+}
+
+/// Reads every shard file in `dirs`; refuses, naming them, missing or incomplete shards, and
+/// shards of other inputs or counts.
+pub fn gather(dirs: &[PathBuf]) -> Result<Gathered> {
+    let mut good: Vec<(PathBuf, ShardFile, Vec<Row>)> = Vec::new();
+    let mut incomplete: Vec<String> = Vec::new();
+    for d in dirs {
+        if !d.is_dir() {
+            return Err(Error::input(format!(
+                "merge: {}: not a folder",
+                d.display()
+            )));
+        }
+        for (p, _, _) in list(d)? {
+            match read_shard(&p) {
+                Ok((s, rows)) => good.push((p, s, rows)),
+                Err(e) => incomplete.push(e.to_string()),
+            }
+        }
+    }
+    let Some((_, first, _)) = good.first() else {
+        return Err(Error::input(if incomplete.is_empty() {
+            "merge: no shard files (shard-*.json) in the given folders".to_string()
+        } else {
+            format!("merge: no complete shard: {}", incomplete.join("; "))
+        }));
+    };
+    let (fp, count) = (first.fingerprint.clone(), first.shard_count);
+    if let Some((p, s, _)) = good.iter().find(|(_, s, _)| s.fingerprint != fp) {
+        return Err(Error::input(format!(
+            "merge: {} comes from other inputs (fingerprint {} where the others have {fp}); refusing to combine them",
+            p.display(),
+            s.fingerprint
+        )));
+    }
+    if let Some((p, s, _)) = good.iter().find(|(_, s, _)| s.shard_count != count) {
+        return Err(Error::input(format!(
+            "merge: {} is one of {} shards where the others are of {count}",
+            p.display(),
+            s.shard_count
+        )));
+    }
+    let plan = first.inputs.to_plan()?;
+    let n = plan.n_candidates();
+    let mut slots: Vec<Option<usize>> = vec![None; count];
+    for (g, (p, s, _)) in good.iter().enumerate() {
+        if s.shard_index >= count
+            || s.candidates != <[usize; 2]>::from(block(s.shard_index, count, n))
+        {
+            return Err(Error::input(format!(
+                "merge: {}: candidates {:?} are not block {} of {count} of {n}",
+                p.display(),
+                s.candidates,
+                s.shard_index
+            )));
+        }
+        match slots[s.shard_index] {
+            Some(h) if good[h].1.rows != s.rows => {
+                return Err(Error::input(format!(
+                    "merge: {} and {} hold different rows for shard {}",
+                    good[h].0.display(),
+                    p.display(),
+                    s.shard_index
+                )))
+            }
+            Some(_) => {}
+            None => slots[s.shard_index] = Some(g),
+        }
+    }
+    let missing: Vec<usize> = (0..count).filter(|&i| slots[i].is_none()).collect();
+    if !missing.is_empty() || !incomplete.is_empty() {
+        let join = |f: &dyn Fn(usize) -> u64| {
+            missing
+                .iter()
+                .map(|&i| f(i).to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let mut msg = format!("merge: {} of {count} shards missing", missing.len());
+        if !missing.is_empty() {
+            msg.push_str(&format!(" (indices {}", join(&|i| i as u64)));
+            // The array IDs that compute them, from the geometry the present shards recorded.
+            match good.iter().find_map(|(_, s, _)| s.array) {
+                Some(g) => msg.push_str(&format!(
+                    "; rerun them with sbatch --array={} and the same script and -o folder",
+                    join(&|i| g.min + i as u64 * g.step)
+                )),
+                None => msg.push_str(
+                    "; rerun them with --shard-index I --shard-count N into the same -o folder",
+                ),
+            }
+            msg.push(')');
+        }
+        if !incomplete.is_empty() {
+            msg.push_str(&format!("; unreadable: {}", incomplete.join("; ")));
+        }
+        return Err(Error::input(msg));
+    }
+    let mut rows = Vec::with_capacity(n);
+    let (mut backends, mut threads) = (Vec::new(), Vec::new());
+    for g in slots.into_iter().flatten() {
+        let (_, s, r) = &good[g];
+        rows.extend(r.iter().cloned());
+        backends.push(s.backend.clone());
+        threads.push(s.threads);
+    }
+    Ok(Gathered {
+        plan,
+        fingerprint: fp,
+        count,
+        rows,
+        backends,
+        threads,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn env_of(pairs: &[(&str, &str)]) -> impl Fn(&str) -> Option<String> {
+        let v: Vec<(String, String)> = pairs
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect();
+        move |k| v.iter().find(|(a, _)| a == k).map(|(_, b)| b.clone())
+    }
+
+    fn slurm(id: u64, min: u64, max: u64, step: Option<u64>, count: u64) -> Vec<(String, String)> {
+        let mut v = vec![
+            ("SLURM_ARRAY_TASK_ID".to_string(), id.to_string()),
+            ("SLURM_ARRAY_TASK_MIN".into(), min.to_string()),
+            ("SLURM_ARRAY_TASK_MAX".into(), max.to_string()),
+            ("SLURM_ARRAY_TASK_COUNT".into(), count.to_string()),
+        ];
+        if let Some(s) = step {
+            v.push(("SLURM_ARRAY_TASK_STEP".into(), s.to_string()));
+        }
+        v
+    }
+
+    fn sel(
+        env: &[(String, String)],
+        count: Option<usize>,
+        fixed: Option<&Fixed>,
+    ) -> Result<Option<Selection>> {
+        let pairs: Vec<(&str, &str)> = env.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+        select(None, count, &env_of(&pairs), fixed)
+    }
+
+    #[test]
+    fn plain_and_stepped_arrays() {
+        let s = sel(&slurm(3, 0, 15, None, 16), None, None)
+            .unwrap()
+            .unwrap();
+        assert_eq!((s.index, s.count), (3, 16));
+        // --array=0-15:2 → IDs 0, 2, …, 14, eight elements.
+        let s = sel(&slurm(6, 0, 14, Some(2), 8), None, None)
+            .unwrap()
+            .unwrap();
+        assert_eq!((s.index, s.count), (3, 8));
+        assert_eq!(s.array, Some(ArrayGeometry { min: 0, step: 2 }));
+        // --array=1-16 (people who count from 1).
+        let s = sel(&slurm(16, 1, 16, None, 16), None, None)
+            .unwrap()
+            .unwrap();
+        assert_eq!((s.index, s.count), (15, 16));
+    }
+
+    #[test]
+    fn resubmitted_element_takes_its_place_in_the_original_array() {
+        let fixed = Fixed {
+            count: 16,
+            array: Some(ArrayGeometry { min: 0, step: 1 }),
+        };
+        // sbatch --array=2 gives ID = MIN = MAX = 2, COUNT = 1.
+        let s = sel(&slurm(2, 2, 2, None, 1), None, Some(&fixed))
+            .unwrap()
+            .unwrap();
+        assert_eq!((s.index, s.count), (2, 16));
+        // With nothing in the folder it is refused, not run as the whole sweep.
+        let e = sel(&slurm(2, 2, 2, None, 1), None, None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--shard-count"), "{e}");
+        // With --shard-count it is shard 2 of 16.
+        let s = sel(&slurm(2, 2, 2, None, 1), Some(16), None)
+            .unwrap()
+            .unwrap();
+        assert_eq!((s.index, s.count), (2, 16));
+        // Element 4 of a stepped array 0-15:2 resubmitted: index 2 of 8.
+        let fixed = Fixed {
+            count: 8,
+            array: Some(ArrayGeometry { min: 0, step: 2 }),
+        };
+        let s = sel(&slurm(4, 4, 4, None, 1), None, Some(&fixed))
+            .unwrap()
+            .unwrap();
+        assert_eq!((s.index, s.count), (2, 8));
+        // An ID that is not an element of the original array.
+        assert!(sel(&slurm(5, 5, 5, None, 1), None, Some(&fixed)).is_err());
+        // The folder's count wins over a disagreeing flag: refused.
+        assert!(sel(&slurm(4, 4, 4, None, 1), Some(16), Some(&fixed)).is_err());
+    }
+
+    #[test]
+    fn malformed_variables_are_refused() {
+        for (k, v) in [
+            ("SLURM_ARRAY_TASK_ID", "abc"),
+            ("SLURM_ARRAY_TASK_ID", "-1"),
+            ("SLURM_ARRAY_TASK_MIN", "x"),
+            ("SLURM_ARRAY_TASK_STEP", "0"),
+            ("SLURM_ARRAY_TASK_COUNT", "1.5"),
+        ] {
+            let mut e = slurm(3, 0, 15, None, 16);
+            e.retain(|(a, _)| a != k);
+            e.push((k.into(), v.into()));
+            assert!(sel(&e, None, None).is_err(), "{k}={v}");
+        }
+        // MIN > ID, ID > MAX, COUNT inconsistent with MIN/MAX/STEP.
+        assert!(sel(&slurm(3, 4, 15, None, 12), None, None).is_err());
+        assert!(sel(&slurm(16, 0, 15, None, 16), None, None).is_err());
+        assert!(sel(&slurm(3, 0, 15, None, 9), None, None).is_err());
+        // ID without MIN.
+        let e = env_of(&[("SLURM_ARRAY_TASK_ID", "3")]);
+        assert!(select(None, None, &e, None).is_err());
+        // Not in an array: no shard; a lone --shard-count is refused.
+        let none = env_of(&[]);
+        assert_eq!(select(None, None, &none, None).unwrap(), None);
+        assert!(select(None, Some(4), &none, None).is_err());
+        assert!(select(Some(4), Some(4), &none, None).is_err());
+        assert_eq!(
+            select(Some(1), Some(4), &none, None)
+                .unwrap()
+                .unwrap()
+                .index,
+            1
+        );
+    }
+
+    #[test]
+    fn blocks_cover_every_candidate_once() {
+        for (n, count) in [(0, 3), (7, 3), (614_400, 16), (5, 8)] {
+            let mut at = 0;
+            for i in 0..count {
+                let (a, b) = block(i, count, n);
+                assert_eq!(a, at);
+                at = b;
+            }
+            assert_eq!(at, n);
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        assert_eq!(parse_shard_name(&shard_name(3, 16)), Some((3, 16)));
+        assert_eq!(parse_shard_name("shard-0003-of-0016.json.tmp"), None);
+        assert_eq!(parse_shard_name(".shard-0003-of-0016.json.tmp-1"), None);
+        assert_eq!(parse_shard_name("shard--of-0016.json"), None);
+    }
+
+    #[test]
+    fn fingerprint_survives_text_round_trip_of_awkward_floats() {
+        let plan = |ks: Vec<f64>, lss: Vec<f64>| SweepInputs {
+            directions: DirectionsInput::Vectors(vec![[0.1 + 0.2, 1.0 / 3.0, 2f64.sqrt() / 7.0]]),
+            grid: 24,
+            k: ks,
+            ls: lss,
+            mechanism: Mechanism::default(),
+            min_height: 0.25,
+            requirements: Requirements::default(),
+            task: "inscribed".into(),
+            task_points: None,
+        };
+        let lss: Vec<f64> = (0..7).map(|i| 0.4 + i as f64 * (0.8 / 6.0)).collect();
+        let ks: Vec<f64> = (0..960)
+            .map(|i| 200.0 + i as f64 * (5800.0 / 959.0))
+            .collect();
+        let a = plan(ks, lss);
+        let text = serde_json::to_string(&a).unwrap();
+        let b: SweepInputs = serde_json::from_str(&text).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.fingerprint(), b.fingerprint());
+        // A one-ulp change changes the fingerprint.
+        let mut c = b.clone();
+        c.ls[3] = f64::from_bits(c.ls[3].to_bits() + 1);
+        assert_ne!(a.fingerprint(), c.fingerprint());
+    }
+}
