@@ -184,9 +184,17 @@ fn accel_capability(t0: vec3<f32>, t: PoseTerms) -> f32 {
     return a;
 }
 
-// Twin of `in_spring_range`: (1 − c) L_s + S ≤ |p| ≤ L_s + S.
+// Twin of `in_spring_range`: (1 − c) L_s + S ≤ |p| ≤ L_s + S, with the boundary rule of
+// LIMIT_TOL (a limit passed by at most LIMIT_TOL of itself still holds).
 fn in_spring_range(ls: f32, leg: f32) -> bool {
-    return leg >= (1.0 - params.compression_limit) * ls + params.rod_length && leg <= ls + params.rod_length;
+    let p_min = (1.0 - params.compression_limit) * ls + params.rod_length;
+    let p_max = ls + params.rod_length;
+    return leg >= p_min * (1.0 - LIMIT_TOL) && leg <= p_max * (1.0 + LIMIT_TOL);
+}
+
+// Twin of `within_swing`: z / |p| ≥ cos(limit) − LIMIT_TOL.
+fn within_swing(p: vec3<f32>, leg: f32) -> bool {
+    return p.z / leg >= params.swing_cos - LIMIT_TOL;
 }
 
 // Twin of `evaluate_candidate`.

@@ -38,7 +38,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     t.len[1] = len.y;
     t.len[2] = len.z;
     var flags = singularity(leg, len, inv.det_u);
-    if p.z / leg >= params.swing_cos {
+    if within_swing(p, leg) {
         flags |= POSE_SWING_OK;
     }
     if mask {

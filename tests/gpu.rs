@@ -22,7 +22,7 @@ use common::{in_range_position, Rng};
 use wsmap::backend::cpu::CpuBackend;
 use wsmap::backend::gpu::GpuBackend;
 use wsmap::backend::{Backend, EvalJob, Poses};
-use wsmap::model::{Design, Mechanism, Requirements};
+use wsmap::model::{Accel, Design, Mechanism, Requirements};
 use wsmap::physics::*;
 use wsmap::workspace::directions::fibonacci_sphere;
 use wsmap::workspace::grid::{Cylinder, Grid};
@@ -454,4 +454,153 @@ fn eval_cli_gpu_matches_cpu_csv() {
             assert!(tension_ok(x, y), "{x} vs {y}");
         }
     }
+}
+
+/// The boundary rule (`physics::LIMIT_TOL`) holds on both backends: every `--task` kind's task
+/// positions — whose faces and rims lie exactly on |p| = p_min and p_max — get identical
+/// reachable flags on the GPU and the CPU, and identical feasible flags except where t_min or
+/// t_max is within the tension tolerance of its limit.
+#[test]
+fn task_grids_of_every_kind_get_identical_flags_on_both_backends() {
+    use wsmap::sweep::task::TaskSpec;
+    let Some(mut g) = gpu() else { return };
+    let mut c = CpuBackend::new();
+    let mech = Mechanism::default();
+    let dir = tempfile::tempdir().unwrap();
+    let pts = dir.path().join("p.csv");
+    // On the limits: |p| = p_min and p_max of L_s = 0.6, and the swing cone (45°).
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    std::fs::write(
+        &pts,
+        format!(
+            "x,y,z\n0,0,0.7\n0,0,1\n0,0,1.0000000001\n0,0,0.6999999999\n{},0,{}\n0.1,0.1,0.8\n",
+            0.8 * s,
+            0.8 * s
+        ),
+    )
+    .unwrap();
+    let tasks = [
+        "inscribed".to_string(),
+        "inscribed:h=0.1".into(),
+        "cylinder:r=0.15,top=0.75,bottom=0.85".into(),
+        "path:paper".into(),
+        format!("points:{}", pts.display()),
+    ];
+    let (mut compared, mut margin) = (0usize, 0usize);
+    for accel in [Accel::from_g(1.0), Accel::from_g(5.0)] {
+        let req = Requirements {
+            accel,
+            ..Default::default()
+        };
+        for t in &tasks {
+            let task = TaskSpec::parse(t).unwrap();
+            for ls in [0.6, 0.4 + 2.0 * (0.8 / 6.0), 1.2] {
+                let designs = [Design { k: 1300.0, ls }, Design { k: 3100.0, ls }];
+                let tp = task.poses(&mech, &designs[0], 24);
+                let job = EvalJob {
+                    mech: &mech,
+                    req: &req,
+                    dirs: &Directions::Exact,
+                    designs: &designs,
+                    poses: tp.as_poses(),
+                };
+                let (eg, ec) = (g.evaluate(&job).unwrap(), c.evaluate(&job).unwrap());
+                assert_eq!(eg.len(), ec.len());
+                for (i, (a, b)) in eg.iter().zip(&ec).enumerate() {
+                    compared += 1;
+                    assert_eq!(
+                        a.reachable, b.reachable,
+                        "{t} L_s = {ls} pose {i}: reachable (cpu {b:?})"
+                    );
+                    if a.feasible != b.feasible {
+                        let near = |v: f64, lim: f64| {
+                            (v - lim).abs() <= (T_REL * lim.abs()).max(T_ABS) * 4.0
+                        };
+                        assert!(
+                            near(b.t_min, req.fmin),
+                            "{t} L_s = {ls} pose {i}: feasible differs away from f_min"
+                        );
+                        margin += 1;
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{compared} pose × design pairs compared; {margin} feasible flags differ within the tension tolerance of f_min");
+}
+
+/// The cases that disagreed before the boundary rule: eval on the limits, and the sweep that
+/// found no design on the GPU where the CPU found one.
+#[test]
+fn limits_and_the_inscribed_sweep_agree_between_backends() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("p.csv"),
+        "x,y,z\n0,0,0.7\n0,0,1.0000000001\n0,0,1\n",
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let col = |csv: &str, name: &str| -> Vec<String> {
+        let mut l = csv.lines();
+        let h: Vec<&str> = l.next().unwrap().split(',').collect();
+        let i = h.iter().position(|c| *c == name).unwrap();
+        l.map(|r| r.split(',').nth(i).unwrap().to_string())
+            .collect()
+    };
+    let e = |b: &str| run(&["eval", "--points", "p.csv", "--ls", "0.6", "--backend", b]);
+    let (eg, ec) = (e("gpu"), e("cpu"));
+    assert_eq!(col(&eg, "reachable"), col(&ec, "reachable"));
+    assert_eq!(
+        col(&ec, "reachable"),
+        ["1", "1", "1"],
+        "on the limits is inside"
+    );
+    let s = |b: &str| {
+        run(&[
+            "sweep",
+            "--task",
+            "inscribed:h=0.1",
+            "--accel",
+            "1g",
+            "--min-height",
+            "0.05",
+            "--k-num",
+            "12",
+            "--ls-num",
+            "8",
+            "--grid",
+            "12",
+            "--backend",
+            b,
+            "-o",
+            b,
+            "--quiet",
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(dir.path().join(b).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        let csv = std::fs::read_to_string(dir.path().join(b).join("sweep.csv")).unwrap();
+        (
+            v["optimum"]["candidate"]["k"].clone(),
+            v["optimum"]["candidate"]["ls"].clone(),
+            col(&csv, "task_reachable"),
+            col(&csv, "feasible"),
+        )
+    };
+    let (g, c) = (s("gpu"), s("cpu"));
+    assert!(!c.0.is_null(), "the CPU finds a design");
+    assert_eq!(g, c);
 }

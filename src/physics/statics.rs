@@ -220,7 +220,7 @@ pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directi
         hi,
         inv_lo: lo.map(|v| reciprocal_rate(-v)),
         inv_hi: hi.map(reciprocal_rate),
-        swing_ok: swing_cos(&geom.p, geom.leg) >= mech.swing_cos(),
+        swing_ok: within_swing(mech, &geom.p, geom.leg),
         singular: geom.singular,
     }
 }
@@ -405,11 +405,27 @@ pub fn classify(
     (reachable, static_feasible, feasible)
 }
 
-/// Spring range of eq. (9): p_min ≤ |p| ≤ p_max.
+/// The boundary rule of the limit tests (spring range and swing limit), the same on every
+/// backend: a position passes a limit when it is beyond it by at most `LIMIT_TOL` of the limit
+/// (1 µm per metre of leg; 10⁻⁶ in z/|p|). Positions exactly on a limit — the inscribed task's
+/// top-face centre at |p| = p_min, its rim at p_max — are inside on both backends: f32 places
+/// |p| within a few 10⁻⁸ of its f64 value, far inside the tolerance. The backends can differ
+/// only for positions between about 0.8 and 1.2 µm/m beyond a limit.
+pub const LIMIT_TOL: f64 = 1e-6;
+
+/// Spring range of eq. (9): p_min ≤ |p| ≤ p_max, with the boundary rule of [`LIMIT_TOL`].
 /// WGSL twin: `in_spring_range` in `shaders/common.wgsl`.
 #[inline]
 pub fn in_spring_range(mech: &Mechanism, design: &Design, leg: f64) -> bool {
-    leg >= design.leg_min(mech) && leg <= design.leg_max(mech)
+    leg >= design.leg_min(mech) * (1.0 - LIMIT_TOL)
+        && leg <= design.leg_max(mech) * (1.0 + LIMIT_TOL)
+}
+
+/// Swing limit: z / |p| ≥ cos(limit), with the boundary rule of [`LIMIT_TOL`].
+/// WGSL twin: `within_swing` in `shaders/common.wgsl`.
+#[inline]
+pub fn within_swing(mech: &Mechanism, p: &Vec3, leg: f64) -> bool {
+    swing_cos(p, leg) >= mech.swing_cos() - LIMIT_TOL
 }
 
 /// Everything `eval` reports about one position for one design.

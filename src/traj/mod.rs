@@ -125,7 +125,7 @@ pub struct Sample {
 /// Inverse dynamics at one state.
 pub fn inverse_sample(dy: &Dynamics, s: State) -> Sample {
     let (tension, geom) = dy.inverse(&s.p, &s.a);
-    let swing_ok = crate::physics::swing_cos(&s.p, geom.leg) >= dy.mech.swing_cos();
+    let swing_ok = crate::physics::statics::within_swing(&dy.mech, &s.p, geom.leg);
     Sample {
         s,
         len: geom.len,
