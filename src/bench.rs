@@ -33,6 +33,9 @@ fn max_rel_diff(a: &[CandidateReduction], b: &[CandidateReduction]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The most candidate-positions a benchmark run may ask for.
+pub const BENCH_MAX_WORK: f64 = 1e12;
+
 /// Runs the benchmark and prints a table (or JSON with `--json`).
 pub fn run(args: &BenchArgs) -> Result<()> {
     let cfg: Config = args.model.to_config()?;
@@ -40,6 +43,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         return Err(Error::input(
             "bench: --candidates, --dirs and --repeat must be ≥ 1 and --grid ≥ 2",
         ));
+    }
+    let work = args.candidates as f64 * (args.grid as f64).powi(3) * args.repeat as f64;
+    if work > BENCH_MAX_WORK {
+        return Err(Error::input(format!(
+            "bench: --candidates {} × --grid {}³ × --repeat {} = {work:.1e} candidate-positions: at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)",
+            args.candidates, args.grid, args.repeat
+        )));
     }
     let mech = cfg.mechanism;
     let d0 = cfg.design;

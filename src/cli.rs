@@ -109,7 +109,7 @@ pub struct CommonModelArgs {
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Acceleration magnitude required in every direction: `5g` or a number in m/s² [default 5g].
-    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub accel: Option<Accel>,
     /// Least group tension f_min, N [default 10].
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
@@ -199,6 +199,9 @@ pub struct DirArgs {
     pub dirs_file: Option<PathBuf>,
 }
 
+/// The most sampled directions a run may use (40 bytes each: f64 and f32 copies).
+pub const MAX_DIRECTIONS: usize = 1_000_000;
+
 impl DirArgs {
     pub fn to_directions(&self) -> Result<Directions> {
         if let Some(f) = &self.dirs_file {
@@ -208,6 +211,10 @@ impl DirArgs {
             return Ok(Directions::Exact);
         }
         match self.dirs.parse::<usize>() {
+            Ok(n) if n > MAX_DIRECTIONS => Err(Error::input(format!(
+                "--dirs {n}: the directions alone would need {:.1} GiB of memory, and every position would take {n} dot products; at most {MAX_DIRECTIONS} (exact bounds need none: --dirs exact)",
+                n as f64 * 40.0 / (1u64 << 30) as f64
+            ))),
             Ok(n) if n > 0 => Ok(Directions::Sampled(fibonacci_sphere(n))),
             _ => Err(Error::input(format!(
                 "invalid --dirs `{}` (write `exact` or a number of directions ≥ 1)",
@@ -223,7 +230,7 @@ pub struct EvalArgs {
     /// Positions: CSV with header x,y,z (m, z down); `-` reads standard input.
     #[arg(long, value_name = "FILE")]
     pub points: PathBuf,
-    /// Output CSV file (default: standard output).
+    /// Output CSV file (default, or `-`: standard output).
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
     #[command(flatten)]

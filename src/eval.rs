@@ -42,12 +42,14 @@ pub fn write_csv(w: &mut impl Write, points: &[Vec3], evals: &[PoseEval]) -> std
 pub fn run(args: &EvalArgs) -> Result<()> {
     let cfg = args.model.to_config()?;
     let dirs = args.dirs.to_directions()?;
-    if args.run.json && args.output.is_none() {
+    // `-o -` is standard output, as `--points -` is standard input.
+    let output = args.output.as_ref().filter(|p| p.as_os_str() != "-");
+    if args.run.json && output.is_none() {
         return Err(Error::input(
             "--json prints a summary on stdout, so it needs -o FILE for the CSV",
         ));
     }
-    let mut out = match &args.output {
+    let mut out = match output {
         Some(p) => Some(AtomicFile::create(p, args.run.force)?),
         None => None,
     };

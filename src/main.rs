@@ -26,13 +26,15 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            eprintln!("wsmap: {}", first.trim_start_matches("error: "));
+            eprintln!("wsmap: {}", one_line(&e));
             return ExitCode::from(2);
         }
     };
     wsmap::io::staging::install_signal_cleanup();
+    if let Err(e) = wsmap::backend::gpu::context::check_backend_env() {
+        eprintln!("wsmap: error: {e}");
+        return ExitCode::from(2);
+    }
     if let Err(e) = wsmap::threads::configure() {
         eprintln!("wsmap: error: {e}");
         return ExitCode::from(2);
@@ -44,6 +46,34 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// clap's message in one line: the error and its details (the missing arguments, the valid
+/// values) without the usage block; a negative number taken for a flag gets the `=` hint.
+fn one_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let mut parts: Vec<String> = Vec::new();
+    let mut negative = None;
+    for l in text.lines().map(str::trim) {
+        if l.is_empty() {
+            continue;
+        }
+        if l.starts_with("Usage:") || l.starts_with("For more information") {
+            break;
+        }
+        if let Some(tip) = l.strip_prefix("tip: to pass '") {
+            negative = tip.split('\'').next().map(str::to_string);
+            continue;
+        }
+        parts.push(l.trim_start_matches("error: ").to_string());
+    }
+    let mut line = parts.join(" ");
+    if let Some(v) = negative.filter(|v| v.starts_with('-')) {
+        line.push_str(&format!(
+            " (a negative value? write it with `=`, e.g. --fmin={v})"
+        ));
+    }
+    line
 }
 
 fn run(cli: Cli) -> wsmap::Result<()> {

@@ -173,15 +173,26 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         .output
         .clone()
         .unwrap_or_else(|| "outputs/paper".into());
-    let out = OutputDir::create(&target, args.run.force)?;
-    let stage = |name: &str| out.file(name).to_string_lossy().into_owned();
-    let backend = format!("{:?}", args.run.backend).to_lowercase();
+    // Every flag is checked before any work, naming the flag the user wrote.
     let n = args.grid;
     if !(4..=256).contains(&n) {
         return Err(Error::input(format!(
             "--grid {n}: must be between 4 and 256"
         )));
     }
+    for (flag, v) in [
+        ("--sweep-k-num", args.sweep_k_num),
+        ("--sweep-ls-num", args.sweep_ls_num),
+    ] {
+        if !(2..=2000).contains(&v) {
+            return Err(Error::input(format!(
+                "{flag} {v}: must be between 2 and 2000"
+            )));
+        }
+    }
+    let out = OutputDir::create(&target, args.run.force)?;
+    let stage = |name: &str| out.file(name).to_string_lossy().into_owned();
+    let backend = format!("{:?}", args.run.backend).to_lowercase();
     let common = |v: &[&str]| -> Vec<String> {
         let mut a: Vec<String> = ["wsmap"].iter().chain(v).map(|s| s.to_string()).collect();
         a.extend(["--backend".into(), backend.clone(), "--quiet".into()]);

@@ -286,10 +286,17 @@ fn reachability_at_the_spring_range_and_swing_limits() {
     let (pmin, pmax) = (design.leg_min(&mech), design.leg_max(&mech));
     let eval = |p: Vec3| evaluate(&mech, &design, &req, &Directions::Exact, &p);
     let axis = |z: f64| Vec3::new(0.0, 0.0, z);
-    assert!(eval(axis(pmin * (1.0 + 1e-12))).reachable);
-    assert!(!eval(axis(pmin * (1.0 - 1e-9))).reachable);
-    assert!(eval(axis(pmax * (1.0 - 1e-12))).reachable);
-    assert!(!eval(axis(pmax * (1.0 + 1e-9))).reachable);
+    // The boundary rule (LIMIT_TOL = 1e-6 of the limit): on a limit and within the tolerance
+    // beyond it is inside; twice the tolerance beyond is outside.
+    assert_eq!(LIMIT_TOL, 1e-6);
+    for f in [1.0 + 1e-12, 1.0, 1.0 - 1e-9, 1.0 - 0.9e-6] {
+        assert!(eval(axis(pmin * f)).reachable, "p_min × {f}");
+    }
+    assert!(!eval(axis(pmin * (1.0 - 2e-6))).reachable);
+    for f in [1.0 - 1e-12, 1.0, 1.0 + 1e-9, 1.0 + 0.9e-6] {
+        assert!(eval(axis(pmax * f)).reachable, "p_max × {f}");
+    }
+    assert!(!eval(axis(pmax * (1.0 + 2e-6))).reachable);
     let leg = 0.5 * (pmin + pmax);
     let at_angle = |deg: f64| {
         let t = f64::to_radians(deg);

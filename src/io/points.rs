@@ -45,6 +45,13 @@ pub fn parse_columns<const N: usize>(
         .headers()
         .map_err(|e| Error::input(format!("{name}: cannot read the CSV header: {e}")))?
         .clone();
+    for (i, h) in header.iter().enumerate() {
+        if header.iter().take(i).any(|g| g.eq_ignore_ascii_case(h)) {
+            return Err(Error::input(format!(
+                "{name}: the header names column `{h}` twice"
+            )));
+        }
+    }
     let mut idx = [0usize; N];
     for (k, c) in cols.iter().enumerate() {
         idx[k] = header

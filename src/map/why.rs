@@ -86,7 +86,15 @@ fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Valu
             i + 1, vals[i], req.fmax.unwrap_or(f64::NAN), eps.x, eps.y, eps.z, inertial
         )
     };
-    if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) {
+    if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) && a <= mech.gravity {
+        // No acceleration beyond g is asked: the limit is the rest tension itself.
+        reason.push_str(&format!(
+            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push the cables only hold up the platform's weight (m g = {:.3} N shared by the three groups), so a group's tension cannot reach f_min = {} N there, whatever the acceleration a = {a:.4} m/s² ≤ g asks",
+            geom.leg,
+            mech.mass * mech.gravity,
+            req.fmin
+        ));
+    } else if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) {
         reason.push_str(&format!(
             ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push every cable pulls towards the base (upwards) and only gravity pulls down, so no downward acceleration larger than g = {} m/s² can be produced there (a = {a:.4} m/s² is asked in every direction); the task cylinder of eq. (11) touches p_max at its bottom rim",
             geom.leg, mech.gravity

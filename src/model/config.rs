@@ -102,6 +102,14 @@ impl Config {
         validate_design(&self.design)?;
         let r = &self.requirements;
         non_negative("accel (m/s²)", r.accel.value)?;
+        finite("accel (m/s²)", r.accel.value)?;
+        if r.fmin < 0.0 {
+            return Err(bad(
+                "fmin (N)",
+                r.fmin,
+                "must be ≥ 0: a cable can only pull",
+            ));
+        }
         finite("fmin (N)", r.fmin)?;
         if let Some(fmax) = r.fmax {
             finite("fmax (N)", fmax)?;
@@ -124,14 +132,26 @@ pub fn validate_design(d: &Design) -> Result<()> {
 }
 
 fn bad(name: &str, v: f64, why: &str) -> Error {
-    Error::input(format!("invalid {name}: {v} ({why})"))
+    Error::input(format!("invalid {name}: {} ({why})", crate::io::num(v)))
 }
 
+/// The largest magnitude any parameter may have, in its SI unit. Far beyond any mechanism
+/// (10⁹ kg, N/m, m, N, m/s²), and small enough that the products the equations form (three
+/// factors at most, e.g. m·a·|w_i|) stay finite even in the GPU's f32 (≤ 3.4·10³⁸), so no
+/// result overflows to ±inf or NaN.
+pub const MAGNITUDE_LIMIT: f64 = 1e9;
+
 fn finite(name: &str, v: f64) -> Result<()> {
-    if v.is_finite() {
-        Ok(())
-    } else {
+    if !v.is_finite() {
         Err(bad(name, v, "must be a finite number"))
+    } else if v.abs() > MAGNITUDE_LIMIT {
+        Err(bad(
+            name,
+            v,
+            "beyond 1e9 in SI units; results would overflow",
+        ))
+    } else {
+        Ok(())
     }
 }
 

@@ -72,24 +72,17 @@ pub fn plan(args: &SweepArgs) -> Result<SweepPlan> {
     };
     let k_spec = spec(&args.k, &f.k, "200..=6000");
     let ls_spec = spec(&args.ls, &f.ls, "0.3..=1.5");
-    let pick = |a: Option<usize>,
-                b: Option<usize>,
-                step_a: Option<f64>,
-                step_b: Option<f64>,
-                default: usize|
-     -> (Option<usize>, Option<f64>) {
-        match (a, step_a) {
-            (None, None) => match (b, step_b) {
-                (None, None) => (Some(default), None),
-                other => other,
-            },
-            other => other,
-        }
+    // The count or step given by flags, else by the file (never one from each).
+    let pick = |a: Option<usize>, b: Option<usize>, step_a: Option<f64>, step_b: Option<f64>| match (
+        a, step_a,
+    ) {
+        (None, None) => (b, step_b),
+        other => other,
     };
-    let (k_num, k_step) = pick(args.k_num, f.k_num, args.k_step, f.k_step, 96);
-    let (ls_num, ls_step) = pick(args.ls_num, f.ls_num, args.ls_step, f.ls_step, 64);
-    let ks = values::expand(&k_spec, k_num, k_step, "k")?;
-    let lss = values::expand(&ls_spec, ls_num, ls_step, "ls")?;
+    let (k_num, k_step) = pick(args.k_num, f.k_num, args.k_step, f.k_step);
+    let (ls_num, ls_step) = pick(args.ls_num, f.ls_num, args.ls_step, f.ls_step);
+    let ks = values::expand(&k_spec, k_num, k_step, 96, "k")?;
+    let lss = values::expand(&ls_spec, ls_num, ls_step, 64, "ls")?;
     let task_text = args
         .task
         .clone()

@@ -209,15 +209,22 @@ pub fn refine(plan: &SweepPlan, be: &mut dyn Backend, rows: &[Row]) -> Result<Va
         l.max(r)
     };
     let (dk, dl) = (step(&plan.ks, rows[o].k), step(&plan.lss, rows[o].ls));
-    let around = |x: f64, d: f64| -> Vec<f64> {
-        (0..9)
-            .map(|i| x - d + 2.0 * d * i as f64 / 8.0)
-            .filter(|v| *v > 0.0)
-            .collect()
+    // Nine points one step either side, kept inside the requested range (the refined optimum
+    // never leaves the range the user asked for).
+    let span = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let around = |x: f64, d: f64, (lo, hi): (f64, f64)| -> Vec<f64> {
+        let (a, b) = ((x - d).max(lo), (x + d).min(hi));
+        let mut v: Vec<f64> = (0..9).map(|i| a + (b - a) * i as f64 / 8.0).collect();
+        v.dedup();
+        v
     };
     let sub = SweepPlan {
-        ks: around(rows[o].k, dk),
-        lss: around(rows[o].ls, dl),
+        ks: around(rows[o].k, dk, span(&plan.ks)),
+        lss: around(rows[o].ls, dl, span(&plan.lss)),
         ..plan.clone()
     };
     let sub_rows = super::evaluate(

@@ -44,7 +44,12 @@ fn params(text: &str, keys: &[&str]) -> Result<Vec<f64>> {
                 "--task: `{v}` is not a finite number"
             )));
         }
-        vals[i] = Some(x);
+        if vals[i].replace(x).is_some() {
+            return Err(Error::input(format!(
+                "--task: `{}` is given twice",
+                k.trim()
+            )));
+        }
     }
     keys.iter()
         .zip(vals)

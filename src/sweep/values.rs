@@ -4,13 +4,16 @@
 use crate::error::{Error, Result};
 use crate::model::config::ValuesSpec;
 
-/// Expands a value spec. `a..=b` (or `a..b`, the same: both ends are candidates) needs
-/// `num` (evenly spaced, ends included) or `step` (a, a + step, … ≤ b); a list or a single
-/// value takes neither. `what` names the flag in errors.
+/// Expands a value spec. `a..=b` (or `a..b`, the same: both ends are candidates) takes
+/// `num` (evenly spaced, ends included) or `step` (a, a + step, … ≤ b), else `default_num`
+/// points; a list or a single value takes neither (a count given with one is refused, not
+/// ignored). Empty list items, a trailing comma and duplicate values are refused. `what`
+/// names the flag in errors.
 pub fn expand(
     spec: &ValuesSpec,
     num: Option<usize>,
     step: Option<f64>,
+    default_num: usize,
     what: &str,
 ) -> Result<Vec<f64>> {
     let bad = |m: String| Error::input(format!("--{what}: {m}"));
@@ -29,6 +32,11 @@ pub fn expand(
             if b < a {
                 return Err(bad(format!("range `{t}` is empty (end below start)")));
             }
+            let num = if num.is_none() && step.is_none() {
+                Some(default_num)
+            } else {
+                num
+            };
             match (num, step) {
                 (Some(_), Some(_)) => {
                     return Err(bad(format!("give --{what}-num or --{what}-step, not both")))
@@ -64,17 +72,51 @@ pub fn expand(
                 }
             }
         }
-        ValuesSpec::Text(t) => t
-            .split(',')
-            .filter(|s| !s.trim().is_empty())
-            .map(parse)
-            .collect::<Result<Vec<_>>>()?,
+        ValuesSpec::Text(t) => {
+            if t.split(',').any(|s| s.trim().is_empty()) {
+                return Err(bad(format!(
+                    "`{t}`: an empty item (two commas, or one at an end)"
+                )));
+            }
+            t.split(',').map(parse).collect::<Result<Vec<_>>>()?
+        }
     };
+    let is_range = matches!(spec, ValuesSpec::Text(t) if t.contains(".."));
+    if !is_range {
+        if let Some(n) = num {
+            return Err(bad(format!(
+                "--{what}-num {n} goes with a range a..=b, not with a list or one value"
+            )));
+        }
+        if let Some(s) = step {
+            return Err(bad(format!(
+                "--{what}-step {s} goes with a range a..=b, not with a list or one value"
+            )));
+        }
+    }
     if values.is_empty() {
         return Err(bad("no values".into()));
     }
     if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-        return Err(bad(format!("{v} is not a finite value > 0")));
+        return Err(bad(format!(
+            "{} is not a finite value > 0",
+            crate::io::num(*v)
+        )));
+    }
+    let limit = crate::model::config::MAGNITUDE_LIMIT;
+    if let Some(v) = values.iter().find(|v| **v > limit) {
+        return Err(bad(format!(
+            "{} is beyond 1e9 in SI units; results would overflow",
+            crate::io::num(*v)
+        )));
+    }
+    let mut sorted = values.clone();
+    sorted.sort_by(f64::total_cmp);
+    if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+        return Err(bad(format!(
+            "the value {} appears more than once (each candidate once)",
+            crate::io::num(w[0])
+        )));
     }
     Ok(values)
 }
@@ -101,25 +143,43 @@ mod tests {
     #[test]
     fn ranges_lists_and_errors() {
         assert_eq!(
-            expand(&t("200..=6000"), Some(3), None, "k").unwrap(),
+            expand(&t("200..=6000"), Some(3), None, 96, "k").unwrap(),
             vec![200.0, 3100.0, 6000.0]
         );
         assert_eq!(
-            expand(&t("0.3..1.5"), None, Some(0.4), "ls").unwrap().len(),
+            expand(&t("0.3..1.5"), None, Some(0.4), 96, "ls")
+                .unwrap()
+                .len(),
             4
         );
         assert_eq!(
-            expand(&t("800, 1000,1300"), None, None, "k").unwrap(),
+            expand(&t("800, 1000,1300"), None, None, 96, "k").unwrap(),
             vec![800.0, 1000.0, 1300.0]
         );
         assert_eq!(
-            expand(&ValuesSpec::Number(1300.0), None, None, "k").unwrap(),
+            expand(&ValuesSpec::Number(1300.0), None, None, 96, "k").unwrap(),
             vec![1300.0]
         );
-        assert!(expand(&t("1..=2"), None, None, "k").is_err());
-        assert!(expand(&t("2..=1"), Some(3), None, "k").is_err());
-        assert!(expand(&t("-1,2"), None, None, "k").is_err());
-        assert!(expand(&t("1,x"), None, None, "k").is_err());
+        assert!(expand(&t("2..=1"), Some(3), None, 96, "k").is_err());
+        assert!(expand(&t("-1,2"), None, None, 96, "k").is_err());
+        assert!(expand(&t("1,x"), None, None, 96, "k").is_err());
+        // What users mistype: an empty item, a trailing comma, duplicates, a count with a list.
+        for (spec, num) in [
+            ("1000,,2000", None),
+            ("1000,2000,", None),
+            ("1000,1000", None),
+            ("500..=500", Some(3)),
+            ("1000", Some(5)),
+            ("1000,1300", Some(2)),
+        ] {
+            let e = expand(&t(spec), num, None, 96, "k");
+            assert!(e.is_err(), "{spec} {num:?}");
+        }
+        assert_eq!(
+            expand(&t("500..=500"), Some(1), None, 96, "k").unwrap(),
+            [500.0]
+        );
+        assert_eq!(expand(&t("1..=2"), None, None, 5, "k").unwrap().len(), 5);
         assert!(evenly_spaced(&[1.0, 2.0, 3.0]) && !evenly_spaced(&[1.0, 2.0, 4.0]));
     }
 }

@@ -357,6 +357,12 @@ fn path_projection(
 }
 
 /// Runs `wsmap traj`.
+/// The most RK4 steps the forward-dynamics check takes (about a minute on one core).
+pub const FD_MAX_STEPS: f64 = 2e7;
+
+/// The least number of samples in every segment between breakpoints.
+pub const SAMPLES_PER_SEGMENT: f64 = 10.0;
+
 pub fn run(args: &TrajArgs) -> Result<()> {
     let cfg = args.model.to_config()?;
     let positive = |v: f64| v > 0.0 && v.is_finite();
@@ -374,9 +380,36 @@ pub fn run(args: &TrajArgs) -> Result<()> {
     if ((t1 - t0) / args.dt) > 5e6 {
         return Err(Error::input(format!(
             "--dt {}: {:.0} samples is too many",
-            args.dt,
+            crate::io::num(args.dt),
             (t1 - t0) / args.dt
         )));
+    }
+    // RK4 steps of the forward check: refuse what would run for minutes with no word.
+    if ((t1 - t0) / args.fd_dt) > FD_MAX_STEPS {
+        return Err(Error::input(format!(
+            "--fd-dt {}: {:.0} RK4 steps over {} s is too many (at most {FD_MAX_STEPS:e}; the check needs no step below 1e-6 s)",
+            crate::io::num(args.fd_dt),
+            (t1 - t0) / args.fd_dt,
+            crate::io::num(t1 - t0)
+        )));
+    }
+    // Every segment must be sampled inside, or a violation between its ends goes unseen.
+    let breaks = path.breakpoints();
+    if let Some(shortest) = breaks
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .min_by(f64::total_cmp)
+    {
+        if args.dt > shortest / SAMPLES_PER_SEGMENT {
+            return Err(Error::input(format!(
+                "--dt {}: the shortest segment of the {} path lasts {} s; use --dt ≤ {} s ({SAMPLES_PER_SEGMENT} samples per segment) so the limits are checked inside every segment",
+                crate::io::num(args.dt),
+                path.name(),
+                crate::io::num(shortest),
+                crate::io::num(shortest / SAMPLES_PER_SEGMENT)
+            )));
+        }
     }
     let target = args
         .output

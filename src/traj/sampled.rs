@@ -97,6 +97,9 @@ pub fn has_column(path: &std::path::Path, name: &str) -> Result<bool> {
     Ok(header.iter().any(|h| h.eq_ignore_ascii_case(name)))
 }
 
+/// The largest acceleration error the differentiator may add by rounding, m/s².
+pub const MAX_DIFF_NOISE: f64 = 1e-3;
+
 /// Reads rows `t,x,y,z` (header required, columns in any order; every value finite; t
 /// strictly increasing). The error names the file, line and column.
 pub fn read_txyz(path: &std::path::Path) -> Result<Vec<[f64; 4]>> {
@@ -108,6 +111,21 @@ pub fn read_txyz(path: &std::path::Path) -> Result<Vec<[f64; 4]>> {
             "{name}: row {}: t = {} does not increase",
             i + 2,
             rows[i + 1][0]
+        )));
+    }
+    // Twice differencing positions stored to 16 digits at spacing h leaves an acceleration
+    // error of about ε |p| / h²: refuse spacings where that exceeds 1e-3 m/s².
+    let p_max = rows
+        .iter()
+        .map(|r| r[1].abs().max(r[2].abs()).max(r[3].abs()))
+        .fold(1e-3, f64::max);
+    let h_min = (f64::EPSILON * p_max / MAX_DIFF_NOISE).sqrt();
+    if let Some(i) = rows.windows(2).position(|w| w[1][0] - w[0][0] < h_min) {
+        return Err(Error::input(format!(
+            "{name}: row {}: samples {} s apart; f64 positions cannot be differenced at spacings below {} s (acceleration error ε|p|/Δt² > {MAX_DIFF_NOISE} m/s²)",
+            i + 2,
+            crate::io::num(rows[i + 1][0] - rows[i][0]),
+            crate::io::num(h_min)
         )));
     }
     Ok(rows)

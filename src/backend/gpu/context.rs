@@ -13,6 +13,28 @@ fn instance() -> wgpu::Instance {
     wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
 }
 
+/// The backend names `WGPU_BACKEND` may list (comma-separated), as wgpu reads them.
+pub const BACKEND_NAMES: [&str; 10] = [
+    "vulkan", "vk", "dx12", "d3d12", "metal", "mtl", "opengl", "gles", "gl", "webgpu",
+];
+
+/// Refuses a `WGPU_BACKEND` that names no backend wgpu knows (wgpu itself would ignore the
+/// unknown names and find no adapter, with a message about "Backends(0x0)").
+pub fn check_backend_env() -> Result<()> {
+    let Ok(v) = std::env::var("WGPU_BACKEND") else {
+        return Ok(());
+    };
+    for b in v.split(',') {
+        let b = b.trim().to_lowercase();
+        if !BACKEND_NAMES.contains(&b.as_str()) && b != "noop" {
+            return Err(Error::input(format!(
+                "WGPU_BACKEND={v}: unknown backend `{b}` (use one or more of vulkan, metal, dx12, gl, webgpu, comma-separated)"
+            )));
+        }
+    }
+    Ok(())
+}
+
 fn backends() -> wgpu::Backends {
     wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all())
 }
