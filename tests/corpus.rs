@@ -65,10 +65,19 @@ fn every_case_of_the_corpus() {
         n += 1;
         let r = std::panic::catch_unwind(|| one_case(line, &f));
         if let Err(e) = r {
-            failures.push(e.downcast_ref::<String>().cloned().unwrap_or_else(|| line.to_string()));
+            failures.push(
+                e.downcast_ref::<String>()
+                    .cloned()
+                    .unwrap_or_else(|| line.to_string()),
+            );
         }
     }
-    assert!(failures.is_empty(), "{} of {n} cases failed:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {n} cases failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
     assert!(n >= 50, "the corpus has {n} cases");
 }
 

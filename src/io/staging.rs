@@ -112,13 +112,19 @@ pub fn remove_stale(dir: &Path) {
 
 /// A clearer error for an output location: read-only file systems and permissions named.
 pub fn io_error(path: &Path, e: std::io::Error) -> Error {
-    match e.raw_os_error() {
-        Some(libc::EROFS) => Error::input(format!(
+    // tempfile wraps the OS error (adding its path), so match on the kind, not the errno.
+    use std::io::ErrorKind::*;
+    match e.kind() {
+        ReadOnlyFilesystem => Error::input(format!(
             "{}: the file system is read-only; choose another -o",
             path.display()
         )),
-        Some(libc::EACCES) | Some(libc::EPERM) => Error::input(format!(
+        PermissionDenied => Error::input(format!(
             "{}: permission denied (not writable); choose another -o",
+            path.display()
+        )),
+        _ if e.raw_os_error() == Some(libc::EROFS) => Error::input(format!(
+            "{}: the file system is read-only; choose another -o",
             path.display()
         )),
         _ => Error::io(path, e),
