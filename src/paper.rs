@@ -586,7 +586,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         );
     }
     write_file(&out.file("report.md"), r.as_bytes())?;
-    let summary = json!({ "command": "paper", "wsmap_version": env!("CARGO_PKG_VERSION"), "grid": n, "sweep": [args.sweep_k_num, args.sweep_ls_num], "backend": backend,
+    let summary = json!({ "command": "paper", "wsmap_version": env!("CARGO_PKG_VERSION"), "threads": rayon::current_num_threads(), "grid": n, "sweep": [args.sweep_k_num, args.sweep_ls_num], "backend": backend,
                           "rows": r.matches("\n| ").count() - 1 });
     write_file(
         &out.file("summary.json"),

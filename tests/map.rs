@@ -316,3 +316,36 @@ fn refuses_huge_grids_and_unwritable_folders_before_work() {
         .collect();
     assert_eq!(left.len(), 1, "{left:?}");
 }
+
+/// With no acceleration beyond g asked, the "why" names the rest tension near p_max, not a
+/// "downward acceleration larger than g".
+#[test]
+fn why_at_one_g_or_less_speaks_of_the_rest_tension() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
+        .args([
+            "--accel",
+            "0",
+            "--grid",
+            "12",
+            "--slice-res",
+            "16",
+            "--backend",
+            "cpu",
+            "-o",
+            "m",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(dir.path().join("m/summary.json")).unwrap();
+    assert!(
+        !text.contains("downward acceleration larger than g"),
+        "{text}"
+    );
+    assert!(
+        text.contains("only hold up the platform's weight"),
+        "{text}"
+    );
+}

@@ -354,3 +354,66 @@ fn bad_sweep_input_is_one_line_and_exit_2() {
         );
     }
 }
+
+/// `--refine` around an optimum at the edge of the requested range stays inside it, and
+/// `--quiet` silences the sweep's closing messages (they go through one place that knows it).
+#[test]
+fn refine_stays_in_range_and_quiet_is_quiet() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "sweep",
+        "--task",
+        "cylinder:r=0.15,top=0.75,bottom=0.85",
+        "--k",
+        "1000..=2000",
+        "--k-num",
+        "5",
+        "--ls",
+        "0.5..=0.9",
+        "--ls-num",
+        "5",
+        "--min-height",
+        "0.05",
+        "--refine",
+        "--backend",
+        "cpu",
+        "-o",
+        "r",
+        "--quiet",
+    ];
+    let o = wsmap(&args, dir.path(), &[]);
+    ok(&o);
+    assert!(
+        o.stderr.is_empty(),
+        "--quiet printed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("r/summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        v["optimum"]["candidate"]["k"], 1000.0,
+        "the optimum sits at the range's lower end"
+    );
+    let r = &v["refined"];
+    let (k0, k1) = (
+        r["k_range"][0].as_f64().unwrap(),
+        r["k_range"][1].as_f64().unwrap(),
+    );
+    let (l0, l1) = (
+        r["ls_range"][0].as_f64().unwrap(),
+        r["ls_range"][1].as_f64().unwrap(),
+    );
+    assert!(
+        k0 >= 1000.0 && k1 <= 2000.0 && l0 >= 0.5 && l1 <= 0.9,
+        "{r}"
+    );
+    let k = r["optimum"]["k"].as_f64().unwrap();
+    assert!((1000.0..=2000.0).contains(&k), "refined k = {k}");
+    // Without --quiet the optimum is reported.
+    let mut loud: Vec<&str> = args.to_vec();
+    loud.pop();
+    loud[17] = "r2";
+    let o = wsmap(&loud, dir.path(), &[]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("design rule optimum"));
+}

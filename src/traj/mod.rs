@@ -615,6 +615,7 @@ pub fn run(args: &TrajArgs) -> Result<()> {
     let summary = json!({
         "command": "traj",
         "wsmap_version": env!("CARGO_PKG_VERSION"),
+        "threads": rayon::current_num_threads(),
         "inputs": { "config": cfg, "path": args.path, "span_s": [t0, t1], "dt": args.dt, "fd_dt": args.fd_dt, "leg_mass": args.leg_mass,
                     "duration": args.duration, "vmax": args.vmax, "amax": args.amax,
                     "leg_mass_note": "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0" },
