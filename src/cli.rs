@@ -108,6 +108,9 @@ pub struct CommonModelArgs {
     /// TOML configuration file (see `wsmap config`).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
+    /// The configuration as TOML text instead of a file (the Python module's `config=dict`).
+    #[arg(skip)]
+    pub config_toml: Option<String>,
     /// Acceleration magnitude required in every direction: `5g` or a number in m/s² [default 5g].
     #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub accel: Option<Accel>,
@@ -143,9 +146,12 @@ pub struct CommonModelArgs {
 impl CommonModelArgs {
     /// Defaults, then the config file, then these flags (not validated yet).
     pub fn load(&self) -> Result<Config> {
-        let mut c = match &self.config {
-            Some(p) => Config::from_file(p)?,
-            None => Config::default(),
+        let mut c = match (&self.config, &self.config_toml) {
+            (Some(p), _) => Config::from_file(p)?,
+            (None, Some(text)) => {
+                Config::from_toml(text).map_err(|m| Error::input(format!("config: {m}")))?
+            }
+            (None, None) => Config::default(),
         };
         let m = &mut c.mechanism;
         set(&mut m.base_radius, self.base_radius);

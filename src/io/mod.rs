@@ -9,15 +9,15 @@ pub mod vti;
 
 pub use atomic::AtomicFile;
 
-/// Formats an f64 in its shortest round-trip form (`NaN`, `inf`, `-inf` for non-finite), with
-/// an exponent where that is shorter (`1e300`, `2.5e-12`, not 300 digits).
+/// Formats an f64 in its shortest round-trip form (`NaN`, `inf`, `-inf` for non-finite): plain
+/// digits for magnitudes in [1e-5, 1e16) and zero, else with an exponent (`1e300`, `2.5e-12`,
+/// never 300 digits), as Python's `repr` does.
 pub fn num(v: f64) -> String {
-    let plain = format!("{v}");
-    let exp = format!("{v:e}");
-    if exp.len() < plain.len() {
-        exp
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{v}")
     } else {
-        plain
+        format!("{v:e}")
     }
 }
 

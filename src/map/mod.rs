@@ -192,8 +192,9 @@ pub(crate) fn progress_bar(len: u64, quiet: bool, what: &str) -> indicatif::Prog
 }
 
 /// Runs the map.
-pub fn run(args: &MapArgs) -> Result<()> {
-    let t_start = Instant::now();
+/// The design, the direction set and the dense grid over the reachable box, checked (the
+/// grid against the memory it needs, which is returned too).
+pub fn grid_plan(args: &MapArgs) -> Result<(Config, Directions, Grid, u64)> {
     let cfg = args.model.to_config()?;
     let dirs = args.dirs.to_directions()?;
     if args.grid < 2 {
@@ -202,22 +203,29 @@ pub fn run(args: &MapArgs) -> Result<()> {
             args.grid
         )));
     }
+    let memory = check_memory(args.grid)?;
+    let (lo, hi) = reachable_box(&cfg.mechanism, &cfg.design);
+    let n = args.grid;
+    Ok((cfg, dirs, Grid::spanning(lo, hi, [n, n, n]), memory))
+}
+
+pub fn run(args: &MapArgs) -> Result<()> {
+    let t_start = Instant::now();
+    let (cfg, dirs, grid, memory) = grid_plan(args)?;
     if args.slice_res < 8 || args.slice_res > 2000 {
         return Err(Error::input(format!(
             "--slice-res {}: must be between 8 and 2000",
             args.slice_res
         )));
     }
-    let memory = check_memory(args.grid)?;
     let (mech, design, req) = (cfg.mechanism, cfg.design, cfg.requirements);
     let target = args.output.clone().unwrap_or_else(|| default_dir(&design));
     let out = OutputDir::create(&target, args.run.force)?;
     let mut be = backend::select(args.run.backend, args.run.quiet)?;
 
     // 1. The dense grid over the reachable box.
-    let (lo, hi) = reachable_box(&mech, &design);
     let n = args.grid;
-    let grid = Grid::spanning(lo, hi, [n, n, n]);
+    let (lo, hi) = reachable_box(&mech, &design);
     let pb = progress_bar(n as u64, args.run.quiet, "grid planes");
     let t = Instant::now();
     let fields = evaluate_fields(be.as_mut(), &cfg, &dirs, &grid, &pb)?;

@@ -237,31 +237,39 @@ pub fn forward_check(
     stretches
 }
 
-fn line(x: &Sample, fmin: f64, fmax: Option<f64>) -> String {
+/// Columns of `traj.csv` (`TRAJ_HEADER`).
+pub const TRAJ_COLUMNS: usize = 31;
+
+/// One sample's `traj.csv` values, in `TRAJ_HEADER` order (`in_workspace` as 0 or 1).
+pub fn row_values(x: &Sample, fmin: f64, fmax: Option<f64>) -> [f64; TRAJ_COLUMNS] {
     let s = &x.s;
     let tmin = x.tension.iter().copied().fold(f64::INFINITY, f64::min);
     let tmax = x.tension.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let mut f: Vec<String> = vec![num(s.t)];
+    let mut f = Vec::with_capacity(TRAJ_COLUMNS);
+    f.push(s.t);
     for v in [s.p, s.v, s.a] {
-        f.extend([num(v.x), num(v.y), num(v.z)]);
+        f.extend([v.x, v.y, v.z]);
     }
-    f.extend(x.len.iter().map(|&v| num(v)));
-    f.extend(x.rates.iter().map(|&v| num(v)));
-    f.extend(x.tension.iter().map(|&v| num(v)));
-    f.extend([num(x.leg), num(x.spring_force)]);
-    f.extend(x.tension.iter().map(|&v| num(v / 2.0)));
+    f.extend(x.len);
+    f.extend(x.rates);
+    f.extend(x.tension);
+    f.extend([x.leg, x.spring_force]);
+    f.extend(x.tension.map(|v| v / 2.0));
     f.extend([
-        num(tmin - fmin),
-        num(fmax.map_or(f64::NAN, |m| m - tmax)),
-        u8::from(x.in_workspace).to_string(),
+        tmin - fmin,
+        fmax.map_or(f64::NAN, |m| m - tmax),
+        f64::from(u8::from(x.in_workspace)),
     ]);
-    f.extend([
-        num(x.fd.x),
-        num(x.fd.y),
-        num(x.fd.z),
-        num((x.fd - s.p).norm()),
-    ]);
-    f.join(",")
+    f.extend([x.fd.x, x.fd.y, x.fd.z, (x.fd - s.p).norm()]);
+    f.try_into().expect("TRAJ_COLUMNS values")
+}
+
+fn line(x: &Sample, fmin: f64, fmax: Option<f64>) -> String {
+    row_values(x, fmin, fmax)
+        .iter()
+        .map(|&v| num(v))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// The path drawn over the feasibility categories of a slice (x–z at y = y0 or x–y at z = z0),
@@ -363,7 +371,26 @@ pub const FD_MAX_STEPS: f64 = 2e7;
 /// The least number of samples in every segment between breakpoints.
 pub const SAMPLES_PER_SEGMENT: f64 = 10.0;
 
-pub fn run(args: &TrajArgs) -> Result<()> {
+/// A trajectory's inputs, checked: the configuration and the path.
+pub struct TrajPlan {
+    pub cfg: crate::model::Config,
+    pub path: Box<dyn Path>,
+    pub dt: f64,
+    pub fd_dt: f64,
+    pub leg_mass: f64,
+}
+
+/// What `traj` computes before it writes anything: the samples (inverse dynamics, limits, the
+/// forward-dynamics check filled in), the discontinuities and the forward-check stretches.
+pub struct TrajData {
+    pub samples: Vec<Sample>,
+    pub jumps: Vec<Value>,
+    pub velocity_jumps: Vec<f64>,
+    pub stretches: Vec<Value>,
+}
+
+/// Checks every flag (before any work or output).
+pub fn plan(args: &TrajArgs) -> Result<TrajPlan> {
     let cfg = args.model.to_config()?;
     let positive = |v: f64| v > 0.0 && v.is_finite();
     if !positive(args.dt) || !positive(args.fd_dt) {
@@ -411,28 +438,65 @@ pub fn run(args: &TrajArgs) -> Result<()> {
             )));
         }
     }
-    let target = args
-        .output
-        .clone()
-        .unwrap_or_else(|| format!("outputs/traj_{}", path.name()).into());
-    let out = OutputDir::create(&target, args.run.force)?;
-    let dy = Dynamics {
-        mech: cfg.mechanism,
-        design: cfg.design,
+    Ok(TrajPlan {
+        cfg,
+        path,
+        dt: args.dt,
+        fd_dt: args.fd_dt,
         leg_mass: args.leg_mass,
-    };
-    let req = cfg.requirements;
-    let mut samples: Vec<Sample> = sample_times(path.as_ref(), args.dt)
+    })
+}
+
+impl TrajPlan {
+    pub fn dynamics(&self) -> Dynamics {
+        Dynamics {
+            mech: self.cfg.mechanism,
+            design: self.cfg.design,
+            leg_mass: self.leg_mass,
+        }
+    }
+}
+
+/// Samples, inverse dynamics, discontinuities and the forward-dynamics check.
+pub fn simulate(plan: &TrajPlan) -> TrajData {
+    let dy = plan.dynamics();
+    let path = plan.path.as_ref();
+    let mut samples: Vec<Sample> = sample_times(path, plan.dt)
         .iter()
         .map(|&t| inverse_sample(&dy, path.state(t)))
         .collect();
-    let jumps = jumps(&dy, path.as_ref());
-    let vjumps: Vec<f64> = jumps
+    let jumps = jumps(&dy, path);
+    let velocity_jumps: Vec<f64> = jumps
         .iter()
         .filter(|j| j.get("velocity_jump").is_some())
         .filter_map(|j| j["t"].as_f64())
         .collect();
-    let stretches = forward_check(&dy, path.as_ref(), &mut samples, args.fd_dt, &vjumps);
+    let stretches = forward_check(&dy, path, &mut samples, plan.fd_dt, &velocity_jumps);
+    TrajData {
+        samples,
+        jumps,
+        velocity_jumps,
+        stretches,
+    }
+}
+
+/// Runs `wsmap traj`.
+pub fn run(args: &TrajArgs) -> Result<()> {
+    let plan = plan(args)?;
+    let target = args
+        .output
+        .clone()
+        .unwrap_or_else(|| format!("outputs/traj_{}", plan.path.name()).into());
+    let out = OutputDir::create(&target, args.run.force)?;
+    let TrajData {
+        samples,
+        jumps,
+        velocity_jumps: vjumps,
+        stretches,
+    } = simulate(&plan);
+    let (cfg, path) = (&plan.cfg, &plan.path);
+    let req = cfg.requirements;
+    let (t0, t1) = path.span();
 
     // Limits: first violation and worst margins.
     let tmin = |x: &Sample| x.tension.iter().copied().fold(f64::INFINITY, f64::min);
@@ -544,7 +608,7 @@ pub fn run(args: &TrajArgs) -> Result<()> {
     let mut be = crate::backend::select(args.run.backend, args.run.quiet)?;
     path_projection(
         be.as_mut(),
-        &cfg,
+        cfg,
         &samples,
         true,
         0.0,
@@ -552,7 +616,7 @@ pub fn run(args: &TrajArgs) -> Result<()> {
     )?;
     path_projection(
         be.as_mut(),
-        &cfg,
+        cfg,
         &samples,
         false,
         mid_z,

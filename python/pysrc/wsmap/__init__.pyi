@@ -1,0 +1,96 @@
+"""Type stub of wsmap: workspace maps and spring design for the 3-DOF translational
+cable-driven parallel robot of ZHU et al. 2021 (SI units, z down). Every function raises
+ValueError with the wsmap CLI's one-line message on bad input."""
+
+from os import PathLike
+from typing import Any, Literal, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Backend = Literal["auto", "gpu", "cpu"]
+Accel = Union[float, str, None]
+"""m/s² or a string such as "5g" (None: the config's value, else 5 g)."""
+Directions = Union[None, int, npt.ArrayLike]
+"""None: exact bounds over every direction; int: that many Fibonacci directions; (M, 3) array."""
+Config = Union[None, str, PathLike, Mapping[str, Any]]
+"""A TOML file (see `wsmap config`) or a dict with its keys, e.g. {"mechanism": {"mass": 0.8}}."""
+
+def evaluate(
+    points: npt.ArrayLike,
+    k: float,
+    ls: float,
+    accel: Accel = "5g",
+    fmin: Optional[float] = 10.0,
+    fmax: Optional[float] = None,
+    directions: Directions = None,
+    config: Config = None,
+    backend: Backend = "cpu",
+) -> dict[str, np.ndarray]:
+    """Tensions, acceleration capability and flags at (N, 3) positions, as `wsmap eval`.
+
+    Keys (1-D arrays, the eval CSV's columns): leg_length, spring_force, rho1..rho3,
+    t1_min..t3_min, t1_max..t3_max, t_min, t_max, accel_max (float64), reachable, feasible (bool).
+    """
+
+def sweep(
+    k: npt.ArrayLike,
+    ls: npt.ArrayLike,
+    task: str = "inscribed",
+    grid: int = 24,
+    accel: Accel = "5g",
+    fmin: Optional[float] = 10.0,
+    fmax: Optional[float] = None,
+    directions: Directions = None,
+    config: Config = None,
+    backend: Backend = "auto",
+    min_height: float = 0.25,
+) -> dict[str, Any]:
+    """Every (k, L_s) candidate (their product, L_s outer) over a task workspace, as `wsmap sweep`.
+
+    Keys: the sweep.csv columns as arrays (k, ls, task_height, t_min, t_max, accel_min,
+    task_reachable, feasible, n_points, n_reachable, n_feasible, t_min_x … accel_min_z) and
+    "optimum": the design rule's optimum (a dict of those columns) or None.
+    """
+
+def map(
+    k: float,
+    ls: float,
+    grid: int = 128,
+    accel: Accel = "5g",
+    fmin: Optional[float] = 10.0,
+    fmax: Optional[float] = None,
+    directions: Directions = None,
+    config: Config = None,
+    backend: Backend = "auto",
+) -> dict[str, Any]:
+    """One design on the dense grid of its reachable box, as `wsmap --k … --ls …`.
+
+    Keys: t_min, t_max, accel_max (float64), reachable, static_feasible, feasible (bool), each of
+    shape (nz, ny, nx) as the .npy files; the axes x, y, z (m); "volumes" (m³): reachable,
+    static_feasible, feasible.
+    """
+
+def trajectory(
+    path: str = "paper",
+    k: float = 1300.0,
+    ls: float = 0.6,
+    dt: float = 1e-3,
+    fd_dt: float = 1e-4,
+    leg_mass: float = 0.0,
+    duration: Optional[float] = None,
+    vmax: Optional[float] = None,
+    amax: Optional[float] = None,
+    accel: Accel = "5g",
+    fmin: Optional[float] = 10.0,
+    fmax: Optional[float] = None,
+    config: Config = None,
+) -> dict[str, Any]:
+    """Inverse and forward dynamics along a path ("paper", "door", FILE.csv, "waypoints:FILE.csv"),
+    as `wsmap traj`. Keys: traj.csv's columns as arrays (in_workspace bool) and "jumps": the
+    detected discontinuities (list of dicts)."""
+
+def devices() -> list[dict[str, Any]]:
+    """The GPU adapters wgpu can see: name, backend, device_type, driver, shader_f64, limits."""

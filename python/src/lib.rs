@@ -1,0 +1,536 @@
+//! `wsmap._native`: the wsmap library's commands for Python, over the same plans, validation
+//! and backends as the CLI (no physics here). The public API, with its defaults and
+//! docstrings, is `pysrc/wsmap/__init__.py`; these functions take every argument explicitly.
+//!
+//! Every computation runs with the GIL released; arrays are handed to numpy without a copy
+//! (`into_pyarray` takes the Vec); an error raises `ValueError` with the CLI's one-line
+//! message, and a panic is caught and raised as `ValueError` too, never unwinding into Python.
+
+use numpy::ndarray::Array3;
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use std::panic::AssertUnwindSafe;
+use std::path::PathBuf;
+use wsmap::backend::{self, BackendChoice, EvalJob, Poses};
+use wsmap::cli::{CommonModelArgs, DirArgs, MapArgs, ModelArgs, RunArgs, SweepArgs, TrajArgs};
+use wsmap::physics::{Directions, Vec3};
+
+/// Runs `f` without the GIL; its error or panic becomes `ValueError`.
+fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> wsmap::Result<T> + Send) -> PyResult<T> {
+    let r = py.detach(|| std::panic::catch_unwind(AssertUnwindSafe(f)));
+    match r {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(PyValueError::new_err(e.to_string())),
+        Err(p) => {
+            let msg = p
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown".into());
+            Err(PyValueError::new_err(format!(
+                "internal error (please report): {msg}"
+            )))
+        }
+    }
+}
+
+fn backend_choice(name: &str) -> PyResult<BackendChoice> {
+    match name.to_ascii_lowercase().as_str() {
+        "auto" => Ok(BackendChoice::Auto),
+        "gpu" => Ok(BackendChoice::Gpu),
+        "cpu" => Ok(BackendChoice::Cpu),
+        _ => Err(PyValueError::new_err(format!(
+            "invalid value '{name}' for 'backend' [possible values: auto, gpu, cpu]"
+        ))),
+    }
+}
+
+/// A Python value of a config dict as TOML.
+fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    if v.is_instance_of::<PyBool>() {
+        Ok(toml::Value::Boolean(v.extract()?))
+    } else if v.is_instance_of::<PyInt>() {
+        Ok(toml::Value::Integer(v.extract()?))
+    } else if v.is_instance_of::<PyFloat>() {
+        Ok(toml::Value::Float(v.extract()?))
+    } else if v.is_instance_of::<PyString>() {
+        Ok(toml::Value::String(v.extract()?))
+    } else if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::map::Map::new();
+        for (k, x) in d.iter() {
+            let k: String = k.extract().map_err(|_| {
+                PyValueError::new_err(format!("config: key in `{key}` is not a string"))
+            })?;
+            let sub = if key.is_empty() {
+                k.clone()
+            } else {
+                format!("{key}.{k}")
+            };
+            t.insert(k, to_toml(&x, &sub)?);
+        }
+        Ok(toml::Value::Table(t))
+    } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
+        Ok(toml::Value::Array(
+            items
+                .iter()
+                .map(|x| to_toml(x, key))
+                .collect::<PyResult<_>>()?,
+        ))
+    } else {
+        Err(PyValueError::new_err(format!(
+            "config: `{key}` has a value TOML cannot hold ({})",
+            v.get_type().name()?
+        )))
+    }
+}
+
+/// The model flags from the Python arguments (`None` = not given, as an absent CLI flag).
+fn common(
+    accel: Option<String>,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    config_path: Option<String>,
+    config: Option<&Bound<'_, PyDict>>,
+) -> PyResult<CommonModelArgs> {
+    let accel = accel
+        .map(|a| {
+            a.parse().map_err(|e: String| {
+                PyValueError::new_err(format!("invalid value '{a}' for 'accel': {e}"))
+            })
+        })
+        .transpose()?;
+    let config_toml = match config {
+        Some(d) => Some(
+            toml::to_string(&to_toml(d.as_any(), "")?)
+                .map_err(|e| PyValueError::new_err(format!("config: {e}")))?,
+        ),
+        None => None,
+    };
+    Ok(CommonModelArgs {
+        config: config_path.map(PathBuf::from),
+        config_toml,
+        accel,
+        fmin,
+        fmax,
+        base_radius: None,
+        platform_radius: None,
+        mass: None,
+        rod_length: None,
+        gravity: None,
+        swing_limit: None,
+        compression_limit: None,
+    })
+}
+
+/// `None` (exact), a count (Fibonacci directions), or an (M, 3) array of directions.
+fn directions(
+    n: Option<usize>,
+    list: Option<PyReadonlyArray2<'_, f64>>,
+) -> PyResult<(DirArgs, Option<Vec<Vec3>>)> {
+    let dir_args = DirArgs {
+        dirs: n.map_or("exact".to_string(), |n| n.to_string()),
+        dirs_file: None,
+    };
+    let list = match list {
+        Some(a) => Some(rows3(&a, "directions")?),
+        None => None,
+    };
+    Ok((dir_args, list))
+}
+
+fn rows3(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vec3>> {
+    let v = a.as_array();
+    if v.ncols() != 3 {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected an (N, 3) array, got shape ({}, {})",
+            v.nrows(),
+            v.ncols()
+        )));
+    }
+    Ok(v.rows()
+        .into_iter()
+        .map(|r| Vec3::new(r[0], r[1], r[2]))
+        .collect())
+}
+
+fn resolve_dirs(d: &DirArgs, list: Option<Vec<Vec3>>) -> wsmap::Result<Directions> {
+    match list {
+        Some(l) => Ok(Directions::Sampled(
+            wsmap::workspace::directions::normalised(&l, "directions")?,
+        )),
+        None => d.to_directions(),
+    }
+}
+
+fn run_args(backend: BackendChoice) -> RunArgs {
+    RunArgs {
+        backend,
+        quiet: true,
+        json: false,
+        force: false,
+    }
+}
+
+/// Candidate values as the CLI's comma list (shortest round-trip text: exact).
+fn list_text(v: &PyReadonlyArray1<'_, f64>) -> String {
+    v.as_array()
+        .iter()
+        .map(|&x| wsmap::io::num(x))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn evaluate<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    k: f64,
+    ls: f64,
+    accel: Option<String>,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    dirs_n: Option<usize>,
+    dirs: Option<PyReadonlyArray2<'py, f64>>,
+    config_path: Option<String>,
+    config: Option<Bound<'py, PyDict>>,
+    backend: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let pts = rows3(&points, "points")?;
+    let model = ModelArgs {
+        k: Some(k),
+        ls: Some(ls),
+        common: common(accel, fmin, fmax, config_path, config.as_ref())?,
+    };
+    let (dir_args, list) = directions(dirs_n, dirs)?;
+    let choice = backend_choice(backend)?;
+    let evals = compute(py, move || {
+        let cfg = model.to_config()?;
+        let dirs = resolve_dirs(&dir_args, list)?;
+        let mut be = backend::select(choice, true)?;
+        let designs = [cfg.design];
+        be.evaluate(&EvalJob {
+            mech: &cfg.mechanism,
+            req: &cfg.requirements,
+            dirs: &dirs,
+            designs: &designs,
+            poses: Poses::Points {
+                points: &pts,
+                mask: None,
+            },
+        })
+    })?;
+    let out = PyDict::new(py);
+    let col =
+        |f: &dyn Fn(&wsmap::physics::PoseEval) -> f64| evals.iter().map(f).collect::<Vec<f64>>();
+    out.set_item("leg_length", col(&|e| e.leg).into_pyarray(py))?;
+    out.set_item("spring_force", col(&|e| e.spring_force).into_pyarray(py))?;
+    for i in 0..3 {
+        out.set_item(format!("rho{}", i + 1), col(&|e| e.len[i]).into_pyarray(py))?;
+    }
+    for i in 0..3 {
+        out.set_item(
+            format!("t{}_min", i + 1),
+            col(&|e| e.t_lo[i]).into_pyarray(py),
+        )?;
+    }
+    for i in 0..3 {
+        out.set_item(
+            format!("t{}_max", i + 1),
+            col(&|e| e.t_hi[i]).into_pyarray(py),
+        )?;
+    }
+    out.set_item("t_min", col(&|e| e.t_min).into_pyarray(py))?;
+    out.set_item("t_max", col(&|e| e.t_max).into_pyarray(py))?;
+    out.set_item("accel_max", col(&|e| e.accel_max).into_pyarray(py))?;
+    out.set_item(
+        "reachable",
+        evals
+            .iter()
+            .map(|e| e.reachable)
+            .collect::<Vec<bool>>()
+            .into_pyarray(py),
+    )?;
+    out.set_item(
+        "feasible",
+        evals
+            .iter()
+            .map(|e| e.feasible)
+            .collect::<Vec<bool>>()
+            .into_pyarray(py),
+    )?;
+    Ok(out)
+}
+
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn sweep<'py>(
+    py: Python<'py>,
+    k: PyReadonlyArray1<'py, f64>,
+    ls: PyReadonlyArray1<'py, f64>,
+    task: String,
+    grid: usize,
+    min_height: f64,
+    accel: Option<String>,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    dirs_n: Option<usize>,
+    dirs: Option<PyReadonlyArray2<'py, f64>>,
+    config_path: Option<String>,
+    config: Option<Bound<'py, PyDict>>,
+    backend: &str,
+) -> PyResult<(Bound<'py, PyDict>, String)> {
+    let (dir_args, list) = directions(dirs_n, dirs)?;
+    let args = SweepArgs {
+        k: Some(list_text(&k)),
+        k_num: None,
+        k_step: None,
+        ls: Some(list_text(&ls)),
+        ls_num: None,
+        ls_step: None,
+        task: Some(task),
+        grid: Some(grid),
+        min_height: Some(min_height),
+        refine: false,
+        shard_index: None,
+        shard_count: None,
+        output: None,
+        model: common(accel, fmin, fmax, config_path, config.as_ref())?,
+        dirs: dir_args,
+        run: run_args(backend_choice(backend)?),
+    };
+    let (rows, optimum) = compute(py, move || {
+        let mut plan = wsmap::sweep::plan(&args)?;
+        if let Some(l) = list {
+            plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
+        }
+        let mut be = backend::select(args.run.backend, true)?;
+        let n = plan.n_candidates();
+        let rows =
+            wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &indicatif::ProgressBar::hidden())?;
+        let opt = wsmap::sweep::output::optimum(&rows, plan.min_height);
+        let optimum = opt.map(|i| row_json(&rows[i]));
+        Ok((
+            rows,
+            serde_json::to_string(&optimum).unwrap_or_else(|_| "null".into()),
+        ))
+    })?;
+    let out = PyDict::new(py);
+    let f =
+        |g: &dyn Fn(&wsmap::sweep::output::Row) -> f64| rows.iter().map(g).collect::<Vec<f64>>();
+    let u =
+        |g: &dyn Fn(&wsmap::sweep::output::Row) -> u64| rows.iter().map(g).collect::<Vec<u64>>();
+    let b =
+        |g: &dyn Fn(&wsmap::sweep::output::Row) -> bool| rows.iter().map(g).collect::<Vec<bool>>();
+    out.set_item("k", f(&|r| r.k).into_pyarray(py))?;
+    out.set_item("ls", f(&|r| r.ls).into_pyarray(py))?;
+    out.set_item("task_height", f(&|r| r.task_height).into_pyarray(py))?;
+    out.set_item("t_min", f(&|r| r.t_min).into_pyarray(py))?;
+    out.set_item("t_max", f(&|r| r.t_max).into_pyarray(py))?;
+    out.set_item("accel_min", f(&|r| r.accel_min).into_pyarray(py))?;
+    out.set_item("task_reachable", b(&|r| r.task_reachable).into_pyarray(py))?;
+    out.set_item("feasible", b(&|r| r.feasible).into_pyarray(py))?;
+    out.set_item("n_points", u(&|r| r.n_points).into_pyarray(py))?;
+    out.set_item("n_reachable", u(&|r| r.n_reachable).into_pyarray(py))?;
+    out.set_item("n_feasible", u(&|r| r.n_feasible).into_pyarray(py))?;
+    for (j, name) in ["t_min", "t_max", "accel_min"].iter().enumerate() {
+        for (c, axis) in ["x", "y", "z"].iter().enumerate() {
+            out.set_item(
+                format!("{name}_{axis}"),
+                f(&|r| r.at[j][c]).into_pyarray(py),
+            )?;
+        }
+    }
+    Ok((out, optimum))
+}
+
+/// A sweep row as the optimum dict (the `sweep.csv` columns).
+fn row_json(r: &wsmap::sweep::output::Row) -> serde_json::Value {
+    let xyz = |v: &Vec3| serde_json::json!([v.x, v.y, v.z]);
+    serde_json::json!({
+        "k": r.k, "ls": r.ls, "task_height": r.task_height, "t_min": r.t_min, "t_max": r.t_max,
+        "accel_min": r.accel_min, "task_reachable": r.task_reachable, "feasible": r.feasible,
+        "n_points": r.n_points, "n_reachable": r.n_reachable, "n_feasible": r.n_feasible,
+        "t_min_at": xyz(&r.at[0]), "t_max_at": xyz(&r.at[1]), "accel_min_at": xyz(&r.at[2]),
+    })
+}
+
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn map<'py>(
+    py: Python<'py>,
+    k: f64,
+    ls: f64,
+    grid: usize,
+    accel: Option<String>,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    dirs_n: Option<usize>,
+    dirs: Option<PyReadonlyArray2<'py, f64>>,
+    config_path: Option<String>,
+    config: Option<Bound<'py, PyDict>>,
+    backend: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (dir_args, list) = directions(dirs_n, dirs)?;
+    let args = MapArgs {
+        grid,
+        slice_res: 200,
+        output: None,
+        model: ModelArgs {
+            k: Some(k),
+            ls: Some(ls),
+            common: common(accel, fmin, fmax, config_path, config.as_ref())?,
+        },
+        dirs: dir_args,
+        run: run_args(backend_choice(backend)?),
+    };
+    let fields = compute(py, move || {
+        let (cfg, mut dirs, grid, _) = wsmap::map::grid_plan(&args)?;
+        if let Some(l) = list {
+            dirs = resolve_dirs(&args.dirs, Some(l))?;
+        }
+        let mut be = backend::select(args.run.backend, true)?;
+        wsmap::map::evaluate_fields(
+            be.as_mut(),
+            &cfg,
+            &dirs,
+            &grid,
+            &indicatif::ProgressBar::hidden(),
+        )
+    })?;
+    let g = fields.grid;
+    let [nx, ny, nz] = g.dims;
+    let shape = (nz, ny, nx);
+    let out = PyDict::new(py);
+    let vols = PyDict::new(py);
+    vols.set_item("reachable", fields.volume(&fields.reachable))?;
+    vols.set_item("static_feasible", fields.volume(&fields.static_feasible))?;
+    vols.set_item("feasible", fields.volume(&fields.feasible))?;
+    let axis = |i: usize, n: usize| {
+        (0..n)
+            .map(|j| g.origin[i] + j as f64 * g.step[i])
+            .collect::<Vec<f64>>()
+    };
+    out.set_item("x", axis(0, nx).into_pyarray(py))?;
+    out.set_item("y", axis(1, ny).into_pyarray(py))?;
+    out.set_item("z", axis(2, nz).into_pyarray(py))?;
+    let f3 = |v: Vec<f64>| Array3::from_shape_vec(shape, v).expect("grid shape");
+    let b3 = |v: Vec<u8>| {
+        Array3::from_shape_vec(shape, v.into_iter().map(|x| x != 0).collect()).expect("grid shape")
+    };
+    let wsmap::map::Fields {
+        reachable,
+        static_feasible,
+        feasible,
+        t_min,
+        t_max,
+        accel_max,
+        ..
+    } = fields;
+    out.set_item("t_min", f3(t_min).into_pyarray(py))?;
+    out.set_item("t_max", f3(t_max).into_pyarray(py))?;
+    out.set_item("accel_max", f3(accel_max).into_pyarray(py))?;
+    out.set_item("reachable", b3(reachable).into_pyarray(py))?;
+    out.set_item("static_feasible", b3(static_feasible).into_pyarray(py))?;
+    out.set_item("feasible", b3(feasible).into_pyarray(py))?;
+    out.set_item("volumes", vols)?;
+    Ok(out)
+}
+
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn trajectory<'py>(
+    py: Python<'py>,
+    path: String,
+    k: f64,
+    ls: f64,
+    dt: f64,
+    fd_dt: f64,
+    leg_mass: f64,
+    duration: Option<f64>,
+    vmax: Option<f64>,
+    amax: Option<f64>,
+    accel: Option<String>,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    config_path: Option<String>,
+    config: Option<Bound<'py, PyDict>>,
+) -> PyResult<(Bound<'py, PyDict>, String)> {
+    let args = TrajArgs {
+        path,
+        duration,
+        vmax,
+        amax,
+        dt,
+        fd_dt,
+        leg_mass,
+        output: None,
+        model: ModelArgs {
+            k: Some(k),
+            ls: Some(ls),
+            common: common(accel, fmin, fmax, config_path, config.as_ref())?,
+        },
+        run: run_args(BackendChoice::Cpu),
+    };
+    let (columns, jumps) = compute(py, move || {
+        let plan = wsmap::traj::plan(&args)?;
+        let data = wsmap::traj::simulate(&plan);
+        let req = plan.cfg.requirements;
+        let mut columns: Vec<Vec<f64>> = (0..wsmap::traj::TRAJ_COLUMNS)
+            .map(|_| Vec::with_capacity(data.samples.len()))
+            .collect();
+        for s in &data.samples {
+            for (c, v) in wsmap::traj::row_values(s, req.fmin, req.fmax)
+                .into_iter()
+                .enumerate()
+            {
+                columns[c].push(v);
+            }
+        }
+        Ok((
+            columns,
+            serde_json::to_string(&data.jumps).unwrap_or_else(|_| "[]".into()),
+        ))
+    })?;
+    let out = PyDict::new(py);
+    for (name, col) in wsmap::traj::TRAJ_HEADER.split(',').zip(columns) {
+        if name == "in_workspace" {
+            out.set_item(
+                name,
+                col.into_iter()
+                    .map(|v| v != 0.0)
+                    .collect::<Vec<bool>>()
+                    .into_pyarray(py),
+            )?;
+        } else {
+            out.set_item(name, col.into_pyarray(py))?;
+        }
+    }
+    Ok((out, jumps))
+}
+
+/// The GPU adapters wgpu sees, as JSON (the list `wsmap devices --json` prints).
+#[pyfunction]
+fn devices_json(py: Python<'_>) -> PyResult<String> {
+    compute(py, || {
+        wsmap::backend::gpu::context::check_backend_env()?;
+        Ok(
+            serde_json::to_string(&wsmap::backend::gpu::context::list_adapters())
+                .unwrap_or_else(|_| "[]".into()),
+        )
+    })
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(map, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(devices_json, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,187 @@
+"""The Python package against the CLI: the same numbers to the last digit, the same errors.
+
+Run after `pip install ./python` (see README): `pytest python/tests`. The CLI binary is
+$WSMAP_BIN, else target/release/wsmap of this repository (`cargo build --release`).
+"""
+
+import csv
+import os
+import pathlib
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import wsmap
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BIN = os.environ.get("WSMAP_BIN", str(ROOT / "target" / "release" / "wsmap"))
+DOOR = ROOT / "examples" / "door.csv"
+os.environ.setdefault("XDG_RUNTIME_DIR", "/tmp")
+
+
+def cli(*args, cwd=None, check=True):
+    p = subprocess.run([BIN, *map(str, args)], capture_output=True, text=True, cwd=cwd)
+    if check and p.returncode != 0:
+        raise AssertionError(p.stderr)
+    return p
+
+
+def read_csv(text):
+    rows = list(csv.reader(text.splitlines()))
+    return rows[0], [[float(x) for x in r] for r in rows[1:]]
+
+
+def door_points():
+    _, rows = read_csv(DOOR.read_text())
+    return np.array(rows)[:, :3]
+
+
+def same(a, b):
+    """Equal to the last digit (NaN equals NaN)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and bool(np.all((a == b) | (np.isnan(a) & np.isnan(b))))
+
+
+def test_version_and_devices():
+    assert wsmap.__version__ == "0.1.0"
+    for d in wsmap.devices():
+        assert {"name", "backend", "device_type", "driver"} <= set(d)
+
+
+@pytest.mark.parametrize("dirs", [None, 64])
+def test_evaluate_equals_the_eval_csv(dirs, tmp_path):
+    pts = door_points()
+    # Points off the door path too: on the limits, singular, outside.
+    extra = np.array([[0, 0, 0.7], [0, 0, 1.0], [0.1, 0.05, 0.0], [0.3, 0.0, 0.0], [0, 0, 1.2]])
+    pts = np.vstack([pts, extra])
+    f = tmp_path / "p.csv"
+    f.write_text("x,y,z\n" + "\n".join(",".join(repr(float(v)) for v in p) for p in pts) + "\n")
+    args = ["eval", "--points", f, "--k", "1450.5", "--ls", "0.5333333333333333", "--accel", "4.5g",
+            "--fmin", "8", "--backend", "cpu"]
+    if dirs:
+        args += ["--dirs", dirs]
+    header, rows = read_csv(cli(*args).stdout)
+    rows = np.array(rows)
+    r = wsmap.evaluate(pts, 1450.5, 0.5333333333333333, accel="4.5g", fmin=8, directions=dirs)
+    assert set(header[3:]) == set(r), "the dict's keys are the CSV's columns"
+    for i, name in enumerate(header[3:], start=3):
+        assert same(r[name], rows[:, i]), name
+    assert r["reachable"].dtype == bool and r["feasible"].dtype == bool
+    assert r["t_min"].dtype == np.float64
+
+
+def test_sweep_equals_sweep_csv(tmp_path):
+    ks = np.linspace(600, 3000, 7)
+    lss = np.linspace(0.4, 1.2, 7)  # 0.5333333333333333, 0.6666666666666667, …
+    task = "cylinder:r=0.12,top=0.75,bottom=0.85"
+    cli("sweep", "--k", "600..=3000", "--k-num", 7, "--ls", "0.4..=1.2", "--ls-num", 7, "--task", task,
+        "--grid", 10, "--min-height", 0.05, "--backend", "cpu", "--quiet", "-o", tmp_path / "s")
+    header, rows = read_csv((tmp_path / "s" / "sweep.csv").read_text())
+    rows = np.array(rows)
+    r = wsmap.sweep(ks, lss, task=task, grid=10, min_height=0.05, backend="cpu")
+    for i, name in enumerate(header):
+        assert same(r[name], rows[:, i]), name
+    import json
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    opt = summary["optimum"]
+    if opt is None:
+        assert r["optimum"] is None
+    else:
+        assert r["optimum"]["k"] == opt["candidate"]["k"] and r["optimum"]["ls"] == opt["candidate"]["ls"]
+        assert r["optimum"]["t_max"] == opt["candidate"]["t_max"]
+
+
+def test_map_fields_equal_the_npy_files(tmp_path):
+    cli("--k", 1300, "--ls", 0.6, "--grid", 14, "--slice-res", 16, "--backend", "cpu", "--quiet",
+        "-o", tmp_path / "m")
+    m = wsmap.map(1300, 0.6, grid=14, backend="cpu")
+    for name in ["t_min", "t_max", "accel_max", "reachable", "static_feasible", "feasible", "x", "y", "z"]:
+        f = np.load(tmp_path / "m" / f"{name}.npy")
+        assert m[name].shape == f.shape, name
+        assert same(m[name], f), name
+    assert m["feasible"].dtype == bool and m["t_min"].shape == (14, 14, 14)
+    import json
+    vols = json.loads((tmp_path / "m" / "summary.json").read_text())["results"]["volumes_m3"]
+    for k, v in m["volumes"].items():
+        assert v == vols[k], k
+
+
+def test_trajectory_equals_traj_csv(tmp_path):
+    cli("traj", "--path", "door", "--duration", 2, "--quiet", "--backend", "cpu", "-o", tmp_path / "t")
+    header, rows = read_csv((tmp_path / "t" / "traj.csv").read_text())
+    rows = np.array(rows)
+    t = wsmap.trajectory(path="door", duration=2)
+    for i, name in enumerate(header):
+        assert same(t[name], rows[:, i]), name
+    assert isinstance(t["jumps"], list)
+    assert t["in_workspace"].dtype == bool
+
+
+@pytest.mark.parametrize("call, flags", [
+    (lambda: wsmap.evaluate(np.zeros((1, 3)), -5, 0.6), ["--k", "-5", "--ls", "0.6"]),
+    (lambda: wsmap.evaluate(np.zeros((1, 3)), 1300, 0.6, fmin=-10), ["--fmin", "-10"]),
+    (lambda: wsmap.evaluate(np.zeros((1, 3)), 1300, 0.6, accel="-5g"), ["--accel=-5g"]),
+    (lambda: wsmap.evaluate(np.zeros((1, 3)), 1300, 0.6, directions=10**11), ["--dirs", "100000000000"]),
+    (lambda: wsmap.sweep([1000, 1000], [0.6]), ["sweep", "--k", "1000,1000", "--ls", "0.6"]),
+    (lambda: wsmap.sweep([1000], [0.6], task="cylinder:r=0.1,r=0.2,top=0.8,bottom=0.9"),
+     ["sweep", "--k", "1000", "--ls", "0.6", "--task", "cylinder:r=0.1,r=0.2,top=0.8,bottom=0.9"]),
+    (lambda: wsmap.map(1300, 0.6, grid=1), ["--grid", "1"]),
+    (lambda: wsmap.trajectory(fd_dt=1e-9), ["traj", "--fd-dt", "1e-9"]),
+])
+def test_errors_raise_value_error_with_the_cli_message(call, flags, tmp_path):
+    with pytest.raises(ValueError) as e:
+        call()
+    args = flags if flags[0] in ("sweep", "traj") else (["eval", "--points", str(DOOR)] + flags if "--grid" not in flags else flags)
+    p = cli(*args, "-o", tmp_path / "out", check=False, cwd=tmp_path)
+    assert p.returncode == 2
+    line = p.stderr.strip().splitlines()[-1]
+    if line.startswith("wsmap: error: "):
+        assert line == "wsmap: error: " + str(e.value)
+    else:  # a flag clap itself refused: the same reason
+        assert str(e.value).split(": ")[-1] in line, (line, str(e.value))
+
+
+def test_config_as_dict_and_as_file(tmp_path):
+    f = tmp_path / "c.toml"
+    f.write_text("[mechanism]\nmass = 0.8\n[requirements]\nfmin = 12.0\n")
+    pts = door_points()
+    a = wsmap.evaluate(pts, 1300, 0.6, config=str(f), fmin=None)
+    b = wsmap.evaluate(pts, 1300, 0.6, config={"mechanism": {"mass": 0.8}, "requirements": {"fmin": 12.0}}, fmin=None)
+    _, rows = read_csv(cli("eval", "--points", DOOR, "--config", f, "--backend", "cpu").stdout)
+    for r in (a, b):
+        assert same(r["t_min"], np.array(rows)[:, 14])
+    with pytest.raises(ValueError, match="unknown field `mas`"):
+        wsmap.evaluate(pts, 1300, 0.6, config={"mechanism": {"mas": 1}})
+
+
+def test_the_gil_is_released_during_computation():
+    done = threading.Event()
+
+    def work():
+        wsmap.map(1300, 0.6, grid=72, backend="cpu")
+        done.set()
+
+    th = threading.Thread(target=work)
+    th.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    th.join()
+    assert ticks > 20, f"the main thread ran only {ticks} times during a map: the GIL was held"
+
+
+def test_gpu_on_lavapipe_agrees_with_the_cpu():
+    if not wsmap.devices():
+        if os.environ.get("WSMAP_REQUIRE_GPU"):
+            pytest.fail("WSMAP_REQUIRE_GPU is set but wgpu sees no adapter")
+        pytest.skip("no GPU adapter (set WSMAP_REQUIRE_GPU=1 to make this a failure)")
+    pts = door_points()
+    g = wsmap.evaluate(pts, 1300, 0.6, directions=64, backend="gpu")
+    c = wsmap.evaluate(pts, 1300, 0.6, directions=64, backend="cpu")
+    for name in ["t_min", "t_max", "t1_min", "t2_max", "spring_force"]:
+        assert np.all(np.abs(g[name] - c[name]) <= np.maximum(1e-4 * np.abs(c[name]), 1e-3)), name
+    assert np.array_equal(g["reachable"], c["reachable"])
