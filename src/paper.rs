@@ -452,12 +452,28 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         "a_i^m is least where the spring is most compressed (top face)",
     );
     let opt = |s: &Value| -> String {
-        match s["optimum"]["candidate"].as_object() {
+        let grid = match s["optimum"]["candidate"].as_object() {
             Some(c) => format!("k = {} N/m, L_s = {} m (T_min {:.2} N, T_max {:.2} N, H {:.3} m)", c["k"], c["ls"], c["t_min"].as_f64().unwrap_or(f64::NAN), c["t_max"].as_f64().unwrap_or(f64::NAN), c["task_height"].as_f64().unwrap_or(f64::NAN)),
             None => format!("none feasible: {} of {} candidates have T_min < f_min, {} leave task points unreachable", s["no_feasible_design"]["t_min_below_fmin"], s["candidates"], s["no_feasible_design"]["task_not_reachable"]),
-        }
+        };
+        // Beside the grid optimum, the rule's optimum with k continuous (the exact design curve).
+        let exact = match s["optimum_exact"].as_object() {
+            Some(e) => format!(
+                "; exact (k continuous): k = {:.1} N/m at L_s = {} m (T_max {:.2} N{})",
+                e["k"].as_f64().unwrap_or(f64::NAN),
+                e["ls"],
+                e["t_max"].as_f64().unwrap_or(f64::NAN),
+                if e["inside_requested_k_range"] == true {
+                    ""
+                } else {
+                    ", outside the swept k range"
+                }
+            ),
+            None => "; exact (k continuous): no k works for any L_s".into(),
+        };
+        grid + &exact
     };
-    row("design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least T_max)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), format!("eq. (11) task: {}", opt(&sw[0])), "—".into(), "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 g: the task always touches p_max (MODEL.md §7)");
+    row("design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least T_max)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), format!("eq. (11) task: {}", opt(&sw[0])), "—".into(), "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 g: the task always touches p_max (MODEL.md §7), where the spring share α = (L_s + S − |p|) ρ_i/3|p| vanishes; the exact k above exists only because the task grid's outermost points stop just short of p_max (α small but positive), so it is huge and grows without bound as the grid is refined");
     row("design, H = 0.25 m task (the paper's final task)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), opt(&sw[1]), "—".into(), "the same placement with the paper's fixed H: its rim reaches or passes p_max for small L_s; the sweep reports what remains");
     row("design, envelope of the eq. (44) trajectory", "—".into(), opt(&sw[2]), "—".into(), "positions of eq. (44) as the task; the least T_max design that keeps T_min ≥ 10 N at 5 g in every direction along the path");
     let j = &tp["jumps"];

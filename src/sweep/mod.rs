@@ -5,6 +5,7 @@
 //! row c of `sweep.csv`. Shards take contiguous blocks of that order, so `merge` rebuilds the
 //! unsharded `sweep.csv` byte for byte.
 
+pub mod design;
 pub mod output;
 pub mod shard;
 pub mod task;
@@ -277,11 +278,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     } else {
         Value::Null
     };
-    let timings = json!({ "evaluate": t_eval, "total": t_start.elapsed().as_secs_f64(),
+    let t = Instant::now();
+    let curve = design::curve(&plan, be.as_mut())?;
+    let t_curve = t.elapsed().as_secs_f64();
+    let timings = json!({ "evaluate": t_eval, "design_curve": t_curve, "total": t_start.elapsed().as_secs_f64(),
                           "candidate_positions_per_s": rows.iter().map(|r| r.n_points as f64).sum::<f64>() / t_eval });
     output::finish(
         &plan,
         &rows,
+        &curve,
         out,
         &json!([be.info()]),
         timings,

@@ -375,9 +375,11 @@ fn pareto_plot(
 }
 
 /// Writes `sweep.csv`, plots and `summary.json` into `out`; prints the summary with `--json`.
+#[allow(clippy::too_many_arguments)]
 pub fn finish(
     plan: &SweepPlan,
     rows: &[Row],
+    curve: &[super::design::CurvePoint],
     out: OutputDir,
     backends: &Value,
     timings: Value,
@@ -393,6 +395,27 @@ pub fn finish(
         csv.push('\n');
     }
     write_file(&out.file("sweep.csv"), csv.as_bytes())?;
+    write_file(
+        &out.file("design_curve.csv"),
+        super::design::to_csv(curve).as_bytes(),
+    )?;
+    let exact = super::design::optimum(curve, plan.min_height).map(|i| {
+        let p = &curve[i];
+        let (k_lo, k_hi) = plan
+            .ks
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| (a.min(k), b.max(k)));
+        json!({ "k": p.k_min, "ls": p.ls, "t_min": p.t_min, "t_max": p.t_max, "task_height": p.task_height,
+                "k_max": if p.k_max.is_finite() { json!(p.k_max) } else { Value::Null },
+                "k_attained": p.k_min_attained,
+                "inside_requested_k_range": p.k_min >= k_lo && p.k_min <= k_hi,
+                "binding": p.reason })
+    });
+    let curve_notes: Vec<Value> = curve
+        .iter()
+        .filter(|p| !p.feasible)
+        .map(|p| json!({ "ls": p.ls, "reason": p.reason }))
+        .collect();
     let opt = optimum(rows, plan.min_height);
     let front = pareto(rows);
     let mut plots = Vec::new();
@@ -431,6 +454,8 @@ pub fn finish(
         "candidates": rows.len(),
         "feasible": rows.iter().filter(|r| r.feasible).count(),
         "optimum": optimum_json,
+        "optimum_exact": exact,
+        "design_curve": { "file": "design_curve.csv", "method": "k_min(L_s) = the largest lower end of the feasible k intervals of every task point and group (tensions are linear in k, MODEL.md §4); t_min, t_max at k_min by the backend's reduction; the optimum with k continuous is at k_min of the L_s with the least t_max", "infeasible": curve_notes },
         "no_feasible_design": if opt.is_none() { diagnose(plan, rows) } else { Value::Null },
         "pareto_front": front.iter().map(|&i| row_json(&rows[i], i)).collect::<Vec<_>>(),
         "refined": refined,
@@ -509,9 +534,12 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
         .unwrap_or_else(|| args.dirs[0].join("merged"));
     let out = OutputDir::create(&target, args.run.force)?;
     debug_assert_eq!(g.fingerprint, g.plan.fingerprint());
+    // The design curve from the shards' inputs, on the f64 CPU reference (merge has no GPU).
+    let curve = super::design::curve(&g.plan, &mut crate::backend::cpu::CpuBackend::new())?;
     finish(
         &g.plan,
         &g.rows,
+        &curve,
         out,
         &Value::Array(g.backends),
         json!({ "shards": g.count, "threads_per_shard": g.threads }),

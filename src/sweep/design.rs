@@ -1,0 +1,266 @@
+//! The design in closed form (MODEL.md §4). At a fixed position p and free length L_s every
+//! group tension is linear in k:
+//!
+//!   T_i(k) = α_i k + β_i,   α_i = (L_s + S − |p|) ρ_i / (3|p|),
+//!   β_i^n = −m w_i·g + a m lo_i   (least over the directions; exact: lo_i = −|w_i|),
+//!   β_i^m = −m w_i·g + a m hi_i   (largest),
+//!
+//! and so is the rest tension T⁰_i(k) = α_i k − m w_i·g. Every requirement of the paper's rule
+//! at a task point is therefore a half-line in k, and over the whole task an interval: k_min
+//! (the largest lower end) and k_max (the least upper end). T_max over the task is a maximum
+//! of lines with slopes ≥ 0, so the rule's optimum for one L_s (least T_max with T_min ≥ f_min)
+//! is exactly k = k_min(L_s): one max-reduction over the task per L_s, not a grid point.
+//!
+//! The requirements per task point and group, as the brute force classifies them
+//! (`physics::classify`): spring range, swing limit and no singularity (independent of k);
+//! T⁰_i > 0 (strict); T_i^lo ≥ f_min; T_i^hi ≤ f_max when given; and k > 0.
+
+use super::output::Row;
+use super::task::TaskPoses;
+use super::SweepPlan;
+use crate::backend::{Backend, EvalJob};
+use crate::error::Result;
+use crate::model::Design;
+use crate::physics::{in_spring_range, pose_terms, winch_points, Vec3};
+use serde::Serialize;
+
+/// `design_curve.csv`'s header (its first seven columns are fixed: scripts depend on them).
+pub const CURVE_HEADER: &str =
+    "ls,k_min,k_max,t_min,t_max,task_height,feasible,k_min_attained,n_points";
+
+/// The feasible k of one L_s: the interval (or none) and what bounds it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CurvePoint {
+    pub ls: f64,
+    /// Least feasible k, N/m (NaN when no k works).
+    pub k_min: f64,
+    /// Largest feasible k, N/m (+∞ without an upper bound, NaN when no k works).
+    pub k_max: f64,
+    /// T_min and T_max over the task at k_min, N (the brute-force reduction at that design).
+    pub t_min: f64,
+    pub t_max: f64,
+    pub task_height: f64,
+    pub feasible: bool,
+    /// false when k_min is only approached (a strict bound, T⁰ > 0 or k > 0, binds there).
+    pub k_min_attained: bool,
+    pub n_points: u64,
+    /// What fixes k_min (or why no k works).
+    pub reason: String,
+}
+
+/// One constraint α k + β ≥ f (`strict`: > f).
+struct Bound {
+    lo: f64,
+    lo_strict: bool,
+    lo_why: String,
+    hi: f64,
+    hi_strict: bool,
+    hi_why: String,
+    never: Option<String>,
+}
+
+impl Bound {
+    fn new() -> Bound {
+        Bound {
+            lo: 0.0,
+            lo_strict: true,
+            lo_why: "k > 0".into(),
+            hi: f64::INFINITY,
+            hi_strict: false,
+            hi_why: "no upper limit".into(),
+            never: None,
+        }
+    }
+
+    fn add(&mut self, alpha: f64, beta: f64, f: f64, strict: bool, why: &dyn Fn() -> String) {
+        if alpha > 0.0 {
+            let k = (f - beta) / alpha;
+            if k > self.lo || (k == self.lo && strict && !self.lo_strict) {
+                (self.lo, self.lo_strict, self.lo_why) = (k, strict, why());
+            }
+        } else if alpha < 0.0 {
+            let k = (f - beta) / alpha;
+            if k < self.hi || (k == self.hi && strict && !self.hi_strict) {
+                (self.hi, self.hi_strict, self.hi_why) = (k, strict, why());
+            }
+        } else if !(beta > f || (!strict && beta == f)) && self.never.is_none() {
+            self.never = Some(format!(
+                "{}: no spring share there (α = 0), so no k changes it",
+                why()
+            ));
+        }
+    }
+}
+
+fn at(p: &Vec3) -> String {
+    format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z)
+}
+
+/// The feasible k interval of the task for free length `ls` (positions `tp`).
+fn interval(plan: &SweepPlan, ls: f64, tp: &TaskPoses) -> (Bound, u64) {
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+    let winches = winch_points(mech);
+    let design = Design { k: 1.0, ls };
+    let (a, fmin) = (req.accel.value, req.fmin);
+    let poses = tp.as_poses();
+    let mut b = Bound::new();
+    let mut n = 0;
+    for j in 0..poses.len() {
+        if !poses.masked(j) {
+            continue;
+        }
+        n += 1;
+        let p = poses.point(j);
+        let t = pose_terms(mech, &winches, &plan.dirs, &p);
+        if b.never.is_some() {
+            continue;
+        }
+        if let Some(s) = t.singular {
+            b.never = Some(format!("task point {} is singular ({s:?})", at(&p)));
+            continue;
+        }
+        if !in_spring_range(mech, &design, t.leg) {
+            b.never = Some(format!(
+                "task point {} has |p| = {:.4} m outside the spring range [{:.4}, {:.4}] m of L_s = {ls} m",
+                at(&p),
+                t.leg,
+                design.leg_min(mech),
+                design.leg_max(mech)
+            ));
+            continue;
+        }
+        if !t.swing_ok {
+            b.never = Some(format!("task point {} is beyond the swing limit", at(&p)));
+            continue;
+        }
+        // α_i = (L_s + S − |p|) ρ_i / (3|p|): the spring force per unit k times the share.
+        let ext = crate::physics::spring_force(mech, &design, t.leg);
+        for i in 0..3 {
+            let alpha = ext * t.share[i];
+            let g = i + 1;
+            b.add(alpha, -t.weight[i], 0.0, true, &|| {
+                format!("group {g} at {} goes slack at rest (T⁰ > 0)", at(&p))
+            });
+            b.add(alpha, -t.weight[i] + a * t.lo[i], fmin, false, &|| {
+                format!("group {g} at {} reaches f_min = {fmin} N", at(&p))
+            });
+            if let Some(fmax) = req.fmax {
+                // α k + β^m ≤ f_max  ⇔  −α k − β^m ≥ −f_max.
+                b.add(-alpha, t.weight[i] - a * t.hi[i], -fmax, false, &|| {
+                    format!("group {g} at {} reaches f_max = {fmax} N", at(&p))
+                });
+            }
+        }
+    }
+    (b, n)
+}
+
+/// The exact design curve: one point per L_s of the plan. T_min and T_max at k_min come from
+/// `be`'s reduction at that design (the brute force, on either backend).
+pub fn curve(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<CurvePoint>> {
+    plan.lss.iter().map(|&ls| point(plan, be, ls)).collect()
+}
+
+/// The design curve at one free length.
+pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoint> {
+    let mech = &plan.cfg.mechanism;
+    let d0 = Design { k: 1.0, ls };
+    let tp = plan.task.poses(mech, &d0, plan.grid);
+    let task_height = plan.task.height_of(mech, &d0, &tp);
+    let (b, n) = interval(plan, ls, &tp);
+    let empty = b.lo > b.hi || (b.lo == b.hi && (b.lo_strict || b.hi_strict));
+    let nan = f64::NAN;
+    let mut pt = CurvePoint {
+        ls,
+        k_min: nan,
+        k_max: nan,
+        t_min: nan,
+        t_max: nan,
+        task_height,
+        feasible: false,
+        k_min_attained: false,
+        n_points: n,
+        reason: String::new(),
+    };
+    if n == 0 {
+        pt.reason = "the task has no points".into();
+        return Ok(pt);
+    }
+    if let Some(w) = b.never {
+        pt.reason = w;
+        return Ok(pt);
+    }
+    if empty {
+        pt.reason = format!(
+            "no k works: the lower bound {} N/m ({}) exceeds the upper bound {} N/m ({})",
+            crate::io::num(b.lo),
+            b.lo_why,
+            crate::io::num(b.hi),
+            b.hi_why
+        );
+        return Ok(pt);
+    }
+    let design = Design { k: b.lo, ls };
+    let designs = [design];
+    let red = be.reduce(&EvalJob {
+        mech,
+        req: &plan.cfg.requirements,
+        dirs: &plan.dirs,
+        designs: &designs,
+        poses: tp.as_poses(),
+    })?[0];
+    pt.k_min = b.lo;
+    pt.k_max = b.hi;
+    pt.t_min = red.t_min;
+    pt.t_max = red.t_max;
+    pt.feasible = true;
+    pt.k_min_attained = !b.lo_strict;
+    pt.reason = format!("k_min set by: {}; k_max by: {}", b.lo_why, b.hi_why);
+    Ok(pt)
+}
+
+/// `design_curve.csv`: one row per L_s (`k_max` empty without an upper bound).
+pub fn to_csv(points: &[CurvePoint]) -> String {
+    let num = crate::io::num;
+    let mut s = String::from(CURVE_HEADER);
+    s.push('\n');
+    for p in points {
+        let opt = |v: f64| if v.is_finite() { num(v) } else { String::new() };
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{}\n",
+            num(p.ls),
+            opt(p.k_min),
+            opt(p.k_max),
+            opt(p.t_min),
+            opt(p.t_max),
+            num(p.task_height),
+            u8::from(p.feasible),
+            u8::from(p.k_min_attained),
+            p.n_points
+        ));
+    }
+    s
+}
+
+/// The rule's optimum with k continuous: the feasible point with task height ≥ `min_height`
+/// and the least T_max (ties: the lower L_s).
+pub fn optimum(points: &[CurvePoint], min_height: f64) -> Option<usize> {
+    points
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.feasible && p.task_height >= min_height)
+        .min_by(|a, b| a.1.t_max.total_cmp(&b.1.t_max).then(a.0.cmp(&b.0)))
+        .map(|(i, _)| i)
+}
+
+/// The brute-force rows agree with the curve: a row (k, L_s) is feasible only if
+/// k_min(L_s) ≤ k ≤ k_max(L_s) (to rounding). Used by the tests.
+pub fn consistent(rows: &[Row], points: &[CurvePoint]) -> bool {
+    rows.iter().all(|r| {
+        let Some(p) = points.iter().find(|p| p.ls == r.ls) else {
+            return true;
+        };
+        let tol = 1e-9 * p.k_min.abs().max(1.0);
+        !r.feasible || (p.feasible && r.k >= p.k_min - tol && r.k <= p.k_max + tol)
+    })
+}

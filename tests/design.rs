@@ -1,0 +1,281 @@
+//! The exact design curve against the brute force: k_min(L_s) from the closed form equals the
+//! feasibility threshold found by bisection on k with the per-candidate evaluation, for every
+//! `--task` kind and for exact and sampled directions; T_min(k_min) = f_min; every feasible
+//! brute-force row lies inside [k_min, k_max]; the CLI writes design_curve.csv and
+//! `optimum_exact`; GPU and CPU curves agree.
+
+use wsmap::backend::cpu::CpuBackend;
+use wsmap::backend::{Backend, EvalJob};
+use wsmap::model::{Accel, Config, Design, Requirements};
+use wsmap::physics::Directions;
+use wsmap::sweep::design::{self, CurvePoint};
+use wsmap::sweep::task::TaskSpec;
+use wsmap::sweep::SweepPlan;
+use wsmap::workspace::directions::fibonacci_sphere;
+
+fn plan(
+    task: &str,
+    accel_g: f64,
+    fmax: Option<f64>,
+    dirs: Directions,
+    points: Option<&str>,
+) -> SweepPlan {
+    let text = match points {
+        Some(p) => format!("points:{p}"),
+        None => task.to_string(),
+    };
+    let cfg = Config {
+        requirements: Requirements {
+            accel: Accel::from_g(accel_g),
+            fmin: 10.0,
+            fmax,
+        },
+        ..Default::default()
+    };
+    SweepPlan {
+        cfg,
+        dirs,
+        ks: vec![1300.0],
+        lss: vec![0.5, 0.6, 0.4 + 2.0 * (0.8 / 6.0), 0.8, 1.0],
+        task: TaskSpec::parse(&text).unwrap(),
+        task_text: text,
+        grid: 10,
+        min_height: 0.0,
+    }
+}
+
+/// The brute force: is every task point of design (k, ls) feasible (the sweep's rule)?
+fn feasible(p: &SweepPlan, be: &mut dyn Backend, k: f64, ls: f64) -> bool {
+    let d = Design { k, ls };
+    let tp = p.task.poses(&p.cfg.mechanism, &d, p.grid);
+    let r = be
+        .reduce(&EvalJob {
+            mech: &p.cfg.mechanism,
+            req: &p.cfg.requirements,
+            dirs: &p.dirs,
+            designs: &[d],
+            poses: tp.as_poses(),
+        })
+        .unwrap()[0];
+    r.all_reachable() && r.n_feasible == r.n_masked
+}
+
+fn check(p: &SweepPlan, pts: &[CurvePoint], be: &mut dyn Backend) -> usize {
+    let mut bisected = 0;
+    for c in pts {
+        if !c.feasible {
+            for k in [1.0, 1e3, 1e5, 1e7, 1e9] {
+                assert!(
+                    !feasible(p, be, k, c.ls),
+                    "{}: L_s = {} infeasible by the curve ({}) but k = {k} works",
+                    p.task_text,
+                    c.ls,
+                    c.reason
+                );
+            }
+            continue;
+        }
+        // Feasible at k_min (attained) and just above; infeasible just below.
+        let (k0, k1) = (c.k_min, c.k_max);
+        assert!(k0 > 0.0 && k0 <= k1, "{c:?}");
+        let hi = if k1.is_finite() {
+            0.5 * (k0 + k1)
+        } else {
+            2.0 * k0
+        };
+        assert!(
+            feasible(p, be, hi, c.ls),
+            "{}: L_s = {} k = {hi} should work",
+            p.task_text,
+            c.ls
+        );
+        // Bisection of the brute-force threshold from below.
+        let (mut a, mut b) = (k0 * 0.5, hi);
+        assert!(
+            !feasible(p, be, a, c.ls),
+            "{}: k_min/2 works at L_s = {}",
+            p.task_text,
+            c.ls
+        );
+        for _ in 0..80 {
+            let m = 0.5 * (a + b);
+            if feasible(p, be, m, c.ls) {
+                b = m
+            } else {
+                a = m
+            }
+        }
+        assert!(
+            (b - k0).abs() <= 1e-9 * k0,
+            "{}: L_s = {}: bisection {b} vs k_min {k0}",
+            p.task_text,
+            c.ls
+        );
+        if c.reason.contains("reaches f_min") {
+            assert!(
+                (c.t_min - 10.0).abs() <= 1e-9 * c.t_max.abs().max(10.0),
+                "T_min(k_min) = {}",
+                c.t_min
+            );
+        }
+        bisected += 1;
+    }
+    bisected
+}
+
+#[test]
+fn k_min_equals_the_brute_force_threshold_for_every_task_kind() {
+    let dir = tempfile::tempdir().unwrap();
+    let pts = dir.path().join("p.csv");
+    std::fs::write(
+        &pts,
+        "x,y,z\n0,0,0.8\n0.1,0,0.8\n0.05,-0.1,0.85\n-0.1,0.1,0.75\n0.15,0.05,0.82\n",
+    )
+    .unwrap();
+    let mut be = CpuBackend::new();
+    let mut bisected = 0;
+    for dirs in [Directions::Exact, Directions::Sampled(fibonacci_sphere(64))] {
+        for (task, g, fmax) in [
+            ("inscribed", 5.0, None),
+            ("inscribed:h=0.1", 1.0, None),
+            ("inscribed:h=0.1", 2.0, Some(400.0)),
+            ("cylinder:r=0.15,top=0.75,bottom=0.85", 5.0, None),
+            ("cylinder:r=0.15,top=0.75,bottom=0.85", 3.0, Some(120.0)),
+            ("path:paper", 1.0, None),
+        ] {
+            let p = plan(task, g, fmax, dirs.clone(), None);
+            let c = design::curve(&p, &mut be).unwrap();
+            bisected += check(&p, &c, &mut be);
+        }
+        let p = plan("", 5.0, None, dirs.clone(), Some(pts.to_str().unwrap()));
+        let c = design::curve(&p, &mut be).unwrap();
+        bisected += check(&p, &c, &mut be);
+    }
+    assert!(
+        bisected >= 20,
+        "only {bisected} feasible curve points were bisected"
+    );
+}
+
+#[test]
+fn the_cli_writes_the_curve_and_the_exact_optimum() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
+        .args([
+            "sweep",
+            "--task",
+            "cylinder:r=0.15,top=0.75,bottom=0.85",
+            "--k",
+            "200..=6000",
+            "--k-num",
+            "59",
+            "--ls",
+            "0.3..=1.5",
+            "--ls-num",
+            "13",
+            "--grid",
+            "10",
+            "--min-height",
+            "0.05",
+            "--backend",
+            "cpu",
+            "--quiet",
+            "-o",
+            "s",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("s/design_curve.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("ls,k_min,k_max,t_min,t_max,task_height,feasible"));
+    assert_eq!(lines.count(), 13);
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("s/summary.json")).unwrap()).unwrap();
+    let (grid, exact) = (&v["optimum"]["candidate"], &v["optimum_exact"]);
+    assert!(exact["k"].is_number(), "{v}");
+    // The continuous optimum is no worse than the grid's, at no greater k.
+    assert!(exact["t_max"].as_f64().unwrap() <= grid["t_max"].as_f64().unwrap() + 1e-9);
+    assert!(exact["k"].as_f64().unwrap() <= grid["k"].as_f64().unwrap());
+    assert_eq!(exact["inside_requested_k_range"], true);
+    // Every feasible grid row lies inside its L_s's interval.
+    let rows: Vec<wsmap::sweep::output::Row> =
+        std::fs::read_to_string(dir.path().join("s/sweep.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| wsmap::sweep::output::Row::from_csv(l).unwrap())
+            .collect();
+    let curve: Vec<CurvePoint> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let x = |s: &str| {
+                if s.is_empty() {
+                    f64::INFINITY
+                } else {
+                    s.parse().unwrap()
+                }
+            };
+            CurvePoint {
+                ls: x(f[0]),
+                k_min: x(f[1]),
+                k_max: x(f[2]),
+                t_min: x(f[3]),
+                t_max: x(f[4]),
+                task_height: x(f[5]),
+                feasible: f[6] == "1",
+                k_min_attained: f[7] == "1",
+                n_points: f[8].parse().unwrap(),
+                reason: String::new(),
+            }
+        })
+        .collect();
+    assert!(design::consistent(&rows, &curve));
+    assert!(rows.iter().any(|r| r.feasible));
+}
+
+#[test]
+fn gpu_and_cpu_design_curves_agree() {
+    std::env::set_var(
+        "XDG_RUNTIME_DIR",
+        std::env::var("XDG_RUNTIME_DIR").unwrap_or("/tmp".into()),
+    );
+    let mut g = match wsmap::backend::gpu::GpuBackend::new() {
+        Ok(g) => g,
+        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
+            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
+        }
+        Err(e) => {
+            eprintln!("GPU TEST SKIPPED (set WSMAP_REQUIRE_GPU=1 to make this a failure): {e}");
+            return;
+        }
+    };
+    let p = plan(
+        "cylinder:r=0.15,top=0.75,bottom=0.85",
+        3.0,
+        Some(150.0),
+        Directions::Exact,
+        None,
+    );
+    let (a, b) = (
+        design::curve(&p, &mut g).unwrap(),
+        design::curve(&p, &mut CpuBackend::new()).unwrap(),
+    );
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(
+            (x.feasible, x.k_min.to_bits(), x.k_max.to_bits()),
+            (y.feasible, y.k_min.to_bits(), y.k_max.to_bits())
+        );
+        if y.feasible {
+            for (u, v) in [(x.t_min, y.t_min), (x.t_max, y.t_max)] {
+                assert!((u - v).abs() <= (1e-4 * v.abs()).max(1e-3), "{u} vs {v}");
+            }
+        }
+    }
+}
