@@ -302,6 +302,11 @@ pub struct SweepArgs {
     /// Refine the optimum on a finer local grid (9 × 9, one step either side).
     #[arg(long)]
     pub refine: bool,
+    /// How rows are computed: `lines` (from the per-position lines in k, cost flat in the
+    /// number of k values, f64), `brute` (every pair on the backend), `auto` (lines on the CPU
+    /// backend, brute on the GPU).
+    #[arg(long, value_enum, default_value_t = crate::sweep::Method::Auto)]
+    pub method: crate::sweep::Method,
     /// Run only shard I of N (default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT, or
     /// JOB_COMPLETION_INDEX with --shard-count); writes shard-IIII-of-NNNN.json.
     #[arg(long, value_name = "I")]

@@ -279,3 +279,102 @@ fn gpu_and_cpu_design_curves_agree() {
         }
     }
 }
+
+/// Rows from the per-position lines equal the brute force on random (k, L_s) grids: values to
+/// rounding (the last bit when the same pose is chosen), counts and flags exactly, positions
+/// exactly unless another pose ties to rounding.
+#[test]
+fn envelope_rows_equal_the_brute_force_on_random_grids() {
+    use wsmap::sweep::{evaluate_with, Method};
+    let dir = tempfile::tempdir().unwrap();
+    let pts = dir.path().join("p.csv");
+    std::fs::write(
+        &pts,
+        "x,y,z\n0,0,0.8\n0.1,0,0.8\n0.05,-0.1,0.85\n-0.1,0.1,0.75\n0.15,0.05,0.82\n0,0,0.7\n",
+    )
+    .unwrap();
+    let mut seed = 0x5eed_u64;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut be = CpuBackend::new();
+    let (mut compared, mut same_bits, mut near_ties) = (0usize, 0usize, 0usize);
+    let cases: Vec<(String, f64, Option<f64>, Directions)> = vec![
+        ("inscribed".into(), 5.0, None, Directions::Exact),
+        ("inscribed:h=0.1".into(), 1.0, None, Directions::Exact),
+        (
+            "inscribed:h=0.1".into(),
+            2.0,
+            Some(300.0),
+            Directions::Sampled(fibonacci_sphere(64)),
+        ),
+        (
+            "cylinder:r=0.15,top=0.75,bottom=0.85".into(),
+            3.0,
+            Some(150.0),
+            Directions::Exact,
+        ),
+        (
+            "cylinder:r=0.15,top=0.75,bottom=0.85".into(),
+            5.0,
+            None,
+            Directions::Sampled(fibonacci_sphere(16)),
+        ),
+        ("path:paper".into(), 1.0, None, Directions::Exact),
+        (
+            format!("points:{}", pts.display()),
+            5.0,
+            Some(200.0),
+            Directions::Exact,
+        ),
+    ];
+    for (task, g, fmax, dirs) in cases {
+        let mut p = plan(&task, g, fmax, dirs, None);
+        // Random, unsorted k and L_s values (17-digit floats), as users' lists.
+        p.ks = (0..23).map(|_| 100.0 + 8000.0 * rnd()).collect();
+        p.lss = (0..5).map(|_| 0.3 + 1.2 * rnd()).collect();
+        p.grid = 8;
+        let n = p.n_candidates();
+        let hidden = indicatif::ProgressBar::hidden();
+        let lines = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Lines).unwrap();
+        let brute = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Brute).unwrap();
+        for (a, b) in lines.iter().zip(&brute) {
+            compared += 1;
+            assert_eq!(
+                (a.k, a.ls, a.n_points, a.n_reachable, a.n_feasible),
+                (b.k, b.ls, b.n_points, b.n_reachable, b.n_feasible),
+                "{task}"
+            );
+            assert_eq!(
+                (a.task_reachable, a.feasible),
+                (b.task_reachable, b.feasible),
+                "{task} k = {} L_s = {}",
+                b.k,
+                b.ls
+            );
+            let close = |x: f64, y: f64| x == y || (x - y).abs() <= 1e-12 * y.abs().max(1.0);
+            for (x, y, j) in [
+                (a.t_min, b.t_min, 0),
+                (a.t_max, b.t_max, 1),
+                (a.accel_min, b.accel_min, 2),
+            ] {
+                assert!(close(x, y), "{task} k = {} L_s = {}: {x} vs {y}", b.k, b.ls);
+                if x.to_bits() == y.to_bits() {
+                    same_bits += 1;
+                } else {
+                    near_ties += 1;
+                }
+                if a.at[j] != b.at[j] && !(a.at[j].x.is_nan() && b.at[j].x.is_nan()) {
+                    assert!(close(x, y), "{task}: a different pose without a tie");
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{compared} rows compared: {same_bits} values bit-identical, {near_ties} equal to rounding"
+    );
+    assert!(compared > 700);
+}

@@ -295,6 +295,7 @@ fn sweep<'py>(
         grid: Some(grid),
         min_height: Some(min_height),
         refine: false,
+        method: wsmap::sweep::Method::Auto,
         shard_index: None,
         shard_count: None,
         output: None,

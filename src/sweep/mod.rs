@@ -6,6 +6,7 @@
 //! unsharded `sweep.csv` byte for byte.
 
 pub mod design;
+pub mod lines;
 pub mod output;
 pub mod shard;
 pub mod task;
@@ -120,7 +121,31 @@ pub fn plan(args: &SweepArgs) -> Result<SweepPlan> {
     })
 }
 
-/// Evaluates candidates [c0, c1) of `plan` on `be`; `progress` counts candidates.
+/// How a sweep's rows are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// `lines` on the CPU backend, `brute` on the GPU.
+    Auto,
+    /// From the per-position lines in k: cost flat in the number of k values (f64, host).
+    Lines,
+    /// Every (k, L_s) pair evaluated and reduced on the backend.
+    Brute,
+}
+
+impl Method {
+    /// The method `auto` stands for on `be`.
+    pub fn resolve(self, be: &dyn Backend) -> Method {
+        match self {
+            Method::Auto if be.info().kind == "cpu" => Method::Lines,
+            Method::Auto => Method::Brute,
+            m => m,
+        }
+    }
+}
+
+/// Evaluates candidates [c0, c1) of `plan` on `be` (method `auto`); `progress` counts
+/// candidates.
 pub fn evaluate(
     plan: &SweepPlan,
     be: &mut dyn Backend,
@@ -128,6 +153,21 @@ pub fn evaluate(
     c1: usize,
     progress: &indicatif::ProgressBar,
 ) -> Result<Vec<Row>> {
+    evaluate_with(plan, be, c0, c1, progress, Method::Auto)
+}
+
+/// Evaluates candidates [c0, c1) of `plan` by `method`.
+pub fn evaluate_with(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    c0: usize,
+    c1: usize,
+    progress: &indicatif::ProgressBar,
+    method: Method,
+) -> Result<Vec<Row>> {
+    if method.resolve(be) == Method::Lines {
+        return evaluate_lines(plan, be, c0, c1, progress);
+    }
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let mut rows = Vec::with_capacity(c1 - c0);
     // Groups of candidates that share their task positions: one L_s each for the inscribed
@@ -171,6 +211,61 @@ pub fn evaluate(
         }
         progress.inc((end - c) as u64);
         c = end;
+    }
+    Ok(rows)
+}
+
+/// [`Method::Lines`]: one L_s at a time from the per-position lines; an L_s whose terms are
+/// not all linear in k falls back to the brute force on `be`.
+fn evaluate_lines(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    c0: usize,
+    c1: usize,
+    progress: &indicatif::ProgressBar,
+) -> Result<Vec<Row>> {
+    use rayon::prelude::*;
+    let mech = &plan.cfg.mechanism;
+    let nk = plan.ks.len();
+    // The candidate blocks [c, end) of one L_s each, computed in parallel.
+    let mut blocks = Vec::new();
+    let mut c = c0;
+    while c < c1 {
+        let end = ((c / nk + 1) * nk).min(c1);
+        blocks.push((c, end));
+        c = end;
+    }
+    let done: Vec<Option<Vec<Row>>> = blocks
+        .par_iter()
+        .map(|&(c, end)| {
+            let (l, k_from) = (c / nk, c % nk);
+            let ls = plan.lss[l];
+            let d0 = Design {
+                k: plan.ks[k_from],
+                ls,
+            };
+            let tp = plan.task.poses(mech, &d0, plan.grid);
+            let height = plan.task.height_of(mech, &d0, &tp);
+            let ks = &plan.ks[k_from..k_from + (end - c)];
+            let r = lines::rows_for_ls(plan, ls, ks, &tp.as_poses(), height);
+            progress.inc((end - c) as u64);
+            r
+        })
+        .collect();
+    let mut rows = Vec::with_capacity(c1 - c0);
+    for (&(c, end), r) in blocks.iter().zip(done) {
+        match r {
+            Some(r) => rows.extend(r),
+            // A term that is not linear in k: this L_s by the brute force.
+            None => rows.extend(evaluate_with(
+                plan,
+                be,
+                c,
+                end,
+                &indicatif::ProgressBar::hidden(),
+                Method::Brute,
+            )?),
+        }
     }
     Ok(rows)
 }
@@ -236,7 +331,7 @@ fn run_shard(
     let file = crate::io::AtomicFile::create(&path, true)?;
     let mut be = backend::select(args.run.backend, args.run.quiet)?;
     let pb = crate::map::progress_bar((c1 - c0) as u64, args.run.quiet, "candidates");
-    let rows = evaluate(plan, be.as_mut(), c0, c1, &pb)?;
+    let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, args.method)?;
     pb.finish_and_clear();
     output::write_shard(
         file,
@@ -270,7 +365,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let mut be = backend::select(args.run.backend, args.run.quiet)?;
     let pb = crate::map::progress_bar(n as u64, args.run.quiet, "candidates");
     let t = Instant::now();
-    let rows = evaluate(&plan, be.as_mut(), 0, n, &pb)?;
+    let method = args.method.resolve(be.as_ref());
+    let rows = evaluate_with(&plan, be.as_mut(), 0, n, &pb, method)?;
     pb.finish_and_clear();
     let t_eval = t.elapsed().as_secs_f64();
     let refined = if args.refine {
@@ -281,7 +377,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let t = Instant::now();
     let curve = design::curve(&plan, be.as_mut())?;
     let t_curve = t.elapsed().as_secs_f64();
-    let timings = json!({ "evaluate": t_eval, "design_curve": t_curve, "total": t_start.elapsed().as_secs_f64(),
+    let timings = json!({ "method": method, "evaluate": t_eval, "design_curve": t_curve, "total": t_start.elapsed().as_secs_f64(),
                           "candidate_positions_per_s": rows.iter().map(|r| r.n_points as f64).sum::<f64>() / t_eval });
     output::finish(
         &plan,
