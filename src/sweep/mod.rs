@@ -246,8 +246,10 @@ fn evaluate_lines(
             };
             let tp = plan.task.poses(mech, &d0, plan.grid);
             let height = plan.task.height_of(mech, &d0, &tp);
-            let ks = &plan.ks[k_from..k_from + (end - c)];
-            let r = lines::rows_for_ls(plan, ls, ks, &tp.as_poses(), height);
+            // Always every k of this L_s (then the block's part): the envelopes, and so the
+            // last bits of near-ties, must not depend on how shards split the k values.
+            let r = lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height)
+                .map(|all| all[k_from..k_from + (end - c)].to_vec());
             progress.inc((end - c) as u64);
             r
         })
