@@ -378,3 +378,56 @@ fn envelope_rows_equal_the_brute_force_on_random_grids() {
     );
     assert!(compared > 700);
 }
+
+/// `--refine` also searches L_s continuously: inside the requested range, no worse than the
+/// curve's best L_s, and it names the constraint that stops it (here p_min reaching the task's
+/// top face).
+#[test]
+fn refine_finds_the_continuous_ls_and_names_its_boundary() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
+        .args([
+            "sweep",
+            "--task",
+            "cylinder:r=0.15,top=0.75,bottom=0.85",
+            "--k-num",
+            "30",
+            "--ls",
+            "0.3..=1.5",
+            "--ls-num",
+            "31",
+            "--grid",
+            "10",
+            "--min-height",
+            "0.05",
+            "--refine",
+            "--backend",
+            "cpu",
+            "--quiet",
+            "-o",
+            "s",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("s/summary.json")).unwrap()).unwrap();
+    let r = &v["refined"]["exact_ls_continuous"];
+    let ls = r["ls"].as_f64().unwrap();
+    assert!((0.3..=1.5).contains(&ls), "{r}");
+    assert!(
+        r["t_max"].as_f64().unwrap() <= v["optimum_exact"]["t_max"].as_f64().unwrap() + 1e-9,
+        "{r}"
+    );
+    assert!(
+        r["constraint_boundary"]
+            .as_str()
+            .unwrap()
+            .contains("outside the spring range"),
+        "{r}"
+    );
+    // p_min = (1 − 0.5) L_s + S reaches the top face z = 0.75 m near L_s = 0.7.
+    assert!((ls - 0.7).abs() < 0.01, "{ls}");
+    assert_eq!(r["on_range_end"], false);
+}

@@ -264,3 +264,84 @@ pub fn consistent(rows: &[Row], points: &[CurvePoint]) -> bool {
         !r.feasible || (p.feasible && r.k >= p.k_min - tol && r.k <= p.k_max + tol)
     })
 }
+
+/// `--refine` for the exact curve: L_s continuous inside the requested range. From the best
+/// L_s of the curve, a golden-section search on the bracket of its neighbours (to 1e-6 m) of
+/// T_max(k_min(L_s)) over the L_s that are feasible with task height ≥ `min_height`. Says
+/// whether the optimum sits on a range end or on a constraint boundary (the next L_s outward
+/// is infeasible: e.g. p_min passing the task's top face, or the height falling below the
+/// minimum).
+pub fn refine_ls(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    points: &[CurvePoint],
+) -> Result<serde_json::Value> {
+    use serde_json::json;
+    let Some(best) = optimum(points, plan.min_height) else {
+        return Ok(json!({ "note": "no feasible L_s to refine" }));
+    };
+    let mut lss = plan.lss.clone();
+    lss.sort_by(f64::total_cmp);
+    let (lo_end, hi_end) = (lss[0], lss[lss.len() - 1]);
+    let x0 = points[best].ls;
+    let i = lss.iter().position(|&v| v == x0).unwrap_or(0);
+    let (mut a, mut b) = (lss[i.saturating_sub(1)], lss[(i + 1).min(lss.len() - 1)]);
+    let cost = |ls: f64, be: &mut dyn Backend| -> Result<(f64, CurvePoint)> {
+        let p = point(plan, be, ls)?;
+        let ok = p.feasible && p.task_height >= plan.min_height;
+        Ok((if ok { p.t_max } else { f64::INFINITY }, p))
+    };
+    // The best feasible point seen: the objective jumps to +∞ at a constraint boundary, where
+    // the search's last bracket may end on the infeasible side.
+    let mut best_seen = cost(x0, be)?;
+    let mut eval = |x: f64, be: &mut dyn Backend| -> Result<f64> {
+        let (f, p) = cost(x, be)?;
+        if f < best_seen.0 {
+            best_seen = (f, p);
+        }
+        Ok(f)
+    };
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - phi * (b - a), a + phi * (b - a));
+    let (mut fc, mut fd) = (eval(c, be)?, eval(d, be)?);
+    let mut steps = 0;
+    while b - a > 1e-6 && steps < 100 {
+        if fc <= fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - phi * (b - a);
+            fc = eval(c, be)?;
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + phi * (b - a);
+            fd = eval(d, be)?;
+        }
+        steps += 1;
+    }
+    eval(0.5 * (a + b), be)?;
+    let (f, p) = best_seen;
+    if !f.is_finite() {
+        return Ok(json!({ "note": "the refined search found no feasible L_s" }));
+    }
+    let outward = |dx: f64, be: &mut dyn Backend| -> Result<Option<String>> {
+        let q = point(plan, be, (p.ls + dx).clamp(lo_end, hi_end))?;
+        Ok(if !q.feasible {
+            Some(q.reason)
+        } else if q.task_height < plan.min_height {
+            Some(format!(
+                "task height {} m < --min-height {} m",
+                q.task_height, plan.min_height
+            ))
+        } else {
+            None
+        })
+    };
+    let (below, above) = (outward(-2e-6, be)?, outward(2e-6, be)?);
+    let at_end = (p.ls - lo_end).abs() < 2e-6 || (hi_end - p.ls).abs() < 2e-6;
+    Ok(json!({
+        "ls": p.ls, "k": p.k_min, "t_min": p.t_min, "t_max": p.t_max, "task_height": p.task_height,
+        "tolerance_m": 1e-6, "search_steps": steps,
+        "on_range_end": at_end,
+        "constraint_boundary": below.or(above),
+        "binding": p.reason,
+    }))
+}

@@ -379,6 +379,16 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let t = Instant::now();
     let curve = design::curve(&plan, be.as_mut())?;
     let t_curve = t.elapsed().as_secs_f64();
+    let refined = match refined {
+        Value::Object(mut m) => {
+            m.insert(
+                "exact_ls_continuous".into(),
+                design::refine_ls(&plan, be.as_mut(), &curve)?,
+            );
+            Value::Object(m)
+        }
+        other => other,
+    };
     let timings = json!({ "method": method, "evaluate": t_eval, "design_curve": t_curve, "total": t_start.elapsed().as_secs_f64(),
                           "candidate_positions_per_s": rows.iter().map(|r| r.n_points as f64).sum::<f64>() / t_eval });
     output::finish(
