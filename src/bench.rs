@@ -129,7 +129,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         }
         rows.push(row);
     }
+    let design = design_bench(&cfg, args.repeat)?;
     let summary = json!({
+        "design": design,
         "workload": {
             "candidates": designs.len(),
             "positions": grid.len(),
@@ -189,6 +191,20 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             diff
         );
     }
+    println!(
+        "design (CPU, inscribed task, grid {}, {} L_s values): exact curve {:.4} s ({:.2} ms per L_s, {:.3e} task positions/s); sweep rows at {} / {} k values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} s (ratio {:.2})",
+        design["grid"], design["ls_values"],
+        design["curve_seconds"].as_f64().unwrap_or(f64::NAN),
+        1e3 * design["curve_seconds_per_ls"].as_f64().unwrap_or(f64::NAN),
+        design["curve_positions_per_s"].as_f64().unwrap_or(f64::NAN),
+        design["k_values"][0], design["k_values"][1],
+        design["lines_seconds"][0].as_f64().unwrap_or(f64::NAN),
+        design["lines_seconds"][1].as_f64().unwrap_or(f64::NAN),
+        design["lines_ratio"].as_f64().unwrap_or(f64::NAN),
+        design["brute_seconds"][0].as_f64().unwrap_or(f64::NAN),
+        design["brute_seconds"][1].as_f64().unwrap_or(f64::NAN),
+        design["brute_ratio"].as_f64().unwrap_or(f64::NAN),
+    );
     if rows.len() == 2 {
         let ratio = |k: &str| {
             rows[1][k]["candidate_positions_per_s"]
@@ -205,6 +221,54 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The design workload on the CPU backend: the exact curve (one max-reduction per L_s) and the
+/// sweep rows at 64 and 4096 k values by the lines and by the brute force, best of `repeat`.
+fn design_bench(cfg: &Config, repeat: usize) -> Result<serde_json::Value> {
+    use crate::sweep::{design, evaluate_with, Method, SweepPlan};
+    let (grid, n_ls) = (24, 8);
+    let lss: Vec<f64> = (0..n_ls).map(|i| 0.5 + 0.8 * i as f64 / (n_ls - 1) as f64).collect();
+    let ks = |n: usize| (0..n).map(|i| 200.0 + 5800.0 * i as f64 / (n - 1) as f64).collect::<Vec<_>>();
+    let plan = |n: usize| SweepPlan {
+        cfg: cfg.clone(),
+        dirs: Directions::Exact,
+        ks: ks(n),
+        lss: lss.clone(),
+        task_text: "inscribed".into(),
+        task: crate::sweep::task::TaskSpec::Inscribed { height: None },
+        grid,
+        min_height: 0.25,
+    };
+    let mut be = CpuBackend::new();
+    let best = |f: &mut dyn FnMut() -> Result<()>| -> Result<f64> {
+        let mut b = f64::INFINITY;
+        for _ in 0..repeat {
+            let t = Instant::now();
+            f()?;
+            b = b.min(t.elapsed().as_secs_f64());
+        }
+        Ok(b)
+    };
+    let p64 = plan(64);
+    let mut points = 0u64;
+    let curve_s = best(&mut || {
+        points = design::curve(&p64, &mut be)?.iter().map(|c| c.n_points).sum();
+        Ok(())
+    })?;
+    let hidden = indicatif::ProgressBar::hidden();
+    let mut time = |n: usize, m: Method| -> Result<f64> {
+        let p = plan(n);
+        best(&mut || evaluate_with(&p, &mut be, 0, p.n_candidates(), &hidden, m).map(|_| ()))
+    };
+    let (l64, l4096) = (time(64, Method::Lines)?, time(4096, Method::Lines)?);
+    let (b64, b4096) = (time(64, Method::Brute)?, time(4096, Method::Brute)?);
+    Ok(json!({
+        "grid": grid, "ls_values": n_ls, "task": "inscribed", "k_values": [64, 4096],
+        "curve_seconds": curve_s, "curve_seconds_per_ls": curve_s / n_ls as f64, "curve_positions_per_s": points as f64 / curve_s,
+        "lines_seconds": [l64, l4096], "lines_ratio": l4096 / l64,
+        "brute_seconds": [b64, b4096], "brute_ratio": b4096 / b64,
+    }))
 }
 
 /// `wsmap devices`: every adapter wgpu sees, with its key limits.
