@@ -228,8 +228,14 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 fn design_bench(cfg: &Config, repeat: usize) -> Result<serde_json::Value> {
     use crate::sweep::{design, evaluate_with, Method, SweepPlan};
     let (grid, n_ls) = (24, 8);
-    let lss: Vec<f64> = (0..n_ls).map(|i| 0.5 + 0.8 * i as f64 / (n_ls - 1) as f64).collect();
-    let ks = |n: usize| (0..n).map(|i| 200.0 + 5800.0 * i as f64 / (n - 1) as f64).collect::<Vec<_>>();
+    let lss: Vec<f64> = (0..n_ls)
+        .map(|i| 0.5 + 0.8 * i as f64 / (n_ls - 1) as f64)
+        .collect();
+    let ks = |n: usize| {
+        (0..n)
+            .map(|i| 200.0 + 5800.0 * i as f64 / (n - 1) as f64)
+            .collect::<Vec<_>>()
+    };
     let plan = |n: usize| SweepPlan {
         cfg: cfg.clone(),
         dirs: Directions::Exact,
@@ -253,7 +259,10 @@ fn design_bench(cfg: &Config, repeat: usize) -> Result<serde_json::Value> {
     let p64 = plan(64);
     let mut points = 0u64;
     let curve_s = best(&mut || {
-        points = design::curve(&p64, &mut be)?.iter().map(|c| c.n_points).sum();
+        points = design::curve(&p64, &mut be)?
+            .iter()
+            .map(|c| c.n_points)
+            .sum();
         Ok(())
     })?;
     let hidden = indicatif::ProgressBar::hidden();

@@ -1,5 +1,5 @@
 //! wsmap: workspace maps and spring design for the 3-DOF translational cable-driven parallel
-//! robot of ZHU et al. 2021 (see `MODEL.md` in the shared folder for the model).
+//! robot of ZHU et al. 2021 (see `docs/MODEL.md` for the model).
 //!
 //! - [`model`]: mechanism parameters, designs, requirements, the TOML configuration;
 //! - [`physics`]: the f64 reference equations (the single source of truth);

@@ -431,3 +431,23 @@ fn refine_finds_the_continuous_ls_and_names_its_boundary() {
     assert!((ls - 0.7).abs() < 0.01, "{ls}");
     assert_eq!(r["on_range_end"], false);
 }
+
+/// The worked example of docs/MODEL.md §7 (from the project's model notes, derived by hand):
+/// task r = 0.2 m, z from 0.8 to 0.95 m, 21-point grid, 5 g, f_min = 10 N:
+/// k_min(0.7) = 1702.13 N/m with T_max = 244.26 N.
+#[test]
+fn the_model_notes_worked_example() {
+    let mut p = plan(
+        "cylinder:r=0.2,top=0.8,bottom=0.95",
+        5.0,
+        None,
+        Directions::Exact,
+        None,
+    );
+    p.grid = 21;
+    let c = design::point(&p, &mut CpuBackend::new(), 0.7).unwrap();
+    assert!(c.feasible);
+    assert!((c.k_min - 1702.13).abs() < 0.005, "{}", c.k_min);
+    assert!((c.t_max - 244.26).abs() < 0.005, "{}", c.t_max);
+    assert!((c.t_min - 10.0).abs() < 1e-9);
+}

@@ -26,7 +26,7 @@ const BYTES_PER_POINT: u64 = 3 + 3 * 8;
 /// Positions evaluated per slab (bounds the working memory, independent of the grid size).
 const SLAB_POINTS: usize = 1 << 20;
 
-/// The bounding box of the spring range and swing limit (MODEL.md §3): the reachable
+/// The bounding box of the spring range and swing limit (docs/MODEL.md §3): the reachable
 /// workspace lies inside it. Returns (lo, hi), m.
 pub fn reachable_box(mech: &Mechanism, design: &Design) -> ([f64; 3], [f64; 3]) {
     let (pmin, pmax) = (design.leg_min(mech), design.leg_max(mech));

@@ -97,7 +97,7 @@ impl Default for Requirements {
 }
 
 impl Mechanism {
-    /// Gravity vector g = (0, 0, +g) in the frame of MODEL.md (z down), m/s².
+    /// Gravity vector g = (0, 0, +g) in the frame of docs/MODEL.md (z down), m/s².
     pub fn gravity_vector(&self) -> [f64; 3] {
         [0.0, 0.0, self.gravity]
     }

@@ -1,4 +1,4 @@
-//! Kinematics of the 3T cable robot (MODEL.md §1–2, paper eq. 2–8).
+//! Kinematics of the 3T cable robot (docs/MODEL.md §1–2, paper eq. 2–8).
 
 use super::Vec3;
 use crate::model::Mechanism;

@@ -1,5 +1,5 @@
 //! Statics: inverse of U, spring force, tensions, their bounds over acceleration directions,
-//! acceleration capability and the reachable / feasible classification (MODEL.md §3–5,
+//! acceleration capability and the reachable / feasible classification (docs/MODEL.md §3–5,
 //! paper eq. 9, 14–22, 24–27).
 //!
 //! The work is split the way the GPU kernels split it: [`pose_terms`] computes everything that

@@ -1,4 +1,4 @@
-//! The design in closed form (MODEL.md §4). At a fixed position p and free length L_s every
+//! The design in closed form (docs/MODEL.md §7). At a fixed position p and free length L_s every
 //! group tension is linear in k:
 //!
 //!   T_i(k) = α_i k + β_i,   α_i = (L_s + S − |p|) ρ_i / (3|p|),

@@ -1,4 +1,4 @@
-//! Sweep rows from the per-position lines in k (MODEL.md §4; see [`super::design`]): at one
+//! Sweep rows from the per-position lines in k (docs/MODEL.md §7; see [`super::design`]): at one
 //! L_s every group's T_lo, T_hi and capability term is a line in k, so over the task
 //! T_min(k) is the lower envelope of lines, T_max(k) the upper envelope and accel_min(k) the
 //! lower envelope of the capability lines, and the counts of reachable and feasible points are

@@ -455,7 +455,7 @@ pub fn finish(
         "feasible": rows.iter().filter(|r| r.feasible).count(),
         "optimum": optimum_json,
         "optimum_exact": exact,
-        "design_curve": { "file": "design_curve.csv", "method": "k_min(L_s) = the largest lower end of the feasible k intervals of every task point and group (tensions are linear in k, MODEL.md §4); t_min, t_max at k_min by the backend's reduction; the optimum with k continuous is at k_min of the L_s with the least t_max", "infeasible": curve_notes },
+        "design_curve": { "file": "design_curve.csv", "method": "k_min(L_s) = the largest lower end of the feasible k intervals of every task point and group (tensions are linear in k, docs/MODEL.md §7); t_min, t_max at k_min by the backend's reduction; the optimum with k continuous is at k_min of the L_s with the least t_max", "infeasible": curve_notes },
         "no_feasible_design": if opt.is_none() { diagnose(plan, rows) } else { Value::Null },
         "pareto_front": front.iter().map(|&i| row_json(&rows[i], i)).collect::<Vec<_>>(),
         "refined": refined,

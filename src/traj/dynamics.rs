@@ -1,4 +1,4 @@
-//! Inverse and forward dynamics of the platform (paper eq. 42–43, MODEL.md §8).
+//! Inverse and forward dynamics of the platform (paper eq. 42–43, docs/MODEL.md §8).
 //!
 //! Lagrangian model with q = p, l = p_max = L_s + S and a leg parameter m_r:
 //!   (m + m_r/l) q̈ + k (1 − l/|q|) q + Q = 0,  Q = −U T − (m + m_r/2) g e_z,

@@ -1,5 +1,5 @@
 //! `wsmap traj`: trajectories, inverse dynamics along them, a forward-dynamics cross-check,
-//! discontinuities, workspace and tension limits, and plots (MODEL.md §8–9, paper eq. 28–44).
+//! discontinuities, workspace and tension limits, and plots (docs/MODEL.md §8–9, paper eq. 28–44).
 
 pub mod dynamics;
 pub mod path;

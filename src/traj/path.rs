@@ -30,7 +30,7 @@ pub trait Path {
     fn breakpoints(&self) -> Vec<f64>;
 }
 
-/// The paper's eq. (44) (MODEL.md §9): a rise from z = 0.95 to 0.8 m in 0.1 s, a dwell, a move
+/// The paper's eq. (44) (docs/MODEL.md §9): a rise from z = 0.95 to 0.8 m in 0.1 s, a dwell, a move
 /// from x = 0 to 0.2 m in 0.1 s, a dwell, and a full circle of radius 0.2 m in 0.8 s that
 /// starts at 5π/2 · 0.2 = 1.571 m/s from rest (a velocity jump at t = 0.6 s, as printed).
 #[derive(Clone, Copy, Debug, Default)]

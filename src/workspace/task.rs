@@ -1,5 +1,5 @@
 //! The paper's task workspace: a vertical cylinder of height H and diameter 4H inscribed in the
-//! spring range (MODEL.md §6, eq. 11–13).
+//! spring range (docs/MODEL.md §6, eq. 11–13).
 
 use crate::model::{Design, Mechanism};
 
