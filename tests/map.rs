@@ -4,7 +4,6 @@
 
 mod common;
 
-use base64::Engine;
 use common::Rng;
 use std::path::Path;
 use std::process::Command;
@@ -170,24 +169,13 @@ fn read_npy(path: &Path) -> (String, Vec<usize>, Vec<u8>) {
     (descr, shape, b[10 + hlen..].to_vec())
 }
 
-fn vti_array(text: &str, name: &str) -> Vec<u8> {
-    let tag = format!("Name=\"{name}\" format=\"binary\">");
-    let body = text
-        .split(&tag)
-        .nth(1)
-        .unwrap()
-        .split("</DataArray>")
-        .next()
-        .unwrap()
-        .trim();
-    let raw = base64::engine::general_purpose::STANDARD
-        .decode(body)
-        .unwrap();
-    // header_type="UInt64": an 8-byte byte count (no truncation above 4 GiB).
+fn vti_array(file: &[u8], name: &str) -> Vec<u8> {
+    // header_type="UInt64", appended raw: an 8-byte byte count before each array (no
+    // truncation above 4 GiB, no base64).
+    let text = String::from_utf8_lossy(&file[..file.len().min(4096)]);
     assert!(text.contains(r#"header_type="UInt64""#));
-    let n = u64::from_le_bytes(raw[..8].try_into().unwrap()) as usize;
-    assert_eq!(raw.len(), 8 + n);
-    raw[8..].to_vec()
+    assert!(text.contains(r#"<AppendedData encoding="raw">"#));
+    wsmap::io::vti::read_appended(file, name).expect("array in the .vti")
 }
 
 #[test]
@@ -276,8 +264,8 @@ fn main_command_writes_images_fields_and_summary() {
     assert_eq!(tmin.len(), 8 * 8000);
 
     // .vti holds the same arrays.
-    let vti = std::fs::read_to_string(out.join("workspace.vti")).unwrap();
-    assert!(vti.contains(r#"WholeExtent="0 19 0 19 0 19""#));
+    let vti = std::fs::read(out.join("workspace.vti")).unwrap();
+    assert!(String::from_utf8_lossy(&vti[..1000]).contains(r#"WholeExtent="0 19 0 19 0 19""#));
     assert_eq!(vti_array(&vti, "reachable"), data);
     assert_eq!(vti_array(&vti, "t_min"), tmin);
 

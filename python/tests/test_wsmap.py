@@ -161,17 +161,21 @@ def test_the_gil_is_released_during_computation():
     done = threading.Event()
 
     def work():
-        wsmap.map(1300, 0.6, grid=72, backend="cpu")
+        wsmap.map(1300, 0.6, grid=160, backend="cpu")
         done.set()
 
     th = threading.Thread(target=work)
+    t0 = time.perf_counter()
     th.start()
     ticks = 0
     while not done.is_set():
         ticks += 1
         time.sleep(0.001)
     th.join()
-    assert ticks > 20, f"the main thread ran only {ticks} times during a map: the GIL was held"
+    ms = 1e3 * (time.perf_counter() - t0)
+    # Held, the GIL would let the loop run once or twice; released, about once a millisecond.
+    assert ms > 20, f"the map took only {ms:.0f} ms: too short to tell"
+    assert ticks > ms / 5, f"the main thread ran {ticks} times in {ms:.0f} ms: the GIL was held"
 
 
 def test_gpu_on_lavapipe_agrees_with_the_cpu():

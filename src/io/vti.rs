@@ -1,14 +1,28 @@
-//! VTK XML ImageData (`.vti`) writer for ParaView: point data arrays on a regular grid,
-//! inline binary (base64 with a UInt64 byte-count header per array, so fields above 4 GiB are
-//! not truncated).
+//! VTK XML ImageData (`.vti`) writer for ParaView: point data arrays on a regular grid, as
+//! appended raw binary (`<AppendedData encoding="raw">`, a UInt64 byte count before each
+//! array), written straight from the field slices: no base64 (a third smaller and no
+//! encoding pass), and no 4 GiB limit per array.
 
-use base64::Engine;
 use std::io::Write;
 
 /// One named point-data array.
 pub enum VtiArray<'a> {
     F64(&'a str, &'a [f64]),
     U8(&'a str, &'a [u8]),
+}
+
+impl VtiArray<'_> {
+    fn name(&self) -> &str {
+        match self {
+            VtiArray::F64(n, _) | VtiArray::U8(n, _) => n,
+        }
+    }
+    fn bytes(&self) -> u64 {
+        match self {
+            VtiArray::F64(_, d) => 8 * d.len() as u64,
+            VtiArray::U8(_, d) => d.len() as u64,
+        }
+    }
 }
 
 /// Writes the grid `dims` (points per axis) with `origin` and `spacing` (m) and the arrays
@@ -33,30 +47,84 @@ pub fn write_vti(
     )?;
     writeln!(w, r#"    <Piece Extent="{ext}">"#)?;
     writeln!(w, r#"      <PointData>"#)?;
+    let mut offset = 0u64;
     for a in arrays {
-        let (name, ty, bytes): (&str, &str, Vec<u8>) = match a {
-            VtiArray::F64(n, d) => (
-                n,
-                "Float64",
-                d.iter().flat_map(|v| v.to_le_bytes()).collect(),
-            ),
-            VtiArray::U8(n, d) => (n, "UInt8", d.to_vec()),
+        let ty = match a {
+            VtiArray::F64(..) => "Float64",
+            VtiArray::U8(..) => "UInt8",
         };
-        let mut blob = (bytes.len() as u64).to_le_bytes().to_vec();
-        blob.extend_from_slice(&bytes);
         writeln!(
             w,
-            r#"        <DataArray type="{ty}" Name="{name}" format="binary">"#
+            r#"        <DataArray type="{ty}" Name="{}" format="appended" offset="{offset}"/>"#,
+            a.name()
         )?;
-        writeln!(
-            w,
-            "{}",
-            base64::engine::general_purpose::STANDARD.encode(&blob)
-        )?;
-        writeln!(w, r#"        </DataArray>"#)?;
+        offset += 8 + a.bytes();
     }
     writeln!(w, r#"      </PointData>"#)?;
     writeln!(w, r#"    </Piece>"#)?;
     writeln!(w, r#"  </ImageData>"#)?;
+    write!(w, r#"  <AppendedData encoding="raw">"#)?;
+    w.write_all(b"_")?;
+    for a in arrays {
+        w.write_all(&a.bytes().to_le_bytes())?;
+        match a {
+            VtiArray::U8(_, d) => w.write_all(d)?,
+            VtiArray::F64(_, d) => {
+                // Little-endian bytes in blocks (one write per 8192 values).
+                let mut buf = Vec::with_capacity(8 * 8192);
+                for chunk in d.chunks(8192) {
+                    buf.clear();
+                    chunk
+                        .iter()
+                        .for_each(|v| buf.extend_from_slice(&v.to_le_bytes()));
+                    w.write_all(&buf)?;
+                }
+            }
+        }
+    }
+    writeln!(w)?;
+    writeln!(w, r#"  </AppendedData>"#)?;
     writeln!(w, r#"</VTKFile>"#)
+}
+
+/// Reads back array `name` of a file written by [`write_vti`]: its raw bytes (for tests and
+/// tools; checks the header and the byte count).
+pub fn read_appended(file: &[u8], name: &str) -> Option<Vec<u8>> {
+    const MARK: &[u8] = br#"<AppendedData encoding="raw">"#;
+    let text_end = file.windows(MARK.len()).position(|w| w == MARK)?;
+    let head = std::str::from_utf8(&file[..text_end]).ok()?;
+    let tag = format!(r#"Name="{name}" format="appended" offset=""#);
+    let off: usize = head.split(&tag).nth(1)?.split('"').next()?.parse().ok()?;
+    let data = text_end + MARK.len() + 1 + off;
+    let n = u64::from_le_bytes(file.get(data..data + 8)?.try_into().ok()?) as usize;
+    Some(file.get(data + 8..data + 8 + n)?.to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arrays_read_back_at_their_offsets() {
+        let f = [1.5, -2.0, f64::NAN, 1e300];
+        let u = [0u8, 1, 1, 0];
+        let mut out = Vec::new();
+        write_vti(
+            &mut out,
+            [2, 2, 1],
+            [0.0; 3],
+            [1.0; 3],
+            &[VtiArray::U8("flags", &u), VtiArray::F64("t", &f)],
+        )
+        .unwrap();
+        assert_eq!(read_appended(&out, "flags").unwrap(), u);
+        let t = read_appended(&out, "t").unwrap();
+        let back: Vec<f64> = t
+            .chunks(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        assert_eq!(back[0], 1.5);
+        assert!(back[2].is_nan() && back[3] == 1e300);
+        assert!(out.ends_with(b"</VTKFile>\n"));
+    }
 }

@@ -117,6 +117,9 @@ pub fn evaluate_fields(
     grid: &Grid,
     progress: &indicatif::ProgressBar,
 ) -> Result<Fields> {
+    if be.info().kind == "cpu" {
+        return Ok(fields_cpu(cfg, dirs, grid, progress));
+    }
     let [nx, ny, nz] = grid.dims;
     let n = grid.len();
     let mut f = Fields {
@@ -159,6 +162,56 @@ pub fn evaluate_fields(
         progress.inc((z1 - z0) as u64);
     }
     Ok(f)
+}
+
+/// The CPU backend's evaluation (`pose_terms` and `evaluate_candidate`, the same f64 functions,
+/// so the same bits), written straight into the six field arrays plane by plane in parallel:
+/// no per-position structs in between.
+fn fields_cpu(
+    cfg: &Config,
+    dirs: &Directions,
+    grid: &Grid,
+    progress: &indicatif::ProgressBar,
+) -> Fields {
+    use crate::physics::{evaluate_candidate, pose_terms, winch_points};
+    use rayon::prelude::*;
+    let n = grid.len();
+    let plane = grid.dims[0] * grid.dims[1];
+    let winches = winch_points(&cfg.mechanism);
+    let (mut reachable, mut static_feasible, mut feasible) =
+        (vec![0u8; n], vec![0u8; n], vec![0u8; n]);
+    let (mut t_min, mut t_max, mut accel_max) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    reachable
+        .par_chunks_mut(plane)
+        .zip(static_feasible.par_chunks_mut(plane))
+        .zip(feasible.par_chunks_mut(plane))
+        .zip(t_min.par_chunks_mut(plane))
+        .zip(t_max.par_chunks_mut(plane))
+        .zip(accel_max.par_chunks_mut(plane))
+        .enumerate()
+        .for_each(|(iz, (((((r, s), f), lo), hi), a))| {
+            for i in 0..r.len() {
+                let p = grid.point(iz * plane + i);
+                let t = pose_terms(&cfg.mechanism, &winches, dirs, &p);
+                let e = evaluate_candidate(&cfg.mechanism, &cfg.design, &cfg.requirements, &t);
+                (r[i], s[i], f[i]) = (
+                    u8::from(e.reachable),
+                    u8::from(e.static_feasible),
+                    u8::from(e.feasible),
+                );
+                (lo[i], hi[i], a[i]) = (e.t_min, e.t_max, e.accel_max);
+            }
+            progress.inc(1);
+        });
+    Fields {
+        grid: *grid,
+        reachable,
+        static_feasible,
+        feasible,
+        t_min,
+        t_max,
+        accel_max,
+    }
 }
 
 fn xyz(v: &Vec3) -> [f64; 3] {
@@ -268,52 +321,72 @@ pub fn run(args: &MapArgs) -> Result<()> {
     // 4. Data files.
     let t = Instant::now();
     let shape = [n, n, n];
-    let write = |name: &str,
-                 f: &dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>|
-     -> Result<()> {
-        let path = out.file(name);
-        let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-        let mut w = std::io::BufWriter::new(file);
-        f(&mut w)
-            .and_then(|_| std::io::Write::flush(&mut w))
-            .map_err(|e| Error::io(&path, e))
-    };
+    type Job<'a> =
+        Box<dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()> + Sync + 'a>;
+    let mut jobs: Vec<(String, Job)> = Vec::new();
     for (name, data) in [
         ("reachable", &fields.reachable),
         ("static_feasible", &fields.static_feasible),
         ("feasible", &fields.feasible),
     ] {
-        write(&format!("{name}.npy"), &|w| write_npy(w, &shape, data))?;
+        jobs.push((
+            format!("{name}.npy"),
+            Box::new(move |w| write_npy(w, &shape, data)),
+        ));
     }
     for (name, data) in [
         ("t_min", &fields.t_min),
         ("t_max", &fields.t_max),
         ("accel_max", &fields.accel_max),
     ] {
-        write(&format!("{name}.npy"), &|w| write_npy(w, &shape, data))?;
+        jobs.push((
+            format!("{name}.npy"),
+            Box::new(move |w| write_npy(w, &shape, data)),
+        ));
     }
     for (a, name) in ["x", "y", "z"].iter().enumerate() {
         let axis: Vec<f64> = (0..n)
             .map(|i| grid.origin[a] + i as f64 * grid.step[a])
             .collect();
-        write(&format!("{name}.npy"), &|w| write_npy(w, &[n], &axis))?;
+        jobs.push((
+            format!("{name}.npy"),
+            Box::new(move |w| write_npy(w, &[n], &axis)),
+        ));
     }
-    write("workspace.vti", &|w| {
-        write_vti(
-            w,
-            grid.dims,
-            grid.origin,
-            grid.step,
-            &[
-                VtiArray::U8("reachable", &fields.reachable),
-                VtiArray::U8("static_feasible", &fields.static_feasible),
-                VtiArray::U8("feasible", &fields.feasible),
-                VtiArray::F64("t_min", &fields.t_min),
-                VtiArray::F64("t_max", &fields.t_max),
-                VtiArray::F64("accel_max", &fields.accel_max),
-            ],
-        )
-    })?;
+    let f = &fields;
+    jobs.push((
+        "workspace.vti".into(),
+        Box::new(move |w| {
+            write_vti(
+                w,
+                grid.dims,
+                grid.origin,
+                grid.step,
+                &[
+                    VtiArray::U8("reachable", &f.reachable),
+                    VtiArray::U8("static_feasible", &f.static_feasible),
+                    VtiArray::U8("feasible", &f.feasible),
+                    VtiArray::F64("t_min", &f.t_min),
+                    VtiArray::F64("t_max", &f.t_max),
+                    VtiArray::F64("accel_max", &f.accel_max),
+                ],
+            )
+        }),
+    ));
+    // The files are independent: written concurrently (the VTI, the largest, first), each
+    // through a 1 MiB buffer.
+    jobs.rotate_right(1);
+    {
+        use rayon::prelude::*;
+        jobs.par_iter().try_for_each(|(name, job)| -> Result<()> {
+            let path = out.file(name);
+            let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+            job(&mut w)
+                .and_then(|_| std::io::Write::flush(&mut w))
+                .map_err(|e| Error::io(&path, e))
+        })?;
+    }
     let t_write = t.elapsed().as_secs_f64();
 
     let summary = json!({

@@ -334,20 +334,29 @@ pub fn render_all(
                 Legend::Categories,
             ),
         ];
+        // The four images of a slice are drawn and saved in parallel (in their order).
+        use rayon::prelude::*;
+        let drawn: Vec<(String, String, Vec<u8>)> = images
+            .into_par_iter()
+            .map(|(metric, what, mut raster, legend)| -> Result<_> {
+                if metric == "category" {
+                    raster.shown = vec![true; nu * nv];
+                }
+                let mut view = view.clone();
+                view.title = format!(
+                    "{what} | {design_text} | {} ({})",
+                    spec.plane_text(),
+                    spec.what
+                );
+                let rgb = render_slice(&view, &raster, &legend)?;
+                let fname = format!("{}_{metric}.png", spec.name);
+                save_png(&out.file(&fname), &rgb, SLICE_SIZE)?;
+                Ok((fname, format!("{} {metric}", spec.name), rgb))
+            })
+            .collect::<Result<_>>()?;
         let mut files = Vec::new();
-        for (metric, what, mut raster, legend) in images {
-            if metric == "category" {
-                raster.shown = vec![true; nu * nv];
-            }
-            view.title = format!(
-                "{what} | {design_text} | {} ({})",
-                spec.plane_text(),
-                spec.what
-            );
-            let rgb = render_slice(&view, &raster, &legend)?;
-            let fname = format!("{}_{metric}.png", spec.name);
-            save_png(&out.file(&fname), &rgb, SLICE_SIZE)?;
-            sheet.push((format!("{} {metric}", spec.name), rgb));
+        for (fname, label, rgb) in drawn {
+            sheet.push((label, rgb));
             files.push(fname);
         }
         manifest.push(json!({

@@ -31,15 +31,16 @@ pub fn unreachable_reason(cfg: &Config, p: &Vec3) -> String {
     if let Some(s) = e.singular {
         return format!("singular pose ({s:?})");
     }
+    // The same limit tests (and boundary rule) as the classification itself.
     let (pmin, pmax) = (d.leg_min(m), d.leg_max(m));
-    if e.leg < pmin {
+    if !in_spring_range(m, d, e.leg) && e.leg < pmin {
         return format!("leg |p| = {:.4} m is shorter than p_min = {pmin:.4} m (spring compressed beyond {:.0} % of L_s)", e.leg, 100.0 * m.compression_limit);
     }
-    if e.leg > pmax {
+    if !in_spring_range(m, d, e.leg) {
         return format!("leg |p| = {:.4} m is longer than p_max = L_s + S = {pmax:.4} m (spring would be stretched)", e.leg);
     }
-    let ang = (p.z / e.leg).clamp(-1.0, 1.0).acos().to_degrees();
-    if ang > m.swing_limit_deg {
+    if !within_swing(m, p, e.leg) {
+        let ang = swing_cos(p, e.leg).clamp(-1.0, 1.0).acos().to_degrees();
         return format!(
             "leg swing {ang:.2}° exceeds the {}° limit",
             m.swing_limit_deg

@@ -141,7 +141,7 @@ pub fn exact_support(w: &[Vec3; 3]) -> Support {
 
 /// Support of every row over a finite direction set: lo_i = min_j w_i·e_j, hi_i = max_j w_i·e_j.
 /// An empty set gives lo = +∞, hi = −∞ (no direction, no constraint).
-/// WGSL twin: `pose_geometry.wgsl` (the direction loop).
+/// WGSL twin: the direction loop in `shaders/pose_terms.wgsl`.
 pub fn sampled_support(w: &[Vec3; 3], dirs: &[Vec3]) -> Support {
     let mut s = Support {
         lo: [f64::INFINITY; 3],

@@ -692,7 +692,7 @@ pub fn run(args: &TrajArgs) -> Result<()> {
             "worst_margin_fmax": req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
             "worst_margin_leg_min": worst(&|x| x.leg - pmin),
             "worst_margin_leg_max": worst(&|x| pmax - x.leg),
-            "worst_margin_swing_deg": worst(&|x| cfg.mechanism.swing_limit_deg - (x.s.p.z / x.leg).clamp(-1.0, 1.0).acos().to_degrees()),
+            "worst_margin_swing_deg": worst(&|x| cfg.mechanism.swing_limit_deg - crate::physics::swing_cos(&x.s.p, x.leg).clamp(-1.0, 1.0).acos().to_degrees()),
             "samples_outside_workspace": samples.iter().filter(|x| !x.in_workspace).count(),
         },
         "peak_tension": samples.iter().map(|x| (tmax(x), x.s.t)).max_by(|a, b| a.0.total_cmp(&b.0)).map(|(v, t)| json!({ "value": v, "t": t })),
