@@ -253,7 +253,7 @@ fn start_slow_map(dir: &Path, out: &str, extra: &[&str]) -> Child {
     let args = s(&[
         &[
             "--grid",
-            "160",
+            "256",
             "--slice-res",
             "200",
             "--backend",

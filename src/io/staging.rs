@@ -70,7 +70,23 @@ pub fn install_signal_cleanup() {
         // try_lock: the signal may arrive while the main thread holds the lock.
         for _ in 0..100 {
             if let Ok(v) = STAGED.try_lock() {
-                v.iter().for_each(|p| remove(p));
+                // Other threads may still be writing into a staging folder: move it away
+                // first (no new file can then appear under its name), then remove it, again
+                // if a file landed in it meanwhile.
+                for p in v.iter() {
+                    let dead = PathBuf::from(format!("{}-dead", p.display()));
+                    let target = if std::fs::rename(p, &dead).is_ok() {
+                        dead
+                    } else {
+                        p.clone()
+                    };
+                    for _ in 0..5 {
+                        remove(&target);
+                        if std::fs::symlink_metadata(&target).is_err() {
+                            break;
+                        }
+                    }
+                }
                 break;
             }
             std::thread::sleep(std::time::Duration::from_millis(10));

@@ -164,6 +164,79 @@ pub fn evaluate_fields(
     Ok(f)
 }
 
+/// The grid's data files: the six fields as `.npy`, the axes, and `workspace.vti`, written
+/// concurrently (the VTI, the largest, first), each through a 1 MiB buffer.
+fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> Result<()> {
+    let shape = [n, n, n];
+    type Job<'a> =
+        Box<dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()> + Sync + 'a>;
+    let mut jobs: Vec<(String, Job)> = Vec::new();
+    for (name, data) in [
+        ("reachable", &fields.reachable),
+        ("static_feasible", &fields.static_feasible),
+        ("feasible", &fields.feasible),
+    ] {
+        jobs.push((
+            format!("{name}.npy"),
+            Box::new(move |w| write_npy(w, &shape, data)),
+        ));
+    }
+    for (name, data) in [
+        ("t_min", &fields.t_min),
+        ("t_max", &fields.t_max),
+        ("accel_max", &fields.accel_max),
+    ] {
+        jobs.push((
+            format!("{name}.npy"),
+            Box::new(move |w| write_npy(w, &shape, data)),
+        ));
+    }
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        let axis: Vec<f64> = (0..n)
+            .map(|i| grid.origin[a] + i as f64 * grid.step[a])
+            .collect();
+        jobs.push((
+            format!("{name}.npy"),
+            Box::new(move |w| write_npy(w, &[n], &axis)),
+        ));
+    }
+    let f = fields;
+    jobs.push((
+        "workspace.vti".into(),
+        Box::new(move |w| {
+            write_vti(
+                w,
+                grid.dims,
+                grid.origin,
+                grid.step,
+                &[
+                    VtiArray::U8("reachable", &f.reachable),
+                    VtiArray::U8("static_feasible", &f.static_feasible),
+                    VtiArray::U8("feasible", &f.feasible),
+                    VtiArray::F64("t_min", &f.t_min),
+                    VtiArray::F64("t_max", &f.t_max),
+                    VtiArray::F64("accel_max", &f.accel_max),
+                ],
+            )
+        }),
+    ));
+    // The files are independent: written concurrently (the VTI, the largest, first), each
+    // through a 1 MiB buffer.
+    jobs.rotate_right(1);
+    {
+        use rayon::prelude::*;
+        jobs.par_iter().try_for_each(|(name, job)| -> Result<()> {
+            let path = out.file(name);
+            let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+            job(&mut w)
+                .and_then(|_| std::io::Write::flush(&mut w))
+                .map_err(|e| Error::io(&path, e))
+        })?;
+    }
+    Ok(())
+}
+
 /// The CPU backend's evaluation (`pose_terms` and `evaluate_candidate`, the same f64 functions,
 /// so the same bits), written straight into the six field arrays plane by plane in parallel:
 /// no per-position structs in between.
@@ -301,93 +374,43 @@ pub fn run(args: &MapArgs) -> Result<()> {
     let why = why::explain(&cfg, &dirs, &Poses::Grid(&tgrid), &red);
     let t_task = t.elapsed().as_secs_f64();
 
-    // 3. Slices, rendered.
-    let t = Instant::now();
-    let specs = slices::standard_slices(&mech, &design, &cyl);
-    let pb = progress_bar(specs.len() as u64, args.run.quiet, "slices");
-    let rendered = slices::render_all(
-        be.as_mut(),
-        &cfg,
-        &dirs,
-        &cyl,
-        &specs,
-        args.slice_res,
-        &out,
-        &pb,
-    )?;
-    pb.finish_and_clear();
-    let t_slices = t.elapsed().as_secs_f64();
-
-    // 4. Data files.
-    let t = Instant::now();
-    let shape = [n, n, n];
-    type Job<'a> =
-        Box<dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()> + Sync + 'a>;
-    let mut jobs: Vec<(String, Job)> = Vec::new();
-    for (name, data) in [
-        ("reachable", &fields.reachable),
-        ("static_feasible", &fields.static_feasible),
-        ("feasible", &fields.feasible),
-    ] {
-        jobs.push((
-            format!("{name}.npy"),
-            Box::new(move |w| write_npy(w, &shape, data)),
-        ));
-    }
-    for (name, data) in [
-        ("t_min", &fields.t_min),
-        ("t_max", &fields.t_max),
-        ("accel_max", &fields.accel_max),
-    ] {
-        jobs.push((
-            format!("{name}.npy"),
-            Box::new(move |w| write_npy(w, &shape, data)),
-        ));
-    }
-    for (a, name) in ["x", "y", "z"].iter().enumerate() {
-        let axis: Vec<f64> = (0..n)
-            .map(|i| grid.origin[a] + i as f64 * grid.step[a])
-            .collect();
-        jobs.push((
-            format!("{name}.npy"),
-            Box::new(move |w| write_npy(w, &[n], &axis)),
-        ));
-    }
-    let f = &fields;
-    jobs.push((
-        "workspace.vti".into(),
-        Box::new(move |w| {
-            write_vti(
-                w,
-                grid.dims,
-                grid.origin,
-                grid.step,
-                &[
-                    VtiArray::U8("reachable", &f.reachable),
-                    VtiArray::U8("static_feasible", &f.static_feasible),
-                    VtiArray::U8("feasible", &f.feasible),
-                    VtiArray::F64("t_min", &f.t_min),
-                    VtiArray::F64("t_max", &f.t_max),
-                    VtiArray::F64("accel_max", &f.accel_max),
-                ],
+    // 3 and 4. The slices (on the backend, then drawn) and, at the same time on another
+    // thread, the data files of the grid: writing overlaps rendering.
+    let (slices_result, write_result) = std::thread::scope(|scope| {
+        let writer = scope.spawn(|| -> (Result<()>, f64) {
+            let t = Instant::now();
+            (
+                write_data_files(&out, &fields, &grid, n),
+                t.elapsed().as_secs_f64(),
             )
-        }),
-    ));
-    // The files are independent: written concurrently (the VTI, the largest, first), each
-    // through a 1 MiB buffer.
-    jobs.rotate_right(1);
-    {
-        use rayon::prelude::*;
-        jobs.par_iter().try_for_each(|(name, job)| -> Result<()> {
-            let path = out.file(name);
-            let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-            job(&mut w)
-                .and_then(|_| std::io::Write::flush(&mut w))
-                .map_err(|e| Error::io(&path, e))
-        })?;
-    }
-    let t_write = t.elapsed().as_secs_f64();
+        });
+        let slices = (|| -> Result<(Value, f64)> {
+            let t = Instant::now();
+            let specs = slices::standard_slices(&mech, &design, &cyl);
+            let pb = progress_bar(specs.len() as u64, args.run.quiet, "slices");
+            let rendered = slices::render_all(
+                be.as_mut(),
+                &cfg,
+                &dirs,
+                &cyl,
+                &specs,
+                args.slice_res,
+                &out,
+                &pb,
+            )?;
+            pb.finish_and_clear();
+            let t_slices = t.elapsed().as_secs_f64();
+
+            Ok((rendered, t_slices))
+        })();
+        (
+            slices,
+            writer.join().expect("the data-file writer does not panic"),
+        )
+    });
+    let (rendered, t_slices) = slices_result?;
+    let (written, t_write) = write_result;
+    written?;
 
     let summary = json!({
         "command": "map",

@@ -198,7 +198,8 @@ pub fn render_all(
         "slice,x,y,z,reachable,static_feasible,feasible,t_min,t_max,accel_max"
     )
     .map_err(werr)?;
-    let mut sheet: Vec<(String, Vec<u8>)> = Vec::new();
+    // Every slice image, drawn after all slices are evaluated: (file, label, view, raster, legend).
+    let mut jobs: Vec<(String, String, SliceView, Raster, Legend)> = Vec::new();
     let mut manifest = Vec::new();
     let designs = [*design];
     let design_text = format!(
@@ -231,22 +232,31 @@ pub fn render_all(
             },
         };
         let evals: Vec<PoseEval> = be.evaluate(&job)?;
-        for (p, e) in points.iter().zip(&evals) {
-            writeln!(
-                csv,
-                "{},{},{},{},{},{},{},{},{},{}",
-                spec.name,
-                num(p.x),
-                num(p.y),
-                num(p.z),
-                u8::from(e.reachable),
-                u8::from(e.static_feasible),
-                u8::from(e.feasible),
-                num(e.t_min),
-                num(e.t_max),
-                num(e.accel_max)
-            )
-            .map_err(werr)?;
+        // The rows are formatted in parallel (shortest round-trip floats are the slow part).
+        {
+            use rayon::prelude::*;
+            let rows: Vec<String> = points
+                .par_iter()
+                .zip(&evals)
+                .map(|(p, e)| {
+                    format!(
+                        "{},{},{},{},{},{},{},{},{},{}\n",
+                        spec.name,
+                        num(p.x),
+                        num(p.y),
+                        num(p.z),
+                        u8::from(e.reachable),
+                        u8::from(e.static_feasible),
+                        u8::from(e.feasible),
+                        num(e.t_min),
+                        num(e.t_max),
+                        num(e.accel_max)
+                    )
+                })
+                .collect();
+            for r in &rows {
+                csv.write_all(r.as_bytes()).map_err(werr)?;
+            }
         }
         let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
         let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
@@ -334,29 +344,25 @@ pub fn render_all(
                 Legend::Categories,
             ),
         ];
-        // The four images of a slice are drawn and saved in parallel (in their order).
-        use rayon::prelude::*;
-        let drawn: Vec<(String, String, Vec<u8>)> = images
-            .into_par_iter()
-            .map(|(metric, what, mut raster, legend)| -> Result<_> {
-                if metric == "category" {
-                    raster.shown = vec![true; nu * nv];
-                }
-                let mut view = view.clone();
-                view.title = format!(
-                    "{what} | {design_text} | {} ({})",
-                    spec.plane_text(),
-                    spec.what
-                );
-                let rgb = render_slice(&view, &raster, &legend)?;
-                let fname = format!("{}_{metric}.png", spec.name);
-                save_png(&out.file(&fname), &rgb, SLICE_SIZE)?;
-                Ok((fname, format!("{} {metric}", spec.name), rgb))
-            })
-            .collect::<Result<_>>()?;
         let mut files = Vec::new();
-        for (fname, label, rgb) in drawn {
-            sheet.push((label, rgb));
+        for (metric, what, mut raster, legend) in images {
+            if metric == "category" {
+                raster.shown = vec![true; nu * nv];
+            }
+            let mut view = view.clone();
+            view.title = format!(
+                "{what} | {design_text} | {} ({})",
+                spec.plane_text(),
+                spec.what
+            );
+            let fname = format!("{}_{metric}.png", spec.name);
+            jobs.push((
+                fname.clone(),
+                format!("{} {metric}", spec.name),
+                view,
+                raster,
+                legend,
+            ));
             files.push(fname);
         }
         manifest.push(json!({
@@ -369,6 +375,16 @@ pub fn render_all(
         pb.inc(1);
     }
     csv.flush().map_err(werr)?;
+    // All images drawn and saved in parallel, kept in their order for the contact sheet.
+    use rayon::prelude::*;
+    let sheet: Vec<(String, Vec<u8>)> = jobs
+        .into_par_iter()
+        .map(|(fname, label, view, raster, legend)| -> Result<_> {
+            let rgb = render_slice(&view, &raster, &legend)?;
+            save_png(&out.file(&fname), &rgb, SLICE_SIZE)?;
+            Ok((label, rgb))
+        })
+        .collect::<Result<_>>()?;
     let refs: Vec<(String, &[u8])> = sheet
         .iter()
         .map(|(n, b)| (n.clone(), b.as_slice()))

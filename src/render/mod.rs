@@ -183,18 +183,29 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
                 Legend::Categories => rgb(CATEGORY_COLOURS[(v as usize).min(2)]),
             }
         };
-        chart
-            .draw_series((0..raster.nu * raster.nv).map(|k| {
-                let (iu, iv) = (k % raster.nu, k / raster.nu);
-                let u = view.u_range.0 + iu as f64 * du;
-                let v = view.v_range.0 + iv as f64 * dv;
-                let (pa, pb) = (view.pv(v - dv / 2.0), view.pv(v + dv / 2.0));
-                Rectangle::new(
-                    [(u - du / 2.0, pa), (u + du / 2.0, pb)],
-                    color_of(k).filled(),
-                )
-            }))
-            .map_err(draw_err)?;
+        // One rectangle per run of equal colour along a row (grey outside the workspace, and
+        // the 8-bit colours of a smooth field, come in long runs): the same pixels as one
+        // rectangle per cell, a fraction of the drawing calls.
+        let mut cells = Vec::new();
+        for iv in 0..raster.nv {
+            let v = view.v_range.0 + iv as f64 * dv;
+            let (pa, pb) = (view.pv(v - dv / 2.0), view.pv(v + dv / 2.0));
+            let mut iu = 0;
+            while iu < raster.nu {
+                let c = color_of(iv * raster.nu + iu);
+                let start = iu;
+                while iu + 1 < raster.nu && color_of(iv * raster.nu + iu + 1) == c {
+                    iu += 1;
+                }
+                let (ua, ub) = (
+                    view.u_range.0 + start as f64 * du - du / 2.0,
+                    view.u_range.0 + iu as f64 * du + du / 2.0,
+                );
+                cells.push(Rectangle::new([(ua, pa), (ub, pb)], c.filled()));
+                iu += 1;
+            }
+        }
+        chart.draw_series(cells).map_err(draw_err)?;
         let pv = |p: &(f64, f64)| (p.0, view.pv(p.1));
         if !view.boundary.is_empty() {
             chart
