@@ -303,7 +303,7 @@ fn sweep<'py>(
         dirs: dir_args,
         run: run_args(backend_choice(backend)?),
     };
-    let (rows, optimum) = compute(py, move || {
+    let (rows, optimum, curve) = compute(py, move || {
         let mut plan = wsmap::sweep::plan(&args)?;
         if let Some(l) = list {
             plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
@@ -314,9 +314,11 @@ fn sweep<'py>(
             wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &indicatif::ProgressBar::hidden())?;
         let opt = wsmap::sweep::output::optimum(&rows, plan.min_height);
         let optimum = opt.map(|i| row_json(&rows[i]));
+        let curve = wsmap::sweep::design::curve(&plan, be.as_mut())?;
         Ok((
             rows,
             serde_json::to_string(&optimum).unwrap_or_else(|_| "null".into()),
+            curve,
         ))
     })?;
     let out = PyDict::new(py);
@@ -345,6 +347,50 @@ fn sweep<'py>(
             )?;
         }
     }
+    // The exact design curve (design_curve.csv's columns; k_max +inf without f_max, NaN
+    // where no k works), and the reasons.
+    let dc = PyDict::new(py);
+    let c = |g: &dyn Fn(&wsmap::sweep::design::CurvePoint) -> f64| {
+        curve.iter().map(g).collect::<Vec<f64>>()
+    };
+    dc.set_item("ls", c(&|p| p.ls).into_pyarray(py))?;
+    dc.set_item("k_min", c(&|p| p.k_min).into_pyarray(py))?;
+    dc.set_item("k_max", c(&|p| p.k_max).into_pyarray(py))?;
+    dc.set_item("t_min", c(&|p| p.t_min).into_pyarray(py))?;
+    dc.set_item("t_max", c(&|p| p.t_max).into_pyarray(py))?;
+    dc.set_item("task_height", c(&|p| p.task_height).into_pyarray(py))?;
+    dc.set_item(
+        "feasible",
+        curve
+            .iter()
+            .map(|p| p.feasible)
+            .collect::<Vec<bool>>()
+            .into_pyarray(py),
+    )?;
+    dc.set_item(
+        "k_min_attained",
+        curve
+            .iter()
+            .map(|p| p.k_min_attained)
+            .collect::<Vec<bool>>()
+            .into_pyarray(py),
+    )?;
+    dc.set_item(
+        "n_points",
+        curve
+            .iter()
+            .map(|p| p.n_points)
+            .collect::<Vec<u64>>()
+            .into_pyarray(py),
+    )?;
+    dc.set_item(
+        "reason",
+        curve
+            .iter()
+            .map(|p| p.reason.clone())
+            .collect::<Vec<String>>(),
+    )?;
+    out.set_item("design_curve", dc)?;
     Ok((out, optimum))
 }
 

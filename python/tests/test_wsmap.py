@@ -34,6 +34,12 @@ def read_csv(text):
     return rows[0], [[float(x) for x in r] for r in rows[1:]]
 
 
+def read_csv_blank(text):
+    """As read_csv, empty fields as NaN (design_curve.csv leaves k_max etc. empty)."""
+    rows = list(csv.reader(text.splitlines()))
+    return rows[0], [[float(x) if x else float("nan") for x in r] for r in rows[1:]]
+
+
 def door_points():
     _, rows = read_csv(DOOR.read_text())
     return np.array(rows)[:, :3]
@@ -84,6 +90,14 @@ def test_sweep_equals_sweep_csv(tmp_path):
     r = wsmap.sweep(ks, lss, task=task, grid=10, min_height=0.05, backend="cpu")
     for i, name in enumerate(header):
         assert same(r[name], rows[:, i]), name
+    # The exact design curve equals design_curve.csv.
+    header, crows = read_csv_blank((tmp_path / "s" / "design_curve.csv").read_text())
+    crows = np.array(crows)
+    for i, name in enumerate(header):
+        want = crows[:, i]
+        if name == "k_max":
+            want = np.where(np.isnan(want) & (crows[:, 6] == 1), np.inf, want)
+        assert same(r["design_curve"][name], want), name
     import json
     summary = json.loads((tmp_path / "s" / "summary.json").read_text())
     opt = summary["optimum"]

@@ -110,7 +110,9 @@ def sweep(k, ls, task="inscribed", grid=24, accel="5g", fmin=10.0, fmax=None, di
     Returns a dict with the sweep.csv columns as arrays (k, ls, task_height, t_min, t_max,
     accel_min, task_reachable, feasible, n_points, n_reachable, n_feasible and the positions
     t_min_x … accel_min_z), plus "optimum": the design rule's optimum as a dict of those
-    columns, or None when no candidate is feasible.
+    columns, or None when no candidate is feasible, and "design_curve": the exact design curve
+    (design_curve.csv's columns as arrays — ls, k_min, k_max, t_min, t_max, task_height,
+    feasible, k_min_attained, n_points — and "reason"; k_max is inf without fmax).
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)

@@ -51,8 +51,10 @@ def sweep(
     """Every (k, L_s) candidate (their product, L_s outer) over a task workspace, as `wsmap sweep`.
 
     Keys: the sweep.csv columns as arrays (k, ls, task_height, t_min, t_max, accel_min,
-    task_reachable, feasible, n_points, n_reachable, n_feasible, t_min_x … accel_min_z) and
-    "optimum": the design rule's optimum (a dict of those columns) or None.
+    task_reachable, feasible, n_points, n_reachable, n_feasible, t_min_x … accel_min_z),
+    "optimum": the design rule's optimum (a dict of those columns) or None, and "design_curve":
+    the exact design curve, design_curve.csv's columns as arrays plus "reason" (k continuous:
+    the optimal k of each L_s is its k_min).
     """
 
 def map(
