@@ -36,6 +36,15 @@ fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> wsmap::Result<T> + Send)
     }
 }
 
+/// One column of `items` as a 1-D numpy array (the Vec is handed over, not copied).
+fn column<'py, T, E: numpy::Element>(
+    py: Python<'py>,
+    items: &[T],
+    f: impl Fn(&T) -> E,
+) -> Bound<'py, numpy::PyArray1<E>> {
+    items.iter().map(f).collect::<Vec<E>>().into_pyarray(py)
+}
+
 fn backend_choice(name: &str) -> PyResult<BackendChoice> {
     match name.to_ascii_lowercase().as_str() {
         "auto" => Ok(BackendChoice::Auto),
@@ -224,44 +233,23 @@ fn evaluate<'py>(
         })
     })?;
     let out = PyDict::new(py);
-    let col =
-        |f: &dyn Fn(&wsmap::physics::PoseEval) -> f64| evals.iter().map(f).collect::<Vec<f64>>();
-    out.set_item("leg_length", col(&|e| e.leg).into_pyarray(py))?;
-    out.set_item("spring_force", col(&|e| e.spring_force).into_pyarray(py))?;
+    let e = &evals;
+    out.set_item("leg_length", column(py, e, |e| e.leg))?;
+    out.set_item("spring_force", column(py, e, |e| e.spring_force))?;
     for i in 0..3 {
-        out.set_item(format!("rho{}", i + 1), col(&|e| e.len[i]).into_pyarray(py))?;
+        out.set_item(format!("rho{}", i + 1), column(py, e, |e| e.len[i]))?;
     }
     for i in 0..3 {
-        out.set_item(
-            format!("t{}_min", i + 1),
-            col(&|e| e.t_lo[i]).into_pyarray(py),
-        )?;
+        out.set_item(format!("t{}_min", i + 1), column(py, e, |e| e.t_lo[i]))?;
     }
     for i in 0..3 {
-        out.set_item(
-            format!("t{}_max", i + 1),
-            col(&|e| e.t_hi[i]).into_pyarray(py),
-        )?;
+        out.set_item(format!("t{}_max", i + 1), column(py, e, |e| e.t_hi[i]))?;
     }
-    out.set_item("t_min", col(&|e| e.t_min).into_pyarray(py))?;
-    out.set_item("t_max", col(&|e| e.t_max).into_pyarray(py))?;
-    out.set_item("accel_max", col(&|e| e.accel_max).into_pyarray(py))?;
-    out.set_item(
-        "reachable",
-        evals
-            .iter()
-            .map(|e| e.reachable)
-            .collect::<Vec<bool>>()
-            .into_pyarray(py),
-    )?;
-    out.set_item(
-        "feasible",
-        evals
-            .iter()
-            .map(|e| e.feasible)
-            .collect::<Vec<bool>>()
-            .into_pyarray(py),
-    )?;
+    out.set_item("t_min", column(py, e, |e| e.t_min))?;
+    out.set_item("t_max", column(py, e, |e| e.t_max))?;
+    out.set_item("accel_max", column(py, e, |e| e.accel_max))?;
+    out.set_item("reachable", column(py, e, |e| e.reachable))?;
+    out.set_item("feasible", column(py, e, |e| e.feasible))?;
     Ok(out)
 }
 
@@ -322,73 +310,39 @@ fn sweep<'py>(
         ))
     })?;
     let out = PyDict::new(py);
-    let f =
-        |g: &dyn Fn(&wsmap::sweep::output::Row) -> f64| rows.iter().map(g).collect::<Vec<f64>>();
-    let u =
-        |g: &dyn Fn(&wsmap::sweep::output::Row) -> u64| rows.iter().map(g).collect::<Vec<u64>>();
-    let b =
-        |g: &dyn Fn(&wsmap::sweep::output::Row) -> bool| rows.iter().map(g).collect::<Vec<bool>>();
-    out.set_item("k", f(&|r| r.k).into_pyarray(py))?;
-    out.set_item("ls", f(&|r| r.ls).into_pyarray(py))?;
-    out.set_item("task_height", f(&|r| r.task_height).into_pyarray(py))?;
-    out.set_item("t_min", f(&|r| r.t_min).into_pyarray(py))?;
-    out.set_item("t_max", f(&|r| r.t_max).into_pyarray(py))?;
-    out.set_item("accel_min", f(&|r| r.accel_min).into_pyarray(py))?;
-    out.set_item("task_reachable", b(&|r| r.task_reachable).into_pyarray(py))?;
-    out.set_item("feasible", b(&|r| r.feasible).into_pyarray(py))?;
-    out.set_item("n_points", u(&|r| r.n_points).into_pyarray(py))?;
-    out.set_item("n_reachable", u(&|r| r.n_reachable).into_pyarray(py))?;
-    out.set_item("n_feasible", u(&|r| r.n_feasible).into_pyarray(py))?;
+    let r = &rows;
+    out.set_item("k", column(py, r, |r| r.k))?;
+    out.set_item("ls", column(py, r, |r| r.ls))?;
+    out.set_item("task_height", column(py, r, |r| r.task_height))?;
+    out.set_item("t_min", column(py, r, |r| r.t_min))?;
+    out.set_item("t_max", column(py, r, |r| r.t_max))?;
+    out.set_item("accel_min", column(py, r, |r| r.accel_min))?;
+    out.set_item("task_reachable", column(py, r, |r| r.task_reachable))?;
+    out.set_item("feasible", column(py, r, |r| r.feasible))?;
+    out.set_item("n_points", column(py, r, |r| r.n_points))?;
+    out.set_item("n_reachable", column(py, r, |r| r.n_reachable))?;
+    out.set_item("n_feasible", column(py, r, |r| r.n_feasible))?;
     for (j, name) in ["t_min", "t_max", "accel_min"].iter().enumerate() {
         for (c, axis) in ["x", "y", "z"].iter().enumerate() {
-            out.set_item(
-                format!("{name}_{axis}"),
-                f(&|r| r.at[j][c]).into_pyarray(py),
-            )?;
+            out.set_item(format!("{name}_{axis}"), column(py, r, |r| r.at[j][c]))?;
         }
     }
     // The exact design curve (design_curve.csv's columns; k_max +inf without f_max, NaN
     // where no k works), and the reasons.
     let dc = PyDict::new(py);
-    let c = |g: &dyn Fn(&wsmap::sweep::design::CurvePoint) -> f64| {
-        curve.iter().map(g).collect::<Vec<f64>>()
-    };
-    dc.set_item("ls", c(&|p| p.ls).into_pyarray(py))?;
-    dc.set_item("k_min", c(&|p| p.k_min).into_pyarray(py))?;
-    dc.set_item("k_max", c(&|p| p.k_max).into_pyarray(py))?;
-    dc.set_item("t_min", c(&|p| p.t_min).into_pyarray(py))?;
-    dc.set_item("t_max", c(&|p| p.t_max).into_pyarray(py))?;
-    dc.set_item("task_height", c(&|p| p.task_height).into_pyarray(py))?;
-    dc.set_item(
-        "feasible",
-        curve
-            .iter()
-            .map(|p| p.feasible)
-            .collect::<Vec<bool>>()
-            .into_pyarray(py),
-    )?;
-    dc.set_item(
-        "k_min_attained",
-        curve
-            .iter()
-            .map(|p| p.k_min_attained)
-            .collect::<Vec<bool>>()
-            .into_pyarray(py),
-    )?;
-    dc.set_item(
-        "n_points",
-        curve
-            .iter()
-            .map(|p| p.n_points)
-            .collect::<Vec<u64>>()
-            .into_pyarray(py),
-    )?;
+    let c = &curve;
+    dc.set_item("ls", column(py, c, |p| p.ls))?;
+    dc.set_item("k_min", column(py, c, |p| p.k_min))?;
+    dc.set_item("k_max", column(py, c, |p| p.k_max))?;
+    dc.set_item("t_min", column(py, c, |p| p.t_min))?;
+    dc.set_item("t_max", column(py, c, |p| p.t_max))?;
+    dc.set_item("task_height", column(py, c, |p| p.task_height))?;
+    dc.set_item("feasible", column(py, c, |p| p.feasible))?;
+    dc.set_item("k_min_attained", column(py, c, |p| p.k_min_attained))?;
+    dc.set_item("n_points", column(py, c, |p| p.n_points))?;
     dc.set_item(
         "reason",
-        curve
-            .iter()
-            .map(|p| p.reason.clone())
-            .collect::<Vec<String>>(),
+        c.iter().map(|p| p.reason.clone()).collect::<Vec<String>>(),
     )?;
     out.set_item("design_curve", dc)?;
     Ok((out, optimum))
