@@ -62,11 +62,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         })
         .collect();
     // Positions: the bounding box of the spring range and swing cone of the configured design.
-    let pmax = d0.leg_max(&mech);
-    let s = mech.swing_limit_deg.to_radians().sin() * pmax;
-    let zlo = d0.leg_min(&mech) * mech.swing_cos();
+    let (lo, hi) = crate::workspace::grid::reachable_box(&mech, &d0);
     let n = args.grid;
-    let grid = Grid::spanning([-s, -s, zlo], [s, s, pmax], [n, n, n]);
+    let grid = Grid::spanning(lo, hi, [n, n, n]);
     let poses = Poses::Grid(&grid);
     let sampled = Directions::Sampled(fibonacci_sphere(args.dirs));
 

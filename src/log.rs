@@ -1,6 +1,8 @@
 //! The one place that prints messages: informational lines obey `--quiet`, warnings always
 //! print. Every message goes to stderr prefixed `wsmap: ` (data goes to files or stdout).
 
+use std::io::IsTerminal;
+
 /// Where a command's messages go.
 #[derive(Clone, Copy, Debug)]
 pub struct Log {
@@ -28,4 +30,17 @@ impl Log {
     pub fn warn(&self, msg: impl AsRef<str>) {
         eprintln!("wsmap: warning: {}", msg.as_ref());
     }
+}
+
+pub fn progress_bar(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(len);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    pb.set_message(what.to_string());
+    pb
 }

@@ -6,12 +6,12 @@
 use crate::cli::{Cli, Command, PaperArgs};
 use crate::error::{Error, Result};
 use crate::io::outdir::{write_file, OutputDir};
-use crate::map::task_grid;
 use crate::model::{Accel, Design, Mechanism, Requirements};
 use crate::physics::{evaluate, Directions, PoseEval, Vec3};
 use crate::render::colormap::ColorScale;
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
 use crate::workspace::grid::Cylinder;
+use crate::workspace::task::task_grid;
 use crate::workspace::task::{task_height, task_height_eq12};
 use clap::Parser;
 use serde_json::{json, Value};
@@ -270,7 +270,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let h12 = task_height_eq12(&d);
     let ls11 = ls_for_height(&mech, printed::H_CHOSEN);
     let ls12 = printed::H_CHOSEN * 10.0 / (30f64.sqrt() - 1.0);
-    let cyl11 = crate::map::task_cylinder(&mech, &d);
+    let cyl11 = crate::workspace::task::task_cylinder(&mech, &d);
     let cyl25 = Cylinder {
         radius: 2.0 * printed::H_CHOSEN,
         top: pmin,

@@ -11,12 +11,13 @@ use crate::error::{Error, Result};
 use crate::io::npy::write_npy;
 use crate::io::outdir::OutputDir;
 use crate::io::vti::{write_vti, VtiArray};
-use crate::model::{Config, Design, Mechanism};
+use crate::model::{Config, Design};
 use crate::physics::{Directions, Vec3};
-use crate::workspace::grid::{Cylinder, Grid};
-use crate::workspace::task::{initial_height, task_height, task_height_eq12};
+use crate::workspace::grid::{reachable_box, Grid};
+use crate::workspace::task::{
+    initial_height, task_cylinder, task_grid, task_height, task_height_eq12,
+};
 use serde_json::{json, Value};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -25,39 +26,6 @@ use std::time::Instant;
 const BYTES_PER_POINT: u64 = 3 + 3 * 8;
 /// Positions evaluated per slab (bounds the working memory, independent of the grid size).
 const SLAB_POINTS: usize = 1 << 20;
-
-/// The bounding box of the spring range and swing limit (docs/MODEL.md §3): the reachable
-/// workspace lies inside it. Returns (lo, hi), m.
-pub fn reachable_box(mech: &Mechanism, design: &Design) -> ([f64; 3], [f64; 3]) {
-    let (pmin, pmax) = (design.leg_min(mech), design.leg_max(mech));
-    let th = mech.swing_limit_deg.to_radians();
-    let s = pmax * th.sin();
-    ([-s, -s, pmin * th.cos()], [s, s, pmax])
-}
-
-/// The paper's task cylinder for a design: radius 2H, top face at p_min, bottom at p_min + H,
-/// H from eq. (11) solved exactly.
-pub fn task_cylinder(mech: &Mechanism, design: &Design) -> Cylinder {
-    let h = task_height(mech, design);
-    let top = design.leg_min(mech);
-    Cylinder {
-        radius: 2.0 * h,
-        top,
-        bottom: top + h,
-    }
-}
-
-/// The grid of the task cylinder used for its extremes: `n` points from −r to r on x and y
-/// and from the top to the bottom face on z (ends included), masked to x² + y² ≤ r².
-pub fn task_grid(c: &Cylinder, n: usize) -> Grid {
-    let mut g = Grid::spanning(
-        [-c.radius, -c.radius, c.top],
-        [c.radius, c.radius, c.bottom],
-        [n, n, n],
-    );
-    g.mask = Some(*c);
-    g
-}
 
 /// Memory (bytes) the map of an n³ grid needs; refuses grids that do not fit.
 pub fn check_memory(n: usize) -> Result<u64> {
@@ -304,19 +272,6 @@ pub fn default_dir(d: &Design) -> PathBuf {
     PathBuf::from(format!("outputs/k{}_ls{}", d.k, d.ls))
 }
 
-pub(crate) fn progress_bar(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let pb = indicatif::ProgressBar::new(len);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    pb.set_message(what.to_string());
-    pb
-}
-
 /// Runs the map.
 /// The design, the direction set and the dense grid over the reachable box, checked (the
 /// grid against the memory it needs, which is returned too).
@@ -352,7 +307,7 @@ pub fn run(args: &MapArgs) -> Result<()> {
     // 1. The dense grid over the reachable box.
     let n = args.grid;
     let (lo, hi) = reachable_box(&mech, &design);
-    let pb = progress_bar(n as u64, args.run.quiet, "grid planes");
+    let pb = crate::log::progress_bar(n as u64, args.run.quiet, "grid planes");
     let t = Instant::now();
     let fields = evaluate_fields(be.as_mut(), &cfg, &dirs, &grid, &pb)?;
     pb.finish_and_clear();
@@ -387,7 +342,7 @@ pub fn run(args: &MapArgs) -> Result<()> {
         let slices = (|| -> Result<(Value, f64)> {
             let t = Instant::now();
             let specs = slices::standard_slices(&mech, &design, &cyl);
-            let pb = progress_bar(specs.len() as u64, args.run.quiet, "slices");
+            let pb = crate::log::progress_bar(specs.len() as u64, args.run.quiet, "slices");
             let rendered = slices::render_all(
                 be.as_mut(),
                 &cfg,

@@ -67,7 +67,7 @@ impl SliceSpec {
 
 /// The slices every map draws.
 pub fn standard_slices(mech: &Mechanism, design: &Design, cyl: &Cylinder) -> Vec<SliceSpec> {
-    let (lo, hi) = super::reachable_box(mech, design);
+    let (lo, hi) = crate::workspace::grid::reachable_box(mech, design);
     let s = hi[0];
     let vz = (0.0, hi[2] * 1.02);
     let mut out = vec![

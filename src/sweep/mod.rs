@@ -332,7 +332,7 @@ fn run_shard(
     std::fs::create_dir_all(target).map_err(|e| Error::io(target, e))?;
     let file = crate::io::AtomicFile::create(&path, true)?;
     let mut be = backend::select(args.run.backend, args.run.quiet)?;
-    let pb = crate::map::progress_bar((c1 - c0) as u64, args.run.quiet, "candidates");
+    let pb = crate::log::progress_bar((c1 - c0) as u64, args.run.quiet, "candidates");
     let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, args.method)?;
     pb.finish_and_clear();
     output::write_shard(
@@ -365,7 +365,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     let out = crate::io::outdir::OutputDir::create(&target, args.run.force)?;
     let mut be = backend::select(args.run.backend, args.run.quiet)?;
-    let pb = crate::map::progress_bar(n as u64, args.run.quiet, "candidates");
+    let pb = crate::log::progress_bar(n as u64, args.run.quiet, "candidates");
     let t = Instant::now();
     let method = args.method.resolve(be.as_ref());
     let rows = evaluate_with(&plan, be.as_mut(), 0, n, &pb, method)?;

@@ -2,11 +2,11 @@
 //! the same with a fixed height, a fixed cylinder, the eq. (44) path, or points from a file.
 
 use crate::error::{Error, Result};
-use crate::map::{task_cylinder, task_grid};
 use crate::model::{Design, Mechanism};
 use crate::physics::Vec3;
 use crate::traj::path::{sample, PaperPath};
 use crate::workspace::grid::{Cylinder, Grid};
+use crate::workspace::task::{task_cylinder, task_grid};
 use std::path::PathBuf;
 
 /// A parsed `--task` value.

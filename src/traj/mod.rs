@@ -283,7 +283,7 @@ fn path_projection(
     out: &std::path::Path,
 ) -> Result<()> {
     let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
-    let (lo, hi) = crate::map::reachable_box(mech, design);
+    let (lo, hi) = crate::workspace::grid::reachable_box(mech, design);
     let res = 150;
     let (ur, vr) = if xz {
         ((lo[0], hi[0]), (lo[2].min(0.5), hi[2]))

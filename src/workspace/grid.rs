@@ -1,6 +1,7 @@
 //! Regular 3-D grids of platform positions and the vertical cylinders used as masks.
 //! WGSL twins: `grid_point` and `in_mask_cylinder` in `shaders/common.wgsl`.
 
+use crate::model::{Design, Mechanism};
 use crate::physics::Vec3;
 use serde::Serialize;
 
@@ -76,6 +77,15 @@ impl Grid {
     pub fn masked(&self, g: usize) -> bool {
         self.mask.is_none_or(|c| c.contains(&self.point(g)))
     }
+}
+
+/// The bounding box of the spring range and swing limit (docs/MODEL.md §3): the reachable
+/// workspace lies inside it. Returns (lo, hi), m.
+pub fn reachable_box(mech: &Mechanism, design: &Design) -> ([f64; 3], [f64; 3]) {
+    let (pmin, pmax) = (design.leg_min(mech), design.leg_max(mech));
+    let th = mech.swing_limit_deg.to_radians();
+    let s = pmax * th.sin();
+    ([-s, -s, pmin * th.cos()], [s, s, pmax])
 }
 
 #[cfg(test)]

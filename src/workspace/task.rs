@@ -1,6 +1,7 @@
 //! The paper's task workspace: a vertical cylinder of height H and diameter 4H inscribed in the
 //! spring range (docs/MODEL.md §6, eq. 11–13).
 
+use super::grid::{Cylinder, Grid};
 use crate::model::{Design, Mechanism};
 
 /// Task cylinder height H from eq. (11) solved exactly: (p_min + H)² + (2H)² = p_max², so
@@ -19,6 +20,30 @@ pub fn task_height_eq12(design: &Design) -> f64 {
 /// Initial height h = p_min + H of eq. (13), m (the task cylinder's bottom face).
 pub fn initial_height(mech: &Mechanism, design: &Design, height: f64) -> f64 {
     design.leg_min(mech) + height
+}
+
+/// The paper's task cylinder for a design: radius 2H, top face at p_min, bottom at p_min + H,
+/// H from eq. (11) solved exactly.
+pub fn task_cylinder(mech: &Mechanism, design: &Design) -> Cylinder {
+    let h = task_height(mech, design);
+    let top = design.leg_min(mech);
+    Cylinder {
+        radius: 2.0 * h,
+        top,
+        bottom: top + h,
+    }
+}
+
+/// The grid of the task cylinder used for its extremes: `n` points from −r to r on x and y
+/// and from the top to the bottom face on z (ends included), masked to x² + y² ≤ r².
+pub fn task_grid(c: &Cylinder, n: usize) -> Grid {
+    let mut g = Grid::spanning(
+        [-c.radius, -c.radius, c.top],
+        [c.radius, c.radius, c.bottom],
+        [n, n, n],
+    );
+    g.mask = Some(*c);
+    g
 }
 
 #[cfg(test)]
