@@ -9,9 +9,9 @@ use std::path::Path;
 use std::process::Command;
 use wsmap::backend::cpu::CpuBackend;
 use wsmap::map::evaluate_fields;
-use wsmap::workspace::grid::reachable_box;
 use wsmap::model::{Accel, Config, Design};
 use wsmap::physics::{evaluate, Directions, Vec3};
+use wsmap::workspace::grid::reachable_box;
 use wsmap::workspace::grid::Grid;
 
 fn fields(cfg: &Config, n: usize, be: &mut dyn wsmap::backend::Backend) -> wsmap::map::Fields {
