@@ -144,7 +144,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if args.run.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("bench summary", e))?
         );
         return Ok(());
     }
@@ -284,7 +284,7 @@ pub fn devices(json_out: bool) -> Result<()> {
     if json_out {
         println!(
             "{}",
-            serde_json::to_string_pretty(&list).map_err(|e| Error::input(e.to_string()))?
+            serde_json::to_string_pretty(&list).map_err(|e| Error::json("adapter list", e))?
         );
         return Ok(());
     }

@@ -20,6 +20,10 @@ pub enum Error {
     /// No GPU adapter or device could be had, or a GPU operation failed.
     #[error("GPU: {0}")]
     Gpu(String),
+    /// Producing an output failed for a reason that is not the user's input: drawing a plot,
+    /// encoding a PNG, serialising a summary.
+    #[error("{0}")]
+    Output(String),
 }
 
 impl Error {
@@ -36,5 +40,14 @@ impl Error {
 
     pub fn gpu(msg: impl Into<String>) -> Self {
         Error::Gpu(msg.into())
+    }
+
+    pub fn output(msg: impl Into<String>) -> Self {
+        Error::Output(msg.into())
+    }
+
+    /// A summary or record that could not be serialised.
+    pub fn json(what: &str, e: serde_json::Error) -> Self {
+        Error::Output(format!("{what}: cannot serialise: {e}"))
     }
 }

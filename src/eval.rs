@@ -107,7 +107,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         });
         println!(
             "{}",
-            serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary", e))?
         );
     }
     Ok(())

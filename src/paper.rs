@@ -607,7 +607,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     write_file(
         &out.file("summary.json"),
         serde_json::to_string_pretty(&summary)
-            .unwrap_or_default()
+            .map_err(|e| Error::json("summary.json", e))?
             .as_bytes(),
     )?;
     out.commit()?;

@@ -407,7 +407,8 @@ pub fn run(args: &MapArgs) -> Result<()> {
         },
         "slices": rendered,
     });
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
+    let text =
+        serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary.json", e))?;
     crate::io::outdir::write_file(&out.file("summary.json"), text.as_bytes())?;
     let files = out.commit()?;
     let log = crate::log::Log::new(args.run.quiet);

@@ -462,7 +462,8 @@ pub fn finish(
         "plots": plots,
         "notes": notes,
     });
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
+    let text =
+        serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary.json", e))?;
     write_file(&out.file("summary.json"), text.as_bytes())?;
     let target = out.target().to_path_buf();
     out.commit()?;
@@ -513,15 +514,14 @@ pub fn write_shard(
         candidates: [c0, c1],
         array: sel.array,
         inputs: plan.inputs(),
-        backend: serde_json::to_value(be)
-            .map_err(|e| Error::input(format!("shard backend record: {e}")))?,
+        backend: serde_json::to_value(be).map_err(|e| Error::json("shard backend record", e))?,
         threads: rayon::current_num_threads(),
         seconds,
         header: SWEEP_HEADER.to_string(),
         rows: rows.iter().map(Row::to_csv).collect(),
     };
     serde_json::to_writer(file.writer(), &s)
-        .map_err(|e| Error::input(format!("writing shard: {e}")))?;
+        .map_err(|e| Error::output(format!("writing shard: {e}")))?;
     file.commit()
 }
 

@@ -703,7 +703,8 @@ pub fn run(args: &TrajArgs) -> Result<()> {
         "waypoint_lengths": waypoint_lengths,
         "files": ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"],
     });
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::input(e.to_string()))?;
+    let text =
+        serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary.json", e))?;
     write_file(&out.file("summary.json"), text.as_bytes())?;
     out.commit()?;
     let log = crate::log::Log::new(args.run.quiet);
