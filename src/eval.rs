@@ -1,6 +1,6 @@
 //! `wsmap eval`: tensions, acceleration capability and flags at positions from a CSV file.
 
-use crate::backend::{self, EvalJob, Poses};
+use crate::backend;
 use crate::cli::EvalArgs;
 use crate::error::{Error, Result};
 use crate::io::{num, points::read_points, AtomicFile};
@@ -55,18 +55,13 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     };
     let points = read_points(&args.points)?;
     let mut be = backend::select(args.run.backend, args.run.quiet)?;
-    let designs = [cfg.design];
-    let job = EvalJob {
-        mech: &cfg.mechanism,
-        req: &cfg.requirements,
-        dirs: &dirs,
-        designs: &designs,
-        poses: Poses::Points {
-            points: &points,
-            mask: None,
-        },
-    };
-    let evals = be.evaluate(&job)?;
+    let evals = be.evaluate_points(
+        &cfg.mechanism,
+        &cfg.requirements,
+        &dirs,
+        cfg.design,
+        &points,
+    )?;
     let write_err = |e: std::io::Error| match &args.output {
         Some(p) => Error::io(p, e),
         None => Error::io(std::path::Path::new("<stdout>"), e),

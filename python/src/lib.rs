@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
-use wsmap::backend::{self, BackendChoice, EvalJob, Poses};
+use wsmap::backend::{self, BackendChoice};
 use wsmap::cli::{CommonModelArgs, DirArgs, MapArgs, ModelArgs, RunArgs, SweepArgs, TrajArgs};
 use wsmap::physics::{Directions, Vec3};
 
@@ -220,17 +220,7 @@ fn evaluate<'py>(
         let cfg = model.to_config()?;
         let dirs = resolve_dirs(&dir_args, list)?;
         let mut be = backend::select(choice, true)?;
-        let designs = [cfg.design];
-        be.evaluate(&EvalJob {
-            mech: &cfg.mechanism,
-            req: &cfg.requirements,
-            dirs: &dirs,
-            designs: &designs,
-            poses: Poses::Points {
-                points: &pts,
-                mask: None,
-            },
-        })
+        be.evaluate_points(&cfg.mechanism, &cfg.requirements, &dirs, cfg.design, &pts)
     })?;
     let out = PyDict::new(py);
     let e = &evals;

@@ -127,6 +127,24 @@ pub trait Backend {
     /// Per design, the extremes and counts over the masked positions (pose indices are
     /// indices into `job.poses`).
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>>;
+
+    /// One design at every one of `points` (the common case of `eval`, slices and paths).
+    fn evaluate_points(
+        &mut self,
+        mech: &Mechanism,
+        req: &Requirements,
+        dirs: &Directions,
+        design: Design,
+        points: &[Vec3],
+    ) -> Result<Vec<PoseEval>> {
+        self.evaluate(&EvalJob {
+            mech,
+            req,
+            dirs,
+            designs: &[design],
+            poses: Poses::Points { points, mask: None },
+        })
+    }
 }
 
 /// Chooses the backend for `choice`; with `auto`, says on stderr (unless `quiet`) which one it

@@ -3,7 +3,7 @@
 //! 2-D grid (no interpolation of the 3-D grid) and rendered as T_min, T_max, accel_max and
 //! category images, plus a contact sheet and `slices.csv`.
 
-use crate::backend::{Backend, EvalJob, Poses};
+use crate::backend::Backend;
 use crate::error::{Error, Result};
 use crate::io::num;
 use crate::io::outdir::OutputDir;
@@ -201,7 +201,6 @@ pub fn render_all(
     // Every slice image, drawn after all slices are evaluated: (file, label, view, raster, legend).
     let mut jobs: Vec<(String, String, SliceView, Raster, Legend)> = Vec::new();
     let mut manifest = Vec::new();
-    let designs = [*design];
     let design_text = format!(
         "k = {} N/m, L_s = {} m, a = {} over {}",
         design.k,
@@ -221,17 +220,7 @@ pub fn render_all(
                 )
             })
             .collect();
-        let job = EvalJob {
-            mech,
-            req,
-            dirs,
-            designs: &designs,
-            poses: Poses::Points {
-                points: &points,
-                mask: None,
-            },
-        };
-        let evals: Vec<PoseEval> = be.evaluate(&job)?;
+        let evals: Vec<PoseEval> = be.evaluate_points(mech, req, dirs, *design, &points)?;
         // The rows are formatted in parallel (shortest round-trip floats are the slow part).
         {
             use rayon::prelude::*;

@@ -301,18 +301,8 @@ fn path_projection(
     let points: Vec<Vec3> = (0..res * res)
         .map(|k| pt(coord(k % res, ur), coord(k / res, vr)))
         .collect();
-    let job = crate::backend::EvalJob {
-        mech,
-        req,
-        dirs: &Directions::Exact,
-        designs: &[*design],
-        poses: crate::backend::Poses::Points {
-            points: &points,
-            mask: None,
-        },
-    };
     let values: Vec<f64> = be
-        .evaluate(&job)?
+        .evaluate_points(mech, req, &Directions::Exact, *design, &points)?
         .iter()
         .map(crate::render::colormap::category)
         .collect();
