@@ -48,46 +48,163 @@ pub struct CurvePoint {
     pub reason: String,
 }
 
-/// One constraint α k + β ≥ f (`strict`: > f).
-struct Bound {
-    lo: f64,
-    lo_strict: bool,
+/// An interval of k with open or closed ends: the stiffnesses that meet the requirements at
+/// one task point (`sweep::lines` counts them), or at every point of a task (the curve).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct KInterval {
+    pub lo: f64,
+    pub lo_strict: bool,
+    pub hi: f64,
+    pub hi_strict: bool,
+}
+
+/// Which end of a [`KInterval`] a constraint moved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Moved {
+    Nothing,
+    Lo,
+    Hi,
+    /// A constraint no k changes (slope 0) and that fails: the interval is now empty.
+    Emptied,
+}
+
+impl KInterval {
+    /// k > 0: every spring.
+    pub fn positive() -> KInterval {
+        KInterval {
+            lo: 0.0,
+            lo_strict: true,
+            hi: f64::INFINITY,
+            hi_strict: false,
+        }
+    }
+
+    pub fn empty() -> KInterval {
+        KInterval {
+            lo: f64::INFINITY,
+            lo_strict: true,
+            hi: f64::NEG_INFINITY,
+            hi_strict: true,
+        }
+    }
+
+    /// Intersects with {k : c.slope k + c.icpt ≥ c.f} (> with `c.strict`).
+    pub fn and(&mut self, c: &Constraint) -> Moved {
+        if c.slope > 0.0 {
+            let k = (c.f - c.icpt) / c.slope;
+            if k > self.lo || (k == self.lo && c.strict && !self.lo_strict) {
+                (self.lo, self.lo_strict) = (k, c.strict);
+                return Moved::Lo;
+            }
+        } else if c.slope < 0.0 {
+            let k = (c.f - c.icpt) / c.slope;
+            if k < self.hi || (k == self.hi && c.strict && !self.hi_strict) {
+                (self.hi, self.hi_strict) = (k, c.strict);
+                return Moved::Hi;
+            }
+        } else if !(c.icpt > c.f || (!c.strict && c.icpt == c.f)) {
+            *self = KInterval::empty();
+            return Moved::Emptied;
+        }
+        Moved::Nothing
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.lo > self.hi || (self.lo == self.hi && (self.lo_strict || self.hi_strict))
+    }
+}
+
+/// The requirement a [`Constraint`] states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Requirement {
+    /// T⁰_i > 0 (the cable taut at rest).
+    Rest,
+    /// T_i^lo ≥ f_min.
+    Fmin,
+    /// T_i^hi ≤ f_max.
+    Fmax,
+}
+
+/// slope k + icpt ≥ f (> with `strict`): one requirement at one pose and group, in k.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Constraint {
+    pub slope: f64,
+    pub icpt: f64,
+    pub f: f64,
+    pub strict: bool,
+    pub what: Requirement,
+}
+
+/// The requirements of one group at one pose as half-lines in k (docs/MODEL.md §7), from the
+/// group's spring slope α = (L_s + S − p) ρ_i / (3p), its weight term m w_i·g and the
+/// mass-scaled direction support [m lo_i, m hi_i]: T⁰ = α k − m w·g > 0,
+/// T^lo = T⁰ + a m lo ≥ f_min and, with f_max, T^hi = T⁰ + a m hi ≤ f_max (written as
+/// −T^hi ≥ −f_max).
+pub(crate) fn group_constraints(
+    alpha: f64,
+    weight: f64,
+    (m_lo, m_hi): (f64, f64),
+    accel: f64,
+    fmin: f64,
+    fmax: Option<f64>,
+) -> impl Iterator<Item = Constraint> {
+    let rest = -weight;
+    [
+        Some(Constraint {
+            slope: alpha,
+            icpt: rest,
+            f: 0.0,
+            strict: true,
+            what: Requirement::Rest,
+        }),
+        Some(Constraint {
+            slope: alpha,
+            icpt: rest + accel * m_lo,
+            f: fmin,
+            strict: false,
+            what: Requirement::Fmin,
+        }),
+        fmax.map(|fmax| Constraint {
+            slope: -alpha,
+            icpt: -(rest + accel * m_hi),
+            f: -fmax,
+            strict: false,
+            what: Requirement::Fmax,
+        }),
+    ]
+    .into_iter()
+    .flatten()
+}
+
+/// The task's feasible k and what bounds it (or why no k works).
+struct TaskBound {
+    k: KInterval,
     lo_why: String,
-    hi: f64,
-    hi_strict: bool,
     hi_why: String,
     never: Option<String>,
 }
 
-impl Bound {
-    fn new() -> Bound {
-        Bound {
-            lo: 0.0,
-            lo_strict: true,
+impl TaskBound {
+    fn new() -> TaskBound {
+        TaskBound {
+            k: KInterval::positive(),
             lo_why: "k > 0".into(),
-            hi: f64::INFINITY,
-            hi_strict: false,
             hi_why: "no upper limit".into(),
             never: None,
         }
     }
 
-    fn add(&mut self, alpha: f64, beta: f64, f: f64, strict: bool, why: &dyn Fn() -> String) {
-        if alpha > 0.0 {
-            let k = (f - beta) / alpha;
-            if k > self.lo || (k == self.lo && strict && !self.lo_strict) {
-                (self.lo, self.lo_strict, self.lo_why) = (k, strict, why());
+    fn add(&mut self, c: &Constraint, why: &dyn Fn() -> String) {
+        match self.k.and(c) {
+            Moved::Lo => self.lo_why = why(),
+            Moved::Hi => self.hi_why = why(),
+            Moved::Emptied if self.never.is_none() => {
+                self.never = Some(format!(
+                    "{}: no spring share there (α = 0), so no k changes it",
+                    why()
+                ));
             }
-        } else if alpha < 0.0 {
-            let k = (f - beta) / alpha;
-            if k < self.hi || (k == self.hi && strict && !self.hi_strict) {
-                (self.hi, self.hi_strict, self.hi_why) = (k, strict, why());
-            }
-        } else if !(beta > f || (!strict && beta == f)) && self.never.is_none() {
-            self.never = Some(format!(
-                "{}: no spring share there (α = 0), so no k changes it",
-                why()
-            ));
+            _ => {}
         }
     }
 }
@@ -97,13 +214,13 @@ fn at(p: &Vec3) -> String {
 }
 
 /// The feasible k interval of the task for free length `ls` (positions `tp`).
-fn interval(plan: &SweepPlan, ls: f64, tp: &TaskPoses) -> (Bound, u64) {
+fn interval(plan: &SweepPlan, ls: f64, tp: &TaskPoses) -> (TaskBound, u64) {
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let winches = winch_points(mech);
     let design = Design { k: 1.0, ls };
     let (a, fmin) = (req.accel.value, req.fmin);
     let poses = tp.as_poses();
-    let mut b = Bound::new();
+    let mut b = TaskBound::new();
     let mut n = 0;
     for j in 0..poses.len() {
         if !poses.masked(j) {
@@ -138,16 +255,20 @@ fn interval(plan: &SweepPlan, ls: f64, tp: &TaskPoses) -> (Bound, u64) {
         for i in 0..3 {
             let alpha = ext * t.share[i];
             let g = i + 1;
-            b.add(alpha, -t.weight[i], 0.0, true, &|| {
-                format!("group {g} at {} goes slack at rest (T⁰ > 0)", at(&p))
-            });
-            b.add(alpha, -t.weight[i] + a * t.lo[i], fmin, false, &|| {
-                format!("group {g} at {} reaches f_min = {fmin} N", at(&p))
-            });
-            if let Some(fmax) = req.fmax {
-                // α k + β^m ≤ f_max  ⇔  −α k − β^m ≥ −f_max.
-                b.add(-alpha, t.weight[i] - a * t.hi[i], -fmax, false, &|| {
-                    format!("group {g} at {} reaches f_max = {fmax} N", at(&p))
+            let support = (t.lo[i], t.hi[i]);
+            for c in group_constraints(alpha, t.weight[i], support, a, fmin, req.fmax) {
+                b.add(&c, &|| match c.what {
+                    Requirement::Rest => {
+                        format!("group {g} at {} goes slack at rest (T⁰ > 0)", at(&p))
+                    }
+                    Requirement::Fmin => {
+                        format!("group {g} at {} reaches f_min = {fmin} N", at(&p))
+                    }
+                    Requirement::Fmax => format!(
+                        "group {g} at {} reaches f_max = {} N",
+                        at(&p),
+                        req.fmax.unwrap_or(f64::NAN)
+                    ),
                 });
             }
         }
@@ -168,7 +289,7 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     let tp = plan.task.poses(mech, &d0, plan.grid);
     let task_height = plan.task.height_of(mech, &d0, &tp);
     let (b, n) = interval(plan, ls, &tp);
-    let empty = b.lo > b.hi || (b.lo == b.hi && (b.lo_strict || b.hi_strict));
+    let empty = b.k.is_empty();
     let nan = f64::NAN;
     let mut pt = CurvePoint {
         ls,
@@ -193,14 +314,14 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     if empty {
         pt.reason = format!(
             "no k works: the lower bound {} N/m ({}) exceeds the upper bound {} N/m ({})",
-            crate::io::num(b.lo),
+            crate::io::num(b.k.lo),
             b.lo_why,
-            crate::io::num(b.hi),
+            crate::io::num(b.k.hi),
             b.hi_why
         );
         return Ok(pt);
     }
-    let design = Design { k: b.lo, ls };
+    let design = Design { k: b.k.lo, ls };
     let designs = [design];
     let red = be.reduce(&EvalJob {
         mech,
@@ -209,12 +330,12 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
         designs: &designs,
         poses: tp.as_poses(),
     })?[0];
-    pt.k_min = b.lo;
-    pt.k_max = b.hi;
+    pt.k_min = b.k.lo;
+    pt.k_max = b.k.hi;
     pt.t_min = red.t_min;
     pt.t_max = red.t_max;
     pt.feasible = true;
-    pt.k_min_attained = !b.lo_strict;
+    pt.k_min_attained = !b.k.lo_strict;
     pt.reason = format!("k_min set by: {}; k_max by: {}", b.lo_why, b.hi_why);
     Ok(pt)
 }

@@ -12,6 +12,7 @@
 //! sign of the margin, possible with sampled direction sets) the L_s falls back to the brute
 //! force. Test: tests/design.rs holds both equal on random grids.
 
+use super::design::{group_constraints, KInterval, Requirement};
 use super::output::Row;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
@@ -85,56 +86,9 @@ fn lower_envelope(mut lines: Vec<Line>, ks: &[f64]) -> Vec<u32> {
         .collect()
 }
 
-/// Lower / upper ends of one pose's interval of k, each with whether it is strict.
-#[derive(Clone, Copy)]
-struct Ends {
-    lo: f64,
-    lo_strict: bool,
-    hi: f64,
-    hi_strict: bool,
-}
-
-impl Ends {
-    fn all() -> Ends {
-        Ends {
-            lo: f64::NEG_INFINITY,
-            lo_strict: true,
-            hi: f64::INFINITY,
-            hi_strict: true,
-        }
-    }
-    fn none() -> Ends {
-        Ends {
-            lo: f64::INFINITY,
-            lo_strict: true,
-            hi: f64::NEG_INFINITY,
-            hi_strict: true,
-        }
-    }
-    /// Intersects with {k : slope k + icpt ≥ f} (`strict`: > f).
-    fn and(&mut self, slope: f64, icpt: f64, f: f64, strict: bool) {
-        if slope > 0.0 {
-            let k = (f - icpt) / slope;
-            if k > self.lo || (k == self.lo && strict) {
-                (self.lo, self.lo_strict) = (k, strict);
-            }
-        } else if slope < 0.0 {
-            let k = (f - icpt) / slope;
-            if k < self.hi || (k == self.hi && strict) {
-                (self.hi, self.hi_strict) = (k, strict);
-            }
-        } else if !(icpt > f || (!strict && icpt == f)) {
-            *self = Ends::none();
-        }
-    }
-    fn is_empty(&self) -> bool {
-        self.lo > self.hi || (self.lo == self.hi && (self.lo_strict || self.hi_strict))
-    }
-}
-
 /// How many intervals contain each of the ascending `ks`.
-fn count(intervals: &[Ends], ks: &[f64]) -> Vec<u64> {
-    let live: Vec<&Ends> = intervals.iter().filter(|e| !e.is_empty()).collect();
+fn count(intervals: &[KInterval], ks: &[f64]) -> Vec<u64> {
+    let live: Vec<&KInterval> = intervals.iter().filter(|e| !e.is_empty()).collect();
     let mut lo_open: Vec<f64> = live.iter().filter(|e| e.lo_strict).map(|e| e.lo).collect();
     let mut lo_closed: Vec<f64> = live.iter().filter(|e| !e.lo_strict).map(|e| e.lo).collect();
     let mut hi_open: Vec<f64> = live.iter().filter(|e| e.hi_strict).map(|e| e.hi).collect();
@@ -188,9 +142,9 @@ pub fn rows_for_ls(
         let ext = spring_force(mech, &unit, t.leg);
         let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
         let (mut r, mut f) = if geom_ok {
-            (Ends::all(), Ends::all())
+            (KInterval::positive(), KInterval::positive())
         } else {
-            (Ends::none(), Ends::none())
+            (KInterval::empty(), KInterval::empty())
         };
         for i in 0..3 {
             let alpha = ext * t.share[i];
@@ -220,12 +174,12 @@ pub fn rows_for_ls(
                     at,
                 });
             }
-            for e in [&mut r, &mut f] {
-                e.and(alpha, rest, 0.0, true);
-            }
-            f.and(alpha, rest + a * t.lo[i], fmin, false);
-            if req.fmax.is_some() {
-                f.and(-alpha, -(rest + a * t.hi[i]), -fmax, false);
+            // Reachable: T⁰ > 0 for every group; feasible: every requirement.
+            for c in group_constraints(alpha, t.weight[i], (t.lo[i], t.hi[i]), a, fmin, req.fmax) {
+                if c.what == Requirement::Rest {
+                    r.and(&c);
+                }
+                f.and(&c);
             }
         }
         reach.push(r);
