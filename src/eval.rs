@@ -62,7 +62,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         cfg.design,
         &points,
     )?;
-    let write_err = |e: std::io::Error| match &args.output {
+    let write_err = |e: std::io::Error| match output {
         Some(p) => Error::io(p, e),
         None => Error::io(std::path::Path::new("<stdout>"), e),
     };

@@ -31,14 +31,6 @@ fn main() -> ExitCode {
         }
     };
     wsmap::io::staging::install_signal_cleanup();
-    if let Err(e) = wsmap::backend::gpu::context::check_backend_env() {
-        eprintln!("wsmap: error: {e}");
-        return ExitCode::from(2);
-    }
-    if let Err(e) = wsmap::threads::configure() {
-        eprintln!("wsmap: error: {e}");
-        return ExitCode::from(2);
-    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -77,6 +69,9 @@ fn one_line(e: &clap::Error) -> String {
 }
 
 fn run(cli: Cli) -> wsmap::Result<()> {
+    // The environment, checked before any work: WGPU_BACKEND names, the thread count.
+    wsmap::backend::gpu::context::check_backend_env()?;
+    wsmap::threads::configure()?;
     match cli.command {
         None => wsmap::map::run(&cli.map),
         Some(Command::Map(a)) => wsmap::map::run(&a),

@@ -400,14 +400,9 @@ fn map<'py>(
     vols.set_item("reachable", fields.volume(&fields.reachable))?;
     vols.set_item("static_feasible", fields.volume(&fields.static_feasible))?;
     vols.set_item("feasible", fields.volume(&fields.feasible))?;
-    let axis = |i: usize, n: usize| {
-        (0..n)
-            .map(|j| g.origin[i] + j as f64 * g.step[i])
-            .collect::<Vec<f64>>()
-    };
-    out.set_item("x", axis(0, nx).into_pyarray(py))?;
-    out.set_item("y", axis(1, ny).into_pyarray(py))?;
-    out.set_item("z", axis(2, nz).into_pyarray(py))?;
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        out.set_item(*name, g.axis(a).into_pyarray(py))?;
+    }
     let f3 = |v: Vec<f64>| Array3::from_shape_vec(shape, v).expect("grid shape");
     let b3 = |v: Vec<u8>| {
         Array3::from_shape_vec(shape, v.into_iter().map(|x| x != 0).collect()).expect("grid shape")

@@ -160,12 +160,10 @@ fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> 
         ));
     }
     for (a, name) in ["x", "y", "z"].iter().enumerate() {
-        let axis: Vec<f64> = (0..n)
-            .map(|i| grid.origin[a] + i as f64 * grid.step[a])
-            .collect();
+        let axis = grid.axis(a);
         jobs.push((
             format!("{name}.npy"),
-            Box::new(move |w| write_npy(w, &[n], &axis)),
+            Box::new(move |w| write_npy(w, &[axis.len()], &axis)),
         ));
     }
     let f = fields;

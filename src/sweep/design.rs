@@ -286,8 +286,7 @@ pub fn curve(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<CurvePoint>> 
 pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoint> {
     let mech = &plan.cfg.mechanism;
     let d0 = Design { k: 1.0, ls };
-    let tp = plan.task.poses(mech, &d0, plan.grid);
-    let task_height = plan.task.height_of(mech, &d0, &tp);
+    let (tp, task_height) = plan.task_at(&d0);
     let (b, n) = interval(plan, ls, &tp);
     let empty = b.k.is_empty();
     let nan = f64::NAN;

@@ -49,6 +49,15 @@ impl SweepPlan {
         }
     }
 
+    /// The task positions for `design` (they depend on its L_s only for the inscribed task) and
+    /// the task height, m.
+    pub fn task_at(&self, design: &Design) -> (task::TaskPoses, f64) {
+        let mech = &self.cfg.mechanism;
+        let tp = self.task.poses(mech, design, self.grid);
+        let height = self.task.height_of(mech, design, &tp);
+        (tp, height)
+    }
+
     /// The inputs as stored in shards and summaries.
     pub fn inputs(&self) -> shard::SweepInputs {
         shard::SweepInputs::of(self)
@@ -181,7 +190,8 @@ pub fn evaluate_with(
             (c + 4096).min(c1)
         };
         let designs: Vec<Design> = (c..end).map(|i| plan.design(i)).collect();
-        let tp = plan.task.poses(mech, &designs[0], plan.grid);
+        // The group shares its task, hence its height (one L_s, or a fixed task).
+        let (tp, height) = plan.task_at(&designs[0]);
         let poses = tp.as_poses();
         let job = EvalJob {
             mech,
@@ -191,8 +201,6 @@ pub fn evaluate_with(
             poses,
         };
         let reds = be.reduce(&job)?;
-        // The group shares its task, hence its height (one L_s, or a fixed task).
-        let height = plan.task.height_of(mech, &designs[0], &tp);
         for (d, r) in designs.iter().zip(&reds) {
             let at = |i: u32| {
                 if i == backend::reduce::NO_INDEX {
@@ -225,7 +233,6 @@ fn evaluate_lines(
     progress: &indicatif::ProgressBar,
 ) -> Result<Vec<Row>> {
     use rayon::prelude::*;
-    let mech = &plan.cfg.mechanism;
     let nk = plan.ks.len();
     // The candidate blocks [c, end) of one L_s each, computed in parallel.
     let mut blocks = Vec::new();
@@ -244,8 +251,7 @@ fn evaluate_lines(
                 k: plan.ks[k_from],
                 ls,
             };
-            let tp = plan.task.poses(mech, &d0, plan.grid);
-            let height = plan.task.height_of(mech, &d0, &tp);
+            let (tp, height) = plan.task_at(&d0);
             // Always every k of this L_s (then the block's part): the envelopes, and so the
             // last bits of near-ties, must not depend on how shards split the k values.
             let r = lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height)

@@ -73,6 +73,13 @@ impl Grid {
         }))
     }
 
+    /// The coordinates along axis `a` (0 x, 1 y, 2 z), m: the `{x,y,z}.npy` axes of a map.
+    pub fn axis(&self, a: usize) -> Vec<f64> {
+        (0..self.dims[a])
+            .map(|i| self.origin[a] + i as f64 * self.step[a])
+            .collect()
+    }
+
     /// Whether pose `g` counts in reductions.
     pub fn masked(&self, g: usize) -> bool {
         self.mask.is_none_or(|c| c.contains(&self.point(g)))
