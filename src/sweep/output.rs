@@ -473,6 +473,13 @@ pub fn finish(
         rows.len(),
         target.display()
     ));
+    if let Some(i) = super::design::optimum(curve, plan.min_height) {
+        let p = &curve[i];
+        log.info(format!(
+            "exact optimum (k continuous, design_curve.csv): k = {:.4} N/m at L_s = {} m (T_max = {:.4} N)",
+            p.k_min, p.ls, p.t_max
+        ));
+    }
     match opt {
         Some(i) => log.info(format!(
             "design rule optimum: k = {} N/m, L_s = {} m (T_min = {:.4} N, T_max = {:.4} N, task height {:.4} m)",
