@@ -142,20 +142,19 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "results": rows,
     });
     if args.run.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("bench summary", e))?
-        );
+        crate::log::stdout(
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("bench summary", e))?,
+        )?;
         return Ok(());
     }
-    println!(
+    crate::log::stdout(format!(
         "workload: {} candidates x {} positions ({n}^3 grid), exact bounds and {} sampled directions, best of {}",
         designs.len(),
         grid.len(),
         args.dirs,
         args.repeat
-    );
-    println!(
+    ))?;
+    crate::log::stdout(format!(
         "{:<44} {:>9} {:>14} {:>9} {:>14} {:>18} {:>12}",
         "backend",
         "exact s",
@@ -164,7 +163,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "cand*pos/s",
         "cand*pos*dir/s",
         "f32 vs f64"
-    );
+    ))?;
     for r in &rows {
         let e = &r["exact"];
         let s = &r["sampled"];
@@ -176,7 +175,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                     d.max(s["max_rel_diff_vs_f64"].as_f64().unwrap_or(0.0))
                 )
             });
-        println!(
+        crate::log::stdout(format!(
             "{:<44} {:>9.4} {:>14.3e} {:>9.4} {:>14.3e} {:>18.3e} {:>12}",
             r["backend"]["name"].as_str().unwrap_or("?"),
             e["seconds"].as_f64().unwrap_or(f64::NAN),
@@ -187,9 +186,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 .as_f64()
                 .unwrap_or(f64::NAN),
             diff
-        );
+        ))?;
     }
-    println!(
+    crate::log::stdout(format!(
         "design (CPU, inscribed task, grid {}, {} L_s values): exact curve {:.4} s ({:.2} ms per L_s, {:.3e} task positions/s); sweep rows at {} / {} k values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} s (ratio {:.2})",
         design["grid"], design["ls_values"],
         design["curve_seconds"].as_f64().unwrap_or(f64::NAN),
@@ -202,7 +201,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         design["brute_seconds"][0].as_f64().unwrap_or(f64::NAN),
         design["brute_seconds"][1].as_f64().unwrap_or(f64::NAN),
         design["brute_ratio"].as_f64().unwrap_or(f64::NAN),
-    );
+    ))?;
     if rows.len() == 2 {
         let ratio = |k: &str| {
             rows[1][k]["candidate_positions_per_s"]
@@ -212,11 +211,11 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                     .as_f64()
                     .unwrap_or(1.0)
         };
-        println!(
+        crate::log::stdout(format!(
             "gpu/cpu throughput ratio: exact {:.2}, sampled {:.2}",
             ratio("exact"),
             ratio("sampled")
-        );
+        ))?;
     }
     Ok(())
 }
@@ -282,17 +281,16 @@ fn design_bench(cfg: &Config, repeat: usize) -> Result<serde_json::Value> {
 pub fn devices(json_out: bool) -> Result<()> {
     let list = crate::backend::gpu::context::list_adapters();
     if json_out {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&list).map_err(|e| Error::json("adapter list", e))?
-        );
+        crate::log::stdout(
+            serde_json::to_string_pretty(&list).map_err(|e| Error::json("adapter list", e))?,
+        )?;
         return Ok(());
     }
     if list.is_empty() {
         eprintln!("wsmap: no GPU adapter found (WGPU_BACKEND={}); install a driver, e.g. lavapipe: apt-get install mesa-vulkan-drivers libvulkan1", std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "unset".into()));
     }
     for a in &list {
-        println!(
+        crate::log::stdout(format!(
             "{}\n  backend {}, type {}, driver {} {}\n  shader_f64 {}, max storage binding {} B, max buffer {} B, max workgroups/dim {}, max invocations/workgroup {}",
             a["name"].as_str().unwrap_or("?"),
             a["backend"].as_str().unwrap_or("?"),
@@ -304,7 +302,7 @@ pub fn devices(json_out: bool) -> Result<()> {
             a["max_buffer_size"],
             a["max_compute_workgroups_per_dimension"],
             a["max_compute_invocations_per_workgroup"],
-        );
+        ))?;
     }
     Ok(())
 }

@@ -24,6 +24,10 @@ pub enum Error {
     /// encoding a PNG, serialising a summary.
     #[error("{0}")]
     Output(String),
+    /// Standard output was closed by its reader (`wsmap devices | head -1`). Not a failure of
+    /// the command: `main` exits quietly with status 0, as ripgrep and the coreutils do.
+    #[error("standard output closed")]
+    StdoutClosed,
 }
 
 impl Error {

@@ -64,7 +64,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     )?;
     let write_err = |e: std::io::Error| match output {
         Some(p) => Error::io(p, e),
-        None => Error::io(std::path::Path::new("<stdout>"), e),
+        None => crate::log::stdout_error(e),
     };
     match out.as_mut() {
         Some(f) => write_csv(f, &points, &evals).map_err(write_err)?,
@@ -100,10 +100,9 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             "reachable": count(|e| e.reachable),
             "feasible": count(|e| e.feasible),
         });
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary", e))?
-        );
+        crate::log::stdout(
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary", e))?,
+        )?;
     }
     Ok(())
 }

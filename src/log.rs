@@ -32,6 +32,28 @@ impl Log {
     }
 }
 
+/// Prints `text` and a newline on standard output: the one place results go to stdout. A
+/// reader that stopped reading (`| head`, `| grep -q`) gives [`Error::StdoutClosed`] instead of
+/// the panic `println!` would raise; any other write error names stdout.
+///
+/// [`Error::StdoutClosed`]: crate::Error::StdoutClosed
+pub fn stdout(text: impl AsRef<str>) -> crate::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{}", text.as_ref())
+        .and_then(|_| out.flush())
+        .map_err(stdout_error)
+}
+
+/// A write error on standard output as the library reports it.
+pub fn stdout_error(e: std::io::Error) -> crate::Error {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        crate::Error::StdoutClosed
+    } else {
+        crate::Error::io(std::path::Path::new("<stdout>"), e)
+    }
+}
+
 pub fn progress_bar(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();

@@ -33,6 +33,8 @@ fn main() -> ExitCode {
     wsmap::io::staging::install_signal_cleanup();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of our stdout stopped reading (`| head`): nothing left to do or to say.
+        Err(wsmap::Error::StdoutClosed) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("wsmap: error: {e}");
             ExitCode::from(2)
@@ -83,8 +85,7 @@ fn run(cli: Cli) -> wsmap::Result<()> {
         Some(Command::Devices { json }) => wsmap::bench::devices(json),
         Some(Command::Bench(a)) => wsmap::bench::run(&a),
         Some(Command::Config) => {
-            print!("{}", wsmap::model::config::default_toml());
-            Ok(())
+            wsmap::log::stdout(wsmap::model::config::default_toml().trim_end_matches('\n'))
         }
     }
 }

@@ -616,7 +616,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         target.join("report.md").display()
     ));
     if args.run.json {
-        println!("{summary}");
+        crate::log::stdout(summary.to_string())?;
     }
     Ok(())
 }

@@ -250,3 +250,52 @@ fn readme_eval_example_is_current() {
         .collect();
     assert_eq!(block, cut, "README's eval example is stale");
 }
+
+/// Standard output closed by its reader before wsmap writes (`wsmap devices | grep -q …` under
+/// `pipefail`, `wsmap eval … | head -1`): every command that prints to stdout exits 0 without a
+/// word, never the panic of `println!` on a broken pipe. The reading end is closed before the
+/// process starts, so the first write fails every time (no race).
+#[test]
+fn closed_stdout_is_a_quiet_success() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: &[&[&str]] = &[
+        &["devices"],
+        &["devices", "--json"],
+        &["config"],
+        &["eval", "--points", "-", "--backend", "cpu"],
+        &["eval", "--points", "-", "--backend", "cpu", "-o", "-"],
+        &[
+            "eval",
+            "--points",
+            "-",
+            "--backend",
+            "cpu",
+            "-o",
+            "e.csv",
+            "--json",
+            "--force",
+        ],
+    ];
+    for args in cases {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_wsmap"))
+            .args(*args)
+            .current_dir(dir.path())
+            .stdin(Stdio::piped())
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut input = child.stdin.take().unwrap();
+        let _ = input.write_all(POINTS.as_bytes());
+        drop(input);
+        let out = child.wait_with_output().unwrap();
+        let err = text(&out.stderr);
+        assert!(
+            out.status.success() && !err.contains("panicked"),
+            "{args:?}: {:?} {err}",
+            out.status
+        );
+    }
+}

@@ -46,12 +46,12 @@ pids+=("$(cat /var/run/slurm/slurmctld.pid)")
 for _ in $(seq 100); do [ -s /var/run/slurm/slurmd.pid ] && break; sleep 0.1; done
 pids+=("$(cat /var/run/slurm/slurmd.pid)")
 for _ in $(seq 100); do
-  sinfo -h -o %t 2>/dev/null | grep -q idle && break
+  [[ $(sinfo -h -o %t 2>/dev/null) == *idle* ]] && break
   scontrol update nodename=localhost state=resume 2>/dev/null || true
   sleep 0.5
 done
 sinfo
-sinfo -h -o %t | grep -q idle || { echo "slurm-ci: the node never became idle"; tail -n 20 /var/log/slurm/slurmd.log /var/log/slurm/slurmctld.log; exit 1; }
+[[ $(sinfo -h -o %t) == *idle* ]] || { echo "slurm-ci: the node never became idle"; tail -n 20 /var/log/slurm/slurmd.log /var/log/slurm/slurmctld.log; exit 1; }
 
 # --- the README's job array ----------------------------------------------------------------
 work=$(mktemp -d)

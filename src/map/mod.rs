@@ -420,7 +420,7 @@ pub fn run(args: &MapArgs) -> Result<()> {
         log.info(line);
     }
     if args.run.json {
-        println!("{text}");
+        crate::log::stdout(&text)?;
     }
     Ok(())
 }

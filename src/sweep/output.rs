@@ -498,7 +498,7 @@ pub fn finish(
         }
     }
     if run.json {
-        println!("{text}");
+        crate::log::stdout(&text)?;
     }
     Ok(())
 }

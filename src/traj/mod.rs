@@ -722,7 +722,7 @@ pub fn run(args: &TrajArgs) -> Result<()> {
         log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
     }
     if args.run.json {
-        println!("{text}");
+        crate::log::stdout(&text)?;
     }
     Ok(())
 }
