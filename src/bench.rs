@@ -142,19 +142,19 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "results": rows,
     });
     if args.run.json {
-        crate::log::stdout(
+        crate::ui::stdout(
             serde_json::to_string_pretty(&summary).map_err(|e| Error::json("bench summary", e))?,
         )?;
         return Ok(());
     }
-    crate::log::stdout(format!(
+    crate::ui::stdout(format!(
         "workload: {} candidates x {} positions ({n}^3 grid), exact bounds and {} sampled directions, best of {}",
         designs.len(),
         grid.len(),
         args.dirs,
         args.repeat
     ))?;
-    crate::log::stdout(format!(
+    crate::ui::stdout(format!(
         "{:<44} {:>9} {:>14} {:>9} {:>14} {:>18} {:>12}",
         "backend",
         "exact s",
@@ -175,7 +175,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                     d.max(s["max_rel_diff_vs_f64"].as_f64().unwrap_or(0.0))
                 )
             });
-        crate::log::stdout(format!(
+        crate::ui::stdout(format!(
             "{:<44} {:>9.4} {:>14.3e} {:>9.4} {:>14.3e} {:>18.3e} {:>12}",
             r["backend"]["name"].as_str().unwrap_or("?"),
             e["seconds"].as_f64().unwrap_or(f64::NAN),
@@ -188,7 +188,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             diff
         ))?;
     }
-    crate::log::stdout(format!(
+    crate::ui::stdout(format!(
         "design (CPU, inscribed task, grid {}, {} L_s values): exact curve {:.4} s ({:.2} ms per L_s, {:.3e} task positions/s); sweep rows at {} / {} k values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} s (ratio {:.2})",
         design["grid"], design["ls_values"],
         design["curve_seconds"].as_f64().unwrap_or(f64::NAN),
@@ -211,7 +211,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                     .as_f64()
                     .unwrap_or(1.0)
         };
-        crate::log::stdout(format!(
+        crate::ui::stdout(format!(
             "gpu/cpu throughput ratio: exact {:.2}, sampled {:.2}",
             ratio("exact"),
             ratio("sampled")
@@ -281,7 +281,7 @@ fn design_bench(cfg: &Config, repeat: usize) -> Result<serde_json::Value> {
 pub fn devices(json_out: bool) -> Result<()> {
     let list = crate::backend::gpu::context::list_adapters();
     if json_out {
-        crate::log::stdout(
+        crate::ui::stdout(
             serde_json::to_string_pretty(&list).map_err(|e| Error::json("adapter list", e))?,
         )?;
         return Ok(());
@@ -290,7 +290,7 @@ pub fn devices(json_out: bool) -> Result<()> {
         eprintln!("wsmap: no GPU adapter found (WGPU_BACKEND={}); install a driver, e.g. lavapipe: apt-get install mesa-vulkan-drivers libvulkan1", std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "unset".into()));
     }
     for a in &list {
-        crate::log::stdout(format!(
+        crate::ui::stdout(format!(
             "{}\n  backend {}, type {}, driver {} {}\n  shader_f64 {}, max storage binding {} B, max buffer {} B, max workgroups/dim {}, max invocations/workgroup {}",
             a["name"].as_str().unwrap_or("?"),
             a["backend"].as_str().unwrap_or("?"),

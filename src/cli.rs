@@ -8,6 +8,8 @@ use crate::backend::BackendChoice;
 use crate::error::{Error, Result};
 use crate::model::{Accel, Config};
 use crate::physics::Directions;
+use crate::sweep::Method;
+use crate::ui::RunOptions;
 use crate::workspace::directions::{fibonacci_sphere, read_directions};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -170,6 +172,181 @@ impl CommonModelArgs {
     }
 }
 
+/// `--backend`'s values, with the help `wsmap --help` shows for each.
+impl clap::ValueEnum for BackendChoice {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[BackendChoice::Auto, BackendChoice::Gpu, BackendChoice::Cpu]
+    }
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        use clap::builder::PossibleValue as V;
+        Some(match self {
+            BackendChoice::Auto => V::new("auto").help("The GPU when an adapter and device can be had, else the CPU (says which on stderr)"),
+            BackendChoice::Gpu => V::new("gpu").help("wgpu compute shaders (f32); fails when no adapter or device can be had"),
+            BackendChoice::Cpu => V::new("cpu").help("The f64 reference on all cores (rayon); never touches wgpu"),
+        })
+    }
+}
+
+/// `--method`'s values.
+impl clap::ValueEnum for Method {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[Method::Auto, Method::Lines, Method::Brute]
+    }
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        use clap::builder::PossibleValue as V;
+        Some(match self {
+            Method::Auto => V::new("auto").help("`lines` on the CPU backend, `brute` on the GPU"),
+            Method::Lines => V::new("lines").help(
+                "From the per-position lines in k: cost flat in the number of k values (f64, host)",
+            ),
+            Method::Brute => {
+                V::new("brute").help("Every (k, L_s) pair evaluated and reduced on the backend")
+            }
+        })
+    }
+}
+
+impl MapArgs {
+    pub fn plan(&self) -> Result<crate::map::MapPlan> {
+        crate::map::MapPlan::new(
+            self.model.to_config()?,
+            self.dirs.to_directions()?,
+            self.grid,
+            self.slice_res,
+            self.output.clone(),
+            self.run.options(),
+        )
+    }
+}
+
+impl SweepArgs {
+    /// Flags, then the config file's `[sweep]` table, then defaults.
+    pub fn plan(&self) -> Result<crate::sweep::SweepRun> {
+        use crate::model::config::ValuesSpec;
+        use crate::sweep::values::expand;
+        let cfg = self.model.load()?;
+        cfg.validate()?;
+        let f = &cfg.sweep;
+        let spec =
+            |flag: &Option<String>, file: &Option<ValuesSpec>, default: &str| match (flag, file) {
+                (Some(t), _) => ValuesSpec::Text(t.clone()),
+                (None, Some(v)) => v.clone(),
+                (None, None) => ValuesSpec::Text(default.into()),
+            };
+        // The count or step given by flags, else by the file (never one from each).
+        let pick = |a: Option<usize>,
+                    b: Option<usize>,
+                    step_a: Option<f64>,
+                    step_b: Option<f64>| match (a, step_a) {
+            (None, None) => (b, step_b),
+            other => other,
+        };
+        let (k_num, k_step) = pick(self.k_num, f.k_num, self.k_step, f.k_step);
+        let (ls_num, ls_step) = pick(self.ls_num, f.ls_num, self.ls_step, f.ls_step);
+        let ks = expand(&spec(&self.k, &f.k, "200..=6000"), k_num, k_step, 96, "k")?;
+        let lss = expand(
+            &spec(&self.ls, &f.ls, "0.3..=1.5"),
+            ls_num,
+            ls_step,
+            64,
+            "ls",
+        )?;
+        let task_text = self
+            .task
+            .clone()
+            .or_else(|| f.task.clone())
+            .unwrap_or_else(|| "inscribed".into());
+        let grid = self.grid.or(f.grid).unwrap_or(24);
+        let min_height = self.min_height.or(f.min_height).unwrap_or(0.25);
+        let plan = crate::sweep::SweepPlan::new(
+            cfg,
+            self.dirs.to_directions()?,
+            ks,
+            lss,
+            task_text,
+            grid,
+            min_height,
+        )?;
+        Ok(crate::sweep::SweepRun {
+            plan,
+            method: self.method,
+            refine: self.refine,
+            shard_index: self.shard_index,
+            shard_count: self.shard_count,
+            target: self
+                .output
+                .clone()
+                .unwrap_or_else(|| "outputs/sweep".into()),
+            run: self.run.options(),
+        })
+    }
+}
+
+impl MergeArgs {
+    pub fn plan(&self) -> crate::sweep::output::MergePlan {
+        crate::sweep::output::MergePlan {
+            dirs: self.dirs.clone(),
+            output: self.output.clone(),
+            run: self.run.options(),
+        }
+    }
+}
+
+impl TrajArgs {
+    pub fn plan(&self) -> Result<crate::traj::TrajPlan> {
+        crate::traj::TrajPlan::new(
+            self.model.to_config()?,
+            &self.path,
+            crate::traj::Timing {
+                duration: self.duration,
+                vmax: self.vmax,
+                amax: self.amax,
+            },
+            self.dt,
+            self.fd_dt,
+            self.leg_mass,
+            self.output.clone(),
+            self.run.options(),
+        )
+    }
+}
+
+impl PaperArgs {
+    pub fn plan(&self) -> Result<crate::paper::PaperPlan> {
+        crate::paper::PaperPlan::new(
+            self.grid,
+            self.sweep_k_num,
+            self.sweep_ls_num,
+            self.output.clone(),
+            self.run.options(),
+        )
+    }
+}
+
+impl EvalArgs {
+    pub fn plan(&self) -> Result<crate::eval::EvalPlan> {
+        crate::eval::EvalPlan::new(
+            self.model.to_config()?,
+            self.dirs.to_directions()?,
+            self.points.clone(),
+            self.output.clone(),
+            self.run.options(),
+        )
+    }
+}
+
+impl RunArgs {
+    /// The flags as the library takes them.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            backend: self.backend,
+            quiet: self.quiet,
+            json: self.json,
+            force: self.force,
+        }
+    }
+}
+
 fn set<T>(slot: &mut T, v: Option<T>) {
     if let Some(v) = v {
         *slot = v;
@@ -305,8 +482,8 @@ pub struct SweepArgs {
     /// How rows are computed: `lines` (from the per-position lines in k, cost flat in the
     /// number of k values, f64), `brute` (every pair on the backend), `auto` (lines on the CPU
     /// backend, brute on the GPU).
-    #[arg(long, value_enum, default_value_t = crate::sweep::Method::Auto)]
-    pub method: crate::sweep::Method,
+    #[arg(long, value_enum, default_value_t = Method::Auto)]
+    pub method: Method,
     /// Run only shard I of N (default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT, or
     /// JOB_COMPLETION_INDEX with --shard-count); writes shard-IIII-of-NNNN.json.
     #[arg(long, value_name = "I")]

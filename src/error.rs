@@ -20,10 +20,12 @@ pub enum Error {
     /// No GPU adapter or device could be had, or a GPU operation failed.
     #[error("GPU: {0}")]
     Gpu(String),
-    /// Producing an output failed for a reason that is not the user's input: drawing a plot,
-    /// encoding a PNG, serialising a summary.
-    #[error("{0}")]
-    Output(String),
+    /// Drawing a plot or encoding a PNG failed (not the user's input).
+    #[error("rendering failed: {0}")]
+    Render(String),
+    /// A summary, shard or record could not be serialised (not the user's input).
+    #[error("{what}: cannot serialise: {message}")]
+    Serialize { what: String, message: String },
     /// Standard output was closed by its reader (`wsmap devices | head -1`). Not a failure of
     /// the command: `main` exits quietly with status 0, as ripgrep and the coreutils do.
     #[error("standard output closed")]
@@ -46,12 +48,15 @@ impl Error {
         Error::Gpu(msg.into())
     }
 
-    pub fn output(msg: impl Into<String>) -> Self {
-        Error::Output(msg.into())
+    pub fn render(msg: impl std::fmt::Display) -> Self {
+        Error::Render(msg.to_string())
     }
 
     /// A summary or record that could not be serialised.
     pub fn json(what: &str, e: serde_json::Error) -> Self {
-        Error::Output(format!("{what}: cannot serialise: {e}"))
+        Error::Serialize {
+            what: what.to_string(),
+            message: e.to_string(),
+        }
     }
 }

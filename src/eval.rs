@@ -1,12 +1,15 @@
 //! `wsmap eval`: tensions, acceleration capability and flags at positions from a CSV file.
 
 use crate::backend;
-use crate::cli::EvalArgs;
 use crate::error::{Error, Result};
 use crate::io::{num, points::read_points, AtomicFile};
-use crate::physics::{PoseEval, Vec3};
+use crate::model::Config;
+use crate::physics::{Directions, PoseEval, Vec3};
+use crate::ui::RunOptions;
+use serde::Serialize;
 use serde_json::json;
 use std::io::Write;
+use std::path::PathBuf;
 
 /// The exact header of `eval`'s output (users' scripts depend on it).
 pub const EVAL_HEADER: &str = "x,y,z,leg_length,spring_force,rho1,rho2,rho3,t1_min,t2_min,t3_min,t1_max,t2_max,t3_max,t_min,t_max,accel_max,reachable,feasible";
@@ -38,70 +41,134 @@ pub fn write_csv(w: &mut impl Write, points: &[Vec3], evals: &[PoseEval]) -> std
     Ok(())
 }
 
-/// Runs `wsmap eval`.
-pub fn run(args: &EvalArgs) -> Result<()> {
-    let cfg = args.model.to_config()?;
-    let dirs = args.dirs.to_directions()?;
-    // `-o -` is standard output, as `--points -` is standard input.
-    let output = args.output.as_ref().filter(|p| p.as_os_str() != "-");
-    if args.run.json && output.is_none() {
-        return Err(Error::input(
-            "--json prints a summary on stdout, so it needs -o FILE for the CSV",
-        ));
+/// What `wsmap eval` is asked to do, checked.
+#[derive(Clone, Debug)]
+pub struct EvalPlan {
+    pub config: Config,
+    pub dirs: Directions,
+    /// The positions' CSV file; `-` is standard input.
+    pub points: PathBuf,
+    /// The output CSV; `None` is standard output.
+    pub output: Option<PathBuf>,
+    pub run: RunOptions,
+}
+
+impl EvalPlan {
+    /// `output` `-` is standard output, as `points` `-` is standard input.
+    pub fn new(
+        config: Config,
+        dirs: Directions,
+        points: PathBuf,
+        output: Option<PathBuf>,
+        run: RunOptions,
+    ) -> Result<EvalPlan> {
+        let output = output.filter(|p| p.as_os_str() != "-");
+        if run.json && output.is_none() {
+            return Err(Error::input(
+                "--json prints a summary on stdout, so it needs -o FILE for the CSV",
+            ));
+        }
+        Ok(EvalPlan {
+            config,
+            dirs,
+            points,
+            output,
+            run,
+        })
     }
-    let mut out = match output {
-        Some(p) => Some(AtomicFile::create(p, args.run.force)?),
-        None => None,
-    };
-    let points = read_points(&args.points)?;
-    let mut be = backend::select(args.run.backend, args.run.quiet)?;
+}
+
+/// The evaluation of every position, in input order.
+pub struct EvalResult {
+    pub points: Vec<Vec3>,
+    pub evals: Vec<PoseEval>,
+    pub backend: crate::backend::BackendInfo,
+}
+
+/// `summary` of `wsmap eval --json` (printed on stdout).
+#[derive(Serialize)]
+pub struct EvalSummary<'a> {
+    pub command: &'static str,
+    pub version: &'static str,
+    pub config: &'a Config,
+    pub directions: serde_json::Value,
+    pub backend: &'a crate::backend::BackendInfo,
+    pub output: &'a Option<PathBuf>,
+    pub rows: usize,
+    pub singular: usize,
+    pub reachable: usize,
+    pub feasible: usize,
+}
+
+/// Reads the positions and evaluates them on the backend the plan names.
+pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
+    let points = read_points(&plan.points)?;
+    let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
+    let cfg = &plan.config;
     let evals = be.evaluate_points(
         &cfg.mechanism,
         &cfg.requirements,
-        &dirs,
+        &plan.dirs,
         cfg.design,
         &points,
     )?;
-    let write_err = |e: std::io::Error| match output {
-        Some(p) => Error::io(p, e),
-        None => crate::log::stdout_error(e),
+    Ok(EvalResult {
+        points,
+        evals,
+        backend: be.info(),
+    })
+}
+
+/// Runs `wsmap eval`: the output file is opened first (an unwritable one is refused before
+/// any work), then the rows are computed and written, then the summary.
+pub fn run(plan: &EvalPlan) -> Result<()> {
+    let mut out = match &plan.output {
+        Some(p) => Some(AtomicFile::create(p, plan.run.force)?),
+        None => None,
     };
+    let r = compute(plan)?;
     match out.as_mut() {
-        Some(f) => write_csv(f, &points, &evals).map_err(write_err)?,
+        Some(f) => {
+            write_csv(f.writer(), &r.points, &r.evals).map_err(|e| Error::io(f.target(), e))?
+        }
         None => {
             let mut w = std::io::BufWriter::new(std::io::stdout().lock());
-            write_csv(&mut w, &points, &evals)
+            write_csv(&mut w, &r.points, &r.evals)
                 .and_then(|_| w.flush())
-                .map_err(write_err)?
+                .map_err(crate::ui::stdout_error)?
         }
     }
     if let Some(f) = out {
         f.commit()?;
     }
-    let singular = evals.iter().filter(|e| e.singular.is_some()).count();
+    let singular = r.evals.iter().filter(|e| e.singular.is_some()).count();
     if singular > 0 {
-        crate::log::Log::new(args.run.quiet).warn(format!(
+        crate::ui::Log::new(plan.run.quiet).warn(format!(
             "{singular} of {} positions are singular (|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the base plane z = 0); their tension fields are NaN",
-            points.len(),
+            r.points.len(),
             crate::physics::DET_EPS
         ));
     }
-    if args.run.json {
-        let count = |f: fn(&PoseEval) -> bool| evals.iter().filter(|e| f(e)).count();
-        let summary = json!({
-            "command": "eval",
-            "version": env!("CARGO_PKG_VERSION"),
-            "config": cfg,
-            "directions": match &dirs { crate::physics::Directions::Exact => json!("exact"), crate::physics::Directions::Sampled(d) => json!(d.len()) },
-            "backend": be.info(),
-            "output": args.output,
-            "rows": points.len(),
-            "singular": singular,
-            "reachable": count(|e| e.reachable),
-            "feasible": count(|e| e.feasible),
-        });
-        crate::log::stdout(
-            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary", e))?,
+    if plan.run.json {
+        let count = |f: fn(&PoseEval) -> bool| r.evals.iter().filter(|e| f(e)).count();
+        let summary = EvalSummary {
+            command: "eval",
+            version: env!("CARGO_PKG_VERSION"),
+            config: &plan.config,
+            directions: match &plan.dirs {
+                Directions::Exact => json!("exact"),
+                Directions::Sampled(d) => json!(d.len()),
+            },
+            backend: &r.backend,
+            output: &plan.output,
+            rows: r.points.len(),
+            singular,
+            reachable: count(|e| e.reachable),
+            feasible: count(|e| e.feasible),
+        };
+        let value = serde_json::to_value(&summary).map_err(|e| Error::json("summary", e))?;
+        crate::ui::stdout(
+            serde_json::to_string_pretty(&value).map_err(|e| Error::json("summary", e))?,
         )?;
     }
     Ok(())

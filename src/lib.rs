@@ -13,7 +13,6 @@ pub mod cli;
 pub mod error;
 pub mod eval;
 pub mod io;
-pub mod log;
 pub mod map;
 pub mod model;
 pub mod paper;
@@ -22,6 +21,7 @@ pub mod render;
 pub mod sweep;
 pub mod threads;
 pub mod traj;
+pub mod ui;
 pub mod workspace;
 
 pub use error::{Error, Result};

@@ -75,17 +75,17 @@ fn run(cli: Cli) -> wsmap::Result<()> {
     wsmap::backend::gpu::context::check_backend_env()?;
     wsmap::threads::configure()?;
     match cli.command {
-        None => wsmap::map::run(&cli.map),
-        Some(Command::Map(a)) => wsmap::map::run(&a),
-        Some(Command::Eval(a)) => wsmap::eval::run(&a),
-        Some(Command::Sweep(a)) => wsmap::sweep::run(&a),
-        Some(Command::Merge(a)) => wsmap::sweep::merge(&a),
-        Some(Command::Traj(a)) => wsmap::traj::run(&a),
-        Some(Command::Paper(a)) => wsmap::paper::run(&a),
+        None => wsmap::map::run(&cli.map.plan()?),
+        Some(Command::Map(a)) => wsmap::map::run(&a.plan()?),
+        Some(Command::Eval(a)) => wsmap::eval::run(&a.plan()?),
+        Some(Command::Sweep(a)) => wsmap::sweep::run(&a.plan()?),
+        Some(Command::Merge(a)) => wsmap::sweep::merge(&a.plan()),
+        Some(Command::Traj(a)) => wsmap::traj::run(&a.plan()?),
+        Some(Command::Paper(a)) => wsmap::paper::run(&a.plan()?),
         Some(Command::Devices { json }) => wsmap::bench::devices(json),
         Some(Command::Bench(a)) => wsmap::bench::run(&a),
         Some(Command::Config) => {
-            wsmap::log::stdout(wsmap::model::config::default_toml().trim_end_matches('\n'))
+            wsmap::ui::stdout(wsmap::model::config::default_toml().trim_end_matches('\n'))
         }
     }
 }

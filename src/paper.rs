@@ -3,20 +3,25 @@
 //! reason for every difference. The paper's printed values are the only constants here;
 //! every wsmap value is computed when the report is made (with the f64 CPU reference).
 
-use crate::cli::{Cli, Command, PaperArgs};
 use crate::error::{Error, Result};
 use crate::io::outdir::{write_file, OutputDir};
+use crate::map::MapPlan;
+use crate::model::config::ValuesSpec;
+use crate::model::Config;
 use crate::model::{Accel, Design, Mechanism, Requirements};
 use crate::physics::{evaluate, Directions, PoseEval, Vec3};
 use crate::render::colormap::ColorScale;
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::sweep::summary::SweepSummary;
+use crate::sweep::{Method, SweepPlan, SweepRun};
+use crate::traj::{AtTime, Timing, TrajPlan};
+use crate::ui::RunOptions;
 use crate::workspace::grid::Cylinder;
 use crate::workspace::task::task_grid;
 use crate::workspace::task::{task_height, task_height_eq12};
-use clap::Parser;
-use serde_json::{json, Value};
+use serde_json::json;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Numbers the paper prints (ZHU et al. 2021).
 mod printed {
@@ -88,26 +93,6 @@ fn ls_for_height(mech: &Mechanism, h: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-fn run_sub(args: &[String]) -> Result<()> {
-    let cli = Cli::try_parse_from(args).map_err(|e| {
-        Error::input(format!(
-            "internal arguments {args:?}: {}",
-            e.to_string().lines().next().unwrap_or("")
-        ))
-    })?;
-    match cli.command {
-        Some(Command::Sweep(a)) => crate::sweep::run(&a),
-        Some(Command::Traj(a)) => crate::traj::run(&a),
-        Some(Command::Map(a)) => crate::map::run(&a),
-        _ => Err(Error::input("internal: unexpected sub-command")),
-    }
-}
-
-fn read_json(path: &Path) -> Result<Value> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    serde_json::from_str(&text).map_err(|e| Error::input(format!("{}: {e}", path.display())))
-}
-
 /// An x–y slice image of a function over a task cylinder's face (for Fig. 9).
 fn accel_slice(
     cyl: &Cylinder,
@@ -167,96 +152,150 @@ fn accel_slice(
     save_png(path, &rgb, SLICE_SIZE)
 }
 
-/// Runs `wsmap paper`.
-pub fn run(args: &PaperArgs) -> Result<()> {
-    let target = args
-        .output
-        .clone()
-        .unwrap_or_else(|| "outputs/paper".into());
-    // Every flag is checked before any work, naming the flag the user wrote.
-    let n = args.grid;
-    if !(4..=256).contains(&n) {
-        return Err(Error::input(format!(
-            "--grid {n}: must be between 4 and 256"
-        )));
-    }
-    for (flag, v) in [
-        ("--sweep-k-num", args.sweep_k_num),
-        ("--sweep-ls-num", args.sweep_ls_num),
-    ] {
-        if !(2..=2000).contains(&v) {
+/// What `wsmap paper` is asked to do, checked.
+#[derive(Clone, Debug)]
+pub struct PaperPlan {
+    /// Grid points per axis of the map and of the sweeps' task grids.
+    pub grid: usize,
+    pub sweep_k_num: usize,
+    pub sweep_ls_num: usize,
+    pub target: PathBuf,
+    pub run: RunOptions,
+}
+
+impl PaperPlan {
+    /// Every flag is checked before any work, naming the flag the user wrote.
+    pub fn new(
+        grid: usize,
+        sweep_k_num: usize,
+        sweep_ls_num: usize,
+        output: Option<PathBuf>,
+        run: RunOptions,
+    ) -> Result<PaperPlan> {
+        if !(4..=256).contains(&grid) {
             return Err(Error::input(format!(
-                "{flag} {v}: must be between 2 and 2000"
+                "--grid {grid}: must be between 4 and 256"
             )));
         }
+        for (flag, v) in [
+            ("--sweep-k-num", sweep_k_num),
+            ("--sweep-ls-num", sweep_ls_num),
+        ] {
+            if !(2..=2000).contains(&v) {
+                return Err(Error::input(format!(
+                    "{flag} {v}: must be between 2 and 2000"
+                )));
+            }
+        }
+        Ok(PaperPlan {
+            grid,
+            sweep_k_num,
+            sweep_ls_num,
+            target: output.unwrap_or_else(|| "outputs/paper".into()),
+            run,
+        })
     }
-    let out = OutputDir::create(&target, args.run.force)?;
-    let stage = |name: &str| out.file(name).to_string_lossy().into_owned();
+}
+
+/// A number as JSON writes it (`200.0`, `0.6`): the report's text predates the typed results.
+fn jnum(x: f64) -> String {
+    serde_json::Value::from(x).to_string()
+}
+
+/// Runs `wsmap paper`: the map, three sweeps and two trajectories run here (typed results,
+/// no command lines), then the report built from their results and the f64 reference.
+pub fn run(args: &PaperPlan) -> Result<()> {
+    let (target, n) = (&args.target, args.grid);
+    let (kn, ln) = (args.sweep_k_num, args.sweep_ls_num);
+    let out = OutputDir::create(target, args.run.force)?;
     let backend = format!("{:?}", args.run.backend).to_lowercase();
-    let common = |v: &[&str]| -> Vec<String> {
-        let mut a: Vec<String> = ["wsmap"].iter().chain(v).map(|s| s.to_string()).collect();
-        a.extend(["--backend".into(), backend.clone(), "--quiet".into()]);
-        a
+    let mut be = crate::backend::select(args.run.backend, args.run.quiet)?;
+    // The parts run quietly into sub-folders of the staged report folder.
+    let part = |name: &str| {
+        (
+            RunOptions {
+                quiet: true,
+                json: false,
+                force: false,
+                ..args.run
+            },
+            out.file(name),
+        )
     };
-    let g = n.to_string();
-    let (kn, ln) = (args.sweep_k_num.to_string(), args.sweep_ls_num.to_string());
 
     // 1. Runs: the map (Fig. 4–6), the sweeps (Fig. 7 and the design), the trajectories (Fig. 10, 13).
-    run_sub(&common(&[
-        "map",
-        "--k",
-        "1300",
-        "--ls",
-        "0.6",
-        "--grid",
-        &g,
-        "--slice-res",
-        &(4 * n).min(200).to_string(),
-        "-o",
-        &stage("map"),
-    ]))?;
+    let paper_design = Config {
+        design: Design { k: 1300.0, ls: 0.6 },
+        ..Config::default()
+    };
+    let (map_run, map_dir) = part("map");
+    let map_plan = MapPlan::new(
+        paper_design.clone(),
+        Directions::Exact,
+        n,
+        (4 * n).min(200),
+        Some(map_dir.clone()),
+        map_run,
+    )?;
+    let map = crate::map::run_on(&map_plan, be.as_mut(), OutputDir::create(&map_dir, false)?)?;
     let sweeps = [
-        ("sweep_inscribed", "inscribed", "0.25"),
-        ("sweep_h025", "inscribed:h=0.25", "0.25"),
-        ("sweep_path", "path:paper", "0"),
+        ("sweep_inscribed", "inscribed", 0.25),
+        ("sweep_h025", "inscribed:h=0.25", 0.25),
+        ("sweep_path", "path:paper", 0.0),
     ];
-    for (dir, task, mh) in sweeps {
-        run_sub(&common(&[
-            "sweep",
-            "--k",
-            "200..=6000",
-            "--k-num",
-            &kn,
-            "--ls",
-            "0.3..=1.5",
-            "--ls-num",
-            &ln,
-            "--task",
-            task,
-            "--grid",
-            &g,
-            "--min-height",
-            mh,
-            "-o",
-            &stage(dir),
-        ]))?;
+    let values = |text: &str, num: usize, what: &str| {
+        crate::sweep::values::expand(&ValuesSpec::Text(text.into()), Some(num), None, num, what)
+    };
+    let mut sw: Vec<SweepSummary> = Vec::new();
+    for (dir, task, min_height) in sweeps {
+        let (run, target) = part(dir);
+        let job = SweepRun {
+            plan: SweepPlan::new(
+                Config::default(),
+                Directions::Exact,
+                values("200..=6000", args.sweep_k_num, "k")?,
+                values("0.3..=1.5", args.sweep_ls_num, "ls")?,
+                task.into(),
+                n,
+                min_height,
+            )?,
+            method: Method::Auto,
+            refine: false,
+            shard_index: None,
+            shard_count: None,
+            target: target.clone(),
+            run,
+        };
+        sw.push(crate::sweep::run_on(
+            &job,
+            be.as_mut(),
+            OutputDir::create(&target, false)?,
+        )?);
     }
-    run_sub(&common(&[
-        "traj",
-        "--path",
-        "paper",
-        "-o",
-        &stage("traj_paper"),
-    ]))?;
-    run_sub(&common(&[
-        "traj",
-        "--path",
+    let traj = |be: &mut dyn crate::backend::Backend, name: &str, dir: &str, timing| {
+        let (run, target) = part(dir);
+        let plan = TrajPlan::new(
+            Config::default(),
+            name,
+            timing,
+            1e-3,
+            1e-4,
+            0.0,
+            Some(target.clone()),
+            run,
+        )?;
+        crate::traj::run_on(&plan, be, OutputDir::create(&target, false)?)
+    };
+    let tp = traj(be.as_mut(), "paper", "traj_paper", Timing::default())?;
+    let td = traj(
+        be.as_mut(),
         "door",
-        "--duration",
-        "3",
-        "-o",
-        &stage("traj_door"),
-    ]))?;
+        "traj_door",
+        Timing {
+            duration: Some(3.0),
+            ..Timing::default()
+        },
+    )?;
 
     // 2. Numbers (f64 reference, computed now).
     let mech = Mechanism::default();
@@ -357,14 +396,6 @@ pub fn run(args: &PaperArgs) -> Result<()> {
 
     fig9(&out, &cyl25, &d, &mech)?;
 
-    let sw: Vec<Value> = sweeps
-        .iter()
-        .map(|(dir, _, _)| read_json(&out.file(dir).join("summary.json")))
-        .collect::<Result<_>>()?;
-    let tp = read_json(&out.file("traj_paper").join("summary.json"))?;
-    let td = read_json(&out.file("traj_door").join("summary.json"))?;
-    let map = read_json(&out.file("map").join("summary.json"))?;
-
     // 3. The report.
     let mut r = String::new();
     let _ = writeln!(r, "# wsmap against ZHU et al. 2021\n");
@@ -451,19 +482,23 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         rel(am25.min.0, printed::A_MIN_FMAX),
         "a_i^m is least where the spring is most compressed (top face)",
     );
-    let opt = |s: &Value| -> String {
-        let grid = match s["optimum"]["candidate"].as_object() {
-            Some(c) => format!("k = {} N/m, L_s = {} m (T_min {:.2} N, T_max {:.2} N, H {:.3} m)", c["k"], c["ls"], c["t_min"].as_f64().unwrap_or(f64::NAN), c["t_max"].as_f64().unwrap_or(f64::NAN), c["task_height"].as_f64().unwrap_or(f64::NAN)),
-            None => format!("none feasible: {} of {} candidates have T_min < f_min, {} leave task points unreachable", s["no_feasible_design"]["t_min_below_fmin"], s["candidates"], s["no_feasible_design"]["task_not_reachable"]),
+    let opt = |s: &SweepSummary| -> String {
+        let grid = match (&s.optimum, &s.no_feasible_design) {
+            (Some(o), _) => {
+                let c = &o.candidate;
+                format!("k = {} N/m, L_s = {} m (T_min {:.2} N, T_max {:.2} N, H {:.3} m)", jnum(c.k), jnum(c.ls), c.t_min, c.t_max, c.task_height)
+            }
+            (None, Some(d)) => format!("none feasible: {} of {} candidates have T_min < f_min, {} leave task points unreachable", d.t_min_below_fmin, s.candidates, d.task_not_reachable),
+            (None, None) => "none feasible".into(),
         };
         // Beside the grid optimum, the rule's optimum with k continuous (the exact design curve).
-        let exact = match s["optimum_exact"].as_object() {
+        let exact = match &s.optimum_exact {
             Some(e) => format!(
                 "; exact (k continuous): k = {:.1} N/m at L_s = {} m (T_max {:.2} N{})",
-                e["k"].as_f64().unwrap_or(f64::NAN),
-                e["ls"],
-                e["t_max"].as_f64().unwrap_or(f64::NAN),
-                if e["inside_requested_k_range"] == true {
+                e.k,
+                jnum(e.ls),
+                e.t_max,
+                if e.inside_requested_k_range {
                     ""
                 } else {
                     ", outside the swept k range"
@@ -476,21 +511,21 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     row("design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least T_max)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), format!("eq. (11) task: {}", opt(&sw[0])), "—".into(), "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 g: the task always touches p_max (docs/MODEL.md §7), where the spring share α = (L_s + S − |p|) ρ_i/3|p| vanishes; the exact k above exists only because the task grid's outermost points stop just short of p_max (α small but positive), so it is huge and grows without bound as the grid is refined");
     row("design, H = 0.25 m task (the paper's final task)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), opt(&sw[1]), "—".into(), "the same placement with the paper's fixed H: its rim reaches or passes p_max for small L_s; the sweep reports what remains");
     row("design, envelope of the eq. (44) trajectory", "—".into(), opt(&sw[2]), "—".into(), "positions of eq. (44) as the task; the least T_max design that keeps T_min ≥ 10 N at 5 g in every direction along the path");
-    let j = &tp["jumps"];
-    let vj = j
-        .as_array()
-        .and_then(|a| a.iter().find(|x| x.get("velocity_jump").is_some()))
-        .cloned()
-        .unwrap_or(Value::Null);
-    row("eq. (44): circle start", "from rest at t = 0.6 s (implied)".into(), format!("velocity jump of {:.4} m/s at t = {} s (impulse {:.3} N·s)", vj["velocity_jump_norm"].as_f64().unwrap_or(f64::NAN), vj["t"], vj["impulse"].as_f64().unwrap_or(f64::NAN)), "—".into(), "x = 0.2 cos(5π(t−0.6)/2), y = 0.2 sin(…) starts at 0.2 · 5π/2 m/s; finite cable tensions cannot make it");
-    let peak_a = j
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|x| x["accel_jump_norm"].as_f64())
-                .fold(0.0f64, f64::max)
-        })
-        .unwrap_or(f64::NAN);
+    let circle = match tp.jumps.iter().find(|x| x.velocity_jump.is_some()) {
+        Some(vj) => format!(
+            "velocity jump of {:.4} m/s at t = {} s (impulse {:.3} N·s)",
+            vj.velocity_jump_norm.unwrap_or(f64::NAN),
+            jnum(vj.t),
+            vj.impulse.unwrap_or(f64::NAN)
+        ),
+        None => "no velocity jump".into(),
+    };
+    row("eq. (44): circle start", "from rest at t = 0.6 s (implied)".into(), circle, "—".into(), "x = 0.2 cos(5π(t−0.6)/2), y = 0.2 sin(…) starts at 0.2 · 5π/2 m/s; finite cable tensions cannot make it");
+    let peak_a = tp
+        .jumps
+        .iter()
+        .map(|x| x.accel_jump_norm)
+        .fold(0.0f64, f64::max);
     row(
         "eq. (44): accelerations",
         "design requirement 5 g = 49.05 m/s²".into(),
@@ -501,24 +536,25 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         rel(peak_a, 49.05),
         "0.1 (10π)² = 98.7 m/s²: the paper's test trajectory asks twice its design acceleration",
     );
-    row("eq. (44): cable driving forces (Fig. 10)", "positive, 'consistent with ADAMS'".into(), format!("least {:.2} N at t = {:.3} s, largest {:.2} N at t = {:.3} s; first violation of f_min at t = {} s", tp["least_tension"]["value"].as_f64().unwrap_or(f64::NAN), tp["least_tension"]["t"].as_f64().unwrap_or(f64::NAN), tp["peak_tension"]["value"].as_f64().unwrap_or(f64::NAN), tp["peak_tension"]["t"].as_f64().unwrap_or(f64::NAN), tp["limits"]["first_violation"]["t"]), "—".into(), "inverse dynamics of eq. (42) with m_r = 0; forward dynamics reproduces the path to < 1e-6 m on each smooth stretch");
-    if let Some(rows) = td["waypoint_lengths"].as_array() {
+    row("eq. (44): cable driving forces (Fig. 10)", "positive, 'consistent with ADAMS'".into(), {
+        let (least, peak) = (tp.least_tension.unwrap_or(AtTime { value: f64::NAN, t: f64::NAN }), tp.peak_tension.unwrap_or(AtTime { value: f64::NAN, t: f64::NAN }));
+        let first = tp.limits.first_violation.as_ref().map_or("null".into(), |f| jnum(f.t));
+        format!("least {:.2} N at t = {:.3} s, largest {:.2} N at t = {:.3} s; first violation of f_min at t = {first} s", least.value, least.t, peak.value, peak.t)
+    }, "—".into(), "inverse dynamics of eq. (42) with m_r = 0; forward dynamics reproduces the path to < 1e-6 m on each smooth stretch");
+    if let Some(rows) = &td.waypoint_lengths {
         let l: Vec<String> = rows
             .iter()
             .map(|w| {
                 format!(
                     "{} ({:.4}, {:.4}, {:.4})",
-                    w["point"].as_str().unwrap_or("?"),
-                    w["rho"][0].as_f64().unwrap_or(f64::NAN),
-                    w["rho"][1].as_f64().unwrap_or(f64::NAN),
-                    w["rho"][2].as_f64().unwrap_or(f64::NAN)
+                    w.point, w.rho[0], w.rho[1], w.rho[2]
                 )
             })
             .collect();
         row("group lengths ρ_1..3 at N0…N6 (Fig. 13)", "plotted only, no numbers".into(), l.join("; ") + " m", "—".into(), "inverse kinematics eq. (5); Table 2 says six points N_h (h = 1…6) but lists seven, N0…N6");
     }
-    let vols = &map["results"]["volumes_m3"];
-    row("reachable workspace (Fig. 4–5)", "shape only".into(), format!("{:.4} m³ reachable, {:.4} m³ statically feasible, {:.4} m³ feasible at 5 g (grid {n}³)", vols["reachable"].as_f64().unwrap_or(f64::NAN), vols["static_feasible"].as_f64().unwrap_or(f64::NAN), vols["feasible"].as_f64().unwrap_or(f64::NAN)), "—".into(), "spring range, ±45° swing and T_i > 0 at rest (docs/MODEL.md §3)");
+    let vols = &map.results.volumes_m3;
+    row("reachable workspace (Fig. 4–5)", "shape only".into(), format!("{:.4} m³ reachable, {:.4} m³ statically feasible, {:.4} m³ feasible at 5 g (grid {n}³)", vols.reachable, vols.static_feasible, vols.feasible), "—".into(), "spring range, ±45° swing and T_i > 0 at rest (docs/MODEL.md §3)");
 
     let _ = writeln!(r, "\n## Other misprints and inconsistencies found\n");
     for line in [
@@ -551,13 +587,10 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             "T_min at the task cylinder's bottom face",
             &format!(
                 "map/{}_t_min.png",
-                map["slices"]
-                    .as_array()
-                    .and_then(|a| a
-                        .iter()
-                        .find(|s| s["what"].as_str().is_some_and(|w| w.contains("bottom"))))
-                    .and_then(|s| s["name"].as_str())
-                    .unwrap_or("xy")
+                map.slices
+                    .iter()
+                    .find(|s| s.what.contains("bottom"))
+                    .map_or("xy", |s| s.name.as_str())
             ),
         ),
         (
@@ -611,12 +644,12 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             .as_bytes(),
     )?;
     out.commit()?;
-    crate::log::Log::new(args.run.quiet).info(format!(
+    crate::ui::Log::new(args.run.quiet).info(format!(
         "report written to {}",
         target.join("report.md").display()
     ));
     if args.run.json {
-        crate::log::stdout(summary.to_string())?;
+        crate::ui::stdout(summary.to_string())?;
     }
     Ok(())
 }

@@ -311,7 +311,7 @@ fn gpu_and_cpu_sweeps_agree() {
     let Some(wsmap::cli::Command::Sweep(args)) = cli.command else {
         panic!("not a sweep")
     };
-    let plan = wsmap::sweep::plan(&args).unwrap();
+    let plan = args.plan().unwrap().plan;
     let pb = indicatif::ProgressBar::hidden();
     let c =
         wsmap::sweep::evaluate(&plan, &mut CpuBackend::new(), 0, plan.n_candidates(), &pb).unwrap();

@@ -51,7 +51,7 @@ fn forward_dynamics_reproduces_smooth_trajectories() {
             .collect();
         let stretches = forward_check(&d, &path, &mut samples, 1e-4, &[]);
         assert_eq!(stretches.len(), 1);
-        let err = stretches[0]["max_error_m"].as_f64().unwrap();
+        let err = stretches[0].max_error_m;
         assert!(
             err < FD_TOLERANCE,
             "m_r = {leg_mass}: tracking error {err} m"
@@ -60,7 +60,7 @@ fn forward_dynamics_reproduces_smooth_trajectories() {
         let mut bad = samples.clone();
         bad[0].s.v.x += 1e-3;
         let s = forward_check(&d, &path, &mut bad, 1e-4, &[]);
-        assert!(s[0]["max_error_m"].as_f64().unwrap() > 10.0 * FD_TOLERANCE);
+        assert!(s[0].max_error_m > 10.0 * FD_TOLERANCE);
     }
 }
 
@@ -70,21 +70,21 @@ fn the_eq44_velocity_jump_is_found_at_0_6_s() {
     let j = jumps(&d, &PaperPath);
     let v: Vec<_> = j
         .iter()
-        .filter(|x| x.get("velocity_jump").is_some())
+        .filter(|x| x.velocity_jump.is_some())
         .collect();
     assert_eq!(v.len(), 2, "{j:?}");
-    assert!((v[0]["t"].as_f64().unwrap() - 0.6).abs() < 1e-12);
+    assert!((v[0].t - 0.6).abs() < 1e-12);
     assert!(
-        (v[0]["velocity_jump_norm"].as_f64().unwrap() - 0.5 * std::f64::consts::PI).abs() < 1e-12
+        (v[0].velocity_jump_norm.unwrap() - 0.5 * std::f64::consts::PI).abs() < 1e-12
     );
     assert!(
-        (v[1]["t"].as_f64().unwrap() - 1.4).abs() < 1e-12,
+        (v[1].t - 1.4).abs() < 1e-12,
         "the circle ends moving"
     );
     let a: Vec<f64> = j
         .iter()
-        .filter(|x| x.get("velocity_jump").is_none())
-        .map(|x| x["t"].as_f64().unwrap())
+        .filter(|x| x.velocity_jump.is_none())
+        .map(|x| x.t)
         .collect();
     assert_eq!(a, vec![0.0, 0.1, 0.3, 0.4]);
     // Forward dynamics follows each smooth stretch, resynchronised at the jump.
@@ -95,10 +95,10 @@ fn the_eq44_velocity_jump_is_found_at_0_6_s() {
         .collect();
     let st = forward_check(&d, &path, &mut samples, 1e-4, &[0.6, 1.4]);
     assert_eq!(st.len(), 2);
-    assert!(st.iter().all(|s| s["within_tolerance"] == true), "{st:?}");
+    assert!(st.iter().all(|s| s.within_tolerance), "{st:?}");
     // Without the resynchronisation the jump cannot be followed.
     let st = forward_check(&d, &path, &mut samples, 1e-4, &[]);
-    assert!(st[0]["max_error_m"].as_f64().unwrap() > 0.1);
+    assert!(st[0].max_error_m > 0.1);
 }
 
 #[test]

@@ -282,7 +282,7 @@ fn sweep<'py>(
         run: run_args(backend_choice(backend)?),
     };
     let (rows, optimum, curve) = compute(py, move || {
-        let mut plan = wsmap::sweep::plan(&args)?;
+        let mut plan = args.plan()?.plan;
         if let Some(l) = list {
             plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
         }
@@ -379,16 +379,16 @@ fn map<'py>(
         run: run_args(backend_choice(backend)?),
     };
     let fields = compute(py, move || {
-        let (cfg, mut dirs, grid, _) = wsmap::map::grid_plan(&args)?;
+        let mut plan = args.plan()?;
         if let Some(l) = list {
-            dirs = resolve_dirs(&args.dirs, Some(l))?;
+            plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
         }
-        let mut be = backend::select(args.run.backend, true)?;
+        let mut be = backend::select(plan.run.backend, true)?;
         wsmap::map::evaluate_fields(
             be.as_mut(),
-            &cfg,
-            &dirs,
-            &grid,
+            &plan.config,
+            &plan.dirs,
+            &plan.grid,
             &indicatif::ProgressBar::hidden(),
         )
     })?;
@@ -462,7 +462,7 @@ fn trajectory<'py>(
         run: run_args(BackendChoice::Cpu),
     };
     let (columns, jumps) = compute(py, move || {
-        let plan = wsmap::traj::plan(&args)?;
+        let plan = args.plan()?;
         let data = wsmap::traj::simulate(&plan);
         let req = plan.cfg.requirements;
         let mut columns: Vec<Vec<f64>> = (0..wsmap::traj::TRAJ_COLUMNS)

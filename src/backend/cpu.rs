@@ -274,9 +274,9 @@ fn reduce_block_dispatch<const UPPER: bool>(
 impl Backend for CpuBackend {
     fn info(&self) -> BackendInfo {
         BackendInfo {
-            kind: "cpu",
+            kind: "cpu".into(),
             name: format!("CPU, {} threads (rayon, f64)", rayon::current_num_threads()),
-            precision: "f64",
+            precision: "f64".into(),
             adapter: None,
         }
     }

@@ -16,8 +16,8 @@ use crate::physics::{Directions, PoseEval, Vec3};
 use crate::workspace::grid::Grid;
 use serde::Serialize;
 
-/// `--backend auto|gpu|cpu`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+/// `--backend auto|gpu|cpu` (the flag's values are listed in `cli`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BackendChoice {
     /// The GPU when an adapter and device can be had, else the CPU (says which on stderr).
@@ -29,14 +29,14 @@ pub enum BackendChoice {
 }
 
 /// What ran a computation, recorded in every output manifest.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct BackendInfo {
     /// `cpu` or `gpu`.
-    pub kind: &'static str,
+    pub kind: String,
     /// Human description: thread count for the CPU, adapter name for the GPU.
     pub name: String,
     /// Floating-point precision of the arithmetic (`f64` or `f32`).
-    pub precision: &'static str,
+    pub precision: String,
     /// Adapter details (backend, device type, driver) for the GPU.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub adapter: Option<serde_json::Value>,

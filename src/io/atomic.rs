@@ -91,6 +91,11 @@ impl AtomicFile {
         })
     }
 
+    /// The file this will become.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
     /// The buffered writer of the temporary file.
     pub fn writer(&mut self) -> &mut BufWriter<NamedTempFile> {
         self.writer

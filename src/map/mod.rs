@@ -1,23 +1,28 @@
 //! `wsmap --k 1300 --ls 0.6`: map one design's workspace over a dense 3-D grid, explain where
 //! the task cylinder fails, and write PNG slices, `.npy` / `.vti` fields, a slice CSV and
 //! `summary.json`.
+//!
+//! Plan → compute → write: [`MapPlan`] (checked inputs), [`compute`] (the grid's fields, the
+//! task cylinder's extremes and diagnosis, the slices, all on the backend) and [`write`] (the
+//! files and [`MapSummary`], the typed `summary.json`).
 
 pub mod slices;
-pub mod why;
 
 use crate::backend::{self, Backend, CandidateReduction, EvalJob, Poses};
-use crate::cli::MapArgs;
 use crate::error::{Error, Result};
 use crate::io::npy::write_npy;
 use crate::io::outdir::OutputDir;
 use crate::io::vti::{write_vti, VtiArray};
 use crate::model::{Config, Design};
 use crate::physics::{Directions, Vec3};
+use crate::ui::RunOptions;
+use crate::workspace::grid::Cylinder;
 use crate::workspace::grid::{reachable_box, Grid};
 use crate::workspace::task::{
     initial_height, task_cylinder, task_grid, task_height, task_height_eq12,
 };
-use serde_json::{json, Value};
+use crate::workspace::why::Finding;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -257,170 +262,325 @@ fn xyz(v: &Vec3) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// JSON of one extreme over the task cylinder.
-fn extreme(value: f64, at: u32, grid: &Grid) -> Value {
-    if at == backend::reduce::NO_INDEX {
-        return json!({ "value": null, "at": null });
-    }
-    json!({ "value": value, "at": xyz(&grid.point(at as usize)) })
-}
-
 /// The default output folder for a design: `outputs/k<k>_ls<L_s>`.
 pub fn default_dir(d: &Design) -> PathBuf {
     PathBuf::from(format!("outputs/k{}_ls{}", d.k, d.ls))
 }
 
-/// Runs the map.
-/// The design, the direction set and the dense grid over the reachable box, checked (the
-/// grid against the memory it needs, which is returned too).
-pub fn grid_plan(args: &MapArgs) -> Result<(Config, Directions, Grid, u64)> {
-    let cfg = args.model.to_config()?;
-    let dirs = args.dirs.to_directions()?;
-    if args.grid < 2 {
-        return Err(Error::input(format!(
-            "--grid {}: need at least 2 points per axis",
-            args.grid
-        )));
-    }
-    let memory = check_memory(args.grid)?;
-    let (lo, hi) = reachable_box(&cfg.mechanism, &cfg.design);
-    let n = args.grid;
-    Ok((cfg, dirs, Grid::spanning(lo, hi, [n, n, n]), memory))
+/// What `wsmap` (the map) is asked to do, checked before any work or output.
+#[derive(Clone, Debug)]
+pub struct MapPlan {
+    pub config: Config,
+    pub dirs: Directions,
+    /// Points per axis of the dense grid over the reachable box, and that grid.
+    pub points_per_axis: usize,
+    pub grid: Grid,
+    /// What the fields need, bytes (checked against the memory available).
+    pub memory: u64,
+    /// Points per axis of each slice image's own grid.
+    pub slice_res: usize,
+    pub target: PathBuf,
+    pub run: RunOptions,
 }
 
-pub fn run(args: &MapArgs) -> Result<()> {
-    let t_start = Instant::now();
-    let (cfg, dirs, grid, memory) = grid_plan(args)?;
-    if args.slice_res < 8 || args.slice_res > 2000 {
-        return Err(Error::input(format!(
-            "--slice-res {}: must be between 8 and 2000",
-            args.slice_res
-        )));
+impl MapPlan {
+    /// `output` `None` is [`default_dir`].
+    pub fn new(
+        config: Config,
+        dirs: Directions,
+        points_per_axis: usize,
+        slice_res: usize,
+        output: Option<PathBuf>,
+        run: RunOptions,
+    ) -> Result<MapPlan> {
+        let n = points_per_axis;
+        if n < 2 {
+            return Err(Error::input(format!(
+                "--grid {n}: need at least 2 points per axis"
+            )));
+        }
+        let memory = check_memory(n)?;
+        if !(8..=2000).contains(&slice_res) {
+            return Err(Error::input(format!(
+                "--slice-res {slice_res}: must be between 8 and 2000"
+            )));
+        }
+        let (lo, hi) = reachable_box(&config.mechanism, &config.design);
+        Ok(MapPlan {
+            target: output.unwrap_or_else(|| default_dir(&config.design)),
+            grid: Grid::spanning(lo, hi, [n, n, n]),
+            config,
+            dirs,
+            points_per_axis: n,
+            memory,
+            slice_res,
+            run,
+        })
     }
-    let (mech, design, req) = (cfg.mechanism, cfg.design, cfg.requirements);
-    let target = args.output.clone().unwrap_or_else(|| default_dir(&design));
-    let out = OutputDir::create(&target, args.run.force)?;
-    let mut be = backend::select(args.run.backend, args.run.quiet)?;
+}
 
-    // 1. The dense grid over the reachable box.
-    let n = args.grid;
-    let (lo, hi) = reachable_box(&mech, &design);
-    let pb = crate::log::progress_bar(n as u64, args.run.quiet, "grid planes");
+/// One extreme over the task cylinder and where it occurs (`null`s when no point counts).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Extreme {
+    pub value: Option<f64>,
+    pub at: Option<[f64; 3]>,
+}
+
+impl Extreme {
+    fn of(value: f64, at: u32, grid: &Grid) -> Extreme {
+        if at == backend::reduce::NO_INDEX {
+            return Extreme {
+                value: None,
+                at: None,
+            };
+        }
+        Extreme {
+            value: Some(value),
+            at: Some(xyz(&grid.point(at as usize))),
+        }
+    }
+}
+
+/// The task cylinder of the design and what the backend found over it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskCylinderResult {
+    pub height_eq11: f64,
+    pub height_eq12_as_printed: f64,
+    pub radius: f64,
+    pub top: f64,
+    pub bottom: f64,
+    pub initial_height_h: f64,
+    pub grid_points_per_axis: usize,
+    pub points: u64,
+    pub reachable_points: u64,
+    pub feasible_points: u64,
+    pub feasible: bool,
+    pub t_min: Extreme,
+    pub t_max: Extreme,
+    pub accel_min: Extreme,
+}
+
+/// What [`compute`] returns: the fields, the task cylinder, the slices, and how long each
+/// stage took.
+pub struct MapResult {
+    pub fields: Fields,
+    pub cylinder: Cylinder,
+    pub task: TaskCylinderResult,
+    pub why: Vec<Finding>,
+    pub slices: Vec<slices::SliceData>,
+    pub backend: crate::backend::BackendInfo,
+    pub seconds: MapTimings,
+}
+
+/// Wall-clock seconds of each stage (`timings_s` in `summary.json`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MapTimings {
+    pub grid: f64,
+    pub task: f64,
+    pub slices: f64,
+    pub write: f64,
+    pub total: f64,
+}
+
+/// Computes the map on `be`: 1. the dense grid's fields, 2. the task cylinder's extremes
+/// (reduced on the backend) and why it fails where it does, 3. the slices.
+pub fn compute(plan: &MapPlan, be: &mut dyn Backend) -> Result<MapResult> {
+    let (cfg, dirs, n) = (&plan.config, &plan.dirs, plan.points_per_axis);
+    let (mech, design) = (&cfg.mechanism, &cfg.design);
+    let mut seconds = MapTimings::default();
+
+    let pb = crate::ui::progress_bar(n as u64, plan.run.quiet, "grid planes");
     let t = Instant::now();
-    let fields = evaluate_fields(be.as_mut(), &cfg, &dirs, &grid, &pb)?;
+    let fields = evaluate_fields(be, cfg, dirs, &plan.grid, &pb)?;
     pb.finish_and_clear();
-    let t_grid = t.elapsed().as_secs_f64();
+    seconds.grid = t.elapsed().as_secs_f64();
 
-    // 2. The task cylinder: extremes and where they occur (reduced on the backend).
     let t = Instant::now();
-    let cyl = task_cylinder(&mech, &design);
-    let tgrid = task_grid(&cyl, n.clamp(8, 96));
-    let designs = [design];
+    let cylinder = task_cylinder(mech, design);
+    let tgrid = task_grid(&cylinder, n.clamp(8, 96));
+    let designs = [*design];
     let job = EvalJob {
-        mech: &mech,
-        req: &req,
-        dirs: &dirs,
+        mech,
+        req: &cfg.requirements,
+        dirs,
         designs: &designs,
         poses: Poses::Grid(&tgrid),
     };
     let red: CandidateReduction = be.reduce(&job)?[0];
-    let why = why::explain(&cfg, &dirs, &Poses::Grid(&tgrid), &red);
-    let t_task = t.elapsed().as_secs_f64();
+    let why = crate::workspace::why::explain(cfg, dirs, &Poses::Grid(&tgrid), &red);
+    let h = task_height(mech, design);
+    let task = TaskCylinderResult {
+        height_eq11: h,
+        height_eq12_as_printed: task_height_eq12(design),
+        radius: cylinder.radius,
+        top: cylinder.top,
+        bottom: cylinder.bottom,
+        initial_height_h: initial_height(mech, design, h),
+        grid_points_per_axis: tgrid.dims[0],
+        points: red.n_masked,
+        reachable_points: red.n_reachable,
+        feasible_points: red.n_feasible,
+        feasible: red.all_feasible(),
+        t_min: Extreme::of(red.t_min, red.t_min_at, &tgrid),
+        t_max: Extreme::of(red.t_max, red.t_max_at, &tgrid),
+        accel_min: Extreme::of(red.accel_min, red.accel_min_at, &tgrid),
+    };
+    seconds.task = t.elapsed().as_secs_f64();
 
-    // 3 and 4. The slices (on the backend, then drawn) and, at the same time on another
-    // thread, the data files of the grid: writing overlaps rendering.
-    let (slices_result, write_result) = std::thread::scope(|scope| {
-        let writer = scope.spawn(|| -> (Result<()>, f64) {
-            let t = Instant::now();
-            (
-                write_data_files(&out, &fields, &grid, n),
-                t.elapsed().as_secs_f64(),
-            )
-        });
-        let slices = (|| -> Result<(Value, f64)> {
-            let t = Instant::now();
-            let specs = slices::standard_slices(&mech, &design, &cyl);
-            let pb = crate::log::progress_bar(specs.len() as u64, args.run.quiet, "slices");
-            let rendered = slices::render_all(
-                be.as_mut(),
-                &cfg,
-                &dirs,
-                &cyl,
-                &specs,
-                args.slice_res,
-                &out,
-                &pb,
-            )?;
-            pb.finish_and_clear();
-            let t_slices = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let specs = slices::standard_slices(mech, design, &cylinder);
+    let pb = crate::ui::progress_bar(specs.len() as u64, plan.run.quiet, "slices");
+    let slices = slices::evaluate_all(be, cfg, dirs, &specs, plan.slice_res, &pb)?;
+    pb.finish_and_clear();
+    seconds.slices = t.elapsed().as_secs_f64();
+    Ok(MapResult {
+        fields,
+        cylinder,
+        task,
+        why,
+        slices,
+        backend: be.info(),
+        seconds,
+    })
+}
 
-            Ok((rendered, t_slices))
-        })();
+/// The grid as `summary.json` describes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GridRecord {
+    pub points_per_axis: usize,
+    pub origin: [f64; 3],
+    pub step: [f64; 3],
+    pub dims: [usize; 3],
+    #[serde(rename = "box")]
+    pub bounds: BoxRecord,
+    pub note: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoxRecord {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MapInputs {
+    pub config: Config,
+    pub directions: serde_json::Value,
+    pub grid: GridRecord,
+    pub slice_resolution: usize,
+    pub memory_estimate_bytes: u64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Volumes {
+    pub reachable: f64,
+    pub static_feasible: f64,
+    pub feasible: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MapResults {
+    pub volumes_m3: Volumes,
+    pub task_cylinder: TaskCylinderResult,
+    pub why: Vec<Finding>,
+}
+
+/// `summary.json` of a map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MapSummary {
+    pub command: String,
+    pub wsmap_version: String,
+    pub inputs: MapInputs,
+    pub backend: crate::backend::BackendInfo,
+    pub threads: usize,
+    pub timings_s: MapTimings,
+    pub results: MapResults,
+    pub slices: Vec<slices::SliceRecord>,
+}
+
+/// Writes the map into `out` (staged): the slices drawn and, at the same time on another
+/// thread, the grid's data files; returns the summary (`summary.json` is written by the
+/// caller, see [`crate::ui::finish`]).
+pub fn write(
+    plan: &MapPlan,
+    r: &MapResult,
+    out: &OutputDir,
+    started: Instant,
+) -> Result<MapSummary> {
+    let (cfg, grid, n) = (&plan.config, &plan.grid, plan.points_per_axis);
+    let t = Instant::now();
+    let (records, written) = std::thread::scope(|scope| {
+        let writer = scope.spawn(|| write_data_files(out, &r.fields, grid, n));
+        let records = slices::write_all(cfg, &plan.dirs, &r.cylinder, &r.slices, out);
         (
-            slices,
+            records,
             writer.join().expect("the data-file writer does not panic"),
         )
     });
-    let (rendered, t_slices) = slices_result?;
-    let (written, t_write) = write_result;
+    let records = records?;
     written?;
+    let mut seconds = r.seconds;
+    seconds.write = t.elapsed().as_secs_f64();
+    seconds.total = started.elapsed().as_secs_f64();
+    let (lo, hi) = reachable_box(&cfg.mechanism, &cfg.design);
+    let f = &r.fields;
+    Ok(MapSummary {
+        command: "map".into(),
+        wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        inputs: MapInputs {
+            config: cfg.clone(),
+            directions: slices::directions_label(&plan.dirs),
+            grid: GridRecord {
+                points_per_axis: n,
+                origin: grid.origin,
+                step: grid.step,
+                dims: grid.dims,
+                bounds: BoxRecord { lo, hi },
+                note: "bounding box of the spring range and swing limit; arrays are indexed [iz][iy][ix]".into(),
+            },
+            slice_resolution: plan.slice_res,
+            memory_estimate_bytes: plan.memory,
+        },
+        backend: r.backend.clone(),
+        threads: rayon::current_num_threads(),
+        timings_s: seconds,
+        results: MapResults {
+            volumes_m3: Volumes {
+                reachable: f.volume(&f.reachable),
+                static_feasible: f.volume(&f.static_feasible),
+                feasible: f.volume(&f.feasible),
+            },
+            task_cylinder: r.task.clone(),
+            why: r.why.clone(),
+        },
+        slices: records,
+    })
+}
 
-    let summary = json!({
-        "command": "map",
-        "wsmap_version": env!("CARGO_PKG_VERSION"),
-        "inputs": {
-            "config": cfg,
-            "directions": slices::directions_label(&dirs),
-            "grid": { "points_per_axis": n, "origin": grid.origin, "step": grid.step, "dims": grid.dims,
-                      "box": { "lo": lo, "hi": hi }, "note": "bounding box of the spring range and swing limit; arrays are indexed [iz][iy][ix]" },
-            "slice_resolution": args.slice_res,
-            "memory_estimate_bytes": memory,
-        },
-        "backend": be.info(),
-        "threads": rayon::current_num_threads(),
-        "timings_s": { "grid": t_grid, "task": t_task, "slices": t_slices, "write": t_write, "total": t_start.elapsed().as_secs_f64() },
-        "results": {
-            "volumes_m3": {
-                "reachable": fields.volume(&fields.reachable),
-                "static_feasible": fields.volume(&fields.static_feasible),
-                "feasible": fields.volume(&fields.feasible),
-            },
-            "task_cylinder": {
-                "height_eq11": task_height(&mech, &design),
-                "height_eq12_as_printed": task_height_eq12(&design),
-                "radius": cyl.radius,
-                "top": cyl.top,
-                "bottom": cyl.bottom,
-                "initial_height_h": initial_height(&mech, &design, task_height(&mech, &design)),
-                "grid_points_per_axis": tgrid.dims[0],
-                "points": red.n_masked,
-                "reachable_points": red.n_reachable,
-                "feasible_points": red.n_feasible,
-                "feasible": red.all_feasible(),
-                "t_min": extreme(red.t_min, red.t_min_at, &tgrid),
-                "t_max": extreme(red.t_max, red.t_max_at, &tgrid),
-                "accel_min": extreme(red.accel_min, red.accel_min_at, &tgrid),
-            },
-            "why": why,
-        },
-        "slices": rendered,
-    });
-    let text =
-        serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary.json", e))?;
-    crate::io::outdir::write_file(&out.file("summary.json"), text.as_bytes())?;
-    let files = out.commit()?;
-    let log = crate::log::Log::new(args.run.quiet);
-    log.info(format!(
-        "wrote {} files to {} in {:.1} s",
-        files.len(),
-        target.display(),
-        t_start.elapsed().as_secs_f64()
-    ));
-    for line in why::lines(&summary["results"]["why"]) {
-        log.info(line);
-    }
-    if args.run.json {
-        crate::log::stdout(&text)?;
-    }
-    Ok(())
+/// Runs the map on `be` into `out` (the staged `plan.target`: all or nothing) and returns
+/// its summary.
+pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<MapSummary> {
+    let started = Instant::now();
+    let result = compute(plan, be)?;
+    let summary = write(plan, &result, &out, started)?;
+    crate::ui::finish(out, &summary, &plan.run, |log, files| {
+        log.info(format!(
+            "wrote {} files to {} in {:.1} s",
+            files.len(),
+            plan.target.display(),
+            started.elapsed().as_secs_f64()
+        ));
+        for f in &summary.results.why {
+            log.info(f.line());
+        }
+    })?;
+    Ok(summary)
+}
+
+/// Runs `wsmap` (the map) on the backend the plan names.
+pub fn run(plan: &MapPlan) -> Result<()> {
+    // The output folder is refused (exists, unwritable) before a GPU is sought.
+    let out = OutputDir::create(&plan.target, plan.run.force)?;
+    let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
+    run_on(plan, be.as_mut(), out).map(|_| ())
 }

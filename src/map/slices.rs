@@ -13,6 +13,7 @@ use crate::render::colormap::{category, ColorScale};
 use crate::render::contour::boundary_segments;
 use crate::render::{contact_sheet, render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
 use crate::workspace::grid::Cylinder;
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::io::Write;
 
@@ -176,19 +177,69 @@ fn markers(spec: &SliceSpec, mech: &Mechanism) -> Vec<((f64, f64), String)> {
         .collect()
 }
 
-/// Evaluates, renders and writes every slice; returns their manifest.
-#[allow(clippy::too_many_arguments)]
-pub fn render_all(
+/// One slice evaluated on its own 2-D grid of `res` × `res` points (u fastest).
+pub struct SliceData {
+    pub spec: SliceSpec,
+    pub res: usize,
+    pub points: Vec<Vec3>,
+    pub evals: Vec<PoseEval>,
+}
+
+/// A slice as `summary.json` records it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SliceRecord {
+    pub name: String,
+    pub what: String,
+    pub plane: String,
+    pub resolution: [usize; 2],
+    pub u_range: [f64; 2],
+    pub v_range: [f64; 2],
+    pub reachable_fraction: f64,
+    pub t_min_range: [f64; 2],
+    pub t_max_range: [f64; 2],
+    pub accel_max_range: [f64; 2],
+    /// The PNG files drawn of it.
+    pub images: Vec<String>,
+}
+
+/// Evaluates every slice on the backend; `pb` counts slices.
+pub fn evaluate_all(
     be: &mut dyn Backend,
     cfg: &Config,
     dirs: &Directions,
-    cyl: &Cylinder,
     specs: &[SliceSpec],
     res: usize,
-    out: &OutputDir,
     pb: &indicatif::ProgressBar,
-) -> Result<Value> {
+) -> Result<Vec<SliceData>> {
     let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+    let coord = |i: usize, n: usize, r: (f64, f64)| r.0 + (r.1 - r.0) * i as f64 / (n - 1) as f64;
+    specs
+        .iter()
+        .map(|spec| {
+            let points: Vec<Vec3> = (0..res * res)
+                .map(|k| {
+                    spec.point(
+                        coord(k % res, res, spec.u_range),
+                        coord(k / res, res, spec.v_range),
+                    )
+                })
+                .collect();
+            let evals = be.evaluate_points(mech, req, dirs, *design, &points)?;
+            pb.inc(1);
+            Ok(SliceData {
+                spec: spec.clone(),
+                res,
+                points,
+                evals,
+            })
+        })
+        .collect()
+}
+
+/// Writes `slices.csv` (the rows formatted in parallel: shortest round-trip floats are the
+/// slow part).
+fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
+    use rayon::prelude::*;
     let csv_path = out.file("slices.csv");
     let file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
     let mut csv = std::io::BufWriter::new(file);
@@ -198,6 +249,45 @@ pub fn render_all(
         "slice,x,y,z,reachable,static_feasible,feasible,t_min,t_max,accel_max"
     )
     .map_err(werr)?;
+    for s in slices {
+        let rows: Vec<String> = s
+            .points
+            .par_iter()
+            .zip(&s.evals)
+            .map(|(p, e)| {
+                format!(
+                    "{},{},{},{},{},{},{},{},{},{}\n",
+                    s.spec.name,
+                    num(p.x),
+                    num(p.y),
+                    num(p.z),
+                    u8::from(e.reachable),
+                    u8::from(e.static_feasible),
+                    u8::from(e.feasible),
+                    num(e.t_min),
+                    num(e.t_max),
+                    num(e.accel_max)
+                )
+            })
+            .collect();
+        for r in &rows {
+            csv.write_all(r.as_bytes()).map_err(werr)?;
+        }
+    }
+    csv.flush().map_err(werr)
+}
+
+/// Draws every evaluated slice (T_min, T_max, accel_max and category images, the contact
+/// sheet) and writes `slices.csv`; returns the slices' records.
+pub fn write_all(
+    cfg: &Config,
+    dirs: &Directions,
+    cyl: &Cylinder,
+    slices: &[SliceData],
+    out: &OutputDir,
+) -> Result<Vec<SliceRecord>> {
+    let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+    write_csv(slices, out)?;
     // Every slice image, drawn after all slices are evaluated: (file, label, view, raster, legend).
     let mut jobs: Vec<(String, String, SliceView, Raster, Legend)> = Vec::new();
     let mut manifest = Vec::new();
@@ -208,45 +298,11 @@ pub fn render_all(
         req.accel,
         dirs_text(dirs)
     );
-    for spec in specs {
-        let (nu, nv) = (res, res);
-        let coord =
-            |i: usize, n: usize, r: (f64, f64)| r.0 + (r.1 - r.0) * i as f64 / (n - 1) as f64;
-        let points: Vec<Vec3> = (0..nu * nv)
-            .map(|k| {
-                spec.point(
-                    coord(k % nu, nu, spec.u_range),
-                    coord(k / nu, nv, spec.v_range),
-                )
-            })
-            .collect();
-        let evals: Vec<PoseEval> = be.evaluate_points(mech, req, dirs, *design, &points)?;
-        // The rows are formatted in parallel (shortest round-trip floats are the slow part).
-        {
-            use rayon::prelude::*;
-            let rows: Vec<String> = points
-                .par_iter()
-                .zip(&evals)
-                .map(|(p, e)| {
-                    format!(
-                        "{},{},{},{},{},{},{},{},{},{}\n",
-                        spec.name,
-                        num(p.x),
-                        num(p.y),
-                        num(p.z),
-                        u8::from(e.reachable),
-                        u8::from(e.static_feasible),
-                        u8::from(e.feasible),
-                        num(e.t_min),
-                        num(e.t_max),
-                        num(e.accel_max)
-                    )
-                })
-                .collect();
-            for r in &rows {
-                csv.write_all(r.as_bytes()).map_err(werr)?;
-            }
-        }
+    for SliceData {
+        spec, res, evals, ..
+    } in slices
+    {
+        let (nu, nv) = (*res, *res);
         let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
         let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
         let range = |f: &dyn Fn(&PoseEval) -> f64| {
@@ -354,16 +410,20 @@ pub fn render_all(
             ));
             files.push(fname);
         }
-        manifest.push(json!({
-            "name": spec.name, "what": spec.what, "plane": spec.plane_text(), "resolution": [nu, nv],
-            "u_range": [spec.u_range.0, spec.u_range.1], "v_range": [spec.v_range.0, spec.v_range.1],
-            "reachable_fraction": reachable_count as f64 / (nu * nv) as f64,
-            "t_min_range": [tmin_lo, tmin_hi], "t_max_range": [tmax_lo, tmax_hi], "accel_max_range": [acc_lo, acc_hi],
-            "images": files,
-        }));
-        pb.inc(1);
+        manifest.push(SliceRecord {
+            name: spec.name.clone(),
+            what: spec.what.clone(),
+            plane: spec.plane_text(),
+            resolution: [nu, nv],
+            u_range: [spec.u_range.0, spec.u_range.1],
+            v_range: [spec.v_range.0, spec.v_range.1],
+            reachable_fraction: reachable_count as f64 / (nu * nv) as f64,
+            t_min_range: [tmin_lo, tmin_hi],
+            t_max_range: [tmax_lo, tmax_hi],
+            accel_max_range: [acc_lo, acc_hi],
+            images: files,
+        });
     }
-    csv.flush().map_err(werr)?;
     // All images drawn and saved in parallel, kept in their order for the contact sheet.
     use rayon::prelude::*;
     let sheet: Vec<(String, Vec<u8>)> = jobs
@@ -385,5 +445,5 @@ pub fn render_all(
         &format!("wsmap slices — {design_text}"),
     )?;
     save_png(&out.file("index.png"), &rgb, size)?;
-    Ok(Value::Array(manifest))
+    Ok(manifest)
 }

@@ -32,7 +32,7 @@ pub fn ensure_font() {
 }
 
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> Error {
-    Error::output(format!("rendering failed: {e}"))
+    Error::render(e)
 }
 
 /// A 2-D field on a regular grid of a slice plane, row-major (`v * nu + u`).
@@ -356,7 +356,7 @@ fn draw_legend(
 /// Writes an RGB buffer as PNG.
 pub fn save_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<()> {
     image::save_buffer(path, rgb, w, h, image::ColorType::Rgb8)
-        .map_err(|e| Error::output(format!("{}: cannot write PNG: {e}", path.display())))
+        .map_err(|e| Error::render(format!("{}: cannot write PNG: {e}", path.display())))
 }
 
 /// A contact sheet: thumbnails of `images` (each `size`), `cols` per row, with captions.

@@ -395,10 +395,12 @@ pub fn refine_ls(
     plan: &SweepPlan,
     be: &mut dyn Backend,
     points: &[CurvePoint],
-) -> Result<serde_json::Value> {
-    use serde_json::json;
+) -> Result<super::summary::LsSearch> {
+    use super::summary::LsSearch;
     let Some(best) = optimum(points, plan.min_height) else {
-        return Ok(json!({ "note": "no feasible L_s to refine" }));
+        return Ok(LsSearch::Note {
+            note: "no feasible L_s to refine".into(),
+        });
     };
     let mut lss = plan.lss.clone();
     lss.sort_by(f64::total_cmp);
@@ -440,7 +442,9 @@ pub fn refine_ls(
     eval(0.5 * (a + b), be)?;
     let (f, p) = best_seen;
     if !f.is_finite() {
-        return Ok(json!({ "note": "the refined search found no feasible L_s" }));
+        return Ok(LsSearch::Note {
+            note: "the refined search found no feasible L_s".into(),
+        });
     }
     let outward = |dx: f64, be: &mut dyn Backend| -> Result<Option<String>> {
         let q = point(plan, be, (p.ls + dx).clamp(lo_end, hi_end))?;
@@ -457,11 +461,16 @@ pub fn refine_ls(
     };
     let (below, above) = (outward(-2e-6, be)?, outward(2e-6, be)?);
     let at_end = (p.ls - lo_end).abs() < 2e-6 || (hi_end - p.ls).abs() < 2e-6;
-    Ok(json!({
-        "ls": p.ls, "k": p.k_min, "t_min": p.t_min, "t_max": p.t_max, "task_height": p.task_height,
-        "tolerance_m": 1e-6, "search_steps": steps,
-        "on_range_end": at_end,
-        "constraint_boundary": below.or(above),
-        "binding": p.reason,
-    }))
+    Ok(LsSearch::Found {
+        ls: p.ls,
+        k: p.k_min,
+        t_min: p.t_min,
+        t_max: p.t_max,
+        task_height: p.task_height,
+        tolerance_m: 1e-6,
+        search_steps: steps,
+        on_range_end: at_end,
+        constraint_boundary: below.or(above),
+        binding: p.reason,
+    })
 }

@@ -9,17 +9,16 @@ pub mod design;
 pub mod lines;
 pub mod output;
 pub mod shard;
+pub mod summary;
 pub mod task;
 pub mod values;
 
 use crate::backend::{self, Backend, EvalJob};
-use crate::cli::SweepArgs;
 use crate::error::{Error, Result};
-use crate::model::config::ValuesSpec;
 use crate::model::{Config, Design};
 use crate::physics::{Directions, Vec3};
+use crate::ui::RunOptions;
 use output::Row;
-use serde_json::{json, Value};
 use std::time::Instant;
 use task::TaskSpec;
 
@@ -69,69 +68,64 @@ impl SweepPlan {
     }
 }
 
-/// Flags, then the `[sweep]` table, then defaults.
-pub fn plan(args: &SweepArgs) -> Result<SweepPlan> {
-    let cfg = args.model.load()?;
-    cfg.validate()?;
-    let f = &cfg.sweep;
-    let spec = |flag: &Option<String>, file: &Option<ValuesSpec>, default: &str| -> ValuesSpec {
-        match (flag, file) {
-            (Some(t), _) => ValuesSpec::Text(t.clone()),
-            (None, Some(v)) => v.clone(),
-            (None, None) => ValuesSpec::Text(default.into()),
-        }
-    };
-    let k_spec = spec(&args.k, &f.k, "200..=6000");
-    let ls_spec = spec(&args.ls, &f.ls, "0.3..=1.5");
-    // The count or step given by flags, else by the file (never one from each).
-    let pick = |a: Option<usize>, b: Option<usize>, step_a: Option<f64>, step_b: Option<f64>| match (
-        a, step_a,
-    ) {
-        (None, None) => (b, step_b),
-        other => other,
-    };
-    let (k_num, k_step) = pick(args.k_num, f.k_num, args.k_step, f.k_step);
-    let (ls_num, ls_step) = pick(args.ls_num, f.ls_num, args.ls_step, f.ls_step);
-    let ks = values::expand(&k_spec, k_num, k_step, 96, "k")?;
-    let lss = values::expand(&ls_spec, ls_num, ls_step, 64, "ls")?;
-    let task_text = args
-        .task
-        .clone()
-        .or_else(|| f.task.clone())
-        .unwrap_or_else(|| "inscribed".into());
-    let task = TaskSpec::parse(&task_text)?;
-    let grid = args.grid.or(f.grid).unwrap_or(24);
-    if !(2..=512).contains(&grid) {
-        return Err(Error::input(format!(
-            "--grid {grid}: must be between 2 and 512"
-        )));
-    }
-    let min_height = args.min_height.or(f.min_height).unwrap_or(0.25);
-    if !(min_height >= 0.0 && min_height.is_finite()) {
-        return Err(Error::input(format!(
-            "--min-height {min_height}: must be a finite number ≥ 0"
-        )));
-    }
-    let n = ks.len() * lss.len();
-    if n > 50_000_000 {
-        return Err(Error::input(format!(
-            "{n} candidates: at most 50 000 000 per sweep (shard the range)"
-        )));
-    }
-    Ok(SweepPlan {
-        cfg,
-        dirs: args.dirs.to_directions()?,
-        ks,
-        lss,
-        task_text,
-        task,
-        grid,
-        min_height,
-    })
+/// A sweep as a command runs it: the rows' definition and how to run and write them.
+#[derive(Clone, Debug)]
+pub struct SweepRun {
+    pub plan: SweepPlan,
+    pub method: Method,
+    /// `--refine`: refine the grid optimum locally and search L_s along the exact curve.
+    pub refine: bool,
+    /// `--shard-index`, `--shard-count` (the Slurm array variables are read when run).
+    pub shard_index: Option<usize>,
+    pub shard_count: Option<usize>,
+    pub target: std::path::PathBuf,
+    pub run: RunOptions,
 }
 
-/// How a sweep's rows are computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+impl SweepPlan {
+    /// Checks the parts of a plan its fields cannot check themselves.
+    pub fn new(
+        cfg: Config,
+        dirs: Directions,
+        ks: Vec<f64>,
+        lss: Vec<f64>,
+        task_text: String,
+        grid: usize,
+        min_height: f64,
+    ) -> Result<SweepPlan> {
+        cfg.validate()?;
+        let task = TaskSpec::parse(&task_text)?;
+        if !(2..=512).contains(&grid) {
+            return Err(Error::input(format!(
+                "--grid {grid}: must be between 2 and 512"
+            )));
+        }
+        if !(min_height >= 0.0 && min_height.is_finite()) {
+            return Err(Error::input(format!(
+                "--min-height {min_height}: must be a finite number ≥ 0"
+            )));
+        }
+        let n = ks.len() * lss.len();
+        if n > 50_000_000 {
+            return Err(Error::input(format!(
+                "{n} candidates: at most 50 000 000 per sweep (shard the range)"
+            )));
+        }
+        Ok(SweepPlan {
+            cfg,
+            dirs,
+            ks,
+            lss,
+            task_text,
+            task,
+            grid,
+            min_height,
+        })
+    }
+}
+
+/// How a sweep's rows are computed (`--method`; the flag's values are listed in `cli`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// `lines` on the CPU backend, `brute` on the GPU.
@@ -279,35 +273,26 @@ fn evaluate_lines(
 }
 
 /// The shard this process runs, if any (see [`shard::select`] for the rules).
-fn shard_selection(
-    args: &SweepArgs,
-    plan: &SweepPlan,
-    target: &std::path::Path,
-) -> Result<Option<shard::Selection>> {
+fn shard_selection(job: &SweepRun) -> Result<Option<shard::Selection>> {
     let env = |k: &str| std::env::var(k).ok();
-    let sharded = args.shard_index.is_some()
-        || args.shard_count.is_some()
+    let sharded = job.shard_index.is_some()
+        || job.shard_count.is_some()
         || env("SLURM_ARRAY_TASK_ID").is_some()
         || env("JOB_COMPLETION_INDEX").is_some();
     if !sharded {
         return Ok(None);
     }
-    let fixed = shard::fixed_by_folder(target, &plan.fingerprint(), args.run.force)?;
-    shard::select(args.shard_index, args.shard_count, &env, fixed.as_ref())
+    let fixed = shard::fixed_by_folder(&job.target, &job.plan.fingerprint(), job.run.force)?;
+    shard::select(job.shard_index, job.shard_count, &env, fixed.as_ref())
 }
 
 /// Computes one shard into `target/shard-IIII-of-NNNN.json`, unless a complete shard of the
 /// same inputs is already there; a shard of other inputs under that name is refused (without
 /// `--force`).
-fn run_shard(
-    args: &SweepArgs,
-    plan: &SweepPlan,
-    target: &std::path::Path,
-    sel: shard::Selection,
-    t_start: Instant,
-) -> Result<()> {
-    let log = crate::log::Log::new(args.run.quiet);
-    if args.refine {
+fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<()> {
+    let (plan, target) = (&job.plan, job.target.as_path());
+    let log = crate::ui::Log::new(job.run.quiet);
+    if job.refine {
         return Err(Error::input("--refine needs the whole sweep: run it on the merged result's range instead of a shard"));
     }
     let (i, count) = (sel.index, sel.count);
@@ -324,7 +309,7 @@ fn run_shard(
                 ));
                 return Ok(());
             }
-            Ok((s, _)) if !args.run.force => {
+            Ok((s, _)) if !job.run.force => {
                 return Err(Error::input(format!(
                     "{}: a complete shard of other inputs (fingerprint {}, this sweep's is {fp}); use another -o folder, or --force to replace it",
                     path.display(),
@@ -337,9 +322,9 @@ fn run_shard(
     }
     std::fs::create_dir_all(target).map_err(|e| Error::io(target, e))?;
     let file = crate::io::AtomicFile::create(&path, true)?;
-    let mut be = backend::select(args.run.backend, args.run.quiet)?;
-    let pb = crate::log::progress_bar((c1 - c0) as u64, args.run.quiet, "candidates");
-    let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, args.method)?;
+    let mut be = backend::select(job.run.backend, job.run.quiet)?;
+    let pb = crate::ui::progress_bar((c1 - c0) as u64, job.run.quiet, "candidates");
+    let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, job.method)?;
     pb.finish_and_clear();
     output::write_shard(
         file,
@@ -357,59 +342,64 @@ fn run_shard(
     Ok(())
 }
 
-/// Runs `wsmap sweep`.
-pub fn run(args: &SweepArgs) -> Result<()> {
+/// Runs `wsmap sweep`: one shard into the shard folder when sharded, else the whole sweep
+/// (see [`run_on`]).
+pub fn run(job: &SweepRun) -> Result<()> {
     let t_start = Instant::now();
-    let plan = plan(args)?;
-    let target = args
-        .output
-        .clone()
-        .unwrap_or_else(|| "outputs/sweep".into());
-    let n = plan.n_candidates();
-    if let Some(sel) = shard_selection(args, &plan, &target)? {
-        return run_shard(args, &plan, &target, sel, t_start);
+    if let Some(sel) = shard_selection(job)? {
+        return run_shard(job, sel, t_start);
     }
-    let out = crate::io::outdir::OutputDir::create(&target, args.run.force)?;
-    let mut be = backend::select(args.run.backend, args.run.quiet)?;
-    let pb = crate::log::progress_bar(n as u64, args.run.quiet, "candidates");
+    let out = crate::io::outdir::OutputDir::create(&job.target, job.run.force)?;
+    let mut be = backend::select(job.run.backend, job.run.quiet)?;
+    run_on(job, be.as_mut(), out).map(|_| ())
+}
+
+/// The whole sweep on `be` into `out` (staged: all or nothing): the rows, the exact design
+/// curve, `--refine`, the files; returns the summary.
+pub fn run_on(
+    job: &SweepRun,
+    be: &mut dyn Backend,
+    out: crate::io::outdir::OutputDir,
+) -> Result<summary::SweepSummary> {
+    let t_start = Instant::now();
+    let plan = &job.plan;
+    let n = plan.n_candidates();
+    let pb = crate::ui::progress_bar(n as u64, job.run.quiet, "candidates");
     let t = Instant::now();
-    let method = args.method.resolve(be.as_ref());
-    let rows = evaluate_with(&plan, be.as_mut(), 0, n, &pb, method)?;
+    let method = job.method.resolve(be);
+    let rows = evaluate_with(plan, be, 0, n, &pb, method)?;
     pb.finish_and_clear();
     let t_eval = t.elapsed().as_secs_f64();
-    let refined = if args.refine {
-        output::refine(&plan, be.as_mut(), &rows)?
-    } else {
-        Value::Null
-    };
     let t = Instant::now();
-    let curve = design::curve(&plan, be.as_mut())?;
+    let curve = design::curve(plan, be)?;
     let t_curve = t.elapsed().as_secs_f64();
-    let refined = match refined {
-        Value::Object(mut m) => {
-            m.insert(
-                "exact_ls_continuous".into(),
-                design::refine_ls(&plan, be.as_mut(), &curve)?,
-            );
-            Value::Object(m)
-        }
-        other => other,
+    let refined = if job.refine {
+        Some(output::refine(plan, be, &rows, &curve)?)
+    } else {
+        None
     };
-    let timings = json!({ "method": method, "evaluate": t_eval, "design_curve": t_curve, "total": t_start.elapsed().as_secs_f64(),
-                          "candidate_positions_per_s": rows.iter().map(|r| r.n_points as f64).sum::<f64>() / t_eval });
+    let timings = summary::SweepTimings::Run {
+        method,
+        evaluate: t_eval,
+        design_curve: t_curve,
+        total: t_start.elapsed().as_secs_f64(),
+        candidate_positions_per_s: rows.iter().map(|r| r.n_points as f64).sum::<f64>() / t_eval,
+    };
     output::finish(
-        &plan,
+        plan,
         &rows,
         &curve,
         out,
-        &json!([be.info()]),
-        timings,
-        refined,
-        &args.run,
+        output::HowRun {
+            backends: vec![be.info()],
+            timings,
+            refined,
+        },
+        &job.run,
     )
 }
 
 /// Runs `wsmap merge DIR…`.
-pub fn merge(args: &crate::cli::MergeArgs) -> Result<()> {
-    output::merge(args)
+pub fn merge(plan: &output::MergePlan) -> Result<()> {
+    output::merge(plan).map(|_| ())
 }

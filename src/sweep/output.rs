@@ -1,9 +1,12 @@
 //! Sweep rows, `sweep.csv`, the design rule and Pareto front, contour maps, `summary.json`,
 //! shard files and their merge.
 
+use super::summary::{
+    Candidate, CurveNote, DesignCurveRecord, ExactOptimum, GridOptimum, Margins, NoFeasibleDesign,
+    Refined, SweepSummary, SweepTimings, WhyAtLargest,
+};
 use super::{values::evenly_spaced, SweepPlan};
 use crate::backend::{Backend, BackendInfo, CandidateReduction};
-use crate::cli::{MergeArgs, RunArgs};
 use crate::error::{Error, Result};
 use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
@@ -13,7 +16,7 @@ use crate::render::colormap::ColorScale;
 use crate::render::contour::level_segments;
 use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
-use serde_json::{json, Value};
+use crate::ui::RunOptions;
 use std::path::Path;
 
 /// The exact header of `sweep.csv` (users' scripts depend on its first eight columns).
@@ -151,22 +154,9 @@ pub fn pareto(rows: &[Row]) -> Vec<usize> {
     front
 }
 
-fn row_json(r: &Row, i: usize) -> Value {
-    let p = |v: &Vec3| {
-        if v.x.is_nan() {
-            Value::Null
-        } else {
-            json!([v.x, v.y, v.z])
-        }
-    };
-    json!({ "index": i, "k": r.k, "ls": r.ls, "task_height": r.task_height, "t_min": r.t_min, "t_max": r.t_max,
-            "accel_min": r.accel_min, "task_reachable": r.task_reachable, "feasible": r.feasible,
-            "t_min_at": p(&r.at[0]), "t_max_at": p(&r.at[1]), "accel_min_at": p(&r.at[2]) })
-}
-
 /// Why no candidate meets the rule: how many fail each constraint, and the "why" at the
 /// candidate with the largest T_min.
-fn diagnose(plan: &SweepPlan, rows: &[Row]) -> Value {
+fn diagnose(plan: &SweepPlan, rows: &[Row]) -> NoFeasibleDesign {
     let req = &plan.cfg.requirements;
     let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| f(r)).count();
     let best = rows
@@ -176,31 +166,57 @@ fn diagnose(plan: &SweepPlan, rows: &[Row]) -> Value {
         .max_by(|a, b| a.1.t_min.total_cmp(&b.1.t_min))
         .map(|(i, _)| i);
     let why = best.map(|i| {
-        let d = Design { k: rows[i].k, ls: rows[i].ls };
-        let cfg = crate::model::Config { design: d, ..plan.cfg.clone() };
+        let d = Design {
+            k: rows[i].k,
+            ls: rows[i].ls,
+        };
+        let cfg = crate::model::Config {
+            design: d,
+            ..plan.cfg.clone()
+        };
         let tp = plan.task.poses(&cfg.mechanism, &d, plan.grid);
-        let job = crate::backend::EvalJob { mech: &cfg.mechanism, req, dirs: &plan.dirs, designs: &[d], poses: tp.as_poses() };
+        let job = crate::backend::EvalJob {
+            mech: &cfg.mechanism,
+            req,
+            dirs: &plan.dirs,
+            designs: &[d],
+            poses: tp.as_poses(),
+        };
         match crate::backend::cpu::CpuBackend::new().reduce(&job) {
-            Ok(r) => json!({ "candidate": row_json(&rows[i], i), "findings": crate::map::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &r[0]) }),
-            Err(e) => json!({ "error": e.to_string() }),
+            Ok(r) => WhyAtLargest::Found {
+                candidate: Candidate::of(&rows[i], i),
+                findings: crate::workspace::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &r[0]),
+            },
+            Err(e) => WhyAtLargest::Failed {
+                error: e.to_string(),
+            },
         }
     });
-    json!({
-        "candidates": rows.len(),
-        "task_not_reachable": count(&|r| !r.task_reachable),
-        "t_min_below_fmin": count(&|r| r.t_min.is_nan() || r.t_min < req.fmin),
-        "t_max_above_fmax": req.fmax.map(|f| count(&|r| r.t_max > f)),
-        "height_below_min": count(&|r| r.task_height < plan.min_height),
-        "feasible_but_too_low": count(&|r| r.feasible && r.task_height < plan.min_height),
-        "largest_t_min": best.map(|i| row_json(&rows[i], i)),
-        "why_at_largest_t_min": why,
-    })
+    NoFeasibleDesign {
+        candidates: rows.len(),
+        task_not_reachable: count(&|r| !r.task_reachable),
+        t_min_below_fmin: count(&|r| r.t_min.is_nan() || r.t_min < req.fmin),
+        t_max_above_fmax: req.fmax.map(|f| count(&|r| r.t_max > f)),
+        height_below_min: count(&|r| r.task_height < plan.min_height),
+        feasible_but_too_low: count(&|r| r.feasible && r.task_height < plan.min_height),
+        largest_t_min: best.map(|i| Candidate::of(&rows[i], i)),
+        why_at_largest_t_min: why,
+    }
 }
 
-/// Refines the optimum on a 9 × 9 local grid one original step either side.
-pub fn refine(plan: &SweepPlan, be: &mut dyn Backend, rows: &[Row]) -> Result<Value> {
+/// Refines the optimum on a 9 × 9 local grid one original step either side, and searches
+/// L_s along the exact curve (`--refine`).
+pub fn refine(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    rows: &[Row],
+    curve: &[super::design::CurvePoint],
+) -> Result<Refined> {
     let Some(o) = optimum(rows, plan.min_height) else {
-        return Ok(json!({ "note": "no optimum to refine" }));
+        return Ok(Refined::Note {
+            note: "no optimum to refine".into(),
+            exact_ls_continuous: super::design::refine_ls(plan, be, curve)?,
+        });
     };
     let step = |v: &[f64], x: f64| -> f64 {
         let i = v.iter().position(|&y| y == x).unwrap_or(0);
@@ -234,11 +250,19 @@ pub fn refine(plan: &SweepPlan, be: &mut dyn Backend, rows: &[Row]) -> Result<Va
         sub.n_candidates(),
         &indicatif::ProgressBar::hidden(),
     )?;
+    let exact_ls_continuous = super::design::refine_ls(plan, be, curve)?;
     Ok(match optimum(&sub_rows, plan.min_height) {
-        Some(i) => {
-            json!({ "grid": [sub.ks.len(), sub.lss.len()], "k_range": [sub.ks[0], sub.ks[sub.ks.len() - 1]], "ls_range": [sub.lss[0], sub.lss[sub.lss.len() - 1]], "optimum": row_json(&sub_rows[i], i) })
-        }
-        None => json!({ "note": "no feasible candidate on the refined grid" }),
+        Some(i) => Refined::Found {
+            grid: [sub.ks.len(), sub.lss.len()],
+            k_range: [sub.ks[0], sub.ks[sub.ks.len() - 1]],
+            ls_range: [sub.lss[0], sub.lss[sub.lss.len() - 1]],
+            optimum: Candidate::of(&sub_rows[i], i),
+            exact_ls_continuous,
+        },
+        None => Refined::Note {
+            note: "no feasible candidate on the refined grid".into(),
+            exact_ls_continuous,
+        },
     })
 }
 
@@ -374,18 +398,44 @@ fn pareto_plot(
     save_png(path, &render_lines(&plot, size)?, size)
 }
 
-/// Writes `sweep.csv`, plots and `summary.json` into `out`; prints the summary with `--json`.
-#[allow(clippy::too_many_arguments)]
+/// How the rows came to be: what ran them, how long it took, and `--refine`'s result.
+pub struct HowRun {
+    pub backends: Vec<BackendInfo>,
+    pub timings: SweepTimings,
+    pub refined: Option<Refined>,
+}
+
+/// Writes `sweep.csv`, `design_curve.csv` and the plots into `out` (staged), then
+/// `summary.json` and commits (see [`crate::ui::finish`]); returns the summary.
 pub fn finish(
     plan: &SweepPlan,
     rows: &[Row],
     curve: &[super::design::CurvePoint],
     out: OutputDir,
-    backends: &Value,
-    timings: Value,
-    refined: Value,
-    run: &RunArgs,
-) -> Result<()> {
+    how: HowRun,
+    run: &RunOptions,
+) -> Result<SweepSummary> {
+    let summary = write(plan, rows, curve, &out, how)?;
+    let target = out.target().to_path_buf();
+    crate::ui::finish(out, &summary, run, |log, _| {
+        report(log, plan, curve, &summary, &target)
+    })?;
+    Ok(summary)
+}
+
+/// The files of a sweep and its summary.
+fn write(
+    plan: &SweepPlan,
+    rows: &[Row],
+    curve: &[super::design::CurvePoint],
+    out: &OutputDir,
+    how: HowRun,
+) -> Result<SweepSummary> {
+    let HowRun {
+        backends,
+        timings,
+        refined,
+    } = how;
     let req = &plan.cfg.requirements;
     let mut csv = String::with_capacity(rows.len() * 200);
     csv.push_str(SWEEP_HEADER);
@@ -404,17 +454,28 @@ pub fn finish(
         let (k_lo, k_hi) = plan
             .ks
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| (a.min(k), b.max(k)));
-        json!({ "k": p.k_min, "ls": p.ls, "t_min": p.t_min, "t_max": p.t_max, "task_height": p.task_height,
-                "k_max": if p.k_max.is_finite() { json!(p.k_max) } else { Value::Null },
-                "k_attained": p.k_min_attained,
-                "inside_requested_k_range": p.k_min >= k_lo && p.k_min <= k_hi,
-                "binding": p.reason })
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+                (a.min(k), b.max(k))
+            });
+        ExactOptimum {
+            k: p.k_min,
+            ls: p.ls,
+            t_min: p.t_min,
+            t_max: p.t_max,
+            task_height: p.task_height,
+            k_max: p.k_max.is_finite().then_some(p.k_max),
+            k_attained: p.k_min_attained,
+            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
+            binding: p.reason.clone(),
+        }
     });
-    let curve_notes: Vec<Value> = curve
+    let curve_notes: Vec<CurveNote> = curve
         .iter()
         .filter(|p| !p.feasible)
-        .map(|p| json!({ "ls": p.ls, "reason": p.reason }))
+        .map(|p| CurveNote {
+            ls: p.ls,
+            reason: p.reason.clone(),
+        })
         .collect();
     let opt = optimum(rows, plan.min_height);
     let front = pareto(rows);
@@ -433,44 +494,56 @@ pub fn finish(
     }
     pareto_plot(plan, rows, &front, opt, &out.file("pareto.png"))?;
     plots.push("pareto.png".into());
-    let optimum_json = opt.map(|i| {
+    let optimum = opt.map(|i| {
         let r = &rows[i];
-        json!({ "candidate": row_json(r, i), "margins": {
-            "t_min_minus_fmin": r.t_min - req.fmin,
-            "height_minus_min_height": r.task_height - plan.min_height,
-            "fmax_minus_t_max": req.fmax.map(|f| f - r.t_max),
-        }})
+        GridOptimum {
+            candidate: Candidate::of(r, i),
+            margins: Margins {
+                t_min_minus_fmin: r.t_min - req.fmin,
+                height_minus_min_height: r.task_height - plan.min_height,
+                fmax_minus_t_max: req.fmax.map(|f| f - r.t_max),
+            },
+        }
     });
-    let summary = json!({
-        "command": "sweep",
-        "wsmap_version": env!("CARGO_PKG_VERSION"),
-        "inputs": plan.inputs(),
-        "threads": rayon::current_num_threads(),
-        "task": plan.task.describe(),
-        "fingerprint": plan.fingerprint(),
-        "backend": backends,
-        "timings_s": timings,
-        "rule": format!("feasible (every task point reachable, T_min ≥ f_min = {} N{}) and task height ≥ {} m; least T_max", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height),
-        "candidates": rows.len(),
-        "feasible": rows.iter().filter(|r| r.feasible).count(),
-        "optimum": optimum_json,
-        "optimum_exact": exact,
-        "design_curve": { "file": "design_curve.csv", "method": "k_min(L_s) = the largest lower end of the feasible k intervals of every task point and group (tensions are linear in k, docs/MODEL.md §7); t_min, t_max at k_min by the backend's reduction; the optimum with k continuous is at k_min of the L_s with the least t_max", "infeasible": curve_notes },
-        "no_feasible_design": if opt.is_none() { diagnose(plan, rows) } else { Value::Null },
-        "pareto_front": front.iter().map(|&i| row_json(&rows[i], i)).collect::<Vec<_>>(),
-        "refined": refined,
-        "plots": plots,
-        "notes": notes,
-    });
-    let text =
-        serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary.json", e))?;
-    write_file(&out.file("summary.json"), text.as_bytes())?;
-    let target = out.target().to_path_buf();
-    out.commit()?;
-    let log = crate::log::Log::new(run.quiet);
+    Ok(SweepSummary {
+        command: "sweep".into(),
+        wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        inputs: plan.inputs(),
+        threads: rayon::current_num_threads(),
+        task: plan.task.describe(),
+        fingerprint: plan.fingerprint(),
+        backend: backends,
+        timings_s: timings,
+        rule: format!("feasible (every task point reachable, T_min ≥ f_min = {} N{}) and task height ≥ {} m; least T_max", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height),
+        candidates: rows.len(),
+        feasible: rows.iter().filter(|r| r.feasible).count(),
+        optimum,
+        optimum_exact: exact,
+        design_curve: DesignCurveRecord {
+            file: "design_curve.csv".into(),
+            method: "k_min(L_s) = the largest lower end of the feasible k intervals of every task point and group (tensions are linear in k, docs/MODEL.md §7); t_min, t_max at k_min by the backend's reduction; the optimum with k continuous is at k_min of the L_s with the least t_max".into(),
+            infeasible: curve_notes,
+        },
+        no_feasible_design: opt.is_none().then(|| diagnose(plan, rows)),
+        pareto_front: front.iter().map(|&i| Candidate::of(&rows[i], i)).collect(),
+        refined,
+        plots,
+        notes,
+    })
+}
+
+/// The lines a sweep prints on stderr: where it went, the exact and the grid optimum, or why
+/// there is none.
+fn report(
+    log: &crate::ui::Log,
+    plan: &SweepPlan,
+    curve: &[super::design::CurvePoint],
+    s: &SweepSummary,
+    target: &Path,
+) {
     log.info(format!(
         "sweep of {} candidates written to {}",
-        rows.len(),
+        s.candidates,
         target.display()
     ));
     if let Some(i) = super::design::optimum(curve, plan.min_height) {
@@ -480,27 +553,31 @@ pub fn finish(
             p.k_min, p.ls, p.t_max
         ));
     }
-    match opt {
-        Some(i) => log.info(format!(
-            "design rule optimum: k = {} N/m, L_s = {} m (T_min = {:.4} N, T_max = {:.4} N, task height {:.4} m)",
-            rows[i].k, rows[i].ls, rows[i].t_min, rows[i].t_max, rows[i].task_height
-        )),
-        None => {
-            let d = &summary["no_feasible_design"];
+    match (&s.optimum, &s.no_feasible_design) {
+        (Some(o), _) => {
+            let c = &o.candidate;
+            log.info(format!(
+                "design rule optimum: k = {} N/m, L_s = {} m (T_min = {:.4} N, T_max = {:.4} N, task height {:.4} m)",
+                c.k, c.ls, c.t_min, c.t_max, c.task_height
+            ))
+        }
+        (None, Some(d)) => {
             log.info(format!(
                 "no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points unreachable, {} have task height < {} m{}",
-                d["t_min_below_fmin"], rows.len(), d["task_not_reachable"], d["height_below_min"], plan.min_height,
-                d["t_max_above_fmax"].as_u64().map_or(String::new(), |n| format!(", {n} have T_max > f_max"))
+                d.t_min_below_fmin, s.candidates, d.task_not_reachable, d.height_below_min, plan.min_height,
+                d.t_max_above_fmax.map_or(String::new(), |n| format!(", {n} have T_max > f_max"))
             ));
-            for line in crate::map::why::lines(&d["why_at_largest_t_min"]["findings"]) {
-                log.info(format!("at the candidate with the largest T_min: {line}"));
+            if let Some(WhyAtLargest::Found { findings, .. }) = &d.why_at_largest_t_min {
+                for f in findings {
+                    log.info(format!(
+                        "at the candidate with the largest T_min: {}",
+                        f.line()
+                    ));
+                }
             }
         }
+        (None, None) => {}
     }
-    if run.json {
-        crate::log::stdout(&text)?;
-    }
-    Ok(())
 }
 
 /// Writes one shard file (typed: [`super::shard::ShardFile`]).
@@ -521,25 +598,40 @@ pub fn write_shard(
         candidates: [c0, c1],
         array: sel.array,
         inputs: plan.inputs(),
-        backend: serde_json::to_value(be).map_err(|e| Error::json("shard backend record", e))?,
+        backend: be.clone(),
         threads: rayon::current_num_threads(),
         seconds,
         header: SWEEP_HEADER.to_string(),
         rows: rows.iter().map(Row::to_csv).collect(),
     };
-    serde_json::to_writer(file.writer(), &s)
-        .map_err(|e| Error::output(format!("writing shard: {e}")))?;
+    serde_json::to_writer(file.writer(), &s).map_err(|e| {
+        if e.is_io() {
+            Error::io(file.target(), e.into())
+        } else {
+            Error::json("shard", e)
+        }
+    })?;
     file.commit()
 }
 
+/// What `wsmap merge` is asked to do.
+#[derive(Clone, Debug)]
+pub struct MergePlan {
+    /// Folders holding the shards.
+    pub dirs: Vec<std::path::PathBuf>,
+    /// `None`: `merged` inside the first folder.
+    pub output: Option<std::path::PathBuf>,
+    pub run: RunOptions,
+}
+
 /// `wsmap merge DIR…`: every shard of one sweep, checked and combined.
-pub fn merge(args: &MergeArgs) -> Result<()> {
-    let g = super::shard::gather(&args.dirs)?;
-    let target = args
+pub fn merge(plan: &MergePlan) -> Result<SweepSummary> {
+    let g = super::shard::gather(&plan.dirs)?;
+    let target = plan
         .output
         .clone()
-        .unwrap_or_else(|| args.dirs[0].join("merged"));
-    let out = OutputDir::create(&target, args.run.force)?;
+        .unwrap_or_else(|| plan.dirs[0].join("merged"));
+    let out = OutputDir::create(&target, plan.run.force)?;
     debug_assert_eq!(g.fingerprint, g.plan.fingerprint());
     // The design curve from the shards' inputs, on the f64 CPU reference (merge has no GPU).
     let curve = super::design::curve(&g.plan, &mut crate::backend::cpu::CpuBackend::new())?;
@@ -548,9 +640,14 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
         &g.rows,
         &curve,
         out,
-        &Value::Array(g.backends),
-        json!({ "shards": g.count, "threads_per_shard": g.threads }),
-        Value::Null,
-        &args.run,
+        HowRun {
+            backends: g.backends,
+            timings: SweepTimings::Merged {
+                shards: g.count,
+                threads_per_shard: g.threads,
+            },
+            refined: None,
+        },
+        &plan.run,
     )
 }

@@ -184,8 +184,8 @@ pub struct ShardFile {
     /// The job array this shard was computed in, if any.
     pub array: Option<ArrayGeometry>,
     pub inputs: SweepInputs,
-    /// What ran it (a record, not read back).
-    pub backend: Value,
+    /// What ran it.
+    pub backend: crate::backend::BackendInfo,
     /// Worker threads used.
     pub threads: usize,
     pub seconds: f64,
@@ -491,7 +491,7 @@ pub struct Gathered {
     pub fingerprint: String,
     pub count: usize,
     pub rows: Vec<Row>,
-    pub backends: Vec<Value>,
+    pub backends: Vec<crate::backend::BackendInfo>,
     pub threads: Vec<usize>,
 }
 

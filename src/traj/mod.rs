@@ -5,7 +5,7 @@ pub mod dynamics;
 pub mod path;
 pub mod sampled;
 
-use crate::cli::TrajArgs;
+use crate::backend::Backend;
 use crate::error::{Error, Result};
 use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
@@ -13,9 +13,11 @@ use crate::model::Config;
 use crate::physics::{cable_rates, in_spring_range, Directions, Vec3};
 use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::ui::RunOptions;
 use dynamics::{rk4_step, Dynamics};
 use path::{door_points, PaperPath, Path, State, Waypoints};
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 
 /// The exact leading columns of `traj.csv`.
 pub const TRAJ_HEADER: &str = "t,x,y,z,vx,vy,vz,ax,ay,az,rho1,rho2,rho3,rho1_rate,rho2_rate,rho3_rate,tension1,tension2,tension3,leg_length,spring_force,cable_tension1,cable_tension2,cable_tension3,margin_fmin,margin_fmax,in_workspace,fd_x,fd_y,fd_z,fd_error";
@@ -23,11 +25,18 @@ pub const TRAJ_HEADER: &str = "t,x,y,z,vx,vy,vz,ax,ay,az,rho1,rho2,rho3,rho1_rat
 /// Tracking tolerance of the forward-dynamics check on smooth stretches, m.
 pub const FD_TOLERANCE: f64 = 1e-6;
 
-/// Builds the path named by `--path`.
-pub fn make_path(args: &TrajArgs) -> Result<Box<dyn Path>> {
-    let p = args.path.as_str();
+/// How a waypoint path is timed: `--duration`, or `--vmax` with `--amax` (none: 2 s).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    pub duration: Option<f64>,
+    pub vmax: Option<f64>,
+    pub amax: Option<f64>,
+}
+
+/// Builds the path named by `--path` (`paper`, `door`, `FILE.csv`, `waypoints:FILE.csv`).
+pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
     let door_timed = |name: &str, pts: Vec<Vec3>| -> Result<Waypoints> {
-        match (args.duration, args.vmax, args.amax) {
+        match (timing.duration, timing.vmax, timing.amax) {
             (Some(d), None, None) if d > 0.0 && d.is_finite() => {
                 Ok(Waypoints::with_duration(name, pts, d))
             }
@@ -141,8 +150,38 @@ pub fn inverse_sample(dy: &Dynamics, s: State) -> Sample {
     }
 }
 
+/// A discontinuity of the path at a breakpoint (from rest before the start, to rest after
+/// the end) and what it asks of the cables.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Jump {
+    pub t: f64,
+    pub at: [f64; 3],
+    pub accel_jump: [f64; 3],
+    pub accel_jump_norm: f64,
+    pub tension_jump: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_jump: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_jump_norm: Option<f64>,
+    /// N·s, of the whole platform and per group.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impulse: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group_impulses: Option<[f64; 3]>,
+    pub meaning: String,
+}
+
+/// One smooth stretch of the forward-dynamics check.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stretch {
+    pub t0: f64,
+    pub t1: f64,
+    pub max_error_m: f64,
+    pub within_tolerance: bool,
+}
+
 /// Jumps at the breakpoints (from rest before the start, to rest after the end).
-pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Value> {
+pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Jump> {
     let (t0, t1) = path.span();
     let mut out = Vec::new();
     for b in path.breakpoints() {
@@ -170,22 +209,31 @@ pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Value> {
         }
         let (_, geom) = dy.inverse(&after.p, &after.a);
         let w = |f: Vec3| [geom.w[0].dot(&f), geom.w[1].dot(&f), geom.w[2].dot(&f)];
-        let mut j = json!({ "t": b, "at": [after.p.x, after.p.y, after.p.z],
-                            "accel_jump": [da.x, da.y, da.z], "accel_jump_norm": da.norm(),
-                            "tension_jump": w(da * dy.inertia()) });
+        let mut j = Jump {
+            t: b,
+            at: [after.p.x, after.p.y, after.p.z],
+            accel_jump: [da.x, da.y, da.z],
+            accel_jump_norm: da.norm(),
+            tension_jump: w(da * dy.inertia()),
+            velocity_jump: None,
+            velocity_jump_norm: None,
+            impulse: None,
+            group_impulses: None,
+            meaning: String::new(),
+        };
         if dv.norm() >= 1e-9 {
             let imp = w(dv * dy.inertia());
-            j["velocity_jump"] = json!([dv.x, dv.y, dv.z]);
-            j["velocity_jump_norm"] = json!(dv.norm());
-            j["impulse"] = json!(dv.norm() * dy.inertia());
-            j["group_impulses"] = json!(imp);
-            j["meaning"] = json!(format!(
+            j.velocity_jump = Some([dv.x, dv.y, dv.z]);
+            j.velocity_jump_norm = Some(dv.norm());
+            j.impulse = Some(dv.norm() * dy.inertia());
+            j.group_impulses = Some(imp);
+            j.meaning = format!(
                 "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s (groups: {:.4}, {:.4}, {:.4} N·s): unbounded tension for an instant; spread over 10 ms it still needs about {:.0} N extra in the worst group",
                 dv.norm(), dv.norm() * dy.inertia(), imp[0], imp[1], imp[2], imp.iter().fold(0.0f64, |m, v| m.max(v.abs())) / 0.01
-            ));
+            );
         } else {
             let tj = w(da * dy.inertia());
-            j["meaning"] = json!(format!("an acceleration jump of {:.3} m/s² makes the group tensions jump by {:.3}, {:.3}, {:.3} N instantly", da.norm(), tj[0], tj[1], tj[2]));
+            j.meaning = format!("an acceleration jump of {:.3} m/s² makes the group tensions jump by {:.3}, {:.3}, {:.3} N instantly", da.norm(), tj[0], tj[1], tj[2]);
         }
         out.push(j);
     }
@@ -201,7 +249,7 @@ pub fn forward_check(
     samples: &mut [Sample],
     h: f64,
     velocity_jumps: &[f64],
-) -> Vec<Value> {
+) -> Vec<Stretch> {
     let mut q = samples[0].s.p;
     let mut v = samples[0].s.v;
     samples[0].fd = q;
@@ -224,7 +272,12 @@ pub fn forward_check(
         let at_jump =
             velocity_jumps.iter().any(|&j| (j - tb).abs() < 1e-12) && i + 1 < samples.len();
         if at_jump || i + 1 == samples.len() {
-            stretches.push(json!({ "t0": start, "t1": tb, "max_error_m": worst, "within_tolerance": worst <= FD_TOLERANCE }));
+            stretches.push(Stretch {
+                t0: start,
+                t1: tb,
+                max_error_m: worst,
+                within_tolerance: worst <= FD_TOLERANCE,
+            });
             if at_jump {
                 // Resynchronise after the velocity jump.
                 q = path.state(tb).p;
@@ -361,52 +414,84 @@ pub const FD_MAX_STEPS: f64 = 2e7;
 /// The least number of samples in every segment between breakpoints.
 pub const SAMPLES_PER_SEGMENT: f64 = 10.0;
 
-/// A trajectory's inputs, checked: the configuration and the path.
+/// A trajectory's inputs, checked: the configuration, the path and how to run and write it.
 pub struct TrajPlan {
     pub cfg: crate::model::Config,
+    /// `--path` as given, and the path it names.
+    pub path_text: String,
+    pub timing: Timing,
     pub path: Box<dyn Path>,
     pub dt: f64,
     pub fd_dt: f64,
     pub leg_mass: f64,
+    pub target: PathBuf,
+    pub run: RunOptions,
 }
 
 /// What `traj` computes before it writes anything: the samples (inverse dynamics, limits, the
 /// forward-dynamics check filled in), the discontinuities and the forward-check stretches.
 pub struct TrajData {
     pub samples: Vec<Sample>,
-    pub jumps: Vec<Value>,
+    pub jumps: Vec<Jump>,
     pub velocity_jumps: Vec<f64>,
-    pub stretches: Vec<Value>,
+    pub stretches: Vec<Stretch>,
 }
 
-/// Checks every flag (before any work or output).
-pub fn plan(args: &TrajArgs) -> Result<TrajPlan> {
-    let cfg = args.model.to_config()?;
-    let positive = |v: f64| v > 0.0 && v.is_finite();
-    if !positive(args.dt) || !positive(args.fd_dt) {
-        return Err(Error::input("--dt and --fd-dt must be > 0"));
+impl TrajPlan {
+    /// Checks every input (before any work or output); `output` `None` is
+    /// `outputs/traj_<path name>`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        cfg: crate::model::Config,
+        path_text: &str,
+        timing: Timing,
+        dt: f64,
+        fd_dt: f64,
+        leg_mass: f64,
+        output: Option<PathBuf>,
+        run: RunOptions,
+    ) -> Result<TrajPlan> {
+        let positive = |v: f64| v > 0.0 && v.is_finite();
+        if !positive(dt) || !positive(fd_dt) {
+            return Err(Error::input("--dt and --fd-dt must be > 0"));
+        }
+        if !(leg_mass >= 0.0 && leg_mass.is_finite()) {
+            return Err(Error::input(format!(
+                "--leg-mass {leg_mass}: must be a finite number ≥ 0 (kg)"
+            )));
+        }
+        let path = make_path(path_text, timing)?;
+        check_sampling(path.as_ref(), dt, fd_dt)?;
+        Ok(TrajPlan {
+            cfg,
+            path_text: path_text.to_string(),
+            timing,
+            target: output.unwrap_or_else(|| format!("outputs/traj_{}", path.name()).into()),
+            path,
+            dt,
+            fd_dt,
+            leg_mass,
+            run,
+        })
     }
-    if !(args.leg_mass >= 0.0 && args.leg_mass.is_finite()) {
-        return Err(Error::input(format!(
-            "--leg-mass {}: must be a finite number ≥ 0 (kg)",
-            args.leg_mass
-        )));
-    }
-    let path = make_path(args)?;
+}
+
+/// Refuses steps that would sample too much, integrate for minutes, or miss a segment.
+fn check_sampling(path: &dyn Path, dt: f64, fd_dt: f64) -> Result<()> {
     let (t0, t1) = path.span();
-    if ((t1 - t0) / args.dt) > 5e6 {
+    if ((t1 - t0) / dt) > 5e6 {
         return Err(Error::input(format!(
             "--dt {}: {:.0} samples is too many",
-            crate::io::num(args.dt),
-            (t1 - t0) / args.dt
+            crate::io::num(dt),
+            (t1 - t0) / dt
         )));
     }
     // RK4 steps of the forward check: refuse what would run for minutes with no word.
-    if ((t1 - t0) / args.fd_dt) > FD_MAX_STEPS {
+    if ((t1 - t0) / fd_dt) > FD_MAX_STEPS {
         return Err(Error::input(format!(
             "--fd-dt {}: {:.0} RK4 steps over {} s is too many (at most {FD_MAX_STEPS:e}; the check needs no step below 1e-6 s)",
-            crate::io::num(args.fd_dt),
-            (t1 - t0) / args.fd_dt,
+            crate::io::num(fd_dt),
+            (t1 - t0) / fd_dt,
             crate::io::num(t1 - t0)
         )));
     }
@@ -418,23 +503,17 @@ pub fn plan(args: &TrajArgs) -> Result<TrajPlan> {
         .filter(|d| *d > 0.0)
         .min_by(f64::total_cmp)
     {
-        if args.dt > shortest / SAMPLES_PER_SEGMENT {
+        if dt > shortest / SAMPLES_PER_SEGMENT {
             return Err(Error::input(format!(
                 "--dt {}: the shortest segment of the {} path lasts {} s; use --dt ≤ {} s ({SAMPLES_PER_SEGMENT} samples per segment) so the limits are checked inside every segment",
-                crate::io::num(args.dt),
+                crate::io::num(dt),
                 path.name(),
                 crate::io::num(shortest),
                 crate::io::num(shortest / SAMPLES_PER_SEGMENT)
             )));
         }
     }
-    Ok(TrajPlan {
-        cfg,
-        path,
-        dt: args.dt,
-        fd_dt: args.fd_dt,
-        leg_mass: args.leg_mass,
-    })
+    Ok(())
 }
 
 impl TrajPlan {
@@ -458,8 +537,8 @@ pub fn simulate(plan: &TrajPlan) -> TrajData {
     let jumps = jumps(&dy, path);
     let velocity_jumps: Vec<f64> = jumps
         .iter()
-        .filter(|j| j.get("velocity_jump").is_some())
-        .filter_map(|j| j["t"].as_f64())
+        .filter(|j| j.velocity_jump.is_some())
+        .map(|j| j.t)
         .collect();
     let stretches = forward_check(&dy, path, &mut samples, plan.fd_dt, &velocity_jumps);
     TrajData {
@@ -471,19 +550,21 @@ pub fn simulate(plan: &TrajPlan) -> TrajData {
 }
 
 /// Runs `wsmap traj`.
-pub fn run(args: &TrajArgs) -> Result<()> {
-    let plan = plan(args)?;
-    let target = args
-        .output
-        .clone()
-        .unwrap_or_else(|| format!("outputs/traj_{}", plan.path.name()).into());
-    let out = OutputDir::create(&target, args.run.force)?;
+pub fn run(plan: &TrajPlan) -> Result<()> {
+    let out = OutputDir::create(&plan.target, plan.run.force)?;
+    let mut be = crate::backend::select(plan.run.backend, plan.run.quiet)?;
+    run_on(plan, be.as_mut(), out).map(|_| ())
+}
+
+/// The trajectory computed (on the f64 reference) and written into `out` (staged: all or
+/// nothing), its workspace slices drawn on `be`; returns the summary.
+pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<TrajSummary> {
     let TrajData {
         samples,
         jumps,
         velocity_jumps: vjumps,
         stretches,
-    } = simulate(&plan);
+    } = simulate(plan);
     let (cfg, path) = (&plan.cfg, &plan.path);
     let req = cfg.requirements;
     let (t0, t1) = path.span();
@@ -496,7 +577,7 @@ pub fn run(args: &TrajArgs) -> Result<()> {
             .iter()
             .map(|x| (f(x), x.s.t))
             .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(v, t)| json!({ "margin": v, "t": t }))
+            .map(|(v, t)| Margin { margin: v, t })
     };
     let violation = |x: &Sample| -> Option<String> {
         if !x.in_workspace {
@@ -513,7 +594,11 @@ pub fn run(args: &TrajArgs) -> Result<()> {
             .map(|f| format!("T_max = {:.3} N > f_max = {f} N", tmax(x)))
     };
     let first = samples.iter().find_map(|x| {
-        violation(x).map(|w| json!({ "t": x.s.t, "at": [x.s.p.x, x.s.p.y, x.s.p.z], "what": w }))
+        violation(x).map(|what| Violation {
+            t: x.s.t,
+            at: [x.s.p.x, x.s.p.y, x.s.p.z],
+            what,
+        })
     });
     let (pmin, pmax) = (
         cfg.design.leg_min(&cfg.mechanism),
@@ -532,17 +617,15 @@ pub fn run(args: &TrajArgs) -> Result<()> {
     // Plots.
     let vlines: Vec<(f64, String)> = jumps
         .iter()
-        .filter_map(|j| {
-            j["t"].as_f64().map(|t| {
-                (
-                    t,
-                    if j.get("velocity_jump").is_some() {
-                        " v jump".to_string()
-                    } else {
-                        " a jump".to_string()
-                    },
-                )
-            })
+        .map(|j| {
+            (
+                j.t,
+                if j.velocity_jump.is_some() {
+                    " v jump".to_string()
+                } else {
+                    " a jump".to_string()
+                },
+            )
         })
         .collect();
     let ts = |f: &dyn Fn(&Sample) -> f64| samples.iter().map(|x| (x.s.t, f(x))).collect::<Vec<_>>();
@@ -595,39 +678,25 @@ pub fn run(args: &TrajArgs) -> Result<()> {
         size,
     )?;
     let mid_z = samples[samples.len() / 2].s.p.z;
-    let mut be = crate::backend::select(args.run.backend, args.run.quiet)?;
-    path_projection(
-        be.as_mut(),
-        cfg,
-        &samples,
-        true,
-        0.0,
-        &out.file("path_xz.png"),
-    )?;
-    path_projection(
-        be.as_mut(),
-        cfg,
-        &samples,
-        false,
-        mid_z,
-        &out.file("path_xy.png"),
-    )?;
+    path_projection(be, cfg, &samples, true, 0.0, &out.file("path_xz.png"))?;
+    path_projection(be, cfg, &samples, false, mid_z, &out.file("path_xy.png"))?;
 
     // Group lengths at the waypoints (Table 2 / Fig. 13 for the door path).
     let winches = crate::physics::winch_points(&cfg.mechanism);
-    let mut waypoint_lengths = Value::Null;
-    if args.path == "door" || args.path.starts_with("waypoints:") {
+    let mut waypoint_lengths = None;
+    if plan.path_text == "door" || plan.path_text.starts_with("waypoints:") {
         let pts: Vec<Vec3> = path
             .breakpoints()
             .iter()
             .map(|&t| path.state(t).p)
             .collect();
-        let rows: Vec<Value> = pts
+        let rows: Vec<WaypointLength> = pts
             .iter()
             .enumerate()
-            .map(|(i, p)| {
-                let l = crate::physics::group_lengths(&crate::physics::group_vectors(&winches, p));
-                json!({ "point": format!("N{i}"), "at": [p.x, p.y, p.z], "rho": l })
+            .map(|(i, p)| WaypointLength {
+                point: format!("N{i}"),
+                at: [p.x, p.y, p.z],
+                rho: crate::physics::group_lengths(&crate::physics::group_vectors(&winches, p)),
             })
             .collect();
         let plot = LinePlot {
@@ -662,67 +731,158 @@ pub fn run(args: &TrajArgs) -> Result<()> {
             &render_lines(&plot, size)?,
             size,
         )?;
-        waypoint_lengths = Value::Array(rows);
+        waypoint_lengths = Some(rows);
     }
 
-    let smooth_ok = stretches.iter().all(|s| s["within_tolerance"] == true);
-    let summary = json!({
-        "command": "traj",
-        "wsmap_version": env!("CARGO_PKG_VERSION"),
-        "threads": rayon::current_num_threads(),
-        "inputs": { "config": cfg, "path": args.path, "span_s": [t0, t1], "dt": args.dt, "fd_dt": args.fd_dt, "leg_mass": args.leg_mass,
-                    "duration": args.duration, "vmax": args.vmax, "amax": args.amax,
-                    "leg_mass_note": "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0" },
-        "samples": samples.len(),
-        "backend": { "dynamics": "f64 CPU reference (per sample)", "workspace_slices": be.info() },
-        "jumps": jumps,
-        "limits": {
-            "first_violation": first,
-            "worst_margin_fmin": worst(&|x| tmin(x) - req.fmin),
-            "worst_margin_fmax": req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
-            "worst_margin_leg_min": worst(&|x| x.leg - pmin),
-            "worst_margin_leg_max": worst(&|x| pmax - x.leg),
-            "worst_margin_swing_deg": worst(&|x| cfg.mechanism.swing_limit_deg - crate::physics::swing_cos(&x.s.p, x.leg).clamp(-1.0, 1.0).acos().to_degrees()),
-            "samples_outside_workspace": samples.iter().filter(|x| !x.in_workspace).count(),
+    let smooth_ok = stretches.iter().all(|s| s.within_tolerance);
+    let at_time = |(value, t): (f64, f64)| AtTime { value, t };
+    let summary = TrajSummary {
+        command: "traj".into(),
+        wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        threads: rayon::current_num_threads(),
+        inputs: TrajInputs {
+            config: cfg.clone(),
+            path: plan.path_text.clone(),
+            span_s: [t0, t1],
+            dt: plan.dt,
+            fd_dt: plan.fd_dt,
+            leg_mass: plan.leg_mass,
+            timing: plan.timing,
+            leg_mass_note: "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into(),
         },
-        "peak_tension": samples.iter().map(|x| (tmax(x), x.s.t)).max_by(|a, b| a.0.total_cmp(&b.0)).map(|(v, t)| json!({ "value": v, "t": t })),
-        "least_tension": samples.iter().map(|x| (tmin(x), x.s.t)).min_by(|a, b| a.0.total_cmp(&b.0)).map(|(v, t)| json!({ "value": v, "t": t })),
-        "forward_dynamics": { "integrator": "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints",
-                              "tolerance_m": FD_TOLERANCE, "stretches": stretches, "smooth_stretches_within_tolerance": smooth_ok,
-                              "resynchronised_at_velocity_jumps": vjumps },
-        "waypoint_lengths": waypoint_lengths,
-        "files": ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"],
-    });
-    let text =
-        serde_json::to_string_pretty(&summary).map_err(|e| Error::json("summary.json", e))?;
-    write_file(&out.file("summary.json"), text.as_bytes())?;
-    out.commit()?;
-    let log = crate::log::Log::new(args.run.quiet);
-    log.info(format!(
-        "{} samples of the {} path written to {}",
-        samples.len(),
-        path.name(),
-        target.display()
-    ));
-    for j in &jumps {
+        samples: samples.len(),
+        backend: TrajBackends {
+            dynamics: "f64 CPU reference (per sample)".into(),
+            workspace_slices: be.info(),
+        },
+        limits: Limits {
+            first_violation: first,
+            worst_margin_fmin: worst(&|x| tmin(x) - req.fmin),
+            worst_margin_fmax: req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
+            worst_margin_leg_min: worst(&|x| x.leg - pmin),
+            worst_margin_leg_max: worst(&|x| pmax - x.leg),
+            worst_margin_swing_deg: worst(&|x| cfg.mechanism.swing_limit_deg - crate::physics::swing_cos(&x.s.p, x.leg).clamp(-1.0, 1.0).acos().to_degrees()),
+            samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
+        },
+        peak_tension: samples.iter().map(|x| (tmax(x), x.s.t)).max_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
+        least_tension: samples.iter().map(|x| (tmin(x), x.s.t)).min_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
+        forward_dynamics: ForwardCheck {
+            integrator: "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints".into(),
+            tolerance_m: FD_TOLERANCE,
+            stretches,
+            smooth_stretches_within_tolerance: smooth_ok,
+            resynchronised_at_velocity_jumps: vjumps,
+        },
+        jumps,
+        waypoint_lengths,
+        files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"].map(String::from).to_vec(),
+    };
+    crate::ui::finish(out, &summary, &plan.run, |log, _| {
         log.info(format!(
-            "discontinuity at t = {} s: {}",
-            j["t"],
-            j["meaning"].as_str().unwrap_or("")
+            "{} samples of the {} path written to {}",
+            summary.samples,
+            path.name(),
+            plan.target.display()
         ));
-    }
-    if let Some(f) = &summary["limits"]["first_violation"].as_object() {
-        log.warn(format!(
-            "first limit violation at t = {} s: {}",
-            f["t"],
-            f["what"].as_str().unwrap_or("")
-        ));
-    }
-    if !smooth_ok {
-        log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
-    }
-    if args.run.json {
-        crate::log::stdout(&text)?;
-    }
-    Ok(())
+        for j in &summary.jumps {
+            log.info(format!("discontinuity at t = {} s: {}", j.t, j.meaning));
+        }
+        if let Some(f) = &summary.limits.first_violation {
+            log.warn(format!(
+                "first limit violation at t = {} s: {}",
+                f.t, f.what
+            ));
+        }
+        if !smooth_ok {
+            log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
+        }
+    })?;
+    Ok(summary)
+}
+
+/// A value and when it occurs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AtTime {
+    pub value: f64,
+    pub t: f64,
+}
+
+/// The least margin to a limit along the path, and when.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Margin {
+    pub margin: f64,
+    pub t: f64,
+}
+
+/// The first sample that breaks a limit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Violation {
+    pub t: f64,
+    pub at: [f64; 3],
+    pub what: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Limits {
+    pub first_violation: Option<Violation>,
+    pub worst_margin_fmin: Option<Margin>,
+    pub worst_margin_fmax: Option<Margin>,
+    pub worst_margin_leg_min: Option<Margin>,
+    pub worst_margin_leg_max: Option<Margin>,
+    pub worst_margin_swing_deg: Option<Margin>,
+    pub samples_outside_workspace: usize,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajInputs {
+    pub config: crate::model::Config,
+    pub path: String,
+    pub span_s: [f64; 2],
+    pub dt: f64,
+    pub fd_dt: f64,
+    pub leg_mass: f64,
+    #[serde(flatten)]
+    pub timing: Timing,
+    pub leg_mass_note: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajBackends {
+    pub dynamics: String,
+    pub workspace_slices: crate::backend::BackendInfo,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ForwardCheck {
+    pub integrator: String,
+    pub tolerance_m: f64,
+    pub stretches: Vec<Stretch>,
+    pub smooth_stretches_within_tolerance: bool,
+    pub resynchronised_at_velocity_jumps: Vec<f64>,
+}
+
+/// The group lengths at one waypoint (Table 2, Fig. 13 for the door path).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WaypointLength {
+    pub point: String,
+    pub at: [f64; 3],
+    pub rho: [f64; 3],
+}
+
+/// `summary.json` of a trajectory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajSummary {
+    pub command: String,
+    pub wsmap_version: String,
+    pub threads: usize,
+    pub inputs: TrajInputs,
+    pub samples: usize,
+    pub backend: TrajBackends,
+    pub jumps: Vec<Jump>,
+    pub limits: Limits,
+    pub peak_tension: Option<AtTime>,
+    pub least_tension: Option<AtTime>,
+    pub forward_dynamics: ForwardCheck,
+    pub waypoint_lengths: Option<Vec<WaypointLength>>,
+    pub files: Vec<String>,
 }

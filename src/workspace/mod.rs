@@ -4,3 +4,4 @@
 pub mod directions;
 pub mod grid;
 pub mod task;
+pub mod why;

@@ -254,9 +254,9 @@ impl Backend for GpuBackend {
     fn info(&self) -> BackendInfo {
         let i = self.ctx.adapter.get_info();
         BackendInfo {
-            kind: "gpu",
+            kind: "gpu".into(),
             name: format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type),
-            precision: "f32",
+            precision: "f32".into(),
             adapter: Some(context::describe_adapter(&self.ctx.adapter)),
         }
     }

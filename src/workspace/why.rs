@@ -7,7 +7,45 @@ use crate::backend::CandidateReduction;
 use crate::backend::Poses;
 use crate::model::Config;
 use crate::physics::*;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
+
+/// One reason a task workspace is not feasible, with where it happens. The JSON form (in
+/// `summary.json`) has `kind`, `at`, `reason` always and the other keys where they apply.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Finding {
+    /// `unreachable task points`, `t_min below f_min` or `t_max above f_max`.
+    pub kind: String,
+    /// The (first or worst) position, m.
+    pub at: [f64; 3],
+    /// How many task points are unreachable, of how many (unreachable points only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of: Option<u64>,
+    /// The failing cable group (1-based), its tension, N, and the acceleration direction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tension: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring_force: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leg_length: Option<f64>,
+    /// The explanation in words.
+    pub reason: String,
+}
+
+impl Finding {
+    /// The line printed on stderr.
+    pub fn line(&self) -> String {
+        format!(
+            "task workspace infeasible: {} at ({:.4}, {:.4}, {:.4}): {}",
+            self.kind, self.at[0], self.at[1], self.at[2], self.reason
+        )
+    }
+}
 
 fn v3(v: &Vec3) -> [f64; 3] {
     [v.x, v.y, v.z]
@@ -53,7 +91,7 @@ pub fn unreachable_reason(cfg: &Config, p: &Vec3) -> String {
 }
 
 /// One failing bound at pose `at` of `grid`: group, direction, tensions and the reason.
-fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Value {
+fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Finding {
     let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
     let winches = winch_points(mech);
     let geom = pose_geometry(&winches, p);
@@ -101,20 +139,32 @@ fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Valu
             geom.leg, mech.gravity
         ));
     }
-    json!({
-        "kind": if lower { "t_min below f_min" } else { "t_max above f_max" },
-        "at": v3(p),
-        "group": i + 1,
-        "tension": vals[i],
-        "direction": v3(&eps),
-        "spring_force": fk,
-        "leg_length": geom.leg,
-        "reason": reason,
-    })
+    Finding {
+        kind: if lower {
+            "t_min below f_min"
+        } else {
+            "t_max above f_max"
+        }
+        .into(),
+        at: v3(p),
+        count: None,
+        of: None,
+        group: Some(i + 1),
+        tension: Some(vals[i]),
+        direction: Some(v3(&eps)),
+        spring_force: Some(fk),
+        leg_length: Some(geom.leg),
+        reason,
+    }
 }
 
 /// Findings (possibly empty) explaining why the task's masked poses are not all feasible.
-pub fn explain(cfg: &Config, dirs: &Directions, grid: &Poses, red: &CandidateReduction) -> Value {
+pub fn explain(
+    cfg: &Config,
+    dirs: &Directions,
+    grid: &Poses,
+    red: &CandidateReduction,
+) -> Vec<Finding> {
     let req = &cfg.requirements;
     let mut out = Vec::new();
     if red.n_masked > red.n_reachable {
@@ -131,13 +181,18 @@ pub fn explain(cfg: &Config, dirs: &Directions, grid: &Poses, red: &CandidateRed
         });
         if let Some(j) = first {
             let p = grid.point(j);
-            out.push(json!({
-                "kind": "unreachable task points",
-                "count": red.n_masked - red.n_reachable,
-                "of": red.n_masked,
-                "at": v3(&p),
-                "reason": unreachable_reason(cfg, &p),
-            }));
+            out.push(Finding {
+                kind: "unreachable task points".into(),
+                at: v3(&p),
+                count: Some(red.n_masked - red.n_reachable),
+                of: Some(red.n_masked),
+                group: None,
+                tension: None,
+                direction: None,
+                spring_force: None,
+                leg_length: None,
+                reason: unreachable_reason(cfg, &p),
+            });
         }
     }
     if red.t_min_at != NO_INDEX && red.t_min < req.fmin {
@@ -158,30 +213,5 @@ pub fn explain(cfg: &Config, dirs: &Directions, grid: &Poses, red: &CandidateRed
             ));
         }
     }
-    Value::Array(out)
-}
-
-/// Human lines for stderr.
-pub fn lines(why: &Value) -> Vec<String> {
-    why.as_array()
-        .map(|a| {
-            a.iter()
-                .map(|f| {
-                    let at = &f["at"];
-                    format!(
-                        "task workspace infeasible: {} at ({}, {}, {}): {}",
-                        f["kind"].as_str().unwrap_or("?"),
-                        fmt(&at[0]),
-                        fmt(&at[1]),
-                        fmt(&at[2]),
-                        f["reason"].as_str().unwrap_or("")
-                    )
-                })
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
-fn fmt(v: &Value) -> String {
-    v.as_f64().map_or("?".into(), |x| format!("{x:.4}"))
+    out
 }

@@ -1,7 +1,53 @@
-//! The one place that prints messages: informational lines obey `--quiet`, warnings always
-//! print. Every message goes to stderr prefixed `wsmap: ` (data goes to files or stdout).
+//! What a command shows and how it ends: messages (informational lines obey `--quiet`,
+//! warnings always print; all go to stderr prefixed `wsmap: `), progress bars, results on
+//! stdout, and the shared tail of every command that writes a folder ([`finish`]).
 
+use crate::backend::BackendChoice;
+use crate::io::outdir::{write_file, OutputDir};
+use serde::Serialize;
 use std::io::IsTerminal;
+
+/// How a command runs, whatever it computes: `--backend`, `--quiet`, `--json`, `--force`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunOptions {
+    pub backend: BackendChoice,
+    pub quiet: bool,
+    pub json: bool,
+    pub force: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            backend: BackendChoice::Auto,
+            quiet: false,
+            json: false,
+            force: false,
+        }
+    }
+}
+
+/// The end of every command that writes a folder: `summary.json` (pretty, keys in sorted
+/// order) into the staged folder, the folder committed (all or nothing), then `report`'s
+/// lines (given the files written), then the summary on stdout with `--json`. A summary that cannot be serialised
+/// fails before anything is committed, so no empty or partial file is ever left.
+pub fn finish<S: Serialize>(
+    out: OutputDir,
+    summary: &S,
+    run: &RunOptions,
+    report: impl FnOnce(&Log, &[String]),
+) -> crate::Result<()> {
+    let value = serde_json::to_value(summary).map_err(|e| crate::Error::json("summary.json", e))?;
+    let text =
+        serde_json::to_string_pretty(&value).map_err(|e| crate::Error::json("summary.json", e))?;
+    write_file(&out.file("summary.json"), text.as_bytes())?;
+    let files = out.commit()?;
+    report(&Log::new(run.quiet), &files);
+    if run.json {
+        stdout(&text)?;
+    }
+    Ok(())
+}
 
 /// Where a command's messages go.
 #[derive(Clone, Copy, Debug)]

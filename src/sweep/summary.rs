@@ -1,0 +1,194 @@
+//! `summary.json` of a sweep, typed: what [`super::output::write`] builds, what `merge`
+//! writes, and what `paper` reads (its report rows name these fields, not strings).
+
+use super::output::Row;
+use crate::backend::BackendInfo;
+use crate::physics::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// One candidate as the summary lists it (its index is its row in `sweep.csv`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Candidate {
+    pub index: usize,
+    pub k: f64,
+    pub ls: f64,
+    pub task_height: f64,
+    pub t_min: f64,
+    pub t_max: f64,
+    pub accel_min: f64,
+    pub task_reachable: bool,
+    pub feasible: bool,
+    /// Where T_min, T_max and the least acceleration occur (`null` when no point counts).
+    pub t_min_at: Option<[f64; 3]>,
+    pub t_max_at: Option<[f64; 3]>,
+    pub accel_min_at: Option<[f64; 3]>,
+}
+
+impl Candidate {
+    pub fn of(r: &Row, index: usize) -> Candidate {
+        let at = |v: &Vec3| (!v.x.is_nan()).then_some([v.x, v.y, v.z]);
+        Candidate {
+            index,
+            k: r.k,
+            ls: r.ls,
+            task_height: r.task_height,
+            t_min: r.t_min,
+            t_max: r.t_max,
+            accel_min: r.accel_min,
+            task_reachable: r.task_reachable,
+            feasible: r.feasible,
+            t_min_at: at(&r.at[0]),
+            t_max_at: at(&r.at[1]),
+            accel_min_at: at(&r.at[2]),
+        }
+    }
+}
+
+/// How far the chosen design is inside each limit of the rule.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Margins {
+    pub t_min_minus_fmin: f64,
+    pub height_minus_min_height: f64,
+    pub fmax_minus_t_max: Option<f64>,
+}
+
+/// The rule's optimum among the grid's candidates.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GridOptimum {
+    pub candidate: Candidate,
+    pub margins: Margins,
+}
+
+/// The rule's optimum with k continuous: k_min of the L_s (of the grid) with the least T_max.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ExactOptimum {
+    pub k: f64,
+    pub ls: f64,
+    pub t_min: f64,
+    pub t_max: f64,
+    pub task_height: f64,
+    /// `null` when no upper bound limits k.
+    pub k_max: Option<f64>,
+    pub k_attained: bool,
+    pub inside_requested_k_range: bool,
+    pub binding: String,
+}
+
+/// An L_s of the design curve where no k works, and why.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurveNote {
+    pub ls: f64,
+    pub reason: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignCurveRecord {
+    pub file: String,
+    pub method: String,
+    pub infeasible: Vec<CurveNote>,
+}
+
+/// The diagnosis at the candidate with the largest T_min when no candidate meets the rule.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum WhyAtLargest {
+    Found {
+        candidate: Candidate,
+        findings: Vec<crate::workspace::why::Finding>,
+    },
+    Failed {
+        error: String,
+    },
+}
+
+/// Why no candidate meets the rule: how many fail each constraint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NoFeasibleDesign {
+    pub candidates: usize,
+    pub task_not_reachable: usize,
+    pub t_min_below_fmin: usize,
+    pub t_max_above_fmax: Option<usize>,
+    pub height_below_min: usize,
+    pub feasible_but_too_low: usize,
+    pub largest_t_min: Option<Candidate>,
+    pub why_at_largest_t_min: Option<WhyAtLargest>,
+}
+
+/// The golden-section search over L_s along the exact curve (`--refine`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum LsSearch {
+    Found {
+        ls: f64,
+        k: f64,
+        t_min: f64,
+        t_max: f64,
+        task_height: f64,
+        tolerance_m: f64,
+        search_steps: usize,
+        on_range_end: bool,
+        constraint_boundary: Option<String>,
+        binding: String,
+    },
+    Note {
+        note: String,
+    },
+}
+
+/// `--refine`: the grid optimum refined on a 9 × 9 local grid, and the L_s search.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Refined {
+    Found {
+        grid: [usize; 2],
+        k_range: [f64; 2],
+        ls_range: [f64; 2],
+        optimum: Candidate,
+        exact_ls_continuous: LsSearch,
+    },
+    Note {
+        note: String,
+        exact_ls_continuous: LsSearch,
+    },
+}
+
+/// `timings_s`: of a sweep run here, or of the shards a merge combined.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SweepTimings {
+    Run {
+        method: super::Method,
+        evaluate: f64,
+        design_curve: f64,
+        total: f64,
+        candidate_positions_per_s: f64,
+    },
+    Merged {
+        shards: usize,
+        threads_per_shard: Vec<usize>,
+    },
+}
+
+/// `summary.json` of a sweep (or of a merge of its shards).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepSummary {
+    pub command: String,
+    pub wsmap_version: String,
+    pub inputs: super::shard::SweepInputs,
+    pub threads: usize,
+    pub task: String,
+    pub fingerprint: String,
+    pub backend: Vec<BackendInfo>,
+    pub timings_s: SweepTimings,
+    pub rule: String,
+    pub candidates: usize,
+    pub feasible: usize,
+    pub optimum: Option<GridOptimum>,
+    pub optimum_exact: Option<ExactOptimum>,
+    pub design_curve: DesignCurveRecord,
+    pub no_feasible_design: Option<NoFeasibleDesign>,
+    pub pareto_front: Vec<Candidate>,
+    pub refined: Option<Refined>,
+    pub plots: Vec<String>,
+    pub notes: Vec<String>,
+}
