@@ -197,6 +197,24 @@ fn within_swing(p: vec3<f32>, leg: f32) -> bool {
     return p.z / leg >= params.swing_cos - LIMIT_TOL;
 }
 
+// Twin of `classify`: the OUT_REACHABLE, OUT_STATIC_FEASIBLE and OUT_FEASIBLE flags from the
+// limit tests and a candidate's rest and extreme tensions (no f_max when params.has_fmax = 0).
+fn classify(in_range: bool, swing_ok: bool, rest_min: f32, rest_max: f32, t_min: f32, t_max: f32) -> u32 {
+    let reachable = in_range && swing_ok && rest_min > 0.0;
+    let no_fmax = params.has_fmax == 0u;
+    var flags = 0u;
+    if reachable {
+        flags |= OUT_REACHABLE;
+        if rest_min >= params.fmin && (no_fmax || rest_max <= params.fmax) {
+            flags |= OUT_STATIC_FEASIBLE;
+        }
+        if t_min >= params.fmin && (no_fmax || t_max <= params.fmax) {
+            flags |= OUT_FEASIBLE;
+        }
+    }
+    return flags;
+}
+
 // Twin of `evaluate_candidate`.
 fn evaluate_candidate(t: PoseTerms, c: Candidate) -> EvalOut {
     var out: EvalOut;
@@ -216,18 +234,6 @@ fn evaluate_candidate(t: PoseTerms, c: Candidate) -> EvalOut {
     let rest_max = max3(t0);
     out.t_rest_min = rest_min;
     out.accel_max = accel_capability(t0, t);
-    let reachable = in_spring_range(c.ls, t.leg) && (t.flags & POSE_SWING_OK) != 0u && rest_min > 0.0;
-    let no_fmax = params.has_fmax == 0u;
-    var flags = 0u;
-    if reachable {
-        flags |= OUT_REACHABLE;
-        if rest_min >= params.fmin && (no_fmax || rest_max <= params.fmax) {
-            flags |= OUT_STATIC_FEASIBLE;
-        }
-        if out.t_min >= params.fmin && (no_fmax || out.t_max <= params.fmax) {
-            flags |= OUT_FEASIBLE;
-        }
-    }
-    out.flags = flags;
+    out.flags = classify(in_spring_range(c.ls, t.leg), (t.flags & POSE_SWING_OK) != 0u, rest_min, rest_max, out.t_min, out.t_max);
     return out;
 }

@@ -3,9 +3,12 @@
 //!
 //! - [`model`]: mechanism parameters, designs, requirements, the TOML configuration;
 //! - [`physics`]: the f64 reference equations (the single source of truth);
-//! - [`workspace`]: direction sets and the task workspace;
+//! - [`workspace`]: direction sets, grids, the task workspace, paths and the "why" diagnosis;
 //! - [`backend`]: CPU (rayon) and GPU (wgpu) batch evaluation;
-//! - [`eval`]: the `wsmap eval` command; [`cli`]: flags.
+//! - [`map`], [`sweep`], [`traj`], [`eval`]: the commands, each plan → compute → write; [`paper`] composes them;
+//! - [`cli`]: flags (the only module that sees clap), [`ui`]: messages and the shared output tail.
+//!
+//! See `docs/ARCHITECTURE.md`.
 
 pub mod backend;
 pub mod bench;

@@ -8,8 +8,8 @@ use std::process::Command;
 use wsmap::model::{Design, Mechanism};
 use wsmap::physics::*;
 use wsmap::traj::dynamics::Dynamics;
-use wsmap::traj::path::{door_points, sample, PaperPath, Path, Waypoints};
 use wsmap::traj::{forward_check, inverse_sample, jumps, sample_times, FD_TOLERANCE};
+use wsmap::workspace::path::{door_points, sample, PaperPath, Path, Waypoints};
 
 fn dy() -> Dynamics {
     Dynamics {
@@ -68,19 +68,11 @@ fn forward_dynamics_reproduces_smooth_trajectories() {
 fn the_eq44_velocity_jump_is_found_at_0_6_s() {
     let d = dy();
     let j = jumps(&d, &PaperPath);
-    let v: Vec<_> = j
-        .iter()
-        .filter(|x| x.velocity_jump.is_some())
-        .collect();
+    let v: Vec<_> = j.iter().filter(|x| x.velocity_jump.is_some()).collect();
     assert_eq!(v.len(), 2, "{j:?}");
     assert!((v[0].t - 0.6).abs() < 1e-12);
-    assert!(
-        (v[0].velocity_jump_norm.unwrap() - 0.5 * std::f64::consts::PI).abs() < 1e-12
-    );
-    assert!(
-        (v[1].t - 1.4).abs() < 1e-12,
-        "the circle ends moving"
-    );
+    assert!((v[0].velocity_jump_norm.unwrap() - 0.5 * std::f64::consts::PI).abs() < 1e-12);
+    assert!((v[1].t - 1.4).abs() < 1e-12, "the circle ends moving");
     let a: Vec<f64> = j
         .iter()
         .filter(|x| x.velocity_jump.is_none())

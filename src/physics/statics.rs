@@ -391,6 +391,7 @@ pub fn candidate_tensions<const UPPER: bool>(
 
 /// The flags (reachable, statically feasible, feasible) from the spring-range and swing tests
 /// and a candidate's tensions; `fmax` = +∞ for no upper limit.
+/// WGSL twin: `classify` in `shaders/common.wgsl`.
 #[inline(always)]
 pub fn classify(
     in_range: bool,
@@ -403,6 +404,28 @@ pub fn classify(
     let static_feasible = reachable & (c.rest_min >= fmin) & (c.rest_max <= fmax);
     let feasible = reachable & (c.t_min >= fmin) & (c.t_max <= fmax);
     (reachable, static_feasible, feasible)
+}
+
+/// What a position is for one design: the categories of the map's category images.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Category {
+    Unreachable = 0,
+    /// Reachable, but some tension bound fails at the asked acceleration.
+    Infeasible = 1,
+    Feasible = 2,
+}
+
+impl Category {
+    pub fn of(e: &PoseEval) -> Category {
+        if !e.reachable {
+            Category::Unreachable
+        } else if e.feasible {
+            Category::Feasible
+        } else {
+            Category::Infeasible
+        }
+    }
 }
 
 /// The boundary rule of the limit tests (spring range and swing limit), the same on every

@@ -11,47 +11,16 @@ pub const GREY: Rgb = [189, 189, 189];
 pub const CATEGORY_COLOURS: [Rgb; 3] = [GREY, [253, 174, 97], [26, 152, 80]];
 pub const CATEGORY_NAMES: [&str; 3] = ["unreachable", "reachable, infeasible", "feasible"];
 
-/// The category index of an evaluation (see [`CATEGORY_NAMES`]), as a raster value.
+/// The category of an evaluation as a raster value: its index in [`CATEGORY_NAMES`].
 pub fn category(e: &crate::physics::PoseEval) -> f64 {
-    if !e.reachable {
-        0.0
-    } else if e.feasible {
-        2.0
-    } else {
-        1.0
-    }
+    crate::physics::Category::of(e) as u8 as f64
 }
 
-/// matplotlib's viridis at nine evenly spaced anchors (interpolated linearly between them).
-const VIRIDIS: [Rgb; 9] = [
-    [68, 1, 84],
-    [71, 44, 122],
-    [59, 82, 139],
-    [44, 114, 142],
-    [33, 145, 140],
-    [40, 174, 128],
-    [94, 201, 98],
-    [173, 220, 48],
-    [253, 231, 37],
-];
-
-/// ColorBrewer RdBu (red below the centre, blue above), five anchors.
-const RDBU: [Rgb; 5] = [
-    [178, 24, 43],
-    [239, 138, 98],
-    [247, 247, 247],
-    [103, 169, 207],
-    [33, 102, 172],
-];
-
-fn lerp_table(table: &[Rgb], t: f64) -> Rgb {
+/// A colour of a maintained table (`colorous`, the matplotlib and ColorBrewer data) at t ∈ [0, 1].
+fn sample(g: colorous::Gradient, t: f64) -> Rgb {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
-    let x = t * (table.len() - 1) as f64;
-    let i = (x.floor() as usize).min(table.len() - 2);
-    let f = x - i as f64;
-    std::array::from_fn(|c| {
-        (table[i][c] as f64 * (1.0 - f) + table[i + 1][c] as f64 * f).round() as u8
-    })
+    let c = g.eval_continuous(t);
+    [c.r, c.g, c.b]
 }
 
 /// How values become colours.
@@ -95,8 +64,9 @@ impl ColorScale {
 
     pub fn color(&self, v: f64) -> Rgb {
         match self {
-            ColorScale::Sequential { .. } => lerp_table(&VIRIDIS, self.unit(v)),
-            ColorScale::Diverging { .. } => lerp_table(&RDBU, self.unit(v)),
+            ColorScale::Sequential { .. } => sample(colorous::VIRIDIS, self.unit(v)),
+            // Red below the centre, white at it, blue above.
+            ColorScale::Diverging { .. } => sample(colorous::RED_BLUE, self.unit(v)),
         }
     }
 }
@@ -111,16 +81,23 @@ mod tests {
             min: 0.0,
             max: 10.0,
         };
-        assert_eq!(s.color(0.0), VIRIDIS[0]);
-        assert_eq!(s.color(10.0), VIRIDIS[8]);
-        assert_eq!(s.color(-5.0), VIRIDIS[0]);
+        // matplotlib's viridis table: first entry #440154, last #fde725.
+        assert_eq!(s.color(0.0), [0x44, 0x01, 0x54]);
+        assert_eq!(s.color(10.0), [0xfd, 0xe7, 0x25]);
+        assert_eq!(s.color(-5.0), [0x44, 0x01, 0x54]);
         let d = ColorScale::Diverging {
             min: -50.0,
             max: 100.0,
             center: 10.0,
         };
-        assert_eq!(d.color(10.0), RDBU[2]);
-        assert_eq!(d.color(100.0), RDBU[4]);
-        assert!(d.color(-50.0)[0] > 200, "below the centre is red");
+        let white = d.color(10.0);
+        // RdBu's centre is near-white (d3's interpolation of ColorBrewer: ≈ (241, 239, 237)).
+        assert!(
+            white.iter().all(|&c| c > 230),
+            "the centre is white: {white:?}"
+        );
+        let top = d.color(100.0);
+        assert!(top[2] > top[0], "above the centre is blue: {top:?}");
+        assert!(d.color(-50.0)[0] > 100, "below the centre is red");
     }
 }

@@ -4,8 +4,8 @@
 use crate::error::{Error, Result};
 use crate::model::{Design, Mechanism};
 use crate::physics::Vec3;
-use crate::traj::path::{sample, PaperPath};
 use crate::workspace::grid::{Cylinder, Grid};
+use crate::workspace::path::{sample, PaperPath};
 use crate::workspace::task::{task_cylinder, task_grid};
 use std::path::PathBuf;
 

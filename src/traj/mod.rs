@@ -2,7 +2,6 @@
 //! discontinuities, workspace and tension limits, and plots (docs/MODEL.md §8–9, paper eq. 28–44).
 
 pub mod dynamics;
-pub mod path;
 pub mod sampled;
 
 use crate::backend::Backend;
@@ -14,8 +13,8 @@ use crate::physics::{cable_rates, in_spring_range, Directions, Vec3};
 use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
 use crate::ui::RunOptions;
+use crate::workspace::path::{door_points, PaperPath, Path, State, Waypoints};
 use dynamics::{rk4_step, Dynamics};
-use path::{door_points, PaperPath, Path, State, Waypoints};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 

@@ -2,9 +2,9 @@
 //! differentiator (a least-squares quadratic in t over the 2W + 1 samples around each one,
 //! W = 3, fewer at the ends), then linear interpolation between samples.
 
-use super::path::{Path, State};
 use crate::error::{Error, Result};
 use crate::physics::Vec3;
+use crate::workspace::path::{Path, State};
 
 /// Half-width W of the smoothing window, samples.
 pub const SG_HALF_WIDTH: usize = 3;

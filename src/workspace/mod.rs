@@ -1,7 +1,9 @@
-//! Workspace shapes and direction sets: acceleration direction samples, position grids and
-//! the task cylinder.
+//! The domain below the commands: acceleration direction sets, position grids and the
+//! reachable box, the task cylinder and task grids, paths through the workspace, and why a
+//! task fails where it does. Every command uses these; none of them knows a command.
 
 pub mod directions;
 pub mod grid;
+pub mod path;
 pub mod task;
 pub mod why;
