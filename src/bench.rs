@@ -1,17 +1,19 @@
 //! `wsmap bench`: the sweep-shaped workload (candidates × grid positions, exact bounds and
 //! sampled directions) on every available backend in one run, with throughput and the
-//! f32-vs-f64 difference it saw. A benchmark, not a test: it asserts nothing.
+//! f32-vs-f64 difference it saw, and the design workload of `sweep` (the exact curve, lines
+//! against brute force). A benchmark, not a test: it asserts nothing. Like `paper`, it
+//! composes another command's computation (`sweep`'s), so it sits above the commands.
 
 use crate::backend::{
     cpu::CpuBackend, gpu::GpuBackend, Backend, CandidateReduction, EvalJob, Poses,
 };
-use crate::cli::BenchArgs;
 use crate::error::{Error, Result};
 use crate::model::{Config, Design};
 use crate::physics::Directions;
+use crate::ui::RunOptions;
 use crate::workspace::directions::fibonacci_sphere;
 use crate::workspace::grid::Grid;
-use serde_json::json;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// Largest relative difference between two reductions' extremes (denominator ≥ 1 N or m/s²).
@@ -36,26 +38,145 @@ fn max_rel_diff(a: &[CandidateReduction], b: &[CandidateReduction]) -> f64 {
 /// The most candidate-positions a benchmark run may ask for.
 pub const BENCH_MAX_WORK: f64 = 1e12;
 
-/// Runs the benchmark and prints a table (or JSON with `--json`).
-pub fn run(args: &BenchArgs) -> Result<()> {
-    let cfg: Config = args.model.to_config()?;
-    if args.candidates == 0 || args.grid < 2 || args.dirs == 0 || args.repeat == 0 {
-        return Err(Error::input(
-            "bench: --candidates, --dirs and --repeat must be ≥ 1 and --grid ≥ 2",
-        ));
+/// What `wsmap bench` is asked to measure, checked.
+#[derive(Clone, Debug)]
+pub struct BenchPlan {
+    pub config: Config,
+    pub candidates: usize,
+    pub grid: usize,
+    pub dirs: usize,
+    pub repeat: usize,
+    pub run: RunOptions,
+}
+
+impl BenchPlan {
+    pub fn new(
+        config: Config,
+        candidates: usize,
+        grid: usize,
+        dirs: usize,
+        repeat: usize,
+        run: RunOptions,
+    ) -> Result<BenchPlan> {
+        if candidates == 0 || grid < 2 || dirs == 0 || repeat == 0 {
+            return Err(Error::input(
+                "bench: --candidates, --dirs and --repeat must be ≥ 1 and --grid ≥ 2",
+            ));
+        }
+        let work = candidates as f64 * (grid as f64).powi(3) * repeat as f64;
+        if work > BENCH_MAX_WORK {
+            return Err(Error::input(format!(
+                "bench: --candidates {candidates} × --grid {grid}³ × --repeat {repeat} = {work:.1e} candidate-positions: at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)"
+            )));
+        }
+        Ok(BenchPlan {
+            config,
+            candidates,
+            grid,
+            dirs,
+            repeat,
+            run,
+        })
     }
-    let work = args.candidates as f64 * (args.grid as f64).powi(3) * args.repeat as f64;
-    if work > BENCH_MAX_WORK {
-        return Err(Error::input(format!(
-            "bench: --candidates {} × --grid {}³ × --repeat {} = {work:.1e} candidate-positions: at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)",
-            args.candidates, args.grid, args.repeat
-        )));
+}
+
+/// One direction set's timing on one backend.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Throughput {
+    /// Best of `repeat`, wall clock, including pose terms and readback.
+    pub seconds: f64,
+    pub candidate_positions_per_s: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub candidate_position_directions_per_s: Option<f64>,
+    /// Against the f64 CPU reference (absent for the reference itself).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_rel_diff_vs_f64: Option<f64>,
+}
+
+/// One backend's row of the table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BenchRow {
+    pub backend: crate::backend::BackendInfo,
+    pub exact: Throughput,
+    pub sampled: Throughput,
+}
+
+/// The design workload (CPU): the exact curve, and the sweep rows by lines and by brute force.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignBench {
+    pub grid: usize,
+    pub ls_values: usize,
+    pub task: String,
+    pub k_values: [usize; 2],
+    pub curve_seconds: f64,
+    pub curve_seconds_per_ls: f64,
+    pub curve_positions_per_s: f64,
+    pub lines_seconds: [f64; 2],
+    pub lines_ratio: f64,
+    pub brute_seconds: [f64; 2],
+    pub brute_ratio: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Workload {
+    pub candidates: usize,
+    pub positions: usize,
+    pub grid: [usize; 3],
+    pub sampled_directions: usize,
+    pub operation: String,
+    pub repeat: usize,
+    pub timing: String,
+}
+
+/// What `wsmap bench --json` prints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BenchSummary {
+    pub design: DesignBench,
+    pub workload: Workload,
+    pub results: Vec<BenchRow>,
+}
+
+/// The backends `--backend` asks for (`auto`: the CPU, and the GPU when one can be had).
+fn backends(run: &RunOptions) -> Result<Vec<Box<dyn Backend>>> {
+    use crate::backend::BackendChoice::*;
+    let mut out: Vec<Box<dyn Backend>> = Vec::new();
+    if matches!(run.backend, Auto | Cpu) {
+        out.push(Box::new(CpuBackend::new()));
     }
-    let mech = cfg.mechanism;
-    let d0 = cfg.design;
+    if matches!(run.backend, Auto | Gpu) {
+        match GpuBackend::new() {
+            Ok(g) => out.push(Box::new(g)),
+            Err(e) if run.backend == Gpu => return Err(e),
+            Err(e) => crate::ui::Log::new(run.quiet)
+                .info(format!("bench: no GPU backend ({e}); CPU only")),
+        }
+    }
+    Ok(out)
+}
+
+/// Times `job` on `be`, best of `repeat`.
+fn best_of(
+    be: &mut dyn Backend,
+    job: &EvalJob,
+    repeat: usize,
+) -> Result<(f64, Vec<CandidateReduction>)> {
+    let mut best = f64::INFINITY;
+    let mut out = Vec::new();
+    for _ in 0..repeat {
+        let t = Instant::now();
+        out = be.reduce(job)?;
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    Ok((best, out))
+}
+
+/// Measures the sweep-shaped workload and the design workload.
+pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
+    let cfg = &plan.config;
+    let (mech, d0) = (cfg.mechanism, cfg.design);
     // Candidates: a √n × √n block of (k, L_s) around the configured design.
-    let side = (args.candidates as f64).sqrt().ceil() as usize;
-    let designs: Vec<Design> = (0..args.candidates)
+    let side = (plan.candidates as f64).sqrt().ceil() as usize;
+    let designs: Vec<Design> = (0..plan.candidates)
         .map(|i| Design {
             k: d0.k * (0.5 + (i % side) as f64 / side as f64),
             ls: d0.ls * (0.8 + 0.4 * (i / side) as f64 / side as f64),
@@ -63,96 +184,79 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         .collect();
     // Positions: the bounding box of the spring range and swing cone of the configured design.
     let (lo, hi) = crate::workspace::grid::reachable_box(&mech, &d0);
-    let n = args.grid;
+    let n = plan.grid;
     let grid = Grid::spanning(lo, hi, [n, n, n]);
-    let poses = Poses::Grid(&grid);
-    let sampled = Directions::Sampled(fibonacci_sphere(args.dirs));
-
-    let mut backends: Vec<Box<dyn Backend>> = Vec::new();
-    let want = args.run.backend;
-    use crate::backend::BackendChoice::*;
-    if matches!(want, Auto | Cpu) {
-        backends.push(Box::new(CpuBackend::new()));
-    }
-    if matches!(want, Auto | Gpu) {
-        match GpuBackend::new() {
-            Ok(g) => backends.push(Box::new(g)),
-            Err(e) if want == Gpu => return Err(e),
-            Err(e) => {
-                if !args.run.quiet {
-                    eprintln!("wsmap: bench: no GPU backend ({e}); CPU only");
-                }
-            }
-        }
-    }
+    let sampled = Directions::Sampled(fibonacci_sphere(plan.dirs));
     let pairs = (designs.len() * grid.len()) as f64;
     let mut rows = Vec::new();
+    // The f64 CPU reductions (exact, sampled) the others are compared with.
     let mut reference: Vec<Vec<CandidateReduction>> = Vec::new();
-    for be in backends.iter_mut() {
+    for mut be in backends(&plan.run)? {
         let info = be.info();
-        let mut row = json!({ "backend": info });
-        for (label, dirs) in [("exact", &Directions::Exact), ("sampled", &sampled)] {
+        let mut timing = |dirs: &Directions, slot: usize| -> Result<Throughput> {
             let job = EvalJob {
                 mech: &mech,
                 req: &cfg.requirements,
                 dirs,
                 designs: &designs,
-                poses,
+                poses: Poses::Grid(&grid),
             };
-            let mut best = f64::INFINITY;
-            let mut out = Vec::new();
-            for _ in 0..args.repeat {
-                let t = Instant::now();
-                out = be.reduce(&job)?;
-                best = best.min(t.elapsed().as_secs_f64());
-            }
-            let slot = usize::from(label == "sampled");
-            let err = if info.kind == "cpu" {
+            let (seconds, out) = best_of(be.as_mut(), &job, plan.repeat)?;
+            let diff = if info.kind == "cpu" {
                 reference.push(out);
                 None
             } else {
                 reference.get(slot).map(|r| max_rel_diff(&out, r))
             };
-            let mut r = json!({
-                "seconds": best,
-                "candidate_positions_per_s": pairs / best,
-            });
-            if label == "sampled" {
-                r["candidate_position_directions_per_s"] = json!(pairs * args.dirs as f64 / best);
-            }
-            if let Some(e) = err {
-                r["max_rel_diff_vs_f64"] = json!(e);
-            }
-            row[label] = r;
-        }
-        rows.push(row);
+            Ok(Throughput {
+                seconds,
+                candidate_positions_per_s: pairs / seconds,
+                candidate_position_directions_per_s: (slot == 1)
+                    .then(|| pairs * plan.dirs as f64 / seconds),
+                max_rel_diff_vs_f64: diff,
+            })
+        };
+        let exact = timing(&Directions::Exact, 0)?;
+        let sampled = timing(&sampled, 1)?;
+        rows.push(BenchRow {
+            backend: info,
+            exact,
+            sampled,
+        });
     }
-    let design = design_bench(&cfg, args.repeat)?;
-    let summary = json!({
-        "design": design,
-        "workload": {
-            "candidates": designs.len(),
-            "positions": grid.len(),
-            "grid": [n, n, n],
-            "sampled_directions": args.dirs,
-            "operation": "per-candidate reduction (min t_min, max t_max, min accel_max with positions) over every grid position",
-            "repeat": args.repeat,
-            "timing": "best of repeat, wall clock, including pose terms and readback",
+    Ok(BenchSummary {
+        design: design_bench(cfg, plan.repeat)?,
+        workload: Workload {
+            candidates: designs.len(),
+            positions: grid.len(),
+            grid: [n, n, n],
+            sampled_directions: plan.dirs,
+            operation: "per-candidate reduction (min t_min, max t_max, min accel_max with positions) over every grid position".into(),
+            repeat: plan.repeat,
+            timing: "best of repeat, wall clock, including pose terms and readback".into(),
         },
-        "results": rows,
-    });
-    if args.run.json {
-        crate::ui::stdout(
-            serde_json::to_string_pretty(&summary).map_err(|e| Error::json("bench summary", e))?,
-        )?;
-        return Ok(());
+        results: rows,
+    })
+}
+
+/// Runs the benchmark and prints a table (or JSON with `--json`).
+pub fn run(plan: &BenchPlan) -> Result<()> {
+    let s = measure(plan)?;
+    if plan.run.json {
+        let value = serde_json::to_value(&s).map_err(|e| Error::json("bench summary", e))?;
+        return crate::ui::stdout(
+            serde_json::to_string_pretty(&value).map_err(|e| Error::json("bench summary", e))?,
+        );
     }
+    print_table(&s)
+}
+
+/// The table `wsmap bench` prints.
+fn print_table(s: &BenchSummary) -> Result<()> {
+    let (w, design, rows) = (&s.workload, &s.design, &s.results);
     crate::ui::stdout(format!(
-        "workload: {} candidates x {} positions ({n}^3 grid), exact bounds and {} sampled directions, best of {}",
-        designs.len(),
-        grid.len(),
-        args.dirs,
-        args.repeat
+        "workload: {} candidates x {} positions ({}^3 grid), exact bounds and {} sampled directions, best of {}",
+        w.candidates, w.positions, w.grid[0], w.sampled_directions, w.repeat
     ))?;
     crate::ui::stdout(format!(
         "{:<44} {:>9} {:>14} {:>9} {:>14} {:>18} {:>12}",
@@ -164,57 +268,34 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "cand*pos*dir/s",
         "f32 vs f64"
     ))?;
-    for r in &rows {
-        let e = &r["exact"];
-        let s = &r["sampled"];
-        let diff = e["max_rel_diff_vs_f64"]
-            .as_f64()
-            .map_or("reference".to_string(), |d| {
-                format!(
-                    "{:.1e}",
-                    d.max(s["max_rel_diff_vs_f64"].as_f64().unwrap_or(0.0))
-                )
-            });
+    for r in rows {
+        let (e, s) = (&r.exact, &r.sampled);
+        let diff = e.max_rel_diff_vs_f64.map_or("reference".to_string(), |d| {
+            format!("{:.1e}", d.max(s.max_rel_diff_vs_f64.unwrap_or(0.0)))
+        });
         crate::ui::stdout(format!(
             "{:<44} {:>9.4} {:>14.3e} {:>9.4} {:>14.3e} {:>18.3e} {:>12}",
-            r["backend"]["name"].as_str().unwrap_or("?"),
-            e["seconds"].as_f64().unwrap_or(f64::NAN),
-            e["candidate_positions_per_s"].as_f64().unwrap_or(f64::NAN),
-            s["seconds"].as_f64().unwrap_or(f64::NAN),
-            s["candidate_positions_per_s"].as_f64().unwrap_or(f64::NAN),
-            s["candidate_position_directions_per_s"]
-                .as_f64()
-                .unwrap_or(f64::NAN),
+            r.backend.name,
+            e.seconds,
+            e.candidate_positions_per_s,
+            s.seconds,
+            s.candidate_positions_per_s,
+            s.candidate_position_directions_per_s.unwrap_or(f64::NAN),
             diff
         ))?;
     }
     crate::ui::stdout(format!(
         "design (CPU, inscribed task, grid {}, {} L_s values): exact curve {:.4} s ({:.2} ms per L_s, {:.3e} task positions/s); sweep rows at {} / {} k values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} s (ratio {:.2})",
-        design["grid"], design["ls_values"],
-        design["curve_seconds"].as_f64().unwrap_or(f64::NAN),
-        1e3 * design["curve_seconds_per_ls"].as_f64().unwrap_or(f64::NAN),
-        design["curve_positions_per_s"].as_f64().unwrap_or(f64::NAN),
-        design["k_values"][0], design["k_values"][1],
-        design["lines_seconds"][0].as_f64().unwrap_or(f64::NAN),
-        design["lines_seconds"][1].as_f64().unwrap_or(f64::NAN),
-        design["lines_ratio"].as_f64().unwrap_or(f64::NAN),
-        design["brute_seconds"][0].as_f64().unwrap_or(f64::NAN),
-        design["brute_seconds"][1].as_f64().unwrap_or(f64::NAN),
-        design["brute_ratio"].as_f64().unwrap_or(f64::NAN),
+        design.grid, design.ls_values, design.curve_seconds, 1e3 * design.curve_seconds_per_ls,
+        design.curve_positions_per_s, design.k_values[0], design.k_values[1],
+        design.lines_seconds[0], design.lines_seconds[1], design.lines_ratio,
+        design.brute_seconds[0], design.brute_seconds[1], design.brute_ratio,
     ))?;
-    if rows.len() == 2 {
-        let ratio = |k: &str| {
-            rows[1][k]["candidate_positions_per_s"]
-                .as_f64()
-                .unwrap_or(0.0)
-                / rows[0][k]["candidate_positions_per_s"]
-                    .as_f64()
-                    .unwrap_or(1.0)
-        };
+    if let [cpu, gpu] = rows.as_slice() {
         crate::ui::stdout(format!(
             "gpu/cpu throughput ratio: exact {:.2}, sampled {:.2}",
-            ratio("exact"),
-            ratio("sampled")
+            gpu.exact.candidate_positions_per_s / cpu.exact.candidate_positions_per_s,
+            gpu.sampled.candidate_positions_per_s / cpu.sampled.candidate_positions_per_s
         ))?;
     }
     Ok(())
@@ -222,7 +303,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 
 /// The design workload on the CPU backend: the exact curve (one max-reduction per L_s) and the
 /// sweep rows at 64 and 4096 k values by the lines and by the brute force, best of `repeat`.
-fn design_bench(cfg: &Config, repeat: usize) -> Result<serde_json::Value> {
+fn design_bench(cfg: &Config, repeat: usize) -> Result<DesignBench> {
     use crate::sweep::{design, evaluate_with, Method, SweepPlan};
     let (grid, n_ls) = (24, 8);
     let lss: Vec<f64> = (0..n_ls)
@@ -269,12 +350,19 @@ fn design_bench(cfg: &Config, repeat: usize) -> Result<serde_json::Value> {
     };
     let (l64, l4096) = (time(64, Method::Lines)?, time(4096, Method::Lines)?);
     let (b64, b4096) = (time(64, Method::Brute)?, time(4096, Method::Brute)?);
-    Ok(json!({
-        "grid": grid, "ls_values": n_ls, "task": "inscribed", "k_values": [64, 4096],
-        "curve_seconds": curve_s, "curve_seconds_per_ls": curve_s / n_ls as f64, "curve_positions_per_s": points as f64 / curve_s,
-        "lines_seconds": [l64, l4096], "lines_ratio": l4096 / l64,
-        "brute_seconds": [b64, b4096], "brute_ratio": b4096 / b64,
-    }))
+    Ok(DesignBench {
+        grid,
+        ls_values: n_ls,
+        task: "inscribed".into(),
+        k_values: [64, 4096],
+        curve_seconds: curve_s,
+        curve_seconds_per_ls: curve_s / n_ls as f64,
+        curve_positions_per_s: points as f64 / curve_s,
+        lines_seconds: [l64, l4096],
+        lines_ratio: l4096 / l64,
+        brute_seconds: [b64, b4096],
+        brute_ratio: b4096 / b64,
+    })
 }
 
 /// `wsmap devices`: every adapter wgpu sees, with its key limits.

@@ -323,6 +323,19 @@ impl PaperArgs {
     }
 }
 
+impl BenchArgs {
+    pub fn plan(&self) -> Result<crate::bench::BenchPlan> {
+        crate::bench::BenchPlan::new(
+            self.model.to_config()?,
+            self.candidates,
+            self.grid,
+            self.dirs,
+            self.repeat,
+            self.run.options(),
+        )
+    }
+}
+
 impl EvalArgs {
     pub fn plan(&self) -> Result<crate::eval::EvalPlan> {
         crate::eval::EvalPlan::new(

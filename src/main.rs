@@ -83,7 +83,7 @@ fn run(cli: Cli) -> wsmap::Result<()> {
         Some(Command::Traj(a)) => wsmap::traj::run(&a.plan()?),
         Some(Command::Paper(a)) => wsmap::paper::run(&a.plan()?),
         Some(Command::Devices { json }) => wsmap::bench::devices(json),
-        Some(Command::Bench(a)) => wsmap::bench::run(&a),
+        Some(Command::Bench(a)) => wsmap::bench::run(&a.plan()?),
         Some(Command::Config) => {
             wsmap::ui::stdout(wsmap::model::config::default_toml().trim_end_matches('\n'))
         }

@@ -277,6 +277,146 @@ fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
     csv.flush().map_err(werr)
 }
 
+/// One slice's four images (T_min, T_max, accel_max, category) to draw, and its record.
+fn slice_images(
+    cfg: &Config,
+    cyl: &Cylinder,
+    slice: &SliceData,
+    design_text: &str,
+) -> (Vec<ImageJob>, SliceRecord) {
+    let (mech, req) = (&cfg.mechanism, &cfg.requirements);
+    let SliceData {
+        spec, res, evals, ..
+    } = slice;
+    let mut jobs = Vec::new();
+    let (nu, nv) = (*res, *res);
+    let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
+    let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
+    let range = |f: &dyn Fn(&PoseEval) -> f64| {
+        evals
+            .iter()
+            .filter(|e| e.reachable)
+            .map(f)
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    };
+    let (u_label, v_label, v_down) = spec.labels();
+    let mut view = SliceView {
+        title: String::new(),
+        u_label: u_label.into(),
+        v_label: v_label.into(),
+        u_range: spec.u_range,
+        v_range: spec.v_range,
+        v_down,
+        boundary: Vec::new(),
+        outlines: outlines(spec, cyl),
+        markers: markers(spec, mech),
+        boundary_label: "feasibility boundary".into(),
+        markers_label: "winch points C_i (* projected)".into(),
+        outlines_label: "task cylinder".into(),
+        equal_aspect: true,
+    };
+    let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {
+        nu,
+        nv,
+        values: evals.iter().map(f).collect(),
+        shown: shown.clone(),
+    };
+    view.segments_from_samples(
+        &boundary_segments(&feasible, nu, nv),
+        &raster_of(&|e| e.t_min),
+    );
+    let (tmin_lo, tmin_hi) = range(&|e| e.t_min);
+    let (tmax_lo, tmax_hi) = range(&|e| e.t_max);
+    let (acc_lo, acc_hi) = range(&|e| e.accel_max);
+    let reachable_count = shown.iter().filter(|&&s| s).count();
+    let images: [(&str, &str, Raster, Legend); 4] = [
+        (
+            "t_min",
+            "T_min",
+            raster_of(&|e| e.t_min),
+            Legend::Scale {
+                scale: ColorScale::Diverging {
+                    min: tmin_lo.min(req.fmin),
+                    max: tmin_hi.max(req.fmin),
+                    center: req.fmin,
+                },
+                label: format!("T_min (N), white: {} N", req.fmin),
+            },
+        ),
+        (
+            "t_max",
+            "T_max",
+            raster_of(&|e| e.t_max),
+            Legend::Scale {
+                scale: ColorScale::Sequential {
+                    min: tmax_lo,
+                    max: tmax_hi,
+                },
+                label: "T_max (N)".into(),
+            },
+        ),
+        (
+            "accel_max",
+            "accel_max",
+            raster_of(&|e| e.accel_max),
+            Legend::Scale {
+                scale: ColorScale::Sequential {
+                    min: acc_lo,
+                    max: acc_hi,
+                },
+                label: "accel_max (m/s²)".into(),
+            },
+        ),
+        (
+            "category",
+            "feasibility",
+            raster_of(&category),
+            Legend::Categories,
+        ),
+    ];
+    let mut files = Vec::new();
+    for (metric, what, mut raster, legend) in images {
+        if metric == "category" {
+            raster.shown = vec![true; nu * nv];
+        }
+        let mut view = view.clone();
+        view.title = format!(
+            "{what} | {design_text} | {} ({})",
+            spec.plane_text(),
+            spec.what
+        );
+        let fname = format!("{}_{metric}.png", spec.name);
+        jobs.push((
+            fname.clone(),
+            format!("{} {metric}", spec.name),
+            view,
+            raster,
+            legend,
+        ));
+        files.push(fname);
+    }
+    let record = SliceRecord {
+        name: spec.name.clone(),
+        what: spec.what.clone(),
+        plane: spec.plane_text(),
+        resolution: [nu, nv],
+        u_range: [spec.u_range.0, spec.u_range.1],
+        v_range: [spec.v_range.0, spec.v_range.1],
+        reachable_fraction: reachable_count as f64 / (nu * nv) as f64,
+        t_min_range: [tmin_lo, tmin_hi],
+        t_max_range: [tmax_lo, tmax_hi],
+        accel_max_range: [acc_lo, acc_hi],
+        images: files,
+    };
+    (jobs, record)
+}
+
+/// An image to draw: (file, label on the contact sheet, view, raster, legend).
+type ImageJob = (String, String, SliceView, Raster, Legend);
+
 /// Draws every evaluated slice (T_min, T_max, accel_max and category images, the contact
 /// sheet) and writes `slices.csv`; returns the slices' records.
 pub fn write_all(
@@ -286,10 +426,10 @@ pub fn write_all(
     slices: &[SliceData],
     out: &OutputDir,
 ) -> Result<Vec<SliceRecord>> {
-    let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+    let (design, req) = (&cfg.design, &cfg.requirements);
     write_csv(slices, out)?;
     // Every slice image, drawn after all slices are evaluated: (file, label, view, raster, legend).
-    let mut jobs: Vec<(String, String, SliceView, Raster, Legend)> = Vec::new();
+    let mut jobs: Vec<ImageJob> = Vec::new();
     let mut manifest = Vec::new();
     let design_text = format!(
         "k = {} N/m, L_s = {} m, a = {} over {}",
@@ -298,131 +438,10 @@ pub fn write_all(
         req.accel,
         dirs_text(dirs)
     );
-    for SliceData {
-        spec, res, evals, ..
-    } in slices
-    {
-        let (nu, nv) = (*res, *res);
-        let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
-        let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
-        let range = |f: &dyn Fn(&PoseEval) -> f64| {
-            evals
-                .iter()
-                .filter(|e| e.reachable)
-                .map(f)
-                .filter(|v| v.is_finite())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                    (a.min(v), b.max(v))
-                })
-        };
-        let (u_label, v_label, v_down) = spec.labels();
-        let mut view = SliceView {
-            title: String::new(),
-            u_label: u_label.into(),
-            v_label: v_label.into(),
-            u_range: spec.u_range,
-            v_range: spec.v_range,
-            v_down,
-            boundary: Vec::new(),
-            outlines: outlines(spec, cyl),
-            markers: markers(spec, mech),
-            boundary_label: "feasibility boundary".into(),
-            markers_label: "winch points C_i (* projected)".into(),
-            outlines_label: "task cylinder".into(),
-        };
-        let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {
-            nu,
-            nv,
-            values: evals.iter().map(f).collect(),
-            shown: shown.clone(),
-        };
-        view.segments_from_samples(
-            &boundary_segments(&feasible, nu, nv),
-            &raster_of(&|e| e.t_min),
-        );
-        let (tmin_lo, tmin_hi) = range(&|e| e.t_min);
-        let (tmax_lo, tmax_hi) = range(&|e| e.t_max);
-        let (acc_lo, acc_hi) = range(&|e| e.accel_max);
-        let reachable_count = shown.iter().filter(|&&s| s).count();
-        let images: [(&str, &str, Raster, Legend); 4] = [
-            (
-                "t_min",
-                "T_min",
-                raster_of(&|e| e.t_min),
-                Legend::Scale {
-                    scale: ColorScale::Diverging {
-                        min: tmin_lo.min(req.fmin),
-                        max: tmin_hi.max(req.fmin),
-                        center: req.fmin,
-                    },
-                    label: format!("T_min (N), white: {} N", req.fmin),
-                },
-            ),
-            (
-                "t_max",
-                "T_max",
-                raster_of(&|e| e.t_max),
-                Legend::Scale {
-                    scale: ColorScale::Sequential {
-                        min: tmax_lo,
-                        max: tmax_hi,
-                    },
-                    label: "T_max (N)".into(),
-                },
-            ),
-            (
-                "accel_max",
-                "accel_max",
-                raster_of(&|e| e.accel_max),
-                Legend::Scale {
-                    scale: ColorScale::Sequential {
-                        min: acc_lo,
-                        max: acc_hi,
-                    },
-                    label: "accel_max (m/s²)".into(),
-                },
-            ),
-            (
-                "category",
-                "feasibility",
-                raster_of(&category),
-                Legend::Categories,
-            ),
-        ];
-        let mut files = Vec::new();
-        for (metric, what, mut raster, legend) in images {
-            if metric == "category" {
-                raster.shown = vec![true; nu * nv];
-            }
-            let mut view = view.clone();
-            view.title = format!(
-                "{what} | {design_text} | {} ({})",
-                spec.plane_text(),
-                spec.what
-            );
-            let fname = format!("{}_{metric}.png", spec.name);
-            jobs.push((
-                fname.clone(),
-                format!("{} {metric}", spec.name),
-                view,
-                raster,
-                legend,
-            ));
-            files.push(fname);
-        }
-        manifest.push(SliceRecord {
-            name: spec.name.clone(),
-            what: spec.what.clone(),
-            plane: spec.plane_text(),
-            resolution: [nu, nv],
-            u_range: [spec.u_range.0, spec.u_range.1],
-            v_range: [spec.v_range.0, spec.v_range.1],
-            reachable_fraction: reachable_count as f64 / (nu * nv) as f64,
-            t_min_range: [tmin_lo, tmin_hi],
-            t_max_range: [tmax_lo, tmax_hi],
-            accel_max_range: [acc_lo, acc_hi],
-            images: files,
-        });
+    for slice in slices {
+        let (images, record) = slice_images(cfg, cyl, slice, &design_text);
+        jobs.extend(images);
+        manifest.push(record);
     }
     // All images drawn and saved in parallel, kept in their order for the contact sheet.
     use rayon::prelude::*;

@@ -22,6 +22,29 @@ pub struct LinePlot {
     pub series: Vec<Series>,
     pub hlines: Vec<(f64, String)>,
     pub vlines: Vec<(f64, String)>,
+    /// A categorical x axis: x = 0, 1, … are these names (ticks only there, points marked).
+    pub x_categories: Option<Vec<String>>,
+    /// Said in the picture when no series has a finite point (why there is nothing to show).
+    pub empty_message: String,
+}
+
+/// For each series, the earlier series it coincides with (same x, y within 1e-9 of the
+/// plot's y span), if any: drawn dashed over it and named "(= …)" so neither hides.
+fn coincident(series: &[Series]) -> Vec<Option<usize>> {
+    let (lo, hi) = finite_range(series.iter().flat_map(|s| s.data.iter().map(|p| p.1)));
+    let tol = 1e-9 * (hi - lo).abs().max(1e-300);
+    (0..series.len())
+        .map(|j| {
+            (0..j).find(|&i| {
+                let (a, b) = (&series[i].data, &series[j].data);
+                !a.is_empty()
+                    && a.len() == b.len()
+                    && a.iter()
+                        .zip(b)
+                        .all(|(p, q)| p.0 == q.0 && (p.1 - q.1).abs() <= tol)
+            })
+        })
+        .collect()
 }
 
 const PALETTE: [RGBColor; 6] = [
@@ -63,7 +86,10 @@ pub fn render_lines(plot: &LinePlot, size: (u32, u32)) -> Result<Vec<u8>> {
             .iter()
             .flat_map(|s| s.data.iter().map(|p| p.1))
             .chain(plot.hlines.iter().map(|h| h.0));
-        let (x0, x1) = finite_range(xs);
+        let (x0, x1) = match &plot.x_categories {
+            Some(c) => (-0.5, c.len().max(1) as f64 - 0.5),
+            None => finite_range(xs),
+        };
         let (y0, y1) = finite_range(ys);
         let mut chart = ChartBuilder::on(&root)
             .caption(&plot.title, ("sans-serif", 20))
@@ -72,15 +98,58 @@ pub fn render_lines(plot: &LinePlot, size: (u32, u32)) -> Result<Vec<u8>> {
             .y_label_area_size(70)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .x_desc(&plot.x_label)
+        let categories = plot.x_categories.clone().unwrap_or_default();
+        let category_tick = |x: &f64| -> String {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                categories.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
+        let mut mesh = chart.configure_mesh();
+        mesh.x_desc(&plot.x_label)
             .y_desc(&plot.y_label)
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(draw_err)?;
+            .light_line_style(RGBColor(235, 235, 235));
+        if plot.x_categories.is_some() {
+            // One tick per category, labelled by its name.
+            mesh.x_labels(categories.len().max(2) * 2 - 1)
+                .x_label_formatter(&category_tick);
+        }
+        mesh.draw().map_err(draw_err)?;
+        let empty = plot
+            .series
+            .iter()
+            .all(|s| !s.data.iter().any(|p| p.0.is_finite() && p.1.is_finite()));
+        if empty {
+            let msg = if plot.empty_message.is_empty() {
+                "nothing to show".to_string()
+            } else {
+                plot.empty_message.clone()
+            };
+            // One text per line ('\n' separates them), from the upper middle down.
+            let lines: Vec<&str> = msg.lines().collect();
+            chart
+                .draw_series(lines.iter().enumerate().map(|(i, l)| {
+                    Text::new(
+                        l.to_string(),
+                        (
+                            x0 + 0.08 * (x1 - x0),
+                            y0 + (0.6 - 0.06 * i as f64) * (y1 - y0),
+                        ),
+                        ("sans-serif", 18).into_font(),
+                    )
+                }))
+                .map_err(draw_err)?;
+            root.present().map_err(draw_err)?;
+            drop(chart);
+            drop(root);
+            return Ok(buf);
+        }
+        let same = coincident(&plot.series);
+        let marked = plot.x_categories.is_some();
         for (i, s) in plot.series.iter().enumerate() {
             let c = PALETTE[i % PALETTE.len()];
             let pts: Vec<(f64, f64)> = s
@@ -89,20 +158,46 @@ pub fn render_lines(plot: &LinePlot, size: (u32, u32)) -> Result<Vec<u8>> {
                 .copied()
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
+            let name = match same[i] {
+                Some(k) => format!("{} (= {})", s.name, plot.series[k].name),
+                None => s.name.clone(),
+            };
             if s.points_only {
                 chart
                     .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
                     .map_err(draw_err)?
-                    .label(&s.name)
+                    .label(&name)
                     .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+                continue;
+            }
+            if same[i].is_some() {
+                chart
+                    .draw_series(DashedLineSeries::new(pts.clone(), 8, 6, c.stroke_width(2)))
+                    .map_err(draw_err)?
+                    .label(&name)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 7, y)], c.stroke_width(2))
+                    });
             } else {
                 chart
-                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                    .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
                     .map_err(draw_err)?
-                    .label(&s.name)
+                    .label(&name)
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
                     });
+            }
+            if marked {
+                // A marker at every category, hollow for a coinciding series so both show.
+                let r = if same[i].is_some() { 6 } else { 4 };
+                let style = if same[i].is_some() {
+                    c.stroke_width(2)
+                } else {
+                    c.filled()
+                };
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, r, style)))
+                    .map_err(draw_err)?;
             }
         }
         for (v, label) in &plot.hlines {

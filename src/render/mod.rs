@@ -67,6 +67,9 @@ pub struct SliceView {
     pub boundary_label: String,
     pub markers_label: String,
     pub outlines_label: String,
+    /// u and v are lengths in one unit (a spatial slice): drawn at equal aspect, a metre as
+    /// long along u as along v on the page. False for (k, L_s) maps.
+    pub equal_aspect: bool,
 }
 
 impl SliceView {
@@ -153,11 +156,18 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
         );
         let (v0, v1) = axis_range(va, vb);
         let (u0, u1) = axis_range(u0, u1);
+        let main = main
+            .titled(&view.title, ("sans-serif", 14))
+            .map_err(draw_err)?;
+        let main = if view.equal_aspect {
+            equal_aspect(main, u1 - u0, v1 - v0)
+        } else {
+            main
+        };
         let mut chart = ChartBuilder::on(&main)
-            .caption(&view.title, ("sans-serif", 14))
-            .margin(12)
-            .x_label_area_size(48)
-            .y_label_area_size(64)
+            .margin(CHART_MARGIN)
+            .x_label_area_size(X_LABEL_AREA)
+            .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(u0..u1, v0..v1)
             .map_err(draw_err)?;
         let down = view.v_down;
@@ -173,103 +183,150 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
             .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(draw_err)?;
-        let color_of = |k: usize| -> RGBColor {
-            let v = raster.values[k];
-            if !raster.shown[k] || v.is_nan() {
-                return rgb(GREY);
-            }
-            match legend {
-                Legend::Scale { scale, .. } => rgb(scale.color(v)),
-                Legend::Categories => rgb(CATEGORY_COLOURS[(v as usize).min(2)]),
-            }
-        };
-        // One rectangle per run of equal colour along a row (grey outside the workspace, and
-        // the 8-bit colours of a smooth field, come in long runs): the same pixels as one
-        // rectangle per cell, a fraction of the drawing calls.
-        let mut cells = Vec::new();
-        for iv in 0..raster.nv {
-            let v = view.v_range.0 + iv as f64 * dv;
-            let (pa, pb) = (view.pv(v - dv / 2.0), view.pv(v + dv / 2.0));
-            let mut iu = 0;
-            while iu < raster.nu {
-                let c = color_of(iv * raster.nu + iu);
-                let start = iu;
-                while iu + 1 < raster.nu && color_of(iv * raster.nu + iu + 1) == c {
-                    iu += 1;
-                }
-                let (ua, ub) = (
-                    view.u_range.0 + start as f64 * du - du / 2.0,
-                    view.u_range.0 + iu as f64 * du + du / 2.0,
-                );
-                cells.push(Rectangle::new([(ua, pa), (ub, pb)], c.filled()));
-                iu += 1;
-            }
-        }
-        chart.draw_series(cells).map_err(draw_err)?;
-        let pv = |p: &(f64, f64)| (p.0, view.pv(p.1));
-        if !view.boundary.is_empty() {
-            chart
-                .draw_series(
-                    view.boundary.iter().map(|s| {
-                        PathElement::new(vec![pv(&s[0]), pv(&s[1])], BLACK.stroke_width(2))
-                    }),
-                )
-                .map_err(draw_err)?
-                .label(view.boundary_label.as_str())
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2))
-                });
-        }
-        if !view.outlines.is_empty() {
-            let magenta = RGBColor(200, 0, 160);
-            chart
-                .draw_series(view.outlines.iter().map(|o| {
-                    PathElement::new(
-                        o.iter().map(pv).collect::<Vec<_>>(),
-                        magenta.stroke_width(2),
-                    )
-                }))
-                .map_err(draw_err)?
-                .label(view.outlines_label.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], magenta.stroke_width(2))
-                });
-        }
-        if !view.markers.is_empty() {
-            let red = RGBColor(220, 0, 0);
-            chart
-                .draw_series(
-                    view.markers
-                        .iter()
-                        .map(|(p, _)| TriangleMarker::new(pv(p), 7, red.filled())),
-                )
-                .map_err(draw_err)?
-                .label(view.markers_label.as_str())
-                .legend(move |(x, y)| TriangleMarker::new((x + 9, y), 6, red.filled()));
-            chart
-                .draw_series(view.markers.iter().map(|(p, name)| {
-                    Text::new(
-                        name.clone(),
-                        (pv(p).0, pv(p).1),
-                        ("sans-serif", 14).into_font(),
-                    )
-                }))
-                .map_err(draw_err)?;
-        }
-        if !(view.boundary.is_empty() && view.outlines.is_empty() && view.markers.is_empty()) {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 13))
-                .position(SeriesLabelPosition::LowerRight)
-                .draw()
-                .map_err(draw_err)?;
-        }
+        chart
+            .draw_series(cells(view, raster, legend, du, dv))
+            .map_err(draw_err)?;
+        draw_overlays(&mut chart, view)?;
         draw_legend(&side, legend)?;
         root.present().map_err(draw_err)?;
     }
     Ok(buf)
+}
+
+/// The chart's margin and label areas, px (the plotting area is what remains).
+const CHART_MARGIN: u32 = 12;
+const X_LABEL_AREA: u32 = 48;
+const Y_LABEL_AREA: u32 = 64;
+
+/// Shrinks `area` (centred) so that the plotting area ChartBuilder leaves inside it has the
+/// aspect of the data, `width` × `height` in one unit: equal scale on both axes.
+fn equal_aspect<'a>(
+    area: DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>,
+    width: f64,
+    height: f64,
+) -> DrawingArea<BitMapBackend<'a>, plotters::coord::Shift> {
+    let (aw, ah) = area.dim_in_pixel();
+    let pw = aw.saturating_sub(2 * CHART_MARGIN + Y_LABEL_AREA) as f64;
+    let ph = ah.saturating_sub(2 * CHART_MARGIN + X_LABEL_AREA) as f64;
+    if !(width > 0.0 && height > 0.0 && pw > 0.0 && ph > 0.0) {
+        return area;
+    }
+    let scale = (pw / width).min(ph / height);
+    let (extra_w, extra_h) = (pw - scale * width, ph - scale * height);
+    let (l, r) = ((extra_w / 2.0).floor(), (extra_w / 2.0).ceil());
+    let (t, b) = ((extra_h / 2.0).floor(), (extra_h / 2.0).ceil());
+    area.margin(t as u32, b as u32, l as u32, r as u32)
+}
+
+/// The raster as rectangles: one per run of equal colour along a row (grey outside the
+/// workspace, and the 8-bit colours of a smooth field, come in long runs): the same pixels as
+/// one rectangle per cell, a fraction of the drawing calls.
+fn cells(
+    view: &SliceView,
+    raster: &Raster,
+    legend: &Legend,
+    du: f64,
+    dv: f64,
+) -> Vec<Rectangle<(f64, f64)>> {
+    let color_of = |k: usize| -> RGBColor {
+        let v = raster.values[k];
+        if !raster.shown[k] || v.is_nan() {
+            return rgb(GREY);
+        }
+        match legend {
+            Legend::Scale { scale, .. } => rgb(scale.color(v)),
+            Legend::Categories => rgb(CATEGORY_COLOURS[(v as usize).min(2)]),
+        }
+    };
+    let mut cells = Vec::new();
+    for iv in 0..raster.nv {
+        let v = view.v_range.0 + iv as f64 * dv;
+        let (pa, pb) = (view.pv(v - dv / 2.0), view.pv(v + dv / 2.0));
+        let mut iu = 0;
+        while iu < raster.nu {
+            let c = color_of(iv * raster.nu + iu);
+            let start = iu;
+            while iu + 1 < raster.nu && color_of(iv * raster.nu + iu + 1) == c {
+                iu += 1;
+            }
+            let (ua, ub) = (
+                view.u_range.0 + start as f64 * du - du / 2.0,
+                view.u_range.0 + iu as f64 * du + du / 2.0,
+            );
+            cells.push(Rectangle::new([(ua, pa), (ub, pb)], c.filled()));
+            iu += 1;
+        }
+    }
+    cells
+}
+
+type SliceChart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The feasibility boundary, the task outlines, the labelled markers and their key.
+fn draw_overlays<'a>(chart: &mut SliceChart<'a, 'a>, view: &SliceView) -> Result<()> {
+    let pv = |p: &(f64, f64)| (p.0, view.pv(p.1));
+    if !view.boundary.is_empty() {
+        chart
+            .draw_series(
+                view.boundary
+                    .iter()
+                    .map(|s| PathElement::new(vec![pv(&s[0]), pv(&s[1])], BLACK.stroke_width(2))),
+            )
+            .map_err(draw_err)?
+            .label(view.boundary_label.as_str())
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+    }
+    if !view.outlines.is_empty() {
+        let magenta = RGBColor(200, 0, 160);
+        chart
+            .draw_series(view.outlines.iter().map(|o| {
+                PathElement::new(
+                    o.iter().map(pv).collect::<Vec<_>>(),
+                    magenta.stroke_width(2),
+                )
+            }))
+            .map_err(draw_err)?
+            .label(view.outlines_label.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], magenta.stroke_width(2))
+            });
+    }
+    if !view.markers.is_empty() {
+        let red = RGBColor(220, 0, 0);
+        chart
+            .draw_series(
+                view.markers
+                    .iter()
+                    .map(|(p, _)| TriangleMarker::new(pv(p), 7, red.filled())),
+            )
+            .map_err(draw_err)?
+            .label(view.markers_label.as_str())
+            .legend(move |(x, y)| TriangleMarker::new((x + 9, y), 6, red.filled()));
+        chart
+            .draw_series(view.markers.iter().map(|(p, name)| {
+                Text::new(
+                    name.clone(),
+                    (pv(p).0, pv(p).1),
+                    ("sans-serif", 14).into_font(),
+                )
+            }))
+            .map_err(draw_err)?;
+    }
+    if !(view.boundary.is_empty() && view.outlines.is_empty() && view.markers.is_empty()) {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(draw_err)?;
+    }
+    Ok(())
 }
 
 /// The colour bar (with ticks and units) or the category key, in the side panel.
@@ -457,6 +514,7 @@ mod tests {
             boundary_label: "b".into(),
             markers_label: "m".into(),
             outlines_label: "o".into(),
+            equal_aspect: true,
         };
         let raster = Raster {
             nu: n,

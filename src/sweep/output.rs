@@ -322,6 +322,7 @@ fn contour_map(
         boundary_label: format!("T_min = f_min = {} N", req.fmin),
         markers_label: "design rule optimum".into(),
         outlines_label: String::new(),
+        equal_aspect: false,
     };
     view.segments_from_samples(&level_segments(&tmin, nu, nv, req.fmin), &raster);
     let legend = if metric == "t_min" {
@@ -393,6 +394,11 @@ fn pareto_plot(
             plan.min_height,
             format!(" min height {} m", plan.min_height),
         )],
+        x_categories: None,
+        empty_message: format!(
+            "no feasible design: none of the {} candidates keeps T_min ≥ f_min\nwith every task point reachable, so there is nothing to plot\n(why: no_feasible_design in summary.json)",
+            rows.len()
+        ),
     };
     let size = (900, 640);
     save_png(path, &render_lines(&plot, size)?, size)

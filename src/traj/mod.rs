@@ -130,6 +130,19 @@ pub struct Sample {
     pub fd: Vec3,
 }
 
+impl Sample {
+    /// The least and the largest of the three group tensions, N.
+    pub fn least_tension(&self) -> f64 {
+        self.tension.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+    pub fn largest_tension(&self) -> f64 {
+        self.tension
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
 /// Inverse dynamics at one state.
 pub fn inverse_sample(dy: &Dynamics, s: State) -> Sample {
     let (tension, geom) = dy.inverse(&s.p, &s.a);
@@ -401,6 +414,7 @@ fn path_projection(
         boundary_label: String::new(),
         markers_label: String::new(),
         outlines_label: "path (projected)".into(),
+        equal_aspect: true,
     };
     let rgb = render_slice(&view, &raster, &Legend::Categories)?;
     save_png(out, &rgb, SLICE_SIZE)
@@ -565,12 +579,73 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         stretches,
     } = simulate(plan);
     let (cfg, path) = (&plan.cfg, &plan.path);
-    let req = cfg.requirements;
     let (t0, t1) = path.span();
+    let (tmin, tmax) = (Sample::least_tension, Sample::largest_tension);
 
-    // Limits: first violation and worst margins.
-    let tmin = |x: &Sample| x.tension.iter().copied().fold(f64::INFINITY, f64::min);
-    let tmax = |x: &Sample| x.tension.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    write_series(plan, &samples, &jumps, be, &out)?;
+    let waypoint_lengths = waypoint_lengths(plan, &out)?;
+    let smooth_ok = stretches.iter().all(|s| s.within_tolerance);
+    let at_time = |(value, t): (f64, f64)| AtTime { value, t };
+    let summary = TrajSummary {
+        command: "traj".into(),
+        wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        threads: rayon::current_num_threads(),
+        inputs: TrajInputs {
+            config: cfg.clone(),
+            path: plan.path_text.clone(),
+            span_s: [t0, t1],
+            dt: plan.dt,
+            fd_dt: plan.fd_dt,
+            leg_mass: plan.leg_mass,
+            timing: plan.timing,
+            leg_mass_note: "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into(),
+        },
+        samples: samples.len(),
+        backend: TrajBackends {
+            dynamics: "f64 CPU reference (per sample)".into(),
+            workspace_slices: be.info(),
+        },
+        limits: limits(cfg, &samples),
+        peak_tension: samples.iter().map(|x| (tmax(x), x.s.t)).max_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
+        least_tension: samples.iter().map(|x| (tmin(x), x.s.t)).min_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
+        forward_dynamics: ForwardCheck {
+            integrator: "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints".into(),
+            tolerance_m: FD_TOLERANCE,
+            stretches,
+            smooth_stretches_within_tolerance: smooth_ok,
+            resynchronised_at_velocity_jumps: vjumps,
+        },
+        jumps,
+        waypoint_lengths,
+        files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"].map(String::from).to_vec(),
+    };
+    crate::ui::finish(out, &summary, &plan.run, |log, _| {
+        log.info(format!(
+            "{} samples of the {} path written to {}",
+            summary.samples,
+            path.name(),
+            plan.target.display()
+        ));
+        for j in &summary.jumps {
+            log.info(format!("discontinuity at t = {} s: {}", j.t, j.meaning));
+        }
+        if let Some(f) = &summary.limits.first_violation {
+            log.warn(format!(
+                "first limit violation at t = {} s: {}",
+                f.t, f.what
+            ));
+        }
+        if !smooth_ok {
+            log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
+        }
+    })?;
+    Ok(summary)
+}
+
+/// The limits along the path: the first sample that breaks one, the least margin to each.
+fn limits(cfg: &Config, samples: &[Sample]) -> Limits {
+    let req = cfg.requirements;
+    let (tmin, tmax) = (Sample::least_tension, Sample::largest_tension);
     let worst = |f: &dyn Fn(&Sample) -> f64| {
         samples
             .iter()
@@ -604,10 +679,37 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         cfg.design.leg_max(&cfg.mechanism),
     );
 
+    Limits {
+        first_violation: first,
+        worst_margin_fmin: worst(&|x| tmin(x) - req.fmin),
+        worst_margin_fmax: req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
+        worst_margin_leg_min: worst(&|x| x.leg - pmin),
+        worst_margin_leg_max: worst(&|x| pmax - x.leg),
+        worst_margin_swing_deg: worst(&|x| {
+            cfg.mechanism.swing_limit_deg
+                - crate::physics::swing_cos(&x.s.p, x.leg)
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees()
+        }),
+        samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
+    }
+}
+
+/// `traj.csv` and the plots: tensions, lengths, the path over the workspace slices (on `be`).
+fn write_series(
+    plan: &TrajPlan,
+    samples: &[Sample],
+    jumps: &[Jump],
+    be: &mut dyn Backend,
+    out: &OutputDir,
+) -> Result<()> {
+    let (cfg, path) = (&plan.cfg, &plan.path);
+    let req = cfg.requirements;
     // traj.csv
     let mut csv = String::from(TRAJ_HEADER);
     csv.push('\n');
-    for x in &samples {
+    for x in samples {
         csv.push_str(&line(x, req.fmin, req.fmax));
         csv.push('\n');
     }
@@ -651,6 +753,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             .collect(),
         hlines: hl,
         vlines: vlines.clone(),
+        ..Default::default()
     };
     save_png(
         &out.file("tensions.png"),
@@ -670,6 +773,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             .collect(),
         hlines: Vec::new(),
         vlines,
+        ..Default::default()
     };
     save_png(
         &out.file("lengths.png"),
@@ -677,10 +781,17 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         size,
     )?;
     let mid_z = samples[samples.len() / 2].s.p.z;
-    path_projection(be, cfg, &samples, true, 0.0, &out.file("path_xz.png"))?;
-    path_projection(be, cfg, &samples, false, mid_z, &out.file("path_xy.png"))?;
+    path_projection(be, cfg, samples, true, 0.0, &out.file("path_xz.png"))?;
+    path_projection(be, cfg, samples, false, mid_z, &out.file("path_xy.png"))?;
 
-    // Group lengths at the waypoints (Table 2 / Fig. 13 for the door path).
+    Ok(())
+}
+
+/// The group lengths at the waypoints of a waypoint path (Table 2 / Fig. 13 for the door
+/// path), and their plot; `None` for other paths.
+fn waypoint_lengths(plan: &TrajPlan, out: &OutputDir) -> Result<Option<Vec<WaypointLength>>> {
+    let (cfg, path) = (&plan.cfg, &plan.path);
+    let size = (1000, 620);
     let winches = crate::physics::winch_points(&cfg.mechanism);
     let mut waypoint_lengths = None;
     if plan.path_text == "door" || plan.path_text.starts_with("waypoints:") {
@@ -703,7 +814,8 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
                 "group lengths at the waypoints of the {} path (inverse kinematics, eq. 5)",
                 path.name()
             ),
-            x_label: "waypoint N_h (index)".into(),
+            x_label: "waypoint N_h".into(),
+            x_categories: Some((0..pts.len()).map(|i| format!("N{i}")).collect()),
             y_label: "group length ρ_i (m)".into(),
             series: (0..3)
                 .map(|g| Series {
@@ -733,70 +845,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         waypoint_lengths = Some(rows);
     }
 
-    let smooth_ok = stretches.iter().all(|s| s.within_tolerance);
-    let at_time = |(value, t): (f64, f64)| AtTime { value, t };
-    let summary = TrajSummary {
-        command: "traj".into(),
-        wsmap_version: env!("CARGO_PKG_VERSION").into(),
-        threads: rayon::current_num_threads(),
-        inputs: TrajInputs {
-            config: cfg.clone(),
-            path: plan.path_text.clone(),
-            span_s: [t0, t1],
-            dt: plan.dt,
-            fd_dt: plan.fd_dt,
-            leg_mass: plan.leg_mass,
-            timing: plan.timing,
-            leg_mass_note: "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into(),
-        },
-        samples: samples.len(),
-        backend: TrajBackends {
-            dynamics: "f64 CPU reference (per sample)".into(),
-            workspace_slices: be.info(),
-        },
-        limits: Limits {
-            first_violation: first,
-            worst_margin_fmin: worst(&|x| tmin(x) - req.fmin),
-            worst_margin_fmax: req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
-            worst_margin_leg_min: worst(&|x| x.leg - pmin),
-            worst_margin_leg_max: worst(&|x| pmax - x.leg),
-            worst_margin_swing_deg: worst(&|x| cfg.mechanism.swing_limit_deg - crate::physics::swing_cos(&x.s.p, x.leg).clamp(-1.0, 1.0).acos().to_degrees()),
-            samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
-        },
-        peak_tension: samples.iter().map(|x| (tmax(x), x.s.t)).max_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
-        least_tension: samples.iter().map(|x| (tmin(x), x.s.t)).min_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
-        forward_dynamics: ForwardCheck {
-            integrator: "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints".into(),
-            tolerance_m: FD_TOLERANCE,
-            stretches,
-            smooth_stretches_within_tolerance: smooth_ok,
-            resynchronised_at_velocity_jumps: vjumps,
-        },
-        jumps,
-        waypoint_lengths,
-        files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"].map(String::from).to_vec(),
-    };
-    crate::ui::finish(out, &summary, &plan.run, |log, _| {
-        log.info(format!(
-            "{} samples of the {} path written to {}",
-            summary.samples,
-            path.name(),
-            plan.target.display()
-        ));
-        for j in &summary.jumps {
-            log.info(format!("discontinuity at t = {} s: {}", j.t, j.meaning));
-        }
-        if let Some(f) = &summary.limits.first_violation {
-            log.warn(format!(
-                "first limit violation at t = {} s: {}",
-                f.t, f.what
-            ));
-        }
-        if !smooth_ok {
-            log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
-        }
-    })?;
-    Ok(summary)
+    Ok(waypoint_lengths)
 }
 
 /// A value and when it occurs.
