@@ -1,30 +1,18 @@
 //! The real `wsmap` binary in a temporary directory: header exactness, `5g` parsing, stdin,
 //! and bad input (one clear stderr line, exit status 2, no output file left behind).
 
+mod common;
+
+use common::text;
 use std::io::Write;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 
 const HEADER: &str = "x,y,z,leg_length,spring_force,rho1,rho2,rho3,t1_min,t2_min,t3_min,t1_max,t2_max,t3_max,t_min,t_max,accel_max,reachable,feasible";
 
+/// The shared runner with this file's argument order (stdin, when given, before the folder).
 fn wsmap(args: &[&str], stdin: Option<&str>, dir: &Path) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    // The binary may exit (bad input) before reading its input: ignore a broken pipe.
-    let _ = input.write_all(stdin.unwrap_or("").as_bytes());
-    drop(input);
-    child.wait_with_output().unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
+    common::wsmap_stdin(args, stdin.unwrap_or(""), dir)
 }
 
 const POINTS: &str = "x,y,z\n0,0,0.95\n0.1,0.05,0.8\n0,0,0\n";
@@ -235,11 +223,10 @@ fn readme_eval_example_is_current() {
     let cmd = "$ wsmap eval --points examples/door.csv --backend cpu | cut -d, -f1-3,15-19\n";
     let start = readme.find(cmd).expect("README example") + cmd.len();
     let block = &readme[start..start + readme[start..].find("```").unwrap()];
-    let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args(["eval", "--points", "examples/door.csv", "--backend", "cpu"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    let o = common::wsmap(
+        &["eval", "--points", "examples/door.csv", "--backend", "cpu"],
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+    );
     assert!(o.status.success());
     let cut: String = text(&o.stdout)
         .lines()
@@ -279,9 +266,7 @@ fn closed_stdout_is_a_quiet_success() {
     for args in cases {
         let (reader, writer) = std::io::pipe().unwrap();
         drop(reader);
-        let mut child = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-            .args(*args)
-            .current_dir(dir.path())
+        let mut child = common::command(args, dir.path())
             .stdin(Stdio::piped())
             .stdout(writer)
             .stderr(Stdio::piped())

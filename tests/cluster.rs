@@ -4,40 +4,14 @@
 //! of other inputs, and a merge that names exactly what is missing. (The same on a real
 //! single-node Slurm: scripts/slurm/ci.sh, run by .ci/run.)
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-const SLURM_VARS: [&str; 6] = [
-    "SLURM_ARRAY_TASK_ID",
-    "SLURM_ARRAY_TASK_MIN",
-    "SLURM_ARRAY_TASK_MAX",
-    "SLURM_ARRAY_TASK_STEP",
-    "SLURM_ARRAY_TASK_COUNT",
-    "JOB_COMPLETION_INDEX",
-];
+use common::{ok, refused};
+use std::path::Path;
+use std::process::Output;
 
 fn wsmap(args: &[String], dir: &Path, env: &[(&str, String)]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_wsmap"));
-    c.args(args).current_dir(dir);
-    for k in SLURM_VARS {
-        c.env_remove(k);
-    }
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    c.output().unwrap()
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
-
-fn refused(o: &Output, needle: &str) -> String {
-    let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
-    assert!(err.contains(needle), "`{needle}` not in: {err}");
-    err
+    common::wsmap_env(args, dir, env)
 }
 
 fn strings(a: &[&str]) -> Vec<String> {

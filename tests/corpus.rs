@@ -4,51 +4,21 @@
 //! interrupted run (SIGINT: no staging left; SIGKILL: the next run removes it), and `--force`
 //! killed at random moments (the target always holds one complete result).
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Output};
 use std::time::{Duration, Instant};
 
 fn corpus() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus")
 }
 
-fn command(args: &[String], dir: &Path) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_wsmap"));
-    c.args(args)
-        .current_dir(dir)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("JOB_COMPLETION_INDEX")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    c
-}
+use common::{command, entries};
 
 /// Runs with a wall-clock limit; a process still running then is killed and the test fails.
 fn run_limited(args: &[String], dir: &Path, limit: Duration) -> Output {
-    let mut child = command(args, dir).spawn().unwrap();
-    let start = Instant::now();
-    loop {
-        if child.try_wait().unwrap().is_some() {
-            return child.wait_with_output().unwrap();
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("wsmap {args:?} still running after {limit:?} (a hang)");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-fn entries(d: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
+    common::wsmap_limited(args, dir, limit)
 }
 
 #[test]

@@ -4,6 +4,8 @@
 //! brute-force row lies inside [k_min, k_max]; the CLI writes design_curve.csv and
 //! `optimum_exact`; GPU and CPU curves agree.
 
+mod common;
+
 use wsmap::backend::cpu::CpuBackend;
 use wsmap::backend::{Backend, EvalJob};
 use wsmap::model::{Accel, Config, Design, Requirements};
@@ -160,8 +162,8 @@ fn k_min_equals_the_brute_force_threshold_for_every_task_kind() {
 #[test]
 fn the_cli_writes_the_curve_and_the_exact_optimum() {
     let dir = tempfile::tempdir().unwrap();
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args([
+    let o = common::wsmap(
+        &[
             "sweep",
             "--task",
             "cylinder:r=0.15,top=0.75,bottom=0.85",
@@ -182,10 +184,9 @@ fn the_cli_writes_the_curve_and_the_exact_optimum() {
             "--quiet",
             "-o",
             "s",
-        ])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(dir.path().join("s/design_curve.csv")).unwrap();
     let mut lines = csv.lines();
@@ -385,8 +386,8 @@ fn envelope_rows_equal_the_brute_force_on_random_grids() {
 #[test]
 fn refine_finds_the_continuous_ls_and_names_its_boundary() {
     let dir = tempfile::tempdir().unwrap();
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args([
+    let o = common::wsmap(
+        &[
             "sweep",
             "--task",
             "cylinder:r=0.15,top=0.75,bottom=0.85",
@@ -406,10 +407,9 @@ fn refine_finds_the_continuous_ls_and_names_its_boundary() {
             "--quiet",
             "-o",
             "s",
-        ])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("s/summary.json")).unwrap()).unwrap();

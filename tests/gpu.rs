@@ -429,8 +429,8 @@ fn eval_cli_gpu_matches_cpu_csv() {
         return;
     }
     let run = |backend: &str| {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
-            .args([
+        let o = common::wsmap(
+            &[
                 "eval",
                 "--points",
                 "examples/door.csv",
@@ -438,9 +438,9 @@ fn eval_cli_gpu_matches_cpu_csv() {
                 backend,
                 "--dirs",
                 "64",
-            ])
-            .output()
-            .unwrap();
+            ],
+            std::path::Path::new("."),
+        );
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         String::from_utf8(o.stdout).unwrap()
     };
@@ -543,11 +543,7 @@ fn limits_and_the_inscribed_sweep_agree_between_backends() {
     )
     .unwrap();
     let run = |args: &[&str]| {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
-            .args(args)
-            .current_dir(dir.path())
-            .output()
-            .unwrap();
+        let o = common::wsmap(args, dir.path());
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         String::from_utf8(o.stdout).unwrap()
     };

@@ -5,8 +5,6 @@
 mod common;
 
 use common::Rng;
-use std::path::Path;
-use std::process::Command;
 use wsmap::backend::cpu::CpuBackend;
 use wsmap::map::evaluate_fields;
 use wsmap::model::{Accel, Config, Design};
@@ -143,33 +141,6 @@ fn cpu_and_gpu_fields_agree_on_flags() {
     }
 }
 
-fn read_npy(path: &Path) -> (String, Vec<usize>, Vec<u8>) {
-    let b = std::fs::read(path).unwrap();
-    assert_eq!(&b[..8], b"\x93NUMPY\x01\x00");
-    let hlen = u16::from_le_bytes([b[8], b[9]]) as usize;
-    let header = std::str::from_utf8(&b[10..10 + hlen]).unwrap();
-    let descr = header
-        .split("'descr': '")
-        .nth(1)
-        .unwrap()
-        .split('\'')
-        .next()
-        .unwrap()
-        .to_string();
-    let shape_txt = header
-        .split("'shape': (")
-        .nth(1)
-        .unwrap()
-        .split(')')
-        .next()
-        .unwrap();
-    let shape: Vec<usize> = shape_txt
-        .split(',')
-        .filter_map(|s| s.trim().parse().ok())
-        .collect();
-    (descr, shape, b[10 + hlen..].to_vec())
-}
-
 fn vti_array(file: &[u8], name: &str) -> Vec<u8> {
     // header_type="UInt64", appended raw: an 8-byte byte count before each array (no
     // truncation above 4 GiB, no base64).
@@ -199,10 +170,7 @@ fn main_command_writes_images_fields_and_summary() {
         ];
         args.push(out.to_str().unwrap());
         args.extend_from_slice(extra);
-        Command::new(env!("CARGO_BIN_EXE_wsmap"))
-            .args(&args)
-            .output()
-            .unwrap()
+        common::wsmap(&args, std::path::Path::new("."))
     };
     let o = run(&["--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -241,7 +209,7 @@ fn main_command_writes_images_fields_and_summary() {
     assert!(out.join("index.png").exists() && out.join("slices.csv").exists());
 
     // .npy read back: counts match the volumes in the summary.
-    let (descr, shape, data) = read_npy(&out.join("reachable.npy"));
+    let (descr, shape, data) = common::read_npy::<u8>(&out.join("reachable.npy"));
     assert_eq!(
         (descr.as_str(), shape.as_slice()),
         ("|u1", &[20usize, 20, 20][..])
@@ -260,9 +228,10 @@ fn main_command_writes_images_fields_and_summary() {
         .abs()
             < 1e-12
     );
-    let (descr, _, tmin) = read_npy(&out.join("t_min.npy"));
+    let (descr, _, tmin) = common::read_npy::<f64>(&out.join("t_min.npy"));
     assert_eq!(descr, "<f8");
-    assert_eq!(tmin.len(), 8 * 8000);
+    assert_eq!(tmin.len(), 8000);
+    let tmin: Vec<u8> = tmin.iter().flat_map(|v| v.to_le_bytes()).collect();
 
     // .vti holds the same arrays.
     let vti = std::fs::read(out.join("workspace.vti")).unwrap();
@@ -280,13 +249,7 @@ fn main_command_writes_images_fields_and_summary() {
 #[test]
 fn refuses_huge_grids_and_unwritable_folders_before_work() {
     let dir = tempfile::tempdir().unwrap();
-    let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_wsmap"))
-            .args(args)
-            .current_dir(dir.path())
-            .output()
-            .unwrap()
-    };
+    let run = |args: &[&str]| common::wsmap(args, dir.path());
     let o = run(&["--grid", "1600", "--backend", "cpu"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
@@ -311,8 +274,8 @@ fn refuses_huge_grids_and_unwritable_folders_before_work() {
 #[test]
 fn why_at_one_g_or_less_speaks_of_the_rest_tension() {
     let dir = tempfile::tempdir().unwrap();
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args([
+    let o = common::wsmap(
+        &[
             "--accel",
             "0",
             "--grid",
@@ -323,10 +286,9 @@ fn why_at_one_g_or_less_speaks_of_the_rest_tension() {
             "cpu",
             "-o",
             "m",
-        ])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(dir.path().join("m/summary.json")).unwrap();
     assert!(

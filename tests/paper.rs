@@ -1,13 +1,13 @@
 //! `wsmap paper` at a small grid: the report exists, has a row for every printed number, and
 //! its computed values agree with the library (so the report cannot go stale).
 
-use std::process::Command;
+mod common;
 
 #[test]
 fn paper_report_is_complete_and_computed() {
     let dir = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args([
+    let o = common::wsmap(
+        &[
             "paper",
             "--grid",
             "8",
@@ -20,10 +20,9 @@ fn paper_report_is_complete_and_computed() {
             "--quiet",
             "-o",
             "p",
-        ])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report = std::fs::read_to_string(dir.path().join("p/report.md")).unwrap();
     let rows: Vec<&str> = report

@@ -2,31 +2,18 @@
 //! unsharded byte for byte, the optimum obeys the rule, GPU and CPU agree, shards from other
 //! inputs are refused, reruns skip complete shards.
 
+mod common;
+
+use common::ok;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 use wsmap::backend::cpu::CpuBackend;
 use wsmap::model::{Design, Mechanism, Requirements};
 use wsmap::physics::{evaluate, Directions};
 use wsmap::sweep::output::{optimum, Row, SWEEP_HEADER};
 
 fn wsmap(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_wsmap"));
-    c.args(args)
-        .current_dir(dir)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
-        .env_remove("SLURM_ARRAY_TASK_MIN")
-        .env_remove("SLURM_ARRAY_TASK_MAX")
-        .env_remove("SLURM_ARRAY_TASK_STEP")
-        .env_remove("JOB_COMPLETION_INDEX");
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    c.output().unwrap()
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    common::wsmap_env(args, dir, env)
 }
 
 fn rows(path: &Path) -> Vec<Row> {

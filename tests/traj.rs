@@ -4,7 +4,6 @@
 mod common;
 
 use common::{in_range_position, Rng};
-use std::process::Command;
 use wsmap::model::{Design, Mechanism};
 use wsmap::physics::*;
 use wsmap::traj::dynamics::Dynamics;
@@ -96,14 +95,13 @@ fn the_eq44_velocity_jump_is_found_at_0_6_s() {
 #[test]
 fn door_path_waypoints_and_lengths_match_inverse_kinematics() {
     let dir = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args([
+    let o = common::wsmap(
+        &[
             "traj", "--path", "door", "--vmax", "0.5", "--amax", "5", "-o", "d", "--json",
             "--quiet",
-        ])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let m = Mechanism::default();
@@ -149,11 +147,10 @@ fn sampled_csv_paths_give_the_analytic_tensions() {
         text.push_str(&format!("{},{},{},{}\n", s.t, s.p.x, s.p.y, s.p.z));
     }
     std::fs::write(dir.path().join("door_samples.csv"), text).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args(["traj", "--path", "door_samples.csv", "-o", "s", "--quiet"])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+    let o = common::wsmap(
+        &["traj", "--path", "door_samples.csv", "-o", "s", "--quiet"],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(dir.path().join("s/traj.csv")).unwrap();
     let d = dy();
@@ -176,8 +173,8 @@ fn waypoints_with_times_keep_their_times() {
         "t,x,y,z\n0,0,0,0.9\n0.5,0.1,0,0.85\n1.25,0.1,0.1,0.8\n",
     )
     .unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-        .args([
+    let o = common::wsmap(
+        &[
             "traj",
             "--path",
             "waypoints:wp.csv",
@@ -187,10 +184,9 @@ fn waypoints_with_times_keep_their_times() {
             "--quiet",
             "--backend",
             "cpu",
-        ])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(s["inputs"]["span_s"], serde_json::json!([0.0, 1.25]));
@@ -208,11 +204,7 @@ fn bad_traj_input_is_refused() {
         &["traj", "--dt", "0"],
         &["traj", "--path", "missing.csv"],
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_wsmap"))
-            .args(args)
-            .current_dir(dir.path())
-            .output()
-            .unwrap();
+        let o = common::wsmap(args, dir.path());
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         assert_eq!(
             String::from_utf8_lossy(&o.stderr).lines().count(),

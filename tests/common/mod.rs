@@ -48,3 +48,128 @@ pub fn in_range_position(rng: &mut Rng, mech: &Mechanism, design: &Design) -> Ve
     let phi = rng.uniform(0.0, std::f64::consts::TAU);
     Vec3::new(leg * s * phi.cos(), leg * s * phi.sin(), leg * c)
 }
+
+// ---- The real binary -------------------------------------------------------------------
+
+use std::ffi::OsStr;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// The Slurm and Kubernetes array variables a test must not inherit from the machine.
+pub const ARRAY_VARS: [&str; 6] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_MIN",
+    "SLURM_ARRAY_TASK_MAX",
+    "SLURM_ARRAY_TASK_STEP",
+    "SLURM_ARRAY_TASK_COUNT",
+    "JOB_COMPLETION_INDEX",
+];
+
+/// `wsmap ARGS` in `dir`, with stdout and stderr captured and no array variables inherited.
+pub fn command<S: AsRef<OsStr>>(args: &[S], dir: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_wsmap"));
+    c.args(args)
+        .current_dir(dir)
+        .env("XDG_RUNTIME_DIR", "/tmp")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    for k in ARRAY_VARS {
+        c.env_remove(k);
+    }
+    c
+}
+
+/// Runs `wsmap ARGS` in `dir` to the end.
+pub fn wsmap<S: AsRef<OsStr>>(args: &[S], dir: &Path) -> Output {
+    command(args, dir).output().unwrap()
+}
+
+/// Runs `wsmap ARGS` in `dir` with extra environment variables.
+pub fn wsmap_env<S: AsRef<OsStr>, V: AsRef<OsStr>>(
+    args: &[S],
+    dir: &Path,
+    env: &[(&str, V)],
+) -> Output {
+    let mut c = command(args, dir);
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().unwrap()
+}
+
+/// Runs `wsmap ARGS` in `dir` with `input` on its stdin (a binary that exits before reading
+/// it, on bad input, is not an error).
+pub fn wsmap_stdin<S: AsRef<OsStr>>(args: &[S], input: &str, dir: &Path) -> Output {
+    use std::io::Write;
+    let mut child = command(args, dir).stdin(Stdio::piped()).spawn().unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let _ = stdin.write_all(input.as_bytes());
+    drop(stdin);
+    child.wait_with_output().unwrap()
+}
+
+/// Runs with a wall-clock limit; a process still running then is killed and the test fails.
+pub fn wsmap_limited<S: AsRef<OsStr> + std::fmt::Debug>(
+    args: &[S],
+    dir: &Path,
+    limit: Duration,
+) -> Output {
+    let mut child = command(args, dir).spawn().unwrap();
+    let start = Instant::now();
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            return child.wait_with_output().unwrap();
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("wsmap {args:?} still running after {limit:?} (a hang)");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Bytes as text (lossy).
+pub fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// The run succeeded (else its stderr is the failure message).
+pub fn ok(o: &Output) {
+    assert!(o.status.success(), "{}", text(&o.stderr));
+}
+
+/// The run was refused as the brief requires: exit status 2 and one stderr line containing
+/// `needle`; returns that line.
+pub fn refused(o: &Output, needle: &str) -> String {
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "`{needle}` not in: {err}");
+    err
+}
+
+/// The names in a folder, sorted.
+pub fn entries(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// A `.npy` file read by `npyz` (not by wsmap's writer's twin): dtype, shape, the values.
+pub fn read_npy<T: npyz::Deserialize>(path: &Path) -> (String, Vec<usize>, Vec<T>) {
+    let bytes = std::fs::read(path).unwrap();
+    let f = npyz::NpyFile::new(&bytes[..]).unwrap();
+    let descr = match f.dtype() {
+        npyz::DType::Plain(t) => t.to_string(),
+        other => panic!("{}: not a plain array: {other:?}", path.display()),
+    };
+    let shape = f.shape().iter().map(|&d| d as usize).collect();
+    (descr, shape, f.into_vec::<T>().unwrap())
+}
