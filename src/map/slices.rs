@@ -278,6 +278,7 @@ fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
 }
 
 /// One slice's four images (T_min, T_max, accel_max, category) to draw, and its record.
+/// (Most of its length is the table of the four images and their colour scales.)
 fn slice_images(
     cfg: &Config,
     cyl: &Cylinder,

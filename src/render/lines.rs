@@ -1,6 +1,6 @@
 //! Line plots with axes, units and legends (tensions and lengths against time, Pareto fronts).
 
-use super::{draw_err, ensure_font};
+use super::{draw_err, ensure_font, SliceChart};
 use crate::error::Result;
 use plotters::prelude::*;
 
@@ -148,84 +148,8 @@ pub fn render_lines(plot: &LinePlot, size: (u32, u32)) -> Result<Vec<u8>> {
             drop(root);
             return Ok(buf);
         }
-        let same = coincident(&plot.series);
-        let marked = plot.x_categories.is_some();
-        for (i, s) in plot.series.iter().enumerate() {
-            let c = PALETTE[i % PALETTE.len()];
-            let pts: Vec<(f64, f64)> = s
-                .data
-                .iter()
-                .copied()
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .collect();
-            let name = match same[i] {
-                Some(k) => format!("{} (= {})", s.name, plot.series[k].name),
-                None => s.name.clone(),
-            };
-            if s.points_only {
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                    .map_err(draw_err)?
-                    .label(&name)
-                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
-                continue;
-            }
-            if same[i].is_some() {
-                chart
-                    .draw_series(DashedLineSeries::new(pts.clone(), 8, 6, c.stroke_width(2)))
-                    .map_err(draw_err)?
-                    .label(&name)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 7, y)], c.stroke_width(2))
-                    });
-            } else {
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                    .map_err(draw_err)?
-                    .label(&name)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-                    });
-            }
-            if marked {
-                // A marker at every category, hollow for a coinciding series so both show.
-                let r = if same[i].is_some() { 6 } else { 4 };
-                let style = if same[i].is_some() {
-                    c.stroke_width(2)
-                } else {
-                    c.filled()
-                };
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, r, style)))
-                    .map_err(draw_err)?;
-            }
-        }
-        for (v, label) in &plot.hlines {
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(x0, *v), (x1, *v)],
-                    BLACK.mix(0.6).stroke_width(1),
-                ))
-                .map_err(draw_err)?
-                .label(label)
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.6)));
-        }
-        for (v, label) in &plot.vlines {
-            let red = RGBColor(200, 0, 0);
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(*v, y0), (*v, y1)],
-                    red.mix(0.6).stroke_width(1),
-                ))
-                .map_err(draw_err)?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    label.clone(),
-                    (*v, y1),
-                    ("sans-serif", 12).into_font(),
-                )))
-                .map_err(draw_err)?;
-        }
+        draw_curves(&mut chart, plot)?;
+        draw_references(&mut chart, plot, (x0, x1), (y0, y1))?;
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
@@ -236,4 +160,98 @@ pub fn render_lines(plot: &LinePlot, size: (u32, u32)) -> Result<Vec<u8>> {
         root.present().map_err(draw_err)?;
     }
     Ok(buf)
+}
+
+/// The series: lines (dashed and named "(= …)" where one coincides with an earlier one),
+/// markers for point series and at every category of a categorical axis.
+fn draw_curves<'a>(chart: &mut SliceChart<'a, 'a>, plot: &LinePlot) -> Result<()> {
+    let same = coincident(&plot.series);
+    let marked = plot.x_categories.is_some();
+    for (i, s) in plot.series.iter().enumerate() {
+        let c = PALETTE[i % PALETTE.len()];
+        let pts: Vec<(f64, f64)> = s
+            .data
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        let name = match same[i] {
+            Some(k) => format!("{} (= {})", s.name, plot.series[k].name),
+            None => s.name.clone(),
+        };
+        if s.points_only {
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                .map_err(draw_err)?
+                .label(&name)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+            continue;
+        }
+        if same[i].is_some() {
+            chart
+                .draw_series(DashedLineSeries::new(pts.clone(), 8, 6, c.stroke_width(2)))
+                .map_err(draw_err)?
+                .label(&name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 7, y)], c.stroke_width(2))
+                });
+        } else {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                .map_err(draw_err)?
+                .label(&name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+                });
+        }
+        if marked {
+            // A marker at every category, hollow for a coinciding series so both show.
+            let r = if same[i].is_some() { 6 } else { 4 };
+            let style = if same[i].is_some() {
+                c.stroke_width(2)
+            } else {
+                c.filled()
+            };
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, r, style)))
+                .map_err(draw_err)?;
+        }
+    }
+    Ok(())
+}
+
+/// The horizontal reference lines (limits) and the labelled vertical markers (jumps).
+fn draw_references<'a>(
+    chart: &mut SliceChart<'a, 'a>,
+    plot: &LinePlot,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<()> {
+    for (v, label) in &plot.hlines {
+        chart
+            .draw_series(LineSeries::new(
+                vec![(x0, *v), (x1, *v)],
+                BLACK.mix(0.6).stroke_width(1),
+            ))
+            .map_err(draw_err)?
+            .label(label)
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.6)));
+    }
+    for (v, label) in &plot.vlines {
+        let red = RGBColor(200, 0, 0);
+        chart
+            .draw_series(LineSeries::new(
+                vec![(*v, y0), (*v, y1)],
+                red.mix(0.6).stroke_width(1),
+            ))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (*v, y1),
+                ("sans-serif", 12).into_font(),
+            )))
+            .map_err(draw_err)?;
+    }
+    Ok(())
 }

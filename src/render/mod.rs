@@ -260,7 +260,8 @@ fn cells(
     cells
 }
 
-type SliceChart<'a, 'b> = ChartContext<
+/// A chart with f64 axes drawn into an RGB buffer (slices and line plots).
+pub(crate) type SliceChart<'a, 'b> = ChartContext<
     'a,
     BitMapBackend<'b>,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,

@@ -112,6 +112,9 @@ fn count(intervals: &[KInterval], ks: &[f64]) -> Vec<u64> {
 /// Rows of the candidates with free length `ls` and the given `ks` (in the plan's order) over
 /// `poses` (the task at this L_s), or `None` when a term is not linear in k (use the brute
 /// force then).
+///
+/// Long on purpose: the lines, their envelopes and the interval counts share the per-position
+/// terms of this L_s; split, each stage would recompute or pass them all along.
 pub fn rows_for_ls(
     plan: &SweepPlan,
     ls: f64,

@@ -352,7 +352,8 @@ pub struct Selection {
 ///    A one-element array (a resubmitted element) with nothing to fix the count is refused.
 /// 3. `JOB_COMPLETION_INDEX` (Kubernetes indexed jobs) with the count as above.
 ///
-/// Every inconsistency or malformed variable is refused with one line.
+/// Every inconsistency or malformed variable is refused with one line. (One function, over
+/// 120 lines, so the three sources and their checks read in the order above.)
 pub fn select(
     index_flag: Option<usize>,
     count_flag: Option<usize>,
