@@ -13,12 +13,22 @@ pub use atomic::AtomicFile;
 /// digits for magnitudes in [1e-5, 1e16) and zero, else with an exponent (`1e300`, `2.5e-12`,
 /// never 300 digits), as Python's `repr` does.
 pub fn num(v: f64) -> String {
+    let mut s = String::new();
+    push_num(&mut s, v);
+    s
+}
+
+/// [`num`] appended to `out` (no allocation of its own: for the CSV writers' hot loops).
+/// (`ryu` would be faster, but its digits differ from the standard library's in ties, e.g.
+/// 1658206780088562.2 against …562.3: the files keep the standard digits.)
+pub fn push_num(out: &mut String, v: f64) {
+    use std::fmt::Write;
     let a = v.abs();
-    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
-        format!("{v}")
+    let _ = if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+        write!(out, "{v}")
     } else {
-        format!("{v:e}")
-    }
+        write!(out, "{v:e}")
+    };
 }
 
 #[cfg(test)]

@@ -2,34 +2,36 @@
 
 use std::io::Write;
 
-/// Element types written to `.npy`.
-pub trait NpyElem: Copy {
+/// Element types written to `.npy` (and to the `.vti`'s appended data).
+pub trait NpyElem: Copy + bytemuck::Pod {
     /// NumPy dtype descriptor, e.g. `<f8`.
     const DESCR: &'static str;
-    fn write_le(self, out: &mut Vec<u8>);
 }
 
 impl NpyElem for f64 {
     const DESCR: &'static str = "<f8";
-    fn write_le(self, out: &mut Vec<u8>) {
-        out.extend_from_slice(&self.to_le_bytes());
-    }
 }
 
 impl NpyElem for u8 {
     const DESCR: &'static str = "|u1";
-    fn write_le(self, out: &mut Vec<u8>) {
-        out.push(self);
+}
+
+/// The little-endian bytes of `data`: a view of the array itself on a little-endian machine
+/// (no copy of hundreds of megabytes), a converted copy elsewhere.
+pub fn le_bytes<T: NpyElem>(data: &[T]) -> std::borrow::Cow<'_, [u8]> {
+    if cfg!(target_endian = "little") {
+        std::borrow::Cow::Borrowed(bytemuck::cast_slice(data))
+    } else {
+        let size = std::mem::size_of::<T>();
+        let mut out: Vec<u8> = bytemuck::cast_slice(data).to_vec();
+        out.chunks_exact_mut(size).for_each(|c| c.reverse());
+        std::borrow::Cow::Owned(out)
     }
 }
 
-/// Writes `data` with `shape` (C order: the last index varies fastest).
-pub fn write_npy<T: NpyElem>(
-    w: &mut impl Write,
-    shape: &[usize],
-    data: &[T],
-) -> std::io::Result<()> {
-    debug_assert_eq!(shape.iter().product::<usize>(), data.len());
+/// The header of a `.npy` file holding `shape` elements of `T` (C order), padded so the data
+/// starts on a 64-byte boundary.
+pub fn npy_header<T: NpyElem>(shape: &[usize]) -> Vec<u8> {
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     let shape_txt = if dims.len() == 1 {
         format!("({},)", dims[0])
@@ -45,14 +47,21 @@ pub fn write_npy<T: NpyElem>(
     let total = 10 + header.len() + 1;
     header.push_str(&" ".repeat(total.div_ceil(64) * 64 - total));
     header.push('\n');
-    w.write_all(b"\x93NUMPY\x01\x00")?;
-    w.write_all(&(header.len() as u16).to_le_bytes())?;
-    w.write_all(header.as_bytes())?;
-    let mut bytes = Vec::with_capacity(std::mem::size_of_val(data));
-    for &v in data {
-        v.write_le(&mut bytes);
-    }
-    w.write_all(&bytes)
+    let mut out = b"\x93NUMPY\x01\x00".to_vec();
+    out.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    out
+}
+
+/// Writes `data` with `shape` (C order: the last index varies fastest).
+pub fn write_npy<T: NpyElem>(
+    w: &mut impl Write,
+    shape: &[usize],
+    data: &[T],
+) -> std::io::Result<()> {
+    debug_assert_eq!(shape.iter().product::<usize>(), data.len());
+    w.write_all(&npy_header::<T>(shape))?;
+    w.write_all(&le_bytes(data))
 }
 
 #[cfg(test)]

@@ -247,6 +247,17 @@ impl Drop for OutputDir {
     }
 }
 
+/// Asks the kernel to start writing `file`'s dirty pages to disk without waiting for them
+/// (`sync_file_range(SYNC_FILE_RANGE_WRITE)`): the commit's `sync_all` then waits only for
+/// what is still in flight. A hint only; where it is not supported nothing happens.
+pub fn start_writeback(file: &std::fs::File) {
+    use std::os::fd::AsRawFd;
+    // SAFETY: a valid open descriptor and a whole-file range; the call only schedules I/O.
+    unsafe {
+        libc::sync_file_range(file.as_raw_fd(), 0, 0, libc::SYNC_FILE_RANGE_WRITE);
+    }
+}
+
 /// Writes `bytes` to `path` (inside a staging folder), naming the file on error.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::write(path, bytes).map_err(|e| Error::io(path, e))

@@ -25,8 +25,65 @@ impl VtiArray<'_> {
     }
 }
 
-/// Writes the grid `dims` (points per axis) with `origin` and `spacing` (m) and the arrays
-/// (x index fastest, as VTK expects).
+/// The bytes of a `.vti` file of `arrays` on a `dims` grid, in order: the XML head, then per
+/// array its 8-byte length and its data (a view of the array itself on a little-endian
+/// machine), then the XML tail. Written one after another they are the file; with their
+/// offsets they can also be written in parallel.
+pub fn vti_pieces<'a>(
+    dims: [usize; 3],
+    origin: [f64; 3],
+    spacing: [f64; 3],
+    arrays: &[VtiArray<'a>],
+) -> Vec<std::borrow::Cow<'a, [u8]>> {
+    use std::borrow::Cow;
+    use std::fmt::Write as _;
+    let ext = format!("0 {} 0 {} 0 {}", dims[0] - 1, dims[1] - 1, dims[2] - 1);
+    let mut head = String::new();
+    let _ = writeln!(head, r#"<?xml version="1.0"?>"#);
+    let _ = writeln!(
+        head,
+        r#"<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#
+    );
+    let _ = writeln!(
+        head,
+        r#"  <ImageData WholeExtent="{ext}" Origin="{} {} {}" Spacing="{} {} {}">"#,
+        origin[0], origin[1], origin[2], spacing[0], spacing[1], spacing[2]
+    );
+    let _ = writeln!(head, r#"    <Piece Extent="{ext}">"#);
+    let _ = writeln!(head, r#"      <PointData>"#);
+    let mut offset = 0u64;
+    for a in arrays {
+        let ty = match a {
+            VtiArray::F64(..) => "Float64",
+            VtiArray::U8(..) => "UInt8",
+        };
+        let _ = writeln!(
+            head,
+            r#"        <DataArray type="{ty}" Name="{}" format="appended" offset="{offset}"/>"#,
+            a.name()
+        );
+        offset += 8 + a.bytes();
+    }
+    let _ = writeln!(head, r#"      </PointData>"#);
+    let _ = writeln!(head, r#"    </Piece>"#);
+    let _ = writeln!(head, r#"  </ImageData>"#);
+    let _ = write!(head, r#"  <AppendedData encoding="raw">"#);
+    head.push('_');
+    let mut pieces: Vec<Cow<'a, [u8]>> = vec![Cow::Owned(head.into_bytes())];
+    for a in arrays {
+        pieces.push(Cow::Owned(a.bytes().to_le_bytes().to_vec()));
+        pieces.push(match *a {
+            VtiArray::U8(_, d) => Cow::Borrowed(d),
+            VtiArray::F64(_, d) => crate::io::npy::le_bytes(d),
+        });
+    }
+    pieces.push(Cow::Borrowed(
+        b"\n  </AppendedData>\n</VTKFile>\n".as_slice(),
+    ));
+    pieces
+}
+
+/// Writes a `.vti` file (see [`vti_pieces`]).
 pub fn write_vti(
     w: &mut impl Write,
     dims: [usize; 3],
@@ -34,57 +91,10 @@ pub fn write_vti(
     spacing: [f64; 3],
     arrays: &[VtiArray],
 ) -> std::io::Result<()> {
-    let ext = format!("0 {} 0 {} 0 {}", dims[0] - 1, dims[1] - 1, dims[2] - 1);
-    writeln!(w, r#"<?xml version="1.0"?>"#)?;
-    writeln!(
-        w,
-        r#"<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#
-    )?;
-    writeln!(
-        w,
-        r#"  <ImageData WholeExtent="{ext}" Origin="{} {} {}" Spacing="{} {} {}">"#,
-        origin[0], origin[1], origin[2], spacing[0], spacing[1], spacing[2]
-    )?;
-    writeln!(w, r#"    <Piece Extent="{ext}">"#)?;
-    writeln!(w, r#"      <PointData>"#)?;
-    let mut offset = 0u64;
-    for a in arrays {
-        let ty = match a {
-            VtiArray::F64(..) => "Float64",
-            VtiArray::U8(..) => "UInt8",
-        };
-        writeln!(
-            w,
-            r#"        <DataArray type="{ty}" Name="{}" format="appended" offset="{offset}"/>"#,
-            a.name()
-        )?;
-        offset += 8 + a.bytes();
+    for p in vti_pieces(dims, origin, spacing, arrays) {
+        w.write_all(&p)?;
     }
-    writeln!(w, r#"      </PointData>"#)?;
-    writeln!(w, r#"    </Piece>"#)?;
-    writeln!(w, r#"  </ImageData>"#)?;
-    write!(w, r#"  <AppendedData encoding="raw">"#)?;
-    w.write_all(b"_")?;
-    for a in arrays {
-        w.write_all(&a.bytes().to_le_bytes())?;
-        match a {
-            VtiArray::U8(_, d) => w.write_all(d)?,
-            VtiArray::F64(_, d) => {
-                // Little-endian bytes in blocks (one write per 8192 values).
-                let mut buf = Vec::with_capacity(8 * 8192);
-                for chunk in d.chunks(8192) {
-                    buf.clear();
-                    chunk
-                        .iter()
-                        .for_each(|v| buf.extend_from_slice(&v.to_le_bytes()));
-                    w.write_all(&buf)?;
-                }
-            }
-        }
-    }
-    writeln!(w)?;
-    writeln!(w, r#"  </AppendedData>"#)?;
-    writeln!(w, r#"</VTKFile>"#)
+    Ok(())
 }
 
 /// Reads back array `name` of a file written by [`write_vti`]: its raw bytes (for tests and

@@ -10,9 +10,8 @@ pub mod slices;
 
 use crate::backend::{self, Backend, CandidateReduction, EvalJob, Poses};
 use crate::error::{Error, Result};
-use crate::io::npy::write_npy;
 use crate::io::outdir::OutputDir;
-use crate::io::vti::{write_vti, VtiArray};
+use crate::io::vti::VtiArray;
 use crate::model::{Config, Design};
 use crate::physics::{Directions, Vec3};
 use crate::ui::RunOptions;
@@ -137,73 +136,84 @@ pub fn evaluate_fields(
     Ok(f)
 }
 
-/// The grid's data files: the six fields as `.npy`, the axes, and `workspace.vti`, written
-/// concurrently (the VTI, the largest, first), each through a 1 MiB buffer.
+/// The grid's data files: the six fields as `.npy`, the axes, and `workspace.vti` (the same
+/// arrays). Each file is a list of byte pieces (headers, and views of the field arrays
+/// themselves: no copy in user space), and their pieces, cut
+/// into blocks of 16 MiB, written at their offsets by every thread at once, so the largest
+/// file does not finish alone.
 fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> Result<()> {
+    use crate::io::npy::{le_bytes, npy_header};
+    use rayon::prelude::*;
+    use std::borrow::Cow;
     let shape = [n, n, n];
-    type Job<'a> =
-        Box<dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()> + Sync + 'a>;
-    let mut jobs: Vec<(String, Job)> = Vec::new();
-    for (name, data) in [
-        ("reachable", &fields.reachable),
-        ("static_feasible", &fields.static_feasible),
-        ("feasible", &fields.feasible),
-    ] {
-        jobs.push((
-            format!("{name}.npy"),
-            Box::new(move |w| write_npy(w, &shape, data)),
-        ));
-    }
-    for (name, data) in [
-        ("t_min", &fields.t_min),
-        ("t_max", &fields.t_max),
-        ("accel_max", &fields.accel_max),
-    ] {
-        jobs.push((
-            format!("{name}.npy"),
-            Box::new(move |w| write_npy(w, &shape, data)),
-        ));
-    }
-    for (a, name) in ["x", "y", "z"].iter().enumerate() {
-        let axis = grid.axis(a);
-        jobs.push((
-            format!("{name}.npy"),
-            Box::new(move |w| write_npy(w, &[axis.len()], &axis)),
-        ));
-    }
     let f = fields;
-    jobs.push((
+    fn npy<'a, T: crate::io::npy::NpyElem>(shape: &[usize], d: &'a [T]) -> Vec<Cow<'a, [u8]>> {
+        vec![Cow::Owned(npy_header::<T>(shape)), le_bytes(d)]
+    }
+    let npy_u8 = |d| npy::<u8>(&shape, d);
+    let npy_f64 = |d| npy::<f64>(&shape, d);
+    let axes: Vec<Vec<f64>> = (0..3).map(|a| grid.axis(a)).collect();
+    let mut files: Vec<(String, Vec<Cow<[u8]>>)> = vec![
+        ("reachable.npy".into(), npy_u8(&f.reachable)),
+        ("static_feasible.npy".into(), npy_u8(&f.static_feasible)),
+        ("feasible.npy".into(), npy_u8(&f.feasible)),
+        ("t_min.npy".into(), npy_f64(&f.t_min)),
+        ("t_max.npy".into(), npy_f64(&f.t_max)),
+        ("accel_max.npy".into(), npy_f64(&f.accel_max)),
+    ];
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        files.push((
+            format!("{name}.npy"),
+            vec![
+                Cow::Owned(npy_header::<f64>(&[axes[a].len()])),
+                le_bytes(&axes[a]),
+            ],
+        ));
+    }
+    files.push((
         "workspace.vti".into(),
-        Box::new(move |w| {
-            write_vti(
-                w,
-                grid.dims,
-                grid.origin,
-                grid.step,
-                &[
-                    VtiArray::U8("reachable", &f.reachable),
-                    VtiArray::U8("static_feasible", &f.static_feasible),
-                    VtiArray::U8("feasible", &f.feasible),
-                    VtiArray::F64("t_min", &f.t_min),
-                    VtiArray::F64("t_max", &f.t_max),
-                    VtiArray::F64("accel_max", &f.accel_max),
-                ],
-            )
-        }),
+        crate::io::vti::vti_pieces(
+            grid.dims,
+            grid.origin,
+            grid.step,
+            &[
+                VtiArray::U8("reachable", &f.reachable),
+                VtiArray::U8("static_feasible", &f.static_feasible),
+                VtiArray::U8("feasible", &f.feasible),
+                VtiArray::F64("t_min", &f.t_min),
+                VtiArray::F64("t_max", &f.t_max),
+                VtiArray::F64("accel_max", &f.accel_max),
+            ],
+        ),
     ));
-    // The files are independent: written concurrently (the VTI, the largest, first), each
-    // through a 1 MiB buffer.
-    jobs.rotate_right(1);
-    {
-        use rayon::prelude::*;
-        jobs.par_iter().try_for_each(|(name, job)| -> Result<()> {
-            let path = out.file(name);
-            let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-            job(&mut w)
-                .and_then(|_| std::io::Write::flush(&mut w))
-                .map_err(|e| Error::io(&path, e))
+    // Open every file, then cut every piece into blocks at its offset.
+    const BLOCK: usize = 16 << 20;
+    let mut handles = Vec::new();
+    let mut blocks: Vec<(usize, u64, &[u8])> = Vec::new();
+    for (i, (name, pieces)) in files.iter().enumerate() {
+        let path = out.file(name);
+        let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+        handles.push((path, file));
+        let mut offset = 0u64;
+        for p in pieces {
+            for b in p.chunks(BLOCK) {
+                blocks.push((i, offset, b));
+                offset += b.len() as u64;
+            }
+        }
+    }
+    blocks
+        .par_iter()
+        .try_for_each(|&(i, offset, bytes)| -> Result<()> {
+            use std::os::unix::fs::FileExt;
+            let (path, file) = &handles[i];
+            file.write_all_at(bytes, offset)
+                .map_err(|e| Error::io(path, e))
         })?;
+    // Start every file's writeback now, while the slices are still being drawn, so the sync
+    // before the folder is committed finds little left to do.
+    for (_, file) in &handles {
+        crate::io::outdir::start_writeback(file);
     }
     Ok(())
 }

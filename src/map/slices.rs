@@ -5,8 +5,8 @@
 
 use crate::backend::Backend;
 use crate::error::{Error, Result};
-use crate::io::num;
 use crate::io::outdir::OutputDir;
+use crate::io::push_num;
 use crate::model::{Config, Design, Mechanism};
 use crate::physics::{winch_points, Directions, PoseEval, Vec3};
 use crate::render::colormap::{category, ColorScale};
@@ -250,28 +250,33 @@ fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
     )
     .map_err(werr)?;
     for s in slices {
-        let rows: Vec<String> = s
+        // Rows formatted in parallel, 4096 to a chunk, each chunk one String.
+        let chunks: Vec<String> = s
             .points
-            .par_iter()
-            .zip(&s.evals)
-            .map(|(p, e)| {
-                format!(
-                    "{},{},{},{},{},{},{},{},{},{}\n",
-                    s.spec.name,
-                    num(p.x),
-                    num(p.y),
-                    num(p.z),
-                    u8::from(e.reachable),
-                    u8::from(e.static_feasible),
-                    u8::from(e.feasible),
-                    num(e.t_min),
-                    num(e.t_max),
-                    num(e.accel_max)
-                )
+            .par_chunks(4096)
+            .zip(s.evals.par_chunks(4096))
+            .map(|(ps, es)| {
+                let mut out = String::with_capacity(ps.len() * 96);
+                for (p, e) in ps.iter().zip(es) {
+                    out.push_str(&s.spec.name);
+                    for v in [p.x, p.y, p.z] {
+                        out.push(',');
+                        push_num(&mut out, v);
+                    }
+                    for f in [e.reachable, e.static_feasible, e.feasible] {
+                        out.push_str(if f { ",1" } else { ",0" });
+                    }
+                    for v in [e.t_min, e.t_max, e.accel_max] {
+                        out.push(',');
+                        push_num(&mut out, v);
+                    }
+                    out.push('\n');
+                }
+                out
             })
             .collect();
-        for r in &rows {
-            csv.write_all(r.as_bytes()).map_err(werr)?;
+        for c in &chunks {
+            csv.write_all(c.as_bytes()).map_err(werr)?;
         }
     }
     csv.flush().map_err(werr)

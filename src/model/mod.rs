@@ -103,6 +103,7 @@ impl Mechanism {
     }
 
     /// Cosine of the swing limit: a pose is inside it when z / |p| ≥ this value.
+    #[inline]
     pub fn swing_cos(&self) -> f64 {
         self.swing_limit_deg.to_radians().cos()
     }

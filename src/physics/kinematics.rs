@@ -22,17 +22,20 @@ pub fn rotate_z(v: &Vec3, deg: f64) -> Vec3 {
 }
 
 /// Virtual cable vectors ρ_i = c_i − p, from the platform centre P to the winch C_i, m (eq. 2).
+#[inline]
 pub fn group_vectors(winches: &[Vec3; 3], p: &Vec3) -> [Vec3; 3] {
     [winches[0] - p, winches[1] - p, winches[2] - p]
 }
 
 /// Inverse kinematics: group lengths ρ_i = |c_i − p|, m (eq. 5). Each physical cable of
 /// group i has this length too (the parallelogram).
+#[inline]
 pub fn group_lengths(rho: &[Vec3; 3]) -> [f64; 3] {
     [rho[0].norm(), rho[1].norm(), rho[2].norm()]
 }
 
 /// Unit vectors u_i = ρ_i / ρ_i along the virtual cables (towards the winches).
+#[inline]
 pub fn unit_vectors(rho: &[Vec3; 3], len: &[f64; 3]) -> [Vec3; 3] {
     [rho[0] / len[0], rho[1] / len[1], rho[2] / len[2]]
 }
@@ -84,6 +87,7 @@ pub fn cable_end_points(mech: &Mechanism, p: &Vec3) -> CableEnds {
 }
 
 /// Leg length |p| = |OP|, m.
+#[inline]
 pub fn leg_length(p: &Vec3) -> f64 {
     p.norm()
 }

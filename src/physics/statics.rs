@@ -58,6 +58,7 @@ pub struct PoseGeometry {
 /// (ρ_j × ρ_k) / det P for (i, j, k) cyclic. Working with the unnormalised ρ_i keeps the
 /// result accurate close to the base plane (every term of det P is proportional to z there).
 /// WGSL twin: `inverse_rows` in `shaders/common.wgsl`.
+#[inline]
 pub fn inverse_rows(rho: &[Vec3; 3], len: &[f64; 3]) -> ([Vec3; 3], f64) {
     let c0 = rho[1].cross(&rho[2]);
     let c1 = rho[2].cross(&rho[0]);
@@ -75,6 +76,7 @@ pub fn inverse_rows(rho: &[Vec3; 3], len: &[f64; 3]) -> ([Vec3; 3], f64) {
 /// The singularity rule: a pose is singular when |p| < [`LENGTH_EPS`], some ρ_i <
 /// [`LENGTH_EPS`], or |det U| < [`DET_EPS`] (checked in that order).
 /// WGSL twin: `singularity` in `shaders/common.wgsl`.
+#[inline]
 pub fn singularity(leg: f64, len: &[f64; 3], det_u: f64) -> Option<Singularity> {
     if leg.is_nan() || leg < LENGTH_EPS {
         Some(Singularity::LegZero)
@@ -88,6 +90,7 @@ pub fn singularity(leg: f64, len: &[f64; 3], det_u: f64) -> Option<Singularity> 
 }
 
 /// Geometry of the pose at `p` for winch points `winches` (eq. 2–8).
+#[inline]
 pub fn pose_geometry(winches: &[Vec3; 3], p: &Vec3) -> PoseGeometry {
     let rho = group_vectors(winches, p);
     let len = group_lengths(&rho);
@@ -131,6 +134,7 @@ pub enum Directions {
 
 /// Support of every row over the whole unit sphere: lo = −|w_i|, hi = |w_i| (eq. 20–22).
 /// WGSL twin: `exact_support` in `shaders/common.wgsl`.
+#[inline]
 pub fn exact_support(w: &[Vec3; 3]) -> Support {
     let n = [w[0].norm(), w[1].norm(), w[2].norm()];
     Support {
@@ -184,6 +188,7 @@ pub struct PoseTerms {
 }
 
 /// Terms of position `p` for the direction set `dirs`.
+#[inline]
 pub fn pose_terms(mech: &Mechanism, winches: &[Vec3; 3], dirs: &Directions, p: &Vec3) -> PoseTerms {
     let geom = pose_geometry(winches, p);
     terms_from_geometry(mech, &geom, dirs)
@@ -201,6 +206,7 @@ pub fn reciprocal_rate(rate: f64) -> f64 {
 
 /// [`PoseTerms`] from an already computed [`PoseGeometry`].
 /// WGSL twin: the body of `shaders/pose_terms.wgsl`.
+#[inline]
 pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directions) -> PoseTerms {
     let g = Vec3::from(mech.gravity_vector());
     let m = mech.mass;

@@ -429,29 +429,42 @@ pub fn contact_sheet(
     let (tw, th) = (size.0 / scale, size.1 / scale);
     let rows = images.len().div_ceil(cols.max(1)) as u32;
     let (w, h) = (tw * cols as u32 + 20, (th + 24) * rows + 60);
+    // Thumbnails in parallel (box filter over scale × scale source pixels), then copied in.
+    use rayon::prelude::*;
+    let thumbs: Vec<Vec<u8>> = images
+        .par_iter()
+        .map(|(_, img)| {
+            let mut t = vec![0u8; (tw * th * 3) as usize];
+            for y in 0..th {
+                for x in 0..tw {
+                    let mut acc = [0u32; 3];
+                    for sy in 0..scale {
+                        let row = (((y * scale + sy) * size.0 + x * scale) * 3) as usize;
+                        for px in img[row..row + 3 * scale as usize].chunks_exact(3) {
+                            for c in 0..3 {
+                                acc[c] += px[c] as u32;
+                            }
+                        }
+                    }
+                    let d = ((y * tw + x) * 3) as usize;
+                    for c in 0..3 {
+                        t[d + c] = (acc[c] / (scale * scale)) as u8;
+                    }
+                }
+            }
+            t
+        })
+        .collect();
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    for (n, (_, img)) in images.iter().enumerate() {
+    for (n, t) in thumbs.iter().enumerate() {
         let (cx, cy) = (
             (n % cols) as u32 * tw + 10,
             (n / cols) as u32 * (th + 24) + 60,
         );
         for y in 0..th {
-            for x in 0..tw {
-                // Box filter over scale × scale source pixels.
-                let mut acc = [0u32; 3];
-                for sy in 0..scale {
-                    for sx in 0..scale {
-                        let s = (((y * scale + sy) * size.0 + x * scale + sx) * 3) as usize;
-                        for c in 0..3 {
-                            acc[c] += img[s + c] as u32;
-                        }
-                    }
-                }
-                let d = (((cy + y) * w + cx + x) * 3) as usize;
-                for c in 0..3 {
-                    buf[d + c] = (acc[c] / (scale * scale)) as u8;
-                }
-            }
+            let d = (((cy + y) * w + cx) * 3) as usize;
+            let s = (y * tw * 3) as usize;
+            buf[d..d + (tw * 3) as usize].copy_from_slice(&t[s..s + (tw * 3) as usize]);
         }
     }
     {
