@@ -257,27 +257,65 @@ fn gpu_and_cpu_design_curves_agree() {
             return;
         }
     };
-    let p = plan(
-        "cylinder:r=0.15,top=0.75,bottom=0.85",
-        3.0,
-        Some(150.0),
-        Directions::Exact,
-        None,
-    );
-    let (a, b) = (
-        design::curve(&p, &mut g).unwrap(),
-        design::curve(&p, &mut CpuBackend::new()).unwrap(),
-    );
-    for (x, y) in a.iter().zip(&b) {
-        assert_eq!(
-            (x.feasible, x.k_min.to_bits(), x.k_max.to_bits()),
-            (y.feasible, y.k_min.to_bits(), y.k_max.to_bits())
+    // The GPU's own max/min-reduction (k_bounds.wgsl, f32) against the f64 reference: the
+    // same feasible L_s, k_min and k_max to f32 rounding (amplified by 1/α where the spring
+    // share is small), T_min and T_max at k_min to the GPU tolerance. Exact and sampled
+    // directions, with and without f_max, a fixed and an L_s-dependent task.
+    let cases = [
+        (
+            "cylinder:r=0.15,top=0.75,bottom=0.85",
+            Some(150.0),
+            Directions::Exact,
+        ),
+        (
+            "cylinder:r=0.15,top=0.75,bottom=0.85",
+            None,
+            Directions::Sampled(fibonacci_sphere(64)),
+        ),
+        ("inscribed", None, Directions::Exact),
+    ];
+    for (task, fmax, dirs) in cases {
+        let p = plan(task, 3.0, fmax, dirs, None);
+        let (a, b) = (
+            design::curve(&p, &mut g).unwrap(),
+            design::curve(&p, &mut CpuBackend::new()).unwrap(),
         );
-        if y.feasible {
+        let close = |u: f64, v: f64, rel: f64| {
+            (u.is_infinite() && v.is_infinite())
+                || (u.is_nan() && v.is_nan())
+                || (u - v).abs() <= rel * v.abs().max(1.0)
+        };
+        let mut feasible = 0;
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(
+                x.feasible, y.feasible,
+                "{task} L_s {}: {} vs {}",
+                y.ls, x.reason, y.reason
+            );
+            if !y.feasible {
+                continue;
+            }
+            feasible += 1;
+            assert!(
+                close(x.k_min, y.k_min, 1e-4),
+                "{task}: k_min {} vs {}",
+                x.k_min,
+                y.k_min
+            );
+            assert!(
+                close(x.k_max, y.k_max, 1e-4),
+                "{task}: k_max {} vs {}",
+                x.k_max,
+                y.k_max
+            );
             for (u, v) in [(x.t_min, y.t_min), (x.t_max, y.t_max)] {
-                assert!((u - v).abs() <= (1e-4 * v.abs()).max(1e-3), "{u} vs {v}");
+                assert!(
+                    (u - v).abs() <= (1e-4 * v.abs()).max(1e-3),
+                    "{task}: {u} vs {v}"
+                );
             }
         }
+        assert!(feasible > 0, "{task}: no feasible L_s to compare");
     }
 }
 

@@ -126,6 +126,12 @@ fn shared_structs_match_their_rust_mirrors() {
             pad1,
         ]
     );
+    check_layout!(
+        &module(Kernel::KBounds),
+        "KPartial",
+        GpuKPartial,
+        [lo, lo_at, hi, hi_at, never_at, n_masked, strict, pad0]
+    );
 }
 
 #[test]

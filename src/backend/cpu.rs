@@ -7,12 +7,12 @@
 //! CPU supports is chosen at run time. Rust never contracts a·b + c into an FMA on its own,
 //! so every path gives identical bits.
 
-use super::{Backend, BackendInfo, CandidateReduction, EvalJob};
+use super::{Backend, BackendInfo, CandidateReduction, EvalJob, KBounds};
 use crate::error::Result;
 use crate::model::{Design, Mechanism, Requirements};
 use crate::physics::{
-    candidate_tensions, classify, evaluate_candidate, in_spring_range, pose_terms, spring_force,
-    winch_points, PoseEval, PoseTerms,
+    candidate_tensions, classify, evaluate_candidate, in_spring_range, pose_k, pose_terms,
+    spring_force, winch_points, PoseEval, PoseTerms,
 };
 use rayon::prelude::*;
 
@@ -293,6 +293,26 @@ impl Backend for CpuBackend {
             );
         }
         Ok(out)
+    }
+
+    fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {
+        job.check()?;
+        let winches = winch_points(job.mech);
+        let nd = job.designs.len();
+        let empty = || vec![KBounds::default(); nd];
+        Ok((0..job.poses.len())
+            .into_par_iter()
+            .filter(|&j| job.poses.masked(j))
+            .fold(empty, |mut acc, j| {
+                let t = pose_terms(job.mech, &winches, job.dirs, &job.poses.point(j));
+                for (a, d) in acc.iter_mut().zip(job.designs) {
+                    *a = a.fold(&pose_k(job.mech, d.ls, &t, job.req), j as u32);
+                }
+                acc
+            })
+            .reduce(empty, |a, b| {
+                a.into_iter().zip(b).map(|(x, y)| x.merge(y)).collect()
+            }))
     }
 
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>> {

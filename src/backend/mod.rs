@@ -8,7 +8,7 @@ pub mod cpu;
 pub mod gpu;
 pub mod reduce;
 
-pub use reduce::CandidateReduction;
+pub use reduce::{CandidateReduction, KBounds};
 
 use crate::error::{Error, Result};
 use crate::model::{Design, Mechanism, Requirements};
@@ -127,6 +127,11 @@ pub trait Backend {
     /// Per design, the extremes and counts over the masked positions (pose indices are
     /// indices into `job.poses`).
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>>;
+
+    /// Per design (its k is ignored: the free length `ls` is what counts), the feasible k of
+    /// the masked poses (docs/MODEL.md §7): a max-reduction of the per-pose lower ends and a
+    /// min-reduction of the upper ends. The exact design curve is made of it.
+    fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>>;
 
     /// One design at every one of `points` (the common case of `eval`, slices and paths).
     fn evaluate_points(

@@ -107,3 +107,149 @@ impl CandidateReduction {
         self.n_masked > 0 && self.n_feasible == self.n_masked
     }
 }
+
+/// The feasible k of a task at one free length: the reduction of every masked pose's
+/// [`crate::physics::PoseK`] — the largest lower end, the least upper end (each with the pose
+/// where it occurs) and the first pose where no k works. CPU twin of
+/// `shaders/k_bounds.wgsl`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct KBounds {
+    pub lo: f64,
+    pub lo_strict: bool,
+    pub lo_at: u32,
+    pub hi: f64,
+    pub hi_strict: bool,
+    pub hi_at: u32,
+    /// The least index of a masked pose where no k works (`NO_INDEX`: none).
+    pub never_at: u32,
+    pub n_masked: u64,
+}
+
+impl Default for KBounds {
+    /// k > 0: every spring, before any pose.
+    fn default() -> Self {
+        KBounds {
+            lo: 0.0,
+            lo_strict: true,
+            lo_at: NO_INDEX,
+            hi: f64::INFINITY,
+            hi_strict: false,
+            hi_at: NO_INDEX,
+            never_at: NO_INDEX,
+            n_masked: 0,
+        }
+    }
+}
+
+/// Which of two bounds binds: the tighter value; on equal values the strict one, then the
+/// one already there before any pose (`NO_INDEX`: "k > 0", "no upper limit"), then the lower
+/// pose index. The same choice as taking the poses' requirements one by one in pose order,
+/// so the result does not depend on how the poses were split.
+fn tighter(a: (f64, bool, u32), b: (f64, bool, u32), lower: bool) -> (f64, bool, u32) {
+    let beyond = if lower { b.0 > a.0 } else { b.0 < a.0 };
+    let take_b = beyond
+        || (b.0 == a.0
+            && if b.1 != a.1 {
+                b.1
+            } else {
+                a.2 != NO_INDEX && (b.2 == NO_INDEX || b.2 < a.2)
+            });
+    if take_b {
+        b
+    } else {
+        a
+    }
+}
+
+impl KBounds {
+    /// Adds pose `at`'s interval (a masked pose).
+    pub fn fold(mut self, k: &crate::physics::PoseK, at: u32) -> Self {
+        self.n_masked += 1;
+        if k.never {
+            self.never_at = self.never_at.min(at);
+            return self;
+        }
+        (self.lo, self.lo_strict, self.lo_at) = tighter(
+            (self.lo, self.lo_strict, self.lo_at),
+            (k.lo, k.lo_strict, at),
+            true,
+        );
+        (self.hi, self.hi_strict, self.hi_at) = tighter(
+            (self.hi, self.hi_strict, self.hi_at),
+            (k.hi, k.hi_strict, at),
+            false,
+        );
+        self
+    }
+
+    /// Combines the bounds of two disjoint pose sets.
+    pub fn merge(self, b: Self) -> Self {
+        let (lo, lo_strict, lo_at) = tighter(
+            (self.lo, self.lo_strict, self.lo_at),
+            (b.lo, b.lo_strict, b.lo_at),
+            true,
+        );
+        let (hi, hi_strict, hi_at) = tighter(
+            (self.hi, self.hi_strict, self.hi_at),
+            (b.hi, b.hi_strict, b.hi_at),
+            false,
+        );
+        KBounds {
+            lo,
+            lo_strict,
+            lo_at,
+            hi,
+            hi_strict,
+            hi_at,
+            never_at: self.never_at.min(b.never_at),
+            n_masked: self.n_masked + b.n_masked,
+        }
+    }
+
+    /// No k works: a pose where none does, or bounds that cross.
+    pub fn is_empty(&self) -> bool {
+        self.never_at != NO_INDEX
+            || self.lo > self.hi
+            || (self.lo == self.hi && (self.lo_strict || self.hi_strict))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::PoseK;
+
+    /// Folding the poses in order and merging folds of any split give the same bounds and
+    /// the same indices, ties included (values drawn from a few levels so they tie often).
+    #[test]
+    fn k_bounds_do_not_depend_on_the_split() {
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = |m: u64| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x % m
+        };
+        for _ in 0..200 {
+            let poses: Vec<PoseK> = (0..40)
+                .map(|_| PoseK {
+                    lo: [0.0, 1.0, 2.0, 3.0][next(4) as usize],
+                    lo_strict: next(2) == 0,
+                    hi: [3.0, 4.0, f64::INFINITY][next(3) as usize],
+                    hi_strict: next(2) == 0,
+                    never: next(20) == 0,
+                })
+                .collect();
+            let whole = poses
+                .iter()
+                .enumerate()
+                .fold(KBounds::default(), |a, (j, k)| a.fold(k, j as u32));
+            let cut = next(41) as usize;
+            let part = |r: std::ops::Range<usize>| {
+                r.fold(KBounds::default(), |a, j| a.fold(&poses[j], j as u32))
+            };
+            assert_eq!(part(0..cut).merge(part(cut..40)), whole);
+            assert_eq!(part(cut..40).merge(part(0..cut)), whole);
+        }
+    }
+}

@@ -412,6 +412,75 @@ pub fn classify(
     (reachable, static_feasible, feasible)
 }
 
+/// The stiffnesses that meet the requirements at one pose for one free length (docs/MODEL.md
+/// §7): every group tension is α_i k + β_i with α_i ≥ 0, so each requirement is a half-line
+/// in k. `lo` (> with `lo_strict`) and `hi` (< with `hi_strict`) bound the interval; `never`
+/// when no k works here (singular, outside the spring range or the swing limit, or a
+/// requirement with α_i = 0 that fails).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseK {
+    pub lo: f64,
+    pub lo_strict: bool,
+    pub hi: f64,
+    pub hi_strict: bool,
+    pub never: bool,
+}
+
+/// [`PoseK`] from a pose's terms at free length `ls`: per group, T⁰ = α k − m w·g > 0,
+/// T^lo = T⁰ + a m lo ≥ f_min and, with f_max, T^hi = T⁰ + a m hi ≤ f_max; in order, group
+/// by group (a tie keeps the earlier bound unless the later one is strict).
+/// WGSL twin: `pose_k` in `shaders/k_bounds.wgsl`.
+#[inline]
+pub fn pose_k(mech: &Mechanism, ls: f64, t: &PoseTerms, req: &Requirements) -> PoseK {
+    let design = Design { k: 1.0, ls };
+    let mut out = PoseK {
+        lo: 0.0,
+        lo_strict: true,
+        hi: f64::INFINITY,
+        hi_strict: false,
+        never: false,
+    };
+    if t.singular.is_some() || !in_spring_range(mech, &design, t.leg) || !t.swing_ok {
+        out.never = true;
+        return out;
+    }
+    let ext = spring_force(mech, &design, t.leg);
+    let a = req.accel.value;
+    for i in 0..3 {
+        let alpha = ext * t.share[i];
+        let rest = -t.weight[i];
+        // (slope, intercept, bound, strict): slope k + intercept ≥ bound (> when strict).
+        let mut half_lines = [
+            (alpha, rest, 0.0, true),
+            (alpha, rest + a * t.lo[i], req.fmin, false),
+            (0.0, 0.0, 0.0, false),
+        ];
+        let n = match req.fmax {
+            Some(fmax) => {
+                half_lines[2] = (-alpha, -(rest + a * t.hi[i]), -fmax, false);
+                3
+            }
+            None => 2,
+        };
+        for &(slope, icpt, f, strict) in &half_lines[..n] {
+            if slope > 0.0 {
+                let k = (f - icpt) / slope;
+                if k > out.lo || (k == out.lo && strict && !out.lo_strict) {
+                    (out.lo, out.lo_strict) = (k, strict);
+                }
+            } else if slope < 0.0 {
+                let k = (f - icpt) / slope;
+                if k < out.hi || (k == out.hi && strict && !out.hi_strict) {
+                    (out.hi, out.hi_strict) = (k, strict);
+                }
+            } else if !(icpt > f || (!strict && icpt == f)) {
+                out.never = true;
+            }
+        }
+    }
+    out
+}
+
 /// What a position is for one design: the categories of the map's category images.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]

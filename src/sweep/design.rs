@@ -18,6 +18,7 @@
 use super::output::Row;
 use super::task::TaskPoses;
 use super::SweepPlan;
+use crate::backend::reduce::NO_INDEX;
 use crate::backend::{Backend, EvalJob};
 use crate::error::Result;
 use crate::model::Design;
@@ -213,67 +214,91 @@ fn at(p: &Vec3) -> String {
     format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z)
 }
 
-/// The feasible k interval of the task for free length `ls` (positions `tp`).
-fn interval(plan: &SweepPlan, ls: f64, tp: &TaskPoses) -> (TaskBound, u64) {
+/// What bounds k at one task point, in words (f64, replayed where a reduction pointed):
+/// the bound the point's own requirements set, or why no k works there.
+fn pose_reasons(plan: &SweepPlan, ls: f64, p: &Vec3) -> TaskBound {
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
-    let winches = winch_points(mech);
     let design = Design { k: 1.0, ls };
     let (a, fmin) = (req.accel.value, req.fmin);
-    let poses = tp.as_poses();
+    let t = pose_terms(mech, &winch_points(mech), &plan.dirs, p);
     let mut b = TaskBound::new();
-    let mut n = 0;
-    for j in 0..poses.len() {
-        if !poses.masked(j) {
-            continue;
-        }
-        n += 1;
-        let p = poses.point(j);
-        let t = pose_terms(mech, &winches, &plan.dirs, &p);
-        if b.never.is_some() {
-            continue;
-        }
-        if let Some(s) = t.singular {
-            b.never = Some(format!("task point {} is singular ({s:?})", at(&p)));
-            continue;
-        }
-        if !in_spring_range(mech, &design, t.leg) {
-            b.never = Some(format!(
-                "task point {} has |p| = {:.4} m outside the spring range [{:.4}, {:.4}] m of L_s = {ls} m",
-                at(&p),
-                t.leg,
-                design.leg_min(mech),
-                design.leg_max(mech)
-            ));
-            continue;
-        }
-        if !t.swing_ok {
-            b.never = Some(format!("task point {} is beyond the swing limit", at(&p)));
-            continue;
-        }
-        // α_i = (L_s + S − |p|) ρ_i / (3|p|): the spring force per unit k times the share.
-        let ext = crate::physics::spring_force(mech, &design, t.leg);
-        for i in 0..3 {
-            let alpha = ext * t.share[i];
-            let g = i + 1;
-            let support = (t.lo[i], t.hi[i]);
-            for c in group_constraints(alpha, t.weight[i], support, a, fmin, req.fmax) {
-                b.add(&c, &|| match c.what {
-                    Requirement::Rest => {
-                        format!("group {g} at {} goes slack at rest (T⁰ > 0)", at(&p))
-                    }
-                    Requirement::Fmin => {
-                        format!("group {g} at {} reaches f_min = {fmin} N", at(&p))
-                    }
-                    Requirement::Fmax => format!(
-                        "group {g} at {} reaches f_max = {} N",
-                        at(&p),
-                        req.fmax.unwrap_or(f64::NAN)
-                    ),
-                });
-            }
+    if let Some(s) = t.singular {
+        b.never = Some(format!("task point {} is singular ({s:?})", at(p)));
+        return b;
+    }
+    if !in_spring_range(mech, &design, t.leg) {
+        b.never = Some(format!(
+            "task point {} has |p| = {:.4} m outside the spring range [{:.4}, {:.4}] m of L_s = {ls} m",
+            at(p),
+            t.leg,
+            design.leg_min(mech),
+            design.leg_max(mech)
+        ));
+        return b;
+    }
+    if !t.swing_ok {
+        b.never = Some(format!("task point {} is beyond the swing limit", at(p)));
+        return b;
+    }
+    // α_i = (L_s + S − |p|) ρ_i / (3|p|): the spring force per unit k times the share.
+    let ext = crate::physics::spring_force(mech, &design, t.leg);
+    for i in 0..3 {
+        let alpha = ext * t.share[i];
+        let g = i + 1;
+        let support = (t.lo[i], t.hi[i]);
+        for c in group_constraints(alpha, t.weight[i], support, a, fmin, req.fmax) {
+            b.add(&c, &|| match c.what {
+                Requirement::Rest => {
+                    format!("group {g} at {} goes slack at rest (T⁰ > 0)", at(p))
+                }
+                Requirement::Fmin => format!("group {g} at {} reaches f_min = {fmin} N", at(p)),
+                Requirement::Fmax => format!(
+                    "group {g} at {} reaches f_max = {} N",
+                    at(p),
+                    req.fmax.unwrap_or(f64::NAN)
+                ),
+            });
         }
     }
-    (b, n)
+    b
+}
+
+/// The feasible k interval of the task for free length `ls` (positions `tp`): the backend's
+/// max/min-reduction of the per-point intervals ([`Backend::k_bounds`]), and the reasons
+/// replayed in f64 at the points it names.
+fn interval(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    ls: f64,
+    tp: &TaskPoses,
+) -> Result<(TaskBound, u64)> {
+    let designs = [Design { k: 1.0, ls }];
+    let poses = tp.as_poses();
+    let kb = be.k_bounds(&EvalJob {
+        mech: &plan.cfg.mechanism,
+        req: &plan.cfg.requirements,
+        dirs: &plan.dirs,
+        designs: &designs,
+        poses,
+    })?[0];
+    let mut b = TaskBound::new();
+    b.k = KInterval {
+        lo: kb.lo,
+        lo_strict: kb.lo_strict,
+        hi: kb.hi,
+        hi_strict: kb.hi_strict,
+    };
+    let at_pose = |j: u32| poses.point(j as usize);
+    if kb.never_at != NO_INDEX {
+        b.never = pose_reasons(plan, ls, &at_pose(kb.never_at)).never;
+    }
+    if kb.lo_at != NO_INDEX {
+        b.lo_why = pose_reasons(plan, ls, &at_pose(kb.lo_at)).lo_why;
+    }
+    if kb.hi_at != NO_INDEX {
+        b.hi_why = pose_reasons(plan, ls, &at_pose(kb.hi_at)).hi_why;
+    }
+    Ok((b, kb.n_masked))
 }
 
 /// The exact design curve: one point per L_s of the plan. T_min and T_max at k_min come from
@@ -287,7 +312,7 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     let mech = &plan.cfg.mechanism;
     let d0 = Design { k: 1.0, ls };
     let (tp, task_height) = plan.task_at(&d0);
-    let (b, n) = interval(plan, ls, &tp);
+    let (b, n) = interval(plan, be, ls, &tp)?;
     let empty = b.k.is_empty();
     let nan = f64::NAN;
     let mut pt = CurvePoint {

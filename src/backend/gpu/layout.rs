@@ -119,22 +119,45 @@ const _: () = assert!(std::mem::size_of::<GpuCandidate>() == 8);
 const _: () = assert!(std::mem::size_of::<GpuEvalOut>() == 48);
 const _: () = assert!(std::mem::size_of::<GpuReducePartial>() == 48);
 
+/// Keep in sync with `KPartial` in shaders/k_bounds.wgsl (twin of `backend::KBounds`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuKPartial {
+    pub lo: f32,
+    pub lo_at: u32,
+    pub hi: f32,
+    pub hi_at: u32,
+    pub never_at: u32,
+    pub n_masked: u32,
+    /// Bit 0: the lower end is strict; bit 1: the upper end is strict.
+    pub strict: u32,
+    pub pad0: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuKPartial>() == 32);
+
 /// The compute kernels, one WGSL file each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kernel {
     PoseTerms,
     Evaluate,
     Reduce,
+    KBounds,
 }
 
 impl Kernel {
-    pub const ALL: [Kernel; 3] = [Kernel::PoseTerms, Kernel::Evaluate, Kernel::Reduce];
+    pub const ALL: [Kernel; 4] = [
+        Kernel::PoseTerms,
+        Kernel::Evaluate,
+        Kernel::Reduce,
+        Kernel::KBounds,
+    ];
 
     pub fn file(self) -> &'static str {
         match self {
             Kernel::PoseTerms => "pose_terms.wgsl",
             Kernel::Evaluate => "evaluate.wgsl",
             Kernel::Reduce => "reduce.wgsl",
+            Kernel::KBounds => "k_bounds.wgsl",
         }
     }
 
@@ -143,6 +166,7 @@ impl Kernel {
             Kernel::PoseTerms => include_str!("../../../shaders/pose_terms.wgsl"),
             Kernel::Evaluate => include_str!("../../../shaders/evaluate.wgsl"),
             Kernel::Reduce => include_str!("../../../shaders/reduce.wgsl"),
+            Kernel::KBounds => include_str!("../../../shaders/k_bounds.wgsl"),
         }
     }
 }

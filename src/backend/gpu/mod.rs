@@ -9,7 +9,7 @@
 pub mod context;
 pub mod layout;
 
-use super::{Backend, BackendInfo, CandidateReduction, EvalJob, Poses};
+use super::{Backend, BackendInfo, CandidateReduction, EvalJob, KBounds, Poses};
 use crate::error::Result;
 use crate::model::Design;
 use crate::physics::{winch_points, Directions, PoseEval, Singularity};
@@ -185,6 +185,28 @@ impl GpuBackend {
         self.ctx.uniform(bytemuck::bytes_of(&p))
     }
 
+    /// The shape of a per-candidate reduction over `count` poses: x workgroups (pose runs) and
+    /// candidates per dispatch. Rows of RWG candidate lanes (y) × pose runs (x): enough in all
+    /// to fill the device (a few per core on a CPU adapter such as lavapipe, thousands on a
+    /// GPU), few enough that each lane walks a long run per partial; the partials of one
+    /// dispatch must fit a binding and the rows 65 535.
+    fn reduction_shape(&self, nc: usize, count: usize, part_size: u64) -> (u32, usize) {
+        let target: u32 = if self.ctx.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+            32
+        } else {
+            4096
+        };
+        let rows = (nc as u32).div_ceil(RWG);
+        let fit = (self.max_binding() / (part_size * u64::from(RWG))).clamp(1, 65_535) as u32;
+        let gx = (target / rows.max(1)).clamp(1, (count as u32).div_ceil(64).clamp(1, fit));
+        let per = ((self.max_binding() / (part_size * u64::from(gx))).max(1) as usize)
+            .min(self.max_wg() as usize * RWG as usize)
+            .max(RWG as usize)
+            / RWG as usize
+            * RWG as usize;
+        (gx, per)
+    }
+
     fn max_wg(&self) -> u32 {
         self.ctx
             .limits
@@ -250,6 +272,20 @@ fn from_partial(p: &GpuReducePartial) -> CandidateReduction {
     }
 }
 
+/// A partial of `k_bounds.wgsl` as the f64 type (+∞ comes back as f32 +∞).
+fn from_k_partial(p: &GpuKPartial) -> KBounds {
+    KBounds {
+        lo: f64::from(p.lo),
+        lo_strict: p.strict & 1 != 0,
+        lo_at: p.lo_at,
+        hi: f64::from(p.hi),
+        hi_strict: p.strict & 2 != 0,
+        hi_at: p.hi_at,
+        never_at: p.never_at,
+        n_masked: u64::from(p.n_masked),
+    }
+}
+
 impl Backend for GpuBackend {
     fn info(&self) -> BackendInfo {
         let i = self.ctx.adapter.get_info();
@@ -308,6 +344,48 @@ impl Backend for GpuBackend {
         Ok(out)
     }
 
+    fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {
+        job.check()?;
+        let n = job.poses.len();
+        let nc = job.designs.len();
+        let mut out = vec![KBounds::default(); nc];
+        let base = Self::base_params(job);
+        let dirs = self.directions_buffer(job.dirs);
+        let cands = Self::candidates(job.designs);
+        let part_size = std::mem::size_of::<GpuKPartial>() as u64;
+        let mut offset = 0;
+        while offset < n {
+            let count = self.pose_chunk().min(n - offset);
+            let (gx, per) = self.reduction_shape(nc, count, part_size);
+            let mut enc = self.ctx.encoder();
+            let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
+            self.ctx.queue.submit([enc.finish()]);
+            for c0 in (0..nc).step_by(per) {
+                let c1 = (c0 + per).min(nc);
+                let parts = (c1 - c0) * gx as usize;
+                let mut enc = self.ctx.encoder();
+                let cand_buf = self
+                    .ctx
+                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
+                let part_buf = self.ctx.storage_out("k partials", parts as u64 * part_size);
+                let params = self.chunk_params(&base, count, c1 - c0, offset);
+                self.ctx.dispatch(
+                    &mut enc,
+                    Kernel::KBounds,
+                    &[&params, &terms_buf, &cand_buf, &part_buf],
+                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
+                );
+                let res: Vec<GpuKPartial> = self.ctx.read_back(enc, &part_buf, parts)?;
+                for (k, p) in res.iter().enumerate() {
+                    let c = c0 + k / gx as usize;
+                    out[c] = out[c].merge(from_k_partial(p));
+                }
+            }
+            offset += count;
+        }
+        Ok(out)
+    }
+
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>> {
         job.check()?;
         let n = job.poses.len();
@@ -320,23 +398,7 @@ impl Backend for GpuBackend {
         let mut offset = 0;
         while offset < n {
             let count = self.pose_chunk().min(n - offset);
-            // Workgroups: rows of RWG candidate lanes (y) × pose runs (x). Enough in all to
-            // fill the device (a few per core on a CPU adapter such as lavapipe, thousands on
-            // a GPU), few enough that each lane walks a long run per partial.
-            let target: u32 = if self.ctx.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
-                32
-            } else {
-                4096
-            };
-            let rows = (nc as u32).div_ceil(RWG);
-            let fit = (self.max_binding() / (part_size * u64::from(RWG))).clamp(1, 65_535) as u32;
-            let gx = (target / rows.max(1)).clamp(1, (count as u32).div_ceil(64).clamp(1, fit));
-            // Candidates per dispatch: the partials must fit a binding and the rows 65 535.
-            let per = ((self.max_binding() / (part_size * u64::from(gx))).max(1) as usize)
-                .min(self.max_wg() as usize * RWG as usize)
-                .max(RWG as usize)
-                / RWG as usize
-                * RWG as usize;
+            let (gx, per) = self.reduction_shape(nc, count, part_size);
             let mut enc = self.ctx.encoder();
             let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
             self.ctx.queue.submit([enc.finish()]);
