@@ -58,6 +58,7 @@ impl BenchPlan {
         repeat: usize,
         run: RunOptions,
     ) -> Result<BenchPlan> {
+        config.require_seed("bench")?;
         if candidates == 0 || grid < 2 || dirs == 0 || repeat == 0 {
             return Err(Error::input(
                 "bench: --candidates, --dirs and --repeat must be ≥ 1 and --grid ≥ 2",

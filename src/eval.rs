@@ -33,7 +33,11 @@ pub fn format_row(p: &Vec3, e: &PoseEval) -> String {
 }
 
 /// Writes the header and one row per position.
-pub fn write_csv(w: &mut impl Write, points: &[Vec3], evals: &[PoseEval]) -> std::io::Result<()> {
+pub fn write_csv(
+    w: &mut (impl Write + ?Sized),
+    points: &[Vec3],
+    evals: &[PoseEval],
+) -> std::io::Result<()> {
     writeln!(w, "{EVAL_HEADER}")?;
     for (p, e) in points.iter().zip(evals) {
         writeln!(w, "{}", format_row(p, e))?;
@@ -78,11 +82,34 @@ impl EvalPlan {
     }
 }
 
+/// The exact header of `eval`'s output for a general cable robot (`[[mechanism.cable]]`):
+/// no per-group tension columns (for more than three cables the tensions are not unique),
+/// the exact capability and the 1-based cable pair of the facet that limits it.
+pub const GENERAL_EVAL_HEADER: &str = "x,y,z,accel_max,reachable,feasible,facet_i,facet_j";
+
 /// The evaluation of every position, in input order.
 pub struct EvalResult {
     pub points: Vec<Vec3>,
     pub evals: Vec<PoseEval>,
+    /// For a general cable robot, the exact test at every position (`evals` is then empty).
+    pub general: Option<Vec<crate::physics::cables::GeneralEval>>,
     pub backend: crate::backend::BackendInfo,
+}
+
+/// One row of the general robot's output (no newline).
+pub fn format_general_row(p: &Vec3, e: &crate::physics::cables::GeneralEval) -> String {
+    let (i, j) = e.facet.map_or((String::new(), String::new()), |(i, j)| {
+        ((i + 1).to_string(), (j + 1).to_string())
+    });
+    format!(
+        "{},{},{},{},{},{},{i},{j}",
+        num(p.x),
+        num(p.y),
+        num(p.z),
+        num(e.accel_max),
+        u8::from(e.reachable),
+        u8::from(e.feasible)
+    )
 }
 
 /// `summary` of `wsmap eval --json` (printed on stdout).
@@ -100,9 +127,40 @@ pub struct EvalSummary<'a> {
     pub feasible: usize,
 }
 
-/// Reads the positions and evaluates them on the backend the plan names.
+/// Reads the positions and evaluates them on the backend the plan names (a general cable
+/// robot: the f64 hyperplane-shifting test on all cores).
 pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
     let points = read_points(&plan.points)?;
+    let cfg = &plan.config;
+    if !cfg.cables.is_seed() {
+        use rayon::prelude::*;
+        if let crate::physics::Directions::Sampled(_) = plan.dirs {
+            return Err(Error::input(
+                "--dirs: a general cable robot is evaluated exactly (every direction); sampled directions apply to the three-group model",
+            ));
+        }
+        let anchors = cfg.anchors();
+        let leg = cfg.cables.has_leg();
+        let general = points
+            .par_iter()
+            .map(|p| {
+                crate::physics::cables::evaluate_general(
+                    &cfg.mechanism,
+                    &cfg.design,
+                    &cfg.requirements,
+                    &anchors,
+                    leg,
+                    p,
+                )
+            })
+            .collect();
+        return Ok(EvalResult {
+            points,
+            evals: Vec::new(),
+            general: Some(general),
+            backend: crate::backend::Backend::info(&crate::backend::cpu::CpuBackend::new()),
+        });
+    }
     let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
     let cfg = &plan.config;
     let evals = be.evaluate_points(
@@ -115,6 +173,7 @@ pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
     Ok(EvalResult {
         points,
         evals,
+        general: None,
         backend: be.info(),
     })
 }
@@ -127,13 +186,21 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
         None => None,
     };
     let r = compute(plan)?;
-    match out.as_mut() {
-        Some(f) => {
-            write_csv(f.writer(), &r.points, &r.evals).map_err(|e| Error::io(f.target(), e))?
+    let write = |w: &mut dyn Write| match &r.general {
+        Some(g) => {
+            writeln!(w, "{GENERAL_EVAL_HEADER}")?;
+            for (p, e) in r.points.iter().zip(g) {
+                writeln!(w, "{}", format_general_row(p, e))?;
+            }
+            Ok(())
         }
+        None => write_csv(w, &r.points, &r.evals),
+    };
+    match out.as_mut() {
+        Some(f) => write(f.writer()).map_err(|e| Error::io(f.target(), e))?,
         None => {
             let mut w = std::io::BufWriter::new(std::io::stdout().lock());
-            write_csv(&mut w, &r.points, &r.evals)
+            write(&mut w)
                 .and_then(|_| w.flush())
                 .map_err(crate::ui::stdout_error)?
         }
@@ -141,7 +208,10 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
     if let Some(f) = out {
         f.commit()?;
     }
-    let singular = r.evals.iter().filter(|e| e.singular.is_some()).count();
+    let singular = match &r.general {
+        Some(g) => g.iter().filter(|e| e.singular).count(),
+        None => r.evals.iter().filter(|e| e.singular.is_some()).count(),
+    };
     if singular > 0 {
         crate::ui::Log::new(plan.run.quiet).warn(format!(
             "{singular} of {} positions are singular (|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the base plane z = 0); their tension fields are NaN",
@@ -151,6 +221,9 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
     }
     if plan.run.json {
         let count = |f: fn(&PoseEval) -> bool| r.evals.iter().filter(|e| f(e)).count();
+        let general = |f: fn(&crate::physics::cables::GeneralEval) -> bool| {
+            r.general.iter().flatten().filter(|e| f(e)).count()
+        };
         let summary = EvalSummary {
             command: "eval",
             version: env!("CARGO_PKG_VERSION"),
@@ -163,8 +236,8 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
             output: &plan.output,
             rows: r.points.len(),
             singular,
-            reachable: count(|e| e.reachable),
-            feasible: count(|e| e.feasible),
+            reachable: count(|e| e.reachable) + general(|e| e.reachable),
+            feasible: count(|e| e.feasible) + general(|e| e.feasible),
         };
         let value = serde_json::to_value(&summary).map_err(|e| Error::json("summary", e))?;
         crate::ui::stdout(

@@ -218,6 +218,7 @@ fn evaluate<'py>(
     let choice = backend_choice(backend)?;
     let evals = compute(py, move || {
         let cfg = model.to_config()?;
+        cfg.require_seed("eval from Python")?;
         let dirs = resolve_dirs(&dir_args, list)?;
         let mut be = backend::select(choice, true)?;
         be.evaluate_points(&cfg.mechanism, &cfg.requirements, &dirs, cfg.design, &pts)

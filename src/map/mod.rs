@@ -303,6 +303,7 @@ impl MapPlan {
         output: Option<PathBuf>,
         run: RunOptions,
     ) -> Result<MapPlan> {
+        config.require_seed("map")?;
         let n = points_per_axis;
         if n < 2 {
             return Err(Error::input(format!(

@@ -11,14 +11,108 @@ use std::path::Path;
 
 /// Everything that defines one computation: the robot, the spring and the requirements.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(try_from = "RawConfig", into = "RawConfig")]
 pub struct Config {
     pub mechanism: Mechanism,
+    /// The cables of a general translational cable robot (`[[mechanism.cable]]` entries) and
+    /// whether it has the spring leg; empty: the seed robot (three groups and the leg).
+    pub cables: Cables,
     pub design: Design,
     pub requirements: Requirements,
     /// Candidate ranges and task of `wsmap sweep` (flags override).
-    #[serde(skip_serializing_if = "SweepFile::is_empty")]
     pub sweep: SweepFile,
+}
+
+/// One cable of a general robot: its anchor, m (base frame, z down). The cable runs from the
+/// platform centre to the anchor (all cable lines meet at the centre: pure translation).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cable {
+    pub anchor: [f64; 3],
+}
+
+/// `[[mechanism.cable]]` and `leg` of the `[mechanism]` table.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Cables {
+    pub cables: Vec<Cable>,
+    /// `leg = true|false`; unset: true without cable entries, false with them.
+    pub leg: Option<bool>,
+}
+
+impl Cables {
+    /// The seed robot: no cable entries (the three groups at 120°) and the leg.
+    pub fn is_seed(&self) -> bool {
+        self.cables.is_empty() && self.leg != Some(false)
+    }
+
+    /// Whether the spring leg is there.
+    pub fn has_leg(&self) -> bool {
+        self.leg.unwrap_or(self.cables.is_empty())
+    }
+}
+
+/// The `[mechanism]` table as written: the seed parameters, and the cables and the leg.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+struct RawMechanism {
+    #[serde(flatten)]
+    base: Mechanism,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    cable: Vec<Cable>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    leg: Option<bool>,
+    /// Keys neither the seed parameters nor `cable`/`leg` claim (a typo): refused when read.
+    #[serde(flatten, skip_serializing)]
+    unknown: std::collections::BTreeMap<String, serde::de::IgnoredAny>,
+}
+
+/// The file's form of [`Config`] (serde reads and writes this, then converts).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct RawConfig {
+    mechanism: RawMechanism,
+    design: Design,
+    requirements: Requirements,
+    #[serde(skip_serializing_if = "SweepFile::is_empty")]
+    sweep: SweepFile,
+}
+
+impl TryFrom<RawConfig> for Config {
+    type Error = String;
+
+    fn try_from(r: RawConfig) -> std::result::Result<Config, String> {
+        if let Some(key) = r.mechanism.unknown.keys().next() {
+            return Err(format!(
+                "unknown field `{key}` in [mechanism], expected one of the mechanism parameters (`wsmap config` lists them), `cable` or `leg`"
+            ));
+        }
+        Ok(Config {
+            mechanism: r.mechanism.base,
+            cables: Cables {
+                cables: r.mechanism.cable,
+                leg: r.mechanism.leg,
+            },
+            design: r.design,
+            requirements: r.requirements,
+            sweep: r.sweep,
+        })
+    }
+}
+
+impl From<Config> for RawConfig {
+    fn from(c: Config) -> RawConfig {
+        RawConfig {
+            mechanism: RawMechanism {
+                base: c.mechanism,
+                cable: c.cables.cables,
+                leg: c.cables.leg,
+                unknown: Default::default(),
+            },
+            design: c.design,
+            requirements: c.requirements,
+            sweep: c.sweep,
+        }
+    }
 }
 
 /// A list of values as written in TOML: `"200..=6000"`, `"800,1000"`, `1300` or `[800, 1000]`.
@@ -100,6 +194,7 @@ impl Config {
             ));
         }
         validate_design(&self.design)?;
+        self.validate_cables()?;
         let r = &self.requirements;
         non_negative("accel (m/s²)", r.accel.value)?;
         finite("accel (m/s²)", r.accel.value)?;
@@ -119,6 +214,62 @@ impl Config {
                     fmax,
                     &format!("must be > fmin = {}", r.fmin),
                 ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Config {
+    /// Refuses a general cable robot in a command that only knows the three-group model
+    /// (rather than silently mapping the seed robot instead).
+    pub fn require_seed(&self, command: &str) -> Result<()> {
+        if self.cables.is_seed() {
+            return Ok(());
+        }
+        Err(Error::input(format!(
+            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a general cable robot ({} cables{}) is evaluated by `wsmap eval` (exact capability by hyperplane shifting)",
+            self.cables.cables.len(),
+            if self.cables.has_leg() { ", with the leg" } else { "" }
+        )))
+    }
+
+    /// The anchors of the cable entries, m.
+    pub fn anchors(&self) -> Vec<crate::physics::Vec3> {
+        self.cables
+            .cables
+            .iter()
+            .map(|c| crate::physics::Vec3::from(c.anchor))
+            .collect()
+    }
+
+    /// The cable entries: none (the seed robot), or at least three finite, distinct anchors
+    /// (whether they span space depends on the pose: a coplanar pose is reported singular).
+    fn validate_cables(&self) -> Result<()> {
+        let c = &self.cables.cables;
+        if c.is_empty() {
+            if self.cables.leg == Some(false) {
+                return Err(Error::input(
+                    "mechanism.leg = false needs [[mechanism.cable]] entries: the seed robot's three groups hang on the leg",
+                ));
+            }
+            return Ok(());
+        }
+        if c.len() < 3 {
+            return Err(Error::input(format!(
+                "mechanism.cable: {} cable(s); a translational cable robot needs at least 3",
+                c.len()
+            )));
+        }
+        for (i, a) in c.iter().enumerate() {
+            for v in a.anchor {
+                finite(&format!("mechanism.cable[{i}].anchor (m)"), v)?;
+            }
+            if let Some(j) = c[..i].iter().position(|b| b.anchor == a.anchor) {
+                return Err(Error::input(format!(
+                    "mechanism.cable[{i}].anchor {:?}: the same as mechanism.cable[{j}]'s",
+                    a.anchor
+                )));
             }
         }
         Ok(())

@@ -3,6 +3,7 @@
 //! These functions are the single source of truth that the WGSL kernels in `shaders/` are
 //! tested against (each kernel names its Rust twin here).
 
+pub mod cables;
 pub mod kinematics;
 pub mod statics;
 

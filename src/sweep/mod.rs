@@ -94,6 +94,7 @@ impl SweepPlan {
         min_height: f64,
     ) -> Result<SweepPlan> {
         cfg.validate()?;
+        cfg.require_seed("sweep")?;
         let task = TaskSpec::parse(&task_text)?;
         if !(2..=512).contains(&grid) {
             return Err(Error::input(format!(

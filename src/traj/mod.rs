@@ -464,6 +464,7 @@ impl TrajPlan {
         output: Option<PathBuf>,
         run: RunOptions,
     ) -> Result<TrajPlan> {
+        cfg.require_seed("traj")?;
         let positive = |v: f64| v > 0.0 && v.is_finite();
         if !positive(dt) || !positive(fd_dt) {
             return Err(Error::input("--dt and --fd-dt must be > 0"));

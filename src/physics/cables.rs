@@ -1,0 +1,182 @@
+//! General translational cable robots (docs/MODEL.md §10): n cables from the platform centre p
+//! to anchors a_i (every cable line through the centre: the platform only translates), an
+//! optional spring leg from the origin. With unit directions u_i = (a_i − p)/|a_i − p| and
+//! tensions T_i ∈ [f_min, f_max], Newton reads U T = m a ε + c with the rest wrench
+//! c = −F_k p̂ − m g. The cables can make the zonotope Z = {U T : T in the box}; acceleration a
+//! is possible in every direction iff the ball of radius m a about c lies in Z. The exact
+//! capability is the hyperplane-shifting distance from c to Z's facets:
+//!
+//! ```text
+//! accel_max(p) = min over facet normals ν of (h(ν) − ν·c) / m
+//! ```
+//!
+//! with normals ±(u_i × u_j)/|u_i × u_j| over pairs and the support
+//! h(ν) = Σ_k max(f_min ν·u_k, f_max ν·u_k) (+∞ along ν when some ν·u_k > 0 and there is no
+//! f_max: that facet does not bound Z). For three cables and no f_max it is eq. (24)–(27)'s
+//! min_i (T⁰_i − f_min) / (m |w_i|) (tests/cables.rs shows it).
+
+use super::Vec3;
+
+/// Pairs whose directions are this close to parallel (|u_i × u_j| below it) give no facet:
+/// their facets are those of the other pairs (the generators still span space) or none (then
+/// the pose is singular: every cable in one plane).
+pub const PARALLEL_EPS: f64 = 1e-9;
+
+/// What the exact test says at one pose.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CableEval {
+    /// The largest a such that every direction is possible, m/s² (negative: even the rest
+    /// wrench is outside Z; −∞ when the pose is singular).
+    pub accel_max: f64,
+    /// The cable pair whose facet limits it (indices into the cables), if any.
+    pub facet: Option<(usize, usize)>,
+    /// No facet bounds the capability: the cables alone cannot limit it (no f_max and the
+    /// rest wrench strictly inside the cone), so accel_max = +∞.
+    pub unbounded: bool,
+    /// The platform is on an anchor, or every cable lies in one plane.
+    pub singular: bool,
+}
+
+/// Unit cable directions u_i = (a_i − p)/|a_i − p|, or `None` when p is on an anchor.
+pub fn cable_units(anchors: &[Vec3], p: &Vec3) -> Option<Vec<Vec3>> {
+    anchors
+        .iter()
+        .map(|a| {
+            let d = a - p;
+            let n = d.norm();
+            (n > super::LENGTH_EPS).then(|| d / n)
+        })
+        .collect()
+}
+
+/// Below this |ν·u_k| a generator lies in the facet's plane (the pair's own directions give
+/// ±1e-17 by rounding): it adds nothing to the support, even with no f_max.
+pub const IN_PLANE_EPS: f64 = 1e-12;
+
+/// Support of Z along the unit vector `nu`: Σ_k max(f_min ν·u_k, f_max ν·u_k); +∞ when some
+/// ν·u_k > 0 (beyond [`IN_PLANE_EPS`]) and `fmax` is +∞.
+pub fn zonotope_support(u: &[Vec3], nu: &Vec3, fmin: f64, fmax: f64) -> f64 {
+    u.iter()
+        .map(|uk| {
+            let d = nu.dot(uk);
+            if d.abs() <= IN_PLANE_EPS {
+                0.0
+            } else if d > 0.0 {
+                fmax * d
+            } else {
+                fmin * d
+            }
+        })
+        .sum()
+}
+
+/// The exact capability at one pose by hyperplane shifting (see the module docs): `u` the
+/// unit directions, `c` the rest wrench (−F_k p̂ − m g), `mass` m; `fmax` +∞ for none.
+pub fn hyperplane_shifting(u: &[Vec3], c: &Vec3, mass: f64, fmin: f64, fmax: f64) -> CableEval {
+    let mut best = CableEval {
+        accel_max: f64::INFINITY,
+        facet: None,
+        unbounded: true,
+        singular: true,
+    };
+    for i in 0..u.len() {
+        for j in i + 1..u.len() {
+            let n = u[i].cross(&u[j]);
+            let len = n.norm();
+            if len < PARALLEL_EPS {
+                continue;
+            }
+            for nu in [n / len, -n / len] {
+                // A facet normal only if some generator is off the plane (else Z is flat).
+                if u.iter().all(|uk| nu.dot(uk).abs() < PARALLEL_EPS) {
+                    continue;
+                }
+                best.singular = false;
+                let h = zonotope_support(u, &nu, fmin, fmax);
+                if !h.is_finite() {
+                    continue;
+                }
+                let a = (h - nu.dot(c)) / mass;
+                if a < best.accel_max {
+                    (best.accel_max, best.facet, best.unbounded) = (a, Some((i, j)), false);
+                }
+            }
+        }
+    }
+    if best.singular {
+        best.accel_max = f64::NEG_INFINITY;
+        best.unbounded = false;
+    }
+    best
+}
+
+/// The rest wrench c = −F_k p̂ − m g at `p` (the leg's push F_k along p̂ = p/|p|, 0 without
+/// a leg; gravity along +z).
+pub fn rest_wrench(p: &Vec3, leg_force: f64, mass: f64, gravity: f64) -> Vec3 {
+    let n = p.norm();
+    let push = if n > super::LENGTH_EPS {
+        p * (leg_force / n)
+    } else {
+        Vec3::zeros()
+    };
+    -push - Vec3::new(0.0, 0.0, mass * gravity)
+}
+
+/// One pose of a general robot, as `eval` reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GeneralEval {
+    /// Exact capability with the tension box [f_min, f_max], m/s².
+    pub accel_max: f64,
+    pub facet: Option<(usize, usize)>,
+    /// The platform can hang at rest with every cable taut (tensions in [0, f_max]: the rest
+    /// wrench inside the zonotope of that box) and, with a leg, inside its spring range and
+    /// swing limit.
+    pub reachable: bool,
+    /// Reachable, and accel_max ≥ the required acceleration.
+    pub feasible: bool,
+    pub singular: bool,
+}
+
+/// [`GeneralEval`] at `p` for cables at `anchors`; with `leg`, the seed's spring leg (its
+/// force from `design`, its spring range and swing limit).
+pub fn evaluate_general(
+    mech: &crate::model::Mechanism,
+    design: &crate::model::Design,
+    req: &crate::model::Requirements,
+    anchors: &[Vec3],
+    leg: bool,
+    p: &Vec3,
+) -> GeneralEval {
+    let singular = GeneralEval {
+        accel_max: f64::NAN,
+        facet: None,
+        reachable: false,
+        feasible: false,
+        singular: true,
+    };
+    let Some(u) = cable_units(anchors, p) else {
+        return singular;
+    };
+    let len = p.norm();
+    let (force, leg_ok) = if leg {
+        let ok = super::in_spring_range(mech, design, len) && super::within_swing(mech, p, len);
+        (super::spring_force(mech, design, len), ok)
+    } else {
+        (0.0, true)
+    };
+    let c = rest_wrench(p, force, mech.mass, mech.gravity);
+    let fmax = req.fmax.unwrap_or(f64::INFINITY);
+    let e = hyperplane_shifting(&u, &c, mech.mass, req.fmin, fmax);
+    if e.singular {
+        return singular;
+    }
+    let rest = hyperplane_shifting(&u, &c, mech.mass, 0.0, fmax);
+    let reachable = leg_ok && rest.accel_max > 0.0;
+    GeneralEval {
+        accel_max: e.accel_max,
+        facet: e.facet,
+        reachable,
+        feasible: reachable && e.accel_max >= req.accel.value,
+        singular: false,
+    }
+}

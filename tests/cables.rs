@@ -1,0 +1,267 @@
+//! General translational cable robots: the exact capability by hyperplane shifting against
+//! independent truths — the seed robot's closed form (three cables, no f_max), a linear
+//! program per direction (clarabel), the 4-fold symmetry of a square cable camera — and the
+//! mechanism files through the CLI.
+
+mod common;
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
+};
+use common::{refused, Rng};
+use wsmap::model::{Config, Design, Mechanism, Requirements};
+use wsmap::physics::cables::{
+    cable_units, evaluate_general, hyperplane_shifting, rest_wrench, zonotope_support,
+};
+use wsmap::physics::{evaluate, rotate_z, winch_points, Directions, Vec3};
+use wsmap::workspace::directions::fibonacci_sphere;
+
+fn example(name: &str) -> Config {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    let c = Config::from_file(&path).unwrap();
+    c.validate().unwrap();
+    c
+}
+
+/// Three cables at the seed's winch points with the leg, no f_max: the closed form of
+/// eq. (24)–(27) and the flags, at random poses over the whole reachable box.
+#[test]
+fn three_cables_equal_the_closed_form() {
+    let cfg = example("seed.toml");
+    let (mech, design) = (Mechanism::default(), Design::default());
+    let req = Requirements::default();
+    assert_eq!(cfg.anchors().len(), 3);
+    for (a, w) in cfg.anchors().iter().zip(winch_points(&mech)) {
+        assert!(
+            (a - w).norm() < 1e-15,
+            "the example's anchors are the winch points"
+        );
+    }
+    let mut rng = Rng::new(7);
+    let mut compared = 0;
+    for _ in 0..4000 {
+        let p = Vec3::new(
+            rng.uniform(-0.7, 0.7),
+            rng.uniform(-0.7, 0.7),
+            rng.uniform(0.45, 1.0),
+        );
+        let seed = evaluate(&mech, &design, &req, &Directions::Exact, &p);
+        let general = evaluate_general(&mech, &design, &req, &cfg.anchors(), true, &p);
+        if seed.singular.is_some() || general.singular {
+            continue;
+        }
+        assert_eq!(
+            (general.reachable, general.feasible),
+            (seed.reachable, seed.feasible),
+            "{p:?}"
+        );
+        let rel = (general.accel_max - seed.accel_max).abs() / seed.accel_max.abs().max(1.0);
+        assert!(
+            rel < 1e-12,
+            "{p:?}: {} vs {}",
+            general.accel_max,
+            seed.accel_max
+        );
+        compared += 1;
+    }
+    assert!(compared > 3000, "{compared} poses compared");
+}
+
+/// The largest a along direction d by linear programming: maximise a subject to
+/// U T − m a d = c and f_min ≤ T ≤ f_max. `None` when even a = 0 is infeasible.
+fn lp_along(u: &[Vec3], c: &Vec3, m: f64, fmin: f64, fmax: f64, d: &Vec3) -> Option<f64> {
+    let n = u.len();
+    let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
+    for r in 0..3 {
+        for (k, uk) in u.iter().enumerate() {
+            rows.push(r);
+            cols.push(k);
+            vals.push(uk[r]);
+        }
+        rows.push(r);
+        cols.push(n);
+        vals.push(-m * d[r]);
+    }
+    let mut b = vec![c.x, c.y, c.z];
+    for k in 0..n {
+        // T_k ≤ f_max and −T_k ≤ −f_min.
+        rows.extend([3 + 2 * k, 4 + 2 * k]);
+        cols.extend([k, k]);
+        vals.extend([1.0, -1.0]);
+        b.extend([fmax, -fmin]);
+    }
+    let a = CscMatrix::new_from_triplets(3 + 2 * n, n + 1, rows, cols, vals);
+    let p = CscMatrix::zeros((n + 1, n + 1));
+    let mut q = vec![0.0; n + 1];
+    q[n] = -1.0;
+    let cones = [ZeroConeT(3), NonnegativeConeT(2 * n)];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-10)
+        .tol_gap_rel(1e-10)
+        .tol_feas(1e-10)
+        .build()
+        .unwrap();
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).unwrap();
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Some(solver.solution.x[n]),
+        _ => None,
+    }
+}
+
+/// Hyperplane shifting against the LP on random poses of the cable camera and the 8-cable
+/// box: along the limiting facet's normal the LP reaches exactly the exact value; over
+/// sampled directions its least value lies at or above it and comes down to it as the set
+/// grows.
+#[test]
+fn hyperplane_shifting_agrees_with_a_linear_program() {
+    for name in ["cable_camera.toml", "box8.toml"] {
+        let cfg = example(name);
+        let (m, g) = (cfg.mechanism.mass, cfg.mechanism.gravity);
+        let (fmin, fmax) = (cfg.requirements.fmin, cfg.requirements.fmax.unwrap());
+        let anchors = cfg.anchors();
+        let mut rng = Rng::new(11);
+        let mut checked = 0;
+        while checked < 12 {
+            let p = Vec3::new(
+                rng.uniform(-0.9, 0.9),
+                rng.uniform(-0.7, 0.7),
+                rng.uniform(0.3, 1.7),
+            );
+            let u = cable_units(&anchors, &p).unwrap();
+            let c = rest_wrench(&p, 0.0, m, g);
+            let e = hyperplane_shifting(&u, &c, m, fmin, fmax);
+            if e.accel_max.is_nan() || e.accel_max <= 0.5 {
+                continue;
+            }
+            checked += 1;
+            // The limiting facet's outward normal (the sign that gives the value).
+            let (i, j) = e.facet.unwrap();
+            let n = u[i].cross(&u[j]).normalize();
+            let nu = [n, -n]
+                .into_iter()
+                .min_by(|a, b| {
+                    let v = |x: &Vec3| (zonotope_support(&u, x, fmin, fmax) - x.dot(&c)) / m;
+                    v(a).total_cmp(&v(b))
+                })
+                .unwrap();
+            let along = lp_along(&u, &c, m, fmin, fmax, &nu).unwrap();
+            assert!(
+                (along - e.accel_max).abs() <= 1e-6 * e.accel_max.max(1.0),
+                "{name} {p:?}: LP along the facet normal {along} vs {}",
+                e.accel_max
+            );
+            let sampled_min = |k: usize| {
+                fibonacci_sphere(k)
+                    .iter()
+                    .filter_map(|d| lp_along(&u, &c, m, fmin, fmax, d))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let (coarse, fine) = (sampled_min(16), sampled_min(400));
+            let tol = 1e-6 * e.accel_max.max(1.0);
+            for s in [coarse, fine] {
+                assert!(
+                    s >= e.accel_max - tol,
+                    "{name}: sampled {s} below exact {}",
+                    e.accel_max
+                );
+            }
+            assert!(
+                fine - e.accel_max <= 0.03 * e.accel_max,
+                "{name} {p:?}: 400 directions still {fine} vs exact {}",
+                e.accel_max
+            );
+        }
+    }
+}
+
+/// A square cable camera (four anchors turned by 90° into each other) has a 4-fold symmetric
+/// capability: accel_max(p) = accel_max(p turned by 90°).
+#[test]
+fn a_square_camera_is_four_fold_symmetric() {
+    let anchors: Vec<Vec3> = (0..4)
+        .map(|q| rotate_z(&Vec3::new(1.5, 1.5, 0.0), 90.0 * q as f64))
+        .collect();
+    let mech = Mechanism {
+        mass: 2.0,
+        ..Mechanism::default()
+    };
+    let req = Requirements {
+        fmin: 5.0,
+        fmax: Some(300.0),
+        ..Requirements::default()
+    };
+    let mut rng = Rng::new(3);
+    for _ in 0..500 {
+        let p = Vec3::new(
+            rng.uniform(-1.2, 1.2),
+            rng.uniform(-1.2, 1.2),
+            rng.uniform(0.2, 2.0),
+        );
+        let e = evaluate_general(&mech, &Design::default(), &req, &anchors, false, &p);
+        let r = evaluate_general(
+            &mech,
+            &Design::default(),
+            &req,
+            &anchors,
+            false,
+            &rotate_z(&p, 90.0),
+        );
+        assert!(
+            (e.accel_max - r.accel_max).abs() <= 1e-9 * e.accel_max.abs().max(1.0),
+            "{p:?}: {} vs {}",
+            e.accel_max,
+            r.accel_max
+        );
+        assert_eq!((e.reachable, e.feasible), (r.reachable, r.feasible));
+    }
+}
+
+/// The example files through `wsmap eval` (the general header), a command that does not model
+/// general robots yet refusing one, and bad cable entries refused with one line.
+#[test]
+fn mechanism_files_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let ex = |f: &str| format!("{}/examples/{f}", env!("CARGO_MANIFEST_DIR"));
+    for f in ["seed.toml", "cable_camera.toml", "box8.toml"] {
+        let o = common::wsmap(
+            &[
+                "eval",
+                "--config",
+                &ex(f),
+                "--points",
+                &ex("cable_camera_points.csv"),
+            ],
+            dir.path(),
+        );
+        common::ok(&o);
+        let out = common::text(&o.stdout);
+        let mut lines = out.lines();
+        assert_eq!(lines.next(), Some(wsmap::eval::GENERAL_EVAL_HEADER));
+        assert_eq!(lines.count(), 4, "{f}: one row per point");
+    }
+    refused(
+        &common::wsmap(&["--config", &ex("box8.toml"), "--grid", "8"], dir.path()),
+        "wsmap map",
+    );
+    for (text, needle) in [
+        ("[[mechanism.cable]]\nanchor = [1, 0, 0]\n[[mechanism.cable]]\nanchor = [0, 1, 0]\n", "at least 3"),
+        ("[[mechanism.cable]]\nanchor = [1, 0, 0]\n[[mechanism.cable]]\nanchor = [1, 0, 0]\n[[mechanism.cable]]\nanchor = [0, 1, 0]\n", "the same as mechanism.cable[0]"),
+        ("[[mechanism.cable]]\nanchor = [nan, 0, 0]\n[[mechanism.cable]]\nanchor = [0, 1, 0]\n[[mechanism.cable]]\nanchor = [0, -1, 0]\n", "mechanism.cable[0].anchor"),
+        ("[mechanism]\nleg = false\n", "needs [[mechanism.cable]]"),
+        ("[mechanism]\nmas = 1\n", "mas"),
+    ] {
+        let file = dir.path().join("m.toml");
+        std::fs::write(&file, text).unwrap();
+        let o = common::wsmap_stdin(
+            &["eval", "--config", file.to_str().unwrap(), "--points", "-"],
+            "x,y,z\n0,0,1\n",
+            dir.path(),
+        );
+        refused(&o, needle);
+    }
+}
