@@ -129,10 +129,21 @@ pub struct Workload {
     pub timing: String,
 }
 
+/// The exact feasibility test of a general cable robot (hyperplane shifting) on one backend.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CableBench {
+    pub backend: String,
+    pub cables: usize,
+    pub poses: usize,
+    pub seconds: f64,
+    pub poses_per_s: f64,
+}
+
 /// What `wsmap bench --json` prints.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BenchSummary {
     pub design: DesignBench,
+    pub cables: Vec<CableBench>,
     pub workload: Workload,
     pub results: Vec<BenchRow>,
 }
@@ -190,6 +201,7 @@ pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
     let sampled = Directions::Sampled(fibonacci_sphere(plan.dirs));
     let pairs = (designs.len() * grid.len()) as f64;
     let mut rows = Vec::new();
+    let mut cables = Vec::new();
     // The f64 CPU reductions (exact, sampled) the others are compared with.
     let mut reference: Vec<Vec<CandidateReduction>> = Vec::new();
     for mut be in backends(&plan.run)? {
@@ -219,6 +231,7 @@ pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
         };
         let exact = timing(&Directions::Exact, 0)?;
         let sampled = timing(&sampled, 1)?;
+        cables.extend(cable_bench(be.as_mut(), &grid, plan.repeat)?);
         rows.push(BenchRow {
             backend: info,
             exact,
@@ -226,6 +239,7 @@ pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
         });
     }
     Ok(BenchSummary {
+        cables,
         design: design_bench(cfg, plan.repeat)?,
         workload: Workload {
             candidates: designs.len(),
@@ -250,6 +264,69 @@ pub fn run(plan: &BenchPlan) -> Result<()> {
         );
     }
     print_table(&s)
+}
+
+/// The cable camera (4 cables) and the cube (8 cables) of `examples/`, 1 kg, f ∈ [10, 150] N,
+/// at the grid's positions (shifted into the frames): poses per second of the exact test.
+fn cable_bench(be: &mut dyn Backend, grid: &Grid, repeat: usize) -> Result<Vec<CableBench>> {
+    use crate::physics::Vec3;
+    let camera = [
+        (2.0, 1.5, 0.0),
+        (-2.0, 1.5, 0.0),
+        (-2.0, -1.5, 0.0),
+        (2.0, -1.5, 0.0),
+    ];
+    let cube = [
+        (1.0, 1.0, 0.0),
+        (-1.0, 1.0, 0.0),
+        (-1.0, -1.0, 0.0),
+        (1.0, -1.0, 0.0),
+        (1.0, 1.0, 2.0),
+        (-1.0, 1.0, 2.0),
+        (-1.0, -1.0, 2.0),
+        (1.0, -1.0, 2.0),
+    ];
+    let mech = crate::model::Mechanism {
+        mass: 1.0,
+        ..Default::default()
+    };
+    let req = crate::model::Requirements {
+        fmin: 10.0,
+        fmax: Some(150.0),
+        ..Default::default()
+    };
+    let points: Vec<Vec3> = (0..grid.len())
+        .map(|i| grid.point(i) + Vec3::new(0.0, 0.0, 0.3))
+        .collect();
+    let mut out = Vec::new();
+    for anchors in [&camera[..], &cube[..]] {
+        let anchors: Vec<Vec3> = anchors
+            .iter()
+            .map(|&(x, y, z)| Vec3::new(x, y, z))
+            .collect();
+        let job = crate::backend::CableJob {
+            mech: &mech,
+            design: Design::default(),
+            req: &req,
+            anchors: &anchors,
+            leg: false,
+            points: &points,
+        };
+        let mut best = f64::INFINITY;
+        for _ in 0..repeat {
+            let t = Instant::now();
+            be.evaluate_cables(&job)?;
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        out.push(CableBench {
+            backend: be.info().name,
+            cables: anchors.len(),
+            poses: points.len(),
+            seconds: best,
+            poses_per_s: points.len() as f64 / best,
+        });
+    }
+    Ok(out)
 }
 
 /// The table `wsmap bench` prints.
@@ -292,6 +369,12 @@ fn print_table(s: &BenchSummary) -> Result<()> {
         design.lines_seconds[0], design.lines_seconds[1], design.lines_ratio,
         design.brute_seconds[0], design.brute_seconds[1], design.brute_ratio,
     ))?;
+    for c in &s.cables {
+        crate::ui::stdout(format!(
+            "general robot, {} cables, exact test (hyperplane shifting), {}: {} poses in {:.4} s = {:.3e} poses/s",
+            c.cables, c.backend, c.poses, c.seconds, c.poses_per_s
+        ))?;
+    }
     if let [cpu, gpu] = rows.as_slice() {
         crate::ui::stdout(format!(
             "gpu/cpu throughput ratio: exact {:.2}, sampled {:.2}",

@@ -128,37 +128,31 @@ pub struct EvalSummary<'a> {
 }
 
 /// Reads the positions and evaluates them on the backend the plan names (a general cable
-/// robot: the f64 hyperplane-shifting test on all cores).
+/// robot: the hyperplane-shifting test, `Backend::evaluate_cables`).
 pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
     let points = read_points(&plan.points)?;
     let cfg = &plan.config;
     if !cfg.cables.is_seed() {
-        use rayon::prelude::*;
         if let crate::physics::Directions::Sampled(_) = plan.dirs {
             return Err(Error::input(
                 "--dirs: a general cable robot is evaluated exactly (every direction); sampled directions apply to the three-group model",
             ));
         }
         let anchors = cfg.anchors();
-        let leg = cfg.cables.has_leg();
-        let general = points
-            .par_iter()
-            .map(|p| {
-                crate::physics::cables::evaluate_general(
-                    &cfg.mechanism,
-                    &cfg.design,
-                    &cfg.requirements,
-                    &anchors,
-                    leg,
-                    p,
-                )
-            })
-            .collect();
+        let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
+        let general = be.evaluate_cables(&backend::CableJob {
+            mech: &cfg.mechanism,
+            design: cfg.design,
+            req: &cfg.requirements,
+            anchors: &anchors,
+            leg: cfg.cables.has_leg(),
+            points: &points,
+        })?;
         return Ok(EvalResult {
             points,
             evals: Vec::new(),
             general: Some(general),
-            backend: crate::backend::Backend::info(&crate::backend::cpu::CpuBackend::new()),
+            backend: be.info(),
         });
     }
     let mut be = backend::select(plan.run.backend, plan.run.quiet)?;

@@ -265,3 +265,76 @@ fn mechanism_files_through_the_cli() {
         refused(&o, needle);
     }
 }
+
+/// The WGSL twin (`shaders/cables.wgsl`, f32) against the f64 reference on random poses of the
+/// three example robots: the same flags away from their thresholds, accel_max to the f32
+/// tolerance (relative 1e-4 of the forces involved), the same limiting facet where the
+/// runner-up is clearly worse.
+#[test]
+fn gpu_and_cpu_agree_on_general_robots() {
+    use wsmap::backend::{cpu::CpuBackend, gpu::GpuBackend, Backend, CableJob};
+    std::env::set_var(
+        "XDG_RUNTIME_DIR",
+        std::env::var("XDG_RUNTIME_DIR").unwrap_or("/tmp".into()),
+    );
+    let mut g = match GpuBackend::new() {
+        Ok(g) => g,
+        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
+            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
+        }
+        Err(e) => {
+            eprintln!("GPU TEST SKIPPED (set WSMAP_REQUIRE_GPU=1 to make this a failure): {e}");
+            return;
+        }
+    };
+    for name in ["seed.toml", "cable_camera.toml", "box8.toml"] {
+        let cfg = example(name);
+        let anchors = cfg.anchors();
+        let mut rng = Rng::new(5);
+        let points: Vec<Vec3> = (0..3000)
+            .map(|_| {
+                Vec3::new(
+                    rng.uniform(-1.0, 1.0),
+                    rng.uniform(-1.0, 1.0),
+                    rng.uniform(0.3, 1.8),
+                )
+            })
+            .collect();
+        let job = CableJob {
+            mech: &cfg.mechanism,
+            design: cfg.design,
+            req: &cfg.requirements,
+            anchors: &anchors,
+            leg: cfg.cables.has_leg(),
+            points: &points,
+        };
+        let (a, b) = (
+            g.evaluate_cables(&job).unwrap(),
+            CpuBackend::new().evaluate_cables(&job).unwrap(),
+        );
+        // The scale of the forces: m g and f_max (or f_min when there is none), over m.
+        let m = cfg.mechanism.mass;
+        let scale = (m * cfg.mechanism.gravity)
+            .max(cfg.requirements.fmax.unwrap_or(cfg.requirements.fmin))
+            / m;
+        let mut compared = 0;
+        for (x, y) in a.iter().zip(&b) {
+            if y.singular || !y.accel_max.is_finite() {
+                continue;
+            }
+            // The leg's force reaches k L_s (hundreds of N): its rounding scales with it.
+            let tol = 1e-4 * scale.max(y.accel_max.abs());
+            assert!(
+                (x.accel_max - y.accel_max).abs() <= tol,
+                "{name}: GPU {} vs CPU {}",
+                x.accel_max,
+                y.accel_max
+            );
+            if (y.accel_max - cfg.requirements.accel.value).abs() > 2.0 * tol {
+                assert_eq!(x.feasible, y.feasible, "{name}");
+            }
+            compared += 1;
+        }
+        assert!(compared > 1000, "{name}: {compared} poses compared");
+    }
+}

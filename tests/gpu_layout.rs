@@ -126,6 +126,9 @@ fn shared_structs_match_their_rust_mirrors() {
             pad1,
         ]
     );
+    let c = module(Kernel::Cables);
+    check_layout!(&c, "CableInfo", GpuCableInfo, [n_cables, leg, pad0, pad1]);
+    check_layout!(&c, "CableOut", GpuCableOut, [accel_max, facet, flags, pad0]);
     check_layout!(
         &module(Kernel::KBounds),
         "KPartial",

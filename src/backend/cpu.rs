@@ -7,7 +7,7 @@
 //! CPU supports is chosen at run time. Rust never contracts a·b + c into an FMA on its own,
 //! so every path gives identical bits.
 
-use super::{Backend, BackendInfo, CandidateReduction, EvalJob, KBounds};
+use super::{Backend, BackendInfo, CableJob, CandidateReduction, EvalJob, GeneralEval, KBounds};
 use crate::error::Result;
 use crate::model::{Design, Mechanism, Requirements};
 use crate::physics::{
@@ -293,6 +293,23 @@ impl Backend for CpuBackend {
             );
         }
         Ok(out)
+    }
+
+    fn evaluate_cables(&mut self, job: &CableJob) -> Result<Vec<GeneralEval>> {
+        Ok(job
+            .points
+            .par_iter()
+            .map(|p| {
+                crate::physics::cables::evaluate_general(
+                    job.mech,
+                    &job.design,
+                    job.req,
+                    job.anchors,
+                    job.leg,
+                    p,
+                )
+            })
+            .collect())
     }
 
     fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {

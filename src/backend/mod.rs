@@ -8,6 +8,7 @@ pub mod cpu;
 pub mod gpu;
 pub mod reduce;
 
+pub use crate::physics::cables::GeneralEval;
 pub use reduce::{CandidateReduction, KBounds};
 
 use crate::error::{Error, Result};
@@ -116,6 +117,18 @@ impl EvalJob<'_> {
     }
 }
 
+/// A general cable robot's evaluation: the mechanism's mass, gravity and (with `leg`) its
+/// leg limits, the design (the leg's spring), the requirements, the anchors, the points.
+#[derive(Clone, Copy, Debug)]
+pub struct CableJob<'a> {
+    pub mech: &'a Mechanism,
+    pub design: Design,
+    pub req: &'a Requirements,
+    pub anchors: &'a [Vec3],
+    pub leg: bool,
+    pub points: &'a [Vec3],
+}
+
 /// A compute backend.
 pub trait Backend {
     fn info(&self) -> BackendInfo;
@@ -132,6 +145,10 @@ pub trait Backend {
     /// the masked poses (docs/MODEL.md §7): a max-reduction of the per-pose lower ends and a
     /// min-reduction of the upper ends. The exact design curve is made of it.
     fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>>;
+
+    /// A general translational cable robot (docs/MODEL.md §10) at every one of `points`: the
+    /// exact capability by hyperplane shifting and the flags.
+    fn evaluate_cables(&mut self, job: &CableJob) -> Result<Vec<GeneralEval>>;
 
     /// One design at every one of `points` (the common case of `eval`, slices and paths).
     fn evaluate_points(

@@ -70,8 +70,29 @@ pub fn zonotope_support(u: &[Vec3], nu: &Vec3, fmin: f64, fmax: f64) -> f64 {
         .sum()
 }
 
+/// [`zonotope_support`] along the normal of the facet spanned by cables `i` and `j`: those
+/// two lie in the plane by construction and add nothing (whatever rounding says).
+/// WGSL twin: `facet_support` in `shaders/cables.wgsl`.
+pub fn facet_support(u: &[Vec3], nu: &Vec3, (i, j): (usize, usize), fmin: f64, fmax: f64) -> f64 {
+    u.iter()
+        .enumerate()
+        .filter(|&(k, _)| k != i && k != j)
+        .map(|(_, uk)| {
+            let d = nu.dot(uk);
+            if d.abs() <= IN_PLANE_EPS {
+                0.0
+            } else if d > 0.0 {
+                fmax * d
+            } else {
+                fmin * d
+            }
+        })
+        .sum()
+}
+
 /// The exact capability at one pose by hyperplane shifting (see the module docs): `u` the
 /// unit directions, `c` the rest wrench (−F_k p̂ − m g), `mass` m; `fmax` +∞ for none.
+/// WGSL twin: `hyperplane_shifting` in `shaders/cables.wgsl`.
 pub fn hyperplane_shifting(u: &[Vec3], c: &Vec3, mass: f64, fmin: f64, fmax: f64) -> CableEval {
     let mut best = CableEval {
         accel_max: f64::INFINITY,
@@ -92,7 +113,7 @@ pub fn hyperplane_shifting(u: &[Vec3], c: &Vec3, mass: f64, fmin: f64, fmax: f64
                     continue;
                 }
                 best.singular = false;
-                let h = zonotope_support(u, &nu, fmin, fmax);
+                let h = facet_support(u, &nu, (i, j), fmin, fmax);
                 if !h.is_finite() {
                     continue;
                 }
@@ -139,6 +160,7 @@ pub struct GeneralEval {
 
 /// [`GeneralEval`] at `p` for cables at `anchors`; with `leg`, the seed's spring leg (its
 /// force from `design`, its spring range and swing limit).
+/// WGSL twin: `main` in `shaders/cables.wgsl`.
 pub fn evaluate_general(
     mech: &crate::model::Mechanism,
     design: &crate::model::Design,

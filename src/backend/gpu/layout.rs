@@ -27,6 +27,16 @@ pub const OUT_REACHABLE: u32 = 1;
 pub const OUT_STATIC_FEASIBLE: u32 = 2;
 pub const OUT_FEASIBLE: u32 = 4;
 pub const OUT_SINGULAR: u32 = 8;
+/// `CableOut.flags` of `shaders/cables.wgsl`.
+pub const CABLE_REACHABLE: u32 = 1;
+pub const CABLE_FEASIBLE: u32 = 2;
+pub const CABLE_SINGULAR: u32 = 4;
+/// Most cables the GPU kernel holds per thread (the CPU has no limit).
+pub const MAX_CABLES: u32 = 16;
+/// The f32 kernel's thresholds for parallel pairs and in-plane generators: f32 rounding of
+/// unit vectors is ~1e-7, so the f64 reference's 1e-9 and 1e-12 would read noise as geometry.
+pub const CABLE_PARALLEL_EPS: f64 = 1e-5;
+pub const CABLE_IN_PLANE_EPS: f64 = 1e-6;
 
 /// Keep in sync with `Params` in shaders/common.wgsl (a uniform buffer).
 #[repr(C)]
@@ -135,6 +145,27 @@ pub struct GpuKPartial {
 }
 const _: () = assert!(std::mem::size_of::<GpuKPartial>() == 32);
 
+/// Keep in sync with `CableInfo` in shaders/cables.wgsl (a uniform buffer).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuCableInfo {
+    pub n_cables: u32,
+    pub leg: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+}
+
+/// Keep in sync with `CableOut` in shaders/cables.wgsl (twin of `physics::cables::GeneralEval`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuCableOut {
+    pub accel_max: f32,
+    /// (i << 16) | j of the limiting facet's cables, `NO_INDEX` when none.
+    pub facet: u32,
+    pub flags: u32,
+    pub pad0: u32,
+}
+
 /// The compute kernels, one WGSL file each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kernel {
@@ -142,14 +173,16 @@ pub enum Kernel {
     Evaluate,
     Reduce,
     KBounds,
+    Cables,
 }
 
 impl Kernel {
-    pub const ALL: [Kernel; 4] = [
+    pub const ALL: [Kernel; 5] = [
         Kernel::PoseTerms,
         Kernel::Evaluate,
         Kernel::Reduce,
         Kernel::KBounds,
+        Kernel::Cables,
     ];
 
     pub fn file(self) -> &'static str {
@@ -158,6 +191,7 @@ impl Kernel {
             Kernel::Evaluate => "evaluate.wgsl",
             Kernel::Reduce => "reduce.wgsl",
             Kernel::KBounds => "k_bounds.wgsl",
+            Kernel::Cables => "cables.wgsl",
         }
     }
 
@@ -167,6 +201,7 @@ impl Kernel {
             Kernel::Evaluate => include_str!("../../../shaders/evaluate.wgsl"),
             Kernel::Reduce => include_str!("../../../shaders/reduce.wgsl"),
             Kernel::KBounds => include_str!("../../../shaders/k_bounds.wgsl"),
+            Kernel::Cables => include_str!("../../../shaders/cables.wgsl"),
         }
     }
 }
@@ -196,6 +231,12 @@ pub fn constants_wgsl() -> String {
         u("OUT_FEASIBLE", OUT_FEASIBLE),
         u("OUT_SINGULAR", OUT_SINGULAR),
         u("NO_INDEX", NO_INDEX),
+        u("CABLE_REACHABLE", CABLE_REACHABLE),
+        u("CABLE_FEASIBLE", CABLE_FEASIBLE),
+        u("CABLE_SINGULAR", CABLE_SINGULAR),
+        u("MAX_CABLES", MAX_CABLES),
+        f("CABLE_PARALLEL_EPS", CABLE_PARALLEL_EPS),
+        f("CABLE_IN_PLANE_EPS", CABLE_IN_PLANE_EPS),
     ]
     .concat()
 }

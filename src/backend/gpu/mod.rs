@@ -9,7 +9,10 @@
 pub mod context;
 pub mod layout;
 
-use super::{Backend, BackendInfo, CandidateReduction, EvalJob, KBounds, Poses};
+use super::{
+    Backend, BackendInfo, CableJob, CandidateReduction, EvalJob, GeneralEval, KBounds, Poses,
+};
+use crate::error::Error;
 use crate::error::Result;
 use crate::model::Design;
 use crate::physics::{winch_points, Directions, PoseEval, Singularity};
@@ -340,6 +343,83 @@ impl Backend for GpuBackend {
                 }
             }
             offset += count;
+        }
+        Ok(out)
+    }
+
+    fn evaluate_cables(&mut self, job: &CableJob) -> Result<Vec<GeneralEval>> {
+        let n_cables = job.anchors.len();
+        if n_cables > MAX_CABLES as usize {
+            return Err(Error::input(format!(
+                "mechanism.cable: {n_cables} cables; the GPU kernel holds at most {MAX_CABLES} (use --backend cpu)"
+            )));
+        }
+        let v4 = |v: &crate::physics::Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0f32];
+        let anchors: Vec<[f32; 4]> = job.anchors.iter().map(v4).collect();
+        let anchors = self
+            .ctx
+            .storage_init("anchors", bytemuck::cast_slice(&anchors));
+        let cand = self.ctx.storage_init(
+            "design",
+            bytemuck::cast_slice(&Self::candidates(&[job.design])),
+        );
+        let info = GpuCableInfo {
+            n_cables: n_cables as u32,
+            leg: u32::from(job.leg),
+            ..Default::default()
+        };
+        let info = self.ctx.uniform(bytemuck::bytes_of(&info));
+        let eval = EvalJob {
+            mech: job.mech,
+            req: job.req,
+            dirs: &Directions::Exact,
+            designs: &[job.design],
+            poses: Poses::Points {
+                points: job.points,
+                mask: None,
+            },
+        };
+        let base = Self::base_params(&eval);
+        let chunk = (self.max_binding() / 16).max(1) as usize;
+        let mut out = Vec::with_capacity(job.points.len());
+        for (c, pts) in job.points.chunks(chunk).enumerate() {
+            let points: Vec<[f32; 4]> = pts.iter().map(v4).collect();
+            let points = self
+                .ctx
+                .storage_init("points", bytemuck::cast_slice(&points));
+            let params = GpuParams {
+                n_poses: pts.len() as u32,
+                pose_offset: (c * chunk) as u32,
+                ..base
+            };
+            let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+            let res = self.ctx.storage_out(
+                "cable results",
+                (pts.len() * std::mem::size_of::<GpuCableOut>()) as u64,
+            );
+            let mut enc = self.ctx.encoder();
+            self.ctx.dispatch(
+                &mut enc,
+                Kernel::Cables,
+                &[&params, &anchors, &points, &cand, &info, &res],
+                workgroups_2d((pts.len() as u32).div_ceil(WG), self.max_wg()),
+            );
+            let got: Vec<GpuCableOut> = self.ctx.read_back(enc, &res, pts.len())?;
+            out.extend(got.iter().map(|o| {
+                let singular = o.flags & CABLE_SINGULAR != 0;
+                GeneralEval {
+                    accel_max: if singular {
+                        f64::NAN
+                    } else {
+                        f64::from(o.accel_max)
+                    },
+                    facet: (o.facet != crate::backend::reduce::NO_INDEX)
+                        .then_some(((o.facet >> 16) as usize, (o.facet & 0xffff) as usize)),
+                    reachable: o.flags & CABLE_REACHABLE != 0,
+                    feasible: o.flags & CABLE_FEASIBLE != 0,
+                    singular,
+                }
+            }));
         }
         Ok(out)
     }

@@ -1,0 +1,157 @@
+// cables.wgsl: a general translational cable robot (docs/MODEL.md §10) at every point, one
+// thread each: the exact acceleration capability by hyperplane shifting, and the flags.
+// Rust twins: `evaluate_general`, `hyperplane_shifting` and `facet_support`
+// (src/physics/cables.rs).
+
+// Keep in sync with `GpuCableInfo` in src/backend/gpu/layout.rs.
+struct CableInfo {
+    n_cables: u32,
+    leg: u32,
+    pad0: u32,
+    pad1: u32,
+}
+
+// Keep in sync with `GpuCableOut` (twin of physics::cables::GeneralEval).
+struct CableOut {
+    accel_max: f32,
+    // (i << 16) | j of the limiting facet's cables, NO_INDEX when none.
+    facet: u32,
+    // CABLE_REACHABLE, CABLE_FEASIBLE, CABLE_SINGULAR.
+    flags: u32,
+    pad0: u32,
+}
+
+struct Shift {
+    accel_max: f32,
+    facet: u32,
+    singular: bool,
+}
+
+@group(0) @binding(1) var<storage, read> anchors: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> points: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> candidates: array<Candidate>;
+@group(0) @binding(4) var<uniform> info: CableInfo;
+@group(0) @binding(5) var<storage, read_write> out: array<CableOut>;
+
+var<private> units: array<vec3<f32>, MAX_CABLES>;
+
+// Twin of `facet_support`: Σ over the other cables of max(f_min ν·u_k, f_max ν·u_k); +∞
+// (returned as params.inf) when some ν·u_k > 0 and there is no f_max.
+fn facet_support(nu: vec3<f32>, i: u32, j: u32, fmin: f32) -> f32 {
+    var h = 0.0;
+    for (var k = 0u; k < info.n_cables; k++) {
+        if k == i || k == j {
+            continue;
+        }
+        let d = dot(nu, units[k]);
+        if abs(d) <= CABLE_IN_PLANE_EPS {
+            continue;
+        }
+        if d > 0.0 {
+            if params.has_fmax == 0u {
+                return params.inf;
+            }
+            h += params.fmax * d;
+        } else {
+            h += fmin * d;
+        }
+    }
+    return h;
+}
+
+// Twin of `hyperplane_shifting`.
+fn hyperplane_shifting(c: vec3<f32>, fmin: f32) -> Shift {
+    var s: Shift;
+    s.accel_max = params.inf;
+    s.facet = NO_INDEX;
+    s.singular = true;
+    let n = info.n_cables;
+    for (var i = 0u; i < n; i++) {
+        for (var j = i + 1u; j < n; j++) {
+            let x = cross(units[i], units[j]);
+            let len = length(x);
+            if len < CABLE_PARALLEL_EPS {
+                continue;
+            }
+            for (var sign = 0u; sign < 2u; sign++) {
+                var nu = x / len;
+                if sign == 1u {
+                    nu = -nu;
+                }
+                var off = false;
+                for (var k = 0u; k < n; k++) {
+                    if abs(dot(nu, units[k])) >= CABLE_PARALLEL_EPS {
+                        off = true;
+                    }
+                }
+                if !off {
+                    continue;
+                }
+                s.singular = false;
+                let h = facet_support(nu, i, j, fmin);
+                if h >= params.inf {
+                    continue;
+                }
+                let a = (h - dot(nu, c)) / params.mass;
+                if a < s.accel_max {
+                    s.accel_max = a;
+                    s.facet = (i << 16u) | j;
+                }
+            }
+        }
+    }
+    return s;
+}
+
+@compute @workgroup_size(WG)
+fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
+        @builtin(num_workgroups) nwg: vec3<u32>) {
+    let id = linear_id(wid, lid, nwg);
+    if id >= params.n_poses {
+        return;
+    }
+    let p = points[id].xyz;
+    var o: CableOut;
+    o.facet = NO_INDEX;
+    o.flags = CABLE_SINGULAR;
+    o.accel_max = 0.0;
+    for (var k = 0u; k < info.n_cables; k++) {
+        let d = anchors[k].xyz - p;
+        let l = length(d);
+        if l <= LENGTH_EPS {
+            out[id] = o;
+            return;
+        }
+        units[k] = d / l;
+    }
+    let len = length(p);
+    var force = 0.0;
+    var leg_ok = true;
+    if info.leg != 0u {
+        let cand = candidates[0];
+        leg_ok = in_spring_range(cand.ls, len) && within_swing(p, len);
+        force = spring_force(cand.k, cand.ls, len);
+    }
+    var push = vec3<f32>(0.0);
+    if len > LENGTH_EPS {
+        push = p * (force / len);
+    }
+    let c = -push - vec3<f32>(0.0, 0.0, params.mass * params.gravity);
+    let e = hyperplane_shifting(c, params.fmin);
+    if e.singular {
+        out[id] = o;
+        return;
+    }
+    let rest = hyperplane_shifting(c, 0.0);
+    var flags = 0u;
+    if leg_ok && rest.accel_max > 0.0 {
+        flags |= CABLE_REACHABLE;
+        if e.accel_max >= params.accel {
+            flags |= CABLE_FEASIBLE;
+        }
+    }
+    o.accel_max = e.accel_max;
+    o.facet = e.facet;
+    o.flags = flags;
+    out[id] = o;
+}
