@@ -1,4 +1,6 @@
-//! `wsmap eval`: tensions, acceleration capability and flags at positions from a CSV file.
+//! `wsmap eval`: tensions, acceleration capability and flags at positions from a CSV file;
+//! for a general cable robot (`[[mechanism.cable]]`), the exact capability by hyperplane
+//! shifting and the limiting facet (docs/MODEL.md §10).
 
 use crate::backend;
 use crate::error::{Error, Result};
@@ -130,16 +132,16 @@ pub struct EvalSummary<'a> {
 /// Reads the positions and evaluates them on the backend the plan names (a general cable
 /// robot: the hyperplane-shifting test, `Backend::evaluate_cables`).
 pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
-    let points = read_points(&plan.points)?;
     let cfg = &plan.config;
+    if !cfg.cables.is_seed() && matches!(plan.dirs, Directions::Sampled(_)) {
+        return Err(Error::input(
+            "--dirs: a general cable robot is evaluated exactly (every direction); sampled directions apply to the three-group model",
+        ));
+    }
+    let points = read_points(&plan.points)?;
+    let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
     if !cfg.cables.is_seed() {
-        if let crate::physics::Directions::Sampled(_) = plan.dirs {
-            return Err(Error::input(
-                "--dirs: a general cable robot is evaluated exactly (every direction); sampled directions apply to the three-group model",
-            ));
-        }
         let anchors = cfg.anchors();
-        let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
         let general = be.evaluate_cables(&backend::CableJob {
             mech: &cfg.mechanism,
             design: cfg.design,
@@ -155,8 +157,6 @@ pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
             backend: be.info(),
         });
     }
-    let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
-    let cfg = &plan.config;
     let evals = be.evaluate_points(
         &cfg.mechanism,
         &cfg.requirements,
@@ -207,10 +207,16 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
         None => r.evals.iter().filter(|e| e.singular.is_some()).count(),
     };
     if singular > 0 {
+        let why = match r.general {
+            Some(_) => "on an anchor, or every cable in one plane; their accel_max is NaN".to_string(),
+            None => format!(
+                "|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the base plane z = 0; their tension fields are NaN",
+                crate::physics::DET_EPS
+            ),
+        };
         crate::ui::Log::new(plan.run.quiet).warn(format!(
-            "{singular} of {} positions are singular (|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the base plane z = 0); their tension fields are NaN",
-            r.points.len(),
-            crate::physics::DET_EPS
+            "{singular} of {} positions are singular ({why})",
+            r.points.len()
         ));
     }
     if plan.run.json {
