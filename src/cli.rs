@@ -214,6 +214,10 @@ impl MapArgs {
             self.grid,
             self.slice_res,
             self.output.clone(),
+            self.bbox
+                .as_deref()
+                .map(crate::map::parse_box)
+                .transpose()?,
             self.run.options(),
         )
     }
@@ -446,6 +450,14 @@ pub struct MapArgs {
     /// Samples per axis of each slice image.
     #[arg(long, default_value_t = 200)]
     pub slice_res: usize,
+    /// The grid's box, m [default: the reachable box; for a general cable robot, the anchors'
+    /// bounding box].
+    #[arg(
+        long = "box",
+        value_name = "X0,X1,Y0,Y1,Z0,Z1",
+        allow_hyphen_values = true
+    )]
+    pub bbox: Option<String>,
     /// Output folder [default: outputs/k<k>_ls<L_s>].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,

@@ -325,6 +325,7 @@ fn run_parts(
         n,
         (4 * n).min(200),
         Some(map_dir.clone()),
+        None,
         map_run,
     )?;
     let map = crate::map::run_on(&map_plan, &mut *be, OutputDir::create(&map_dir, false)?)?;

@@ -244,9 +244,25 @@ fn mechanism_files_through_the_cli() {
         assert_eq!(lines.next(), Some(wsmap::eval::GENERAL_EVAL_HEADER));
         assert_eq!(lines.count(), 4, "{f}: one row per point");
     }
+    common::ok(&common::wsmap(
+        &[
+            "--config",
+            &ex("box8.toml"),
+            "--grid",
+            "8",
+            "--slice-res",
+            "16",
+            "--quiet",
+        ],
+        dir.path(),
+    ));
+    assert!(dir
+        .path()
+        .join("outputs/map_8cables/accel_max.npy")
+        .exists());
     refused(
-        &common::wsmap(&["--config", &ex("box8.toml"), "--grid", "8"], dir.path()),
-        "wsmap map",
+        &common::wsmap(&["sweep", "--config", &ex("box8.toml")], dir.path()),
+        "wsmap sweep",
     );
     for (text, needle) in [
         ("[[mechanism.cable]]\nanchor = [1, 0, 0]\n[[mechanism.cable]]\nanchor = [0, 1, 0]\n", "at least 3"),
@@ -337,4 +353,68 @@ fn gpu_and_cpu_agree_on_general_robots() {
         }
         assert!(compared > 1000, "{name}: {compared} poses compared");
     }
+}
+
+/// The map of a general robot: a square camera's accel_max field is 4-fold symmetric on a
+/// grid symmetric about the axis, its files are there, and a flat anchor box needs --box.
+#[test]
+fn the_map_of_a_square_camera_is_four_fold_symmetric() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("square.toml");
+    let mut text = String::from(
+        "[mechanism]\nmass = 2.0\n[requirements]\naccel = \"0.5g\"\nfmin = 5.0\nfmax = 300.0\n",
+    );
+    for (x, y) in [(1.5, 1.5), (-1.5, 1.5), (-1.5, -1.5), (1.5, -1.5)] {
+        text.push_str(&format!("[[mechanism.cable]]\nanchor = [{x}, {y}, 0.0]\n"));
+    }
+    std::fs::write(&file, text).unwrap();
+    let cfg = file.to_str().unwrap();
+    let o = common::wsmap(
+        &[
+            "--config",
+            cfg,
+            "--box=-1.2,1.2,-1.2,1.2,0.3,2.5",
+            "--grid",
+            "17",
+            "--slice-res",
+            "24",
+            "--backend",
+            "cpu",
+            "--quiet",
+            "-o",
+            "m",
+        ],
+        dir.path(),
+    );
+    common::ok(&o);
+    let out = dir.path().join("m");
+    for f in [
+        "accel_max.npy",
+        "reachable.npy",
+        "feasible.npy",
+        "workspace.vti",
+        "xz_mid_category.png",
+        "summary.json",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let (_, shape, a) = common::read_npy::<f64>(&out.join("accel_max.npy"));
+    assert_eq!(shape, vec![17, 17, 17]);
+    let at = |iz: usize, iy: usize, ix: usize| a[(iz * 17 + iy) * 17 + ix];
+    for iz in 0..17 {
+        for iy in 0..17 {
+            for ix in 0..17 {
+                // (x, y) → (−y, x): index (ix, iy) → (16 − iy, ix).
+                let (u, v) = (at(iz, iy, ix), at(iz, ix, 16 - iy));
+                assert!(
+                    (u - v).abs() <= 1e-9 * u.abs().max(1.0) || (u.is_nan() && v.is_nan()),
+                    "({ix}, {iy}, {iz}): {u} vs {v}"
+                );
+            }
+        }
+    }
+    refused(
+        &common::wsmap(&["--config", cfg, "--grid", "8", "-o", "m2"], dir.path()),
+        "--box",
+    );
 }

@@ -370,6 +370,7 @@ fn map<'py>(
     let args = MapArgs {
         grid,
         slice_res: 200,
+        bbox: None,
         output: None,
         model: ModelArgs {
             k: Some(k),
@@ -381,6 +382,7 @@ fn map<'py>(
     };
     let fields = compute(py, move || {
         let mut plan = args.plan()?;
+        plan.config.require_seed("map from Python")?;
         if let Some(l) = list {
             plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
         }

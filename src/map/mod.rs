@@ -6,6 +6,7 @@
 //! task cylinder's extremes and diagnosis, the slices, all on the backend) and [`write`] (the
 //! files and [`MapSummary`], the typed `summary.json`).
 
+pub mod general;
 pub mod slices;
 
 use crate::backend::{self, Backend, CandidateReduction, EvalJob, Poses};
@@ -294,16 +295,19 @@ pub struct MapPlan {
 }
 
 impl MapPlan {
-    /// `output` `None` is [`default_dir`].
+    /// `output` `None` is [`default_dir`] (`outputs/map_<n>cables` for a general cable
+    /// robot); `bbox` (`--box`) is the grid's box, which by
+    /// default is the reachable box of the seed robot, or for a general cable robot the
+    /// anchors' bounding box ([`general::default_box`]).
     pub fn new(
         config: Config,
         dirs: Directions,
         points_per_axis: usize,
         slice_res: usize,
         output: Option<PathBuf>,
+        bbox: Option<([f64; 3], [f64; 3])>,
         run: RunOptions,
     ) -> Result<MapPlan> {
-        config.require_seed("map")?;
         let n = points_per_axis;
         if n < 2 {
             return Err(Error::input(format!(
@@ -316,9 +320,24 @@ impl MapPlan {
                 "--slice-res {slice_res}: must be between 8 and 2000"
             )));
         }
-        let (lo, hi) = reachable_box(&config.mechanism, &config.design);
+        let general = !config.cables.is_seed();
+        if general && matches!(dirs, Directions::Sampled(_)) {
+            return Err(Error::input(
+                "--dirs: a general cable robot is mapped exactly (every direction); sampled directions apply to the three-group model",
+            ));
+        }
+        let (lo, hi) = match bbox {
+            Some(b) => b,
+            None if general => general::default_box(&config)?,
+            None => reachable_box(&config.mechanism, &config.design),
+        };
+        let target = match output {
+            Some(o) => o,
+            None if general => format!("outputs/map_{}cables", config.cables.cables.len()).into(),
+            None => default_dir(&config.design),
+        };
         Ok(MapPlan {
-            target: output.unwrap_or_else(|| default_dir(&config.design)),
+            target,
             grid: Grid::spanning(lo, hi, [n, n, n]),
             config,
             dirs,
@@ -328,6 +347,34 @@ impl MapPlan {
             run,
         })
     }
+}
+
+/// `--box X0,X1,Y0,Y1,Z0,Z1` (m): the map's box, each pair increasing and finite.
+pub fn parse_box(text: &str) -> Result<([f64; 3], [f64; 3])> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| {
+            Error::input(format!(
+                "--box `{text}`: expected six numbers X0,X1,Y0,Y1,Z0,Z1 (m)"
+            ))
+        })?;
+    if v.len() != 6 || v.iter().any(|x| !x.is_finite()) {
+        return Err(Error::input(format!(
+            "--box `{text}`: expected six finite numbers X0,X1,Y0,Y1,Z0,Z1 (m)"
+        )));
+    }
+    for (k, name) in ["x", "y", "z"].iter().enumerate() {
+        if v[2 * k + 1] <= v[2 * k] {
+            return Err(Error::input(format!(
+                "--box `{text}`: {name} from {} to {} is empty (the second must be larger)",
+                v[2 * k],
+                v[2 * k + 1]
+            )));
+        }
+    }
+    Ok(([v[0], v[2], v[4]], [v[1], v[3], v[5]]))
 }
 
 /// One extreme over the task cylinder and where it occurs (`null`s when no point counts).
@@ -571,6 +618,11 @@ pub fn write(
 /// Runs the map on `be` into `out` (the staged `plan.target`: all or nothing) and returns
 /// its summary.
 pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<MapSummary> {
+    if !plan.config.cables.is_seed() {
+        return Err(Error::input(
+            "internal: a general cable robot's map is general::run_on",
+        ));
+    }
     let started = Instant::now();
     let result = compute(plan, be)?;
     let summary = write(plan, &result, &out, started)?;
@@ -593,5 +645,8 @@ pub fn run(plan: &MapPlan) -> Result<()> {
     // The output folder is refused (exists, unwritable) before a GPU is sought.
     let out = OutputDir::create(&plan.target, plan.run.force)?;
     let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
+    if !plan.config.cables.is_seed() {
+        return general::run_on(plan, be.as_mut(), out).map(|_| ());
+    }
     run_on(plan, be.as_mut(), out).map(|_| ())
 }

@@ -228,7 +228,7 @@ impl Config {
             return Ok(());
         }
         Err(Error::input(format!(
-            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a general cable robot ({} cables{}) is evaluated by `wsmap eval` (exact capability by hyperplane shifting)",
+            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a general cable robot ({} cables{}) is evaluated by `wsmap eval` and mapped by `wsmap --config FILE` (exact capability by hyperplane shifting)",
             self.cables.cables.len(),
             if self.cables.has_leg() { ", with the leg" } else { "" }
         )))

@@ -1,0 +1,348 @@
+//! The map of a general translational cable robot (`[[mechanism.cable]]`, docs/MODEL.md §10):
+//! the exact capability, reachable and feasible on a dense grid over the box (`--box`, or the
+//! anchors' bounding box, or the leg's range with a leg), three slices through the box
+//! centre, `.npy` / `.vti` fields and `summary.json`. The seed robot's task cylinder and tension
+//! fields have no counterpart here (for n > 3 the tensions are not unique).
+
+use super::MapPlan;
+use crate::backend::{Backend, CableJob, GeneralEval};
+use crate::error::{Error, Result};
+use crate::io::npy::write_npy;
+use crate::io::outdir::OutputDir;
+use crate::io::vti::{write_vti, VtiArray};
+use crate::physics::Vec3;
+use crate::render::colormap::ColorScale;
+use crate::render::contour::boundary_segments;
+use crate::render::{render_slice, save_png, Legend, Raster, SliceView};
+use crate::workspace::grid::Grid;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// The default box of a general robot: the anchors' bounding box (the leg's reachable box
+/// when there is a leg); an axis along which the anchors do not spread is refused, naming
+/// `--box` (a cable camera's anchors all lie at z = 0).
+pub fn default_box(cfg: &crate::model::Config) -> Result<([f64; 3], [f64; 3])> {
+    if cfg.cables.has_leg() {
+        return Ok(crate::workspace::grid::reachable_box(
+            &cfg.mechanism,
+            &cfg.design,
+        ));
+    }
+    let a = cfg.anchors();
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in &a {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    for (k, name) in ["x", "y", "z"].iter().enumerate() {
+        if hi[k] - lo[k] <= 1e-9 {
+            return Err(Error::input(format!(
+                "mechanism.cable: every anchor has the same {name} = {}, so their bounding box is flat; give the box to map with --box X0,X1,Y0,Y1,Z0,Z1 (m)",
+                crate::io::num(lo[k])
+            )));
+        }
+    }
+    Ok((lo, hi))
+}
+
+/// The fields of a general robot on a grid (x fastest, then y, then z).
+pub struct GeneralFields {
+    pub grid: Grid,
+    pub evals: Vec<GeneralEval>,
+}
+
+impl GeneralFields {
+    /// Volume of the cells where `f` holds, m³.
+    pub fn volume(&self, f: impl Fn(&GeneralEval) -> bool) -> f64 {
+        let cell: f64 = self.grid.step.iter().product();
+        self.evals.iter().filter(|e| f(e)).count() as f64 * cell
+    }
+}
+
+/// Evaluates the robot at every point of `grid` on `be`, a slab of about a million points at a
+/// time.
+pub fn evaluate(be: &mut dyn Backend, plan: &MapPlan, grid: &Grid) -> Result<GeneralFields> {
+    let cfg = &plan.config;
+    let anchors = cfg.anchors();
+    let mut evals = Vec::with_capacity(grid.len());
+    let n = grid.len();
+    let slab = 1 << 20;
+    for start in (0..n).step_by(slab) {
+        let points: Vec<Vec3> = (start..(start + slab).min(n))
+            .map(|i| grid.point(i))
+            .collect();
+        evals.extend(be.evaluate_cables(&CableJob {
+            mech: &cfg.mechanism,
+            design: cfg.design,
+            req: &cfg.requirements,
+            anchors: &anchors,
+            leg: cfg.cables.has_leg(),
+            points: &points,
+        })?);
+    }
+    Ok(GeneralFields { grid: *grid, evals })
+}
+
+/// One slice as `summary.json` records it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralSlice {
+    pub name: String,
+    pub plane: String,
+    pub resolution: [usize; 2],
+    pub reachable_fraction: f64,
+    pub accel_max_range: [f64; 2],
+    pub images: Vec<String>,
+}
+
+/// `summary.json` of a general robot's map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralMapSummary {
+    pub command: String,
+    pub wsmap_version: String,
+    pub config: crate::model::Config,
+    pub model: String,
+    pub grid: super::GridRecord,
+    pub backend: crate::backend::BackendInfo,
+    pub threads: usize,
+    pub volumes_m3: GeneralVolumes,
+    pub slices: Vec<GeneralSlice>,
+    pub files: Vec<String>,
+    pub seconds: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralVolumes {
+    pub reachable: f64,
+    pub feasible: f64,
+}
+
+/// Three slices through the box centre: x–z (y = centre), y–z (x = centre), x–y (z = centre),
+/// each drawn as accel_max and as category, with the anchors marked.
+fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<GeneralSlice>> {
+    let cfg = &plan.config;
+    let g = &plan.grid;
+    let lo = g.origin;
+    let hi: [f64; 3] = std::array::from_fn(|a| g.origin[a] + g.step[a] * (g.dims[a] - 1) as f64);
+    // The box centre (exactly 0 where the box is symmetric: no "-0.000" in the titles).
+    let mid: [f64; 3] = std::array::from_fn(|a| {
+        let m = 0.5 * (lo[a] + hi[a]);
+        if m.abs() < 1e-12 * (hi[a] - lo[a]) {
+            0.0
+        } else {
+            m
+        }
+    });
+    let res = plan.slice_res;
+    let anchors = cfg.anchors();
+    // (name, plane text, u axis, v axis, fixed axis)
+    let planes = [
+        ("xz_mid", format!("x–z plane, y = {:.3} m", mid[1]), 0, 2, 1),
+        ("yz_mid", format!("y–z plane, x = {:.3} m", mid[0]), 1, 2, 0),
+        ("xy_mid", format!("x–y plane, z = {:.3} m", mid[2]), 0, 1, 2),
+    ];
+    let mut records = Vec::new();
+    for (name, plane, ua, va, fa) in planes {
+        let coord = |i: usize, a: usize| lo[a] + (hi[a] - lo[a]) * i as f64 / (res - 1) as f64;
+        let points: Vec<Vec3> = (0..res * res)
+            .map(|k| {
+                let mut p = [0.0; 3];
+                p[ua] = coord(k % res, ua);
+                p[va] = coord(k / res, va);
+                p[fa] = mid[fa];
+                Vec3::from(p)
+            })
+            .collect();
+        let evals = be.evaluate_cables(&CableJob {
+            mech: &cfg.mechanism,
+            design: cfg.design,
+            req: &cfg.requirements,
+            anchors: &anchors,
+            leg: cfg.cables.has_leg(),
+            points: &points,
+        })?;
+        let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
+        let (a_lo, a_hi) = evals
+            .iter()
+            .filter(|e| e.reachable && e.accel_max.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), e| {
+                (a.min(e.accel_max), b.max(e.accel_max))
+            });
+        let axis = ["x (m)", "y (m)", "z (m, down)"];
+        let mut view = SliceView {
+            title: String::new(),
+            u_label: axis[ua].into(),
+            v_label: axis[va].into(),
+            u_range: (lo[ua], hi[ua]),
+            v_range: (lo[va], hi[va]),
+            v_down: va == 2,
+            boundary: Vec::new(),
+            outlines: Vec::new(),
+            markers: anchors
+                .iter()
+                .enumerate()
+                .map(|(i, a)| ((a[ua], a[va]), format!("A{}", i + 1)))
+                .collect(),
+            boundary_label: "feasibility boundary".into(),
+            markers_label: "anchors (projected)".into(),
+            outlines_label: String::new(),
+            equal_aspect: true,
+        };
+        let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
+        let raster = |values: Vec<f64>, shown: Vec<bool>| Raster {
+            nu: res,
+            nv: res,
+            values,
+            shown,
+        };
+        let accel = raster(evals.iter().map(|e| e.accel_max).collect(), shown.clone());
+        view.segments_from_samples(&boundary_segments(&feasible, res, res), &accel);
+        let category = raster(
+            evals
+                .iter()
+                .map(|e| match (e.reachable, e.feasible) {
+                    (false, _) => 0.0,
+                    (true, false) => 1.0,
+                    (true, true) => 2.0,
+                })
+                .collect(),
+            vec![true; res * res],
+        );
+        let title = |what: &str| {
+            format!(
+                "{what} | {} cables{}, a = {} | {plane}",
+                anchors.len(),
+                if cfg.cables.has_leg() {
+                    " and the leg"
+                } else {
+                    ""
+                },
+                cfg.requirements.accel
+            )
+        };
+        let mut images = Vec::new();
+        for (metric, what, r, legend) in [
+            (
+                "accel_max",
+                "accel_max (exact, hyperplane shifting)",
+                accel,
+                Legend::Scale {
+                    scale: ColorScale::Sequential {
+                        min: a_lo,
+                        max: a_hi,
+                    },
+                    label: "accel_max (m/s²)".into(),
+                },
+            ),
+            ("category", "feasibility", category, Legend::Categories),
+        ] {
+            let mut v = view.clone();
+            v.title = title(what);
+            let file = format!("{name}_{metric}.png");
+            save_png(
+                &out.file(&file),
+                &render_slice(&v, &r, &legend)?,
+                crate::render::SLICE_SIZE,
+            )?;
+            images.push(file);
+        }
+        records.push(GeneralSlice {
+            name: name.into(),
+            plane,
+            resolution: [res, res],
+            reachable_fraction: shown.iter().filter(|&&s| s).count() as f64 / (res * res) as f64,
+            accel_max_range: [a_lo, a_hi],
+            images,
+        });
+    }
+    Ok(records)
+}
+
+/// The whole map of a general robot into `out` (staged: all or nothing).
+pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<GeneralMapSummary> {
+    let started = Instant::now();
+    let grid = &plan.grid;
+    let fields = evaluate(be, plan, grid)?;
+    let [nx, ny, nz] = grid.dims;
+    let shape = [nz, ny, nx];
+    let accel: Vec<f64> = fields.evals.iter().map(|e| e.accel_max).collect();
+    let reachable: Vec<u8> = fields.evals.iter().map(|e| u8::from(e.reachable)).collect();
+    let feasible: Vec<u8> = fields.evals.iter().map(|e| u8::from(e.feasible)).collect();
+    let mut files = Vec::new();
+    let mut write = |name: &str,
+                     f: &dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>|
+     -> Result<()> {
+        let path = out.file(name);
+        let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+        f(&mut w)
+            .and_then(|_| std::io::Write::flush(&mut w))
+            .map_err(|e| Error::io(&path, e))?;
+        files.push(name.to_string());
+        Ok(())
+    };
+    write("accel_max.npy", &|w| write_npy(w, &shape, &accel))?;
+    write("reachable.npy", &|w| write_npy(w, &shape, &reachable))?;
+    write("feasible.npy", &|w| write_npy(w, &shape, &feasible))?;
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        let axis = grid.axis(a);
+        write(&format!("{name}.npy"), &|w| {
+            write_npy(w, &[axis.len()], &axis)
+        })?;
+    }
+    write("workspace.vti", &|w| {
+        write_vti(
+            w,
+            grid.dims,
+            grid.origin,
+            grid.step,
+            &[
+                VtiArray::U8("reachable", &reachable),
+                VtiArray::U8("feasible", &feasible),
+                VtiArray::F64("accel_max", &accel),
+            ],
+        )
+    })?;
+    let slice_records = slices(be, plan, &out)?;
+    let hi: [f64; 3] =
+        std::array::from_fn(|a| grid.origin[a] + grid.step[a] * (grid.dims[a] - 1) as f64);
+    let summary = GeneralMapSummary {
+        command: "map".into(),
+        wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        config: plan.config.clone(),
+        model: format!(
+            "general translational cable robot: {} cables{}; exact capability by hyperplane shifting (docs/MODEL.md §10)",
+            plan.config.cables.cables.len(),
+            if plan.config.cables.has_leg() { " and the spring leg" } else { ", no leg" }
+        ),
+        grid: super::GridRecord {
+            points_per_axis: plan.points_per_axis,
+            origin: grid.origin,
+            step: grid.step,
+            dims: grid.dims,
+            bounds: super::BoxRecord { lo: grid.origin, hi },
+            note: "arrays are indexed [iz][iy][ix]".into(),
+        },
+        backend: be.info(),
+        threads: rayon::current_num_threads(),
+        volumes_m3: GeneralVolumes {
+            reachable: fields.volume(|e| e.reachable),
+            feasible: fields.volume(|e| e.feasible),
+        },
+        slices: slice_records,
+        files,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    crate::ui::finish(out, &summary, &plan.run, |log, files| {
+        log.info(format!(
+            "wrote {} files to {} (general cable robot: reachable {:.4} m³, feasible {:.4} m³)",
+            files.len(),
+            plan.target.display(),
+            summary.volumes_m3.reachable,
+            summary.volumes_m3.feasible
+        ))
+    })?;
+    Ok(summary)
+}
