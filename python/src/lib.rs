@@ -216,13 +216,59 @@ fn evaluate<'py>(
     };
     let (dir_args, list) = directions(dirs_n, dirs)?;
     let choice = backend_choice(backend)?;
-    let evals = compute(py, move || {
+    enum Evaluated {
+        Seed(Vec<wsmap::physics::PoseEval>),
+        General(Vec<wsmap::backend::GeneralEval>),
+    }
+    let evaluated = compute(py, move || {
         let cfg = model.to_config()?;
-        cfg.require_seed("eval from Python")?;
         let dirs = resolve_dirs(&dir_args, list)?;
         let mut be = backend::select(choice, true)?;
-        be.evaluate_points(&cfg.mechanism, &cfg.requirements, &dirs, cfg.design, &pts)
+        if !cfg.cables.is_seed() {
+            if matches!(dirs, Directions::Sampled(_)) {
+                return Err(wsmap::Error::input(
+                    "--dirs: a general cable robot is evaluated exactly (every direction); sampled directions apply to the three-group model",
+                ));
+            }
+            let anchors = cfg.anchors();
+            return Ok(Evaluated::General(be.evaluate_cables(
+                &wsmap::backend::CableJob {
+                    mech: &cfg.mechanism,
+                    design: cfg.design,
+                    req: &cfg.requirements,
+                    anchors: &anchors,
+                    leg: cfg.cables.has_leg(),
+                    points: &pts,
+                },
+            )?));
+        }
+        Ok(Evaluated::Seed(be.evaluate_points(
+            &cfg.mechanism,
+            &cfg.requirements,
+            &dirs,
+            cfg.design,
+            &pts,
+        )?))
     })?;
+    let evals = match evaluated {
+        Evaluated::Seed(e) => e,
+        Evaluated::General(g) => {
+            // The columns of `wsmap eval` for a general robot (facet cables 1-based, 0: none).
+            let out = PyDict::new(py);
+            out.set_item("accel_max", column(py, &g, |e| e.accel_max))?;
+            out.set_item("reachable", column(py, &g, |e| e.reachable))?;
+            out.set_item("feasible", column(py, &g, |e| e.feasible))?;
+            out.set_item(
+                "facet_i",
+                column(py, &g, |e| e.facet.map_or(0, |f| f.0 as i64 + 1)),
+            )?;
+            out.set_item(
+                "facet_j",
+                column(py, &g, |e| e.facet.map_or(0, |f| f.1 as i64 + 1)),
+            )?;
+            return Ok(out);
+        }
+    };
     let out = PyDict::new(py);
     let e = &evals;
     out.set_item("leg_length", column(py, e, |e| e.leg))?;

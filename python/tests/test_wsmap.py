@@ -203,3 +203,20 @@ def test_gpu_on_lavapipe_agrees_with_the_cpu():
     for name in ["t_min", "t_max", "t1_min", "t2_max", "spring_force"]:
         assert np.all(np.abs(g[name] - c[name]) <= np.maximum(1e-4 * np.abs(c[name]), 1e-3)), name
     assert np.array_equal(g["reachable"], c["reachable"])
+
+
+def test_evaluate_a_general_cable_robot_equals_the_eval_csv():
+    cfg = str(ROOT / "examples" / "cable_camera.toml")
+    pts = np.array([[0, 0, 1.0], [0.5, 0.3, 1.2], [1.5, 1.0, 0.5], [0, 0, 0.05], [2.0, 1.5, 0.0]])
+    f = ROOT / "examples" / "cable_camera_points.csv"
+    header, rows = read_csv(cli("eval", "--config", cfg, "--points", f, "--backend", "cpu").stdout)
+    assert header == ["x", "y", "z", "accel_max", "reachable", "feasible", "facet_i", "facet_j"]
+    r = wsmap.evaluate(pts[:4], 1300, 0.6, config=cfg, fmin=None, accel="0.5g")
+    assert set(r) == set(header[3:])
+    rows = np.array(rows)
+    assert same(r["accel_max"], rows[:, 3])
+    assert list(r["feasible"]) == [bool(v) for v in rows[:, 5]]
+    assert list(r["facet_i"]) == [int(v) for v in rows[:, 6]]
+    # On an anchor: singular, accel_max NaN.
+    s = wsmap.evaluate(pts[4:], 1300, 0.6, config=cfg, fmin=None, accel="0.5g")
+    assert np.isnan(s["accel_max"][0]) and not s["reachable"][0]

@@ -87,7 +87,9 @@ def evaluate(points, k, ls, accel="5g", fmin=10.0, fmax=None, directions=None, c
 
     Returns a dict of 1-D arrays keyed by the eval CSV's columns: leg_length, spring_force,
     rho1..rho3, t1_min..t3_min, t1_max..t3_max, t_min, t_max, accel_max (float64), reachable,
-    feasible (bool).
+    feasible (bool). For a general cable robot (a config with ``[[mechanism.cable]]`` anchors,
+    docs/MODEL.md §10): accel_max (exact, hyperplane shifting), reachable, feasible and
+    facet_i, facet_j (the 1-based cables of the limiting facet, 0 where none).
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)
