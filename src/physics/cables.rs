@@ -57,17 +57,20 @@ pub const IN_PLANE_EPS: f64 = 1e-12;
 /// ν·u_k > 0 (beyond [`IN_PLANE_EPS`]) and `fmax` is +∞.
 pub fn zonotope_support(u: &[Vec3], nu: &Vec3, fmin: f64, fmax: f64) -> f64 {
     u.iter()
-        .map(|uk| {
-            let d = nu.dot(uk);
-            if d.abs() <= IN_PLANE_EPS {
-                0.0
-            } else if d > 0.0 {
-                fmax * d
-            } else {
-                fmin * d
-            }
-        })
+        .map(|uk| support_term(nu.dot(uk), fmin, fmax))
         .sum()
+}
+
+/// One generator's share of the support: max(f_min d, f_max d) for d = ν·u_k, 0 in the
+/// plane (|d| ≤ [`IN_PLANE_EPS`]).
+fn support_term(d: f64, fmin: f64, fmax: f64) -> f64 {
+    if d.abs() <= IN_PLANE_EPS {
+        0.0
+    } else if d > 0.0 {
+        fmax * d
+    } else {
+        fmin * d
+    }
 }
 
 /// [`zonotope_support`] along the normal of the facet spanned by cables `i` and `j`: those
@@ -77,16 +80,7 @@ pub fn facet_support(u: &[Vec3], nu: &Vec3, (i, j): (usize, usize), fmin: f64, f
     u.iter()
         .enumerate()
         .filter(|&(k, _)| k != i && k != j)
-        .map(|(_, uk)| {
-            let d = nu.dot(uk);
-            if d.abs() <= IN_PLANE_EPS {
-                0.0
-            } else if d > 0.0 {
-                fmax * d
-            } else {
-                fmin * d
-            }
-        })
+        .map(|(_, uk)| support_term(nu.dot(uk), fmin, fmax))
         .sum()
 }
 
