@@ -103,6 +103,16 @@ fn hyperplane_shifting(c: vec3<f32>, fmin: f32) -> Shift {
     return s;
 }
 
+// Twin of `rest_wrench`: c = −F_k p̂ − m g (the leg's push along p̂, gravity along +z).
+fn rest_wrench(p: vec3<f32>, leg_force: f32) -> vec3<f32> {
+    let len = length(p);
+    var push = vec3<f32>(0.0);
+    if len > LENGTH_EPS {
+        push = p * (leg_force / len);
+    }
+    return -push - vec3<f32>(0.0, 0.0, params.mass * params.gravity);
+}
+
 @compute @workgroup_size(WG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -132,11 +142,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
         leg_ok = in_spring_range(cand.ls, len) && within_swing(p, len);
         force = spring_force(cand.k, cand.ls, len);
     }
-    var push = vec3<f32>(0.0);
-    if len > LENGTH_EPS {
-        push = p * (force / len);
-    }
-    let c = -push - vec3<f32>(0.0, 0.0, params.mass * params.gravity);
+    let c = rest_wrench(p, force);
     let e = hyperplane_shifting(c, params.fmin);
     if e.singular {
         out[id] = o;

@@ -142,14 +142,7 @@ pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
     let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
     if !cfg.cables.is_seed() {
         let anchors = cfg.anchors();
-        let general = be.evaluate_cables(&backend::CableJob {
-            mech: &cfg.mechanism,
-            design: cfg.design,
-            req: &cfg.requirements,
-            anchors: &anchors,
-            leg: cfg.cables.has_leg(),
-            points: &points,
-        })?;
+        let general = be.evaluate_cables(&backend::CableJob::of(cfg, &anchors, &points))?;
         return Ok(EvalResult {
             points,
             evals: Vec::new(),

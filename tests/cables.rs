@@ -316,14 +316,7 @@ fn gpu_and_cpu_agree_on_general_robots() {
                 )
             })
             .collect();
-        let job = CableJob {
-            mech: &cfg.mechanism,
-            design: cfg.design,
-            req: &cfg.requirements,
-            anchors: &anchors,
-            leg: cfg.cables.has_leg(),
-            points: &points,
-        };
+        let job = CableJob::of(&cfg, &anchors, &points);
         let (a, b) = (
             g.evaluate_cables(&job).unwrap(),
             CpuBackend::new().evaluate_cables(&job).unwrap(),

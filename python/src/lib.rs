@@ -232,14 +232,7 @@ fn evaluate<'py>(
             }
             let anchors = cfg.anchors();
             return Ok(Evaluated::General(be.evaluate_cables(
-                &wsmap::backend::CableJob {
-                    mech: &cfg.mechanism,
-                    design: cfg.design,
-                    req: &cfg.requirements,
-                    anchors: &anchors,
-                    leg: cfg.cables.has_leg(),
-                    points: &pts,
-                },
+                &wsmap::backend::CableJob::of(&cfg, &anchors, &pts),
             )?));
         }
         Ok(Evaluated::Seed(be.evaluate_points(

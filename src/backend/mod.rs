@@ -129,6 +129,20 @@ pub struct CableJob<'a> {
     pub points: &'a [Vec3],
 }
 
+impl<'a> CableJob<'a> {
+    /// The robot of `cfg` (its cable entries' anchors, given as `anchors`) at `points`.
+    pub fn of(cfg: &'a crate::model::Config, anchors: &'a [Vec3], points: &'a [Vec3]) -> Self {
+        CableJob {
+            mech: &cfg.mechanism,
+            design: cfg.design,
+            req: &cfg.requirements,
+            anchors,
+            leg: cfg.cables.has_leg(),
+            points,
+        }
+    }
+}
+
 /// A compute backend.
 pub trait Backend {
     fn info(&self) -> BackendInfo;

@@ -7,9 +7,8 @@
 use super::MapPlan;
 use crate::backend::{Backend, CableJob, GeneralEval};
 use crate::error::{Error, Result};
-use crate::io::npy::write_npy;
 use crate::io::outdir::OutputDir;
-use crate::io::vti::{write_vti, VtiArray};
+use crate::io::vti::{vti_pieces, VtiArray};
 use crate::physics::Vec3;
 use crate::render::colormap::ColorScale;
 use crate::render::contour::boundary_segments;
@@ -74,14 +73,7 @@ pub fn evaluate(be: &mut dyn Backend, plan: &MapPlan, grid: &Grid) -> Result<Gen
         let points: Vec<Vec3> = (start..(start + slab).min(n))
             .map(|i| grid.point(i))
             .collect();
-        evals.extend(be.evaluate_cables(&CableJob {
-            mech: &cfg.mechanism,
-            design: cfg.design,
-            req: &cfg.requirements,
-            anchors: &anchors,
-            leg: cfg.cables.has_leg(),
-            points: &points,
-        })?);
+        evals.extend(be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))?);
     }
     Ok(GeneralFields { grid: *grid, evals })
 }
@@ -155,14 +147,7 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
                 Vec3::from(p)
             })
             .collect();
-        let evals = be.evaluate_cables(&CableJob {
-            mech: &cfg.mechanism,
-            design: cfg.design,
-            req: &cfg.requirements,
-            anchors: &anchors,
-            leg: cfg.cables.has_leg(),
-            points: &points,
-        })?;
+        let evals = be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))?;
         let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
         let (a_lo, a_hi) = evals
             .iter()
@@ -270,31 +255,22 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
     let accel: Vec<f64> = fields.evals.iter().map(|e| e.accel_max).collect();
     let reachable: Vec<u8> = fields.evals.iter().map(|e| u8::from(e.reachable)).collect();
     let feasible: Vec<u8> = fields.evals.iter().map(|e| u8::from(e.feasible)).collect();
-    let mut files = Vec::new();
-    let mut write = |name: &str,
-                     f: &dyn Fn(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>|
-     -> Result<()> {
-        let path = out.file(name);
-        let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-        f(&mut w)
-            .and_then(|_| std::io::Write::flush(&mut w))
-            .map_err(|e| Error::io(&path, e))?;
-        files.push(name.to_string());
-        Ok(())
-    };
-    write("accel_max.npy", &|w| write_npy(w, &shape, &accel))?;
-    write("reachable.npy", &|w| write_npy(w, &shape, &reachable))?;
-    write("feasible.npy", &|w| write_npy(w, &shape, &feasible))?;
-    for (a, name) in ["x", "y", "z"].iter().enumerate() {
-        let axis = grid.axis(a);
-        write(&format!("{name}.npy"), &|w| {
-            write_npy(w, &[axis.len()], &axis)
-        })?;
-    }
-    write("workspace.vti", &|w| {
-        write_vti(
-            w,
+    let axes = super::axis_files(grid);
+    let mut parts: Vec<(String, Vec<std::borrow::Cow<[u8]>>)> = vec![
+        ("accel_max.npy".into(), super::npy_pieces(&shape, &accel)),
+        (
+            "reachable.npy".into(),
+            super::npy_pieces(&shape, &reachable),
+        ),
+        ("feasible.npy".into(), super::npy_pieces(&shape, &feasible)),
+    ];
+    parts.extend(
+        axes.iter()
+            .map(|(name, axis)| (name.clone(), super::npy_pieces(&[axis.len()], axis))),
+    );
+    parts.push((
+        "workspace.vti".into(),
+        vti_pieces(
             grid.dims,
             grid.origin,
             grid.step,
@@ -303,8 +279,10 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
                 VtiArray::U8("feasible", &feasible),
                 VtiArray::F64("accel_max", &accel),
             ],
-        )
-    })?;
+        ),
+    ));
+    super::write_pieces(&out, &parts)?;
+    let files: Vec<String> = parts.iter().map(|(name, _)| name.clone()).collect();
     let slice_records = slices(be, plan, &out)?;
     let hi: [f64; 3] =
         std::array::from_fn(|a| grid.origin[a] + grid.step[a] * (grid.dims[a] - 1) as f64);

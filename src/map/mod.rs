@@ -143,17 +143,11 @@ pub fn evaluate_fields(
 /// into blocks of 16 MiB, written at their offsets by every thread at once, so the largest
 /// file does not finish alone.
 fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> Result<()> {
-    use crate::io::npy::{le_bytes, npy_header};
-    use rayon::prelude::*;
     use std::borrow::Cow;
     let shape = [n, n, n];
     let f = fields;
-    fn npy<'a, T: crate::io::npy::NpyElem>(shape: &[usize], d: &'a [T]) -> Vec<Cow<'a, [u8]>> {
-        vec![Cow::Owned(npy_header::<T>(shape)), le_bytes(d)]
-    }
-    let npy_u8 = |d| npy::<u8>(&shape, d);
-    let npy_f64 = |d| npy::<f64>(&shape, d);
-    let axes: Vec<Vec<f64>> = (0..3).map(|a| grid.axis(a)).collect();
+    let npy_u8 = |d| npy_pieces::<u8>(&shape, d);
+    let npy_f64 = |d| npy_pieces::<f64>(&shape, d);
     let mut files: Vec<(String, Vec<Cow<[u8]>>)> = vec![
         ("reachable.npy".into(), npy_u8(&f.reachable)),
         ("static_feasible.npy".into(), npy_u8(&f.static_feasible)),
@@ -162,15 +156,11 @@ fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> 
         ("t_max.npy".into(), npy_f64(&f.t_max)),
         ("accel_max.npy".into(), npy_f64(&f.accel_max)),
     ];
-    for (a, name) in ["x", "y", "z"].iter().enumerate() {
-        files.push((
-            format!("{name}.npy"),
-            vec![
-                Cow::Owned(npy_header::<f64>(&[axes[a].len()])),
-                le_bytes(&axes[a]),
-            ],
-        ));
-    }
+    let axes = axis_files(grid);
+    files.extend(
+        axes.iter()
+            .map(|(name, axis)| (name.clone(), npy_pieces(&[axis.len()], axis))),
+    );
     files.push((
         "workspace.vti".into(),
         crate::io::vti::vti_pieces(
@@ -187,7 +177,36 @@ fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> 
             ],
         ),
     ));
-    // Open every file, then cut every piece into blocks at its offset.
+    write_pieces(out, &files)
+}
+
+/// A `.npy` file of `d` with `shape` as byte pieces: its header and a view of the data.
+pub fn npy_pieces<'a, T: crate::io::npy::NpyElem>(
+    shape: &[usize],
+    d: &'a [T],
+) -> Vec<std::borrow::Cow<'a, [u8]>> {
+    use crate::io::npy::{le_bytes, npy_header};
+    vec![std::borrow::Cow::Owned(npy_header::<T>(shape)), le_bytes(d)]
+}
+
+/// The grid's axes as (`x.npy`, values), (`y.npy`, …), (`z.npy`, …).
+pub fn axis_files(grid: &Grid) -> Vec<(String, Vec<f64>)> {
+    ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(a, name)| (format!("{name}.npy"), grid.axis(a)))
+        .collect()
+}
+
+/// Writes files given as byte pieces into `out`: every piece cut into 16 MiB blocks written
+/// at their offsets by every thread at once (so the largest file does not finish alone),
+/// then each file's writeback started, so the sync before the folder is committed finds
+/// little left to do.
+pub fn write_pieces(
+    out: &OutputDir,
+    files: &[(String, Vec<std::borrow::Cow<[u8]>>)],
+) -> Result<()> {
+    use rayon::prelude::*;
     const BLOCK: usize = 16 << 20;
     let mut handles = Vec::new();
     let mut blocks: Vec<(usize, u64, &[u8])> = Vec::new();
@@ -211,8 +230,6 @@ fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> 
             file.write_all_at(bytes, offset)
                 .map_err(|e| Error::io(path, e))
         })?;
-    // Start every file's writeback now, while the slices are still being drawn, so the sync
-    // before the folder is committed finds little left to do.
     for (_, file) in &handles {
         crate::io::outdir::start_writeback(file);
     }

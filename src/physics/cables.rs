@@ -127,6 +127,7 @@ pub fn hyperplane_shifting(u: &[Vec3], c: &Vec3, mass: f64, fmin: f64, fmax: f64
 
 /// The rest wrench c = −F_k p̂ − m g at `p` (the leg's push F_k along p̂ = p/|p|, 0 without
 /// a leg; gravity along +z).
+/// WGSL twin: `rest_wrench` in `shaders/cables.wgsl`.
 pub fn rest_wrench(p: &Vec3, leg_force: f64, mass: f64, gravity: f64) -> Vec3 {
     let n = p.norm();
     let push = if n > super::LENGTH_EPS {

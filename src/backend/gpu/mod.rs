@@ -188,6 +188,57 @@ impl GpuBackend {
         self.ctx.uniform(bytemuck::bytes_of(&p))
     }
 
+    /// A per-candidate reduction on the GPU (`reduce.wgsl`, `k_bounds.wgsl`): pose terms chunk
+    /// by chunk, then `kernel` over rows of candidate lanes × pose runs, its partials `P`
+    /// read back, converted and merged on the host in f64.
+    fn reduce_partials<P: bytemuck::Pod, R: Copy + Default>(
+        &mut self,
+        job: &EvalJob,
+        kernel: Kernel,
+        convert: fn(&P) -> R,
+        merge: fn(R, R) -> R,
+    ) -> Result<Vec<R>> {
+        job.check()?;
+        let n = job.poses.len();
+        let nc = job.designs.len();
+        let mut out = vec![R::default(); nc];
+        let base = Self::base_params(job);
+        let dirs = self.directions_buffer(job.dirs);
+        let cands = Self::candidates(job.designs);
+        let part_size = std::mem::size_of::<P>() as u64;
+        let mut offset = 0;
+        while offset < n {
+            let count = self.pose_chunk().min(n - offset);
+            let (gx, per) = self.reduction_shape(nc, count, part_size);
+            let mut enc = self.ctx.encoder();
+            let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
+            self.ctx.queue.submit([enc.finish()]);
+            for c0 in (0..nc).step_by(per) {
+                let c1 = (c0 + per).min(nc);
+                let parts = (c1 - c0) * gx as usize;
+                let mut enc = self.ctx.encoder();
+                let cand_buf = self
+                    .ctx
+                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
+                let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
+                let params = self.chunk_params(&base, count, c1 - c0, offset);
+                self.ctx.dispatch(
+                    &mut enc,
+                    kernel,
+                    &[&params, &terms_buf, &cand_buf, &part_buf],
+                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
+                );
+                let res: Vec<P> = self.ctx.read_back(enc, &part_buf, parts)?;
+                for (k, p) in res.iter().enumerate() {
+                    let c = c0 + k / gx as usize;
+                    out[c] = merge(out[c], convert(p));
+                }
+            }
+            offset += count;
+        }
+        Ok(out)
+    }
+
     /// The shape of a per-candidate reduction over `count` poses: x workgroups (pose runs) and
     /// candidates per dispatch. Rows of RWG candidate lanes (y) × pose runs (x): enough in all
     /// to fill the device (a few per core on a CPU adapter such as lavapipe, thousands on a
@@ -425,86 +476,15 @@ impl Backend for GpuBackend {
     }
 
     fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {
-        job.check()?;
-        let n = job.poses.len();
-        let nc = job.designs.len();
-        let mut out = vec![KBounds::default(); nc];
-        let base = Self::base_params(job);
-        let dirs = self.directions_buffer(job.dirs);
-        let cands = Self::candidates(job.designs);
-        let part_size = std::mem::size_of::<GpuKPartial>() as u64;
-        let mut offset = 0;
-        while offset < n {
-            let count = self.pose_chunk().min(n - offset);
-            let (gx, per) = self.reduction_shape(nc, count, part_size);
-            let mut enc = self.ctx.encoder();
-            let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
-            self.ctx.queue.submit([enc.finish()]);
-            for c0 in (0..nc).step_by(per) {
-                let c1 = (c0 + per).min(nc);
-                let parts = (c1 - c0) * gx as usize;
-                let mut enc = self.ctx.encoder();
-                let cand_buf = self
-                    .ctx
-                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
-                let part_buf = self.ctx.storage_out("k partials", parts as u64 * part_size);
-                let params = self.chunk_params(&base, count, c1 - c0, offset);
-                self.ctx.dispatch(
-                    &mut enc,
-                    Kernel::KBounds,
-                    &[&params, &terms_buf, &cand_buf, &part_buf],
-                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
-                );
-                let res: Vec<GpuKPartial> = self.ctx.read_back(enc, &part_buf, parts)?;
-                for (k, p) in res.iter().enumerate() {
-                    let c = c0 + k / gx as usize;
-                    out[c] = out[c].merge(from_k_partial(p));
-                }
-            }
-            offset += count;
-        }
-        Ok(out)
+        self.reduce_partials::<GpuKPartial, _>(job, Kernel::KBounds, from_k_partial, KBounds::merge)
     }
 
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>> {
-        job.check()?;
-        let n = job.poses.len();
-        let nc = job.designs.len();
-        let mut out = vec![CandidateReduction::default(); nc];
-        let base = Self::base_params(job);
-        let dirs = self.directions_buffer(job.dirs);
-        let cands = Self::candidates(job.designs);
-        let part_size = std::mem::size_of::<GpuReducePartial>() as u64;
-        let mut offset = 0;
-        while offset < n {
-            let count = self.pose_chunk().min(n - offset);
-            let (gx, per) = self.reduction_shape(nc, count, part_size);
-            let mut enc = self.ctx.encoder();
-            let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
-            self.ctx.queue.submit([enc.finish()]);
-            for c0 in (0..nc).step_by(per) {
-                let c1 = (c0 + per).min(nc);
-                let parts = (c1 - c0) * gx as usize;
-                let mut enc = self.ctx.encoder();
-                let cand_buf = self
-                    .ctx
-                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
-                let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
-                let params = self.chunk_params(&base, count, c1 - c0, offset);
-                self.ctx.dispatch(
-                    &mut enc,
-                    Kernel::Reduce,
-                    &[&params, &terms_buf, &cand_buf, &part_buf],
-                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
-                );
-                let res: Vec<GpuReducePartial> = self.ctx.read_back(enc, &part_buf, parts)?;
-                for (k, p) in res.iter().enumerate() {
-                    let c = c0 + k / gx as usize;
-                    out[c] = out[c].merge(from_partial(p));
-                }
-            }
-            offset += count;
-        }
-        Ok(out)
+        self.reduce_partials::<GpuReducePartial, _>(
+            job,
+            Kernel::Reduce,
+            from_partial,
+            CandidateReduction::merge,
+        )
     }
 }
