@@ -503,29 +503,43 @@ fn trajectory<'py>(
         },
         run: run_args(BackendChoice::Cpu),
     };
-    let (columns, jumps) = compute(py, move || {
+    let (header, columns, jumps) = compute(py, move || {
         let plan = args.plan()?;
-        let data = wsmap::traj::simulate(&plan);
         let req = plan.cfg.requirements;
-        let mut columns: Vec<Vec<f64>> = (0..wsmap::traj::TRAJ_COLUMNS)
-            .map(|_| Vec::with_capacity(data.samples.len()))
-            .collect();
-        for s in &data.samples {
-            for (c, v) in wsmap::traj::row_values(s, req.fmin, req.fmax)
-                .into_iter()
-                .enumerate()
-            {
-                columns[c].push(v);
+        let (header, rows, jumps): (String, Vec<Vec<f64>>, String) = if plan.cfg.cables.is_seed() {
+            let data = wsmap::traj::simulate(&plan);
+            let rows = data
+                .samples
+                .iter()
+                .map(|s| wsmap::traj::row_values(s, req.fmin, req.fmax).to_vec())
+                .collect();
+            let jumps = serde_json::to_string(&data.jumps).unwrap_or_else(|_| "[]".into());
+            (wsmap::traj::TRAJ_HEADER.to_string(), rows, jumps)
+        } else {
+            // A general cable robot: traj.csv's columns for its n cables (least-norm tensions).
+            let n = plan.cfg.cables.cables.len();
+            let (samples, jumps, _) = wsmap::traj::general::simulate(&plan);
+            let rows = samples
+                .iter()
+                .map(|s| wsmap::traj::general::row_values(s, n, &req))
+                .collect();
+            let jumps = serde_json::to_string(&jumps).unwrap_or_else(|_| "[]".into());
+            let header = wsmap::traj::general::header(n, plan.cfg.cables.has_leg());
+            (header, rows, jumps)
+        };
+        let width = header.split(',').count();
+        let mut columns: Vec<Vec<f64>> =
+            (0..width).map(|_| Vec::with_capacity(rows.len())).collect();
+        for r in &rows {
+            for (c, v) in r.iter().enumerate() {
+                columns[c].push(*v);
             }
         }
-        Ok((
-            columns,
-            serde_json::to_string(&data.jumps).unwrap_or_else(|_| "[]".into()),
-        ))
+        Ok((header, columns, jumps))
     })?;
     let out = PyDict::new(py);
-    for (name, col) in wsmap::traj::TRAJ_HEADER.split(',').zip(columns) {
-        if name == "in_workspace" {
+    for (name, col) in header.split(',').zip(columns) {
+        if matches!(name, "in_workspace" | "within_bounds") {
             out.set_item(
                 name,
                 col.into_iter()

@@ -205,6 +205,21 @@ def test_gpu_on_lavapipe_agrees_with_the_cpu():
     assert np.array_equal(g["reachable"], c["reachable"])
 
 
+def test_trajectory_of_a_general_cable_robot_equals_traj_csv(tmp_path):
+    cfg = str(ROOT / "examples" / "cable_camera.toml")
+    path = "waypoints:" + str(ROOT / "examples" / "cable_camera_path.csv")
+    cli("traj", "--config", cfg, "--path", path, "--duration", 12, "--quiet", "--backend", "cpu",
+        "-o", tmp_path / "t")
+    header, rows = read_csv((tmp_path / "t" / "traj.csv").read_text())
+    assert header[10:14] == ["length1", "length2", "length3", "length4"]
+    rows = np.array(rows)
+    t = wsmap.trajectory(path=path, duration=12, config=cfg, fmin=None)
+    assert set(t) == set(header) | {"jumps"}
+    for i, name in enumerate(header):
+        assert same(t[name], rows[:, i]), name
+    assert t["within_bounds"].dtype == bool and t["within_bounds"].all()
+
+
 def test_evaluate_a_general_cable_robot_equals_the_eval_csv():
     cfg = str(ROOT / "examples" / "cable_camera.toml")
     pts = np.array([[0, 0, 1.0], [0.5, 0.3, 1.2], [1.5, 1.0, 0.5], [0, 0, 0.05], [2.0, 1.5, 0.0]])

@@ -111,6 +111,43 @@ pub struct GeneralVolumes {
     pub feasible: f64,
 }
 
+/// The robot of `cfg` evaluated on `be` at `res` × `res` points of a plane through the box
+/// (`lo`, `hi`): axis `ua` fastest, then `va`, axis `fa` fixed at `at`.
+pub fn plane_evals(
+    be: &mut dyn Backend,
+    cfg: &crate::model::Config,
+    (lo, hi): ([f64; 3], [f64; 3]),
+    (ua, va, fa): (usize, usize, usize),
+    at: f64,
+    res: usize,
+) -> Result<Vec<GeneralEval>> {
+    let coord = |i: usize, a: usize| lo[a] + (hi[a] - lo[a]) * i as f64 / (res - 1) as f64;
+    let points: Vec<Vec3> = (0..res * res)
+        .map(|k| {
+            let mut p = [0.0; 3];
+            p[ua] = coord(k % res, ua);
+            p[va] = coord(k / res, va);
+            p[fa] = at;
+            Vec3::from(p)
+        })
+        .collect();
+    let anchors = cfg.anchors();
+    be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))
+}
+
+/// The category of each evaluation as [`Legend::Categories`] draws it: 0 not reachable,
+/// 1 reachable, 2 feasible.
+pub fn category_values(evals: &[GeneralEval]) -> Vec<f64> {
+    evals
+        .iter()
+        .map(|e| match (e.reachable, e.feasible) {
+            (false, _) => 0.0,
+            (true, false) => 1.0,
+            (true, true) => 2.0,
+        })
+        .collect()
+}
+
 /// Three slices through the box centre: x–z (y = centre), y–z (x = centre), x–y (z = centre),
 /// each drawn as accel_max and as category, with the anchors marked.
 fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<GeneralSlice>> {
@@ -137,17 +174,7 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
     ];
     let mut records = Vec::new();
     for (name, plane, ua, va, fa) in planes {
-        let coord = |i: usize, a: usize| lo[a] + (hi[a] - lo[a]) * i as f64 / (res - 1) as f64;
-        let points: Vec<Vec3> = (0..res * res)
-            .map(|k| {
-                let mut p = [0.0; 3];
-                p[ua] = coord(k % res, ua);
-                p[va] = coord(k / res, va);
-                p[fa] = mid[fa];
-                Vec3::from(p)
-            })
-            .collect();
-        let evals = be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))?;
+        let evals = plane_evals(be, cfg, (lo, hi), (ua, va, fa), mid[fa], res)?;
         let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
         let (a_lo, a_hi) = evals
             .iter()
@@ -184,17 +211,7 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
         };
         let accel = raster(evals.iter().map(|e| e.accel_max).collect(), shown.clone());
         view.segments_from_samples(&boundary_segments(&feasible, res, res), &accel);
-        let category = raster(
-            evals
-                .iter()
-                .map(|e| match (e.reachable, e.feasible) {
-                    (false, _) => 0.0,
-                    (true, false) => 1.0,
-                    (true, true) => 2.0,
-                })
-                .collect(),
-            vec![true; res * res],
-        );
+        let category = raster(category_values(&evals), vec![true; res * res]);
         let title = |what: &str| {
             format!(
                 "{what} | {} cables{}, a = {} | {plane}",

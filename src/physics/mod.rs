@@ -4,6 +4,7 @@
 //! tested against (each kernel names its Rust twin here).
 
 pub mod cables;
+pub mod distribution;
 pub mod kinematics;
 pub mod statics;
 

@@ -2,6 +2,7 @@
 //! discontinuities, workspace and tension limits, and plots (docs/MODEL.md §8–9, paper eq. 28–44).
 
 pub mod dynamics;
+pub mod general;
 pub mod sampled;
 
 use crate::backend::Backend;
@@ -192,8 +193,9 @@ pub struct Stretch {
     pub within_tolerance: bool,
 }
 
-/// Jumps at the breakpoints (from rest before the start, to rest after the end).
-pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Jump> {
+/// The states on both sides of every breakpoint where the path jumps in velocity or
+/// acceleration (from rest before the start, to rest after the end): (t, before, after).
+pub fn breakpoint_jumps(path: &dyn Path) -> Vec<(f64, State, State)> {
     let (t0, t1) = path.span();
     let mut out = Vec::new();
     for b in path.breakpoints() {
@@ -215,10 +217,19 @@ pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Jump> {
         } else {
             path.state_before(b)
         };
-        let (dv, da) = (after.v - before.v, after.a - before.a);
-        if dv.norm() < 1e-9 && da.norm() < 1e-9 {
+        if (after.v - before.v).norm() < 1e-9 && (after.a - before.a).norm() < 1e-9 {
             continue;
         }
+        out.push((b, before, after));
+    }
+    out
+}
+
+/// Jumps at the breakpoints (from rest before the start, to rest after the end).
+pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Jump> {
+    let mut out = Vec::new();
+    for (b, before, after) in breakpoint_jumps(path) {
+        let (dv, da) = (after.v - before.v, after.a - before.a);
         let (_, geom) = dy.inverse(&after.p, &after.a);
         let w = |f: Vec3| [geom.w[0].dot(&f), geom.w[1].dot(&f), geom.w[2].dot(&f)];
         let mut j = Jump {
@@ -262,33 +273,53 @@ pub fn forward_check(
     h: f64,
     velocity_jumps: &[f64],
 ) -> Vec<Stretch> {
-    let mut q = samples[0].s.p;
-    let mut v = samples[0].s.v;
-    samples[0].fd = q;
+    let states: Vec<State> = samples.iter().map(|x| x.s).collect();
+    let accel = |s: &State, q: &Vec3| dy.acceleration(q, &dy.inverse(&s.p, &s.a).0);
+    let (fd, stretches) = forward_track(path, &states, h, velocity_jumps, &accel);
+    for (x, q) in samples.iter_mut().zip(fd) {
+        x.fd = q;
+    }
+    stretches
+}
+
+/// The forward-dynamics integration behind [`forward_check`], for any robot: `accel(s, q)` is
+/// the platform's acceleration at position `q` under the tensions that inverse dynamics gives
+/// for the reference state `s`. Returns the integrated position at every sample state and the
+/// per-stretch errors (a stretch where the integration went NaN is not within tolerance).
+pub fn forward_track(
+    path: &dyn Path,
+    states: &[State],
+    h: f64,
+    velocity_jumps: &[f64],
+    accel: &dyn Fn(&State, &Vec3) -> Vec3,
+) -> (Vec<Vec3>, Vec<Stretch>) {
+    let mut q = states[0].p;
+    let mut v = states[0].v;
+    let mut fd = vec![q];
     let mut stretches = Vec::new();
-    let mut start = samples[0].s.t;
+    let mut start = states[0].t;
     let mut worst = 0.0f64;
-    for i in 1..samples.len() {
-        let (ta, tb) = (samples[i - 1].s.t, samples[i].s.t);
+    let mut lost = false;
+    for i in 1..states.len() {
+        let (ta, tb) = (states[i - 1].t, states[i].t);
         let n = ((tb - ta) / h).ceil().max(1.0) as usize;
         let step = (tb - ta) / n as f64;
-        let f = |t: f64, q: &Vec3| {
-            let s = state_in(path, t, tb);
-            dy.acceleration(q, &dy.inverse(&s.p, &s.a).0)
-        };
+        let f = |t: f64, q: &Vec3| accel(&state_in(path, t, tb), q);
         for k in 0..n {
             (q, v) = rk4_step(&f, ta + k as f64 * step, q, v, step);
         }
-        samples[i].fd = q;
-        worst = worst.max((q - samples[i].s.p).norm());
+        fd.push(q);
+        let e = (q - states[i].p).norm();
+        lost |= e.is_nan();
+        worst = worst.max(e);
         let at_jump =
-            velocity_jumps.iter().any(|&j| (j - tb).abs() < 1e-12) && i + 1 < samples.len();
-        if at_jump || i + 1 == samples.len() {
+            velocity_jumps.iter().any(|&j| (j - tb).abs() < 1e-12) && i + 1 < states.len();
+        if at_jump || i + 1 == states.len() {
             stretches.push(Stretch {
                 t0: start,
                 t1: tb,
-                max_error_m: worst,
-                within_tolerance: worst <= FD_TOLERANCE,
+                max_error_m: if lost { f64::NAN } else { worst },
+                within_tolerance: !lost && worst <= FD_TOLERANCE,
             });
             if at_jump {
                 // Resynchronise after the velocity jump.
@@ -296,10 +327,11 @@ pub fn forward_check(
                 v = path.state(tb).v;
                 start = tb;
                 worst = 0.0;
+                lost = false;
             }
         }
     }
-    stretches
+    (fd, stretches)
 }
 
 /// Columns of `traj.csv` (`TRAJ_HEADER`).
@@ -464,7 +496,11 @@ impl TrajPlan {
         output: Option<PathBuf>,
         run: RunOptions,
     ) -> Result<TrajPlan> {
-        cfg.require_seed("traj")?;
+        if !cfg.cables.is_seed() && !cfg.cables.has_leg() && leg_mass != 0.0 {
+            return Err(Error::input(format!(
+                "--leg-mass {leg_mass}: this robot has no leg (mechanism.leg = false)"
+            )));
+        }
         let positive = |v: f64| v > 0.0 && v.is_finite();
         if !positive(dt) || !positive(fd_dt) {
             return Err(Error::input("--dt and --fd-dt must be > 0"));
@@ -476,17 +512,32 @@ impl TrajPlan {
         }
         let path = make_path(path_text, timing)?;
         check_sampling(path.as_ref(), dt, fd_dt)?;
+        let target = output.unwrap_or_else(|| default_dir(&cfg, path.as_ref()));
         Ok(TrajPlan {
             cfg,
             path_text: path_text.to_string(),
             timing,
-            target: output.unwrap_or_else(|| format!("outputs/traj_{}", path.name()).into()),
+            target,
             path,
             dt,
             fd_dt,
             leg_mass,
             run,
         })
+    }
+}
+
+/// `outputs/traj_<path name>`, and for a general cable robot `outputs/traj_<path name>_<n>cables`.
+pub fn default_dir(cfg: &Config, path: &dyn Path) -> PathBuf {
+    if cfg.cables.is_seed() {
+        format!("outputs/traj_{}", path.name()).into()
+    } else {
+        format!(
+            "outputs/traj_{}_{}cables",
+            path.name(),
+            cfg.cables.cables.len()
+        )
+        .into()
     }
 }
 
@@ -567,6 +618,9 @@ pub fn simulate(plan: &TrajPlan) -> TrajData {
 pub fn run(plan: &TrajPlan) -> Result<()> {
     let out = OutputDir::create(&plan.target, plan.run.force)?;
     let mut be = crate::backend::select(plan.run.backend, plan.run.quiet)?;
+    if !plan.cfg.cables.is_seed() {
+        return general::run_on(plan, be.as_mut(), out).map(|_| ());
+    }
     run_on(plan, be.as_mut(), out).map(|_| ())
 }
 

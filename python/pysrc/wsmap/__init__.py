@@ -146,6 +146,9 @@ def trajectory(path="paper", k=1300.0, ls=0.6, dt=1e-3, fd_dt=1e-4, leg_mass=0.0
     path: "paper" (eq. 44), "door" (Table 2), a CSV file of t,x,y,z samples, or
     "waypoints:FILE.csv". Returns a dict of arrays with traj.csv's columns (t, x, y, z, vx …
     fd_error; in_workspace as bool) and "jumps": the detected discontinuities, a list of dicts.
+    For a general cable robot (a config with ``[[mechanism.cable]]`` anchors) the columns are
+    those of its traj.csv: length1…n, length1_rate…n, the least 2-norm tensions tension1…n,
+    margin_fmin, margin_fmax, accel_margin, within_bounds and in_workspace (bool), fd_x … fd_error.
     """
     cp, cd = _config(config)
     cols, jumps = _native.trajectory(str(path), _float(k, "k"), _float(ls, "ls"), float(dt), float(fd_dt),

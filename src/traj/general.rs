@@ -1,0 +1,738 @@
+//! `wsmap traj` for a general translational cable robot (`[[mechanism.cable]]`,
+//! docs/MODEL.md §10.4): per sample the cable lengths and rates, the least 2-norm tensions in
+//! [f_min, f_max] (`physics::distribution`), how far the required wrench lies inside the
+//! cables' zonotope (the acceleration margin, by hyperplane shifting), the leg's limits where
+//! there is a leg, and the forward-dynamics check driven by those tensions.
+//!
+//! Where no tensions in [f_min, f_max] make the required wrench, the sample takes the least
+//! 2-norm tensions in [0, ∞) (the cables stay taut but break a bound: `within_bounds` = 0);
+//! where even those do not exist, the least 2-norm tensions without bounds, some negative (a
+//! cable would have to push: outside the workspace; for three cables these are the seed
+//! model's unique tensions, so the forward check runs through such stretches as it does there).
+
+use super::{forward_track, sample_times, Dynamics, ForwardCheck, Margin, Stretch};
+use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation, FD_TOLERANCE};
+use crate::backend::Backend;
+use crate::error::Result;
+use crate::io::num;
+use crate::io::outdir::{write_file, OutputDir};
+use crate::map::general::{category_values, plane_evals};
+use crate::physics::cables::{cable_units, hyperplane_shifting};
+use crate::physics::distribution::{least_norm, least_norm_unbounded, Bound, Distribution, Found};
+use crate::physics::{in_spring_range, within_swing, Vec3};
+use crate::render::lines::{render_lines, LinePlot, Series};
+use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::workspace::path::{Path, State};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+
+/// The columns of a general robot's `traj.csv` for `n` cables (`leg`: with the leg's two).
+pub fn header(n: usize, leg: bool) -> String {
+    let mut h: Vec<String> = "t,x,y,z,vx,vy,vz,ax,ay,az"
+        .split(',')
+        .map(String::from)
+        .collect();
+    h.extend((1..=n).map(|i| format!("length{i}")));
+    h.extend((1..=n).map(|i| format!("length{i}_rate")));
+    h.extend((1..=n).map(|i| format!("tension{i}")));
+    if leg {
+        h.extend(["leg_length".into(), "spring_force".into()]);
+    }
+    h.extend(
+        "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,fd_x,fd_y,fd_z,fd_error"
+            .split(',')
+            .map(String::from),
+    );
+    h.join(",")
+}
+
+/// The dynamics of a general robot: the cables at `anchors`, the leg (eq. 42 with its m_r)
+/// where there is one, the tension box.
+pub struct CableDynamics {
+    /// The leg's model (its spring term, inertia and weight coefficients) and the mass.
+    pub dy: Dynamics,
+    pub anchors: Vec<Vec3>,
+    pub leg: bool,
+    pub fmin: f64,
+    /// +∞ for none.
+    pub fmax: f64,
+    /// The previous distribution's active set: the next sample tries it first.
+    last: RefCell<Option<Vec<Bound>>>,
+}
+
+/// The tensions at one state and what they mean.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tensions {
+    /// Empty at a singular pose.
+    pub tension: Vec<f64>,
+    /// The tensions lie in [f_min, f_max].
+    pub within_bounds: bool,
+    /// Every tension ≥ 0 (else some cable would have to push: outside the workspace).
+    pub taut: bool,
+    /// (h(ν) − ν·w)/inertia over the facets: how much more acceleration, in any direction,
+    /// the cables could give at this instant (negative: the wrench is outside the zonotope of
+    /// [f_min, f_max]), m/s²; NaN at a singular pose.
+    pub accel_margin: f64,
+    pub found: Option<Found>,
+}
+
+impl CableDynamics {
+    pub fn new(plan: &TrajPlan) -> CableDynamics {
+        let cfg = &plan.cfg;
+        CableDynamics {
+            dy: plan.dynamics(),
+            anchors: cfg.anchors(),
+            leg: cfg.cables.has_leg(),
+            fmin: cfg.requirements.fmin,
+            fmax: cfg.requirements.fmax.unwrap_or(f64::INFINITY),
+            last: RefCell::new(None),
+        }
+    }
+
+    /// The inertia coefficient: m + m_r/l with the leg (eq. 42), m without.
+    pub fn inertia(&self) -> f64 {
+        if self.leg {
+            self.dy.inertia()
+        } else {
+            self.dy.mech.mass
+        }
+    }
+
+    /// The force the cables must supply at `q` for acceleration `qdd`: eq. (42)'s with the
+    /// leg, m q̈ − m g e_z without. N.
+    pub fn cable_force(&self, q: &Vec3, qdd: &Vec3) -> Vec3 {
+        if self.leg {
+            self.dy.cable_force(q, qdd)
+        } else {
+            (qdd - Vec3::new(0.0, 0.0, self.dy.mech.gravity)) * self.dy.mech.mass
+        }
+    }
+
+    /// Inverse dynamics: the least-norm tensions for the state (see the module docs).
+    pub fn tensions(&self, q: &Vec3, qdd: &Vec3) -> Tensions {
+        let none = Tensions {
+            tension: Vec::new(),
+            within_bounds: false,
+            taut: false,
+            accel_margin: f64::NAN,
+            found: None,
+        };
+        let Some(u) = cable_units(&self.anchors, q) else {
+            return none;
+        };
+        let w = self.cable_force(q, qdd);
+        let e = hyperplane_shifting(&u, &w, self.inertia(), self.fmin, self.fmax);
+        if e.singular {
+            return none;
+        }
+        let guess = self.last.borrow().clone();
+        let solve = |lo: f64, hi: f64| {
+            let d = least_norm(&u, &w, lo, hi, guess.as_deref())?;
+            *self.last.borrow_mut() = Some(d.bounds.clone());
+            Some(d)
+        };
+        let found = |d: Distribution, within_bounds: bool| Tensions {
+            tension: d.tension,
+            within_bounds,
+            taut: true,
+            accel_margin: e.accel_max,
+            found: Some(d.found),
+        };
+        if e.accel_max >= 0.0 {
+            if let Some(d) = solve(self.fmin, self.fmax) {
+                return found(d, true);
+            }
+        }
+        // Taut cables at all: the wrench inside the cone of the cables (the zonotope of
+        // [0, ∞)), exactly by hyperplane shifting.
+        let taut = hyperplane_shifting(&u, &w, self.inertia(), 0.0, f64::INFINITY);
+        if taut.accel_max >= 0.0 {
+            if let Some(d) = solve(0.0, f64::INFINITY) {
+                return found(d, false);
+            }
+        }
+        // Some cable would have to push: the least-norm tensions without bounds.
+        match least_norm_unbounded(&u, &w) {
+            Some(tension) => Tensions {
+                tension,
+                within_bounds: false,
+                taut: false,
+                accel_margin: e.accel_max,
+                found: Some(Found::Unbounded),
+            },
+            None => none,
+        }
+    }
+
+    /// Forward dynamics: q̈ = [U(q) T − k (1 − l/|q|) q (with the leg) + weight · g e_z] /
+    /// inertia, m/s² (NaN without tensions).
+    pub fn acceleration(&self, q: &Vec3, t: &[f64]) -> Vec3 {
+        let Some(u) = cable_units(&self.anchors, q) else {
+            return Vec3::repeat(f64::NAN);
+        };
+        if t.len() != u.len() {
+            return Vec3::repeat(f64::NAN);
+        }
+        let ut: Vec3 = u.iter().zip(t).map(|(uk, tk)| uk * *tk).sum();
+        let (spring, weight) = if self.leg {
+            (self.dy.spring_term(q), self.dy.weight_mass())
+        } else {
+            (Vec3::zeros(), self.dy.mech.mass)
+        };
+        (ut - spring + Vec3::new(0.0, 0.0, weight * self.dy.mech.gravity)) / self.inertia()
+    }
+}
+
+/// One sample of a general robot's trajectory.
+#[derive(Clone, Debug)]
+pub struct CableSample {
+    pub s: State,
+    pub length: Vec<f64>,
+    pub rate: Vec<f64>,
+    pub t: Tensions,
+    /// The leg's length and spring force, with a leg.
+    pub leg: Option<(f64, f64)>,
+    pub in_workspace: bool,
+    pub fd: Vec3,
+}
+
+impl CableSample {
+    pub fn least_tension(&self) -> f64 {
+        self.t.tension.iter().copied().fold(f64::NAN, f64::min)
+    }
+    pub fn largest_tension(&self) -> f64 {
+        self.t.tension.iter().copied().fold(f64::NAN, f64::max)
+    }
+}
+
+/// Inverse dynamics and kinematics at one state.
+pub fn inverse_sample(cd: &CableDynamics, s: State) -> CableSample {
+    let d: Vec<Vec3> = cd.anchors.iter().map(|a| a - s.p).collect();
+    let length: Vec<f64> = d.iter().map(|di| di.norm()).collect();
+    // dρ/dt = −u·v (the cable shortens as the platform moves towards its anchor).
+    let rate = d
+        .iter()
+        .zip(&length)
+        .map(|(di, l)| -(di / *l).dot(&s.v))
+        .collect();
+    let t = cd.tensions(&s.p, &s.a);
+    let mech = &cd.dy.mech;
+    let leg = cd.leg.then(|| {
+        let l = s.p.norm();
+        (l, crate::physics::spring_force(mech, &cd.dy.design, l))
+    });
+    let leg_ok = leg.is_none_or(|(l, _)| {
+        in_spring_range(mech, &cd.dy.design, l) && within_swing(mech, &s.p, l)
+    });
+    CableSample {
+        in_workspace: leg_ok && t.taut,
+        s,
+        length,
+        rate,
+        t,
+        leg,
+        fd: Vec3::repeat(f64::NAN),
+    }
+}
+
+/// A discontinuity at a breakpoint and what it asks of the cables (least-norm tensions on
+/// both sides).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CableJump {
+    pub t: f64,
+    pub at: [f64; 3],
+    pub accel_jump: [f64; 3],
+    pub accel_jump_norm: f64,
+    /// The change of the least-norm tensions across the breakpoint, N (empty where either
+    /// side has none).
+    pub tension_jump: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_jump: Option<[f64; 3]>,
+    /// N·s (the platform's: the split among the cables is not unique).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impulse: Option<f64>,
+    pub meaning: String,
+}
+
+fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<CableJump> {
+    super::breakpoint_jumps(path)
+        .into_iter()
+        .map(|(b, before, after)| {
+            let (dv, da) = (after.v - before.v, after.a - before.a);
+            let (t0, t1) = (
+                cd.tensions(&before.p, &before.a).tension,
+                cd.tensions(&after.p, &after.a).tension,
+            );
+            let tension_jump: Vec<f64> = if t0.len() == t1.len() {
+                t1.iter().zip(&t0).map(|(a, b)| a - b).collect()
+            } else {
+                Vec::new()
+            };
+            let worst = tension_jump.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let moving = dv.norm() >= 1e-9;
+            let meaning = if moving {
+                format!(
+                    "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s: unbounded tension for an instant",
+                    dv.norm(),
+                    dv.norm() * cd.inertia()
+                )
+            } else {
+                format!(
+                    "an acceleration jump of {:.3} m/s² changes the least-norm tensions by up to {worst:.3} N instantly",
+                    da.norm()
+                )
+            };
+            CableJump {
+                t: b,
+                at: after.p.into(),
+                accel_jump: da.into(),
+                accel_jump_norm: da.norm(),
+                tension_jump,
+                velocity_jump: moving.then(|| dv.into()),
+                impulse: moving.then(|| dv.norm() * cd.inertia()),
+                meaning,
+            }
+        })
+        .collect()
+}
+
+/// The limits along a general robot's path.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CableLimits {
+    pub first_violation: Option<Violation>,
+    /// The least acceleration margin (how far inside the zonotope the wrench stays), m/s².
+    pub worst_accel_margin: Option<Margin>,
+    pub worst_margin_fmin: Option<Margin>,
+    pub worst_margin_fmax: Option<Margin>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_margin_leg_min: Option<Margin>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_margin_leg_max: Option<Margin>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_margin_swing_deg: Option<Margin>,
+    pub samples_outside_workspace: usize,
+    /// Samples whose tensions break [f_min, f_max] (inside the workspace).
+    pub samples_outside_bounds: usize,
+}
+
+fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
+    let (cfg, req) = (&plan.cfg, &plan.cfg.requirements);
+    let worst = |f: &dyn Fn(&CableSample) -> f64| {
+        samples
+            .iter()
+            .map(|x| (f(x), x.s.t))
+            .filter(|(v, _)| !v.is_nan())
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(margin, t)| Margin { margin, t })
+    };
+    let violation = |x: &CableSample| -> Option<String> {
+        if x.t.tension.is_empty() {
+            return Some("singular pose (on an anchor, or every cable in one plane)".into());
+        }
+        if !x.t.taut {
+            return Some(format!(
+                "a cable would have to push (least-norm tensions {:.3}..{:.3} N; the wrench lies {:.4} m/s² outside the cables' reach in [f_min, f_max])",
+                x.least_tension(),
+                x.largest_tension(),
+                -x.t.accel_margin
+            ));
+        }
+        if !x.in_workspace {
+            let (l, _) = x.leg.unwrap_or_default();
+            return Some(format!(
+                "outside the leg's limits (leg {l:.4} m: spring range or swing)"
+            ));
+        }
+        (!x.t.within_bounds).then(|| {
+            format!(
+                "no tensions in [f_min, f_max] make the required wrench (accel margin {:.4} m/s²); least-norm tensions ≥ 0 span {:.3}..{:.3} N",
+                x.t.accel_margin,
+                x.least_tension(),
+                x.largest_tension()
+            )
+        })
+    };
+    let first = samples.iter().find_map(|x| {
+        violation(x).map(|what| Violation {
+            t: x.s.t,
+            at: x.s.p.into(),
+            what,
+        })
+    });
+    let (mech, design) = (&cfg.mechanism, &cfg.design);
+    let leg = cfg.cables.has_leg();
+    let leg_len = |x: &CableSample| x.leg.map_or(f64::NAN, |(l, _)| l);
+    CableLimits {
+        first_violation: first,
+        worst_accel_margin: worst(&|x| x.t.accel_margin),
+        worst_margin_fmin: worst(&|x| x.least_tension() - req.fmin),
+        worst_margin_fmax: req.fmax.and_then(|f| worst(&|x| f - x.largest_tension())),
+        worst_margin_leg_min: leg
+            .then(|| worst(&|x| leg_len(x) - design.leg_min(mech)))
+            .flatten(),
+        worst_margin_leg_max: leg
+            .then(|| worst(&|x| design.leg_max(mech) - leg_len(x)))
+            .flatten(),
+        worst_margin_swing_deg: leg
+            .then(|| {
+                worst(&|x| {
+                    mech.swing_limit_deg
+                        - crate::physics::swing_cos(&x.s.p, leg_len(x))
+                            .clamp(-1.0, 1.0)
+                            .acos()
+                            .to_degrees()
+                })
+            })
+            .flatten(),
+        samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
+        samples_outside_bounds: samples
+            .iter()
+            .filter(|x| x.in_workspace && !x.t.within_bounds)
+            .count(),
+    }
+}
+
+/// How many samples' tensions each route found (see `physics::distribution`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FoundCounts {
+    pub previous_active_set: usize,
+    pub qp_polished: usize,
+    pub qp_unpolished: usize,
+    /// Least-norm without bounds (a cable would push).
+    pub unbounded: usize,
+    /// Singular poses.
+    pub none: usize,
+}
+
+/// `summary.json` of a general robot's trajectory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CableTrajSummary {
+    pub command: String,
+    pub wsmap_version: String,
+    pub threads: usize,
+    pub model: String,
+    pub tension_method: String,
+    pub inputs: TrajInputs,
+    pub samples: usize,
+    pub backend: TrajBackends,
+    pub tensions_found: FoundCounts,
+    pub jumps: Vec<CableJump>,
+    pub limits: CableLimits,
+    pub peak_tension: Option<AtTime>,
+    pub least_tension: Option<AtTime>,
+    pub forward_dynamics: ForwardCheck,
+    pub files: Vec<String>,
+}
+
+/// The samples (inverse dynamics, the forward check filled in), the jumps and the
+/// forward-check stretches of a general robot.
+pub fn simulate(plan: &TrajPlan) -> (Vec<CableSample>, Vec<CableJump>, Vec<Stretch>) {
+    let cd = CableDynamics::new(plan);
+    let path = plan.path.as_ref();
+    let mut samples: Vec<CableSample> = sample_times(path, plan.dt)
+        .iter()
+        .map(|&t| inverse_sample(&cd, path.state(t)))
+        .collect();
+    let jumps = cable_jumps(&cd, path);
+    let vjumps: Vec<f64> = jumps
+        .iter()
+        .filter(|j| j.velocity_jump.is_some())
+        .map(|j| j.t)
+        .collect();
+    let states: Vec<State> = samples.iter().map(|x| x.s).collect();
+    let accel = |s: &State, q: &Vec3| cd.acceleration(q, &cd.tensions(&s.p, &s.a).tension);
+    let (fd, stretches) = forward_track(path, &states, plan.fd_dt, &vjumps, &accel);
+    for (x, q) in samples.iter_mut().zip(fd) {
+        x.fd = q;
+    }
+    (samples, jumps, stretches)
+}
+
+/// One sample's `traj.csv` values in [`header`] order (flags as 0 or 1) for `n` cables.
+pub fn row_values(x: &CableSample, n: usize, req: &crate::model::Requirements) -> Vec<f64> {
+    let s = &x.s;
+    let mut f: Vec<f64> = vec![s.t];
+    for v in [s.p, s.v, s.a] {
+        f.extend([v.x, v.y, v.z]);
+    }
+    f.extend(&x.length);
+    f.extend(&x.rate);
+    if x.t.tension.is_empty() {
+        f.extend(std::iter::repeat_n(f64::NAN, n));
+    } else {
+        f.extend(&x.t.tension);
+    }
+    if let Some((l, force)) = x.leg {
+        f.extend([l, force]);
+    }
+    f.extend([
+        x.least_tension() - req.fmin,
+        req.fmax.map_or(f64::NAN, |m| m - x.largest_tension()),
+        x.t.accel_margin,
+        f64::from(u8::from(x.t.within_bounds)),
+        f64::from(u8::from(x.in_workspace)),
+        x.fd.x,
+        x.fd.y,
+        x.fd.z,
+        (x.fd - s.p).norm(),
+    ]);
+    f
+}
+
+fn row(x: &CableSample, n: usize, req: &crate::model::Requirements) -> String {
+    row_values(x, n, req)
+        .iter()
+        .map(|&v| num(v))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// The path drawn over a slice of the robot's feasibility categories: x–z at y = `at` or
+/// x–y at z = `at`, over the box of the path and the anchors.
+fn path_projection(
+    be: &mut dyn Backend,
+    plan: &TrajPlan,
+    samples: &[CableSample],
+    xz: bool,
+    at: f64,
+    out: &std::path::Path,
+) -> Result<()> {
+    let cfg = &plan.cfg;
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in samples.iter().map(|x| x.s.p).chain(cfg.anchors()) {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    for a in 0..3 {
+        let pad = 0.05 * (hi[a] - lo[a]).max(0.2);
+        (lo[a], hi[a]) = (lo[a] - pad, hi[a] + pad);
+    }
+    let res = 150;
+    let (ua, va, fa) = if xz { (0, 2, 1) } else { (0, 1, 2) };
+    let evals = plane_evals(be, cfg, (lo, hi), (ua, va, fa), at, res)?;
+    let raster = Raster {
+        nu: res,
+        nv: res,
+        values: category_values(&evals),
+        shown: vec![true; res * res],
+    };
+    let axis = ["x (m)", "y (m)", "z (m, down)"];
+    let view = SliceView {
+        title: format!(
+            "path over the {} slice at {} = {:.3} m ({} cables, a = {})",
+            if xz { "x–z" } else { "x–y" },
+            ["x", "y", "z"][fa],
+            at,
+            cfg.anchors().len(),
+            cfg.requirements.accel
+        ),
+        u_label: axis[ua].into(),
+        v_label: axis[va].into(),
+        u_range: (lo[ua], hi[ua]),
+        v_range: (lo[va], hi[va]),
+        v_down: xz,
+        boundary: Vec::new(),
+        outlines: vec![samples.iter().map(|x| (x.s.p[ua], x.s.p[va])).collect()],
+        markers: cfg
+            .anchors()
+            .iter()
+            .enumerate()
+            .map(|(i, a)| ((a[ua], a[va]), format!("A{}", i + 1)))
+            .collect(),
+        boundary_label: String::new(),
+        markers_label: "anchors (projected)".into(),
+        outlines_label: "path (projected)".into(),
+        equal_aspect: true,
+    };
+    save_png(
+        out,
+        &render_slice(&view, &raster, &Legend::Categories)?,
+        SLICE_SIZE,
+    )
+}
+
+/// `traj.csv`, the tension and length plots and the two path projections.
+fn write_series(
+    plan: &TrajPlan,
+    samples: &[CableSample],
+    jumps: &[CableJump],
+    be: &mut dyn Backend,
+    out: &OutputDir,
+) -> Result<()> {
+    let cfg = &plan.cfg;
+    let req = &cfg.requirements;
+    let n = cfg.anchors().len();
+    let mut csv = header(n, cfg.cables.has_leg());
+    csv.push('\n');
+    for x in samples {
+        csv.push_str(&row(x, n, req));
+        csv.push('\n');
+    }
+    write_file(&out.file("traj.csv"), csv.as_bytes())?;
+
+    let vlines: Vec<(f64, String)> = jumps
+        .iter()
+        .map(|j| {
+            let kind = if j.velocity_jump.is_some() { "v" } else { "a" };
+            (j.t, format!(" {kind} jump"))
+        })
+        .collect();
+    let series = |f: &dyn Fn(&CableSample, usize) -> f64, name: &dyn Fn(usize) -> String| {
+        (0..n)
+            .map(|i| Series {
+                name: name(i),
+                data: samples.iter().map(|x| (x.s.t, f(x, i))).collect(),
+                points_only: false,
+            })
+            .collect::<Vec<_>>()
+    };
+    let mut hl = vec![(req.fmin, format!("f_min = {} N", req.fmin))];
+    if let Some(f) = req.fmax {
+        hl.push((f, format!("f_max = {f} N")));
+    }
+    let size = (1000, 620);
+    let tensions = LinePlot {
+        title: format!(
+            "cable tensions along the {} path (least 2-norm in [f_min, f_max], {n} cables)",
+            plan.path.name()
+        ),
+        x_label: "t (s)".into(),
+        y_label: "cable tension T_i (N)".into(),
+        series: series(
+            &|x, i| x.t.tension.get(i).copied().unwrap_or(f64::NAN),
+            &|i| format!("T{}", i + 1),
+        ),
+        hlines: hl,
+        vlines: vlines.clone(),
+        ..Default::default()
+    };
+    save_png(
+        &out.file("tensions.png"),
+        &render_lines(&tensions, size)?,
+        size,
+    )?;
+    let lengths = LinePlot {
+        title: format!("cable lengths along the {} path", plan.path.name()),
+        x_label: "t (s)".into(),
+        y_label: "cable length (m)".into(),
+        series: series(&|x, i| x.length[i], &|i| format!("cable {}", i + 1)),
+        vlines,
+        ..Default::default()
+    };
+    save_png(
+        &out.file("lengths.png"),
+        &render_lines(&lengths, size)?,
+        size,
+    )?;
+    let mid = samples[samples.len() / 2].s.p;
+    path_projection(be, plan, samples, true, mid.y, &out.file("path_xz.png"))?;
+    path_projection(be, plan, samples, false, mid.z, &out.file("path_xy.png"))
+}
+
+/// A general robot's trajectory written into `out` (staged: all or nothing), its slices
+/// evaluated on `be`.
+pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<CableTrajSummary> {
+    let (samples, jumps, stretches) = simulate(plan);
+    write_series(plan, &samples, &jumps, be, &out)?;
+    let cfg = &plan.cfg;
+    let (t0, t1) = plan.path.span();
+    let mut found = FoundCounts::default();
+    for x in &samples {
+        match x.t.found {
+            Some(Found::ActiveSet) => found.previous_active_set += 1,
+            Some(Found::Polished) => found.qp_polished += 1,
+            Some(Found::InteriorPoint) => found.qp_unpolished += 1,
+            Some(Found::Unbounded) => found.unbounded += 1,
+            None => found.none += 1,
+        }
+    }
+    let at_time = |(value, t): (f64, f64)| AtTime { value, t };
+    let extreme = |f: fn(&CableSample) -> f64, most: bool| {
+        let it = samples
+            .iter()
+            .map(|x| (f(x), x.s.t))
+            .filter(|(v, _)| !v.is_nan());
+        if most {
+            it.max_by(|a, b| a.0.total_cmp(&b.0)).map(at_time)
+        } else {
+            it.min_by(|a, b| a.0.total_cmp(&b.0)).map(at_time)
+        }
+    };
+    let vjumps: Vec<f64> = jumps
+        .iter()
+        .filter(|j| j.velocity_jump.is_some())
+        .map(|j| j.t)
+        .collect();
+    let smooth_ok = stretches.iter().all(|s| s.within_tolerance);
+    let n = cfg.anchors().len();
+    let summary = CableTrajSummary {
+        command: "traj".into(),
+        wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        threads: rayon::current_num_threads(),
+        model: format!(
+            "general translational cable robot: {n} cables{} (docs/MODEL.md §10)",
+            if cfg.cables.has_leg() { " and the spring leg (eq. 42)" } else { ", no leg" }
+        ),
+        tension_method: "least 2-norm tensions with U T = the required wrench and f_min ≤ T ≤ f_max (a strictly convex QP: unique, continuous along the path), by the previous sample's active set or clarabel's interior point, polished to U T = w on its active set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without bounds, some negative (a cable would push: outside the workspace)".into(),
+        inputs: TrajInputs {
+            config: cfg.clone(),
+            path: plan.path_text.clone(),
+            span_s: [t0, t1],
+            dt: plan.dt,
+            fd_dt: plan.fd_dt,
+            leg_mass: plan.leg_mass,
+            timing: plan.timing,
+            leg_mass_note: if cfg.cables.has_leg() {
+                "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into()
+            } else {
+                "no leg: inertia and weight m".into()
+            },
+        },
+        samples: samples.len(),
+        backend: TrajBackends {
+            dynamics: "f64 CPU reference (per sample)".into(),
+            workspace_slices: be.info(),
+        },
+        tensions_found: found,
+        limits: limits(plan, &samples),
+        peak_tension: extreme(CableSample::largest_tension, true),
+        least_tension: extreme(CableSample::least_tension, false),
+        forward_dynamics: ForwardCheck {
+            integrator: "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints; tensions re-solved at every stage".into(),
+            tolerance_m: FD_TOLERANCE,
+            stretches,
+            smooth_stretches_within_tolerance: smooth_ok,
+            resynchronised_at_velocity_jumps: vjumps,
+        },
+        jumps,
+        files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"]
+            .map(String::from)
+            .to_vec(),
+    };
+    crate::ui::finish(out, &summary, &plan.run, |log, _| {
+        log.info(format!(
+            "{} samples of the {} path ({n} cables) written to {}",
+            summary.samples,
+            plan.path.name(),
+            plan.target.display()
+        ));
+        for j in &summary.jumps {
+            log.info(format!("discontinuity at t = {} s: {}", j.t, j.meaning));
+        }
+        if let Some(f) = &summary.limits.first_violation {
+            log.warn(format!(
+                "first limit violation at t = {} s: {}",
+                f.t, f.what
+            ));
+        }
+        if !smooth_ok {
+            log.warn(format!(
+                "forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"
+            ));
+        }
+    })?;
+    Ok(summary)
+}
