@@ -222,7 +222,7 @@ fn a_square_camera_is_four_fold_symmetric() {
 }
 
 /// The example files through `wsmap eval` (the general header), a command that does not model
-/// general robots yet refusing one, and bad cable entries refused with one line.
+/// general robots (bench) refusing one, and bad cable entries refused with one line.
 #[test]
 fn mechanism_files_through_the_cli() {
     let dir = tempfile::tempdir().unwrap();
@@ -261,8 +261,8 @@ fn mechanism_files_through_the_cli() {
         .join("outputs/map_8cables/accel_max.npy")
         .exists());
     refused(
-        &common::wsmap(&["sweep", "--config", &ex("box8.toml")], dir.path()),
-        "wsmap sweep",
+        &common::wsmap(&["bench", "--config", &ex("box8.toml")], dir.path()),
+        "wsmap bench",
     );
     for (text, needle) in [
         ("[[mechanism.cable]]\nanchor = [1, 0, 0]\n[[mechanism.cable]]\nanchor = [0, 1, 0]\n", "at least 3"),
@@ -410,4 +410,53 @@ fn the_map_of_a_square_camera_is_four_fold_symmetric() {
         &common::wsmap(&["--config", cfg, "--grid", "8", "-o", "m2"], dir.path()),
         "--box",
     );
+}
+
+/// Every command of the README's mechanism-file section, as a user types it (from a folder
+/// holding `examples/`): each succeeds and writes its output folder.
+#[test]
+fn the_readme_mechanism_examples_run() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = readme
+        .find("## Any translational cable robot")
+        .expect("README section");
+    let section = &readme[start..];
+    let section = &section[..section[3..].find("\n## ").map_or(section.len(), |i| i + 3)];
+    let dir = tempfile::tempdir().unwrap();
+    std::os::unix::fs::symlink(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/examples"),
+        dir.path().join("examples"),
+    )
+    .unwrap();
+    let mut ran = 0;
+    let mut in_block = false;
+    for line in section.lines() {
+        if line.starts_with("```") {
+            in_block = !in_block;
+            continue;
+        }
+        let Some(cmd) = line.strip_prefix("wsmap ").filter(|_| in_block) else {
+            continue;
+        };
+        let cmd = cmd.split(" #").next().unwrap();
+        let args: Vec<&str> = cmd.split_whitespace().collect();
+        let o = common::wsmap(&args, dir.path());
+        assert!(
+            o.status.success(),
+            "wsmap {cmd}: {}",
+            common::text(&o.stderr)
+        );
+        ran += 1;
+    }
+    assert!(ran >= 8, "{ran} README commands run");
+    let outputs = common::entries(&dir.path().join("outputs"));
+    for d in [
+        "map_4cables",
+        "sweep",
+        "traj_cable_camera_path_4cables",
+        "traj_door_8cables",
+    ] {
+        assert!(outputs.iter().any(|o| o == d), "{d} in {outputs:?}");
+    }
 }

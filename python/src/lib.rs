@@ -323,6 +323,7 @@ fn sweep<'py>(
     };
     let (rows, optimum, curve) = compute(py, move || {
         let mut plan = args.plan()?.plan;
+        plan.cfg.require_seed("sweep from Python")?;
         if let Some(l) = list {
             plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
         }

@@ -228,7 +228,7 @@ impl Config {
             return Ok(());
         }
         Err(Error::input(format!(
-            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a general cable robot ({} cables{}) is evaluated by `wsmap eval`, mapped by `wsmap --config FILE` (exact capability by hyperplane shifting) and run along paths by `wsmap traj --config FILE`",
+            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a general cable robot ({} cables{}) is evaluated by `wsmap eval`, mapped by `wsmap --config FILE` (exact capability by hyperplane shifting) run along paths by `wsmap traj --config FILE` and, with a leg, swept by `wsmap sweep --config FILE`",
             self.cables.cables.len(),
             if self.cables.has_leg() { ", with the leg" } else { "" }
         )))

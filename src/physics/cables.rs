@@ -84,6 +84,21 @@ pub fn facet_support(u: &[Vec3], nu: &Vec3, (i, j): (usize, usize), fmin: f64, f
         .sum()
 }
 
+/// The facet normals of the zonotope of the generators `u`: for every pair (i, j) not within
+/// [`PARALLEL_EPS`] of parallel, ±(u_i × u_j)/|u_i × u_j|, unless every generator lies in that
+/// plane (then Z is flat, no facet). In pair order, + before −.
+pub fn facet_normals(u: &[Vec3]) -> impl Iterator<Item = ((usize, usize), Vec3)> + '_ {
+    (0..u.len())
+        .flat_map(move |i| (i + 1..u.len()).map(move |j| (i, j)))
+        .filter_map(move |(i, j)| {
+            let n = u[i].cross(&u[j]);
+            let len = n.norm();
+            (len >= PARALLEL_EPS).then(|| [((i, j), n / len), ((i, j), -n / len)])
+        })
+        .flatten()
+        .filter(move |(_, nu)| u.iter().any(|uk| nu.dot(uk).abs() >= PARALLEL_EPS))
+}
+
 /// The exact capability at one pose by hyperplane shifting (see the module docs): `u` the
 /// unit directions, `c` the rest wrench (−F_k p̂ − m g), `mass` m; `fmax` +∞ for none.
 /// WGSL twin: `hyperplane_shifting` in `shaders/cables.wgsl`.
@@ -94,28 +109,15 @@ pub fn hyperplane_shifting(u: &[Vec3], c: &Vec3, mass: f64, fmin: f64, fmax: f64
         unbounded: true,
         singular: true,
     };
-    for i in 0..u.len() {
-        for j in i + 1..u.len() {
-            let n = u[i].cross(&u[j]);
-            let len = n.norm();
-            if len < PARALLEL_EPS {
-                continue;
-            }
-            for nu in [n / len, -n / len] {
-                // A facet normal only if some generator is off the plane (else Z is flat).
-                if u.iter().all(|uk| nu.dot(uk).abs() < PARALLEL_EPS) {
-                    continue;
-                }
-                best.singular = false;
-                let h = facet_support(u, &nu, (i, j), fmin, fmax);
-                if !h.is_finite() {
-                    continue;
-                }
-                let a = (h - nu.dot(c)) / mass;
-                if a < best.accel_max {
-                    (best.accel_max, best.facet, best.unbounded) = (a, Some((i, j)), false);
-                }
-            }
+    for (pair, nu) in facet_normals(u) {
+        best.singular = false;
+        let h = facet_support(u, &nu, pair, fmin, fmax);
+        if !h.is_finite() {
+            continue;
+        }
+        let a = (h - nu.dot(c)) / mass;
+        if a < best.accel_max {
+            (best.accel_max, best.facet, best.unbounded) = (a, Some(pair), false);
         }
     }
     if best.singular {
@@ -123,6 +125,31 @@ pub fn hyperplane_shifting(u: &[Vec3], c: &Vec3, mass: f64, fmin: f64, fmax: f64
         best.unbounded = false;
     }
     best
+}
+
+/// The capability at one pose as lines in the leg's stiffness k (docs/MODEL.md §10.5): with the
+/// rest wrench c = −k F p̂ − m g e_z (F = L_s + S − |p|, the spring's compression), each facet
+/// ν gives (h(ν) − ν·c)/m = (α + β k)/m with α = h(ν) + m g ν_z and β = F ν·p̂. Facets with an
+/// unbounded support give none. `None` when the pose is singular (no facet).
+/// Its value at any k equals [`hyperplane_shifting`] with that k's rest wrench (tested).
+pub fn capability_lines(
+    u: &[Vec3],
+    p_hat: &Vec3,
+    compression: f64,
+    (mass, gravity): (f64, f64),
+    fmin: f64,
+    fmax: f64,
+) -> Option<Vec<(f64, f64)>> {
+    let mut any = false;
+    let mut lines = Vec::new();
+    for (pair, nu) in facet_normals(u) {
+        any = true;
+        let h = facet_support(u, &nu, pair, fmin, fmax);
+        if h.is_finite() {
+            lines.push((h + mass * gravity * nu.z, compression * nu.dot(p_hat)));
+        }
+    }
+    any.then_some(lines)
 }
 
 /// The rest wrench c = −F_k p̂ − m g at `p` (the leg's push F_k along p̂ = p/|p|, 0 without

@@ -6,6 +6,7 @@
 //! unsharded `sweep.csv` byte for byte.
 
 pub mod design;
+pub mod general;
 pub mod lines;
 pub mod output;
 pub mod shard;
@@ -82,6 +83,18 @@ pub struct SweepRun {
     pub run: RunOptions,
 }
 
+impl SweepRun {
+    /// A shard was asked for: `--shard-index`/`--shard-count`, or a job array's index
+    /// (Slurm's `SLURM_ARRAY_TASK_ID`, a Kubernetes indexed job's `JOB_COMPLETION_INDEX`).
+    pub fn sharded(&self) -> bool {
+        let env = |k: &str| std::env::var_os(k).is_some();
+        self.shard_index.is_some()
+            || self.shard_count.is_some()
+            || env("SLURM_ARRAY_TASK_ID")
+            || env("JOB_COMPLETION_INDEX")
+    }
+}
+
 impl SweepPlan {
     /// Checks the parts of a plan its fields cannot check themselves.
     pub fn new(
@@ -94,7 +107,12 @@ impl SweepPlan {
         min_height: f64,
     ) -> Result<SweepPlan> {
         cfg.validate()?;
-        cfg.require_seed("sweep")?;
+        if !cfg.cables.is_seed() && !cfg.cables.has_leg() {
+            return Err(Error::input(format!(
+                "mechanism.leg = false: this {}-cable robot has no spring leg, so there is no k or L_s to sweep; map its workspace with `wsmap --config FILE`",
+                cfg.cables.cables.len()
+            )));
+        }
         let task = TaskSpec::parse(&task_text)?;
         if !(2..=512).contains(&grid) {
             return Err(Error::input(format!(
@@ -276,11 +294,7 @@ fn evaluate_lines(
 /// The shard this process runs, if any (see [`shard::select`] for the rules).
 fn shard_selection(job: &SweepRun) -> Result<Option<shard::Selection>> {
     let env = |k: &str| std::env::var(k).ok();
-    let sharded = job.shard_index.is_some()
-        || job.shard_count.is_some()
-        || env("SLURM_ARRAY_TASK_ID").is_some()
-        || env("JOB_COMPLETION_INDEX").is_some();
-    if !sharded {
+    if !job.sharded() {
         return Ok(None);
     }
     let fixed = shard::fixed_by_folder(&job.target, &job.plan.fingerprint(), job.run.force)?;
@@ -347,6 +361,13 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
 /// (see [`run_on`]).
 pub fn run(job: &SweepRun) -> Result<()> {
     let t_start = Instant::now();
+    if !job.plan.cfg.cables.is_seed() {
+        // A general cable robot with the leg (sharding, --refine, --dirs refused in check).
+        general::check(job)?;
+        let out = crate::io::outdir::OutputDir::create(&job.target, job.run.force)?;
+        let mut be = backend::select(job.run.backend, job.run.quiet)?;
+        return general::run_on(job, be.as_mut(), out).map(|_| ());
+    }
     if let Some(sel) = shard_selection(job)? {
         return run_shard(job, sel, t_start);
     }
@@ -364,6 +385,7 @@ pub fn run_on(
 ) -> Result<summary::SweepSummary> {
     let t_start = Instant::now();
     let plan = &job.plan;
+    plan.cfg.require_seed("sweep (three-group run_on)")?;
     let n = plan.n_candidates();
     let pb = crate::ui::progress_bar(n as u64, job.run.quiet, "candidates");
     let t = Instant::now();

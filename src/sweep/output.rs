@@ -266,6 +266,31 @@ pub fn refine(
     })
 }
 
+/// The frame of a map over (k, L_s): axes, ranges, the optimum's marker, the contour's name.
+pub(crate) fn design_map_view(
+    plan: &SweepPlan,
+    title: String,
+    marker: Option<((f64, f64), String)>,
+    boundary_label: String,
+) -> SliceView {
+    let (nu, nv) = (plan.ks.len(), plan.lss.len());
+    SliceView {
+        title,
+        u_label: "spring stiffness k (N/m)".into(),
+        v_label: "spring free length L_s (m)".into(),
+        u_range: (plan.ks[0], plan.ks[nu - 1]),
+        v_range: (plan.lss[0], plan.lss[nv - 1]),
+        v_down: false,
+        boundary: Vec::new(),
+        outlines: Vec::new(),
+        markers: marker.into_iter().collect(),
+        boundary_label,
+        markers_label: "design rule optimum".into(),
+        outlines_label: String::new(),
+        equal_aspect: false,
+    }
+}
+
 /// A contour map over (k, L_s) of one column, with the T_min = f_min contour and the optimum.
 fn contour_map(
     plan: &SweepPlan,
@@ -292,38 +317,27 @@ fn contour_map(
         values,
         shown,
     };
-    let mut view = SliceView {
-        title: format!(
+    let marker = opt.map(|i| {
+        (
+            (rows[i].k, rows[i].ls),
+            format!(
+                " optimum k = {:.0} N/m, L_s = {:.3} m, T_max = {:.1} N",
+                rows[i].k, rows[i].ls, rows[i].t_max
+            ),
+        )
+    });
+    let mut view = design_map_view(
+        plan,
+        format!(
             "{} over the task workspace | a = {} | f_min = {} N | task: {}",
             if metric == "t_min" { "T_min" } else { "T_max" },
             req.accel,
             req.fmin,
             plan.task_text
         ),
-        u_label: "spring stiffness k (N/m)".into(),
-        v_label: "spring free length L_s (m)".into(),
-        u_range: (plan.ks[0], plan.ks[nu - 1]),
-        v_range: (plan.lss[0], plan.lss[nv - 1]),
-        v_down: false,
-        boundary: Vec::new(),
-        outlines: Vec::new(),
-        markers: opt
-            .map(|i| {
-                (
-                    (rows[i].k, rows[i].ls),
-                    format!(
-                        " optimum k = {:.0} N/m, L_s = {:.3} m, T_max = {:.1} N",
-                        rows[i].k, rows[i].ls, rows[i].t_max
-                    ),
-                )
-            })
-            .into_iter()
-            .collect(),
-        boundary_label: format!("T_min = f_min = {} N", req.fmin),
-        markers_label: "design rule optimum".into(),
-        outlines_label: String::new(),
-        equal_aspect: false,
-    };
+        marker,
+        format!("T_min = f_min = {} N", req.fmin),
+    );
     view.segments_from_samples(&level_segments(&tmin, nu, nv, req.fmin), &raster);
     let legend = if metric == "t_min" {
         Legend::Scale {

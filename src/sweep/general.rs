@@ -1,0 +1,706 @@
+//! `wsmap sweep` for a general cable robot with the spring leg (`[[mechanism.cable]]`,
+//! `leg = true`; docs/MODEL.md §10.5): every (k, L_s) candidate over the task, the exact
+//! design curve from the capability's lines in k, the design rule, a contour map.
+//!
+//! At a pose p and free length L_s the rest wrench is c = −k F p̂ − m g e_z (F = L_s + S − |p|),
+//! so each facet's capability (h(ν) − ν·c)/m is a line in k ([`capability_lines`]); the
+//! pose's capability is their minimum, concave in k. Hence, per L_s: the poses' feasible k
+//! form an interval, the task's [k_min, k_max] is the intersection, and the k that maximises
+//! the least capability over the task (k_best, with f_max) is the peak of a concave
+//! piecewise-linear function, found exactly. For n > 3 the tensions are not unique, so the
+//! paper's least-T_max rule has no meaning; the cables must hold the leg's push, so the rule is
+//! **among feasible candidates with task height ≥ `--min-height`, the least peak spring force
+//! over the task**, k (L_s + S − min |p|): at each L_s that is k_min (for three cables the
+//! paper's rule picks k_min too).
+
+use super::task::TaskPoses;
+use super::{Method, SweepPlan, SweepRun};
+use crate::backend::{Backend, BackendInfo, CableJob};
+use crate::error::{Error, Result};
+use crate::io::num;
+use crate::io::outdir::{write_file, OutputDir};
+use crate::model::Design;
+use crate::physics::cables::{cable_units, capability_lines};
+use crate::physics::{in_spring_range, within_swing, Directions, Vec3};
+use crate::render::colormap::ColorScale;
+use crate::render::contour::level_segments;
+use crate::render::{render_slice, save_png, Legend, Raster, SLICE_SIZE};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// The exact header of a general robot's `sweep.csv`.
+pub const GENERAL_SWEEP_HEADER: &str = "k,ls,task_height,accel_min,spring_force_max,n_points,n_reachable,n_feasible,feasible,accel_min_x,accel_min_y,accel_min_z";
+
+/// The exact header of a general robot's `design_curve.csv` (k_max empty where unbounded,
+/// k_min … accel_best empty where no k works).
+pub const GENERAL_CURVE_HEADER: &str =
+    "ls,k_min,k_max,spring_force_max,k_best,accel_best,task_height,feasible,n_points";
+
+/// One candidate over the task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralRow {
+    pub k: f64,
+    pub ls: f64,
+    pub task_height: f64,
+    /// The least capability over the task's non-singular points, m/s² (NaN: none).
+    pub accel_min: f64,
+    /// The leg's largest push over the task, k (L_s + S − |p|) at the task's nearest point, N:
+    /// the cables must hold it, so it sets their load (the rule's measure).
+    pub spring_force_max: f64,
+    pub n_points: usize,
+    pub n_reachable: usize,
+    pub n_feasible: usize,
+    /// Every task point feasible.
+    pub feasible: bool,
+    pub accel_min_at: [f64; 3],
+}
+
+impl GeneralRow {
+    fn of(
+        d: &Design,
+        (height, compression): (f64, f64),
+        points: &[Vec3],
+        evals: &[PointEval],
+    ) -> GeneralRow {
+        let (mut amin, mut at) = (f64::NAN, [f64::NAN; 3]);
+        for (p, e) in points.iter().zip(evals) {
+            // The first point in task order wins ties (so both methods name the same one).
+            if !e.accel_max.is_nan() && (amin.is_nan() || e.accel_max < amin) {
+                (amin, at) = (e.accel_max, (*p).into());
+            }
+        }
+        let n_feasible = evals.iter().filter(|e| e.feasible).count();
+        GeneralRow {
+            k: d.k,
+            ls: d.ls,
+            task_height: height,
+            accel_min: amin,
+            spring_force_max: d.k * compression,
+            n_points: points.len(),
+            n_reachable: evals.iter().filter(|e| e.reachable).count(),
+            n_feasible,
+            feasible: !points.is_empty() && n_feasible == points.len(),
+            accel_min_at: at,
+        }
+    }
+
+    fn to_csv(&self) -> String {
+        let mut f = vec![
+            num(self.k),
+            num(self.ls),
+            num(self.task_height),
+            num(self.accel_min),
+            num(self.spring_force_max),
+            self.n_points.to_string(),
+            self.n_reachable.to_string(),
+            self.n_feasible.to_string(),
+            u8::from(self.feasible).to_string(),
+        ];
+        f.extend(self.accel_min_at.iter().map(|&v| num(v)));
+        f.join(",")
+    }
+}
+
+/// What one task point gives at one candidate (as `GeneralEval`, without the facet).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointEval {
+    pub accel_max: f64,
+    pub reachable: bool,
+    pub feasible: bool,
+}
+
+/// One task point at one L_s as lines in k: the capability with [f_min, f_max] and with
+/// [0, f_max] (reachability), and whether the leg's limits hold there.
+#[derive(Clone, Debug)]
+pub struct PoseLines {
+    pub leg_ok: bool,
+    /// `None`: a singular pose.
+    pub accel: Option<Vec<(f64, f64)>>,
+    pub rest: Option<Vec<(f64, f64)>>,
+}
+
+fn min_line(lines: &[(f64, f64)], k: f64, mass: f64) -> f64 {
+    lines
+        .iter()
+        .map(|&(a, b)| (a + b * k) / mass)
+        .fold(f64::INFINITY, f64::min)
+}
+
+impl PoseLines {
+    pub fn at(plan: &SweepPlan, anchors: &[Vec3], ls: f64, p: &Vec3) -> PoseLines {
+        let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+        let design = Design { k: 1.0, ls };
+        let len = p.norm();
+        let leg_ok = in_spring_range(mech, &design, len) && within_swing(mech, p, len);
+        let Some(u) = cable_units(anchors, p).filter(|_| len > crate::physics::LENGTH_EPS) else {
+            return PoseLines {
+                leg_ok,
+                accel: None,
+                rest: None,
+            };
+        };
+        let p_hat = p / len;
+        let compression = design.leg_max(mech) - len;
+        let fmax = req.fmax.unwrap_or(f64::INFINITY);
+        let mg = (mech.mass, mech.gravity);
+        PoseLines {
+            leg_ok,
+            accel: capability_lines(&u, &p_hat, compression, mg, req.fmin, fmax),
+            rest: capability_lines(&u, &p_hat, compression, mg, 0.0, fmax),
+        }
+    }
+
+    /// The evaluation at stiffness `k` (as `evaluate_general` gives it).
+    pub fn eval(&self, k: f64, mass: f64, accel: f64) -> PointEval {
+        match (&self.accel, &self.rest) {
+            (Some(a), Some(r)) => {
+                let accel_max = min_line(a, k, mass);
+                let reachable = self.leg_ok && min_line(r, k, mass) > 0.0;
+                PointEval {
+                    accel_max,
+                    reachable,
+                    feasible: reachable && accel_max >= accel,
+                }
+            }
+            _ => PointEval {
+                accel_max: f64::NAN,
+                reachable: false,
+                feasible: false,
+            },
+        }
+    }
+
+    /// The closed interval of k > 0 where the point is feasible (None: no k): every accel
+    /// line ≥ m a and every rest line ≥ 0 (the rest test is strict; its end is a single k).
+    pub fn k_interval(&self, mass: f64, accel: f64) -> Option<(f64, f64)> {
+        let (Some(a), Some(r)) = (&self.accel, &self.rest) else {
+            return None;
+        };
+        if !self.leg_ok {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+        let lines = a
+            .iter()
+            .map(|&(al, be)| (al - mass * accel, be))
+            .chain(r.iter().copied());
+        for (al, be) in lines {
+            // al + be k ≥ 0
+            if be > 0.0 {
+                lo = lo.max(-al / be);
+            } else if be < 0.0 {
+                hi = hi.min(-al / be);
+            } else if al < 0.0 {
+                return None;
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    }
+}
+
+/// One L_s of the exact design curve.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralCurvePoint {
+    pub ls: f64,
+    /// The task's feasible k: [k_min, k_max] (k_max +∞ where unbounded; NaN where none).
+    pub k_min: f64,
+    pub k_max: f64,
+    /// The leg's largest push over the task at k_min, N (the rule's measure).
+    pub spring_force_max: f64,
+    /// The k in [k_min, k_max] with the largest least capability over the task, and that
+    /// capability, m/s² (NaN where it grows without bound: no f_max).
+    pub k_best: f64,
+    pub accel_best: f64,
+    pub task_height: f64,
+    pub feasible: bool,
+    pub n_points: usize,
+    /// Why no k works, when none does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+/// The peak of A(k) = min over `lines` of (α + β k)/m on [lo, hi] (concave, piecewise
+/// linear): bisection on the slope of the lowest line, to the last bits of k. (NaN, NaN)
+/// when A still rises at k = 1e15 N/m with no upper end (no f_max: unbounded).
+fn peak(lines: &[(f64, f64)], mass: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let lowest = |k: f64| {
+        lines
+            .iter()
+            .map(|&(a, b)| ((a + b * k) / mass, b))
+            .fold((f64::INFINITY, 0.0), |m, v| if v.0 < m.0 { v } else { m })
+    };
+    let (mut a, mut b) = (lo, hi);
+    if !b.is_finite() {
+        // Unbounded above: the peak lies before the last crossing; grow until the lowest
+        // line falls (or give up at a huge k: the capability still rising there).
+        b = lo.max(1.0);
+        while lowest(b).1 > 0.0 {
+            if b > 1e15 {
+                return (f64::NAN, f64::NAN);
+            }
+            b *= 2.0;
+        }
+    }
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if m <= a || m >= b {
+            break;
+        }
+        match lowest(m).1 {
+            s if s > 0.0 => a = m,
+            s if s < 0.0 => b = m,
+            _ => {
+                (a, b) = (m, m);
+                break;
+            }
+        }
+    }
+    // The better end of the final bracket.
+    let (va, vb) = (lowest(a).0, lowest(b).0);
+    if vb > va {
+        (b, vb)
+    } else {
+        (a, va)
+    }
+}
+
+/// The design curve at one L_s from the task's lines.
+fn curve_point(
+    plan: &SweepPlan,
+    ls: f64,
+    (height, compression): (f64, f64),
+    lines: &[PoseLines],
+    points: &[Vec3],
+) -> GeneralCurvePoint {
+    let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
+    let mut none = GeneralCurvePoint {
+        ls,
+        k_min: f64::NAN,
+        k_max: f64::NAN,
+        spring_force_max: f64::NAN,
+        k_best: f64::NAN,
+        accel_best: f64::NAN,
+        task_height: height,
+        feasible: false,
+        n_points: lines.len(),
+        reason: None,
+    };
+    if lines.is_empty() {
+        none.reason = Some("the task has no positions".into());
+        return none;
+    }
+    let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+    for (l, p) in lines.iter().zip(points) {
+        let at = format!("({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z);
+        let why = if !l.leg_ok {
+            Some(format!(
+                "the task point {at} is outside the leg's spring range or swing limit"
+            ))
+        } else if l.accel.is_none() {
+            Some(format!(
+                "the task point {at} is singular (on an anchor, or every cable in one plane)"
+            ))
+        } else {
+            None
+        };
+        if let Some(w) = why {
+            none.reason = Some(w);
+            return none;
+        }
+        match l.k_interval(m, a) {
+            Some((a_lo, a_hi)) => {
+                lo = lo.max(a_lo);
+                hi = hi.min(a_hi);
+            }
+            None => {
+                none.reason = Some(format!(
+                    "no stiffness gives the task point {at} a capability of {} in every direction",
+                    plan.cfg.requirements.accel
+                ));
+                return none;
+            }
+        }
+    }
+    if lo > hi {
+        none.reason = Some(format!(
+            "the task points' feasible stiffness intervals do not overlap (k ≥ {} N/m at one, ≤ {} N/m at another)",
+            num(lo),
+            num(hi)
+        ));
+        return none;
+    }
+    let all: Vec<(f64, f64)> = lines
+        .iter()
+        .flat_map(|l| l.accel.iter().flatten().copied())
+        .collect();
+    let (k_best, accel_best) = peak(&all, m, lo, hi);
+    GeneralCurvePoint {
+        k_min: lo,
+        k_max: hi,
+        spring_force_max: lo * compression,
+        k_best,
+        accel_best,
+        feasible: true,
+        ..none
+    }
+}
+
+fn curve_csv(curve: &[GeneralCurvePoint]) -> String {
+    let mut s = String::from(GENERAL_CURVE_HEADER);
+    s.push('\n');
+    let opt = |v: f64| if v.is_finite() { num(v) } else { String::new() };
+    for p in curve {
+        s.push_str(
+            &[
+                num(p.ls),
+                opt(p.k_min),
+                opt(p.k_max),
+                opt(p.spring_force_max),
+                opt(p.k_best),
+                opt(p.accel_best),
+                num(p.task_height),
+                u8::from(p.feasible).to_string(),
+                p.n_points.to_string(),
+            ]
+            .join(","),
+        );
+        s.push('\n');
+    }
+    s
+}
+
+/// The task's positions at one L_s, its height and the spring's largest compression over it,
+/// L_s + S − min |p| (m).
+fn task_points(plan: &SweepPlan, ls: f64) -> (Vec<Vec3>, (f64, f64)) {
+    let d = Design { k: plan.ks[0], ls };
+    let (tp, height) = plan.task_at(&d);
+    let points = match tp {
+        TaskPoses::Points(p) => p,
+        grid @ TaskPoses::Grid(_) => {
+            // The grid's points inside the task (as the three-group sweep counts them).
+            let poses = grid.as_poses();
+            (0..poses.len())
+                .filter(|&i| poses.masked(i))
+                .map(|i| poses.point(i))
+                .collect()
+        }
+    };
+    let nearest = points
+        .iter()
+        .map(|p| p.norm())
+        .fold(f64::INFINITY, f64::min);
+    let compression = d.leg_max(&plan.cfg.mechanism) - nearest;
+    (points, (height, compression))
+}
+
+/// Everything a general sweep computes: rows in candidate order and the exact curve.
+pub struct GeneralSweep {
+    pub rows: Vec<GeneralRow>,
+    pub curve: Vec<GeneralCurvePoint>,
+    pub method: Method,
+}
+
+/// The rows by `method` (lines: from the per-point lines, f64; brute: every candidate on
+/// `be`) and the exact design curve (f64, from the lines).
+pub fn compute(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    method: Method,
+    progress: &indicatif::ProgressBar,
+) -> Result<GeneralSweep> {
+    use rayon::prelude::*;
+    let anchors = plan.cfg.anchors();
+    let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
+    let method = method.resolve(be);
+    let mut rows = Vec::with_capacity(plan.n_candidates());
+    let mut curve = Vec::with_capacity(plan.lss.len());
+    for &ls in &plan.lss {
+        let (points, shape) = task_points(plan, ls);
+        let lines: Vec<PoseLines> = points
+            .par_iter()
+            .map(|p| PoseLines::at(plan, &anchors, ls, p))
+            .collect();
+        curve.push(curve_point(plan, ls, shape, &lines, &points));
+        for &k in &plan.ks {
+            let d = Design { k, ls };
+            let evals: Vec<PointEval> = match method {
+                Method::Brute => {
+                    let job = CableJob {
+                        mech: &plan.cfg.mechanism,
+                        design: d,
+                        req: &plan.cfg.requirements,
+                        anchors: &anchors,
+                        leg: true,
+                        points: &points,
+                    };
+                    be.evaluate_cables(&job)?
+                        .iter()
+                        .map(|e| PointEval {
+                            accel_max: e.accel_max,
+                            reachable: e.reachable,
+                            feasible: e.feasible,
+                        })
+                        .collect()
+                }
+                _ => lines.par_iter().map(|l| l.eval(k, m, a)).collect(),
+            };
+            rows.push(GeneralRow::of(&d, shape, &points, &evals));
+            progress.inc(1);
+        }
+    }
+    Ok(GeneralSweep {
+        rows,
+        curve,
+        method,
+    })
+}
+
+/// The rule's choice among the rows: feasible, task height ≥ `min_height`, the least peak
+/// spring force (the load the cables must hold; for three cables the paper's least T_max
+/// picks the same k at each L_s, k_min); ties: the larger accel_min, then the first in
+/// candidate order.
+pub fn grid_optimum(rows: &[GeneralRow], min_height: f64) -> Option<usize> {
+    rows.iter()
+        .enumerate()
+        .filter(|(_, r)| r.feasible && r.task_height >= min_height)
+        .fold(None, |best: Option<usize>, (i, r)| match best {
+            Some(b)
+                if (rows[b].spring_force_max, -rows[b].accel_min)
+                    <= (r.spring_force_max, -r.accel_min) =>
+            {
+                Some(b)
+            }
+            _ => Some(i),
+        })
+}
+
+/// The exact optimum over the L_s values: k = k_min(L_s) (the softest spring that works, the
+/// least push at that L_s) at the L_s with the least peak spring force (task height ≥
+/// `min_height`; ties: the first).
+pub fn exact_optimum(curve: &[GeneralCurvePoint], min_height: f64) -> Option<usize> {
+    curve
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.feasible && p.task_height >= min_height)
+        .fold(None, |best: Option<usize>, (i, p)| match best {
+            Some(b) if curve[b].spring_force_max <= p.spring_force_max => Some(b),
+            _ => Some(i),
+        })
+}
+
+/// `summary.json` of a general robot's sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralSweepSummary {
+    pub command: String,
+    pub wsmap_version: String,
+    pub model: String,
+    pub config: crate::model::Config,
+    pub ks: Vec<f64>,
+    pub lss: Vec<f64>,
+    pub task: String,
+    pub grid: usize,
+    pub min_height: f64,
+    pub method: Method,
+    pub backend: BackendInfo,
+    pub rule: String,
+    pub candidates: usize,
+    pub feasible: usize,
+    pub optimum: Option<GeneralRow>,
+    pub optimum_exact: Option<GeneralExactOptimum>,
+    pub design_curve: Vec<GeneralCurvePoint>,
+    pub plots: Vec<String>,
+    pub notes: Vec<String>,
+    pub seconds: f64,
+}
+
+/// The rule's optimum with k continuous: k = k_min at the best L_s.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralExactOptimum {
+    pub k: f64,
+    pub ls: f64,
+    pub spring_force_max: f64,
+    /// The stiffness with the largest guaranteed capability at that L_s and the capability
+    /// (`None`: it grows without bound, no f_max).
+    pub k_best: Option<f64>,
+    pub accel_best: Option<f64>,
+    /// `None`: unbounded.
+    pub k_max: Option<f64>,
+    pub task_height: f64,
+    pub inside_requested_k_range: bool,
+}
+
+/// Refuses what a general robot's sweep does not do (rather than ignore it; a robot without
+/// a leg is refused by `SweepPlan::new`).
+pub fn check(job: &SweepRun) -> Result<()> {
+    if matches!(job.plan.dirs, Directions::Sampled(_)) {
+        return Err(Error::input("--dirs: a general cable robot is swept exactly (every direction); sampled directions apply to the three-group model"));
+    }
+    if job.refine {
+        return Err(Error::input("--refine: a general cable robot's design curve is exact in k already (design_curve.csv: k_min, k_max, k_best per L_s); refining L_s continuously applies to the three-group model so far"));
+    }
+    if job.sharded() {
+        return Err(Error::input("--shard-index/--shard-count (or a job array): a general cable robot's sweep runs whole so far; run it without sharding"));
+    }
+    Ok(())
+}
+
+/// The accel_min contour map over (k, L_s), with the accel_min = a contour and the optimum.
+fn contour(
+    plan: &SweepPlan,
+    rows: &[GeneralRow],
+    opt: Option<usize>,
+    path: &std::path::Path,
+) -> Result<()> {
+    let req = &plan.cfg.requirements;
+    let (nu, nv) = (plan.ks.len(), plan.lss.len());
+    let values: Vec<f64> = rows.iter().map(|r| r.accel_min).collect();
+    let (lo, hi) = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let a = req.accel.value;
+    let raster = Raster {
+        nu,
+        nv,
+        shown: values.iter().map(|v| v.is_finite()).collect(),
+        values: values.clone(),
+    };
+    let marker = opt.map(|i| {
+        let r = &rows[i];
+        (
+            (r.k, r.ls),
+            format!(
+                " optimum k = {:.0} N/m, L_s = {:.3} m, peak push {:.1} N",
+                r.k, r.ls, r.spring_force_max
+            ),
+        )
+    });
+    let mut view = super::output::design_map_view(
+        plan,
+        format!(
+            "least capability over the task | {} cables and the leg | a = {} | task: {}",
+            plan.cfg.anchors().len(),
+            req.accel,
+            plan.task_text
+        ),
+        marker,
+        format!("accel_min = a = {} m/s²", num(a)),
+    );
+    view.segments_from_samples(&level_segments(&values, nu, nv, a), &raster);
+    let legend = Legend::Scale {
+        scale: ColorScale::Diverging {
+            min: lo.min(a),
+            max: hi.max(a),
+            center: a,
+        },
+        label: format!("accel_min (m/s²), white: a = {}", num(a)),
+    };
+    save_png(path, &render_slice(&view, &raster, &legend)?, SLICE_SIZE)
+}
+
+/// The whole sweep of a general robot into `out` (staged: all or nothing).
+pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<GeneralSweepSummary> {
+    check(job)?;
+    let started = Instant::now();
+    let plan = &job.plan;
+    let pb = crate::ui::progress_bar(plan.n_candidates() as u64, job.run.quiet, "candidates");
+    let GeneralSweep {
+        rows,
+        curve,
+        method,
+    } = compute(plan, be, job.method, &pb)?;
+    pb.finish_and_clear();
+    let mut csv = String::from(GENERAL_SWEEP_HEADER);
+    csv.push('\n');
+    for r in &rows {
+        csv.push_str(&r.to_csv());
+        csv.push('\n');
+    }
+    write_file(&out.file("sweep.csv"), csv.as_bytes())?;
+    write_file(&out.file("design_curve.csv"), curve_csv(&curve).as_bytes())?;
+    let opt = grid_optimum(&rows, plan.min_height);
+    let (mut plots, mut notes) = (Vec::new(), Vec::new());
+    if super::values::evenly_spaced(&plan.ks) && super::values::evenly_spaced(&plan.lss) {
+        contour(plan, &rows, opt, &out.file("accel_min.png"))?;
+        plots.push("accel_min.png".to_string());
+    } else {
+        notes.push(
+            "the contour map needs at least two evenly spaced values of both k and L_s; none drawn"
+                .to_string(),
+        );
+    }
+    let (k_lo, k_hi) = plan
+        .ks
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+            (a.min(k), b.max(k))
+        });
+    let exact = exact_optimum(&curve, plan.min_height).map(|i| {
+        let p = &curve[i];
+        GeneralExactOptimum {
+            k: p.k_min,
+            ls: p.ls,
+            spring_force_max: p.spring_force_max,
+            k_best: p.k_best.is_finite().then_some(p.k_best),
+            accel_best: p.accel_best.is_finite().then_some(p.accel_best),
+            k_max: p.k_max.is_finite().then_some(p.k_max),
+            task_height: p.task_height,
+            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
+        }
+    });
+    let cfg = &plan.cfg;
+    let summary = GeneralSweepSummary {
+        command: "sweep".into(),
+        wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        model: format!(
+            "general translational cable robot: {} cables and the spring leg; exact capability by hyperplane shifting, linear in k per facet (docs/MODEL.md §10.5)",
+            cfg.cables.cables.len()
+        ),
+        config: cfg.clone(),
+        ks: plan.ks.clone(),
+        lss: plan.lss.clone(),
+        task: plan.task.describe(),
+        grid: plan.grid,
+        min_height: plan.min_height,
+        method,
+        backend: be.info(),
+        rule: format!(
+            "feasible (every task point inside the leg's limits with accel_max ≥ a = {} in every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force",
+            cfg.requirements.accel,
+            cfg.requirements.fmin,
+            cfg.requirements.fmax.map_or("∞".to_string(), num),
+            plan.min_height
+        ),
+        candidates: rows.len(),
+        feasible: rows.iter().filter(|r| r.feasible).count(),
+        optimum: opt.map(|i| rows[i].clone()),
+        optimum_exact: exact,
+        design_curve: curve,
+        plots,
+        notes,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    let target = job.target.clone();
+    crate::ui::finish(out, &summary, &job.run, |log, _| {
+        log.info(format!(
+            "{} candidates ({} feasible) of the {}-cable robot written to {}",
+            summary.candidates,
+            summary.feasible,
+            cfg.cables.cables.len(),
+            target.display()
+        ));
+        match &summary.optimum_exact {
+            Some(e) => log.info(format!(
+                "exact optimum: k = {} N/m at L_s = {} m (peak spring force {:.3} N; feasible k up to {} N/m)",
+                num(e.k),
+                num(e.ls),
+                e.spring_force_max,
+                e.k_max.map_or("∞".into(), num)
+            )),
+            None => log.warn("no L_s value has a stiffness that makes every task point feasible (design_curve.csv and summary.json say why for each)"),
+        }
+    })?;
+    Ok(summary)
+}

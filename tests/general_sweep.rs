@@ -1,0 +1,293 @@
+//! `wsmap sweep` on a general cable robot with the leg: the exact design curve from the
+//! capability's lines in k against independent truths — the three-group model's exact curve
+//! (three cables at the winch points), bisection on k with the f64 evaluation, the brute-force
+//! rows, the GPU — and the CLI's files and refusals.
+
+mod common;
+
+use common::refused;
+use wsmap::backend::cpu::CpuBackend;
+use wsmap::model::{Config, Design};
+use wsmap::physics::cables::evaluate_general;
+use wsmap::physics::Directions;
+use wsmap::sweep::general::{compute, GeneralRow, GENERAL_CURVE_HEADER, GENERAL_SWEEP_HEADER};
+use wsmap::sweep::{Method, SweepPlan};
+
+fn ex(f: &str) -> String {
+    format!("{}/examples/{f}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn example(name: &str) -> Config {
+    let c = Config::from_file(std::path::Path::new(&ex(name))).unwrap();
+    c.validate().unwrap();
+    c
+}
+
+fn plan(cfg: Config, ks: Vec<f64>, lss: Vec<f64>, task: &str, grid: usize) -> SweepPlan {
+    SweepPlan::new(cfg, Directions::Exact, ks, lss, task.into(), grid, 0.0).unwrap()
+}
+
+fn hidden() -> indicatif::ProgressBar {
+    indicatif::ProgressBar::hidden()
+}
+
+/// Three cables at the seed's winch points with the leg: k_min(L_s) from the capability's
+/// lines equals the three-group model's exact design curve (tension lines, eq. 14–27) to
+/// 1e-9, for the inscribed task, a fixed cylinder and the paper's path, L_s values as users
+/// type them.
+#[test]
+fn three_cables_give_the_seed_design_curve() {
+    let lss: Vec<f64> = (0..7).map(|i| 0.4 + 0.8 * i as f64 / 6.0).collect();
+    for task in [
+        "inscribed",
+        "cylinder:r=0.1,top=0.75,bottom=0.85",
+        "path:paper",
+    ] {
+        let general = plan(example("seed.toml"), vec![1000.0], lss.clone(), task, 12);
+        let seed = plan(Config::default(), vec![1000.0], lss.clone(), task, 12);
+        let mut be = CpuBackend::new();
+        let g = compute(&general, &mut be, Method::Lines, &hidden()).unwrap();
+        let s = wsmap::sweep::design::curve(&seed, &mut be).unwrap();
+        let mut compared = 0;
+        for (a, b) in g.curve.iter().zip(&s) {
+            assert_eq!(
+                a.feasible, b.feasible,
+                "{task} L_s = {}: {:?} vs {:?}",
+                a.ls, a, b
+            );
+            if a.feasible {
+                let rel = (a.k_min - b.k_min).abs() / b.k_min;
+                assert!(
+                    rel < 1e-9,
+                    "{task} L_s = {}: {} vs {}",
+                    a.ls,
+                    a.k_min,
+                    b.k_min
+                );
+                compared += 1;
+            }
+        }
+        assert!(compared >= 2, "{task}: {compared} L_s values compared");
+    }
+}
+
+/// The design curve of the 4-cable leg robot (with f_max) against bisection on k with the f64
+/// evaluation at every task point: just below k_min some point is infeasible, just above every
+/// point is; the same at k_max; and the capability at k_best is at least that at any sampled k
+/// of [k_min, k_max] (the peak of a concave function).
+#[test]
+fn design_curve_matches_bisection_and_the_peak_is_a_peak() {
+    let mut cfg = example("leg4.toml");
+    cfg.requirements.accel.value = 9.81;
+    cfg.requirements.fmax = Some(200.0);
+    let p = plan(
+        cfg.clone(),
+        vec![500.0],
+        vec![0.55, 0.7, 0.9],
+        "cylinder:r=0.1,top=0.75,bottom=0.85",
+        10,
+    );
+    let mut be = CpuBackend::new();
+    let g = compute(&p, &mut be, Method::Lines, &hidden()).unwrap();
+    let anchors = cfg.anchors();
+    let mut checked = 0;
+    for c in g.curve.iter().filter(|c| c.feasible) {
+        let points: Vec<_> = match p
+            .task
+            .poses(&cfg.mechanism, &Design { k: 1.0, ls: c.ls }, 10)
+        {
+            wsmap::sweep::task::TaskPoses::Grid(gr) => (0..gr.len())
+                .filter(|&i| gr.masked(i))
+                .map(|i| gr.point(i))
+                .collect::<Vec<_>>(),
+            wsmap::sweep::task::TaskPoses::Points(v) => v,
+        };
+        let at = |k: f64| {
+            let d = Design { k, ls: c.ls };
+            points
+                .iter()
+                .map(|q| evaluate_general(&cfg.mechanism, &d, &cfg.requirements, &anchors, true, q))
+                .collect::<Vec<_>>()
+        };
+        let all = |k: f64| at(k).iter().all(|e| e.feasible);
+        let least = |k: f64| {
+            at(k)
+                .iter()
+                .map(|e| e.accel_max)
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert!(
+            all(c.k_min * (1.0 + 1e-9)),
+            "L_s = {}: k_min⁺ infeasible",
+            c.ls
+        );
+        assert!(
+            !all(c.k_min * (1.0 - 1e-7)),
+            "L_s = {}: k_min⁻ feasible",
+            c.ls
+        );
+        assert!(c.k_max.is_finite(), "with f_max the interval is bounded");
+        assert!(all(c.k_max * (1.0 - 1e-9)) && !all(c.k_max * (1.0 + 1e-7)));
+        // Bisection from outside for k_min, to compare the value itself.
+        let (mut lo, mut hi) = (c.k_min * 0.5, c.k_min * 2.0);
+        for _ in 0..100 {
+            let m = 0.5 * (lo + hi);
+            if all(m) {
+                hi = m
+            } else {
+                lo = m
+            }
+        }
+        assert!((hi - c.k_min).abs() < 1e-9 * c.k_min, "{hi} vs {}", c.k_min);
+        let best = least(c.k_best);
+        assert!((best - c.accel_best).abs() < 1e-9 * best.abs().max(1.0));
+        for i in 0..=40 {
+            let k = c.k_min + (c.k_max - c.k_min) * i as f64 / 40.0;
+            assert!(least(k) <= best + 1e-9 * best.abs(), "A({k}) > A(k_best)");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 2, "{checked} L_s values checked");
+}
+
+/// The rows from the lines equal the brute force (every candidate through the f64
+/// evaluation) on the CPU, and the GPU's brute force agrees within f32.
+#[test]
+fn rows_from_lines_equal_the_brute_force_and_the_gpu() {
+    let mut cfg = example("leg4.toml");
+    cfg.requirements.accel.value = 9.81;
+    cfg.requirements.fmax = Some(200.0);
+    let ks: Vec<f64> = (0..9).map(|i| 200.0 + 5800.0 * i as f64 / 8.0).collect();
+    let lss: Vec<f64> = (0..5).map(|i| 0.4 + 0.8 * i as f64 / 4.0).collect();
+    let p = plan(cfg, ks, lss, "inscribed:h=0.08", 8);
+    let mut cpu = CpuBackend::new();
+    let lines = compute(&p, &mut cpu, Method::Lines, &hidden())
+        .unwrap()
+        .rows;
+    let brute = compute(&p, &mut cpu, Method::Brute, &hidden())
+        .unwrap()
+        .rows;
+    let close = |a: &GeneralRow, b: &GeneralRow, tol: f64| {
+        (a.accel_min - b.accel_min).abs() <= tol * a.accel_min.abs().max(10.0)
+    };
+    assert_eq!(lines.len(), brute.len());
+    assert!(lines.iter().any(|r| r.feasible) && lines.iter().any(|r| !r.feasible));
+    for (a, b) in lines.iter().zip(&brute) {
+        assert!(close(a, b, 1e-9), "{a:?} vs {b:?}");
+        assert_eq!(
+            (a.n_reachable, a.feasible),
+            (b.n_reachable, b.feasible),
+            "{a:?} vs {b:?}"
+        );
+        assert!(a.n_feasible.abs_diff(b.n_feasible) <= 1, "{a:?} vs {b:?}");
+    }
+    std::env::set_var(
+        "XDG_RUNTIME_DIR",
+        std::env::var("XDG_RUNTIME_DIR").unwrap_or("/tmp".into()),
+    );
+    let mut gpu = match wsmap::backend::gpu::GpuBackend::new() {
+        Ok(g) => g,
+        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
+            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
+        }
+        Err(e) => {
+            eprintln!("no GPU ({e}): the GPU half of this test needs WSMAP_REQUIRE_GPU=1 in CI");
+            return;
+        }
+    };
+    let g = compute(&p, &mut gpu, Method::Brute, &hidden())
+        .unwrap()
+        .rows;
+    for (a, b) in lines.iter().zip(&g) {
+        assert!(close(a, b, 1e-4), "{a:?} vs GPU {b:?}");
+        let n = a.n_points.max(1);
+        assert!(
+            a.n_feasible.abs_diff(b.n_feasible) * 50 <= n,
+            "{a:?} vs GPU {b:?}"
+        );
+    }
+}
+
+/// The CLI: files and headers, the exact optimum inside the summary, refusals that write
+/// nothing (no leg, --refine, shards, sampled directions).
+#[test]
+fn general_sweep_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "sweep",
+        "--config",
+        &ex("leg4.toml"),
+        "--task",
+        "cylinder:r=0.1,top=0.75,bottom=0.85",
+        "--accel",
+        "1g",
+        "--fmax",
+        "200",
+        "--min-height",
+        "0.05",
+        "--k",
+        "200..=6000",
+        "--k-num",
+        "12",
+        "--ls",
+        "0.4..=1.2",
+        "--ls-num",
+        "7",
+        "--grid",
+        "8",
+        "--quiet",
+        "--backend",
+        "cpu",
+        "-o",
+        "s",
+    ];
+    common::ok(&common::wsmap(&args, dir.path()));
+    let d = dir.path().join("s");
+    for f in [
+        "sweep.csv",
+        "design_curve.csv",
+        "accel_min.png",
+        "summary.json",
+    ] {
+        assert!(d.join(f).exists(), "{f}");
+    }
+    let sweep = std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    assert_eq!(sweep.lines().next(), Some(GENERAL_SWEEP_HEADER));
+    assert_eq!(sweep.lines().count(), 1 + 12 * 7);
+    let curve = std::fs::read_to_string(d.join("design_curve.csv")).unwrap();
+    assert_eq!(curve.lines().next(), Some(GENERAL_CURVE_HEADER));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    let e = &s["optimum_exact"];
+    let g = &s["optimum"];
+    assert!(e["k"].as_f64().unwrap() > 0.0, "{s}");
+    // The grid optimum is feasible, so its k is at least the exact k_min at its L_s.
+    assert!(g["feasible"].as_bool().unwrap());
+    assert!(
+        e["spring_force_max"].as_f64().unwrap() <= g["spring_force_max"].as_f64().unwrap() + 1e-9
+    );
+    for (extra, needle) in [
+        (vec!["--refine"], "--refine"),
+        (
+            vec!["--shard-index", "0", "--shard-count", "2"],
+            "runs whole",
+        ),
+        (vec!["--dirs", "64"], "--dirs"),
+    ] {
+        let mut a: Vec<&str> = args[..args.len() - 2].to_vec();
+        a.extend(["-o", "refused"]);
+        a.extend(extra);
+        refused(&common::wsmap(&a, dir.path()), needle);
+    }
+    refused(
+        &common::wsmap(
+            &["sweep", "--config", &ex("box8.toml"), "-o", "refused"],
+            dir.path(),
+        ),
+        "no spring leg",
+    );
+    assert!(
+        !dir.path().join("refused").exists(),
+        "a refusal writes nothing"
+    );
+}
