@@ -139,11 +139,27 @@ pub struct CableBench {
     pub poses_per_s: f64,
 }
 
+/// The least 2-norm tension distribution (`physics::distribution`) along a circle: samples
+/// per second with the previous sample's active set tried first (as `traj` runs it), and with
+/// clarabel's interior point at every sample.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TensionBench {
+    pub cables: usize,
+    pub samples: usize,
+    pub warm_start_per_s: f64,
+    pub qp_every_sample_per_s: f64,
+    /// Samples the previous active set solved (no QP).
+    pub warm_start_hits: usize,
+    /// Samples with a distribution in [f_min, f_max] at all.
+    pub solved: usize,
+}
+
 /// What `wsmap bench --json` prints.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BenchSummary {
     pub design: DesignBench,
     pub cables: Vec<CableBench>,
+    pub tensions: Vec<TensionBench>,
     pub workload: Workload,
     pub results: Vec<BenchRow>,
 }
@@ -240,6 +256,7 @@ pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
     }
     Ok(BenchSummary {
         cables,
+        tensions: tension_bench(plan.repeat),
         design: design_bench(cfg, plan.repeat)?,
         workload: Workload {
             candidates: designs.len(),
@@ -266,26 +283,97 @@ pub fn run(plan: &BenchPlan) -> Result<()> {
     print_table(&s)
 }
 
+/// The anchors of the cable camera (4) and the cube (8) of `examples/`, m.
+const CAMERA: [(f64, f64, f64); 4] = [
+    (2.0, 1.5, 0.0),
+    (-2.0, 1.5, 0.0),
+    (-2.0, -1.5, 0.0),
+    (2.0, -1.5, 0.0),
+];
+const CUBE: [(f64, f64, f64); 8] = [
+    (1.0, 1.0, 0.0),
+    (-1.0, 1.0, 0.0),
+    (-1.0, -1.0, 0.0),
+    (1.0, -1.0, 0.0),
+    (1.0, 1.0, 2.0),
+    (-1.0, 1.0, 2.0),
+    (-1.0, -1.0, 2.0),
+    (1.0, -1.0, 2.0),
+];
+
+/// The tension distribution of the camera (2 kg, f ∈ [5, 400] N, as examples/cable_camera.toml)
+/// and the cube (1 kg, f ∈ [10, 150] N, as examples/box8.toml) along a horizontal circle of radius 0.4 m at z = 1 m, one turn in 4 s (0.99 m/s² inwards), 2000
+/// samples.
+fn tension_bench(repeat: usize) -> Vec<TensionBench> {
+    use crate::physics::cables::cable_units;
+    use crate::physics::distribution::least_norm;
+    use crate::physics::Vec3;
+    let g = 9.81;
+    let n = 2000;
+    let w = std::f64::consts::TAU / 4.0;
+    let samples: Vec<(Vec3, Vec3)> = (0..n)
+        .map(|i| {
+            let t = 4.0 * i as f64 / n as f64;
+            let (s, c) = (w * t).sin_cos();
+            let p = Vec3::new(0.4 * c, 0.4 * s, 1.0);
+            let a = Vec3::new(-0.4 * w * w * c, -0.4 * w * w * s, 0.0);
+            (p, a - Vec3::new(0.0, 0.0, g))
+        })
+        .collect();
+    let mut out = Vec::new();
+    for (anchors, mass, fmin, fmax) in [
+        (&CAMERA[..], 2.0, 5.0, 400.0),
+        (&CUBE[..], 1.0, 10.0, 150.0),
+    ] {
+        let anchors: Vec<Vec3> = anchors
+            .iter()
+            .map(|&(x, y, z)| Vec3::new(x, y, z))
+            .collect();
+        let units: Vec<Vec<Vec3>> = samples
+            .iter()
+            .map(|(p, _)| cable_units(&anchors, p).expect("off the anchors"))
+            .collect();
+        let run = |warm: bool| {
+            let mut best = f64::INFINITY;
+            let (mut hits, mut solved) = (0, 0);
+            for _ in 0..repeat.max(1) {
+                let t = Instant::now();
+                let mut last = None;
+                (hits, solved) = (0, 0);
+                for (u, (_, accel)) in units.iter().zip(&samples) {
+                    let d = least_norm(u, &(accel * mass), fmin, fmax, last.as_deref());
+                    if let Some(d) = d {
+                        solved += 1;
+                        hits +=
+                            usize::from(d.found == crate::physics::distribution::Found::ActiveSet);
+                        if warm {
+                            last = Some(d.bounds);
+                        }
+                    }
+                }
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            (n as f64 / best, hits, solved)
+        };
+        let (warm, hits, solved) = run(true);
+        let (cold, _, _) = run(false);
+        out.push(TensionBench {
+            cables: anchors.len(),
+            samples: n,
+            warm_start_per_s: warm,
+            qp_every_sample_per_s: cold,
+            warm_start_hits: hits,
+            solved,
+        });
+    }
+    out
+}
+
 /// The cable camera (4 cables) and the cube (8 cables) of `examples/`, 1 kg, f ∈ [10, 150] N,
 /// at the grid's positions (shifted into the frames): poses per second of the exact test.
 fn cable_bench(be: &mut dyn Backend, grid: &Grid, repeat: usize) -> Result<Vec<CableBench>> {
     use crate::physics::Vec3;
-    let camera = [
-        (2.0, 1.5, 0.0),
-        (-2.0, 1.5, 0.0),
-        (-2.0, -1.5, 0.0),
-        (2.0, -1.5, 0.0),
-    ];
-    let cube = [
-        (1.0, 1.0, 0.0),
-        (-1.0, 1.0, 0.0),
-        (-1.0, -1.0, 0.0),
-        (1.0, -1.0, 0.0),
-        (1.0, 1.0, 2.0),
-        (-1.0, 1.0, 2.0),
-        (-1.0, -1.0, 2.0),
-        (1.0, -1.0, 2.0),
-    ];
+    let (camera, cube) = (CAMERA, CUBE);
     let mech = crate::model::Mechanism {
         mass: 1.0,
         ..Default::default()
@@ -369,6 +457,13 @@ fn print_table(s: &BenchSummary) -> Result<()> {
         design.lines_seconds[0], design.lines_seconds[1], design.lines_ratio,
         design.brute_seconds[0], design.brute_seconds[1], design.brute_ratio,
     ))?;
+    for t in &s.tensions {
+        crate::ui::stdout(format!(
+            "general robot, {} cables, least 2-norm tensions along a circle (f64 CPU, {} of {} samples solvable): {:.3e} samples/s with the previous active set ({} hit), {:.3e} samples/s with a QP at every sample ({:.0}x)",
+            t.cables, t.solved, t.samples, t.warm_start_per_s, t.warm_start_hits, t.qp_every_sample_per_s,
+            t.warm_start_per_s / t.qp_every_sample_per_s
+        ))?;
+    }
     for c in &s.cables {
         crate::ui::stdout(format!(
             "general robot, {} cables, exact test (hyperplane shifting), {}: {} poses in {:.4} s = {:.3e} poses/s",

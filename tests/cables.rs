@@ -221,13 +221,13 @@ fn a_square_camera_is_four_fold_symmetric() {
     }
 }
 
-/// The example files through `wsmap eval` (the general header), a command that does not model
-/// general robots (bench) refusing one, and bad cable entries refused with one line.
+/// The example files through `wsmap eval` (the general header), the map and `traj`, a command
+/// that does not model general robots (bench) refusing one, and bad cable entries refused with one line.
 #[test]
 fn mechanism_files_through_the_cli() {
     let dir = tempfile::tempdir().unwrap();
     let ex = |f: &str| format!("{}/examples/{f}", env!("CARGO_MANIFEST_DIR"));
-    for f in ["seed.toml", "cable_camera.toml", "box8.toml"] {
+    for f in ["seed.toml", "cable_camera.toml", "box8.toml", "leg4.toml"] {
         let o = common::wsmap(
             &[
                 "eval",
@@ -243,23 +243,44 @@ fn mechanism_files_through_the_cli() {
         let mut lines = out.lines();
         assert_eq!(lines.next(), Some(wsmap::eval::GENERAL_EVAL_HEADER));
         assert_eq!(lines.count(), 4, "{f}: one row per point");
-    }
-    common::ok(&common::wsmap(
-        &[
+        // The map (the camera's anchors are coplanar: it needs --box) and a trajectory.
+        let (map_dir, file) = (format!("map_{f}"), ex(f));
+        let mut map = vec![
             "--config",
-            &ex("box8.toml"),
+            file.as_str(),
             "--grid",
             "8",
             "--slice-res",
             "16",
             "--quiet",
-        ],
-        dir.path(),
-    ));
-    assert!(dir
-        .path()
-        .join("outputs/map_8cables/accel_max.npy")
-        .exists());
+        ];
+        if f == "cable_camera.toml" {
+            map.push("--box=-1.5,1.5,-1,1,0.3,2");
+        }
+        map.extend(["-o", &map_dir]);
+        common::ok(&common::wsmap(&map, dir.path()));
+        assert!(
+            dir.path().join(&map_dir).join("accel_max.npy").exists(),
+            "{f}"
+        );
+        let traj_dir = format!("traj_{f}");
+        common::ok(&common::wsmap(
+            &[
+                "traj",
+                "--config",
+                &ex(f),
+                "--path",
+                "door",
+                "--duration",
+                "12",
+                "--quiet",
+                "-o",
+                &traj_dir,
+            ],
+            dir.path(),
+        ));
+        assert!(dir.path().join(&traj_dir).join("traj.csv").exists(), "{f}");
+    }
     refused(
         &common::wsmap(&["bench", "--config", &ex("box8.toml")], dir.path()),
         "wsmap bench",

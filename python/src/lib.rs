@@ -321,25 +321,49 @@ fn sweep<'py>(
         dirs: dir_args,
         run: run_args(backend_choice(backend)?),
     };
-    let (rows, optimum, curve) = compute(py, move || {
+    enum Swept {
+        Seed(
+            Vec<wsmap::sweep::output::Row>,
+            String,
+            Vec<wsmap::sweep::design::CurvePoint>,
+        ),
+        General(wsmap::sweep::general::GeneralSweep, Option<usize>),
+    }
+    let swept = compute(py, move || {
         let mut plan = args.plan()?.plan;
-        plan.cfg.require_seed("sweep from Python")?;
         if let Some(l) = list {
             plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
         }
         let mut be = backend::select(args.run.backend, true)?;
+        if !plan.cfg.cables.is_seed() {
+            if matches!(plan.dirs, wsmap::physics::Directions::Sampled(_)) {
+                return Err(wsmap::Error::input("directions: a general cable robot is swept exactly (every direction); sampled directions apply to the three-group model"));
+            }
+            let s = wsmap::sweep::general::compute(
+                &plan,
+                be.as_mut(),
+                wsmap::sweep::Method::Auto,
+                &indicatif::ProgressBar::hidden(),
+            )?;
+            let opt = wsmap::sweep::general::grid_optimum(&s.rows, plan.min_height);
+            return Ok(Swept::General(s, opt));
+        }
         let n = plan.n_candidates();
         let rows =
             wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &indicatif::ProgressBar::hidden())?;
         let opt = wsmap::sweep::output::optimum(&rows, plan.min_height);
         let optimum = opt.map(|i| row_json(&rows[i]));
         let curve = wsmap::sweep::design::curve(&plan, be.as_mut())?;
-        Ok((
+        Ok(Swept::Seed(
             rows,
             serde_json::to_string(&optimum).unwrap_or_else(|_| "null".into()),
             curve,
         ))
     })?;
+    let (rows, optimum, curve) = match swept {
+        Swept::Seed(r, o, c) => (r, o, c),
+        Swept::General(s, opt) => return general_sweep(py, s, opt),
+    };
     let out = PyDict::new(py);
     let r = &rows;
     out.set_item("k", column(py, r, |r| r.k))?;
@@ -379,6 +403,55 @@ fn sweep<'py>(
     Ok((out, optimum))
 }
 
+/// A general robot's sweep: its sweep.csv columns, the optimum (a dict of them, JSON) and the
+/// design curve (design_curve.csv's columns, with "reason").
+fn general_sweep<'py>(
+    py: Python<'py>,
+    s: wsmap::sweep::general::GeneralSweep,
+    opt: Option<usize>,
+) -> PyResult<(Bound<'py, PyDict>, String)> {
+    let out = PyDict::new(py);
+    let r = &s.rows;
+    out.set_item("k", column(py, r, |r| r.k))?;
+    out.set_item("ls", column(py, r, |r| r.ls))?;
+    out.set_item("task_height", column(py, r, |r| r.task_height))?;
+    out.set_item("accel_min", column(py, r, |r| r.accel_min))?;
+    out.set_item("spring_force_max", column(py, r, |r| r.spring_force_max))?;
+    out.set_item("n_points", column(py, r, |r| r.n_points as u64))?;
+    out.set_item("n_reachable", column(py, r, |r| r.n_reachable as u64))?;
+    out.set_item("n_feasible", column(py, r, |r| r.n_feasible as u64))?;
+    out.set_item("feasible", column(py, r, |r| r.feasible))?;
+    for (c, axis) in ["x", "y", "z"].iter().enumerate() {
+        out.set_item(
+            format!("accel_min_{axis}"),
+            column(py, r, |r| r.accel_min_at[c]),
+        )?;
+    }
+    let dc = PyDict::new(py);
+    let c = &s.curve;
+    dc.set_item("ls", column(py, c, |p| p.ls))?;
+    dc.set_item("k_min", column(py, c, |p| p.k_min))?;
+    dc.set_item("k_max", column(py, c, |p| p.k_max))?;
+    dc.set_item("spring_force_max", column(py, c, |p| p.spring_force_max))?;
+    dc.set_item("k_best", column(py, c, |p| p.k_best))?;
+    dc.set_item("accel_best", column(py, c, |p| p.accel_best))?;
+    dc.set_item("task_height", column(py, c, |p| p.task_height))?;
+    dc.set_item("feasible", column(py, c, |p| p.feasible))?;
+    dc.set_item("n_points", column(py, c, |p| p.n_points as u64))?;
+    dc.set_item(
+        "reason",
+        c.iter()
+            .map(|p| p.reason.clone().unwrap_or_default())
+            .collect::<Vec<String>>(),
+    )?;
+    out.set_item("design_curve", dc)?;
+    let optimum = opt.map(|i| &s.rows[i]);
+    Ok((
+        out,
+        serde_json::to_string(&optimum).unwrap_or_else(|_| "null".into()),
+    ))
+}
+
 /// A sweep row as the optimum dict (the `sweep.csv` columns).
 fn row_json(r: &wsmap::sweep::output::Row) -> serde_json::Value {
     let xyz = |v: &Vec3| serde_json::json!([v.x, v.y, v.z]);
@@ -405,12 +478,13 @@ fn map<'py>(
     config_path: Option<String>,
     config: Option<Bound<'py, PyDict>>,
     backend: &str,
+    bbox: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (dir_args, list) = directions(dirs_n, dirs)?;
     let args = MapArgs {
         grid,
         slice_res: 200,
-        bbox: None,
+        bbox,
         output: None,
         model: ModelArgs {
             k: Some(k),
@@ -420,21 +494,37 @@ fn map<'py>(
         dirs: dir_args,
         run: run_args(backend_choice(backend)?),
     };
-    let fields = compute(py, move || {
+    enum Mapped {
+        Seed(wsmap::map::Fields),
+        General(wsmap::map::general::GeneralFields),
+    }
+    let mapped = compute(py, move || {
         let mut plan = args.plan()?;
-        plan.config.require_seed("map from Python")?;
         if let Some(l) = list {
             plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
         }
         let mut be = backend::select(plan.run.backend, true)?;
-        wsmap::map::evaluate_fields(
+        if !plan.config.cables.is_seed() {
+            // A general cable robot: the exact capability and the flags (as its .npy files).
+            let grid = plan.grid;
+            return Ok(Mapped::General(wsmap::map::general::evaluate(
+                be.as_mut(),
+                &plan,
+                &grid,
+            )?));
+        }
+        Ok(Mapped::Seed(wsmap::map::evaluate_fields(
             be.as_mut(),
             &plan.config,
             &plan.dirs,
             &plan.grid,
             &indicatif::ProgressBar::hidden(),
-        )
+        )?))
     })?;
+    let fields = match mapped {
+        Mapped::Seed(f) => f,
+        Mapped::General(f) => return general_map(py, f),
+    };
     let g = fields.grid;
     let [nx, ny, nz] = g.dims;
     let shape = (nz, ny, nx);
@@ -465,6 +555,39 @@ fn map<'py>(
     out.set_item("reachable", b3(reachable).into_pyarray(py))?;
     out.set_item("static_feasible", b3(static_feasible).into_pyarray(py))?;
     out.set_item("feasible", b3(feasible).into_pyarray(py))?;
+    out.set_item("volumes", vols)?;
+    Ok(out)
+}
+
+/// The arrays of a general robot's map: accel_max, reachable, feasible (shape (nz, ny, nx)),
+/// the axes and the volumes.
+fn general_map<'py>(
+    py: Python<'py>,
+    f: wsmap::map::general::GeneralFields,
+) -> PyResult<Bound<'py, PyDict>> {
+    let g = f.grid;
+    let [nx, ny, nz] = g.dims;
+    let shape = (nz, ny, nx);
+    let out = PyDict::new(py);
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        out.set_item(*name, g.axis(a).into_pyarray(py))?;
+    }
+    let accel: Vec<f64> = f.evals.iter().map(|e| e.accel_max).collect();
+    let flag = |pick: fn(&wsmap::backend::GeneralEval) -> bool| {
+        Array3::from_shape_vec(shape, f.evals.iter().map(pick).collect::<Vec<bool>>())
+            .expect("grid shape")
+    };
+    out.set_item(
+        "accel_max",
+        Array3::from_shape_vec(shape, accel)
+            .expect("grid shape")
+            .into_pyarray(py),
+    )?;
+    out.set_item("reachable", flag(|e| e.reachable).into_pyarray(py))?;
+    out.set_item("feasible", flag(|e| e.feasible).into_pyarray(py))?;
+    let vols = PyDict::new(py);
+    vols.set_item("reachable", f.volume(|e| e.reachable))?;
+    vols.set_item("feasible", f.volume(|e| e.feasible))?;
     out.set_item("volumes", vols)?;
     Ok(out)
 }

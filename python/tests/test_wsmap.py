@@ -220,6 +220,47 @@ def test_trajectory_of_a_general_cable_robot_equals_traj_csv(tmp_path):
     assert t["within_bounds"].dtype == bool and t["within_bounds"].all()
 
 
+def test_map_of_a_general_cable_robot_equals_the_npy_files(tmp_path):
+    cfg = str(ROOT / "examples" / "cable_camera.toml")
+    box = (-1.5, 1.5, -1.0, 1.0, 0.3, 2.0)
+    cli("--config", cfg, "--box=" + ",".join(map(str, box)), "--grid", 10, "--slice-res", 16,
+        "--backend", "cpu", "--quiet", "-o", tmp_path / "m")
+    m = wsmap.map(1300, 0.6, grid=10, config=cfg, fmin=None, accel=None, backend="cpu", box=box)
+    assert set(m) == {"accel_max", "reachable", "feasible", "x", "y", "z", "volumes"}
+    for name in ["accel_max", "reachable", "feasible", "x", "y", "z"]:
+        f = np.load(tmp_path / "m" / f"{name}.npy")
+        assert same(m[name], f), name
+    import json
+    vols = json.loads((tmp_path / "m" / "summary.json").read_text())["volumes_m3"]
+    assert m["volumes"] == vols
+    with pytest.raises(ValueError, match="--box"):
+        wsmap.map(1300, 0.6, grid=10, config=cfg, fmin=None, backend="cpu")
+
+
+def test_sweep_of_a_general_cable_robot_equals_sweep_csv(tmp_path):
+    cfg = str(ROOT / "examples" / "leg4.toml")
+    task = "cylinder:r=0.1,top=0.75,bottom=0.85"
+    cli("sweep", "--config", cfg, "--task", task, "--accel", "1g", "--fmax", 200, "--min-height", 0.05,
+        "--k", "200..=6000", "--k-num", 9, "--ls", "0.4..=1.2", "--ls-num", 7, "--grid", 8,
+        "--backend", "cpu", "--quiet", "-o", tmp_path / "s")
+    r = wsmap.sweep(np.linspace(200, 6000, 9), np.linspace(0.4, 1.2, 7), task=task, grid=8,
+                    accel="1g", fmin=None, fmax=200, config=cfg, backend="cpu", min_height=0.05)
+    header, rows = read_csv((tmp_path / "s" / "sweep.csv").read_text())
+    rows = np.array(rows)
+    for i, name in enumerate(header):
+        assert same(r[name], rows[:, i]), name
+    cheader, crows = read_csv_blank((tmp_path / "s" / "design_curve.csv").read_text())
+    crows = np.array(crows)
+    for i, name in enumerate(cheader):
+        want = crows[:, i]
+        if name == "k_max":
+            want = np.where(np.isnan(want) & (crows[:, 7] == 1), np.inf, want)
+        assert same(r["design_curve"][name], want), name
+    import json
+    opt = json.loads((tmp_path / "s" / "summary.json").read_text())["optimum"]
+    assert r["optimum"]["k"] == opt["k"] and r["optimum"]["ls"] == opt["ls"]
+
+
 def test_evaluate_a_general_cable_robot_equals_the_eval_csv():
     cfg = str(ROOT / "examples" / "cable_camera.toml")
     pts = np.array([[0, 0, 1.0], [0.5, 0.3, 1.2], [1.5, 1.0, 0.5], [0, 0, 0.05], [2.0, 1.5, 0.0]])

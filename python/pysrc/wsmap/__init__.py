@@ -115,6 +115,12 @@ def sweep(k, ls, task="inscribed", grid=24, accel="5g", fmin=10.0, fmax=None, di
     columns, or None when no candidate is feasible, and "design_curve": the exact design curve
     (design_curve.csv's columns as arrays — ls, k_min, k_max, t_min, t_max, task_height,
     feasible, k_min_attained, n_points — and "reason"; k_max is inf without fmax).
+
+    For a general cable robot with the leg (a config with ``[[mechanism.cable]]`` anchors and
+    ``leg = true``) the columns are those of its sweep.csv (k, ls, task_height, accel_min,
+    spring_force_max, n_points, n_reachable, n_feasible, feasible, accel_min_x … _z), the
+    optimum is its rule's (least peak spring force), and "design_curve" has ls, k_min, k_max,
+    spring_force_max, k_best, accel_best, task_height, feasible, n_points and "reason".
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)
@@ -125,18 +131,29 @@ def sweep(k, ls, task="inscribed", grid=24, accel="5g", fmin=10.0, fmax=None, di
     return cols
 
 
-def map(k, ls, grid=128, accel="5g", fmin=10.0, fmax=None, directions=None, config=None, backend="auto"):
+def map(k, ls, grid=128, accel="5g", fmin=10.0, fmax=None, directions=None, config=None, backend="auto",
+        box=None):
     """One design over the dense 3-D grid of its reachable box, as ``wsmap --k … --ls …``.
 
     Returns a dict with the fields t_min, t_max, accel_max (float64, NaN at singular
     positions) and reachable, static_feasible, feasible (bool), each of shape (nz, ny, nx) as in
     the .npy files; the axes x, y, z (m); and "volumes" (m³) of the reachable, statically
-    feasible and feasible workspaces.
+    feasible and feasible workspaces. box: (x0, x1, y0, y1, z0, z1) m, as ``--box``.
+
+    For a general cable robot (a config with ``[[mechanism.cable]]`` anchors) the fields are
+    those of its map: accel_max (exact, hyperplane shifting), reachable and feasible, over the
+    anchors' bounding box (the leg's range with a leg) or ``box``; "volumes" has reachable and
+    feasible.
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)
+    if box is not None:
+        b = [float(v) for v in box]
+        if len(b) != 6:
+            raise ValueError(f"box: expected 6 numbers x0, x1, y0, y1, z0, z1 (m), got {len(b)}")
+        box = ",".join(repr(v) for v in b)
     return _native.map(_float(k, "k"), _float(ls, "ls"), int(grid), _accel(accel), _float(fmin, "fmin"),
-                       _float(fmax, "fmax"), n, d, cp, cd, backend)
+                       _float(fmax, "fmax"), n, d, cp, cd, backend, box)
 
 
 def trajectory(path="paper", k=1300.0, ls=0.6, dt=1e-3, fd_dt=1e-4, leg_mass=0.0, duration=None,

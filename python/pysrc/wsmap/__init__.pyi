@@ -67,12 +67,14 @@ def map(
     directions: Directions = None,
     config: Config = None,
     backend: Backend = "auto",
+    box: Optional[Sequence[float]] = None,
 ) -> dict[str, Any]:
     """One design on the dense grid of its reachable box, as `wsmap --k … --ls …`.
 
     Keys: t_min, t_max, accel_max (float64), reachable, static_feasible, feasible (bool), each of
     shape (nz, ny, nx) as the .npy files; the axes x, y, z (m); "volumes" (m³): reachable,
-    static_feasible, feasible.
+    static_feasible, feasible. box: (x0, x1, y0, y1, z0, z1) m, as `--box`. For a general cable
+    robot's config: accel_max, reachable, feasible, the axes and "volumes" (reachable, feasible).
     """
 
 def trajectory(
