@@ -119,13 +119,6 @@ pub struct PoseLines {
     pub rest: Option<Vec<(f64, f64)>>,
 }
 
-fn min_line(lines: &[(f64, f64)], k: f64, mass: f64) -> f64 {
-    lines
-        .iter()
-        .map(|&(a, b)| (a + b * k) / mass)
-        .fold(f64::INFINITY, f64::min)
-}
-
 impl PoseLines {
     pub fn at(plan: &SweepPlan, anchors: &[Vec3], ls: f64, p: &Vec3) -> PoseLines {
         let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
@@ -147,26 +140,6 @@ impl PoseLines {
             leg_ok,
             accel: capability_lines(&u, &p_hat, compression, mg, req.fmin, fmax),
             rest: capability_lines(&u, &p_hat, compression, mg, 0.0, fmax),
-        }
-    }
-
-    /// The evaluation at stiffness `k` (as `evaluate_general` gives it).
-    pub fn eval(&self, k: f64, mass: f64, accel: f64) -> PointEval {
-        match (&self.accel, &self.rest) {
-            (Some(a), Some(r)) => {
-                let accel_max = min_line(a, k, mass);
-                let reachable = self.leg_ok && min_line(r, k, mass) > 0.0;
-                PointEval {
-                    accel_max,
-                    reachable,
-                    feasible: reachable && accel_max >= accel,
-                }
-            }
-            _ => PointEval {
-                accel_max: f64::NAN,
-                reachable: false,
-                feasible: false,
-            },
         }
     }
 
@@ -219,48 +192,23 @@ pub struct GeneralCurvePoint {
     pub reason: Option<String>,
 }
 
-/// The peak of A(k) = min over `lines` of (α + β k)/m on [lo, hi] (concave, piecewise
-/// linear): bisection on the slope of the lowest line, to the last bits of k. (NaN, NaN)
-/// when A still rises at k = 1e15 N/m with no upper end (no f_max: unbounded).
-fn peak(lines: &[(f64, f64)], mass: f64, lo: f64, hi: f64) -> (f64, f64) {
-    let lowest = |k: f64| {
-        lines
-            .iter()
-            .map(|&(a, b)| ((a + b * k) / mass, b))
-            .fold((f64::INFINITY, 0.0), |m, v| if v.0 < m.0 { v } else { m })
+/// The peak of A(k) = min over the lines of (α + β k)/m on [lo, hi] (concave, piecewise
+/// linear): the envelope's vertex where its slope turns negative, clamped into [lo, hi].
+/// (NaN, NaN) when A rises without end (no upper end and no falling line: no f_max).
+fn peak(envelope: &Envelope, mass: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let turn = envelope
+        .lines
+        .iter()
+        .position(|l| l.1 <= 0.0)
+        .map(|i| envelope.from[i].max(f64::MIN));
+    let k = match turn {
+        Some(t) => t.clamp(lo, hi),
+        None if hi.is_finite() => hi,
+        None => return (f64::NAN, f64::NAN),
     };
-    let (mut a, mut b) = (lo, hi);
-    if !b.is_finite() {
-        // Unbounded above: the peak lies before the last crossing; grow until the lowest
-        // line falls (or give up at a huge k: the capability still rising there).
-        b = lo.max(1.0);
-        while lowest(b).1 > 0.0 {
-            if b > 1e15 {
-                return (f64::NAN, f64::NAN);
-            }
-            b *= 2.0;
-        }
-    }
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if m <= a || m >= b {
-            break;
-        }
-        match lowest(m).1 {
-            s if s > 0.0 => a = m,
-            s if s < 0.0 => b = m,
-            _ => {
-                (a, b) = (m, m);
-                break;
-            }
-        }
-    }
-    // The better end of the final bracket.
-    let (va, vb) = (lowest(a).0, lowest(b).0);
-    if vb > va {
-        (b, vb)
-    } else {
-        (a, va)
+    match envelope.at(k) {
+        Some((v, _)) => (k, v / mass),
+        None => (f64::NAN, f64::NAN),
     }
 }
 
@@ -269,7 +217,7 @@ fn curve_point(
     plan: &SweepPlan,
     ls: f64,
     (height, compression): (f64, f64),
-    lines: &[PoseLines],
+    (lines, envelope): (&[PoseLines], &Envelope),
     points: &[Vec3],
 ) -> GeneralCurvePoint {
     let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
@@ -291,14 +239,16 @@ fn curve_point(
     }
     let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
     for (l, p) in lines.iter().zip(points) {
-        let at = format!("({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z);
+        let at = || format!("({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z);
         let why = if !l.leg_ok {
             Some(format!(
-                "the task point {at} is outside the leg's spring range or swing limit"
+                "the task point {} is outside the leg's spring range or swing limit",
+                at()
             ))
         } else if l.accel.is_none() {
             Some(format!(
-                "the task point {at} is singular (on an anchor, or every cable in one plane)"
+                "the task point {} is singular (on an anchor, or every cable in one plane)",
+                at()
             ))
         } else {
             None
@@ -314,7 +264,8 @@ fn curve_point(
             }
             None => {
                 none.reason = Some(format!(
-                    "no stiffness gives the task point {at} a capability of {} in every direction",
+                    "no stiffness gives the task point {} a capability of {} in every direction",
+                    at(),
                     plan.cfg.requirements.accel
                 ));
                 return none;
@@ -329,11 +280,7 @@ fn curve_point(
         ));
         return none;
     }
-    let all: Vec<(f64, f64)> = lines
-        .iter()
-        .flat_map(|l| l.accel.iter().flatten().copied())
-        .collect();
-    let (k_best, accel_best) = peak(&all, m, lo, hi);
+    let (k_best, accel_best) = peak(envelope, m, lo, hi);
     GeneralCurvePoint {
         k_min: lo,
         k_max: hi,
@@ -393,6 +340,154 @@ fn task_points(plan: &SweepPlan, ls: f64) -> (Vec<Vec3>, (f64, f64)) {
     (points, (height, compression))
 }
 
+/// The lower envelope of lines a + b k (with their owners), for queries at increasing k:
+/// the lines sorted by falling slope, each kept only where it is the lowest.
+struct Envelope {
+    /// (a, b, owner), slopes falling; line i is the lowest on [from[i], from[i + 1]].
+    lines: Vec<(f64, f64, usize)>,
+    from: Vec<f64>,
+}
+
+impl Envelope {
+    fn new(mut lines: Vec<(f64, f64, usize)>) -> Envelope {
+        // Falling slope; equal slopes: the lower line first (then the earlier owner).
+        lines.sort_unstable_by(|x, y| {
+            y.1.total_cmp(&x.1)
+                .then(x.0.total_cmp(&y.0))
+                .then(x.2.cmp(&y.2))
+        });
+        lines.dedup_by(|later, kept| later.1 == kept.1);
+        let cross = |l: &(f64, f64, usize), r: &(f64, f64, usize)| (r.0 - l.0) / (l.1 - r.1);
+        let mut hull: Vec<(f64, f64, usize)> = Vec::with_capacity(lines.len());
+        let mut from: Vec<f64> = Vec::with_capacity(lines.len());
+        for l in lines {
+            while let Some(last) = hull.last() {
+                let x = cross(last, &l);
+                if x <= *from.last().expect("one start per line") {
+                    hull.pop();
+                    from.pop();
+                } else {
+                    break;
+                }
+            }
+            let start = hull
+                .last()
+                .map_or(f64::NEG_INFINITY, |last| cross(last, &l));
+            hull.push(l);
+            from.push(start);
+        }
+        Envelope { lines: hull, from }
+    }
+
+    /// The lowest line at `k`: (its value a + b k, its owner); `None` without lines.
+    fn at(&self, k: f64) -> Option<(f64, usize)> {
+        let i = self.from.partition_point(|&x| x <= k).checked_sub(1)?;
+        let (a, b, owner) = self.lines[i];
+        Some((a + b * k, owner))
+    }
+}
+
+/// The lower envelope of every task point's facet lines (owner: the point's index).
+fn task_envelope(lines: &[PoseLines]) -> Envelope {
+    Envelope::new(
+        lines
+            .iter()
+            .enumerate()
+            .flat_map(|(i, l)| l.accel.iter().flatten().map(move |&(al, be)| (al, be, i)))
+            .collect(),
+    )
+}
+
+/// Closed k intervals of the points, counted at any k by two sorted lists of ends.
+struct Intervals {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl Intervals {
+    fn new(iv: impl Iterator<Item = (f64, f64)>) -> Intervals {
+        let (mut lo, mut hi): (Vec<f64>, Vec<f64>) = iv.unzip();
+        lo.sort_by(f64::total_cmp);
+        hi.sort_by(f64::total_cmp);
+        Intervals { lo, hi }
+    }
+
+    /// How many intervals hold `k`: those starting at or before it less those ending before.
+    fn count(&self, k: f64) -> usize {
+        self.lo.partition_point(|&x| x <= k) - self.hi.partition_point(|&x| x < k)
+    }
+}
+
+/// The k interval where every line a + b k (shifted by `shift`) is ≥ 0 (None: empty).
+fn interval_of(lines: &[(f64, f64)], shift: f64) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for &(al, be) in lines {
+        let al = al - shift;
+        if be > 0.0 {
+            lo = lo.max(-al / be);
+        } else if be < 0.0 {
+            hi = hi.min(-al / be);
+        } else if al < 0.0 {
+            return None;
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// [`Method::Lines`]: every k of one L_s from the task's lines at once — accel_min from the
+/// lower envelope of every point's facet lines, the reachable and feasible counts from the
+/// points' k intervals — in O(L log L + K log P) for L lines, P points, K values of k (flat
+/// in K). Equals the evaluation of every candidate (tests/general_sweep.rs).
+fn rows_from_lines(
+    plan: &SweepPlan,
+    ls: f64,
+    shape: (f64, f64),
+    points: &[Vec3],
+    (lines, envelope): (&[PoseLines], &Envelope),
+) -> Vec<GeneralRow> {
+    let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
+    // A non-singular point with no bounding facet has accel_max = +∞ at every k.
+    let unbounded = lines
+        .iter()
+        .position(|l| l.accel.as_ref().is_some_and(|v| v.is_empty()));
+    let reach = |l: &PoseLines| -> Option<(f64, f64)> {
+        if !l.leg_ok {
+            return None;
+        }
+        interval_of(l.rest.as_deref()?, 0.0)
+    };
+    let reachable = Intervals::new(lines.iter().filter_map(reach));
+    let feasible = Intervals::new(lines.iter().filter_map(|l| {
+        let (r0, r1) = reach(l)?;
+        let (f0, f1) = interval_of(l.accel.as_deref()?, m * a)?;
+        let (lo, hi) = (r0.max(f0), r1.min(f1));
+        (lo <= hi).then_some((lo, hi))
+    }));
+    plan.ks
+        .iter()
+        .map(|&k| {
+            let (accel_min, at) = match (envelope.at(k), unbounded) {
+                (Some((v, i)), _) => (v / m, points[i].into()),
+                (None, Some(i)) => (f64::INFINITY, points[i].into()),
+                (None, None) => (f64::NAN, [f64::NAN; 3]),
+            };
+            let n_feasible = feasible.count(k);
+            GeneralRow {
+                k,
+                ls,
+                task_height: shape.0,
+                accel_min,
+                spring_force_max: k * shape.1,
+                n_points: points.len(),
+                n_reachable: reachable.count(k),
+                n_feasible,
+                feasible: !points.is_empty() && n_feasible == points.len(),
+                accel_min_at: at,
+            }
+        })
+        .collect()
+}
+
 /// Everything a general sweep computes: rows in candidate order and the exact curve.
 pub struct GeneralSweep {
     pub rows: Vec<GeneralRow>,
@@ -410,40 +505,58 @@ pub fn compute(
 ) -> Result<GeneralSweep> {
     use rayon::prelude::*;
     let anchors = plan.cfg.anchors();
-    let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
     let method = method.resolve(be);
-    let mut rows = Vec::with_capacity(plan.n_candidates());
-    let mut curve = Vec::with_capacity(plan.lss.len());
-    for &ls in &plan.lss {
+    // One L_s: its task, the lines, the envelope, the curve point (and the rows from the lines).
+    let per_ls = |ls: f64, with_rows: bool| {
         let (points, shape) = task_points(plan, ls);
         let lines: Vec<PoseLines> = points
             .par_iter()
             .map(|p| PoseLines::at(plan, &anchors, ls, p))
             .collect();
-        curve.push(curve_point(plan, ls, shape, &lines, &points));
+        let envelope = task_envelope(&lines);
+        let point = curve_point(plan, ls, shape, (&lines, &envelope), &points);
+        let rows =
+            with_rows.then(|| rows_from_lines(plan, ls, shape, &points, (&lines, &envelope)));
+        progress.inc(if with_rows { plan.ks.len() as u64 } else { 0 });
+        (point, rows, points, shape)
+    };
+    let mut rows = Vec::with_capacity(plan.n_candidates());
+    let mut curve = Vec::with_capacity(plan.lss.len());
+    if method != Method::Brute {
+        // The L_s values in parallel, each flat in the number of k values.
+        let done: Vec<_> = plan.lss.par_iter().map(|&ls| per_ls(ls, true)).collect();
+        for (point, r, _, _) in done {
+            curve.push(point);
+            rows.extend(r.expect("rows from the lines"));
+        }
+        return Ok(GeneralSweep {
+            rows,
+            curve,
+            method,
+        });
+    }
+    for &ls in &plan.lss {
+        let (point, _, points, shape) = per_ls(ls, false);
+        curve.push(point);
         for &k in &plan.ks {
             let d = Design { k, ls };
-            let evals: Vec<PointEval> = match method {
-                Method::Brute => {
-                    let job = CableJob {
-                        mech: &plan.cfg.mechanism,
-                        design: d,
-                        req: &plan.cfg.requirements,
-                        anchors: &anchors,
-                        leg: true,
-                        points: &points,
-                    };
-                    be.evaluate_cables(&job)?
-                        .iter()
-                        .map(|e| PointEval {
-                            accel_max: e.accel_max,
-                            reachable: e.reachable,
-                            feasible: e.feasible,
-                        })
-                        .collect()
-                }
-                _ => lines.par_iter().map(|l| l.eval(k, m, a)).collect(),
+            let job = CableJob {
+                mech: &plan.cfg.mechanism,
+                design: d,
+                req: &plan.cfg.requirements,
+                anchors: &anchors,
+                leg: true,
+                points: &points,
             };
+            let evals: Vec<PointEval> = be
+                .evaluate_cables(&job)?
+                .iter()
+                .map(|e| PointEval {
+                    accel_max: e.accel_max,
+                    reachable: e.reachable,
+                    feasible: e.feasible,
+                })
+                .collect();
             rows.push(GeneralRow::of(&d, shape, &points, &evals));
             progress.inc(1);
         }
@@ -703,4 +816,61 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         }
     })?;
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The envelope against the minimum over every line, on random lines (equal slopes and
+    /// queries exactly at vertices included), and the interval counts against a direct count.
+    #[test]
+    fn envelope_and_intervals_equal_the_direct_minimum_and_count() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for round in 0..50 {
+            let n = 1 + round * 7;
+            let lines: Vec<(f64, f64, usize)> = (0..n)
+                .map(|i| {
+                    let b = if i % 5 == 0 { 1.5 } else { uniform(-3.0, 3.0) };
+                    (uniform(-50.0, 50.0), b, i)
+                })
+                .collect();
+            let env = Envelope::new(lines.clone());
+            let mut ks: Vec<f64> = (0..200).map(|_| uniform(-40.0, 40.0)).collect();
+            ks.extend(env.from.iter().copied().filter(|x| x.is_finite()));
+            for k in ks {
+                let direct = lines
+                    .iter()
+                    .map(|l| l.0 + l.1 * k)
+                    .fold(f64::INFINITY, f64::min);
+                let (v, owner) = env.at(k).unwrap();
+                assert!(
+                    (v - direct).abs() <= 1e-12 * direct.abs().max(1.0),
+                    "{k}: {v} vs {direct}"
+                );
+                let l = lines[owner];
+                assert!((l.0 + l.1 * k - direct).abs() <= 1e-12 * direct.abs().max(1.0));
+            }
+            let iv: Vec<(f64, f64)> = (0..n)
+                .map(|_| {
+                    let a = uniform(-10.0, 10.0);
+                    (a, a + uniform(0.0, 8.0))
+                })
+                .collect();
+            let counted = Intervals::new(iv.iter().copied());
+            for k in (0..100)
+                .map(|_| uniform(-12.0, 20.0))
+                .chain(iv.iter().map(|v| v.1))
+            {
+                let direct = iv.iter().filter(|(lo, hi)| *lo <= k && k <= *hi).count();
+                assert_eq!(counted.count(k), direct, "{k}");
+            }
+        }
+    }
 }
