@@ -58,7 +58,6 @@ impl BenchPlan {
         repeat: usize,
         run: RunOptions,
     ) -> Result<BenchPlan> {
-        config.require_seed("bench")?;
         if candidates == 0 || grid < 2 || dirs == 0 || repeat == 0 {
             return Err(Error::input(
                 "bench: --candidates, --dirs and --repeat must be ≥ 1 and --grid ≥ 2",
@@ -271,8 +270,184 @@ pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
     })
 }
 
-/// Runs the benchmark and prints a table (or JSON with `--json`).
+/// `wsmap bench --config FILE` on a general cable robot: that robot's exact test on every
+/// backend, and with a leg its design sweep (rows from the lines at 64 and 4096 k values, the
+/// brute force at 64).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotBench {
+    pub cables: usize,
+    pub leg: bool,
+    /// The poses: a grid³ over this box, m.
+    pub box_lo: [f64; 3],
+    pub box_hi: [f64; 3],
+    pub exact: Vec<CableBench>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<RobotSweepBench>,
+}
+
+/// A leg robot's sweep, timed on the CPU: 8 L_s values, the inscribed task at grid 24.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotSweepBench {
+    pub task: String,
+    pub grid: usize,
+    pub ls_values: usize,
+    pub k_values: [usize; 2],
+    pub lines_seconds: [f64; 2],
+    pub lines_ratio: f64,
+    pub brute_seconds_at_64: f64,
+}
+
+/// The box the robot bench grids: the map's default box (the anchors' bounding box, or the
+/// leg's range), and where the anchors are flat along an axis, that axis spanned by the
+/// largest of the other extents (below the anchors along z, which points down; centred along
+/// x or y).
+fn robot_box(cfg: &Config) -> ([f64; 3], [f64; 3]) {
+    if let Ok(b) = crate::map::general::default_box(cfg) {
+        return b;
+    }
+    let a = cfg.anchors();
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in &a {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let span = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max).max(1.0);
+    for k in 0..3 {
+        if hi[k] - lo[k] <= 1e-9 {
+            if k == 2 {
+                hi[k] = lo[k] + span;
+            } else {
+                (lo[k], hi[k]) = (lo[k] - span / 2.0, hi[k] + span / 2.0);
+            }
+        }
+    }
+    (lo, hi)
+}
+
+fn robot_bench(plan: &BenchPlan) -> Result<RobotBench> {
+    let cfg = &plan.config;
+    let anchors = cfg.anchors();
+    let (lo, hi) = robot_box(cfg);
+    let n = plan.grid;
+    let grid = Grid::spanning(lo, hi, [n, n, n]);
+    let points: Vec<crate::physics::Vec3> = (0..grid.len()).map(|i| grid.point(i)).collect();
+    let job = crate::backend::CableJob::of(cfg, &anchors, &points);
+    let mut exact = Vec::new();
+    for mut be in backends(&plan.run)? {
+        let mut best = f64::INFINITY;
+        for _ in 0..plan.repeat {
+            let t = Instant::now();
+            be.evaluate_cables(&job)?;
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        exact.push(CableBench {
+            backend: be.info().name,
+            cables: anchors.len(),
+            poses: points.len(),
+            seconds: best,
+            poses_per_s: points.len() as f64 / best,
+        });
+    }
+    let sweep = if cfg.cables.has_leg() {
+        Some(robot_sweep_bench(cfg, plan.repeat)?)
+    } else {
+        None
+    };
+    Ok(RobotBench {
+        cables: anchors.len(),
+        leg: cfg.cables.has_leg(),
+        box_lo: lo,
+        box_hi: hi,
+        exact,
+        sweep,
+    })
+}
+
+fn robot_sweep_bench(cfg: &Config, repeat: usize) -> Result<RobotSweepBench> {
+    use crate::sweep::{general, Method, SweepPlan};
+    let (grid, n_ls) = (24, 8);
+    let lss: Vec<f64> = (0..n_ls)
+        .map(|i| 0.5 + 0.8 * i as f64 / (n_ls - 1) as f64)
+        .collect();
+    let plan = |nk: usize| {
+        let ks = (0..nk)
+            .map(|i| 200.0 + 5800.0 * i as f64 / (nk - 1) as f64)
+            .collect();
+        SweepPlan::new(
+            cfg.clone(),
+            Directions::Exact,
+            ks,
+            lss.clone(),
+            "inscribed".into(),
+            grid,
+            0.25,
+        )
+    };
+    let mut be = CpuBackend::new();
+    let hidden = indicatif::ProgressBar::hidden();
+    let mut time = |nk: usize, m: Method| -> Result<f64> {
+        let p = plan(nk)?;
+        let mut best = f64::INFINITY;
+        for _ in 0..repeat {
+            let t = Instant::now();
+            general::compute(&p, &mut be, m, &hidden)?;
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        Ok(best)
+    };
+    let (l64, l4096) = (time(64, Method::Lines)?, time(4096, Method::Lines)?);
+    let b64 = time(64, Method::Brute)?;
+    Ok(RobotSweepBench {
+        task: "inscribed".into(),
+        grid,
+        ls_values: n_ls,
+        k_values: [64, 4096],
+        lines_seconds: [l64, l4096],
+        lines_ratio: l4096 / l64,
+        brute_seconds_at_64: b64,
+    })
+}
+
+/// The lines `wsmap bench --config FILE` prints for a general robot.
+fn print_robot(r: &RobotBench) -> Result<()> {
+    crate::ui::stdout(format!(
+        "general robot from the config: {} cables{}, {} poses over the box [{:.3}, {:.3}] x [{:.3}, {:.3}] x [{:.3}, {:.3}] m",
+        r.cables,
+        if r.leg { " and the leg" } else { "" },
+        r.exact.first().map_or(0, |e| e.poses),
+        r.box_lo[0], r.box_hi[0], r.box_lo[1], r.box_hi[1], r.box_lo[2], r.box_hi[2]
+    ))?;
+    for c in &r.exact {
+        crate::ui::stdout(format!(
+            "exact test (hyperplane shifting), {}: {:.4} s = {:.3e} poses/s",
+            c.backend, c.seconds, c.poses_per_s
+        ))?;
+    }
+    if let Some(s) = &r.sweep {
+        crate::ui::stdout(format!(
+            "leg design sweep (CPU, {} task, grid {}, {} L_s values): rows from the lines at 64 / 4096 k values {:.4} / {:.4} s (ratio {:.2}); brute force at 64 k values {:.4} s ({:.1}x the lines)",
+            s.task, s.grid, s.ls_values, s.lines_seconds[0], s.lines_seconds[1], s.lines_ratio,
+            s.brute_seconds_at_64, s.brute_seconds_at_64 / s.lines_seconds[0]
+        ))?;
+    }
+    Ok(())
+}
+
+/// Runs the benchmark and prints a table (or JSON with `--json`): the three-group workload,
+/// or for a general cable robot's config that robot's ([`RobotBench`]).
 pub fn run(plan: &BenchPlan) -> Result<()> {
+    if !plan.config.cables.is_seed() {
+        let r = robot_bench(plan)?;
+        if plan.run.json {
+            let text =
+                serde_json::to_string_pretty(&r).map_err(|e| Error::json("bench summary", e))?;
+            return crate::ui::stdout(text);
+        }
+        return print_robot(&r);
+    }
     let s = measure(plan)?;
     if plan.run.json {
         let value = serde_json::to_value(&s).map_err(|e| Error::json("bench summary", e))?;

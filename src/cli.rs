@@ -60,15 +60,17 @@ pub enum Command {
 /// `wsmap bench`.
 #[derive(Debug, Clone, Args)]
 pub struct BenchArgs {
-    /// Design candidates (a block of (k, L_s) around the configured design).
-    #[arg(long, default_value_t = 64)]
-    pub candidates: usize,
+    /// Design candidates (a block of (k, L_s) around the configured design) [default 64]; the
+    /// three-group workload only.
+    #[arg(long)]
+    pub candidates: Option<usize>,
     /// Grid points per axis (positions = grid³).
     #[arg(long, default_value_t = 64)]
     pub grid: usize,
-    /// Sampled directions for the sampled-bounds run.
-    #[arg(long, default_value_t = 256)]
-    pub dirs: usize,
+    /// Sampled directions for the sampled-bounds run [default 256]; the three-group workload
+    /// only (a general cable robot from --config is timed on its exact test).
+    #[arg(long)]
+    pub dirs: Option<usize>,
     /// Runs per measurement (the best is reported).
     #[arg(long, default_value_t = 3)]
     pub repeat: usize,
@@ -329,11 +331,17 @@ impl PaperArgs {
 
 impl BenchArgs {
     pub fn plan(&self) -> Result<crate::bench::BenchPlan> {
+        let config = self.model.to_config()?;
+        if !config.cables.is_seed() && (self.candidates.is_some() || self.dirs.is_some()) {
+            return Err(Error::input(
+                "--candidates/--dirs: they size the three-group workload; a general cable robot's bench times its exact test over --grid³ poses (and, with a leg, its design sweep)",
+            ));
+        }
         crate::bench::BenchPlan::new(
-            self.model.to_config()?,
-            self.candidates,
+            config,
+            self.candidates.unwrap_or(64),
             self.grid,
-            self.dirs,
+            self.dirs.unwrap_or(256),
             self.repeat,
             self.run.options(),
         )

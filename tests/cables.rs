@@ -221,8 +221,8 @@ fn a_square_camera_is_four_fold_symmetric() {
     }
 }
 
-/// The example files through `wsmap eval` (the general header), the map and `traj`, a command
-/// that does not model general robots (bench) refusing one, and bad cable entries refused with one line.
+/// The example files through `wsmap eval` (the general header), the map, `traj` and `bench`;
+/// bad cable entries refused with one line.
 #[test]
 fn mechanism_files_through_the_cli() {
     let dir = tempfile::tempdir().unwrap();
@@ -281,9 +281,23 @@ fn mechanism_files_through_the_cli() {
         ));
         assert!(dir.path().join(&traj_dir).join("traj.csv").exists(), "{f}");
     }
+    // bench on a mechanism file times that robot (a leg robot's sweep too).
+    for (f, sweep) in [("box8.toml", false), ("leg4.toml", true)] {
+        let o = common::wsmap(
+            &["bench", "--config", &ex(f), "--grid", "8", "--repeat", "1"],
+            dir.path(),
+        );
+        common::ok(&o);
+        let out = common::text(&o.stdout);
+        assert!(out.contains("exact test (hyperplane shifting)"), "{out}");
+        assert_eq!(out.contains("leg design sweep"), sweep, "{out}");
+    }
     refused(
-        &common::wsmap(&["bench", "--config", &ex("box8.toml")], dir.path()),
-        "wsmap bench",
+        &common::wsmap(
+            &["bench", "--config", &ex("box8.toml"), "--dirs", "64"],
+            dir.path(),
+        ),
+        "--candidates/--dirs",
     );
     for (text, needle) in [
         ("[[mechanism.cable]]\nanchor = [1, 0, 0]\n[[mechanism.cable]]\nanchor = [0, 1, 0]\n", "at least 3"),
