@@ -627,6 +627,8 @@ pub fn run(plan: &TrajPlan) -> Result<()> {
 /// The trajectory computed (on the f64 reference) and written into `out` (staged: all or
 /// nothing), its workspace slices drawn on `be`; returns the summary.
 pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<TrajSummary> {
+    plan.cfg
+        .require_seed("traj (three-group run_on; general robots: traj::general::run_on)")?;
     let TrajData {
         samples,
         jumps,
