@@ -305,15 +305,7 @@ fn robot_box(cfg: &Config) -> ([f64; 3], [f64; 3]) {
     if let Ok(b) = crate::map::general::default_box(cfg) {
         return b;
     }
-    let a = cfg.anchors();
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in &a {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (mut lo, mut hi) = cfg.anchor_bounds();
     let span = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max).max(1.0);
     for k in 0..3 {
         if hi[k] - lo[k] <= 1e-9 {

@@ -27,15 +27,7 @@ pub fn default_box(cfg: &crate::model::Config) -> Result<([f64; 3], [f64; 3])> {
             &cfg.design,
         ));
     }
-    let a = cfg.anchors();
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in &a {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = cfg.anchor_bounds();
     for (k, name) in ["x", "y", "z"].iter().enumerate() {
         if hi[k] - lo[k] <= 1e-9 {
             return Err(Error::input(format!(

@@ -234,6 +234,19 @@ impl Config {
         )))
     }
 
+    /// The anchors' bounding box (lo, hi), m (infinite bounds without cable entries).
+    pub fn anchor_bounds(&self) -> ([f64; 3], [f64; 3]) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for c in &self.cables.cables {
+            for k in 0..3 {
+                lo[k] = lo[k].min(c.anchor[k]);
+                hi[k] = hi[k].max(c.anchor[k]);
+            }
+        }
+        (lo, hi)
+    }
+
     /// The anchors of the cable entries, m.
     pub fn anchors(&self) -> Vec<crate::physics::Vec3> {
         self.cables

@@ -143,30 +143,21 @@ impl PoseLines {
         }
     }
 
-    /// The closed interval of k > 0 where the point is feasible (None: no k): every accel
-    /// line ≥ m a and every rest line ≥ 0 (the rest test is strict; its end is a single k).
-    pub fn k_interval(&self, mass: f64, accel: f64) -> Option<(f64, f64)> {
-        let (Some(a), Some(r)) = (&self.accel, &self.rest) else {
-            return None;
-        };
+    /// The closed interval of k where the point is reachable: inside the leg's limits, every
+    /// rest line ≥ 0 (the test itself is strict; its end is a single k). None: no k.
+    pub fn reach_interval(&self) -> Option<(f64, f64)> {
         if !self.leg_ok {
             return None;
         }
-        let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
-        let lines = a
-            .iter()
-            .map(|&(al, be)| (al - mass * accel, be))
-            .chain(r.iter().copied());
-        for (al, be) in lines {
-            // al + be k ≥ 0
-            if be > 0.0 {
-                lo = lo.max(-al / be);
-            } else if be < 0.0 {
-                hi = hi.min(-al / be);
-            } else if al < 0.0 {
-                return None;
-            }
-        }
+        interval_of(self.rest.as_deref()?, 0.0)
+    }
+
+    /// The closed interval of k ≥ 0 where the point is feasible: reachable and every accel
+    /// line ≥ m a. None: no k.
+    pub fn k_interval(&self, mass: f64, accel: f64) -> Option<(f64, f64)> {
+        let (r0, r1) = self.reach_interval()?;
+        let (f0, f1) = interval_of(self.accel.as_deref()?, mass * accel)?;
+        let (lo, hi) = (r0.max(f0).max(0.0), r1.min(f1));
         (lo <= hi).then_some((lo, hi))
     }
 }
@@ -450,19 +441,8 @@ fn rows_from_lines(
     let unbounded = lines
         .iter()
         .position(|l| l.accel.as_ref().is_some_and(|v| v.is_empty()));
-    let reach = |l: &PoseLines| -> Option<(f64, f64)> {
-        if !l.leg_ok {
-            return None;
-        }
-        interval_of(l.rest.as_deref()?, 0.0)
-    };
-    let reachable = Intervals::new(lines.iter().filter_map(reach));
-    let feasible = Intervals::new(lines.iter().filter_map(|l| {
-        let (r0, r1) = reach(l)?;
-        let (f0, f1) = interval_of(l.accel.as_deref()?, m * a)?;
-        let (lo, hi) = (r0.max(f0), r1.min(f1));
-        (lo <= hi).then_some((lo, hi))
-    }));
+    let reachable = Intervals::new(lines.iter().filter_map(PoseLines::reach_interval));
+    let feasible = Intervals::new(lines.iter().filter_map(|l| l.k_interval(m, a)));
     plan.ks
         .iter()
         .map(|&k| {
