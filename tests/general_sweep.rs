@@ -208,8 +208,9 @@ fn rows_from_lines_equal_the_brute_force_and_the_gpu() {
     }
 }
 
-/// The CLI: files and headers, the exact optimum inside the summary, refusals that write
-/// nothing (no leg, --refine, shards, sampled directions).
+/// The CLI: files and headers, the exact optimum inside the summary, three shards merged into
+/// the unsharded files byte for byte, refusals that write nothing (no leg, --refine, sampled
+/// directions).
 #[test]
 fn general_sweep_through_the_cli() {
     let dir = tempfile::tempdir().unwrap();
@@ -266,12 +267,42 @@ fn general_sweep_through_the_cli() {
     assert!(
         e["spring_force_max"].as_f64().unwrap() <= g["spring_force_max"].as_f64().unwrap() + 1e-9
     );
+    // Three shards, then merged: the same files to the byte as the unsharded run (the same
+    // method in every shard; lines and brute force differ in the last bits).
+    for i in 0..3 {
+        let mut a: Vec<&str> = args[..args.len() - 2].to_vec();
+        let index = i.to_string();
+        a.extend([
+            "-o",
+            "shards",
+            "--shard-index",
+            &index,
+            "--shard-count",
+            "3",
+        ]);
+        common::ok(&common::wsmap(&a, dir.path()));
+    }
+    common::ok(&common::wsmap(
+        &["merge", "shards", "-o", "merged", "--quiet"],
+        dir.path(),
+    ));
+    for f in ["sweep.csv", "design_curve.csv", "accel_min.png"] {
+        let a = std::fs::read(d.join(f)).unwrap();
+        let b = std::fs::read(dir.path().join("merged").join(f)).unwrap();
+        assert!(
+            a == b,
+            "{f}: the merged file differs from the unsharded one"
+        );
+    }
+    let m: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("merged/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(m["optimum"], s["optimum"]);
+    assert_eq!(m["optimum_exact"], s["optimum_exact"]);
+    assert_eq!(m["shards"], 3);
     for (extra, needle) in [
         (vec!["--refine"], "--refine"),
-        (
-            vec!["--shard-index", "0", "--shard-count", "2"],
-            "runs whole",
-        ),
         (vec!["--dirs", "64"], "--dirs"),
     ] {
         let mut a: Vec<&str> = args[..args.len() - 2].to_vec();

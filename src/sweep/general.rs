@@ -84,7 +84,34 @@ impl GeneralRow {
         }
     }
 
-    fn to_csv(&self) -> String {
+    /// Parses a line written by [`GeneralRow::to_csv`] (exact: shortest round-trip numbers).
+    pub fn from_csv(line: &str) -> Option<GeneralRow> {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 12 {
+            return None;
+        }
+        let x = |i: usize| f[i].parse::<f64>().ok();
+        let u = |i: usize| f[i].parse::<usize>().ok();
+        Some(GeneralRow {
+            k: x(0)?,
+            ls: x(1)?,
+            task_height: x(2)?,
+            accel_min: x(3)?,
+            spring_force_max: x(4)?,
+            n_points: u(5)?,
+            n_reachable: u(6)?,
+            n_feasible: u(7)?,
+            feasible: match f[8] {
+                "1" => true,
+                "0" => false,
+                _ => return None,
+            },
+            accel_min_at: [x(9)?, x(10)?, x(11)?],
+        })
+    }
+
+    /// The `sweep.csv` line (no newline), numbers in shortest round-trip form.
+    pub fn to_csv(&self) -> String {
         let mut f = vec![
             num(self.k),
             num(self.ls),
@@ -475,6 +502,100 @@ pub struct GeneralSweep {
     pub method: Method,
 }
 
+/// One L_s of the task: its positions, (height, largest compression), every point's lines in
+/// k and their lower envelope.
+struct LsModel {
+    ls: f64,
+    points: Vec<Vec3>,
+    shape: (f64, f64),
+    lines: Vec<PoseLines>,
+    envelope: Envelope,
+}
+
+impl LsModel {
+    fn new(plan: &SweepPlan, anchors: &[Vec3], ls: f64) -> LsModel {
+        use rayon::prelude::*;
+        let (points, shape) = task_points(plan, ls);
+        let lines: Vec<PoseLines> = points
+            .par_iter()
+            .map(|p| PoseLines::at(plan, anchors, ls, p))
+            .collect();
+        let envelope = task_envelope(&lines);
+        LsModel {
+            ls,
+            points,
+            shape,
+            lines,
+            envelope,
+        }
+    }
+
+    fn curve_point(&self, plan: &SweepPlan) -> GeneralCurvePoint {
+        curve_point(
+            plan,
+            self.ls,
+            self.shape,
+            (&self.lines, &self.envelope),
+            &self.points,
+        )
+    }
+
+    fn rows(&self, plan: &SweepPlan) -> Vec<GeneralRow> {
+        rows_from_lines(
+            plan,
+            self.ls,
+            self.shape,
+            &self.points,
+            (&self.lines, &self.envelope),
+        )
+    }
+
+    /// Candidates `ks` of this L_s through the backend, each evaluated at every task point.
+    fn brute_rows(
+        &self,
+        plan: &SweepPlan,
+        be: &mut dyn Backend,
+        anchors: &[Vec3],
+        ks: &[f64],
+        progress: &indicatif::ProgressBar,
+    ) -> Result<Vec<GeneralRow>> {
+        let mut rows = Vec::with_capacity(ks.len());
+        for &k in ks {
+            let d = Design { k, ls: self.ls };
+            let job = CableJob {
+                mech: &plan.cfg.mechanism,
+                design: d,
+                req: &plan.cfg.requirements,
+                anchors,
+                leg: true,
+                points: &self.points,
+            };
+            let evals: Vec<PointEval> = be
+                .evaluate_cables(&job)?
+                .iter()
+                .map(|e| PointEval {
+                    accel_max: e.accel_max,
+                    reachable: e.reachable,
+                    feasible: e.feasible,
+                })
+                .collect();
+            rows.push(GeneralRow::of(&d, self.shape, &self.points, &evals));
+            progress.inc(1);
+        }
+        Ok(rows)
+    }
+}
+
+/// The exact design curve (f64, from the lines), one point per L_s.
+pub fn curve(plan: &SweepPlan) -> Vec<GeneralCurvePoint> {
+    use rayon::prelude::*;
+    let anchors = plan.cfg.anchors();
+    plan.lss
+        .par_iter()
+        .map(|&ls| LsModel::new(plan, &anchors, ls).curve_point(plan))
+        .collect()
+}
+
 /// The rows by `method` (lines: from the per-point lines, f64; brute: every candidate on
 /// `be`) and the exact design curve (f64, from the lines).
 pub fn compute(
@@ -486,59 +607,28 @@ pub fn compute(
     use rayon::prelude::*;
     let anchors = plan.cfg.anchors();
     let method = method.resolve(be);
-    // One L_s: its task, the lines, the envelope, the curve point (and the rows from the lines).
-    let per_ls = |ls: f64, with_rows: bool| {
-        let (points, shape) = task_points(plan, ls);
-        let lines: Vec<PoseLines> = points
-            .par_iter()
-            .map(|p| PoseLines::at(plan, &anchors, ls, p))
-            .collect();
-        let envelope = task_envelope(&lines);
-        let point = curve_point(plan, ls, shape, (&lines, &envelope), &points);
-        let rows =
-            with_rows.then(|| rows_from_lines(plan, ls, shape, &points, (&lines, &envelope)));
-        progress.inc(if with_rows { plan.ks.len() as u64 } else { 0 });
-        (point, rows, points, shape)
-    };
     let mut rows = Vec::with_capacity(plan.n_candidates());
     let mut curve = Vec::with_capacity(plan.lss.len());
     if method != Method::Brute {
         // The L_s values in parallel, each flat in the number of k values.
-        let done: Vec<_> = plan.lss.par_iter().map(|&ls| per_ls(ls, true)).collect();
-        for (point, r, _, _) in done {
+        let done: Vec<_> = plan
+            .lss
+            .par_iter()
+            .map(|&ls| {
+                let m = LsModel::new(plan, &anchors, ls);
+                progress.inc(plan.ks.len() as u64);
+                (m.curve_point(plan), m.rows(plan))
+            })
+            .collect();
+        for (point, r) in done {
             curve.push(point);
-            rows.extend(r.expect("rows from the lines"));
+            rows.extend(r);
         }
-        return Ok(GeneralSweep {
-            rows,
-            curve,
-            method,
-        });
-    }
-    for &ls in &plan.lss {
-        let (point, _, points, shape) = per_ls(ls, false);
-        curve.push(point);
-        for &k in &plan.ks {
-            let d = Design { k, ls };
-            let job = CableJob {
-                mech: &plan.cfg.mechanism,
-                design: d,
-                req: &plan.cfg.requirements,
-                anchors: &anchors,
-                leg: true,
-                points: &points,
-            };
-            let evals: Vec<PointEval> = be
-                .evaluate_cables(&job)?
-                .iter()
-                .map(|e| PointEval {
-                    accel_max: e.accel_max,
-                    reachable: e.reachable,
-                    feasible: e.feasible,
-                })
-                .collect();
-            rows.push(GeneralRow::of(&d, shape, &points, &evals));
-            progress.inc(1);
+    } else {
+        for &ls in &plan.lss {
+            let m = LsModel::new(plan, &anchors, ls);
+            curve.push(m.curve_point(plan));
+            rows.extend(m.brute_rows(plan, be, &anchors, &plan.ks, progress)?);
         }
     }
     Ok(GeneralSweep {
@@ -546,6 +636,45 @@ pub fn compute(
         curve,
         method,
     })
+}
+
+/// Candidates [c0, c1) only (a shard), by `method`: each L_s it touches is modelled whole, so
+/// the rows do not depend on how the candidates are split.
+pub fn rows_range(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    method: Method,
+    (c0, c1): (usize, usize),
+    progress: &indicatif::ProgressBar,
+) -> Result<Vec<GeneralRow>> {
+    use rayon::prelude::*;
+    let anchors = plan.cfg.anchors();
+    let nk = plan.ks.len();
+    if c0 >= c1 {
+        return Ok(Vec::new());
+    }
+    let ls_range = c0 / nk..=(c1 - 1) / nk;
+    // The part [from, to) of L_s index l's k values inside the range.
+    let part = |l: usize| (c0.max(l * nk) - l * nk, c1.min((l + 1) * nk) - l * nk);
+    if method.resolve(be) != Method::Brute {
+        let done: Vec<Vec<GeneralRow>> = ls_range
+            .into_par_iter()
+            .map(|l| {
+                let (from, to) = part(l);
+                let rows = LsModel::new(plan, &anchors, plan.lss[l]).rows(plan);
+                progress.inc((to - from) as u64);
+                rows[from..to].to_vec()
+            })
+            .collect();
+        return Ok(done.into_iter().flatten().collect());
+    }
+    let mut rows = Vec::with_capacity(c1 - c0);
+    for l in ls_range {
+        let (from, to) = part(l);
+        let m = LsModel::new(plan, &anchors, plan.lss[l]);
+        rows.extend(m.brute_rows(plan, be, &anchors, &plan.ks[from..to], progress)?);
+    }
+    Ok(rows)
 }
 
 /// The rule's choice among the rows: feasible, task height ≥ `min_height`, the least peak
@@ -593,8 +722,13 @@ pub struct GeneralSweepSummary {
     pub task: String,
     pub grid: usize,
     pub min_height: f64,
-    pub method: Method,
-    pub backend: BackendInfo,
+    /// How the rows were computed (`None` for a merge: each shard chose).
+    pub method: Option<Method>,
+    /// What ran them (one per shard for a merge).
+    pub backends: Vec<BackendInfo>,
+    /// The number of shards merged, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shards: Option<usize>,
     pub rule: String,
     pub candidates: usize,
     pub feasible: usize,
@@ -630,9 +764,6 @@ pub fn check(job: &SweepRun) -> Result<()> {
     }
     if job.refine {
         return Err(Error::input("--refine: a general cable robot's design curve is exact in k already (design_curve.csv: k_min, k_max, k_best per L_s); refining L_s continuously applies to the three-group model so far"));
-    }
-    if job.sharded() {
-        return Err(Error::input("--shard-index/--shard-count (or a job array): a general cable robot's sweep runs whole so far; run it without sharding"));
     }
     Ok(())
 }
@@ -705,18 +836,70 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         method,
     } = compute(plan, be, job.method, &pb)?;
     pb.finish_and_clear();
+    let how = HowRun {
+        method: Some(method),
+        backends: vec![be.info()],
+        shards: None,
+        started,
+    };
+    write(plan, (&rows, curve), how, out, &job.run)
+}
+
+/// What the shards of a merged sweep record.
+pub struct Merged {
+    pub shards: usize,
+    pub backends: Vec<BackendInfo>,
+}
+
+/// `wsmap merge` of a general robot's shards: the files from the gathered rows (byte-identical
+/// to the unsharded run's `sweep.csv` and `design_curve.csv`), the curve recomputed (f64).
+pub fn write_merged(
+    plan: &SweepPlan,
+    rows: Vec<GeneralRow>,
+    m: Merged,
+    out: OutputDir,
+    run: &crate::ui::RunOptions,
+) -> Result<GeneralSweepSummary> {
+    let started = Instant::now();
+    let curve = curve(plan);
+    let how = HowRun {
+        method: None,
+        backends: m.backends,
+        shards: Some(m.shards),
+        started,
+    };
+    write(plan, (&rows, curve), how, out, run)
+}
+
+/// How the rows were made, for the summary.
+struct HowRun {
+    method: Option<Method>,
+    backends: Vec<BackendInfo>,
+    shards: Option<usize>,
+    started: Instant,
+}
+
+/// The files of a general sweep from its rows and curve, and its summary.
+fn write(
+    plan: &SweepPlan,
+    (rows, curve): (&[GeneralRow], Vec<GeneralCurvePoint>),
+    how: HowRun,
+    out: OutputDir,
+    run: &crate::ui::RunOptions,
+) -> Result<GeneralSweepSummary> {
+    let started = how.started;
     let mut csv = String::from(GENERAL_SWEEP_HEADER);
     csv.push('\n');
-    for r in &rows {
+    for r in rows {
         csv.push_str(&r.to_csv());
         csv.push('\n');
     }
     write_file(&out.file("sweep.csv"), csv.as_bytes())?;
     write_file(&out.file("design_curve.csv"), curve_csv(&curve).as_bytes())?;
-    let opt = grid_optimum(&rows, plan.min_height);
+    let opt = grid_optimum(rows, plan.min_height);
     let (mut plots, mut notes) = (Vec::new(), Vec::new());
     if super::values::evenly_spaced(&plan.ks) && super::values::evenly_spaced(&plan.lss) {
-        contour(plan, &rows, opt, &out.file("accel_min.png"))?;
+        contour(plan, rows, opt, &out.file("accel_min.png"))?;
         plots.push("accel_min.png".to_string());
     } else {
         notes.push(
@@ -757,8 +940,9 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         task: plan.task.describe(),
         grid: plan.grid,
         min_height: plan.min_height,
-        method,
-        backend: be.info(),
+        method: how.method,
+        backends: how.backends,
+        shards: how.shards,
         rule: format!(
             "feasible (every task point inside the leg's limits with accel_max ≥ a = {} in every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force",
             cfg.requirements.accel,
@@ -775,8 +959,8 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         notes,
         seconds: started.elapsed().as_secs_f64(),
     };
-    let target = job.target.clone();
-    crate::ui::finish(out, &summary, &job.run, |log, _| {
+    let target = out.target().to_path_buf();
+    crate::ui::finish(out, &summary, run, |log, _| {
         log.info(format!(
             "{} candidates ({} feasible) of the {}-cable robot written to {}",
             summary.candidates,

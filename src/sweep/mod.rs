@@ -339,14 +339,21 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     let file = crate::io::AtomicFile::create(&path, true)?;
     let mut be = backend::select(job.run.backend, job.run.quiet)?;
     let pb = crate::ui::progress_bar((c1 - c0) as u64, job.run.quiet, "candidates");
-    let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, job.method)?;
+    let rows = if plan.cfg.cables.is_seed() {
+        let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, job.method)?;
+        (output::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
+    } else {
+        let rows = general::rows_range(plan, be.as_mut(), job.method, (c0, c1), &pb)?;
+        let lines = rows.iter().map(general::GeneralRow::to_csv).collect();
+        (general::GENERAL_SWEEP_HEADER, lines)
+    };
     pb.finish_and_clear();
     output::write_shard(
         file,
         plan,
         sel,
         (c0, c1),
-        &rows,
+        rows,
         &be.info(),
         t_start.elapsed().as_secs_f64(),
     )?;
@@ -362,8 +369,11 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
 pub fn run(job: &SweepRun) -> Result<()> {
     let t_start = Instant::now();
     if !job.plan.cfg.cables.is_seed() {
-        // A general cable robot with the leg (sharding, --refine, --dirs refused in check).
+        // A general cable robot with the leg (--refine, --dirs refused in check).
         general::check(job)?;
+        if let Some(sel) = shard_selection(job)? {
+            return run_shard(job, sel, t_start);
+        }
         let out = crate::io::outdir::OutputDir::create(&job.target, job.run.force)?;
         let mut be = backend::select(job.run.backend, job.run.quiet)?;
         return general::run_on(job, be.as_mut(), out).map(|_| ());

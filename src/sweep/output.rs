@@ -606,7 +606,7 @@ pub fn write_shard(
     plan: &SweepPlan,
     sel: super::shard::Selection,
     (c0, c1): (usize, usize),
-    rows: &[Row],
+    (header, rows): (&str, Vec<String>),
     be: &BackendInfo,
     seconds: f64,
 ) -> Result<()> {
@@ -621,8 +621,8 @@ pub fn write_shard(
         backend: be.clone(),
         threads: rayon::current_num_threads(),
         seconds,
-        header: SWEEP_HEADER.to_string(),
-        rows: rows.iter().map(Row::to_csv).collect(),
+        header: header.to_string(),
+        rows,
     };
     serde_json::to_writer(file.writer(), &s).map_err(|e| {
         if e.is_io() {
@@ -645,7 +645,9 @@ pub struct MergePlan {
 }
 
 /// `wsmap merge DIR…`: every shard of one sweep, checked and combined.
-pub fn merge(plan: &MergePlan) -> Result<SweepSummary> {
+/// Merges the shards into one sweep's files; returns the summary (`None` for a general cable
+/// robot's sweep, whose summary is `general::GeneralSweepSummary`).
+pub fn merge(plan: &MergePlan) -> Result<Option<SweepSummary>> {
     let g = super::shard::gather(&plan.dirs)?;
     let target = plan
         .output
@@ -653,11 +655,23 @@ pub fn merge(plan: &MergePlan) -> Result<SweepSummary> {
         .unwrap_or_else(|| plan.dirs[0].join("merged"));
     let out = OutputDir::create(&target, plan.run.force)?;
     debug_assert_eq!(g.fingerprint, g.plan.fingerprint());
+    let rows = match g.rows {
+        super::shard::ShardRows::Seed(r) => r,
+        super::shard::ShardRows::General(r) => {
+            // A general cable robot's shards: its files from the rows, the curve recomputed.
+            let how = super::general::Merged {
+                shards: g.count,
+                backends: g.backends,
+            };
+            super::general::write_merged(&g.plan, r, how, out, &plan.run)?;
+            return Ok(None);
+        }
+    };
     // The design curve from the shards' inputs, on the f64 CPU reference (merge has no GPU).
     let curve = super::design::curve(&g.plan, &mut crate::backend::cpu::CpuBackend::new())?;
     finish(
         &g.plan,
-        &g.rows,
+        &rows,
         &curve,
         out,
         HowRun {
@@ -670,4 +684,5 @@ pub fn merge(plan: &MergePlan) -> Result<SweepSummary> {
         },
         &plan.run,
     )
+    .map(Some)
 }

@@ -23,6 +23,9 @@ pub const SHARD_FORMAT: u32 = 2;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepInputs {
+    /// A general cable robot's anchors (with the leg); absent for the three-group robot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cables: Option<Vec<[f64; 3]>>,
     /// `"exact"` or the unit vectors of the direction set.
     pub directions: DirectionsInput,
     pub grid: usize,
@@ -56,6 +59,8 @@ fn vectors(v: &[[f64; 3]]) -> Vec<Vec3> {
 impl SweepInputs {
     pub fn of(plan: &SweepPlan) -> SweepInputs {
         SweepInputs {
+            cables: (!plan.cfg.cables.is_seed())
+                .then(|| plan.cfg.cables.cables.iter().map(|c| c.anchor).collect()),
             directions: match &plan.dirs {
                 Directions::Exact => DirectionsInput::Named("exact".into()),
                 Directions::Sampled(d) => DirectionsInput::Vectors(triples(d)),
@@ -91,6 +96,16 @@ impl SweepInputs {
             cfg: Config {
                 mechanism: self.mechanism,
                 requirements: self.requirements,
+                cables: match &self.cables {
+                    Some(a) => crate::model::config::Cables {
+                        cables: a
+                            .iter()
+                            .map(|&anchor| crate::model::config::Cable { anchor })
+                            .collect(),
+                        leg: Some(true),
+                    },
+                    None => Default::default(),
+                },
                 ..Default::default()
             },
             dirs,
@@ -221,7 +236,7 @@ pub fn parse_shard_name(name: &str) -> Option<(usize, usize)> {
 
 /// Reads and checks a whole shard file: format, header, row count, rows parse, and the
 /// fingerprint recomputed from the stored inputs.
-pub fn read_shard(path: &Path) -> Result<(ShardFile, Vec<Row>)> {
+pub fn read_shard(path: &Path) -> Result<(ShardFile, ShardRows)> {
     let bad = |m: &str| {
         Error::input(format!(
             "{}: not a complete wsmap shard ({m})",
@@ -236,23 +251,58 @@ pub fn read_shard(path: &Path) -> Result<(ShardFile, Vec<Row>)> {
             s.wsmap_shard
         )));
     }
-    if s.header != SWEEP_HEADER {
+    let general = s.inputs.cables.is_some();
+    let header = if general {
+        super::general::GENERAL_SWEEP_HEADER
+    } else {
+        SWEEP_HEADER
+    };
+    if s.header != header {
         return Err(bad("header"));
     }
     let [c0, c1] = s.candidates;
     if c1 < c0 || s.rows.len() != c1 - c0 {
         return Err(bad("row count"));
     }
-    let rows: Vec<Row> = s
-        .rows
-        .iter()
-        .map(|l| Row::from_csv(l))
-        .collect::<Option<_>>()
-        .ok_or_else(|| bad("malformed row"))?;
+    let rows = if general {
+        ShardRows::General(
+            s.rows
+                .iter()
+                .map(|l| super::general::GeneralRow::from_csv(l))
+                .collect::<Option<_>>()
+                .ok_or_else(|| bad("malformed row"))?,
+        )
+    } else {
+        ShardRows::Seed(
+            s.rows
+                .iter()
+                .map(|l| Row::from_csv(l))
+                .collect::<Option<_>>()
+                .ok_or_else(|| bad("malformed row"))?,
+        )
+    };
     if s.inputs.fingerprint() != s.fingerprint {
         return Err(bad("its stored inputs do not match its fingerprint"));
     }
     Ok((s, rows))
+}
+
+/// A shard's rows: the three-group robot's, or a general cable robot's.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShardRows {
+    Seed(Vec<Row>),
+    General(Vec<super::general::GeneralRow>),
+}
+
+impl ShardRows {
+    fn extend(&mut self, other: &ShardRows) {
+        match (self, other) {
+            (ShardRows::Seed(a), ShardRows::Seed(b)) => a.extend(b.iter().cloned()),
+            (ShardRows::General(a), ShardRows::General(b)) => a.extend(b.iter().cloned()),
+            // One fingerprint covers the cables, so the shards of one sweep are one kind.
+            _ => unreachable!("shards of one fingerprint hold one kind of row"),
+        }
+    }
 }
 
 /// Reads only the identifying part of a shard file.
@@ -491,7 +541,7 @@ pub struct Gathered {
     pub plan: SweepPlan,
     pub fingerprint: String,
     pub count: usize,
-    pub rows: Vec<Row>,
+    pub rows: ShardRows,
     pub backends: Vec<crate::backend::BackendInfo>,
     pub threads: Vec<usize>,
 }
@@ -499,7 +549,7 @@ pub struct Gathered {
 /// Reads every shard file in `dirs`; refuses, naming them, missing or incomplete shards, and
 /// shards of other inputs or counts.
 pub fn gather(dirs: &[PathBuf]) -> Result<Gathered> {
-    let mut good: Vec<(PathBuf, ShardFile, Vec<Row>)> = Vec::new();
+    let mut good: Vec<(PathBuf, ShardFile, ShardRows)> = Vec::new();
     let mut incomplete: Vec<String> = Vec::new();
     for d in dirs {
         if !d.is_dir() {
@@ -593,11 +643,15 @@ pub fn gather(dirs: &[PathBuf]) -> Result<Gathered> {
         }
         return Err(Error::input(msg));
     }
-    let mut rows = Vec::with_capacity(n);
+    let mut rows = if plan.cfg.cables.is_seed() {
+        ShardRows::Seed(Vec::with_capacity(n))
+    } else {
+        ShardRows::General(Vec::with_capacity(n))
+    };
     let (mut backends, mut threads) = (Vec::new(), Vec::new());
     for g in slots.into_iter().flatten() {
         let (_, s, r) = &good[g];
-        rows.extend(r.iter().cloned());
+        rows.extend(r);
         backends.push(s.backend.clone());
         threads.push(s.threads);
     }
@@ -759,6 +813,7 @@ mod tests {
     #[test]
     fn fingerprint_survives_text_round_trip_of_awkward_floats() {
         let plan = |ks: Vec<f64>, lss: Vec<f64>| SweepInputs {
+            cables: None,
             directions: DirectionsInput::Vectors(vec![[0.1 + 0.2, 1.0 / 3.0, 2f64.sqrt() / 7.0]]),
             grid: 24,
             k: ks,
