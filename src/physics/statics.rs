@@ -90,7 +90,7 @@ pub fn singularity(leg: f64, len: &[f64; 3], det_u: f64) -> Option<Singularity> 
 }
 
 /// Geometry of the pose at `p` for winch points `winches` (eq. 2–8).
-#[inline]
+#[inline(always)]
 pub fn pose_geometry(winches: &[Vec3; 3], p: &Vec3) -> PoseGeometry {
     let rho = group_vectors(winches, p);
     let len = group_lengths(&rho);
@@ -188,7 +188,7 @@ pub struct PoseTerms {
 }
 
 /// Terms of position `p` for the direction set `dirs`.
-#[inline]
+#[inline(always)]
 pub fn pose_terms(mech: &Mechanism, winches: &[Vec3; 3], dirs: &Directions, p: &Vec3) -> PoseTerms {
     let geom = pose_geometry(winches, p);
     terms_from_geometry(mech, &geom, dirs)
@@ -206,7 +206,7 @@ pub fn reciprocal_rate(rate: f64) -> f64 {
 
 /// [`PoseTerms`] from an already computed [`PoseGeometry`].
 /// WGSL twin: the body of `shaders/pose_terms.wgsl`.
-#[inline]
+#[inline(always)]
 pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directions) -> PoseTerms {
     let g = Vec3::from(mech.gravity_vector());
     let m = mech.mass;
