@@ -642,7 +642,8 @@ fn trajectory<'py>(
         } else {
             // A general cable robot: traj.csv's columns for its n cables (least-norm tensions).
             let n = plan.cfg.cables.cables.len();
-            let (samples, jumps, _) = wsmap::traj::general::simulate(&plan);
+            let wsmap::traj::TrajData { samples, jumps, .. } =
+                wsmap::traj::general::simulate(&plan);
             let rows = samples
                 .iter()
                 .map(|s| wsmap::traj::general::row_values(s, n, &req))

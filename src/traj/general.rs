@@ -10,8 +10,9 @@
 //! cable would have to push: outside the workspace; for three cables these are the seed
 //! model's unique tensions, so the forward check runs through such stretches as it does there).
 
-use super::{forward_track, sample_times, Dynamics, ForwardCheck, Margin, Stretch};
-use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation, FD_TOLERANCE};
+use super::{bound_lines, jump_lines, least_margin, report_tail, swing_margin_deg};
+use super::{forward_track, sample_times, Dynamics, ForwardCheck, Margin, TrajData};
+use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation};
 use crate::backend::Backend;
 use crate::error::Result;
 use crate::io::num;
@@ -317,13 +318,14 @@ pub struct CableLimits {
 
 fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
     let (cfg, req) = (&plan.cfg, &plan.cfg.requirements);
+    // NaN margins (a singular pose, no leg) are left out.
     let worst = |f: &dyn Fn(&CableSample) -> f64| {
-        samples
-            .iter()
-            .map(|x| (f(x), x.s.t))
-            .filter(|(v, _)| !v.is_nan())
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(margin, t)| Margin { margin, t })
+        least_margin(
+            samples
+                .iter()
+                .map(|x| (f(x), x.s.t))
+                .filter(|(v, _)| !v.is_nan()),
+        )
     };
     let violation = |x: &CableSample| -> Option<String> {
         if x.t.tension.is_empty() {
@@ -374,15 +376,7 @@ fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
             .then(|| worst(&|x| design.leg_max(mech) - leg_len(x)))
             .flatten(),
         worst_margin_swing_deg: leg
-            .then(|| {
-                worst(&|x| {
-                    mech.swing_limit_deg
-                        - crate::physics::swing_cos(&x.s.p, leg_len(x))
-                            .clamp(-1.0, 1.0)
-                            .acos()
-                            .to_degrees()
-                })
-            })
+            .then(|| worst(&|x| swing_margin_deg(mech, &x.s.p, leg_len(x))))
             .flatten(),
         samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
         samples_outside_bounds: samples
@@ -426,7 +420,7 @@ pub struct CableTrajSummary {
 
 /// The samples (inverse dynamics, the forward check filled in), the jumps and the
 /// forward-check stretches of a general robot.
-pub fn simulate(plan: &TrajPlan) -> (Vec<CableSample>, Vec<CableJump>, Vec<Stretch>) {
+pub fn simulate(plan: &TrajPlan) -> TrajData<CableSample, CableJump> {
     let cd = CableDynamics::new(plan);
     let path = plan.path.as_ref();
     let mut samples: Vec<CableSample> = sample_times(path, plan.dt)
@@ -445,7 +439,12 @@ pub fn simulate(plan: &TrajPlan) -> (Vec<CableSample>, Vec<CableJump>, Vec<Stret
     for (x, q) in samples.iter_mut().zip(fd) {
         x.fd = q;
     }
-    (samples, jumps, stretches)
+    TrajData {
+        samples,
+        jumps,
+        velocity_jumps: vjumps,
+        stretches,
+    }
 }
 
 /// One sample's `traj.csv` values in [`header`] order (flags as 0 or 1) for `n` cables.
@@ -573,13 +572,7 @@ fn write_series(
     }
     write_file(&out.file("traj.csv"), csv.as_bytes())?;
 
-    let vlines: Vec<(f64, String)> = jumps
-        .iter()
-        .map(|j| {
-            let kind = if j.velocity_jump.is_some() { "v" } else { "a" };
-            (j.t, format!(" {kind} jump"))
-        })
-        .collect();
+    let vlines = jump_lines(jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())));
     let series = |f: &dyn Fn(&CableSample, usize) -> f64, name: &dyn Fn(usize) -> String| {
         (0..n)
             .map(|i| Series {
@@ -589,10 +582,6 @@ fn write_series(
             })
             .collect::<Vec<_>>()
     };
-    let mut hl = vec![(req.fmin, format!("f_min = {} N", req.fmin))];
-    if let Some(f) = req.fmax {
-        hl.push((f, format!("f_max = {f} N")));
-    }
     let size = (1000, 620);
     let tensions = LinePlot {
         title: format!(
@@ -605,7 +594,7 @@ fn write_series(
             &|x, i| x.t.tension.get(i).copied().unwrap_or(f64::NAN),
             &|i| format!("T{}", i + 1),
         ),
-        hlines: hl,
+        hlines: bound_lines(req),
         vlines: vlines.clone(),
         ..Default::default()
     };
@@ -635,10 +624,14 @@ fn write_series(
 /// A general robot's trajectory written into `out` (staged: all or nothing), its slices
 /// evaluated on `be`.
 pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<CableTrajSummary> {
-    let (samples, jumps, stretches) = simulate(plan);
+    let TrajData {
+        samples,
+        jumps,
+        velocity_jumps: vjumps,
+        stretches,
+    } = simulate(plan);
     write_series(plan, &samples, &jumps, be, &out)?;
     let cfg = &plan.cfg;
-    let (t0, t1) = plan.path.span();
     let mut found = FoundCounts::default();
     for x in &samples {
         match x.t.found {
@@ -661,12 +654,6 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
             it.min_by(|a, b| a.0.total_cmp(&b.0)).map(at_time)
         }
     };
-    let vjumps: Vec<f64> = jumps
-        .iter()
-        .filter(|j| j.velocity_jump.is_some())
-        .map(|j| j.t)
-        .collect();
-    let smooth_ok = stretches.iter().all(|s| s.within_tolerance);
     let n = cfg.anchors().len();
     let summary = CableTrajSummary {
         command: "traj".into(),
@@ -677,20 +664,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
             if cfg.cables.has_leg() { " and the spring leg (eq. 42)" } else { ", no leg" }
         ),
         tension_method: "least 2-norm tensions with U T = the required wrench and f_min ≤ T ≤ f_max (a strictly convex QP: unique, continuous along the path), by the previous sample's active set or clarabel's interior point, polished to U T = w on its active set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without bounds, some negative (a cable would push: outside the workspace)".into(),
-        inputs: TrajInputs {
-            config: cfg.clone(),
-            path: plan.path_text.clone(),
-            span_s: [t0, t1],
-            dt: plan.dt,
-            fd_dt: plan.fd_dt,
-            leg_mass: plan.leg_mass,
-            timing: plan.timing,
-            leg_mass_note: if cfg.cables.has_leg() {
-                "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into()
-            } else {
-                "no leg: inertia and weight m".into()
-            },
-        },
+        inputs: TrajInputs::of(plan),
         samples: samples.len(),
         backend: TrajBackends {
             dynamics: "f64 CPU reference (per sample)".into(),
@@ -700,13 +674,11 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
         limits: limits(plan, &samples),
         peak_tension: extreme(CableSample::largest_tension, true),
         least_tension: extreme(CableSample::least_tension, false),
-        forward_dynamics: ForwardCheck {
-            integrator: "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints; tensions re-solved at every stage".into(),
-            tolerance_m: FD_TOLERANCE,
+        forward_dynamics: ForwardCheck::new(
+            "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints; tensions re-solved at every stage",
             stretches,
-            smooth_stretches_within_tolerance: smooth_ok,
-            resynchronised_at_velocity_jumps: vjumps,
-        },
+            vjumps,
+        ),
         jumps,
         files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"]
             .map(String::from)
@@ -719,20 +691,12 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
             plan.path.name(),
             plan.target.display()
         ));
-        for j in &summary.jumps {
-            log.info(format!("discontinuity at t = {} s: {}", j.t, j.meaning));
-        }
-        if let Some(f) = &summary.limits.first_violation {
-            log.warn(format!(
-                "first limit violation at t = {} s: {}",
-                f.t, f.what
-            ));
-        }
-        if !smooth_ok {
-            log.warn(format!(
-                "forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"
-            ));
-        }
+        report_tail(
+            log,
+            summary.jumps.iter().map(|j| (j.t, j.meaning.as_str())),
+            summary.limits.first_violation.as_ref(),
+            &summary.forward_dynamics,
+        );
     })?;
     Ok(summary)
 }

@@ -474,10 +474,11 @@ pub struct TrajPlan {
 }
 
 /// What `traj` computes before it writes anything: the samples (inverse dynamics, limits, the
-/// forward-dynamics check filled in), the discontinuities and the forward-check stretches.
-pub struct TrajData {
-    pub samples: Vec<Sample>,
-    pub jumps: Vec<Jump>,
+/// forward-dynamics check filled in), the discontinuities and the forward-check stretches; for
+/// a general cable robot `TrajData<general::CableSample, general::CableJump>`.
+pub struct TrajData<S = Sample, J = Jump> {
+    pub samples: Vec<S>,
+    pub jumps: Vec<J>,
     pub velocity_jumps: Vec<f64>,
     pub stretches: Vec<Stretch>,
 }
@@ -636,45 +637,48 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         stretches,
     } = simulate(plan);
     let (cfg, path) = (&plan.cfg, &plan.path);
-    let (t0, t1) = path.span();
     let (tmin, tmax) = (Sample::least_tension, Sample::largest_tension);
 
     write_series(plan, &samples, &jumps, be, &out)?;
     let waypoint_lengths = waypoint_lengths(plan, &out)?;
-    let smooth_ok = stretches.iter().all(|s| s.within_tolerance);
     let at_time = |(value, t): (f64, f64)| AtTime { value, t };
     let summary = TrajSummary {
         command: "traj".into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         threads: rayon::current_num_threads(),
-        inputs: TrajInputs {
-            config: cfg.clone(),
-            path: plan.path_text.clone(),
-            span_s: [t0, t1],
-            dt: plan.dt,
-            fd_dt: plan.fd_dt,
-            leg_mass: plan.leg_mass,
-            timing: plan.timing,
-            leg_mass_note: "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into(),
-        },
+        inputs: TrajInputs::of(plan),
         samples: samples.len(),
         backend: TrajBackends {
             dynamics: "f64 CPU reference (per sample)".into(),
             workspace_slices: be.info(),
         },
         limits: limits(cfg, &samples),
-        peak_tension: samples.iter().map(|x| (tmax(x), x.s.t)).max_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
-        least_tension: samples.iter().map(|x| (tmin(x), x.s.t)).min_by(|a, b| a.0.total_cmp(&b.0)).map(at_time),
-        forward_dynamics: ForwardCheck {
-            integrator: "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints".into(),
-            tolerance_m: FD_TOLERANCE,
+        peak_tension: samples
+            .iter()
+            .map(|x| (tmax(x), x.s.t))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(at_time),
+        least_tension: samples
+            .iter()
+            .map(|x| (tmin(x), x.s.t))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(at_time),
+        forward_dynamics: ForwardCheck::new(
+            "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints",
             stretches,
-            smooth_stretches_within_tolerance: smooth_ok,
-            resynchronised_at_velocity_jumps: vjumps,
-        },
+            vjumps,
+        ),
         jumps,
         waypoint_lengths,
-        files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"].map(String::from).to_vec(),
+        files: [
+            "traj.csv",
+            "tensions.png",
+            "lengths.png",
+            "path_xz.png",
+            "path_xy.png",
+        ]
+        .map(String::from)
+        .to_vec(),
     };
     crate::ui::finish(out, &summary, &plan.run, |log, _| {
         log.info(format!(
@@ -683,18 +687,12 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             path.name(),
             plan.target.display()
         ));
-        for j in &summary.jumps {
-            log.info(format!("discontinuity at t = {} s: {}", j.t, j.meaning));
-        }
-        if let Some(f) = &summary.limits.first_violation {
-            log.warn(format!(
-                "first limit violation at t = {} s: {}",
-                f.t, f.what
-            ));
-        }
-        if !smooth_ok {
-            log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
-        }
+        report_tail(
+            log,
+            summary.jumps.iter().map(|j| (j.t, j.meaning.as_str())),
+            summary.limits.first_violation.as_ref(),
+            &summary.forward_dynamics,
+        );
     })?;
     Ok(summary)
 }
@@ -703,13 +701,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
 fn limits(cfg: &Config, samples: &[Sample]) -> Limits {
     let req = cfg.requirements;
     let (tmin, tmax) = (Sample::least_tension, Sample::largest_tension);
-    let worst = |f: &dyn Fn(&Sample) -> f64| {
-        samples
-            .iter()
-            .map(|x| (f(x), x.s.t))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(v, t)| Margin { margin: v, t })
-    };
+    let worst = |f: &dyn Fn(&Sample) -> f64| least_margin(samples.iter().map(|x| (f(x), x.s.t)));
     let violation = |x: &Sample| -> Option<String> {
         if !x.in_workspace {
             return Some(format!(
@@ -742,13 +734,7 @@ fn limits(cfg: &Config, samples: &[Sample]) -> Limits {
         worst_margin_fmax: req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
         worst_margin_leg_min: worst(&|x| x.leg - pmin),
         worst_margin_leg_max: worst(&|x| pmax - x.leg),
-        worst_margin_swing_deg: worst(&|x| {
-            cfg.mechanism.swing_limit_deg
-                - crate::physics::swing_cos(&x.s.p, x.leg)
-                    .clamp(-1.0, 1.0)
-                    .acos()
-                    .to_degrees()
-        }),
+        worst_margin_swing_deg: worst(&|x| swing_margin_deg(&cfg.mechanism, &x.s.p, x.leg)),
         samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
     }
 }
@@ -773,24 +759,8 @@ fn write_series(
     write_file(&out.file("traj.csv"), csv.as_bytes())?;
 
     // Plots.
-    let vlines: Vec<(f64, String)> = jumps
-        .iter()
-        .map(|j| {
-            (
-                j.t,
-                if j.velocity_jump.is_some() {
-                    " v jump".to_string()
-                } else {
-                    " a jump".to_string()
-                },
-            )
-        })
-        .collect();
+    let vlines = jump_lines(jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())));
     let ts = |f: &dyn Fn(&Sample) -> f64| samples.iter().map(|x| (x.s.t, f(x))).collect::<Vec<_>>();
-    let mut hl = vec![(req.fmin, format!("f_min = {} N", req.fmin))];
-    if let Some(f) = req.fmax {
-        hl.push((f, format!("f_max = {f} N")));
-    }
     let size = (1000, 620);
     let tension_plot = LinePlot {
         title: format!(
@@ -808,7 +778,7 @@ fn write_series(
                 points_only: false,
             })
             .collect(),
-        hlines: hl,
+        hlines: bound_lines(&req),
         vlines: vlines.clone(),
         ..Default::default()
     };
@@ -903,6 +873,95 @@ fn waypoint_lengths(plan: &TrajPlan, out: &OutputDir) -> Result<Option<Vec<Waypo
     }
 
     Ok(waypoint_lengths)
+}
+
+/// The least of (value, t) pairs, as a [`Margin`].
+pub(crate) fn least_margin(values: impl Iterator<Item = (f64, f64)>) -> Option<Margin> {
+    values
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(margin, t)| Margin { margin, t })
+}
+
+/// Degrees left to the swing limit at `p` with leg length `leg` (negative: beyond it).
+pub(crate) fn swing_margin_deg(mech: &crate::model::Mechanism, p: &Vec3, leg: f64) -> f64 {
+    mech.swing_limit_deg
+        - crate::physics::swing_cos(p, leg)
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+}
+
+/// The plots' vertical lines: one per breakpoint jump at `t`, labelled by its kind.
+pub(crate) fn jump_lines(jumps: impl Iterator<Item = (f64, bool)>) -> Vec<(f64, String)> {
+    jumps
+        .map(|(t, velocity)| (t, format!(" {} jump", if velocity { "v" } else { "a" })))
+        .collect()
+}
+
+/// The tension plots' horizontal lines: f_min, and f_max if set.
+pub(crate) fn bound_lines(req: &crate::model::Requirements) -> Vec<(f64, String)> {
+    let mut hl = vec![(req.fmin, format!("f_min = {} N", req.fmin))];
+    if let Some(f) = req.fmax {
+        hl.push((f, format!("f_max = {f} N")));
+    }
+    hl
+}
+
+impl TrajInputs {
+    /// The inputs of `plan` as its summary records them (with a leg, eq. 42's m_r note).
+    pub(crate) fn of(plan: &TrajPlan) -> TrajInputs {
+        let (t0, t1) = plan.path.span();
+        let cables = &plan.cfg.cables;
+        TrajInputs {
+            config: plan.cfg.clone(),
+            path: plan.path_text.clone(),
+            span_s: [t0, t1],
+            dt: plan.dt,
+            fd_dt: plan.fd_dt,
+            leg_mass: plan.leg_mass,
+            timing: plan.timing,
+            leg_mass_note: if cables.is_seed() || cables.has_leg() {
+                "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into()
+            } else {
+                "no leg: inertia and weight m".into()
+            },
+        }
+    }
+}
+
+impl ForwardCheck {
+    /// The check's record: `integrator` described, its stretches, the resynchronisations.
+    pub(crate) fn new(integrator: &str, stretches: Vec<Stretch>, velocity_jumps: Vec<f64>) -> Self {
+        ForwardCheck {
+            integrator: integrator.into(),
+            tolerance_m: FD_TOLERANCE,
+            smooth_stretches_within_tolerance: stretches.iter().all(|s| s.within_tolerance),
+            stretches,
+            resynchronised_at_velocity_jumps: velocity_jumps,
+        }
+    }
+}
+
+/// The lines every trajectory prints after its first: each discontinuity, the first limit
+/// violation, and a forward check that left the path.
+pub(crate) fn report_tail<'a>(
+    log: &crate::ui::Log,
+    jumps: impl Iterator<Item = (f64, &'a str)>,
+    first_violation: Option<&Violation>,
+    fd: &ForwardCheck,
+) {
+    for (t, meaning) in jumps {
+        log.info(format!("discontinuity at t = {t} s: {meaning}"));
+    }
+    if let Some(f) = first_violation {
+        log.warn(format!(
+            "first limit violation at t = {} s: {}",
+            f.t, f.what
+        ));
+    }
+    if !fd.smooth_stretches_within_tolerance {
+        log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
+    }
 }
 
 /// A value and when it occurs.
