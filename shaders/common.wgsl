@@ -76,6 +76,14 @@ fn linear_id(wid: vec3<u32>, lid: u32, nwg: vec3<u32>) -> u32 {
     return (wid.y * nwg.x + wid.x) * WG + lid;
 }
 
+// The contiguous run of poses [start, end) that x workgroup `x` of `n` reduces (reduce.wgsl,
+// k_bounds.wgsl); the host merges the runs' partials in order (`reduce_partials`).
+fn pose_run(x: u32, n: u32) -> vec2<u32> {
+    let per = (params.n_poses + n - 1u) / n;
+    let start = x * per;
+    return vec2<u32>(start, min(start + per, params.n_poses));
+}
+
 // Twin of `Grid::point` (src/workspace/grid.rs).
 fn grid_point(g: u32) -> vec3<f32> {
     let nx = params.grid_dims.x;

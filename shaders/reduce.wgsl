@@ -45,10 +45,8 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     acc.t_min_at = NO_INDEX;
     acc.t_max_at = NO_INDEX;
     acc.accel_min_at = NO_INDEX;
-    let per = (params.n_poses + nwg.x - 1u) / nwg.x;
-    let start = wid.x * per;
-    let end = min(start + per, params.n_poses);
-    for (var j = start; j < end; j++) {
+    let run = pose_run(wid.x, nwg.x);
+    for (var j = run.x; j < run.y; j++) {
         let t = terms[j];
         if (t.flags & POSE_IN_MASK) == 0u {
             continue;
