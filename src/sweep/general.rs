@@ -218,7 +218,7 @@ fn peak(envelope: &Envelope, mass: f64, lo: f64, hi: f64) -> (f64, f64) {
         .lines
         .iter()
         .position(|l| l.1 <= 0.0)
-        .map(|i| envelope.from[i].max(f64::MIN));
+        .map(|i| envelope.from[i]);
     let k = match turn {
         Some(t) => t.clamp(lo, hi),
         None if hi.is_finite() => hi,
@@ -231,14 +231,17 @@ fn peak(envelope: &Envelope, mass: f64, lo: f64, hi: f64) -> (f64, f64) {
 }
 
 /// The design curve at one L_s from the task's lines.
-fn curve_point(
-    plan: &SweepPlan,
-    ls: f64,
-    (height, compression): (f64, f64),
-    (lines, envelope): (&[PoseLines], &Envelope),
-    points: &[Vec3],
-) -> GeneralCurvePoint {
-    let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
+fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
+    let LsModel {
+        ls,
+        points,
+        shape: (height, compression),
+        lines,
+        envelope,
+        feasible_k,
+    } = model;
+    let (ls, height, compression) = (*ls, *height, *compression);
+    let m = plan.cfg.mechanism.mass;
     let mut none = GeneralCurvePoint {
         ls,
         k_min: f64::NAN,
@@ -256,7 +259,7 @@ fn curve_point(
         return none;
     }
     let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
-    for (l, p) in lines.iter().zip(points) {
+    for ((l, p), k) in lines.iter().zip(points).zip(feasible_k) {
         let at = || format!("({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z);
         let why = if !l.leg_ok {
             Some(format!(
@@ -275,7 +278,7 @@ fn curve_point(
             none.reason = Some(w);
             return none;
         }
-        match l.k_interval(m, a) {
+        match *k {
             Some((a_lo, a_hi)) => {
                 lo = lo.max(a_lo);
                 hi = hi.min(a_hi);
@@ -456,20 +459,22 @@ fn interval_of(lines: &[(f64, f64)], shift: f64) -> Option<(f64, f64)> {
 /// lower envelope of every point's facet lines, the reachable and feasible counts from the
 /// points' k intervals — in O(L log L + K log P) for L lines, P points, K values of k (flat
 /// in K). Equals the evaluation of every candidate (tests/general_sweep.rs).
-fn rows_from_lines(
-    plan: &SweepPlan,
-    ls: f64,
-    shape: (f64, f64),
-    points: &[Vec3],
-    (lines, envelope): (&[PoseLines], &Envelope),
-) -> Vec<GeneralRow> {
-    let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
+fn rows_from_lines(plan: &SweepPlan, model: &LsModel) -> Vec<GeneralRow> {
+    let LsModel {
+        ls,
+        points,
+        shape,
+        lines,
+        envelope,
+        feasible_k,
+    } = model;
+    let (ls, shape, m) = (*ls, *shape, plan.cfg.mechanism.mass);
     // A non-singular point with no bounding facet has accel_max = +∞ at every k.
     let unbounded = lines
         .iter()
         .position(|l| l.accel.as_ref().is_some_and(|v| v.is_empty()));
     let reachable = Intervals::new(lines.iter().filter_map(PoseLines::reach_interval));
-    let feasible = Intervals::new(lines.iter().filter_map(|l| l.k_interval(m, a)));
+    let feasible = Intervals::new(feasible_k.iter().flatten().copied());
     plan.ks
         .iter()
         .map(|&k| {
@@ -510,6 +515,8 @@ struct LsModel {
     shape: (f64, f64),
     lines: Vec<PoseLines>,
     envelope: Envelope,
+    /// Each point's feasible k interval ([`PoseLines::k_interval`]).
+    feasible_k: Vec<Option<(f64, f64)>>,
 }
 
 impl LsModel {
@@ -521,33 +528,24 @@ impl LsModel {
             .map(|p| PoseLines::at(plan, anchors, ls, p))
             .collect();
         let envelope = task_envelope(&lines);
+        let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
+        let feasible_k = lines.iter().map(|l| l.k_interval(m, a)).collect();
         LsModel {
             ls,
             points,
             shape,
             lines,
             envelope,
+            feasible_k,
         }
     }
 
     fn curve_point(&self, plan: &SweepPlan) -> GeneralCurvePoint {
-        curve_point(
-            plan,
-            self.ls,
-            self.shape,
-            (&self.lines, &self.envelope),
-            &self.points,
-        )
+        curve_point(plan, self)
     }
 
     fn rows(&self, plan: &SweepPlan) -> Vec<GeneralRow> {
-        rows_from_lines(
-            plan,
-            self.ls,
-            self.shape,
-            &self.points,
-            (&self.lines, &self.envelope),
-        )
+        rows_from_lines(plan, self)
     }
 
     /// Candidates `ks` of this L_s through the backend, each evaluated at every task point.
