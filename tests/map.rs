@@ -246,6 +246,81 @@ fn main_command_writes_images_fields_and_summary() {
     assert!(run(&["--force", "--quiet"]).status.success());
 }
 
+/// At 105³ the value `.npy` files and the `.vti` pass the direct-write threshold (8 MiB) and
+/// the planes (11 025 points) do not fall on the 1 MiB blocks: the files the command wrote
+/// while computing hold exactly the fields computed here, on both backends.
+#[test]
+fn large_maps_write_exactly_their_fields_on_both_backends() {
+    let n = 105;
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = Config::default();
+    let mut backends: Vec<(&str, Box<dyn wsmap::backend::Backend>)> =
+        vec![("cpu", Box::new(CpuBackend::new()))];
+    match wsmap::backend::gpu::GpuBackend::new() {
+        Ok(g) => backends.push(("gpu", Box::new(g))),
+        Err(_) => assert!(
+            std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
+            "WSMAP_REQUIRE_GPU is set but no GPU"
+        ),
+    }
+    for (name, mut be) in backends {
+        let out = dir.path().join(name);
+        let o = common::wsmap(
+            &[
+                "--k",
+                "1300",
+                "--ls",
+                "0.6",
+                "--grid",
+                "105",
+                "--slice-res",
+                "16",
+                "--backend",
+                name,
+                "--quiet",
+                "-o",
+                out.to_str().unwrap(),
+            ],
+            std::path::Path::new("."),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let f = fields(&cfg, n, be.as_mut());
+        let vti = std::fs::read(out.join("workspace.vti")).unwrap();
+        for (field, want) in [
+            ("reachable", &f.reachable),
+            ("static_feasible", &f.static_feasible),
+            ("feasible", &f.feasible),
+        ] {
+            let (_, shape, got) = common::read_npy::<u8>(&out.join(format!("{field}.npy")));
+            assert_eq!(shape, [n, n, n]);
+            assert!(got == *want, "{name}: {field}.npy");
+            assert!(
+                vti_array(&vti, field) == *want,
+                "{name}: {field} in the .vti"
+            );
+        }
+        for (field, want) in [
+            ("t_min", &f.t_min),
+            ("t_max", &f.t_max),
+            ("accel_max", &f.accel_max),
+        ] {
+            let path = out.join(format!("{field}.npy"));
+            assert!(std::fs::metadata(&path).unwrap().len() > 8 << 20);
+            let (_, _, got) = common::read_npy::<f64>(&path);
+            let same = |a: &[f64], b: &[f64]| {
+                a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+            };
+            assert!(same(&got, want), "{name}: {field}.npy");
+            let bytes: Vec<u8> = want.iter().flat_map(|v| v.to_le_bytes()).collect();
+            assert!(
+                vti_array(&vti, field) == bytes,
+                "{name}: {field} in the .vti"
+            );
+        }
+        assert!(vti.ends_with(b"</VTKFile>\n"));
+    }
+}
+
 #[test]
 fn refuses_huge_grids_and_unwritable_folders_before_work() {
     let dir = tempfile::tempdir().unwrap();

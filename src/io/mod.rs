@@ -1,6 +1,7 @@
 //! File formats and safe output: position CSV input, atomic writes.
 
 pub mod atomic;
+pub mod blocks;
 pub mod npy;
 pub mod outdir;
 pub mod points;

@@ -12,30 +12,58 @@ pub enum VtiArray<'a> {
 }
 
 impl VtiArray<'_> {
-    fn name(&self) -> &str {
+    /// What the layout needs of it: name, VTK type and byte count.
+    pub fn spec(&self) -> VtiSpec<'_> {
         match self {
-            VtiArray::F64(n, _) | VtiArray::U8(n, _) => n,
-        }
-    }
-    fn bytes(&self) -> u64 {
-        match self {
-            VtiArray::F64(_, d) => 8 * d.len() as u64,
-            VtiArray::U8(_, d) => d.len() as u64,
+            VtiArray::F64(n, d) => VtiSpec::new(n, "Float64", 8 * d.len() as u64),
+            VtiArray::U8(n, d) => VtiSpec::new(n, "UInt8", d.len() as u64),
         }
     }
 }
 
-/// The bytes of a `.vti` file of `arrays` on a `dims` grid, in order: the XML head, then per
-/// array its 8-byte length and its data (a view of the array itself on a little-endian
-/// machine), then the XML tail. Written one after another they are the file; with their
-/// offsets they can also be written in parallel.
-pub fn vti_pieces<'a>(
+/// An array of a `.vti` file before its data exists: name, VTK type and byte count.
+#[derive(Clone, Copy, Debug)]
+pub struct VtiSpec<'a> {
+    pub name: &'a str,
+    pub ty: &'static str,
+    pub bytes: u64,
+}
+
+impl<'a> VtiSpec<'a> {
+    pub fn new(name: &'a str, ty: &'static str, bytes: u64) -> VtiSpec<'a> {
+        VtiSpec { name, ty, bytes }
+    }
+    /// A `Float64` array of `n` values.
+    pub fn f64(name: &'a str, n: usize) -> VtiSpec<'a> {
+        VtiSpec::new(name, "Float64", 8 * n as u64)
+    }
+    /// A `UInt8` array of `n` values.
+    pub fn u8(name: &'a str, n: usize) -> VtiSpec<'a> {
+        VtiSpec::new(name, "UInt8", n as u64)
+    }
+}
+
+/// Where everything of a `.vti` file lies: the XML head (up to and including the `_` that
+/// opens the appended data), then per array its 8-byte length and its data, then
+/// [`VTI_TAIL`].
+pub struct VtiLayout {
+    pub head: Vec<u8>,
+    /// Per array: the file offset of its 8-byte length (its data follows), and its bytes.
+    pub arrays: Vec<(u64, u64)>,
+    /// The file's length.
+    pub len: u64,
+}
+
+/// The XML after the appended data.
+pub const VTI_TAIL: &[u8] = b"\n  </AppendedData>\n</VTKFile>\n";
+
+/// The layout of a `.vti` file of `arrays` on a `dims` grid (see [`VtiLayout`]).
+pub fn vti_layout(
     dims: [usize; 3],
     origin: [f64; 3],
     spacing: [f64; 3],
-    arrays: &[VtiArray<'a>],
-) -> Vec<std::borrow::Cow<'a, [u8]>> {
-    use std::borrow::Cow;
+    arrays: &[VtiSpec],
+) -> VtiLayout {
     use std::fmt::Write as _;
     let ext = format!("0 {} 0 {} 0 {}", dims[0] - 1, dims[1] - 1, dims[2] - 1);
     let mut head = String::new();
@@ -53,33 +81,55 @@ pub fn vti_pieces<'a>(
     let _ = writeln!(head, r#"      <PointData>"#);
     let mut offset = 0u64;
     for a in arrays {
-        let ty = match a {
-            VtiArray::F64(..) => "Float64",
-            VtiArray::U8(..) => "UInt8",
-        };
         let _ = writeln!(
             head,
-            r#"        <DataArray type="{ty}" Name="{}" format="appended" offset="{offset}"/>"#,
-            a.name()
+            r#"        <DataArray type="{}" Name="{}" format="appended" offset="{offset}"/>"#,
+            a.ty, a.name
         );
-        offset += 8 + a.bytes();
+        offset += 8 + a.bytes;
     }
     let _ = writeln!(head, r#"      </PointData>"#);
     let _ = writeln!(head, r#"    </Piece>"#);
     let _ = writeln!(head, r#"  </ImageData>"#);
     let _ = write!(head, r#"  <AppendedData encoding="raw">"#);
     head.push('_');
-    let mut pieces: Vec<Cow<'a, [u8]>> = vec![Cow::Owned(head.into_bytes())];
+    let mut at = head.len() as u64;
+    let arrays = arrays
+        .iter()
+        .map(|a| {
+            let this = (at, a.bytes);
+            at += 8 + a.bytes;
+            this
+        })
+        .collect();
+    VtiLayout {
+        head: head.into_bytes(),
+        arrays,
+        len: at + VTI_TAIL.len() as u64,
+    }
+}
+
+/// The bytes of a `.vti` file of `arrays` on a `dims` grid, in order (see [`VtiLayout`]),
+/// the data as views of the arrays themselves on a little-endian machine. Written one after
+/// another they are the file; with their offsets they can also be written in parallel.
+pub fn vti_pieces<'a>(
+    dims: [usize; 3],
+    origin: [f64; 3],
+    spacing: [f64; 3],
+    arrays: &[VtiArray<'a>],
+) -> Vec<std::borrow::Cow<'a, [u8]>> {
+    use std::borrow::Cow;
+    let specs: Vec<VtiSpec> = arrays.iter().map(|a| a.spec()).collect();
+    let layout = vti_layout(dims, origin, spacing, &specs);
+    let mut pieces: Vec<Cow<'a, [u8]>> = vec![Cow::Owned(layout.head)];
     for a in arrays {
-        pieces.push(Cow::Owned(a.bytes().to_le_bytes().to_vec()));
+        pieces.push(Cow::Owned(a.spec().bytes.to_le_bytes().to_vec()));
         pieces.push(match *a {
             VtiArray::U8(_, d) => Cow::Borrowed(d),
             VtiArray::F64(_, d) => crate::io::npy::le_bytes(d),
         });
     }
-    pieces.push(Cow::Borrowed(
-        b"\n  </AppendedData>\n</VTKFile>\n".as_slice(),
-    ));
+    pieces.push(Cow::Borrowed(VTI_TAIL));
     pieces
 }
 

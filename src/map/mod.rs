@@ -12,7 +12,6 @@ pub mod slices;
 use crate::backend::{self, Backend, CandidateReduction, EvalJob, Poses};
 use crate::error::{Error, Result};
 use crate::io::outdir::OutputDir;
-use crate::io::vti::VtiArray;
 use crate::model::{Config, Design};
 use crate::physics::{Directions, Vec3};
 use crate::ui::RunOptions;
@@ -27,7 +26,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Bytes of memory per grid point the map keeps (six fields) plus working space per point of
-/// a slab being evaluated.
+/// a slab being evaluated (which also covers the data files' blocks in flight, about
+/// 100 MiB: see [`crate::io::blocks`]).
 const BYTES_PER_POINT: u64 = 3 + 3 * 8;
 /// Positions evaluated per slab (bounds the working memory, independent of the grid size).
 const SLAB_POINTS: usize = 1 << 20;
@@ -82,6 +82,30 @@ impl Fields {
     }
 }
 
+impl Fields {
+    /// The three flag fields, in [`FLAG_FIELDS`] order.
+    pub fn flags(&self) -> [&[u8]; 3] {
+        [&self.reachable, &self.static_feasible, &self.feasible]
+    }
+    /// The three value fields, in [`VALUE_FIELDS`] order.
+    pub fn values(&self) -> [&[f64]; 3] {
+        [&self.t_min, &self.t_max, &self.accel_max]
+    }
+}
+
+/// The flag fields' names (`<name>.npy`, and the `.vti`'s arrays).
+pub const FLAG_FIELDS: [&str; 3] = ["reachable", "static_feasible", "feasible"];
+/// The value fields' names.
+pub const VALUE_FIELDS: [&str; 3] = ["t_min", "t_max", "accel_max"];
+
+/// Points `start..start + len` of every field, once they are computed: what
+/// [`evaluate_fields_with`] hands its `on_slab` as each plane or slab of planes is done.
+pub struct FieldSlab<'a> {
+    pub start: usize,
+    pub flags: [&'a [u8]; 3],
+    pub values: [&'a [f64]; 3],
+}
+
 /// Evaluates `design` on `grid` slab by slab (so memory stays O(grid), not O(grid × result)).
 pub fn evaluate_fields(
     be: &mut dyn Backend,
@@ -90,10 +114,25 @@ pub fn evaluate_fields(
     grid: &Grid,
     progress: &indicatif::ProgressBar,
 ) -> Result<Fields> {
+    evaluate_fields_with(be, cfg, dirs, grid, progress, &|_| Ok(()))
+}
+
+/// [`evaluate_fields`], handing each finished part of the fields to `on_slab` at once (the
+/// map writes its data files from them while the rest is computed): on the CPU backend each
+/// z plane, from the thread that computed it (so in no particular order), on a GPU each slab
+/// of planes in order.
+pub fn evaluate_fields_with(
+    be: &mut dyn Backend,
+    cfg: &Config,
+    dirs: &Directions,
+    grid: &Grid,
+    progress: &indicatif::ProgressBar,
+    on_slab: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
+) -> Result<Fields> {
     if be.info().kind == "cpu" {
-        return Ok(fields_cpu(cfg, dirs, grid, progress));
+        return fields_cpu(cfg, dirs, grid, progress, on_slab);
     }
-    let [nx, ny, nz] = grid.dims;
+    let [nx, ny, _] = grid.dims;
     let n = grid.len();
     let mut f = Fields {
         grid: *grid,
@@ -104,10 +143,8 @@ pub fn evaluate_fields(
         t_max: Vec::with_capacity(n),
         accel_max: Vec::with_capacity(n),
     };
-    let planes = (SLAB_POINTS / (nx * ny)).max(1);
     let designs = [cfg.design];
-    for z0 in (0..nz).step_by(planes) {
-        let z1 = (z0 + planes).min(nz);
+    for (z0, z1) in slabs(grid) {
         let slab = Grid {
             origin: [
                 grid.origin[0],
@@ -124,6 +161,7 @@ pub fn evaluate_fields(
             designs: &designs,
             poses: Poses::Grid(&slab),
         };
+        let start = f.t_min.len();
         for e in be.evaluate(&job)? {
             f.reachable.push(u8::from(e.reachable));
             f.static_feasible.push(u8::from(e.static_feasible));
@@ -132,52 +170,126 @@ pub fn evaluate_fields(
             f.t_max.push(e.t_max);
             f.accel_max.push(e.accel_max);
         }
+        on_slab(f.slab(start..f.t_min.len()))?;
         progress.inc((z1 - z0) as u64);
     }
     Ok(f)
 }
 
-/// The grid's data files: the six fields as `.npy`, the axes, and `workspace.vti` (the same
-/// arrays). Each file is a list of byte pieces (headers, and views of the field arrays
-/// themselves: no copy in user space), and their pieces, cut
-/// into blocks of 16 MiB, written at their offsets by every thread at once, so the largest
-/// file does not finish alone.
-fn write_data_files(out: &OutputDir, fields: &Fields, grid: &Grid, n: usize) -> Result<()> {
-    use std::borrow::Cow;
-    let shape = [n, n, n];
-    let f = fields;
-    let npy_u8 = |d| npy_pieces::<u8>(&shape, d);
-    let npy_f64 = |d| npy_pieces::<f64>(&shape, d);
-    let mut files: Vec<(String, Vec<Cow<[u8]>>)> = vec![
-        ("reachable.npy".into(), npy_u8(&f.reachable)),
-        ("static_feasible.npy".into(), npy_u8(&f.static_feasible)),
-        ("feasible.npy".into(), npy_u8(&f.feasible)),
-        ("t_min.npy".into(), npy_f64(&f.t_min)),
-        ("t_max.npy".into(), npy_f64(&f.t_max)),
-        ("accel_max.npy".into(), npy_f64(&f.accel_max)),
-    ];
-    let axes = axis_files(grid);
-    files.extend(
-        axes.iter()
-            .map(|(name, axis)| (name.clone(), npy_pieces(&[axis.len()], axis))),
-    );
-    files.push((
-        "workspace.vti".into(),
-        crate::io::vti::vti_pieces(
-            grid.dims,
-            grid.origin,
-            grid.step,
-            &[
-                VtiArray::U8("reachable", &f.reachable),
-                VtiArray::U8("static_feasible", &f.static_feasible),
-                VtiArray::U8("feasible", &f.feasible),
-                VtiArray::F64("t_min", &f.t_min),
-                VtiArray::F64("t_max", &f.t_max),
-                VtiArray::F64("accel_max", &f.accel_max),
-            ],
-        ),
-    ));
-    write_pieces(out, &files)
+impl Fields {
+    /// Points `range` of every field.
+    fn slab(&self, range: std::ops::Range<usize>) -> FieldSlab<'_> {
+        FieldSlab {
+            start: range.start,
+            flags: self.flags().map(|d| &d[range.clone()]),
+            values: self.values().map(|d| &d[range.clone()]),
+        }
+    }
+}
+
+/// The grid's slabs of whole z planes, `(first plane, plane past the last)`, of about
+/// [`SLAB_POINTS`] positions each.
+fn slabs(grid: &Grid) -> impl Iterator<Item = (usize, usize)> {
+    let [nx, ny, nz] = grid.dims;
+    let planes = (SLAB_POINTS / (nx * ny)).max(1);
+    (0..nz)
+        .step_by(planes)
+        .map(move |z0| (z0, (z0 + planes).min(nz)))
+}
+
+/// The grid's data files — the six fields as `.npy`, the axes, and `workspace.vti` (the same
+/// arrays) — written while the grid is computed: [`DataFiles::start`] creates them and puts
+/// what is known before (headers, axes, the `.vti`'s XML), [`DataFiles::put`] each finished
+/// slab at its offsets in the `.npy` and the `.vti`, [`DataFiles::finish`] waits for the last
+/// block (see [`crate::io::blocks`]).
+pub struct DataFiles {
+    writer: crate::io::blocks::StreamWriter,
+    /// Header bytes of the flag and of the value `.npy` files.
+    npy_head: [u64; 2],
+    vti: crate::io::vti::VtiLayout,
+}
+
+/// `DataFiles`' file indices: the flag `.npy`s, the value `.npy`s, the axes, the `.vti`.
+const VTI_FILE: usize = 9;
+
+impl DataFiles {
+    pub fn start(out: &OutputDir, grid: &Grid) -> Result<DataFiles> {
+        use crate::io::npy::{le_bytes, npy_header};
+        use crate::io::vti::{vti_layout, VtiSpec, VTI_TAIL};
+        let n = grid.len();
+        let shape = [grid.dims[2], grid.dims[1], grid.dims[0]];
+        let (head_u8, head_f64) = (npy_header::<u8>(&shape), npy_header::<f64>(&shape));
+        let specs: Vec<VtiSpec> = FLAG_FIELDS
+            .iter()
+            .map(|name| VtiSpec::u8(name, n))
+            .chain(VALUE_FIELDS.iter().map(|name| VtiSpec::f64(name, n)))
+            .collect();
+        let vti = vti_layout(grid.dims, grid.origin, grid.step, &specs);
+        let axes = axis_files(grid);
+        let axis_pieces: Vec<_> = axes
+            .iter()
+            .map(|(_, axis)| npy_pieces(&[axis.len()], axis))
+            .collect();
+        let mut files: Vec<(PathBuf, u64)> = Vec::new();
+        for name in FLAG_FIELDS {
+            files.push((out.file(&format!("{name}.npy")), (head_u8.len() + n) as u64));
+        }
+        for name in VALUE_FIELDS {
+            files.push((
+                out.file(&format!("{name}.npy")),
+                (head_f64.len() + 8 * n) as u64,
+            ));
+        }
+        for ((name, _), pieces) in axes.iter().zip(&axis_pieces) {
+            files.push((out.file(name), pieces.iter().map(|p| p.len() as u64).sum()));
+        }
+        files.push((out.file("workspace.vti"), vti.len));
+        debug_assert_eq!(files.len(), VTI_FILE + 1);
+        let writer = crate::io::blocks::StreamWriter::create(&files)?;
+        for i in 0..3 {
+            writer.put(i, 0, &head_u8)?;
+            writer.put(3 + i, 0, &head_f64)?;
+        }
+        for (i, pieces) in axis_pieces.iter().enumerate() {
+            writer.put(
+                6 + i,
+                0,
+                &[&pieces[0][..], &le_bytes(&axes[i].1)[..]].concat(),
+            )?;
+        }
+        writer.put(VTI_FILE, 0, &vti.head)?;
+        for &(at, bytes) in &vti.arrays {
+            writer.put(VTI_FILE, at, &bytes.to_le_bytes())?;
+        }
+        writer.put(VTI_FILE, vti.len - VTI_TAIL.len() as u64, VTI_TAIL)?;
+        Ok(DataFiles {
+            writer,
+            npy_head: [head_u8.len() as u64, head_f64.len() as u64],
+            vti,
+        })
+    }
+
+    /// Puts a finished slab of the fields into the `.npy` files and the `.vti`.
+    pub fn put(&self, slab: &FieldSlab) -> Result<()> {
+        use crate::io::npy::le_bytes;
+        let w = &self.writer;
+        let start = slab.start as u64;
+        for (j, d) in slab.flags.iter().enumerate() {
+            w.put(j, self.npy_head[0] + start, d)?;
+            w.put(VTI_FILE, self.vti.arrays[j].0 + 8 + start, d)?;
+        }
+        for (j, d) in slab.values.iter().enumerate() {
+            let bytes = le_bytes(d);
+            w.put(3 + j, self.npy_head[1] + 8 * start, &bytes)?;
+            w.put(VTI_FILE, self.vti.arrays[3 + j].0 + 8 + 8 * start, &bytes)?;
+        }
+        Ok(())
+    }
+
+    /// Waits until every file is written in full.
+    pub fn finish(self) -> Result<()> {
+        self.writer.finish()
+    }
 }
 
 /// A `.npy` file of `d` with `shape` as byte pieces: its header and a view of the data.
@@ -198,75 +310,57 @@ pub fn axis_files(grid: &Grid) -> Vec<(String, Vec<f64>)> {
         .collect()
 }
 
-/// Writes files given as byte pieces into `out`: every piece cut into 16 MiB blocks written
-/// at their offsets by every thread at once (so the largest file does not finish alone),
-/// then each file's writeback started, so the sync before the folder is committed finds
-/// little left to do.
+/// Writes files given as byte pieces into `out` (see [`crate::io::blocks`]).
 pub fn write_pieces(
     out: &OutputDir,
     files: &[(String, Vec<std::borrow::Cow<[u8]>>)],
 ) -> Result<()> {
-    use rayon::prelude::*;
-    const BLOCK: usize = 16 << 20;
-    let mut handles = Vec::new();
-    let mut blocks: Vec<(usize, u64, &[u8])> = Vec::new();
-    for (i, (name, pieces)) in files.iter().enumerate() {
-        let path = out.file(name);
-        let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-        handles.push((path, file));
-        let mut offset = 0u64;
-        for p in pieces {
-            for b in p.chunks(BLOCK) {
-                blocks.push((i, offset, b));
-                offset += b.len() as u64;
-            }
-        }
-    }
-    blocks
-        .par_iter()
-        .try_for_each(|&(i, offset, bytes)| -> Result<()> {
-            use std::os::unix::fs::FileExt;
-            let (path, file) = &handles[i];
-            file.write_all_at(bytes, offset)
-                .map_err(|e| Error::io(path, e))
-        })?;
-    for (_, file) in &handles {
-        crate::io::outdir::start_writeback(file);
-    }
-    Ok(())
+    let files: Vec<_> = files
+        .iter()
+        .map(|(name, pieces)| (out.file(name), &pieces[..]))
+        .collect();
+    crate::io::blocks::write_files(&files)
 }
 
 /// The CPU backend's evaluation (`pose_terms` and `evaluate_candidate`, the same f64 functions,
-/// so the same bits), written straight into the six field arrays plane by plane in parallel:
-/// no per-position structs in between.
+/// so the same bits), written straight into the six field arrays plane by plane in parallel
+/// (no per-position structs in between), each plane handed to `on_slab` when done.
 fn fields_cpu(
     cfg: &Config,
     dirs: &Directions,
     grid: &Grid,
     progress: &indicatif::ProgressBar,
-) -> Fields {
+    on_slab: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
+) -> Result<Fields> {
     use crate::physics::{evaluate_candidate, pose_terms, winch_points};
     use rayon::prelude::*;
     let n = grid.len();
     let plane = grid.dims[0] * grid.dims[1];
     let winches = winch_points(&cfg.mechanism);
-    let (mut reachable, mut static_feasible, mut feasible) =
-        (vec![0u8; n], vec![0u8; n], vec![0u8; n]);
-    let (mut t_min, mut t_max, mut accel_max) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    reachable
+    let mut f = Fields {
+        grid: *grid,
+        reachable: vec![0u8; n],
+        static_feasible: vec![0u8; n],
+        feasible: vec![0u8; n],
+        t_min: vec![0.0; n],
+        t_max: vec![0.0; n],
+        accel_max: vec![0.0; n],
+    };
+    f.reachable
         .par_chunks_mut(plane)
-        .zip(static_feasible.par_chunks_mut(plane))
-        .zip(feasible.par_chunks_mut(plane))
-        .zip(t_min.par_chunks_mut(plane))
-        .zip(t_max.par_chunks_mut(plane))
-        .zip(accel_max.par_chunks_mut(plane))
+        .zip(f.static_feasible.par_chunks_mut(plane))
+        .zip(f.feasible.par_chunks_mut(plane))
+        .zip(f.t_min.par_chunks_mut(plane))
+        .zip(f.t_max.par_chunks_mut(plane))
+        .zip(f.accel_max.par_chunks_mut(plane))
         .enumerate()
-        .for_each(|(iz, (((((r, s), f), lo), hi), a))| {
+        .try_for_each(|(iz, (((((r, s), fe), lo), hi), a))| {
+            let first = iz * plane;
             for i in 0..r.len() {
-                let p = grid.point(iz * plane + i);
+                let p = grid.point(first + i);
                 let t = pose_terms(&cfg.mechanism, &winches, dirs, &p);
                 let e = evaluate_candidate(&cfg.mechanism, &cfg.design, &cfg.requirements, &t);
-                (r[i], s[i], f[i]) = (
+                (r[i], s[i], fe[i]) = (
                     u8::from(e.reachable),
                     u8::from(e.static_feasible),
                     u8::from(e.feasible),
@@ -274,16 +368,13 @@ fn fields_cpu(
                 (lo[i], hi[i], a[i]) = (e.t_min, e.t_max, e.accel_max);
             }
             progress.inc(1);
-        });
-    Fields {
-        grid: *grid,
-        reachable,
-        static_feasible,
-        feasible,
-        t_min,
-        t_max,
-        accel_max,
-    }
+            on_slab(FieldSlab {
+                start: first,
+                flags: [r, s, fe].map(|d| &*d),
+                values: [lo, hi, a].map(|d| &*d),
+            })
+        })?;
+    Ok(f)
 }
 
 fn xyz(v: &Vec3) -> [f64; 3] {
@@ -459,14 +550,18 @@ pub struct MapTimings {
 
 /// Computes the map on `be`: 1. the dense grid's fields, 2. the task cylinder's extremes
 /// (reduced on the backend) and why it fails where it does, 3. the slices.
-pub fn compute(plan: &MapPlan, be: &mut dyn Backend) -> Result<MapResult> {
+pub fn compute(
+    plan: &MapPlan,
+    be: &mut dyn Backend,
+    on_slab: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
+) -> Result<MapResult> {
     let (cfg, dirs, n) = (&plan.config, &plan.dirs, plan.points_per_axis);
     let (mech, design) = (&cfg.mechanism, &cfg.design);
     let mut seconds = MapTimings::default();
 
     let pb = crate::ui::progress_bar(n as u64, plan.run.quiet, "grid planes");
     let t = Instant::now();
-    let fields = evaluate_fields(be, cfg, dirs, &plan.grid, &pb)?;
+    let fields = evaluate_fields_with(be, cfg, dirs, &plan.grid, &pb, on_slab)?;
     pb.finish_and_clear();
     seconds.grid = t.elapsed().as_secs_f64();
 
@@ -573,27 +668,20 @@ pub struct MapSummary {
     pub slices: Vec<slices::SliceRecord>,
 }
 
-/// Writes the map into `out` (staged): the slices drawn and, at the same time on another
-/// thread, the grid's data files; returns the summary (`summary.json` is written by the
-/// caller, see [`crate::ui::finish`]).
+/// Writes the map into `out` (staged): the slices drawn while the last blocks of the data
+/// files (started by [`run_on`], filled by [`compute`]) reach the disk; returns the summary
+/// (`summary.json` is written by the caller, see [`crate::ui::finish`]).
 pub fn write(
     plan: &MapPlan,
     r: &MapResult,
+    data: DataFiles,
     out: &OutputDir,
     started: Instant,
 ) -> Result<MapSummary> {
     let (cfg, grid, n) = (&plan.config, &plan.grid, plan.points_per_axis);
     let t = Instant::now();
-    let (records, written) = std::thread::scope(|scope| {
-        let writer = scope.spawn(|| write_data_files(out, &r.fields, grid, n));
-        let records = slices::write_all(cfg, &plan.dirs, &r.cylinder, &r.slices, out);
-        (
-            records,
-            writer.join().expect("the data-file writer does not panic"),
-        )
-    });
-    let records = records?;
-    written?;
+    let records = slices::write_all(cfg, &plan.dirs, &r.cylinder, &r.slices, out)?;
+    data.finish()?;
     let mut seconds = r.seconds;
     seconds.write = t.elapsed().as_secs_f64();
     seconds.total = started.elapsed().as_secs_f64();
@@ -641,8 +729,9 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ma
         ));
     }
     let started = Instant::now();
-    let result = compute(plan, be)?;
-    let summary = write(plan, &result, &out, started)?;
+    let data = DataFiles::start(&out, &plan.grid)?;
+    let result = compute(plan, be, &|slab| data.put(&slab))?;
+    let summary = write(plan, &result, data, &out, started)?;
     crate::ui::finish(out, &summary, &plan.run, |log, files| {
         log.info(format!(
             "wrote {} files to {} in {:.1} s",
