@@ -325,10 +325,14 @@ fn large_maps_write_exactly_their_fields_on_both_backends() {
 fn refuses_huge_grids_and_unwritable_folders_before_work() {
     let dir = tempfile::tempdir().unwrap();
     let run = |args: &[&str]| common::wsmap(args, dir.path());
-    let o = run(&["--grid", "1600", "--backend", "cpu"]);
+    // 1620³ points: 230 GB of files (the map keeps none of its fields in memory).
+    let o = run(&["--grid", "1620", "--backend", "cpu"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--grid 1600") && err.contains("GiB"), "{err}");
+    assert!(
+        err.contains("--grid 1620") && err.contains("GiB") && err.contains("free"),
+        "{err}"
+    );
     assert_eq!(err.lines().count(), 1);
     let o = run(&["--grid", "2000", "--backend", "cpu"]);
     assert_eq!(o.status.code(), Some(2));

@@ -25,15 +25,26 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Bytes of memory per grid point the map keeps (six fields) plus working space per point of
-/// a slab being evaluated (which also covers the data files' blocks in flight, about
-/// 100 MiB: see [`crate::io::blocks`]).
-const BYTES_PER_POINT: u64 = 3 + 3 * 8;
+/// Bytes of the data files per grid point: three flags and three f64 values, each in its
+/// `.npy` and again in the `.vti`.
+const FILE_BYTES_PER_POINT: u64 = 2 * (3 + 3 * 8);
+/// Bytes of memory per grid point a general robot's map keeps (its per-point evaluations and
+/// the three arrays written from them); the three-group map keeps none (it streams).
+const GENERAL_BYTES_PER_POINT: u64 =
+    std::mem::size_of::<crate::physics::cables::GeneralEval>() as u64 + 2 + 8;
+/// A general robot's data files per grid point (two flags and one f64, twice).
+const GENERAL_FILE_BYTES_PER_POINT: u64 = 2 * (2 + 8);
 /// Positions evaluated per slab (bounds the working memory, independent of the grid size).
 const SLAB_POINTS: usize = 1 << 20;
+/// Working memory besides: a slab's evaluations on a GPU and their staging (generously 512 B
+/// a point), and the data files' blocks in flight (about 100 MiB, see [`crate::io::blocks`]).
+const WORKING_BYTES: u64 = SLAB_POINTS as u64 * 512 + (128 << 20);
 
-/// Memory (bytes) the map of an n³ grid needs; refuses grids that do not fit.
-pub fn check_memory(n: usize) -> Result<u64> {
+/// The memory (bytes) the map of an n³ grid needs; refuses grids whose evaluation does not
+/// fit in the memory available or whose files do not fit on the file system that is to hold
+/// `target`.
+pub fn check_resources(n: usize, general: bool, target: &std::path::Path) -> Result<u64> {
+    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
     let points = (n as u64)
         .checked_pow(3)
         .ok_or_else(|| Error::input(format!("--grid {n}: too large")))?;
@@ -43,17 +54,59 @@ pub fn check_memory(n: usize) -> Result<u64> {
             u32::MAX - 1
         )));
     }
-    let need = points * BYTES_PER_POINT + (SLAB_POINTS as u64) * 512;
+    let threads = rayon::current_num_threads() as u64;
+    let per_point = if general { GENERAL_BYTES_PER_POINT } else { 0 };
+    // Each thread's plane of the six fields, on the CPU.
+    let planes = threads * (n as u64).pow(2) * (3 + 3 * 8);
+    let need = points * per_point + planes + WORKING_BYTES;
     if let Some(avail) = available_memory() {
         if need > avail / 10 * 8 {
             return Err(Error::input(format!(
                 "--grid {n}: the map needs about {:.1} GiB of memory and only {:.1} GiB is available",
-                need as f64 / (1u64 << 30) as f64,
-                avail as f64 / (1u64 << 30) as f64
+                gib(need),
+                gib(avail)
+            )));
+        }
+    }
+    let files = points
+        * if general {
+            GENERAL_FILE_BYTES_PER_POINT
+        } else {
+            FILE_BYTES_PER_POINT
+        };
+    let dir = target
+        .ancestors()
+        .map(|a| {
+            if a.as_os_str().is_empty() {
+                std::path::Path::new(".")
+            } else {
+                a
+            }
+        })
+        .find(|a| a.is_dir());
+    if let Some((dir, free)) = dir.and_then(|d| free_space(d).map(|f| (d, f))) {
+        if files > free {
+            return Err(Error::input(format!(
+                "--grid {n}: the map's files need about {:.1} GiB and only {:.1} GiB is free on the file system of {}",
+                gib(files),
+                gib(free),
+                std::fs::canonicalize(dir).unwrap_or(dir.to_path_buf()).display()
             )));
         }
     }
     Ok(need)
+}
+
+/// Bytes free to an unprivileged writer on the file system holding `dir`.
+fn free_space(dir: &std::path::Path) -> Option<u64> {
+    use std::os::unix::ffi::OsStrExt;
+    let c = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+    let mut st: libc::statvfs = unsafe { std::mem::zeroed() };
+    // SAFETY: a NUL-terminated path and a statvfs the call fills in.
+    if unsafe { libc::statvfs(c.as_ptr(), &mut st) } != 0 {
+        return None;
+    }
+    Some(st.f_bavail as u64 * st.f_frsize as u64)
 }
 
 fn available_memory() -> Option<u64> {
@@ -63,7 +116,9 @@ fn available_memory() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// The full 3-D fields of one design on a grid (x index fastest, then y, then z).
+/// The full 3-D fields of one design on a grid (x index fastest, then y, then z), as
+/// [`evaluate_fields`] collects them in memory. (The map itself keeps none of them: it streams
+/// each finished part to its files, see [`stream_fields`].)
 pub struct Fields {
     pub grid: Grid,
     pub reachable: Vec<u8>,
@@ -77,19 +132,8 @@ pub struct Fields {
 impl Fields {
     /// Volume of the cells whose flag is set, m³ (each grid point stands for one cell).
     pub fn volume(&self, flags: &[u8]) -> f64 {
-        let cell: f64 = self.grid.step.iter().product();
-        flags.iter().filter(|&&f| f != 0).count() as f64 * cell
-    }
-}
-
-impl Fields {
-    /// The three flag fields, in [`FLAG_FIELDS`] order.
-    pub fn flags(&self) -> [&[u8]; 3] {
-        [&self.reachable, &self.static_feasible, &self.feasible]
-    }
-    /// The three value fields, in [`VALUE_FIELDS`] order.
-    pub fn values(&self) -> [&[f64]; 3] {
-        [&self.t_min, &self.t_max, &self.accel_max]
+        let set = flags.iter().filter(|&&f| f != 0).count() as u64;
+        set as f64 * self.grid.step.iter().product::<f64>()
     }
 }
 
@@ -99,14 +143,54 @@ pub const FLAG_FIELDS: [&str; 3] = ["reachable", "static_feasible", "feasible"];
 pub const VALUE_FIELDS: [&str; 3] = ["t_min", "t_max", "accel_max"];
 
 /// Points `start..start + len` of every field, once they are computed: what
-/// [`evaluate_fields_with`] hands its `on_slab` as each plane or slab of planes is done.
+/// [`stream_fields`] hands its `on_part` as each z plane or slab of planes is done.
 pub struct FieldSlab<'a> {
     pub start: usize,
+    /// In [`FLAG_FIELDS`] order.
     pub flags: [&'a [u8]; 3],
+    /// In [`VALUE_FIELDS`] order.
     pub values: [&'a [f64]; 3],
 }
 
-/// Evaluates `design` on `grid` slab by slab (so memory stays O(grid), not O(grid × result)).
+/// The six fields of a run of consecutive grid points (a plane or a slab), reused from one
+/// run to the next.
+#[derive(Default)]
+struct Part {
+    flags: [Vec<u8>; 3],
+    values: [Vec<f64>; 3],
+}
+
+impl Part {
+    fn resize(&mut self, n: usize) {
+        self.flags.iter_mut().for_each(|v| v.resize(n, 0));
+        self.values.iter_mut().for_each(|v| v.resize(n, 0.0));
+    }
+    fn slab(&self, start: usize) -> FieldSlab<'_> {
+        FieldSlab {
+            start,
+            flags: [&self.flags[0], &self.flags[1], &self.flags[2]],
+            values: [&self.values[0], &self.values[1], &self.values[2]],
+        }
+    }
+    fn set(&mut self, i: usize, e: &crate::physics::PoseEval) {
+        let flags = [e.reachable, e.static_feasible, e.feasible];
+        for (f, v) in self.flags.iter_mut().zip(flags) {
+            f[i] = u8::from(v);
+        }
+        for (f, v) in self.values.iter_mut().zip([e.t_min, e.t_max, e.accel_max]) {
+            f[i] = v;
+        }
+    }
+    /// How many of its points have each flag set.
+    fn counts(&self) -> [u64; 3] {
+        self.flags
+            .each_ref()
+            .map(|f| f.iter().filter(|&&b| b != 0).count() as u64)
+    }
+}
+
+/// Evaluates `design` on `grid` into [`Fields`] held in memory (for library use and tests;
+/// the same evaluation as the map's, see [`stream_fields`]).
 pub fn evaluate_fields(
     be: &mut dyn Backend,
     cfg: &Config,
@@ -114,36 +198,57 @@ pub fn evaluate_fields(
     grid: &Grid,
     progress: &indicatif::ProgressBar,
 ) -> Result<Fields> {
-    evaluate_fields_with(be, cfg, dirs, grid, progress, &|_| Ok(()))
+    let n = grid.len();
+    let fields = std::sync::Mutex::new(Fields {
+        grid: *grid,
+        reachable: vec![0; n],
+        static_feasible: vec![0; n],
+        feasible: vec![0; n],
+        t_min: vec![0.0; n],
+        t_max: vec![0.0; n],
+        accel_max: vec![0.0; n],
+    });
+    stream_fields(be, cfg, dirs, grid, progress, &|part| {
+        let mut f = fields.lock().expect("no copy panics holding the lock");
+        let at = part.start..part.start + part.flags[0].len();
+        let f = &mut *f;
+        for (to, from) in [&mut f.reachable, &mut f.static_feasible, &mut f.feasible]
+            .into_iter()
+            .zip(part.flags)
+        {
+            to[at.clone()].copy_from_slice(from);
+        }
+        for (to, from) in [&mut f.t_min, &mut f.t_max, &mut f.accel_max]
+            .into_iter()
+            .zip(part.values)
+        {
+            to[at.clone()].copy_from_slice(from);
+        }
+        Ok(())
+    })?;
+    Ok(fields.into_inner().expect("no copy panicked"))
 }
 
-/// [`evaluate_fields`], handing each finished part of the fields to `on_slab` at once (the
-/// map writes its data files from them while the rest is computed): on the CPU backend each
-/// z plane, from the thread that computed it (so in no particular order), on a GPU each slab
-/// of planes in order.
-pub fn evaluate_fields_with(
+/// Evaluates `design` on `grid` part by part, handing each finished part of the fields to
+/// `on_part` at once and keeping none of them (memory O(part), not O(grid)): on the CPU
+/// backend each z plane, from the thread that computed it (so in no particular order), on a
+/// GPU each slab of planes, in order. Returns how many points have each flag set
+/// ([`FLAG_FIELDS`] order).
+pub fn stream_fields(
     be: &mut dyn Backend,
     cfg: &Config,
     dirs: &Directions,
     grid: &Grid,
     progress: &indicatif::ProgressBar,
-    on_slab: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
-) -> Result<Fields> {
+    on_part: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
+) -> Result<[u64; 3]> {
     if be.info().kind == "cpu" {
-        return fields_cpu(cfg, dirs, grid, progress, on_slab);
+        return stream_cpu(cfg, dirs, grid, progress, on_part);
     }
     let [nx, ny, _] = grid.dims;
-    let n = grid.len();
-    let mut f = Fields {
-        grid: *grid,
-        reachable: Vec::with_capacity(n),
-        static_feasible: Vec::with_capacity(n),
-        feasible: Vec::with_capacity(n),
-        t_min: Vec::with_capacity(n),
-        t_max: Vec::with_capacity(n),
-        accel_max: Vec::with_capacity(n),
-    };
     let designs = [cfg.design];
+    let mut part = Part::default();
+    let mut counts = [0u64; 3];
     for (z0, z1) in slabs(grid) {
         let slab = Grid {
             origin: [
@@ -161,30 +266,20 @@ pub fn evaluate_fields_with(
             designs: &designs,
             poses: Poses::Grid(&slab),
         };
-        let start = f.t_min.len();
-        for e in be.evaluate(&job)? {
-            f.reachable.push(u8::from(e.reachable));
-            f.static_feasible.push(u8::from(e.static_feasible));
-            f.feasible.push(u8::from(e.feasible));
-            f.t_min.push(e.t_min);
-            f.t_max.push(e.t_max);
-            f.accel_max.push(e.accel_max);
+        let evals = be.evaluate(&job)?;
+        part.resize(evals.len());
+        for (i, e) in evals.iter().enumerate() {
+            part.set(i, e);
         }
-        on_slab(f.slab(start..f.t_min.len()))?;
+        add(&mut counts, part.counts());
+        on_part(part.slab(z0 * nx * ny))?;
         progress.inc((z1 - z0) as u64);
     }
-    Ok(f)
+    Ok(counts)
 }
 
-impl Fields {
-    /// Points `range` of every field.
-    fn slab(&self, range: std::ops::Range<usize>) -> FieldSlab<'_> {
-        FieldSlab {
-            start: range.start,
-            flags: self.flags().map(|d| &d[range.clone()]),
-            values: self.values().map(|d| &d[range.clone()]),
-        }
-    }
+fn add(to: &mut [u64; 3], more: [u64; 3]) {
+    to.iter_mut().zip(more).for_each(|(a, b)| *a += b);
 }
 
 /// The grid's slabs of whole z planes, `(first plane, plane past the last)`, of about
@@ -210,11 +305,14 @@ pub struct DataFiles {
 }
 
 /// `DataFiles`' file indices: the flag `.npy`s, the value `.npy`s, the axes, the `.vti`.
+const FLAG_FILES: usize = 0;
+const VALUE_FILES: usize = 3;
+const AXIS_FILES: usize = 6;
 const VTI_FILE: usize = 9;
 
 impl DataFiles {
     pub fn start(out: &OutputDir, grid: &Grid) -> Result<DataFiles> {
-        use crate::io::npy::{le_bytes, npy_header};
+        use crate::io::npy::npy_header;
         use crate::io::vti::{vti_layout, VtiSpec, VTI_TAIL};
         let n = grid.len();
         let shape = [grid.dims[2], grid.dims[1], grid.dims[0]];
@@ -247,15 +345,15 @@ impl DataFiles {
         debug_assert_eq!(files.len(), VTI_FILE + 1);
         let writer = crate::io::blocks::StreamWriter::create(&files)?;
         for i in 0..3 {
-            writer.put(i, 0, &head_u8)?;
-            writer.put(3 + i, 0, &head_f64)?;
+            writer.put(FLAG_FILES + i, 0, &head_u8)?;
+            writer.put(VALUE_FILES + i, 0, &head_f64)?;
         }
         for (i, pieces) in axis_pieces.iter().enumerate() {
-            writer.put(
-                6 + i,
-                0,
-                &[&pieces[0][..], &le_bytes(&axes[i].1)[..]].concat(),
-            )?;
+            let mut at = 0;
+            for p in pieces {
+                writer.put(AXIS_FILES + i, at, p)?;
+                at += p.len() as u64;
+            }
         }
         writer.put(VTI_FILE, 0, &vti.head)?;
         for &(at, bytes) in &vti.arrays {
@@ -274,13 +372,14 @@ impl DataFiles {
         use crate::io::npy::le_bytes;
         let w = &self.writer;
         let start = slab.start as u64;
+        // In the `.vti` the flags come first, then the values; each array after its length.
         for (j, d) in slab.flags.iter().enumerate() {
-            w.put(j, self.npy_head[0] + start, d)?;
+            w.put(FLAG_FILES + j, self.npy_head[0] + start, d)?;
             w.put(VTI_FILE, self.vti.arrays[j].0 + 8 + start, d)?;
         }
         for (j, d) in slab.values.iter().enumerate() {
             let bytes = le_bytes(d);
-            w.put(3 + j, self.npy_head[1] + 8 * start, &bytes)?;
+            w.put(VALUE_FILES + j, self.npy_head[1] + 8 * start, &bytes)?;
             w.put(VTI_FILE, self.vti.arrays[3 + j].0 + 8 + 8 * start, &bytes)?;
         }
         Ok(())
@@ -323,58 +422,42 @@ pub fn write_pieces(
 }
 
 /// The CPU backend's evaluation (`pose_terms` and `evaluate_candidate`, the same f64 functions,
-/// so the same bits), written straight into the six field arrays plane by plane in parallel
-/// (no per-position structs in between), each plane handed to `on_slab` when done.
-fn fields_cpu(
+/// so the same bits): the z planes in parallel, each evaluated straight into its thread's
+/// reused [`Part`] (no per-position structs in between) and handed to `on_part`.
+fn stream_cpu(
     cfg: &Config,
     dirs: &Directions,
     grid: &Grid,
     progress: &indicatif::ProgressBar,
-    on_slab: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
-) -> Result<Fields> {
+    on_part: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
+) -> Result<[u64; 3]> {
     use crate::physics::{evaluate_candidate, pose_terms, winch_points};
     use rayon::prelude::*;
-    let n = grid.len();
     let plane = grid.dims[0] * grid.dims[1];
     let winches = winch_points(&cfg.mechanism);
-    let mut f = Fields {
-        grid: *grid,
-        reachable: vec![0u8; n],
-        static_feasible: vec![0u8; n],
-        feasible: vec![0u8; n],
-        t_min: vec![0.0; n],
-        t_max: vec![0.0; n],
-        accel_max: vec![0.0; n],
-    };
-    f.reachable
-        .par_chunks_mut(plane)
-        .zip(f.static_feasible.par_chunks_mut(plane))
-        .zip(f.feasible.par_chunks_mut(plane))
-        .zip(f.t_min.par_chunks_mut(plane))
-        .zip(f.t_max.par_chunks_mut(plane))
-        .zip(f.accel_max.par_chunks_mut(plane))
-        .enumerate()
-        .try_for_each(|(iz, (((((r, s), fe), lo), hi), a))| {
+    let counts = (0..grid.dims[2])
+        .into_par_iter()
+        .map_init(Part::default, |part, iz| {
+            part.resize(plane);
             let first = iz * plane;
-            for i in 0..r.len() {
-                let p = grid.point(first + i);
-                let t = pose_terms(&cfg.mechanism, &winches, dirs, &p);
-                let e = evaluate_candidate(&cfg.mechanism, &cfg.design, &cfg.requirements, &t);
-                (r[i], s[i], fe[i]) = (
-                    u8::from(e.reachable),
-                    u8::from(e.static_feasible),
-                    u8::from(e.feasible),
-                );
-                (lo[i], hi[i], a[i]) = (e.t_min, e.t_max, e.accel_max);
+            // Local copies: LLVM then sees them unchanged across the loop and hoists what
+            // depends on them alone (the swing limit's cosine) out of it.
+            let (mech, design, req) = (cfg.mechanism, cfg.design, cfg.requirements);
+            for i in 0..plane {
+                let t = pose_terms(&mech, &winches, dirs, &grid.point(first + i));
+                part.set(i, &evaluate_candidate(&mech, &design, &req, &t));
             }
             progress.inc(1);
-            on_slab(FieldSlab {
-                start: first,
-                flags: [r, s, fe].map(|d| &*d),
-                values: [lo, hi, a].map(|d| &*d),
-            })
-        })?;
-    Ok(f)
+            on_part(part.slab(first)).map(|()| part.counts())
+        })
+        .try_reduce(
+            || [0; 3],
+            |mut a, b| {
+                add(&mut a, b);
+                Ok(a)
+            },
+        )?;
+    Ok(counts)
 }
 
 fn xyz(v: &Vec3) -> [f64; 3] {
@@ -422,7 +505,6 @@ impl MapPlan {
                 "--grid {n}: need at least 2 points per axis"
             )));
         }
-        let memory = check_memory(n)?;
         if !(8..=2000).contains(&slice_res) {
             return Err(Error::input(format!(
                 "--slice-res {slice_res}: must be between 8 and 2000"
@@ -444,6 +526,7 @@ impl MapPlan {
             None if general => format!("outputs/map_{}cables", config.cables.cables.len()).into(),
             None => default_dir(&config.design),
         };
+        let memory = check_resources(n, general, &target)?;
         Ok(MapPlan {
             target,
             grid: Grid::spanning(lo, hi, [n, n, n]),
@@ -526,10 +609,10 @@ pub struct TaskCylinderResult {
     pub accel_min: Extreme,
 }
 
-/// What [`compute`] returns: the fields, the task cylinder, the slices, and how long each
-/// stage took.
+/// What [`compute`] returns: the grid's volumes (its fields went to `on_part`), the task
+/// cylinder, the slices, and how long each stage took.
 pub struct MapResult {
-    pub fields: Fields,
+    pub volumes_m3: Volumes,
     pub cylinder: Cylinder,
     pub task: TaskCylinderResult,
     pub why: Vec<Finding>,
@@ -553,7 +636,7 @@ pub struct MapTimings {
 pub fn compute(
     plan: &MapPlan,
     be: &mut dyn Backend,
-    on_slab: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
+    on_part: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
 ) -> Result<MapResult> {
     let (cfg, dirs, n) = (&plan.config, &plan.dirs, plan.points_per_axis);
     let (mech, design) = (&cfg.mechanism, &cfg.design);
@@ -561,7 +644,7 @@ pub fn compute(
 
     let pb = crate::ui::progress_bar(n as u64, plan.run.quiet, "grid planes");
     let t = Instant::now();
-    let fields = evaluate_fields_with(be, cfg, dirs, &plan.grid, &pb, on_slab)?;
+    let counts = stream_fields(be, cfg, dirs, &plan.grid, &pb, on_part)?;
     pb.finish_and_clear();
     seconds.grid = t.elapsed().as_secs_f64();
 
@@ -603,8 +686,14 @@ pub fn compute(
     let slices = slices::evaluate_all(be, cfg, dirs, &specs, plan.slice_res, &pb)?;
     pb.finish_and_clear();
     seconds.slices = t.elapsed().as_secs_f64();
+    let cell: f64 = plan.grid.step.iter().product();
+    let [reachable, static_feasible, feasible] = counts.map(|c| c as f64 * cell);
     Ok(MapResult {
-        fields,
+        volumes_m3: Volumes {
+            reachable,
+            static_feasible,
+            feasible,
+        },
         cylinder,
         task,
         why,
@@ -686,7 +775,6 @@ pub fn write(
     seconds.write = t.elapsed().as_secs_f64();
     seconds.total = started.elapsed().as_secs_f64();
     let (lo, hi) = reachable_box(&cfg.mechanism, &cfg.design);
-    let f = &r.fields;
     Ok(MapSummary {
         command: "map".into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
@@ -708,11 +796,7 @@ pub fn write(
         threads: rayon::current_num_threads(),
         timings_s: seconds,
         results: MapResults {
-            volumes_m3: Volumes {
-                reachable: f.volume(&f.reachable),
-                static_feasible: f.volume(&f.static_feasible),
-                feasible: f.volume(&f.feasible),
-            },
+            volumes_m3: r.volumes_m3,
             task_cylinder: r.task.clone(),
             why: r.why.clone(),
         },
