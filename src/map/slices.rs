@@ -4,7 +4,7 @@
 //! category images, plus a contact sheet and `slices.csv`.
 
 use crate::backend::Backend;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::io::outdir::OutputDir;
 use crate::io::push_num;
 use crate::model::{Config, Design, Mechanism};
@@ -15,7 +15,6 @@ use crate::render::{contact_sheet, render_slice, save_png, Legend, Raster, Slice
 use crate::workspace::grid::Cylinder;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
-use std::io::Write;
 
 /// A slice plane.
 #[derive(Clone, Debug, PartialEq)]
@@ -240,15 +239,9 @@ pub fn evaluate_all(
 /// slow part).
 fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
     use rayon::prelude::*;
-    let csv_path = out.file("slices.csv");
-    let file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
-    let mut csv = std::io::BufWriter::new(file);
-    let werr = |e: std::io::Error| Error::io(&csv_path, e);
-    writeln!(
-        csv,
-        "slice,x,y,z,reachable,static_feasible,feasible,t_min,t_max,accel_max"
-    )
-    .map_err(werr)?;
+    use std::borrow::Cow;
+    const HEADER: &str = "slice,x,y,z,reachable,static_feasible,feasible,t_min,t_max,accel_max\n";
+    let mut pieces: Vec<Cow<[u8]>> = vec![Cow::Borrowed(HEADER.as_bytes())];
     for s in slices {
         // Rows formatted in parallel, 4096 to a chunk, each chunk one String.
         let chunks: Vec<String> = s
@@ -275,11 +268,9 @@ fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
                 out
             })
             .collect();
-        for c in &chunks {
-            csv.write_all(c.as_bytes()).map_err(werr)?;
-        }
+        pieces.extend(chunks.into_iter().map(|c| Cow::Owned(c.into_bytes())));
     }
-    csv.flush().map_err(werr)
+    crate::io::blocks::write_files(&[(out.file("slices.csv"), &pieces[..])])
 }
 
 /// One slice's four images (T_min, T_max, accel_max, category) to draw, and its record.
@@ -433,7 +424,6 @@ pub fn write_all(
     out: &OutputDir,
 ) -> Result<Vec<SliceRecord>> {
     let (design, req) = (&cfg.design, &cfg.requirements);
-    write_csv(slices, out)?;
     // Every slice image, drawn after all slices are evaluated: (file, label, view, raster, legend).
     let mut jobs: Vec<ImageJob> = Vec::new();
     let mut manifest = Vec::new();
@@ -449,16 +439,23 @@ pub fn write_all(
         jobs.extend(images);
         manifest.push(record);
     }
-    // All images drawn and saved in parallel, kept in their order for the contact sheet.
+    // All images drawn and saved in parallel, kept in their order for the contact sheet,
+    // while another thread writes the CSV (its rows formatted on the same rayon threads).
     use rayon::prelude::*;
-    let sheet: Vec<(String, Vec<u8>)> = jobs
-        .into_par_iter()
-        .map(|(fname, label, view, raster, legend)| -> Result<_> {
-            let rgb = render_slice(&view, &raster, &legend)?;
-            save_png(&out.file(&fname), &rgb, SLICE_SIZE)?;
-            Ok((label, rgb))
-        })
-        .collect::<Result<_>>()?;
+    let (csv, sheet) = std::thread::scope(|s| {
+        let csv = s.spawn(|| write_csv(slices, out));
+        let sheet: Result<Vec<(String, Vec<u8>)>> = jobs
+            .into_par_iter()
+            .map(|(fname, label, view, raster, legend)| -> Result<_> {
+                let rgb = render_slice(&view, &raster, &legend)?;
+                save_png(&out.file(&fname), &rgb, SLICE_SIZE)?;
+                Ok((label, rgb))
+            })
+            .collect();
+        (csv.join().expect("the CSV writer does not panic"), sheet)
+    });
+    csv?;
+    let sheet = sheet?;
     let refs: Vec<(String, &[u8])> = sheet
         .iter()
         .map(|(n, b)| (n.clone(), b.as_slice()))
