@@ -243,19 +243,18 @@ fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
     const HEADER: &str = "slice,x,y,z,reachable,static_feasible,feasible,t_min,t_max,accel_max\n";
     let mut pieces: Vec<Cow<[u8]>> = vec![Cow::Borrowed(HEADER.as_bytes())];
     for s in slices {
-        // Rows formatted in parallel, 4096 to a chunk, each chunk one String.
+        // Rows formatted in parallel, CHUNK to a chunk, each chunk one String.
         let chunks: Vec<String> = s
             .points
-            .par_chunks(4096)
-            .zip(s.evals.par_chunks(4096))
-            .map(|(ps, es)| {
+            .par_chunks(CHUNK)
+            .zip(s.evals.par_chunks(CHUNK))
+            .enumerate()
+            .map(|(c, (ps, es))| {
                 let mut out = String::with_capacity(ps.len() * 96);
-                for (p, e) in ps.iter().zip(es) {
+                let mut coords = CoordCache::new(s.res);
+                for (k, (p, e)) in ps.iter().zip(es).enumerate() {
                     out.push_str(&s.spec.name);
-                    for v in [p.x, p.y, p.z] {
-                        out.push(',');
-                        push_num(&mut out, v);
-                    }
+                    coords.push(&mut out, (c * CHUNK + k) % s.res, p);
                     for f in [e.reachable, e.static_feasible, e.feasible] {
                         out.push_str(if f { ",1" } else { ",0" });
                     }
@@ -271,6 +270,43 @@ fn write_csv(slices: &[SliceData], out: &OutputDir) -> Result<()> {
         pieces.extend(chunks.into_iter().map(|c| Cow::Owned(c.into_bytes())));
     }
     crate::io::blocks::write_files(&[(out.file("slices.csv"), &pieces[..])])
+}
+
+/// Rows of `slices.csv` formatted together.
+const CHUNK: usize = 4096;
+
+/// The coordinates of a slice's points as CSV text, each formatted once per column of the
+/// slice's grid: a slice point's coordinates repeat along its rows and columns (one fixed, one
+/// per row, one per column), and formatting a float is the slow part of the file. Per column
+/// (index `k % res`) and axis the last value's bits and text are kept and reused when the
+/// bits are the same, so the text is that of [`push_num`] whatever the points are.
+struct CoordCache {
+    bits: Vec<[u64; 3]>,
+    text: Vec<[String; 3]>,
+}
+
+impl CoordCache {
+    fn new(res: usize) -> CoordCache {
+        CoordCache {
+            // NaN bits no coordinate has: the first look-up of every entry formats.
+            bits: vec![[u64::MAX; 3]; res],
+            text: vec![Default::default(); res],
+        }
+    }
+
+    /// Appends `,x,y,z` of `p`, the point in column `col`.
+    fn push(&mut self, out: &mut String, col: usize, p: &Vec3) {
+        for (a, v) in [p.x, p.y, p.z].into_iter().enumerate() {
+            let (bits, text) = (&mut self.bits[col][a], &mut self.text[col][a]);
+            if *bits != v.to_bits() {
+                *bits = v.to_bits();
+                text.clear();
+                push_num(text, v);
+            }
+            out.push(',');
+            out.push_str(text);
+        }
+    }
 }
 
 /// One slice's four images (T_min, T_max, accel_max, category) to draw, and its record.
@@ -468,4 +504,33 @@ pub fn write_all(
     )?;
     save_png(&out.file("index.png"), &rgb, size)?;
     Ok(manifest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cached coordinates are the text of `push_num` for every point, whether a column's
+    /// value repeats or not (0.0 and −0.0 differ in bits and in text).
+    #[test]
+    fn coordinate_cache_gives_the_plain_text() {
+        let res = 3;
+        let pts: Vec<Vec3> = (0..20)
+            .map(|k| {
+                let u = [0.1, -0.0, 0.0][k % res];
+                let w = if k % 7 == 0 { f64::NAN } else { 1.0 / 3.0 };
+                Vec3::new(u, (k / res) as f64 * 0.7, w)
+            })
+            .collect();
+        let mut cache = CoordCache::new(res);
+        for (k, p) in pts.iter().enumerate() {
+            let (mut got, mut want) = (String::new(), String::new());
+            cache.push(&mut got, k % res, p);
+            for v in [p.x, p.y, p.z] {
+                want.push(',');
+                push_num(&mut want, v);
+            }
+            assert_eq!(got, want, "point {k}");
+        }
+    }
 }

@@ -168,7 +168,9 @@ pub fn explain(
     let req = &cfg.requirements;
     let mut out = Vec::new();
     if red.n_masked > red.n_reachable {
-        let first = (0..grid.len()).find(|&j| {
+        // The first unreachable task point, searched in parallel (the same point as a scan).
+        use rayon::prelude::*;
+        let first = (0..grid.len()).into_par_iter().find_first(|&j| {
             grid.masked(j)
                 && !evaluate(
                     &cfg.mechanism,
