@@ -20,16 +20,41 @@ pub fn num(v: f64) -> String {
 }
 
 /// [`num`] appended to `out` (no allocation of its own: for the CSV writers' hot loops).
-/// (`ryu` would be faster, but its digits differ from the standard library's in ties, e.g.
-/// 1658206780088562.2 against …562.3: the files keep the standard digits.)
+///
+/// The digits are the standard library's (`{v}`: the shortest string that reads back as the
+/// value, the closest such string to it). `ryu` finds the same string three times faster except where
+/// two shortest strings are equally close, which it breaks the other way
+/// (2621015684861.03125: std `…861.0313`, ryu `…861.0312`); so it is used only where no tie
+/// can occur: a tie (or a string on the edge of the rounding interval) needs an exact decimal
+/// expansion of at most 18 significant digits, and a value of at least 1e-5 with 24 or more
+/// binary fractional digits (m 2^-k, m odd, k ≥ 24) has at least k − 4 > 18.
 pub fn push_num(out: &mut String, v: f64) {
     use std::fmt::Write;
     let a = v.abs();
+    if (1e-5..1e15).contains(&a) && binary_fraction_digits(v) >= 24 {
+        let mut buf = ryu::Buffer::new();
+        let s = buf.format_finite(v);
+        out.push_str(s.strip_suffix(".0").unwrap_or(s));
+        return;
+    }
     let _ = if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
         write!(out, "{v}")
     } else {
         write!(out, "{v:e}")
     };
+}
+
+/// k of a finite nonzero `v` = m 2^-k with m odd: its digits after the binary point.
+fn binary_fraction_digits(v: f64) -> i64 {
+    let bits = v.to_bits();
+    let exp = ((bits >> 52) & 0x7ff) as i64;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e) = if exp == 0 {
+        (frac, -1074)
+    } else {
+        (frac | 1 << 52, exp - 1075)
+    };
+    -(e + i64::from(m.trailing_zeros()))
 }
 
 #[cfg(test)]
@@ -50,5 +75,46 @@ mod tests {
             }
         }
         assert!(super::num(f64::MAX).len() < 30);
+    }
+
+    /// The fast path gives the standard library's text: random bit patterns, values spread
+    /// over the magnitudes, decimal steps, fractions, and short mantissas at every scale
+    /// (where ryu and std break ties differently, e.g. 2621015684861.03125).
+    #[test]
+    fn numbers_match_the_standard_library() {
+        fn standard(v: f64) -> String {
+            let a = v.abs();
+            if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+                format!("{v}")
+            } else {
+                format!("{v:e}")
+            }
+        }
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        assert_eq!(
+            super::num(2621015684861.0 + 1.0 / 32.0),
+            "2621015684861.0313"
+        );
+        for i in 0..600_000u64 {
+            let r = next();
+            let v = match i % 6 {
+                0 => f64::from_bits(r),
+                1 => {
+                    let e = (r >> 52) as f64 / 4096.0 * 20.0 - 5.0;
+                    (1.0 + (r & ((1 << 52) - 1)) as f64 / (1u64 << 52) as f64) * 10f64.powf(e)
+                }
+                2 => ((r % 2_000_000) as f64 - 1e6) * 1e-3,
+                3 => (r % 100_000) as f64 / 7.0,
+                4 => ((r >> 10) as f64) * 2f64.powi(-((r >> 58) as i32) - 10),
+                _ => ((r >> 40) as f64 + 0.5) * 2f64.powi((r % 60) as i32 - 30),
+            };
+            assert_eq!(super::num(v), standard(v), "{v:e}");
+        }
     }
 }
