@@ -37,9 +37,12 @@ impl Error {
         Error::Input(msg.into())
     }
 
+    /// A failed read or write of `path`, named as the user asked for it (a file being written
+    /// into a staging folder is named by its place in the target, see
+    /// [`crate::io::staging::as_target`]).
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         Error::Io {
-            path: path.to_path_buf(),
+            path: crate::io::staging::as_target(path),
             source,
         }
     }

@@ -321,6 +321,55 @@ fn large_maps_write_exactly_their_fields_on_both_backends() {
     }
 }
 
+/// A write that fails while the grid is still being computed (here the `.vti` passing a
+/// 20 MB file-size limit, EFBIG): one line naming the file, exit status 2, and nothing left,
+/// neither an output folder nor its staging.
+#[test]
+fn a_write_failing_mid_grid_leaves_nothing() {
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    let mut c = common::command(
+        &[
+            "--k",
+            "1300",
+            "--ls",
+            "0.6",
+            "--grid",
+            "105",
+            "--slice-res",
+            "16",
+            "--backend",
+            "cpu",
+            "--quiet",
+            "-o",
+            "out",
+        ],
+        dir.path(),
+    );
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    unsafe {
+        c.pre_exec(|| {
+            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            let lim = libc::rlimit {
+                rlim_cur: 20 << 20,
+                rlim_max: 20 << 20,
+            };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let o = c.output().unwrap();
+    let err = common::refused(&o, "out/workspace.vti");
+    assert!(err.contains("too large"), "{err}");
+    assert!(
+        common::entries(dir.path()).is_empty(),
+        "{:?}",
+        common::entries(dir.path())
+    );
+}
+
 #[test]
 fn refuses_huge_grids_and_unwritable_folders_before_work() {
     let dir = tempfile::tempdir().unwrap();

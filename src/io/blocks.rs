@@ -19,6 +19,7 @@ use std::collections::HashMap;
 use std::fs::File;
 use std::os::unix::fs::FileExt;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 
@@ -56,6 +57,8 @@ struct Target {
     file: File,
     len: u64,
     direct: bool,
+    /// Bytes put so far (checked against `len` by `finish`).
+    put: AtomicU64,
     /// Blocks of a direct file that have some of their bytes, by block index (each its own
     /// lock: threads copy into different blocks of one file at once).
     open: Mutex<HashMap<u64, Arc<Mutex<Partial>>>>,
@@ -105,6 +108,7 @@ impl StreamWriter {
                 file,
                 len: *len,
                 direct,
+                put: AtomicU64::new(0),
                 open: Mutex::new(HashMap::new()),
             });
         }
@@ -143,6 +147,7 @@ impl StreamWriter {
                 t.len
             )));
         }
+        t.put.fetch_add(bytes.len() as u64, Ordering::Relaxed);
         if !t.direct {
             return t
                 .file
@@ -205,14 +210,16 @@ impl StreamWriter {
         self.join();
         self.shared.check()?;
         for t in &self.shared.files {
+            let incomplete = t.open.lock().map(|o| o.len()).unwrap_or(0);
+            let put = t.put.load(Ordering::Relaxed);
+            if put != t.len || incomplete > 0 {
+                return Err(Error::input(format!(
+                    "internal: {} was given {put} of its {} bytes ({incomplete} blocks incomplete)",
+                    t.path.display(),
+                    t.len
+                )));
+            }
             if t.direct {
-                let missing = t.open.lock().map(|o| o.len()).unwrap_or(0);
-                if missing > 0 {
-                    return Err(Error::input(format!(
-                        "internal: {} was not given all its bytes ({missing} blocks incomplete)",
-                        t.path.display()
-                    )));
-                }
                 t.file.set_len(t.len).map_err(|e| Error::io(&t.path, e))?;
             } else {
                 crate::io::outdir::start_writeback(&t.file);
@@ -444,8 +451,8 @@ mod tests {
         }
     }
 
-    /// A file not given all its bytes is an error at `finish`, and bytes past its end at
-    /// `put`.
+    /// A file not given all its bytes is an error at `finish` (direct or buffered), and
+    /// bytes past its end at `put`.
     #[test]
     fn missing_or_excess_bytes_are_errors() {
         let dir = tempfile::tempdir().unwrap();
@@ -454,7 +461,12 @@ mod tests {
         w.put(0, 0, &pattern(100)).unwrap();
         assert!(w.put(0, DIRECT_MIN - 1, b"ab").is_err());
         let e = w.finish().unwrap_err().to_string();
-        assert!(e.contains("not given all its bytes"), "{e}");
+        assert!(e.contains("was given 100 of its"), "{e}");
+        // The same for a small (buffered) file.
+        let w = StreamWriter::create(&[(p.clone(), 10)]).unwrap();
+        w.put(0, 0, b"abc").unwrap();
+        let e = w.finish().unwrap_err().to_string();
+        assert!(e.contains("was given 3 of its 10 bytes"), "{e}");
     }
 
     /// A descriptor whose `O_DIRECT` is cleared writes unaligned bytes (the fallback path).

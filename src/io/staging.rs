@@ -38,6 +38,29 @@ pub fn prefix(target_name: &OsStr) -> String {
     )
 }
 
+/// The target name a staging name (`.NAME.wsmap-HOST-PID-RANDOM`) stands for.
+fn target_name(name: &OsStr) -> Option<&str> {
+    let name = name.to_str()?.strip_prefix('.')?;
+    let at = name.rfind(".wsmap-")?;
+    let mut rest = name[at + ".wsmap-".len()..].rsplitn(3, '-');
+    let (_random, pid) = (rest.next()?, rest.next()?);
+    (rest.next().is_some() && pid.bytes().all(|b| b.is_ascii_digit()) && at > 0)
+        .then(|| &name[..at])
+}
+
+/// `path` as the user asked for it: a staging folder's name in it replaced by its target's
+/// (`out/.t_min.npy…` for an error inside `.out.wsmap-host-123-Xy/`, reads `out/t_min.npy`).
+pub fn as_target(path: &Path) -> PathBuf {
+    use std::path::Component;
+    path.components()
+        .filter(|c| !matches!(c, Component::CurDir))
+        .map(|c| match c {
+            Component::Normal(n) => target_name(n).map(OsStr::new).unwrap_or(n),
+            other => other.as_os_str(),
+        })
+        .collect()
+}
+
 /// Remembers `path` for removal on SIGINT/SIGTERM.
 pub fn register(path: &Path) {
     if let Ok(mut v) = STAGED.lock() {
@@ -161,5 +184,25 @@ pub fn special_kind(m: &std::fs::Metadata) -> Option<&'static str> {
         Some("a socket")
     } else {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn staging_names_read_as_their_targets() {
+        let p = Path::new("/tmp/./.out.v2.wsmap-node_1-4242-aB3xYz/sub/t_min.npy");
+        assert_eq!(as_target(p), Path::new("/tmp/out.v2/sub/t_min.npy"));
+        let s = format!("{}XYZ", prefix(OsStr::new("k1300_ls0.6")));
+        assert_eq!(target_name(OsStr::new(&s)), Some("k1300_ls0.6"));
+        for plain in [
+            "outputs/.hidden/a",
+            "x/.y.wsmap-host-notapid-r/z",
+            "a/.wsmap-h-1-r",
+        ] {
+            assert_eq!(as_target(Path::new(plain)), Path::new(plain), "{plain}");
+        }
     }
 }
