@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The main job against the numpy script, interleaved in one run (these machines are shared and
+# noisy: a ratio means something only when both sides ran in the same minutes).
+#
+#   benches/main_job.sh [--grid 256] [--rounds 4] [--backend cpu]
+#
+# Each round runs benches/numpy_map.py once and `wsmap --k 1300 --ls 0.6 --grid N` twice, each
+# into a fresh folder under a temporary directory (removed at the end), and prints the wall
+# clock of every run and wsmap's stage timings (summary.json); then the medians and their
+# ratio. WSMAP (default target/release/wsmap) and PYTHON (default python3, with numpy) choose
+# the programs.
+set -euo pipefail
+grid=256 rounds=4 backend=cpu
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --grid) grid="$2"; shift 2 ;;
+    --rounds) rounds="$2"; shift 2 ;;
+    --backend) backend="$2"; shift 2 ;;
+    *) echo "main_job.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+here="$(cd "$(dirname "$0")" && pwd)"
+wsmap="${WSMAP:-$here/../target/release/wsmap}"
+python="${PYTHON:-python3}"
+[[ -x "$wsmap" ]] || { echo "main_job.sh: no wsmap binary at $wsmap (cargo build --release)" >&2; exit 2; }
+"$python" -c 'import numpy' 2>/dev/null || { echo "main_job.sh: $python has no numpy" >&2; exit 2; }
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
+
+seconds() { # command... -> wall-clock seconds on stdout, the command's output discarded
+  local t0 t1
+  t0=$(date +%s.%N)
+  "$@" >/dev/null 2>&1
+  t1=$(date +%s.%N)
+  awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}'
+}
+
+numpy_times=() wsmap_times=()
+for r in $(seq "$rounds"); do
+  rm -rf "$work/numpy"
+  t=$(seconds "$python" "$here/numpy_map.py" --grid "$grid" -o "$work/numpy")
+  numpy_times+=("$t")
+  printf 'round %d  numpy %.2f s\n' "$r" "$t"
+  for i in 1 2; do
+    rm -rf "$work/wsmap"
+    t=$(seconds "$wsmap" --k 1300 --ls 0.6 --grid "$grid" --backend "$backend" --quiet -o "$work/wsmap")
+    wsmap_times+=("$t")
+    stages=$("$python" -c 'import json,sys; t=json.load(open(sys.argv[1]))["timings_s"]; print("  ".join("%s %.3f" % (k, t[k]) for k in ("grid","task","slices","write","total")))' "$work/wsmap/summary.json")
+    printf 'round %d  wsmap %.2f s  (%s)\n' "$r" "$t" "$stages"
+  done
+done
+median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+mn=$(median "${numpy_times[@]}") mw=$(median "${wsmap_times[@]}")
+printf 'median: numpy %.2f s, wsmap %.3f s (%s backend, %d³): %.1fx\n' \
+  "$mn" "$mw" "$backend" "$grid" "$(awk -v a="$mn" -v b="$mw" 'BEGIN {print a / b}')"
