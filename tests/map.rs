@@ -246,6 +246,15 @@ fn main_command_writes_images_fields_and_summary() {
     assert!(run(&["--force", "--quiet"]).status.success());
 }
 
+/// `wsmap` arguments of the paper's design mapped at 105³ (small slices) on `backend` into
+/// `out`.
+fn map_105(backend: &str, out: &str) -> Vec<String> {
+    let args = "--k 1300 --ls 0.6 --grid 105 --slice-res 16 --quiet --backend";
+    let mut v: Vec<String> = args.split(' ').map(String::from).collect();
+    v.extend([backend.into(), "-o".into(), out.into()]);
+    v
+}
+
 /// At 105³ the value `.npy` files and the `.vti` pass the direct-write threshold (8 MiB) and
 /// the planes (11 025 points) do not fall on the 1 MiB blocks: the files the command wrote
 /// while computing hold exactly the fields computed here, on both backends.
@@ -258,29 +267,18 @@ fn large_maps_write_exactly_their_fields_on_both_backends() {
         vec![("cpu", Box::new(CpuBackend::new()))];
     match wsmap::backend::gpu::GpuBackend::new() {
         Ok(g) => backends.push(("gpu", Box::new(g))),
-        Err(_) => assert!(
-            std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
-            "WSMAP_REQUIRE_GPU is set but no GPU"
-        ),
+        Err(_) => {
+            assert!(
+                std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
+                "WSMAP_REQUIRE_GPU is set but no GPU"
+            );
+            eprintln!("GPU TEST SKIPPED (no adapter): the CPU backend's files only");
+        }
     }
     for (name, mut be) in backends {
         let out = dir.path().join(name);
         let o = common::wsmap(
-            &[
-                "--k",
-                "1300",
-                "--ls",
-                "0.6",
-                "--grid",
-                "105",
-                "--slice-res",
-                "16",
-                "--backend",
-                name,
-                "--quiet",
-                "-o",
-                out.to_str().unwrap(),
-            ],
+            &map_105(name, out.to_str().unwrap()),
             std::path::Path::new("."),
         );
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -328,24 +326,7 @@ fn large_maps_write_exactly_their_fields_on_both_backends() {
 fn a_write_failing_mid_grid_leaves_nothing() {
     use std::os::unix::process::CommandExt;
     let dir = tempfile::tempdir().unwrap();
-    let mut c = common::command(
-        &[
-            "--k",
-            "1300",
-            "--ls",
-            "0.6",
-            "--grid",
-            "105",
-            "--slice-res",
-            "16",
-            "--backend",
-            "cpu",
-            "--quiet",
-            "-o",
-            "out",
-        ],
-        dir.path(),
-    );
+    let mut c = common::command(&map_105("cpu", "out"), dir.path());
     // SAFETY: only async-signal-safe calls between fork and exec.
     unsafe {
         c.pre_exec(|| {
