@@ -9,7 +9,7 @@ mod common;
 use common::{refused, Rng};
 use wsmap::model::Config;
 use wsmap::physics::cables::{cable_units, hyperplane_shifting};
-use wsmap::physics::distribution::{least_norm, solve_active_set, Bound};
+use wsmap::physics::distribution::{all_kkt_points, least_norm};
 use wsmap::physics::Vec3;
 
 fn example(name: &str) -> Config {
@@ -20,23 +20,6 @@ fn example(name: &str) -> Config {
 
 fn ex(f: &str) -> String {
     format!("{}/examples/{f}", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Every one of the 3ⁿ active sets through the KKT check.
-fn all_kkt_points(u: &[Vec3], w: &Vec3, fmin: f64, fmax: f64) -> Vec<Vec<f64>> {
-    let n = u.len();
-    (0..3usize.pow(n as u32))
-        .filter_map(|code| {
-            let b: Vec<Bound> = (0..n)
-                .map(|i| match code / 3usize.pow(i as u32) % 3 {
-                    0 => Bound::Free,
-                    1 => Bound::Lower,
-                    _ => Bound::Upper,
-                })
-                .collect();
-            solve_active_set(u, w, fmin, fmax, &b)
-        })
-        .collect()
 }
 
 /// Random poses and accelerations of the cable camera (4 cables) and the 8-cable box: where the

@@ -111,6 +111,26 @@ pub fn solve_active_set(
     Some(t)
 }
 
+/// Every KKT point, by trying all 3ⁿ active sets with [`solve_active_set`]: the brute-force
+/// reference [`least_norm`] is held to in the tests (exponential in n: for a few cables).
+/// Each point found gives the same tensions (the QP is strictly convex; a cable exactly at a
+/// bound may pass both ways).
+pub fn all_kkt_points(u: &[Vec3], w: &Vec3, fmin: f64, fmax: f64) -> Vec<Vec<f64>> {
+    let n = u.len();
+    (0..3usize.pow(n as u32))
+        .filter_map(|code| {
+            let b: Vec<Bound> = (0..n)
+                .map(|i| match code / 3usize.pow(i as u32) % 3 {
+                    0 => Bound::Free,
+                    1 => Bound::Lower,
+                    _ => Bound::Upper,
+                })
+                .collect();
+            solve_active_set(u, w, fmin, fmax, &b)
+        })
+        .collect()
+}
+
 /// The KKT multiplier λ for the active set: the solution of M λ = r (M = Σ_free u_i u_iᵀ)
 /// when the free cables span space. When they span a plane (normal n: two free cables, or
 /// coplanar ones), r must lie in it and λ = λ₀ + s n for any s that puts every bound cable on
@@ -323,20 +343,7 @@ mod tests {
             (Vec3::new(3.0, -2.0, -20.0), 5.0, 12.0),
             (Vec3::new(-6.0, 1.0, -9.0), 0.5, f64::INFINITY),
         ] {
-            let n = u.len();
-            let mut passing = Vec::new();
-            for code in 0..3usize.pow(n as u32) {
-                let b: Vec<Bound> = (0..n)
-                    .map(|i| match code / 3usize.pow(i as u32) % 3 {
-                        0 => Bound::Free,
-                        1 => Bound::Lower,
-                        _ => Bound::Upper,
-                    })
-                    .collect();
-                if let Some(t) = solve_active_set(&u, &w, fmin, fmax, &b) {
-                    passing.push(t);
-                }
-            }
+            let passing = all_kkt_points(&u, &w, fmin, fmax);
             assert!(!passing.is_empty(), "{w:?}");
             let d = least_norm(&u, &w, fmin, fmax, None).unwrap();
             assert_eq!(d.found, Found::Polished);
