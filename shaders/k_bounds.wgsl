@@ -30,6 +30,16 @@ struct PoseK {
 @group(0) @binding(2) var<storage, read> candidates: array<Candidate>;
 @group(0) @binding(3) var<storage, read_write> partials: array<KPartial>;
 
+// Twin of `spring_extension`: L_s + S − |p|, zero where |p| ≥ p_max (1 − FREE_TOL) (in f32 the
+// band is below one ulp: zero from p_max on).
+fn spring_extension(ls: f32, leg: f32) -> f32 {
+    let free = ls + params.rod_length;
+    if leg >= free * (1.0 - FREE_TOL) {
+        return 0.0;
+    }
+    return free - leg;
+}
+
 // Twin of `pose_k`: per group the half-lines T⁰ > 0, T^lo ≥ f_min and (with f_max)
 // T^hi ≤ f_max in k, in that order.
 fn pose_k(t: PoseTerms, ls: f32) -> PoseK {
@@ -43,7 +53,7 @@ fn pose_k(t: PoseTerms, ls: f32) -> PoseK {
         out.never = true;
         return out;
     }
-    let ext = spring_force(1.0, ls, t.leg);
+    let ext = spring_extension(ls, t.leg);
     let a = params.accel;
     var share = t.share;
     var weight = t.weight;

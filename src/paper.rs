@@ -136,6 +136,7 @@ fn accel_slice(
         markers_label: String::new(),
         outlines_label: "task cylinder".into(),
         equal_aspect: true,
+        extras: Default::default(),
     };
     let rgb = render_slice(
         &view,
@@ -605,7 +606,7 @@ fn run_rows(r: &mut Report, parts: &Parts, n: usize) {
         &parts.map,
     );
 
-    r.row("design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least T_max)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), format!("eq. (11) task: {}", opt(&sw[0])), "—".into(), "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 g: the task always touches p_max (docs/MODEL.md §7), where the spring share α = (L_s + S − |p|) ρ_i/3|p| vanishes; the exact k above exists only because the task grid's outermost points stop just short of p_max (α small but positive), so it is huge and grows without bound as the grid is refined");
+    r.row("design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least T_max)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), format!("eq. (11) task: {}", opt(&sw[0])), "—".into(), "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 g: the task always touches p_max (docs/MODEL.md §7), where the spring share α = (L_s + S − |p|) ρ_i/3|p| vanishes: on the bottom rim, a task point on every grid, no k changes the tensions, so the design curve has no k for any L_s (optimum_exact is null; design_curve.csv gives the reason per L_s)");
     r.row("design, H = 0.25 m task (the paper's final task)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), opt(&sw[1]), "—".into(), "the same placement with the paper's fixed H: its rim reaches or passes p_max for small L_s; the sweep reports what remains");
     r.row("design, envelope of the eq. (44) trajectory", "—".into(), opt(&sw[2]), "—".into(), "positions of eq. (44) as the task; the least T_max design that keeps T_min ≥ 10 N at 5 g in every direction along the path");
     let circle = match tp.jumps.iter().find(|x| x.velocity_jump.is_some()) {

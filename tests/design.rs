@@ -233,6 +233,10 @@ fn the_cli_writes_the_curve_and_the_exact_optimum() {
                 feasible: f[6] == "1",
                 k_min_attained: f[7] == "1",
                 n_points: f[8].parse().unwrap(),
+                k_min_points: x(f[9]),
+                k_min_at: [10, 11, 12].map(|i| x(f[i])),
+                k_max_at: [13, 14, 15].map(|i| x(f[i])),
+                t_max_at: [16, 17, 18].map(|i| x(f[i])),
                 reason: String::new(),
             }
         })
@@ -315,7 +319,12 @@ fn gpu_and_cpu_design_curves_agree() {
                 );
             }
         }
-        assert!(feasible > 0, "{task}: no feasible L_s to compare");
+        // The inscribed task touches p_max, where the spring is free: no L_s on either.
+        if task == "inscribed" {
+            assert_eq!(feasible, 0, "{task}");
+        } else {
+            assert!(feasible > 0, "{task}: no feasible L_s to compare");
+        }
     }
 }
 
@@ -488,4 +497,160 @@ fn the_model_notes_worked_example() {
     assert!((c.k_min - 1702.13).abs() < 0.005, "{}", c.k_min);
     assert!((c.t_max - 244.26).abs() < 0.005, "{}", c.t_max);
     assert!((c.t_min - 10.0).abs() < 1e-9);
+}
+
+/// The fixed cylinder of the issue (r = 0.17 m, z 0.75–0.9 m, L_s = 0.7 m), whose worst
+/// points lie on its rim: k_min on the bottom rim, T_max on the top rim at ±60°/180°.
+fn rim_plan(grid: usize, fmax: Option<f64>, dirs: Directions) -> SweepPlan {
+    let mut p = plan("cylinder:r=0.17,top=0.75,bottom=0.9", 5.0, fmax, dirs, None);
+    p.grid = grid;
+    p.lss = vec![0.7];
+    p
+}
+
+#[test]
+fn even_and_odd_grids_give_the_continuous_bounds_to_1e_9() {
+    let mut be = CpuBackend::new();
+    for (fmax, dirs) in [
+        (None, Directions::Exact),
+        (Some(260.0), Directions::Exact),
+        (Some(260.0), Directions::Sampled(fibonacci_sphere(50))),
+    ] {
+        let curves: Vec<CurvePoint> = [8usize, 9, 12, 13, 24]
+            .iter()
+            .map(|&n| design::point(&rim_plan(n, fmax, dirs.clone()), &mut be, 0.7).unwrap())
+            .collect();
+        let c0 = &curves[0];
+        assert!(c0.feasible, "{}", c0.reason);
+        // The points alone miss T_max on some grid: the top rim's worst angle lies between them.
+        let mut points_missed = false;
+        for (n, c) in [8usize, 9, 12, 13, 24].iter().zip(&curves) {
+            for (what, u, v) in [
+                ("k_min", c.k_min, c0.k_min),
+                ("k_max", c.k_max, c0.k_max),
+                ("t_max", c.t_max, c0.t_max),
+                ("t_min", c.t_min, c0.t_min),
+            ] {
+                assert!(
+                    (u.is_infinite() && v.is_infinite()) || (u - v).abs() <= 1e-9 * v.abs(),
+                    "grid {n} {fmax:?}: {what} {u} vs {v}"
+                );
+            }
+            assert!(c.k_min_points <= c.k_min * (1.0 + 1e-12));
+            let p = rim_plan(*n, fmax, dirs.clone());
+            let d = Design {
+                k: c.k_min,
+                ls: 0.7,
+            };
+            let tp = p.task.poses(&p.cfg.mechanism, &d, p.grid);
+            let red = be
+                .reduce(&EvalJob {
+                    mech: &p.cfg.mechanism,
+                    req: &p.cfg.requirements,
+                    dirs: &p.dirs,
+                    designs: &[d],
+                    poses: tp.as_poses(),
+                })
+                .unwrap()[0];
+            assert!(red.t_max <= c.t_max * (1.0 + 1e-12));
+            points_missed |= red.t_max < c.t_max * (1.0 - 1e-9);
+        }
+        assert!(
+            points_missed,
+            "{fmax:?}: every grid hit the worst T_max point"
+        );
+    }
+}
+
+/// The continuous bounds are never beaten by a dense independent sampling of the cylinder
+/// (random interior points, and dense rims and faces): each point's least feasible k (pose_k)
+/// ≤ k_min, largest ≥ k_max, and T_max at k_min ≤ the curve's t_max.
+#[test]
+fn the_continuous_bounds_hold_on_a_dense_sampling() {
+    use wsmap::physics::{evaluate_candidate, pose_k, pose_terms, winch_points, Vec3};
+    let mut be = CpuBackend::new();
+    let p = rim_plan(8, Some(260.0), Directions::Exact);
+    let c = design::point(&p, &mut be, 0.7).unwrap();
+    assert!(c.feasible, "{}", c.reason);
+    let (mech, req) = (&p.cfg.mechanism, &p.cfg.requirements);
+    let w = winch_points(mech);
+    let mut rng = common::Rng::new(19);
+    let mut pts: Vec<Vec3> = (0..100_000)
+        .map(|_| {
+            let (r, th) = (0.17 * rng.uniform(0.0, 1.0).sqrt(), rng.uniform(0.0, 6.3));
+            Vec3::new(r * th.cos(), r * th.sin(), rng.uniform(0.75, 0.9))
+        })
+        .collect();
+    for i in 0..20_000 {
+        let th = std::f64::consts::TAU * i as f64 / 20_000.0;
+        for z in [0.75, 0.9, rng.uniform(0.75, 0.9)] {
+            pts.push(Vec3::new(0.17 * th.cos(), 0.17 * th.sin(), z));
+        }
+    }
+    let d = Design {
+        k: c.k_min,
+        ls: 0.7,
+    };
+    let tol = 1e-12;
+    for q in &pts {
+        let t = pose_terms(mech, &w, &p.dirs, q);
+        let b = pose_k(mech, 0.7, &t, req);
+        assert!(!b.never, "{q:?}");
+        assert!(
+            b.lo <= c.k_min * (1.0 + tol),
+            "{q:?}: {} > k_min {}",
+            b.lo,
+            c.k_min
+        );
+        assert!(
+            b.hi >= c.k_max * (1.0 - tol),
+            "{q:?}: {} < k_max {}",
+            b.hi,
+            c.k_max
+        );
+        let e = evaluate_candidate(mech, &d, req, &t);
+        assert!(
+            e.t_max <= c.t_max * (1.0 + tol),
+            "{q:?}: {} > {}",
+            e.t_max,
+            c.t_max
+        );
+        assert!(
+            e.t_min >= c.t_min - tol * c.t_max,
+            "{q:?}: {} < {}",
+            e.t_min,
+            c.t_min
+        );
+    }
+}
+
+/// The paper's inscribed task touches p_max on its bottom rim, where the spring is free: no k
+/// works for any L_s on either backend (the rim is a task point on odd and even grids; its
+/// |p| = p_max only to rounding, α ≈ 1e-17, which once gave k_min ≈ 1e18 N/m).
+#[test]
+fn the_inscribed_task_is_infeasible_for_every_ls_on_both_backends() {
+    let mut backends: Vec<Box<dyn Backend>> = vec![Box::new(CpuBackend::new())];
+    match wsmap::backend::gpu::GpuBackend::new() {
+        Ok(g) => backends.push(Box::new(g)),
+        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
+            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
+        }
+        Err(e) => eprintln!("GPU PART SKIPPED (set WSMAP_REQUIRE_GPU=1 to fail): {e}"),
+    }
+    for be in backends.iter_mut() {
+        for grid in [9usize, 24, 41] {
+            let mut p = plan("inscribed", 5.0, None, Directions::Exact, None);
+            p.grid = grid;
+            p.lss = (0..7).map(|i| 0.4 + i as f64 * (0.8 / 6.0)).collect();
+            for c in design::curve(&p, be.as_mut()).unwrap() {
+                assert!(!c.feasible, "grid {grid} L_s {}: k_min {}", c.ls, c.k_min);
+                assert!(c.k_min.is_nan());
+                assert!(
+                    c.reason.contains("spring is free") || c.reason.contains("slack"),
+                    "{}",
+                    c.reason
+                );
+            }
+        }
+    }
 }

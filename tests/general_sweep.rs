@@ -40,6 +40,7 @@ fn three_cables_give_the_seed_design_curve() {
     let lss: Vec<f64> = (0..7).map(|i| 0.4 + 0.8 * i as f64 / 6.0).collect();
     for task in [
         "inscribed",
+        "inscribed:h=0.1",
         "cylinder:r=0.1,top=0.75,bottom=0.85",
         "path:paper",
     ] {
@@ -67,7 +68,12 @@ fn three_cables_give_the_seed_design_curve() {
                 compared += 1;
             }
         }
-        assert!(compared >= 2, "{task}: {compared} L_s values compared");
+        // The paper's inscribed task touches p_max, where the spring is free: no L_s works.
+        if task == "inscribed" {
+            assert_eq!(compared, 0, "{task}");
+        } else {
+            assert!(compared >= 2, "{task}: {compared} L_s values compared");
+        }
     }
 }
 
@@ -92,16 +98,32 @@ fn design_curve_matches_bisection_and_the_peak_is_a_peak() {
     let anchors = cfg.anchors();
     let mut checked = 0;
     for c in g.curve.iter().filter(|c| c.feasible) {
-        let points: Vec<_> = match p
+        // The task points and a dense sampling of the cylinder's rims and faces: the curve's
+        // bounds hold on the continuous cylinder, which the points alone only sample.
+        let mut points = p
             .task
             .poses(&cfg.mechanism, &Design { k: 1.0, ls: c.ls }, 10)
-        {
-            wsmap::sweep::task::TaskPoses::Grid(gr) => (0..gr.len())
-                .filter(|&i| gr.masked(i))
-                .map(|i| gr.point(i))
-                .collect::<Vec<_>>(),
-            wsmap::sweep::task::TaskPoses::Points(v) => v,
-        };
+            .0;
+        let n_task = points.len();
+        let mut rng = common::Rng::new(23);
+        for _ in 0..20_000 {
+            let (r, th) = (0.1 * rng.uniform(0.0, 1.0).sqrt(), rng.uniform(0.0, 6.3));
+            // A third on each face, where the extremes of k often are.
+            let z = [0.75, 0.85, rng.uniform(0.75, 0.85)][rng.next_u64() as usize % 3];
+            points.push(wsmap::physics::Vec3::new(r * th.cos(), r * th.sin(), z));
+        }
+        for i in 0..1500 {
+            let th = std::f64::consts::TAU * i as f64 / 1500.0;
+            for (r, z) in [
+                (0.1, 0.75),
+                (0.1, 0.85),
+                (0.1, 0.8),
+                (0.05, 0.75),
+                (0.05, 0.85),
+            ] {
+                points.push(wsmap::physics::Vec3::new(r * th.cos(), r * th.sin(), z));
+            }
+        }
         let at = |k: f64| {
             let d = Design { k, ls: c.ls };
             points
@@ -110,8 +132,9 @@ fn design_curve_matches_bisection_and_the_peak_is_a_peak() {
                 .collect::<Vec<_>>()
         };
         let all = |k: f64| at(k).iter().all(|e| e.feasible);
+        // The capability at the task points (the rule's measure, as the envelope has it).
         let least = |k: f64| {
-            at(k)
+            at(k)[..n_task]
                 .iter()
                 .map(|e| e.accel_max)
                 .fold(f64::INFINITY, f64::min)
@@ -122,12 +145,21 @@ fn design_curve_matches_bisection_and_the_peak_is_a_peak() {
             c.ls
         );
         assert!(
-            !all(c.k_min * (1.0 - 1e-7)),
+            !all(c.k_min * (1.0 - 2e-4)),
             "L_s = {}: k_min⁻ feasible",
             c.ls
         );
         assert!(c.k_max.is_finite(), "with f_max the interval is bounded");
-        assert!(all(c.k_max * (1.0 - 1e-9)) && !all(c.k_max * (1.0 + 1e-7)));
+        assert!(
+            all(c.k_max * (1.0 - 1e-9)),
+            "L_s = {}: k_max⁻ infeasible",
+            c.ls
+        );
+        assert!(
+            !all(c.k_max * (1.0 + 2e-4)),
+            "L_s = {}: k_max⁺ feasible",
+            c.ls
+        );
         // Bisection from outside for k_min, to compare the value itself.
         let (mut lo, mut hi) = (c.k_min * 0.5, c.k_min * 2.0);
         for _ in 0..100 {
@@ -138,7 +170,13 @@ fn design_curve_matches_bisection_and_the_peak_is_a_peak() {
                 lo = m
             }
         }
-        assert!((hi - c.k_min).abs() < 1e-9 * c.k_min, "{hi} vs {}", c.k_min);
+        // From inside: the dense sampling's threshold approaches the supremum from below (its
+        // spacing of ~2 mm leaves up to ~1e-4 near a smooth maximum).
+        assert!(
+            hi <= c.k_min * (1.0 + 1e-12) && hi >= c.k_min * (1.0 - 2e-4),
+            "{hi} vs {}",
+            c.k_min
+        );
         let best = least(c.k_best);
         assert!((best - c.accel_best).abs() < 1e-9 * best.abs().max(1.0));
         for i in 0..=40 {

@@ -404,3 +404,63 @@ fn refine_stays_in_range_and_quiet_is_quiet() {
     ok(&o);
     assert!(String::from_utf8_lossy(&o.stderr).contains("design rule optimum"));
 }
+
+/// The exact optimum outside the requested k range is said on stderr, even with `--quiet`, in
+/// numbers of at most 7 significant digits (files keep full precision); inside the range the
+/// line is plain.
+#[test]
+fn out_of_range_optimum_is_said_in_readable_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |k: &str, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--task",
+            "cylinder:r=0.17,top=0.75,bottom=0.9",
+            "--k",
+            k,
+            "--ls",
+            "0.7",
+            "--grid",
+            "8",
+            "--min-height",
+            "0.05",
+            "--backend",
+            "cpu",
+            "--force",
+            "-o",
+            "o",
+        ];
+        args.extend_from_slice(extra);
+        let o = wsmap(&args, dir.path(), &[]);
+        ok(&o);
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let long_number = |s: &str| {
+        s.split(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .any(|w| w.chars().filter(|c| c.is_ascii_digit()).count() > 7)
+    };
+    let below = run("500..=1000", &["--quiet"]);
+    assert!(
+        below.contains("k = 1130.789 N/m")
+            && below.contains(
+                "outside the requested k range 500–1000 N/m: no spring in that range meets the requirements"
+            ),
+        "{below}"
+    );
+    assert!(!long_number(&below), "{below}");
+    let curve = std::fs::read_to_string(dir.path().join("o/design_curve.csv")).unwrap();
+    assert!(curve.contains("1130.789496815"), "{curve}");
+    let above = run("1200..=3000", &[]);
+    assert!(
+        above.contains(
+            "below the requested k range 1200–3000 N/m: its softest spring 1200 N/m also works"
+        ),
+        "{above}"
+    );
+    assert!(!long_number(&above), "{above}");
+    let inside = run("1000..=1200", &[]);
+    assert!(
+        inside.contains("exact optimum") && !inside.contains("requested k range"),
+        "{inside}"
+    );
+}

@@ -395,6 +395,15 @@ fn sweep<'py>(
     dc.set_item("feasible", column(py, c, |p| p.feasible))?;
     dc.set_item("k_min_attained", column(py, c, |p| p.k_min_attained))?;
     dc.set_item("n_points", column(py, c, |p| p.n_points))?;
+    dc.set_item("k_min_points", column(py, c, |p| p.k_min_points))?;
+    for (name, at) in [("k_min", 0usize), ("k_max", 1), ("t_max", 2)] {
+        for (j, axis) in ["x", "y", "z"].iter().enumerate() {
+            dc.set_item(
+                format!("{name}_{axis}"),
+                column(py, c, |p| [p.k_min_at, p.k_max_at, p.t_max_at][at][j]),
+            )?;
+        }
+    }
     dc.set_item(
         "reason",
         c.iter().map(|p| p.reason.clone()).collect::<Vec<String>>(),

@@ -44,6 +44,38 @@ pub fn push_num(out: &mut String, v: f64) {
     };
 }
 
+/// A number for people (stderr lines): 7 significant digits at most, trailing zeros dropped,
+/// plain between 1e-4 and 1e6, scientific beyond (`187901.7`, `1.299218e18`, `0.0001234`).
+/// Files keep [`num`]'s full precision.
+pub fn readable(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() {
+        return num(v);
+    }
+    let trim = |s: &str| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    let sci = || {
+        let s = format!("{v:.6e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{e}", trim(m))
+    };
+    if !(1e-4..1e6).contains(&a) {
+        return sci();
+    }
+    let decimals = (6 - a.log10().floor() as i32).max(0) as usize;
+    let s = trim(&format!("{v:.decimals$}"));
+    // 999999.96 rounds to 1000000: said the scientific way, as every value from 1e6 on.
+    if s.parse::<f64>().is_ok_and(|x| x.abs() >= 1e6) {
+        return sci();
+    }
+    s
+}
+
 /// k of a finite nonzero `v` = m 2^-k with m odd: its digits after the binary point.
 fn binary_fraction_digits(v: f64) -> i64 {
     let bits = v.to_bits();
@@ -59,6 +91,25 @@ fn binary_fraction_digits(v: f64) -> i64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn readable_numbers_have_at_most_seven_digits() {
+        for (v, want) in [
+            (1299217885395792128.0, "1.299218e18"),
+            (187901.70990000001, "187901.7"),
+            (1130.7894968150547, "1130.789"),
+            (0.33999999999999997, "0.34"),
+            (0.7, "0.7"),
+            (0.0, "0"),
+            (1e6, "1e6"),
+            (999999.94, "999999.9"),
+            (-41.18, "-41.18"),
+            (0.000012345678, "1.234568e-5"),
+            (2.5e-300, "2.5e-300"),
+        ] {
+            assert_eq!(super::readable(v), want, "{v}");
+        }
+    }
+
     #[test]
     fn numbers_are_short_and_round_trip() {
         for (v, s) in [

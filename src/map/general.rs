@@ -193,6 +193,7 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
             markers_label: "anchors (projected)".into(),
             outlines_label: String::new(),
             equal_aspect: true,
+            extras: Default::default(),
         };
         let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
         let raster = |values: Vec<f64>, shown: Vec<bool>| Raster {

@@ -350,6 +350,7 @@ fn slice_images(
         markers_label: "winch points C_i (* projected)".into(),
         outlines_label: "task cylinder".into(),
         equal_aspect: true,
+        extras: Default::default(),
     };
     let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {
         nu,

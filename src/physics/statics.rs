@@ -444,7 +444,7 @@ pub fn pose_k(mech: &Mechanism, ls: f64, t: &PoseTerms, req: &Requirements) -> P
         out.never = true;
         return out;
     }
-    let ext = spring_force(mech, &design, t.leg);
+    let ext = spring_extension(mech, ls, t.leg);
     let a = req.accel.value;
     for i in 0..3 {
         let alpha = ext * t.share[i];
@@ -510,6 +510,25 @@ impl Category {
 /// |p| within a few 10⁻⁸ of its f64 value, far inside the tolerance. The backends can differ
 /// only for positions between about 0.8 and 1.2 µm/m beyond a limit.
 pub const LIMIT_TOL: f64 = 1e-6;
+
+/// Relative band below p_max in which the spring counts as free in the design's lines in k:
+/// at |p| ≥ p_max (1 − `FREE_TOL`) the extension L_s + S − |p| is zero to rounding (the
+/// inscribed task's bottom rim lies on p_max, but its computed |p| is off by ~10⁻¹⁶), and
+/// dividing by it would turn "no k works" into k = 10¹⁸ N/m.
+pub const FREE_TOL: f64 = 1e-12;
+
+/// The spring's extension per unit k for the lines in k, L_s + S − |p| (m), zero where the
+/// spring is free within [`FREE_TOL`].
+/// WGSL twin: `spring_extension` in `shaders/k_bounds.wgsl`.
+#[inline]
+pub fn spring_extension(mech: &Mechanism, ls: f64, leg: f64) -> f64 {
+    let free = ls + mech.rod_length;
+    if leg >= free * (1.0 - FREE_TOL) {
+        0.0
+    } else {
+        free - leg
+    }
+}
 
 /// Spring range of eq. (9): p_min ≤ |p| ≤ p_max, with the boundary rule of [`LIMIT_TOL`].
 /// WGSL twin: `in_spring_range` in `shaders/common.wgsl`.

@@ -70,6 +70,53 @@ pub struct SliceView {
     /// u and v are lengths in one unit (a spatial slice): drawn at equal aspect, a metre as
     /// long along u as along v on the page. False for (k, L_s) maps.
     pub equal_aspect: bool,
+    /// Further labelled lines and markers, a key for the grey cells, a note (design maps).
+    pub extras: Overlays,
+}
+
+/// Annotations beyond a slice's own: what a design map over (k, L_s) adds.
+#[derive(Clone, Debug, Default)]
+pub struct Overlays {
+    pub lines: Vec<Polyline>,
+    /// Round markers with their texts, under one legend entry `points_label`.
+    pub points: Vec<((f64, f64), String)>,
+    pub points_label: String,
+    /// The legend's name for grey cells (None: no entry).
+    pub grey_label: Option<String>,
+    /// Cells drawn in colour but struck through (hatched), row-major as the raster, and the
+    /// legend's name for them.
+    pub hatched: Option<(Vec<bool>, String)>,
+    /// A statement drawn across the top of the plot (e.g. "no candidate is feasible").
+    pub note: Option<String>,
+}
+
+/// Labelled polylines in data coordinates, one legend entry.
+#[derive(Clone, Debug)]
+pub struct Polyline {
+    pub label: String,
+    pub color: Rgb,
+    pub width: u32,
+    pub paths: Vec<Vec<(f64, f64)>>,
+}
+
+/// Where data coordinates land in a rendered image: the pixels of two data corners.
+#[derive(Clone, Copy, Debug)]
+pub struct PixelMap {
+    pub data: [(f64, f64); 2],
+    pub pixels: [(i32, i32); 2],
+}
+
+impl PixelMap {
+    /// The pixel (column, row) of data point (u, v) (v as plotted: see [`SliceView::pv`]).
+    pub fn pixel(&self, u: f64, v: f64) -> (i32, i32) {
+        let [(u0, v0), (u1, v1)] = self.data;
+        let [(x0, y0), (x1, y1)] = self.pixels;
+        let lerp = |t: f64, a: i32, b: i32| (a as f64 + t * (b - a) as f64).round() as i32;
+        (
+            lerp((u - u0) / (u1 - u0), x0, x1),
+            lerp((v - v0) / (v1 - v0), y0, y1),
+        )
+    }
 }
 
 impl SliceView {
@@ -141,7 +188,17 @@ fn tick_decimals(span: f64) -> usize {
 
 /// Renders one slice plot into an RGB buffer of [`SLICE_SIZE`].
 pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Result<Vec<u8>> {
+    render_slice_mapped(view, raster, legend).map(|(buf, _)| buf)
+}
+
+/// [`render_slice`], and where the data coordinates landed (for tests that read pixels back).
+pub fn render_slice_mapped(
+    view: &SliceView,
+    raster: &Raster,
+    legend: &Legend,
+) -> Result<(Vec<u8>, PixelMap)> {
     ensure_font();
+    let map;
     let (w, h) = SLICE_SIZE;
     let mut buf = vec![255u8; (w * h * 3) as usize];
     {
@@ -186,11 +243,21 @@ pub fn render_slice(view: &SliceView, raster: &Raster, legend: &Legend) -> Resul
         chart
             .draw_series(cells(view, raster, legend, du, dv))
             .map_err(draw_err)?;
-        draw_overlays(&mut chart, view)?;
+        let colors: Vec<RGBColor> = (0..raster.values.len())
+            .map(|k| cell_color(raster, legend, k))
+            .collect();
+        draw_overlays(&mut chart, view, (du, dv, raster.nu), &colors)?;
         draw_legend(&side, legend)?;
+        map = PixelMap {
+            data: [(u0, v0), (u1, v1)],
+            pixels: [
+                chart.backend_coord(&(u0, v0)),
+                chart.backend_coord(&(u1, v1)),
+            ],
+        };
         root.present().map_err(draw_err)?;
     }
-    Ok(buf)
+    Ok((buf, map))
 }
 
 /// The chart's margin and label areas, px (the plotting area is what remains).
@@ -218,6 +285,28 @@ fn equal_aspect<'a>(
     area.margin(t as u32, b as u32, l as u32, r as u32)
 }
 
+/// The colour of cell `k`: grey outside the workspace or where undefined, else the legend's.
+fn cell_color(raster: &Raster, legend: &Legend, k: usize) -> RGBColor {
+    let v = raster.values[k];
+    if !raster.shown[k] || v.is_nan() {
+        return rgb(GREY);
+    }
+    match legend {
+        Legend::Scale { scale, .. } => rgb(scale.color(v)),
+        Legend::Categories => rgb(CATEGORY_COLOURS[(v as usize).min(2)]),
+    }
+}
+
+/// A stroke colour that reads over `c`: dark grey on light colours, light grey on dark ones.
+fn ink_on(c: RGBColor) -> RGBColor {
+    let lum = 0.299 * f64::from(c.0) + 0.587 * f64::from(c.1) + 0.114 * f64::from(c.2);
+    if lum > 110.0 {
+        RGBColor(60, 60, 60)
+    } else {
+        RGBColor(225, 225, 225)
+    }
+}
+
 /// The raster as rectangles: one per run of equal colour along a row (grey outside the
 /// workspace, and the 8-bit colours of a smooth field, come in long runs): the same pixels as
 /// one rectangle per cell, a fraction of the drawing calls.
@@ -228,16 +317,7 @@ fn cells(
     du: f64,
     dv: f64,
 ) -> Vec<Rectangle<(f64, f64)>> {
-    let color_of = |k: usize| -> RGBColor {
-        let v = raster.values[k];
-        if !raster.shown[k] || v.is_nan() {
-            return rgb(GREY);
-        }
-        match legend {
-            Legend::Scale { scale, .. } => rgb(scale.color(v)),
-            Legend::Categories => rgb(CATEGORY_COLOURS[(v as usize).min(2)]),
-        }
-    };
+    let color_of = |k: usize| cell_color(raster, legend, k);
     let mut cells = Vec::new();
     for iv in 0..raster.nv {
         let v = view.v_range.0 + iv as f64 * dv;
@@ -267,8 +347,14 @@ pub(crate) type SliceChart<'a, 'b> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
-/// The feasibility boundary, the task outlines, the labelled markers and their key.
-fn draw_overlays<'a>(chart: &mut SliceChart<'a, 'a>, view: &SliceView) -> Result<()> {
+/// The feasibility boundary, the task outlines, the labelled markers and their key;
+/// `hatch_grid` (cell sizes and columns) places the hatched cells.
+fn draw_overlays<'a>(
+    chart: &mut SliceChart<'a, 'a>,
+    view: &SliceView,
+    hatch_grid: (f64, f64, usize),
+    cell_colors: &[RGBColor],
+) -> Result<()> {
     let pv = |p: &(f64, f64)| (p.0, view.pv(p.1));
     if !view.boundary.is_empty() {
         chart
@@ -317,7 +403,92 @@ fn draw_overlays<'a>(chart: &mut SliceChart<'a, 'a>, view: &SliceView) -> Result
             }))
             .map_err(draw_err)?;
     }
-    if !(view.boundary.is_empty() && view.outlines.is_empty() && view.markers.is_empty()) {
+    let x = &view.extras;
+    if let Some((cells, label)) = &x.hatched {
+        let (du, dv, nu) = hatch_grid;
+        let u0 = view.u_range.0;
+        let strokes: Vec<PathElement<(f64, f64)>> = cells
+            .iter()
+            .enumerate()
+            .filter(|(_, &h)| h)
+            .map(|(k, _)| {
+                let (iu, iv) = ((k % nu) as f64, (k / nu) as f64);
+                let (u, v) = (u0 + iu * du, view.v_range.0 + iv * dv);
+                PathElement::new(
+                    vec![
+                        (u - du / 2.0, view.pv(v - dv / 2.0)),
+                        (u + du / 2.0, view.pv(v + dv / 2.0)),
+                    ],
+                    ink_on(cell_colors[k]).stroke_width(1),
+                )
+            })
+            .collect();
+        chart
+            .draw_series(strokes)
+            .map_err(draw_err)?
+            .label(label.as_str())
+            .legend(|(x, y)| {
+                PathElement::new(
+                    vec![(x, y + 6), (x + 12, y - 6)],
+                    RGBColor(60, 60, 60).stroke_width(1),
+                )
+            });
+    }
+    for line in &x.lines {
+        let c = rgb(line.color);
+        let w = line.width;
+        chart
+            .draw_series(
+                line.paths.iter().map(|p| {
+                    PathElement::new(p.iter().map(pv).collect::<Vec<_>>(), c.stroke_width(w))
+                }),
+            )
+            .map_err(draw_err)?
+            .label(line.label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(w)));
+    }
+    if !x.points.is_empty() {
+        let blue = RGBColor(0, 70, 200);
+        chart
+            .draw_series(
+                x.points
+                    .iter()
+                    .map(|(p, _)| Circle::new(pv(p), 6, blue.filled())),
+            )
+            .map_err(draw_err)?
+            .label(x.points_label.as_str())
+            .legend(move |(x, y)| Circle::new((x + 9, y), 5, blue.filled()));
+        chart
+            .draw_series(
+                x.points.iter().map(|(p, name)| {
+                    Text::new(name.clone(), pv(p), ("sans-serif", 14).into_font())
+                }),
+            )
+            .map_err(draw_err)?;
+    }
+    if let Some(label) = &x.grey_label {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(draw_err)?
+            .label(label.as_str())
+            .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], rgb(GREY).filled()));
+    }
+    if let Some(note) = &x.note {
+        // A legend entry of its own: on the legend's white ground it reads over any colour.
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(draw_err)?
+            .label(note.as_str())
+            .legend(|(x, y)| Text::new("!", (x + 6, y - 7), ("sans-serif", 14).into_font()));
+    }
+    let any_extra = !x.lines.is_empty()
+        || !x.points.is_empty()
+        || x.grey_label.is_some()
+        || x.hatched.is_some()
+        || x.note.is_some();
+    if any_extra
+        || !(view.boundary.is_empty() && view.outlines.is_empty() && view.markers.is_empty())
+    {
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
@@ -529,6 +700,7 @@ mod tests {
             markers_label: "m".into(),
             outlines_label: "o".into(),
             equal_aspect: true,
+            extras: Default::default(),
         };
         let raster = Raster {
             nu: n,

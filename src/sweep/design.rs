@@ -15,6 +15,7 @@
 //! (`physics::classify`): spring range, swing limit and no singularity (independent of k);
 //! T⁰_i > 0 (strict); T_i^lo ≥ f_min; T_i^hi ≤ f_max when given; and k > 0.
 
+use super::continuous::{sup_over_cylinder, sup_over_points, Attained};
 use super::output::Row;
 use super::task::TaskPoses;
 use super::SweepPlan;
@@ -22,24 +23,35 @@ use crate::backend::reduce::NO_INDEX;
 use crate::backend::{Backend, EvalJob};
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::{in_spring_range, pose_terms, winch_points, Vec3};
+use crate::physics::{
+    evaluate_candidate, in_spring_range, pose_k, pose_terms, spring_extension, winch_points, Vec3,
+};
 use serde::Serialize;
 
 /// `design_curve.csv`'s header (its first seven columns are fixed: scripts depend on them).
 pub const CURVE_HEADER: &str =
-    "ls,k_min,k_max,t_min,t_max,task_height,feasible,k_min_attained,n_points";
+    "ls,k_min,k_max,t_min,t_max,task_height,feasible,k_min_attained,n_points,\
+k_min_points,k_min_x,k_min_y,k_min_z,k_max_x,k_max_y,k_max_z,t_max_x,t_max_y,t_max_z";
 
 /// The feasible k of one L_s: the interval (or none) and what bounds it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CurvePoint {
     pub ls: f64,
-    /// Least feasible k, N/m (NaN when no k works).
+    /// Least feasible k over the continuous task, N/m (NaN when no k works).
     pub k_min: f64,
-    /// Largest feasible k, N/m (+∞ without an upper bound, NaN when no k works).
+    /// Largest feasible k over the continuous task, N/m (+∞ without an upper bound, NaN when
+    /// no k works).
     pub k_max: f64,
-    /// T_min and T_max over the task at k_min, N (the brute-force reduction at that design).
+    /// The infimum of T_min and the supremum of T_max over the continuous task at k_min, N.
     pub t_min: f64,
     pub t_max: f64,
+    /// The backend's max-reduction of the least feasible k over the task points alone, N/m
+    /// (NaN when no k works at some point): below `k_min` when the worst point lies between them.
+    pub k_min_points: f64,
+    /// Where k_min, k_max and T_max are attained (NaN where there is none).
+    pub k_min_at: [f64; 3],
+    pub k_max_at: [f64; 3],
+    pub t_max_at: [f64; 3],
     pub task_height: f64,
     pub feasible: bool,
     /// false when k_min is only approached (a strict bound, T⁰ > 0 or k > 0, binds there).
@@ -201,7 +213,7 @@ impl TaskBound {
             Moved::Hi => self.hi_why = why(),
             Moved::Emptied if self.never.is_none() => {
                 self.never = Some(format!(
-                    "{}: no spring share there (α = 0), so no k changes it",
+                    "{}: the spring is free there (|p| = p_max within 1e-12, α = 0), so no k changes it",
                     why()
                 ));
             }
@@ -241,7 +253,7 @@ fn pose_reasons(plan: &SweepPlan, ls: f64, p: &Vec3) -> TaskBound {
         return b;
     }
     // α_i = (L_s + S − |p|) ρ_i / (3|p|): the spring force per unit k times the share.
-    let ext = crate::physics::spring_force(mech, &design, t.leg);
+    let ext = spring_extension(mech, ls, t.leg);
     for i in 0..3 {
         let alpha = ext * t.share[i];
         let g = i + 1;
@@ -307,13 +319,29 @@ pub fn curve(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<CurvePoint>> 
     plan.lss.iter().map(|&ls| point(plan, be, ls)).collect()
 }
 
-/// The design curve at one free length.
+/// The supremum of `f` over the task: over the continuous cylinder for cylinder tasks
+/// ([`super::continuous`]), over the points for `path:`/`points:` tasks.
+fn sup_over_task(
+    plan: &SweepPlan,
+    ls: f64,
+    points: &[Vec3],
+    f: &(dyn Fn(&Vec3) -> f64 + Sync),
+) -> Option<Attained> {
+    let d0 = Design { k: 1.0, ls };
+    match plan.task.cylinder(&plan.cfg.mechanism, &d0) {
+        Some(c) => sup_over_cylinder(&c, plan.grid, points, f),
+        None => sup_over_points(points, f),
+    }
+}
+
+/// The design curve at one free length: the task points' reduction on `be`, then k_min, k_max
+/// and T_max over the continuous task in f64 (the supremum of each point's least feasible k,
+/// the infimum of its largest, the supremum of T_max at k_min; docs/MODEL.md §7).
 pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoint> {
-    let mech = &plan.cfg.mechanism;
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let d0 = Design { k: 1.0, ls };
     let (tp, task_height) = plan.task_at(&d0);
-    let (b, n) = interval(plan, be, ls, &tp)?;
-    let empty = b.k.is_empty();
+    let (grid_bound, n) = interval(plan, be, ls, &tp)?;
     let nan = f64::NAN;
     let mut pt = CurvePoint {
         ls,
@@ -321,46 +349,83 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
         k_max: nan,
         t_min: nan,
         t_max: nan,
+        k_min_points: if grid_bound.never.is_some() {
+            nan
+        } else {
+            grid_bound.k.lo
+        },
+        k_min_at: [nan; 3],
+        k_max_at: [nan; 3],
+        t_max_at: [nan; 3],
         task_height,
         feasible: false,
         k_min_attained: false,
         n_points: n,
         reason: String::new(),
     };
-    if n == 0 {
+    let points = &tp.0;
+    let winches = winch_points(mech);
+    let bounds = |p: &Vec3| pose_k(mech, ls, &pose_terms(mech, &winches, &plan.dirs, p), req);
+    let lo = |p: &Vec3| {
+        let b = bounds(p);
+        if b.never {
+            f64::INFINITY
+        } else {
+            b.lo
+        }
+    };
+    let Some(k_lo) = sup_over_task(plan, ls, points, &lo) else {
         pt.reason = "the task has no points".into();
         return Ok(pt);
-    }
-    if let Some(w) = b.never {
-        pt.reason = w;
+    };
+    if k_lo.value == f64::INFINITY {
+        pt.reason = pose_reasons(plan, ls, &k_lo.at)
+            .never
+            .unwrap_or_else(|| format!("no k works at {}", at(&k_lo.at)));
         return Ok(pt);
     }
-    if empty {
+    let neg_hi = |p: &Vec3| -bounds(p).hi;
+    let k_hi = sup_over_task(plan, ls, points, &neg_hi).expect("points");
+    let (k_min, k_max) = (k_lo.value, -k_hi.value);
+    let (lo_strict, hi_strict) = (bounds(&k_lo.at).lo_strict, bounds(&k_hi.at).hi_strict);
+    let why_lo = pose_reasons(plan, ls, &k_lo.at).lo_why;
+    let why_hi = if k_max.is_finite() {
+        pose_reasons(plan, ls, &k_hi.at).hi_why
+    } else {
+        "no upper limit".into()
+    };
+    if k_min > k_max || (k_min == k_max && (lo_strict || hi_strict)) {
         pt.reason = format!(
-            "no k works: the lower bound {} N/m ({}) exceeds the upper bound {} N/m ({})",
-            crate::io::num(b.k.lo),
-            b.lo_why,
-            crate::io::num(b.k.hi),
-            b.hi_why
+            "no k works: the lower bound {} N/m ({why_lo}) exceeds the upper bound {} N/m ({why_hi})",
+            crate::io::num(k_min),
+            crate::io::num(k_max),
         );
         return Ok(pt);
     }
-    let design = Design { k: b.k.lo, ls };
-    let designs = [design];
-    let red = be.reduce(&EvalJob {
-        mech,
-        req: &plan.cfg.requirements,
-        dirs: &plan.dirs,
-        designs: &designs,
-        poses: tp.as_poses(),
-    })?[0];
-    pt.k_min = b.k.lo;
-    pt.k_max = b.k.hi;
-    pt.t_min = red.t_min;
-    pt.t_max = red.t_max;
+    let design = Design { k: k_min, ls };
+    let eval = |p: &Vec3| {
+        evaluate_candidate(
+            mech,
+            &design,
+            req,
+            &pose_terms(mech, &winches, &plan.dirs, p),
+        )
+    };
+    let t_max = sup_over_task(plan, ls, points, &|p| eval(p).t_max).expect("points");
+    let t_min = sup_over_task(plan, ls, points, &|p| -eval(p).t_min).expect("points");
+    let xyz = |p: &Vec3| [p.x, p.y, p.z];
+    pt.k_min = k_min;
+    pt.k_max = k_max;
+    pt.t_min = -t_min.value;
+    pt.t_max = t_max.value;
+    pt.k_min_at = xyz(&k_lo.at);
+    if k_max.is_finite() {
+        pt.k_max_at = xyz(&k_hi.at);
+    }
+    pt.t_max_at = xyz(&t_max.at);
     pt.feasible = true;
-    pt.k_min_attained = !b.k.lo_strict;
-    pt.reason = format!("k_min set by: {}; k_max by: {}", b.lo_why, b.hi_why);
+    pt.k_min_attained = !lo_strict;
+    pt.reason = format!("k_min set by: {why_lo}; k_max by: {why_hi}");
     Ok(pt)
 }
 
@@ -372,7 +437,7 @@ pub fn to_csv(points: &[CurvePoint]) -> String {
     for p in points {
         let opt = |v: f64| if v.is_finite() { num(v) } else { String::new() };
         s.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{}",
             num(p.ls),
             opt(p.k_min),
             opt(p.k_max),
@@ -381,8 +446,14 @@ pub fn to_csv(points: &[CurvePoint]) -> String {
             num(p.task_height),
             u8::from(p.feasible),
             u8::from(p.k_min_attained),
-            p.n_points
+            p.n_points,
+            opt(p.k_min_points),
         ));
+        for v in p.k_min_at.iter().chain(&p.k_max_at).chain(&p.t_max_at) {
+            s.push(',');
+            s.push_str(&opt(*v));
+        }
+        s.push('\n');
     }
     s
 }

@@ -13,7 +13,7 @@
 //! over the task**, k (L_s + S − min |p|): at each L_s that is k_min (for three cables the
 //! paper's rule picks k_min too).
 
-use super::task::TaskPoses;
+use super::continuous::sup_over_cylinder;
 use super::{Method, SweepPlan, SweepRun};
 use crate::backend::{Backend, BackendInfo, CableJob};
 use crate::error::{Error, Result};
@@ -160,7 +160,8 @@ impl PoseLines {
             };
         };
         let p_hat = p / len;
-        let compression = design.leg_max(mech) - len;
+        // The spring's compression per unit k, zero where it is free to rounding (FREE_TOL).
+        let compression = crate::physics::spring_extension(mech, ls, len);
         let fmax = req.fmax.unwrap_or(f64::INFINITY);
         let mg = (mech.mass, mech.gravity);
         PoseLines {
@@ -293,6 +294,33 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
             }
         }
     }
+    // The continuous cylinder: the supremum of the points' lower ends, the infimum of their
+    // upper ends (docs/MODEL.md §7; `path:`/`points:` tasks are their points).
+    let d0 = Design { k: 1.0, ls };
+    if let Some(c) = plan.task.cylinder(&plan.cfg.mechanism, &d0) {
+        let anchors = plan.cfg.anchors();
+        let a = plan.cfg.requirements.accel.value;
+        let iv = |p: &Vec3| PoseLines::at(plan, &anchors, ls, p).k_interval(m, a);
+        let k_lo = sup_over_cylinder(&c, plan.grid, points, &|p| {
+            iv(p).map_or(f64::INFINITY, |v| v.0)
+        });
+        let k_hi = sup_over_cylinder(&c, plan.grid, points, &|p| {
+            iv(p).map_or(f64::INFINITY, |v| -v.1)
+        });
+        if let (Some(k_lo), Some(k_hi)) = (k_lo, k_hi) {
+            if k_lo.value == f64::INFINITY {
+                let p = k_lo.at;
+                none.reason = Some(format!(
+                    "no stiffness gives the task point ({:.4}, {:.4}, {:.4}) m (between the task points) a capability of {} in every direction",
+                    p.x, p.y, p.z,
+                    plan.cfg.requirements.accel
+                ));
+                return none;
+            }
+            lo = lo.max(k_lo.value);
+            hi = hi.min(-k_hi.value);
+        }
+    }
     if lo > hi {
         none.reason = Some(format!(
             "the task points' feasible stiffness intervals do not overlap (k ≥ {} N/m at one, ≤ {} N/m at another)",
@@ -342,17 +370,7 @@ fn curve_csv(curve: &[GeneralCurvePoint]) -> String {
 fn task_points(plan: &SweepPlan, ls: f64) -> (Vec<Vec3>, (f64, f64)) {
     let d = Design { k: plan.ks[0], ls };
     let (tp, height) = plan.task_at(&d);
-    let points = match tp {
-        TaskPoses::Points(p) => p,
-        grid @ TaskPoses::Grid(_) => {
-            // The grid's points inside the task (as the three-group sweep counts them).
-            let poses = grid.as_poses();
-            (0..poses.len())
-                .filter(|&i| poses.masked(i))
-                .map(|i| poses.point(i))
-                .collect()
-        }
-    };
+    let points = tp.0;
     let nearest = points
         .iter()
         .map(|p| p.norm())
@@ -770,18 +788,18 @@ pub fn check(job: &SweepRun) -> Result<()> {
 fn contour(
     plan: &SweepPlan,
     rows: &[GeneralRow],
-    opt: Option<usize>,
+    (opt, curve): (Option<usize>, &[GeneralCurvePoint]),
     path: &std::path::Path,
 ) -> Result<()> {
     let req = &plan.cfg.requirements;
     let (nu, nv) = (plan.ks.len(), plan.lss.len());
     let values: Vec<f64> = rows.iter().map(|r| r.accel_min).collect();
-    let (lo, hi) = values
+    // In colour: the candidates whose every task point is reachable.
+    let reachable: Vec<bool> = rows
         .iter()
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
+        .map(|r| r.n_points > 0 && r.n_reachable == r.n_points)
+        .collect();
+    let (lo, hi) = super::output::shown_range(&values, &reachable);
     let a = req.accel.value;
     let raster = Raster {
         nu,
@@ -789,16 +807,32 @@ fn contour(
         shown: values.iter().map(|v| v.is_finite()).collect(),
         values: values.clone(),
     };
+    let rd = crate::io::readable;
     let marker = opt.map(|i| {
         let r = &rows[i];
         (
             (r.k, r.ls),
             format!(
-                " optimum k = {:.0} N/m, L_s = {:.3} m, peak push {:.1} N",
-                r.k, r.ls, r.spring_force_max
+                ": k = {} N/m, L_s = {} m, peak spring force {} N",
+                rd(r.k),
+                rd(r.ls),
+                rd(r.spring_force_max)
             ),
         )
     });
+    let exact = exact_optimum(curve, plan.min_height).map(|i| {
+        let c = &curve[i];
+        (
+            (c.k_min, c.ls),
+            format!(
+                ": k = {} N/m, peak spring force {} N",
+                rd(c.k_min),
+                rd(c.spring_force_max)
+            ),
+        )
+    });
+    let k_curve: Vec<(f64, f64)> = curve.iter().map(|c| (c.ls, c.k_min)).collect();
+    let feasible: Vec<bool> = rows.iter().map(|r| r.feasible).collect();
     let mut view = super::output::design_map_view(
         plan,
         format!(
@@ -811,6 +845,7 @@ fn contour(
         format!("accel_min = a = {} m/s²", num(a)),
     );
     view.segments_from_samples(&level_segments(&values, nu, nv, a), &raster);
+    view.extras = super::output::design_overlays(plan, &reachable, &feasible, &k_curve, exact);
     let legend = Legend::Scale {
         scale: ColorScale::Diverging {
             min: lo.min(a),
@@ -897,7 +932,7 @@ fn write(
     let opt = grid_optimum(rows, plan.min_height);
     let (mut plots, mut notes) = (Vec::new(), Vec::new());
     if super::values::evenly_spaced(&plan.ks) && super::values::evenly_spaced(&plan.lss) {
-        contour(plan, rows, opt, &out.file("accel_min.png"))?;
+        contour(plan, rows, (opt, &curve), &out.file("accel_min.png"))?;
         plots.push("accel_min.png".to_string());
     } else {
         notes.push(
@@ -967,13 +1002,22 @@ fn write(
             target.display()
         ));
         match &summary.optimum_exact {
-            Some(e) => log.info(format!(
-                "exact optimum: k = {} N/m at L_s = {} m (peak spring force {:.3} N; feasible k up to {} N/m)",
-                num(e.k),
-                num(e.ls),
-                e.spring_force_max,
-                e.k_max.map_or("∞".into(), num)
-            )),
+            Some(e) => {
+                let r = crate::io::readable;
+                let line = format!(
+                    "exact optimum: k = {} N/m at L_s = {} m (peak spring force {} N; feasible k up to {} N/m)",
+                    r(e.k),
+                    r(e.ls),
+                    r(e.spring_force_max),
+                    e.k_max.map_or("∞".into(), r)
+                );
+                let k_max = e.k_max.unwrap_or(f64::INFINITY);
+                match super::summary::k_range_note(e.k, k_max, &plan.ks) {
+                    Some((true, note)) => log.warn(format!("{line}, {note}")),
+            Some((false, note)) => log.info(format!("{line}, {note}")),
+                    None => log.info(line),
+                }
+            }
             None => log.warn("no L_s value has a stiffness that makes every task point feasible (design_curve.csv and summary.json say why for each)"),
         }
     })?;

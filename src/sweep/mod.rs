@@ -5,6 +5,7 @@
 //! row c of `sweep.csv`. Shards take contiguous blocks of that order, so `merge` rebuilds the
 //! unsharded `sweep.csv` byte for byte.
 
+pub mod continuous;
 pub mod design;
 pub mod general;
 pub mod lines;

@@ -15,7 +15,7 @@ use crate::physics::Vec3;
 use crate::render::colormap::ColorScale;
 use crate::render::contour::level_segments;
 use crate::render::lines::{render_lines, LinePlot, Series};
-use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::render::{save_png, Legend, Overlays, Polyline, Raster, SliceView, SLICE_SIZE};
 use crate::ui::RunOptions;
 use std::path::Path;
 
@@ -283,33 +283,139 @@ pub(crate) fn design_map_view(
         v_down: false,
         boundary: Vec::new(),
         outlines: Vec::new(),
-        markers: marker.into_iter().collect(),
+        // The optimum's numbers go into the legend, where no other label can overprint them.
+        markers_label: marker.as_ref().map_or("design rule optimum".into(), |m| {
+            format!("design rule optimum{}", m.1)
+        }),
+        markers: marker
+            .into_iter()
+            .map(|(p, _)| (p, String::new()))
+            .collect(),
         boundary_label,
-        markers_label: "design rule optimum".into(),
         outlines_label: String::new(),
         equal_aspect: false,
+        extras: Default::default(),
     }
 }
 
-/// A contour map over (k, L_s) of one column, with the T_min = f_min contour and the optimum.
+/// What every design map over (k, L_s) shows besides its colours, for either robot: candidates
+/// whose task is not fully reachable hatched (with a key), the feasible candidates' outline,
+/// the exact curve k_min(L_s) of `design_curve.csv` (`curve`: (L_s, k_min) where some k works,
+/// NaN where none) and its optimum, and a statement when no candidate is feasible.
+pub(crate) fn design_overlays(
+    plan: &SweepPlan,
+    reachable: &[bool],
+    feasible: &[bool],
+    curve: &[(f64, f64)],
+    exact: Option<((f64, f64), String)>,
+) -> Overlays {
+    let (nu, nv) = (plan.ks.len(), plan.lss.len());
+    let flags: Vec<f64> = feasible.iter().map(|&f| f64::from(u8::from(f))).collect();
+    let du = if nu > 1 {
+        (plan.ks[nu - 1] - plan.ks[0]) / (nu - 1) as f64
+    } else {
+        1.0
+    };
+    let dv = if nv > 1 {
+        (plan.lss[nv - 1] - plan.lss[0]) / (nv - 1) as f64
+    } else {
+        1.0
+    };
+    let outline: Vec<Vec<(f64, f64)>> = level_segments(&flags, nu, nv, 0.5)
+        .iter()
+        .map(|s| {
+            s.iter()
+                .map(|&(a, b)| (plan.ks[0] + a * du, plan.lss[0] + b * dv))
+                .collect()
+        })
+        .collect();
+    let mut paths: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for &(ls, k) in curve {
+        match (k.is_finite(), paths.last_mut()) {
+            (true, Some(p)) => p.push((k, ls)),
+            (false, Some(p)) if !p.is_empty() => paths.push(Vec::new()),
+            _ => {}
+        }
+    }
+    paths.retain(|p| !p.is_empty());
+    let mut lines = Vec::new();
+    if !outline.is_empty() {
+        lines.push(Polyline {
+            label: "edge of the feasible candidates".into(),
+            color: [0, 110, 40],
+            width: 3,
+            paths: outline,
+        });
+    }
+    if !paths.is_empty() {
+        lines.push(Polyline {
+            label: "exact k_min(L_s) (k continuous)".into(),
+            color: [0, 70, 200],
+            width: 2,
+            paths,
+        });
+    }
+    Overlays {
+        lines,
+        points_label: exact.as_ref().map_or(String::new(), |e| {
+            format!("exact optimum (k continuous){}", e.1)
+        }),
+        points: exact.into_iter().map(|(p, _)| (p, String::new())).collect(),
+        grey_label: None,
+        hatched: Some((
+            reachable.iter().map(|&r| !r).collect(),
+            "task not fully reachable".into(),
+        )),
+        note: (!feasible.iter().any(|&f| f))
+            .then(|| "no candidate is feasible (summary.json: no_feasible_design)".into()),
+    }
+}
+
+/// The colour range of a design map: over the candidates whose task is reachable (an outlier
+/// among the others would flatten their colours), over every finite value when none is.
+pub(crate) fn shown_range(values: &[f64], reachable: &[bool]) -> (f64, f64) {
+    let range = |all: bool| {
+        values
+            .iter()
+            .zip(reachable)
+            .filter(|(v, &r)| (all || r) && v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (&v, _)| {
+                (a.min(v), b.max(v))
+            })
+    };
+    match range(false) {
+        (lo, hi) if lo <= hi => (lo, hi),
+        _ => range(true),
+    }
+}
+
+/// A contour map over (k, L_s) of one column, with the T_min = f_min contour, the feasible
+/// set, the exact curve and both optima.
 fn contour_map(
     plan: &SweepPlan,
     rows: &[Row],
     metric: &str,
-    opt: Option<usize>,
+    (opt, curve): (Option<usize>, &[super::design::CurvePoint]),
     path: &Path,
 ) -> Result<()> {
+    let (rgb, _) = contour_image(plan, rows, metric, (opt, curve))?;
+    save_png(path, &rgb, SLICE_SIZE)
+}
+
+/// [`contour_map`]'s pixels, and where its data coordinates lie in them.
+fn contour_image(
+    plan: &SweepPlan,
+    rows: &[Row],
+    metric: &str,
+    (opt, curve): (Option<usize>, &[super::design::CurvePoint]),
+) -> Result<(Vec<u8>, crate::render::PixelMap)> {
     let req = &plan.cfg.requirements;
     let (nu, nv) = (plan.ks.len(), plan.lss.len());
     let value = |r: &Row| if metric == "t_min" { r.t_min } else { r.t_max };
     let values: Vec<f64> = rows.iter().map(value).collect();
     let shown: Vec<bool> = values.iter().map(|v| v.is_finite()).collect();
-    let (lo, hi) = values
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
+    let reachable: Vec<bool> = rows.iter().map(|r| r.task_reachable).collect();
+    let (lo, hi) = shown_range(&values, &reachable);
     let tmin: Vec<f64> = rows.iter().map(|r| r.t_min).collect();
     let raster = Raster {
         nu,
@@ -317,15 +423,27 @@ fn contour_map(
         values,
         shown,
     };
+    let r = crate::io::readable;
     let marker = opt.map(|i| {
         (
             (rows[i].k, rows[i].ls),
             format!(
-                " optimum k = {:.0} N/m, L_s = {:.3} m, T_max = {:.1} N",
-                rows[i].k, rows[i].ls, rows[i].t_max
+                ": k = {} N/m, L_s = {} m, T_max = {} N",
+                r(rows[i].k),
+                r(rows[i].ls),
+                r(rows[i].t_max)
             ),
         )
     });
+    let exact = super::design::optimum(curve, plan.min_height).map(|i| {
+        let c = &curve[i];
+        (
+            (c.k_min, c.ls),
+            format!(": k = {} N/m, T_max = {} N", r(c.k_min), r(c.t_max)),
+        )
+    });
+    let k_curve: Vec<(f64, f64)> = curve.iter().map(|c| (c.ls, c.k_min)).collect();
+    let feasible: Vec<bool> = rows.iter().map(|r| r.feasible).collect();
     let mut view = design_map_view(
         plan,
         format!(
@@ -339,6 +457,7 @@ fn contour_map(
         format!("T_min = f_min = {} N", req.fmin),
     );
     view.segments_from_samples(&level_segments(&tmin, nu, nv, req.fmin), &raster);
+    view.extras = design_overlays(plan, &reachable, &feasible, &k_curve, exact);
     let legend = if metric == "t_min" {
         Legend::Scale {
             scale: ColorScale::Diverging {
@@ -354,8 +473,7 @@ fn contour_map(
             label: "T_max (N)".into(),
         }
     };
-    let rgb = render_slice(&view, &raster, &legend)?;
-    save_png(path, &rgb, SLICE_SIZE)
+    crate::render::render_slice_mapped(&view, &raster, &legend)
 }
 
 fn pareto_plot(
@@ -503,7 +621,7 @@ fn write(
     let mut notes = Vec::new();
     if evenly_spaced(&plan.ks) && evenly_spaced(&plan.lss) {
         for m in ["t_min", "t_max"] {
-            contour_map(plan, rows, m, opt, &out.file(&format!("{m}.png")))?;
+            contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
             plots.push(format!("{m}.png"));
         }
     } else {
@@ -514,6 +632,23 @@ fn write(
     }
     pareto_plot(plan, rows, &front, opt, &out.file("pareto.png"))?;
     plots.push("pareto.png".into());
+    // A grid optimum feasible at its task points may still fail between them.
+    if let Some(r) = opt.map(|i| &rows[i]) {
+        let c = curve.iter().find(|c| c.ls == r.ls);
+        if let Some(c) = c.filter(|c| !(c.feasible && r.k >= c.k_min)) {
+            let r_ = crate::io::readable;
+            notes.push(match c.feasible {
+                true => format!(
+                    "the grid optimum k = {} N/m at L_s = {} m lies below the continuous k_min = {} N/m: it is infeasible on the continuous task (at ({}, {}, {}) m, between the task points)",
+                    r_(r.k), r_(r.ls), r_(c.k_min), r_(c.k_min_at[0]), r_(c.k_min_at[1]), r_(c.k_min_at[2])
+                ),
+                false => format!(
+                    "the grid optimum k = {} N/m at L_s = {} m meets the rule at the task points, but no k works on the continuous task: {}",
+                    r_(r.k), r_(r.ls), c.reason
+                ),
+            });
+        }
+    }
     let optimum = opt.map(|i| {
         let r = &rows[i];
         GridOptimum {
@@ -541,7 +676,7 @@ fn write(
         optimum_exact: exact,
         design_curve: DesignCurveRecord {
             file: "design_curve.csv".into(),
-            method: "k_min(L_s) = the largest lower end of the feasible k intervals of every task point and group (tensions are linear in k, docs/MODEL.md §7); t_min, t_max at k_min by the backend's reduction; the optimum with k continuous is at k_min of the L_s with the least t_max".into(),
+            method: "k_min(L_s) = the supremum over the continuous task of each position's least feasible k (tensions are linear in k, docs/MODEL.md §7): the task points' max-reduction (k_min_points, on the backend), then local searches in f64 on the cylinder's faces, rim and interior from the best points; k_max the infimum of the upper ends, t_min and t_max the infimum and supremum over the task at k_min, each with where it is attained; the optimum with k continuous is at k_min of the L_s with the least t_max".into(),
             infeasible: curve_notes,
         },
         no_feasible_design: opt.is_none().then(|| diagnose(plan, rows)),
@@ -568,17 +703,26 @@ fn report(
     ));
     if let Some(i) = super::design::optimum(curve, plan.min_height) {
         let p = &curve[i];
-        log.info(format!(
-            "exact optimum (k continuous, design_curve.csv): k = {:.4} N/m at L_s = {} m (T_max = {:.4} N)",
-            p.k_min, p.ls, p.t_max
-        ));
+        let r = crate::io::readable;
+        let line = format!(
+            "exact optimum (k continuous, design_curve.csv): k = {} N/m at L_s = {} m (T_max = {} N)",
+            r(p.k_min),
+            r(p.ls),
+            r(p.t_max)
+        );
+        match super::summary::k_range_note(p.k_min, p.k_max, &plan.ks) {
+            Some((true, note)) => log.warn(format!("{line}, {note}")),
+            Some((false, note)) => log.info(format!("{line}, {note}")),
+            None => log.info(line),
+        }
     }
     match (&s.optimum, &s.no_feasible_design) {
         (Some(o), _) => {
             let c = &o.candidate;
+            let r = crate::io::readable;
             log.info(format!(
-                "design rule optimum: k = {} N/m, L_s = {} m (T_min = {:.4} N, T_max = {:.4} N, task height {:.4} m)",
-                c.k, c.ls, c.t_min, c.t_max, c.task_height
+                "design rule optimum: k = {} N/m, L_s = {} m (T_min = {} N, T_max = {} N, task height {} m)",
+                r(c.k), r(c.ls), r(c.t_min), r(c.t_max), r(c.task_height)
             ))
         }
         (None, Some(d)) => {
@@ -597,6 +741,9 @@ fn report(
             }
         }
         (None, None) => {}
+    }
+    for n in s.notes.iter().filter(|n| n.starts_with("the grid optimum")) {
+        log.warn(n);
     }
 }
 
@@ -685,4 +832,86 @@ pub fn merge(plan: &MergePlan) -> Result<Option<SweepSummary>> {
         &plan.run,
     )
     .map(Some)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::backend::cpu::CpuBackend;
+
+    /// The sweep's T_min map read back from its PNG: at the centre of a candidate whose task is
+    /// not fully reachable the hatch's ink is drawn, at a reachable candidate's it is not; the
+    /// colour there is the scale's colour of its T_min, from a range over reachable candidates.
+    #[test]
+    fn unreachable_candidates_are_hatched_in_the_png() {
+        let task = "cylinder:r=0.15,top=0.75,bottom=0.85";
+        let plan = SweepPlan {
+            cfg: Default::default(),
+            dirs: crate::physics::Directions::Exact,
+            ks: (0..16).map(|i| 200.0 + 380.0 * i as f64).collect(),
+            lss: (0..24).map(|i| 0.3 + 0.05 * i as f64).collect(),
+            task_text: task.into(),
+            task: super::super::task::TaskSpec::parse(task).unwrap(),
+            grid: 8,
+            min_height: 0.05,
+        };
+        let mut be = CpuBackend::new();
+        let hidden = indicatif::ProgressBar::hidden();
+        let rows = super::super::evaluate_with(
+            &plan,
+            &mut be,
+            0,
+            plan.n_candidates(),
+            &hidden,
+            super::super::Method::Lines,
+        )
+        .unwrap();
+        let curve = super::super::design::curve(&plan, &mut be).unwrap();
+        let opt = optimum(&rows, plan.min_height);
+        let (rgb, map) = contour_image(&plan, &rows, "t_min", (opt, &curve)).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t_min.png");
+        save_png(&path, &rgb, SLICE_SIZE).unwrap();
+        let img = image::open(&path).unwrap().to_rgb8();
+        // Hatched: the 7 × 7 pixels about the cell's centre hold a stroke (antialiased ink,
+        // far darker than the rest); a clear cell is one flat colour there.
+        let ink = |iu: usize, iv: usize| {
+            let (x, y) = map.pixel(plan.ks[iu], plan.lss[iv]);
+            let lum: Vec<i32> = (-3..=3)
+                .flat_map(|dy| (-3..=3).map(move |dx| (dx, dy)))
+                .map(|(dx, dy)| {
+                    let p = img.get_pixel((x + dx) as u32, (y + dy) as u32).0;
+                    p.iter().map(|&c| i32::from(c)).sum()
+                })
+                .collect();
+            lum.iter().max().unwrap() - lum.iter().min().unwrap() > 60
+        };
+        let nu = plan.ks.len();
+        let (mut hatched, mut clear) = (0, 0);
+        for (c, r) in rows.iter().enumerate() {
+            let (iu, iv) = (c % nu, c / nu);
+            // Away from the lines drawn over the cells: every neighbour in the same state.
+            let same = |du: i64, dv: i64| {
+                let (u, v) = (iu as i64 + du, iv as i64 + dv);
+                u < 0
+                    || v < 0
+                    || u >= nu as i64
+                    || v >= plan.lss.len() as i64
+                    || (rows[v as usize * nu + u as usize].task_reachable == r.task_reachable
+                        && rows[v as usize * nu + u as usize].feasible == r.feasible)
+            };
+            // (The legend covers the lower right, below L_s = 0.45 m in this plot.)
+            let under_legend = plan.lss[iv] < 0.5;
+            if under_legend || !(-1..=1).all(|du| (-1..=1).all(|dv| same(du, dv))) {
+                continue;
+            }
+            assert_eq!(ink(iu, iv), !r.task_reachable, "candidate {c}: {r:?}");
+            if r.task_reachable {
+                clear += 1;
+            } else {
+                hatched += 1;
+            }
+        }
+        assert!(hatched > 0 && clear > 0, "{hatched} hatched, {clear} clear");
+    }
 }

@@ -74,6 +74,50 @@ pub struct ExactOptimum {
     pub binding: String,
 }
 
+/// Where the exact optimum k (with the feasible interval [k_min, k_max] of its L_s) stands
+/// against the requested k values, in words for stderr, and whether no requested k works (a
+/// warning, shown even with `--quiet`); None inside the range.
+pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)> {
+    use crate::io::readable as r;
+    let (lo, hi) = ks
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+            (a.min(k), b.max(k))
+        });
+    let range = if lo == hi {
+        format!("the requested k = {} N/m", r(lo))
+    } else {
+        format!("the requested k range {}–{} N/m", r(lo), r(hi))
+    };
+    if k_min > hi {
+        Some((
+            true,
+            format!(
+                "outside {range}: no spring in that range meets the requirements (the softest that does is {} N/m)",
+                r(k_min)
+            ),
+        ))
+    } else if k_max < lo {
+        Some((
+            true,
+            format!(
+                "outside {range}: no spring in that range meets the requirements (the stiffest that does is {} N/m)",
+                r(k_max)
+            ),
+        ))
+    } else if k_min < lo {
+        Some((
+            false,
+            format!(
+                "below {range}: its softest spring {} N/m also works, with a larger T_max",
+                r(lo)
+            ),
+        ))
+    } else {
+        None
+    }
+}
+
 /// An L_s of the design curve where no k works, and why.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CurveNote {

@@ -4,9 +4,9 @@
 use crate::error::{Error, Result};
 use crate::model::{Design, Mechanism};
 use crate::physics::Vec3;
-use crate::workspace::grid::{Cylinder, Grid};
+use crate::workspace::grid::Cylinder;
 use crate::workspace::path::{sample, PaperPath};
-use crate::workspace::task::{task_cylinder, task_grid};
+use crate::workspace::task::{task_cylinder, task_points};
 use std::path::PathBuf;
 
 /// A parsed `--task` value.
@@ -113,14 +113,15 @@ impl TaskSpec {
         }
     }
 
-    /// The task's positions for `design`: a masked grid for cylinders, points otherwise.
+    /// The task's positions for `design`: a cylinder's [`task_points`] (its grid, rim and axis at
+    /// `grid` levels), the path's or the file's positions otherwise.
     pub fn poses(&self, mech: &Mechanism, design: &Design, grid: usize) -> TaskPoses {
         match self {
             TaskSpec::PaperPath => {
-                TaskPoses::Points(sample(&PaperPath, 1e-3).iter().map(|s| s.p).collect())
+                TaskPoses(sample(&PaperPath, 1e-3).iter().map(|s| s.p).collect())
             }
-            TaskSpec::Points(_, p) => TaskPoses::Points(p.clone()),
-            _ => TaskPoses::Grid(task_grid(
+            TaskSpec::Points(_, p) => TaskPoses(p.clone()),
+            _ => TaskPoses(task_points(
                 &self.cylinder(mech, design).expect("cylinder task"),
                 grid,
             )),
@@ -132,17 +133,14 @@ impl TaskSpec {
     pub fn height_of(&self, mech: &Mechanism, design: &Design, tp: &TaskPoses) -> f64 {
         match self.cylinder(mech, design) {
             Some(c) => c.bottom - c.top,
-            None => match tp {
-                TaskPoses::Points(p) => {
-                    let (lo, hi) = p
-                        .iter()
+            None => {
+                let (lo, hi) =
+                    tp.0.iter()
                         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
                             (a.min(q.z), b.max(q.z))
                         });
-                    hi - lo
-                }
-                TaskPoses::Grid(g) => g.step[2] * (g.dims[2] - 1) as f64,
-            },
+                hi - lo
+            }
         }
     }
 
@@ -157,21 +155,15 @@ impl TaskSpec {
     }
 }
 
-/// Task positions, as the backends take them.
+/// Task positions, every one of which counts.
 #[derive(Clone, Debug)]
-pub enum TaskPoses {
-    Grid(Grid),
-    Points(Vec<Vec3>),
-}
+pub struct TaskPoses(pub Vec<Vec3>);
 
 impl TaskPoses {
     pub fn as_poses(&self) -> crate::backend::Poses<'_> {
-        match self {
-            TaskPoses::Grid(g) => crate::backend::Poses::Grid(g),
-            TaskPoses::Points(p) => crate::backend::Poses::Points {
-                points: p,
-                mask: None,
-            },
+        crate::backend::Poses::Points {
+            points: &self.0,
+            mask: None,
         }
     }
 }

@@ -545,6 +545,7 @@ fn path_projection(
         markers_label: "anchors (projected)".into(),
         outlines_label: "path (projected)".into(),
         equal_aspect: true,
+        extras: Default::default(),
     };
     save_png(
         out,

@@ -447,6 +447,7 @@ fn path_projection(
         markers_label: String::new(),
         outlines_label: "path (projected)".into(),
         equal_aspect: true,
+        extras: Default::default(),
     };
     let rgb = render_slice(&view, &raster, &Legend::Categories)?;
     save_png(out, &rgb, SLICE_SIZE)

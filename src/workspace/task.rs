@@ -3,6 +3,7 @@
 
 use super::grid::{Cylinder, Grid};
 use crate::model::{Design, Mechanism};
+use crate::physics::Vec3;
 
 /// Task cylinder height H from eq. (11) solved exactly: (p_min + H)² + (2H)² = p_max², so
 /// H = (−p_min + √(5 p_max² − 4 p_min²)) / 5, m.
@@ -46,9 +47,94 @@ pub fn task_grid(c: &Cylinder, n: usize) -> Grid {
     g
 }
 
+/// The points of a cylinder task, the sampling of the continuous cylinder every sweep and map
+/// reduces over: on each of the `n` z levels of [`task_grid`] (top to bottom), the grid's
+/// points inside the cylinder in grid order, then the rim x = r cos θ_j, y = r sin θ_j,
+/// θ_j = 2πj / (4(n − 1)), j = 0 … 4(n − 1) − 1 (a rim point within 10⁻¹² r of a grid point
+/// left out: odd grids have the four axis crossings), then the axis point (0, 0, z) when the
+/// grid has none (even n). An even grid has no point on the rim or the axis, so the grid alone
+/// misses the extremes that sit there (the bottom rim reaches p_max on the inscribed task).
+pub fn task_points(c: &Cylinder, n: usize) -> Vec<Vec3> {
+    let g = task_grid(c, n);
+    let [nx, ny, nz] = g.dims;
+    let n_rim = 4 * n.saturating_sub(1);
+    let mut out = Vec::with_capacity(g.len() + nz * (n_rim + 1));
+    let r = c.radius;
+    // The grid point nearest to (x, y) on one level, as a distance.
+    let off_grid = |x: f64, y: f64| {
+        let near = |v: f64, a: usize, len: usize| {
+            let i = ((v - g.origin[a]) / g.step[a])
+                .round()
+                .clamp(0.0, (len - 1) as f64);
+            (g.origin[a] + i * g.step[a] - v).abs()
+        };
+        near(x, 0, nx).hypot(near(y, 1, ny)) > 1e-12 * r
+    };
+    for iz in 0..nz {
+        let level = iz * nx * ny;
+        out.extend(
+            (level..level + nx * ny)
+                .filter(|&j| g.masked(j))
+                .map(|j| g.point(j)),
+        );
+        let z = g.origin[2] + iz as f64 * g.step[2];
+        for j in 0..n_rim {
+            let th = std::f64::consts::TAU * j as f64 / n_rim as f64;
+            let (x, y) = (r * th.cos(), r * th.sin());
+            if n < 2 || off_grid(x, y) {
+                out.push(Vec3::new(x, y, z));
+            }
+        }
+        if n >= 2 && off_grid(0.0, 0.0) {
+            out.push(Vec3::new(0.0, 0.0, z));
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn task_points_add_the_rim_and_the_axis_exactly_once() {
+        let c = Cylinder {
+            radius: 0.17,
+            top: 0.75,
+            bottom: 0.9,
+        };
+        for n in [2usize, 3, 8, 9, 24, 41] {
+            let pts = task_points(&c, n);
+            let g = task_grid(&c, n);
+            let kept = (0..g.len()).filter(|&j| g.masked(j)).count();
+            let n_rim = 4 * (n - 1);
+            for z in g.axis(2) {
+                let level: Vec<&Vec3> = pts.iter().filter(|p| p.z == z).collect();
+                let near = |x: f64, y: f64| {
+                    level
+                        .iter()
+                        .filter(|p| (p.x - x).hypot(p.y - y) <= 1e-12 * c.radius)
+                        .count()
+                };
+                for j in 0..n_rim {
+                    let th = std::f64::consts::TAU * j as f64 / n_rim as f64;
+                    assert_eq!(
+                        near(c.radius * th.cos(), c.radius * th.sin()),
+                        1,
+                        "n = {n}, j = {j}"
+                    );
+                }
+                assert_eq!(near(0.0, 0.0), 1, "n = {n}: the axis");
+            }
+            // Added: the rim less the four grid crossings of an odd grid, the axis of an even one.
+            let added = if n % 2 == 1 {
+                n * (n_rim - 4)
+            } else {
+                n * (n_rim + 1)
+            };
+            assert_eq!(pts.len(), kept + added, "n = {n}");
+        }
+    }
 
     #[test]
     fn exact_height_satisfies_eq11_and_matches_model_md() {

@@ -219,6 +219,7 @@ pub fn constants_wgsl() -> String {
         f("LENGTH_EPS", LENGTH_EPS),
         f("DET_EPS", DET_EPS),
         f("LIMIT_TOL", crate::physics::statics::LIMIT_TOL),
+        f("FREE_TOL", crate::physics::statics::FREE_TOL),
         f("CYLINDER_TOL", crate::workspace::grid::CYLINDER_TOL),
         u("SING_LEG", SING_LEG),
         u("SING_WINCH", SING_WINCH),
