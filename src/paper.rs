@@ -17,7 +17,7 @@ use crate::sweep::{Method, SweepPlan, SweepRun};
 use crate::traj::{AtTime, Timing, TrajPlan};
 use crate::ui::RunOptions;
 use crate::workspace::grid::Cylinder;
-use crate::workspace::task::task_grid;
+use crate::workspace::task::task_points;
 use crate::workspace::task::{task_height, task_height_eq12};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -39,23 +39,18 @@ mod printed {
     pub const A_MIN_FMAX: f64 = 49.7;
 }
 
-/// Extremes of a function over the masked points of a cylinder's task grid (f64 reference).
+/// Extremes of a function over a cylinder's task points (grid, rim, axis; f64 reference).
 struct Scan {
     min: (f64, Vec3),
     max: (f64, Vec3),
 }
 
 fn scan(cyl: &Cylinder, n: usize, f: &dyn Fn(&Vec3) -> f64) -> Scan {
-    let g = task_grid(cyl, n);
     let mut s = Scan {
         min: (f64::INFINITY, Vec3::zeros()),
         max: (f64::NEG_INFINITY, Vec3::zeros()),
     };
-    for j in 0..g.len() {
-        if !g.masked(j) {
-            continue;
-        }
-        let p = g.point(j);
+    for p in task_points(cyl, n) {
         let v = f(&p);
         if v < s.min.0 {
             s.min = (v, p);

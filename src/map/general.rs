@@ -12,7 +12,7 @@ use crate::io::vti::{vti_pieces, VtiArray};
 use crate::physics::Vec3;
 use crate::render::colormap::ColorScale;
 use crate::render::contour::boundary_segments;
-use crate::render::{render_slice, save_png, Legend, Raster, SliceView};
+use crate::render::{render_slice, save_png, Legend, Overlays, Raster, SliceView};
 use crate::workspace::grid::Grid;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -193,7 +193,10 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
             markers_label: "anchors (projected)".into(),
             outlines_label: String::new(),
             equal_aspect: true,
-            extras: Default::default(),
+            extras: Overlays {
+                grey_label: Some("unreachable".into()),
+                ..Default::default()
+            },
         };
         let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
         let raster = |values: Vec<f64>, shown: Vec<bool>| Raster {
@@ -224,9 +227,10 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
                 "accel_max (exact, hyperplane shifting)",
                 accel,
                 Legend::Scale {
-                    scale: ColorScale::Sequential {
+                    scale: ColorScale::Capability {
                         min: a_lo,
                         max: a_hi,
+                        required: cfg.requirements.accel.value,
                     },
                     label: "accel_max (m/s²)".into(),
                 },

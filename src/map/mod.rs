@@ -18,7 +18,7 @@ use crate::ui::RunOptions;
 use crate::workspace::grid::Cylinder;
 use crate::workspace::grid::{reachable_box, Grid};
 use crate::workspace::task::{
-    initial_height, task_cylinder, task_grid, task_height, task_height_eq12,
+    initial_height, task_cylinder, task_height, task_height_eq12, task_points,
 };
 use crate::workspace::why::Finding;
 use serde::{Deserialize, Serialize};
@@ -577,7 +577,7 @@ pub struct Extreme {
 }
 
 impl Extreme {
-    fn of(value: f64, at: u32, grid: &Grid) -> Extreme {
+    fn of(value: f64, at: u32, points: &[Vec3]) -> Extreme {
         if at == backend::reduce::NO_INDEX {
             return Extreme {
                 value: None,
@@ -586,7 +586,7 @@ impl Extreme {
         }
         Extreme {
             value: Some(value),
-            at: Some(xyz(&grid.point(at as usize))),
+            at: Some(xyz(&points[at as usize])),
         }
     }
 }
@@ -651,17 +651,23 @@ pub fn compute(
 
     let t = Instant::now();
     let cylinder = task_cylinder(mech, design);
-    let tgrid = task_grid(&cylinder, n.clamp(8, 96));
+    // The task's points: its grid, rim and axis on every level (as a sweep samples it).
+    let n_task = n.clamp(8, 96);
+    let tpoints = task_points(&cylinder, n_task);
+    let tposes = Poses::Points {
+        points: &tpoints,
+        mask: None,
+    };
     let designs = [*design];
     let job = EvalJob {
         mech,
         req: &cfg.requirements,
         dirs,
         designs: &designs,
-        poses: Poses::Grid(&tgrid),
+        poses: tposes,
     };
     let red: CandidateReduction = be.reduce(&job)?[0];
-    let why = crate::workspace::why::explain(cfg, dirs, &Poses::Grid(&tgrid), &red);
+    let why = crate::workspace::why::explain(cfg, dirs, &tposes, &red);
     let h = task_height(mech, design);
     let task = TaskCylinderResult {
         height_eq11: h,
@@ -670,14 +676,14 @@ pub fn compute(
         top: cylinder.top,
         bottom: cylinder.bottom,
         initial_height_h: initial_height(mech, design, h),
-        grid_points_per_axis: tgrid.dims[0],
+        grid_points_per_axis: n_task,
         points: red.n_masked,
         reachable_points: red.n_reachable,
         feasible_points: red.n_feasible,
         feasible: red.all_feasible(),
-        t_min: Extreme::of(red.t_min, red.t_min_at, &tgrid),
-        t_max: Extreme::of(red.t_max, red.t_max_at, &tgrid),
-        accel_min: Extreme::of(red.accel_min, red.accel_min_at, &tgrid),
+        t_min: Extreme::of(red.t_min, red.t_min_at, &tpoints),
+        t_max: Extreme::of(red.t_max, red.t_max_at, &tpoints),
+        accel_min: Extreme::of(red.accel_min, red.accel_min_at, &tpoints),
     };
     seconds.task = t.elapsed().as_secs_f64();
 

@@ -11,7 +11,9 @@ use crate::model::{Config, Design, Mechanism};
 use crate::physics::{winch_points, Directions, PoseEval, Vec3};
 use crate::render::colormap::{category, ColorScale};
 use crate::render::contour::boundary_segments;
-use crate::render::{contact_sheet, render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::render::{
+    contact_sheet, render_slice, save_png, Legend, Overlays, Raster, SliceView, SLICE_SIZE,
+};
 use crate::workspace::grid::Cylinder;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -90,7 +92,10 @@ pub fn standard_slices(mech: &Mechanism, design: &Design, cyl: &Cylinder) -> Vec
         (lo[2] + 0.5 * (cyl.top - lo[2]), "above the task cylinder"),
         (cyl.top, "task cylinder top face (z = p_min)"),
         (0.5 * (cyl.top + cyl.bottom), "task cylinder mid-height"),
-        (cyl.bottom, "task cylinder bottom face = initial height h"),
+        (
+            cyl.bottom,
+            "task cylinder bottom face, z = p_min + H of eq. 11",
+        ),
         (0.5 * (cyl.bottom + hi[2]), "below the task cylinder"),
         (hi[2] - 0.02 * (hi[2] - lo[2]), "near p_max"),
     ];
@@ -309,6 +314,18 @@ impl CoordCache {
     }
 }
 
+/// The range of `f` over a slice's reachable positions (finite values only).
+fn reachable_range(evals: &[PoseEval], f: &dyn Fn(&PoseEval) -> f64) -> (f64, f64) {
+    evals
+        .iter()
+        .filter(|e| e.reachable)
+        .map(f)
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        })
+}
+
 /// One slice's four images (T_min, T_max, accel_max, category) to draw, and its record.
 /// (Most of its length is the table of the four images and their colour scales.)
 fn slice_images(
@@ -316,6 +333,7 @@ fn slice_images(
     cyl: &Cylinder,
     slice: &SliceData,
     design_text: &str,
+    shared: &[(f64, f64); 3],
 ) -> (Vec<ImageJob>, SliceRecord) {
     let (mech, req) = (&cfg.mechanism, &cfg.requirements);
     let SliceData {
@@ -325,16 +343,7 @@ fn slice_images(
     let (nu, nv) = (*res, *res);
     let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
     let feasible: Vec<bool> = evals.iter().map(|e| e.feasible).collect();
-    let range = |f: &dyn Fn(&PoseEval) -> f64| {
-        evals
-            .iter()
-            .filter(|e| e.reachable)
-            .map(f)
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            })
-    };
+    let range = |f: &dyn Fn(&PoseEval) -> f64| reachable_range(evals, f);
     let (u_label, v_label, v_down) = spec.labels();
     let mut view = SliceView {
         title: String::new(),
@@ -350,7 +359,10 @@ fn slice_images(
         markers_label: "winch points C_i (* projected)".into(),
         outlines_label: "task cylinder".into(),
         equal_aspect: true,
-        extras: Default::default(),
+        extras: Overlays {
+            grey_label: Some("unreachable".into()),
+            ..Default::default()
+        },
     };
     let raster_of = |f: &dyn Fn(&PoseEval) -> f64| Raster {
         nu,
@@ -362,9 +374,12 @@ fn slice_images(
         &boundary_segments(&feasible, nu, nv),
         &raster_of(&|e| e.t_min),
     );
+    // The slice's own ranges (its record), and the colour scales shared by every slice of
+    // the map, so that one colour means one value across index.png.
     let (tmin_lo, tmin_hi) = range(&|e| e.t_min);
     let (tmax_lo, tmax_hi) = range(&|e| e.t_max);
     let (acc_lo, acc_hi) = range(&|e| e.accel_max);
+    let [(c_tmin_lo, c_tmin_hi), (c_tmax_lo, c_tmax_hi), (c_acc_lo, c_acc_hi)] = *shared;
     let reachable_count = shown.iter().filter(|&&s| s).count();
     let images: [(&str, &str, Raster, Legend); 4] = [
         (
@@ -373,8 +388,8 @@ fn slice_images(
             raster_of(&|e| e.t_min),
             Legend::Scale {
                 scale: ColorScale::Diverging {
-                    min: tmin_lo.min(req.fmin),
-                    max: tmin_hi.max(req.fmin),
+                    min: c_tmin_lo.min(req.fmin),
+                    max: c_tmin_hi.max(req.fmin),
                     center: req.fmin,
                 },
                 label: format!("T_min (N), white: {} N", req.fmin),
@@ -386,8 +401,8 @@ fn slice_images(
             raster_of(&|e| e.t_max),
             Legend::Scale {
                 scale: ColorScale::Sequential {
-                    min: tmax_lo,
-                    max: tmax_hi,
+                    min: c_tmax_lo,
+                    max: c_tmax_hi,
                 },
                 label: "T_max (N)".into(),
             },
@@ -397,9 +412,10 @@ fn slice_images(
             "accel_max",
             raster_of(&|e| e.accel_max),
             Legend::Scale {
-                scale: ColorScale::Sequential {
-                    min: acc_lo,
-                    max: acc_hi,
+                scale: ColorScale::Capability {
+                    min: c_acc_lo,
+                    max: c_acc_hi,
+                    required: req.accel.value,
                 },
                 label: "accel_max (m/s²)".into(),
             },
@@ -471,8 +487,18 @@ pub fn write_all(
         req.accel,
         dirs_text(dirs)
     );
+    let fields: [&(dyn Fn(&PoseEval) -> f64 + Sync); 3] =
+        [&|e| e.t_min, &|e| e.t_max, &|e| e.accel_max];
+    let shared = fields.map(|f| {
+        slices
+            .iter()
+            .map(|s| reachable_range(&s.evals, f))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (lo, hi)| {
+                (a.min(lo), b.max(hi))
+            })
+    });
     for slice in slices {
-        let (images, record) = slice_images(cfg, cyl, slice, &design_text);
+        let (images, record) = slice_images(cfg, cyl, slice, &design_text, &shared);
         jobs.extend(images);
         manifest.push(record);
     }

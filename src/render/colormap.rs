@@ -31,6 +31,10 @@ pub enum ColorScale {
     /// Red below `center`, white at it, blue above, symmetric about the centre over
     /// [center − span, center + span] with span = max(max − center, center − min).
     Diverging { min: f64, max: f64, center: f64 },
+    /// An acceleration capability: viridis from 0 (dark) to `max` (yellow); negative values
+    /// (rest already violates a limit) in reds, darker the more negative, so they never pass
+    /// for small positive ones; `required` (the asked acceleration) marked on the colour bar.
+    Capability { min: f64, max: f64, required: f64 },
 }
 
 impl ColorScale {
@@ -38,6 +42,15 @@ impl ColorScale {
         match *self {
             ColorScale::Sequential { min, max } => (min, max),
             ColorScale::Diverging { min, max, .. } => (min, max),
+            ColorScale::Capability { min, max, .. } => (min.min(0.0), max.max(0.0)),
+        }
+    }
+
+    /// A level marked on the colour bar, with its name.
+    pub fn mark(&self) -> Option<(f64, String)> {
+        match *self {
+            ColorScale::Capability { required, .. } => Some((required, "required".into())),
+            _ => None,
         }
     }
 
@@ -59,6 +72,14 @@ impl ColorScale {
                     0.5
                 }
             }
+            ColorScale::Capability { min, max, .. } => {
+                let (lo, hi) = (min.min(0.0), max.max(0.0));
+                if hi > lo {
+                    (v - lo) / (hi - lo)
+                } else {
+                    0.5
+                }
+            }
         }
     }
 
@@ -67,6 +88,18 @@ impl ColorScale {
             ColorScale::Sequential { .. } => sample(colorous::VIRIDIS, self.unit(v)),
             // Red below the centre, white at it, blue above.
             ColorScale::Diverging { .. } => sample(colorous::RED_BLUE, self.unit(v)),
+            &ColorScale::Capability { min, max, .. } => {
+                if v < 0.0 {
+                    let depth = if min < 0.0 {
+                        (v / min).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
+                    sample(colorous::REDS, 0.35 + 0.6 * depth)
+                } else {
+                    sample(colorous::VIRIDIS, if max > 0.0 { v / max } else { 0.0 })
+                }
+            }
         }
     }
 }
@@ -74,6 +107,26 @@ impl ColorScale {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn capability_draws_negatives_in_reds_apart_from_small_positives() {
+        let s = ColorScale::Capability {
+            min: -6.0,
+            max: 26.0,
+            required: 49.05,
+        };
+        let (neg, zero, top) = (s.color(-0.1), s.color(0.0), s.color(26.0));
+        // Red, and nothing like viridis' dark purple at 0.
+        assert!(
+            neg[0] > 200 && neg[0] > neg[1] + 80 && neg[0] > neg[2] + 80,
+            "{neg:?}"
+        );
+        assert_eq!(zero, sample(colorous::VIRIDIS, 0.0));
+        assert_eq!(top, sample(colorous::VIRIDIS, 1.0));
+        assert!(s.color(-6.0)[1] < neg[1], "deeper red below");
+        assert_eq!(s.mark(), Some((49.05, "required".into())));
+        assert_eq!(s.range(), (-6.0, 26.0));
+    }
 
     #[test]
     fn ends_and_centre() {

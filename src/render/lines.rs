@@ -90,7 +90,19 @@ pub fn render_lines(plot: &LinePlot, size: (u32, u32)) -> Result<Vec<u8>> {
             Some(c) => (-0.5, c.len().max(1) as f64 - 0.5),
             None => finite_range(xs),
         };
+        // The y range is the data's (and f_min's, the limit the plots are read against); a
+        // reference line far outside the data is named at the edge instead of squashing it.
+        let data_y = finite_range(plot.series.iter().flat_map(|s| s.data.iter().map(|p| p.1)));
+        let span = data_y.1 - data_y.0;
+        let near = |v: f64| v >= data_y.0 - 0.3 * span && v <= data_y.1 + 0.3 * span;
+        let ys = ys.filter(|&v| plot.hlines.iter().all(|h| h.0 != v) || near(v));
         let (y0, y1) = finite_range(ys);
+        let key = line_keys(plot);
+        let (w, _) = size;
+        let key_w = 190.min(w / 3);
+        let (root, key_area) = root.split_horizontally(w - key_w);
+        let (cols, _) = super::key_layout(&key_area, &key, key_w);
+        super::draw_keys(&key_area.margin(40, 0, 0, 0), &key, cols.min(1))?;
         let mut chart = ChartBuilder::on(&root)
             .caption(&plot.title, ("sans-serif", 20))
             .margin(14)
@@ -143,23 +155,51 @@ pub fn render_lines(plot: &LinePlot, size: (u32, u32)) -> Result<Vec<u8>> {
                     )
                 }))
                 .map_err(draw_err)?;
-            root.present().map_err(draw_err)?;
-            drop(chart);
-            drop(root);
-            return Ok(buf);
+        } else {
+            draw_curves(&mut chart, plot)?;
+            draw_references(&mut chart, plot, (x0, x1), (y0, y1))?;
         }
-        draw_curves(&mut chart, plot)?;
-        draw_references(&mut chart, plot, (x0, x1), (y0, y1))?;
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(draw_err)?;
         root.present().map_err(draw_err)?;
     }
     Ok(buf)
+}
+
+/// Colours of the horizontal reference lines (f_min, f_max, …), apart from the series'.
+const REFERENCE: [RGBColor; 3] = [
+    RGBColor(170, 0, 0),
+    RGBColor(0, 60, 160),
+    RGBColor(90, 90, 90),
+];
+
+/// The plot's key, drawn beside the plot: every series (named "(= …)" where it coincides with
+/// an earlier one) and every reference line.
+fn line_keys(plot: &LinePlot) -> Vec<(super::Glyph, String)> {
+    let same = coincident(&plot.series);
+    let mut k: Vec<(super::Glyph, String)> = plot
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let c = PALETTE[i % PALETTE.len()];
+            let name = match same[i] {
+                Some(j) => format!("{} (= {})", s.name, plot.series[j].name),
+                None => s.name.clone(),
+            };
+            let glyph = if s.points_only {
+                super::Glyph::Circle(c)
+            } else {
+                super::Glyph::Line(c, 2)
+            };
+            (glyph, name)
+        })
+        .collect();
+    for (i, (_, label)) in plot.hlines.iter().enumerate() {
+        k.push((
+            super::Glyph::Line(REFERENCE[i % REFERENCE.len()], 2),
+            label.clone(),
+        ));
+    }
+    k
 }
 
 /// The series: lines (dashed and named "(= …)" where one coincides with an earlier one),
@@ -175,34 +215,20 @@ fn draw_curves<'a>(chart: &mut SliceChart<'a, 'a>, plot: &LinePlot) -> Result<()
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
-        let name = match same[i] {
-            Some(k) => format!("{} (= {})", s.name, plot.series[k].name),
-            None => s.name.clone(),
-        };
         if s.points_only {
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                .map_err(draw_err)?
-                .label(&name)
-                .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+                .map_err(draw_err)?;
             continue;
         }
         if same[i].is_some() {
             chart
                 .draw_series(DashedLineSeries::new(pts.clone(), 8, 6, c.stroke_width(2)))
-                .map_err(draw_err)?
-                .label(&name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 7, y)], c.stroke_width(2))
-                });
+                .map_err(draw_err)?;
         } else {
             chart
                 .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                .map_err(draw_err)?
-                .label(&name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-                });
+                .map_err(draw_err)?;
         }
         if marked {
             // A marker at every category, hollow for a coinciding series so both show.
@@ -227,15 +253,29 @@ fn draw_references<'a>(
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
 ) -> Result<()> {
-    for (v, label) in &plot.hlines {
-        chart
-            .draw_series(LineSeries::new(
-                vec![(x0, *v), (x1, *v)],
-                BLACK.mix(0.6).stroke_width(1),
-            ))
-            .map_err(draw_err)?
-            .label(label)
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.6)));
+    for (i, (v, label)) in plot.hlines.iter().enumerate() {
+        let c = REFERENCE[i % REFERENCE.len()];
+        if *v >= y0 && *v <= y1 {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x0, *v), (x1, *v)],
+                    10,
+                    5,
+                    c.stroke_width(2),
+                ))
+                .map_err(draw_err)?;
+        } else {
+            // Beyond the data: named at the edge it lies past.
+            let (at, arrow) = if *v > y1 { (y1, "▲") } else { (y0, "▼") };
+            let y = at - 0.04 * (y1 - y0) * if *v > y1 { 1.0 } else { -1.0 };
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("{arrow} {label} (off the scale)"),
+                    (x0 + 0.02 * (x1 - x0), y),
+                    ("sans-serif", 13).into_font().color(&c),
+                )))
+                .map_err(draw_err)?;
+        }
     }
     for (v, label) in &plot.vlines {
         let red = RGBColor(200, 0, 0);

@@ -90,6 +90,54 @@ pub struct Overlays {
     pub note: Option<String>,
 }
 
+/// A trajectory drawn by its own per-sample feasibility over a slice (`track` in the slice's
+/// coordinates, `ok[i]`: sample i within every limit): the stretches within the limits and
+/// those where a limit is violated in two colours, and its start and end marked.
+pub fn path_overlays(track: &[(f64, f64)], ok: &[bool], background: String) -> Overlays {
+    let mut good: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut bad: Vec<Vec<(f64, f64)>> = Vec::new();
+    for (i, w) in track.windows(2).enumerate() {
+        // A segment is a violation when either end is.
+        let list = if ok[i] && ok[i + 1] {
+            &mut good
+        } else {
+            &mut bad
+        };
+        match list.last_mut() {
+            Some(p) if p.last() == Some(&w[0]) => p.push(w[1]),
+            _ => list.push(vec![w[0], w[1]]),
+        }
+    }
+    let lines = [
+        (good, "path: within every limit", [20, 20, 120], 3),
+        (
+            bad,
+            "path: a limit violated (traj.csv margins)",
+            [230, 0, 0],
+            4,
+        ),
+    ]
+    .into_iter()
+    .filter(|(p, ..)| !p.is_empty())
+    .map(|(paths, label, color, width)| Polyline {
+        label: label.into(),
+        color,
+        width,
+        paths,
+    })
+    .collect();
+    let ends = match (track.first(), track.last()) {
+        (Some(&a), Some(&b)) => vec![(a, " start".to_string()), (b, " end".to_string())],
+        _ => Vec::new(),
+    };
+    Overlays {
+        lines,
+        points: ends,
+        points_label: format!("path start and end | background: {background}"),
+        ..Default::default()
+    }
+}
+
 /// Labelled polylines in data coordinates, one legend entry.
 #[derive(Clone, Debug)]
 pub struct Polyline {
@@ -213,9 +261,56 @@ pub fn render_slice_mapped(
         );
         let (v0, v1) = axis_range(va, vb);
         let (u0, u1) = axis_range(u0, u1);
-        let main = main
-            .titled(&view.title, ("sans-serif", 14))
+        // Room for markers on or near the frame (winch points at z = 0): 3 % beyond them.
+        let marks = view
+            .markers
+            .iter()
+            .chain(&view.extras.points)
+            .map(|(p, _)| (p.0, view.pv(p.1)));
+        let (mut u0, mut u1, mut v0, mut v1) = (u0, u1, v0, v1);
+        let (pu, pvv) = (0.03 * (u1 - u0), 0.03 * (v1 - v0));
+        for (u, v) in marks {
+            if u - pu < u0 && u >= u0 - pu {
+                u0 = u - pu;
+            }
+            if u + pu > u1 && u <= u1 + pu {
+                u1 = u + pu;
+            }
+            if v - pvv < v0 && v >= v0 - pvv {
+                v0 = v - pvv;
+            }
+            if v + pvv > v1 && v <= v1 + pvv {
+                v1 = v + pvv;
+            }
+        }
+        let (mw, _) = main.dim_in_pixel();
+        let title = wrap_title(&main, &view.title, mw);
+        let key = keys(view, raster, legend);
+        let (cols, rows) = key_layout(&main, &key, mw);
+        let title_h = TITLE_ROW * title.len() as u32 + 6;
+        let key_h = if key.is_empty() {
+            0
+        } else {
+            KEY_ROW * rows + 8
+        };
+        for (i, line) in title.iter().enumerate() {
+            let font: TextStyle = ("sans-serif", TITLE_FONT).into();
+            let tw = main.estimate_text_size(line, &font).map_or(0, |s| s.0);
+            main.draw(&Text::new(
+                line.clone(),
+                (
+                    (mw.saturating_sub(tw) / 2) as i32,
+                    4 + (i as u32 * TITLE_ROW) as i32,
+                ),
+                font,
+            ))
             .map_err(draw_err)?;
+        }
+        let (_, mh) = main.dim_in_pixel();
+        let (plot_area, key_area) = main.split_vertically(mh - key_h);
+        let plot_area = plot_area.margin(title_h, 0, 0, 0);
+        draw_keys(&key_area, &key, cols)?;
+        let main = plot_area;
         let main = if view.equal_aspect {
             equal_aspect(main, u1 - u0, v1 - v0)
         } else {
@@ -347,8 +442,178 @@ pub(crate) type SliceChart<'a, 'b> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
-/// The feasibility boundary, the task outlines, the labelled markers and their key;
-/// `hatch_grid` (cell sizes and columns) places the hatched cells.
+/// How one entry of a plot's key is drawn.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Glyph {
+    Line(RGBColor, u32),
+    Triangle(RGBColor),
+    Circle(RGBColor),
+    Square(RGBColor),
+    Hatch,
+    Note,
+}
+
+/// The key of a slice plot, drawn in a strip below the plot, never over the data: one entry
+/// per kind of line or marker shown, grey cells, hatching, and a note.
+fn keys(view: &SliceView, raster: &Raster, legend: &Legend) -> Vec<(Glyph, String)> {
+    let mut k = Vec::new();
+    if !view.boundary.is_empty() {
+        k.push((Glyph::Line(BLACK, 2), view.boundary_label.clone()));
+    }
+    if !view.outlines.is_empty() {
+        k.push((Glyph::Line(MAGENTA, 2), view.outlines_label.clone()));
+    }
+    if !view.markers.is_empty() {
+        k.push((Glyph::Triangle(MARKER_RED), view.markers_label.clone()));
+    }
+    let x = &view.extras;
+    if let Some((cells, label)) = &x.hatched {
+        if cells.iter().any(|&h| h) {
+            k.push((Glyph::Hatch, label.clone()));
+        }
+    }
+    for line in x.lines.iter().filter(|l| !l.paths.is_empty()) {
+        k.push((Glyph::Line(rgb(line.color), line.width), line.label.clone()));
+    }
+    if !x.points.is_empty() {
+        k.push((Glyph::Circle(POINT_BLUE), x.points_label.clone()));
+    }
+    let grey = (0..raster.values.len()).any(|i| !raster.shown[i] || raster.values[i].is_nan());
+    if grey && matches!(legend, Legend::Scale { .. }) {
+        let label = x.grey_label.clone().unwrap_or_else(|| "no value".into());
+        k.push((Glyph::Square(rgb(GREY)), label));
+    }
+    if let Some(note) = &x.note {
+        k.push((Glyph::Note, note.clone()));
+    }
+    k
+}
+
+const MAGENTA: RGBColor = RGBColor(200, 0, 160);
+const MARKER_RED: RGBColor = RGBColor(220, 0, 0);
+const POINT_BLUE: RGBColor = RGBColor(0, 70, 200);
+/// Height of one line of the key and of the title, px.
+const KEY_ROW: u32 = 20;
+const TITLE_ROW: u32 = 19;
+const KEY_FONT: u32 = 13;
+const TITLE_FONT: u32 = 15;
+
+/// Columns and rows of the key in an area `width` px wide: two columns where every entry fits
+/// half the width.
+pub(crate) fn key_layout(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    keys: &[(Glyph, String)],
+    width: u32,
+) -> (u32, u32) {
+    let font: TextStyle = ("sans-serif", KEY_FONT).into();
+    let widest = keys
+        .iter()
+        .map(|(_, l)| area.estimate_text_size(l, &font).map_or(0, |s| s.0))
+        .max()
+        .unwrap_or(0);
+    let cols = if keys.len() > 1 && widest + 40 <= width / 2 {
+        2
+    } else {
+        1
+    };
+    let rows = (keys.len() as u32).div_ceil(cols);
+    (cols, rows)
+}
+
+pub(crate) fn draw_keys(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    keys: &[(Glyph, String)],
+    cols: u32,
+) -> Result<()> {
+    let (w, _) = area.dim_in_pixel();
+    let col_w = (w / cols) as i32;
+    for (i, (glyph, label)) in keys.iter().enumerate() {
+        let (c, r) = (i as i32 % cols as i32, i as i32 / cols as i32);
+        let (x, y) = (8 + c * col_w, 4 + r * KEY_ROW as i32 + KEY_ROW as i32 / 2);
+        let e = |r: std::result::Result<(), _>| r.map_err(draw_err);
+        match *glyph {
+            Glyph::Line(col, width) => e(area.draw(&PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                col.stroke_width(width),
+            )))?,
+            Glyph::Triangle(col) => {
+                e(area.draw(&TriangleMarker::new((x + 10, y), 6, col.filled())))?
+            }
+            Glyph::Circle(col) => e(area.draw(&Circle::new((x + 10, y), 5, col.filled())))?,
+            Glyph::Square(col) => {
+                e(area.draw(&Rectangle::new(
+                    [(x + 2, y - 6), (x + 18, y + 6)],
+                    col.filled(),
+                )))?;
+                e(area.draw(&Rectangle::new([(x + 2, y - 6), (x + 18, y + 6)], BLACK)))?
+            }
+            Glyph::Hatch => {
+                e(area.draw(&Rectangle::new([(x + 2, y - 6), (x + 18, y + 6)], BLACK)))?;
+                for d in [-6, 0, 6] {
+                    e(area.draw(&PathElement::new(
+                        vec![
+                            (x + 2 + d.max(0), y + 6 - (-d).max(0)),
+                            (x + 18 + d.min(0), y - 6 + d.max(0)),
+                        ],
+                        RGBColor(60, 60, 60).stroke_width(1),
+                    )))?;
+                }
+            }
+            Glyph::Note => e(area.draw(&Text::new(
+                "!",
+                (x + 7, y - 8),
+                ("sans-serif", 16).into_font(),
+            )))?,
+        }
+        e(area.draw(&Text::new(
+            label.clone(),
+            (x + 28, y - 7),
+            ("sans-serif", KEY_FONT).into_font(),
+        )))?;
+    }
+    Ok(())
+}
+
+/// `title` as lines that fit `width` px: broken at its " | " separators, and at spaces where
+/// one part alone is too wide, so no word is ever cut off at the image's edge.
+fn wrap_title(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    title: &str,
+    width: u32,
+) -> Vec<String> {
+    let font: TextStyle = ("sans-serif", TITLE_FONT).into();
+    let fits = |t: &str| {
+        area.estimate_text_size(t, &font)
+            .map_or(true, |s| s.0 + 16 <= width)
+    };
+    let mut lines: Vec<String> = Vec::new();
+    let push = |piece: &str, sep: &str, lines: &mut Vec<String>| match lines.last_mut() {
+        Some(l) if fits(&format!("{l}{sep}{piece}")) => {
+            l.push_str(sep);
+            l.push_str(piece);
+        }
+        _ => lines.push(piece.to_string()),
+    };
+    for part in title.split(" | ") {
+        if fits(part) {
+            push(part, " | ", &mut lines);
+            continue;
+        }
+        lines.push(String::new());
+        for word in part.split(' ') {
+            if lines.last().is_some_and(|l| l.is_empty()) {
+                *lines.last_mut().expect("a line") = word.to_string();
+            } else {
+                push(word, " ", &mut lines);
+            }
+        }
+    }
+    lines
+}
+
+/// The boundary, the task outlines, the markers, the hatched cells, the extra lines and
+/// points (their key is drawn apart, by [`draw_keys`]); `hatch_grid` (cell sizes and columns)
+/// places the hatched cells.
 fn draw_overlays<'a>(
     chart: &mut SliceChart<'a, 'a>,
     view: &SliceView,
@@ -356,55 +621,8 @@ fn draw_overlays<'a>(
     cell_colors: &[RGBColor],
 ) -> Result<()> {
     let pv = |p: &(f64, f64)| (p.0, view.pv(p.1));
-    if !view.boundary.is_empty() {
-        chart
-            .draw_series(
-                view.boundary
-                    .iter()
-                    .map(|s| PathElement::new(vec![pv(&s[0]), pv(&s[1])], BLACK.stroke_width(2))),
-            )
-            .map_err(draw_err)?
-            .label(view.boundary_label.as_str())
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
-    }
-    if !view.outlines.is_empty() {
-        let magenta = RGBColor(200, 0, 160);
-        chart
-            .draw_series(view.outlines.iter().map(|o| {
-                PathElement::new(
-                    o.iter().map(pv).collect::<Vec<_>>(),
-                    magenta.stroke_width(2),
-                )
-            }))
-            .map_err(draw_err)?
-            .label(view.outlines_label.as_str())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], magenta.stroke_width(2))
-            });
-    }
-    if !view.markers.is_empty() {
-        let red = RGBColor(220, 0, 0);
-        chart
-            .draw_series(
-                view.markers
-                    .iter()
-                    .map(|(p, _)| TriangleMarker::new(pv(p), 7, red.filled())),
-            )
-            .map_err(draw_err)?
-            .label(view.markers_label.as_str())
-            .legend(move |(x, y)| TriangleMarker::new((x + 9, y), 6, red.filled()));
-        chart
-            .draw_series(view.markers.iter().map(|(p, name)| {
-                Text::new(
-                    name.clone(),
-                    (pv(p).0, pv(p).1),
-                    ("sans-serif", 14).into_font(),
-                )
-            }))
-            .map_err(draw_err)?;
-    }
     let x = &view.extras;
-    if let Some((cells, label)) = &x.hatched {
+    if let Some((cells, _)) = &x.hatched {
         let (du, dv, nu) = hatch_grid;
         let u0 = view.u_range.0;
         let strokes: Vec<PathElement<(f64, f64)>> = cells
@@ -423,82 +641,80 @@ fn draw_overlays<'a>(
                 )
             })
             .collect();
-        chart
-            .draw_series(strokes)
-            .map_err(draw_err)?
-            .label(label.as_str())
-            .legend(|(x, y)| {
-                PathElement::new(
-                    vec![(x, y + 6), (x + 12, y - 6)],
-                    RGBColor(60, 60, 60).stroke_width(1),
-                )
-            });
+        chart.draw_series(strokes).map_err(draw_err)?;
     }
+    chart
+        .draw_series(
+            view.boundary
+                .iter()
+                .map(|s| PathElement::new(vec![pv(&s[0]), pv(&s[1])], BLACK.stroke_width(2))),
+        )
+        .map_err(draw_err)?;
+    chart
+        .draw_series(view.outlines.iter().map(|o| {
+            PathElement::new(
+                o.iter().map(pv).collect::<Vec<_>>(),
+                MAGENTA.stroke_width(2),
+            )
+        }))
+        .map_err(draw_err)?;
     for line in &x.lines {
         let c = rgb(line.color);
-        let w = line.width;
         chart
-            .draw_series(
-                line.paths.iter().map(|p| {
-                    PathElement::new(p.iter().map(pv).collect::<Vec<_>>(), c.stroke_width(w))
-                }),
-            )
-            .map_err(draw_err)?
-            .label(line.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(w)));
-    }
-    if !x.points.is_empty() {
-        let blue = RGBColor(0, 70, 200);
-        chart
-            .draw_series(
-                x.points
-                    .iter()
-                    .map(|(p, _)| Circle::new(pv(p), 6, blue.filled())),
-            )
-            .map_err(draw_err)?
-            .label(x.points_label.as_str())
-            .legend(move |(x, y)| Circle::new((x + 9, y), 5, blue.filled()));
-        chart
-            .draw_series(
-                x.points.iter().map(|(p, name)| {
-                    Text::new(name.clone(), pv(p), ("sans-serif", 14).into_font())
-                }),
-            )
+            .draw_series(line.paths.iter().map(|p| {
+                PathElement::new(
+                    p.iter().map(pv).collect::<Vec<_>>(),
+                    c.stroke_width(line.width),
+                )
+            }))
             .map_err(draw_err)?;
     }
-    if let Some(label) = &x.grey_label {
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
-            .map_err(draw_err)?
-            .label(label.as_str())
-            .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], rgb(GREY).filled()));
-    }
-    if let Some(note) = &x.note {
-        // A legend entry of its own: on the legend's white ground it reads over any colour.
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
-            .map_err(draw_err)?
-            .label(note.as_str())
-            .legend(|(x, y)| Text::new("!", (x + 6, y - 7), ("sans-serif", 14).into_font()));
-    }
-    let any_extra = !x.lines.is_empty()
-        || !x.points.is_empty()
-        || x.grey_label.is_some()
-        || x.hatched.is_some()
-        || x.note.is_some();
-    if any_extra
-        || !(view.boundary.is_empty() && view.outlines.is_empty() && view.markers.is_empty())
-    {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(draw_err)?;
-    }
+    chart
+        .draw_series(
+            view.markers
+                .iter()
+                .map(|(p, _)| TriangleMarker::new(pv(p), 7, MARKER_RED.filled())),
+        )
+        .map_err(draw_err)?;
+    chart
+        .draw_series(
+            x.points
+                .iter()
+                .map(|(p, _)| Circle::new(pv(p), 6, POINT_BLUE.filled())),
+        )
+        .map_err(draw_err)?;
+    chart
+        .draw_series(
+            merged_labels(view)
+                .into_iter()
+                .map(|(p, name)| Text::new(name, pv(&p), ("sans-serif", 14).into_font())),
+        )
+        .map_err(draw_err)?;
     Ok(())
+}
+
+/// The markers' labels, those at one place joined into one ("A2, A3") so none overprints
+/// another.
+fn merged_labels(view: &SliceView) -> Vec<((f64, f64), String)> {
+    let (su, sv) = (
+        (view.u_range.1 - view.u_range.0).abs().max(1e-300),
+        (view.v_range.1 - view.v_range.0).abs().max(1e-300),
+    );
+    let mut out: Vec<((f64, f64), Vec<String>)> = Vec::new();
+    for (p, name) in view.markers.iter().chain(&view.extras.points) {
+        let name = name.trim();
+        if name.is_empty() {
+            continue;
+        }
+        let near = |q: &(f64, f64)| (q.0 - p.0).abs() < 1e-3 * su && (q.1 - p.1).abs() < 1e-3 * sv;
+        match out.iter_mut().find(|(q, _)| near(q)) {
+            Some((_, names)) => names.push(name.to_string()),
+            None => out.push((*p, vec![name.to_string()])),
+        }
+    }
+    out.into_iter()
+        .map(|(p, n)| (p, format!(" {}", n.join(", "))))
+        .collect()
 }
 
 /// The colour bar (with ticks and units) or the category key, in the side panel.
@@ -562,6 +778,32 @@ fn draw_legend(
                 )
             }))
             .map_err(draw_err)?;
+            // The required level: a line across the bar, or an arrow at the end it lies beyond.
+            if let Some((level, name)) = scale.mark() {
+                let text = format!("{name} {}", crate::io::readable(level));
+                let font = ("sans-serif", 12).into_font();
+                if level >= lo && level <= hi {
+                    bar.draw_series(std::iter::once(PathElement::new(
+                        vec![(-0.1, level), (1.1, level)],
+                        RED.stroke_width(3),
+                    )))
+                    .map_err(draw_err)?;
+                    let above = level + 0.035 * (hi - lo);
+                    bar.draw_series(std::iter::once(Text::new(text, (0.05, above), font)))
+                        .map_err(draw_err)?;
+                } else {
+                    let (at, arrow) = if level > hi { (hi, "▲") } else { (lo, "▼") };
+                    bar.draw_series(std::iter::once(Text::new(
+                        format!("{arrow} {text} (beyond the bar)"),
+                        (
+                            0.02,
+                            at - 0.04 * (hi - lo) * if level > hi { -1.0 } else { 1.0 },
+                        ),
+                        font,
+                    )))
+                    .map_err(draw_err)?;
+                }
+            }
         }
         Legend::Categories => {
             for (i, (name, c)) in CATEGORY_NAMES.iter().zip(CATEGORY_COLOURS).enumerate() {

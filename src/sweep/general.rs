@@ -231,6 +231,34 @@ fn peak(envelope: &Envelope, mass: f64, lo: f64, hi: f64) -> (f64, f64) {
     }
 }
 
+/// Why the leg cannot reach task point `p` at free length `ls`, with the numbers: |p| against
+/// the spring range [p_min, p_max] (the stroke p_max − p_min), or the leg's angle from the
+/// vertical against the swing limit.
+fn leg_limit_reason(plan: &SweepPlan, ls: f64, p: &Vec3) -> String {
+    let mech = &plan.cfg.mechanism;
+    let d = Design { k: 1.0, ls };
+    let (lo, hi, len) = (d.leg_min(mech), d.leg_max(mech), p.norm());
+    let at = format!("({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z);
+    let r = crate::io::readable;
+    if !in_spring_range(mech, &d, len) {
+        format!(
+            "the task point {at} has |p| = {} m, outside the spring range [{}, {}] m of L_s = {} m (stroke {} m)",
+            r(len),
+            r(lo),
+            r(hi),
+            r(ls),
+            r(hi - lo)
+        )
+    } else {
+        let angle = (p.z / len).clamp(-1.0, 1.0).acos().to_degrees();
+        format!(
+            "the task point {at} needs the leg at {}° from the vertical, beyond the swing limit of {}°",
+            r(angle),
+            r(mech.swing_limit_deg)
+        )
+    }
+}
+
 /// The design curve at one L_s from the task's lines.
 fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
     let LsModel {
@@ -263,10 +291,7 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
     for ((l, p), k) in lines.iter().zip(points).zip(feasible_k) {
         let at = || format!("({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z);
         let why = if !l.leg_ok {
-            Some(format!(
-                "the task point {} is outside the leg's spring range or swing limit",
-                at()
-            ))
+            Some(leg_limit_reason(plan, ls, p))
         } else if l.accel.is_none() {
             Some(format!(
                 "the task point {} is singular (on an anchor, or every cable in one plane)",

@@ -534,7 +534,7 @@ fn path_projection(
         v_range: (lo[va], hi[va]),
         v_down: xz,
         boundary: Vec::new(),
-        outlines: vec![samples.iter().map(|x| (x.s.p[ua], x.s.p[va])).collect()],
+        outlines: Vec::new(),
         markers: cfg
             .anchors()
             .iter()
@@ -543,9 +543,22 @@ fn path_projection(
             .collect(),
         boundary_label: String::new(),
         markers_label: "anchors (projected)".into(),
-        outlines_label: "path (projected)".into(),
+        outlines_label: String::new(),
         equal_aspect: true,
-        extras: Default::default(),
+        extras: crate::render::path_overlays(
+            &samples
+                .iter()
+                .map(|x| (x.s.p[ua], x.s.p[va]))
+                .collect::<Vec<_>>(),
+            &samples
+                .iter()
+                .map(|x| x.in_workspace && x.t.within_bounds)
+                .collect::<Vec<_>>(),
+            format!(
+                "categories at a = {} in every direction",
+                cfg.requirements.accel
+            ),
+        ),
     };
     save_png(
         out,

@@ -409,6 +409,22 @@ fn path_projection(
         values,
         shown: vec![true; res * res],
     };
+    // Each sample by its own limits (as traj.csv's margins and in_workspace say).
+    let col = |name: &str| {
+        TRAJ_HEADER
+            .split(',')
+            .position(|c| c == name)
+            .expect("a traj.csv column")
+    };
+    let (c_min, c_max, c_in) = (col("margin_fmin"), col("margin_fmax"), col("in_workspace"));
+    let ok: Vec<bool> = samples
+        .iter()
+        .map(|x| {
+            let r = row_values(x, req.fmin, req.fmax);
+            let (m_min, m_max, inside) = (r[c_min], r[c_max], r[c_in]);
+            inside == 1.0 && m_min >= 0.0 && (m_max.is_nan() || m_max >= 0.0)
+        })
+        .collect();
     let track: Vec<(f64, f64)> = samples
         .iter()
         .map(|s| {
@@ -441,13 +457,20 @@ fn path_projection(
         v_range: vr,
         v_down: xz,
         boundary: Vec::new(),
-        outlines: vec![track],
+        outlines: Vec::new(),
         markers: Vec::new(),
         boundary_label: String::new(),
         markers_label: String::new(),
-        outlines_label: "path (projected)".into(),
+        outlines_label: String::new(),
         equal_aspect: true,
-        extras: Default::default(),
+        extras: crate::render::path_overlays(
+            &track,
+            &ok,
+            format!(
+                "categories at rest and a = {} in every direction",
+                req.accel
+            ),
+        ),
     };
     let rgb = render_slice(&view, &raster, &Legend::Categories)?;
     save_png(out, &rgb, SLICE_SIZE)

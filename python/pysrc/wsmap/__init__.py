@@ -114,7 +114,9 @@ def sweep(k, ls, task="inscribed", grid=24, accel="5g", fmin=10.0, fmax=None, di
     t_min_x … accel_min_z), plus "optimum": the design rule's optimum as a dict of those
     columns, or None when no candidate is feasible, and "design_curve": the exact design curve
     (design_curve.csv's columns as arrays — ls, k_min, k_max, t_min, t_max, task_height,
-    feasible, k_min_attained, n_points — and "reason"; k_max is inf without fmax).
+    feasible, k_min_attained, n_points, k_min_points and where k_min, k_max and t_max are
+    attained, k_min_x … t_max_z — and "reason"; k_max is inf without fmax). The curve's values
+    are those of the continuous task cylinder, not only of its sample points.
 
     For a general cable robot with the leg (a config with ``[[mechanism.cable]]`` anchors and
     ``leg = true``) the columns are those of its sweep.csv (k, ls, task_height, accel_min,

@@ -54,7 +54,9 @@ def sweep(
     task_reachable, feasible, n_points, n_reachable, n_feasible, t_min_x … accel_min_z),
     "optimum": the design rule's optimum (a dict of those columns) or None, and "design_curve":
     the exact design curve, design_curve.csv's columns as arrays plus "reason" (k continuous:
-    the optimal k of each L_s is its k_min).
+    the optimal k of each L_s is its k_min; over the continuous task cylinder, with
+    k_min_points the reduction over its sample points and k_min_x … t_max_z where each bound
+    is attained).
     """
 
 def map(

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Regenerates the images the README shows (docs/*.png) from the commands the README states,
+# with the f64 CPU backend:
+#   scripts/docs-images.sh            rewrite docs/*.png
+#   scripts/docs-images.sh --out DIR  write them into DIR instead (tests/docs_images.rs compares
+#                                     DIR with docs/ and fails when an image is stale)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${WSMAP_BIN:-./target/release/wsmap}
+[ -x "$bin" ] || cargo build --locked --release
+dest=docs
+if [ "${1:-}" = "--out" ]; then dest=$2; mkdir -p "$dest"; fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
+run() { "$bin" "$@" --backend cpu --quiet 2>/dev/null; }
+# The README's main job and its two pictures.
+run --k 1300 --ls 0.6 -o "$tmp/map"
+cp "$tmp/map/xz_y0_t_min.png" "$dest/map_xz_y0_t_min.png"
+cp "$tmp/map/xy_z0.8044_category.png" "$dest/map_xy_mid_category.png"
+# The README's fixed-cylinder sweep.
+run sweep --k 200..=6000 --k-num 59 --ls 0.3..=1.5 --ls-num 61 \
+  --task cylinder:r=0.15,top=0.75,bottom=0.85 --grid 16 --min-height 0.05 -o "$tmp/sweep"
+cp "$tmp/sweep/t_min.png" "$dest/sweep_t_min.png"
+# The README's trajectory (eq. 44).
+run traj --path paper -o "$tmp/traj"
+cp "$tmp/traj/tensions.png" "$dest/traj_paper_tensions.png"
+# The README's cable camera map.
+run --config examples/cable_camera.toml --box=-2,2,-1.5,1.5,0.2,3 --grid 48 -o "$tmp/camera"
+cp "$tmp/camera/xz_mid_category.png" "$dest/cable_camera_xz_category.png"
+echo "docs images written to $dest"
