@@ -560,6 +560,23 @@ fn even_and_odd_grids_give_the_continuous_bounds_to_1e_9() {
             "{fmax:?}: every grid hit the worst T_max point"
         );
     }
+    // With 12 sampled directions k_min's worst point lies on the rim between the points of
+    // an 8-point grid; the curve still gives the same k_min as on a 9-point grid.
+    let dirs = Directions::Sampled(fibonacci_sphere(12));
+    let c8 = design::point(&rim_plan(8, None, dirs.clone()), &mut be, 0.7).unwrap();
+    let c9 = design::point(&rim_plan(9, None, dirs), &mut be, 0.7).unwrap();
+    assert!(
+        c8.k_min_points < c8.k_min * (1.0 - 1e-5),
+        "{} {}",
+        c8.k_min_points,
+        c8.k_min
+    );
+    assert!(
+        (c8.k_min - c9.k_min).abs() <= 1e-9 * c9.k_min,
+        "{} {}",
+        c8.k_min,
+        c9.k_min
+    );
 }
 
 /// The continuous bounds are never beaten by a dense independent sampling of the cylinder

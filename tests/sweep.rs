@@ -464,3 +464,51 @@ fn out_of_range_optimum_is_said_in_readable_numbers() {
         "{inside}"
     );
 }
+
+/// With 12 sampled directions the worst point for k_min lies on the bottom rim between the
+/// task points of an 8-point grid: k = 1119.1 N/m meets the rule at every task point but not
+/// between them (continuous k_min = 1119.2209 N/m). The summary's notes and stderr say so.
+#[test]
+fn a_grid_optimum_below_the_continuous_k_min_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "sweep",
+        "--task",
+        "cylinder:r=0.17,top=0.75,bottom=0.9",
+        "--k",
+        "1119.1,1119.15,1200",
+        "--ls",
+        "0.7",
+        "--grid",
+        "8",
+        "--dirs",
+        "12",
+        "--min-height",
+        "0.05",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "-o",
+        "o",
+    ];
+    let o = wsmap(&args, dir.path(), &[]);
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("the grid optimum k = 1119.1 N/m at L_s = 0.7 m lies below the continuous k_min = 1119.221 N/m"),
+        "{err}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("o/summary.json")).unwrap()).unwrap();
+    assert_eq!(v["optimum"]["candidate"]["k"], 1119.1);
+    let notes = v["notes"].as_array().unwrap();
+    assert!(notes.iter().any(|n| n
+        .as_str()
+        .unwrap()
+        .contains("infeasible on the continuous task")));
+    let c = &v["optimum_exact"];
+    assert!(
+        (c["k"].as_f64().unwrap() - 1119.220922078157).abs() < 1e-6,
+        "{c}"
+    );
+}

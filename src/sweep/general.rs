@@ -965,6 +965,26 @@ fn write(
                 .to_string(),
         );
     }
+    // A grid optimum feasible at its task points may still fail between them.
+    if let Some(r) = opt.map(|i| &rows[i]) {
+        let c = curve.iter().find(|c| c.ls == r.ls);
+        if let Some(c) = c.filter(|c| !(c.feasible && r.k >= c.k_min && r.k <= c.k_max)) {
+            let rd = crate::io::readable;
+            notes.push(if c.feasible {
+                format!(
+                    "the grid optimum k = {} N/m at L_s = {} m lies outside the continuous task's feasible k [{}, {}] N/m: it is infeasible between the task points",
+                    rd(r.k), rd(r.ls), rd(c.k_min), rd(c.k_max)
+                )
+            } else {
+                format!(
+                    "the grid optimum k = {} N/m at L_s = {} m meets the rule at the task points, but no k works on the continuous task: {}",
+                    rd(r.k),
+                    rd(r.ls),
+                    c.reason.as_deref().unwrap_or("")
+                )
+            });
+        }
+    }
     let (k_lo, k_hi) = plan
         .ks
         .iter()
@@ -1044,6 +1064,13 @@ fn write(
                 }
             }
             None => log.warn("no L_s value has a stiffness that makes every task point feasible (design_curve.csv and summary.json say why for each)"),
+        }
+        for n in summary
+            .notes
+            .iter()
+            .filter(|n| n.starts_with("the grid optimum"))
+        {
+            log.warn(n);
         }
     })?;
     Ok(summary)
