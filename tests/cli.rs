@@ -284,3 +284,31 @@ fn closed_stdout_is_a_quiet_success() {
         );
     }
 }
+
+/// `-o .`, `-o out/.`, `-o q/r/..` name no folder of their own: refused before any work, one
+/// line, exit 2, nothing created.
+#[test]
+fn dot_output_folders_are_refused_up_front() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("out")).unwrap();
+    std::fs::create_dir_all(dir.path().join("q/r")).unwrap();
+    for o in [".", "out/.", "q/r/.."] {
+        let out = common::wsmap(
+            &[
+                "--grid",
+                "8",
+                "--slice-res",
+                "16",
+                "--backend",
+                "cpu",
+                "--force",
+                "-o",
+                o,
+            ],
+            dir.path(),
+        );
+        let err = common::refused(&out, "name the output folder itself");
+        assert_eq!(err.lines().count(), 1, "{o}: {err}");
+    }
+    assert!(common::entries(&dir.path().join("out")).is_empty());
+}

@@ -16,6 +16,10 @@ use tempfile::NamedTempFile;
 pub struct AtomicFile {
     target: PathBuf,
     writer: Option<BufWriter<NamedTempFile>>,
+    /// The permission bits of the file this replaces (kept on the new one).
+    replaced_mode: Option<u32>,
+    /// Without `--force` the commit never replaces a file, even one created meanwhile.
+    force: bool,
 }
 
 /// The regular file that writing `target` replaces (through symlinks), or a refusal.
@@ -85,9 +89,19 @@ impl AtomicFile {
             .tempfile_in(&dir)
             .map_err(|e| staging::io_error(target, e))?;
         staging::register(tmp.path());
+        // Held while the file is written: the temporary is live to other PID namespaces.
+        let _ = {
+            use std::os::fd::AsRawFd;
+            // SAFETY: a valid open descriptor; flock only takes an advisory lock on it.
+            unsafe { libc::flock(tmp.as_file().as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) }
+        };
+        use std::os::unix::fs::MetadataExt;
+        let replaced_mode = std::fs::metadata(&real).ok().map(|m| m.mode() & 0o7777);
         Ok(AtomicFile {
             target: real,
             writer: Some(BufWriter::new(tmp)),
+            replaced_mode,
+            force,
         })
     }
 
@@ -114,10 +128,29 @@ impl AtomicFile {
         tmp.as_file()
             .sync_all()
             .map_err(|e| Error::io(&self.target, e))?;
+        if let Some(mode) = self.replaced_mode {
+            use std::os::unix::fs::PermissionsExt;
+            tmp.as_file()
+                .set_permissions(std::fs::Permissions::from_mode(mode))
+                .map_err(|e| Error::io(&self.target, e))?;
+        }
         // On error `persist` hands the temporary back; dropping it removes the file.
-        tmp.persist(&self.target)
-            .map(|_| ())
-            .map_err(|e| staging::io_error(&self.target, e.error))
+        if self.force {
+            tmp.persist(&self.target)
+                .map(|_| ())
+                .map_err(|e| staging::io_error(&self.target, e.error))
+        } else {
+            tmp.persist_noclobber(&self.target).map(|_| ()).map_err(|e| {
+                if e.error.kind() == std::io::ErrorKind::AlreadyExists {
+                    Error::input(format!(
+                        "{}: the file was created by another run or user while this one ran; nothing was written (use --force to replace it)",
+                        self.target.display()
+                    ))
+                } else {
+                    staging::io_error(&self.target, e.error)
+                }
+            })
+        }
     }
 }
 
@@ -142,6 +175,46 @@ impl Drop for AtomicFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_file_created_during_the_run_is_never_replaced_without_force() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = dir.path().join("out.csv");
+        let mut f = AtomicFile::create(&t, false).unwrap();
+        f.writer().write_all(b"new").unwrap();
+        std::fs::write(&t, b"someone else's").unwrap();
+        let e = f.commit().unwrap_err().to_string();
+        assert!(e.contains("created by another run or user"), "{e}");
+        assert_eq!(std::fs::read(&t).unwrap(), b"someone else's");
+        assert_eq!(entries(dir.path()), 1, "no temporary left");
+    }
+
+    #[test]
+    fn a_replaced_file_keeps_its_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let t = dir.path().join("private.csv");
+        std::fs::write(&t, b"old").unwrap();
+        std::fs::set_permissions(&t, std::fs::Permissions::from_mode(0o600)).unwrap();
+        let mut f = AtomicFile::create(&t, true).unwrap();
+        f.writer().write_all(b"new").unwrap();
+        f.commit().unwrap();
+        assert_eq!(std::fs::read(&t).unwrap(), b"new");
+        let mode = std::fs::metadata(&t).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o600);
+    }
+
+    #[test]
+    fn a_name_of_255_bytes_gets_a_staging_name() {
+        let dir = tempfile::tempdir().unwrap();
+        for len in [234usize, 250, 255] {
+            let t = dir.path().join("é".repeat(len / 2) + &"x".repeat(len % 2));
+            let mut f = AtomicFile::create(&t, false).unwrap();
+            f.writer().write_all(b"1").unwrap();
+            f.commit().unwrap();
+            assert_eq!(std::fs::read(&t).unwrap(), b"1", "{len} bytes");
+        }
+    }
 
     fn entries(d: &Path) -> usize {
         std::fs::read_dir(d).unwrap().count()

@@ -24,6 +24,12 @@ pub struct OutputDir {
     stage: PathBuf,
     /// The target is a mount point: the stage is inside it.
     inside: bool,
+    /// `--force`: replace a result already there. Without it the commit never replaces
+    /// anything, even what another run put there meanwhile.
+    force: bool,
+    /// The stage's lock, held for the run: marks the stage as live to other processes
+    /// (other PID namespaces too) that clean up stale staging.
+    _lock: Option<std::fs::File>,
     committed: bool,
 }
 
@@ -53,6 +59,20 @@ impl OutputDir {
     /// location fails now, before any work).
     pub fn create(target: &Path, force: bool) -> Result<OutputDir> {
         let shown = target.to_path_buf();
+        // `-o .`, `-o out/.`, `-o q/r/..` name no folder of their own to put the result in.
+        // (As typed: `Path::components` would drop a trailing `.`, which rename(2) refuses.)
+        use std::os::unix::ffi::OsStrExt;
+        let last = target
+            .as_os_str()
+            .as_bytes()
+            .split(|&b| b == b'/')
+            .rfind(|seg| !seg.is_empty());
+        if matches!(last, None | Some(b".") | Some(b"..")) {
+            return Err(Error::input(format!(
+                "-o {}: name the output folder itself (e.g. -o out), not `.`, `..` or a root",
+                target.display()
+            )));
+        }
         let mut real = target.to_path_buf();
         if let Ok(m) = std::fs::symlink_metadata(target) {
             if m.file_type().is_symlink() {
@@ -92,6 +112,15 @@ impl OutputDir {
             .to_path_buf();
         std::fs::create_dir_all(&parent).map_err(|e| staging::io_error(&parent, e))?;
         let inside = real.is_dir() && is_mount_point(&real);
+        if inside && force {
+            // Its entries are moved aside one by one on commit; a mount inside cannot be.
+            if let Some(m) = nested_mount(&real) {
+                return Err(Error::input(format!(
+                    "{}: holds the mount point `{m}`, which --force cannot move aside (unmount it, or -o another folder); nothing was touched",
+                    target.display()
+                )));
+            }
+        }
         let home = if inside { real.clone() } else { parent };
         staging::remove_stale(&home);
         let stage = tempfile::Builder::new()
@@ -100,11 +129,14 @@ impl OutputDir {
             .map_err(|e| staging::io_error(target, e))?
             .keep();
         staging::register(&stage);
+        let lock = staging::lock(&stage);
         Ok(OutputDir {
             target: shown,
             real,
             stage,
             inside,
+            force,
+            _lock: lock,
             committed: false,
         })
     }
@@ -146,11 +178,23 @@ impl OutputDir {
         Ok(names)
     }
 
+    /// The refusal when the target was filled during the run (without `--force`).
+    fn filled_meanwhile(&self) -> Error {
+        Error::input(format!(
+            "{}: the output folder was filled by another run or user while this one ran; nothing was written (use --force to replace it, or -o another folder)",
+            self.target.display()
+        ))
+    }
+
     /// The staged folder takes the target's place; the old result (if any) is removed after.
+    /// Without `--force` a plain rename, which replaces at most an empty folder: a result
+    /// that another run committed meanwhile is never replaced.
     fn swap_folder(&self) -> Result<()> {
-        if !self.real.exists() {
-            return std::fs::rename(&self.stage, &self.real)
-                .map_err(|e| staging::io_error(&self.target, e));
+        if !self.force || !self.real.exists() {
+            return std::fs::rename(&self.stage, &self.real).map_err(|e| match e.raw_os_error() {
+                Some(libc::ENOTEMPTY) | Some(libc::EEXIST) => self.filled_meanwhile(),
+                _ => staging::io_error(&self.target, e),
+            });
         }
         match exchange(&self.stage, &self.real) {
             Ok(()) => {
@@ -179,34 +223,68 @@ impl OutputDir {
     }
 
     /// Mount-point target: the old entries move into a hidden folder, the new ones move in,
-    /// the old ones are removed.
+    /// the old ones are removed. Any failure puts back everything moved so far, so the target
+    /// holds the old result, whole, and the hidden folder is empty and removed.
     fn swap_entries(&self) -> Result<()> {
+        let stage_name = self.stage.file_name().unwrap_or_default().to_os_string();
+        let user_entries = || -> Result<Vec<std::ffi::OsString>> {
+            Ok(std::fs::read_dir(&self.real)
+                .map_err(|e| Error::io(&self.target, e))?
+                .flatten()
+                .map(|e| e.file_name())
+                .filter(|n| *n != stage_name && !is_our_stale(&n.to_string_lossy()))
+                .collect())
+        };
+        let present = user_entries()?;
+        if !self.force && !present.is_empty() {
+            return Err(self.filled_meanwhile());
+        }
         let old = PathBuf::from(format!("{}-old", self.stage.display()));
         std::fs::create_dir(&old).map_err(|e| staging::io_error(&self.target, e))?;
         staging::register(&old);
-        let stage_name = self.stage.file_name().unwrap_or_default().to_os_string();
-        let old_name = old.file_name().unwrap_or_default().to_os_string();
-        for e in std::fs::read_dir(&self.real)
-            .map_err(|e| Error::io(&self.target, e))?
-            .flatten()
-        {
-            let n = e.file_name();
-            if n != stage_name && n != old_name {
-                std::fs::rename(e.path(), old.join(&n)).map_err(|e| Error::io(&self.target, e))?;
+        let (mut moved_out, mut moved_in) = (Vec::new(), Vec::new());
+        let result = (|| -> Result<()> {
+            for n in &present {
+                std::fs::rename(self.real.join(n), old.join(n))
+                    .map_err(|e| Error::io(&self.real.join(n), e))?;
+                moved_out.push(n.clone());
             }
-        }
-        for e in std::fs::read_dir(&self.stage)
-            .map_err(|e| Error::io(&self.stage, e))?
-            .flatten()
-        {
-            std::fs::rename(e.path(), self.real.join(e.file_name()))
-                .map_err(|e| Error::io(&self.target, e))?;
+            for e in std::fs::read_dir(&self.stage)
+                .map_err(|e| Error::io(&self.stage, e))?
+                .flatten()
+            {
+                std::fs::rename(e.path(), self.real.join(e.file_name()))
+                    .map_err(|e| Error::io(&self.target, e))?;
+                moved_in.push(e.file_name());
+            }
+            Ok(())
+        })();
+        if let Err(e) = result {
+            for n in &moved_in {
+                let _ = std::fs::rename(self.real.join(n), self.stage.join(n));
+            }
+            for n in &moved_out {
+                let _ = std::fs::rename(old.join(n), self.real.join(n));
+            }
+            if std::fs::remove_dir(&old).is_ok() {
+                staging::unregister(&old);
+            }
+            return Err(e);
         }
         let _ = std::fs::remove_dir(&self.stage);
         let _ = std::fs::remove_dir_all(&old);
         staging::unregister(&old);
         Ok(())
     }
+}
+
+/// The first entry of `dir` that is a mount point of its own (another file system).
+fn nested_mount(dir: &Path) -> Option<String> {
+    let dev = std::fs::metadata(dir).ok()?.dev();
+    std::fs::read_dir(dir).ok()?.flatten().find_map(|e| {
+        let m = std::fs::symlink_metadata(e.path()).ok()?;
+        (m.is_dir() && m.dev() != dev).then(|| e.file_name().to_string_lossy().into_owned())
+    })
 }
 
 /// Is `name` a staging entry of a dead process of this host (ignored when deciding whether a
@@ -299,6 +377,82 @@ mod tests {
         assert_eq!(names(&t), ["a"], "the old run's other files are gone");
         assert_eq!(std::fs::read(t.join("a")).unwrap(), b"2");
         assert_eq!(names(dir.path()), ["out"], "no staging left");
+    }
+
+    #[test]
+    fn a_folder_filled_during_the_run_is_never_replaced_without_force() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = dir.path().join("out");
+        // Two runs into one folder: the later commit refuses, the earlier result stays.
+        let (a, b) = (
+            OutputDir::create(&t, false).unwrap(),
+            OutputDir::create(&t, false).unwrap(),
+        );
+        write_file(&a.file("a"), b"first").unwrap();
+        write_file(&b.file("b"), b"second").unwrap();
+        a.commit().unwrap();
+        std::fs::write(t.join("added_by_the_user"), b"mine").unwrap();
+        let e = b.commit().unwrap_err().to_string();
+        assert!(e.contains("filled by another run or user"), "{e}");
+        assert_eq!(names(&t), ["a", "added_by_the_user"]);
+        assert_eq!(
+            names(dir.path()),
+            ["out"],
+            "the refused run's staging is gone"
+        );
+        // An empty folder made meanwhile is fine to fill.
+        let t2 = dir.path().join("empty");
+        let c = OutputDir::create(&t2, false).unwrap();
+        std::fs::create_dir(&t2).unwrap();
+        write_file(&c.file("c"), b"1").unwrap();
+        c.commit().unwrap();
+        assert_eq!(names(&t2), ["c"]);
+    }
+
+    #[test]
+    fn dot_and_dotdot_targets_are_refused_up_front() {
+        let dir = tempfile::tempdir().unwrap();
+        for t in [".", "out/.", "q/r/..", "/", "out/./"] {
+            let path = if t == "/" {
+                Path::new(t).to_path_buf()
+            } else {
+                dir.path().join(t)
+            };
+            let e = OutputDir::create(&path, true).err().map(|e| e.to_string());
+            let e = e.unwrap_or_default();
+            assert!(e.contains("name the output folder itself"), "{t}: {e}");
+        }
+        assert!(names(dir.path()).is_empty(), "nothing created");
+    }
+
+    #[test]
+    fn long_names_and_live_staging_of_other_namespaces() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = dir.path().join("n".repeat(250));
+        let o = OutputDir::create(&t, false).unwrap();
+        write_file(&o.file("a"), b"1").unwrap();
+        o.commit().unwrap();
+        assert_eq!(names(&t), ["a"]);
+        // A staging folder of this host whose PID is dead here but which is locked (a live
+        // process in another PID namespace) is left alone; unlocked, it is stale.
+        let host = staging::prefix(std::ffi::OsStr::new("x"));
+        let tail = host.split(".wsmap-").nth(1).unwrap();
+        let host = tail.rsplitn(3, '-').nth(2).unwrap().to_string();
+        let live = dir.path().join(format!(".out.wsmap-{host}-99999998-abc"));
+        std::fs::create_dir(&live).unwrap();
+        let held = staging::lock(&live).expect("flock on a folder");
+        staging::remove_stale(dir.path());
+        assert!(live.exists(), "a locked staging folder is live");
+        drop(held);
+        // An interrupted mount-point swap's folder holding entries is never removed.
+        let old = dir
+            .path()
+            .join(format!(".out.wsmap-{host}-99999997-abc-old"));
+        std::fs::create_dir(&old).unwrap();
+        std::fs::write(old.join("users_file"), b"keep").unwrap();
+        staging::remove_stale(dir.path());
+        assert!(!live.exists(), "unlocked and dead: stale");
+        assert!(old.join("users_file").exists());
     }
 
     #[test]

@@ -28,14 +28,47 @@ fn host() -> String {
         .collect()
 }
 
-/// The prefix of this process's staging names for `target_name`.
+/// The longest file name most file systems take, bytes.
+const NAME_MAX: usize = 255;
+/// What a staging name adds after the prefix: tempfile's 6 random characters and the
+/// `-dead`/`-old` suffixes of the signal handler and the mount-point swap.
+const SUFFIX_ROOM: usize = 6 + 5;
+
+/// The prefix of this process's staging names for `target_name`. The target name is cut
+/// short (at a character boundary) where the whole staging name would pass NAME_MAX, so a
+/// target named with 234–255 bytes still gets a staging name.
 pub fn prefix(target_name: &OsStr) -> String {
-    format!(
-        ".{}.wsmap-{}-{}-",
-        target_name.to_string_lossy(),
-        host(),
-        std::process::id()
-    )
+    let tail = format!(".wsmap-{}-{}-", host(), std::process::id());
+    let room = NAME_MAX.saturating_sub(1 + tail.len() + SUFFIX_ROOM);
+    let name = target_name.to_string_lossy();
+    let mut cut = name.len().min(room);
+    while !name.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    format!(".{}{tail}", &name[..cut])
+}
+
+/// Takes an exclusive lock on the staging entry at `path` for as long as the returned file
+/// is open: [`remove_stale`] leaves a locked entry alone even when its PID looks dead (a
+/// process of another PID namespace on the same host name, a container). None where locks
+/// are not supported (then only the PID check applies).
+pub fn lock(path: &Path) -> Option<std::fs::File> {
+    use std::os::fd::AsRawFd;
+    let f = std::fs::File::open(path).ok()?;
+    // SAFETY: a valid open descriptor; flock only takes an advisory lock on it.
+    let rc = unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+    (rc == 0).then_some(f)
+}
+
+/// Whether some process holds the lock of the staging entry at `path`.
+fn locked(path: &Path) -> bool {
+    use std::os::fd::AsRawFd;
+    let Ok(f) = std::fs::File::open(path) else {
+        return false;
+    };
+    // SAFETY: a valid open descriptor; the lock, if taken, is released when `f` closes.
+    let rc = unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+    rc != 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::EWOULDBLOCK)
 }
 
 /// The target name a staging name (`.NAME.wsmap-HOST-PID-RANDOM`) stands for.
@@ -97,6 +130,11 @@ pub fn install_signal_cleanup() {
                 // first (no new file can then appear under its name), then remove it, again
                 // if a file landed in it meanwhile.
                 for p in v.iter() {
+                    // A mount-point swap's `-old` folder holds the user's previous entries:
+                    // never removed here (the next run says where it is).
+                    if p.to_string_lossy().ends_with("-old") {
+                        continue;
+                    }
                     let dead = PathBuf::from(format!("{}-dead", p.display()));
                     let target = if std::fs::rename(p, &dead).is_ok() {
                         dead
@@ -143,9 +181,20 @@ pub fn remove_stale(dir: &Path) {
         let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<i32>().ok()) else {
             continue;
         };
-        if pid != std::process::id() as i32 && !alive(pid) {
-            remove(&e.path());
+        if pid == std::process::id() as i32 || alive(pid) || locked(&e.path()) {
+            continue;
         }
+        // An interrupted mount-point swap left the user's entries here: kept, and said.
+        let holds_entries = name.ends_with("-old")
+            && std::fs::read_dir(e.path()).is_ok_and(|mut d| d.next().is_some());
+        if holds_entries {
+            eprintln!(
+                "wsmap: warning: {} holds the entries of an interrupted --force onto a mount point; move them back by hand (they are not removed)",
+                e.path().display()
+            );
+            continue;
+        }
+        remove(&e.path());
     }
 }
 

@@ -34,6 +34,14 @@ const GENERAL_BYTES_PER_POINT: u64 =
     std::mem::size_of::<crate::physics::cables::GeneralEval>() as u64 + 2 + 8;
 /// A general robot's data files per grid point (two flags and one f64, twice).
 const GENERAL_FILE_BYTES_PER_POINT: u64 = 2 * (2 + 8);
+/// Bytes of `slices.csv` per slice sample: its name and three coordinates and three values in
+/// full precision and three flags (about 140 bytes; generously 160).
+const SLICE_CSV_BYTES_PER_SAMPLE: u64 = 160;
+/// Slices of a map: the seed's eight (x–z, y–z and six depths); a general robot's three.
+const SEED_SLICES: u64 = 8;
+const GENERAL_SLICES: u64 = 3;
+/// The PNGs of a slice (four images at most, with the contact sheet's share), generously.
+const SLICE_PNG_BYTES: u64 = 4 << 20;
 /// Positions evaluated per slab (bounds the working memory, independent of the grid size).
 const SLAB_POINTS: usize = 1 << 20;
 /// Working memory besides: a slab's evaluations on a GPU and their staging (generously 512 B
@@ -43,7 +51,12 @@ const WORKING_BYTES: u64 = SLAB_POINTS as u64 * 512 + (128 << 20);
 /// The memory (bytes) the map of an n³ grid needs; refuses grids whose evaluation does not
 /// fit in the memory available or whose files do not fit on the file system that is to hold
 /// `target`.
-pub fn check_resources(n: usize, general: bool, target: &std::path::Path) -> Result<u64> {
+pub fn check_resources(
+    n: usize,
+    general: bool,
+    slice_res: usize,
+    target: &std::path::Path,
+) -> Result<u64> {
     let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
     let points = (n as u64)
         .checked_pow(3)
@@ -68,12 +81,18 @@ pub fn check_resources(n: usize, general: bool, target: &std::path::Path) -> Res
             )));
         }
     }
-    let files = points
-        * if general {
-            GENERAL_FILE_BYTES_PER_POINT
-        } else {
-            FILE_BYTES_PER_POINT
-        };
+    let (per_point, n_slices) = if general {
+        (GENERAL_FILE_BYTES_PER_POINT, GENERAL_SLICES)
+    } else {
+        (FILE_BYTES_PER_POINT, SEED_SLICES)
+    };
+    // The fields' files, and the slices' images and (seed) slices.csv.
+    let slice_csv = if general {
+        0
+    } else {
+        n_slices * (slice_res as u64).pow(2) * SLICE_CSV_BYTES_PER_SAMPLE
+    };
+    let files = points * per_point + slice_csv + n_slices * SLICE_PNG_BYTES;
     let dir = target
         .ancestors()
         .map(|a| {
@@ -527,7 +546,7 @@ impl MapPlan {
             None if general => format!("outputs/map_{}cables", config.cables.cables.len()).into(),
             None => default_dir(&config.design),
         };
-        let memory = check_resources(n, general, &target)?;
+        let memory = check_resources(n, general, slice_res, &target)?;
         Ok(MapPlan {
             target,
             grid: Grid::spanning(lo, hi, [n, n, n]),
