@@ -186,6 +186,7 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
     match out.as_mut() {
         Some(f) => write(f.writer()).map_err(|e| Error::io(f.target(), e))?,
         None => {
+            crate::io::staging::streaming();
             let mut w = std::io::BufWriter::new(std::io::stdout().lock());
             write(&mut w)
                 .and_then(|_| w.flush())

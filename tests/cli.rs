@@ -312,3 +312,79 @@ fn dot_output_folders_are_refused_up_front() {
     }
     assert!(common::entries(&dir.path().join("out")).is_empty());
 }
+
+/// SIGINT while a run's stdout is blocked (a reader that stopped reading), before and after
+/// its commit: the last line says what the output holds. `eval -o -` has streamed rows: they
+/// are incomplete, not "nothing was written". A sweep blocked printing `--json` after its
+/// commit: the folder holds the whole result (and it does).
+#[test]
+fn sigint_says_what_the_output_holds() {
+    use std::io::Read;
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("x,y,z\n");
+    for i in 0..200_000 {
+        csv.push_str(&format!("0.{:05},0,0.8\n", i % 1000));
+    }
+    std::fs::write(dir.path().join("p.csv"), csv).unwrap();
+    // `ready`: the moment to interrupt (streaming has begun; the commit is done).
+    let interrupt = |args: &[&str], ready: &dyn Fn(&mut std::process::Child) -> bool| {
+        let mut child = common::command(args, dir.path()).spawn().unwrap();
+        let t = std::time::Instant::now();
+        while !ready(&mut child) {
+            assert!(t.elapsed().as_secs() < 120, "{args:?} never got there");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        // Then nobody reads stdout: the process blocks on its full pipe.
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        // SAFETY: signals the child process we spawned (still alive: blocked on stdout).
+        unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+        let status = child.wait().unwrap();
+        let mut err = String::new();
+        child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        (status.code(), err)
+    };
+    // Streaming has begun once the first bytes arrive.
+    let streamed = |c: &mut std::process::Child| {
+        let mut first = [0u8; 64];
+        c.stdout.as_mut().unwrap().read_exact(&mut first).is_ok()
+    };
+    let eval = ["eval", "--points", "p.csv", "--backend", "cpu", "-o", "-"];
+    let (code, err) = interrupt(&eval, &streamed);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(
+        err.contains("what was written to standard output is incomplete"),
+        "{err}"
+    );
+    assert!(!err.contains("nothing was written"), "{err}");
+    // Committed once the folder is in place (its summary.json inside).
+    let committed = |_: &mut std::process::Child| dir.path().join("s/summary.json").exists();
+    let sweep = [
+        "sweep",
+        "--k",
+        "1000",
+        "--ls",
+        "0.3..=1.5",
+        "--ls-num",
+        "3000",
+        "--grid",
+        "4",
+        "--backend",
+        "cpu",
+        "--json",
+        "-o",
+        "s",
+    ];
+    let (code, err) = interrupt(&sweep, &committed);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("s holds this run's whole result"), "{err}");
+    let summary = std::fs::read_to_string(dir.path().join("s/summary.json")).unwrap();
+    assert!(
+        summary.contains("\"candidates\": 3000"),
+        "the committed summary is whole"
+    );
+}

@@ -135,6 +135,11 @@ impl AtomicFile {
                 .map_err(|e| Error::io(&self.target, e))?;
         }
         // On error `persist` hands the temporary back; dropping it removes the file.
+        let target = self.target.clone();
+        staging::committing(&target, || self.persist(tmp))
+    }
+
+    fn persist(&self, tmp: NamedTempFile) -> Result<()> {
         if self.force {
             tmp.persist(&self.target)
                 .map(|_| ())

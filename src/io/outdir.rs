@@ -160,9 +160,7 @@ impl OutputDir {
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .collect();
         names.sort();
-        if self.inside {
-            self.swap_entries()?;
-        } else {
+        if !self.inside {
             std::fs::set_permissions(&self.stage, std::fs::Permissions::from_mode(dir_mode()))
                 .map_err(|e| Error::io(&self.stage, e))?;
             // Flush the staged files' data before they become visible under the target.
@@ -171,8 +169,14 @@ impl OutputDir {
                     let _ = f.sync_all();
                 }
             }
-            self.swap_folder()?;
         }
+        staging::committing(&self.target, || {
+            if self.inside {
+                self.swap_entries()
+            } else {
+                self.swap_folder()
+            }
+        })?;
         staging::unregister(&self.stage);
         self.committed = true;
         Ok(names)

@@ -12,6 +12,42 @@ use std::sync::Mutex;
 
 static STAGED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
+/// What the run's output holds, for the last line of an interrupted run. Held locked for the
+/// whole of a commit, so a signal that arrives meanwhile waits for the commit to end and then
+/// says what the target holds; the handler keeps it locked until it exits, so no commit starts
+/// once it has begun to remove the staging.
+static OUTPUT: Mutex<Output> = Mutex::new(Output::Staged);
+
+/// See [`OUTPUT`].
+#[derive(Clone, Debug, PartialEq)]
+enum Output {
+    /// Nothing is in place yet: an interruption removes the staging.
+    Staged,
+    /// The result is complete in its target (the folder or file named).
+    Committed(PathBuf),
+    /// Data went to standard output: an interruption leaves what was written there.
+    Streamed,
+}
+
+/// Runs `commit` (the rename that puts `target` in place) so that a SIGINT/SIGTERM cannot
+/// interleave with it; on success an interruption says the target holds the new result.
+pub fn committing<T>(target: &Path, commit: impl FnOnce() -> crate::Result<T>) -> crate::Result<T> {
+    let mut g = OUTPUT.lock().unwrap_or_else(|p| p.into_inner());
+    let r = commit();
+    if r.is_ok() {
+        *g = Output::Committed(target.to_path_buf());
+    }
+    r
+}
+
+/// Marks that output has started to go to standard output (`-o -`).
+pub fn streaming() {
+    let mut g = OUTPUT.lock().unwrap_or_else(|p| p.into_inner());
+    if *g == Output::Staged {
+        *g = Output::Streamed;
+    }
+}
+
 /// This host's name, made safe for a file name.
 fn host() -> String {
     let mut buf = [0u8; 256];
@@ -123,6 +159,29 @@ fn remove(path: &Path) {
 /// Installs the SIGINT/SIGTERM handler: removes everything staged, then exits with 130.
 pub fn install_signal_cleanup() {
     let _ = ctrlc::set_handler(|| {
+        // Wait for a commit in progress to end (it only renames); keep the lock to the end.
+        let guard = (0..3000).find_map(|_| match OUTPUT.try_lock() {
+            Ok(g) => Some(g),
+            Err(std::sync::TryLockError::Poisoned(p)) => Some(p.into_inner()),
+            Err(_) => {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+                None
+            }
+        });
+        match guard.as_deref() {
+            Some(Output::Committed(t)) => {
+                eprintln!(
+                    "wsmap: interrupted after the output was complete: {} holds this run's whole result",
+                    as_target(t).display()
+                );
+                std::process::exit(130);
+            }
+            Some(Output::Streamed) => {
+                eprintln!("wsmap: interrupted; what was written to standard output is incomplete");
+                std::process::exit(130);
+            }
+            _ => {}
+        }
         // try_lock: the signal may arrive while the main thread holds the lock.
         for _ in 0..100 {
             if let Ok(v) = STAGED.try_lock() {
