@@ -279,6 +279,8 @@ impl SweepArgs {
             refine: self.refine,
             shard_index: self.shard_index,
             shard_count: self.shard_count,
+            merge_into: self.merge.clone(),
+            allow_mixed: self.allow_mixed,
             target: self
                 .output
                 .clone()
@@ -293,6 +295,8 @@ impl MergeArgs {
         crate::sweep::output::MergePlan {
             dirs: self.dirs.clone(),
             output: self.output.clone(),
+            expect: None,
+            allow_mixed: self.allow_mixed,
             run: self.run.options(),
         }
     }
@@ -523,6 +527,14 @@ pub struct SweepArgs {
     pub shard_index: Option<usize>,
     #[arg(long, value_name = "N")]
     pub shard_count: Option<usize>,
+    /// Merge this sweep's shards (in -o DIR) into OUT instead of running: the merge of
+    /// exactly the sweep these flags define (its fingerprint); shards of any other sweep in
+    /// the folder are refused. The cluster's merge job: the array's own command line + this.
+    #[arg(long, value_name = "OUT")]
+    pub merge: Option<PathBuf>,
+    /// With --merge: merge shards computed on different backends or by different methods.
+    #[arg(long, requires = "merge")]
+    pub allow_mixed: bool,
     /// Output folder [default outputs/sweep].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
@@ -540,6 +552,10 @@ pub struct MergeArgs {
     /// Folders holding shard-*.json files of one sweep.
     #[arg(required = true, value_name = "DIR")]
     pub dirs: Vec<PathBuf>,
+    /// Merge shards computed on different backends (f32 GPU, f64 CPU) or by different methods
+    /// (lines, brute); without it such a mix is refused.
+    #[arg(long)]
+    pub allow_mixed: bool,
     /// Output folder [default: DIR/merged for the first DIR].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,

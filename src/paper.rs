@@ -345,6 +345,8 @@ fn run_parts(
             refine: false,
             shard_index: None,
             shard_count: None,
+            merge_into: None,
+            allow_mixed: false,
             target: target.clone(),
             run,
         };

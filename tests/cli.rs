@@ -388,3 +388,61 @@ fn sigint_says_what_the_output_holds() {
         "the committed summary is whole"
     );
 }
+
+/// Unbounded input is bounded: `/dev/zero` as positions, directions or a configuration is one
+/// line and exit 2, not an allocation failure; a header of 100k columns is refused at once.
+/// A thread count above the CPUs is capped (and said), so a tiny sweep does not hang.
+#[test]
+fn unbounded_input_and_thread_counts_are_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let eval = |args: &[&str]| {
+        common::wsmap(
+            &[&["eval", "--backend", "cpu"][..], args].concat(),
+            dir.path(),
+        )
+    };
+    common::refused(&eval(&["--points", "/dev/zero"]), "longer than 1 MiB");
+    common::refused(
+        &eval(&["--points", "/dev/zero", "--config", "/dev/zero"]),
+        "more than 16 MiB",
+    );
+    std::fs::write(dir.path().join("p.csv"), "x,y,z\n0,0,0.8\n").unwrap();
+    common::refused(
+        &eval(&["--points", "p.csv", "--dirs-file", "/dev/zero"]),
+        "longer than 1 MiB",
+    );
+    let wide: Vec<String> = (0..100_000).map(|i| format!("c{i}")).collect();
+    std::fs::write(dir.path().join("wide.csv"), wide.join(",") + "\n").unwrap();
+    let t = std::time::Instant::now();
+    common::refused(&eval(&["--points", "wide.csv"]), "more than 10000");
+    assert!(t.elapsed().as_secs() < 20);
+    let o = common::wsmap_env(
+        &[
+            "sweep",
+            "--k",
+            "1000",
+            "--ls",
+            "0.6",
+            "--grid",
+            "4",
+            "--backend",
+            "cpu",
+            "-o",
+            "s",
+        ],
+        dir.path(),
+        &[("SLURM_CPUS_PER_TASK", "100000".to_string())],
+    );
+    common::ok(&o);
+    let err = common::text(&o.stderr);
+    assert!(
+        err.contains("SLURM_CPUS_PER_TASK=100000 is more than the"),
+        "{err}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("s/summary.json")).unwrap()).unwrap();
+    assert!(
+        v["threads"].as_u64().unwrap()
+            <= std::thread::available_parallelism().unwrap().get() as u64
+    );
+}

@@ -357,3 +357,88 @@ fn summaries_and_shards_say_how_many_threads_ran() {
     .unwrap();
     assert_eq!(s["threads"], 2);
 }
+
+/// Shards computed two ways (here the lines and the brute force, both f64) are not merged
+/// unless asked: the refusal names both shard files and how each was computed; the sweep's own
+/// `--merge` refuses the same and `--allow-mixed` merges. A shard whose rows were edited — a
+/// value changed (checksum), or a k that is not its candidate's (checksum recomputed) — is
+/// refused, named.
+#[test]
+fn mixed_or_edited_shards_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = [
+        "sweep",
+        "--k",
+        "500..=1500",
+        "--k-num",
+        "4",
+        "--ls",
+        "0.5..=0.9",
+        "--ls-num",
+        "3",
+        "--task",
+        "cylinder:r=0.1,top=0.75,bottom=0.85",
+        "--grid",
+        "6",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "-o",
+        "shards",
+        "--shard-count",
+        "2",
+    ];
+    let run = |extra: &[&str]| wsmap(&strings(&[&sweep[..], extra].concat()), dir.path(), &[]);
+    ok(&run(&["--shard-index", "0"]));
+    ok(&run(&["--shard-index", "1", "--method", "brute"]));
+    let merge = |extra: &[&str]| {
+        wsmap(
+            &strings(&[&["merge", "shards", "-o", "m", "--quiet"][..], extra].concat()),
+            dir.path(),
+            &[],
+        )
+    };
+    let err = refused(&merge(&[]), "can differ in the last digits");
+    assert!(
+        err.contains("cpu f64 lines") && err.contains("cpu f64 brute"),
+        "{err}"
+    );
+    assert!(err.contains("shard-0000-of-0002.json") && err.contains("shard-0001-of-0002.json"));
+    let own = |extra: &[&str]| {
+        let cmd: Vec<&str> = sweep[..sweep.len() - 2].to_vec();
+        wsmap(
+            &strings(&[&cmd[..], &["--merge", "m2"], extra].concat()),
+            dir.path(),
+            &[],
+        )
+    };
+    refused(&own(&[]), "--allow-mixed");
+    ok(&own(&["--allow-mixed"]));
+    ok(&merge(&["--allow-mixed"]));
+    // Edited rows.
+    let path = dir.path().join("shards/shard-0001-of-0002.json");
+    let original = std::fs::read_to_string(&path).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&original).unwrap();
+    let row = v["rows"][0].as_str().unwrap().to_string();
+    let mut fields: Vec<&str> = row.split(',').collect();
+    fields[3] = "999";
+    v["rows"][0] = fields.join(",").into();
+    std::fs::write(&path, v.to_string()).unwrap();
+    let err = refused(&merge(&["--allow-mixed", "--force"]), "checksum");
+    assert!(err.contains("shard-0001-of-0002.json"), "{err}");
+    // A k that is not the candidate's, with the checksum made to fit.
+    let mut v: serde_json::Value = serde_json::from_str(&original).unwrap();
+    let row = v["rows"][0].as_str().unwrap().to_string();
+    let mut fields: Vec<&str> = row.split(',').collect();
+    fields[0] = "777";
+    v["rows"][0] = fields.join(",").into();
+    let rows: Vec<String> = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_str().unwrap().to_string())
+        .collect();
+    v["rows_checksum"] = wsmap::sweep::shard::rows_checksum(&rows).into();
+    std::fs::write(&path, v.to_string()).unwrap();
+    refused(&merge(&["--allow-mixed", "--force"]), "is not candidate");
+}

@@ -316,6 +316,8 @@ fn sweep<'py>(
         method: wsmap::sweep::Method::Auto,
         shard_index: None,
         shard_count: None,
+        merge: None,
+        allow_mixed: false,
         output: None,
         model: common(accel, fmin, fmax, config_path, config.as_ref())?,
         dirs: dir_args,

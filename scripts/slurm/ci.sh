@@ -65,7 +65,10 @@ echo "--- sweep.sbatch (from README.md)"; cat sweep.sbatch
 echo "--- submission (from README.md)"; cat submit.sh
 sweep_cmd=$(grep '^wsmap sweep' sweep.sbatch)
 shards_dir=$(sed -E 's/.* -o ([^ ]+).*/\1/' <<<"$sweep_cmd")
-result_dir=$(grep -o 'merge [^ "]* -o [^ "]*' submit.sh | awk '{print $4}')
+# The merge job: the sweep's own command line with --merge OUT (README).
+merge_cmd=$(grep -o '"wsmap sweep [^"]* --merge [^"]*"' submit.sh | tr -d '"')
+result_dir=$(grep -o -- '--merge [^ ]*' <<<"$merge_cmd" | awk '{print $2}')
+[ -n "$merge_cmd" ] && [ "${merge_cmd%% --merge*}" = "${sweep_cmd% --quiet}" ] || { echo "slurm-ci: the README's merge job is not the array's command line + --merge: $merge_cmd"; exit 1; }
 
 wait_jobs() { # waits until none of the given job ids is pending or running
   for _ in $(seq 600); do
@@ -96,7 +99,7 @@ jid=$(sbatch --parsable --hold sweep.sbatch)
 victim=5
 scancel "${jid}_${victim}"
 scontrol release "$jid"
-merge_jid=$(sbatch --parsable --dependency=afterany:"$jid" --wrap "wsmap merge $shards_dir -o $result_dir")
+merge_jid=$(sbatch --parsable --dependency=afterany:"$jid" --wrap "$merge_cmd")
 wait_jobs "$jid" "$merge_jid"
 state=$(scontrol show job "$merge_jid" -o 2>/dev/null | grep -o 'ExitCode=[0-9:]*' | head -1 || true)
 echo "merge after the cancelled element: $state"
@@ -108,7 +111,46 @@ rerun=$(sbatch --parsable --array="$victim" sweep.sbatch)
 wait_jobs "$rerun"
 test -s "$shards_dir/$(printf 'shard-%04d-of-%04d.json' "$victim" "$n_shards")"
 test "$(ls "$shards_dir" | grep -c '^shard-.*\.json$')" = "$n_shards"
-wsmap merge "$shards_dir" -o "$result_dir" --quiet
+eval "$merge_cmd --quiet"
 cmp unsharded/sweep.csv "$result_dir/sweep.csv"
 echo "slurm-ci: resubmitted element $victim alone; merged sweep.csv is byte-identical again"
+
+# --- a second sweep into the folder of the first: its merge never exits 0 -------------------
+# Another sweep (one more k value) into the same -o folder: every element refuses (the folder
+# holds the first sweep's complete shards), and its merge job, the README's form for its own
+# command line, exits 2 naming a shard of the other sweep; nothing is written.
+sed 's/--k-num 480/--k-num 481/' sweep.sbatch > sweep2.sbatch
+grep -q -- '--k-num 481' sweep2.sbatch
+merge2_cmd="${merge_cmd/--k-num 480/--k-num 481}"
+merge2_cmd="${merge2_cmd/--merge $result_dir/--merge second-result}"
+jid=$(sbatch --parsable sweep2.sbatch)
+merge_jid=$(sbatch --parsable --dependency=afterany:"$jid" --wrap "$merge2_cmd")
+wait_jobs "$jid" "$merge_jid"
+state=$(scontrol show job "$merge_jid" -o 2>/dev/null | grep -o 'ExitCode=[0-9:]*' | head -1 || true)
+grep -q 'ExitCode=2:' <<<"$state" || { echo "slurm-ci: the second sweep's merge did not exit 2 ($state)"; cat "slurm-$merge_jid.out"; exit 1; }
+grep -q "belongs to another sweep" "slurm-$merge_jid.out" || { echo "slurm-ci: the other sweep's shards were not named"; cat "slurm-$merge_jid.out"; exit 1; }
+test ! -e second-result || { echo "slurm-ci: the refused merge wrote second-result"; exit 1; }
+cat "slurm-$merge_jid.out"
+echo "slurm-ci: a second sweep's merge job refuses the first sweep's shards (exit 2)"
+
+# --- shards computed two ways: refused unless --allow-mixed ------------------------------------
+# Elements 0-14 as written (lines on these CPU nodes), element 15 by the brute force (as a GPU
+# node's element would be): the merge job refuses the mix, naming both ways; --allow-mixed merges.
+# (--shard-count: two arrays of 15 and 1 elements make one sweep of 16 shards.)
+sed "s| -o $shards_dir| -o mixed-shards --shard-count $n_shards|" sweep.sbatch > mixed.sbatch
+sed "s| -o $shards_dir| -o mixed-shards --shard-count $n_shards --method brute|" sweep.sbatch > brute.sbatch
+mixed_cmd="${merge_cmd/-o $shards_dir/-o mixed-shards}"
+mixed_cmd="${mixed_cmd/--merge $result_dir/--merge mixed-result}"
+jid=$(sbatch --parsable --array=0-14 mixed.sbatch)
+jid2=$(sbatch --parsable --array=15 brute.sbatch)
+merge_jid=$(sbatch --parsable --dependency=afterany:"$jid":"$jid2" --wrap "$mixed_cmd")
+wait_jobs "$jid" "$jid2" "$merge_jid"
+test "$(ls mixed-shards | grep -c '^shard-.*\.json$')" = "$n_shards" || { echo "slurm-ci: mixed shards missing: $(ls mixed-shards)"; cat slurm-"$jid2"_*.out; exit 1; }
+state=$(scontrol show job "$merge_jid" -o 2>/dev/null | grep -o 'ExitCode=[0-9:]*' | head -1 || true)
+grep -q 'ExitCode=2:' <<<"$state" || { echo "slurm-ci: a mixed merge did not exit 2 ($state)"; cat "slurm-$merge_jid.out"; exit 1; }
+grep -q "lines .* brute\|brute .* lines" "slurm-$merge_jid.out" || { echo "slurm-ci: the mix was not named"; cat "slurm-$merge_jid.out"; exit 1; }
+cat "slurm-$merge_jid.out"
+eval "$mixed_cmd --allow-mixed --quiet"
+test "$(wc -l < mixed-result/sweep.csv)" = "$(wc -l < unsharded/sweep.csv)"
+echo "slurm-ci: shards of two methods refused, merged with --allow-mixed"
 cd /; rm -rf "$work"

@@ -30,6 +30,41 @@ pub fn parse_points(reader: impl Read, name: &str) -> Result<Vec<Vec3>> {
         .collect())
 }
 
+/// The longest line a CSV input may have, bytes: far beyond any row of numbers, short of what
+/// `/dev/zero` or a binary file would make the reader allocate.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+/// The most columns a CSV input's header may name.
+pub const MAX_COLUMNS: usize = 10_000;
+
+/// A reader that fails (InvalidData) on a line longer than [`MAX_LINE_BYTES`].
+struct BoundedLines<R> {
+    inner: R,
+    since_newline: usize,
+}
+
+impl<R: Read> Read for BoundedLines<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            if b == b'\n' {
+                self.since_newline = 0;
+            } else {
+                self.since_newline += 1;
+                if self.since_newline > MAX_LINE_BYTES {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        format!(
+                            "a line longer than {} MiB: not a CSV of numbers",
+                            MAX_LINE_BYTES >> 20
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
 /// Parses the named columns (any order, other columns ignored, case-insensitive header) of
 /// CSV from any reader. Every value must be a finite number; errors name `name`, the line
 /// and the column.
@@ -40,13 +75,23 @@ pub fn parse_columns<const N: usize>(
 ) -> Result<Vec<[f64; N]>> {
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_reader(reader);
+        .from_reader(BoundedLines {
+            inner: reader,
+            since_newline: 0,
+        });
     let header = rdr
         .headers()
         .map_err(|e| Error::input(format!("{name}: cannot read the CSV header: {e}")))?
         .clone();
-    for (i, h) in header.iter().enumerate() {
-        if header.iter().take(i).any(|g| g.eq_ignore_ascii_case(h)) {
+    if header.len() > MAX_COLUMNS {
+        return Err(Error::input(format!(
+            "{name}: the header has {} columns, more than {MAX_COLUMNS}: not a CSV of positions",
+            header.len()
+        )));
+    }
+    let mut seen = std::collections::HashSet::new();
+    for h in header.iter() {
+        if !seen.insert(h.to_ascii_lowercase()) {
             return Err(Error::input(format!(
                 "{name}: the header names column `{h}` twice"
             )));

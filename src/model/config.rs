@@ -157,7 +157,20 @@ impl SweepFile {
 impl Config {
     /// Reads a TOML file; unknown keys are errors (a typo must not be silently ignored).
     pub fn from_file(path: &Path) -> Result<Config> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        // A configuration is a few kB: read at most 16 MiB (not /dev/zero to the end).
+        const MAX_CONFIG_BYTES: u64 = 16 << 20;
+        let mut text = String::new();
+        use std::io::Read;
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_CONFIG_BYTES + 1).read_to_string(&mut text))
+            .map_err(|e| Error::io(path, e))?;
+        if text.len() as u64 > MAX_CONFIG_BYTES {
+            return Err(Error::input(format!(
+                "{}: more than {} MiB: not a wsmap configuration",
+                path.display(),
+                MAX_CONFIG_BYTES >> 20
+            )));
+        }
         Config::from_toml(&text).map_err(|msg| Error::input(format!("{}: {msg}", path.display())))
     }
 

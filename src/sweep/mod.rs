@@ -80,6 +80,10 @@ pub struct SweepRun {
     /// `--shard-index`, `--shard-count` (the Slurm array variables are read when run).
     pub shard_index: Option<usize>,
     pub shard_count: Option<usize>,
+    /// `--merge OUT`: merge this sweep's shards (in `target`) into OUT instead of running.
+    pub merge_into: Option<std::path::PathBuf>,
+    /// `--allow-mixed` with `--merge`.
+    pub allow_mixed: bool,
     pub target: std::path::PathBuf,
     pub run: RunOptions,
 }
@@ -157,6 +161,15 @@ pub enum Method {
 }
 
 impl Method {
+    /// The name shards record (`lines`, `brute`; `auto` before it is resolved).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Lines => "lines",
+            Method::Brute => "brute",
+        }
+    }
+
     /// The method `auto` stands for on `be`.
     pub fn resolve(self, be: &dyn Backend) -> Method {
         match self {
@@ -340,6 +353,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     let file = crate::io::AtomicFile::create(&path, true)?;
     let mut be = backend::select(job.run.backend, job.run.quiet)?;
     let pb = crate::ui::progress_bar((c1 - c0) as u64, job.run.quiet, "candidates");
+    let method = job.method.resolve(be.as_ref());
     let rows = if plan.cfg.cables.is_seed() {
         let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, job.method)?;
         (output::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
@@ -355,7 +369,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
         sel,
         (c0, c1),
         rows,
-        &be.info(),
+        (&be.info(), method),
         t_start.elapsed().as_secs_f64(),
     )?;
     log.info(format!(
@@ -369,6 +383,21 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
 /// (see [`run_on`]).
 pub fn run(job: &SweepRun) -> Result<()> {
     let t_start = Instant::now();
+    if let Some(out) = &job.merge_into {
+        if job.shard_index.is_some() || job.shard_count.is_some() {
+            return Err(Error::input(
+                "--merge merges every shard of the sweep: give it without --shard-index/--shard-count",
+            ));
+        }
+        return output::merge(&output::MergePlan {
+            dirs: vec![job.target.clone()],
+            output: Some(out.clone()),
+            expect: Some(job.plan.fingerprint()),
+            allow_mixed: job.allow_mixed,
+            run: job.run,
+        })
+        .map(|_| ());
+    }
     if !job.plan.cfg.cables.is_seed() {
         // A general cable robot with the leg (--refine, --dirs refused in check).
         general::check(job)?;

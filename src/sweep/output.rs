@@ -754,7 +754,7 @@ pub fn write_shard(
     sel: super::shard::Selection,
     (c0, c1): (usize, usize),
     (header, rows): (&str, Vec<String>),
-    be: &BackendInfo,
+    (be, method): (&BackendInfo, super::Method),
     seconds: f64,
 ) -> Result<()> {
     let s = super::shard::ShardFile {
@@ -766,6 +766,8 @@ pub fn write_shard(
         array: sel.array,
         inputs: plan.inputs(),
         backend: be.clone(),
+        method: method.name().into(),
+        rows_checksum: super::shard::rows_checksum(&rows),
         threads: rayon::current_num_threads(),
         seconds,
         header: header.to_string(),
@@ -788,6 +790,12 @@ pub struct MergePlan {
     pub dirs: Vec<std::path::PathBuf>,
     /// `None`: `merged` inside the first folder.
     pub output: Option<std::path::PathBuf>,
+    /// The fingerprint of the one sweep to merge (`wsmap sweep … --merge`): a shard of any
+    /// other sweep in the folders is refused, named. `None` (`wsmap merge`): whatever sweep
+    /// the shards agree on.
+    pub expect: Option<String>,
+    /// `--allow-mixed`: merge shards computed on different backends or by different methods.
+    pub allow_mixed: bool,
     pub run: RunOptions,
 }
 
@@ -795,7 +803,7 @@ pub struct MergePlan {
 /// Merges the shards into one sweep's files; returns the summary (`None` for a general cable
 /// robot's sweep, whose summary is `general::GeneralSweepSummary`).
 pub fn merge(plan: &MergePlan) -> Result<Option<SweepSummary>> {
-    let g = super::shard::gather(&plan.dirs)?;
+    let g = super::shard::gather(&plan.dirs, plan.expect.as_deref(), plan.allow_mixed)?;
     let target = plan
         .output
         .clone()

@@ -16,7 +16,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 /// Version of the shard file format (2: typed inputs, array geometry, thread count).
-pub const SHARD_FORMAT: u32 = 2;
+pub const SHARD_FORMAT: u32 = 3;
 
 /// Everything that defines a sweep's rows, as stored in shards and summaries (fields in
 /// alphabetical order, as `summary.json` has always listed them).
@@ -199,8 +199,13 @@ pub struct ShardFile {
     /// The job array this shard was computed in, if any.
     pub array: Option<ArrayGeometry>,
     pub inputs: SweepInputs,
-    /// What ran it.
+    /// What ran it, and how the rows were computed (`lines` or `brute`): shards that differ in
+    /// either are not merged unless asked (`--allow-mixed`), their rows can differ in the last
+    /// digits (f32 on a GPU, another tie rule for the positions of extremes).
     pub backend: crate::backend::BackendInfo,
+    pub method: String,
+    /// FNV-1a (64 bit, hex) of the rows, each followed by a newline: an edited row is refused.
+    pub rows_checksum: String,
     /// Worker threads used.
     pub threads: usize,
     pub seconds: f64,
@@ -284,7 +289,62 @@ pub fn read_shard(path: &Path) -> Result<(ShardFile, ShardRows)> {
     if s.inputs.fingerprint() != s.fingerprint {
         return Err(bad("its stored inputs do not match its fingerprint"));
     }
+    if rows_checksum(&s.rows) != s.rows_checksum {
+        return Err(bad(
+            "its rows do not match their checksum: edited after it was written?",
+        ));
+    }
+    // Each row is the candidate its place says, with counts that can be.
+    let plan = s.inputs.to_plan()?;
+    let designs = |j: usize| plan.design(c0 + j);
+    let row_ok = |j: usize, (k, ls): (f64, f64), counts: [u64; 3], flags: (bool, bool)| {
+        let d = designs(j);
+        let [n, reach, feas] = counts;
+        k.to_bits() == d.k.to_bits()
+            && ls.to_bits() == d.ls.to_bits()
+            && reach <= n
+            && feas <= reach
+            && (!flags.1 || flags.0)
+    };
+    let bad_row = match &rows {
+        ShardRows::Seed(r) => r.iter().enumerate().position(|(j, r)| {
+            !row_ok(
+                j,
+                (r.k, r.ls),
+                [r.n_points, r.n_reachable, r.n_feasible],
+                (r.task_reachable, r.feasible),
+            ) || r.t_min > r.t_max
+        }),
+        ShardRows::General(r) => r.iter().enumerate().position(|(j, r)| {
+            !row_ok(
+                j,
+                (r.k, r.ls),
+                [r.n_points as u64, r.n_reachable as u64, r.n_feasible as u64],
+                (true, r.feasible),
+            )
+        }),
+    };
+    if let Some(j) = bad_row {
+        return Err(bad(&format!(
+            "row {} is not candidate {} of its inputs (k, L_s or counts do not fit)",
+            j + 1,
+            c0 + j
+        )));
+    }
     Ok((s, rows))
+}
+
+/// [`ShardFile::rows_checksum`] of `rows`.
+pub fn rows_checksum(rows: &[String]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in rows
+        .iter()
+        .flat_map(|r| r.bytes().chain(std::iter::once(b'\n')))
+    {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }
 
 /// A shard's rows: the three-group robot's, or a general cable robot's.
@@ -548,7 +608,7 @@ pub struct Gathered {
 
 /// Reads every shard file in `dirs`; refuses, naming them, missing or incomplete shards, and
 /// shards of other inputs or counts.
-pub fn gather(dirs: &[PathBuf]) -> Result<Gathered> {
+pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Result<Gathered> {
     let mut good: Vec<(PathBuf, ShardFile, ShardRows)> = Vec::new();
     let mut incomplete: Vec<String> = Vec::new();
     for d in dirs {
@@ -565,6 +625,31 @@ pub fn gather(dirs: &[PathBuf]) -> Result<Gathered> {
             }
         }
     }
+    if let Some(want) = expect {
+        let other: Vec<&PathBuf> = good
+            .iter()
+            .filter(|(_, s, _)| s.fingerprint != want)
+            .map(|(p, _, _)| p)
+            .collect();
+        if let Some(p) = other.first() {
+            let mine = good.len() - other.len();
+            return Err(Error::input(format!(
+                "merge: {} belongs to another sweep ({} of the {} shard files there do; {mine} are this sweep's, fingerprint {want}); refusing to merge: use a folder of this sweep's own",
+                p.display(),
+                other.len(),
+                good.len()
+            )));
+        }
+        if good.is_empty() && incomplete.is_empty() {
+            return Err(Error::input(format!(
+                "merge: no shard of this sweep (fingerprint {want}) in {}",
+                dirs.iter()
+                    .map(|d| d.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+    }
     let Some((_, first, _)) = good.first() else {
         return Err(Error::input(if incomplete.is_empty() {
             "merge: no shard files (shard-*.json) in the given folders".to_string()
@@ -579,6 +664,19 @@ pub fn gather(dirs: &[PathBuf]) -> Result<Gathered> {
             p.display(),
             s.fingerprint
         )));
+    }
+    // One way of computing the rows, unless asked: the backend's precision and the method.
+    let how = |s: &ShardFile| format!("{} {} {}", s.backend.kind, s.backend.precision, s.method);
+    if let Some((p, s, _)) = good.iter().find(|(_, s, _)| how(s) != how(first)) {
+        if !allow_mixed {
+            return Err(Error::input(format!(
+                "merge: {} was computed as {} and {} as {}: their rows can differ in the last digits; rerun the shards one way, or --allow-mixed to merge them anyway",
+                good[0].0.display(),
+                how(first),
+                p.display(),
+                how(s)
+            )));
+        }
     }
     if let Some((p, s, _)) = good.iter().find(|(_, s, _)| s.shard_count != count) {
         return Err(Error::input(format!(

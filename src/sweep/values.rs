@@ -4,6 +4,21 @@
 use crate::error::{Error, Result};
 use crate::model::config::ValuesSpec;
 
+/// The decimal places of a number as written (`0.25` → 2, `1e-3` → 3, `1300` → 0); None for
+/// what is not a plain decimal number.
+fn decimals(text: &str) -> Option<u32> {
+    let t = text.trim().trim_start_matches(['+', '-']);
+    let (mant, exp) = match t.split_once(['e', 'E']) {
+        Some((m, e)) => (m, e.parse::<i32>().ok()?),
+        None => (t, 0),
+    };
+    let frac = mant.split_once('.').map_or(0, |(_, f)| f.len() as i32);
+    if !mant.chars().all(|c| c.is_ascii_digit() || c == '.') {
+        return None;
+    }
+    Some((frac - exp).max(0) as u32)
+}
+
 /// Expands a value spec. `a..=b` (or `a..b`, the same: both ends are candidates) takes
 /// `num` (evenly spaced, ends included) or `step` (a, a + step, … ≤ b), else `default_num`
 /// points; a list or a single value takes neither (a count given with one is refused, not
@@ -28,6 +43,7 @@ pub fn expand(
         ValuesSpec::Text(t) if t.contains("..") => {
             let (a, b) = t.split_once("..").ok_or_else(|| bad(format!("`{t}`")))?;
             let b = b.strip_prefix('=').unwrap_or(b);
+            let (a_text, b_text) = (a.trim(), b.trim());
             let (a, b) = (parse(a)?, parse(b)?);
             if b < a {
                 return Err(bad(format!("range `{t}` is empty (end below start)")));
@@ -50,8 +66,12 @@ pub fn expand(
                     if n == 1 {
                         vec![a]
                     } else {
+                        // The end is the value typed, not a + (b − a) rounded once more.
                         (0..n)
-                            .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                            .map(|i| match i {
+                                _ if i == n - 1 => b,
+                                _ => a + (b - a) * i as f64 / (n - 1) as f64,
+                            })
                             .collect()
                     }
                 }
@@ -63,7 +83,29 @@ pub fn expand(
                     if n > 10_000_000 {
                         return Err(bad(format!("--{what}-step {s}: {n} values is too many")));
                     }
-                    (0..n).map(|i| a + s * i as f64).collect()
+                    // The decimal values typed: a + i·s rounded to the inputs' decimals (0.3,
+                    // 0.4, … 1.5, not 0.6000000000000001), an end within rounding exactly b.
+                    let places = [a_text, b_text, &crate::io::num(s)]
+                        .iter()
+                        .map(|t| decimals(t))
+                        .try_fold(0u32, |m, d| d.map(|d| m.max(d)));
+                    (0..n)
+                        .map(|i| {
+                            let v = a + s * i as f64;
+                            let v = match places {
+                                Some(d) if d <= 15 => {
+                                    let p = 10f64.powi(d as i32);
+                                    (v * p).round() / p
+                                }
+                                _ => v,
+                            };
+                            if (v - b).abs() <= 1e-9 * s {
+                                b
+                            } else {
+                                v.min(b)
+                            }
+                        })
+                        .collect()
                 }
                 (None, None) => {
                     return Err(bad(format!(
@@ -135,6 +177,29 @@ pub fn evenly_spaced(v: &[f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stepped_ranges_give_the_decimals_typed_and_end_on_the_end() {
+        let t = |s: &str| ValuesSpec::Text(s.into());
+        let v = expand(&t("0.3..=1.5"), None, Some(0.1), 64, "ls").unwrap();
+        let typed: Vec<f64> = [
+            "0.3", "0.4", "0.5", "0.6", "0.7", "0.8", "0.9", "1", "1.1", "1.2", "1.3", "1.4", "1.5",
+        ]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+        assert_eq!(v, typed);
+        let v = expand(&t("200..=6000"), None, Some(0.25e3), 1, "k").unwrap();
+        assert_eq!(v.len(), 24);
+        assert_eq!(*v.last().unwrap(), 5950.0);
+        // Counts: the last value is the end as typed.
+        let v = expand(&t("0.4..=1.2"), Some(7), None, 1, "ls").unwrap();
+        assert_eq!(*v.last().unwrap(), 1.2);
+        assert_eq!(decimals("1e-3"), Some(3));
+        assert_eq!(decimals("2.5E2"), Some(0));
+        assert_eq!(decimals("0.125"), Some(3));
+        assert_eq!(decimals("inf"), None);
+    }
 
     fn t(s: &str) -> ValuesSpec {
         ValuesSpec::Text(s.into())
