@@ -417,7 +417,15 @@ pub const MAX_DIRECTIONS: usize = 1_000_000;
 impl DirArgs {
     pub fn to_directions(&self) -> Result<Directions> {
         if let Some(f) = &self.dirs_file {
-            return Ok(Directions::Sampled(read_directions(f)?));
+            let d = read_directions(f)?;
+            if d.len() > MAX_DIRECTIONS {
+                return Err(Error::input(format!(
+                    "--dirs-file {}: {} directions, more than the {MAX_DIRECTIONS} a run takes (exact bounds need none: --dirs exact)",
+                    f.display(),
+                    d.len()
+                )));
+            }
+            return Ok(Directions::Sampled(d));
         }
         if self.dirs.eq_ignore_ascii_case("exact") {
             return Ok(Directions::Exact);

@@ -26,7 +26,7 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            eprintln!("wsmap: {}", one_line(&e));
+            eprintln!("wsmap: {}", controls_escaped(&one_line(&e)));
             return ExitCode::from(2);
         }
     };
@@ -36,7 +36,7 @@ fn main() -> ExitCode {
         // The reader of our stdout stopped reading (`| head`): nothing left to do or to say.
         Err(wsmap::Error::StdoutClosed) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("wsmap: error: {e}");
+            eprintln!("wsmap: error: {}", controls_escaped(&e.to_string()));
             ExitCode::from(2)
         }
     }
@@ -62,12 +62,43 @@ fn one_line(e: &clap::Error) -> String {
         parts.push(l.trim_start_matches("error: ").to_string());
     }
     let mut line = parts.join(" ");
+    // "unexpected argument '-1' found": a negative number taken for a flag, tip or not.
+    if negative.is_none() {
+        negative = line
+            .strip_prefix("unexpected argument '")
+            .and_then(|r| r.split('\'').next())
+            .filter(|v| v.parse::<f64>().is_ok())
+            .map(str::to_string);
+    }
     if let Some(v) = negative.filter(|v| v.starts_with('-')) {
+        // The flag the value was meant for: the argument before it.
+        let args: Vec<String> = std::env::args().collect();
+        let flag = args
+            .iter()
+            .position(|a| *a == v)
+            .and_then(|i| i.checked_sub(1))
+            .map(|i| args[i].clone())
+            .filter(|f| f.starts_with("--"))
+            .unwrap_or_else(|| "--fmin".into());
         line.push_str(&format!(
-            " (a negative value? write it with `=`, e.g. --fmin={v})"
+            " (a negative value for {flag}? write it with `=`: {flag}={v})"
         ));
     }
     line
+}
+
+/// The error as one line, whatever it quotes: a newline or other control character in a path
+/// or a value is shown escaped (`\n`), never as a second line.
+fn controls_escaped(text: &str) -> String {
+    text.chars()
+        .flat_map(|c| match c {
+            '\n' => "\\n".chars().collect::<Vec<_>>(),
+            '\r' => "\\r".chars().collect(),
+            '\t' => "\\t".chars().collect(),
+            c if c.is_control() => format!("\\u{{{:x}}}", c as u32).chars().collect(),
+            c => vec![c],
+        })
+        .collect()
 }
 
 fn run(cli: Cli) -> wsmap::Result<()> {

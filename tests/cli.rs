@@ -446,3 +446,15 @@ fn unbounded_input_and_thread_counts_are_bounded() {
             <= std::thread::available_parallelism().unwrap().get() as u64
     );
 }
+
+/// A newline in a path the error names is shown escaped: the error stays one line.
+#[test]
+fn a_newline_in_a_path_keeps_the_error_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = common::wsmap(
+        &["eval", "--points", "no\nsuch.csv", "--backend", "cpu"],
+        dir.path(),
+    );
+    let err = common::refused(&o, "no\\nsuch.csv");
+    assert!(!err.trim_end().contains('\n'), "{err}");
+}

@@ -27,6 +27,16 @@ fn resolve_target(target: &Path, force: bool) -> Result<PathBuf> {
     let Ok(m) = std::fs::symlink_metadata(target) else {
         return Ok(target.to_path_buf());
     };
+    // A FIFO, device or socket is never replaced, --force or not: say so first.
+    if let Some(kind) = std::fs::metadata(target)
+        .ok()
+        .and_then(|m| staging::special_kind(&m))
+    {
+        return Err(Error::input(format!(
+            "{}: is {kind}, not a regular file; refusing to replace it",
+            target.display()
+        )));
+    }
     if !force {
         return Err(Error::input(format!(
             "{}: output exists (use --force to overwrite)",

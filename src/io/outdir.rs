@@ -67,6 +67,11 @@ impl OutputDir {
             .as_bytes()
             .split(|&b| b == b'/')
             .rfind(|seg| !seg.is_empty());
+        if target.as_os_str() == "-" {
+            return Err(Error::input(
+                "-o -: this command writes a folder of files; only eval writes to standard output (-o -)",
+            ));
+        }
         if matches!(last, None | Some(b".") | Some(b"..")) {
             return Err(Error::input(format!(
                 "-o {}: name the output folder itself (e.g. -o out), not `.`, `..` or a root",
@@ -110,6 +115,14 @@ impl OutputDir {
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."))
             .to_path_buf();
+        // A part of the path that is a file (`-o file/sub`): named, not "File exists".
+        if let Some(f) = parent.ancestors().find(|a| a.is_file()) {
+            return Err(Error::input(format!(
+                "-o {}: {} is a file, not a folder",
+                target.display(),
+                f.display()
+            )));
+        }
         std::fs::create_dir_all(&parent).map_err(|e| staging::io_error(&parent, e))?;
         let inside = real.is_dir() && is_mount_point(&real);
         if inside && force {

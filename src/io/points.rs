@@ -24,10 +24,16 @@ pub fn read_points(path: &Path) -> Result<Vec<Vec3>> {
 
 /// Parses position CSV from any reader; `name` is used in error messages.
 pub fn parse_points(reader: impl Read, name: &str) -> Result<Vec<Vec3>> {
-    Ok(parse_columns(reader, name, ["x", "y", "z"])?
-        .into_iter()
-        .map(Vec3::from)
-        .collect())
+    let rows = parse_columns(reader, name, ["x", "y", "z"])?;
+    // Positions are metres: one beyond 1e9 m would overflow the squares in the tensions.
+    let limit = crate::model::config::MAGNITUDE_LIMIT;
+    if let Some(i) = rows.iter().position(|r| r.iter().any(|v| v.abs() > limit)) {
+        return Err(Error::input(format!(
+            "{name}: line {}: a coordinate beyond 1e9 m; results would overflow",
+            i + 2
+        )));
+    }
+    Ok(rows.into_iter().map(Vec3::from).collect())
 }
 
 /// The longest line a CSV input may have, bytes: far beyond any row of numbers, short of what
@@ -87,6 +93,12 @@ pub fn parse_columns<const N: usize>(
         return Err(Error::input(format!(
             "{name}: the header has {} columns, more than {MAX_COLUMNS}: not a CSV of positions",
             header.len()
+        )));
+    }
+    if !header.is_empty() && header.iter().all(|h| h.parse::<f64>().is_ok()) {
+        return Err(Error::input(format!(
+            "{name}: the first line is numbers, not a header: it must name the columns ({})",
+            cols.join(",")
         )));
     }
     let mut seen = std::collections::HashSet::new();

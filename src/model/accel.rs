@@ -52,7 +52,15 @@ impl FromStr for Accel {
         let t = s.trim();
         let (num, in_g) = match t.strip_suffix(['g', 'G']) {
             Some(n) => (n.trim_end(), true),
-            None => (t.strip_suffix("m/s2").unwrap_or(t).trim_end(), false),
+            // The unit as --help writes it (m/s²), or typed without the superscript.
+            None => (
+                ["m/s²", "m/s^2", "m/s2"]
+                    .iter()
+                    .find_map(|u| t.strip_suffix(u))
+                    .unwrap_or(t)
+                    .trim_end(),
+                false,
+            ),
         };
         let n: f64 = num.parse().map_err(|_| {
             format!("`{s}` is not an acceleration (write e.g. `5g` or `49.05` in m/s²)")
@@ -106,6 +114,9 @@ mod tests {
         assert_eq!("49.05".parse::<Accel>().unwrap().value, 49.05);
         assert_eq!("0".parse::<Accel>().unwrap().value, 0.0);
         assert!("g".parse::<Accel>().is_err());
+        for s in ["5m/s²", "5 m/s^2", "5m/s2"] {
+            assert_eq!(s.parse::<Accel>().unwrap().value, 5.0, "{s}");
+        }
         assert!("-1g".parse::<Accel>().is_err());
         assert!("NaN".parse::<Accel>().is_err());
         assert!("fast".parse::<Accel>().is_err());

@@ -44,7 +44,15 @@ pub fn expand(
             let (a, b) = t.split_once("..").ok_or_else(|| bad(format!("`{t}`")))?;
             let b = b.strip_prefix('=').unwrap_or(b);
             let (a_text, b_text) = (a.trim(), b.trim());
+            if b_text.starts_with('.') {
+                return Err(bad(format!(
+                    "`{t}`: write a range with two dots, a..=b (e.g. 200..=6000)"
+                )));
+            }
             let (a, b) = (parse(a)?, parse(b)?);
+            if !(a.is_finite() && b.is_finite()) {
+                return Err(bad(format!("`{t}`: a range's ends must be finite numbers")));
+            }
             if b < a {
                 return Err(bad(format!("range `{t}` is empty (end below start)")));
             }

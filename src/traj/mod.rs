@@ -44,11 +44,31 @@ pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
                 Ok(Waypoints::with_limits(name, pts, v, a))
             }
             (None, None, None) => Ok(Waypoints::with_duration(name, pts, 2.0)),
+            (Some(d), None, None) => Err(Error::input(format!(
+                "--duration {d}: must be a finite number of seconds > 0"
+            ))),
+            (None, Some(_), None) | (None, None, Some(_)) => Err(Error::input(
+                "--vmax and --amax time a path together: give both (or --duration S)",
+            )),
+            (None, Some(v), Some(a)) => Err(Error::input(format!(
+                "--vmax {v} --amax {a}: both must be finite and > 0"
+            ))),
             _ => Err(Error::input(
-                "--duration S, or --vmax V with --amax A (all > 0), not both",
+                "--duration S, or --vmax V with --amax A: one way of timing a path, not both",
             )),
         }
     };
+    let timed = timing != Timing::default();
+    if timed && (p == "paper" || (p.ends_with(".csv") && !p.starts_with("waypoints:"))) {
+        return Err(Error::input(format!(
+            "--path {p}: carries its own timing; --duration, --vmax and --amax apply to door and waypoints:FILE paths"
+        )));
+    }
+    if p == "waypoints:" {
+        return Err(Error::input(
+            "--path waypoints:: name the CSV file of x,y,z waypoints (waypoints:FILE.csv)",
+        ));
+    }
     match p {
         "paper" => Ok(Box::new(PaperPath)),
         "door" => Ok(Box::new(door_timed("door", door_points())?)),
@@ -533,6 +553,11 @@ impl TrajPlan {
         if !(leg_mass >= 0.0 && leg_mass.is_finite()) {
             return Err(Error::input(format!(
                 "--leg-mass {leg_mass}: must be a finite number ≥ 0 (kg)"
+            )));
+        }
+        if leg_mass > crate::model::config::MAGNITUDE_LIMIT {
+            return Err(Error::input(format!(
+                "--leg-mass {leg_mass}: beyond 1e9 in SI units; results would overflow"
             )));
         }
         let path = make_path(path_text, timing)?;
