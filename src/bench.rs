@@ -281,6 +281,9 @@ pub struct RobotBench {
     pub box_lo: [f64; 3],
     pub box_hi: [f64; 3],
     pub exact: Vec<CableBench>,
+    /// Backends left out, and why (a GPU kernel that cannot hold this many cables).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub skipped: Vec<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<RobotSweepBench>,
 }
@@ -327,8 +330,17 @@ fn robot_bench(plan: &BenchPlan) -> Result<RobotBench> {
     let grid = Grid::spanning(lo, hi, [n, n, n]);
     let points: Vec<crate::physics::Vec3> = (0..grid.len()).map(|i| grid.point(i)).collect();
     let job = crate::backend::CableJob::of(cfg, &anchors, &points);
-    let mut exact = Vec::new();
+    let (mut exact, mut skipped) = (Vec::new(), Vec::new());
+    let max = crate::backend::gpu::layout::MAX_CABLES as usize;
     for mut be in backends(&plan.run)? {
+        if be.info().kind == "gpu" && anchors.len() > max {
+            skipped.push(format!(
+                "{}: skipped, its kernel holds at most {max} cables and this robot has {}",
+                be.info().name,
+                anchors.len()
+            ));
+            continue;
+        }
         let mut best = f64::INFINITY;
         for _ in 0..plan.repeat {
             let t = Instant::now();
@@ -354,6 +366,7 @@ fn robot_bench(plan: &BenchPlan) -> Result<RobotBench> {
         box_lo: lo,
         box_hi: hi,
         exact,
+        skipped,
         sweep,
     })
 }
@@ -417,6 +430,9 @@ fn print_robot(r: &RobotBench) -> Result<()> {
             "exact test (hyperplane shifting), {}: {:.4} s = {:.3e} poses/s",
             c.backend, c.seconds, c.poses_per_s
         ))?;
+    }
+    for note in &r.skipped {
+        crate::ui::stdout(format!("exact test (hyperplane shifting), {note}"))?;
     }
     if let Some(s) = &r.sweep {
         crate::ui::stdout(format!(

@@ -139,7 +139,7 @@ pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
         ));
     }
     let points = read_points(&plan.points)?;
-    let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
+    let mut be = backend::select_for(plan.run.backend, plan.run.quiet, &plan.config)?;
     if !cfg.cables.is_seed() {
         let anchors = cfg.anchors();
         let general = be.evaluate_cables(&backend::CableJob::of(cfg, &anchors, &points))?;

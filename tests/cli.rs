@@ -458,3 +458,52 @@ fn a_newline_in_a_path_keeps_the_error_one_line() {
     let err = common::refused(&o, "no\\nsuch.csv");
     assert!(!err.trim_end().contains('\n'), "{err}");
 }
+
+/// `--backend auto` never picks the GPU for a robot its kernel cannot hold (17 cables): it
+/// runs on the CPU and says why.
+#[test]
+fn auto_takes_the_cpu_for_more_cables_than_the_gpu_kernel_holds() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("p.csv"), "x,y,z\n0,0,0.8\n").unwrap();
+    let cfg = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/corpus/cables17.toml");
+    let o = common::wsmap(&["eval", "--config", cfg, "--points", "p.csv"], dir.path());
+    common::ok(&o);
+    let err = common::text(&o.stderr);
+    assert!(
+        err.contains("holds at most 16 cables and this robot has 17"),
+        "{err}"
+    );
+    assert!(common::text(&o.stdout).lines().count() == 2);
+}
+
+/// `wsmap bench` of a robot the GPU kernel cannot hold says the GPU row is skipped (on
+/// lavapipe in CI) instead of failing or printing nothing.
+#[test]
+fn bench_skips_the_gpu_row_for_too_many_cables() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/corpus/cables17.toml"
+    ))
+    .unwrap()
+    .replace("leg = true", "leg = false");
+    std::fs::write(dir.path().join("c.toml"), cfg).unwrap();
+    let o = common::wsmap(
+        &[
+            "bench", "--config", "c.toml", "--grid", "6", "--repeat", "1",
+        ],
+        dir.path(),
+    );
+    common::ok(&o);
+    let out = common::text(&o.stdout);
+    assert!(
+        out.contains("exact test (hyperplane shifting), CPU"),
+        "{out}"
+    );
+    if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() {
+        assert!(
+            out.contains("skipped, its kernel holds at most 16 cables"),
+            "{out}"
+        );
+    }
+}

@@ -188,9 +188,31 @@ pub trait Backend {
 /// native CPU backend is faster than a software GPU on the same cores (BENCHMARKS.md); name
 /// one with `WGPU_ADAPTER_NAME` or use `--backend gpu` to run on it anyway.
 pub fn select(choice: BackendChoice, quiet: bool) -> Result<Box<dyn Backend>> {
+    select_for(choice, quiet, &crate::model::Config::default())
+}
+
+/// [`select`] for the robot of `cfg`: `auto` takes the CPU, and says why, for a robot with
+/// more cables than the GPU kernel holds (it would fail there).
+pub fn select_for(
+    choice: BackendChoice,
+    quiet: bool,
+    cfg: &crate::model::Config,
+) -> Result<Box<dyn Backend>> {
+    let cables = cfg.cables.cables.len();
+    let max = gpu::layout::MAX_CABLES as usize;
     match choice {
         BackendChoice::Cpu => Ok(Box::new(cpu::CpuBackend::new())),
         BackendChoice::Gpu => Ok(Box::new(gpu::GpuBackend::new()?)),
+        BackendChoice::Auto if cables > max => {
+            let c = cpu::CpuBackend::new();
+            if !quiet {
+                eprintln!(
+                    "wsmap: backend auto: using the {} because the GPU kernel holds at most {max} cables and this robot has {cables}",
+                    c.info().name
+                );
+            }
+            Ok(Box::new(c))
+        }
         BackendChoice::Auto => match gpu::GpuBackend::new_unless_software() {
             Ok(g) => {
                 if !quiet {

@@ -860,7 +860,7 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ma
 pub fn run(plan: &MapPlan) -> Result<()> {
     // The output folder is refused (exists, unwritable) before a GPU is sought.
     let out = OutputDir::create(&plan.target, plan.run.force)?;
-    let mut be = backend::select(plan.run.backend, plan.run.quiet)?;
+    let mut be = backend::select_for(plan.run.backend, plan.run.quiet, &plan.config)?;
     if !plan.config.cables.is_seed() {
         return general::run_on(plan, be.as_mut(), out).map(|_| ());
     }

@@ -351,7 +351,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     }
     std::fs::create_dir_all(target).map_err(|e| Error::io(target, e))?;
     let file = crate::io::AtomicFile::create(&path, true)?;
-    let mut be = backend::select(job.run.backend, job.run.quiet)?;
+    let mut be = backend::select_for(job.run.backend, job.run.quiet, &job.plan.cfg)?;
     let pb = crate::ui::progress_bar((c1 - c0) as u64, job.run.quiet, "candidates");
     let method = job.method.resolve(be.as_ref());
     let rows = if plan.cfg.cables.is_seed() {
@@ -405,14 +405,14 @@ pub fn run(job: &SweepRun) -> Result<()> {
             return run_shard(job, sel, t_start);
         }
         let out = crate::io::outdir::OutputDir::create(&job.target, job.run.force)?;
-        let mut be = backend::select(job.run.backend, job.run.quiet)?;
+        let mut be = backend::select_for(job.run.backend, job.run.quiet, &job.plan.cfg)?;
         return general::run_on(job, be.as_mut(), out).map(|_| ());
     }
     if let Some(sel) = shard_selection(job)? {
         return run_shard(job, sel, t_start);
     }
     let out = crate::io::outdir::OutputDir::create(&job.target, job.run.force)?;
-    let mut be = backend::select(job.run.backend, job.run.quiet)?;
+    let mut be = backend::select_for(job.run.backend, job.run.quiet, &job.plan.cfg)?;
     run_on(job, be.as_mut(), out).map(|_| ())
 }
 

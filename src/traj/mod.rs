@@ -667,7 +667,7 @@ pub fn simulate(plan: &TrajPlan) -> TrajData {
 /// Runs `wsmap traj`.
 pub fn run(plan: &TrajPlan) -> Result<()> {
     let out = OutputDir::create(&plan.target, plan.run.force)?;
-    let mut be = crate::backend::select(plan.run.backend, plan.run.quiet)?;
+    let mut be = crate::backend::select_for(plan.run.backend, plan.run.quiet, &plan.cfg)?;
     if !plan.cfg.cables.is_seed() {
         return general::run_on(plan, be.as_mut(), out).map(|_| ());
     }
