@@ -101,6 +101,11 @@ impl ModelArgs {
         set(&mut c.design.k, self.k);
         set(&mut c.design.ls, self.ls);
         c.validate()?;
+        if !c.cables.is_seed() && !c.cables.has_leg() && (self.k.is_some() || self.ls.is_some()) {
+            eprintln!(
+                "wsmap: warning: --k/--ls: this robot has no leg (mechanism.leg = false), so the spring design changes nothing"
+            );
+        }
         Ok(c)
     }
 }
@@ -169,6 +174,19 @@ impl CommonModelArgs {
         set(&mut c.requirements.fmin, self.fmin);
         if self.fmax.is_some() {
             c.requirements.fmax = self.fmax;
+        }
+        if !c.cables.cables.is_empty() {
+            // A cable robot's geometry is its anchors; its cables meet at the platform centre.
+            for (flag, given) in [
+                ("--base-radius", self.base_radius.is_some()),
+                ("--platform-radius", self.platform_radius.is_some()),
+            ] {
+                if given {
+                    eprintln!(
+                        "wsmap: warning: {flag}: this robot's cables are given by their anchors (mechanism.cable) and meet at the platform centre, so {flag} changes nothing"
+                    );
+                }
+            }
         }
         Ok(c)
     }

@@ -507,3 +507,32 @@ fn bench_skips_the_gpu_row_for_too_many_cables() {
         );
     }
 }
+
+/// Flags that do not apply to the robot are said, not silently taken: the spring design for a
+/// robot without a leg, the three-group radii for a robot given by its anchors.
+#[test]
+fn flags_that_change_nothing_are_said() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("p.csv"), "x,y,z\n0,0,1\n").unwrap();
+    let cfg = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/box8.toml");
+    let o = common::wsmap(
+        &[
+            "eval",
+            "--config",
+            cfg,
+            "--points",
+            "p.csv",
+            "--backend",
+            "cpu",
+            "--k",
+            "500",
+            "--platform-radius",
+            "0.2",
+        ],
+        dir.path(),
+    );
+    common::ok(&o);
+    let err = common::text(&o.stderr);
+    assert!(err.contains("--k/--ls: this robot has no leg"), "{err}");
+    assert!(err.contains("--platform-radius changes nothing"), "{err}");
+}

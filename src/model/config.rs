@@ -28,7 +28,21 @@ pub struct Config {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Cable {
+    #[serde(deserialize_with = "three_numbers")]
     pub anchor: [f64; 3],
+}
+
+/// `[x, y, z]`: exactly three numbers (a fourth is refused, never dropped).
+fn three_numbers<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<[f64; 3], D::Error> {
+    let v: Vec<f64> = Deserialize::deserialize(d)?;
+    <[f64; 3]>::try_from(v.as_slice()).map_err(|_| {
+        serde::de::Error::custom(format!(
+            "anchor = {v:?}: an anchor is [x, y, z], three numbers in m, not {}",
+            v.len()
+        ))
+    })
 }
 
 /// `[[mechanism.cable]]` and `leg` of the `[mechanism]` table.
@@ -176,7 +190,19 @@ impl Config {
 
     /// Parses TOML text; the error is a one-line message.
     pub fn from_toml(text: &str) -> std::result::Result<Config, String> {
-        toml::from_str(text).map_err(|e| e.message().replace('\n', " ").to_string())
+        let c: Config =
+            toml::from_str(text).map_err(|e| e.message().replace('\n', " ").to_string())?;
+        // `cable = []` lists no cables: it would silently be the three-group robot.
+        let raw: toml::Value = toml::from_str(text).map_err(|e| e.message().to_string())?;
+        let empty = raw
+            .get("mechanism")
+            .and_then(|m| m.get("cable"))
+            .and_then(|c| c.as_array())
+            .is_some_and(|a| a.is_empty());
+        if empty {
+            return Err("mechanism.cable = []: no cables; give [[mechanism.cable]] entries, or leave the key out for the three-group robot".into());
+        }
+        Ok(c)
     }
 
     /// Checks every parameter for physical sense; the error names the parameter.
