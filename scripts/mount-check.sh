@@ -41,7 +41,7 @@ mount -t tmpfs -o size=64m wsmap-ci-tiny "$tiny"
 if out=$("$bin" --grid 8 --slice-res 2000 --backend cpu --quiet -o "$tiny/out" 2>&1); then
   umount "$tiny"; echo "mount-check: a 4 GB slices.csv onto 64 MiB was not refused"; exit 1
 fi
-grep -q "only .* GiB is free" <<<"$out" || { umount "$tiny"; echo "mount-check: not refused for space: $out"; exit 1; }
+grep -q "only .* is free" <<<"$out" || { umount "$tiny"; echo "mount-check: not refused for space: $out"; exit 1; }
 test -z "$(ls -A "$tiny")" || { umount "$tiny"; echo "mount-check: left $(ls -A "$tiny")"; exit 1; }
 umount "$tiny"; rmdir "$tiny"
 mount -o remount,ro "$mnt"

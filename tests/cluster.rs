@@ -158,7 +158,10 @@ fn a_resubmitted_element_computes_its_own_shard() {
         ok(&wsmap(&args, dir.path(), &element(id, 0, 6, 2)));
     }
     let o = wsmap(&strings(&["merge", "shards", "-o", "m"]), dir.path(), &[]);
-    refused(&o, "indices 2; rerun them with sbatch --array=4 ");
+    refused(
+        &o,
+        "shard index 2 = array task ID 4; rerun them with sbatch --array=4 ",
+    );
     assert!(!dir.path().join("m").exists());
     // `sbatch --array=4` runs it with ID = MIN = MAX = 4, COUNT = 1.
     ok(&wsmap(&args, dir.path(), &element(4, 4, 4, 1)));
@@ -304,7 +307,7 @@ fn shards_of_other_inputs_are_never_overwritten_or_mixed() {
     ok(&run("12", &["--force"]));
     assert_ne!(std::fs::read(&path).unwrap(), before);
     let o = wsmap(&strings(&["merge", "s", "-o", "m"]), dir.path(), &[]);
-    refused(&o, "indices 0;");
+    refused(&o, "shard index 0");
     // A truncated shard is named as unreadable, not taken.
     let text = std::fs::read(&path).unwrap();
     std::fs::write(&path, &text[..text.len() / 2]).unwrap();
@@ -356,6 +359,31 @@ fn summaries_and_shards_say_how_many_threads_ran() {
     )
     .unwrap();
     assert_eq!(s["threads"], 2);
+    // A merge's summary gives the threads its shards ran on, not the merging process's.
+    let mut a3 = a.clone();
+    a3[8] = "u".into();
+    for id in ["0", "1"] {
+        ok(&wsmap(
+            &a3,
+            dir.path(),
+            &[
+                ("SLURM_CPUS_PER_TASK", "1".into()),
+                ("SLURM_ARRAY_TASK_ID", id.into()),
+                ("SLURM_ARRAY_TASK_MIN", "0".into()),
+                ("SLURM_ARRAY_TASK_MAX", "1".into()),
+                ("SLURM_ARRAY_TASK_COUNT", "2".into()),
+            ],
+        ));
+    }
+    ok(&wsmap(
+        &strings(&["merge", "u", "-o", "um", "--quiet"]),
+        dir.path(),
+        &[("RAYON_NUM_THREADS", "2".into())],
+    ));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("um/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["threads"], 1);
 }
 
 /// Shards computed two ways (here the lines and the brute force, both f64) are not merged

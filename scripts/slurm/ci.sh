@@ -103,7 +103,7 @@ merge_jid=$(sbatch --parsable --dependency=afterany:"$jid" --wrap "$merge_cmd")
 wait_jobs "$jid" "$merge_jid"
 state=$(scontrol show job "$merge_jid" -o 2>/dev/null | grep -o 'ExitCode=[0-9:]*' | head -1 || true)
 echo "merge after the cancelled element: $state"
-grep -q "indices $victim;" "slurm-$merge_jid.out" || { echo "slurm-ci: merge did not name the missing shard"; cat "slurm-$merge_jid.out"; exit 1; }
+grep -q "shard index $victim = array task ID $victim;" "slurm-$merge_jid.out" || { echo "slurm-ci: merge did not name the missing shard"; cat "slurm-$merge_jid.out"; exit 1; }
 grep -q 'ExitCode=2:' <<<"$state" || { echo "slurm-ci: merge did not exit 2"; exit 1; }
 test ! -e "$result_dir" || { echo "slurm-ci: a failed merge left $result_dir"; exit 1; }
 cat "slurm-$merge_jid.out"

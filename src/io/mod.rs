@@ -44,6 +44,18 @@ pub fn push_num(out: &mut String, v: f64) {
     };
 }
 
+/// A size in bytes for people: `3.2 GiB`, `64 MiB`, `12 kiB` (never "0.0 GiB").
+pub fn size(bytes: f64) -> String {
+    let (kib, mib, gib) = (1024.0, 1024.0 * 1024.0, 1024.0 * 1024.0 * 1024.0);
+    if bytes >= gib {
+        format!("{:.1} GiB", bytes / gib)
+    } else if bytes >= mib {
+        format!("{:.0} MiB", bytes / mib)
+    } else {
+        format!("{:.0} kiB", (bytes / kib).max(1.0))
+    }
+}
+
 /// A number for people (stderr lines): 7 significant digits at most, trailing zeros dropped,
 /// plain between 1e-4 and 1e6, scientific beyond (`187901.7`, `1.299218e18`, `0.0001234`).
 /// Files keep [`num`]'s full precision.
@@ -91,6 +103,14 @@ fn binary_fraction_digits(v: f64) -> i64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn sizes_never_read_zero() {
+        assert_eq!(super::size(3725.3 * (1u64 << 30) as f64), "3725.3 GiB");
+        assert_eq!(super::size(64.0 * (1u64 << 20) as f64), "64 MiB");
+        assert_eq!(super::size(12.0 * 1024.0), "12 kiB");
+        assert_eq!(super::size(5.0), "1 kiB");
+    }
+
     #[test]
     fn readable_numbers_have_at_most_seven_digits() {
         for (v, want) in [

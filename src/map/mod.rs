@@ -57,7 +57,6 @@ pub fn check_resources(
     slice_res: usize,
     target: &std::path::Path,
 ) -> Result<u64> {
-    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
     let points = (n as u64)
         .checked_pow(3)
         .ok_or_else(|| Error::input(format!("--grid {n}: too large")))?;
@@ -75,9 +74,9 @@ pub fn check_resources(
     if let Some(avail) = available_memory() {
         if need > avail / 10 * 8 {
             return Err(Error::input(format!(
-                "--grid {n}: the map needs about {:.1} GiB of memory and only {:.1} GiB is available",
-                gib(need),
-                gib(avail)
+                "--grid {n}: the map needs about {} of memory and only {} is available",
+                crate::io::size(need as f64),
+                crate::io::size(avail as f64)
             )));
         }
     }
@@ -106,9 +105,9 @@ pub fn check_resources(
     if let Some((dir, free)) = dir.and_then(|d| free_space(d).map(|f| (d, f))) {
         if files > free {
             return Err(Error::input(format!(
-                "--grid {n}: the map's files need about {:.1} GiB and only {:.1} GiB is free on the file system of {}",
-                gib(files),
-                gib(free),
+                "--grid {n}: the map's files need about {} and only {} is free on the file system of {}",
+                crate::io::size(files as f64),
+                crate::io::size(free as f64),
                 std::fs::canonicalize(dir).unwrap_or(dir.to_path_buf()).display()
             )));
         }

@@ -660,11 +660,18 @@ fn write(
             },
         }
     });
+    // The threads that computed the rows: a merge's are its shards' (the most any ran on).
+    let threads = match &timings {
+        SweepTimings::Merged {
+            threads_per_shard, ..
+        } => threads_per_shard.iter().copied().max().unwrap_or(0),
+        _ => rayon::current_num_threads(),
+    };
     Ok(SweepSummary {
         command: "sweep".into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         inputs: plan.inputs(),
-        threads: rayon::current_num_threads(),
+        threads,
         task: plan.task.describe(),
         fingerprint: plan.fingerprint(),
         backend: backends,

@@ -723,11 +723,20 @@ pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Resu
         };
         let mut msg = format!("merge: {} of {count} shards missing", missing.len());
         if !missing.is_empty() {
-            msg.push_str(&format!(" (indices {}", join(&|i| i as u64)));
-            // The array IDs that compute them, from the geometry the present shards recorded.
+            let (one, many) = ("shard index", "shard indices");
+            let word = |n: usize, a: &'static str, b: &'static str| if n == 1 { a } else { b };
+            msg.push_str(&format!(
+                " ({} {}",
+                word(missing.len(), one, many),
+                join(&|i| i as u64)
+            ));
+            // The array IDs that compute them, from the geometry the present shards recorded:
+            // named beside the indices (a 1-based array's ID 6 computes shard 5).
             match good.iter().find_map(|(_, s, _)| s.array) {
                 Some(g) => msg.push_str(&format!(
-                    "; rerun them with sbatch --array={} and the same script and -o folder",
+                    " = array task {} {}; rerun them with sbatch --array={} and the same script and -o folder",
+                    word(missing.len(), "ID", "IDs"),
+                    join(&|i| g.min + i as u64 * g.step),
                     join(&|i| g.min + i as u64 * g.step)
                 )),
                 None => msg.push_str(
