@@ -7,8 +7,9 @@
 # Each round runs benches/numpy_map.py once and `wsmap --k 1300 --ls 0.6 --grid N` twice, each
 # into a fresh folder under a temporary directory (removed at the end), and prints the wall
 # clock of every run and wsmap's stage timings (summary.json); then the medians and their
-# ratio. WSMAP (default target/release/wsmap) and PYTHON (default python3, with numpy) choose
-# the programs.
+# ratio; and in every round the floor of writing the job's bytes with dd (O_DIRECT, fsync) into
+# the same folder, so the job is also stated against what the disk allows. WSMAP (default
+# target/release/wsmap) and PYTHON (default python3, with numpy) choose the programs.
 set -euo pipefail
 grid=256 rounds=4 backend=cpu
 while [[ $# -gt 0 ]]; do
@@ -36,7 +37,13 @@ seconds() { # command... -> wall-clock seconds on stdout, the command's output d
   awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}'
 }
 
-numpy_times=() wsmap_times=()
+numpy_times=() wsmap_times=() floor_times=()
+# The disk's floor for the job's bytes: dd writing as many bytes as the job's files (O_DIRECT,
+# 1 MiB blocks) into the same folder, in every round, so the ratio job/floor is of one minute.
+floor() { # bytes -> seconds
+  rm -f "$work/floor.bin"
+  seconds dd if=/dev/zero of="$work/floor.bin" bs=1M count=$(( ($1 + 1048575) / 1048576 )) oflag=direct conv=fsync
+}
 for r in $(seq "$rounds"); do
   rm -rf "$work/numpy"
   t=$(seconds "$python" "$here/numpy_map.py" --grid "$grid" -o "$work/numpy")
@@ -49,8 +56,15 @@ for r in $(seq "$rounds"); do
     stages=$("$python" -c 'import json,sys; t=json.load(open(sys.argv[1]))["timings_s"]; print("  ".join("%s %.3f" % (k, t[k]) for k in ("grid","task","slices","write","total")))' "$work/wsmap/summary.json")
     printf 'round %d  wsmap %.2f s  (%s)\n' "$r" "$t" "$stages"
   done
+  bytes=$(du -sb "$work/wsmap" | awk '{print $1}')
+  t=$(floor "$bytes")
+  floor_times+=("$t")
+  printf 'round %d  dd O_DIRECT floor for %.2f GB: %.2f s\n' "$r" "$(awk -v b="$bytes" 'BEGIN {print b / 1e9}')" "$t"
 done
+rm -f "$work/floor.bin"
 median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
-mn=$(median "${numpy_times[@]}") mw=$(median "${wsmap_times[@]}")
+mn=$(median "${numpy_times[@]}") mw=$(median "${wsmap_times[@]}") mf=$(median "${floor_times[@]}")
+printf 'median: dd floor %.3f s, wsmap %.3f s: %.2fx the floor of writing its bytes\n' \
+  "$mf" "$mw" "$(awk -v a="$mw" -v b="$mf" 'BEGIN {print a / b}')"
 printf 'median: numpy %.2f s, wsmap %.3f s (%s backend, %d³): %.1fx\n' \
   "$mn" "$mw" "$backend" "$grid" "$(awk -v a="$mn" -v b="$mw" 'BEGIN {print a / b}')"
