@@ -20,6 +20,8 @@ use wsmap::physics::{Directions, Vec3};
 /// Runs `f` without the GIL; its error or panic becomes `ValueError`.
 fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> wsmap::Result<T> + Send) -> PyResult<T> {
     let r = py.detach(|| std::panic::catch_unwind(AssertUnwindSafe(f)));
+    // A Ctrl-C that came while wsmap computed: KeyboardInterrupt, as for any Python call.
+    py.check_signals()?;
     match r {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(PyValueError::new_err(e.to_string())),
@@ -56,8 +58,21 @@ fn backend_choice(name: &str) -> PyResult<BackendChoice> {
     }
 }
 
+/// How deep a config dict may nest (the file's tables are two deep): a dict or list that
+/// contains itself would otherwise recurse until the stack overflows.
+const CONFIG_DEPTH: usize = 16;
+
 /// A Python value of a config dict as TOML.
 fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    to_toml_at(v, key, 0)
+}
+
+fn to_toml_at(v: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<toml::Value> {
+    if depth > CONFIG_DEPTH {
+        return Err(PyValueError::new_err(format!(
+            "config: `{key}` nests more than {CONFIG_DEPTH} levels (a dict or list that contains itself?)"
+        )));
+    }
     if v.is_instance_of::<PyBool>() {
         Ok(toml::Value::Boolean(v.extract()?))
     } else if v.is_instance_of::<PyInt>() {
@@ -77,7 +92,7 @@ fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
             } else {
                 format!("{key}.{k}")
             };
-            t.insert(k, to_toml(&x, &sub)?);
+            t.insert(k, to_toml_at(&x, &sub, depth + 1)?);
         }
         Ok(toml::Value::Table(t))
     } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
@@ -85,7 +100,7 @@ fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
         Ok(toml::Value::Array(
             items
                 .iter()
-                .map(|x| to_toml(x, key))
+                .map(|x| to_toml_at(x, key, depth + 1))
                 .collect::<PyResult<_>>()?,
         ))
     } else {

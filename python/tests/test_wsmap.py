@@ -276,3 +276,31 @@ def test_evaluate_a_general_cable_robot_equals_the_eval_csv():
     # On an anchor: singular, accel_max NaN.
     s = wsmap.evaluate(pts[4:], 1300, 0.6, config=cfg, fmin=None, accel="0.5g")
     assert np.isnan(s["accel_max"][0]) and not s["reachable"][0]
+
+
+def test_a_config_dict_that_contains_itself_is_a_value_error():
+    cfg = {"mechanism": {}}
+    cfg["mechanism"]["again"] = cfg
+    with pytest.raises(ValueError, match="nests more than 16 levels"):
+        wsmap.evaluate(np.array([[0.0, 0.0, 0.8]]), 1300, 0.6, config=cfg)
+
+
+def test_ctrl_c_during_map_is_keyboard_interrupt(tmp_path):
+    import signal, subprocess, sys, time
+    code = (
+        "import wsmap, sys\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    wsmap.map(1300, 0.6, grid=256, backend='cpu')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('KeyboardInterrupt', flush=True)\n"
+        "    sys.exit(0)\n"
+        "print('finished without the interrupt', flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(0.3)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=300)
+    assert "PanicException" not in err and "panicked" not in err, err
+    assert "KeyboardInterrupt" in out, (out, err)
