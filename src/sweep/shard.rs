@@ -606,6 +606,60 @@ pub struct Gathered {
     pub threads: Vec<usize>,
 }
 
+/// The shards read, each with its file and rows.
+type ReadShard = (PathBuf, ShardFile, ShardRows);
+
+/// `wsmap sweep … --merge`: every shard in the folders is of the sweep fingerprinted `want`.
+fn only_this_sweep(
+    good: &[ReadShard],
+    want: &str,
+    dirs: &[PathBuf],
+    none_unreadable: bool,
+) -> Result<()> {
+    let other: Vec<&PathBuf> = good
+        .iter()
+        .filter(|(_, s, _)| s.fingerprint != want)
+        .map(|(p, _, _)| p)
+        .collect();
+    if let Some(p) = other.first() {
+        let mine = good.len() - other.len();
+        return Err(Error::input(format!(
+            "merge: {} belongs to another sweep ({} of the {} shard files there do; {mine} are this sweep's, fingerprint {want}); refusing to merge: use a folder of this sweep's own",
+            p.display(),
+            other.len(),
+            good.len()
+        )));
+    }
+    if good.is_empty() && none_unreadable {
+        return Err(Error::input(format!(
+            "merge: no shard of this sweep (fingerprint {want}) in {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    Ok(())
+}
+
+/// One way of computing the rows (the backend's precision and the method), unless asked.
+fn one_way(good: &[ReadShard]) -> Result<()> {
+    let how = |s: &ShardFile| format!("{} {} {}", s.backend.kind, s.backend.precision, s.method);
+    let Some((p0, first, _)) = good.first() else {
+        return Ok(());
+    };
+    match good.iter().find(|(_, s, _)| how(s) != how(first)) {
+        Some((p, s, _)) => Err(Error::input(format!(
+            "merge: {} was computed as {} and {} as {}: their rows can differ in the last digits; rerun the shards one way, or --allow-mixed to merge them anyway",
+            p0.display(),
+            how(first),
+            p.display(),
+            how(s)
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// Reads every shard file in `dirs`; refuses, naming them, missing or incomplete shards, and
 /// shards of other inputs or counts.
 pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Result<Gathered> {
@@ -626,29 +680,7 @@ pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Resu
         }
     }
     if let Some(want) = expect {
-        let other: Vec<&PathBuf> = good
-            .iter()
-            .filter(|(_, s, _)| s.fingerprint != want)
-            .map(|(p, _, _)| p)
-            .collect();
-        if let Some(p) = other.first() {
-            let mine = good.len() - other.len();
-            return Err(Error::input(format!(
-                "merge: {} belongs to another sweep ({} of the {} shard files there do; {mine} are this sweep's, fingerprint {want}); refusing to merge: use a folder of this sweep's own",
-                p.display(),
-                other.len(),
-                good.len()
-            )));
-        }
-        if good.is_empty() && incomplete.is_empty() {
-            return Err(Error::input(format!(
-                "merge: no shard of this sweep (fingerprint {want}) in {}",
-                dirs.iter()
-                    .map(|d| d.display().to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )));
-        }
+        only_this_sweep(&good, want, dirs, incomplete.is_empty())?;
     }
     let Some((_, first, _)) = good.first() else {
         return Err(Error::input(if incomplete.is_empty() {
@@ -665,18 +697,8 @@ pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Resu
             s.fingerprint
         )));
     }
-    // One way of computing the rows, unless asked: the backend's precision and the method.
-    let how = |s: &ShardFile| format!("{} {} {}", s.backend.kind, s.backend.precision, s.method);
-    if let Some((p, s, _)) = good.iter().find(|(_, s, _)| how(s) != how(first)) {
-        if !allow_mixed {
-            return Err(Error::input(format!(
-                "merge: {} was computed as {} and {} as {}: their rows can differ in the last digits; rerun the shards one way, or --allow-mixed to merge them anyway",
-                good[0].0.display(),
-                how(first),
-                p.display(),
-                how(s)
-            )));
-        }
+    if !allow_mixed {
+        one_way(&good)?;
     }
     if let Some((p, s, _)) = good.iter().find(|(_, s, _)| s.shard_count != count) {
         return Err(Error::input(format!(
