@@ -512,3 +512,38 @@ fn a_grid_optimum_below_the_continuous_k_min_is_named() {
         "{c}"
     );
 }
+
+/// Where only k > 0 bounds the design (no acceleration asked, a tiny f_min), the exact optimum
+/// is said as k → 0, not "k = 0 N/m".
+#[test]
+fn an_optimum_at_k_zero_is_said_as_a_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "sweep",
+        "--k",
+        "200..=600",
+        "--k-num",
+        "3",
+        "--ls",
+        "0.7",
+        "--task",
+        "cylinder:r=0.02,top=0.75,bottom=0.76",
+        "--grid",
+        "4",
+        "--min-height",
+        "0.001",
+        "--accel",
+        "0",
+        "--fmin",
+        "0.001",
+        "--backend",
+        "cpu",
+        "-o",
+        "o",
+    ];
+    let o = wsmap(&args, dir.path(), &[]);
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("k → 0 (any k > 0 works"), "{err}");
+    assert!(!err.contains("k = 0 N/m"), "{err}");
+}

@@ -711,9 +711,14 @@ fn report(
     if let Some(i) = super::design::optimum(curve, plan.min_height) {
         let p = &curve[i];
         let r = crate::io::readable;
+        // k_min = 0 not attained: only k > 0 binds, every spring works and the softest wins.
+        let k = if p.k_min == 0.0 && !p.k_min_attained {
+            "k → 0 (any k > 0 works; T_max falls with k)".to_string()
+        } else {
+            format!("k = {} N/m", r(p.k_min))
+        };
         let line = format!(
-            "exact optimum (k continuous, design_curve.csv): k = {} N/m at L_s = {} m (T_max = {} N)",
-            r(p.k_min),
+            "exact optimum (k continuous, design_curve.csv): {k} at L_s = {} m (T_max = {} N)",
             r(p.ls),
             r(p.t_max)
         );
