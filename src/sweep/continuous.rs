@@ -37,6 +37,22 @@ pub fn sup_over_cylinder(
     f: &(dyn Fn(&Vec3) -> f64 + Sync),
 ) -> Option<Attained> {
     let values: Vec<f64> = points.par_iter().map(|p| value(f, p)).collect();
+    refine(c, n, points, &values, f)
+}
+
+/// [`sup_over_cylinder`] where `f` is already known at the points (`values[i]` = f(points[i]),
+/// NaN as −∞): the reduction and the searches from the best of them, no second pass.
+pub fn refine(
+    c: &Cylinder,
+    n: usize,
+    points: &[Vec3],
+    values: &[f64],
+    f: &(dyn Fn(&Vec3) -> f64 + Sync),
+) -> Option<Attained> {
+    let values: Vec<f64> = values
+        .iter()
+        .map(|&v| if v.is_nan() { f64::NEG_INFINITY } else { v })
+        .collect();
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_unstable_by(|&a, &b| values[b].total_cmp(&values[a]).then(a.cmp(&b)));
     let best = Attained {

@@ -275,46 +275,32 @@ fn pose_reasons(plan: &SweepPlan, ls: f64, p: &Vec3) -> TaskBound {
     b
 }
 
-/// The feasible k interval of the task for free length `ls` (positions `tp`): the backend's
-/// max/min-reduction of the per-point intervals ([`Backend::k_bounds`]), and the reasons
-/// replayed in f64 at the points it names.
-fn interval(
+/// The backend's max-reduction over the task points ([`Backend::k_bounds`]) for free length
+/// `ls`: the largest least feasible k (NaN when no k works at some point) and the number of
+/// points. The curve's own values are over the continuous task ([`point`]).
+fn points_k_min(
     plan: &SweepPlan,
     be: &mut dyn Backend,
     ls: f64,
     tp: &TaskPoses,
-) -> Result<(TaskBound, u64)> {
+) -> Result<(f64, u64)> {
     let designs = [Design { k: 1.0, ls }];
-    let poses = tp.as_poses();
     let kb = be.k_bounds(&EvalJob {
         mech: &plan.cfg.mechanism,
         req: &plan.cfg.requirements,
         dirs: &plan.dirs,
         designs: &designs,
-        poses,
+        poses: tp.as_poses(),
     })?[0];
-    let mut b = TaskBound::new();
-    b.k = KInterval {
-        lo: kb.lo,
-        lo_strict: kb.lo_strict,
-        hi: kb.hi,
-        hi_strict: kb.hi_strict,
+    let lo = if kb.never_at != NO_INDEX {
+        f64::NAN
+    } else {
+        kb.lo
     };
-    let at_pose = |j: u32| poses.point(j as usize);
-    if kb.never_at != NO_INDEX {
-        b.never = pose_reasons(plan, ls, &at_pose(kb.never_at)).never;
-    }
-    if kb.lo_at != NO_INDEX {
-        b.lo_why = pose_reasons(plan, ls, &at_pose(kb.lo_at)).lo_why;
-    }
-    if kb.hi_at != NO_INDEX {
-        b.hi_why = pose_reasons(plan, ls, &at_pose(kb.hi_at)).hi_why;
-    }
-    Ok((b, kb.n_masked))
+    Ok((lo, kb.n_masked))
 }
 
-/// The exact design curve: one point per L_s of the plan. T_min and T_max at k_min come from
-/// `be`'s reduction at that design (the brute force, on either backend).
+/// The exact design curve: one point per L_s of the plan (see [`point`]).
 pub fn curve(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<CurvePoint>> {
     plan.lss.iter().map(|&ls| point(plan, be, ls)).collect()
 }
@@ -341,7 +327,7 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let d0 = Design { k: 1.0, ls };
     let (tp, task_height) = plan.task_at(&d0);
-    let (grid_bound, n) = interval(plan, be, ls, &tp)?;
+    let (k_min_points, n) = points_k_min(plan, be, ls, &tp)?;
     let nan = f64::NAN;
     let mut pt = CurvePoint {
         ls,
@@ -349,11 +335,7 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
         k_max: nan,
         t_min: nan,
         t_max: nan,
-        k_min_points: if grid_bound.never.is_some() {
-            nan
-        } else {
-            grid_bound.k.lo
-        },
+        k_min_points,
         k_min_at: [nan; 3],
         k_max_at: [nan; 3],
         t_max_at: [nan; 3],

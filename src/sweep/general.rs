@@ -13,7 +13,7 @@
 //! over the task**, k (L_s + S − min |p|): at each L_s that is k_min (for three cables the
 //! paper's rule picks k_min too).
 
-use super::continuous::sup_over_cylinder;
+use super::continuous::refine;
 use super::{Method, SweepPlan, SweepRun};
 use crate::backend::{Backend, BackendInfo, CableJob};
 use crate::error::{Error, Result};
@@ -326,10 +326,19 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
         let anchors = plan.cfg.anchors();
         let a = plan.cfg.requirements.accel.value;
         let iv = |p: &Vec3| PoseLines::at(plan, &anchors, ls, p).k_interval(m, a);
-        let k_lo = sup_over_cylinder(&c, plan.grid, points, &|p| {
+        // Every point's interval is known (a point without one returned above): the searches
+        // start from them.
+        let ends = |end: fn((f64, f64)) -> f64| -> Vec<f64> {
+            feasible_k
+                .iter()
+                .map(|k| k.map_or(f64::INFINITY, end))
+                .collect()
+        };
+        let (lo_at, hi_at) = (ends(|v| v.0), ends(|v| -v.1));
+        let k_lo = refine(&c, plan.grid, points, &lo_at, &|p| {
             iv(p).map_or(f64::INFINITY, |v| v.0)
         });
-        let k_hi = sup_over_cylinder(&c, plan.grid, points, &|p| {
+        let k_hi = refine(&c, plan.grid, points, &hi_at, &|p| {
             iv(p).map_or(f64::INFINITY, |v| -v.1)
         });
         if let (Some(k_lo), Some(k_hi)) = (k_lo, k_hi) {
