@@ -976,22 +976,14 @@ fn write(
     }
     // A grid optimum feasible at its task points may still fail between them.
     if let Some(r) = opt.map(|i| &rows[i]) {
-        let c = curve.iter().find(|c| c.ls == r.ls);
-        if let Some(c) = c.filter(|c| !(c.feasible && r.k >= c.k_min && r.k <= c.k_max)) {
-            let rd = crate::io::readable;
-            notes.push(if c.feasible {
-                format!(
-                    "the grid optimum k = {} N/m at L_s = {} m lies outside the continuous task's feasible k [{}, {}] N/m: it is infeasible between the task points",
-                    rd(r.k), rd(r.ls), rd(c.k_min), rd(c.k_max)
-                )
-            } else {
-                format!(
-                    "the grid optimum k = {} N/m at L_s = {} m meets the rule at the task points, but no k works on the continuous task: {}",
-                    rd(r.k),
-                    rd(r.ls),
-                    c.reason.as_deref().unwrap_or("")
-                )
-            });
+        if let Some(c) = curve.iter().find(|c| c.ls == r.ls) {
+            let continuous = c.feasible.then_some((c.k_min, c.k_max, None));
+            let reason = c.reason.as_deref().unwrap_or("");
+            notes.extend(super::summary::off_continuous_note(
+                (r.k, r.ls),
+                continuous,
+                reason,
+            ));
         }
     }
     let (k_lo, k_hi) = plan

@@ -634,19 +634,13 @@ fn write(
     plots.push("pareto.png".into());
     // A grid optimum feasible at its task points may still fail between them.
     if let Some(r) = opt.map(|i| &rows[i]) {
-        let c = curve.iter().find(|c| c.ls == r.ls);
-        if let Some(c) = c.filter(|c| !(c.feasible && r.k >= c.k_min)) {
-            let r_ = crate::io::readable;
-            notes.push(match c.feasible {
-                true => format!(
-                    "the grid optimum k = {} N/m at L_s = {} m lies below the continuous k_min = {} N/m: it is infeasible on the continuous task (at ({}, {}, {}) m, between the task points)",
-                    r_(r.k), r_(r.ls), r_(c.k_min), r_(c.k_min_at[0]), r_(c.k_min_at[1]), r_(c.k_min_at[2])
-                ),
-                false => format!(
-                    "the grid optimum k = {} N/m at L_s = {} m meets the rule at the task points, but no k works on the continuous task: {}",
-                    r_(r.k), r_(r.ls), c.reason
-                ),
-            });
+        if let Some(c) = curve.iter().find(|c| c.ls == r.ls) {
+            let continuous = c.feasible.then_some((c.k_min, c.k_max, Some(c.k_min_at)));
+            notes.extend(super::summary::off_continuous_note(
+                (r.k, r.ls),
+                continuous,
+                &c.reason,
+            ));
         }
     }
     let optimum = opt.map(|i| {

@@ -118,6 +118,42 @@ pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)
     }
 }
 
+/// The note of a summary when the grid optimum k at L_s meets the rule at the task points but
+/// not on the continuous task (both robots): `continuous` is that L_s's feasible k interval
+/// on the continuous task and where k_min is attained (None: no k works there, `reason`).
+pub fn off_continuous_note(
+    (k, ls): (f64, f64),
+    continuous: Option<(f64, f64, Option<[f64; 3]>)>,
+    reason: &str,
+) -> Option<String> {
+    let r = crate::io::readable;
+    let head = format!("the grid optimum k = {} N/m at L_s = {} m", r(k), r(ls));
+    let Some((k_min, k_max, at)) = continuous else {
+        return Some(format!(
+            "{head} meets the rule at the task points, but no k works on the continuous task: {reason}"
+        ));
+    };
+    let side = if k < k_min {
+        format!("below the continuous k_min = {} N/m", r(k_min))
+    } else if k > k_max {
+        format!("above the continuous k_max = {} N/m", r(k_max))
+    } else {
+        return None;
+    };
+    let between = match at.filter(|_| k < k_min) {
+        Some(p) => format!(
+            " (at ({}, {}, {}) m, between the task points)",
+            r(p[0]),
+            r(p[1]),
+            r(p[2])
+        ),
+        None => " (between the task points)".into(),
+    };
+    Some(format!(
+        "{head} lies {side}: it is infeasible on the continuous task{between}"
+    ))
+}
+
 /// An L_s of the design curve where no k works, and why.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CurveNote {
