@@ -335,12 +335,13 @@ pub fn render_slice_mapped(
             .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(draw_err)?;
-        chart
-            .draw_series(cells(view, raster, legend, du, dv))
-            .map_err(draw_err)?;
+        // Every cell's colour, once: for the cells and for the hatching's ink over them.
         let colors: Vec<RGBColor> = (0..raster.values.len())
             .map(|k| cell_color(raster, legend, k))
             .collect();
+        chart
+            .draw_series(cells(view, raster, &colors, du, dv))
+            .map_err(draw_err)?;
         draw_overlays(&mut chart, view, (du, dv, raster.nu), &colors)?;
         draw_legend(&side, legend)?;
         map = PixelMap {
@@ -408,11 +409,11 @@ fn ink_on(c: RGBColor) -> RGBColor {
 fn cells(
     view: &SliceView,
     raster: &Raster,
-    legend: &Legend,
+    colors: &[RGBColor],
     du: f64,
     dv: f64,
 ) -> Vec<Rectangle<(f64, f64)>> {
-    let color_of = |k: usize| cell_color(raster, legend, k);
+    let color_of = |k: usize| colors[k];
     let mut cells = Vec::new();
     for iv in 0..raster.nv {
         let v = view.v_range.0 + iv as f64 * dv;
