@@ -100,11 +100,7 @@ impl AtomicFile {
             .map_err(|e| staging::io_error(target, e))?;
         staging::register(tmp.path());
         // Held while the file is written: the temporary is live to other PID namespaces.
-        let _ = {
-            use std::os::fd::AsRawFd;
-            // SAFETY: a valid open descriptor; flock only takes an advisory lock on it.
-            unsafe { libc::flock(tmp.as_file().as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) }
-        };
+        let _ = staging::try_lock(tmp.as_file());
         use std::os::unix::fs::MetadataExt;
         let replaced_mode = std::fs::metadata(&real).ok().map(|m| m.mode() & 0o7777);
         Ok(AtomicFile {

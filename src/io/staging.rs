@@ -84,27 +84,33 @@ pub fn prefix(target_name: &OsStr) -> String {
     format!(".{}{tail}", &name[..cut])
 }
 
+/// Tries to take an exclusive advisory lock on `f` (held until it is closed); an error when
+/// another process holds it or locks are not supported.
+pub fn try_lock(f: &std::fs::File) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    // SAFETY: a valid open descriptor; flock only takes an advisory lock on it.
+    let rc = unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+    if rc == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
 /// Takes an exclusive lock on the staging entry at `path` for as long as the returned file
 /// is open: [`remove_stale`] leaves a locked entry alone even when its PID looks dead (a
 /// process of another PID namespace on the same host name, a container). None where locks
 /// are not supported (then only the PID check applies).
 pub fn lock(path: &Path) -> Option<std::fs::File> {
-    use std::os::fd::AsRawFd;
     let f = std::fs::File::open(path).ok()?;
-    // SAFETY: a valid open descriptor; flock only takes an advisory lock on it.
-    let rc = unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
-    (rc == 0).then_some(f)
+    try_lock(&f).ok().map(|_| f)
 }
 
-/// Whether some process holds the lock of the staging entry at `path`.
+/// Whether some process holds the lock of the staging entry at `path` (the probe's own lock,
+/// if taken, is released when its file closes).
 fn locked(path: &Path) -> bool {
-    use std::os::fd::AsRawFd;
-    let Ok(f) = std::fs::File::open(path) else {
-        return false;
-    };
-    // SAFETY: a valid open descriptor; the lock, if taken, is released when `f` closes.
-    let rc = unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
-    rc != 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::EWOULDBLOCK)
+    std::fs::File::open(path)
+        .is_ok_and(|f| try_lock(&f).is_err_and(|e| e.raw_os_error() == Some(libc::EWOULDBLOCK)))
 }
 
 /// The target name a staging name (`.NAME.wsmap-HOST-PID-RANDOM`) stands for.
