@@ -429,21 +429,10 @@ fn path_projection(
         values,
         shown: vec![true; res * res],
     };
-    // Each sample by its own limits (as traj.csv's margins and in_workspace say).
-    let col = |name: &str| {
-        TRAJ_HEADER
-            .split(',')
-            .position(|c| c == name)
-            .expect("a traj.csv column")
-    };
-    let (c_min, c_max, c_in) = (col("margin_fmin"), col("margin_fmax"), col("in_workspace"));
+    // Each sample by its own limits (those the summary's first violation is found by).
     let ok: Vec<bool> = samples
         .iter()
-        .map(|x| {
-            let r = row_values(x, req.fmin, req.fmax);
-            let (m_min, m_max, inside) = (r[c_min], r[c_max], r[c_in]);
-            inside == 1.0 && m_min >= 0.0 && (m_max.is_nan() || m_max >= 0.0)
-        })
+        .map(|x| violation(req, x).is_none())
         .collect();
     let track: Vec<(f64, f64)> = samples
         .iter()
@@ -746,27 +735,31 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
     Ok(summary)
 }
 
+/// The limit sample `x` breaks, in words (None: within every limit): the workspace, f_min,
+/// f_max.
+fn violation(req: &crate::model::Requirements, x: &Sample) -> Option<String> {
+    let (tmin, tmax) = (x.least_tension(), x.largest_tension());
+    if !x.in_workspace {
+        return Some(format!(
+            "outside the workspace (leg {:.4} m, tensions {:.3}, {:.3}, {:.3} N)",
+            x.leg, x.tension[0], x.tension[1], x.tension[2]
+        ));
+    }
+    if tmin < req.fmin {
+        return Some(format!("T_min = {tmin:.3} N < f_min = {} N", req.fmin));
+    }
+    req.fmax
+        .filter(|&f| tmax > f)
+        .map(|f| format!("T_max = {tmax:.3} N > f_max = {f} N"))
+}
+
 /// The limits along the path: the first sample that breaks one, the least margin to each.
 fn limits(cfg: &Config, samples: &[Sample]) -> Limits {
     let req = cfg.requirements;
     let (tmin, tmax) = (Sample::least_tension, Sample::largest_tension);
     let worst = |f: &dyn Fn(&Sample) -> f64| least_margin(samples.iter().map(|x| (f(x), x.s.t)));
-    let violation = |x: &Sample| -> Option<String> {
-        if !x.in_workspace {
-            return Some(format!(
-                "outside the workspace (leg {:.4} m, tensions {:.3}, {:.3}, {:.3} N)",
-                x.leg, x.tension[0], x.tension[1], x.tension[2]
-            ));
-        }
-        if tmin(x) < req.fmin {
-            return Some(format!("T_min = {:.3} N < f_min = {} N", tmin(x), req.fmin));
-        }
-        req.fmax
-            .filter(|&f| tmax(x) > f)
-            .map(|f| format!("T_max = {:.3} N > f_max = {f} N", tmax(x)))
-    };
     let first = samples.iter().find_map(|x| {
-        violation(x).map(|what| Violation {
+        violation(&req, x).map(|what| Violation {
             t: x.s.t,
             at: [x.s.p.x, x.s.p.y, x.s.p.z],
             what,
