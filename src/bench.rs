@@ -38,6 +38,15 @@ fn max_rel_diff(a: &[CandidateReduction], b: &[CandidateReduction]) -> f64 {
 /// The most candidate-positions a benchmark run may ask for.
 pub const BENCH_MAX_WORK: f64 = 1e12;
 
+/// The most runs per measurement: the best of 100 is as good as a timing on a shared machine
+/// gets, and every repeat also runs the fixed-size sub-benchmarks (about 2 s on 2 cores).
+pub const BENCH_MAX_REPEAT: usize = 100;
+
+/// The candidate-positions of one repeat of the fixed-size sub-benchmarks, bounded above: the
+/// design workload's rows by lines and by brute force at 64 and 4096 k values over 8 L_s
+/// values and at most 24³ task points (the general robots' are smaller).
+const FIXED_WORK_PER_REPEAT: f64 = 2.0 * 8.0 * (64.0 + 4096.0) * 13824.0;
+
 /// What `wsmap bench` is asked to measure, checked.
 #[derive(Clone, Debug)]
 pub struct BenchPlan {
@@ -63,10 +72,18 @@ impl BenchPlan {
                 "bench: --candidates, --dirs and --repeat must be ≥ 1 and --grid ≥ 2",
             ));
         }
-        let work = candidates as f64 * (grid as f64).powi(3) * repeat as f64;
+        if repeat > BENCH_MAX_REPEAT {
+            return Err(Error::input(format!(
+                "bench: --repeat {repeat}: at most {BENCH_MAX_REPEAT} (each repeat runs every sub-benchmark; the best of {BENCH_MAX_REPEAT} is as good as a timing gets)"
+            )));
+        }
+        // Exact and sampled bounds on each of two backends, then the fixed sub-benchmarks.
+        let per_repeat = 4.0 * candidates as f64 * (grid as f64).powi(3) + FIXED_WORK_PER_REPEAT;
+        let work = per_repeat * repeat as f64;
         if work > BENCH_MAX_WORK {
             return Err(Error::input(format!(
-                "bench: --candidates {candidates} × --grid {grid}³ × --repeat {repeat} = {work:.1e} candidate-positions: at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)"
+                "bench: --candidates {candidates} × --grid {grid}³ × --repeat {repeat}: {} candidate-positions with both backends and the fixed sub-benchmarks, at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)",
+                crate::io::readable(work)
             )));
         }
         Ok(BenchPlan {

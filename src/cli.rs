@@ -247,7 +247,6 @@ impl SweepArgs {
     /// Flags, then the config file's `[sweep]` table, then defaults.
     pub fn plan(&self) -> Result<crate::sweep::SweepRun> {
         use crate::model::config::ValuesSpec;
-        use crate::sweep::values::expand;
         let cfg = self.model.load()?;
         cfg.validate()?;
         let f = &cfg.sweep;
@@ -258,22 +257,36 @@ impl SweepArgs {
                 (None, None) => ValuesSpec::Text(default.into()),
             };
         // The count or step given by flags, else by the file (never one from each).
+        use crate::sweep::values::{expand_named, AxisNames, Source};
+        let source = |flag: bool| if flag { Source::Flag } else { Source::File };
         let pick = |a: Option<usize>,
                     b: Option<usize>,
                     step_a: Option<f64>,
                     step_b: Option<f64>| match (a, step_a) {
-            (None, None) => (b, step_b),
-            other => other,
+            (None, None) => (b, step_b, source(b.is_none() && step_b.is_none())),
+            (a, s) => (a, s, Source::Flag),
         };
-        let (k_num, k_step) = pick(self.k_num, f.k_num, self.k_step, f.k_step);
-        let (ls_num, ls_step) = pick(self.ls_num, f.ls_num, self.ls_step, f.ls_step);
-        let ks = expand(&spec(&self.k, &f.k, "200..=6000"), k_num, k_step, 96, "k")?;
-        let lss = expand(
+        // The values are the file's only where the file gives them and no flag does.
+        let names = |what, flag: &Option<String>, file: &Option<ValuesSpec>, count| AxisNames {
+            what,
+            values: source(flag.is_some() || file.is_none()),
+            count,
+        };
+        let (k_num, k_step, k_count) = pick(self.k_num, f.k_num, self.k_step, f.k_step);
+        let (ls_num, ls_step, ls_count) = pick(self.ls_num, f.ls_num, self.ls_step, f.ls_step);
+        let ks = expand_named(
+            &spec(&self.k, &f.k, "200..=6000"),
+            k_num,
+            k_step,
+            96,
+            names("k", &self.k, &f.k, k_count),
+        )?;
+        let lss = expand_named(
             &spec(&self.ls, &f.ls, "0.3..=1.5"),
             ls_num,
             ls_step,
             64,
-            "ls",
+            names("ls", &self.ls, &f.ls, ls_count),
         )?;
         let task_text = self
             .task

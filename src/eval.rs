@@ -213,6 +213,14 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
             r.points.len()
         ));
     }
+    let unbounded = r
+        .general
+        .iter()
+        .flatten()
+        .filter(|e| e.accel_max == f64::INFINITY);
+    if let Some(note) = crate::physics::cables::unbounded_note(unbounded.count(), r.points.len()) {
+        crate::ui::Log::new(plan.run.quiet).warn(note);
+    }
     if plan.run.json {
         let count = |f: fn(&PoseEval) -> bool| r.evals.iter().filter(|e| f(e)).count();
         let general = |f: fn(&crate::physics::cables::GeneralEval) -> bool| {

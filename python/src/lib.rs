@@ -386,9 +386,12 @@ fn sweep<'py>(
     out.set_item("k", column(py, r, |r| r.k))?;
     out.set_item("ls", column(py, r, |r| r.ls))?;
     out.set_item("task_height", column(py, r, |r| r.task_height))?;
-    out.set_item("t_min", column(py, r, |r| r.t_min))?;
-    out.set_item("t_max", column(py, r, |r| r.t_max))?;
-    out.set_item("accel_min", column(py, r, |r| r.accel_min))?;
+    // NaN where sweep.csv is empty: no task point with defined tensions.
+    let usable =
+        |v: f64, r: &wsmap::sweep::output::Row| if r.no_usable_point() { f64::NAN } else { v };
+    out.set_item("t_min", column(py, r, |r| usable(r.t_min, r)))?;
+    out.set_item("t_max", column(py, r, |r| usable(r.t_max, r)))?;
+    out.set_item("accel_min", column(py, r, |r| usable(r.accel_min, r)))?;
     out.set_item("task_reachable", column(py, r, |r| r.task_reachable))?;
     out.set_item("feasible", column(py, r, |r| r.feasible))?;
     out.set_item("n_points", column(py, r, |r| r.n_points))?;

@@ -95,6 +95,9 @@ pub struct GeneralMapSummary {
     pub slices: Vec<GeneralSlice>,
     pub files: Vec<String>,
     pub seconds: f64,
+    /// What a reader of the numbers must know (e.g. accel_max = inf without f_max).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -144,9 +147,7 @@ pub fn category_values(evals: &[GeneralEval]) -> Vec<f64> {
 /// each drawn as accel_max and as category, with the anchors marked.
 fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<GeneralSlice>> {
     let cfg = &plan.config;
-    let g = &plan.grid;
-    let lo = g.origin;
-    let hi: [f64; 3] = std::array::from_fn(|a| g.origin[a] + g.step[a] * (g.dims[a] - 1) as f64);
+    let (lo, hi) = plan.bounds;
     // The box centre (exactly 0 where the box is symmetric: no "-0.000" in the titles).
     let mid: [f64; 3] = std::array::from_fn(|a| {
         let m = 0.5 * (lo[a] + hi[a]);
@@ -174,6 +175,17 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), e| {
                 (a.min(e.accel_max), b.max(e.accel_max))
             });
+        // Cells of unbounded capability (no f_max), hatched on the top colour.
+        let unbounded: Vec<bool> = evals
+            .iter()
+            .map(|e| e.reachable && e.accel_max == f64::INFINITY)
+            .collect();
+        let required = cfg.requirements.accel.value;
+        let (c_lo, c_hi) = match (a_lo <= a_hi, unbounded.contains(&true)) {
+            (true, false) => (a_lo, a_hi),
+            (true, true) => (a_lo, a_hi.max(required)),
+            (false, _) => (0.0, required),
+        };
         let axis = ["x (m)", "y (m)", "z (m, down)"];
         let mut view = SliceView {
             title: String::new(),
@@ -228,9 +240,9 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
                 accel,
                 Legend::Scale {
                     scale: ColorScale::Capability {
-                        min: a_lo,
-                        max: a_hi,
-                        required: cfg.requirements.accel.value,
+                        min: c_lo,
+                        max: c_hi,
+                        required,
                     },
                     label: "accel_max (m/s²)".into(),
                 },
@@ -239,6 +251,12 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
         ] {
             let mut v = view.clone();
             v.title = title(what);
+            if metric == "accel_max" && unbounded.contains(&true) {
+                v.extras.hatched = Some((
+                    unbounded.clone(),
+                    "accel_max = inf (no f_max: the cables balance any force)".into(),
+                ));
+            }
             let file = format!("{name}_{metric}.png");
             save_png(
                 &out.file(&file),
@@ -298,8 +316,7 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
     super::write_pieces(&out, &parts)?;
     let files: Vec<String> = parts.iter().map(|(name, _)| name.clone()).collect();
     let slice_records = slices(be, plan, &out)?;
-    let hi: [f64; 3] =
-        std::array::from_fn(|a| grid.origin[a] + grid.step[a] * (grid.dims[a] - 1) as f64);
+    let (lo, hi) = plan.bounds;
     let summary = GeneralMapSummary {
         command: "map".into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
@@ -314,8 +331,8 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
             origin: grid.origin,
             step: grid.step,
             dims: grid.dims,
-            bounds: super::BoxRecord { lo: grid.origin, hi },
-            note: "arrays are indexed [iz][iy][ix]".into(),
+            bounds: super::BoxRecord { lo, hi },
+            note: format!("{}; arrays are indexed [iz][iy][ix]", plan.box_note),
         },
         backend: be.info(),
         threads: rayon::current_num_threads(),
@@ -326,6 +343,12 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         slices: slice_records,
         files,
         seconds: started.elapsed().as_secs_f64(),
+        notes: crate::physics::cables::unbounded_note(
+            accel.iter().filter(|&&a| a == f64::INFINITY).count(),
+            accel.len(),
+        )
+        .into_iter()
+        .collect(),
     };
     crate::ui::finish(out, &summary, &plan.run, |log, files| {
         log.info(format!(
@@ -334,7 +357,10 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
             plan.target.display(),
             summary.volumes_m3.reachable,
             summary.volumes_m3.feasible
-        ))
+        ));
+        for n in &summary.notes {
+            log.warn(n);
+        }
     })?;
     Ok(summary)
 }

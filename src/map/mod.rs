@@ -501,6 +501,10 @@ pub struct MapPlan {
     /// Points per axis of each slice image's own grid.
     pub slice_res: usize,
     pub target: PathBuf,
+    /// What the grid's box is, in words (`summary.json`'s `inputs.grid.note`).
+    pub box_note: &'static str,
+    /// The box's corners as given (the grid's first and last points).
+    pub bounds: ([f64; 3], [f64; 3]),
     pub run: RunOptions,
 }
 
@@ -535,10 +539,22 @@ impl MapPlan {
                 "--dirs: a general cable robot is mapped exactly (every direction); sampled directions apply to the three-group model",
             ));
         }
-        let (lo, hi) = match bbox {
-            Some(b) => b,
-            None if general => general::default_box(&config)?,
-            None => reachable_box(&config.mechanism, &config.design),
+        let robot_box = match general {
+            true => general::default_box(&config),
+            false => Ok(reachable_box(&config.mechanism, &config.design)),
+        };
+        let ((lo, hi), box_note) = match bbox {
+            Some(b) => {
+                coarse_box_warning(b, robot_box.ok(), n, &run);
+                (b, "the box given by --box")
+            }
+            None if general && !config.cables.has_leg() => {
+                (robot_box?, "the anchors' bounding box")
+            }
+            None => (
+                robot_box?,
+                "bounding box of the spring range and swing limit",
+            ),
         };
         let target = match output {
             Some(o) => o,
@@ -554,10 +570,38 @@ impl MapPlan {
             points_per_axis: n,
             memory,
             slice_res,
+            box_note,
+            bounds: (lo, hi),
             run,
         })
     }
 }
+
+/// A warning when `--box` puts the grid's points farther apart than the robot is large (its
+/// default box, `robot`): the volumes then count a handful of points, each standing for a
+/// cell larger than the robot.
+fn coarse_box_warning(
+    (lo, hi): ([f64; 3], [f64; 3]),
+    robot: Option<([f64; 3], [f64; 3])>,
+    n: usize,
+    run: &RunOptions,
+) {
+    let Some((rlo, rhi)) = robot else { return };
+    let coarse = (0..3).find(|&a| (hi[a] - lo[a]) / (n - 1) as f64 > rhi[a] - rlo[a]);
+    if let Some(a) = coarse {
+        let r = crate::io::readable;
+        crate::ui::Log::new(run.quiet).warn(format!(
+            "--box with --grid {n}: grid points {} m apart along {}, more than the robot's own box spans ({} m): the volumes and slices count a handful of points; use a smaller box or more points",
+            r((hi[a] - lo[a]) / (n - 1) as f64),
+            ["x", "y", "z"][a],
+            r(rhi[a] - rlo[a])
+        ));
+    }
+}
+
+/// The largest box `--box` may give, m³ (a cube 1 km on a side): beyond any cable robot, and
+/// small enough that a cell's volume stays a meaningful number.
+pub const BOX_MAX_VOLUME: f64 = 1e9;
 
 /// `--box X0,X1,Y0,Y1,Z0,Z1` (m): the map's box, each pair increasing and finite.
 pub fn parse_box(text: &str) -> Result<([f64; 3], [f64; 3])> {
@@ -575,6 +619,13 @@ pub fn parse_box(text: &str) -> Result<([f64; 3], [f64; 3])> {
             "--box `{text}`: expected six finite numbers X0,X1,Y0,Y1,Z0,Z1 (m)"
         )));
     }
+    if v.iter()
+        .any(|x| x.abs() > crate::model::config::MAGNITUDE_LIMIT)
+    {
+        return Err(Error::input(format!(
+            "--box `{text}`: a coordinate beyond 1e9 m; results would overflow"
+        )));
+    }
     for (k, name) in ["x", "y", "z"].iter().enumerate() {
         if v[2 * k + 1] <= v[2 * k] {
             return Err(Error::input(format!(
@@ -583,6 +634,13 @@ pub fn parse_box(text: &str) -> Result<([f64; 3], [f64; 3])> {
                 v[2 * k + 1]
             )));
         }
+    }
+    let volume = (v[1] - v[0]) * (v[3] - v[2]) * (v[5] - v[4]);
+    if volume > BOX_MAX_VOLUME {
+        return Err(Error::input(format!(
+            "--box `{text}`: spans {} m³, more than {BOX_MAX_VOLUME:e} m³ (a cube 1 km on a side, beyond any cable robot); give the region to map",
+            crate::io::readable(volume)
+        )));
     }
     Ok(([v[0], v[2], v[4]], [v[1], v[3], v[5]]))
 }
@@ -799,7 +857,7 @@ pub fn write(
     let mut seconds = r.seconds;
     seconds.write = t.elapsed().as_secs_f64();
     seconds.total = started.elapsed().as_secs_f64();
-    let (lo, hi) = reachable_box(&cfg.mechanism, &cfg.design);
+    let (lo, hi) = plan.bounds;
     Ok(MapSummary {
         command: "map".into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
@@ -812,7 +870,7 @@ pub fn write(
                 step: grid.step,
                 dims: grid.dims,
                 bounds: BoxRecord { lo, hi },
-                note: "bounding box of the spring range and swing limit; arrays are indexed [iz][iy][ix]".into(),
+                note: format!("{}; arrays are indexed [iz][iy][ix]", plan.box_note),
             },
             slice_resolution: plan.slice_res,
             memory_estimate_bytes: plan.memory,

@@ -180,6 +180,16 @@ pub struct GeneralEval {
     pub singular: bool,
 }
 
+/// The note when `n` of `total` poses have accel_max = +inf: with no f_max the tension box is
+/// unbounded above, and cables that surround the platform (wrench closure) balance any force.
+pub fn unbounded_note(n: usize, total: usize) -> Option<String> {
+    (n > 0).then(|| {
+        format!(
+            "{n} of {total} positions have accel_max = inf: with no f_max the cables there surround the platform and balance any force, so every acceleration is feasible; give --fmax (fmax in the config) for a finite capability"
+        )
+    })
+}
+
 /// [`GeneralEval`] at `p` for cables at `anchors`; with `leg`, the seed's spring leg (its
 /// force from `design`, its spring range and swing limit).
 /// WGSL twin: `main` in `shaders/cables.wgsl`.

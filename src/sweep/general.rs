@@ -90,7 +90,12 @@ impl GeneralRow {
         if f.len() != 12 {
             return None;
         }
-        let x = |i: usize| f[i].parse::<f64>().ok();
+        // Empty: no task point with defined tensions (accel_min and its position together).
+        let none = [3, 9, 10, 11].iter().all(|&i| f[i].is_empty());
+        let x = |i: usize| match f[i] {
+            "" if none => Some(f64::NAN),
+            t => t.parse::<f64>().ok().filter(|v| !v.is_nan()),
+        };
         let u = |i: usize| f[i].parse::<usize>().ok();
         Some(GeneralRow {
             k: x(0)?,
@@ -110,20 +115,22 @@ impl GeneralRow {
         })
     }
 
-    /// The `sweep.csv` line (no newline), numbers in shortest round-trip form.
+    /// The `sweep.csv` line (no newline), numbers in shortest round-trip form; accel_min and
+    /// its position empty where no task point has defined tensions (NaN).
     pub fn to_csv(&self) -> String {
+        let x = |v: f64| if v.is_nan() { String::new() } else { num(v) };
         let mut f = vec![
             num(self.k),
             num(self.ls),
             num(self.task_height),
-            num(self.accel_min),
+            x(self.accel_min),
             num(self.spring_force_max),
             self.n_points.to_string(),
             self.n_reachable.to_string(),
             self.n_feasible.to_string(),
             u8::from(self.feasible).to_string(),
         ];
-        f.extend(self.accel_min_at.iter().map(|&v| num(v)));
+        f.extend(self.accel_min_at.iter().map(|&v| x(v)));
         f.join(",")
     }
 }
@@ -974,6 +981,12 @@ fn write(
                 .to_string(),
         );
     }
+    let unusable = rows.iter().filter(|r| r.accel_min.is_nan()).count();
+    notes.extend(super::summary::no_usable_point_note(
+        unusable,
+        rows.len(),
+        "accel_min",
+    ));
     // A grid optimum feasible at its task points may still fail between them.
     if let Some(r) = opt.map(|i| &rows[i]) {
         if let Some(c) = curve.iter().find(|c| c.ls == r.ls) {
@@ -1069,7 +1082,7 @@ fn write(
         for n in summary
             .notes
             .iter()
-            .filter(|n| n.starts_with("the grid optimum"))
+            .filter(|n| super::summary::is_warning(n))
         {
             log.warn(n);
         }

@@ -69,15 +69,24 @@ impl Row {
         }
     }
 
-    /// The CSV line (no newline), numbers in shortest round-trip form.
+    /// No task point has defined tensions (every one singular): t_min, t_max, accel_min and
+    /// where they occur are the reductions' identities (+inf, −inf, +inf, NaN), written empty.
+    pub fn no_usable_point(&self) -> bool {
+        self.t_min == f64::INFINITY && self.t_max == f64::NEG_INFINITY
+    }
+
+    /// The CSV line (no newline), numbers in shortest round-trip form; the extremes and their
+    /// positions empty where no task point has defined tensions ([`Row::no_usable_point`]).
     pub fn to_csv(&self) -> String {
+        let none = self.no_usable_point();
+        let x = |v: f64| if none { String::new() } else { num(v) };
         let mut f = vec![
             num(self.k),
             num(self.ls),
             num(self.task_height),
-            num(self.t_min),
-            num(self.t_max),
-            num(self.accel_min),
+            x(self.t_min),
+            x(self.t_max),
+            x(self.accel_min),
         ];
         f.push(u8::from(self.task_reachable).to_string());
         f.push(u8::from(self.feasible).to_string());
@@ -87,32 +96,40 @@ impl Row {
             self.n_feasible.to_string(),
         ]);
         for p in &self.at {
-            f.extend([num(p.x), num(p.y), num(p.z)]);
+            f.extend([x(p.x), x(p.y), x(p.z)]);
         }
         f.join(",")
     }
 
-    /// Parses a line written by [`Row::to_csv`] (exact: shortest round-trip numbers).
+    /// Parses a line written by [`Row::to_csv`] (exact: shortest round-trip numbers; a row
+    /// without a usable point has all its extremes and positions empty, or none).
     pub fn from_csv(line: &str) -> Option<Row> {
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != 20 {
             return None;
         }
+        let extremes = [3, 4, 5].into_iter().chain(11..20);
+        let none = extremes.clone().all(|i| f[i].is_empty());
+        if !none && extremes.clone().any(|i| f[i].is_empty()) {
+            return None;
+        }
         let x = |i: usize| f[i].parse::<f64>().ok();
+        let e = |i: usize, identity: f64| if none { Some(identity) } else { x(i) };
         let u = |i: usize| f[i].parse::<u64>().ok();
         let b = |i: usize| match f[i] {
             "1" => Some(true),
             "0" => Some(false),
             _ => None,
         };
-        let v = |i: usize| Some(Vec3::new(x(i)?, x(i + 1)?, x(i + 2)?));
+        let nan = f64::NAN;
+        let v = |i: usize| Some(Vec3::new(e(i, nan)?, e(i + 1, nan)?, e(i + 2, nan)?));
         Some(Row {
             k: x(0)?,
             ls: x(1)?,
             task_height: x(2)?,
-            t_min: x(3)?,
-            t_max: x(4)?,
-            accel_min: x(5)?,
+            t_min: e(3, f64::INFINITY)?,
+            t_max: e(4, f64::NEG_INFINITY)?,
+            accel_min: e(5, f64::INFINITY)?,
             task_reachable: b(6)?,
             feasible: b(7)?,
             n_points: u(8)?,
@@ -632,6 +649,12 @@ fn write(
     }
     pareto_plot(plan, rows, &front, opt, &out.file("pareto.png"))?;
     plots.push("pareto.png".into());
+    let unusable = rows.iter().filter(|r| r.no_usable_point()).count();
+    notes.extend(super::summary::no_usable_point_note(
+        unusable,
+        rows.len(),
+        "t_min, t_max, accel_min",
+    ));
     // A grid optimum feasible at its task points may still fail between them.
     if let Some(r) = opt.map(|i| &rows[i]) {
         if let Some(c) = curve.iter().find(|c| c.ls == r.ls) {
@@ -748,7 +771,7 @@ fn report(
         }
         (None, None) => {}
     }
-    for n in s.notes.iter().filter(|n| n.starts_with("the grid optimum")) {
+    for n in s.notes.iter().filter(|n| super::summary::is_warning(n)) {
         log.warn(n);
     }
 }

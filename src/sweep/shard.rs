@@ -313,7 +313,7 @@ pub fn read_shard(path: &Path) -> Result<(ShardFile, ShardRows)> {
                 (r.k, r.ls),
                 [r.n_points, r.n_reachable, r.n_feasible],
                 (r.task_reachable, r.feasible),
-            ) || r.t_min > r.t_max
+            ) || (r.t_min > r.t_max && !r.no_usable_point())
         }),
         ShardRows::General(r) => r.iter().enumerate().position(|(j, r)| {
             !row_ok(

@@ -118,6 +118,23 @@ pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)
     }
 }
 
+/// The note of a summary when `n` of `total` sweep rows have no task point with defined
+/// tensions (every task point singular): their `columns` and the positions are empty.
+pub fn no_usable_point_note(n: usize, total: usize, columns: &str) -> Option<String> {
+    (n > 0).then(|| {
+        format!(
+            "{NO_USABLE} {n} of {total} rows: every task point is singular there (|p| = 0, on a winch point or anchor, or the cables coplanar, e.g. on the base plane z = 0), so {columns} and where they occur are empty in sweep.csv"
+        )
+    })
+}
+
+const NO_USABLE: &str = "no task point has defined tensions in";
+
+/// The summary notes a sweep also prints on stderr as warnings.
+pub fn is_warning(note: &str) -> bool {
+    note.starts_with("the grid optimum") || note.starts_with(NO_USABLE)
+}
+
 /// The note of a summary when the grid optimum k at L_s meets the rule at the task points but
 /// not on the continuous task (both robots): `continuous` is that L_s's feasible k interval
 /// on the continuous task and where k_min is attained (None: no k works there, `reason`).

@@ -19,6 +19,57 @@ fn decimals(text: &str) -> Option<u32> {
     Some((frac - exp).max(0) as u32)
 }
 
+/// Where a part of a values axis was given: a flag (`--k`, `--k-num`) or the config file's
+/// `[sweep]` table (`k`, `k_num`). Messages name the part as the user wrote it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    Flag,
+    File,
+}
+
+/// The names of one axis's parts: the values and the count or step beside them.
+#[derive(Clone, Copy, Debug)]
+pub struct AxisNames<'a> {
+    pub what: &'a str,
+    pub values: Source,
+    pub count: Source,
+}
+
+impl AxisNames<'_> {
+    /// Every part given by flags.
+    pub fn flags(what: &str) -> AxisNames<'_> {
+        AxisNames {
+            what,
+            values: Source::Flag,
+            count: Source::Flag,
+        }
+    }
+
+    /// The part `suffix` ("" for the values, "num", "step") as written: `--k-num`,
+    /// `[sweep] k_num`.
+    fn name(&self, suffix: &str) -> String {
+        let source = if suffix.is_empty() {
+            self.values
+        } else {
+            self.count
+        };
+        match (source, suffix) {
+            (Source::Flag, "") => format!("--{}", self.what),
+            (Source::Flag, s) => format!("--{}-{s}", self.what),
+            (Source::File, "") => format!("[sweep] {}", self.what),
+            (Source::File, s) => format!("[sweep] {}_{s}", self.what),
+        }
+    }
+
+    /// The part with its value: `--k-num 0`, `[sweep] k_num = 0`.
+    fn given(&self, suffix: &str, value: impl std::fmt::Display) -> String {
+        match self.count {
+            Source::Flag => format!("{} {value}", self.name(suffix)),
+            Source::File => format!("{} = {value}", self.name(suffix)),
+        }
+    }
+}
+
 /// Expands a value spec. `a..=b` (or `a..b`, the same: both ends are candidates) takes
 /// `num` (evenly spaced, ends included) or `step` (a, a + step, … ≤ b), else `default_num`
 /// points; a list or a single value takes neither (a count given with one is refused, not
@@ -31,7 +82,19 @@ pub fn expand(
     default_num: usize,
     what: &str,
 ) -> Result<Vec<f64>> {
-    let bad = |m: String| Error::input(format!("--{what}: {m}"));
+    expand_named(spec, num, step, default_num, AxisNames::flags(what))
+}
+
+/// [`expand`], the errors naming each part where it was given (`names`).
+pub fn expand_named(
+    spec: &ValuesSpec,
+    num: Option<usize>,
+    step: Option<f64>,
+    default_num: usize,
+    names: AxisNames,
+) -> Result<Vec<f64>> {
+    let (num_name, step_name) = (names.name("num"), names.name("step"));
+    let bad = |m: String| Error::input(format!("{}: {m}", names.name("")));
     let parse = |t: &str| -> Result<f64> {
         t.trim()
             .parse::<f64>()
@@ -63,12 +126,13 @@ pub fn expand(
             };
             match (num, step) {
                 (Some(_), Some(_)) => {
-                    return Err(bad(format!("give --{what}-num or --{what}-step, not both")))
+                    return Err(bad(format!("give {num_name} or {step_name}, not both")))
                 }
                 (Some(n), None) => {
                     if n == 0 || (n == 1 && a != b) {
                         return Err(bad(format!(
-                            "--{what}-num {n}: need at least 2 points for a range"
+                            "{}: need at least 2 points for a range",
+                            names.given("num", n)
                         )));
                     }
                     if n == 1 {
@@ -85,11 +149,14 @@ pub fn expand(
                 }
                 (None, Some(s)) => {
                     if s <= 0.0 || !s.is_finite() {
-                        return Err(bad(format!("--{what}-step {s}: must be > 0")));
+                        return Err(bad(format!("{}: must be > 0", names.given("step", s))));
                     }
                     let n = ((b - a) / s * (1.0 + 1e-12)).floor() as usize + 1;
                     if n > 10_000_000 {
-                        return Err(bad(format!("--{what}-step {s}: {n} values is too many")));
+                        return Err(bad(format!(
+                            "{}: {n} values is too many",
+                            names.given("step", s)
+                        )));
                     }
                     // The decimal values typed: a + i·s rounded to the inputs' decimals (0.3,
                     // 0.4, … 1.5, not 0.6000000000000001), an end within rounding exactly b.
@@ -117,7 +184,7 @@ pub fn expand(
                 }
                 (None, None) => {
                     return Err(bad(format!(
-                        "range `{t}` needs --{what}-num N or --{what}-step S"
+                        "range `{t}` needs {num_name} N or {step_name} S"
                     )))
                 }
             }
@@ -135,12 +202,14 @@ pub fn expand(
     if !is_range {
         if let Some(n) = num {
             return Err(bad(format!(
-                "--{what}-num {n} goes with a range a..=b, not with a list or one value"
+                "{} goes with a range a..=b, not with a list or one value",
+                names.given("num", n)
             )));
         }
         if let Some(s) = step {
             return Err(bad(format!(
-                "--{what}-step {s} goes with a range a..=b, not with a list or one value"
+                "{} goes with a range a..=b, not with a list or one value",
+                names.given("step", s)
             )));
         }
     }
