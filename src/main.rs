@@ -4,7 +4,25 @@ use clap::Parser;
 use std::process::ExitCode;
 use wsmap::cli::{Cli, Command};
 
+/// glibc's allocator hands blocks over 128 KiB (rising with use) to fresh `mmap`s and returns
+/// freed memory to the system at once, so a sweep, which builds and drops a table of every
+/// task point per L_s, spends a third of its time in page faults. Keep blocks up to 32 MiB in
+/// the heap and freed memory for reuse (the process is short-lived; the map streams anyway).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn keep_freed_memory() {
+    // SAFETY: mallopt only sets allocator parameters; called before any other thread starts.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 1 << 30);
+        libc::mallopt(libc::M_TOP_PAD, 256 << 20);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn keep_freed_memory() {}
+
 fn main() -> ExitCode {
+    keep_freed_memory();
     // Mesa's Vulkan drivers print "XDG_RUNTIME_DIR is invalid" when it is unset; point it at
     // the temporary folder before any thread starts.
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {

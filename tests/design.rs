@@ -671,3 +671,76 @@ fn the_inscribed_task_is_infeasible_for_every_ls_on_both_backends() {
         }
     }
 }
+
+/// The CPU sweep's one pass (each L_s's pose terms computed once for its rows and its curve
+/// point) gives exactly what the separate passes give: the rows of the lines, the curve of the
+/// backend's reduction and the continuous searches, bit for bit, including k values placed
+/// exactly on the curve's k_min and k_max (interval ends, where the counts change).
+#[test]
+fn one_pass_rows_and_curve_equal_the_separate_passes() {
+    use wsmap::sweep::{evaluate_with, terms, Method};
+    let mut be = CpuBackend::new();
+    let hidden = indicatif::ProgressBar::hidden();
+    for (task, g, fmax, dirs) in [
+        ("inscribed", 5.0, None, Directions::Exact),
+        (
+            "cylinder:r=0.15,top=0.75,bottom=0.85",
+            3.0,
+            Some(150.0),
+            Directions::Exact,
+        ),
+        (
+            "inscribed:h=0.1",
+            2.0,
+            Some(300.0),
+            Directions::Sampled(fibonacci_sphere(16)),
+        ),
+        ("path:paper", 1.0, None, Directions::Exact),
+    ] {
+        let mut p = plan(task, g, fmax, dirs, None);
+        p.grid = 9;
+        p.lss = vec![0.45, 0.61, 0.83, 1.07];
+        let curve = design::curve(&p, &mut be).unwrap();
+        // Users' k values, and the curve's own ends (the points' and the continuous task's).
+        let mut ks = vec![150.5, 777.7, 1300.0, 2500.25, 5999.0];
+        for c in &curve {
+            ks.extend(
+                [c.k_min, c.k_max, c.k_min_points]
+                    .iter()
+                    .filter(|k| k.is_finite()),
+            );
+        }
+        ks.sort_by(f64::total_cmp);
+        ks.dedup();
+        p.ks = ks;
+        let n = p.n_candidates();
+        let lines = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Lines).unwrap();
+        let brute = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Brute).unwrap();
+        let mut never = |_: usize, _: usize| -> wsmap::Result<Vec<wsmap::sweep::output::Row>> {
+            panic!("{task}: every L_s here is linear in k")
+        };
+        let mut fallback = |c0: usize, c1: usize| {
+            evaluate_with(&p, &mut CpuBackend::new(), c0, c1, &hidden, Method::Brute)
+        };
+        let sampled = matches!(p.dirs, Directions::Sampled(_));
+        let (rows, one_curve, _) = if sampled {
+            terms::rows_and_curve(&p, &hidden, &mut fallback).unwrap()
+        } else {
+            terms::rows_and_curve(&p, &hidden, &mut never).unwrap()
+        };
+        let csv =
+            |r: &[wsmap::sweep::output::Row]| r.iter().map(|r| r.to_csv()).collect::<Vec<_>>();
+        assert_eq!(csv(&rows), csv(&lines), "{task}");
+        assert_eq!(design::to_csv(&one_curve), design::to_csv(&curve), "{task}");
+        // Counts on the interval ends agree with the brute force's per-pose classification.
+        for (a, b) in rows.iter().zip(&brute) {
+            assert_eq!(
+                (a.n_reachable, a.n_feasible, a.feasible),
+                (b.n_reachable, b.n_feasible, b.feasible),
+                "{task} k = {} L_s = {}",
+                b.k,
+                b.ls
+            );
+        }
+    }
+}

@@ -53,8 +53,14 @@ pub fn refine(
         .iter()
         .map(|&v| if v.is_nan() { f64::NEG_INFINITY } else { v })
         .collect();
+    // The STARTS best points, best first (ties: the lower index): selected, then sorted.
     let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_unstable_by(|&a, &b| values[b].total_cmp(&values[a]).then(a.cmp(&b)));
+    let by_value = |&a: &usize, &b: &usize| values[b].total_cmp(&values[a]).then(a.cmp(&b));
+    if order.len() > STARTS {
+        order.select_nth_unstable_by(STARTS - 1, by_value);
+        order.truncate(STARTS);
+    }
+    order.sort_unstable_by(by_value);
     let best = Attained {
         value: values[*order.first()?],
         at: points[order[0]],
@@ -89,6 +95,24 @@ pub fn sup_over_points(points: &[Vec3], f: &(dyn Fn(&Vec3) -> f64 + Sync)) -> Op
         })
         .map(|(value, i)| Attained {
             value,
+            at: points[i],
+        })
+}
+
+/// [`sup_over_points`] of values already known at the points (`values[i]` at `points[i]`,
+/// NaN as −∞).
+pub fn sup_of_values(points: &[Vec3], values: &[f64]) -> Option<Attained> {
+    let v = |i: usize| {
+        if values[i].is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            values[i]
+        }
+    };
+    (0..points.len())
+        .reduce(|a, b| if v(b) > v(a) { b } else { a })
+        .map(|i| Attained {
+            value: v(i),
             at: points[i],
         })
 }

@@ -15,7 +15,7 @@
 //! (`physics::classify`): spring range, swing limit and no singularity (independent of k);
 //! T⁰_i > 0 (strict); T_i^lo ≥ f_min; T_i^hi ≤ f_max when given; and k > 0.
 
-use super::continuous::{sup_over_cylinder, sup_over_points, Attained};
+use super::continuous::{refine, sup_over_cylinder, sup_over_points, Attained};
 use super::output::Row;
 use super::task::TaskPoses;
 use super::SweepPlan;
@@ -120,10 +120,6 @@ impl KInterval {
             return Moved::Emptied;
         }
         Moved::Nothing
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.lo > self.hi || (self.lo == self.hi && (self.lo_strict || self.hi_strict))
     }
 }
 
@@ -306,17 +302,21 @@ pub fn curve(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<CurvePoint>> 
 }
 
 /// The supremum of `f` over the task: over the continuous cylinder for cylinder tasks
-/// ([`super::continuous`]), over the points for `path:`/`points:` tasks.
+/// ([`super::continuous`]), over the points for `path:`/`points:` tasks. `known`: f at the
+/// points already (NaN as −∞), so only the searches between them evaluate `f`.
 fn sup_over_task(
     plan: &SweepPlan,
     ls: f64,
     points: &[Vec3],
+    known: Option<&[f64]>,
     f: &(dyn Fn(&Vec3) -> f64 + Sync),
 ) -> Option<Attained> {
     let d0 = Design { k: 1.0, ls };
-    match plan.task.cylinder(&plan.cfg.mechanism, &d0) {
-        Some(c) => sup_over_cylinder(&c, plan.grid, points, f),
-        None => sup_over_points(points, f),
+    match (plan.task.cylinder(&plan.cfg.mechanism, &d0), known) {
+        (Some(c), Some(v)) => refine(&c, plan.grid, points, v, f),
+        (Some(c), None) => sup_over_cylinder(&c, plan.grid, points, f),
+        (None, Some(v)) => super::continuous::sup_of_values(points, v),
+        (None, None) => sup_over_points(points, f),
     }
 }
 
@@ -324,10 +324,68 @@ fn sup_over_task(
 /// and T_max over the continuous task in f64 (the supremum of each point's least feasible k,
 /// the infimum of its largest, the supremum of T_max at k_min; docs/MODEL.md §7).
 pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoint> {
-    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let d0 = Design { k: 1.0, ls };
     let (tp, task_height) = plan.task_at(&d0);
-    let (k_min_points, n) = points_k_min(plan, be, ls, &tp)?;
+    let reduced = points_k_min(plan, be, ls, &tp)?;
+    Ok(point_over(plan, ls, &tp.0, task_height, reduced, None))
+}
+
+/// [`point`] from the task points' pose terms, computed once for the rows too
+/// ([`super::terms`]): the points' reduction is the CPU backend's ([`Backend::k_bounds`] folds
+/// the same [`pose_k`] of the same terms), and the searches start from the points' values
+/// without evaluating them again.
+pub fn point_from_terms(
+    plan: &SweepPlan,
+    ls: f64,
+    points: &[Vec3],
+    task_height: f64,
+    terms: &super::terms::TaskTerms,
+) -> CurvePoint {
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+    let ks: Vec<crate::physics::PoseK> = terms
+        .terms
+        .iter()
+        .map(|t| pose_k(mech, ls, t, req))
+        .collect();
+    let kb = ks
+        .iter()
+        .enumerate()
+        .fold(crate::backend::reduce::KBounds::default(), |b, (j, k)| {
+            b.fold(k, j as u32)
+        });
+    let k_min_points = if kb.never_at != NO_INDEX {
+        f64::NAN
+    } else {
+        kb.lo
+    };
+    let known = Known { terms, ks: &ks };
+    point_over(
+        plan,
+        ls,
+        points,
+        task_height,
+        (k_min_points, kb.n_masked),
+        Some(&known),
+    )
+}
+
+/// What [`point_from_terms`] already knows at the task points.
+struct Known<'a> {
+    terms: &'a super::terms::TaskTerms,
+    ks: &'a [crate::physics::PoseK],
+}
+
+/// The curve point at `ls` over the task `points` with the points' reduction `reduced`
+/// (k_min_points and the number of points) and, when `known`, the points' terms.
+fn point_over(
+    plan: &SweepPlan,
+    ls: f64,
+    points: &[Vec3],
+    task_height: f64,
+    (k_min_points, n): (f64, u64),
+    known: Option<&Known>,
+) -> CurvePoint {
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let nan = f64::NAN;
     let mut pt = CurvePoint {
         ls,
@@ -345,29 +403,25 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
         n_points: n,
         reason: String::new(),
     };
-    let points = &tp.0;
     let winches = winch_points(mech);
     let bounds = |p: &Vec3| pose_k(mech, ls, &pose_terms(mech, &winches, &plan.dirs, p), req);
-    let lo = |p: &Vec3| {
-        let b = bounds(p);
-        if b.never {
-            f64::INFINITY
-        } else {
-            b.lo
-        }
-    };
-    let Some(k_lo) = sup_over_task(plan, ls, points, &lo) else {
+    let lo_of = |b: &crate::physics::PoseK| if b.never { f64::INFINITY } else { b.lo };
+    let lo = |p: &Vec3| lo_of(&bounds(p));
+    // The points' values from what is known (None: the searches evaluate them too).
+    let known_lo: Option<Vec<f64>> = known.map(|k| k.ks.iter().map(lo_of).collect());
+    let Some(k_lo) = sup_over_task(plan, ls, points, known_lo.as_deref(), &lo) else {
         pt.reason = "the task has no points".into();
-        return Ok(pt);
+        return pt;
     };
     if k_lo.value == f64::INFINITY {
         pt.reason = pose_reasons(plan, ls, &k_lo.at)
             .never
             .unwrap_or_else(|| format!("no k works at {}", at(&k_lo.at)));
-        return Ok(pt);
+        return pt;
     }
     let neg_hi = |p: &Vec3| -bounds(p).hi;
-    let k_hi = sup_over_task(plan, ls, points, &neg_hi).expect("points");
+    let known_hi: Option<Vec<f64>> = known.map(|k| k.ks.iter().map(|b| -b.hi).collect());
+    let k_hi = sup_over_task(plan, ls, points, known_hi.as_deref(), &neg_hi).expect("points");
     let (k_min, k_max) = (k_lo.value, -k_hi.value);
     let (lo_strict, hi_strict) = (bounds(&k_lo.at).lo_strict, bounds(&k_hi.at).hi_strict);
     let why_lo = pose_reasons(plan, ls, &k_lo.at).lo_why;
@@ -382,19 +436,22 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
             crate::io::num(k_min),
             crate::io::num(k_max),
         );
-        return Ok(pt);
+        return pt;
     }
     let design = Design { k: k_min, ls };
-    let eval = |p: &Vec3| {
-        evaluate_candidate(
-            mech,
-            &design,
-            req,
-            &pose_terms(mech, &winches, &plan.dirs, p),
-        )
+    let at_terms = |t: &crate::physics::PoseTerms| evaluate_candidate(mech, &design, req, t);
+    let eval = |p: &Vec3| at_terms(&pose_terms(mech, &winches, &plan.dirs, p));
+    let known_evals: Option<Vec<_>> = known.map(|k| k.terms.terms.iter().map(at_terms).collect());
+    let of = |f: fn(&crate::physics::PoseEval) -> f64| -> Option<Vec<f64>> {
+        known_evals.as_ref().map(|e| e.iter().map(f).collect())
     };
-    let t_max = sup_over_task(plan, ls, points, &|p| eval(p).t_max).expect("points");
-    let t_min = sup_over_task(plan, ls, points, &|p| -eval(p).t_min).expect("points");
+    let (known_t_max, known_t_min) = (of(|e| e.t_max), of(|e| -e.t_min));
+    let t_max = sup_over_task(plan, ls, points, known_t_max.as_deref(), &|p| eval(p).t_max)
+        .expect("points");
+    let t_min = sup_over_task(plan, ls, points, known_t_min.as_deref(), &|p| {
+        -eval(p).t_min
+    })
+    .expect("points");
     let xyz = |p: &Vec3| [p.x, p.y, p.z];
     pt.k_min = k_min;
     pt.k_max = k_max;
@@ -408,7 +465,7 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     pt.feasible = true;
     pt.k_min_attained = !lo_strict;
     pt.reason = format!("k_min set by: {why_lo}; k_max by: {why_hi}");
-    Ok(pt)
+    pt
 }
 
 /// `design_curve.csv`: one row per L_s (`k_max` empty without an upper bound).

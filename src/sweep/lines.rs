@@ -17,9 +17,7 @@ use super::output::Row;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
-use crate::physics::{
-    candidate_tensions, in_spring_range, pose_terms, spring_force, winch_points, PoseTerms, Vec3,
-};
+use crate::physics::{candidate_tensions, classify, in_spring_range, spring_force, Vec3};
 
 /// A line v(k) = slope k + icpt of pose `at` (its index in the task's poses).
 #[derive(Clone, Copy, Debug)]
@@ -29,30 +27,69 @@ struct Line {
     at: u32,
 }
 
-/// The lower envelope of `lines` (min over lines), queried at ascending `ks`: the pose of the
-/// least line at each k (ties: the lower pose index).
-fn lower_envelope(mut lines: Vec<Line>, ks: &[f64]) -> Vec<u32> {
-    if lines.is_empty() || ks.is_empty() {
-        return vec![NO_INDEX; ks.len()];
+/// The lines of one lower envelope (min over lines) over the k range [a, b], collected with the
+/// least lines at a, at b and at the middle (the judges of the pruning in [`Envelope::at`]).
+struct Envelope {
+    lines: Vec<Line>,
+    ends: [f64; 3],
+    judges: [Option<(f64, Line)>; 3],
+}
+
+impl Envelope {
+    fn new(ks: &[f64], capacity: usize) -> Envelope {
+        let (a, b) = match ks {
+            [] => (0.0, 0.0),
+            [a, .., b] => (*a, *b),
+            [a] => (*a, *a),
+        };
+        Envelope {
+            lines: Vec::with_capacity(capacity),
+            ends: [a, b, 0.5 * a + 0.5 * b],
+            judges: [None; 3],
+        }
     }
+
+    /// Adds a line (finite: singular poses have none), keeping the least at each judge's k
+    /// (ties: the lower pose index).
+    #[inline]
+    fn push(&mut self, l: Line) {
+        for (j, k) in self.judges.iter_mut().zip(self.ends) {
+            let v = l.slope * k + l.icpt;
+            match j {
+                Some((least, at)) if v > *least || (v == *least && l.at >= at.at) => {}
+                _ => *j = Some((v, l)),
+            }
+        }
+        self.lines.push(l);
+    }
+
+    /// The pose of the least line at each of the ascending `ks` (the k range of [`Envelope::new`]).
+    fn at(self, ks: &[f64]) -> Vec<u32> {
+        let Envelope {
+            mut lines, judges, ..
+        } = self;
+        if lines.is_empty() || ks.is_empty() {
+            return vec![NO_INDEX; ks.len()];
+        }
+        lower_envelope(&mut lines, judges.map(|j| j.expect("a line").1), ks)
+    }
+}
+
+/// The lower envelope of `lines` (min over lines), queried at ascending `ks`: the pose of the
+/// least line at each k (ties: the lower pose index). `judges`: the least lines at the two ends
+/// of the range and at its middle.
+fn lower_envelope(lines: &mut Vec<Line>, judges: [Line; 3], ks: &[f64]) -> Vec<u32> {
     // Prune before sorting: a line at or above another one at both ends of the queried range
     // is at or above it everywhere between (both are lines), so it is never the least one.
     // Test each line against the least lines at the two ends and at the middle: on a task most
     // lines fall away, and the sort below sees only the few that can matter.
     let (a, b) = (ks[0], ks[ks.len() - 1]);
     let value = |l: &Line, k: f64| l.slope * k + l.icpt;
-    let least_at = |k: f64| {
-        *lines
-            .iter()
-            .min_by(|x, y| value(x, k).total_cmp(&value(y, k)).then(x.at.cmp(&y.at)))
-            .expect("lines is not empty")
-    };
-    let judges = [least_at(a), least_at(b), least_at(0.5 * a + 0.5 * b)];
+    let ends = judges.map(|j| (value(&j, a), value(&j, b), j.at));
     let dominated = |l: &Line| {
-        judges.iter().any(|j| {
-            let (la, lb, ja, jb) = (value(l, a), value(l, b), value(j, a), value(j, b));
-            la >= ja && lb >= jb && (la > ja || lb > jb || l.at > j.at)
-        })
+        let (la, lb) = (value(l, a), value(l, b));
+        ends.iter()
+            .any(|&(ja, jb, at)| la >= ja && lb >= jb && (la > ja || lb > jb || l.at > at))
     };
     lines.retain(|l| !dominated(l));
     // Slopes descending (the least line at small k has the largest slope), then intercepts
@@ -69,7 +106,7 @@ fn lower_envelope(mut lines: Vec<Line>, ks: &[f64]) -> Vec<u32> {
         (c.icpt - a.icpt) * (a.slope - b.slope) <= (b.icpt - a.icpt) * (a.slope - c.slope)
     };
     let mut hull: Vec<Line> = Vec::with_capacity(lines.len());
-    for l in lines {
+    for &l in lines.iter() {
         while hull.len() >= 2 && useless(&hull[hull.len() - 2], &hull[hull.len() - 1], &l) {
             hull.pop();
         }
@@ -86,32 +123,77 @@ fn lower_envelope(mut lines: Vec<Line>, ks: &[f64]) -> Vec<u32> {
         .collect()
 }
 
-/// How many intervals contain each of the ascending `ks`.
-fn count(intervals: &[KInterval], ks: &[f64]) -> Vec<u64> {
-    let live: Vec<&KInterval> = intervals.iter().filter(|e| !e.is_empty()).collect();
-    let mut lo_open: Vec<f64> = live.iter().filter(|e| e.lo_strict).map(|e| e.lo).collect();
-    let mut lo_closed: Vec<f64> = live.iter().filter(|e| !e.lo_strict).map(|e| e.lo).collect();
-    let mut hi_open: Vec<f64> = live.iter().filter(|e| e.hi_strict).map(|e| e.hi).collect();
-    let mut hi_closed: Vec<f64> = live.iter().filter(|e| !e.hi_strict).map(|e| e.hi).collect();
-    for v in [&mut lo_open, &mut lo_closed, &mut hi_open, &mut hi_closed] {
-        v.sort_unstable_by(f64::total_cmp);
+/// How many of the poses' k intervals contain each of the ascending `ks`: each interval adds
+/// one over the run of k values it contains (two binary searches), summed once over the runs'
+/// ends. An interval's ends are computed ((f − β)/α), and a pose's tensions at a k value on an
+/// end round either way: a k within 10⁻⁹ of an end is decided by `exact(pose, k)` (the brute
+/// force's own test), so the counts equal the brute force's there too.
+fn count(intervals: &[(KInterval, u32)], ks: &[f64], exact: &dyn Fn(u32, f64) -> bool) -> Vec<u64> {
+    let mut steps = vec![0i64; ks.len() + 1];
+    let (first, last) = match ks {
+        [] => return Vec::new(),
+        [a, .., b] => (*a, *b),
+        [a] => (*a, *a),
+    };
+    const TOL: f64 = 1e-9;
+    let near = |k: f64, end: f64| (k - end).abs() <= TOL * k.abs().max(end.abs());
+    for &(e, at) in intervals {
+        // Most intervals hold every k value or none, away from their ends: no search for those
+        // (the k values are positive).
+        if e.lo > last * (1.0 + TOL) || e.hi < first * (1.0 - TOL) || e.lo > e.hi {
+            continue;
+        }
+        if e.lo < first * (1.0 - TOL) && e.hi > last * (1.0 + TOL) {
+            steps[0] += 1;
+            continue;
+        }
+        // The first k past the lower end (lo < k open, lo ≤ k closed) and the first past the
+        // upper end (hi ≤ k open, hi < k closed).
+        let from = match e.lo_strict {
+            true => ks.partition_point(|&k| k <= e.lo),
+            false => ks.partition_point(|&k| k < e.lo),
+        };
+        let to = match e.hi_strict {
+            true => ks.partition_point(|&k| k < e.hi),
+            false => ks.partition_point(|&k| k <= e.hi),
+        };
+        if from < to {
+            steps[from] += 1;
+            steps[to] -= 1;
+        }
+        // The k values beside each end, decided by the brute force's test where they are on it.
+        let beside = [
+            (from.wrapping_sub(1), e.lo),
+            (from, e.lo),
+            (to.wrapping_sub(1), e.hi),
+            (to, e.hi),
+        ];
+        for (n, &(i, end)) in beside.iter().enumerate() {
+            if i >= ks.len() || !near(ks[i], end) || beside[..n].iter().any(|b| b.0 == i) {
+                continue;
+            }
+            let counted = from <= i && i < to;
+            let truth = exact(at, ks[i]);
+            if truth != counted {
+                let d = if truth { 1 } else { -1 };
+                steps[i] += d;
+                steps[i + 1] -= d;
+            }
+        }
     }
-    let below = |v: &[f64], k: f64| v.partition_point(|&x| x < k) as u64;
-    let at_most = |v: &[f64], k: f64| v.partition_point(|&x| x <= k) as u64;
-    ks.iter()
-        .map(|&k| {
-            // Lower end met: lo < k (open) or lo ≤ k (closed). Upper end broken: hi ≤ k (open)
-            // or hi < k (closed); a broken upper end implies a met lower end (lo ≤ hi).
-            let met = below(&lo_open, k) + at_most(&lo_closed, k);
-            let broken = at_most(&hi_open, k) + below(&hi_closed, k);
-            met - broken
+    let mut live = 0i64;
+    steps[..ks.len()]
+        .iter()
+        .map(|&d| {
+            live += d;
+            live as u64
         })
         .collect()
 }
 
 /// Rows of the candidates with free length `ls` and the given `ks` (in the plan's order) over
-/// `poses` (the task at this L_s), or `None` when a term is not linear in k (use the brute
-/// force then).
+/// `poses` (the task at this L_s, its pose terms `terms`), or `None` when a term is not linear
+/// in k (use the brute force then).
 ///
 /// Long on purpose: the lines, their envelopes and the interval counts share the per-position
 /// terms of this L_s; split, each stage would recompute or pass them all along.
@@ -121,22 +203,26 @@ pub fn rows_for_ls(
     ks: &[f64],
     poses: &crate::backend::Poses,
     height: f64,
+    terms: &super::terms::TaskTerms,
 ) -> Option<Vec<Row>> {
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let (a, fmin) = (req.accel.value, req.fmin);
     let fmax = req.fmax.unwrap_or(f64::INFINITY);
-    let winches = winch_points(mech);
     let unit = Design { k: 1.0, ls };
-    let (mut t_lo, mut t_hi_neg, mut cap) = (Vec::new(), Vec::new(), Vec::new());
-    let (mut reach, mut feas) = (Vec::new(), Vec::new());
-    let mut terms: Vec<Option<PoseTerms>> = vec![None; poses.len()];
+    let n = poses.len();
+    let caps = if req.fmax.is_some() { 6 } else { 3 };
+    // The envelopes over the plan's k range (ascending below).
+    let mut sorted: Vec<f64> = ks.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let (mut t_lo, mut t_hi_neg) = (Envelope::new(&sorted, 3 * n), Envelope::new(&sorted, 3 * n));
+    let mut cap = Envelope::new(&sorted, caps * n);
+    let (mut reach, mut feas) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let (mut n_masked, mut n_singular) = (0u64, 0u64);
-    for j in 0..poses.len() {
+    for (j, t) in terms.terms.iter().enumerate() {
         if !poses.masked(j) {
             continue;
         }
         n_masked += 1;
-        let t = pose_terms(mech, &winches, &plan.dirs, &poses.point(j));
         if t.singular.is_some() {
             n_singular += 1;
             continue;
@@ -185,21 +271,34 @@ pub fn rows_for_ls(
                 f.and(&c);
             }
         }
-        reach.push(r);
-        feas.push(f);
-        terms[j] = Some(t);
+        reach.push((r, at));
+        feas.push((f, at));
     }
     // Ascending k, remembering each value's place in the plan's order.
     let mut order: Vec<usize> = (0..ks.len()).collect();
     order.sort_by(|&x, &y| ks[x].total_cmp(&ks[y]));
-    let sorted: Vec<f64> = order.iter().map(|&i| ks[i]).collect();
-    let at_min = lower_envelope(t_lo, &sorted);
-    let at_max = lower_envelope(t_hi_neg, &sorted);
-    let at_cap = lower_envelope(cap, &sorted);
-    let (n_reach, n_feas) = (count(&reach, &sorted), count(&feas, &sorted));
+    let (at_min, at_max, at_cap) = (t_lo.at(&sorted), t_hi_neg.at(&sorted), cap.at(&sorted));
+    // The brute force's flags of pose j at k (for k values on an interval's end).
+    let flags = |j: u32, k: f64| {
+        let t = &terms.terms[j as usize];
+        let fk = spring_force(mech, &Design { k, ls }, t.leg);
+        let c = candidate_tensions::<true>(
+            fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
+        );
+        let (r, _, f) = classify(
+            in_spring_range(mech, &unit, t.leg),
+            t.swing_ok,
+            &c,
+            fmin,
+            fmax,
+        );
+        (r, f)
+    };
+    let n_reach = count(&reach, &sorted, &|j, k| flags(j, k).0);
+    let n_feas = count(&feas, &sorted, &|j, k| flags(j, k).1);
     // The brute force's values at the chosen poses.
     let eval = |j: u32, k: f64| {
-        let t = terms[j as usize].expect("a chosen pose has terms");
+        let t = &terms.terms[j as usize];
         let fk = spring_force(mech, &Design { k, ls }, t.leg);
         candidate_tensions::<true>(
             fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,

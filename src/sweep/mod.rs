@@ -13,6 +13,7 @@ pub mod output;
 pub mod shard;
 pub mod summary;
 pub mod task;
+pub mod terms;
 pub mod values;
 
 use crate::backend::{self, Backend, EvalJob};
@@ -97,6 +98,8 @@ impl SweepRun {
             || self.shard_count.is_some()
             || env("SLURM_ARRAY_TASK_ID")
             || env("JOB_COMPLETION_INDEX")
+            || std::env::var("SLURM_STEP_NUM_TASKS")
+                .is_ok_and(|n| n.trim().parse::<u64>().map_or(true, |n| n > 1))
     }
 }
 
@@ -281,7 +284,8 @@ fn evaluate_lines(
             let (tp, height) = plan.task_at(&d0);
             // Always every k of this L_s (then the block's part): the envelopes, and so the
             // last bits of near-ties, must not depend on how shards split the k values.
-            let r = lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height)
+            let terms = terms::TaskTerms::of(plan, &tp.0);
+            let r = lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height, &terms)
                 .map(|all| all[k_from..k_from + (end - c)].to_vec());
             progress.inc((end - c) as u64);
             r
@@ -430,12 +434,23 @@ pub fn run_on(
     let pb = crate::ui::progress_bar(n as u64, job.run.quiet, "candidates");
     let t = Instant::now();
     let method = job.method.resolve(be);
-    let rows = evaluate_with(plan, be, 0, n, &pb, method)?;
-    pb.finish_and_clear();
-    let t_eval = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    let curve = design::curve(plan, be)?;
-    let t_curve = t.elapsed().as_secs_f64();
+    let (rows, curve, t_eval, t_curve) = if method == Method::Lines && be.info().kind == "cpu" {
+        // One pass: each L_s's pose terms shared by its rows and its curve point.
+        let mut brute = |c0, c1| {
+            let hidden = indicatif::ProgressBar::hidden();
+            evaluate_with(plan, be, c0, c1, &hidden, Method::Brute)
+        };
+        let (rows, curve, (t_eval, t_curve)) = terms::rows_and_curve(plan, &pb, &mut brute)?;
+        pb.finish_and_clear();
+        (rows, curve, t_eval, t_curve)
+    } else {
+        let rows = evaluate_with(plan, be, 0, n, &pb, method)?;
+        pb.finish_and_clear();
+        let t_eval = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let curve = design::curve(plan, be)?;
+        (rows, curve, t_eval, t.elapsed().as_secs_f64())
+    };
     let refined = if job.refine {
         Some(output::refine(plan, be, &rows, &curve)?)
     } else {

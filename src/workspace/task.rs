@@ -70,22 +70,27 @@ pub fn task_points(c: &Cylinder, n: usize) -> Vec<Vec3> {
         };
         near(x, 0, nx).hypot(near(y, 1, ny)) > 1e-12 * r
     };
-    for iz in 0..nz {
-        let level = iz * nx * ny;
-        out.extend(
-            (level..level + nx * ny)
-                .filter(|&j| g.masked(j))
-                .map(|j| g.point(j)),
-        );
-        let z = g.origin[2] + iz as f64 * g.step[2];
-        for j in 0..n_rim {
+    // What repeats on every level, computed once: the grid's (x, y) inside the cylinder (the
+    // mask's radial test; its z test per level) and the rim points off the grid.
+    let first: Vec<Vec3> = (0..nx * ny)
+        .map(|j| g.point(j))
+        .filter(|p| c.contains(&Vec3::new(p.x, p.y, c.top)))
+        .collect();
+    let rim: Vec<(f64, f64)> = (0..n_rim)
+        .map(|j| {
             let th = std::f64::consts::TAU * j as f64 / n_rim as f64;
-            let (x, y) = (r * th.cos(), r * th.sin());
-            if n < 2 || off_grid(x, y) {
-                out.push(Vec3::new(x, y, z));
-            }
+            (r * th.cos(), r * th.sin())
+        })
+        .filter(|&(x, y)| n < 2 || off_grid(x, y))
+        .collect();
+    let axis = n >= 2 && off_grid(0.0, 0.0);
+    for iz in 0..nz {
+        let z = g.origin[2] + iz as f64 * g.step[2];
+        if c.contains(&Vec3::new(0.0, 0.0, z)) {
+            out.extend(first.iter().map(|p| Vec3::new(p.x, p.y, z)));
         }
-        if n >= 2 && off_grid(0.0, 0.0) {
+        out.extend(rim.iter().map(|&(x, y)| Vec3::new(x, y, z)));
+        if axis {
             out.push(Vec3::new(0.0, 0.0, z));
         }
     }

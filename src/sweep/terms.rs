@@ -1,0 +1,104 @@
+//! The pose terms of one L_s's task points, computed once and shared by the sweep rows (the
+//! lines in k, [`super::lines`]) and the design curve ([`super::design::point_from_terms`]):
+//! everything at a pose that does not depend on k (docs/MODEL.md §7). On the CPU backend the
+//! whole sweep is one pass over the L_s values ([`rows_and_curve`]); the pose terms, the
+//! dominant cost of both, are computed once per (L_s, point) instead of once for the rows and
+//! five times for the curve.
+
+use super::design::CurvePoint;
+use super::output::Row;
+use super::SweepPlan;
+use crate::error::Result;
+use crate::model::Design;
+use crate::physics::{pose_terms, winch_points, PoseTerms, Vec3};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// The terms of every task point of one L_s, in task order (singular points included, with
+/// their `singular` set).
+pub struct TaskTerms {
+    pub terms: Vec<PoseTerms>,
+}
+
+impl TaskTerms {
+    /// The terms of `points` for the plan's robot and direction set, in parallel.
+    pub fn of(plan: &SweepPlan, points: &[Vec3]) -> TaskTerms {
+        let mech = &plan.cfg.mechanism;
+        let winches = winch_points(mech);
+        let terms = points
+            .par_iter()
+            .with_min_len(1024)
+            .map(|p| pose_terms(mech, &winches, &plan.dirs, p))
+            .collect();
+        TaskTerms { terms }
+    }
+}
+
+/// What one L_s took, thread seconds: the task and its pose terms, the rows, the curve point.
+#[derive(Clone, Copy, Default)]
+struct Spent {
+    terms: f64,
+    rows: f64,
+    curve: f64,
+}
+
+/// Every row of the plan (in candidate order) and its design curve, one L_s per task in
+/// parallel, each L_s's pose terms computed once for both (the CPU backend's sweep by the
+/// lines). An L_s whose terms are not all linear in k (sampled directions with a zero rate)
+/// takes its rows from `brute`. Returns the rows, the curve and the wall seconds of the pass
+/// split between rows and curve in proportion to the thread time each took (the pose terms
+/// shared in proportion too).
+#[allow(clippy::type_complexity)]
+pub fn rows_and_curve(
+    plan: &SweepPlan,
+    progress: &indicatif::ProgressBar,
+    brute: &mut dyn FnMut(usize, usize) -> Result<Vec<Row>>,
+) -> Result<(Vec<Row>, Vec<CurvePoint>, (f64, f64))> {
+    let started = Instant::now();
+    let nk = plan.ks.len();
+    let done: Vec<(Option<Vec<Row>>, CurvePoint, Spent)> = plan
+        .lss
+        .par_iter()
+        .map(|&ls| {
+            let t = Instant::now();
+            let (tp, height) = plan.task_at(&Design { k: plan.ks[0], ls });
+            let terms = TaskTerms::of(plan, &tp.0);
+            let mut spent = Spent {
+                terms: t.elapsed().as_secs_f64(),
+                ..Spent::default()
+            };
+            let t = Instant::now();
+            let rows =
+                super::lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height, &terms);
+            spent.rows = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let point = super::design::point_from_terms(plan, ls, &tp.0, height, &terms);
+            spent.curve = t.elapsed().as_secs_f64();
+            progress.inc(nk as u64);
+            (rows, point, spent)
+        })
+        .collect();
+    let mut rows = Vec::with_capacity(plan.n_candidates());
+    let mut curve = Vec::with_capacity(plan.lss.len());
+    let mut spent = Spent::default();
+    let mut t_brute = 0.0;
+    for (l, (r, point, s)) in done.into_iter().enumerate() {
+        match r {
+            Some(r) => rows.extend(r),
+            None => {
+                let t = Instant::now();
+                rows.extend(brute(l * nk, (l + 1) * nk)?);
+                t_brute += t.elapsed().as_secs_f64();
+            }
+        }
+        curve.push(point);
+        spent.terms += s.terms;
+        spent.rows += s.rows;
+        spent.curve += s.curve;
+    }
+    let wall = started.elapsed().as_secs_f64() - t_brute;
+    let own = spent.rows + spent.curve;
+    let rows_share = if own > 0.0 { spent.rows / own } else { 0.5 };
+    let t_rows = wall * rows_share;
+    Ok((rows, curve, (t_rows + t_brute, wall - t_rows)))
+}
