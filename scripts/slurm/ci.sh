@@ -34,7 +34,9 @@ if [ ! -s /etc/munge/munge.key ]; then
   dd if=/dev/urandom bs=1 count=1024 of=/etc/munge/munge.key status=none
   chown munge:munge /etc/munge/munge.key; chmod 400 /etc/munge/munge.key
 fi
-for i in $(seq 0 15); do : > "/var/spool/slurmd/fake-gpu$i"; done
+# Character devices (Slurm refuses plain files), so that --gres=gpu:1 assigns one and sets
+# SLURM_JOB_GPUS / CUDA_VISIBLE_DEVICES as on a GPU node.
+for i in $(seq 0 15); do rm -f "/var/spool/slurmd/fake-gpu$i"; mknod "/var/spool/slurmd/fake-gpu$i" c 1 3; done
 rm -f /var/run/slurm/*.pid /run/munge/munged.pid
 runuser -u munge -- /usr/sbin/munged --force --pid-file=/run/munge/munged.pid
 for _ in $(seq 50); do [ -s /run/munge/munged.pid ] && break; sleep 0.1; done
@@ -87,11 +89,27 @@ wait_jobs "$jid" "$merge_jid"
 test -s "$result_dir/sweep.csv" || { echo "slurm-ci: merge produced no sweep.csv"; cat slurm-*.out; exit 1; }
 n_shards=$(ls "$shards_dir" | grep -c '^shard-.*\.json$')
 echo "$n_shards shards merged"
+# Every element records the GPU Slurm assigned it (--gres=gpu:1), here unused (CPU backend).
+assigned=$(grep -l '"scheduler_gpu": *"SLURM_JOB_GPUS=[0-9]* (not used: the CPU backend ran)"' "$shards_dir"/shard-*.json | wc -l)
+test "$assigned" = "$n_shards" || { echo "slurm-ci: $assigned of $n_shards shards record their assigned GPU"; grep -h scheduler_gpu "$shards_dir"/shard-*.json; exit 1; }
+grep -h -o '"scheduler_gpu": *"[^"]*"' "$shards_dir"/shard-*.json | sort | uniq -c
 
 # The same command unsharded (no Slurm variables in this shell).
 eval "${sweep_cmd/-o $shards_dir/-o unsharded}"
 cmp unsharded/sweep.csv "$result_dir/sweep.csv"
 echo "slurm-ci: merged sweep.csv is byte-identical to the unsharded run"
+
+# --- the tasks of one step as the shards (srun --ntasks=2, no array) --------------------------
+# Both tasks see SLURM_STEP_NUM_TASKS=2 and SLURM_PROCID 0 and 1: two shards, not one twice.
+step_cmd="${sweep_cmd/-o $shards_dir/-o step-shards}"
+jid=$(sbatch --parsable --ntasks=2 --wrap "srun $step_cmd")
+wait_jobs "$jid"
+ls step-shards
+test "$(ls step-shards | grep -c '^shard-000[01]-of-0002\.json$')" = 2 || { echo "slurm-ci: srun --ntasks=2 did not write shards 0 and 1 of 2"; cat "slurm-$jid.out"; exit 1; }
+step_merge="${merge_cmd/-o $shards_dir/-o step-shards}"
+eval "${step_merge/--merge $result_dir/--merge step-result} --quiet"
+cmp unsharded/sweep.csv step-result/sweep.csv
+echo "slurm-ci: the two tasks of srun --ntasks=2 computed the two shards; merged byte-identically"
 
 # --- one element cancelled, resubmitted alone, merged again -------------------------------
 rm -rf "$shards_dir" "$result_dir" slurm-*.out

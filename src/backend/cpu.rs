@@ -278,6 +278,10 @@ impl Backend for CpuBackend {
             name: format!("CPU, {} threads (rayon, f64)", rayon::current_num_threads()),
             precision: "f64".into(),
             adapter: None,
+            scheduler_gpu: super::gpu::assigned::from_env(&|k| std::env::var(k).ok())
+                .ok()
+                .flatten()
+                .map(|a| format!("{} (not used: the CPU backend ran)", a.text())),
         }
     }
 

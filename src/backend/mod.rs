@@ -41,6 +41,10 @@ pub struct BackendInfo {
     /// Adapter details (backend, device type, driver) for the GPU.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub adapter: Option<serde_json::Value>,
+    /// The GPU a scheduler assigned (`SLURM_JOB_GPUS=1 → GPU 1 at 0000:5d:00.0`) and how it
+    /// was used; absent without an assignment.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scheduler_gpu: Option<String>,
 }
 
 /// Where a batch's positions come from.

@@ -461,6 +461,10 @@ pub struct Selection {
 ///    STEP); the index is (ID − MIN) / STEP with the folder's MIN and STEP when it has shards.
 ///    A one-element array (a resubmitted element) with nothing to fix the count is refused.
 /// 3. `JOB_COMPLETION_INDEX` (Kubernetes indexed jobs) with the count as above.
+/// 4. `SLURM_PROCID` of a step of `SLURM_STEP_NUM_TASKS` > 1 tasks (`srun --ntasks=N` without
+///    an array): shard PROCID of NTASKS. An array element whose step runs several tasks is
+///    refused: every task would compute the element's one shard. (The batch step sets
+///    `SLURM_NTASKS` but runs the script once, so it is no shard.)
 ///
 /// Every inconsistency or malformed variable is refused with one line. (One function, over
 /// 120 lines, so the three sources and their checks read in the order above.)
@@ -504,6 +508,7 @@ pub fn select(
             array,
         }))
     };
+    let step_tasks = num("SLURM_STEP_NUM_TASKS")?.filter(|&n| n > 1);
     if let Some(i) = index_flag {
         let n = fixed_count.ok_or_else(|| {
             Error::input("--shard-index needs --shard-count (or a folder that already holds shards of this sweep)")
@@ -511,6 +516,11 @@ pub fn select(
         return checked(i, n, None, &format!("--shard-index {i}"));
     }
     if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+        if let Some(n) = step_tasks {
+            return Err(Error::input(format!(
+                "SLURM_STEP_NUM_TASKS={n}: array element {id} runs {n} tasks (srun --ntasks={n}), and every one would compute its one shard; run one task per element (no srun, or srun --ntasks=1), or drop the array and let the {n} tasks be the shards"
+            )));
+        }
         let need = |k: &str| -> Result<u64> {
             num(k)?.ok_or_else(|| {
                 Error::input(format!("SLURM_ARRAY_TASK_ID={id} is set but {k} is not"))
@@ -581,6 +591,19 @@ pub fn select(
             ))
         })?;
         return checked(j as usize, n, None, &format!("JOB_COMPLETION_INDEX={j}"));
+    }
+    if let Some(n) = step_tasks {
+        let id = num("SLURM_PROCID")?.ok_or_else(|| {
+            Error::input(format!(
+                "SLURM_STEP_NUM_TASKS={n} is set but SLURM_PROCID is not"
+            ))
+        })?;
+        if let Some(f) = fixed_count.filter(|&f| f as u64 != n) {
+            return Err(Error::input(format!(
+                "SLURM_STEP_NUM_TASKS={n}: the step's tasks are the shards, but the output folder or --shard-count says {f}; run {f} tasks (srun --ntasks={f})"
+            )));
+        }
+        return checked(id as usize, n as usize, None, &format!("SLURM_PROCID={id}"));
     }
     if count_flag.is_some() {
         return Err(Error::input(
@@ -826,6 +849,44 @@ mod tests {
     ) -> Result<Option<Selection>> {
         let pairs: Vec<(&str, &str)> = env.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
         select(None, count, &env_of(&pairs), fixed)
+    }
+
+    /// The variables as a real Slurm 22.05 sets them (seen with scripts/slurm): the batch step
+    /// of `sbatch --ntasks=2` has SLURM_NTASKS=2 and SLURM_PROCID=0 but runs once; the tasks of
+    /// `srun --ntasks=2` add SLURM_STEP_NUM_TASKS=2 and SLURM_PROCID 0 and 1.
+    #[test]
+    fn the_tasks_of_a_step_are_the_shards_and_an_array_element_runs_one() {
+        let v = |pairs: &[(&str, &str)]| -> Vec<(String, String)> {
+            pairs
+                .iter()
+                .map(|(a, b)| (a.to_string(), b.to_string()))
+                .collect()
+        };
+        let batch = v(&[("SLURM_NTASKS", "2"), ("SLURM_PROCID", "0")]);
+        assert_eq!(sel(&batch, None, None).unwrap(), None);
+        for id in 0..2 {
+            let procid = id.to_string();
+            let task = v(&[
+                ("SLURM_NTASKS", "2"),
+                ("SLURM_STEP_NUM_TASKS", "2"),
+                ("SLURM_PROCID", &procid),
+            ]);
+            let s = sel(&task, None, None).unwrap().unwrap();
+            assert_eq!((s.index, s.count, s.array), (id, 2, None));
+            let e = sel(&task, Some(3), None).unwrap_err().to_string();
+            assert!(
+                e.contains("SLURM_STEP_NUM_TASKS=2") && e.contains("says 3"),
+                "{e}"
+            );
+        }
+        let mut element = slurm(1, 0, 3, None, 4);
+        element.extend(v(&[("SLURM_STEP_NUM_TASKS", "2"), ("SLURM_PROCID", "1")]));
+        let e = sel(&element, None, None).unwrap_err().to_string();
+        assert!(e.contains("array element 1 runs 2 tasks"), "{e}");
+        // One task per element, as usual.
+        let mut element = slurm(1, 0, 3, None, 4);
+        element.extend(v(&[("SLURM_STEP_NUM_TASKS", "1"), ("SLURM_PROCID", "0")]));
+        assert_eq!(sel(&element, None, None).unwrap().unwrap().index, 1);
     }
 
     #[test]

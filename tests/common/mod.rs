@@ -56,8 +56,15 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// The Slurm and Kubernetes array variables a test must not inherit from the machine.
-pub const ARRAY_VARS: [&str; 6] = [
+/// The Slurm and Kubernetes array variables (and a Slurm step's tasks and GPUs) a test must
+/// not inherit from the machine.
+pub const ARRAY_VARS: [&str; 12] = [
+    "SLURM_STEP_NUM_TASKS",
+    "SLURM_PROCID",
+    "SLURM_JOB_GPUS",
+    "SLURM_STEP_GPUS",
+    "CUDA_VISIBLE_DEVICES",
+    "ROCR_VISIBLE_DEVICES",
     "SLURM_ARRAY_TASK_ID",
     "SLURM_ARRAY_TASK_MIN",
     "SLURM_ARRAY_TASK_MAX",

@@ -49,6 +49,7 @@ pub fn describe_adapter(a: &wgpu::Adapter) -> serde_json::Value {
         "device_type": format!("{:?}", i.device_type),
         "driver": i.driver,
         "driver_info": i.driver_info,
+        "pci_bus_id": i.device_pci_bus_id,
         "shader_f64": a.features().contains(wgpu::Features::SHADER_F64),
         "max_storage_buffer_binding_size": l.max_storage_buffer_binding_size,
         "max_buffer_size": l.max_buffer_size,
@@ -81,8 +82,10 @@ fn rank(a: &wgpu::Adapter) -> (u8, u8) {
 
 /// Picks the adapter: the one whose name contains `WGPU_ADAPTER_NAME` (case-insensitive)
 /// when set, an error naming the adapters seen when none matches (wgpu's own helper panics
-/// there), else the best by [`rank`].
-fn choose_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter> {
+/// there); else the GPU a scheduler assigned to this process ([`super::assigned`]; unless
+/// `WSMAP_GPU_PIN=off`); else the best by [`rank`]. Returns the adapter and, under a
+/// scheduler's assignment, how it was chosen.
+fn choose_adapter(instance: &wgpu::Instance) -> Result<(wgpu::Adapter, Option<String>)> {
     let mut adapters = pollster::block_on(instance.enumerate_adapters(backends()));
     if adapters.is_empty() {
         return Err(Error::gpu(format!(
@@ -96,6 +99,7 @@ fn choose_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter> {
         return adapters
             .into_iter()
             .find(|a| a.get_info().name.to_lowercase().contains(&w))
+            .map(|a| (a, None))
             .ok_or_else(|| {
                 Error::gpu(format!(
                     "WGPU_ADAPTER_NAME={want} matches no adapter (found: {})",
@@ -104,17 +108,45 @@ fn choose_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter> {
             });
     }
     adapters.sort_by_key(rank);
-    Ok(adapters.remove(0))
+    let assigned = super::assigned::from_env(&|k| std::env::var(k).ok())?;
+    let pin_off = std::env::var("WSMAP_GPU_PIN").is_ok_and(|v| v.eq_ignore_ascii_case("off"));
+    let Some(a) = assigned.filter(|_| !pin_off) else {
+        return Ok((adapters.remove(0), None));
+    };
+    let ids: Vec<super::assigned::AdapterId> = adapters
+        .iter()
+        .map(|ad| {
+            let i = ad.get_info();
+            super::assigned::AdapterId {
+                name: i.name,
+                pci_bus_id: i.device_pci_bus_id,
+                is_cpu: i.device_type == wgpu::DeviceType::Cpu,
+            }
+        })
+        .collect();
+    let gpus = super::assigned::node_gpus(std::path::Path::new("/"));
+    match super::assigned::pick(&ids, Some(&a), &gpus)? {
+        Some((i, how)) => Ok((adapters.remove(i), Some(how))),
+        None => Ok((
+            adapters.remove(0),
+            Some(format!(
+                "{} (one GPU adapter visible: nothing to choose)",
+                a.text()
+            )),
+        )),
+    }
 }
 
 /// The adapter [`Context::new`] would choose, without opening it (None when there is none).
 pub fn preferred_adapter_info() -> Option<wgpu::AdapterInfo> {
-    choose_adapter(&instance()).ok().map(|a| a.get_info())
+    choose_adapter(&instance()).ok().map(|(a, _)| a.get_info())
 }
 
 /// A device with the compute pipelines of every kernel.
 pub struct Context {
     pub adapter: wgpu::Adapter,
+    /// How a scheduler's GPU assignment chose the adapter, if one was set.
+    pub pinned: Option<String>,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub limits: wgpu::Limits,
@@ -126,7 +158,7 @@ impl Context {
     /// compiles every kernel; any failure is a one-line error.
     pub fn new() -> Result<Context> {
         let instance = instance();
-        let adapter = choose_adapter(&instance)?;
+        let (adapter, pinned) = choose_adapter(&instance)?;
         let limits = adapter.limits();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("wsmap"),
@@ -164,6 +196,7 @@ impl Context {
         }
         Ok(Context {
             adapter,
+            pinned,
             device,
             queue,
             limits,

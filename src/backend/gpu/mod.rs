@@ -6,6 +6,7 @@
 //! Chunks are sized so every binding fits `max_storage_buffer_binding_size` and
 //! `max_buffer_size`, and dispatches are 2-D so none exceeds 65 535 workgroups per dimension.
 
+pub mod assigned;
 pub mod context;
 pub mod layout;
 
@@ -348,6 +349,7 @@ impl Backend for GpuBackend {
             name: format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type),
             precision: "f32".into(),
             adapter: Some(context::describe_adapter(&self.ctx.adapter)),
+            scheduler_gpu: self.ctx.pinned.clone(),
         }
     }
 
