@@ -39,10 +39,10 @@ impl Error {
 
     /// A failed read or write of `path`, named as the user asked for it (a file being written
     /// into a staging folder is named by its place in the target, see
-    /// [`crate::io::staging::as_target`]).
+    /// [`crate::io::stage_name::as_target`]).
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         Error::Io {
-            path: crate::io::staging::as_target(path),
+            path: crate::io::stage_name::as_target(path),
             source,
         }
     }

@@ -392,6 +392,8 @@ fn run_parts(
 /// tension extremes, eq. (23)'s positions, the acceleration capability. One function because
 /// each row prints numbers computed just above it; split, the numbers would travel far from
 /// the sentence that explains them.
+/// The model's numbers against the paper's (f64 reference, computed now): the task heights,
+/// the tensions over the task and at eq. (23)'s positions, the capability of Fig. 9.
 fn model_rows(r: &mut Report, n: usize) {
     // 2. Numbers (f64 reference, computed now).
     let mech = Mechanism::default();
@@ -411,8 +413,63 @@ fn model_rows(r: &mut Report, n: usize) {
         top: pmin,
         bottom: pmin + printed::H_CHOSEN,
     };
-    let ev =
-        |p: &Vec3, r: &Requirements| -> PoseEval { evaluate(&mech, &d, r, &Directions::Exact, p) };
+    r.row(
+        "task height H by eq. (12), L_s = 0.6 m",
+        format!("{} = {h12:.4} m", printed::H_EQ12_FORM),
+        format!("{h12:.4} m (eq. 12 evaluated)"),
+        "0".into(),
+        "the closed form reproduced as printed",
+    );
+    r.row("task height H by eq. (11), L_s = 0.6 m", format!("{h12:.4} m (eq. 12 claims to solve eq. 11)"), format!("{h11:.4} m"), rel(h11, h12), &format!("eq. (12) does not follow from eq. (9) and (11): solving (p_min + H)² + 4H² = p_max² exactly gives H = (−p_min + √(5 p_max² − 4 p_min²))/5. Even with S = 0 it gives {:.4} L_s, not {:.4} L_s: the printed closed form is wrong for every S", task_height(&Mechanism { rod_length: 0.0, ..mech }, &Design { k: 1.0, ls: 1.0 }), (30f64.sqrt() - 1.0) / 10.0));
+    r.row("task height used", format!("{} m", printed::H_CHOSEN), format!("{h11:.4} m (eq. 11)"), rel(h11, printed::H_CHOSEN), "the paper requires H ≥ 0.25 m and then uses H = 0.25 m, which neither eq. (11) nor eq. (12) gives at L_s = 0.6 m");
+    r.row("L_s needed for H ≥ 0.25 m", format!("{} m", printed::LS_MIN_FOR_H), format!("{ls11:.4} m by eq. (11) ({ls12:.4} m by eq. 12)"), rel(ls11, printed::LS_MIN_FOR_H), "0.56 m follows from the wrong eq. (12); with eq. (11) solved exactly L_s must be larger, so L_s = 0.6 m does not meet the paper's own H ≥ 0.25 m");
+    r.row("initial height h = p_min + H (eq. 13)", format!("{} m", printed::H_INITIAL), format!("{:.4} m (H by eq. 11)", pmin + h11), rel(pmin + h11, printed::H_INITIAL), &format!("h = p_min + 0.25 = {:.4} m: uses the chosen H, not the one of eq. (11) or of eq. (12) (which gives {:.4} m)", pmin + printed::H_CHOSEN, pmin + h12));
+    let model = Model {
+        mech,
+        d,
+        req,
+        pmin,
+        pmax,
+        cyl11,
+        cyl25,
+        n,
+    };
+    tension_rows(r, &model);
+    accel_rows(r, &model);
+}
+
+/// What the rows of [`model_rows`] share: the paper's design and its two task cylinders.
+struct Model {
+    mech: Mechanism,
+    d: Design,
+    req: Requirements,
+    pmin: f64,
+    pmax: f64,
+    /// The eq. (11) cylinder and the paper's H = 0.25 m one.
+    cyl11: Cylinder,
+    cyl25: Cylinder,
+    /// Scan points per axis.
+    n: usize,
+}
+
+impl Model {
+    fn ev(&self, p: &Vec3, r: &Requirements) -> PoseEval {
+        evaluate(&self.mech, &self.d, r, &Directions::Exact, p)
+    }
+}
+
+/// T_min and T_max over the task, at eq. (23)'s positions, and where each group's are extreme.
+fn tension_rows(r: &mut Report, m: &Model) {
+    let Model {
+        req,
+        pmin,
+        pmax,
+        cyl11,
+        cyl25,
+        n,
+        ..
+    } = *m;
+    let ev = |p: &Vec3, r: &Requirements| m.ev(p, r);
     let tmin11 = scan(&cyl11, n, &|p| ev(p, &req).t_min);
     let tmax11 = scan(&cyl11, n, &|p| ev(p, &req).t_max);
     let tmin25 = scan(&cyl25, n, &|p| ev(p, &req).t_min);
@@ -438,6 +495,58 @@ fn model_rows(r: &mut Report, n: usize) {
             Vec3::new(1.25 * hh, 1.25 * 2f64.sqrt() * hh, pmin + hh),
         ),
     ];
+    r.row("T_min over the task workspace, k = 1300, L_s = 0.6, 5 g", format!("{} N (Fig. 7)", printed::T_MIN), format!("{:.3} N at {} (eq. 11 cylinder); {:.3} N at {} (H = 0.25 m cylinder)", tmin11.min.0, p3(&tmin11.min.1), tmin25.min.0, p3(&tmin25.min.1)), rel(tmin11.min.0, printed::T_MIN), &format!("physically impossible as printed: the eq. (11) cylinder's bottom rim lies on |p| = p_max where F_k = 0, so every cable pulls upwards and no downward acceleration above g can be made; the H = 0.25 m cylinder's rim (|p| = {rim25:.3} m) lies beyond p_max = {pmax} m, outside the spring range altogether"));
+    r.row("T_max over the task workspace, k = 1300, L_s = 0.6, 5 g", format!("{} N (Fig. 7)", printed::T_MAX), format!("{:.3} N at {} (eq. 11); {:.3} N at {} (H = 0.25 m)", tmax11.max.0, p3(&tmax11.max.1), tmax25.max.0, p3(&tmax25.max.1)), rel(tmax11.max.0, printed::T_MAX), "no set of the paper's definitions reproduces 280 N with eq. (14); the paper's value came from a 'boundary search' at a few positions (eq. 23), whose printed positions are themselves inconsistent (rows below)");
+    for (k, (name, p)) in eq23.iter().enumerate() {
+        let e = ev(p, &req);
+        let inside = cyl25.contains(p);
+        let why = match k {
+            0 => "the top face's centre: where the spring is most compressed, so all three T_i are largest there (wsmap agrees: see the T_i rows below)".to_string(),
+            1 => format!("on the bottom face at {:.3} H from the axis; wsmap's least T_1 lies on the bottom rim (row below)", (p.x * p.x + p.y * p.y).sqrt() / hh),
+            _ => format!("printed as (1,25H, ∓1,25√2H): read as 1.25H and 1.25√2H. That is {:.3} H from the axis, outside the 2H cylinder, and not s_n^1 turned by ±120° (which would be ({:.4}, {:+.4}) m), as the 120° symmetry of the groups requires", (p.x * p.x + p.y * p.y).sqrt() / hh, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).x, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).y),
+        };
+        r.row(
+            &format!("eq. (23) position {name} (H = 0.25 m)"),
+            p3(p),
+            format!(
+                "T_min {:.3} N, T_max {:.3} N there; {}",
+                e.t_min,
+                e.t_max,
+                if inside {
+                    "inside the cylinder".to_string()
+                } else {
+                    format!(
+                        "outside the cylinder (radius {:.4} m > {:.3} m)",
+                        (p.x * p.x + p.y * p.y).sqrt(),
+                        cyl25.radius
+                    )
+                }
+            ),
+            "—".into(),
+            &why,
+        );
+    }
+    let azimuth = |v: &Vec3| v.y.atan2(v.x).to_degrees();
+    for i in 0..3 {
+        r.row(&format!("where T_{} is least / largest (H = 0.25 m cylinder)", i + 1), "s_n^i / s_m of eq. (23)".into(),
+            format!("least {:.3} N at {} (azimuth {:.1}°); largest {:.3} N at {}", group_min[i].min.0, p3(&group_min[i].min.1), azimuth(&group_min[i].min.1), group_max[i].max.0, p3(&group_max[i].max.1)), "—".into(),
+            "computed at the cylinder grid's points only: T_2 and T_3 mirror each other (y → −y), as the groups' mirror symmetry about the x axis requires; the 120° rotation symmetry holds for the equations (tests/physics.rs) but the square grid does not share it, and T_i varies slowly along the rim, so the grid minima need not sit 120° apart");
+    }
+}
+
+/// The acceleration capability of Fig. 9 over the task, with only f_min and only f_max.
+fn accel_rows(r: &mut Report, m: &Model) {
+    let Model {
+        mech,
+        d,
+        pmin,
+        pmax,
+        cyl11,
+        cyl25,
+        n,
+        ..
+    } = *m;
+    let ev = |p: &Vec3, r: &Requirements| m.ev(p, r);
     // Acceleration capability with only the f_min = 10 N limit, and only the f_max = 280 N one.
     let (only_fmin, only_fmax) = fig9_limits();
     let acc = |cyl: &Cylinder, r: &Requirements| {
@@ -490,54 +599,6 @@ fn model_rows(r: &mut Report, n: usize) {
             .fold(f64::NEG_INFINITY, f64::max)
     });
 
-    r.row(
-        "task height H by eq. (12), L_s = 0.6 m",
-        format!("{} = {h12:.4} m", printed::H_EQ12_FORM),
-        format!("{h12:.4} m (eq. 12 evaluated)"),
-        "0".into(),
-        "the closed form reproduced as printed",
-    );
-    r.row("task height H by eq. (11), L_s = 0.6 m", format!("{h12:.4} m (eq. 12 claims to solve eq. 11)"), format!("{h11:.4} m"), rel(h11, h12), &format!("eq. (12) does not follow from eq. (9) and (11): solving (p_min + H)² + 4H² = p_max² exactly gives H = (−p_min + √(5 p_max² − 4 p_min²))/5. Even with S = 0 it gives {:.4} L_s, not {:.4} L_s: the printed closed form is wrong for every S", task_height(&Mechanism { rod_length: 0.0, ..mech }, &Design { k: 1.0, ls: 1.0 }), (30f64.sqrt() - 1.0) / 10.0));
-    r.row("task height used", format!("{} m", printed::H_CHOSEN), format!("{h11:.4} m (eq. 11)"), rel(h11, printed::H_CHOSEN), "the paper requires H ≥ 0.25 m and then uses H = 0.25 m, which neither eq. (11) nor eq. (12) gives at L_s = 0.6 m");
-    r.row("L_s needed for H ≥ 0.25 m", format!("{} m", printed::LS_MIN_FOR_H), format!("{ls11:.4} m by eq. (11) ({ls12:.4} m by eq. 12)"), rel(ls11, printed::LS_MIN_FOR_H), "0.56 m follows from the wrong eq. (12); with eq. (11) solved exactly L_s must be larger, so L_s = 0.6 m does not meet the paper's own H ≥ 0.25 m");
-    r.row("initial height h = p_min + H (eq. 13)", format!("{} m", printed::H_INITIAL), format!("{:.4} m (H by eq. 11)", pmin + h11), rel(pmin + h11, printed::H_INITIAL), &format!("h = p_min + 0.25 = {:.4} m: uses the chosen H, not the one of eq. (11) or of eq. (12) (which gives {:.4} m)", pmin + printed::H_CHOSEN, pmin + h12));
-    r.row("T_min over the task workspace, k = 1300, L_s = 0.6, 5 g", format!("{} N (Fig. 7)", printed::T_MIN), format!("{:.3} N at {} (eq. 11 cylinder); {:.3} N at {} (H = 0.25 m cylinder)", tmin11.min.0, p3(&tmin11.min.1), tmin25.min.0, p3(&tmin25.min.1)), rel(tmin11.min.0, printed::T_MIN), &format!("physically impossible as printed: the eq. (11) cylinder's bottom rim lies on |p| = p_max where F_k = 0, so every cable pulls upwards and no downward acceleration above g can be made; the H = 0.25 m cylinder's rim (|p| = {rim25:.3} m) lies beyond p_max = {pmax} m, outside the spring range altogether"));
-    r.row("T_max over the task workspace, k = 1300, L_s = 0.6, 5 g", format!("{} N (Fig. 7)", printed::T_MAX), format!("{:.3} N at {} (eq. 11); {:.3} N at {} (H = 0.25 m)", tmax11.max.0, p3(&tmax11.max.1), tmax25.max.0, p3(&tmax25.max.1)), rel(tmax11.max.0, printed::T_MAX), "no set of the paper's definitions reproduces 280 N with eq. (14); the paper's value came from a 'boundary search' at a few positions (eq. 23), whose printed positions are themselves inconsistent (rows below)");
-    for (k, (name, p)) in eq23.iter().enumerate() {
-        let e = ev(p, &req);
-        let inside = cyl25.contains(p);
-        let why = match k {
-            0 => "the top face's centre: where the spring is most compressed, so all three T_i are largest there (wsmap agrees: see the T_i rows below)".to_string(),
-            1 => format!("on the bottom face at {:.3} H from the axis; wsmap's least T_1 lies on the bottom rim (row below)", (p.x * p.x + p.y * p.y).sqrt() / hh),
-            _ => format!("printed as (1,25H, ∓1,25√2H): read as 1.25H and 1.25√2H. That is {:.3} H from the axis, outside the 2H cylinder, and not s_n^1 turned by ±120° (which would be ({:.4}, {:+.4}) m), as the 120° symmetry of the groups requires", (p.x * p.x + p.y * p.y).sqrt() / hh, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).x, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).y),
-        };
-        r.row(
-            &format!("eq. (23) position {name} (H = 0.25 m)"),
-            p3(p),
-            format!(
-                "T_min {:.3} N, T_max {:.3} N there; {}",
-                e.t_min,
-                e.t_max,
-                if inside {
-                    "inside the cylinder".to_string()
-                } else {
-                    format!(
-                        "outside the cylinder (radius {:.4} m > {:.3} m)",
-                        (p.x * p.x + p.y * p.y).sqrt(),
-                        cyl25.radius
-                    )
-                }
-            ),
-            "—".into(),
-            &why,
-        );
-    }
-    let azimuth = |v: &Vec3| v.y.atan2(v.x).to_degrees();
-    for i in 0..3 {
-        r.row(&format!("where T_{} is least / largest (H = 0.25 m cylinder)", i + 1), "s_n^i / s_m of eq. (23)".into(),
-            format!("least {:.3} N at {} (azimuth {:.1}°); largest {:.3} N at {}", group_min[i].min.0, p3(&group_min[i].min.1), azimuth(&group_min[i].min.1), group_max[i].max.0, p3(&group_max[i].max.1)), "—".into(),
-            "computed at the cylinder grid's points only: T_2 and T_3 mirror each other (y → −y), as the groups' mirror symmetry about the x axis requires; the 120° rotation symmetry holds for the equations (tests/physics.rs) but the square grid does not share it, and T_i varies slowly along the rim, so the grid minima need not sit 120° apart");
-    }
     r.row("largest acceleration over the task, f_min = 10 N (Fig. 9)", format!("{} m/s²", printed::A_MAX_FMIN), format!("{:.1} m/s² (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)", an25.max.0, an11.max.0, an_safe.max.0), rel(an25.max.0, printed::A_MAX_FMIN), &format!("eq. (24)–(27) evaluated exactly over reachable task points; taking the largest a_i^n over the groups instead of the least gives {:.1} m/s², still far from the printed value: no reading of the task or of eq. (27) tried reproduces it (the paper states neither its grid nor its task for Fig. 9)", an25_any.max.0));
     r.row("least acceleration over the task, f_min = 10 N (Fig. 9)", format!("{} m/s²", printed::A_MIN_FMIN), format!("{:.1} m/s² at {} (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)", an25.min.0, p3(&an25.min.1), an11.min.0, an_safe.min.0), rel(an25.min.0, printed::A_MIN_FMIN), "near p_max the spring force vanishes and the capability falls below g (negative where rest already violates f_min), so a positive least value of 50.4 m/s² ≈ 5.1 g cannot hold over a task that reaches p_max");
     r.row(

@@ -204,12 +204,12 @@ fn the_cli_writes_the_curve_and_the_exact_optimum() {
     assert!(exact["k"].as_f64().unwrap() <= grid["k"].as_f64().unwrap());
     assert_eq!(exact["inside_requested_k_range"], true);
     // Every feasible grid row lies inside its L_s's interval.
-    let rows: Vec<wsmap::sweep::output::Row> =
+    let rows: Vec<wsmap::sweep::rows::Row> =
         std::fs::read_to_string(dir.path().join("s/sweep.csv"))
             .unwrap()
             .lines()
             .skip(1)
-            .map(|l| wsmap::sweep::output::Row::from_csv(l).unwrap())
+            .map(|l| wsmap::sweep::rows::Row::from_csv(l).unwrap())
             .collect();
     let curve: Vec<CurvePoint> = csv
         .lines()
@@ -678,7 +678,7 @@ fn the_inscribed_task_is_infeasible_for_every_ls_on_both_backends() {
 /// exactly on the curve's k_min and k_max (interval ends, where the counts change).
 #[test]
 fn one_pass_rows_and_curve_equal_the_separate_passes() {
-    use wsmap::sweep::{evaluate_with, terms, Method};
+    use wsmap::sweep::{evaluate_with, pass, Method};
     let mut be = CpuBackend::new();
     let hidden = indicatif::ProgressBar::hidden();
     for (task, g, fmax, dirs) in [
@@ -716,7 +716,7 @@ fn one_pass_rows_and_curve_equal_the_separate_passes() {
         let n = p.n_candidates();
         let lines = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Lines).unwrap();
         let brute = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Brute).unwrap();
-        let mut never = |_: usize, _: usize| -> wsmap::Result<Vec<wsmap::sweep::output::Row>> {
+        let mut never = |_: usize, _: usize| -> wsmap::Result<Vec<wsmap::sweep::rows::Row>> {
             panic!("{task}: every L_s here is linear in k")
         };
         let mut fallback = |c0: usize, c1: usize| {
@@ -724,12 +724,11 @@ fn one_pass_rows_and_curve_equal_the_separate_passes() {
         };
         let sampled = matches!(p.dirs, Directions::Sampled(_));
         let (rows, one_curve, _) = if sampled {
-            terms::rows_and_curve(&p, &hidden, &mut fallback).unwrap()
+            pass::rows_and_curve(&p, &hidden, &mut fallback).unwrap()
         } else {
-            terms::rows_and_curve(&p, &hidden, &mut never).unwrap()
+            pass::rows_and_curve(&p, &hidden, &mut never).unwrap()
         };
-        let csv =
-            |r: &[wsmap::sweep::output::Row]| r.iter().map(|r| r.to_csv()).collect::<Vec<_>>();
+        let csv = |r: &[wsmap::sweep::rows::Row]| r.iter().map(|r| r.to_csv()).collect::<Vec<_>>();
         assert_eq!(csv(&rows), csv(&lines), "{task}");
         assert_eq!(design::to_csv(&one_curve), design::to_csv(&curve), "{task}");
         // Counts on the interval ends agree with the brute force's per-pose classification.

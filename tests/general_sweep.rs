@@ -10,7 +10,8 @@ use wsmap::backend::cpu::CpuBackend;
 use wsmap::model::{Config, Design};
 use wsmap::physics::cables::evaluate_general;
 use wsmap::physics::Directions;
-use wsmap::sweep::general::{compute, GeneralRow, GENERAL_CURVE_HEADER, GENERAL_SWEEP_HEADER};
+use wsmap::sweep::general::{compute, GENERAL_CURVE_HEADER};
+use wsmap::sweep::rows::{GeneralRow, GENERAL_SWEEP_HEADER};
 use wsmap::sweep::{Method, SweepPlan};
 
 fn ex(f: &str) -> String {

@@ -10,7 +10,7 @@ use std::process::Output;
 use wsmap::backend::cpu::CpuBackend;
 use wsmap::model::{Design, Mechanism, Requirements};
 use wsmap::physics::{evaluate, Directions};
-use wsmap::sweep::output::{optimum, Row, SWEEP_HEADER};
+use wsmap::sweep::rows::{optimum, Row, SWEEP_HEADER};
 
 fn wsmap(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> Output {
     common::wsmap_env(args, dir, env)

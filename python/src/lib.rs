@@ -340,7 +340,7 @@ fn sweep<'py>(
     };
     enum Swept {
         Seed(
-            Vec<wsmap::sweep::output::Row>,
+            Vec<wsmap::sweep::rows::Row>,
             String,
             Vec<wsmap::sweep::design::CurvePoint>,
         ),
@@ -368,7 +368,7 @@ fn sweep<'py>(
         let n = plan.n_candidates();
         let rows =
             wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &indicatif::ProgressBar::hidden())?;
-        let opt = wsmap::sweep::output::optimum(&rows, plan.min_height);
+        let opt = wsmap::sweep::rows::optimum(&rows, plan.min_height);
         let optimum = opt.map(|i| row_json(&rows[i]));
         let curve = wsmap::sweep::design::curve(&plan, be.as_mut())?;
         Ok(Swept::Seed(
@@ -388,7 +388,7 @@ fn sweep<'py>(
     out.set_item("task_height", column(py, r, |r| r.task_height))?;
     // NaN where sweep.csv is empty: no task point with defined tensions.
     let usable =
-        |v: f64, r: &wsmap::sweep::output::Row| if r.no_usable_point() { f64::NAN } else { v };
+        |v: f64, r: &wsmap::sweep::rows::Row| if r.no_usable_point() { f64::NAN } else { v };
     out.set_item("t_min", column(py, r, |r| usable(r.t_min, r)))?;
     out.set_item("t_max", column(py, r, |r| usable(r.t_max, r)))?;
     out.set_item("accel_min", column(py, r, |r| usable(r.accel_min, r)))?;
@@ -482,7 +482,7 @@ fn general_sweep<'py>(
 }
 
 /// A sweep row as the optimum dict (the `sweep.csv` columns).
-fn row_json(r: &wsmap::sweep::output::Row) -> serde_json::Value {
+fn row_json(r: &wsmap::sweep::rows::Row) -> serde_json::Value {
     let xyz = |v: &Vec3| serde_json::json!([v.x, v.y, v.z]);
     serde_json::json!({
         "k": r.k, "ls": r.ls, "task_height": r.task_height, "t_min": r.t_min, "t_max": r.t_max,

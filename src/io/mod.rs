@@ -5,6 +5,7 @@ pub mod blocks;
 pub mod npy;
 pub mod outdir;
 pub mod points;
+pub mod stage_name;
 pub mod staging;
 pub mod vti;
 

@@ -16,7 +16,7 @@
 //! T⁰_i > 0 (strict); T_i^lo ≥ f_min; T_i^hi ≤ f_max when given; and k > 0.
 
 use super::continuous::{refine, sup_over_cylinder, sup_over_points, Attained};
-use super::output::Row;
+use super::rows::Row;
 use super::task::TaskPoses;
 use super::SweepPlan;
 use crate::backend::reduce::NO_INDEX;
@@ -339,7 +339,7 @@ pub fn point_from_terms(
     ls: f64,
     points: &[Vec3],
     task_height: f64,
-    terms: &super::terms::TaskTerms,
+    terms: &super::task::TaskTerms,
 ) -> CurvePoint {
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let ks: Vec<crate::physics::PoseK> = terms
@@ -371,7 +371,7 @@ pub fn point_from_terms(
 
 /// What [`point_from_terms`] already knows at the task points.
 struct Known<'a> {
-    terms: &'a super::terms::TaskTerms,
+    terms: &'a super::task::TaskTerms,
     ks: &'a [crate::physics::PoseK],
 }
 

@@ -14,6 +14,7 @@
 //! paper's rule picks k_min too).
 
 use super::continuous::refine;
+use super::rows::{GeneralRow, GENERAL_SWEEP_HEADER};
 use super::{Method, SweepPlan, SweepRun};
 use crate::backend::{Backend, BackendInfo, CableJob};
 use crate::error::{Error, Result};
@@ -28,32 +29,10 @@ use crate::render::{render_slice, save_png, Legend, Raster, SLICE_SIZE};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// The exact header of a general robot's `sweep.csv`.
-pub const GENERAL_SWEEP_HEADER: &str = "k,ls,task_height,accel_min,spring_force_max,n_points,n_reachable,n_feasible,feasible,accel_min_x,accel_min_y,accel_min_z";
-
 /// The exact header of a general robot's `design_curve.csv` (k_max empty where unbounded,
 /// k_min … accel_best empty where no k works).
 pub const GENERAL_CURVE_HEADER: &str =
     "ls,k_min,k_max,spring_force_max,k_best,accel_best,task_height,feasible,n_points";
-
-/// One candidate over the task.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GeneralRow {
-    pub k: f64,
-    pub ls: f64,
-    pub task_height: f64,
-    /// The least capability over the task's non-singular points, m/s² (NaN: none).
-    pub accel_min: f64,
-    /// The leg's largest push over the task, k (L_s + S − |p|) at the task's nearest point, N:
-    /// the cables must hold it, so it sets their load (the rule's measure).
-    pub spring_force_max: f64,
-    pub n_points: usize,
-    pub n_reachable: usize,
-    pub n_feasible: usize,
-    /// Every task point feasible.
-    pub feasible: bool,
-    pub accel_min_at: [f64; 3],
-}
 
 impl GeneralRow {
     fn of(
@@ -82,56 +61,6 @@ impl GeneralRow {
             feasible: !points.is_empty() && n_feasible == points.len(),
             accel_min_at: at,
         }
-    }
-
-    /// Parses a line written by [`GeneralRow::to_csv`] (exact: shortest round-trip numbers).
-    pub fn from_csv(line: &str) -> Option<GeneralRow> {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 12 {
-            return None;
-        }
-        // Empty: no task point with defined tensions (accel_min and its position together).
-        let none = [3, 9, 10, 11].iter().all(|&i| f[i].is_empty());
-        let x = |i: usize| match f[i] {
-            "" if none => Some(f64::NAN),
-            t => t.parse::<f64>().ok().filter(|v| !v.is_nan()),
-        };
-        let u = |i: usize| f[i].parse::<usize>().ok();
-        Some(GeneralRow {
-            k: x(0)?,
-            ls: x(1)?,
-            task_height: x(2)?,
-            accel_min: x(3)?,
-            spring_force_max: x(4)?,
-            n_points: u(5)?,
-            n_reachable: u(6)?,
-            n_feasible: u(7)?,
-            feasible: match f[8] {
-                "1" => true,
-                "0" => false,
-                _ => return None,
-            },
-            accel_min_at: [x(9)?, x(10)?, x(11)?],
-        })
-    }
-
-    /// The `sweep.csv` line (no newline), numbers in shortest round-trip form; accel_min and
-    /// its position empty where no task point has defined tensions (NaN).
-    pub fn to_csv(&self) -> String {
-        let x = |v: f64| if v.is_nan() { String::new() } else { num(v) };
-        let mut f = vec![
-            num(self.k),
-            num(self.ls),
-            num(self.task_height),
-            x(self.accel_min),
-            num(self.spring_force_max),
-            self.n_points.to_string(),
-            self.n_reachable.to_string(),
-            self.n_feasible.to_string(),
-            u8::from(self.feasible).to_string(),
-        ];
-        f.extend(self.accel_min_at.iter().map(|&v| x(v)));
-        f.join(",")
     }
 }
 
@@ -840,7 +769,7 @@ fn contour(
         .iter()
         .map(|r| r.n_points > 0 && r.n_reachable == r.n_points)
         .collect();
-    let (lo, hi) = super::output::shown_range(&values, &reachable);
+    let (lo, hi) = super::plots::shown_range(&values, &reachable);
     let a = req.accel.value;
     let raster = Raster {
         nu,
@@ -874,7 +803,7 @@ fn contour(
     });
     let k_curve: Vec<(f64, f64)> = curve.iter().map(|c| (c.ls, c.k_min)).collect();
     let feasible: Vec<bool> = rows.iter().map(|r| r.feasible).collect();
-    let mut view = super::output::design_map_view(
+    let mut view = super::plots::design_map_view(
         plan,
         format!(
             "least capability over the task | {} cables and the leg | a = {} | task: {}",
@@ -886,7 +815,7 @@ fn contour(
         format!("accel_min = a = {} m/s²", num(a)),
     );
     view.segments_from_samples(&level_segments(&values, nu, nv, a), &raster);
-    view.extras = super::output::design_overlays(plan, &reachable, &feasible, &k_curve, exact);
+    view.extras = super::plots::design_overlays(plan, &reachable, &feasible, &k_curve, exact);
     let legend = Legend::Scale {
         scale: ColorScale::Diverging {
             min: lo.min(a),

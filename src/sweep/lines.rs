@@ -13,7 +13,7 @@
 //! force. Test: tests/design.rs holds both equal on random grids.
 
 use super::design::{group_constraints, KInterval, Requirement};
-use super::output::Row;
+use super::rows::Row;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
@@ -203,7 +203,7 @@ pub fn rows_for_ls(
     ks: &[f64],
     poses: &crate::backend::Poses,
     height: f64,
-    terms: &super::terms::TaskTerms,
+    terms: &super::task::TaskTerms,
 ) -> Option<Vec<Row>> {
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let (a, fmin) = (req.accel.value, req.fmin);

@@ -8,12 +8,15 @@
 pub mod continuous;
 pub mod design;
 pub mod general;
+pub mod inputs;
 pub mod lines;
 pub mod output;
+pub mod pass;
+pub mod plots;
+pub mod rows;
 pub mod shard;
 pub mod summary;
 pub mod task;
-pub mod terms;
 pub mod values;
 
 use crate::backend::{self, Backend, EvalJob};
@@ -21,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::model::{Config, Design};
 use crate::physics::{Directions, Vec3};
 use crate::ui::RunOptions;
-use output::Row;
+use rows::Row;
 use std::time::Instant;
 use task::TaskSpec;
 
@@ -61,11 +64,11 @@ impl SweepPlan {
     }
 
     /// The inputs as stored in shards and summaries.
-    pub fn inputs(&self) -> shard::SweepInputs {
-        shard::SweepInputs::of(self)
+    pub fn inputs(&self) -> inputs::SweepInputs {
+        inputs::SweepInputs::of(self)
     }
 
-    /// The inputs' fingerprint (over their values, see [`shard::SweepInputs::fingerprint`]).
+    /// The inputs' fingerprint (over their values, see [`inputs::SweepInputs::fingerprint`]).
     pub fn fingerprint(&self) -> String {
         self.inputs().fingerprint()
     }
@@ -284,7 +287,7 @@ fn evaluate_lines(
             let (tp, height) = plan.task_at(&d0);
             // Always every k of this L_s (then the block's part): the envelopes, and so the
             // last bits of near-ties, must not depend on how shards split the k values.
-            let terms = terms::TaskTerms::of(plan, &tp.0);
+            let terms = task::TaskTerms::of(&plan.cfg.mechanism, &plan.dirs, &tp.0);
             let r = lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height, &terms)
                 .map(|all| all[k_from..k_from + (end - c)].to_vec());
             progress.inc((end - c) as u64);
@@ -360,11 +363,11 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     let method = job.method.resolve(be.as_ref());
     let rows = if plan.cfg.cables.is_seed() {
         let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, job.method)?;
-        (output::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
+        (rows::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
     } else {
         let rows = general::rows_range(plan, be.as_mut(), job.method, (c0, c1), &pb)?;
-        let lines = rows.iter().map(general::GeneralRow::to_csv).collect();
-        (general::GENERAL_SWEEP_HEADER, lines)
+        let lines = rows.iter().map(rows::GeneralRow::to_csv).collect();
+        (rows::GENERAL_SWEEP_HEADER, lines)
     };
     pb.finish_and_clear();
     output::write_shard(
@@ -440,7 +443,7 @@ pub fn run_on(
             let hidden = indicatif::ProgressBar::hidden();
             evaluate_with(plan, be, c0, c1, &hidden, Method::Brute)
         };
-        let (rows, curve, (t_eval, t_curve)) = terms::rows_and_curve(plan, &pb, &mut brute)?;
+        let (rows, curve, (t_eval, t_curve)) = pass::rows_and_curve(plan, &pb, &mut brute)?;
         pb.finish_and_clear();
         (rows, curve, t_eval, t_curve)
     } else {

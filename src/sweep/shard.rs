@@ -1,182 +1,17 @@
-//! Sharded sweeps: which shard this process runs (flags, Slurm job arrays, indexed jobs), the
-//! typed shard file, its fingerprint, and the checks `wsmap merge` makes before combining.
-//!
-//! The fingerprint hashes the *values* of the inputs (the bits of every f64), never their text,
-//! and shard files are read with serde_json's exact float parser, so a shard read back always
-//! reproduces the fingerprint it was written with.
+//! Sharded sweeps: which shard this process runs (flags, Slurm job arrays, indexed jobs, the
+//! tasks of a step), the typed shard file and the checks `wsmap merge` makes before combining.
+//! Shard files are read with serde_json's exact float parser, so a shard read back always
+//! reproduces the fingerprint of its inputs ([`super::inputs`]).
 
-use super::output::{Row, SWEEP_HEADER};
-use super::task::TaskSpec;
+use super::inputs::{Fnv, SweepInputs};
+use super::rows::{Row, SWEEP_HEADER};
 use super::SweepPlan;
 use crate::error::{Error, Result};
-use crate::model::{Config, Mechanism, Requirements};
-use crate::physics::{Directions, Vec3};
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 /// Version of the shard file format (2: typed inputs, array geometry, thread count).
 pub const SHARD_FORMAT: u32 = 3;
-
-/// Everything that defines a sweep's rows, as stored in shards and summaries (fields in
-/// alphabetical order, as `summary.json` has always listed them).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepInputs {
-    /// A general cable robot's anchors (with the leg); absent for the three-group robot.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cables: Option<Vec<[f64; 3]>>,
-    /// `"exact"` or the unit vectors of the direction set.
-    pub directions: DirectionsInput,
-    pub grid: usize,
-    pub k: Vec<f64>,
-    pub ls: Vec<f64>,
-    pub mechanism: Mechanism,
-    pub min_height: f64,
-    pub requirements: Requirements,
-    /// The `--task` text as given.
-    pub task: String,
-    /// The positions of a `points:FILE` task (the file itself may be gone at merge time).
-    pub task_points: Option<Vec<[f64; 3]>>,
-}
-
-/// A direction set as stored: the word `exact` or the vectors.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum DirectionsInput {
-    Named(String),
-    Vectors(Vec<[f64; 3]>),
-}
-
-fn triples(v: &[Vec3]) -> Vec<[f64; 3]> {
-    v.iter().map(|e| [e.x, e.y, e.z]).collect()
-}
-
-fn vectors(v: &[[f64; 3]]) -> Vec<Vec3> {
-    v.iter().map(|e| Vec3::new(e[0], e[1], e[2])).collect()
-}
-
-impl SweepInputs {
-    pub fn of(plan: &SweepPlan) -> SweepInputs {
-        SweepInputs {
-            cables: (!plan.cfg.cables.is_seed())
-                .then(|| plan.cfg.cables.cables.iter().map(|c| c.anchor).collect()),
-            directions: match &plan.dirs {
-                Directions::Exact => DirectionsInput::Named("exact".into()),
-                Directions::Sampled(d) => DirectionsInput::Vectors(triples(d)),
-            },
-            grid: plan.grid,
-            k: plan.ks.clone(),
-            ls: plan.lss.clone(),
-            mechanism: plan.cfg.mechanism,
-            min_height: plan.min_height,
-            requirements: plan.cfg.requirements,
-            task: plan.task_text.clone(),
-            task_points: match &plan.task {
-                TaskSpec::Points(_, p) => Some(triples(p)),
-                _ => None,
-            },
-        }
-    }
-
-    /// The plan these inputs describe (what `merge` summarises).
-    pub fn to_plan(&self) -> Result<SweepPlan> {
-        let bad = |k: &str| Error::input(format!("shard inputs: bad `{k}`"));
-        let task = match (self.task.strip_prefix("points:"), &self.task_points) {
-            (Some(p), Some(pts)) => TaskSpec::Points(PathBuf::from(p), vectors(pts)),
-            (Some(_), None) => return Err(bad("task_points")),
-            (None, _) => TaskSpec::parse(&self.task)?,
-        };
-        let dirs = match &self.directions {
-            DirectionsInput::Named(s) if s == "exact" => Directions::Exact,
-            DirectionsInput::Named(_) => return Err(bad("directions")),
-            DirectionsInput::Vectors(v) => Directions::Sampled(vectors(v)),
-        };
-        Ok(SweepPlan {
-            cfg: Config {
-                mechanism: self.mechanism,
-                requirements: self.requirements,
-                cables: match &self.cables {
-                    Some(a) => crate::model::config::Cables {
-                        cables: a
-                            .iter()
-                            .map(|&anchor| crate::model::config::Cable { anchor })
-                            .collect(),
-                        leg: Some(true),
-                    },
-                    None => Default::default(),
-                },
-                ..Default::default()
-            },
-            dirs,
-            ks: self.k.clone(),
-            lss: self.ls.clone(),
-            task_text: self.task.clone(),
-            task,
-            grid: self.grid,
-            min_height: self.min_height,
-        })
-    }
-
-    /// FNV-1a 64 over the inputs' values (f64 bits, integers, strings, structure), as 16 hex
-    /// digits. Independent of how any number is written as text.
-    pub fn fingerprint(&self) -> String {
-        let v = serde_json::to_value(self).expect("sweep inputs are plain data");
-        let mut h = Fnv(0xcbf2_9ce4_8422_2325);
-        h.value(&v);
-        format!("{:016x}", h.0)
-    }
-}
-
-struct Fnv(u64);
-
-impl Fnv {
-    fn bytes(&mut self, b: &[u8]) {
-        for &x in b {
-            self.0 ^= u64::from(x);
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    fn tag(&mut self, t: u8, len: usize) {
-        self.bytes(&[t]);
-        self.bytes(&(len as u64).to_le_bytes());
-    }
-    fn value(&mut self, v: &Value) {
-        match v {
-            Value::Null => self.tag(0, 0),
-            Value::Bool(b) => self.tag(1, usize::from(*b)),
-            Value::Number(n) => {
-                if let Some(u) = n.as_u64() {
-                    self.tag(2, 8);
-                    self.bytes(&u.to_le_bytes());
-                } else if let Some(i) = n.as_i64() {
-                    self.tag(3, 8);
-                    self.bytes(&i.to_le_bytes());
-                } else {
-                    self.tag(4, 8);
-                    let x = n.as_f64().unwrap_or(f64::NAN);
-                    self.bytes(&x.to_bits().to_le_bytes());
-                }
-            }
-            Value::String(s) => {
-                self.tag(5, s.len());
-                self.bytes(s.as_bytes());
-            }
-            Value::Array(a) => {
-                self.tag(6, a.len());
-                a.iter().for_each(|x| self.value(x));
-            }
-            Value::Object(m) => {
-                self.tag(7, m.len());
-                for (k, x) in m {
-                    self.tag(5, k.len());
-                    self.bytes(k.as_bytes());
-                    self.value(x);
-                }
-            }
-        }
-    }
-}
 
 /// How a Slurm job array numbers its elements: IDs `min, min + step, …`; shard index
 /// (ID − min) / step. Recorded in every shard so that a resubmitted element (whose own
@@ -258,7 +93,7 @@ pub fn read_shard(path: &Path) -> Result<(ShardFile, ShardRows)> {
     }
     let general = s.inputs.cables.is_some();
     let header = if general {
-        super::general::GENERAL_SWEEP_HEADER
+        super::rows::GENERAL_SWEEP_HEADER
     } else {
         SWEEP_HEADER
     };
@@ -273,7 +108,7 @@ pub fn read_shard(path: &Path) -> Result<(ShardFile, ShardRows)> {
         ShardRows::General(
             s.rows
                 .iter()
-                .map(|l| super::general::GeneralRow::from_csv(l))
+                .map(|l| super::rows::GeneralRow::from_csv(l))
                 .collect::<Option<_>>()
                 .ok_or_else(|| bad("malformed row"))?,
         )
@@ -336,22 +171,19 @@ pub fn read_shard(path: &Path) -> Result<(ShardFile, ShardRows)> {
 
 /// [`ShardFile::rows_checksum`] of `rows`.
 pub fn rows_checksum(rows: &[String]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in rows
-        .iter()
-        .flat_map(|r| r.bytes().chain(std::iter::once(b'\n')))
-    {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
+    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    for r in rows {
+        h.bytes(r.as_bytes());
+        h.bytes(b"\n");
     }
-    format!("{h:016x}")
+    format!("{:016x}", h.0)
 }
 
 /// A shard's rows: the three-group robot's, or a general cable robot's.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ShardRows {
     Seed(Vec<Row>),
-    General(Vec<super::general::GeneralRow>),
+    General(Vec<super::rows::GeneralRow>),
 }
 
 impl ShardRows {
@@ -820,6 +652,8 @@ pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::{Mechanism, Requirements};
+    use crate::sweep::inputs::DirectionsInput;
 
     fn env_of(pairs: &[(&str, &str)]) -> impl Fn(&str) -> Option<String> {
         let v: Vec<(String, String)> = pairs

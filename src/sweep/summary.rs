@@ -1,7 +1,7 @@
 //! `summary.json` of a sweep, typed: what [`super::output::write`] builds, what `merge`
 //! writes, and what `paper` reads (its report rows name these fields, not strings).
 
-use super::output::Row;
+use super::rows::Row;
 use crate::backend::BackendInfo;
 use crate::physics::Vec3;
 use serde::{Deserialize, Serialize};
@@ -271,7 +271,7 @@ pub enum SweepTimings {
 pub struct SweepSummary {
     pub command: String,
     pub wsmap_version: String,
-    pub inputs: super::shard::SweepInputs,
+    pub inputs: super::inputs::SweepInputs,
     pub threads: usize,
     pub task: String,
     pub fingerprint: String,

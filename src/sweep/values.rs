@@ -147,41 +147,7 @@ pub fn expand_named(
                             .collect()
                     }
                 }
-                (None, Some(s)) => {
-                    if s <= 0.0 || !s.is_finite() {
-                        return Err(bad(format!("{}: must be > 0", names.given("step", s))));
-                    }
-                    let n = ((b - a) / s * (1.0 + 1e-12)).floor() as usize + 1;
-                    if n > 10_000_000 {
-                        return Err(bad(format!(
-                            "{}: {n} values is too many",
-                            names.given("step", s)
-                        )));
-                    }
-                    // The decimal values typed: a + i·s rounded to the inputs' decimals (0.3,
-                    // 0.4, … 1.5, not 0.6000000000000001), an end within rounding exactly b.
-                    let places = [a_text, b_text, &crate::io::num(s)]
-                        .iter()
-                        .map(|t| decimals(t))
-                        .try_fold(0u32, |m, d| d.map(|d| m.max(d)));
-                    (0..n)
-                        .map(|i| {
-                            let v = a + s * i as f64;
-                            let v = match places {
-                                Some(d) if d <= 15 => {
-                                    let p = 10f64.powi(d as i32);
-                                    (v * p).round() / p
-                                }
-                                _ => v,
-                            };
-                            if (v - b).abs() <= 1e-9 * s {
-                                b
-                            } else {
-                                v.min(b)
-                            }
-                        })
-                        .collect()
-                }
+                (None, Some(s)) => stepped((a, a_text), (b, b_text), s, &names, &bad)?,
                 (None, None) => {
                     return Err(bad(format!(
                         "range `{t}` needs {num_name} N or {step_name} S"
@@ -238,6 +204,48 @@ pub fn expand_named(
         )));
     }
     Ok(values)
+}
+
+/// `a..=b` by `step`: a, a + s, … ≤ b, as the decimal values typed (a + i·s rounded to the
+/// inputs' decimals: 0.3, 0.4, … 1.5, not 0.6000000000000001), an end within rounding exactly b.
+fn stepped(
+    (a, a_text): (f64, &str),
+    (b, b_text): (f64, &str),
+    s: f64,
+    names: &AxisNames,
+    bad: &dyn Fn(String) -> Error,
+) -> Result<Vec<f64>> {
+    if s <= 0.0 || !s.is_finite() {
+        return Err(bad(format!("{}: must be > 0", names.given("step", s))));
+    }
+    let n = ((b - a) / s * (1.0 + 1e-12)).floor() as usize + 1;
+    if n > 10_000_000 {
+        return Err(bad(format!(
+            "{}: {n} values is too many",
+            names.given("step", s)
+        )));
+    }
+    let places = [a_text, b_text, &crate::io::num(s)]
+        .iter()
+        .map(|t| decimals(t))
+        .try_fold(0u32, |m, d| d.map(|d| m.max(d)));
+    Ok((0..n)
+        .map(|i| {
+            let v = a + s * i as f64;
+            let v = match places {
+                Some(d) if d <= 15 => {
+                    let p = 10f64.powi(d as i32);
+                    (v * p).round() / p
+                }
+                _ => v,
+            };
+            if (v - b).abs() <= 1e-9 * s {
+                b
+            } else {
+                v.min(b)
+            }
+        })
+        .collect())
 }
 
 /// Whether `v` is evenly spaced (for contour maps), to 1e-9 relative.

@@ -1,38 +1,17 @@
-//! The pose terms of one L_s's task points, computed once and shared by the sweep rows (the
-//! lines in k, [`super::lines`]) and the design curve ([`super::design::point_from_terms`]):
-//! everything at a pose that does not depend on k (docs/MODEL.md §7). On the CPU backend the
-//! whole sweep is one pass over the L_s values ([`rows_and_curve`]); the pose terms, the
-//! dominant cost of both, are computed once per (L_s, point) instead of once for the rows and
+//! The CPU sweep in one pass over the L_s values ([`rows_and_curve`]): each L_s's pose terms
+//! ([`super::task::TaskTerms`], everything at a pose that does not depend on k, docs/MODEL.md
+//! §7) are computed once and shared by its rows (the lines in k, [`super::lines`]) and its
+//! design-curve point ([`super::design::point_from_terms`]), instead of once for the rows and
 //! five times for the curve.
 
 use super::design::CurvePoint;
-use super::output::Row;
+use super::rows::Row;
+use super::task::TaskTerms;
 use super::SweepPlan;
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::{pose_terms, winch_points, PoseTerms, Vec3};
 use rayon::prelude::*;
 use std::time::Instant;
-
-/// The terms of every task point of one L_s, in task order (singular points included, with
-/// their `singular` set).
-pub struct TaskTerms {
-    pub terms: Vec<PoseTerms>,
-}
-
-impl TaskTerms {
-    /// The terms of `points` for the plan's robot and direction set, in parallel.
-    pub fn of(plan: &SweepPlan, points: &[Vec3]) -> TaskTerms {
-        let mech = &plan.cfg.mechanism;
-        let winches = winch_points(mech);
-        let terms = points
-            .par_iter()
-            .with_min_len(1024)
-            .map(|p| pose_terms(mech, &winches, &plan.dirs, p))
-            .collect();
-        TaskTerms { terms }
-    }
-}
 
 /// What one L_s took, thread seconds: the task and its pose terms, the rows, the curve point.
 #[derive(Clone, Copy, Default)]
@@ -62,7 +41,7 @@ pub fn rows_and_curve(
         .map(|&ls| {
             let t = Instant::now();
             let (tp, height) = plan.task_at(&Design { k: plan.ks[0], ls });
-            let terms = TaskTerms::of(plan, &tp.0);
+            let terms = TaskTerms::of(&plan.cfg.mechanism, &plan.dirs, &tp.0);
             let mut spent = Spent {
                 terms: t.elapsed().as_secs_f64(),
                 ..Spent::default()

@@ -1,0 +1,236 @@
+//! The rows of a sweep, one per candidate (k, L_s), as `sweep.csv` writes them, and the paper's
+//! rule over them: the three-group robot's [`Row`] (tensions) and a general robot's
+//! [`GeneralRow`] (capability). Every other part of the sweep reads them; they read nothing of
+//! it.
+
+use crate::backend::CandidateReduction;
+use crate::io::num;
+use crate::model::{Design, Requirements};
+use crate::physics::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// The exact header of `sweep.csv` (users' scripts depend on its first eight columns).
+pub const SWEEP_HEADER: &str = "k,ls,task_height,t_min,t_max,accel_min,task_reachable,feasible,n_points,n_reachable,n_feasible,t_min_x,t_min_y,t_min_z,t_max_x,t_max_y,t_max_z,accel_min_x,accel_min_y,accel_min_z";
+
+/// One candidate's result over the task workspace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    pub k: f64,
+    pub ls: f64,
+    pub task_height: f64,
+    pub t_min: f64,
+    pub t_max: f64,
+    pub accel_min: f64,
+    /// Every task point is reachable.
+    pub task_reachable: bool,
+    /// task_reachable, t_min ≥ f_min and (no f_max or t_max ≤ f_max).
+    pub feasible: bool,
+    pub n_points: u64,
+    pub n_reachable: u64,
+    pub n_feasible: u64,
+    /// Where t_min, t_max and accel_min occur (NaN when the task has no usable point).
+    pub at: [Vec3; 3],
+}
+
+impl Row {
+    pub fn new(
+        d: &Design,
+        task_height: f64,
+        r: &CandidateReduction,
+        req: &Requirements,
+        at: [Vec3; 3],
+    ) -> Row {
+        let task_reachable = r.all_reachable();
+        Row {
+            k: d.k,
+            ls: d.ls,
+            task_height,
+            t_min: r.t_min,
+            t_max: r.t_max,
+            accel_min: r.accel_min,
+            task_reachable,
+            feasible: task_reachable
+                && r.t_min >= req.fmin
+                && req.fmax.is_none_or(|f| r.t_max <= f),
+            n_points: r.n_masked,
+            n_reachable: r.n_reachable,
+            n_feasible: r.n_feasible,
+            at,
+        }
+    }
+
+    /// No task point has defined tensions (every one singular): t_min, t_max, accel_min and
+    /// where they occur are the reductions' identities (+inf, −inf, +inf, NaN), written empty.
+    pub fn no_usable_point(&self) -> bool {
+        self.t_min == f64::INFINITY && self.t_max == f64::NEG_INFINITY
+    }
+
+    /// The CSV line (no newline), numbers in shortest round-trip form; the extremes and their
+    /// positions empty where no task point has defined tensions ([`Row::no_usable_point`]).
+    pub fn to_csv(&self) -> String {
+        let none = self.no_usable_point();
+        let x = |v: f64| if none { String::new() } else { num(v) };
+        let mut f = vec![
+            num(self.k),
+            num(self.ls),
+            num(self.task_height),
+            x(self.t_min),
+            x(self.t_max),
+            x(self.accel_min),
+        ];
+        f.push(u8::from(self.task_reachable).to_string());
+        f.push(u8::from(self.feasible).to_string());
+        f.extend([
+            self.n_points.to_string(),
+            self.n_reachable.to_string(),
+            self.n_feasible.to_string(),
+        ]);
+        for p in &self.at {
+            f.extend([x(p.x), x(p.y), x(p.z)]);
+        }
+        f.join(",")
+    }
+
+    /// Parses a line written by [`Row::to_csv`] (exact: shortest round-trip numbers; a row
+    /// without a usable point has all its extremes and positions empty, or none).
+    pub fn from_csv(line: &str) -> Option<Row> {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 20 {
+            return None;
+        }
+        let extremes = [3, 4, 5].into_iter().chain(11..20);
+        let none = extremes.clone().all(|i| f[i].is_empty());
+        if !none && extremes.clone().any(|i| f[i].is_empty()) {
+            return None;
+        }
+        let x = |i: usize| f[i].parse::<f64>().ok();
+        let e = |i: usize, identity: f64| if none { Some(identity) } else { x(i) };
+        let u = |i: usize| f[i].parse::<u64>().ok();
+        let b = |i: usize| match f[i] {
+            "1" => Some(true),
+            "0" => Some(false),
+            _ => None,
+        };
+        let nan = f64::NAN;
+        let v = |i: usize| Some(Vec3::new(e(i, nan)?, e(i + 1, nan)?, e(i + 2, nan)?));
+        Some(Row {
+            k: x(0)?,
+            ls: x(1)?,
+            task_height: x(2)?,
+            t_min: e(3, f64::INFINITY)?,
+            t_max: e(4, f64::NEG_INFINITY)?,
+            accel_min: e(5, f64::INFINITY)?,
+            task_reachable: b(6)?,
+            feasible: b(7)?,
+            n_points: u(8)?,
+            n_reachable: u(9)?,
+            n_feasible: u(10)?,
+            at: [v(11)?, v(14)?, v(17)?],
+        })
+    }
+}
+
+/// The paper's rule: among feasible candidates with task height ≥ `min_height`, the least
+/// T_max (the first in candidate order on ties).
+pub fn optimum(rows: &[Row], min_height: f64) -> Option<usize> {
+    rows.iter()
+        .enumerate()
+        .filter(|(_, r)| r.feasible && r.task_height >= min_height)
+        .min_by(|a, b| a.1.t_max.total_cmp(&b.1.t_max).then(a.0.cmp(&b.0)))
+        .map(|(i, _)| i)
+}
+
+/// Feasible candidates not dominated in (least T_max, largest task height), by height.
+pub fn pareto(rows: &[Row]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].feasible).collect();
+    idx.sort_by(|&a, &b| {
+        rows[b]
+            .task_height
+            .total_cmp(&rows[a].task_height)
+            .then(rows[a].t_max.total_cmp(&rows[b].t_max))
+            .then(a.cmp(&b))
+    });
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for i in idx {
+        if rows[i].t_max < best {
+            best = rows[i].t_max;
+            front.push(i);
+        }
+    }
+    front
+}
+
+/// The exact header of a general robot's `sweep.csv`.
+pub const GENERAL_SWEEP_HEADER: &str = "k,ls,task_height,accel_min,spring_force_max,n_points,n_reachable,n_feasible,feasible,accel_min_x,accel_min_y,accel_min_z";
+
+/// One candidate over the task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralRow {
+    pub k: f64,
+    pub ls: f64,
+    pub task_height: f64,
+    /// The least capability over the task's non-singular points, m/s² (NaN: none).
+    pub accel_min: f64,
+    /// The leg's largest push over the task, k (L_s + S − |p|) at the task's nearest point, N:
+    /// the cables must hold it, so it sets their load (the rule's measure).
+    pub spring_force_max: f64,
+    pub n_points: usize,
+    pub n_reachable: usize,
+    pub n_feasible: usize,
+    /// Every task point feasible.
+    pub feasible: bool,
+    pub accel_min_at: [f64; 3],
+}
+
+impl GeneralRow {
+    /// Parses a line written by [`GeneralRow::to_csv`] (exact: shortest round-trip numbers).
+    pub fn from_csv(line: &str) -> Option<GeneralRow> {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 12 {
+            return None;
+        }
+        // Empty: no task point with defined tensions (accel_min and its position together).
+        let none = [3, 9, 10, 11].iter().all(|&i| f[i].is_empty());
+        let x = |i: usize| match f[i] {
+            "" if none => Some(f64::NAN),
+            t => t.parse::<f64>().ok().filter(|v| !v.is_nan()),
+        };
+        let u = |i: usize| f[i].parse::<usize>().ok();
+        Some(GeneralRow {
+            k: x(0)?,
+            ls: x(1)?,
+            task_height: x(2)?,
+            accel_min: x(3)?,
+            spring_force_max: x(4)?,
+            n_points: u(5)?,
+            n_reachable: u(6)?,
+            n_feasible: u(7)?,
+            feasible: match f[8] {
+                "1" => true,
+                "0" => false,
+                _ => return None,
+            },
+            accel_min_at: [x(9)?, x(10)?, x(11)?],
+        })
+    }
+
+    /// The `sweep.csv` line (no newline), numbers in shortest round-trip form; accel_min and
+    /// its position empty where no task point has defined tensions (NaN).
+    pub fn to_csv(&self) -> String {
+        let x = |v: f64| if v.is_nan() { String::new() } else { num(v) };
+        let mut f = vec![
+            num(self.k),
+            num(self.ls),
+            num(self.task_height),
+            x(self.accel_min),
+            num(self.spring_force_max),
+            self.n_points.to_string(),
+            self.n_reachable.to_string(),
+            self.n_feasible.to_string(),
+            u8::from(self.feasible).to_string(),
+        ];
+        f.extend(self.accel_min_at.iter().map(|&v| x(v)));
+        f.join(",")
+    }
+}
