@@ -36,8 +36,9 @@ struct Shift {
 var<private> units: array<vec3<f32>, MAX_CABLES>;
 
 // Twin of `facet_support`: Σ over the other cables of max(f_min ν·u_k, f_max ν·u_k); +∞
-// (returned as params.inf) when some ν·u_k > 0 and there is no f_max.
-fn facet_support(nu: vec3<f32>, i: u32, j: u32, fmin: f32) -> f32 {
+// (returned as params.inf) when some ν·u_k > 0 and there is no f_max (or `with_fmax` is false:
+// the reachability test, tensions in [0, ∞)).
+fn facet_support(nu: vec3<f32>, i: u32, j: u32, fmin: f32, with_fmax: bool) -> f32 {
     var h = 0.0;
     for (var k = 0u; k < info.n_cables; k++) {
         if k == i || k == j {
@@ -48,7 +49,7 @@ fn facet_support(nu: vec3<f32>, i: u32, j: u32, fmin: f32) -> f32 {
             continue;
         }
         if d > 0.0 {
-            if params.has_fmax == 0u {
+            if params.has_fmax == 0u || !with_fmax {
                 return params.inf;
             }
             h += params.fmax * d;
@@ -60,7 +61,7 @@ fn facet_support(nu: vec3<f32>, i: u32, j: u32, fmin: f32) -> f32 {
 }
 
 // Twin of `hyperplane_shifting`.
-fn hyperplane_shifting(c: vec3<f32>, fmin: f32) -> Shift {
+fn hyperplane_shifting(c: vec3<f32>, fmin: f32, with_fmax: bool) -> Shift {
     var s: Shift;
     s.accel_max = params.inf;
     s.facet = NO_INDEX;
@@ -88,7 +89,7 @@ fn hyperplane_shifting(c: vec3<f32>, fmin: f32) -> Shift {
                     continue;
                 }
                 s.singular = false;
-                let h = facet_support(nu, i, j, fmin);
+                let h = facet_support(nu, i, j, fmin, with_fmax);
                 if h >= params.inf {
                     continue;
                 }
@@ -143,12 +144,13 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
         force = spring_force(cand.k, cand.ls, len);
     }
     let c = rest_wrench(p, force);
-    let e = hyperplane_shifting(c, params.fmin);
+    let e = hyperplane_shifting(c, params.fmin, true);
     if e.singular {
         out[id] = o;
         return;
     }
-    let rest = hyperplane_shifting(c, 0.0);
+    // Reachable: the rest wrench strictly inside the cone of [0, ∞) (docs/MODEL.md §3).
+    let rest = hyperplane_shifting(c, 0.0, false);
     var flags = 0u;
     if leg_ok && rest.accel_max > 0.0 {
         flags |= CABLE_REACHABLE;

@@ -26,13 +26,41 @@ fn example(name: &str) -> Config {
     c
 }
 
-/// Three cables at the seed's winch points with the leg, no f_max: the closed form of
-/// eq. (24)–(27) and the flags, at random poses over the whole reachable box.
+/// Three cables at the seed's winch points with the leg: the closed form of eq. (24)–(27) and
+/// the flags, at random poses over the whole reachable box, without f_max and with it (one
+/// definition of reachable: the two forms disagreed under `--fmax 30 --accel 0` at
+/// (0.1, 0, 0.8), where the rest tensions pass 30 N).
 #[test]
 fn three_cables_equal_the_closed_form() {
+    for req in [
+        Requirements::default(),
+        Requirements {
+            accel: wsmap::model::Accel::from_g(0.0),
+            fmax: Some(30.0),
+            ..Default::default()
+        },
+        Requirements {
+            fmax: Some(280.0),
+            ..Default::default()
+        },
+    ] {
+        three_cables_equal_the_closed_form_with(&req);
+    }
+}
+
+fn three_cables_equal_the_closed_form_with(req: &Requirements) {
     let cfg = example("seed.toml");
     let (mech, design) = (Mechanism::default(), Design::default());
-    let req = Requirements::default();
+    let req = *req;
+    let p = Vec3::new(0.1, 0.0, 0.8);
+    let (seed, general) = (
+        evaluate(&mech, &design, &req, &Directions::Exact, &p),
+        evaluate_general(&mech, &design, &req, &cfg.anchors(), true, &p),
+    );
+    assert_eq!(
+        (general.reachable, general.feasible),
+        (seed.reachable, seed.feasible)
+    );
     assert_eq!(cfg.anchors().len(), 3);
     for (a, w) in cfg.anchors().iter().zip(winch_points(&mech)) {
         assert!(

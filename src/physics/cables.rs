@@ -171,9 +171,9 @@ pub struct GeneralEval {
     /// Exact capability with the tension box [f_min, f_max], m/s².
     pub accel_max: f64,
     pub facet: Option<(usize, usize)>,
-    /// The platform can hang at rest with every cable taut (tensions in [0, f_max]: the rest
-    /// wrench inside the zonotope of that box) and, with a leg, inside its spring range and
-    /// swing limit.
+    /// The platform can hang at rest with every cable taut (the rest wrench strictly inside
+    /// the cone of tensions t_i ≥ 0, no upper limit: docs/MODEL.md §3) and, with a leg, inside
+    /// its spring range and swing limit.
     pub reachable: bool,
     /// Reachable, and accel_max ≥ the required acceleration.
     pub feasible: bool,
@@ -224,7 +224,8 @@ pub fn evaluate_general(
     if e.singular {
         return singular;
     }
-    let rest = hyperplane_shifting(&u, &c, mech.mass, 0.0, fmax);
+    // Reachable: every cable taut at rest, t_i > 0 with no upper limit (docs/MODEL.md §3).
+    let rest = hyperplane_shifting(&u, &c, mech.mass, 0.0, f64::INFINITY);
     let reachable = leg_ok && rest.accel_max > 0.0;
     GeneralEval {
         accel_max: e.accel_max,

@@ -73,7 +73,7 @@ pub struct PointEval {
 }
 
 /// One task point at one L_s as lines in k: the capability with [f_min, f_max] and with
-/// [0, f_max] (reachability), and whether the leg's limits hold there.
+/// [0, ∞) (reachability), and whether the leg's limits hold there.
 #[derive(Clone, Debug)]
 pub struct PoseLines {
     pub leg_ok: bool,
@@ -103,7 +103,8 @@ impl PoseLines {
         PoseLines {
             leg_ok,
             accel: capability_lines(&u, &p_hat, compression, mg, req.fmin, fmax),
-            rest: capability_lines(&u, &p_hat, compression, mg, 0.0, fmax),
+            // Reachable: every cable taut at rest, no upper limit (docs/MODEL.md §3).
+            rest: capability_lines(&u, &p_hat, compression, mg, 0.0, f64::INFINITY),
         }
     }
 
