@@ -351,20 +351,9 @@ fn mechanism_files_through_the_cli() {
 /// runner-up is clearly worse.
 #[test]
 fn gpu_and_cpu_agree_on_general_robots() {
-    use wsmap::backend::{cpu::CpuBackend, gpu::GpuBackend, Backend, CableJob};
-    std::env::set_var(
-        "XDG_RUNTIME_DIR",
-        std::env::var("XDG_RUNTIME_DIR").unwrap_or("/tmp".into()),
-    );
-    let mut g = match GpuBackend::new() {
-        Ok(g) => g,
-        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
-            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
-        }
-        Err(e) => {
-            eprintln!("GPU TEST SKIPPED (set WSMAP_REQUIRE_GPU=1 to make this a failure): {e}");
-            return;
-        }
+    use wsmap::backend::{cpu::CpuBackend, Backend, CableJob};
+    let Some(mut g) = common::gpu_or_skip("general robots, GPU against CPU") else {
+        return;
     };
     for name in ["seed.toml", "cable_camera.toml", "box8.toml"] {
         let cfg = example(name);

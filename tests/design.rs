@@ -247,19 +247,8 @@ fn the_cli_writes_the_curve_and_the_exact_optimum() {
 
 #[test]
 fn gpu_and_cpu_design_curves_agree() {
-    std::env::set_var(
-        "XDG_RUNTIME_DIR",
-        std::env::var("XDG_RUNTIME_DIR").unwrap_or("/tmp".into()),
-    );
-    let mut g = match wsmap::backend::gpu::GpuBackend::new() {
-        Ok(g) => g,
-        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
-            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
-        }
-        Err(e) => {
-            eprintln!("GPU TEST SKIPPED (set WSMAP_REQUIRE_GPU=1 to make this a failure): {e}");
-            return;
-        }
+    let Some(mut g) = common::gpu_or_skip("the design curve, GPU against CPU") else {
+        return;
     };
     // The GPU's own max/min-reduction (k_bounds.wgsl, f32) against the f64 reference: the
     // same feasible L_s, k_min and k_max to f32 rounding (amplified by 1/α where the spring
@@ -646,15 +635,7 @@ fn the_continuous_bounds_hold_on_a_dense_sampling() {
 /// |p| = p_max only to rounding, α ≈ 1e-17, which once gave k_min ≈ 1e18 N/m).
 #[test]
 fn the_inscribed_task_is_infeasible_for_every_ls_on_both_backends() {
-    let mut backends: Vec<Box<dyn Backend>> = vec![Box::new(CpuBackend::new())];
-    match wsmap::backend::gpu::GpuBackend::new() {
-        Ok(g) => backends.push(Box::new(g)),
-        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
-            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
-        }
-        Err(e) => eprintln!("GPU PART SKIPPED (set WSMAP_REQUIRE_GPU=1 to fail): {e}"),
-    }
-    for be in backends.iter_mut() {
+    for (_, be) in common::backends("the inscribed task on both backends").iter_mut() {
         for grid in [9usize, 24, 41] {
             let mut p = plan("inscribed", 5.0, None, Directions::Exact, None);
             p.grid = grid;

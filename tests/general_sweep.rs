@@ -220,19 +220,8 @@ fn rows_from_lines_equal_the_brute_force_and_the_gpu() {
         );
         assert!(a.n_feasible.abs_diff(b.n_feasible) <= 1, "{a:?} vs {b:?}");
     }
-    std::env::set_var(
-        "XDG_RUNTIME_DIR",
-        std::env::var("XDG_RUNTIME_DIR").unwrap_or("/tmp".into()),
-    );
-    let mut gpu = match wsmap::backend::gpu::GpuBackend::new() {
-        Ok(g) => g,
-        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
-            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
-        }
-        Err(e) => {
-            eprintln!("no GPU ({e}): the GPU half of this test needs WSMAP_REQUIRE_GPU=1 in CI");
-            return;
-        }
+    let Some(mut gpu) = common::gpu_or_skip("the general sweep's GPU half") else {
+        return;
     };
     let g = compute(&p, &mut gpu, Method::Brute, &hidden())
         .unwrap()

@@ -31,20 +31,7 @@ const T_REL: f64 = 1e-4;
 const T_ABS: f64 = 1e-3;
 
 fn gpu() -> Option<GpuBackend> {
-    std::env::set_var(
-        "XDG_RUNTIME_DIR",
-        std::env::var("XDG_RUNTIME_DIR").unwrap_or("/tmp".into()),
-    );
-    match GpuBackend::new() {
-        Ok(g) => Some(g),
-        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
-            panic!("WSMAP_REQUIRE_GPU is set but no GPU: {e}")
-        }
-        Err(e) => {
-            eprintln!("GPU TEST SKIPPED (set WSMAP_REQUIRE_GPU=1 to make this a failure): {e}");
-            None
-        }
-    }
+    common::gpu_or_skip("tests/gpu.rs")
 }
 
 /// f32 resolution floor relative to the term magnitude S (see the module docs).

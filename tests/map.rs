@@ -111,15 +111,9 @@ fn feasible_volumes_converge_with_gravity() {
 
 #[test]
 fn cpu_and_gpu_fields_agree_on_flags() {
-    let Ok(gpu) = wsmap::backend::gpu::GpuBackend::new() else {
-        assert!(
-            std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
-            "WSMAP_REQUIRE_GPU is set but no GPU"
-        );
-        eprintln!("GPU TEST SKIPPED (no adapter)");
+    let Some(mut gpu) = common::gpu_or_skip("map fields, GPU against CPU") else {
         return;
     };
-    let mut gpu = gpu;
     let cfg = Config {
         design: Design { k: 1700.0, ls: 0.7 },
         ..Config::default()
@@ -263,19 +257,7 @@ fn large_maps_write_exactly_their_fields_on_both_backends() {
     let n = 105;
     let dir = tempfile::tempdir().unwrap();
     let cfg = Config::default();
-    let mut backends: Vec<(&str, Box<dyn wsmap::backend::Backend>)> =
-        vec![("cpu", Box::new(CpuBackend::new()))];
-    match wsmap::backend::gpu::GpuBackend::new() {
-        Ok(g) => backends.push(("gpu", Box::new(g))),
-        Err(_) => {
-            assert!(
-                std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
-                "WSMAP_REQUIRE_GPU is set but no GPU"
-            );
-            eprintln!("GPU TEST SKIPPED (no adapter): the CPU backend's files only");
-        }
-    }
-    for (name, mut be) in backends {
+    for (name, mut be) in common::backends("the map's files on both backends") {
         let out = dir.path().join(name);
         let o = common::wsmap(
             &map_105(name, out.to_str().unwrap()),

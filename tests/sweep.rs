@@ -273,11 +273,7 @@ fn the_optimum_obeys_the_rule() {
 
 #[test]
 fn gpu_and_cpu_sweeps_agree() {
-    let Ok(mut gpu) = wsmap::backend::gpu::GpuBackend::new() else {
-        assert!(
-            std::env::var_os("WSMAP_REQUIRE_GPU").is_none(),
-            "WSMAP_REQUIRE_GPU is set but no GPU"
-        );
+    let Some(mut gpu) = common::gpu_or_skip("the sweep, GPU against CPU") else {
         return;
     };
     use clap::Parser;

@@ -180,3 +180,36 @@ pub fn read_npy<T: npyz::Deserialize>(path: &Path) -> (String, Vec<usize>, Vec<T
     let shape = f.shape().iter().map(|&d| d as usize).collect();
     (descr, shape, f.into_vec::<T>().unwrap())
 }
+
+// ---- Backends ----------------------------------------------------------------------------
+
+/// The GPU backend; without one, a failure under `WSMAP_REQUIRE_GPU` (set by `.ci/run`, so GPU
+/// tests never skip silently in CI), else None with a loud "GPU … SKIPPED" line naming `what`.
+pub fn gpu_or_skip(what: &str) -> Option<wsmap::backend::gpu::GpuBackend> {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", "/tmp");
+    }
+    match wsmap::backend::gpu::GpuBackend::new() {
+        Ok(g) => Some(g),
+        Err(e) if std::env::var_os("WSMAP_REQUIRE_GPU").is_some() => {
+            panic!("WSMAP_REQUIRE_GPU is set but no GPU ({what}): {e}")
+        }
+        Err(e) => {
+            eprintln!(
+                "GPU PART SKIPPED ({what}; set WSMAP_REQUIRE_GPU=1 to make this a failure): {e}"
+            );
+            None
+        }
+    }
+}
+
+/// Every backend a behaviour test runs its one body over, named: the CPU (f64 reference), and
+/// the GPU (f32) where there is one ([`gpu_or_skip`]).
+pub fn backends(what: &str) -> Vec<(&'static str, Box<dyn wsmap::backend::Backend>)> {
+    let mut v: Vec<(&'static str, Box<dyn wsmap::backend::Backend>)> =
+        vec![("cpu", Box::new(wsmap::backend::cpu::CpuBackend::new()))];
+    if let Some(g) = gpu_or_skip(what) {
+        v.push(("gpu", Box::new(g)));
+    }
+    v
+}
