@@ -247,7 +247,7 @@ pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
                 poses: Poses::Grid(&grid),
             };
             let (seconds, out) = best_of(be.as_mut(), &job, plan.repeat)?;
-            let diff = if info.kind == "cpu" {
+            let diff = if info.kind == crate::backend::BackendKind::Cpu {
                 reference.push(out);
                 None
             } else {
@@ -350,7 +350,7 @@ fn robot_bench(plan: &BenchPlan) -> Result<RobotBench> {
     let (mut exact, mut skipped) = (Vec::new(), Vec::new());
     let max = crate::backend::gpu::layout::MAX_CABLES as usize;
     for mut be in backends(&plan.run)? {
-        if be.info().kind == "gpu" && anchors.len() > max {
+        if be.info().kind == crate::backend::BackendKind::Gpu && anchors.len() > max {
             skipped.push(format!(
                 "{}: skipped, its kernel holds at most {max} cables and this robot has {}",
                 be.info().name,
@@ -409,7 +409,7 @@ fn robot_sweep_bench(cfg: &Config, repeat: usize) -> Result<RobotSweepBench> {
         )
     };
     let mut be = CpuBackend::new();
-    let hidden = indicatif::ProgressBar::hidden();
+    let hidden = crate::progress::Silent;
     let mut time = |nk: usize, m: Method| -> Result<f64> {
         let p = plan(nk)?;
         let mut best = f64::INFINITY;
@@ -722,7 +722,7 @@ fn design_bench(cfg: &Config, repeat: usize) -> Result<DesignBench> {
             .sum();
         Ok(())
     })?;
-    let hidden = indicatif::ProgressBar::hidden();
+    let hidden = crate::progress::Silent;
     let mut time = |n: usize, m: Method| -> Result<f64> {
         let p = plan(n);
         best(&mut || evaluate_with(&p, &mut be, 0, p.n_candidates(), &hidden, m).map(|_| ()))

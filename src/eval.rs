@@ -133,10 +133,8 @@ pub struct EvalSummary<'a> {
 /// robot: the hyperplane-shifting test, `Backend::evaluate_cables`).
 pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
     let cfg = &plan.config;
-    if !cfg.cables.is_seed() && matches!(plan.dirs, Directions::Sampled(_)) {
-        return Err(Error::input(
-            "--dirs: a general cable robot is evaluated exactly (every direction); sampled directions apply to the three-group model",
-        ));
+    if !cfg.cables.is_seed() {
+        plan.dirs.exact_for_general_robot("--dirs", "evaluated")?;
     }
     let points = read_points(&plan.points)?;
     let mut be = backend::select_for(plan.run.backend, plan.run.quiet, &plan.config)?;

@@ -18,13 +18,16 @@ pub mod eval;
 pub mod io;
 pub mod map;
 pub mod model;
+pub mod num;
 pub mod paper;
 pub mod physics;
+pub mod progress;
 pub mod render;
 pub mod sweep;
 pub mod threads;
 pub mod traj;
 pub mod ui;
+pub mod vec3;
 pub mod workspace;
 
 pub use error::{Error, Result};

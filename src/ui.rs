@@ -100,6 +100,13 @@ pub fn stdout_error(e: std::io::Error) -> crate::Error {
     }
 }
 
+/// The terminal's bar reports a computation's [`crate::progress::Progress`].
+impl crate::progress::Progress for indicatif::ProgressBar {
+    fn inc(&self, n: u64) {
+        indicatif::ProgressBar::inc(self, n);
+    }
+}
+
 pub fn progress_bar(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();

@@ -240,11 +240,7 @@ fn evaluate<'py>(
         let dirs = resolve_dirs(&dir_args, list)?;
         let mut be = backend::select(choice, true)?;
         if !cfg.cables.is_seed() {
-            if matches!(dirs, Directions::Sampled(_)) {
-                return Err(wsmap::Error::input(
-                    "--dirs: a general cable robot is evaluated exactly (every direction); sampled directions apply to the three-group model",
-                ));
-            }
+            dirs.exact_for_general_robot("directions", "evaluated")?;
             let anchors = cfg.anchors();
             return Ok(Evaluated::General(be.evaluate_cables(
                 &wsmap::backend::CableJob::of(&cfg, &anchors, &pts),
@@ -353,21 +349,18 @@ fn sweep<'py>(
         }
         let mut be = backend::select(args.run.backend, true)?;
         if !plan.cfg.cables.is_seed() {
-            if matches!(plan.dirs, wsmap::physics::Directions::Sampled(_)) {
-                return Err(wsmap::Error::input("directions: a general cable robot is swept exactly (every direction); sampled directions apply to the three-group model"));
-            }
+            plan.dirs.exact_for_general_robot("directions", "swept")?;
             let s = wsmap::sweep::general::compute(
                 &plan,
                 be.as_mut(),
                 wsmap::sweep::Method::Auto,
-                &indicatif::ProgressBar::hidden(),
+                &wsmap::progress::Silent,
             )?;
             let opt = wsmap::sweep::general::grid_optimum(&s.rows, plan.min_height);
             return Ok(Swept::General(s, opt));
         }
         let n = plan.n_candidates();
-        let rows =
-            wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &indicatif::ProgressBar::hidden())?;
+        let rows = wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &wsmap::progress::Silent)?;
         let opt = wsmap::sweep::rows::optimum(&rows, plan.min_height);
         let optimum = opt.map(|i| row_json(&rows[i]));
         let curve = wsmap::sweep::design::curve(&plan, be.as_mut())?;
@@ -547,7 +540,7 @@ fn map<'py>(
             &plan.config,
             &plan.dirs,
             &plan.grid,
-            &indicatif::ProgressBar::hidden(),
+            &wsmap::progress::Silent,
         )?))
     })?;
     let fields = match mapped {

@@ -274,7 +274,7 @@ fn reduce_block_dispatch<const UPPER: bool>(
 impl Backend for CpuBackend {
     fn info(&self) -> BackendInfo {
         BackendInfo {
-            kind: "cpu".into(),
+            kind: super::BackendKind::Cpu,
             name: format!("CPU, {} threads (rayon, f64)", rayon::current_num_threads()),
             precision: "f64".into(),
             adapter: None,

@@ -29,11 +29,27 @@ pub enum BackendChoice {
     Cpu,
 }
 
+/// Which kind of backend ran a computation (written `cpu` / `gpu` in manifests).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BackendKind {
+    Cpu,
+    Gpu,
+}
+
+impl std::fmt::Display for BackendKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            BackendKind::Cpu => "cpu",
+            BackendKind::Gpu => "gpu",
+        })
+    }
+}
+
 /// What ran a computation, recorded in every output manifest.
 #[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct BackendInfo {
-    /// `cpu` or `gpu`.
-    pub kind: String,
+    pub kind: BackendKind,
     /// Human description: thread count for the CPU, adapter name for the GPU.
     pub name: String,
     /// Floating-point precision of the arithmetic (`f64` or `f32`).

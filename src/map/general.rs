@@ -135,11 +135,7 @@ pub fn plane_evals(
 pub fn category_values(evals: &[GeneralEval]) -> Vec<f64> {
     evals
         .iter()
-        .map(|e| match (e.reachable, e.feasible) {
-            (false, _) => 0.0,
-            (true, false) => 1.0,
-            (true, true) => 2.0,
-        })
+        .map(|e| crate::physics::Category::from_flags(e.reachable, e.feasible).raster_value())
         .collect()
 }
 

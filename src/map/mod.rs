@@ -215,7 +215,7 @@ pub fn evaluate_fields(
     cfg: &Config,
     dirs: &Directions,
     grid: &Grid,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Fields> {
     let n = grid.len();
     let fields = std::sync::Mutex::new(Fields {
@@ -258,10 +258,10 @@ pub fn stream_fields(
     cfg: &Config,
     dirs: &Directions,
     grid: &Grid,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
     on_part: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
 ) -> Result<[u64; 3]> {
-    if be.info().kind == "cpu" {
+    if be.info().kind == crate::backend::BackendKind::Cpu {
         return stream_cpu(cfg, dirs, grid, progress, on_part);
     }
     let [nx, ny, _] = grid.dims;
@@ -447,7 +447,7 @@ fn stream_cpu(
     cfg: &Config,
     dirs: &Directions,
     grid: &Grid,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
     on_part: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
 ) -> Result<[u64; 3]> {
     use crate::physics::{evaluate_candidate, pose_terms, winch_points};
@@ -534,10 +534,8 @@ impl MapPlan {
             )));
         }
         let general = !config.cables.is_seed();
-        if general && matches!(dirs, Directions::Sampled(_)) {
-            return Err(Error::input(
-                "--dirs: a general cable robot is mapped exactly (every direction); sampled directions apply to the three-group model",
-            ));
+        if general {
+            dirs.exact_for_general_robot("--dirs", "mapped")?;
         }
         let robot_box = match general {
             true => general::default_box(&config),

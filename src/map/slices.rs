@@ -9,7 +9,7 @@ use crate::io::outdir::OutputDir;
 use crate::io::push_num;
 use crate::model::{Config, Design, Mechanism};
 use crate::physics::{winch_points, Directions, PoseEval, Vec3};
-use crate::render::colormap::{category, ColorScale};
+use crate::render::colormap::ColorScale;
 use crate::render::contour::boundary_segments;
 use crate::render::{
     contact_sheet, render_slice, save_png, Legend, Overlays, Raster, SliceView, SLICE_SIZE,
@@ -213,7 +213,7 @@ pub fn evaluate_all(
     dirs: &Directions,
     specs: &[SliceSpec],
     res: usize,
-    pb: &indicatif::ProgressBar,
+    pb: &dyn crate::progress::Progress,
 ) -> Result<Vec<SliceData>> {
     let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
     let coord = |i: usize, n: usize, r: (f64, f64)| r.0 + (r.1 - r.0) * i as f64 / (n - 1) as f64;
@@ -423,7 +423,7 @@ fn slice_images(
         (
             "category",
             "feasibility",
-            raster_of(&category),
+            raster_of(&|e| crate::physics::Category::of(e).raster_value()),
             Legend::Categories,
         ),
     ];

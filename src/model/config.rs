@@ -287,11 +287,11 @@ impl Config {
     }
 
     /// The anchors of the cable entries, m.
-    pub fn anchors(&self) -> Vec<crate::physics::Vec3> {
+    pub fn anchors(&self) -> Vec<crate::vec3::Vec3> {
         self.cables
             .cables
             .iter()
-            .map(|c| crate::physics::Vec3::from(c.anchor))
+            .map(|c| crate::vec3::Vec3::from(c.anchor))
             .collect()
     }
 
@@ -335,7 +335,7 @@ pub fn validate_design(d: &Design) -> Result<()> {
 }
 
 fn bad(name: &str, v: f64, why: &str) -> Error {
-    Error::input(format!("invalid {name}: {} ({why})", crate::io::num(v)))
+    Error::input(format!("invalid {name}: {} ({why})", crate::num::num(v)))
 }
 
 /// The largest magnitude any parameter may have, in its SI unit. Far beyond any mechanism

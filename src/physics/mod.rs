@@ -11,5 +11,4 @@ pub mod statics;
 pub use kinematics::*;
 pub use statics::*;
 
-/// 3-vector in the frame of docs/MODEL.md (origin at the base centre O, x towards C_1, z down), m.
-pub type Vec3 = nalgebra::Vector3<f64>;
+pub use crate::vec3::Vec3;

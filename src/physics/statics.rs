@@ -132,6 +132,20 @@ pub enum Directions {
     Sampled(Vec<Vec3>),
 }
 
+impl Directions {
+    /// Refuses sampled directions for a general cable robot, whose capability is exact (every
+    /// direction, hyperplane shifting): one line naming `flag` (`--dirs`, Python's
+    /// `directions=`) and what the command does (`verb`: evaluated, mapped, swept).
+    pub fn exact_for_general_robot(&self, flag: &str, verb: &str) -> crate::Result<()> {
+        match self {
+            Directions::Exact => Ok(()),
+            Directions::Sampled(_) => Err(crate::Error::input(format!(
+                "{flag}: a general cable robot is {verb} exactly (every direction); sampled directions apply to the three-group model"
+            ))),
+        }
+    }
+}
+
 /// Support of every row over the whole unit sphere: lo = −|w_i|, hi = |w_i| (eq. 20–22).
 /// WGSL twin: `exact_support` in `shaders/common.wgsl`.
 #[inline]
@@ -493,13 +507,22 @@ pub enum Category {
 
 impl Category {
     pub fn of(e: &PoseEval) -> Category {
-        if !e.reachable {
-            Category::Unreachable
-        } else if e.feasible {
-            Category::Feasible
-        } else {
-            Category::Infeasible
+        Category::from_flags(e.reachable, e.feasible)
+    }
+
+    /// The category of a pose's flags (any robot).
+    pub fn from_flags(reachable: bool, feasible: bool) -> Category {
+        match (reachable, feasible) {
+            (false, _) => Category::Unreachable,
+            (true, false) => Category::Infeasible,
+            (true, true) => Category::Feasible,
         }
+    }
+
+    /// As a raster value: its index in the category images' names and colours
+    /// (`render::colormap::CATEGORY_NAMES`).
+    pub fn raster_value(self) -> f64 {
+        self as u8 as f64
     }
 }
 

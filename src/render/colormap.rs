@@ -11,11 +11,6 @@ pub const GREY: Rgb = [189, 189, 189];
 pub const CATEGORY_COLOURS: [Rgb; 3] = [GREY, [253, 174, 97], [26, 152, 80]];
 pub const CATEGORY_NAMES: [&str; 3] = ["unreachable", "reachable, infeasible", "feasible"];
 
-/// The category of an evaluation as a raster value: its index in [`CATEGORY_NAMES`].
-pub fn category(e: &crate::physics::PoseEval) -> f64 {
-    crate::physics::Category::of(e) as u8 as f64
-}
-
 /// A colour of a maintained table (`colorous`, the matplotlib and ColorBrewer data) at t ∈ [0, 1].
 fn sample(g: colorous::Gradient, t: f64) -> Rgb {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };

@@ -22,7 +22,7 @@ use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
 use crate::model::Design;
 use crate::physics::cables::{cable_units, capability_lines};
-use crate::physics::{in_spring_range, within_swing, Directions, Vec3};
+use crate::physics::{in_spring_range, within_swing, Vec3};
 use crate::render::colormap::ColorScale;
 use crate::render::contour::level_segments;
 use crate::render::{render_slice, save_png, Legend, Raster, SLICE_SIZE};
@@ -544,7 +544,7 @@ impl LsModel {
         be: &mut dyn Backend,
         anchors: &[Vec3],
         ks: &[f64],
-        progress: &indicatif::ProgressBar,
+        progress: &dyn crate::progress::Progress,
     ) -> Result<Vec<GeneralRow>> {
         let mut rows = Vec::with_capacity(ks.len());
         for &k in ks {
@@ -589,7 +589,7 @@ pub fn compute(
     plan: &SweepPlan,
     be: &mut dyn Backend,
     method: Method,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
 ) -> Result<GeneralSweep> {
     use rayon::prelude::*;
     let anchors = plan.cfg.anchors();
@@ -632,7 +632,7 @@ pub fn rows_range(
     be: &mut dyn Backend,
     method: Method,
     (c0, c1): (usize, usize),
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<GeneralRow>> {
     use rayon::prelude::*;
     let anchors = plan.cfg.anchors();
@@ -746,9 +746,7 @@ pub struct GeneralExactOptimum {
 /// Refuses what a general robot's sweep does not do (rather than ignore it; a robot without
 /// a leg is refused by `SweepPlan::new`).
 pub fn check(job: &SweepRun) -> Result<()> {
-    if matches!(job.plan.dirs, Directions::Sampled(_)) {
-        return Err(Error::input("--dirs: a general cable robot is swept exactly (every direction); sampled directions apply to the three-group model"));
-    }
+    job.plan.dirs.exact_for_general_robot("--dirs", "swept")?;
     if job.refine {
         return Err(Error::input("--refine: a general cable robot's design curve is exact in k already (design_curve.csv: k_min, k_max, k_best per L_s); refining L_s continuously applies to the three-group model so far"));
     }

@@ -179,7 +179,7 @@ impl Method {
     /// The method `auto` stands for on `be`.
     pub fn resolve(self, be: &dyn Backend) -> Method {
         match self {
-            Method::Auto if be.info().kind == "cpu" => Method::Lines,
+            Method::Auto if be.info().kind == backend::BackendKind::Cpu => Method::Lines,
             Method::Auto => Method::Brute,
             m => m,
         }
@@ -193,7 +193,7 @@ pub fn evaluate(
     be: &mut dyn Backend,
     c0: usize,
     c1: usize,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<Row>> {
     evaluate_with(plan, be, c0, c1, progress, Method::Auto)
 }
@@ -204,7 +204,7 @@ pub fn evaluate_with(
     be: &mut dyn Backend,
     c0: usize,
     c1: usize,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
     method: Method,
 ) -> Result<Vec<Row>> {
     if method.resolve(be) == Method::Lines {
@@ -263,7 +263,7 @@ fn evaluate_lines(
     be: &mut dyn Backend,
     c0: usize,
     c1: usize,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<Row>> {
     use rayon::prelude::*;
     let nk = plan.ks.len();
@@ -304,7 +304,7 @@ fn evaluate_lines(
                 be,
                 c,
                 end,
-                &indicatif::ProgressBar::hidden(),
+                &crate::progress::Silent,
                 Method::Brute,
             )?),
         }
@@ -437,23 +437,24 @@ pub fn run_on(
     let pb = crate::ui::progress_bar(n as u64, job.run.quiet, "candidates");
     let t = Instant::now();
     let method = job.method.resolve(be);
-    let (rows, curve, t_eval, t_curve) = if method == Method::Lines && be.info().kind == "cpu" {
-        // One pass: each L_s's pose terms shared by its rows and its curve point.
-        let mut brute = |c0, c1| {
-            let hidden = indicatif::ProgressBar::hidden();
-            evaluate_with(plan, be, c0, c1, &hidden, Method::Brute)
+    let (rows, curve, t_eval, t_curve) =
+        if method == Method::Lines && be.info().kind == backend::BackendKind::Cpu {
+            // One pass: each L_s's pose terms shared by its rows and its curve point.
+            let mut brute = |c0, c1| {
+                let hidden = crate::progress::Silent;
+                evaluate_with(plan, be, c0, c1, &hidden, Method::Brute)
+            };
+            let (rows, curve, (t_eval, t_curve)) = pass::rows_and_curve(plan, &pb, &mut brute)?;
+            pb.finish_and_clear();
+            (rows, curve, t_eval, t_curve)
+        } else {
+            let rows = evaluate_with(plan, be, 0, n, &pb, method)?;
+            pb.finish_and_clear();
+            let t_eval = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let curve = design::curve(plan, be)?;
+            (rows, curve, t_eval, t.elapsed().as_secs_f64())
         };
-        let (rows, curve, (t_eval, t_curve)) = pass::rows_and_curve(plan, &pb, &mut brute)?;
-        pb.finish_and_clear();
-        (rows, curve, t_eval, t_curve)
-    } else {
-        let rows = evaluate_with(plan, be, 0, n, &pb, method)?;
-        pb.finish_and_clear();
-        let t_eval = t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let curve = design::curve(plan, be)?;
-        (rows, curve, t_eval, t.elapsed().as_secs_f64())
-    };
     let refined = if job.refine {
         Some(output::refine(plan, be, &rows, &curve)?)
     } else {

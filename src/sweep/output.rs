@@ -108,13 +108,7 @@ pub fn refine(
         lss: around(rows[o].ls, dl, span(&plan.lss)),
         ..plan.clone()
     };
-    let sub_rows = super::evaluate(
-        &sub,
-        be,
-        0,
-        sub.n_candidates(),
-        &indicatif::ProgressBar::hidden(),
-    )?;
+    let sub_rows = super::evaluate(&sub, be, 0, sub.n_candidates(), &crate::progress::Silent)?;
     let exact_ls_continuous = super::design::refine_ls(plan, be, curve)?;
     Ok(match optimum(&sub_rows, plan.min_height) {
         Some(i) => Refined::Found {
@@ -618,7 +612,7 @@ mod tests {
             min_height: 0.05,
         };
         let mut be = CpuBackend::new();
-        let hidden = indicatif::ProgressBar::hidden();
+        let hidden = crate::progress::Silent;
         let rows = super::super::evaluate_with(
             &plan,
             &mut be,

@@ -30,7 +30,7 @@ struct Spent {
 #[allow(clippy::type_complexity)]
 pub fn rows_and_curve(
     plan: &SweepPlan,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn crate::progress::Progress,
     brute: &mut dyn FnMut(usize, usize) -> Result<Vec<Row>>,
 ) -> Result<(Vec<Row>, Vec<CurvePoint>, (f64, f64))> {
     let started = Instant::now();

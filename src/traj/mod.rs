@@ -421,7 +421,7 @@ fn path_projection(
     let values: Vec<f64> = be
         .evaluate_points(mech, req, &Directions::Exact, *design, &points)?
         .iter()
-        .map(crate::render::colormap::category)
+        .map(|e| crate::physics::Category::of(e).raster_value())
         .collect();
     let raster = Raster {
         nu: res,

@@ -345,7 +345,7 @@ impl Backend for GpuBackend {
     fn info(&self) -> BackendInfo {
         let i = self.ctx.adapter.get_info();
         BackendInfo {
-            kind: "gpu".into(),
+            kind: super::BackendKind::Gpu,
             name: format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type),
             precision: "f32".into(),
             adapter: Some(context::describe_adapter(&self.ctx.adapter)),
