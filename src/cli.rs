@@ -304,6 +304,12 @@ impl SweepArgs {
             grid,
             min_height,
         )?;
+        // A general robot's sweep beside its map and trajectory (`…_<n>cables`), never into
+        // the built-in robot's folder.
+        let default_target = match plan.cfg.cables.is_seed() {
+            true => "outputs/sweep".into(),
+            false => format!("outputs/sweep_{}cables", plan.cfg.cables.cables.len()).into(),
+        };
         Ok(crate::sweep::SweepRun {
             plan,
             method: self.method,
@@ -312,10 +318,7 @@ impl SweepArgs {
             shard_count: self.shard_count,
             merge_into: self.merge.clone(),
             allow_mixed: self.allow_mixed,
-            target: self
-                .output
-                .clone()
-                .unwrap_or_else(|| "outputs/sweep".into()),
+            target: self.output.clone().unwrap_or(default_target),
             run: self.run.options(),
         })
     }
@@ -574,7 +577,7 @@ pub struct SweepArgs {
     /// With --merge: merge shards computed on different backends or by different methods.
     #[arg(long, requires = "merge")]
     pub allow_mixed: bool,
-    /// Output folder [default outputs/sweep].
+    /// Output folder [default outputs/sweep; outputs/sweep_<n>cables for a general robot].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     #[command(flatten)]

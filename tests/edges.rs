@@ -197,3 +197,16 @@ fn unbounded_capability_is_said_in_eval_and_map() {
         .get("notes")
         .is_none());
 }
+
+#[test]
+fn a_general_robot_s_sweep_has_its_own_default_folder() {
+    // Beside its map and trajectory (`…_4cables`), never the built-in robot's outputs/sweep.
+    let d = tempfile::tempdir().unwrap();
+    let leg4 = examples("leg4.toml");
+    let args = [
+        "sweep", "--config", &leg4, "--k", "200,1300", "--ls", "0.6", "--grid", "4",
+    ];
+    ok(&wsmap(&args, d.path()));
+    assert!(d.path().join("outputs/sweep_4cables/sweep.csv").is_file());
+    assert!(!d.path().join("outputs/sweep").exists());
+}

@@ -180,6 +180,31 @@ fn rows3(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vec3>> {
         .collect())
 }
 
+/// An (N, 3) array of positions, refused (ValueError naming `what` and the row) where a
+/// coordinate is not finite or beyond 1e9 m, as the CLI refuses such a CSV.
+fn positions(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vec3>> {
+    let pts = rows3(a, what)?;
+    let limit = wsmap::model::config::MAGNITUDE_LIMIT;
+    if let Some((i, p)) = pts
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p.iter().any(|v| !v.is_finite() || v.abs() > limit))
+    {
+        let why = if p.iter().all(|v| v.is_finite()) {
+            "a coordinate beyond 1e9 m; results would overflow"
+        } else {
+            "not a finite number"
+        };
+        return Err(PyValueError::new_err(format!(
+            "{what}[{i}] = ({}, {}, {}): {why}",
+            wsmap::num::readable(p.x),
+            wsmap::num::readable(p.y),
+            wsmap::num::readable(p.z)
+        )));
+    }
+    Ok(pts)
+}
+
 fn resolve_dirs(d: &DirArgs, list: Option<Vec<Vec3>>) -> wsmap::Result<Directions> {
     match list {
         Some(l) => Ok(Directions::Sampled(
@@ -212,8 +237,8 @@ fn list_text(v: &PyReadonlyArray1<'_, f64>) -> String {
 fn evaluate<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
-    k: f64,
-    ls: f64,
+    k: Option<f64>,
+    ls: Option<f64>,
     accel: Option<String>,
     fmin: Option<f64>,
     fmax: Option<f64>,
@@ -223,10 +248,10 @@ fn evaluate<'py>(
     config: Option<Bound<'py, PyDict>>,
     backend: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let pts = rows3(&points, "points")?;
+    let pts = positions(&points, "points")?;
     let model = ModelArgs {
-        k: Some(k),
-        ls: Some(ls),
+        k,
+        ls,
         common: common(accel, fmin, fmax, config_path, config.as_ref())?,
     };
     let (dir_args, list) = directions(dirs_n, dirs)?;
@@ -298,11 +323,11 @@ fn evaluate<'py>(
 #[allow(clippy::too_many_arguments)]
 fn sweep<'py>(
     py: Python<'py>,
-    k: PyReadonlyArray1<'py, f64>,
-    ls: PyReadonlyArray1<'py, f64>,
-    task: String,
-    grid: usize,
-    min_height: f64,
+    k: Option<PyReadonlyArray1<'py, f64>>,
+    ls: Option<PyReadonlyArray1<'py, f64>>,
+    task: Option<String>,
+    grid: Option<usize>,
+    min_height: Option<f64>,
     accel: Option<String>,
     fmin: Option<f64>,
     fmax: Option<f64>,
@@ -314,15 +339,15 @@ fn sweep<'py>(
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let (dir_args, list) = directions(dirs_n, dirs)?;
     let args = SweepArgs {
-        k: Some(list_text(&k)),
+        k: k.as_ref().map(list_text),
         k_num: None,
         k_step: None,
-        ls: Some(list_text(&ls)),
+        ls: ls.as_ref().map(list_text),
         ls_num: None,
         ls_step: None,
-        task: Some(task),
-        grid: Some(grid),
-        min_height: Some(min_height),
+        task,
+        grid,
+        min_height,
         refine: false,
         method: wsmap::sweep::Method::Auto,
         shard_index: None,
@@ -340,7 +365,11 @@ fn sweep<'py>(
             String,
             Vec<wsmap::sweep::design::CurvePoint>,
         ),
-        General(wsmap::sweep::general::GeneralSweep, Option<usize>),
+        General(
+            wsmap::sweep::general::GeneralSweep,
+            Option<usize>,
+            serde_json::Value,
+        ),
     }
     let swept = compute(py, move || {
         let mut plan = args.plan()?.plan;
@@ -357,22 +386,33 @@ fn sweep<'py>(
                 &wsmap::progress::Silent,
             )?;
             let opt = wsmap::sweep::general::grid_optimum(&s.rows, plan.min_height);
-            return Ok(Swept::General(s, opt));
+            let exact = wsmap::sweep::general::exact_optimum_record(&plan, &s.curve);
+            return Ok(Swept::General(s, opt, serde_json::json!(exact)));
         }
         let n = plan.n_candidates();
         let rows = wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &wsmap::progress::Silent)?;
         let opt = wsmap::sweep::rows::optimum(&rows, plan.min_height);
-        let optimum = opt.map(|i| row_json(&rows[i]));
         let curve = wsmap::sweep::design::curve(&plan, be.as_mut())?;
+        // What summary.json says of them: the rule's optimum on the grid and with k
+        // continuous, the Pareto front, why nothing is feasible.
+        let results = serde_json::json!({
+            "optimum": opt.map(|i| row_json(&rows[i])),
+            "optimum_exact": wsmap::sweep::output::exact_optimum(&plan, &curve),
+            "pareto_front": wsmap::sweep::rows::pareto(&rows)
+                .iter()
+                .map(|&i| row_json(&rows[i]))
+                .collect::<Vec<_>>(),
+            "no_feasible_design": opt.is_none().then(|| wsmap::sweep::output::diagnose(&plan, &rows)),
+        });
         Ok(Swept::Seed(
             rows,
-            serde_json::to_string(&optimum).unwrap_or_else(|_| "null".into()),
+            serde_json::to_string(&results).unwrap_or_else(|_| "null".into()),
             curve,
         ))
     })?;
     let (rows, optimum, curve) = match swept {
         Swept::Seed(r, o, c) => (r, o, c),
-        Swept::General(s, opt) => return general_sweep(py, s, opt),
+        Swept::General(s, opt, exact) => return general_sweep(py, s, opt, exact),
     };
     let out = PyDict::new(py);
     let r = &rows;
@@ -431,6 +471,7 @@ fn general_sweep<'py>(
     py: Python<'py>,
     s: wsmap::sweep::general::GeneralSweep,
     opt: Option<usize>,
+    exact: serde_json::Value,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let out = PyDict::new(py);
     let r = &s.rows;
@@ -467,10 +508,17 @@ fn general_sweep<'py>(
             .collect::<Vec<String>>(),
     )?;
     out.set_item("design_curve", dc)?;
-    let optimum = opt.map(|i| &s.rows[i]);
+    // As summary.json: the grid's optimum and the exact one (a general robot's rule has no
+    // Pareto front: one objective, the peak spring force).
+    let results = serde_json::json!({
+        "optimum": opt.map(|i| &s.rows[i]),
+        "optimum_exact": exact,
+        "pareto_front": serde_json::Value::Null,
+        "no_feasible_design": serde_json::Value::Null,
+    });
     Ok((
         out,
-        serde_json::to_string(&optimum).unwrap_or_else(|_| "null".into()),
+        serde_json::to_string(&results).unwrap_or_else(|_| "null".into()),
     ))
 }
 
@@ -489,8 +537,8 @@ fn row_json(r: &wsmap::sweep::rows::Row) -> serde_json::Value {
 #[allow(clippy::too_many_arguments)]
 fn map<'py>(
     py: Python<'py>,
-    k: f64,
-    ls: f64,
+    k: Option<f64>,
+    ls: Option<f64>,
     grid: usize,
     accel: Option<String>,
     fmin: Option<f64>,
@@ -509,8 +557,8 @@ fn map<'py>(
         bbox,
         output: None,
         model: ModelArgs {
-            k: Some(k),
-            ls: Some(ls),
+            k,
+            ls,
             common: common(accel, fmin, fmax, config_path, config.as_ref())?,
         },
         dirs: dir_args,
@@ -619,8 +667,8 @@ fn general_map<'py>(
 fn trajectory<'py>(
     py: Python<'py>,
     path: String,
-    k: f64,
-    ls: f64,
+    k: Option<f64>,
+    ls: Option<f64>,
     dt: f64,
     fd_dt: f64,
     leg_mass: f64,
@@ -643,8 +691,8 @@ fn trajectory<'py>(
         leg_mass,
         output: None,
         model: ModelArgs {
-            k: Some(k),
-            ls: Some(ls),
+            k,
+            ls,
             common: common(accel, fmin, fmax, config_path, config.as_ref())?,
         },
         run: run_args(BackendChoice::Cpu),

@@ -5,6 +5,7 @@ $WSMAP_BIN, else target/release/wsmap of this repository (`cargo build --release
 """
 
 import csv
+import json
 import os
 import pathlib
 import subprocess
@@ -153,7 +154,10 @@ def test_errors_raise_value_error_with_the_cli_message(call, flags, tmp_path):
     assert p.returncode == 2
     line = p.stderr.strip().splitlines()[-1]
     if line.startswith("wsmap: error: "):
-        assert line == "wsmap: error: " + str(e.value)
+        # The CLI's message, its flags written as the Python arguments (--grid 1 → grid=1).
+        assert str(e.value) == wsmap._named(line[len("wsmap: error: "):])
+        for flag in ("--k ", "--ls ", "--grid", "--dirs", "--fmin", "--task", "--fd-dt"):
+            assert flag not in str(e.value), str(e.value)
     else:  # a flag clap itself refused: the same reason
         assert str(e.value).split(": ")[-1] in line, (line, str(e.value))
 
@@ -213,11 +217,17 @@ def test_trajectory_of_a_general_cable_robot_equals_traj_csv(tmp_path):
     header, rows = read_csv((tmp_path / "t" / "traj.csv").read_text())
     assert header[10:14] == ["length1", "length2", "length3", "length4"]
     rows = np.array(rows)
-    t = wsmap.trajectory(path=path, duration=12, config=cfg, fmin=None)
-    assert set(t) == set(header) | {"jumps"}
+    t = wsmap.trajectory(path=path, duration=12, config=cfg)
+    assert set(t) == set(header) | {"jumps", "tensions"}
     for i, name in enumerate(header):
         assert same(t[name], rows[:, i]), name
     assert t["within_bounds"].dtype == bool and t["within_bounds"].all()
+    # The tensions as one (N, 4) array, and the same path given as an array of waypoints.
+    assert t["tensions"].shape == (len(rows), 4)
+    assert same(t["tensions"][:, 2], t["tension3"])
+    way = np.loadtxt(ROOT / "examples" / "cable_camera_path.csv", delimiter=",", skiprows=1)
+    a = wsmap.trajectory(path=way[:, -3:], duration=12, config=cfg)
+    assert same(a["tensions"], t["tensions"])
 
 
 def test_map_of_a_general_cable_robot_equals_the_npy_files(tmp_path):
@@ -233,7 +243,7 @@ def test_map_of_a_general_cable_robot_equals_the_npy_files(tmp_path):
     import json
     vols = json.loads((tmp_path / "m" / "summary.json").read_text())["volumes_m3"]
     assert m["volumes"] == vols
-    with pytest.raises(ValueError, match="--box"):
+    with pytest.raises(ValueError, match="box="):
         wsmap.map(1300, 0.6, grid=10, config=cfg, fmin=None, backend="cpu")
 
 
@@ -304,3 +314,56 @@ def test_ctrl_c_during_map_is_keyboard_interrupt(tmp_path):
     out, err = p.communicate(timeout=300)
     assert "PanicException" not in err and "panicked" not in err, err
     assert "KeyboardInterrupt" in out, (out, err)
+
+
+def test_defaults_are_the_config_s_then_the_cli_s(tmp_path):
+    # The camera's file says 0.5 g and f_min = 5 N: left None, Python takes them (as the CLI).
+    cfg = str(ROOT / "examples" / "cable_camera.toml")
+    pts = np.array([[0.0, 0.0, 1.0], [0.5, 0.5, 1.5], [1.4, 0.9, 0.3], [0.2, -0.4, 2.0]])
+    f = tmp_path / "p.csv"
+    np.savetxt(f, pts, delimiter=",", header="x,y,z", comments="")
+    p = cli("eval", "--config", cfg, "--points", f, "-o", tmp_path / "e.csv", "--backend", "cpu")
+    header, rows = read_csv((tmp_path / "e.csv").read_text())
+    rows = np.array(rows)
+    r = wsmap.evaluate(pts, config=cfg)  # no k, ls: the robot has no leg
+    assert same(r["accel_max"], rows[:, header.index("accel_max")])
+    assert np.array_equal(r["feasible"], rows[:, header.index("feasible")] == 1)
+    # A sweep with nothing given is the CLI's default sweep (k, L_s ranges, task, grid).
+    s = wsmap.sweep(grid=6)
+    assert len(s["k"]) == 96 * 64 and s["k"][0] == 200 and s["ls"][-1] == 1.5
+
+
+def test_bad_values_raise_value_error_naming_the_python_argument():
+    for call, words in [
+        (lambda: wsmap.map(1300, 0.6, grid=-3), "grid=-3: need at least 2 points per axis"),
+        (lambda: wsmap.sweep([1000], [0.6], grid=-1), "grid=-1: must be between 2 and 512"),
+        (lambda: wsmap.sweep([1000], [0.6], grid=1), "grid=1: must be between 2 and 512"),
+        (lambda: wsmap.evaluate(np.array([[0.1, 0.0, np.nan]]), 1300, 0.6), "points[0] = (0.1, 0, NaN)"),
+        (lambda: wsmap.evaluate(np.array([[0, 0, 0.8], [0.1, 0, np.inf]]), 1300, 0.6), "points[1]"),
+        (lambda: wsmap.evaluate(np.array([[1e12, 0, 0.8]]), 1300, 0.6), "beyond 1e9 m"),
+        (lambda: wsmap.sweep([1000], [0.6], task="cylinder:r=0.1"), "task: missing `top=`"),
+        (lambda: wsmap.trajectory(path=np.zeros((5, 2))), "path: expected"),
+        (lambda: wsmap.trajectory(path=np.array([[0, 0, 0.8], [np.nan, 0, 0.8]])), "path[1]"),
+    ]:
+        with pytest.raises(ValueError) as e:
+            call()
+        assert words in str(e.value), str(e.value)
+        assert "--" not in str(e.value), str(e.value)
+
+
+def test_sweep_returns_what_summary_json_says(tmp_path):
+    args = ["--k", "200..=6000", "--k-num", "12", "--ls", "0.5..=1.3", "--ls-num", "5",
+            "--task", "cylinder:r=0.1,top=0.75,bottom=0.85", "--grid", "8", "--backend", "cpu"]
+    cli("sweep", *args, "--quiet", "-o", tmp_path / "s")
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    r = wsmap.sweep(np.linspace(200, 6000, 12), np.linspace(0.5, 1.3, 5),
+                    task="cylinder:r=0.1,top=0.75,bottom=0.85", grid=8, backend="cpu")
+    assert r["optimum_exact"] == summary["optimum_exact"]
+    assert [(c["k"], c["ls"]) for c in r["pareto_front"]] == \
+        [(c["k"], c["ls"]) for c in summary["pareto_front"]]
+    assert r["no_feasible_design"] == summary.get("no_feasible_design")
+    # Nothing feasible: the reason, as summary.json gives it.
+    cli("sweep", "--k", "200,300", "--ls", "0.3", "--backend", "cpu", "--quiet", "-o", tmp_path / "n")
+    none = json.loads((tmp_path / "n" / "summary.json").read_text())
+    r = wsmap.sweep([200, 300], [0.3], backend="cpu")
+    assert r["optimum"] is None and r["no_feasible_design"] == none["no_feasible_design"]

@@ -697,6 +697,32 @@ pub fn exact_optimum(curve: &[GeneralCurvePoint], min_height: f64) -> Option<usi
         })
 }
 
+/// `summary.json`'s `optimum_exact`: [`exact_optimum`] with its numbers.
+pub fn exact_optimum_record(
+    plan: &SweepPlan,
+    curve: &[GeneralCurvePoint],
+) -> Option<GeneralExactOptimum> {
+    let (k_lo, k_hi) = plan
+        .ks
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+            (a.min(k), b.max(k))
+        });
+    exact_optimum(curve, plan.min_height).map(|i| {
+        let p = &curve[i];
+        GeneralExactOptimum {
+            k: p.k_min,
+            ls: p.ls,
+            spring_force_max: p.spring_force_max,
+            k_best: p.k_best.is_finite().then_some(p.k_best),
+            accel_best: p.accel_best.is_finite().then_some(p.accel_best),
+            k_max: p.k_max.is_finite().then_some(p.k_max),
+            task_height: p.task_height,
+            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
+        }
+    })
+}
+
 /// `summary.json` of a general robot's sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GeneralSweepSummary {
@@ -927,25 +953,7 @@ fn write(
             ));
         }
     }
-    let (k_lo, k_hi) = plan
-        .ks
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
-            (a.min(k), b.max(k))
-        });
-    let exact = exact_optimum(&curve, plan.min_height).map(|i| {
-        let p = &curve[i];
-        GeneralExactOptimum {
-            k: p.k_min,
-            ls: p.ls,
-            spring_force_max: p.spring_force_max,
-            k_best: p.k_best.is_finite().then_some(p.k_best),
-            accel_best: p.accel_best.is_finite().then_some(p.accel_best),
-            k_max: p.k_max.is_finite().then_some(p.k_max),
-            task_height: p.task_height,
-            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
-        }
-    });
+    let exact = exact_optimum_record(plan, &curve);
     let cfg = &plan.cfg;
     let summary = GeneralSweepSummary {
         command: "sweep".into(),

@@ -19,9 +19,37 @@ use crate::render::{save_png, Legend, Raster, SLICE_SIZE};
 use crate::ui::RunOptions;
 use std::path::Path;
 
-/// Why no candidate meets the rule: how many fail each constraint, and the "why" at the
-/// candidate with the largest T_min.
-fn diagnose(plan: &SweepPlan, rows: &[Row]) -> NoFeasibleDesign {
+/// The rule's optimum with k continuous (`summary.json`'s `optimum_exact`): k_min of the L_s
+/// with the least T_max over the continuous task ([`super::design::optimum`]).
+pub fn exact_optimum(
+    plan: &SweepPlan,
+    curve: &[super::design::CurvePoint],
+) -> Option<ExactOptimum> {
+    super::design::optimum(curve, plan.min_height).map(|i| {
+        let p = &curve[i];
+        let (k_lo, k_hi) = plan
+            .ks
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+                (a.min(k), b.max(k))
+            });
+        ExactOptimum {
+            k: p.k_min,
+            ls: p.ls,
+            t_min: p.t_min,
+            t_max: p.t_max,
+            task_height: p.task_height,
+            k_max: p.k_max.is_finite().then_some(p.k_max),
+            k_attained: p.k_min_attained,
+            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
+            binding: p.reason.clone(),
+        }
+    })
+}
+
+/// Why no candidate meets the rule (`summary.json`'s `no_feasible_design`): how many fail each
+/// constraint, and the "why" at the candidate with the largest T_min.
+pub fn diagnose(plan: &SweepPlan, rows: &[Row]) -> NoFeasibleDesign {
     let req = &plan.cfg.requirements;
     let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| f(r)).count();
     let best = rows
@@ -323,26 +351,7 @@ fn write(
         &out.file("design_curve.csv"),
         super::design::to_csv(curve).as_bytes(),
     )?;
-    let exact = super::design::optimum(curve, plan.min_height).map(|i| {
-        let p = &curve[i];
-        let (k_lo, k_hi) = plan
-            .ks
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
-                (a.min(k), b.max(k))
-            });
-        ExactOptimum {
-            k: p.k_min,
-            ls: p.ls,
-            t_min: p.t_min,
-            t_max: p.t_max,
-            task_height: p.task_height,
-            k_max: p.k_max.is_finite().then_some(p.k_max),
-            k_attained: p.k_min_attained,
-            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
-            binding: p.reason.clone(),
-        }
-    });
+    let exact = exact_optimum(plan, curve);
     let curve_notes: Vec<CurveNote> = curve
         .iter()
         .filter(|p| !p.feasible)

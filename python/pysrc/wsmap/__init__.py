@@ -3,9 +3,10 @@ cable-driven parallel robot of ZHU et al. 2021, over the same Rust core and back
 ``wsmap`` command line (f64 CPU reference, WGSL/wgpu GPU kernels).
 
 Numbers in, numpy arrays out, SI units (m, s, kg, N, N/m, m/s²), z axis pointing down.
-Defaults and validation are the CLI's; a bad input raises ``ValueError`` with the CLI's one-line
-message. Keyword arguments override the values of ``config`` (a TOML path or a dict with the
-config file's keys); pass ``accel=None`` or ``fmin=None`` to keep the config's.
+Defaults and validation are the CLI's: an argument left ``None`` takes the value of ``config``
+(a TOML path or a dict with the config file's keys), else the CLI's default, exactly as an
+absent flag; a bad input raises ``ValueError`` with the CLI's one-line message, naming the
+Python argument (``grid=1: need at least 2 points per axis``).
 
 >>> import numpy as np, wsmap
 >>> r = wsmap.sweep(k=np.linspace(200, 6000, 30), ls=np.linspace(0.3, 1.5, 25),
@@ -27,6 +28,46 @@ from . import _native
 __version__ = _native.__version__
 
 __all__ = ["evaluate", "sweep", "map", "trajectory", "devices", "__version__"]
+
+import re as _re
+
+# The CLI's flags as the Python arguments that carry them, for the messages.
+_ARGS = {"k": "k", "ls": "ls", "grid": "grid", "task": "task", "path": "path", "dirs": "directions",
+         "box": "box", "fmin": "fmin", "fmax": "fmax", "accel": "accel", "min-height": "min_height",
+         "duration": "duration", "vmax": "vmax", "amax": "amax", "dt": "dt", "fd-dt": "fd_dt",
+         "leg-mass": "leg_mass", "config": "config", "backend": "backend"}
+_FLAG = _re.compile(r"--([a-z][a-z-]*)(?: (`[^`]*`|[^\s:,;]+))?")
+
+
+def _named(message):
+    """A CLI message with its flags written as the Python arguments (`--grid 1` → `grid=1`)."""
+    def one(m):
+        name = _ARGS.get(m.group(1))
+        if name is None:
+            return m.group(0)
+        return f"{name}={m.group(2)}" if m.group(2) else name
+    return _FLAG.sub(one, message)
+
+
+def _call(f, *args):
+    """A native call whose ValueError speaks of the Python arguments."""
+    try:
+        return f(*args)
+    except ValueError as e:
+        raise ValueError(_named(str(e))) from None
+
+
+def _count(v, name, why):
+    """A whole number ≥ 0 for the native call (None stays None); ValueError naming the argument
+    for what no conversion may take (a negative count would raise OverflowError there). `why`:
+    the CLI's words for a count that is too small; the native call checks the rest."""
+    if v is None:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, _np.integer)):
+        raise ValueError(f"{name}={v!r}: must be a whole number")
+    if v < 0:
+        raise ValueError(f"{name}={v}: {why}")
+    return int(v)
 
 
 def _accel(accel):
@@ -77,11 +118,13 @@ def _float(v, name):
         raise ValueError(f"invalid {name}: {v!r} (must be a number)") from None
 
 
-def evaluate(points, k, ls, accel="5g", fmin=10.0, fmax=None, directions=None, config=None, backend="cpu"):
+def evaluate(points, k=None, ls=None, accel=None, fmin=None, fmax=None, directions=None, config=None,
+             backend="cpu"):
     """Tensions, acceleration capability and flags at positions, as ``wsmap eval``.
 
-    points: (N, 3) array of platform positions, m. k: spring stiffness, N/m. ls: free length,
-    m. accel: required acceleration magnitude, m/s² or a string such as "5g". fmin, fmax:
+    points: (N, 3) array of platform positions, m (finite). k: spring stiffness, N/m; ls: free
+    length, m (the config's design, else 1300 N/m and 0.6 m; a robot without a leg needs
+    neither). accel: required acceleration magnitude, m/s² or a string such as "5g". fmin, fmax:
     group tension limits, N. directions: None (exact bounds), an int (that many Fibonacci
     directions) or an (M, 3) array. backend: "auto", "gpu" or "cpu".
 
@@ -96,23 +139,30 @@ def evaluate(points, k, ls, accel="5g", fmin=10.0, fmax=None, directions=None, c
     pts = _np.ascontiguousarray(points, dtype=_np.float64)
     if pts.ndim != 2:
         raise ValueError(f"points: expected an (N, 3) array, got {pts.ndim} dimension(s)")
-    return _native.evaluate(pts, _float(k, "k"), _float(ls, "ls"), _accel(accel), _float(fmin, "fmin"),
-                            _float(fmax, "fmax"), n, d, cp, cd, backend)
+    return _call(_native.evaluate, pts, _float(k, "k"), _float(ls, "ls"), _accel(accel),
+                 _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, backend)
 
 
-def sweep(k, ls, task="inscribed", grid=24, accel="5g", fmin=10.0, fmax=None, directions=None,
-          config=None, backend="auto", min_height=0.25):
+def sweep(k=None, ls=None, task=None, grid=None, accel=None, fmin=None, fmax=None, directions=None,
+          config=None, backend="auto", min_height=None):
     """Every (k, L_s) candidate over a task workspace, as ``wsmap sweep``.
 
     k, ls: 1-D arrays of values; the candidates are their product (L_s outer, k inner, the
-    order of sweep.csv). task: "inscribed", "inscribed:h=H", "cylinder:r=R,top=T,bottom=B",
-    "path:paper" or "points:FILE". grid: task grid points per axis. min_height: least task
-    height of the design rule, m.
+    order of sweep.csv); None: the config's ``[sweep]`` values, else 200..=6000 N/m (96) and
+    0.3..=1.5 m (64). task: "inscribed", "inscribed:h=H", "cylinder:r=R,top=T,bottom=B",
+    "path:paper" or "points:FILE" (default inscribed). grid: task grid points per axis
+    (default 24). min_height: least task height of the design rule, m (default 0.25).
 
     Returns a dict with the sweep.csv columns as arrays (k, ls, task_height, t_min, t_max,
     accel_min, task_reachable, feasible, n_points, n_reachable, n_feasible and the positions
     t_min_x … accel_min_z), plus "optimum": the design rule's optimum as a dict of those
-    columns, or None when no candidate is feasible, and "design_curve": the exact design curve
+    columns, or None when no candidate is feasible; "optimum_exact": the rule's optimum with k
+    continuous (summary.json's, a dict: k, ls, t_min, t_max, task_height, k_max, k_attained,
+    inside_requested_k_range, binding) or None; "pareto_front": the feasible candidates not
+    dominated in (least T_max, largest task height), a list of dicts like "optimum";
+    "no_feasible_design": why no candidate meets the rule (counts per failed requirement and
+    the reason at the candidate with the largest T_min), None when one does; and
+    "design_curve": the exact design curve
     (design_curve.csv's columns as arrays — ls, k_min, k_max, t_min, t_max, task_height,
     feasible, k_min_attained, n_points, k_min_points and where k_min, k_max and t_max are
     attained, k_min_x … t_max_z — and "reason"; k_max is inf without fmax). The curve's values
@@ -121,20 +171,24 @@ def sweep(k, ls, task="inscribed", grid=24, accel="5g", fmin=10.0, fmax=None, di
     For a general cable robot with the leg (a config with ``[[mechanism.cable]]`` anchors and
     ``leg = true``) the columns are those of its sweep.csv (k, ls, task_height, accel_min,
     spring_force_max, n_points, n_reachable, n_feasible, feasible, accel_min_x … _z), the
-    optimum is its rule's (least peak spring force), and "design_curve" has ls, k_min, k_max,
-    spring_force_max, k_best, accel_best, task_height, feasible, n_points and "reason".
+    optimum is its rule's (least peak spring force), "optimum_exact" its exact one,
+    "pareto_front" and "no_feasible_design" None (one objective), and "design_curve" has ls,
+    k_min, k_max, spring_force_max, k_best, accel_best, task_height, feasible, n_points and
+    "reason".
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)
-    cols, optimum = _native.sweep(_values(k, "k"), _values(ls, "ls"), str(task), int(grid),
-                                  float(min_height), _accel(accel), _float(fmin, "fmin"),
-                                  _float(fmax, "fmax"), n, d, cp, cd, backend)
-    cols["optimum"] = _json.loads(optimum)
+    cols, results = _call(_native.sweep, None if k is None else _values(k, "k"),
+                          None if ls is None else _values(ls, "ls"),
+                          None if task is None else str(task), _count(grid, "grid", "must be between 2 and 512"),
+                          _float(min_height, "min_height"), _accel(accel), _float(fmin, "fmin"),
+                          _float(fmax, "fmax"), n, d, cp, cd, backend)
+    cols.update(_json.loads(results))
     return cols
 
 
-def map(k, ls, grid=128, accel="5g", fmin=10.0, fmax=None, directions=None, config=None, backend="auto",
-        box=None):
+def map(k=None, ls=None, grid=128, accel=None, fmin=None, fmax=None, directions=None, config=None,
+        backend="auto", box=None):
     """One design over the dense 3-D grid of its reachable box, as ``wsmap --k … --ls …``.
 
     Returns a dict with the fields t_min, t_max, accel_max (float64, NaN at singular
@@ -154,28 +208,52 @@ def map(k, ls, grid=128, accel="5g", fmin=10.0, fmax=None, directions=None, conf
         if len(b) != 6:
             raise ValueError(f"box: expected 6 numbers x0, x1, y0, y1, z0, z1 (m), got {len(b)}")
         box = ",".join(repr(v) for v in b)
-    return _native.map(_float(k, "k"), _float(ls, "ls"), int(grid), _accel(accel), _float(fmin, "fmin"),
-                       _float(fmax, "fmax"), n, d, cp, cd, backend, box)
+    return _call(_native.map, _float(k, "k"), _float(ls, "ls"), _count(grid, "grid", "need at least 2 points per axis"), _accel(accel),
+                 _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, backend, box)
 
 
-def trajectory(path="paper", k=1300.0, ls=0.6, dt=1e-3, fd_dt=1e-4, leg_mass=0.0, duration=None,
-               vmax=None, amax=None, accel="5g", fmin=10.0, fmax=None, config=None):
+def trajectory(path="paper", k=None, ls=None, dt=1e-3, fd_dt=1e-4, leg_mass=0.0, duration=None,
+               vmax=None, amax=None, accel=None, fmin=None, fmax=None, config=None):
     """A trajectory's inverse and forward dynamics, as ``wsmap traj``.
 
-    path: "paper" (eq. 44), "door" (Table 2), a CSV file of t,x,y,z samples, or
-    "waypoints:FILE.csv". Returns a dict of arrays with traj.csv's columns (t, x, y, z, vx …
-    fd_error; in_workspace as bool) and "jumps": the detected discontinuities, a list of dicts.
+    path: "paper" (eq. 44), "door" (Table 2), a CSV file of t,x,y,z samples, "waypoints:FILE.csv",
+    or an array: (N, 3) waypoints x, y, z (m, joined by quintic segments as ``waypoints:``) or
+    (N, 4) samples t, x, y, z (s, m). Returns a dict of arrays with traj.csv's columns (t, x, y,
+    z, vx … fd_error; in_workspace as bool), "tensions": the tensions as one (N, n) array (the
+    columns tension1…n), and "jumps": the detected discontinuities, a list of dicts.
     For a general cable robot (a config with ``[[mechanism.cable]]`` anchors) the columns are
     those of its traj.csv: length1…n, length1_rate…n, the least 2-norm tensions tension1…n,
     margin_fmin, margin_fmax, accel_margin, within_bounds and in_workspace (bool), fd_x … fd_error.
     """
     cp, cd = _config(config)
-    cols, jumps = _native.trajectory(str(path), _float(k, "k"), _float(ls, "ls"), float(dt), float(fd_dt),
-                                     float(leg_mass), _float(duration, "duration"), _float(vmax, "vmax"),
-                                     _float(amax, "amax"), _accel(accel), _float(fmin, "fmin"),
-                                     _float(fmax, "fmax"), cp, cd)
+    with _tempfile.TemporaryDirectory() as tmp:
+        path = _path(path, tmp)
+        cols, jumps = _call(_native.trajectory, path, _float(k, "k"), _float(ls, "ls"), _float(dt, "dt"),
+                            _float(fd_dt, "fd_dt"), _float(leg_mass, "leg_mass"),
+                            _float(duration, "duration"), _float(vmax, "vmax"), _float(amax, "amax"),
+                            _accel(accel), _float(fmin, "fmin"), _float(fmax, "fmax"), cp, cd)
     cols["jumps"] = _json.loads(jumps)
+    names = sorted((c for c in cols if _re.fullmatch(r"tension\d+", c)), key=lambda c: int(c[7:]))
+    cols["tensions"] = _np.column_stack([cols[c] for c in names]) if names else None
     return cols
+
+
+def _path(path, tmp):
+    """`path` as ``wsmap traj --path`` takes it: names and files as they are; an (N, 3) array
+    of waypoints or an (N, 4) array of samples t, x, y, z written to a CSV file in `tmp`."""
+    if isinstance(path, (str, _os.PathLike)):
+        return str(path)
+    a = _np.asarray(path, dtype=_np.float64)
+    if a.ndim != 2 or a.shape[1] not in (3, 4) or len(a) < 2:
+        raise ValueError(f"path: expected a name, a file, or an (N, 3) or (N, 4) array with N ≥ 2, "
+                         f"got an array of shape {a.shape}")
+    if not _np.isfinite(a).all():
+        i = int(_np.argwhere(~_np.isfinite(a))[0][0])
+        raise ValueError(f"path[{i}]: not a finite number")
+    f = _os.path.join(tmp, "path.csv")
+    head = "x,y,z" if a.shape[1] == 3 else "t,x,y,z"
+    _np.savetxt(f, a, delimiter=",", header=head, comments="", fmt="%.17g")
+    return f"waypoints:{f}" if a.shape[1] == 3 else f
 
 
 def devices():

@@ -1,6 +1,7 @@
 """Type stub of wsmap: workspace maps and spring design for the 3-DOF translational
 cable-driven parallel robot of ZHU et al. 2021 (SI units, z down). Every function raises
-ValueError with the wsmap CLI's one-line message on bad input."""
+ValueError with the wsmap CLI's one-line message on bad input, naming the Python argument.
+An argument left None takes the config's value, else the CLI's default."""
 
 from os import PathLike
 from typing import Any, Literal, Mapping, Optional, Sequence, Union
@@ -20,10 +21,10 @@ Config = Union[None, str, PathLike, Mapping[str, Any]]
 
 def evaluate(
     points: npt.ArrayLike,
-    k: float,
-    ls: float,
-    accel: Accel = "5g",
-    fmin: Optional[float] = 10.0,
+    k: Optional[float] = None,
+    ls: Optional[float] = None,
+    accel: Accel = None,
+    fmin: Optional[float] = None,
     fmax: Optional[float] = None,
     directions: Directions = None,
     config: Config = None,
@@ -36,23 +37,25 @@ def evaluate(
     """
 
 def sweep(
-    k: npt.ArrayLike,
-    ls: npt.ArrayLike,
-    task: str = "inscribed",
-    grid: int = 24,
-    accel: Accel = "5g",
-    fmin: Optional[float] = 10.0,
+    k: Optional[npt.ArrayLike] = None,
+    ls: Optional[npt.ArrayLike] = None,
+    task: Optional[str] = None,
+    grid: Optional[int] = None,
+    accel: Accel = None,
+    fmin: Optional[float] = None,
     fmax: Optional[float] = None,
     directions: Directions = None,
     config: Config = None,
     backend: Backend = "auto",
-    min_height: float = 0.25,
+    min_height: Optional[float] = None,
 ) -> dict[str, Any]:
     """Every (k, L_s) candidate (their product, L_s outer) over a task workspace, as `wsmap sweep`.
 
     Keys: the sweep.csv columns as arrays (k, ls, task_height, t_min, t_max, accel_min,
     task_reachable, feasible, n_points, n_reachable, n_feasible, t_min_x … accel_min_z),
-    "optimum": the design rule's optimum (a dict of those columns) or None, and "design_curve":
+    "optimum": the design rule's optimum (a dict of those columns) or None, "optimum_exact"
+    (k continuous, summary.json's), "pareto_front" (list of dicts), "no_feasible_design" (why
+    none, or None), and "design_curve":
     the exact design curve, design_curve.csv's columns as arrays plus "reason" (k continuous:
     the optimal k of each L_s is its k_min; over the continuous task cylinder, with
     k_min_points the reduction over its sample points and k_min_x … t_max_z where each bound
@@ -60,11 +63,11 @@ def sweep(
     """
 
 def map(
-    k: float,
-    ls: float,
+    k: Optional[float] = None,
+    ls: Optional[float] = None,
     grid: int = 128,
-    accel: Accel = "5g",
-    fmin: Optional[float] = 10.0,
+    accel: Accel = None,
+    fmin: Optional[float] = None,
     fmax: Optional[float] = None,
     directions: Directions = None,
     config: Config = None,
@@ -80,23 +83,24 @@ def map(
     """
 
 def trajectory(
-    path: str = "paper",
-    k: float = 1300.0,
-    ls: float = 0.6,
+    path: Union[str, PathLike, npt.ArrayLike] = "paper",
+    k: Optional[float] = None,
+    ls: Optional[float] = None,
     dt: float = 1e-3,
     fd_dt: float = 1e-4,
     leg_mass: float = 0.0,
     duration: Optional[float] = None,
     vmax: Optional[float] = None,
     amax: Optional[float] = None,
-    accel: Accel = "5g",
-    fmin: Optional[float] = 10.0,
+    accel: Accel = None,
+    fmin: Optional[float] = None,
     fmax: Optional[float] = None,
     config: Config = None,
 ) -> dict[str, Any]:
-    """Inverse and forward dynamics along a path ("paper", "door", FILE.csv, "waypoints:FILE.csv"),
-    as `wsmap traj`. Keys: traj.csv's columns as arrays (in_workspace bool) and "jumps": the
-    detected discontinuities (list of dicts)."""
+    """Inverse and forward dynamics along a path ("paper", "door", FILE.csv, "waypoints:FILE.csv",
+    an (N, 3) array of waypoints or an (N, 4) array t, x, y, z), as `wsmap traj`. Keys: traj.csv's
+    columns as arrays (in_workspace bool), "tensions" ((N, n) array) and "jumps": the detected
+    discontinuities (list of dicts)."""
 
 def devices() -> list[dict[str, Any]]:
     """The GPU adapters wgpu can see: name, backend, device_type, driver, shader_f64, limits."""
