@@ -350,3 +350,51 @@ fn general_sweep_through_the_cli() {
         "a refusal writes nothing"
     );
 }
+
+/// The CPU brute force evaluates each candidate from the point's lines in k (its facets
+/// computed once for every candidate): at every point and k it equals the exact test itself
+/// (`evaluate_general`, the facets' distances at that k's rest wrench) to rounding, flags
+/// exactly, with and without f_max.
+#[test]
+fn a_pose_s_lines_at_k_equal_the_exact_test() {
+    let mut rng = common::Rng::new(11);
+    for fmax in [None, Some(120.0)] {
+        let mut cfg = example("leg4.toml");
+        cfg.requirements.fmax = fmax;
+        let anchors = cfg.anchors();
+        let p = plan(cfg.clone(), vec![1300.0], vec![0.6], "inscribed", 6);
+        let mut compared = 0;
+        for _ in 0..3000 {
+            let ls = rng.uniform(0.3, 1.3);
+            let k = rng.uniform(50.0, 8000.0);
+            let pt = wsmap::physics::Vec3::new(
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(0.3, 1.5),
+            );
+            let lines = wsmap::sweep::general::PoseLines::at(&p, &anchors, ls, &pt);
+            let (m, a) = (cfg.mechanism.mass, cfg.requirements.accel.value);
+            let got = lines.at_k(k, m, a);
+            let d = Design { k, ls };
+            let want = evaluate_general(&cfg.mechanism, &d, &cfg.requirements, &anchors, true, &pt);
+            if want.singular {
+                assert!(got.accel_max.is_nan() && !got.reachable);
+                continue;
+            }
+            assert_eq!(
+                (got.reachable, got.feasible),
+                (want.reachable, want.feasible),
+                "{pt:?} k {k}"
+            );
+            let close = got.accel_max == want.accel_max
+                || (got.accel_max - want.accel_max).abs() <= 1e-12 * want.accel_max.abs().max(1.0);
+            assert!(
+                close,
+                "{pt:?} k {k}: {} vs {}",
+                got.accel_max, want.accel_max
+            );
+            compared += 1;
+        }
+        assert!(compared > 2500, "{compared}");
+    }
+}

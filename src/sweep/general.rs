@@ -80,7 +80,14 @@ pub struct PoseLines {
     /// `None`: a singular pose.
     pub accel: Option<Vec<(f64, f64)>>,
     pub rest: Option<Vec<(f64, f64)>>,
+    /// At and beyond the spring's free length the lines take the spring as free
+    /// ([`spring_extension`](crate::physics::spring_extension)); the exact test's linear law
+    /// F_k = k (L_s + S − |p|) there, as (accel, rest) lines, for [`PoseLines::at_k`].
+    pub linear: Option<(Lines, Lines)>,
 }
+
+/// Lines (α, β) in k: the capability (α + β k)/m of one facet each.
+pub type Lines = Vec<(f64, f64)>;
 
 impl PoseLines {
     pub fn at(plan: &SweepPlan, anchors: &[Vec3], ls: f64, p: &Vec3) -> PoseLines {
@@ -93,6 +100,7 @@ impl PoseLines {
                 leg_ok,
                 accel: None,
                 rest: None,
+                linear: None,
             };
         };
         let p_hat = p / len;
@@ -100,11 +108,58 @@ impl PoseLines {
         let compression = crate::physics::spring_extension(mech, ls, len);
         let fmax = req.fmax.unwrap_or(f64::INFINITY);
         let mg = (mech.mass, mech.gravity);
+        let lines = |c: f64| {
+            (
+                capability_lines(&u, &p_hat, c, mg, req.fmin, fmax),
+                // Reachable: every cable taut at rest, no upper limit (docs/MODEL.md §3).
+                capability_lines(&u, &p_hat, c, mg, 0.0, f64::INFINITY),
+            )
+        };
+        let (accel, rest) = lines(compression);
+        let free = ls + mech.rod_length - len;
+        let linear = (free != compression).then(|| {
+            let (a, r) = lines(free);
+            (a.unwrap_or_default(), r.unwrap_or_default())
+        });
         PoseLines {
             leg_ok,
-            accel: capability_lines(&u, &p_hat, compression, mg, req.fmin, fmax),
-            // Reachable: every cable taut at rest, no upper limit (docs/MODEL.md §3).
-            rest: capability_lines(&u, &p_hat, compression, mg, 0.0, f64::INFINITY),
+            accel,
+            rest,
+            linear,
+        }
+    }
+
+    /// What the point is at stiffness `k`: the least of its capability lines (+∞ without one:
+    /// no f_max bounds it), reachable where its rest lines are all > 0 inside the leg's
+    /// limits, feasible where moreover the capability reaches `accel` (NaN and neither for a
+    /// singular pose). The brute force's evaluation of one candidate from the pose's lines:
+    /// equal to [`evaluate_general`](crate::physics::cables::evaluate_general) at that k to
+    /// rounding (its facets' distances, regrouped as lines in k; with its linear spring law
+    /// beyond the free length).
+    pub fn at_k(&self, k: f64, mass: f64, accel: f64) -> PointEval {
+        let least = |lines: &[(f64, f64)]| {
+            lines
+                .iter()
+                .map(|&(al, be)| (al + be * k) / mass)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let (Some(acc), Some(rest)) = (&self.accel, &self.rest) else {
+            return PointEval {
+                accel_max: f64::NAN,
+                reachable: false,
+                feasible: false,
+            };
+        };
+        let (acc, rest) = match &self.linear {
+            Some((a, r)) => (a, r),
+            None => (acc, rest),
+        };
+        let accel_max = least(acc);
+        let reachable = self.leg_ok && least(rest) > 0.0;
+        PointEval {
+            accel_max,
+            reachable,
+            feasible: reachable && accel_max >= accel,
         }
     }
 
@@ -537,7 +592,9 @@ impl LsModel {
         rows_from_lines(plan, self)
     }
 
-    /// Candidates `ks` of this L_s through the backend, each evaluated at every task point.
+    /// Candidates `ks` of this L_s, each evaluated at every task point: on the CPU from each
+    /// point's lines in k (its facets, computed once for every candidate: [`PoseLines::at_k`]),
+    /// on a GPU by the backend's exact test per candidate.
     fn brute_rows(
         &self,
         plan: &SweepPlan,
@@ -546,6 +603,20 @@ impl LsModel {
         ks: &[f64],
         progress: &dyn crate::progress::Progress,
     ) -> Result<Vec<GeneralRow>> {
+        if be.info().kind == crate::backend::BackendKind::Cpu {
+            use rayon::prelude::*;
+            let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
+            let rows = ks
+                .par_iter()
+                .map(|&k| {
+                    let evals: Vec<PointEval> =
+                        self.lines.iter().map(|l| l.at_k(k, m, a)).collect();
+                    GeneralRow::of(&Design { k, ls: self.ls }, self.shape, &self.points, &evals)
+                })
+                .collect();
+            progress.inc(ks.len() as u64);
+            return Ok(rows);
+        }
         let mut rows = Vec::with_capacity(ks.len());
         for &k in ks {
             let d = Design { k, ls: self.ls };
