@@ -503,9 +503,10 @@ fn the_readme_mechanism_examples_run() {
     }
     assert!(ran >= 8, "{ran} README commands run");
     let outputs = common::entries(&dir.path().join("outputs"));
+    // Every default folder its own: a general robot's sweep beside its map (`…_4cables`).
     for d in [
         "map_4cables",
-        "sweep",
+        "sweep_4cables",
         "traj_cable_camera_path_4cables",
         "traj_door_8cables",
     ] {
