@@ -29,7 +29,8 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 except ImportError:
-    raise SystemExit("matplotlib is not installed: pip install matplotlib")
+    print("no figure: matplotlib is not installed (pip install matplotlib)")
+    raise SystemExit(0)
 
 fig, ax = plt.subplots(figsize=(7, 5))
 # Diverging colours centred on f_min: slack designs red, feasible ones blue.

@@ -111,14 +111,44 @@ fn to_toml_at(v: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<toml::V
     }
 }
 
-/// The model flags from the Python arguments (`None` = not given, as an absent CLI flag).
+/// The mechanism parameters Python takes as keyword arguments, by their config-file names.
+const MECHANISM_KEYS: [&str; 7] = [
+    "base_radius",
+    "platform_radius",
+    "mass",
+    "rod_length",
+    "gravity",
+    "swing_limit_deg",
+    "compression_limit",
+];
+
+/// The model flags from the Python arguments (`None` = not given, as an absent CLI flag);
+/// `mech`: mechanism parameters by their config-file names (as the CLI's `--mass` …).
 fn common(
     accel: Option<String>,
     fmin: Option<f64>,
     fmax: Option<f64>,
     config_path: Option<String>,
     config: Option<&Bound<'_, PyDict>>,
+    mech: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<CommonModelArgs> {
+    let mut m = [None; 7];
+    if let Some(d) = mech {
+        for (key, value) in d.iter() {
+            let key: String = key.extract()?;
+            let Some(i) = MECHANISM_KEYS.iter().position(|k| *k == key) else {
+                return Err(PyValueError::new_err(format!(
+                    "{key}=: not a mechanism parameter (one of {})",
+                    MECHANISM_KEYS.join(", ")
+                )));
+            };
+            if !value.is_none() {
+                m[i] = Some(value.extract::<f64>().map_err(|_| {
+                    PyValueError::new_err(format!("{key}={value}: must be a number"))
+                })?);
+            }
+        }
+    }
     let accel = accel
         .map(|a| {
             a.parse().map_err(|e: String| {
@@ -139,13 +169,13 @@ fn common(
         accel,
         fmin,
         fmax,
-        base_radius: None,
-        platform_radius: None,
-        mass: None,
-        rod_length: None,
-        gravity: None,
-        swing_limit: None,
-        compression_limit: None,
+        base_radius: m[0],
+        platform_radius: m[1],
+        mass: m[2],
+        rod_length: m[3],
+        gravity: m[4],
+        swing_limit: m[5],
+        compression_limit: m[6],
     })
 }
 
@@ -246,13 +276,21 @@ fn evaluate<'py>(
     dirs: Option<PyReadonlyArray2<'py, f64>>,
     config_path: Option<String>,
     config: Option<Bound<'py, PyDict>>,
+    mech: Option<Bound<'py, PyDict>>,
     backend: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = positions(&points, "points")?;
     let model = ModelArgs {
         k,
         ls,
-        common: common(accel, fmin, fmax, config_path, config.as_ref())?,
+        common: common(
+            accel,
+            fmin,
+            fmax,
+            config_path,
+            config.as_ref(),
+            mech.as_ref(),
+        )?,
     };
     let (dir_args, list) = directions(dirs_n, dirs)?;
     let choice = backend_choice(backend)?;
@@ -335,6 +373,7 @@ fn sweep<'py>(
     dirs: Option<PyReadonlyArray2<'py, f64>>,
     config_path: Option<String>,
     config: Option<Bound<'py, PyDict>>,
+    mech: Option<Bound<'py, PyDict>>,
     backend: &str,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let (dir_args, list) = directions(dirs_n, dirs)?;
@@ -355,7 +394,14 @@ fn sweep<'py>(
         merge: None,
         allow_mixed: false,
         output: None,
-        model: common(accel, fmin, fmax, config_path, config.as_ref())?,
+        model: common(
+            accel,
+            fmin,
+            fmax,
+            config_path,
+            config.as_ref(),
+            mech.as_ref(),
+        )?,
         dirs: dir_args,
         run: run_args(backend_choice(backend)?),
     };
@@ -547,6 +593,7 @@ fn map<'py>(
     dirs: Option<PyReadonlyArray2<'py, f64>>,
     config_path: Option<String>,
     config: Option<Bound<'py, PyDict>>,
+    mech: Option<Bound<'py, PyDict>>,
     backend: &str,
     bbox: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -559,7 +606,14 @@ fn map<'py>(
         model: ModelArgs {
             k,
             ls,
-            common: common(accel, fmin, fmax, config_path, config.as_ref())?,
+            common: common(
+                accel,
+                fmin,
+                fmax,
+                config_path,
+                config.as_ref(),
+                mech.as_ref(),
+            )?,
         },
         dirs: dir_args,
         run: run_args(backend_choice(backend)?),
@@ -680,6 +734,7 @@ fn trajectory<'py>(
     fmax: Option<f64>,
     config_path: Option<String>,
     config: Option<Bound<'py, PyDict>>,
+    mech: Option<Bound<'py, PyDict>>,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let args = TrajArgs {
         path,
@@ -693,7 +748,14 @@ fn trajectory<'py>(
         model: ModelArgs {
             k,
             ls,
-            common: common(accel, fmin, fmax, config_path, config.as_ref())?,
+            common: common(
+                accel,
+                fmin,
+                fmax,
+                config_path,
+                config.as_ref(),
+                mech.as_ref(),
+            )?,
         },
         run: run_args(BackendChoice::Cpu),
     };

@@ -9,6 +9,7 @@ import json
 import os
 import pathlib
 import subprocess
+import sys
 import threading
 import time
 
@@ -367,3 +368,45 @@ def test_sweep_returns_what_summary_json_says(tmp_path):
     none = json.loads((tmp_path / "n" / "summary.json").read_text())
     r = wsmap.sweep([200, 300], [0.3], backend="cpu")
     assert r["optimum"] is None and r["no_feasible_design"] == none["no_feasible_design"]
+
+
+def test_evaluate_broadcasts_designs_and_map_masks_the_unreachable():
+    pts = np.array([[0.0, 0.0, 0.8], [0.1, 0.0, 0.85], [0.0, 0.1, 0.9], [0.05, 0.05, 0.75]])
+    ks = np.array([800.0, 1300.0, 800.0, 2000.0])
+    r = wsmap.evaluate(pts, ks, 0.6)
+    for i in range(len(pts)):
+        one = wsmap.evaluate(pts[i:i + 1], ks[i], 0.6)
+        for c in ("t_min", "t_max", "accel_max", "spring_force"):
+            assert r[c][i] == one[c][0], c
+        assert r["reachable"][i] == one["reachable"][0]
+    with pytest.raises(ValueError, match="one value per point"):
+        wsmap.evaluate(pts, [800.0, 1300.0], 0.6)
+    m = wsmap.map(1300, 0.6, grid=6, backend="cpu", masked=True)
+    plain = wsmap.map(1300, 0.6, grid=6, backend="cpu")
+    assert isinstance(m["t_min"], np.ma.MaskedArray)
+    assert np.array_equal(m["t_min"].mask, ~plain["reachable"])
+    assert np.array_equal(m["t_min"].filled(np.nan)[plain["reachable"]], plain["t_min"][plain["reachable"]])
+
+
+def test_mechanism_parameters_are_keyword_arguments(tmp_path):
+    pts = np.array([[0.0, 0.0, 0.8], [0.1, 0.05, 0.85]])
+    f = tmp_path / "p.csv"
+    np.savetxt(f, pts, delimiter=",", header="x,y,z", comments="")
+    cli("eval", "--points", f, "--mass", 0.8, "--base-radius", 0.35, "-o", tmp_path / "e.csv", "--backend", "cpu")
+    header, rows = read_csv((tmp_path / "e.csv").read_text())
+    rows = np.array(rows)
+    r = wsmap.evaluate(pts, 1300, 0.6, mass=0.8, base_radius=0.35)
+    for c in ("t_min", "t_max", "accel_max"):
+        assert same(r[c], rows[:, header.index(c)]), c
+    with pytest.raises(ValueError, match="masss=: not a mechanism parameter"):
+        wsmap.evaluate(pts, 1300, 0.6, masss=0.8)
+    with pytest.raises(ValueError, match="mass"):
+        wsmap.evaluate(pts, 1300, 0.6, mass=-1)
+
+
+@pytest.mark.parametrize("name", ["design.py", "evaluate.py", "map_and_path.py"])
+def test_the_examples_run(name, tmp_path):
+    p = subprocess.run([sys.executable, str(ROOT / "python" / "examples" / name)], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip(), "the example prints its results"

@@ -3,6 +3,10 @@ cable-driven parallel robot of ZHU et al. 2021, over the same Rust core and back
 ``wsmap`` command line (f64 CPU reference, WGSL/wgpu GPU kernels).
 
 Numbers in, numpy arrays out, SI units (m, s, kg, N, N/m, m/s²), z axis pointing down.
+Mechanism parameters are keyword arguments with the config file's names (``mass=0.8``,
+``base_radius=``, ``platform_radius=``, ``rod_length=``, ``gravity=``, ``swing_limit_deg=``,
+``compression_limit=``), as the CLI's ``--mass`` … flags.
+
 Defaults and validation are the CLI's: an argument left ``None`` takes the value of ``config``
 (a TOML path or a dict with the config file's keys), else the CLI's default, exactly as an
 absent flag; a bad input raises ``ValueError`` with the CLI's one-line message, naming the
@@ -109,6 +113,18 @@ def _values(v, name):
     return a
 
 
+def _designs(v, name, n):
+    """k or ls for `evaluate`: None, a number, or an array broadcastable to the N points."""
+    if v is None:
+        return None
+    a = _np.asarray(v, dtype=_np.float64)
+    try:
+        return _np.broadcast_to(a, (n,))
+    except ValueError:
+        raise ValueError(f"{name}: expected a number or an array of one value per point "
+                         f"({n}), got shape {a.shape}") from None
+
+
 def _float(v, name):
     if v is None:
         return None
@@ -119,12 +135,12 @@ def _float(v, name):
 
 
 def evaluate(points, k=None, ls=None, accel=None, fmin=None, fmax=None, directions=None, config=None,
-             backend="cpu"):
+             backend="cpu", **mechanism):
     """Tensions, acceleration capability and flags at positions, as ``wsmap eval``.
 
     points: (N, 3) array of platform positions, m (finite). k: spring stiffness, N/m; ls: free
     length, m (the config's design, else 1300 N/m and 0.6 m; a robot without a leg needs
-    neither). accel: required acceleration magnitude, m/s² or a string such as "5g". fmin, fmax:
+    neither); either may be an array of N values, one design per point. accel: required acceleration magnitude, m/s² or a string such as "5g". fmin, fmax:
     group tension limits, N. directions: None (exact bounds), an int (that many Fibonacci
     directions) or an (M, 3) array. backend: "auto", "gpu" or "cpu".
 
@@ -139,12 +155,28 @@ def evaluate(points, k=None, ls=None, accel=None, fmin=None, fmax=None, directio
     pts = _np.ascontiguousarray(points, dtype=_np.float64)
     if pts.ndim != 2:
         raise ValueError(f"points: expected an (N, 3) array, got {pts.ndim} dimension(s)")
-    return _call(_native.evaluate, pts, _float(k, "k"), _float(ls, "ls"), _accel(accel),
-                 _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, backend)
+    rest = (_accel(accel), _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, mechanism, backend)
+    if _np.ndim(k) == 0 and _np.ndim(ls) == 0:
+        return _call(_native.evaluate, pts, _float(k, "k"), _float(ls, "ls"), *rest)
+    # One design per point: k and ls broadcast against the points, each design evaluated once.
+    ks, lss = _designs(k, "k", len(pts)), _designs(ls, "ls", len(pts))
+    pairs = _np.column_stack([ks if ks is not None else _np.zeros(len(pts)),
+                              lss if lss is not None else _np.zeros(len(pts))])
+    designs, which = _np.unique(pairs, axis=0, return_inverse=True)
+    out = None
+    for j, (kj, lj) in enumerate(designs):
+        at = _np.flatnonzero(which.ravel() == j)
+        r = _call(_native.evaluate, pts[at], None if ks is None else float(kj),
+                  None if lss is None else float(lj), *rest)
+        if out is None:
+            out = {c: _np.empty(len(pts), dtype=v.dtype) for c, v in r.items()}
+        for c, v in r.items():
+            out[c][at] = v
+    return out
 
 
 def sweep(k=None, ls=None, task=None, grid=None, accel=None, fmin=None, fmax=None, directions=None,
-          config=None, backend="auto", min_height=None):
+          config=None, backend="auto", min_height=None, **mechanism):
     """Every (k, L_s) candidate over a task workspace, as ``wsmap sweep``.
 
     k, ls: 1-D arrays of values; the candidates are their product (L_s outer, k inner, the
@@ -182,19 +214,20 @@ def sweep(k=None, ls=None, task=None, grid=None, accel=None, fmin=None, fmax=Non
                           None if ls is None else _values(ls, "ls"),
                           None if task is None else str(task), _count(grid, "grid", "must be between 2 and 512"),
                           _float(min_height, "min_height"), _accel(accel), _float(fmin, "fmin"),
-                          _float(fmax, "fmax"), n, d, cp, cd, backend)
+                          _float(fmax, "fmax"), n, d, cp, cd, mechanism, backend)
     cols.update(_json.loads(results))
     return cols
 
 
 def map(k=None, ls=None, grid=128, accel=None, fmin=None, fmax=None, directions=None, config=None,
-        backend="auto", box=None):
+        backend="auto", box=None, masked=False, **mechanism):
     """One design over the dense 3-D grid of its reachable box, as ``wsmap --k … --ls …``.
 
     Returns a dict with the fields t_min, t_max, accel_max (float64, NaN at singular
     positions) and reachable, static_feasible, feasible (bool), each of shape (nz, ny, nx) as in
     the .npy files; the axes x, y, z (m); and "volumes" (m³) of the reachable, statically
-    feasible and feasible workspaces. box: (x0, x1, y0, y1, z0, z1) m, as ``--box``.
+    feasible and feasible workspaces. box: (x0, x1, y0, y1, z0, z1) m, as ``--box``. masked:
+    the float fields as numpy masked arrays, masked where the position is not reachable.
 
     For a general cable robot (a config with ``[[mechanism.cable]]`` anchors) the fields are
     those of its map: accel_max (exact, hyperplane shifting), reachable and feasible, over the
@@ -208,12 +241,18 @@ def map(k=None, ls=None, grid=128, accel=None, fmin=None, fmax=None, directions=
         if len(b) != 6:
             raise ValueError(f"box: expected 6 numbers x0, x1, y0, y1, z0, z1 (m), got {len(b)}")
         box = ",".join(repr(v) for v in b)
-    return _call(_native.map, _float(k, "k"), _float(ls, "ls"), _count(grid, "grid", "need at least 2 points per axis"), _accel(accel),
-                 _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, backend, box)
+    m = _call(_native.map, _float(k, "k"), _float(ls, "ls"),
+              _count(grid, "grid", "need at least 2 points per axis"), _accel(accel),
+              _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, mechanism, backend, box)
+    if masked:
+        for name in ("t_min", "t_max", "accel_max"):
+            if name in m:
+                m[name] = _np.ma.masked_array(m[name], mask=~m["reachable"])
+    return m
 
 
 def trajectory(path="paper", k=None, ls=None, dt=1e-3, fd_dt=1e-4, leg_mass=0.0, duration=None,
-               vmax=None, amax=None, accel=None, fmin=None, fmax=None, config=None):
+               vmax=None, amax=None, accel=None, fmin=None, fmax=None, config=None, **mechanism):
     """A trajectory's inverse and forward dynamics, as ``wsmap traj``.
 
     path: "paper" (eq. 44), "door" (Table 2), a CSV file of t,x,y,z samples, "waypoints:FILE.csv",
@@ -231,7 +270,7 @@ def trajectory(path="paper", k=None, ls=None, dt=1e-3, fd_dt=1e-4, leg_mass=0.0,
         cols, jumps = _call(_native.trajectory, path, _float(k, "k"), _float(ls, "ls"), _float(dt, "dt"),
                             _float(fd_dt, "fd_dt"), _float(leg_mass, "leg_mass"),
                             _float(duration, "duration"), _float(vmax, "vmax"), _float(amax, "amax"),
-                            _accel(accel), _float(fmin, "fmin"), _float(fmax, "fmax"), cp, cd)
+                            _accel(accel), _float(fmin, "fmin"), _float(fmax, "fmax"), cp, cd, mechanism)
     cols["jumps"] = _json.loads(jumps)
     names = sorted((c for c in cols if _re.fullmatch(r"tension\d+", c)), key=lambda c: int(c[7:]))
     cols["tensions"] = _np.column_stack([cols[c] for c in names]) if names else None

@@ -1,7 +1,9 @@
 """Type stub of wsmap: workspace maps and spring design for the 3-DOF translational
 cable-driven parallel robot of ZHU et al. 2021 (SI units, z down). Every function raises
 ValueError with the wsmap CLI's one-line message on bad input, naming the Python argument.
-An argument left None takes the config's value, else the CLI's default."""
+An argument left None takes the config's value, else the CLI's default. `**mechanism`: the
+config file's mechanism names (mass, base_radius, platform_radius, rod_length, gravity,
+swing_limit_deg, compression_limit), as the CLI's flags."""
 
 from os import PathLike
 from typing import Any, Literal, Mapping, Optional, Sequence, Union
@@ -21,14 +23,15 @@ Config = Union[None, str, PathLike, Mapping[str, Any]]
 
 def evaluate(
     points: npt.ArrayLike,
-    k: Optional[float] = None,
-    ls: Optional[float] = None,
+    k: Union[None, float, npt.ArrayLike] = None,
+    ls: Union[None, float, npt.ArrayLike] = None,
     accel: Accel = None,
     fmin: Optional[float] = None,
     fmax: Optional[float] = None,
     directions: Directions = None,
     config: Config = None,
     backend: Backend = "cpu",
+    **mechanism: Optional[float],
 ) -> dict[str, np.ndarray]:
     """Tensions, acceleration capability and flags at (N, 3) positions, as `wsmap eval`.
 
@@ -48,6 +51,7 @@ def sweep(
     config: Config = None,
     backend: Backend = "auto",
     min_height: Optional[float] = None,
+    **mechanism: Optional[float],
 ) -> dict[str, Any]:
     """Every (k, L_s) candidate (their product, L_s outer) over a task workspace, as `wsmap sweep`.
 
@@ -73,6 +77,8 @@ def map(
     config: Config = None,
     backend: Backend = "auto",
     box: Optional[Sequence[float]] = None,
+    masked: bool = False,
+    **mechanism: Optional[float],
 ) -> dict[str, Any]:
     """One design on the dense grid of its reachable box, as `wsmap --k … --ls …`.
 
@@ -96,6 +102,7 @@ def trajectory(
     fmin: Optional[float] = None,
     fmax: Optional[float] = None,
     config: Config = None,
+    **mechanism: Optional[float],
 ) -> dict[str, Any]:
     """Inverse and forward dynamics along a path ("paper", "door", FILE.csv, "waypoints:FILE.csv",
     an (N, 3) array of waypoints or an (N, 4) array t, x, y, z), as `wsmap traj`. Keys: traj.csv's
