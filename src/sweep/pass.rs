@@ -13,10 +13,10 @@ use crate::model::Design;
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// What one L_s took, thread seconds: the task and its pose terms, the rows, the curve point.
+/// What one L_s took, thread seconds: its rows and its curve point (the task and its pose
+/// terms, shared by both, are split between them in the same proportion).
 #[derive(Clone, Copy, Default)]
 struct Spent {
-    terms: f64,
     rows: f64,
     curve: f64,
 }
@@ -39,13 +39,9 @@ pub fn rows_and_curve(
         .lss
         .par_iter()
         .map(|&ls| {
-            let t = Instant::now();
             let (tp, height) = plan.task_at(&Design { k: plan.ks[0], ls });
             let terms = TaskTerms::of(&plan.cfg.mechanism, &plan.dirs, &tp.0);
-            let mut spent = Spent {
-                terms: t.elapsed().as_secs_f64(),
-                ..Spent::default()
-            };
+            let mut spent = Spent::default();
             let t = Instant::now();
             let rows =
                 super::lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height, &terms);
@@ -71,7 +67,6 @@ pub fn rows_and_curve(
             }
         }
         curve.push(point);
-        spent.terms += s.terms;
         spent.rows += s.rows;
         spent.curve += s.curve;
     }
