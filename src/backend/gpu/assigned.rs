@@ -54,24 +54,38 @@ pub fn from_env(env: &dyn Fn(&str) -> Option<String>) -> Result<Option<Assigned>
         if v.is_empty() || v.eq_ignore_ascii_case("NoDevFiles") {
             continue;
         }
-        let devices = v
-            .split(',')
-            .map(|d| {
-                let d = d.trim();
-                match d.parse::<u32>() {
-                    Ok(i) => Ok(DeviceRef::Index(i)),
-                    Err(_)
-                        if d.len() > 4
-                            && d.chars().all(|c| c.is_ascii_alphanumeric() || c == '-') =>
-                    {
-                        Ok(DeviceRef::Uuid(d.to_string()))
-                    }
-                    Err(_) => Err(Error::input(format!(
-                        "{var}={value}: `{d}` is neither a GPU index nor a UUID"
-                    ))),
+        let parsed = v.split(',').map(|d| {
+            let d = d.trim();
+            match d.parse::<u32>() {
+                Ok(i) => Some(DeviceRef::Index(i)),
+                Err(_)
+                    if d.len() > 4 && d.chars().all(|c| c.is_ascii_alphanumeric() || c == '-') =>
+                {
+                    Some(DeviceRef::Uuid(d.to_string()))
                 }
-            })
-            .collect::<Result<Vec<_>>>()?;
+                Err(_) => None,
+            }
+        });
+        let devices: Vec<DeviceRef> = if var.starts_with("SLURM_") {
+            // Slurm writes indices: anything else is a malformed job environment.
+            parsed
+                .zip(v.split(','))
+                .map(|(d, text)| {
+                    d.ok_or_else(|| {
+                        Error::input(format!(
+                            "{var}={value}: `{}` is neither a GPU index nor a UUID",
+                            text.trim()
+                        ))
+                    })
+                })
+                .collect::<Result<_>>()?
+        } else {
+            // CUDA's rule: the list ends at its first invalid entry (`-1` hides every GPU).
+            parsed.map_while(|d| d).collect()
+        };
+        if devices.is_empty() {
+            continue;
+        }
         return Ok(Some(Assigned {
             var,
             value: value.clone(),
@@ -355,7 +369,16 @@ mod tests {
             e.contains("GPU 1 is at PCI 0000:5d:00.0") && e.contains("unknown bus"),
             "{e}"
         );
-        assert!(from_env(&env(&[("CUDA_VISIBLE_DEVICES", "0,x")])).is_err());
+        assert!(from_env(&env(&[("SLURM_JOB_GPUS", "0,x")])).is_err());
+        // CUDA's rule: the list ends at the first invalid entry; `-1` assigns nothing.
+        let a = from_env(&env(&[("CUDA_VISIBLE_DEVICES", "2,x,3")]))
+            .unwrap()
+            .unwrap();
+        assert_eq!(a.devices, vec![DeviceRef::Index(2)]);
+        assert_eq!(
+            from_env(&env(&[("CUDA_VISIBLE_DEVICES", "-1")])).unwrap(),
+            None
+        );
     }
 
     #[test]
