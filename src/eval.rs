@@ -129,15 +129,23 @@ pub struct EvalSummary<'a> {
     pub feasible: usize,
 }
 
-/// Reads the positions and evaluates them on the backend the plan names (a general cable
-/// robot: the hyperplane-shifting test, `Backend::evaluate_cables`).
-pub fn compute(plan: &EvalPlan) -> Result<EvalResult> {
-    let cfg = &plan.config;
-    if !cfg.cables.is_seed() {
-        plan.dirs.exact_for_general_robot("--dirs", "evaluated")?;
+/// Refuses what the plan's robot does not do: sampled directions for a general robot.
+fn check(plan: &EvalPlan) -> Result<()> {
+    match plan.config.cables.is_seed() {
+        true => Ok(()),
+        false => plan.dirs.exact_for_general_robot("--dirs", "evaluated"),
     }
-    let points = read_points(&plan.points)?;
-    let mut be = backend::select_for(plan.run.backend, plan.run.quiet, &plan.config)?;
+}
+
+/// Evaluates `points` (read from the plan's file) on `be` (a general cable robot: the
+/// hyperplane-shifting test, `Backend::evaluate_cables`).
+pub fn compute(
+    plan: &EvalPlan,
+    points: Vec<Vec3>,
+    be: &mut dyn backend::Backend,
+) -> Result<EvalResult> {
+    let cfg = &plan.config;
+    check(plan)?;
     if !cfg.cables.is_seed() {
         let anchors = cfg.anchors();
         let general = be.evaluate_cables(&backend::CableJob::of(cfg, &anchors, &points))?;
@@ -170,7 +178,12 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
         Some(p) => Some(AtomicFile::create(p, plan.run.force)?),
         None => None,
     };
-    let r = compute(plan)?;
+    // The plan and the positions first: a refusal comes before the backend is chosen (and
+    // before its one-line choice is printed).
+    check(plan)?;
+    let points = read_points(&plan.points)?;
+    let mut be = backend::select_for(plan.run.backend, plan.run.quiet, &plan.config)?;
+    let r = compute(plan, points, be.as_mut())?;
     let write = |w: &mut dyn Write| match &r.general {
         Some(g) => {
             writeln!(w, "{GENERAL_EVAL_HEADER}")?;

@@ -116,27 +116,9 @@ pub fn plane_evals(
     at: f64,
     res: usize,
 ) -> Result<Vec<GeneralEval>> {
-    let coord = |i: usize, a: usize| lo[a] + (hi[a] - lo[a]) * i as f64 / (res - 1) as f64;
-    let points: Vec<Vec3> = (0..res * res)
-        .map(|k| {
-            let mut p = [0.0; 3];
-            p[ua] = coord(k % res, ua);
-            p[va] = coord(k / res, va);
-            p[fa] = at;
-            Vec3::from(p)
-        })
-        .collect();
+    let points = crate::workspace::grid::plane_points((lo, hi), (ua, va, fa), at, res);
     let anchors = cfg.anchors();
     be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))
-}
-
-/// The category of each evaluation as [`Legend::Categories`] draws it: 0 not reachable,
-/// 1 reachable, 2 feasible.
-pub fn category_values(evals: &[GeneralEval]) -> Vec<f64> {
-    evals
-        .iter()
-        .map(|e| crate::physics::Category::from_flags(e.reachable, e.feasible).raster_value())
-        .collect()
 }
 
 /// Three slices through the box centre: x–z (y = centre), y–z (x = centre), x–y (z = centre),
@@ -215,7 +197,10 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
         };
         let accel = raster(evals.iter().map(|e| e.accel_max).collect(), shown.clone());
         view.segments_from_samples(&boundary_segments(&feasible, res, res), &accel);
-        let category = raster(category_values(&evals), vec![true; res * res]);
+        let category = raster(
+            evals.iter().map(|e| e.category().raster_value()).collect(),
+            vec![true; res * res],
+        );
         let title = |what: &str| {
             format!(
                 "{what} | {} cables{}, a = {} | {plane}",

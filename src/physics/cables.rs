@@ -180,6 +180,13 @@ pub struct GeneralEval {
     pub singular: bool,
 }
 
+impl GeneralEval {
+    /// What the pose is, for the category images.
+    pub fn category(&self) -> super::Category {
+        super::Category::from_flags(self.reachable, self.feasible)
+    }
+}
+
 /// The note when `n` of `total` poses have accel_max = +inf: with no f_max the tension box is
 /// unbounded above, and cables that surround the platform (wrench closure) balance any force.
 pub fn unbounded_note(n: usize, total: usize) -> Option<String> {

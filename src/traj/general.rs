@@ -17,7 +17,6 @@ use crate::backend::Backend;
 use crate::error::Result;
 use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
-use crate::map::general::{category_values, plane_evals};
 use crate::physics::cables::{cable_units, hyperplane_shifting};
 use crate::physics::distribution::{least_norm, least_norm_unbounded, Bound, Distribution, Found};
 use crate::physics::{in_spring_range, within_swing, Vec3};
@@ -511,11 +510,13 @@ fn path_projection(
     }
     let res = 150;
     let (ua, va, fa) = if xz { (0, 2, 1) } else { (0, 1, 2) };
-    let evals = plane_evals(be, cfg, (lo, hi), (ua, va, fa), at, res)?;
+    let points = crate::workspace::grid::plane_points((lo, hi), (ua, va, fa), at, res);
+    let anchors = cfg.anchors();
+    let evals = be.evaluate_cables(&crate::backend::CableJob::of(cfg, &anchors, &points))?;
     let raster = Raster {
         nu: res,
         nv: res,
-        values: category_values(&evals),
+        values: evals.iter().map(|e| e.category().raster_value()).collect(),
         shown: vec![true; res * res],
     };
     let axis = ["x (m)", "y (m)", "z (m, down)"];

@@ -86,6 +86,26 @@ impl Grid {
     }
 }
 
+/// `res` × `res` points of a plane through the box (`lo`, `hi`), ends included: axis `ua`
+/// fastest, then `va`, axis `fa` fixed at `at` (a slice's positions, for any robot).
+pub fn plane_points(
+    (lo, hi): ([f64; 3], [f64; 3]),
+    (ua, va, fa): (usize, usize, usize),
+    at: f64,
+    res: usize,
+) -> Vec<Vec3> {
+    let coord = |i: usize, a: usize| lo[a] + (hi[a] - lo[a]) * i as f64 / (res - 1) as f64;
+    (0..res * res)
+        .map(|k| {
+            let mut p = [0.0; 3];
+            p[ua] = coord(k % res, ua);
+            p[va] = coord(k / res, va);
+            p[fa] = at;
+            Vec3::from(p)
+        })
+        .collect()
+}
+
 /// The bounding box of the spring range and swing limit (docs/MODEL.md §3): the reachable
 /// workspace lies inside it. Returns (lo, hi), m.
 pub fn reachable_box(mech: &Mechanism, design: &Design) -> ([f64; 3], [f64; 3]) {
