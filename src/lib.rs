@@ -28,6 +28,7 @@ pub mod threads;
 pub mod traj;
 pub mod ui;
 pub mod vec3;
+pub mod why;
 pub mod workspace;
 
 pub use error::{Error, Result};

@@ -15,12 +15,12 @@ use crate::io::outdir::OutputDir;
 use crate::model::{Config, Design};
 use crate::physics::{Directions, Vec3};
 use crate::ui::RunOptions;
+use crate::why::Finding;
 use crate::workspace::grid::Cylinder;
 use crate::workspace::grid::{reachable_box, Grid};
 use crate::workspace::task::{
     initial_height, task_cylinder, task_height, task_height_eq12, task_points,
 };
-use crate::workspace::why::Finding;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -741,7 +741,7 @@ pub fn compute(
         poses: tposes,
     };
     let red: CandidateReduction = be.reduce(&job)?[0];
-    let why = crate::workspace::why::explain(cfg, dirs, &tposes, &red);
+    let why = crate::why::explain(cfg, dirs, &tposes, &red);
     let h = task_height(mech, design);
     let task = TaskCylinderResult {
         height_eq11: h,

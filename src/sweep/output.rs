@@ -78,7 +78,7 @@ pub fn diagnose(plan: &SweepPlan, rows: &[Row]) -> NoFeasibleDesign {
         match crate::backend::cpu::CpuBackend::new().reduce(&job) {
             Ok(r) => WhyAtLargest::Found {
                 candidate: Candidate::of(&rows[i], i),
-                findings: crate::workspace::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &r[0]),
+                findings: crate::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &r[0]),
             },
             Err(e) => WhyAtLargest::Failed {
                 error: e.to_string(),

@@ -191,7 +191,7 @@ pub struct DesignCurveRecord {
 pub enum WhyAtLargest {
     Found {
         candidate: Candidate,
-        findings: Vec<crate::workspace::why::Finding>,
+        findings: Vec<crate::why::Finding>,
     },
     Failed {
         error: String,

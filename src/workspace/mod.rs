@@ -6,4 +6,3 @@ pub mod directions;
 pub mod grid;
 pub mod path;
 pub mod task;
-pub mod why;
