@@ -773,12 +773,6 @@ pub fn exact_optimum_record(
     plan: &SweepPlan,
     curve: &[GeneralCurvePoint],
 ) -> Option<GeneralExactOptimum> {
-    let (k_lo, k_hi) = plan
-        .ks
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
-            (a.min(k), b.max(k))
-        });
     exact_optimum(curve, plan.min_height).map(|i| {
         let p = &curve[i];
         GeneralExactOptimum {
@@ -789,7 +783,7 @@ pub fn exact_optimum_record(
             accel_best: p.accel_best.is_finite().then_some(p.accel_best),
             k_max: p.k_max.is_finite().then_some(p.k_max),
             task_height: p.task_height,
-            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
+            inside_requested_k_range: plan.requests_k(p.k_min),
         }
     })
 }

@@ -63,6 +63,12 @@ impl SweepPlan {
         (tp, height)
     }
 
+    /// Whether `k` lies within the requested k values' range.
+    pub fn requests_k(&self, k: f64) -> bool {
+        let (lo, hi) = values::span(&self.ks);
+        k >= lo && k <= hi
+    }
+
     /// The inputs as stored in shards and summaries.
     pub fn inputs(&self) -> inputs::SweepInputs {
         inputs::SweepInputs::of(self)

@@ -27,12 +27,6 @@ pub fn exact_optimum(
 ) -> Option<ExactOptimum> {
     super::design::optimum(curve, plan.min_height).map(|i| {
         let p = &curve[i];
-        let (k_lo, k_hi) = plan
-            .ks
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
-                (a.min(k), b.max(k))
-            });
         ExactOptimum {
             k: p.k_min,
             ls: p.ls,
@@ -41,7 +35,7 @@ pub fn exact_optimum(
             task_height: p.task_height,
             k_max: p.k_max.is_finite().then_some(p.k_max),
             k_attained: p.k_min_attained,
-            inside_requested_k_range: p.k_min >= k_lo && p.k_min <= k_hi,
+            inside_requested_k_range: plan.requests_k(p.k_min),
             binding: p.reason.clone(),
         }
     })

@@ -79,11 +79,7 @@ pub struct ExactOptimum {
 /// warning, shown even with `--quiet`); None inside the range.
 pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)> {
     use crate::io::readable as r;
-    let (lo, hi) = ks
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
-            (a.min(k), b.max(k))
-        });
+    let (lo, hi) = super::values::span(ks);
     let range = if lo == hi {
         format!("the requested k = {} N/m", r(lo))
     } else {

@@ -248,6 +248,14 @@ fn stepped(
         .collect())
 }
 
+/// The least and the largest of `v` ((+∞, −∞) when empty): the range of requested values.
+pub fn span(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        })
+}
+
 /// Whether `v` is evenly spaced (for contour maps), to 1e-9 relative.
 pub fn evenly_spaced(v: &[f64]) -> bool {
     if v.len() < 2 {
