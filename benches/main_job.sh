@@ -20,22 +20,9 @@ while [[ $# -gt 0 ]]; do
     *) echo "main_job.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-here="$(cd "$(dirname "$0")" && pwd)"
-wsmap="${WSMAP:-$here/../target/release/wsmap}"
-python="${PYTHON:-python3}"
-[[ -x "$wsmap" ]] || { echo "main_job.sh: no wsmap binary at $wsmap (cargo build --release)" >&2; exit 2; }
-"$python" -c 'import numpy' 2>/dev/null || { echo "main_job.sh: $python has no numpy" >&2; exit 2; }
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
-
-seconds() { # command... -> wall-clock seconds on stdout, the command's output discarded
-  local t0 t1
-  t0=$(date +%s.%N)
-  "$@" >/dev/null 2>&1
-  t1=$(date +%s.%N)
-  awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}'
-}
+# shellcheck source=benches/lib.sh
+source "$(dirname "$0")/lib.sh"
+bench_setup main_job.sh
 
 numpy_times=() wsmap_times=() floor_times=()
 # The disk's floor for the job's bytes: dd writing as many bytes as the job's files (O_DIRECT,
@@ -62,7 +49,6 @@ for r in $(seq "$rounds"); do
   printf 'round %d  dd O_DIRECT floor for %.2f GB: %.2f s\n' "$r" "$(awk -v b="$bytes" 'BEGIN {print b / 1e9}')" "$t"
 done
 rm -f "$work/floor.bin"
-median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 mn=$(median "${numpy_times[@]}") mw=$(median "${wsmap_times[@]}") mf=$(median "${floor_times[@]}")
 printf 'median: dd floor %.3f s, wsmap %.3f s: %.2fx the floor of writing its bytes\n' \
   "$mf" "$mw" "$(awk -v a="$mw" -v b="$mf" 'BEGIN {print a / b}')"

@@ -22,22 +22,9 @@ while [[ $# -gt 0 ]]; do
     *) echo "sweep.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-here="$(cd "$(dirname "$0")" && pwd)"
-wsmap="${WSMAP:-$here/../target/release/wsmap}"
-python="${PYTHON:-python3}"
-[[ -x "$wsmap" ]] || { echo "sweep.sh: no wsmap binary at $wsmap (cargo build --release)" >&2; exit 2; }
-"$python" -c 'import numpy' 2>/dev/null || { echo "sweep.sh: $python has no numpy" >&2; exit 2; }
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
-
-seconds() { # command... -> wall-clock seconds on stdout, the command's output discarded
-  local t0 t1
-  t0=$(date +%s.%N)
-  "$@" >/dev/null 2>&1
-  t1=$(date +%s.%N)
-  awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}'
-}
+# shellcheck source=benches/lib.sh
+source "$(dirname "$0")/lib.sh"
+bench_setup sweep.sh
 
 numpy_times=() wsmap_times=()
 for r in $(seq "$rounds"); do
@@ -53,7 +40,6 @@ for r in $(seq "$rounds"); do
     printf 'round %d  wsmap %.3f s  (%s)\n' "$r" "$t" "$split"
   done
 done
-median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
 n=$(median "${numpy_times[@]}") w=$(median "${wsmap_times[@]}")
 awk -v n="$n" -v w="$w" 'BEGIN {printf "median: numpy %.2f s, wsmap %.3f s: wsmap %.1fx faster\n", n, w, n / w}'
 "$python" - "$work/numpy.csv" "$work/wsmap/sweep.csv" <<'EOF'
