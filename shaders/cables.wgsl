@@ -18,7 +18,8 @@ struct CableOut {
     facet: u32,
     // CABLE_REACHABLE, CABLE_FEASIBLE, CABLE_SINGULAR.
     flags: u32,
-    pad0: u32,
+    // The capability with tensions in [0, ∞): positive where every cable can be taut at rest.
+    rest_accel: f32,
 }
 
 struct Shift {
@@ -126,6 +127,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     o.facet = NO_INDEX;
     o.flags = CABLE_SINGULAR;
     o.accel_max = 0.0;
+    o.rest_accel = 0.0;
     for (var k = 0u; k < info.n_cables; k++) {
         let d = anchors[k].xyz - p;
         let l = length(d);
@@ -159,6 +161,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
         }
     }
     o.accel_max = e.accel_max;
+    o.rest_accel = rest.accel_max;
     o.facet = e.facet;
     o.flags = flags;
     out[id] = o;

@@ -239,7 +239,8 @@ impl MapArgs {
                 .map(crate::map::parse_box)
                 .transpose()?,
             self.run.options(),
-        )
+        )?
+        .with_solids(crate::mesh::MeshFormat::parse(&self.mesh)?, self.views)
     }
 }
 
@@ -515,6 +516,13 @@ pub struct MapArgs {
     /// Output folder [default: outputs/k<k>_ls<L_s>].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
+    /// Boundary meshes of the reachable and feasible workspaces: stl | ply | glb | none
+    /// (`reachable.stl`, `feasible.stl`; metres, z down).
+    #[arg(long, value_name = "FORMAT", default_value = "stl")]
+    pub mesh: String,
+    /// Orbiting 3-D views about the vertical axis besides `view_3d.png` (`view_3d_000.png` …).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub views: usize,
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]

@@ -17,6 +17,7 @@ pub mod error;
 pub mod eval;
 pub mod io;
 pub mod map;
+pub mod mesh;
 pub mod model;
 pub mod num;
 pub mod paper;

@@ -128,7 +128,12 @@ fn shared_structs_match_their_rust_mirrors() {
     );
     let c = module(Kernel::Cables);
     check_layout!(&c, "CableInfo", GpuCableInfo, [n_cables, leg, pad0, pad1]);
-    check_layout!(&c, "CableOut", GpuCableOut, [accel_max, facet, flags, pad0]);
+    check_layout!(
+        &c,
+        "CableOut",
+        GpuCableOut,
+        [accel_max, facet, flags, rest_accel]
+    );
     check_layout!(
         &module(Kernel::KBounds),
         "KPartial",

@@ -603,6 +603,8 @@ fn map<'py>(
         slice_res: 200,
         bbox,
         output: None,
+        mesh: "none".into(),
+        views: 0,
         model: ModelArgs {
             k,
             ls,

@@ -184,6 +184,18 @@ pub trait Backend {
     /// exact capability by hyperplane shifting and the flags.
     fn evaluate_cables(&mut self, job: &CableJob) -> Result<Vec<GeneralEval>>;
 
+    /// Rasterizes the 3-D view's surfaces with wgpu's render pipeline offscreen
+    /// (`shaders/view3d.wgsl`); `None` where the backend has no device, and the CPU rasterizer
+    /// ([`crate::render::view3d::rasterize`]) draws them.
+    fn rasterize_view(
+        &mut self,
+        _scene: &crate::render::view3d::Scene3d,
+        _cam: &crate::render::view3d::Camera,
+        _size: (usize, usize),
+    ) -> Option<Result<crate::render::view3d::Layers>> {
+        None
+    }
+
     /// One design at every one of `points` (the common case of `eval`, slices and paths).
     fn evaluate_points(
         &mut self,

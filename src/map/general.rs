@@ -92,6 +92,12 @@ pub struct GeneralMapSummary {
     pub backend: crate::backend::BackendInfo,
     pub threads: usize,
     pub volumes_m3: GeneralVolumes,
+    /// The boundary meshes' enclosed volumes (divergence theorem), beside the voxel volumes.
+    #[serde(default)]
+    pub mesh_volumes_m3: Option<super::solid::MeshVolumes>,
+    /// The meshes and the 3-D views.
+    #[serde(default)]
+    pub meshes: Option<super::solid::SolidRecord>,
     pub slices: Vec<GeneralSlice>,
     pub files: Vec<String>,
     pub seconds: f64,
@@ -258,6 +264,61 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
     Ok(records)
 }
 
+/// The reachable and feasible meshes of the fields (from their margins,
+/// [`crate::physics::cables::general_margins`]).
+fn meshes(plan: &MapPlan, fields: &GeneralFields) -> [crate::mesh::Mesh; 2] {
+    let cfg = &plan.config;
+    let grid = &fields.grid;
+    let meshes = crate::mesh::WorkspaceMeshes::new(grid);
+    let plane = grid.dims[0] * grid.dims[1];
+    let mut m = [vec![0.0; plane], vec![0.0; plane]];
+    for (z, evals) in fields.evals.chunks(plane).enumerate() {
+        for (i, e) in evals.iter().enumerate() {
+            let p = grid.point(z * plane + i);
+            let [r, f] = crate::physics::cables::general_margins(
+                &cfg.mechanism,
+                &cfg.design,
+                &cfg.requirements,
+                cfg.cables.has_leg(),
+                &p,
+                e,
+            );
+            (m[0][i], m[1][i]) = (r, f);
+        }
+        meshes.put(z * plane, [&m[0], &m[1]]);
+    }
+    meshes.finish()
+}
+
+/// What a general robot's meshes and 3-D view show besides the workspaces: its anchors and,
+/// with a leg, the leg's base.
+fn extras(plan: &MapPlan) -> super::solid::Extras {
+    let cfg = &plan.config;
+    let n = cfg.cables.cables.len();
+    super::solid::Extras {
+        anchors: cfg
+            .anchors()
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (format!("A{}", i + 1), [a.x, a.y, a.z]))
+            .collect(),
+        leg_base: cfg.cables.has_leg().then_some([0.0; 3]),
+        cylinder: None,
+        base_circle: None,
+        frame: plan.bounds,
+        title: format!(
+            "workspace in 3-D | {n} cables{}, a = {}",
+            if cfg.cables.has_leg() {
+                " and the leg"
+            } else {
+                ""
+            },
+            cfg.requirements.accel
+        ),
+        accel: cfg.requirements.accel.to_string(),
+    }
+}
+
 /// The whole map of a general robot into `out` (staged: all or nothing).
 pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<GeneralMapSummary> {
     let started = Instant::now();
@@ -297,6 +358,9 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
     super::write_pieces(&out, &parts)?;
     let files: Vec<String> = parts.iter().map(|(name, _)| name.clone()).collect();
     let slice_records = slices(be, plan, &out)?;
+    let meshes = meshes(plan, &fields);
+    let (solids, mesh_volumes) =
+        super::solid::write(be, &out, plan.mesh, plan.views, &meshes, &extras(plan))?;
     let (lo, hi) = plan.bounds;
     let summary = GeneralMapSummary {
         command: "map".into(),
@@ -321,6 +385,8 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
             reachable: fields.volume(|e| e.reachable),
             feasible: fields.volume(|e| e.feasible),
         },
+        mesh_volumes_m3: Some(mesh_volumes),
+        meshes: Some(solids),
         slices: slice_records,
         files,
         seconds: started.elapsed().as_secs_f64(),

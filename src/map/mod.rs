@@ -8,6 +8,7 @@
 
 pub mod general;
 pub mod slices;
+pub mod solid;
 
 use crate::backend::{self, Backend, CandidateReduction, EvalJob, Poses};
 use crate::error::{Error, Result};
@@ -49,12 +50,13 @@ const SLAB_POINTS: usize = 1 << 20;
 const WORKING_BYTES: u64 = SLAB_POINTS as u64 * 512 + (128 << 20);
 
 /// The memory (bytes) the map of an n³ grid needs; refuses grids whose evaluation does not
-/// fit in the memory available or whose files do not fit on the file system that is to hold
-/// `target`.
+/// fit in the memory available or whose files (with `solids` bytes of meshes and views, see
+/// [`solid::file_bytes`]) do not fit on the file system that is to hold `target`.
 pub fn check_resources(
     n: usize,
     general: bool,
     slice_res: usize,
+    solids: u64,
     target: &std::path::Path,
 ) -> Result<u64> {
     let points = (n as u64)
@@ -91,7 +93,7 @@ pub fn check_resources(
     } else {
         n_slices * (slice_res as u64).pow(2) * SLICE_CSV_BYTES_PER_SAMPLE
     };
-    let files = points * per_point + slice_csv + n_slices * SLICE_PNG_BYTES;
+    let files = points * per_point + slice_csv + n_slices * SLICE_PNG_BYTES + solids;
     let dir = target
         .ancestors()
         .map(|a| {
@@ -169,6 +171,9 @@ pub struct FieldSlab<'a> {
     pub flags: [&'a [u8]; 3],
     /// In [`VALUE_FIELDS`] order.
     pub values: [&'a [f64]; 3],
+    /// The reachable and feasible margins ([`crate::physics::workspace_margins`]), from which
+    /// the boundary meshes are extracted.
+    pub margins: [&'a [f64]; 2],
 }
 
 /// The six fields of a run of consecutive grid points (a plane or a slab), reused from one
@@ -177,21 +182,26 @@ pub struct FieldSlab<'a> {
 struct Part {
     flags: [Vec<u8>; 3],
     values: [Vec<f64>; 3],
+    margins: [Vec<f64>; 2],
 }
 
 impl Part {
     fn resize(&mut self, n: usize) {
         self.flags.iter_mut().for_each(|v| v.resize(n, 0));
         self.values.iter_mut().for_each(|v| v.resize(n, 0.0));
+        self.margins.iter_mut().for_each(|v| v.resize(n, 0.0));
     }
     fn slab(&self, start: usize) -> FieldSlab<'_> {
         FieldSlab {
             start,
             flags: [&self.flags[0], &self.flags[1], &self.flags[2]],
             values: [&self.values[0], &self.values[1], &self.values[2]],
+            margins: [&self.margins[0], &self.margins[1]],
         }
     }
-    fn set(&mut self, i: usize, e: &crate::physics::PoseEval) {
+    fn set(&mut self, i: usize, e: &crate::physics::PoseEval, margins: [f64; 2]) {
+        self.margins[0][i] = margins[0];
+        self.margins[1][i] = margins[1];
         let flags = [e.reachable, e.static_feasible, e.feasible];
         for (f, v) in self.flags.iter_mut().zip(flags) {
             f[i] = u8::from(v);
@@ -287,8 +297,10 @@ pub fn stream_fields(
         };
         let evals = be.evaluate(&job)?;
         part.resize(evals.len());
+        let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
         for (i, e) in evals.iter().enumerate() {
-            part.set(i, e);
+            let m = crate::physics::workspace_margins(mech, design, req, &slab.point(i), e);
+            part.set(i, e, m);
         }
         add(&mut counts, part.counts());
         on_part(part.slab(z0 * nx * ny))?;
@@ -450,7 +462,7 @@ fn stream_cpu(
     progress: &dyn crate::progress::Progress,
     on_part: &(dyn Fn(FieldSlab) -> Result<()> + Sync),
 ) -> Result<[u64; 3]> {
-    use crate::physics::{evaluate_candidate, pose_terms, winch_points};
+    use crate::physics::{evaluate_candidate, pose_terms, winch_points, workspace_margins};
     use rayon::prelude::*;
     let plane = grid.dims[0] * grid.dims[1];
     let winches = winch_points(&cfg.mechanism);
@@ -463,8 +475,10 @@ fn stream_cpu(
             // depends on them alone (the swing limit's cosine) out of it.
             let (mech, design, req) = (cfg.mechanism, cfg.design, cfg.requirements);
             for i in 0..plane {
-                let t = pose_terms(&mech, &winches, dirs, &grid.point(first + i));
-                part.set(i, &evaluate_candidate(&mech, &design, &req, &t));
+                let p = grid.point(first + i);
+                let t = pose_terms(&mech, &winches, dirs, &p);
+                let e = evaluate_candidate(&mech, &design, &req, &t);
+                part.set(i, &e, workspace_margins(&mech, &design, &req, &p, &e));
             }
             progress.inc(1);
             on_part(part.slab(first)).map(|()| part.counts())
@@ -505,6 +519,9 @@ pub struct MapPlan {
     pub box_note: &'static str,
     /// The box's corners as given (the grid's first and last points).
     pub bounds: ([f64; 3], [f64; 3]),
+    /// The boundary meshes' format (`--mesh`) and the orbiting views (`--views`).
+    pub mesh: crate::mesh::MeshFormat,
+    pub views: usize,
     pub run: RunOptions,
 }
 
@@ -559,8 +576,12 @@ impl MapPlan {
             None if general => format!("outputs/map_{}cables", config.cables.cables.len()).into(),
             None => default_dir(&config.design),
         };
-        let memory = check_resources(n, general, slice_res, &target)?;
+        let mesh = crate::mesh::MeshFormat::default();
+        let solids = solid::file_bytes(n, mesh, 0);
+        let memory = check_resources(n, general, slice_res, solids, &target)?;
         Ok(MapPlan {
+            mesh,
+            views: 0,
             target,
             grid: Grid::spanning(lo, hi, [n, n, n]),
             config,
@@ -572,6 +593,25 @@ impl MapPlan {
             bounds: (lo, hi),
             run,
         })
+    }
+}
+
+impl MapPlan {
+    /// The plan with `--mesh` and `--views` (checked, and the disk space checked again).
+    pub fn with_solids(mut self, mesh: crate::mesh::MeshFormat, views: usize) -> Result<MapPlan> {
+        solid::check_views(views)?;
+        let general = !self.config.cables.is_seed();
+        let solids = solid::file_bytes(self.points_per_axis, mesh, views);
+        self.memory = check_resources(
+            self.points_per_axis,
+            general,
+            self.slice_res,
+            solids,
+            &self.target,
+        )?;
+        self.mesh = mesh;
+        self.views = views;
+        Ok(self)
     }
 }
 
@@ -821,6 +861,12 @@ pub struct Volumes {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MapResults {
     pub volumes_m3: Volumes,
+    /// The boundary meshes' enclosed volumes (divergence theorem), beside the voxel volumes.
+    #[serde(default)]
+    pub mesh_volumes_m3: Option<solid::MeshVolumes>,
+    /// The meshes and the 3-D views.
+    #[serde(default)]
+    pub meshes: Option<solid::SolidRecord>,
     pub task_cylinder: TaskCylinderResult,
     pub why: Vec<Finding>,
 }
@@ -845,12 +891,22 @@ pub fn write(
     plan: &MapPlan,
     r: &MapResult,
     data: DataFiles,
+    meshes: &[crate::mesh::Mesh; 2],
+    be: &mut dyn Backend,
     out: &OutputDir,
     started: Instant,
 ) -> Result<MapSummary> {
     let (cfg, grid, n) = (&plan.config, &plan.grid, plan.points_per_axis);
     let t = Instant::now();
     let records = slices::write_all(cfg, &plan.dirs, &r.cylinder, &r.slices, out)?;
+    let (solids, mesh_volumes) = solid::write(
+        be,
+        out,
+        plan.mesh,
+        plan.views,
+        meshes,
+        &seed_extras(plan, &r.cylinder),
+    )?;
     data.finish()?;
     let mut seconds = r.seconds;
     seconds.write = t.elapsed().as_secs_f64();
@@ -878,11 +934,38 @@ pub fn write(
         timings_s: seconds,
         results: MapResults {
             volumes_m3: r.volumes_m3,
+            mesh_volumes_m3: Some(mesh_volumes),
+            meshes: Some(solids),
             task_cylinder: r.task.clone(),
             why: r.why.clone(),
         },
         slices: records,
     })
+}
+
+/// What the seed robot's meshes and 3-D view show besides the workspaces: the winch points,
+/// the leg's base, the task cylinder and the base circle.
+fn seed_extras(plan: &MapPlan, c: &Cylinder) -> solid::Extras {
+    let cfg = &plan.config;
+    let winches = crate::physics::winch_points(&cfg.mechanism);
+    solid::Extras {
+        anchors: winches
+            .iter()
+            .enumerate()
+            .map(|(i, w)| (format!("B{}", i + 1), xyz(w)))
+            .collect(),
+        leg_base: Some([0.0; 3]),
+        cylinder: Some((c.radius, c.top, c.bottom)),
+        base_circle: Some(cfg.mechanism.base_radius),
+        frame: plan.bounds,
+        title: format!(
+            "workspace in 3-D | k = {} N/m, L_s = {} m, a = {}",
+            crate::io::readable(cfg.design.k),
+            crate::io::readable(cfg.design.ls),
+            cfg.requirements.accel
+        ),
+        accel: cfg.requirements.accel.to_string(),
+    }
 }
 
 /// Runs the map on `be` into `out` (the staged `plan.target`: all or nothing) and returns
@@ -895,8 +978,13 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ma
     }
     let started = Instant::now();
     let data = DataFiles::start(&out, &plan.grid)?;
-    let result = compute(plan, be, &|slab| data.put(&slab))?;
-    let summary = write(plan, &result, data, &out, started)?;
+    let meshes = crate::mesh::WorkspaceMeshes::new(&plan.grid);
+    let result = compute(plan, be, &|slab| {
+        meshes.put(slab.start, slab.margins);
+        data.put(&slab)
+    })?;
+    let meshes = meshes.finish();
+    let summary = write(plan, &result, data, &meshes, be, &out, started)?;
     crate::ui::finish(out, &summary, &plan.run, |log, files| {
         log.info(format!(
             "wrote {} files to {} in {:.1} s",

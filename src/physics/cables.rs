@@ -170,6 +170,10 @@ pub fn rest_wrench(p: &Vec3, leg_force: f64, mass: f64, gravity: f64) -> Vec3 {
 pub struct GeneralEval {
     /// Exact capability with the tension box [f_min, f_max], m/s².
     pub accel_max: f64,
+    /// The capability with tensions in [0, ∞), m/s²: positive exactly where every cable can be
+    /// taut at rest (reachable's condition on the cables); the continuous margin the
+    /// reachable mesh is extracted from.
+    pub rest_accel: f64,
     pub facet: Option<(usize, usize)>,
     /// The platform can hang at rest with every cable taut (the rest wrench strictly inside
     /// the cone of tensions t_i ≥ 0, no upper limit: docs/MODEL.md §3) and, with a leg, inside
@@ -185,6 +189,34 @@ impl GeneralEval {
     pub fn category(&self) -> super::Category {
         super::Category::from_flags(self.reachable, self.feasible)
     }
+}
+
+/// A general robot's margins for its boundary meshes, `[reachable, feasible]` (the twin of
+/// [`super::workspace_margins`]): the rest capability over the acceleration scale
+/// max(a, g) and, with the leg, its spring range and swing margins; feasible also
+/// (accel_max − a) / max(a, g). Signs agree with `e`'s flags.
+pub fn general_margins(
+    mech: &crate::model::Mechanism,
+    design: &crate::model::Design,
+    req: &crate::model::Requirements,
+    leg: bool,
+    p: &Vec3,
+    e: &GeneralEval,
+) -> [f64; 2] {
+    let scale = req.accel.value.max(mech.gravity);
+    let mut reach = vec![e.rest_accel / scale];
+    if leg {
+        let len = p.norm();
+        let (lo, hi) = (design.leg_min(mech), design.leg_max(mech));
+        reach.extend([
+            (len - lo) / lo,
+            (hi - len) / hi,
+            super::swing_cos(p, len) - mech.swing_cos(),
+        ]);
+    }
+    let reach = super::margin_agreeing(&reach, e.reachable);
+    let feasible = [reach, (e.accel_max - req.accel.value) / scale];
+    [reach, super::margin_agreeing(&feasible, e.feasible)]
 }
 
 /// The note when `n` of `total` poses have accel_max = +inf: with no f_max the tension box is
@@ -210,6 +242,7 @@ pub fn evaluate_general(
 ) -> GeneralEval {
     let singular = GeneralEval {
         accel_max: f64::NAN,
+        rest_accel: f64::NAN,
         facet: None,
         reachable: false,
         feasible: false,
@@ -236,6 +269,7 @@ pub fn evaluate_general(
     let reachable = leg_ok && rest.accel_max > 0.0;
     GeneralEval {
         accel_max: e.accel_max,
+        rest_accel: rest.accel_max,
         facet: e.facet,
         reachable,
         feasible: reachable && e.accel_max >= req.accel.value,

@@ -426,6 +426,64 @@ pub fn classify(
     (reachable, static_feasible, feasible)
 }
 
+/// The largest margin [`margin_agreeing`] gives: a margin this large stands for an unbounded
+/// one (no f_max where the cables surround the platform: accel_max = +∞), so a boundary
+/// beside it is a jump, which the meshes place midway between the grid points.
+pub const MARGIN_CEILING: f64 = 1e6;
+
+/// The smallest margin of a set of signed margins, with its sign forced to agree with `flag`
+/// (a tolerance of [`LIMIT_TOL`], NaN where a value is undefined): positive inside, negative
+/// outside, never zero, at most 10⁶ in size, so a boundary mesh of it separates exactly the
+/// grid points the flag sets.
+pub fn margin_agreeing(margins: &[f64], flag: bool) -> f64 {
+    const FLOOR: f64 = 1e-12;
+    let m = margins.iter().copied().fold(f64::INFINITY, min2);
+    let m = if m.is_nan() {
+        m
+    } else {
+        m.clamp(-MARGIN_CEILING, MARGIN_CEILING)
+    };
+    match (flag, m.is_nan()) {
+        (true, true) => FLOOR,
+        (true, false) => m.max(FLOOR),
+        (false, true) => -FLOOR,
+        (false, false) => m.min(-FLOOR),
+    }
+}
+
+/// The continuous margins of a position whose zero sets bound its workspaces (docs/MODEL.md
+/// §3), `[reachable, feasible]`: dimensionless, positive inside, negative outside, each the
+/// smallest of its conditions' margins — the spring range (p − p_min)/p_min and
+/// (p_max − p)/p_max, the swing z/p − cos 45°, the least rest tension over the force scale
+/// F = m (g + a); feasible also (t_min − f_min)/F and (f_max − t_max)/F. Their signs agree
+/// with `e`'s flags ([`margin_agreeing`]). What the boundary meshes are extracted from.
+pub fn workspace_margins(
+    mech: &Mechanism,
+    design: &Design,
+    req: &Requirements,
+    p: &Vec3,
+    e: &PoseEval,
+) -> [f64; 2] {
+    let force = mech.mass * (mech.gravity + req.accel.value);
+    let (lo, hi) = (design.leg_min(mech), design.leg_max(mech));
+    let reach = [
+        (e.leg - lo) / lo,
+        (hi - e.leg) / hi,
+        swing_cos(p, e.leg) - mech.swing_cos(),
+        e.t_rest_min / force,
+    ];
+    let fmax = req.fmax.unwrap_or(f64::INFINITY);
+    let feasible = [
+        margin_agreeing(&reach, e.reachable),
+        (e.t_min - req.fmin) / force,
+        (fmax - e.t_max) / force,
+    ];
+    [
+        margin_agreeing(&reach, e.reachable),
+        margin_agreeing(&feasible, e.feasible),
+    ]
+}
+
 /// The stiffnesses that meet the requirements at one pose for one free length (docs/MODEL.md
 /// §7): every group tension is α_i k + β_i with α_i ≥ 0, so each requirement is a half-line
 /// in k. `lo` (> with `lo_strict`) and `hi` (< with `hi_strict`) bound the interval; `never`

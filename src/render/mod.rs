@@ -6,6 +6,7 @@
 pub mod colormap;
 pub mod contour;
 pub mod lines;
+pub mod view3d;
 
 use crate::error::{Error, Result};
 use colormap::{ColorScale, Rgb, CATEGORY_COLOURS, CATEGORY_NAMES, GREY};

@@ -163,7 +163,8 @@ pub struct GpuCableOut {
     /// (i << 16) | j of the limiting facet's cables, `NO_INDEX` when none.
     pub facet: u32,
     pub flags: u32,
-    pub pad0: u32,
+    /// The capability with tensions in [0, ∞) (`GeneralEval::rest_accel`).
+    pub rest_accel: f32,
 }
 
 /// The compute kernels, one WGSL file each.

@@ -9,6 +9,7 @@
 pub mod assigned;
 pub mod context;
 pub mod layout;
+pub mod raster;
 
 use super::{
     Backend, BackendInfo, CableJob, CandidateReduction, EvalJob, GeneralEval, KBounds, Poses,
@@ -342,6 +343,15 @@ fn from_k_partial(p: &GpuKPartial) -> KBounds {
 }
 
 impl Backend for GpuBackend {
+    fn rasterize_view(
+        &mut self,
+        scene: &crate::render::view3d::Scene3d,
+        cam: &crate::render::view3d::Camera,
+        size: (usize, usize),
+    ) -> Option<Result<crate::render::view3d::Layers>> {
+        Some(raster::rasterize(&self.ctx, scene, cam, size))
+    }
+
     fn info(&self) -> BackendInfo {
         let i = self.ctx.adapter.get_info();
         BackendInfo {
@@ -465,6 +475,11 @@ impl Backend for GpuBackend {
                         f64::NAN
                     } else {
                         f64::from(o.accel_max)
+                    },
+                    rest_accel: if singular {
+                        f64::NAN
+                    } else {
+                        f64::from(o.rest_accel)
                     },
                     facet: (o.facet != crate::backend::reduce::NO_INDEX)
                         .then_some(((o.facet >> 16) as usize, (o.facet & 0xffff) as usize)),
