@@ -14,10 +14,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 run() { "$bin" "$@" --backend cpu --quiet 2>/dev/null; }
-# The README's main job and its two pictures.
+# The README's main job and its three pictures.
 run --k 1300 --ls 0.6 -o "$tmp/map"
 cp "$tmp/map/xz_y0_t_min.png" "$dest/map_xz_y0_t_min.png"
 cp "$tmp/map/xy_z0.8044_category.png" "$dest/map_xy_mid_category.png"
+cp "$tmp/map/view_3d.png" "$dest/map_view_3d.png"
 # The README's fixed-cylinder sweep.
 run sweep --k 200..=6000 --k-num 59 --ls 0.3..=1.5 --ls-num 61 \
   --task cylinder:r=0.15,top=0.75,bottom=0.85 --grid 16 --min-height 0.05 -o "$tmp/sweep"

@@ -43,6 +43,17 @@ if out=$("$bin" --grid 8 --slice-res 2000 --backend cpu --quiet -o "$tiny/out" 2
 fi
 grep -q "only .* is free" <<<"$out" || { umount "$tiny"; echo "mount-check: not refused for space: $out"; exit 1; }
 test -z "$(ls -A "$tiny")" || { umount "$tiny"; echo "mount-check: left $(ls -A "$tiny")"; exit 1; }
+# The boundary meshes count too: at --grid 40 the fields and slices fit in 40 MiB without
+# them (--mesh none) and not with them; refused before any work, naming the meshes.
+umount "$tiny"
+mount -t tmpfs -o size=40m wsmap-ci-tiny "$tiny"
+"$bin" --grid 40 --slice-res 16 --backend cpu --quiet --mesh none -o "$tiny/none"
+rm -rf "$tiny/none"
+if out=$("$bin" --grid 40 --slice-res 16 --backend cpu --quiet -o "$tiny/stl" 2>&1); then
+  umount "$tiny"; echo "mount-check: meshes beyond the free space were not refused"; exit 1
+fi
+grep -q "the meshes and 3-D views .* of it" <<<"$out" || { umount "$tiny"; echo "mount-check: meshes not named: $out"; exit 1; }
+test -z "$(ls -A "$tiny")" || { umount "$tiny"; echo "mount-check: left $(ls -A "$tiny")"; exit 1; }
 umount "$tiny"; rmdir "$tiny"
 mount -o remount,ro "$mnt"
 if out=$(run -o "$mnt/new" 2>&1); then echo "mount-check: wrote to a read-only mount"; exit 1; fi

@@ -238,9 +238,9 @@ impl MapArgs {
                 .as_deref()
                 .map(crate::map::parse_box)
                 .transpose()?,
+            (crate::mesh::MeshFormat::parse(&self.mesh)?, self.views),
             self.run.options(),
-        )?
-        .with_solids(crate::mesh::MeshFormat::parse(&self.mesh)?, self.views)
+        )
     }
 }
 

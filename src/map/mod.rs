@@ -107,8 +107,9 @@ pub fn check_resources(
     if let Some((dir, free)) = dir.and_then(|d| free_space(d).map(|f| (d, f))) {
         if files > free {
             return Err(Error::input(format!(
-                "--grid {n}: the map's files need about {} and only {} is free on the file system of {}",
+                "--grid {n}: the map's files need about {} (the meshes and 3-D views {} of it; --mesh none leaves the meshes out) and only {} is free on the file system of {}",
                 crate::io::size(files as f64),
+                crate::io::size(solids as f64),
                 crate::io::size(free as f64),
                 std::fs::canonicalize(dir).unwrap_or(dir.to_path_buf()).display()
             )));
@@ -526,7 +527,7 @@ pub struct MapPlan {
 }
 
 impl MapPlan {
-    /// `output` `None` is [`default_dir`] (`outputs/map_<n>cables` for a general cable
+    /// `(mesh, views)` are `--mesh` and `--views`; `output` `None` is [`default_dir`] (`outputs/map_<n>cables` for a general cable
     /// robot); `bbox` (`--box`) is the grid's box, which by
     /// default is the reachable box of the seed robot, or for a general cable robot the
     /// anchors' bounding box ([`general::default_box`]).
@@ -537,9 +538,11 @@ impl MapPlan {
         slice_res: usize,
         output: Option<PathBuf>,
         bbox: Option<([f64; 3], [f64; 3])>,
+        (mesh, views): (crate::mesh::MeshFormat, usize),
         run: RunOptions,
     ) -> Result<MapPlan> {
         let n = points_per_axis;
+        solid::check_views(views)?;
         if n < 2 {
             return Err(Error::input(format!(
                 "--grid {n}: need at least 2 points per axis"
@@ -576,12 +579,11 @@ impl MapPlan {
             None if general => format!("outputs/map_{}cables", config.cables.cables.len()).into(),
             None => default_dir(&config.design),
         };
-        let mesh = crate::mesh::MeshFormat::default();
-        let solids = solid::file_bytes(n, mesh, 0);
+        let solids = solid::file_bytes(n, mesh, views);
         let memory = check_resources(n, general, slice_res, solids, &target)?;
         Ok(MapPlan {
             mesh,
-            views: 0,
+            views,
             target,
             grid: Grid::spanning(lo, hi, [n, n, n]),
             config,
@@ -593,25 +595,6 @@ impl MapPlan {
             bounds: (lo, hi),
             run,
         })
-    }
-}
-
-impl MapPlan {
-    /// The plan with `--mesh` and `--views` (checked, and the disk space checked again).
-    pub fn with_solids(mut self, mesh: crate::mesh::MeshFormat, views: usize) -> Result<MapPlan> {
-        solid::check_views(views)?;
-        let general = !self.config.cables.is_seed();
-        let solids = solid::file_bytes(self.points_per_axis, mesh, views);
-        self.memory = check_resources(
-            self.points_per_axis,
-            general,
-            self.slice_res,
-            solids,
-            &self.target,
-        )?;
-        self.mesh = mesh;
-        self.views = views;
-        Ok(self)
     }
 }
 
