@@ -232,13 +232,16 @@ impl MapArgs {
             self.model.to_config()?,
             self.dirs.to_directions()?,
             self.grid,
-            self.slice_res,
+            crate::map::Drawings {
+                slice_res: self.slice_res,
+                mesh: crate::mesh::MeshFormat::parse(&self.mesh)?,
+                views: self.views,
+            },
             self.output.clone(),
             self.bbox
                 .as_deref()
                 .map(crate::map::parse_box)
                 .transpose()?,
-            (crate::mesh::MeshFormat::parse(&self.mesh)?, self.views),
             self.run.options(),
         )
     }

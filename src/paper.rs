@@ -319,10 +319,9 @@ fn run_parts(
         paper_design.clone(),
         Directions::Exact,
         n,
-        (4 * n).min(200),
+        crate::map::Drawings::slices((4 * n).min(200)),
         Some(map_dir.clone()),
         None,
-        (crate::mesh::MeshFormat::Stl, 0),
         map_run,
     )?;
     let map = crate::map::run_on(&map_plan, &mut *be, OutputDir::create(&map_dir, false)?)?;

@@ -526,21 +526,44 @@ pub struct MapPlan {
     pub run: RunOptions,
 }
 
+/// What a map draws besides its fields: `--slice-res`, `--mesh` and `--views`.
+#[derive(Clone, Copy, Debug)]
+pub struct Drawings {
+    pub slice_res: usize,
+    pub mesh: crate::mesh::MeshFormat,
+    pub views: usize,
+}
+
+impl Drawings {
+    /// The slices at `slice_res`, STL meshes and the one view (the defaults).
+    pub fn slices(slice_res: usize) -> Drawings {
+        Drawings {
+            slice_res,
+            mesh: crate::mesh::MeshFormat::Stl,
+            views: 0,
+        }
+    }
+}
+
 impl MapPlan {
-    /// `(mesh, views)` are `--mesh` and `--views`; `output` `None` is [`default_dir`] (`outputs/map_<n>cables` for a general cable
-    /// robot); `bbox` (`--box`) is the grid's box, which by
-    /// default is the reachable box of the seed robot, or for a general cable robot the
-    /// anchors' bounding box ([`general::default_box`]).
+    /// `output` `None` is [`default_dir`] (`outputs/map_<n>cables` for a general cable
+    /// robot); `bbox` (`--box`) is the grid's box, which by default is the reachable box of the
+    /// seed robot, or for a general cable robot the anchors' bounding box
+    /// ([`general::default_box`]).
     pub fn new(
         config: Config,
         dirs: Directions,
         points_per_axis: usize,
-        slice_res: usize,
+        drawings: Drawings,
         output: Option<PathBuf>,
         bbox: Option<([f64; 3], [f64; 3])>,
-        (mesh, views): (crate::mesh::MeshFormat, usize),
         run: RunOptions,
     ) -> Result<MapPlan> {
+        let Drawings {
+            slice_res,
+            mesh,
+            views,
+        } = drawings;
         let n = points_per_axis;
         solid::check_views(views)?;
         if n < 2 {
