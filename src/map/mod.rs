@@ -261,8 +261,8 @@ pub fn evaluate_fields(
 
 /// Evaluates `design` on `grid` part by part, handing each finished part of the fields to
 /// `on_part` at once and keeping none of them (memory O(part), not O(grid)): on the CPU
-/// backend each z plane, from the thread that computed it (so in no particular order), on a
-/// GPU each slab of planes, in order. Returns how many points have each flag set
+/// backend each z plane, from the thread that computed it (nearly in order: each worker takes
+/// the next plane), on a GPU each slab of planes, in order. Returns how many points have each flag set
 /// ([`FLAG_FIELDS`] order).
 pub fn stream_fields(
     be: &mut dyn Backend,
@@ -467,22 +467,36 @@ fn stream_cpu(
     use rayon::prelude::*;
     let plane = grid.dims[0] * grid.dims[1];
     let winches = winch_points(&cfg.mechanism);
-    let counts = (0..grid.dims[2])
+    // Each worker takes the next plane up: the planes finish nearly in order, so the meshes'
+    // extractors (which need them in order) hold at most a plane per worker back, and the
+    // files are written front to back.
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let nz = grid.dims[2];
+    let counts = (0..rayon::current_num_threads().min(nz))
         .into_par_iter()
-        .map_init(Part::default, |part, iz| {
+        .map(|_| -> Result<[u64; 3]> {
+            let mut part = Part::default();
             part.resize(plane);
-            let first = iz * plane;
+            let mut counts = [0; 3];
             // Local copies: LLVM then sees them unchanged across the loop and hoists what
             // depends on them alone (the swing limit's cosine) out of it.
             let (mech, design, req) = (cfg.mechanism, cfg.design, cfg.requirements);
-            for i in 0..plane {
-                let p = grid.point(first + i);
-                let t = pose_terms(&mech, &winches, dirs, &p);
-                let e = evaluate_candidate(&mech, &design, &req, &t);
-                part.set(i, &e, workspace_margins(&mech, &design, &req, &p, &e));
+            loop {
+                let iz = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                if iz >= nz {
+                    return Ok(counts);
+                }
+                let first = iz * plane;
+                for i in 0..plane {
+                    let p = grid.point(first + i);
+                    let t = pose_terms(&mech, &winches, dirs, &p);
+                    let e = evaluate_candidate(&mech, &design, &req, &t);
+                    part.set(i, &e, workspace_margins(&mech, &design, &req, &p, &e));
+                }
+                progress.inc(1);
+                on_part(part.slab(first))?;
+                add(&mut counts, part.counts());
             }
-            progress.inc(1);
-            on_part(part.slab(first)).map(|()| part.counts())
         })
         .try_reduce(
             || [0; 3],

@@ -87,14 +87,21 @@ pub fn write(
         markers,
         cylinder: extras.cylinder,
     };
-    let mut records = Vec::new();
-    for (name, mesh) in MESHED.iter().zip(meshes) {
-        let file = format.extension().map(|ext| format!("{name}.{ext}"));
-        if let (Some(f), false) = (&file, mesh.is_empty()) {
-            crate::mesh::write::write(&out.file(f), format, mesh, name, &scene)?;
+    let files_of = |name: &str| format.extension().map(|ext| format!("{name}.{ext}"));
+    // The mesh files are written on a thread of their own while the views are drawn.
+    let write_meshes = || -> Result<()> {
+        for (name, mesh) in MESHED.iter().zip(meshes) {
+            if let (Some(f), false) = (files_of(name), mesh.is_empty()) {
+                crate::mesh::write::write(&out.file(&f), format, mesh, name, &scene)?;
+            }
         }
-        records.push(MeshRecord::of(name, mesh, file));
-    }
+        Ok(())
+    };
+    let mut records: Vec<MeshRecord> = MESHED
+        .iter()
+        .zip(meshes)
+        .map(|(name, mesh)| MeshRecord::of(name, mesh, files_of(name)))
+        .collect();
     let [reachable, feasible] = meshes;
     let view = Scene3d {
         solid: feasible,
@@ -122,13 +129,17 @@ pub fn write(
         azimuths.push(az);
         Ok(())
     };
-    draw("view_3d.png".into(), ISO_AZIMUTH_DEG)?;
-    for i in 0..views {
-        draw(
-            format!("view_3d_{i:03}.png"),
-            ISO_AZIMUTH_DEG + 360.0 * i as f64 / views as f64,
-        )?;
-    }
+    std::thread::scope(|s| -> Result<()> {
+        let meshes_written = s.spawn(write_meshes);
+        draw("view_3d.png".into(), ISO_AZIMUTH_DEG)?;
+        for i in 0..views {
+            draw(
+                format!("view_3d_{i:03}.png"),
+                ISO_AZIMUTH_DEG + 360.0 * i as f64 / views as f64,
+            )?;
+        }
+        meshes_written.join().expect("no mesh writer panics")
+    })?;
     let renderer = if on_gpu {
         format!("wgpu render pipeline (offscreen) on {}", be.info().name)
     } else {

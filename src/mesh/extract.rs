@@ -40,8 +40,76 @@ const TETS: [[u8; 4]; 6] = [
     [0, 4, 6, 7],
 ];
 
-/// An edge of the triangulation: from corner mask `a` to `b`, `a` ⊂ `b`.
+/// The triangles of one tetrahedron for one pattern of inside corners: up to two, each as the
+/// three edges (inside corner, outside corner) its vertices lie on, wound outward.
+#[derive(Clone, Copy, Default)]
+struct Case {
+    n: usize,
+    tris: [[(u8, u8); 3]; 2],
+}
+
+/// [`Case`]s by tetrahedron and pattern (bit b: corner b of the tetrahedron inside). The
+/// winding is topological: a triangle cut from a tetrahedron keeps its orientation for every
+/// position of its vertices along their edges (an affine map of the unit case, whose normal's
+/// component along the inside-to-outside direction is a sum of positive terms), so it is
+/// worked out once, with the vertices at the edges' midpoints.
+fn cases() -> &'static [[Case; 16]; 6] {
+    static CASES: std::sync::OnceLock<[[Case; 16]; 6]> = std::sync::OnceLock::new();
+    CASES.get_or_init(|| {
+        std::array::from_fn(|t| {
+            std::array::from_fn(|mask| {
+                let tet = TETS[t];
+                let i: Vec<u8> = (0..4)
+                    .filter(|b| mask >> b & 1 == 1)
+                    .map(|b| tet[b])
+                    .collect();
+                let o: Vec<u8> = (0..4)
+                    .filter(|b| mask >> b & 1 == 0)
+                    .map(|b| tet[b])
+                    .collect();
+                let mut c = Case::default();
+                let tris: Vec<[(u8, u8); 3]> = match i.len() {
+                    1 => vec![[(i[0], o[0]), (i[0], o[1]), (i[0], o[2])]],
+                    3 => vec![[(i[0], o[0]), (i[1], o[0]), (i[2], o[0])]],
+                    2 => {
+                        let q = [(i[0], o[0]), (i[0], o[1]), (i[1], o[1]), (i[1], o[0])];
+                        vec![[q[0], q[1], q[2]], [q[0], q[2], q[3]]]
+                    }
+                    _ => vec![],
+                };
+                let corner =
+                    |m: u8| -> [f64; 3] { std::array::from_fn(|a| f64::from((m >> a) & 1)) };
+                let centre = |cs: &[u8]| -> [f64; 3] {
+                    std::array::from_fn(|a| {
+                        cs.iter().map(|&m| corner(m)[a]).sum::<f64>() / cs.len() as f64
+                    })
+                };
+                let out_dir = sub(centre(&o), centre(&i));
+                for (n, tri) in tris.into_iter().enumerate() {
+                    let p = tri.map(|(a, b)| {
+                        let (pa, pb) = (corner(a), corner(b));
+                        std::array::from_fn(|x| 0.5 * (pa[x] + pb[x]))
+                    });
+                    let nrm = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+                    c.tris[n] = if dot(nrm, out_dir) > 0.0 {
+                        tri
+                    } else {
+                        [tri[0], tri[2], tri[1]]
+                    };
+                    c.n = n + 1;
+                }
+                c
+            })
+        })
+    })
+}
+
+/// An edge's slot that holds no vertex yet.
 const NONE: u32 = u32::MAX;
+/// The edge arrays: in the lower plane, in the upper plane, across the layer.
+const LOWER: usize = 0;
+const UPPER: usize = 1;
+const CROSS: usize = 2;
 
 /// The streaming extractor: planes z = 0, 1, … of the margin (x fastest) go in through
 /// [`Extractor::push_plane`] in any order; each is used as soon as the planes below it are
@@ -59,6 +127,11 @@ pub struct Extractor {
     lower_edges: Vec<u32>,
     upper_edges: Vec<u32>,
     cross_edges: Vec<u32>,
+    /// The slots of each edge array that hold a vertex (reset before the array is reused).
+    touched: [Vec<u32>; 3],
+    /// 1 where the lower plane's point is inside, and whether each row has such a point.
+    lower_in: Vec<u8>,
+    lower_rows: Vec<bool>,
     /// Padded index of `lower` (0 is the pad below z = 0).
     lower_k: usize,
     /// Planes received ahead of their turn.
@@ -82,6 +155,9 @@ impl Extractor {
             lower_edges: vec![NONE; px * py * 3],
             upper_edges: vec![NONE; px * py * 3],
             cross_edges: vec![NONE; px * py * 4],
+            touched: Default::default(),
+            lower_in: vec![0; px * py],
+            lower_rows: vec![false; py],
             lower_k: 0,
             pending: Default::default(),
             inside: 0,
@@ -148,79 +224,70 @@ impl Extractor {
     /// The cubes between `self.lower` (padded index `lower_k`) and `upper`.
     fn layer(&mut self, upper: &[f64]) {
         let (px, py) = (self.px, self.py);
-        self.cross_edges.fill(NONE);
-        self.upper_edges.fill(NONE);
+        // Only the slots used last time are cleared (the arrays are a plane each).
+        for &s in &self.touched[CROSS] {
+            self.cross_edges[s as usize] = NONE;
+        }
+        for &s in &self.touched[UPPER] {
+            self.upper_edges[s as usize] = NONE;
+        }
+        self.touched[CROSS].clear();
+        self.touched[UPPER].clear();
+        let upper_in: Vec<u8> = upper.iter().map(|&v| u8::from(v > 0.0)).collect();
+        let upper_rows: Vec<bool> = upper_in.chunks(px).map(|r| r.contains(&1)).collect();
         let k = self.lower_k;
+        let (li, ui) = (&self.lower_in, &upper_in);
+        let mut cubes = Vec::new();
         for j in 0..py - 1 {
+            if !(self.lower_rows[j] || self.lower_rows[j + 1] || upper_rows[j] || upper_rows[j + 1])
+            {
+                continue;
+            }
             for i in 0..px - 1 {
-                let at = |c: u8| {
-                    let (di, dj) = ((c & 1) as usize, ((c >> 1) & 1) as usize);
-                    (j + dj) * px + i + di
-                };
-                let v: [f64; 8] = std::array::from_fn(|c| {
-                    let c = c as u8;
-                    if c & 4 == 0 {
-                        self.lower[at(c)]
-                    } else {
-                        upper[at(c)]
-                    }
-                });
-                let ins = v.iter().filter(|&&x| x > 0.0).count();
-                if ins == 0 || ins == 8 {
-                    continue;
+                let q = j * px + i;
+                let mask = li[q]
+                    | li[q + 1] << 1
+                    | li[q + px] << 2
+                    | li[q + px + 1] << 3
+                    | ui[q] << 4
+                    | ui[q + 1] << 5
+                    | ui[q + px] << 6
+                    | ui[q + px + 1] << 7;
+                if mask != 0 && mask != 0xff {
+                    cubes.push((i, j));
                 }
-                for tet in TETS {
-                    self.tetrahedron(&v, tet, [i, j, k]);
+            }
+        }
+        for (i, j) in cubes {
+            let at = |c: u8| (j + ((c >> 1) & 1) as usize) * px + i + (c & 1) as usize;
+            let v: [f64; 8] = std::array::from_fn(|c| {
+                let c = c as u8;
+                if c & 4 == 0 {
+                    self.lower[at(c)]
+                } else {
+                    upper[at(c)]
                 }
+            });
+            for t in 0..TETS.len() {
+                self.tetrahedron(&v, t, [i, j, k]);
             }
         }
         std::mem::swap(&mut self.lower_edges, &mut self.upper_edges);
+        self.touched.swap(LOWER, UPPER);
+        self.lower_in = upper_in;
+        self.lower_rows = upper_rows;
         self.lower_k += 1;
     }
 
-    fn tetrahedron(&mut self, v: &[f64; 8], tet: [u8; 4], cube: [usize; 3]) {
-        let (mut inside, mut outside) = ([0u8; 4], [0u8; 4]);
-        let (mut ni, mut no) = (0, 0);
-        for c in tet {
-            if v[c as usize] > 0.0 {
-                inside[ni] = c;
-                ni += 1;
-            } else {
-                outside[no] = c;
-                no += 1;
-            }
-        }
-        let (i, o) = (inside, outside);
-        // One triangle around a lone corner, or the quad between two and two.
-        let (tris, n): ([[(u8, u8); 3]; 2], usize) = match ni {
-            1 => ([[(i[0], o[0]), (i[0], o[1]), (i[0], o[2])]; 2], 1),
-            3 => ([[(i[0], o[0]), (i[1], o[0]), (i[2], o[0])]; 2], 1),
-            2 => {
-                let q = [(i[0], o[0]), (i[0], o[1]), (i[1], o[1]), (i[1], o[0])];
-                ([[q[0], q[1], q[2]], [q[0], q[2], q[3]]], 2)
-            }
-            _ => return,
-        };
-        // Outward: from the inside corners' centre towards the outside ones'.
-        let centre = |cs: &[u8]| -> [f64; 3] {
-            std::array::from_fn(|a| {
-                cs.iter().map(|&m| ((m >> a) & 1) as f64).sum::<f64>() * self.step[a]
-                    / cs.len() as f64
-            })
-        };
-        let out_dir = sub(centre(&o[..no]), centre(&i[..ni]));
-        for tri in &tris[..n] {
+    fn tetrahedron(&mut self, v: &[f64; 8], t: usize, cube: [usize; 3]) {
+        let tet = TETS[t];
+        let mask = (0..4).fold(0, |m, b| m | (usize::from(v[tet[b] as usize] > 0.0) << b));
+        let case = &cases()[t][mask];
+        for tri in &case.tris[..case.n] {
             let ids = tri.map(|(a, b)| self.vertex(v, a, b, cube));
-            let p = ids.map(|id| self.mesh.vertices[id as usize]);
-            let nrm = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-            let tri = if dot(nrm, out_dir) >= 0.0 {
-                ids
-            } else {
-                [ids[0], ids[2], ids[1]]
-            };
-            union(&mut self.parent, tri[0], tri[1]);
-            union(&mut self.parent, tri[0], tri[2]);
-            self.mesh.triangles.push(tri);
+            union(&mut self.parent, ids[0], ids[1]);
+            union(&mut self.parent, ids[0], ids[2]);
+            self.mesh.triangles.push(ids);
         }
     }
 
@@ -234,16 +301,22 @@ impl Extractor {
             cube[1] + ((lo >> 1) & 1) as usize,
         );
         let cell = j * self.px + i;
-        let slot = match (d & 4 != 0, lo & 4 != 0) {
-            (true, _) => &mut self.cross_edges[cell * 4 + (d - 4) as usize],
-            (false, false) => &mut self.lower_edges[cell * 3 + (d - 1) as usize],
-            (false, true) => &mut self.upper_edges[cell * 3 + (d - 1) as usize],
+        let (array, at) = match (d & 4 != 0, lo & 4 != 0) {
+            (true, _) => (CROSS, cell * 4 + (d - 4) as usize),
+            (false, false) => (LOWER, cell * 3 + (d - 1) as usize),
+            (false, true) => (UPPER, cell * 3 + (d - 1) as usize),
+        };
+        let slot = match array {
+            CROSS => &mut self.cross_edges[at],
+            LOWER => &mut self.lower_edges[at],
+            _ => &mut self.upper_edges[at],
         };
         if *slot != NONE {
             return *slot;
         }
         let id = self.mesh.vertices.len() as u32;
         *slot = id;
+        self.touched[array].push(at as u32);
         let (va, vb) = (v[lo as usize], v[hi as usize]);
         let t = if va == PAD || vb == PAD {
             self.mesh.capped = true;

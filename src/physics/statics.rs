@@ -435,6 +435,7 @@ pub const MARGIN_CEILING: f64 = 1e6;
 /// (a tolerance of [`LIMIT_TOL`], NaN where a value is undefined): positive inside, negative
 /// outside, never zero, at most 10⁶ in size, so a boundary mesh of it separates exactly the
 /// grid points the flag sets.
+#[inline]
 pub fn margin_agreeing(margins: &[f64], flag: bool) -> f64 {
     const FLOOR: f64 = 1e-12;
     let m = margins.iter().copied().fold(f64::INFINITY, min2);
@@ -457,6 +458,7 @@ pub fn margin_agreeing(margins: &[f64], flag: bool) -> f64 {
 /// (p_max − p)/p_max, the swing z/p − cos 45°, the least rest tension over the force scale
 /// F = m (g + a); feasible also (t_min − f_min)/F and (f_max − t_max)/F. Their signs agree
 /// with `e`'s flags ([`margin_agreeing`]). What the boundary meshes are extracted from.
+#[inline]
 pub fn workspace_margins(
     mech: &Mechanism,
     design: &Design,

@@ -200,6 +200,7 @@ pub type Rasterizer<'a> = dyn FnMut(&Scene3d, &Camera, (usize, usize)) -> Result
 /// Rasterizes the scene's two surfaces on the CPU, into layers of `SS`× the image size
 /// (`w`, `h`). WGSL twin: `shaders/view3d.wgsl`.
 pub fn rasterize(scene: &Scene3d, cam: &Camera, (w, h): (usize, usize)) -> Layers {
+    use rayon::prelude::*;
     let (w, h) = (w * SS, h * SS);
     let mut l = Layers {
         w,
@@ -210,12 +211,63 @@ pub fn rasterize(scene: &Scene3d, cam: &Camera, (w, h): (usize, usize)) -> Layer
         glass_n: vec![0.0; w * h],
     };
     let light = cam.light();
-    for (mesh, glass) in [(scene.solid, false), (scene.glass, true)] {
-        if mesh.is_empty() {
-            continue;
-        }
-        let normals = mesh.vertex_normals();
-        let base = surface_colour(glass);
+    // Each surface projected once, its triangles sorted into bands of rows; the bands are
+    // drawn in parallel, each the opaque surface first, then the translucent one.
+    let surfaces: Vec<Projected> = [(scene.solid, false), (scene.glass, true)]
+        .into_iter()
+        .map(|(mesh, glass)| Projected::new(mesh, cam, glass, h))
+        .collect();
+    let rows = BAND * w;
+    l.color
+        .par_chunks_mut(rows)
+        .zip(l.depth.par_chunks_mut(rows))
+        .zip(l.glass_sum.par_chunks_mut(rows))
+        .zip(l.glass_n.par_chunks_mut(rows))
+        .enumerate()
+        .for_each(|(band, (((color, depth), glass_sum), glass_n))| {
+            let mut px = BandPixels {
+                y0: band * BAND,
+                w,
+                color,
+                depth,
+                glass_sum,
+                glass_n,
+            };
+            for s in &surfaces {
+                for &t in &s.bands[band] {
+                    s.draw(t as usize, light, &mut px);
+                }
+            }
+        });
+    l
+}
+
+/// Rows per band of the parallel rasterizer.
+const BAND: usize = 32;
+
+/// One surface projected for the rasterizer: screen positions (`SS`× pixels) and depths, vertex
+/// normals, and its triangles by the bands of rows they touch.
+struct Projected<'a> {
+    mesh: &'a Mesh,
+    glass: bool,
+    base: Rgb,
+    screen: Vec<(f64, f64, f64)>,
+    normals: Vec<[f64; 3]>,
+    bands: Vec<Vec<u32>>,
+}
+
+/// One band's rows of the layers.
+struct BandPixels<'a> {
+    y0: usize,
+    w: usize,
+    color: &'a mut [[f32; 3]],
+    depth: &'a mut [f32],
+    glass_sum: &'a mut [[f32; 3]],
+    glass_n: &'a mut [f32],
+}
+
+impl<'a> Projected<'a> {
+    fn new(mesh: &'a Mesh, cam: &Camera, glass: bool, h: usize) -> Projected<'a> {
         let screen: Vec<(f64, f64, f64)> = mesh
             .vertices
             .iter()
@@ -224,52 +276,78 @@ pub fn rasterize(scene: &Scene3d, cam: &Camera, (w, h): (usize, usize)) -> Layer
                 (x * SS as f64, y * SS as f64, d)
             })
             .collect();
-        for t in &mesh.triangles {
-            let [a, b, c] = t.map(|i| screen[i as usize]);
-            let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
-            if area.abs() < 1e-12 {
+        let mut bands = vec![Vec::new(); h.div_ceil(BAND)];
+        for (n, t) in mesh.triangles.iter().enumerate() {
+            let ys = t.map(|i| screen[i as usize].1);
+            let lo = ys[0].min(ys[1]).min(ys[2]).floor().max(0.0) as usize;
+            let hi = ys[0].max(ys[1]).max(ys[2]).ceil();
+            if hi < 0.0 || lo >= h {
                 continue;
             }
-            let x0 = a.0.min(b.0).min(c.0).floor().max(0.0) as usize;
-            let x1 = (a.0.max(b.0).max(c.0).ceil() as isize).min(w as isize - 1);
-            let y0 = a.1.min(b.1).min(c.1).floor().max(0.0) as usize;
-            let y1 = (a.1.max(b.1).max(c.1).ceil() as isize).min(h as isize - 1);
-            if x1 < 0 || y1 < 0 {
-                continue;
+            let hi = (hi as usize).min(h - 1);
+            for b in bands.iter_mut().take(hi / BAND + 1).skip(lo / BAND) {
+                b.push(n as u32);
             }
-            let ns = t.map(|i| normals[i as usize]);
-            for y in y0..=y1 as usize {
-                let py = y as f64 + 0.5;
-                for x in x0..=x1 as usize {
-                    let px = x as f64 + 0.5;
-                    let w0 = ((b.0 - px) * (c.1 - py) - (b.1 - py) * (c.0 - px)) / area;
-                    let w1 = ((c.0 - px) * (a.1 - py) - (c.1 - py) * (a.0 - px)) / area;
-                    let w2 = 1.0 - w0 - w1;
-                    if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
-                        continue;
+        }
+        Projected {
+            mesh,
+            glass,
+            base: surface_colour(glass),
+            normals: mesh.vertex_normals(),
+            screen,
+            bands,
+        }
+    }
+
+    /// Draws triangle `t` into the band's pixels: a pixel is covered when its centre is inside
+    /// (barycentric weights ≥ 0); the opaque surface keeps the nearest fragment, the
+    /// translucent one adds every fragment in front of it.
+    fn draw(&self, t: usize, light: [f64; 3], px: &mut BandPixels) {
+        let tri = self.mesh.triangles[t];
+        let [a, b, c] = tri.map(|i| self.screen[i as usize]);
+        let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+        if area.abs() < 1e-12 {
+            return;
+        }
+        let rows = px.depth.len() / px.w;
+        let x0 = a.0.min(b.0).min(c.0).floor().max(0.0) as usize;
+        let x1 = (a.0.max(b.0).max(c.0).ceil() as isize).min(px.w as isize - 1);
+        let y0 = (a.1.min(b.1).min(c.1).floor().max(0.0) as usize).max(px.y0);
+        let y1 = (a.1.max(b.1).max(c.1).ceil() as isize).min((px.y0 + rows) as isize - 1);
+        if x1 < 0 || y1 < y0 as isize {
+            return;
+        }
+        let ns = tri.map(|i| self.normals[i as usize]);
+        for y in y0..=y1 as usize {
+            let py = y as f64 + 0.5;
+            for x in x0..=x1 as usize {
+                let pxc = x as f64 + 0.5;
+                let w0 = ((b.0 - pxc) * (c.1 - py) - (b.1 - py) * (c.0 - pxc)) / area;
+                let w1 = ((c.0 - pxc) * (a.1 - py) - (c.1 - py) * (a.0 - pxc)) / area;
+                let w2 = 1.0 - w0 - w1;
+                if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                    continue;
+                }
+                let d = (w0 * a.2 + w1 * b.2 + w2 * c.2) as f32;
+                let k = (y - px.y0) * px.w + x;
+                if d <= px.depth[k] {
+                    continue;
+                }
+                let n: [f64; 3] =
+                    std::array::from_fn(|ax| w0 * ns[0][ax] + w1 * ns[1][ax] + w2 * ns[2][ax]);
+                let s = shade(self.base, crate::mesh::unit(n), light);
+                if self.glass {
+                    for ch in 0..3 {
+                        px.glass_sum[k][ch] += s[ch];
                     }
-                    let d = (w0 * a.2 + w1 * b.2 + w2 * c.2) as f32;
-                    let k = y * w + x;
-                    if d <= l.depth[k] {
-                        continue;
-                    }
-                    let n: [f64; 3] =
-                        std::array::from_fn(|ax| w0 * ns[0][ax] + w1 * ns[1][ax] + w2 * ns[2][ax]);
-                    let s = shade(base, crate::mesh::unit(n), light);
-                    if glass {
-                        for ch in 0..3 {
-                            l.glass_sum[k][ch] += s[ch];
-                        }
-                        l.glass_n[k] += 1.0;
-                    } else {
-                        l.depth[k] = d;
-                        l.color[k] = s;
-                    }
+                    px.glass_n[k] += 1.0;
+                } else {
+                    px.depth[k] = d;
+                    px.color[k] = s;
                 }
             }
         }
     }
-    l
 }
 
 /// The final RGB image of the surfaces (`SS`× averaged down) and the opaque depth per pixel.
