@@ -1,16 +1,15 @@
-//! Command-line definitions (clap derive) and their validation into a [`Config`].
+//! Command-line definitions (clap derive): the only module that sees clap. Each command's flags
+//! become its plain request ([`crate::request`]), which checks them into a plan.
 //!
 //! The same flag means the same thing in every command: `--config`, the mechanism and design
 //! flags, `--accel`, `--fmin`, `--fmax`, `--backend`, `-o/--output`, `--quiet`, `--json`,
 //! `--force`.
 
 use crate::backend::BackendChoice;
-use crate::error::{Error, Result};
-use crate::model::{Accel, Config};
-use crate::physics::Directions;
+use crate::error::Result;
+use crate::model::Accel;
 use crate::sweep::Method;
 use crate::ui::RunOptions;
-use crate::workspace::directions::{fibonacci_sphere, read_directions};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -95,18 +94,9 @@ pub struct ModelArgs {
 }
 
 impl ModelArgs {
-    /// Defaults, then the config file, then the flags; validated.
-    pub fn to_config(&self) -> Result<Config> {
-        let mut c = self.common.load()?;
-        set(&mut c.design.k, self.k);
-        set(&mut c.design.ls, self.ls);
-        c.validate()?;
-        if !c.cables.is_seed() && !c.cables.has_leg() && (self.k.is_some() || self.ls.is_some()) {
-            eprintln!(
-                "wsmap: warning: --k/--ls: this robot has no leg (mechanism.leg = false), so the spring design changes nothing"
-            );
-        }
-        Ok(c)
+    /// The request's robot and its requirements; the design is `k`, `ls`.
+    pub fn request(&self) -> crate::request::ModelRequest {
+        self.common.request()
     }
 }
 
@@ -117,9 +107,6 @@ pub struct CommonModelArgs {
     /// TOML configuration file (see `wsmap config`).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// The configuration as TOML text instead of a file (the Python module's `config=dict`).
-    #[arg(skip)]
-    pub config_toml: Option<String>,
     /// Acceleration magnitude required in every direction: `5g` or a number in m/s² [default 5g].
     #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub accel: Option<Accel>,
@@ -153,42 +140,20 @@ pub struct CommonModelArgs {
 }
 
 impl CommonModelArgs {
-    /// Defaults, then the config file, then these flags (not validated yet).
-    pub fn load(&self) -> Result<Config> {
-        let mut c = match (&self.config, &self.config_toml) {
-            (Some(p), _) => Config::from_file(p)?,
-            (None, Some(text)) => {
-                Config::from_toml(text).map_err(|m| Error::input(format!("config: {m}")))?
-            }
-            (None, None) => Config::default(),
-        };
-        let m = &mut c.mechanism;
-        set(&mut m.base_radius, self.base_radius);
-        set(&mut m.platform_radius, self.platform_radius);
-        set(&mut m.mass, self.mass);
-        set(&mut m.rod_length, self.rod_length);
-        set(&mut m.gravity, self.gravity);
-        set(&mut m.swing_limit_deg, self.swing_limit);
-        set(&mut m.compression_limit, self.compression_limit);
-        set(&mut c.requirements.accel, self.accel);
-        set(&mut c.requirements.fmin, self.fmin);
-        if self.fmax.is_some() {
-            c.requirements.fmax = self.fmax;
+    pub fn request(&self) -> crate::request::ModelRequest {
+        crate::request::ModelRequest {
+            config: self.config.clone().map(crate::request::ConfigSource::File),
+            accel: self.accel,
+            fmin: self.fmin,
+            fmax: self.fmax,
+            base_radius: self.base_radius,
+            platform_radius: self.platform_radius,
+            mass: self.mass,
+            rod_length: self.rod_length,
+            gravity: self.gravity,
+            swing_limit: self.swing_limit,
+            compression_limit: self.compression_limit,
         }
-        if !c.cables.cables.is_empty() {
-            // A cable robot's geometry is its anchors; its cables meet at the platform centre.
-            for (flag, given) in [
-                ("--base-radius", self.base_radius.is_some()),
-                ("--platform-radius", self.platform_radius.is_some()),
-            ] {
-                if given {
-                    eprintln!(
-                        "wsmap: warning: {flag}: this robot's cables are given by their anchors (mechanism.cable) and meet at the platform centre, so {flag} changes nothing"
-                    );
-                }
-            }
-        }
-        Ok(c)
     }
 }
 
@@ -227,104 +192,53 @@ impl clap::ValueEnum for Method {
 }
 
 impl MapArgs {
+    pub fn request(&self) -> crate::request::MapRequest {
+        crate::request::MapRequest {
+            model: self.model.request(),
+            k: self.model.k,
+            ls: self.model.ls,
+            dirs: self.dirs.request(),
+            grid: self.grid,
+            slice_res: self.slice_res,
+            bbox: self.bbox.clone(),
+            output: self.output.clone(),
+            mesh: self.mesh.clone(),
+            views: self.views,
+            run: self.run.options(),
+        }
+    }
     pub fn plan(&self) -> Result<crate::map::MapPlan> {
-        crate::map::MapPlan::new(
-            self.model.to_config()?,
-            self.dirs.to_directions()?,
-            self.grid,
-            crate::map::Drawings {
-                slice_res: self.slice_res,
-                mesh: crate::mesh::MeshFormat::parse(&self.mesh)?,
-                views: self.views,
-            },
-            self.output.clone(),
-            self.bbox
-                .as_deref()
-                .map(crate::map::parse_box)
-                .transpose()?,
-            self.run.options(),
-        )
+        self.request().plan()
     }
 }
 
 impl SweepArgs {
-    /// Flags, then the config file's `[sweep]` table, then defaults.
-    pub fn plan(&self) -> Result<crate::sweep::SweepRun> {
-        use crate::model::config::ValuesSpec;
-        let cfg = self.model.load()?;
-        cfg.validate()?;
-        let f = &cfg.sweep;
-        let spec =
-            |flag: &Option<String>, file: &Option<ValuesSpec>, default: &str| match (flag, file) {
-                (Some(t), _) => ValuesSpec::Text(t.clone()),
-                (None, Some(v)) => v.clone(),
-                (None, None) => ValuesSpec::Text(default.into()),
-            };
-        // The count or step given by flags, else by the file (never one from each).
-        use crate::sweep::values::{expand_named, AxisNames, Source};
-        let source = |flag: bool| if flag { Source::Flag } else { Source::File };
-        let pick = |a: Option<usize>,
-                    b: Option<usize>,
-                    step_a: Option<f64>,
-                    step_b: Option<f64>| match (a, step_a) {
-            (None, None) => (b, step_b, source(b.is_none() && step_b.is_none())),
-            (a, s) => (a, s, Source::Flag),
-        };
-        // The values are the file's only where the file gives them and no flag does.
-        let names = |what, flag: &Option<String>, file: &Option<ValuesSpec>, count| AxisNames {
-            what,
-            values: source(flag.is_some() || file.is_none()),
-            count,
-        };
-        let (k_num, k_step, k_count) = pick(self.k_num, f.k_num, self.k_step, f.k_step);
-        let (ls_num, ls_step, ls_count) = pick(self.ls_num, f.ls_num, self.ls_step, f.ls_step);
-        let ks = expand_named(
-            &spec(&self.k, &f.k, "200..=6000"),
-            k_num,
-            k_step,
-            96,
-            names("k", &self.k, &f.k, k_count),
-        )?;
-        let lss = expand_named(
-            &spec(&self.ls, &f.ls, "0.3..=1.5"),
-            ls_num,
-            ls_step,
-            64,
-            names("ls", &self.ls, &f.ls, ls_count),
-        )?;
-        let task_text = self
-            .task
-            .clone()
-            .or_else(|| f.task.clone())
-            .unwrap_or_else(|| "inscribed".into());
-        let grid = self.grid.or(f.grid).unwrap_or(24);
-        let min_height = self.min_height.or(f.min_height).unwrap_or(0.25);
-        let plan = crate::sweep::SweepPlan::new(
-            cfg,
-            self.dirs.to_directions()?,
-            ks,
-            lss,
-            task_text,
-            grid,
-            min_height,
-        )?;
-        // A general robot's sweep beside its map and trajectory (`…_<n>cables`), never into
-        // the built-in robot's folder.
-        let default_target = match plan.cfg.cables.is_seed() {
-            true => "outputs/sweep".into(),
-            false => format!("outputs/sweep_{}cables", plan.cfg.cables.cables.len()).into(),
-        };
-        Ok(crate::sweep::SweepRun {
-            plan,
-            method: self.method,
+    pub fn request(&self) -> crate::request::SweepRequest {
+        crate::request::SweepRequest {
+            model: self.model.request(),
+            dirs: self.dirs.request(),
+            k: self.k.clone(),
+            k_num: self.k_num,
+            k_step: self.k_step,
+            ls: self.ls.clone(),
+            ls_num: self.ls_num,
+            ls_step: self.ls_step,
+            task: self.task.clone(),
+            grid: self.grid,
+            min_height: self.min_height,
             refine: self.refine,
+            method: self.method,
             shard_index: self.shard_index,
             shard_count: self.shard_count,
-            merge_into: self.merge.clone(),
+            merge: self.merge.clone(),
             allow_mixed: self.allow_mixed,
-            target: self.output.clone().unwrap_or(default_target),
+            output: self.output.clone(),
             run: self.run.options(),
-        })
+        }
+    }
+    /// Flags, then the config file's `[sweep]` table, then defaults.
+    pub fn plan(&self) -> Result<crate::sweep::SweepRun> {
+        self.request().plan()
     }
 }
 
@@ -341,21 +255,26 @@ impl MergeArgs {
 }
 
 impl TrajArgs {
-    pub fn plan(&self) -> Result<crate::traj::TrajPlan> {
-        crate::traj::TrajPlan::new(
-            self.model.to_config()?,
-            &self.path,
-            crate::traj::Timing {
+    pub fn request(&self) -> crate::request::TrajRequest {
+        crate::request::TrajRequest {
+            model: self.model.request(),
+            k: self.model.k,
+            ls: self.model.ls,
+            path: self.path.clone(),
+            timing: crate::traj::Timing {
                 duration: self.duration,
                 vmax: self.vmax,
                 amax: self.amax,
             },
-            self.dt,
-            self.fd_dt,
-            self.leg_mass,
-            self.output.clone(),
-            self.run.options(),
-        )
+            dt: self.dt,
+            fd_dt: self.fd_dt,
+            leg_mass: self.leg_mass,
+            output: self.output.clone(),
+            run: self.run.options(),
+        }
+    }
+    pub fn plan(&self) -> Result<crate::traj::TrajPlan> {
+        self.request().plan()
     }
 }
 
@@ -373,32 +292,32 @@ impl PaperArgs {
 
 impl BenchArgs {
     pub fn plan(&self) -> Result<crate::bench::BenchPlan> {
-        let config = self.model.to_config()?;
-        if !config.cables.is_seed() && (self.candidates.is_some() || self.dirs.is_some()) {
-            return Err(Error::input(
-                "--candidates/--dirs: they size the three-group workload; a general cable robot's bench times its exact test over --grid³ poses (and, with a leg, its design sweep)",
-            ));
+        crate::request::BenchRequest {
+            model: self.model.request(),
+            k: self.model.k,
+            ls: self.model.ls,
+            candidates: self.candidates,
+            grid: self.grid,
+            dirs: self.dirs,
+            repeat: self.repeat,
+            run: self.run.options(),
         }
-        crate::bench::BenchPlan::new(
-            config,
-            self.candidates.unwrap_or(64),
-            self.grid,
-            self.dirs.unwrap_or(256),
-            self.repeat,
-            self.run.options(),
-        )
+        .plan()
     }
 }
 
 impl EvalArgs {
     pub fn plan(&self) -> Result<crate::eval::EvalPlan> {
-        crate::eval::EvalPlan::new(
-            self.model.to_config()?,
-            self.dirs.to_directions()?,
-            self.points.clone(),
-            self.output.clone(),
-            self.run.options(),
-        )
+        crate::request::EvalRequest {
+            model: self.model.request(),
+            k: self.model.k,
+            ls: self.model.ls,
+            dirs: self.dirs.request(),
+            points: self.points.clone(),
+            output: self.output.clone(),
+            run: self.run.options(),
+        }
+        .plan()
     }
 }
 
@@ -411,12 +330,6 @@ impl RunArgs {
             json: self.json,
             force: self.force,
         }
-    }
-}
-
-fn set<T>(slot: &mut T, v: Option<T>) {
-    if let Some(v) = v {
-        *slot = v;
     }
 }
 
@@ -449,35 +362,12 @@ pub struct DirArgs {
     pub dirs_file: Option<PathBuf>,
 }
 
-/// The most sampled directions a run may use (40 bytes each: f64 and f32 copies).
-pub const MAX_DIRECTIONS: usize = 1_000_000;
-
 impl DirArgs {
-    pub fn to_directions(&self) -> Result<Directions> {
-        if let Some(f) = &self.dirs_file {
-            let d = read_directions(f)?;
-            if d.len() > MAX_DIRECTIONS {
-                return Err(Error::input(format!(
-                    "--dirs-file {}: {} directions, more than the {MAX_DIRECTIONS} a run takes (exact bounds need none: --dirs exact)",
-                    f.display(),
-                    d.len()
-                )));
-            }
-            return Ok(Directions::Sampled(d));
-        }
-        if self.dirs.eq_ignore_ascii_case("exact") {
-            return Ok(Directions::Exact);
-        }
-        match self.dirs.parse::<usize>() {
-            Ok(n) if n > MAX_DIRECTIONS => Err(Error::input(format!(
-                "--dirs {n}: the directions alone would need {:.1} GiB of memory, and every position would take {n} dot products; at most {MAX_DIRECTIONS} (exact bounds need none: --dirs exact)",
-                n as f64 * 40.0 / (1u64 << 30) as f64
-            ))),
-            Ok(n) if n > 0 => Ok(Directions::Sampled(fibonacci_sphere(n))),
-            _ => Err(Error::input(format!(
-                "invalid --dirs `{}` (write `exact` or a number of directions ≥ 1)",
-                self.dirs
-            ))),
+    pub fn request(&self) -> crate::request::DirectionsRequest {
+        use crate::request::DirectionsRequest as D;
+        match &self.dirs_file {
+            Some(f) => D::File(f.clone()),
+            None => D::Text(self.dirs.clone()),
         }
     }
 }

@@ -24,6 +24,7 @@ pub mod paper;
 pub mod physics;
 pub mod progress;
 pub mod render;
+pub mod request;
 pub mod sweep;
 pub mod threads;
 pub mod traj;

@@ -14,8 +14,11 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
 use wsmap::backend::{self, BackendChoice};
-use wsmap::cli::{CommonModelArgs, DirArgs, MapArgs, ModelArgs, RunArgs, SweepArgs, TrajArgs};
-use wsmap::physics::{Directions, Vec3};
+use wsmap::physics::Vec3;
+use wsmap::request::{
+    ConfigSource, DirectionsRequest, MapRequest, ModelRequest, SweepRequest, TrajRequest,
+};
+use wsmap::ui::RunOptions;
 
 /// Runs `f` without the GIL; its error or panic becomes `ValueError`.
 fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> wsmap::Result<T> + Send) -> PyResult<T> {
@@ -131,7 +134,7 @@ fn common(
     config_path: Option<String>,
     config: Option<&Bound<'_, PyDict>>,
     mech: Option<&Bound<'_, PyDict>>,
-) -> PyResult<CommonModelArgs> {
+) -> PyResult<ModelRequest> {
     let mut m = [None; 7];
     if let Some(d) = mech {
         for (key, value) in d.iter() {
@@ -156,16 +159,16 @@ fn common(
             })
         })
         .transpose()?;
-    let config_toml = match config {
-        Some(d) => Some(
+    let config = match (config_path, config) {
+        (Some(p), _) => Some(ConfigSource::File(PathBuf::from(p))),
+        (None, Some(d)) => Some(ConfigSource::Toml(
             toml::to_string(&to_toml(d.as_any(), "")?)
                 .map_err(|e| PyValueError::new_err(format!("config: {e}")))?,
-        ),
-        None => None,
+        )),
+        (None, None) => None,
     };
-    Ok(CommonModelArgs {
-        config: config_path.map(PathBuf::from),
-        config_toml,
+    Ok(ModelRequest {
+        config,
         accel,
         fmin,
         fmax,
@@ -183,16 +186,12 @@ fn common(
 fn directions(
     n: Option<usize>,
     list: Option<PyReadonlyArray2<'_, f64>>,
-) -> PyResult<(DirArgs, Option<Vec<Vec3>>)> {
-    let dir_args = DirArgs {
-        dirs: n.map_or("exact".to_string(), |n| n.to_string()),
-        dirs_file: None,
-    };
-    let list = match list {
-        Some(a) => Some(rows3(&a, "directions")?),
-        None => None,
-    };
-    Ok((dir_args, list))
+) -> PyResult<DirectionsRequest> {
+    Ok(match (list, n) {
+        (Some(a), _) => DirectionsRequest::List(rows3(&a, "directions")?),
+        (None, Some(n)) => DirectionsRequest::Count(n),
+        (None, None) => DirectionsRequest::Exact,
+    })
 }
 
 fn rows3(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vec3>> {
@@ -235,17 +234,8 @@ fn positions(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vec3>> {
     Ok(pts)
 }
 
-fn resolve_dirs(d: &DirArgs, list: Option<Vec<Vec3>>) -> wsmap::Result<Directions> {
-    match list {
-        Some(l) => Ok(Directions::Sampled(
-            wsmap::workspace::directions::normalised(&l, "directions")?,
-        )),
-        None => d.to_directions(),
-    }
-}
-
-fn run_args(backend: BackendChoice) -> RunArgs {
-    RunArgs {
+fn run_args(backend: BackendChoice) -> RunOptions {
+    RunOptions {
         backend,
         quiet: true,
         json: false,
@@ -280,27 +270,23 @@ fn evaluate<'py>(
     backend: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = positions(&points, "points")?;
-    let model = ModelArgs {
-        k,
-        ls,
-        common: common(
-            accel,
-            fmin,
-            fmax,
-            config_path,
-            config.as_ref(),
-            mech.as_ref(),
-        )?,
-    };
-    let (dir_args, list) = directions(dirs_n, dirs)?;
+    let model = common(
+        accel,
+        fmin,
+        fmax,
+        config_path,
+        config.as_ref(),
+        mech.as_ref(),
+    )?;
+    let dirs = directions(dirs_n, dirs)?;
     let choice = backend_choice(backend)?;
     enum Evaluated {
         Seed(Vec<wsmap::physics::PoseEval>),
         General(Vec<wsmap::backend::GeneralEval>),
     }
     let evaluated = compute(py, move || {
-        let cfg = model.to_config()?;
-        let dirs = resolve_dirs(&dir_args, list)?;
+        let cfg = model.config(k, ls)?;
+        let dirs = dirs.resolve()?;
         let mut be = backend::select(choice, true)?;
         if !cfg.cables.is_seed() {
             dirs.exact_for_general_robot("directions", "evaluated")?;
@@ -376,8 +362,7 @@ fn sweep<'py>(
     mech: Option<Bound<'py, PyDict>>,
     backend: &str,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
-    let (dir_args, list) = directions(dirs_n, dirs)?;
-    let args = SweepArgs {
+    let args = SweepRequest {
         k: k.as_ref().map(list_text),
         k_num: None,
         k_step: None,
@@ -402,7 +387,7 @@ fn sweep<'py>(
             config.as_ref(),
             mech.as_ref(),
         )?,
-        dirs: dir_args,
+        dirs: directions(dirs_n, dirs)?,
         run: run_args(backend_choice(backend)?),
     };
     enum Swept {
@@ -418,10 +403,7 @@ fn sweep<'py>(
         ),
     }
     let swept = compute(py, move || {
-        let mut plan = args.plan()?.plan;
-        if let Some(l) = list {
-            plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
-        }
+        let plan = args.plan()?.plan;
         let mut be = backend::select(args.run.backend, true)?;
         if !plan.cfg.cables.is_seed() {
             plan.dirs.exact_for_general_robot("directions", "swept")?;
@@ -597,27 +579,24 @@ fn map<'py>(
     backend: &str,
     bbox: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (dir_args, list) = directions(dirs_n, dirs)?;
-    let args = MapArgs {
+    let args = MapRequest {
         grid,
         slice_res: 200,
         bbox,
         output: None,
         mesh: "none".into(),
         views: 0,
-        model: ModelArgs {
-            k,
-            ls,
-            common: common(
-                accel,
-                fmin,
-                fmax,
-                config_path,
-                config.as_ref(),
-                mech.as_ref(),
-            )?,
-        },
-        dirs: dir_args,
+        model: common(
+            accel,
+            fmin,
+            fmax,
+            config_path,
+            config.as_ref(),
+            mech.as_ref(),
+        )?,
+        k,
+        ls,
+        dirs: directions(dirs_n, dirs)?,
         run: run_args(backend_choice(backend)?),
     };
     enum Mapped {
@@ -625,10 +604,7 @@ fn map<'py>(
         General(wsmap::map::general::GeneralFields),
     }
     let mapped = compute(py, move || {
-        let mut plan = args.plan()?;
-        if let Some(l) = list {
-            plan.dirs = resolve_dirs(&args.dirs, Some(l))?;
-        }
+        let plan = args.plan()?;
         let mut be = backend::select(plan.run.backend, true)?;
         if !plan.config.cables.is_seed() {
             // A general cable robot: the exact capability and the flags (as its .npy files).
@@ -738,27 +714,27 @@ fn trajectory<'py>(
     config: Option<Bound<'py, PyDict>>,
     mech: Option<Bound<'py, PyDict>>,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
-    let args = TrajArgs {
+    let args = TrajRequest {
         path,
-        duration,
-        vmax,
-        amax,
+        timing: wsmap::traj::Timing {
+            duration,
+            vmax,
+            amax,
+        },
         dt,
         fd_dt,
         leg_mass,
         output: None,
-        model: ModelArgs {
-            k,
-            ls,
-            common: common(
-                accel,
-                fmin,
-                fmax,
-                config_path,
-                config.as_ref(),
-                mech.as_ref(),
-            )?,
-        },
+        model: common(
+            accel,
+            fmin,
+            fmax,
+            config_path,
+            config.as_ref(),
+            mech.as_ref(),
+        )?,
+        k,
+        ls,
         run: run_args(BackendChoice::Cpu),
     };
     let (header, columns, jumps) = compute(py, move || {
