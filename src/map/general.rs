@@ -8,7 +8,6 @@ use super::MapPlan;
 use crate::backend::{Backend, CableJob, GeneralEval};
 use crate::error::{Error, Result};
 use crate::io::outdir::OutputDir;
-use crate::io::vti::{vti_pieces, VtiArray};
 use crate::physics::Vec3;
 use crate::render::colormap::ColorScale;
 use crate::render::contour::boundary_segments;
@@ -264,32 +263,6 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
     Ok(records)
 }
 
-/// The reachable and feasible meshes of the fields (from their margins,
-/// [`crate::physics::cables::general_margins`]).
-fn meshes(plan: &MapPlan, fields: &GeneralFields) -> [crate::mesh::Mesh; 2] {
-    let cfg = &plan.config;
-    let grid = &fields.grid;
-    let meshes = crate::mesh::WorkspaceMeshes::new(grid);
-    let plane = grid.dims[0] * grid.dims[1];
-    let mut m = [vec![0.0; plane], vec![0.0; plane]];
-    for (z, evals) in fields.evals.chunks(plane).enumerate() {
-        for (i, e) in evals.iter().enumerate() {
-            let p = grid.point(z * plane + i);
-            let [r, f] = crate::physics::cables::general_margins(
-                &cfg.mechanism,
-                &cfg.design,
-                &cfg.requirements,
-                cfg.cables.has_leg(),
-                &p,
-                e,
-            );
-            (m[0][i], m[1][i]) = (r, f);
-        }
-        meshes.put(z * plane, [&m[0], &m[1]]);
-    }
-    meshes.finish()
-}
-
 /// What a general robot's meshes and 3-D view show besides the workspaces: its anchors and,
 /// with a leg, the leg's base.
 fn extras(plan: &MapPlan) -> super::solid::Extras {
@@ -319,49 +292,89 @@ fn extras(plan: &MapPlan) -> super::solid::Extras {
     }
 }
 
-/// The whole map of a general robot into `out` (staged: all or nothing).
+/// The general robot's fields: flags and the value, in the files' order.
+const GENERAL_FLAGS: [&str; 2] = ["reachable", "feasible"];
+const GENERAL_VALUES: [&str; 1] = ["accel_max"];
+
+/// What streaming the grid gives besides the files: the meshes, the volumes' point counts and
+/// how many points have accel_max = +inf.
+struct Streamed {
+    meshes: [crate::mesh::Mesh; 2],
+    reachable: u64,
+    feasible: u64,
+    unbounded: usize,
+}
+
+/// Evaluates the grid slab by slab of whole planes (about a million points each) on `be`,
+/// handing each slab to the data files and the meshes at once and keeping none of it: memory
+/// O(slab), as the seed robot's map.
+fn stream(be: &mut dyn Backend, plan: &MapPlan, data: &super::DataFiles) -> Result<Streamed> {
+    let cfg = &plan.config;
+    let grid = &plan.grid;
+    let anchors = cfg.anchors();
+    let meshes = crate::mesh::WorkspaceMeshes::new(grid);
+    let plane = grid.dims[0] * grid.dims[1];
+    let mut s = Streamed {
+        meshes: Default::default(),
+        reachable: 0,
+        feasible: 0,
+        unbounded: 0,
+    };
+    let pb = crate::ui::progress_bar(grid.dims[2] as u64, plan.run.quiet, "grid planes");
+    for (z0, z1) in super::slabs(grid) {
+        let points: Vec<Vec3> = (z0 * plane..z1 * plane).map(|i| grid.point(i)).collect();
+        let evals = be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))?;
+        let reachable: Vec<u8> = evals.iter().map(|e| u8::from(e.reachable)).collect();
+        let feasible: Vec<u8> = evals.iter().map(|e| u8::from(e.feasible)).collect();
+        let accel: Vec<f64> = evals.iter().map(|e| e.accel_max).collect();
+        let mut margins = [
+            Vec::with_capacity(evals.len()),
+            Vec::with_capacity(evals.len()),
+        ];
+        for (p, e) in points.iter().zip(&evals) {
+            let [r, f] = crate::physics::cables::general_margins(
+                &cfg.mechanism,
+                &cfg.design,
+                &cfg.requirements,
+                cfg.cables.has_leg(),
+                p,
+                e,
+            );
+            margins[0].push(r);
+            margins[1].push(f);
+        }
+        data.put_fields(z0 * plane, &[&reachable, &feasible], &[&accel])?;
+        meshes.put(z0 * plane, [&margins[0], &margins[1]]);
+        s.reachable += evals.iter().filter(|e| e.reachable).count() as u64;
+        s.feasible += evals.iter().filter(|e| e.feasible).count() as u64;
+        s.unbounded += accel.iter().filter(|&&a| a == f64::INFINITY).count();
+        pb.inc((z1 - z0) as u64);
+    }
+    pb.finish_and_clear();
+    s.meshes = meshes.finish();
+    Ok(s)
+}
+
+/// The whole map of a general robot into `out` (staged: all or nothing): the grid streamed
+/// into its files and meshes, then the slices, meshes and views.
 pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<GeneralMapSummary> {
     let started = Instant::now();
     let grid = &plan.grid;
-    let fields = evaluate(be, plan, grid)?;
-    let [nx, ny, nz] = grid.dims;
-    let shape = [nz, ny, nx];
-    let accel: Vec<f64> = fields.evals.iter().map(|e| e.accel_max).collect();
-    let reachable: Vec<u8> = fields.evals.iter().map(|e| u8::from(e.reachable)).collect();
-    let feasible: Vec<u8> = fields.evals.iter().map(|e| u8::from(e.feasible)).collect();
-    let axes = super::axis_files(grid);
-    let mut parts: Vec<(String, Vec<std::borrow::Cow<[u8]>>)> = vec![
-        ("accel_max.npy".into(), super::npy_pieces(&shape, &accel)),
-        (
-            "reachable.npy".into(),
-            super::npy_pieces(&shape, &reachable),
-        ),
-        ("feasible.npy".into(), super::npy_pieces(&shape, &feasible)),
-    ];
-    parts.extend(
-        axes.iter()
-            .map(|(name, axis)| (name.clone(), super::npy_pieces(&[axis.len()], axis))),
-    );
-    parts.push((
-        "workspace.vti".into(),
-        vti_pieces(
-            grid.dims,
-            grid.origin,
-            grid.step,
-            &[
-                VtiArray::U8("reachable", &reachable),
-                VtiArray::U8("feasible", &feasible),
-                VtiArray::F64("accel_max", &accel),
-            ],
-        ),
-    ));
-    super::write_pieces(&out, &parts)?;
-    let files: Vec<String> = parts.iter().map(|(name, _)| name.clone()).collect();
+    let data = super::DataFiles::start_fields(&out, grid, &GENERAL_FLAGS, &GENERAL_VALUES)?;
+    let streamed = stream(be, plan, &data)?;
+    data.finish()?;
+    let files: Vec<String> = ["accel_max.npy", "reachable.npy", "feasible.npy"]
+        .into_iter()
+        .map(String::from)
+        .chain(super::axis_files(grid).into_iter().map(|(name, _)| name))
+        .chain(["workspace.vti".to_string()])
+        .collect();
     let slice_records = slices(be, plan, &out)?;
-    let meshes = meshes(plan, &fields);
+    let meshes = streamed.meshes;
     let (solids, mesh_volumes) =
         super::solid::write(be, &out, plan.mesh, plan.views, &meshes, &extras(plan))?;
     let (lo, hi) = plan.bounds;
+    let cell: f64 = grid.step.iter().product();
     let summary = GeneralMapSummary {
         command: "map".into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
@@ -382,18 +395,15 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         backend: be.info(),
         threads: rayon::current_num_threads(),
         volumes_m3: GeneralVolumes {
-            reachable: fields.volume(|e| e.reachable),
-            feasible: fields.volume(|e| e.feasible),
+            reachable: streamed.reachable as f64 * cell,
+            feasible: streamed.feasible as f64 * cell,
         },
         mesh_volumes_m3: Some(mesh_volumes),
         meshes: Some(solids),
         slices: slice_records,
         files,
         seconds: started.elapsed().as_secs_f64(),
-        notes: crate::physics::cables::unbounded_note(
-            accel.iter().filter(|&&a| a == f64::INFINITY).count(),
-            accel.len(),
-        )
+        notes: crate::physics::cables::unbounded_note(streamed.unbounded, grid.len())
         .into_iter()
         .collect(),
     };

@@ -29,10 +29,6 @@ use std::time::Instant;
 /// Bytes of the data files per grid point: three flags and three f64 values, each in its
 /// `.npy` and again in the `.vti`.
 const FILE_BYTES_PER_POINT: u64 = 2 * (3 + 3 * 8);
-/// Bytes of memory per grid point a general robot's map keeps (its per-point evaluations and
-/// the three arrays written from them); the three-group map keeps none (it streams).
-const GENERAL_BYTES_PER_POINT: u64 =
-    std::mem::size_of::<crate::physics::cables::GeneralEval>() as u64 + 2 + 8;
 /// A general robot's data files per grid point (two flags and one f64, twice).
 const GENERAL_FILE_BYTES_PER_POINT: u64 = 2 * (2 + 8);
 /// Bytes of `slices.csv` per slice sample: its name and three coordinates and three values in
@@ -69,10 +65,10 @@ pub fn check_resources(
         )));
     }
     let threads = rayon::current_num_threads() as u64;
-    let per_point = if general { GENERAL_BYTES_PER_POINT } else { 0 };
-    // Each thread's plane of the six fields, on the CPU.
-    let planes = threads * (n as u64).pow(2) * (3 + 3 * 8);
-    let need = points * per_point + planes + WORKING_BYTES;
+    // Both maps stream (nothing per grid point is kept): each thread's plane of the fields
+    // and its margins on the CPU, and a slab at a time besides.
+    let planes = threads * (n as u64).pow(2) * (3 + 5 * 8);
+    let need = planes + WORKING_BYTES;
     if let Some(avail) = available_memory() {
         if need > avail / 10 * 8 {
             return Err(Error::input(format!(
@@ -334,25 +330,36 @@ pub struct DataFiles {
     /// Header bytes of the flag and of the value `.npy` files.
     npy_head: [u64; 2],
     vti: crate::io::vti::VtiLayout,
+    /// How many flag and value fields (the file indices: the flag `.npy`s, the value `.npy`s,
+    /// the three axes, the `.vti`).
+    n_flags: usize,
+    n_values: usize,
 }
 
-/// `DataFiles`' file indices: the flag `.npy`s, the value `.npy`s, the axes, the `.vti`.
-const FLAG_FILES: usize = 0;
-const VALUE_FILES: usize = 3;
-const AXIS_FILES: usize = 6;
-const VTI_FILE: usize = 9;
-
 impl DataFiles {
+    /// The seed robot's six fields ([`FLAG_FIELDS`], [`VALUE_FIELDS`]).
     pub fn start(out: &OutputDir, grid: &Grid) -> Result<DataFiles> {
+        DataFiles::start_fields(out, grid, &FLAG_FIELDS, &VALUE_FIELDS)
+    }
+
+    /// Fields named `flags` (u8) and `values` (f64): `<name>.npy` each, and the `.vti`'s
+    /// arrays in that order.
+    pub fn start_fields(
+        out: &OutputDir,
+        grid: &Grid,
+        flags: &[&str],
+        values: &[&str],
+    ) -> Result<DataFiles> {
         use crate::io::npy::npy_header;
         use crate::io::vti::{vti_layout, VtiSpec, VTI_TAIL};
+        let (nf, nv) = (flags.len(), values.len());
         let n = grid.len();
         let shape = [grid.dims[2], grid.dims[1], grid.dims[0]];
         let (head_u8, head_f64) = (npy_header::<u8>(&shape), npy_header::<f64>(&shape));
-        let specs: Vec<VtiSpec> = FLAG_FIELDS
+        let specs: Vec<VtiSpec> = flags
             .iter()
             .map(|name| VtiSpec::u8(name, n))
-            .chain(VALUE_FIELDS.iter().map(|name| VtiSpec::f64(name, n)))
+            .chain(values.iter().map(|name| VtiSpec::f64(name, n)))
             .collect();
         let vti = vti_layout(grid.dims, grid.origin, grid.step, &specs);
         let axes = axis_files(grid);
@@ -361,10 +368,10 @@ impl DataFiles {
             .map(|(_, axis)| npy_pieces(&[axis.len()], axis))
             .collect();
         let mut files: Vec<(PathBuf, u64)> = Vec::new();
-        for name in FLAG_FIELDS {
+        for name in flags {
             files.push((out.file(&format!("{name}.npy")), (head_u8.len() + n) as u64));
         }
-        for name in VALUE_FIELDS {
+        for name in values {
             files.push((
                 out.file(&format!("{name}.npy")),
                 (head_f64.len() + 8 * n) as u64,
@@ -374,45 +381,62 @@ impl DataFiles {
             files.push((out.file(name), pieces.iter().map(|p| p.len() as u64).sum()));
         }
         files.push((out.file("workspace.vti"), vti.len));
-        debug_assert_eq!(files.len(), VTI_FILE + 1);
+        let (axis_files, vti_file) = (nf + nv, nf + nv + 3);
+        debug_assert_eq!(files.len(), vti_file + 1);
         let writer = crate::io::blocks::StreamWriter::create(&files)?;
-        for i in 0..3 {
-            writer.put(FLAG_FILES + i, 0, &head_u8)?;
-            writer.put(VALUE_FILES + i, 0, &head_f64)?;
+        for i in 0..nf {
+            writer.put(i, 0, &head_u8)?;
+        }
+        for i in 0..nv {
+            writer.put(nf + i, 0, &head_f64)?;
         }
         for (i, pieces) in axis_pieces.iter().enumerate() {
             let mut at = 0;
             for p in pieces {
-                writer.put(AXIS_FILES + i, at, p)?;
+                writer.put(axis_files + i, at, p)?;
                 at += p.len() as u64;
             }
         }
-        writer.put(VTI_FILE, 0, &vti.head)?;
+        writer.put(vti_file, 0, &vti.head)?;
         for &(at, bytes) in &vti.arrays {
-            writer.put(VTI_FILE, at, &bytes.to_le_bytes())?;
+            writer.put(vti_file, at, &bytes.to_le_bytes())?;
         }
-        writer.put(VTI_FILE, vti.len - VTI_TAIL.len() as u64, VTI_TAIL)?;
+        writer.put(vti_file, vti.len - VTI_TAIL.len() as u64, VTI_TAIL)?;
         Ok(DataFiles {
             writer,
             npy_head: [head_u8.len() as u64, head_f64.len() as u64],
             vti,
+            n_flags: nf,
+            n_values: nv,
         })
     }
 
-    /// Puts a finished slab of the fields into the `.npy` files and the `.vti`.
+    /// Puts a finished slab of the seed robot's fields into the `.npy` files and the `.vti`.
     pub fn put(&self, slab: &FieldSlab) -> Result<()> {
+        self.put_fields(slab.start, &slab.flags, &slab.values)
+    }
+
+    /// Points `start..` of every flag and value field (in the order given to
+    /// [`DataFiles::start_fields`]).
+    pub fn put_fields(&self, start: usize, flags: &[&[u8]], values: &[&[f64]]) -> Result<()> {
         use crate::io::npy::le_bytes;
+        debug_assert_eq!((flags.len(), values.len()), (self.n_flags, self.n_values));
         let w = &self.writer;
-        let start = slab.start as u64;
+        let vti_file = self.n_flags + self.n_values + 3;
+        let start = start as u64;
         // In the `.vti` the flags come first, then the values; each array after its length.
-        for (j, d) in slab.flags.iter().enumerate() {
-            w.put(FLAG_FILES + j, self.npy_head[0] + start, d)?;
-            w.put(VTI_FILE, self.vti.arrays[j].0 + 8 + start, d)?;
+        for (j, d) in flags.iter().enumerate() {
+            w.put(j, self.npy_head[0] + start, d)?;
+            w.put(vti_file, self.vti.arrays[j].0 + 8 + start, d)?;
         }
-        for (j, d) in slab.values.iter().enumerate() {
+        for (j, d) in values.iter().enumerate() {
             let bytes = le_bytes(d);
-            w.put(VALUE_FILES + j, self.npy_head[1] + 8 * start, &bytes)?;
-            w.put(VTI_FILE, self.vti.arrays[3 + j].0 + 8 + 8 * start, &bytes)?;
+            w.put(self.n_flags + j, self.npy_head[1] + 8 * start, &bytes)?;
+            w.put(
+                vti_file,
+                self.vti.arrays[self.n_flags + j].0 + 8 + 8 * start,
+                &bytes,
+            )?;
         }
         Ok(())
     }

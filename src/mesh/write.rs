@@ -18,6 +18,8 @@ pub struct Scene {
 }
 
 /// Writes `mesh` as `format` to `path` (`name` goes into the file's header or node names).
+/// STL and PLY are streamed to the file (no second copy of the mesh in memory); the `.glb`'s
+/// binary chunk is assembled first (its header states the lengths).
 pub fn write(
     path: &Path,
     format: MeshFormat,
@@ -25,15 +27,18 @@ pub fn write(
     name: &str,
     scene: &Scene,
 ) -> Result<()> {
-    let bytes = match format {
-        MeshFormat::Stl => stl(mesh, name),
-        MeshFormat::Ply => ply(mesh, name),
-        MeshFormat::Glb => glb(mesh, name, scene),
-        MeshFormat::None => return Ok(()),
-    };
-    std::fs::File::create(path)
-        .and_then(|mut f| f.write_all(&bytes))
-        .map_err(|e| Error::io(path, e))
+    if format == MeshFormat::None {
+        return Ok(());
+    }
+    let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut f = std::io::BufWriter::with_capacity(1 << 20, file);
+    match format {
+        MeshFormat::Stl => stl(&mut f, mesh, name),
+        MeshFormat::Ply => ply(&mut f, mesh, name),
+        _ => f.write_all(&glb(mesh, name, scene)),
+    }
+    .and_then(|()| f.flush())
+    .map_err(|e| Error::io(path, e))
 }
 
 fn f32s(out: &mut Vec<u8>, v: [f64; 3]) {
@@ -42,31 +47,37 @@ fn f32s(out: &mut Vec<u8>, v: [f64; 3]) {
     }
 }
 
+fn put_f32s(out: &mut impl Write, v: [f64; 3]) -> std::io::Result<()> {
+    for x in v {
+        out.write_all(&(x as f32).to_le_bytes())?;
+    }
+    Ok(())
+}
+
 /// Binary STL: an 80-byte header (not starting with `solid`, which would read as ASCII), the
 /// triangle count, and per triangle its normal, three corners and a zero attribute.
-pub fn stl(mesh: &Mesh, name: &str) -> Vec<u8> {
+pub fn stl(out: &mut impl Write, mesh: &Mesh, name: &str) -> std::io::Result<()> {
     let tris = mesh.sorted_triangles();
-    let mut out = Vec::with_capacity(84 + 50 * tris.len());
     let mut head = format!("wsmap {name} workspace, metres, z down").into_bytes();
     head.resize(80, b' ');
-    out.extend_from_slice(&head);
-    out.extend_from_slice(&(tris.len() as u32).to_le_bytes());
+    out.write_all(&head)?;
+    out.write_all(&(tris.len() as u32).to_le_bytes())?;
     for t in &tris {
         let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
-        f32s(
-            &mut out,
+        put_f32s(
+            out,
             super::unit(super::cross(super::sub(b, a), super::sub(c, a))),
-        );
+        )?;
         for p in [a, b, c] {
-            f32s(&mut out, p);
+            put_f32s(out, p)?;
         }
-        out.extend_from_slice(&0u16.to_le_bytes());
+        out.write_all(&0u16.to_le_bytes())?;
     }
-    out
+    Ok(())
 }
 
 /// Binary little-endian PLY with vertex normals.
-pub fn ply(mesh: &Mesh, name: &str) -> Vec<u8> {
+pub fn ply(out: &mut impl Write, mesh: &Mesh, name: &str) -> std::io::Result<()> {
     let tris = mesh.sorted_triangles();
     let head = format!(
         "ply\nformat binary_little_endian 1.0\ncomment wsmap {name} workspace, metres, z down, {} connected components\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
@@ -74,18 +85,18 @@ pub fn ply(mesh: &Mesh, name: &str) -> Vec<u8> {
         mesh.vertices.len(),
         tris.len()
     );
-    let mut out = head.into_bytes();
+    out.write_all(head.as_bytes())?;
     for (p, n) in mesh.vertices.iter().zip(mesh.vertex_normals()) {
-        f32s(&mut out, *p);
-        f32s(&mut out, n);
+        put_f32s(out, *p)?;
+        put_f32s(out, n)?;
     }
     for t in &tris {
-        out.push(3);
+        out.write_all(&[3])?;
         for i in t {
-            out.extend_from_slice(&(*i as i32).to_le_bytes());
+            out.write_all(&(*i as i32).to_le_bytes())?;
         }
     }
-    out
+    Ok(())
 }
 
 /// Geometry gathered into one binary buffer: views and accessors as glTF lists them.
