@@ -321,7 +321,7 @@ fn stream(be: &mut dyn Backend, plan: &MapPlan, data: &super::DataFiles) -> Resu
         unbounded: 0,
     };
     let pb = crate::ui::progress_bar(grid.dims[2] as u64, plan.run.quiet, "grid planes");
-    for (z0, z1) in super::slabs(grid) {
+    for (z0, z1) in super::fields::slabs(grid) {
         let points: Vec<Vec3> = (z0 * plane..z1 * plane).map(|i| grid.point(i)).collect();
         let evals = be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))?;
         let reachable: Vec<u8> = evals.iter().map(|e| u8::from(e.reachable)).collect();

@@ -572,7 +572,18 @@ fn overlays(rgb: &mut [u8], scene: &Scene3d, cam: &Camera) -> Result<()> {
         font(12),
     ))
     .map_err(draw_err)?;
-    // Legend.
+    legend(&root, scene)?;
+    root.present().map_err(draw_err)?;
+    Ok(())
+}
+
+/// The legend at the right: the two surfaces' swatches, then the lines and markers drawn.
+fn legend(
+    root: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    scene: &Scene3d,
+) -> Result<()> {
+    let (w, _) = VIEW_SIZE;
+    let font = |s: u32| ("sans-serif", s).into_font();
     let lx = w as i32 - 230;
     let mut y = 110;
     let swatch = |root: &DrawingArea<_, _>, y: i32, c: Rgb, label: &str| -> Result<()> {
@@ -594,14 +605,14 @@ fn overlays(rgb: &mut [u8], scene: &Scene3d, cam: &Camera) -> Result<()> {
     };
     let empty = |m: &Mesh| if m.is_empty() { " — empty" } else { "" };
     swatch(
-        &root,
+        root,
         y,
         CATEGORY_COLOURS[2],
         &format!("{}{} (opaque)", scene.solid_label, empty(scene.solid)),
     )?;
     y += 30;
     swatch(
-        &root,
+        root,
         y,
         glass_c,
         &format!("{}{} (translucent)", scene.glass_label, empty(scene.glass)),
@@ -618,11 +629,11 @@ fn overlays(rgb: &mut [u8], scene: &Scene3d, cam: &Camera) -> Result<()> {
         Ok(())
     };
     if scene.cylinder.is_some() {
-        line_key(&root, y, CYLINDER, "task cylinder")?;
+        line_key(root, y, CYLINDER, "task cylinder")?;
         y += 30;
     }
     if scene.base_circle.is_some() {
-        line_key(&root, y, BASE, "base circle (z = 0)")?;
+        line_key(root, y, BASE, "base circle (z = 0)")?;
         y += 30;
     }
     if !scene.anchors.is_empty() {
@@ -652,6 +663,5 @@ fn overlays(rgb: &mut [u8], scene: &Scene3d, cam: &Camera) -> Result<()> {
         font(11),
     ))
     .map_err(draw_err)?;
-    root.present().map_err(draw_err)?;
     Ok(())
 }

@@ -76,22 +76,9 @@ fn f16_to_f32(h: u16) -> f32 {
     }
 }
 
-/// Rasterizes the scene's surfaces on `ctx`'s device: the layers [`Layers`] of `SS`× (w, h).
-pub fn rasterize(
-    ctx: &Context,
-    scene: &Scene3d,
-    cam: &Camera,
-    (w, h): (usize, usize),
-) -> Result<Layers> {
-    let (w, h) = (w * SS, h * SS);
-    let dev = &ctx.device;
-    let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
-    let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("view3d.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/view3d.wgsl").into()),
-    });
-    let ([right, up, toward], centre, origin) = cam.frame();
-    // The depth range of everything drawn, with room either side.
+/// The depth range of everything drawn (m, along the view; larger is nearer), with room
+/// either side.
+fn depth_range(scene: &Scene3d, cam: &Camera) -> (f64, f64) {
     let depths = scene
         .solid
         .vertices
@@ -102,26 +89,29 @@ pub fn rasterize(
         (a.min(d), b.max(d))
     });
     let pad = ((dhi - dlo).abs() * 0.01).max(1e-3);
-    let (dlo, dhi) = if dlo <= dhi {
+    if dlo <= dhi {
         (dlo - pad, dhi + pad)
     } else {
         (-1.0, 1.0)
-    };
-    let view = |glass: bool| GpuView {
+    }
+}
+
+/// The uniform of one surface's pass: the camera of `cam` on a target of (w, h) pixels.
+fn gpu_view(cam: &Camera, glass: bool, (w, h): (usize, usize), (dlo, dhi): (f64, f64)) -> GpuView {
+    let ([right, up, toward], centre, origin) = cam.frame();
+    let c = surface_colour(glass);
+    GpuView {
         right: v4(right),
         up: v4(up),
         toward: v4(toward),
         centre: v4(centre),
         light: v4(cam.light()),
-        base: {
-            let c = surface_colour(glass);
-            [
-                c[0] as f32 / 255.0,
-                c[1] as f32 / 255.0,
-                c[2] as f32 / 255.0,
-                1.0,
-            ]
-        },
+        base: [
+            c[0] as f32 / 255.0,
+            c[1] as f32 / 255.0,
+            c[2] as f32 / 255.0,
+            1.0,
+        ],
         map: [
             (cam.pixels_per_metre() * SS as f64) as f32,
             (origin.0 * SS as f64) as f32,
@@ -129,7 +119,50 @@ pub fn rasterize(
             0.0,
         ],
         screen: [w as f32, h as f32, dlo as f32, dhi as f32],
+    }
+}
+
+/// The layers from the two targets' texels (Rgba32Float: colour and depth; Rgba16Float: the
+/// translucent sum and count).
+fn layers(solid: &[u8], glass: &[u8], (w, h): (usize, usize)) -> Layers {
+    let mut l = Layers {
+        w,
+        h,
+        color: Vec::with_capacity(w * h),
+        depth: Vec::with_capacity(w * h),
+        glass_sum: Vec::with_capacity(w * h),
+        glass_n: Vec::with_capacity(w * h),
     };
+    for px in solid.chunks_exact(16) {
+        let f: [f32; 4] = std::array::from_fn(|i| {
+            f32::from_le_bytes(px[4 * i..4 * i + 4].try_into().expect("4 bytes"))
+        });
+        l.color.push([f[0], f[1], f[2]]);
+        l.depth.push(f[3]);
+    }
+    for px in glass.chunks_exact(8) {
+        let f: [f32; 4] =
+            std::array::from_fn(|i| f16_to_f32(u16::from_le_bytes([px[2 * i], px[2 * i + 1]])));
+        l.glass_sum.push([f[0], f[1], f[2]]);
+        l.glass_n.push(f[3].round());
+    }
+    l
+}
+
+/// The bind group layout (the view's uniform) and the two render pipelines: the opaque pass
+/// (depth test and write) and the translucent one (depth test against it, no write, additive
+/// blending).
+fn pipelines(
+    dev: &wgpu::Device,
+) -> (
+    wgpu::BindGroupLayout,
+    wgpu::RenderPipeline,
+    wgpu::RenderPipeline,
+) {
+    let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("view3d.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/view3d.wgsl").into()),
+    });
     let layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("view"),
         entries: &[wgpu::BindGroupLayoutEntry {
@@ -204,6 +237,22 @@ pub fn rasterize(
         }),
         false,
     );
+    (layout, solid_p, glass_p)
+}
+
+/// Rasterizes the scene's surfaces on `ctx`'s device: the layers [`Layers`] of `SS`× (w, h).
+pub fn rasterize(
+    ctx: &Context,
+    scene: &Scene3d,
+    cam: &Camera,
+    (w, h): (usize, usize),
+) -> Result<Layers> {
+    let (w, h) = (w * SS, h * SS);
+    let dev = &ctx.device;
+    let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
+    let range = depth_range(scene, cam);
+    let view = |glass: bool| gpu_view(cam, glass, (w, h), range);
+    let (layout, solid_p, glass_p) = pipelines(dev);
     let texture = |label, format| {
         dev.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
@@ -292,28 +341,7 @@ pub fn rasterize(
     }
     let solid = read_texture(ctx, enc, &solid_t, (w, h), 16)?;
     let glass = read_texture(ctx, ctx.encoder(), &glass_t, (w, h), 8)?;
-    let mut l = Layers {
-        w,
-        h,
-        color: Vec::with_capacity(w * h),
-        depth: Vec::with_capacity(w * h),
-        glass_sum: Vec::with_capacity(w * h),
-        glass_n: Vec::with_capacity(w * h),
-    };
-    for px in solid.chunks_exact(16) {
-        let f: [f32; 4] = std::array::from_fn(|i| {
-            f32::from_le_bytes(px[4 * i..4 * i + 4].try_into().expect("4 bytes"))
-        });
-        l.color.push([f[0], f[1], f[2]]);
-        l.depth.push(f[3]);
-    }
-    for px in glass.chunks_exact(8) {
-        let f: [f32; 4] =
-            std::array::from_fn(|i| f16_to_f32(u16::from_le_bytes([px[2 * i], px[2 * i + 1]])));
-        l.glass_sum.push([f[0], f[1], f[2]]);
-        l.glass_n.push(f[3].round());
-    }
-    Ok(l)
+    Ok(layers(&solid, &glass, (w, h)))
 }
 
 /// A texture's texels, row after row without the copy's row padding.
