@@ -118,6 +118,8 @@ pub fn format_general_row(p: &Vec3, e: &crate::physics::cables::GeneralEval) -> 
 #[derive(Serialize)]
 pub struct EvalSummary<'a> {
     pub command: &'static str,
+    /// [`crate::schema::EVAL`].
+    pub schema: &'static str,
     pub version: &'static str,
     pub config: &'a Config,
     pub directions: serde_json::Value,
@@ -239,6 +241,7 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
         };
         let summary = EvalSummary {
             command: "eval",
+            schema: crate::schema::EVAL,
             version: env!("CARGO_PKG_VERSION"),
             config: &plan.config,
             directions: match &plan.dirs {

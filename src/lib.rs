@@ -25,6 +25,7 @@ pub mod physics;
 pub mod progress;
 pub mod render;
 pub mod request;
+pub mod schema;
 pub mod sweep;
 pub mod threads;
 pub mod traj;

@@ -220,6 +220,7 @@ const SWEEPS: [(&str, &str, f64); 3] = [
 #[derive(Serialize)]
 struct PaperSummary {
     command: &'static str,
+    schema: &'static str,
     wsmap_version: &'static str,
     threads: usize,
     grid: usize,
@@ -272,6 +273,7 @@ pub fn run(args: &PaperPlan) -> Result<()> {
     write_file(&out.file("report.md"), r.text.as_bytes())?;
     let summary = PaperSummary {
         command: "paper",
+        schema: crate::schema::PAPER,
         wsmap_version: env!("CARGO_PKG_VERSION"),
         threads: rayon::current_num_threads(),
         grid: n,

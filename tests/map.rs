@@ -391,3 +391,70 @@ fn why_at_one_g_or_less_speaks_of_the_rest_tension() {
         "{text}"
     );
 }
+
+/// The same robot written two ways — the built-in three groups, and `examples/seed.toml` (three
+/// anchors at the winch points and the leg) — maps to the same files: the flags equal point
+/// for point and accel_max to 1e-9, with the defaults and with `--fmax`, `--accel 0` and
+/// `--box` (where MODEL.md's two definitions of reachable once disagreed), on the CPU and on
+/// the GPU (where the two kernels agree to f32).
+#[test]
+fn the_built_in_robot_and_seed_toml_map_alike() {
+    let seed = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/seed.toml");
+    let tmp = tempfile::tempdir().unwrap();
+    let gpu = common::gpu_or_skip("both forms of the robot on the GPU").is_some();
+    let backends: &[&str] = if gpu { &["cpu", "gpu"] } else { &["cpu"] };
+    let cases: [&[&str]; 2] = [
+        &[],
+        &[
+            "--fmax",
+            "30",
+            "--accel",
+            "0",
+            "--box=-0.3,0.3,-0.3,0.3,0.5,1.0",
+        ],
+    ];
+    let mut n = 0;
+    for b in backends {
+        for extra in cases {
+            let mut run = |config: Option<&str>| {
+                n += 1;
+                let dir = tmp.path().join(format!("m{n}"));
+                let mut a = vec!["--grid", "20", "--slice-res", "16", "--backend", b];
+                a.extend_from_slice(extra);
+                if let Some(c) = config {
+                    a.extend_from_slice(&["--config", c]);
+                }
+                let d = dir.to_str().unwrap().to_string();
+                a.extend_from_slice(&["-o", &d]);
+                common::ok(&common::wsmap(&a, tmp.path()));
+                dir
+            };
+            let (built_in, written) = (run(None), run(Some(seed)));
+            for f in ["reachable", "feasible"] {
+                let (_, sa, a) = common::read_npy::<u8>(&built_in.join(format!("{f}.npy")));
+                let (_, sb, c) = common::read_npy::<u8>(&written.join(format!("{f}.npy")));
+                assert_eq!(sa, sb);
+                let differ = a.iter().zip(&c).filter(|(x, y)| x != y).count();
+                // On the GPU the two kernels round differently (f32): a point or two on a
+                // boundary may differ.
+                let allowed = if *b == "gpu" { a.len() / 2000 } else { 0 };
+                assert!(
+                    differ <= allowed,
+                    "{b} {extra:?} {f}: {differ} points differ"
+                );
+                assert!(a.iter().any(|&v| v == 1), "{b} {extra:?} {f}: none set");
+            }
+            let (_, _, a) = common::read_npy::<f64>(&built_in.join("accel_max.npy"));
+            let (_, _, c) = common::read_npy::<f64>(&written.join("accel_max.npy"));
+            let tol = if *b == "gpu" { 1e-3 } else { 1e-9 };
+            for (x, y) in a.iter().zip(&c) {
+                if x.is_finite() || y.is_finite() {
+                    assert!(
+                        (x - y).abs() <= tol * (1.0 + x.abs()),
+                        "{b} {extra:?}: {x} vs {y}"
+                    );
+                }
+            }
+        }
+    }
+}

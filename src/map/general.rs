@@ -84,6 +84,9 @@ pub struct GeneralSlice {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GeneralMapSummary {
     pub command: String,
+    /// Which summary this is, and its version ([`crate::schema`]).
+    #[serde(default)]
+    pub schema: String,
     pub wsmap_version: String,
     pub config: crate::model::Config,
     pub model: String,
@@ -377,6 +380,7 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
     let cell: f64 = grid.step.iter().product();
     let summary = GeneralMapSummary {
         command: "map".into(),
+        schema: crate::schema::MAP_CABLES.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         config: plan.config.clone(),
         model: format!(

@@ -352,6 +352,7 @@ pub fn write(
     let (lo, hi) = plan.bounds;
     Ok(MapSummary {
         command: "map".into(),
+        schema: crate::schema::MAP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         inputs: MapInputs {
             config: cfg.clone(),

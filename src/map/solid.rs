@@ -117,10 +117,22 @@ pub fn write(
     };
     let mut files = Vec::new();
     let mut azimuths = Vec::new();
-    let on_gpu = be.info().kind == crate::backend::BackendKind::Gpu;
+    let gpu_name = (be.info().kind == crate::backend::BackendKind::Gpu).then(|| be.info().name);
+    // A GPU whose render pipeline fails (a mesh beyond its buffer limits) leaves the view to
+    // the CPU rasterizer, said on stderr and in the summary.
+    let mut gpu_failed: Option<String> = None;
     let mut raster = |s: &Scene3d, c: &Camera, size: (usize, usize)| {
-        be.rasterize_view(s, c, size)
-            .unwrap_or_else(|| Ok(rasterize(s, c, size)))
+        if gpu_failed.is_none() {
+            match be.rasterize_view(s, c, size) {
+                Some(Ok(l)) => return Ok(l),
+                Some(Err(e)) => {
+                    eprintln!("wsmap: warning: view_3d.png: {e}; drawn by the CPU rasterizer");
+                    gpu_failed = Some(e.to_string());
+                }
+                None => {}
+            }
+        }
+        Ok(rasterize(s, c, size))
     };
     let mut draw = |file: String, az: f64| -> Result<()> {
         let rgb = render_view(&view, az, &mut raster)?;
@@ -140,10 +152,10 @@ pub fn write(
         }
         meshes_written.join().expect("no mesh writer panics")
     })?;
-    let renderer = if on_gpu {
-        format!("wgpu render pipeline (offscreen) on {}", be.info().name)
-    } else {
-        "CPU rasterizer".to_string()
+    let renderer = match (gpu_name, gpu_failed) {
+        (Some(_), Some(e)) => format!("CPU rasterizer (the GPU's render pipeline failed: {e})"),
+        (Some(name), None) => format!("wgpu render pipeline (offscreen) on {name}"),
+        (None, _) => "CPU rasterizer".to_string(),
     };
     let volumes = MeshVolumes {
         reachable: reachable.volume(),

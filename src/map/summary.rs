@@ -99,6 +99,9 @@ pub struct MapResults {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MapSummary {
     pub command: String,
+    /// Which summary this is, and its version ([`crate::schema`]).
+    #[serde(default)]
+    pub schema: String,
     pub wsmap_version: String,
     pub inputs: MapInputs,
     pub backend: crate::backend::BackendInfo,

@@ -792,6 +792,9 @@ pub fn exact_optimum_record(
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GeneralSweepSummary {
     pub command: String,
+    /// Which summary this is, and its version ([`crate::schema`]).
+    #[serde(default)]
+    pub schema: String,
     pub wsmap_version: String,
     pub model: String,
     pub config: crate::model::Config,
@@ -1022,6 +1025,7 @@ fn write(
     let cfg = &plan.cfg;
     let summary = GeneralSweepSummary {
         command: "sweep".into(),
+        schema: crate::schema::SWEEP_CABLES.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         model: format!(
             "general translational cable robot: {} cables and the spring leg; exact capability by hyperplane shifting, linear in k per facet (docs/MODEL.md §10.5)",

@@ -408,6 +408,7 @@ fn write(
     };
     Ok(SweepSummary {
         command: "sweep".into(),
+        schema: crate::schema::SWEEP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         inputs: plan.inputs(),
         threads,

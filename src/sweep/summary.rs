@@ -266,6 +266,9 @@ pub enum SweepTimings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepSummary {
     pub command: String,
+    /// Which summary this is, and its version ([`crate::schema`]).
+    #[serde(default)]
+    pub schema: String,
     pub wsmap_version: String,
     pub inputs: super::inputs::SweepInputs,
     pub threads: usize,

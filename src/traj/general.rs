@@ -401,6 +401,9 @@ pub struct FoundCounts {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CableTrajSummary {
     pub command: String,
+    /// Which summary this is, and its version ([`crate::schema`]).
+    #[serde(default)]
+    pub schema: String,
     pub wsmap_version: String,
     pub threads: usize,
     pub model: String,
@@ -672,6 +675,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
     let n = cfg.anchors().len();
     let summary = CableTrajSummary {
         command: "traj".into(),
+        schema: crate::schema::TRAJ_CABLES.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         threads: rayon::current_num_threads(),
         model: format!(

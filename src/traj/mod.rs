@@ -682,6 +682,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
     let at_time = |(value, t): (f64, f64)| AtTime { value, t };
     let summary = TrajSummary {
         command: "traj".into(),
+        schema: crate::schema::TRAJ.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         threads: rayon::current_num_threads(),
         inputs: TrajInputs::of(plan),
@@ -1079,6 +1080,9 @@ pub struct WaypointLength {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrajSummary {
     pub command: String,
+    /// Which summary this is, and its version ([`crate::schema`]).
+    #[serde(default)]
+    pub schema: String,
     pub wsmap_version: String,
     pub threads: usize,
     pub inputs: TrajInputs,
