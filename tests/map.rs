@@ -442,7 +442,7 @@ fn the_built_in_robot_and_seed_toml_map_alike() {
                     differ <= allowed,
                     "{b} {extra:?} {f}: {differ} points differ"
                 );
-                assert!(a.iter().any(|&v| v == 1), "{b} {extra:?} {f}: none set");
+                assert!(a.contains(&1), "{b} {extra:?} {f}: none set");
             }
             let (_, _, a) = common::read_npy::<f64>(&built_in.join("accel_max.npy"));
             let (_, _, c) = common::read_npy::<f64>(&written.join("accel_max.npy"));
