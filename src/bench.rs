@@ -74,7 +74,8 @@ impl BenchPlan {
         }
         if repeat > BENCH_MAX_REPEAT {
             return Err(Error::input(format!(
-                "bench: --repeat {repeat}: at most {BENCH_MAX_REPEAT} (each repeat runs every sub-benchmark; the best of {BENCH_MAX_REPEAT} is as good as a timing gets)"
+                "bench: --repeat {repeat}: at most {BENCH_MAX_REPEAT} (each repeat runs every \
+                    sub-benchmark; the best of {BENCH_MAX_REPEAT} is as good as a timing gets)"
             )));
         }
         // Exact and sampled bounds on each of two backends, then the fixed sub-benchmarks.
@@ -82,7 +83,8 @@ impl BenchPlan {
         let work = per_repeat * repeat as f64;
         if work > BENCH_MAX_WORK {
             return Err(Error::input(format!(
-                "bench: --candidates {candidates} × --grid {grid}³ × --repeat {repeat}: {} candidate-positions with both backends and the fixed sub-benchmarks, at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)",
+                "bench: --candidates {candidates} × --grid {grid}³ × --repeat {repeat}: {} \
+                    candidate-positions with both backends and the fixed sub-benchmarks, at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)",
                 crate::io::readable(work)
             )));
         }
@@ -279,7 +281,9 @@ pub fn measure(plan: &BenchPlan) -> Result<BenchSummary> {
             positions: grid.len(),
             grid: [n, n, n],
             sampled_directions: plan.dirs,
-            operation: "per-candidate reduction (min t_min, max t_max, min accel_max with positions) over every grid position".into(),
+            operation: "per-candidate reduction (min t_min, max t_max, min accel_max with \
+                positions) over every grid position"
+                .into(),
             repeat: plan.repeat,
             timing: "best of repeat, wall clock, including pose terms and readback".into(),
         },
@@ -436,11 +440,17 @@ fn robot_sweep_bench(cfg: &Config, repeat: usize) -> Result<RobotSweepBench> {
 /// The lines `wsmap bench --config FILE` prints for a general robot.
 fn print_robot(r: &RobotBench) -> Result<()> {
     crate::ui::stdout(format!(
-        "general robot from the config: {} cables{}, {} poses over the box [{:.3}, {:.3}] x [{:.3}, {:.3}] x [{:.3}, {:.3}] m",
+        "general robot from the config: {} cables{}, {} poses over the box [{:.3}, {:.3}] x \
+            [{:.3}, {:.3}] x [{:.3}, {:.3}] m",
         r.cables,
         if r.leg { " and the leg" } else { "" },
         r.exact.first().map_or(0, |e| e.poses),
-        r.box_lo[0], r.box_hi[0], r.box_lo[1], r.box_hi[1], r.box_lo[2], r.box_hi[2]
+        r.box_lo[0],
+        r.box_hi[0],
+        r.box_lo[1],
+        r.box_hi[1],
+        r.box_lo[2],
+        r.box_hi[2]
     ))?;
     for c in &r.exact {
         crate::ui::stdout(format!(
@@ -453,7 +463,8 @@ fn print_robot(r: &RobotBench) -> Result<()> {
     }
     if let Some(s) = &r.sweep {
         crate::ui::stdout(format!(
-            "leg design sweep (CPU, {} task, grid {}, {} L_s values): rows from the lines at 64 / 4096 k values {:.4} / {:.4} s (ratio {:.2}); brute force at 64 k values {:.4} s ({:.1}x the lines)",
+            "leg design sweep (CPU, {} task, grid {}, {} L_s values): rows from the lines at 64 \
+                / 4096 k values {:.4} / {:.4} s (ratio {:.2}); brute force at 64 k values {:.4} s ({:.1}x the lines)",
             s.task, s.grid, s.ls_values, s.lines_seconds[0], s.lines_seconds[1], s.lines_ratio,
             s.brute_seconds_at_64, s.brute_seconds_at_64 / s.lines_seconds[0]
         ))?;
@@ -621,7 +632,8 @@ fn cable_bench(be: &mut dyn Backend, grid: &Grid, repeat: usize) -> Result<Vec<C
 fn print_table(s: &BenchSummary) -> Result<()> {
     let (w, design, rows) = (&s.workload, &s.design, &s.results);
     crate::ui::stdout(format!(
-        "workload: {} candidates x {} positions ({}^3 grid), exact bounds and {} sampled directions, best of {}",
+        "workload: {} candidates x {} positions ({}^3 grid), exact bounds and {} sampled \
+            directions, best of {}",
         w.candidates, w.positions, w.grid[0], w.sampled_directions, w.repeat
     ))?;
     crate::ui::stdout(format!(
@@ -651,7 +663,8 @@ fn print_table(s: &BenchSummary) -> Result<()> {
         ))?;
     }
     crate::ui::stdout(format!(
-        "design (CPU, inscribed task, grid {}, {} L_s values): exact curve {:.4} s ({:.2} ms per L_s, {:.3e} task positions/s); sweep rows at {} / {} k values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} s (ratio {:.2})",
+        "design (CPU, inscribed task, grid {}, {} L_s values): exact curve {:.4} s ({:.2} ms \
+            per L_s, {:.3e} task positions/s); sweep rows at {} / {} k values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} s (ratio {:.2})",
         design.grid, design.ls_values, design.curve_seconds, 1e3 * design.curve_seconds_per_ls,
         design.curve_positions_per_s, design.k_values[0], design.k_values[1],
         design.lines_seconds[0], design.lines_seconds[1], design.lines_ratio,
@@ -659,14 +672,16 @@ fn print_table(s: &BenchSummary) -> Result<()> {
     ))?;
     for t in &s.tensions {
         crate::ui::stdout(format!(
-            "general robot, {} cables, least 2-norm tensions along a circle (f64 CPU, {} of {} samples solvable): {:.3e} samples/s with the previous active set ({} hit), {:.3e} samples/s with a QP at every sample ({:.0}x)",
+            "general robot, {} cables, least 2-norm tensions along a circle (f64 CPU, {} of {} \
+                samples solvable): {:.3e} samples/s with the previous active set ({} hit), {:.3e} samples/s with a QP at every sample ({:.0}x)",
             t.cables, t.solved, t.samples, t.warm_start_per_s, t.warm_start_hits, t.qp_every_sample_per_s,
             t.warm_start_per_s / t.qp_every_sample_per_s
         ))?;
     }
     for c in &s.cables {
         crate::ui::stdout(format!(
-            "general robot, {} cables, exact test (hyperplane shifting), {}: {} poses in {:.4} s = {:.3e} poses/s",
+            "general robot, {} cables, exact test (hyperplane shifting), {}: {} poses in {:.4} \
+                s = {:.3e} poses/s",
             c.cables, c.backend, c.poses, c.seconds, c.poses_per_s
         ))?;
     }
@@ -754,11 +769,16 @@ pub fn devices(json_out: bool) -> Result<()> {
         return Ok(());
     }
     if list.is_empty() {
-        eprintln!("wsmap: no GPU adapter found (WGPU_BACKEND={}); install a driver, e.g. lavapipe: apt-get install mesa-vulkan-drivers libvulkan1", std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "unset".into()));
+        eprintln!(
+            "wsmap: no GPU adapter found (WGPU_BACKEND={}); install a driver, e.g. \
+            lavapipe: apt-get install mesa-vulkan-drivers libvulkan1",
+            std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "unset".into())
+        );
     }
     for a in &list {
         crate::ui::stdout(format!(
-            "{}\n  backend {}, type {}, driver {} {}\n  shader_f64 {}, max storage binding {} B, max buffer {} B, max workgroups/dim {}, max invocations/workgroup {}",
+            "{}\n  backend {}, type {}, driver {} {}\n  shader_f64 {}, max storage binding {} \
+                B, max buffer {} B, max workgroups/dim {}, max invocations/workgroup {}",
             a["name"].as_str().unwrap_or("?"),
             a["backend"].as_str().unwrap_or("?"),
             a["device_type"].as_str().unwrap_or("?"),

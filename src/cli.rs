@@ -18,7 +18,8 @@ use std::path::PathBuf;
 #[command(
     name = "wsmap",
     version,
-    about = "Workspace maps and spring design for the 3T cable-driven parallel robot of ZHU et al. 2021",
+    about = "Workspace maps and spring design for the 3T cable-driven parallel robot of ZHU et \
+        al. 2021",
     args_conflicts_with_subcommands = true
 )]
 pub struct Cli {
@@ -165,9 +166,18 @@ impl clap::ValueEnum for BackendChoice {
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
         use clap::builder::PossibleValue as V;
         Some(match self {
-            BackendChoice::Auto => V::new("auto").help("The GPU when an adapter and device can be had, else the CPU (says which on stderr)"),
-            BackendChoice::Gpu => V::new("gpu").help("wgpu compute shaders (f32); fails when no adapter or device can be had"),
-            BackendChoice::Cpu => V::new("cpu").help("The f64 reference on all cores (rayon); never touches wgpu"),
+            BackendChoice::Auto => V::new("auto").help(
+                "The GPU when an adapter and device can \
+                be had, else the CPU (says which on stderr)",
+            ),
+            BackendChoice::Gpu => V::new("gpu").help(
+                "wgpu compute shaders (f32); fails when no \
+                adapter or device can be had",
+            ),
+            BackendChoice::Cpu => V::new("cpu").help(
+                "The f64 reference on all cores (rayon); \
+                never touches wgpu",
+            ),
         })
     }
 }

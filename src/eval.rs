@@ -215,9 +215,12 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
     };
     if singular > 0 {
         let why = match r.general {
-            Some(_) => "on an anchor, or every cable in one plane; their accel_max is NaN".to_string(),
+            Some(_) => "on an anchor, or every cable in one plane; their accel_max is \
+                NaN"
+            .to_string(),
             None => format!(
-                "|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the base plane z = 0; their tension fields are NaN",
+                "|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the \
+                    base plane z = 0; their tension fields are NaN",
                 crate::physics::DET_EPS
             ),
         };

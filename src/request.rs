@@ -76,7 +76,8 @@ impl ModelRequest {
             ] {
                 if given {
                     eprintln!(
-                        "wsmap: warning: {flag}: this robot's cables are given by their anchors (mechanism.cable) and meet at the platform centre, so {flag} changes nothing"
+                        "wsmap: warning: {flag}: this robot's cables are given by their anchors \
+                            (mechanism.cable) and meet at the platform centre, so {flag} changes nothing"
                     );
                 }
             }
@@ -93,7 +94,8 @@ impl ModelRequest {
         c.validate()?;
         if !c.cables.is_seed() && !c.cables.has_leg() && (k.is_some() || ls.is_some()) {
             eprintln!(
-                "wsmap: warning: --k/--ls: this robot has no leg (mechanism.leg = false), so the spring design changes nothing"
+                "wsmap: warning: --k/--ls: this robot has no leg (mechanism.leg = false), so \
+                    the spring design changes nothing"
             );
         }
         Ok(c)
@@ -124,7 +126,8 @@ impl DirectionsRequest {
         let capped = |d: Vec<Vec3>, what: String| {
             if d.len() > MAX_DIRECTIONS {
                 return Err(Error::input(format!(
-                    "{what}: {} directions, more than the {MAX_DIRECTIONS} a run takes (exact bounds need none: --dirs exact)",
+                    "{what}: {} directions, more than the {MAX_DIRECTIONS} a run takes (exact \
+                        bounds need none: --dirs exact)",
                     d.len()
                 )));
             }
@@ -150,7 +153,8 @@ impl DirectionsRequest {
 fn fibonacci(n: usize, text: &str) -> Result<Directions> {
     if n > MAX_DIRECTIONS {
         return Err(Error::input(format!(
-            "--dirs {n}: the directions alone would need {:.1} GiB of memory, and every position would take {n} dot products; at most {MAX_DIRECTIONS} (exact bounds need none: --dirs exact)",
+            "--dirs {n}: the directions alone would need {:.1} GiB of memory, and every \
+                position would take {n} dot products; at most {MAX_DIRECTIONS} (exact bounds need none: --dirs exact)",
             n as f64 * 40.0 / (1u64 << 30) as f64
         )));
     }
@@ -380,7 +384,8 @@ impl BenchRequest {
         let config = self.model.config(self.k, self.ls)?;
         if !config.cables.is_seed() && (self.candidates.is_some() || self.dirs.is_some()) {
             return Err(Error::input(
-                "--candidates/--dirs: they size the three-group workload; a general cable robot's bench times its exact test over --grid³ poses (and, with a leg, its design sweep)",
+                "--candidates/--dirs: they size the three-group workload; a general cable \
+                    robot's bench times its exact test over --grid³ poses (and, with a leg, its design sweep)",
             ));
         }
         crate::bench::BenchPlan::new(

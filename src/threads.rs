@@ -39,7 +39,8 @@ pub fn configure() -> Result<usize> {
     let (n, what, asked) = choose(&|k| std::env::var(k).ok(), cpus)?;
     if let Some(asked) = asked {
         eprintln!(
-            "wsmap: warning: {what}={asked} is more than the {cpus} CPUs this process may run on; using {n} threads"
+            "wsmap: warning: {what}={asked} is more than the {cpus} CPUs this process may run \
+                on; using {n} threads"
         );
     }
     // A second call (tests, the Python module) finds the pool built; that is fine.

@@ -72,10 +72,19 @@ pub fn unreachable_reason(cfg: &Config, p: &Vec3) -> String {
     // The same limit tests (and boundary rule) as the classification itself.
     let (pmin, pmax) = (d.leg_min(m), d.leg_max(m));
     if !in_spring_range(m, d, e.leg) && e.leg < pmin {
-        return format!("leg |p| = {:.4} m is shorter than p_min = {pmin:.4} m (spring compressed beyond {:.0} % of L_s)", e.leg, 100.0 * m.compression_limit);
+        return format!(
+            "leg |p| = {:.4} m is shorter than p_min = {pmin:.4} m (spring \
+            compressed beyond {:.0} % of L_s)",
+            e.leg,
+            100.0 * m.compression_limit
+        );
     }
     if !in_spring_range(m, d, e.leg) {
-        return format!("leg |p| = {:.4} m is longer than p_max = L_s + S = {pmax:.4} m (spring would be stretched)", e.leg);
+        return format!(
+            "leg |p| = {:.4} m is longer than p_max = L_s + S = {pmax:.4} m (spring \
+            would be stretched)",
+            e.leg
+        );
     }
     if !within_swing(m, p, e.leg) {
         let ang = swing_cos(p, e.leg).clamp(-1.0, 1.0).acos().to_degrees();
@@ -116,26 +125,36 @@ fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Find
     let (pmin, pmax) = (design.leg_min(mech), design.leg_max(mech));
     let mut reason = if lower {
         format!(
-            "group {} would need T = {:.3} N < f_min = {} N: at rest it carries {t0:.3} N (spring share {:.3} N of F_k = {fk:.3} N, weight term {:.3} N), and accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) removes {:.3} N",
+            "group {} would need T = {:.3} N < f_min = {} N: at rest it carries {t0:.3} N \
+                (spring share {:.3} N of F_k = {fk:.3} N, weight term {:.3} N), and accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) removes {:.3} N",
             i + 1, vals[i], req.fmin, fk * terms.share[i], -terms.weight[i], eps.x, eps.y, eps.z, -inertial
         )
     } else {
         format!(
-            "group {} would need T = {:.3} N > f_max = {} N: at rest it carries {t0:.3} N and accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) adds {:.3} N",
-            i + 1, vals[i], req.fmax.unwrap_or(f64::NAN), eps.x, eps.y, eps.z, inertial
+            "group {} would need T = {:.3} N > f_max = {} N: at rest it carries {t0:.3} N and \
+                accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) adds {:.3} N",
+            i + 1,
+            vals[i],
+            req.fmax.unwrap_or(f64::NAN),
+            eps.x,
+            eps.y,
+            eps.z,
+            inertial
         )
     };
     if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) && a <= mech.gravity {
         // No acceleration beyond g is asked: the limit is the rest tension itself.
         reason.push_str(&format!(
-            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push the cables only hold up the platform's weight (m g = {:.3} N shared by the three groups), so a group's tension cannot reach f_min = {} N there, whatever the acceleration a = {a:.4} m/s² ≤ g asks",
+            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = \
+                {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push the cables only hold up the platform's weight (m g = {:.3} N shared by the three groups), so a group's tension cannot reach f_min = {} N there, whatever the acceleration a = {a:.4} m/s² ≤ g asks",
             geom.leg,
             mech.mass * mech.gravity,
             req.fmin
         ));
     } else if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) {
         reason.push_str(&format!(
-            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push every cable pulls towards the base (upwards) and only gravity pulls down, so no downward acceleration larger than g = {} m/s² can be produced there (a = {a:.4} m/s² is asked in every direction); the task cylinder of eq. (11) touches p_max at its bottom rim",
+            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = \
+                {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push every cable pulls towards the base (upwards) and only gravity pulls down, so no downward acceleration larger than g = {} m/s² can be produced there (a = {a:.4} m/s² is asked in every direction); the task cylinder of eq. (11) touches p_max at its bottom rim",
             geom.leg, mech.gravity
         ));
     }

@@ -239,7 +239,8 @@ pub fn select_for(
             let c = cpu::CpuBackend::new();
             if !quiet {
                 eprintln!(
-                    "wsmap: backend auto: using the {} because the GPU kernel holds at most {max} cables and this robot has {cables}",
+                    "wsmap: backend auto: using the {} because the GPU kernel holds at most \
+                        {max} cables and this robot has {cables}",
                     c.info().name
                 );
             }

@@ -151,16 +151,19 @@ impl AtomicFile {
                 .map(|_| ())
                 .map_err(|e| staging::io_error(&self.target, e.error))
         } else {
-            tmp.persist_noclobber(&self.target).map(|_| ()).map_err(|e| {
-                if e.error.kind() == std::io::ErrorKind::AlreadyExists {
-                    Error::input(format!(
-                        "{}: the file was created by another run or user while this one ran; nothing was written (use --force to replace it)",
-                        self.target.display()
-                    ))
-                } else {
-                    staging::io_error(&self.target, e.error)
-                }
-            })
+            tmp.persist_noclobber(&self.target)
+                .map(|_| ())
+                .map_err(|e| {
+                    if e.error.kind() == std::io::ErrorKind::AlreadyExists {
+                        Error::input(format!(
+                            "{}: the file was created by another run or user while this one ran; \
+                            nothing was written (use --force to replace it)",
+                            self.target.display()
+                        ))
+                    } else {
+                        staging::io_error(&self.target, e.error)
+                    }
+                })
         }
     }
 }

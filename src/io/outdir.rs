@@ -69,7 +69,8 @@ impl OutputDir {
             .rfind(|seg| !seg.is_empty());
         if target.as_os_str() == "-" {
             return Err(Error::input(
-                "-o -: this command writes a folder of files; only eval writes to standard output (-o -)",
+                "-o -: this command writes a folder of files; only eval writes to standard \
+                    output (-o -)",
             ));
         }
         if matches!(last, None | Some(b".") | Some(b"..")) {
@@ -101,7 +102,8 @@ impl OutputDir {
                 .any(|e| !is_our_stale(&e.file_name().to_string_lossy()));
             if non_empty && !force {
                 return Err(Error::input(format!(
-                    "{}: output folder exists and is not empty (use --force to replace it, or -o another folder)",
+                    "{}: output folder exists and is not empty (use --force to replace it, or \
+                        -o another folder)",
                     target.display()
                 )));
             }
@@ -129,7 +131,8 @@ impl OutputDir {
             // Its entries are moved aside one by one on commit; a mount inside cannot be.
             if let Some(m) = nested_mount(&real) {
                 return Err(Error::input(format!(
-                    "{}: holds the mount point `{m}`, which --force cannot move aside (unmount it, or -o another folder); nothing was touched",
+                    "{}: holds the mount point `{m}`, which --force cannot move aside (unmount \
+                        it, or -o another folder); nothing was touched",
                     target.display()
                 )));
             }
@@ -198,7 +201,8 @@ impl OutputDir {
     /// The refusal when the target was filled during the run (without `--force`).
     fn filled_meanwhile(&self) -> Error {
         Error::input(format!(
-            "{}: the output folder was filled by another run or user while this one ran; nothing was written (use --force to replace it, or -o another folder)",
+            "{}: the output folder was filled by another run or user while this one ran; \
+                nothing was written (use --force to replace it, or -o another folder)",
             self.target.display()
         ))
     }

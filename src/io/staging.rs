@@ -119,7 +119,8 @@ pub fn install_signal_cleanup() {
         match guard.as_deref() {
             Some(Output::Committed(t)) => {
                 eprintln!(
-                    "wsmap: interrupted after the output was complete: {} holds this run's whole result",
+                    "wsmap: interrupted after the output was complete: {} holds this run's \
+                        whole result",
                     as_target(t).display()
                 );
                 std::process::exit(130);
@@ -196,7 +197,8 @@ pub fn remove_stale(dir: &Path) {
             && std::fs::read_dir(e.path()).is_ok_and(|mut d| d.next().is_some());
         if holds_entries {
             eprintln!(
-                "wsmap: warning: {} holds the entries of an interrupted --force onto a mount point; move them back by hand (they are not removed)",
+                "wsmap: warning: {} holds the entries of an interrupted --force onto a mount \
+                    point; move them back by hand (they are not removed)",
                 e.path().display()
             );
             continue;

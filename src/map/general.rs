@@ -30,7 +30,8 @@ pub fn default_box(cfg: &crate::model::Config) -> Result<([f64; 3], [f64; 3])> {
     for (k, name) in ["x", "y", "z"].iter().enumerate() {
         if hi[k] - lo[k] <= 1e-9 {
             return Err(Error::input(format!(
-                "mechanism.cable: every anchor has the same {name} = {}, so their bounding box is flat; give the box to map with --box X0,X1,Y0,Y1,Z0,Z1 (m)",
+                "mechanism.cable: every anchor has the same {name} = {}, so their bounding box \
+                    is flat; give the box to map with --box X0,X1,Y0,Y1,Z0,Z1 (m)",
                 crate::io::num(lo[k])
             )));
         }
@@ -384,9 +385,14 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         config: plan.config.clone(),
         model: format!(
-            "general translational cable robot: {} cables{}; exact capability by hyperplane shifting (docs/MODEL.md §10)",
+            "general translational cable robot: {} cables{}; exact capability by hyperplane \
+                shifting (docs/MODEL.md §10)",
             plan.config.cables.cables.len(),
-            if plan.config.cables.has_leg() { " and the spring leg" } else { ", no leg" }
+            if plan.config.cables.has_leg() {
+                " and the spring leg"
+            } else {
+                ", no leg"
+            }
         ),
         grid: super::GridRecord {
             points_per_axis: plan.points_per_axis,
@@ -408,8 +414,8 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         files,
         seconds: started.elapsed().as_secs_f64(),
         notes: crate::physics::cables::unbounded_note(streamed.unbounded, grid.len())
-        .into_iter()
-        .collect(),
+            .into_iter()
+            .collect(),
     };
     crate::ui::finish(out, &summary, &plan.run, |log, files| {
         log.info(format!(

@@ -178,7 +178,8 @@ fn coarse_box_warning(
     if let Some(a) = coarse {
         let r = crate::io::readable;
         crate::ui::Log::new(run.quiet).warn(format!(
-            "--box with --grid {n}: grid points {} m apart along {}, more than the robot's own box spans ({} m): the volumes and slices count a handful of points; use a smaller box or more points",
+            "--box with --grid {n}: grid points {} m apart along {}, more than the robot's own \
+                box spans ({} m): the volumes and slices count a handful of points; use a smaller box or more points",
             r((hi[a] - lo[a]) / (n - 1) as f64),
             ["x", "y", "z"][a],
             r(rhi[a] - rlo[a])
@@ -225,7 +226,8 @@ pub fn parse_box(text: &str) -> Result<([f64; 3], [f64; 3])> {
     let volume = (v[1] - v[0]) * (v[3] - v[2]) * (v[5] - v[4]);
     if volume > BOX_MAX_VOLUME {
         return Err(Error::input(format!(
-            "--box `{text}`: spans {} m³, more than {BOX_MAX_VOLUME:e} m³ (a cube 1 km on a side, beyond any cable robot); give the region to map",
+            "--box `{text}`: spans {} m³, more than {BOX_MAX_VOLUME:e} m³ (a cube 1 km on a \
+                side, beyond any cable robot); give the region to map",
             crate::io::readable(volume)
         )));
     }

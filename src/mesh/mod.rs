@@ -273,11 +273,13 @@ impl MeshRecord {
             ))
         } else if mesh.fills_box() {
             Some(format!(
-                "the {name} workspace fills the grid's whole box: its mesh is the box of the grid's cells (capped on every side), not a boundary of the workspace"
+                "the {name} workspace fills the grid's whole box: its mesh is the box of the \
+                    grid's cells (capped on every side), not a boundary of the workspace"
             ))
         } else if mesh.capped {
             Some(format!(
-                "the {name} workspace meets the grid's box: the mesh is capped there, on the faces of the grid's cells (half a step beyond the outer points)"
+                "the {name} workspace meets the grid's box: the mesh is capped there, on the \
+                    faces of the grid's cells (half a step beyond the outer points)"
             ))
         } else {
             None

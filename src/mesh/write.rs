@@ -80,7 +80,8 @@ pub fn stl(out: &mut impl Write, mesh: &Mesh, name: &str) -> std::io::Result<()>
 pub fn ply(out: &mut impl Write, mesh: &Mesh, name: &str) -> std::io::Result<()> {
     let tris = mesh.sorted_triangles();
     let head = format!(
-        "ply\nformat binary_little_endian 1.0\ncomment wsmap {name} workspace, metres, z down, {} connected components\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        "ply\nformat binary_little_endian 1.0\ncomment wsmap {name} workspace, metres, z down, \
+            {} connected components\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
         mesh.components,
         mesh.vertices.len(),
         tris.len()
@@ -181,7 +182,8 @@ pub fn glb(mesh: &Mesh, name: &str, scene: &Scene) -> Vec<u8> {
                     {"attributes": {"POSITION": pos, "NORMAL": nor}, "indices": idx, "material": 0}
                 ]}),
             );
-            nodes.push(json!({"name": format!("{name} workspace, component {}", c + 1), "mesh": meshes.len() - 1}));
+            nodes.push(json!({"name": format!("{name} workspace, component \
+                {}", c + 1), "mesh": meshes.len() - 1}));
             children.push(nodes.len() - 1);
         }
     }
@@ -219,7 +221,8 @@ pub fn glb(mesh: &Mesh, name: &str, scene: &Scene) -> Vec<u8> {
     }
     let doc = json!({
         "asset": {"version": "2.0", "generator": format!("wsmap {}", env!("CARGO_PKG_VERSION")),
-                  "extras": {"units": "metres", "frame": "wsmap's (z down); the root node turns it z up"}},
+                  "extras": {"units": "metres", "frame": "wsmap's (z down); the root node turns \
+                      it z up"}},
         "scene": 0,
         "scenes": [{"name": format!("wsmap {name} workspace"), "nodes": [0]}],
         "nodes": nodes,

@@ -97,7 +97,8 @@ impl TryFrom<RawConfig> for Config {
     fn try_from(r: RawConfig) -> std::result::Result<Config, String> {
         if let Some(key) = r.mechanism.unknown.keys().next() {
             return Err(format!(
-                "unknown field `{key}` in [mechanism], expected one of the mechanism parameters (`wsmap config` lists them), `cable` or `leg`"
+                "unknown field `{key}` in [mechanism], expected one of the mechanism parameters \
+                    (`wsmap config` lists them), `cable` or `leg`"
             ));
         }
         Ok(Config {
@@ -200,7 +201,11 @@ impl Config {
             .and_then(|c| c.as_array())
             .is_some_and(|a| a.is_empty());
         if empty {
-            return Err("mechanism.cable = []: no cables; give [[mechanism.cable]] entries, or leave the key out for the three-group robot".into());
+            return Err(
+                "mechanism.cable = []: no cables; give [[mechanism.cable]] entries, or \
+                leave the key out for the three-group robot"
+                    .into(),
+            );
         }
         Ok(c)
     }
@@ -267,7 +272,8 @@ impl Config {
             return Ok(());
         }
         Err(Error::input(format!(
-            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a general cable robot ({} cables{}) is evaluated by `wsmap eval`, mapped by `wsmap --config FILE` (exact capability by hyperplane shifting) run along paths by `wsmap traj --config FILE` and, with a leg, swept by `wsmap sweep --config FILE`",
+            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a \
+                general cable robot ({} cables{}) is evaluated by `wsmap eval`, mapped by `wsmap --config FILE` (exact capability by hyperplane shifting) run along paths by `wsmap traj --config FILE` and, with a leg, swept by `wsmap sweep --config FILE`",
             self.cables.cables.len(),
             if self.cables.has_leg() { ", with the leg" } else { "" }
         )))
@@ -302,7 +308,8 @@ impl Config {
         if c.is_empty() {
             if self.cables.leg == Some(false) {
                 return Err(Error::input(
-                    "mechanism.leg = false needs [[mechanism.cable]] entries: the seed robot's three groups hang on the leg",
+                    "mechanism.leg = false needs [[mechanism.cable]] entries: the seed robot's \
+                        three groups hang on the leg",
                 ));
             }
             return Ok(());
@@ -449,7 +456,11 @@ mod tests {
 
     #[test]
     fn sweep_table_takes_ranges_lists_and_numbers() {
-        let c = Config::from_toml("[sweep]\nk = \"200..=6000\"\nk_num = 12\nls = [0.5, 0.6]\ntask = \"inscribed:h=0.25\"\ngrid = 16").unwrap();
+        let c = Config::from_toml(
+            "[sweep]\nk = \"200..=6000\"\nk_num = 12\nls = [0.5, \
+            0.6]\ntask = \"inscribed:h=0.25\"\ngrid = 16",
+        )
+        .unwrap();
         assert_eq!(c.sweep.k, Some(ValuesSpec::Text("200..=6000".into())));
         assert_eq!(c.sweep.ls, Some(ValuesSpec::List(vec![0.5, 0.6])));
         assert_eq!((c.sweep.k_num, c.sweep.grid), (Some(12), Some(16)));

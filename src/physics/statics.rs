@@ -140,7 +140,8 @@ impl Directions {
         match self {
             Directions::Exact => Ok(()),
             Directions::Sampled(_) => Err(crate::Error::input(format!(
-                "{flag}: a general cable robot is {verb} exactly (every direction); sampled directions apply to the three-group model"
+                "{flag}: a general cable robot is {verb} exactly (every direction); sampled \
+                    directions apply to the three-group model"
             ))),
         }
     }

@@ -526,7 +526,8 @@ fn overlays(rgb: &mut [u8], scene: &Scene3d, cam: &Camera) -> Result<()> {
         .map_err(draw_err)?;
     root.draw(&Text::new(
         format!(
-            "isometric view: azimuth {:.0}° (from +x towards +y), elevation {:.1}°, orthographic; wsmap's frame, z down, drawn with −z up",
+            "isometric view: azimuth {:.0}° (from +x towards +y), elevation {:.1}°, \
+                orthographic; wsmap's frame, z down, drawn with −z up",
             cam.azimuth_deg, cam.elevation_deg
         ),
         (20, 40),

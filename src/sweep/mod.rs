@@ -126,7 +126,8 @@ impl SweepPlan {
         cfg.validate()?;
         if !cfg.cables.is_seed() && !cfg.cables.has_leg() {
             return Err(Error::input(format!(
-                "mechanism.leg = false: this {}-cable robot has no spring leg, so there is no k or L_s to sweep; map its workspace with `wsmap --config FILE`",
+                "mechanism.leg = false: this {}-cable robot has no spring leg, so there is no k \
+                    or L_s to sweep; map its workspace with `wsmap --config FILE`",
                 cfg.cables.cables.len()
             )));
         }
@@ -335,7 +336,10 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     let (plan, target) = (&job.plan, job.target.as_path());
     let log = crate::ui::Log::new(job.run.quiet);
     if job.refine {
-        return Err(Error::input("--refine needs the whole sweep: run it on the merged result's range instead of a shard"));
+        return Err(Error::input(
+            "--refine needs the whole sweep: run it on the merged result's \
+            range instead of a shard",
+        ));
     }
     let (i, count) = (sel.index, sel.count);
     let (c0, c1) = shard::block(i, count, plan.n_candidates());
@@ -353,7 +357,8 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
             }
             Ok((s, _)) if !job.run.force => {
                 return Err(Error::input(format!(
-                    "{}: a complete shard of other inputs (fingerprint {}, this sweep's is {fp}); use another -o folder, or --force to replace it",
+                    "{}: a complete shard of other inputs (fingerprint {}, this sweep's is \
+                        {fp}); use another -o folder, or --force to replace it",
                     path.display(),
                     s.fingerprint
                 )));
@@ -399,7 +404,8 @@ pub fn run(job: &SweepRun) -> Result<()> {
     if let Some(out) = &job.merge_into {
         if job.shard_index.is_some() || job.shard_count.is_some() {
             return Err(Error::input(
-                "--merge merges every shard of the sweep: give it without --shard-index/--shard-count",
+                "--merge merges every shard of the sweep: give it without \
+                    --shard-index/--shard-count",
             ));
         }
         return output::merge(&output::MergePlan {

@@ -286,7 +286,8 @@ fn pareto_plot(
         )],
         x_categories: None,
         empty_message: format!(
-            "no feasible design: none of the {} candidates keeps T_min ≥ f_min\nwith every task point reachable, so there is nothing to plot\n(why: no_feasible_design in summary.json)",
+            "no feasible design: none of the {} candidates keeps T_min ≥ f_min\nwith every task \
+                point reachable, so there is nothing to plot\n(why: no_feasible_design in summary.json)",
             rows.len()
         ),
     };
@@ -416,14 +417,16 @@ fn write(
         fingerprint: plan.fingerprint(),
         backend: backends,
         timings_s: timings,
-        rule: format!("feasible (every task point reachable, T_min ≥ f_min = {} N{}) and task height ≥ {} m; least T_max", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height),
+        rule: format!("feasible (every task point reachable, T_min ≥ f_min = {} N{}) and task \
+            height ≥ {} m; least T_max", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height),
         candidates: rows.len(),
         feasible: rows.iter().filter(|r| r.feasible).count(),
         optimum,
         optimum_exact: exact,
         design_curve: DesignCurveRecord {
             file: "design_curve.csv".into(),
-            method: "k_min(L_s) = the supremum over the continuous task of each position's least feasible k (tensions are linear in k, docs/MODEL.md §7): the task points' max-reduction (k_min_points, on the backend), then local searches in f64 on the cylinder's faces, rim and interior from the best points; k_max the infimum of the upper ends, t_min and t_max the infimum and supremum over the task at k_min, each with where it is attained; the optimum with k continuous is at k_min of the L_s with the least t_max".into(),
+            method: "k_min(L_s) = the supremum over the continuous task of each position's \
+                least feasible k (tensions are linear in k, docs/MODEL.md §7): the task points' max-reduction (k_min_points, on the backend), then local searches in f64 on the cylinder's faces, rim and interior from the best points; k_max the infimum of the upper ends, t_min and t_max the infimum and supremum over the task at k_min, each with where it is attained; the optimum with k continuous is at k_min of the L_s with the least t_max".into(),
             infeasible: curve_notes,
         },
         no_feasible_design: opt.is_none().then(|| diagnose(plan, rows)),
@@ -473,15 +476,26 @@ fn report(
             let c = &o.candidate;
             let r = crate::io::readable;
             log.info(format!(
-                "design rule optimum: k = {} N/m, L_s = {} m (T_min = {} N, T_max = {} N, task height {} m)",
-                r(c.k), r(c.ls), r(c.t_min), r(c.t_max), r(c.task_height)
+                "design rule optimum: k = {} N/m, L_s = {} m (T_min = {} N, T_max = {} N, task \
+                    height {} m)",
+                r(c.k),
+                r(c.ls),
+                r(c.t_min),
+                r(c.t_max),
+                r(c.task_height)
             ))
         }
         (None, Some(d)) => {
             log.info(format!(
-                "no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points unreachable, {} have task height < {} m{}",
-                d.t_min_below_fmin, s.candidates, d.task_not_reachable, d.height_below_min, plan.min_height,
-                d.t_max_above_fmax.map_or(String::new(), |n| format!(", {n} have T_max > f_max"))
+                "no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points \
+                    unreachable, {} have task height < {} m{}",
+                d.t_min_below_fmin,
+                s.candidates,
+                d.task_not_reachable,
+                d.height_below_min,
+                plan.min_height,
+                d.t_max_above_fmax
+                    .map_or(String::new(), |n| format!(", {n} have T_max > f_max"))
             ));
             if let Some(WhyAtLargest::Found { findings, .. }) = &d.why_at_largest_t_min {
                 for f in findings {

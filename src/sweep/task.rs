@@ -65,16 +65,26 @@ impl TaskSpec {
             "inscribed" => {
                 let h = params(rest, &["h"])?[0];
                 if h <= 0.0 {
-                    return Err(Error::input(format!("--task inscribed:h={h}: the height must be > 0")));
+                    return Err(Error::input(format!(
+                        "--task inscribed:h={h}: the height must be \
+                        > 0"
+                    )));
                 }
                 Ok(TaskSpec::Inscribed { height: Some(h) })
             }
             "cylinder" => {
                 let v = params(rest, &["r", "top", "bottom"])?;
                 if v[0] <= 0.0 || v[2] < v[1] {
-                    return Err(Error::input(format!("--task {text}: need r > 0 and bottom ≥ top (z down)")));
+                    return Err(Error::input(format!(
+                        "--task {text}: need r > 0 and bottom ≥ top \
+                        (z down)"
+                    )));
                 }
-                Ok(TaskSpec::Cylinder(Cylinder { radius: v[0], top: v[1], bottom: v[2] }))
+                Ok(TaskSpec::Cylinder(Cylinder {
+                    radius: v[0],
+                    top: v[1],
+                    bottom: v[2],
+                }))
             }
             "path" if rest == "paper" => Ok(TaskSpec::PaperPath),
             "points" if !rest.is_empty() => {
@@ -86,7 +96,8 @@ impl TaskSpec {
                 Ok(TaskSpec::Points(p, pts))
             }
             _ => Err(Error::input(format!(
-                "--task `{text}`: expected inscribed, inscribed:h=H, cylinder:r=R,top=T,bottom=B, path:paper or points:FILE"
+                "--task `{text}`: expected inscribed, inscribed:h=H, \
+                    cylinder:r=R,top=T,bottom=B, path:paper or points:FILE"
             ))),
         }
     }
@@ -146,9 +157,19 @@ impl TaskSpec {
 
     pub fn describe(&self) -> String {
         match self {
-            TaskSpec::Inscribed { height: None } => "inscribed cylinder of eq. (11): radius 2H, top z = p_min, bottom z = p_min + H, H solved exactly".into(),
-            TaskSpec::Inscribed { height: Some(h) } => format!("inscribed placement with fixed H = {h} m: radius {} m, top z = p_min, bottom z = p_min + H", 2.0 * h),
-            TaskSpec::Cylinder(c) => format!("fixed cylinder r = {} m, top z = {} m, bottom z = {} m", c.radius, c.top, c.bottom),
+            TaskSpec::Inscribed { height: None } => "inscribed cylinder of eq. (11): radius 2H, \
+                top z = p_min, bottom z = p_min + H, H solved exactly"
+                .into(),
+            TaskSpec::Inscribed { height: Some(h) } => format!(
+                "inscribed placement with fixed \
+                H = {h} m: radius {} m, top z = p_min, bottom z = p_min + H",
+                2.0 * h
+            ),
+            TaskSpec::Cylinder(c) => format!(
+                "fixed cylinder r = {} m, top z = {} m, bottom z = \
+                {} m",
+                c.radius, c.top, c.bottom
+            ),
             TaskSpec::PaperPath => "positions of the eq. (44) trajectory, every 1 ms".into(),
             TaskSpec::Points(p, v) => format!("{} positions from {}", v.len(), p.display()),
         }

@@ -272,13 +272,15 @@ fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<CableJump> {
             let moving = dv.norm() >= 1e-9;
             let meaning = if moving {
                 format!(
-                    "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s: unbounded tension for an instant",
+                    "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s: unbounded \
+                        tension for an instant",
                     dv.norm(),
                     dv.norm() * cd.inertia()
                 )
             } else {
                 format!(
-                    "an acceleration jump of {:.3} m/s² changes the least-norm tensions by up to {worst:.3} N instantly",
+                    "an acceleration jump of {:.3} m/s² changes the least-norm tensions by up \
+                        to {worst:.3} N instantly",
                     da.norm()
                 )
             };
@@ -332,7 +334,8 @@ fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
         }
         if !x.t.taut {
             return Some(format!(
-                "a cable would have to push (least-norm tensions {:.3}..{:.3} N; the wrench lies {:.4} m/s² outside the cables' reach in [f_min, f_max])",
+                "a cable would have to push (least-norm tensions {:.3}..{:.3} N; the wrench \
+                    lies {:.4} m/s² outside the cables' reach in [f_min, f_max])",
                 x.least_tension(),
                 x.largest_tension(),
                 -x.t.accel_margin
@@ -346,7 +349,8 @@ fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
         }
         (!x.t.within_bounds).then(|| {
             format!(
-                "no tensions in [f_min, f_max] make the required wrench (accel margin {:.4} m/s²); least-norm tensions ≥ 0 span {:.3}..{:.3} N",
+                "no tensions in [f_min, f_max] make the required wrench (accel margin {:.4} \
+                    m/s²); least-norm tensions ≥ 0 span {:.3}..{:.3} N",
                 x.t.accel_margin,
                 x.least_tension(),
                 x.largest_tension()
@@ -682,7 +686,8 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
             "general translational cable robot: {n} cables{} (docs/MODEL.md §10)",
             if cfg.cables.has_leg() { " and the spring leg (eq. 42)" } else { ", no leg" }
         ),
-        tension_method: "least 2-norm tensions with U T = the required wrench and f_min ≤ T ≤ f_max (a strictly convex QP: unique, continuous along the path), by the previous sample's active set or clarabel's interior point, polished to U T = w on its active set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without bounds, some negative (a cable would push: outside the workspace)".into(),
+        tension_method: "least 2-norm tensions with U T = the required wrench and f_min ≤ T ≤ \
+            f_max (a strictly convex QP: unique, continuous along the path), by the previous sample's active set or clarabel's interior point, polished to U T = w on its active set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without bounds, some negative (a cable would push: outside the workspace)".into(),
         inputs: TrajInputs::of(plan),
         samples: samples.len(),
         backend: TrajBackends {
@@ -694,7 +699,8 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
         peak_tension: extreme(CableSample::largest_tension, true),
         least_tension: extreme(CableSample::least_tension, false),
         forward_dynamics: ForwardCheck::new(
-            "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints; tensions re-solved at every stage",
+            "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints; \
+                tensions re-solved at every stage",
             stretches,
             vjumps,
         ),

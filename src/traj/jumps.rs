@@ -91,12 +91,20 @@ pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Jump> {
             j.impulse = Some(dv.norm() * dy.inertia());
             j.group_impulses = Some(imp);
             j.meaning = format!(
-                "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s (groups: {:.4}, {:.4}, {:.4} N·s): unbounded tension for an instant; spread over 10 ms it still needs about {:.0} N extra in the worst group",
+                "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s (groups: {:.4}, \
+                    {:.4}, {:.4} N·s): unbounded tension for an instant; spread over 10 ms it still needs about {:.0} N extra in the worst group",
                 dv.norm(), dv.norm() * dy.inertia(), imp[0], imp[1], imp[2], imp.iter().fold(0.0f64, |m, v| m.max(v.abs())) / 0.01
             );
         } else {
             let tj = w(da * dy.inertia());
-            j.meaning = format!("an acceleration jump of {:.3} m/s² makes the group tensions jump by {:.3}, {:.3}, {:.3} N instantly", da.norm(), tj[0], tj[1], tj[2]);
+            j.meaning = format!(
+                "an acceleration jump of {:.3} m/s² makes the group tensions \
+                jump by {:.3}, {:.3}, {:.3} N instantly",
+                da.norm(),
+                tj[0],
+                tj[1],
+                tj[2]
+            );
         }
         out.push(j);
     }

@@ -66,7 +66,8 @@ pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
     let timed = timing != Timing::default();
     if timed && (p == "paper" || (p.ends_with(".csv") && !p.starts_with("waypoints:"))) {
         return Err(Error::input(format!(
-            "--path {p}: carries its own timing; --duration, --vmax and --amax apply to door and waypoints:FILE paths"
+            "--path {p}: carries its own timing; --duration, --vmax and --amax apply to door \
+                and waypoints:FILE paths"
         )));
     }
     if p == "waypoints:" {
@@ -114,7 +115,10 @@ pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
                     std::path::Path::new(p),
                 )?))
             } else {
-                Err(Error::input(format!("--path `{p}`: expected paper, door, FILE.csv (t,x,y,z samples) or waypoints:FILE.csv")))
+                Err(Error::input(format!(
+                    "--path `{p}`: expected paper, door, FILE.csv (t,x,y,z \
+                    samples) or waypoints:FILE.csv"
+                )))
             }
         }
     }
@@ -498,7 +502,8 @@ fn check_sampling(path: &dyn Path, dt: f64, fd_dt: f64) -> Result<()> {
     // RK4 steps of the forward check: refuse what would run for minutes with no word.
     if ((t1 - t0) / fd_dt) > FD_MAX_STEPS {
         return Err(Error::input(format!(
-            "--fd-dt {}: {:.0} RK4 steps over {} s is too many (at most {FD_MAX_STEPS:e}; the check needs no step below 1e-6 s)",
+            "--fd-dt {}: {:.0} RK4 steps over {} s is too many (at most {FD_MAX_STEPS:e}; the \
+                check needs no step below 1e-6 s)",
             crate::io::num(fd_dt),
             (t1 - t0) / fd_dt,
             crate::io::num(t1 - t0)
@@ -514,7 +519,8 @@ fn check_sampling(path: &dyn Path, dt: f64, fd_dt: f64) -> Result<()> {
     {
         if dt > shortest / SAMPLES_PER_SEGMENT {
             return Err(Error::input(format!(
-                "--dt {}: the shortest segment of the {} path lasts {} s; use --dt ≤ {} s ({SAMPLES_PER_SEGMENT} samples per segment) so the limits are checked inside every segment",
+                "--dt {}: the shortest segment of the {} path lasts {} s; use --dt ≤ {} s \
+                    ({SAMPLES_PER_SEGMENT} samples per segment) so the limits are checked inside every segment",
                 crate::io::num(dt),
                 path.name(),
                 crate::io::num(shortest),

@@ -16,7 +16,9 @@ impl TrajInputs {
             leg_mass: plan.leg_mass,
             timing: plan.timing,
             leg_mass_note: if cables.is_seed() || cables.has_leg() {
-                "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + m_r/l²), weight m + m_r/2; default m_r = 0".into()
+                "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + \
+                    m_r/l²), weight m + m_r/2; default m_r = 0"
+                    .into()
             } else {
                 "no leg: inertia and weight m".into()
             },
@@ -55,7 +57,10 @@ pub(crate) fn report_tail<'a>(
         ));
     }
     if !fd.smooth_stretches_within_tolerance {
-        log.warn(format!("forward dynamics left the trajectory by more than {FD_TOLERANCE} m on a smooth stretch"));
+        log.warn(format!(
+            "forward dynamics left the trajectory by more than {FD_TOLERANCE} m on \
+            a smooth stretch"
+        ));
     }
 }
 

@@ -218,9 +218,16 @@ pub fn pick(
     });
     let Some(gpu) = gpu else {
         return Err(Error::gpu(format!(
-            "{}: this node's GPUs are {} — none is {}; the {} GPU adapters cannot be told apart (set WSMAP_GPU_PIN=off to use the best one anyway)",
+            "{}: this node's GPUs are {} — none is {}; the {} GPU adapters cannot be told apart \
+                (set WSMAP_GPU_PIN=off to use the best one anyway)",
             a.text(),
-            if gpus.is_empty() { "unknown (no /proc/driver/nvidia/gpus, no PCI display controller)".to_string() } else { listed() },
+            if gpus.is_empty() {
+                "unknown (no /proc/driver/nvidia/gpus, no PCI display \
+                controller)"
+                    .to_string()
+            } else {
+                listed()
+            },
             match first {
                 DeviceRef::Index(i) => format!("GPU {i}"),
                 DeviceRef::Uuid(u) => u.clone(),
@@ -242,11 +249,17 @@ pub fn pick(
             };
             Ok(Some((
                 i,
-                format!("{} → GPU {} at {}{more}", a.text(), gpu.index, gpu.pci_bus_id),
+                format!(
+                    "{} → GPU {} at {}{more}",
+                    a.text(),
+                    gpu.index,
+                    gpu.pci_bus_id
+                ),
             )))
         }
         None => Err(Error::gpu(format!(
-            "{}: GPU {} is at PCI {}, and no adapter is there (adapters: {}); set WSMAP_GPU_PIN=off to use the best one anyway",
+            "{}: GPU {} is at PCI {}, and no adapter is there (adapters: {}); set \
+                WSMAP_GPU_PIN=off to use the best one anyway",
             a.text(),
             gpu.index,
             gpu.pci_bus_id,
@@ -389,7 +402,10 @@ mod tests {
             std::fs::create_dir_all(&p).unwrap();
             std::fs::write(
                 p.join("information"),
-                format!("Model: \t\t NVIDIA H100\nGPU UUID: \t GPU-{minor}abc-def0\nBus Location: \t {bus}\nDevice Minor: \t {minor}\n"),
+                format!(
+                    "Model: \t\t NVIDIA H100\nGPU UUID: \t GPU-{minor}abc-def0\nBus \
+                    Location: \t {bus}\nDevice Minor: \t {minor}\n"
+                ),
             )
             .unwrap();
         }

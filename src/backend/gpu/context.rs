@@ -28,7 +28,8 @@ pub fn check_backend_env() -> Result<()> {
         let b = b.trim().to_lowercase();
         if !BACKEND_NAMES.contains(&b.as_str()) && b != "noop" {
             return Err(Error::input(format!(
-                "WGPU_BACKEND={v}: unknown backend `{b}` (use one or more of vulkan, metal, dx12, gl, webgpu, comma-separated)"
+                "WGPU_BACKEND={v}: unknown backend `{b}` (use one or more of vulkan, metal, \
+                    dx12, gl, webgpu, comma-separated)"
             )));
         }
     }
@@ -89,7 +90,8 @@ fn choose_adapter(instance: &wgpu::Instance) -> Result<(wgpu::Adapter, Option<St
     let mut adapters = pollster::block_on(instance.enumerate_adapters(backends()));
     if adapters.is_empty() {
         return Err(Error::gpu(format!(
-            "no GPU adapter found (backends {:?}; on a machine without a GPU install Mesa's lavapipe: apt-get install mesa-vulkan-drivers libvulkan1)",
+            "no GPU adapter found (backends {:?}; on a machine without a GPU install Mesa's \
+                lavapipe: apt-get install mesa-vulkan-drivers libvulkan1)",
             backends()
         )));
     }

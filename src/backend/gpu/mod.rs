@@ -44,7 +44,8 @@ impl GpuBackend {
             if let Some(info) = context::preferred_adapter_info() {
                 if info.device_type == wgpu::DeviceType::Cpu {
                     return Err(crate::error::Error::gpu(format!(
-                        "the best adapter found, {}, is a software implementation on the CPU (slower than the CPU backend; --backend gpu uses it anyway)",
+                        "the best adapter found, {}, is a software implementation on the CPU \
+                            (slower than the CPU backend; --backend gpu uses it anyway)",
                         info.name
                     )));
                 }
@@ -414,7 +415,8 @@ impl Backend for GpuBackend {
         let n_cables = job.anchors.len();
         if n_cables > MAX_CABLES as usize {
             return Err(Error::input(format!(
-                "mechanism.cable: {n_cables} cables; the GPU kernel holds at most {MAX_CABLES} (use --backend cpu)"
+                "mechanism.cable: {n_cables} cables; the GPU kernel holds at most {MAX_CABLES} \
+                    (use --backend cpu)"
             )));
         }
         let v4 = |v: &crate::physics::Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0f32];

@@ -237,7 +237,8 @@ fn leg_limit_reason(plan: &SweepPlan, ls: f64, p: &Vec3) -> String {
     let r = crate::io::readable;
     if !in_spring_range(mech, &d, len) {
         format!(
-            "the task point {at} has |p| = {} m, outside the spring range [{}, {}] m of L_s = {} m (stroke {} m)",
+            "the task point {at} has |p| = {} m, outside the spring range [{}, {}] m of L_s = \
+                {} m (stroke {} m)",
             r(len),
             r(lo),
             r(hi),
@@ -247,7 +248,8 @@ fn leg_limit_reason(plan: &SweepPlan, ls: f64, p: &Vec3) -> String {
     } else {
         let angle = (p.z / len).clamp(-1.0, 1.0).acos().to_degrees();
         format!(
-            "the task point {at} needs the leg at {}° from the vertical, beyond the swing limit of {}°",
+            "the task point {at} needs the leg at {}° from the vertical, beyond the swing limit \
+                of {}°",
             r(angle),
             r(mech.swing_limit_deg)
         )
@@ -340,9 +342,9 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
             if k_lo.value == f64::INFINITY {
                 let p = k_lo.at;
                 none.reason = Some(format!(
-                    "no stiffness gives the task point ({:.4}, {:.4}, {:.4}) m (between the task points) a capability of {} in every direction",
-                    p.x, p.y, p.z,
-                    plan.cfg.requirements.accel
+                    "no stiffness gives the task point ({:.4}, {:.4}, {:.4}) m (between the \
+                        task points) a capability of {} in every direction",
+                    p.x, p.y, p.z, plan.cfg.requirements.accel
                 ));
                 return none;
             }
@@ -352,7 +354,8 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
     }
     if lo > hi {
         none.reason = Some(format!(
-            "the task points' feasible stiffness intervals do not overlap (k ≥ {} N/m at one, ≤ {} N/m at another)",
+            "the task points' feasible stiffness intervals do not overlap (k ≥ {} N/m at one, ≤ \
+                {} N/m at another)",
             num(lo),
             num(hi)
         ));

@@ -109,7 +109,8 @@ pub struct GeneralExactOptimum {
 pub fn check(job: &SweepRun) -> Result<()> {
     job.plan.dirs.exact_for_general_robot("--dirs", "swept")?;
     if job.refine {
-        return Err(Error::input("--refine: a general cable robot's design curve is exact in k already (design_curve.csv: k_min, k_max, k_best per L_s); refining L_s continuously applies to the three-group model so far"));
+        return Err(Error::input("--refine: a general cable robot's design curve is exact in k \
+            already (design_curve.csv: k_min, k_max, k_best per L_s); refining L_s continuously applies to the three-group model so far"));
     }
     Ok(())
 }
@@ -298,7 +299,8 @@ fn write(
         schema: crate::schema::SWEEP_CABLES.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         model: format!(
-            "general translational cable robot: {} cables and the spring leg; exact capability by hyperplane shifting, linear in k per facet (docs/MODEL.md §10.5)",
+            "general translational cable robot: {} cables and the spring leg; exact capability \
+                by hyperplane shifting, linear in k per facet (docs/MODEL.md §10.5)",
             cfg.cables.cables.len()
         ),
         config: cfg.clone(),
@@ -311,7 +313,8 @@ fn write(
         backends: how.backends,
         shards: how.shards,
         rule: format!(
-            "feasible (every task point inside the leg's limits with accel_max ≥ a = {} in every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force",
+            "feasible (every task point inside the leg's limits with accel_max ≥ a = {} in \
+                every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force",
             cfg.requirements.accel,
             cfg.requirements.fmin,
             cfg.requirements.fmax.map_or("∞".to_string(), num),
@@ -339,7 +342,8 @@ fn write(
             Some(e) => {
                 let r = crate::io::readable;
                 let line = format!(
-                    "exact optimum: k = {} N/m at L_s = {} m (peak spring force {} N; feasible k up to {} N/m)",
+                    "exact optimum: k = {} N/m at L_s = {} m (peak spring force {} N; feasible \
+                        k up to {} N/m)",
                     r(e.k),
                     r(e.ls),
                     r(e.spring_force_max),
@@ -348,11 +352,14 @@ fn write(
                 let k_max = e.k_max.unwrap_or(f64::INFINITY);
                 match crate::sweep::summary::k_range_note(e.k, k_max, &plan.ks) {
                     Some((true, note)) => log.warn(format!("{line}, {note}")),
-            Some((false, note)) => log.info(format!("{line}, {note}")),
+                    Some((false, note)) => log.info(format!("{line}, {note}")),
                     None => log.info(line),
                 }
             }
-            None => log.warn("no L_s value has a stiffness that makes every task point feasible (design_curve.csv and summary.json say why for each)"),
+            None => log.warn(
+                "no L_s value has a stiffness that makes every task point feasible \
+                (design_curve.csv and summary.json say why for each)",
+            ),
         }
         for n in summary
             .notes

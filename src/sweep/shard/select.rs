@@ -32,7 +32,8 @@ pub fn fixed_by_folder(dir: &Path, fingerprint: &str, force: bool) -> Result<Opt
             Ok(h) if h.fingerprint == fingerprint => heads.push((modified, h)),
             Ok(h) if !force => {
                 return Err(Error::input(format!(
-                    "{}: a shard of other inputs (fingerprint {}, this sweep's is {fingerprint}); use another -o folder, or --force to replace it",
+                    "{}: a shard of other inputs (fingerprint {}, this sweep's is \
+                        {fingerprint}); use another -o folder, or --force to replace it",
                     p.display(),
                     h.fingerprint
                 )))
@@ -115,14 +116,18 @@ pub fn select(
     let step_tasks = num("SLURM_STEP_NUM_TASKS")?.filter(|&n| n > 1);
     if let Some(i) = index_flag {
         let n = fixed_count.ok_or_else(|| {
-            Error::input("--shard-index needs --shard-count (or a folder that already holds shards of this sweep)")
+            Error::input(
+                "--shard-index needs --shard-count (or a folder that already holds \
+                shards of this sweep)",
+            )
         })?;
         return checked(i, n, None, &format!("--shard-index {i}"));
     }
     if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
         if let Some(n) = step_tasks {
             return Err(Error::input(format!(
-                "SLURM_STEP_NUM_TASKS={n}: array element {id} runs {n} tasks (srun --ntasks={n}), and every one would compute its one shard; run one task per element (no srun, or srun --ntasks=1), or drop the array and let the {n} tasks be the shards"
+                "SLURM_STEP_NUM_TASKS={n}: array element {id} runs {n} tasks (srun \
+                    --ntasks={n}), and every one would compute its one shard; run one task per element (no srun, or srun --ntasks=1), or drop the array and let the {n} tasks be the shards"
             )));
         }
         let need = |k: &str| -> Result<u64> {
@@ -140,7 +145,8 @@ pub fn select(
         }
         if !(min <= id && id <= max) {
             return Err(Error::input(format!(
-                "SLURM_ARRAY_TASK_ID={id} lies outside SLURM_ARRAY_TASK_MIN={min} .. SLURM_ARRAY_TASK_MAX={max}"
+                "SLURM_ARRAY_TASK_ID={id} lies outside SLURM_ARRAY_TASK_MIN={min} .. \
+                    SLURM_ARRAY_TASK_MAX={max}"
             )));
         }
         // A stepped array 0-15:2 runs IDs 0, 2, …, 14: COUNT = (MAX − MIN) / STEP + 1.
@@ -161,12 +167,14 @@ pub fn select(
             None => {
                 if !regular {
                     return Err(Error::input(format!(
-                        "SLURM_ARRAY_TASK_COUNT={n_env} does not match MIN={min}, MAX={max}, STEP={step}: for an irregular array give --shard-count N"
+                        "SLURM_ARRAY_TASK_COUNT={n_env} does not match MIN={min}, MAX={max}, \
+                            STEP={step}: for an irregular array give --shard-count N"
                     )));
                 }
                 if n_env == 1 && id > 0 {
                     return Err(Error::input(format!(
-                        "SLURM_ARRAY_TASK_ID={id} is the only element of its array (a resubmitted element?) and the output folder holds no shards of this sweep to fix the shard count: give --shard-count N, the original array's count"
+                        "SLURM_ARRAY_TASK_ID={id} is the only element of its array (a \
+                            resubmitted element?) and the output folder holds no shards of this sweep to fix the shard count: give --shard-count N, the original array's count"
                     )));
                 }
                 n_env as usize
@@ -174,7 +182,8 @@ pub fn select(
         };
         if id < geometry.min || (id - geometry.min) % geometry.step != 0 {
             return Err(Error::input(format!(
-                "SLURM_ARRAY_TASK_ID={id} is not an element of the original array (IDs {}, {}, … step {}) that wrote this folder's shards",
+                "SLURM_ARRAY_TASK_ID={id} is not an element of the original array (IDs {}, {}, \
+                    … step {}) that wrote this folder's shards",
                 geometry.min,
                 geometry.min + geometry.step,
                 geometry.step
@@ -204,7 +213,8 @@ pub fn select(
         })?;
         if let Some(f) = fixed_count.filter(|&f| f as u64 != n) {
             return Err(Error::input(format!(
-                "SLURM_STEP_NUM_TASKS={n}: the step's tasks are the shards, but the output folder or --shard-count says {f}; run {f} tasks (srun --ntasks={f})"
+                "SLURM_STEP_NUM_TASKS={n}: the step's tasks are the shards, but the output \
+                    folder or --shard-count says {f}; run {f} tasks (srun --ntasks={f})"
             )));
         }
         return checked(id as usize, n as usize, None, &format!("SLURM_PROCID={id}"));
