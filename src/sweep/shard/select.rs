@@ -71,24 +71,14 @@ pub struct Selection {
 ///    refused: every task would compute the element's one shard. (The batch step sets
 ///    `SLURM_NTASKS` but runs the script once, so it is no shard.)
 ///
-/// Every inconsistency or malformed variable is refused with one line. (One function, over
-/// 120 lines, so the three sources and their checks read in the order above.)
+/// Every inconsistency or malformed variable is refused with one line.
 pub fn select(
     index_flag: Option<usize>,
     count_flag: Option<usize>,
     env: &dyn Fn(&str) -> Option<String>,
     fixed: Option<&Fixed>,
 ) -> Result<Option<Selection>> {
-    let num = |k: &str| -> Result<Option<u64>> {
-        match env(k) {
-            None => Ok(None),
-            Some(v) => v.trim().parse::<u64>().map(Some).map_err(|_| {
-                Error::input(format!(
-                    "{k}={v}: not a whole number ≥ 0 (is this a Slurm job array element?)"
-                ))
-            }),
-        }
-    };
+    let num = |k: &str| env_num(env, k);
     if let (Some(n), Some(f)) = (count_flag, fixed) {
         if n != f.count {
             return Err(Error::input(format!(
@@ -98,21 +88,6 @@ pub fn select(
         }
     }
     let fixed_count = fixed.map(|f| f.count).or(count_flag);
-    let checked = |index: usize, count: usize, array: Option<ArrayGeometry>, what: &str| {
-        if count == 0 {
-            return Err(Error::input("--shard-count 0: need at least one shard"));
-        }
-        if index >= count {
-            return Err(Error::input(format!(
-                "{what}: shard index {index} is not below the shard count {count}"
-            )));
-        }
-        Ok(Some(Selection {
-            index,
-            count,
-            array,
-        }))
-    };
     let step_tasks = num("SLURM_STEP_NUM_TASKS")?.filter(|&n| n > 1);
     if let Some(i) = index_flag {
         let n = fixed_count.ok_or_else(|| {
@@ -130,72 +105,7 @@ pub fn select(
                     --ntasks={n}), and every one would compute its one shard; run one task per element (no srun, or srun --ntasks=1), or drop the array and let the {n} tasks be the shards"
             )));
         }
-        let need = |k: &str| -> Result<u64> {
-            num(k)?.ok_or_else(|| {
-                Error::input(format!("SLURM_ARRAY_TASK_ID={id} is set but {k} is not"))
-            })
-        };
-        let (min, max) = (need("SLURM_ARRAY_TASK_MIN")?, need("SLURM_ARRAY_TASK_MAX")?);
-        let step = num("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
-        let n_env = need("SLURM_ARRAY_TASK_COUNT")?;
-        if step == 0 {
-            return Err(Error::input(
-                "SLURM_ARRAY_TASK_STEP=0: not a valid array step",
-            ));
-        }
-        if !(min <= id && id <= max) {
-            return Err(Error::input(format!(
-                "SLURM_ARRAY_TASK_ID={id} lies outside SLURM_ARRAY_TASK_MIN={min} .. \
-                    SLURM_ARRAY_TASK_MAX={max}"
-            )));
-        }
-        // A stepped array 0-15:2 runs IDs 0, 2, …, 14: COUNT = (MAX − MIN) / STEP + 1.
-        // (Slurm gives no STEP for an irregular list such as 1,4,9; its COUNT then differs.)
-        let regular = (max - min) % step == 0 && (max - min) / step + 1 == n_env;
-        let this_array = ArrayGeometry { min, step };
-        let geometry = match fixed.and_then(|f| f.array) {
-            Some(g) => g,
-            None if fixed_count.is_some_and(|n| n as u64 != n_env) => {
-                // A partial resubmission with --shard-count into a folder with no array
-                // shards: array IDs count from 0.
-                ArrayGeometry { min: 0, step }
-            }
-            None => this_array,
-        };
-        let count = match fixed_count {
-            Some(n) => n,
-            None => {
-                if !regular {
-                    return Err(Error::input(format!(
-                        "SLURM_ARRAY_TASK_COUNT={n_env} does not match MIN={min}, MAX={max}, \
-                            STEP={step}: for an irregular array give --shard-count N"
-                    )));
-                }
-                if n_env == 1 && id > 0 {
-                    return Err(Error::input(format!(
-                        "SLURM_ARRAY_TASK_ID={id} is the only element of its array (a \
-                            resubmitted element?) and the output folder holds no shards of this sweep to fix the shard count: give --shard-count N, the original array's count"
-                    )));
-                }
-                n_env as usize
-            }
-        };
-        if id < geometry.min || (id - geometry.min) % geometry.step != 0 {
-            return Err(Error::input(format!(
-                "SLURM_ARRAY_TASK_ID={id} is not an element of the original array (IDs {}, {}, \
-                    … step {}) that wrote this folder's shards",
-                geometry.min,
-                geometry.min + geometry.step,
-                geometry.step
-            )));
-        }
-        let index = ((id - geometry.min) / geometry.step) as usize;
-        return checked(
-            index,
-            count,
-            Some(geometry),
-            &format!("SLURM_ARRAY_TASK_ID={id}"),
-        );
+        return array_element(id, env, fixed, fixed_count);
     }
     if let Some(j) = num("JOB_COMPLETION_INDEX")? {
         let n = fixed_count.ok_or_else(|| {
@@ -225,6 +135,116 @@ pub fn select(
         ));
     }
     Ok(None)
+}
+
+/// A whole number ≥ 0 from the variable `k`, `None` when unset.
+fn env_num(env: &dyn Fn(&str) -> Option<String>, k: &str) -> Result<Option<u64>> {
+    match env(k) {
+        None => Ok(None),
+        Some(v) => v.trim().parse::<u64>().map(Some).map_err(|_| {
+            Error::input(format!(
+                "{k}={v}: not a whole number ≥ 0 (is this a Slurm job array element?)"
+            ))
+        }),
+    }
+}
+
+/// Shard `index` of `count`, both checked (`what` names where the index came from).
+fn checked(
+    index: usize,
+    count: usize,
+    array: Option<ArrayGeometry>,
+    what: &str,
+) -> Result<Option<Selection>> {
+    if count == 0 {
+        return Err(Error::input("--shard-count 0: need at least one shard"));
+    }
+    if index >= count {
+        return Err(Error::input(format!(
+            "{what}: shard index {index} is not below the shard count {count}"
+        )));
+    }
+    Ok(Some(Selection {
+        index,
+        count,
+        array,
+    }))
+}
+
+/// The shard of job array element `id` (step 2 of [`select`]): the array's MIN, MAX, STEP and
+/// COUNT checked, the count and geometry the folder's when it already holds shards.
+fn array_element(
+    id: u64,
+    env: &dyn Fn(&str) -> Option<String>,
+    fixed: Option<&Fixed>,
+    fixed_count: Option<usize>,
+) -> Result<Option<Selection>> {
+    let num = |k: &str| env_num(env, k);
+    let need = |k: &str| -> Result<u64> {
+        num(k)?
+            .ok_or_else(|| Error::input(format!("SLURM_ARRAY_TASK_ID={id} is set but {k} is not")))
+    };
+    let (min, max) = (need("SLURM_ARRAY_TASK_MIN")?, need("SLURM_ARRAY_TASK_MAX")?);
+    let step = num("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
+    let n_env = need("SLURM_ARRAY_TASK_COUNT")?;
+    if step == 0 {
+        return Err(Error::input(
+            "SLURM_ARRAY_TASK_STEP=0: not a valid array step",
+        ));
+    }
+    if !(min <= id && id <= max) {
+        return Err(Error::input(format!(
+            "SLURM_ARRAY_TASK_ID={id} lies outside SLURM_ARRAY_TASK_MIN={min} .. \
+                SLURM_ARRAY_TASK_MAX={max}"
+        )));
+    }
+    // A stepped array 0-15:2 runs IDs 0, 2, …, 14: COUNT = (MAX − MIN) / STEP + 1.
+    // (Slurm gives no STEP for an irregular list such as 1,4,9; its COUNT then differs.)
+    let regular = (max - min) % step == 0 && (max - min) / step + 1 == n_env;
+    let this_array = ArrayGeometry { min, step };
+    let geometry = match fixed.and_then(|f| f.array) {
+        Some(g) => g,
+        None if fixed_count.is_some_and(|n| n as u64 != n_env) => {
+            // A partial resubmission with --shard-count into a folder with no array
+            // shards: array IDs count from 0.
+            ArrayGeometry { min: 0, step }
+        }
+        None => this_array,
+    };
+    let count = match fixed_count {
+        Some(n) => n,
+        None => {
+            if !regular {
+                return Err(Error::input(format!(
+                    "SLURM_ARRAY_TASK_COUNT={n_env} does not match MIN={min}, MAX={max}, \
+                        STEP={step}: for an irregular array give --shard-count N"
+                )));
+            }
+            if n_env == 1 && id > 0 {
+                return Err(Error::input(format!(
+                    "SLURM_ARRAY_TASK_ID={id} is the only element of its array (a \
+                        resubmitted element?) and the output folder holds no shards of this sweep to fix the shard count: give --shard-count N, the original array's count"
+                )));
+            }
+            n_env as usize
+        }
+    };
+    if id < geometry.min || !(id - geometry.min).is_multiple_of(geometry.step) {
+        return Err(Error::input(format!(
+            "SLURM_ARRAY_TASK_ID={id} is not an element of the original array (IDs {}, {}, \
+                … step {}) that wrote this folder's shards",
+            geometry.min,
+            geometry.min + geometry.step,
+            geometry.step
+        )));
+    }
+    let index = ((id - geometry.min) / geometry.step) as usize;
+    checked(
+        index,
+        count,
+        Some(geometry),
+        &format!("SLURM_ARRAY_TASK_ID={id}"),
+    )
 }
 
 /// Candidates [c0, c1) of shard `index` of `count` over `n` candidates.
