@@ -135,8 +135,8 @@ pub fn evaluate_fields(
 /// Evaluates `design` on `grid` part by part, handing each finished part of the fields to
 /// `on_part` at once and keeping none of them (memory O(part), not O(grid)): on the CPU
 /// backend each z plane, from the thread that computed it (nearly in order: each worker takes
-/// the next plane), on a GPU each slab of planes, in order. Returns how many points have each flag set
-/// ([`FLAG_FIELDS`] order).
+/// the next plane), on a GPU each slab of planes, in order. Returns how many points have each
+/// flag set ([`FLAG_FIELDS`] order).
 pub fn stream_fields(
     be: &mut dyn Backend,
     cfg: &Config,

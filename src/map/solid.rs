@@ -157,11 +157,11 @@ pub fn write(
         (Some(name), None) => format!("wgpu render pipeline (offscreen) on {name}"),
         (None, _) => "CPU rasterizer".to_string(),
     };
-    let volumes = MeshVolumes {
-        reachable: reachable.volume(),
-        feasible: feasible.volume(),
-    };
     let [r, f] = [records.remove(0), records.remove(0)];
+    let volumes = MeshVolumes {
+        reachable: r.volume_m3,
+        feasible: f.volume_m3,
+    };
     Ok((
         SolidRecord {
             format,

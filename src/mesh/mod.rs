@@ -6,7 +6,7 @@
 pub mod extract;
 pub mod write;
 
-use extract::{cross, dot, sub};
+pub(crate) use extract::{cross, dot, sub};
 use serde::{Deserialize, Serialize};
 
 pub use extract::Extractor;
@@ -63,6 +63,8 @@ pub struct Mesh {
     pub cell_volume: f64,
     /// The region meets the grid's box, where the mesh is capped.
     pub capped: bool,
+    /// [`Mesh::vertex_normals`], made on first use (the files and every view share them).
+    normals: std::sync::OnceLock<Vec<[f64; 3]>>,
 }
 
 impl Mesh {
@@ -139,19 +141,21 @@ impl Mesh {
         unit(cross(sub(b, a), sub(c, a)))
     }
 
-    /// Area-weighted vertex normals (for smooth shading).
-    pub fn vertex_normals(&self) -> Vec<[f64; 3]> {
-        let mut n = vec![[0.0; 3]; self.vertices.len()];
-        for t in &self.triangles {
-            let [a, b, c] = t.map(|i| self.vertices[i as usize]);
-            let w = cross(sub(b, a), sub(c, a));
-            for &i in t {
-                for ax in 0..3 {
-                    n[i as usize][ax] += w[ax];
+    /// Area-weighted vertex normals (for smooth shading), computed once from the finished mesh.
+    pub fn vertex_normals(&self) -> &[[f64; 3]] {
+        self.normals.get_or_init(|| {
+            let mut n = vec![[0.0; 3]; self.vertices.len()];
+            for t in &self.triangles {
+                let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+                let w = cross(sub(b, a), sub(c, a));
+                for &i in t {
+                    for ax in 0..3 {
+                        n[i as usize][ax] += w[ax];
+                    }
                 }
             }
-        }
-        n.into_iter().map(unit).collect()
+            n.into_iter().map(unit).collect()
+        })
     }
 
     /// The axis-aligned bounds of the vertices, `None` when empty.
@@ -284,13 +288,14 @@ impl MeshRecord {
         } else {
             None
         };
+        let component_volumes = mesh.component_volumes();
         MeshRecord {
             file: if mesh.is_empty() { None } else { file },
             triangles: mesh.triangles.len(),
             vertices: mesh.vertices.len(),
             components: mesh.components,
-            volume_m3: mesh.volume(),
-            component_volumes_m3: mesh.component_volumes(),
+            volume_m3: component_volumes.iter().sum(),
+            component_volumes_m3: component_volumes,
             voxel_volume_m3: mesh.voxel_volume(),
             note,
         }

@@ -89,7 +89,7 @@ pub fn ply(out: &mut impl Write, mesh: &Mesh, name: &str) -> std::io::Result<()>
     out.write_all(head.as_bytes())?;
     for (p, n) in mesh.vertices.iter().zip(mesh.vertex_normals()) {
         put_f32s(out, *p)?;
-        put_f32s(out, n)?;
+        put_f32s(out, *n)?;
     }
     for t in &tris {
         out.write_all(&[3])?;
@@ -173,7 +173,7 @@ pub fn glb(mesh: &Mesh, name: &str, scene: &Scene) -> Vec<u8> {
     ]);
     if !mesh.is_empty() {
         let pos = buf.vec3(&mesh.vertices);
-        let nor = buf.vec3(&mesh.vertex_normals());
+        let nor = buf.vec3(mesh.vertex_normals());
         let sorted = mesh.sorted_triangles();
         for (c, range) in mesh.by_component().into_iter().enumerate() {
             let idx = buf.indices(&sorted[range]);

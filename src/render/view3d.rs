@@ -12,7 +12,7 @@
 use super::colormap::{Rgb, CATEGORY_COLOURS};
 use super::draw_err;
 use crate::error::Result;
-use crate::mesh::Mesh;
+use crate::mesh::{cross, dot, Mesh};
 use plotters::prelude::*;
 
 /// Image size, pixels (that of the slices).
@@ -157,18 +157,6 @@ impl Camera {
     }
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 /// The surfaces rasterized at `SS`× resolution: the opaque surface's shaded colour over the
 /// background and its depth, and the translucent fragments in front of it (sum of shades,
 /// count).
@@ -252,7 +240,7 @@ struct Projected<'a> {
     glass: bool,
     base: Rgb,
     screen: Vec<(f64, f64, f64)>,
-    normals: Vec<[f64; 3]>,
+    normals: &'a [[f64; 3]],
     bands: Vec<Vec<u32>>,
 }
 

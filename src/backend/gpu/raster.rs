@@ -37,7 +37,7 @@ fn v4(v: [f64; 3]) -> [f32; 4] {
 fn mesh_buffers(ctx: &Context, mesh: &Mesh) -> (wgpu::Buffer, wgpu::Buffer) {
     let normals = mesh.vertex_normals();
     let mut data: Vec<f32> = Vec::with_capacity(6 * mesh.vertices.len());
-    for (p, n) in mesh.vertices.iter().zip(&normals) {
+    for (p, n) in mesh.vertices.iter().zip(normals) {
         data.extend(p.iter().chain(n).map(|&x| x as f32));
     }
     let idx: Vec<u32> = mesh.triangles.iter().flatten().copied().collect();
