@@ -16,6 +16,8 @@ struct Params {
     grid_dims: vec4<u32>,
     // Mask cylinder for grid poses (x² + y² ≤ r², top ≤ z ≤ bottom): (r, top, bottom, on).
     mask_cylinder: vec4<f32>,
+    // Σ c_i of the three anchors (xyz; 0 for the winch points): the spring shares' correction.
+    anchor_sum: vec4<f32>,
     gravity: f32,
     mass: f32,
     rod_length: f32,

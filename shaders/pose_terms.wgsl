@@ -9,6 +9,12 @@
 @group(0) @binding(2) var<storage, read> dirs: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read_write> terms: array<PoseTerms>;
 
+// Twin of `spring_shares`: −w_i · p̂ = (ρ_i − w_i · Σc_j) / (3p); Σc_j = 0 at the winch points.
+fn spring_shares(len: vec3<f32>, w: array<vec3<f32>, 3>, leg: f32) -> vec3<f32> {
+    let s = params.anchor_sum.xyz;
+    return (len - vec3<f32>(dot(w[0], s), dot(w[1], s), dot(w[2], s))) / (3.0 * leg);
+}
+
 @compute @workgroup_size(WG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -69,7 +75,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
             hi = max(hi, s);
         }
     }
-    let share = len / (3.0 * leg);
+    let share = spring_shares(len, w, leg);
     let weight = m * vec3<f32>(dot(w[0], g), dot(w[1], g), dot(w[2], g));
     let m_lo = m * lo;
     let m_hi = m * hi;

@@ -475,7 +475,7 @@ fn print_robot(r: &RobotBench) -> Result<()> {
 /// Runs the benchmark and prints a table (or JSON with `--json`): the three-group workload,
 /// or for a general cable robot's config that robot's ([`RobotBench`]).
 pub fn run(plan: &BenchPlan) -> Result<()> {
-    if !plan.config.cables.is_seed() {
+    if !plan.config.cables.is_square() {
         let r = robot_bench(plan)?;
         if plan.run.json {
             let text =

@@ -133,7 +133,7 @@ pub struct EvalSummary<'a> {
 
 /// Refuses what the plan's robot does not do: sampled directions for a general robot.
 fn check(plan: &EvalPlan) -> Result<()> {
-    match plan.config.cables.is_seed() {
+    match plan.config.cables.is_square() {
         true => Ok(()),
         false => plan.dirs.exact_for_general_robot("--dirs", "evaluated"),
     }
@@ -148,7 +148,7 @@ pub fn compute(
 ) -> Result<EvalResult> {
     let cfg = &plan.config;
     check(plan)?;
-    if !cfg.cables.is_seed() {
+    if !cfg.cables.is_square() {
         let anchors = cfg.anchors();
         let general = be.evaluate_cables(&backend::CableJob::of(cfg, &anchors, &points))?;
         return Ok(EvalResult {

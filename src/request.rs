@@ -92,7 +92,7 @@ impl ModelRequest {
         set(&mut c.design.k, k);
         set(&mut c.design.ls, ls);
         c.validate()?;
-        if !c.cables.is_seed() && !c.cables.has_leg() && (k.is_some() || ls.is_some()) {
+        if !c.cables.has_leg() && (k.is_some() || ls.is_some()) {
             eprintln!(
                 "wsmap: warning: --k/--ls: this robot has no leg (mechanism.leg = false), so \
                     the spring design changes nothing"
@@ -317,7 +317,7 @@ impl SweepRequest {
         )?;
         // A general robot's sweep beside its map and trajectory (`…_<n>cables`), never into
         // the built-in robot's folder.
-        let default_target = match plan.cfg.cables.is_seed() {
+        let default_target = match plan.cfg.cables.cables.is_empty() {
             true => "outputs/sweep".into(),
             false => format!("outputs/sweep_{}cables", plan.cfg.cables.cables.len()).into(),
         };
@@ -382,7 +382,7 @@ pub struct BenchRequest {
 impl BenchRequest {
     pub fn plan(&self) -> Result<crate::bench::BenchPlan> {
         let config = self.model.config(self.k, self.ls)?;
-        if !config.cables.is_seed() && (self.candidates.is_some() || self.dirs.is_some()) {
+        if !config.cables.is_square() && (self.candidates.is_some() || self.dirs.is_some()) {
             return Err(Error::input(
                 "--candidates/--dirs: they size the three-group workload; a general cable \
                     robot's bench times its exact test over --grid³ poses (and, with a leg, its design sweep)",

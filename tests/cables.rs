@@ -98,6 +98,66 @@ fn three_cables_equal_the_closed_form_with(req: &Requirements) {
     assert!(compared > 3000, "{compared} poses compared");
 }
 
+/// A square robot off the paper's symmetry (examples/tripod.toml: three anchors at three
+/// heights, their sum 0.04 m off the leg's base): the closed form with the general spring
+/// shares (ρ_i − w_i · Σc_j)/(3p) against hyperplane shifting on the same cables — flags and
+/// accel_max to 1e-12 at random poses, without f_max and with it — and its tensions against
+/// Newton's law (residual below 1e-10 N).
+#[test]
+fn three_anchors_off_centre_equal_hyperplane_shifting() {
+    let cfg = example("tripod.toml");
+    let (mech, design) = (cfg.mechanism, Design::default());
+    assert!(mech.anchor_sum().is_some(), "the anchors sum off zero");
+    assert_eq!(cfg.cables.analysis(), wsmap::model::Analysis::Square);
+    let mut rng = Rng::new(19);
+    for req in [
+        Requirements::default(),
+        Requirements {
+            fmax: Some(300.0),
+            accel: wsmap::model::Accel::from_g(2.0),
+            ..Default::default()
+        },
+    ] {
+        let (mut compared, mut feasible) = (0, 0);
+        for _ in 0..4000 {
+            let p = Vec3::new(
+                rng.uniform(-0.6, 0.6),
+                rng.uniform(-0.6, 0.6),
+                rng.uniform(0.45, 1.0),
+            );
+            let square = evaluate(&mech, &design, &req, &Directions::Exact, &p);
+            let zonotope = evaluate_general(&mech, &design, &req, &cfg.anchors(), true, &p);
+            if square.singular.is_some() || zonotope.singular {
+                continue;
+            }
+            assert_eq!(
+                (zonotope.reachable, zonotope.feasible),
+                (square.reachable, square.feasible),
+                "{p:?}"
+            );
+            let rel =
+                (zonotope.accel_max - square.accel_max).abs() / square.accel_max.abs().max(1.0);
+            assert!(
+                rel < 1e-12,
+                "{p:?}: {} vs {}",
+                zonotope.accel_max,
+                square.accel_max
+            );
+            let geom = wsmap::physics::pose_geometry(&winch_points(&mech), &p);
+            let a = Vec3::new(0.3, -2.0, 7.5);
+            let t = wsmap::physics::tensions(&mech, &design, &geom, &a);
+            let r = wsmap::physics::newton_residual(&mech, &design, &geom, &t, &a);
+            assert!(r.norm() < 1e-10, "{p:?}: residual {r:?}");
+            compared += 1;
+            feasible += usize::from(square.feasible);
+        }
+        assert!(
+            compared > 3000 && feasible > 100,
+            "{compared} compared, {feasible} feasible"
+        );
+    }
+}
+
 /// The largest a along direction d by linear programming: maximise a subject to
 /// U T − m a d = c and f_min ≤ T ≤ f_max. `None` when even a = 0 is infeasible.
 fn lp_along(u: &[Vec3], c: &Vec3, m: f64, fmin: f64, fmax: f64, d: &Vec3) -> Option<f64> {
@@ -255,7 +315,13 @@ fn a_square_camera_is_four_fold_symmetric() {
 fn mechanism_files_through_the_cli() {
     let dir = tempfile::tempdir().unwrap();
     let ex = |f: &str| format!("{}/examples/{f}", env!("CARGO_MANIFEST_DIR"));
-    for f in ["seed.toml", "cable_camera.toml", "box8.toml", "leg4.toml"] {
+    for f in [
+        "seed.toml",
+        "tripod.toml",
+        "cable_camera.toml",
+        "box8.toml",
+        "leg4.toml",
+    ] {
         let o = common::wsmap(
             &[
                 "eval",
@@ -269,7 +335,13 @@ fn mechanism_files_through_the_cli() {
         common::ok(&o);
         let out = common::text(&o.stdout);
         let mut lines = out.lines();
-        assert_eq!(lines.next(), Some(wsmap::eval::GENERAL_EVAL_HEADER));
+        // Three cables and the leg are a square robot: the closed form's columns (tensions).
+        let square = f == "seed.toml" || f == "tripod.toml";
+        let header = match square {
+            true => wsmap::eval::EVAL_HEADER,
+            false => wsmap::eval::GENERAL_EVAL_HEADER,
+        };
+        assert_eq!(lines.next(), Some(header), "{f}");
         assert_eq!(lines.count(), 4, "{f}: one row per point");
         // The map (the camera's anchors are coplanar: it needs --box) and a trajectory.
         let (map_dir, file) = (format!("map_{f}"), ex(f));

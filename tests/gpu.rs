@@ -4,7 +4,8 @@
 //!
 //! Tolerances (stated once, here):
 //! - tensions: |gpu − cpu| ≤ max(1e-4 |cpu|, 1e-3 N, 4e-6 S), where S is the magnitude of the
-//!   terms the bound is the sum of, S = max_i (k (L_s + S + p) ρ_i / 3p + m |w_i · g| + m a |w_i|).
+//!   terms the bound is the sum of, S = max_i (k (L_s + S + p) (ρ_i + |w_i| |Σc_j|) / 3p +
+//!   m |w_i · g| + m a |w_i|) (Σc_j = 0 but for three anchors off centre).
 //!   The last floor only matters where those terms cancel: close to the singular base plane
 //!   (|z| ≲ 1 cm, the terms grow like 1/z) and for stiff springs near the free length
 //!   (F_k = k (L_s + S − p) with k up to 6000 N/m: L_s in f32 alone is off by ~1e-7 m).
@@ -47,10 +48,15 @@ fn tension_ok_scaled(g: f64, c: f64, scale: f64) -> bool {
 
 /// S of the module docs for design `d` at `p` (f64 reference terms).
 fn term_scale(mech: &Mechanism, d: &Design, req: &Requirements, p: &Vec3) -> f64 {
-    let t = pose_terms(mech, &winch_points(mech), &Directions::Exact, p);
+    let geom = pose_geometry(&winch_points(mech), p);
+    let t = terms_from_geometry(mech, &geom, &Directions::Exact);
     let fk = d.k * (d.ls + mech.rod_length + t.leg);
+    let sum = mech.anchor_sum().map_or(0.0, |s| Vec3::from(s).norm());
     (0..3)
-        .map(|i| fk * t.share[i] + t.weight[i].abs() + req.accel.value * t.hi[i])
+        .map(|i| {
+            let share = (t.len[i] + geom.w[i].norm() * sum) / (3.0 * t.leg);
+            fk * share + t.weight[i].abs() + req.accel.value * t.hi[i]
+        })
         .fold(0.0, f64::max)
 }
 
@@ -233,10 +239,28 @@ fn compare(
 #[test]
 fn gpu_matches_cpu_on_100k_positions_8_candidates_exact_and_sampled() {
     let Some(mut gpu) = gpu() else { return };
-    let mech = Mechanism::default();
+    gpu_matches_cpu(&mut gpu, &Mechanism::default(), 100_000);
+}
+
+/// The same for a square robot whose three anchors are off centre (examples/tripod.toml):
+/// the spring shares' general form (ρ_i − w_i · Σc_j)/(3p) on both backends.
+#[test]
+fn gpu_matches_cpu_for_three_anchors_off_centre() {
+    let Some(mut gpu) = gpu() else { return };
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/tripod.toml");
+    let cfg = wsmap::model::Config::from_file(std::path::Path::new(path)).unwrap();
+    assert!(
+        cfg.mechanism.anchor_sum().is_some(),
+        "the anchors sum off zero"
+    );
+    gpu_matches_cpu(&mut gpu, &cfg.mechanism, 30_000);
+}
+
+fn gpu_matches_cpu(gpu: &mut GpuBackend, mech: &Mechanism, n: usize) {
+    let mech = *mech;
     let mut rng = Rng::new(11);
     let designs = candidates(&mut rng, 8);
-    let points = test_positions(&mut rng, &mech, &designs, 100_000);
+    let points = test_positions(&mut rng, &mech, &designs, n);
     let mut cpu = CpuBackend::new();
     let mut user = vec![
         Vec3::new(1.0, 0.0, 0.0),

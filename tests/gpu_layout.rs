@@ -67,6 +67,7 @@ fn shared_structs_match_their_rust_mirrors() {
             grid_step,
             grid_dims,
             mask_cylinder,
+            anchor_sum,
             gravity,
             mass,
             rod_length,

@@ -393,10 +393,11 @@ fn why_at_one_g_or_less_speaks_of_the_rest_tension() {
 }
 
 /// The same robot written two ways — the built-in three groups, and `examples/seed.toml` (three
-/// anchors at the winch points and the leg) — maps to the same files: the flags equal point
-/// for point and accel_max to 1e-9, with the defaults and with `--fmax`, `--accel 0` and
-/// `--box` (where MODEL.md's two definitions of reachable once disagreed), on the CPU and on
-/// the GPU (where the two kernels agree to f32).
+/// anchors at the winch points and the leg: a square robot, the same closed form) — gives the
+/// same files byte for byte: the map's data files, slices and meshes, `eval`'s CSV and the
+/// sweep's files, with the defaults and with `--fmax`, `--accel 0` and `--box` (where
+/// MODEL.md's two definitions of reachable once disagreed), on the CPU and on the GPU; the
+/// summaries differ only where they record the input (the cable entries) and the timings.
 #[test]
 fn the_built_in_robot_and_seed_toml_map_alike() {
     let seed = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/seed.toml");
@@ -413,14 +414,37 @@ fn the_built_in_robot_and_seed_toml_map_alike() {
             "--box=-0.3,0.3,-0.3,0.3,0.5,1.0",
         ],
     ];
+    let points = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/cable_camera_points.csv"
+    );
+    let sweep: &[&str] = &[
+        "sweep",
+        "--k",
+        "500..=3000",
+        "--k-num",
+        "6",
+        "--ls",
+        "0.4..=1.2",
+        "--ls-num",
+        "7",
+        "--grid",
+        "10",
+    ];
     let mut n = 0;
     for b in backends {
         for extra in cases {
-            let mut run = |config: Option<&str>| {
+            let mut run = |command: &[&str], config: Option<&str>| {
                 n += 1;
                 let dir = tmp.path().join(format!("m{n}"));
-                let mut a = vec!["--grid", "20", "--slice-res", "16", "--backend", b];
-                a.extend_from_slice(extra);
+                let mut a = command.to_vec();
+                a.extend_from_slice(&["--backend", b, "--quiet"]);
+                if command.is_empty() {
+                    a.extend_from_slice(&["--grid", "20", "--slice-res", "16", "--mesh", "ply"]);
+                    a.extend_from_slice(extra);
+                } else {
+                    a.extend(extra.iter().filter(|e| !e.starts_with("--box")));
+                }
                 if let Some(c) = config {
                     a.extend_from_slice(&["--config", c]);
                 }
@@ -429,32 +453,113 @@ fn the_built_in_robot_and_seed_toml_map_alike() {
                 common::ok(&common::wsmap(&a, tmp.path()));
                 dir
             };
-            let (built_in, written) = (run(None), run(Some(seed)));
-            for f in ["reachable", "feasible"] {
-                let (_, sa, a) = common::read_npy::<u8>(&built_in.join(format!("{f}.npy")));
-                let (_, sb, c) = common::read_npy::<u8>(&written.join(format!("{f}.npy")));
-                assert_eq!(sa, sb);
-                let differ = a.iter().zip(&c).filter(|(x, y)| x != y).count();
-                // On the GPU the two kernels round differently (f32): a point or two on a
-                // boundary may differ.
-                let allowed = if *b == "gpu" { a.len() / 2000 } else { 0 };
-                assert!(
-                    differ <= allowed,
-                    "{b} {extra:?} {f}: {differ} points differ"
-                );
-                assert!(a.contains(&1), "{b} {extra:?} {f}: none set");
+            for command in [&[][..], sweep] {
+                let (built_in, written) = (run(command, None), run(command, Some(seed)));
+                same_files(&built_in, &written, &format!("{b} {command:?} {extra:?}"));
             }
-            let (_, _, a) = common::read_npy::<f64>(&built_in.join("accel_max.npy"));
-            let (_, _, c) = common::read_npy::<f64>(&written.join("accel_max.npy"));
-            let tol = if *b == "gpu" { 1e-3 } else { 1e-9 };
-            for (x, y) in a.iter().zip(&c) {
-                if x.is_finite() || y.is_finite() {
-                    assert!(
-                        (x - y).abs() <= tol * (1.0 + x.abs()),
-                        "{b} {extra:?}: {x} vs {y}"
-                    );
-                }
-            }
+            let eval = |config: &[&str]| {
+                let mut a = vec!["eval", "--points", points, "--backend", b];
+                a.extend(extra.iter().filter(|e| !e.starts_with("--box")));
+                a.extend_from_slice(config);
+                let o = common::wsmap(&a, tmp.path());
+                common::ok(&o);
+                o.stdout
+            };
+            assert_eq!(eval(&[]), eval(&["--config", seed]), "{b} {extra:?} eval");
         }
     }
+}
+
+/// Every file of two output folders equal byte for byte, but summary.json, where only the
+/// recorded input (`inputs`, the sweep's `fingerprint` of it) and the timings may differ.
+fn same_files(a: &std::path::Path, b: &std::path::Path, what: &str) {
+    let names = |d: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(a), names(b), "{what}: the same files");
+    for f in names(a) {
+        let (x, y) = (
+            std::fs::read(a.join(&f)).unwrap(),
+            std::fs::read(b.join(&f)).unwrap(),
+        );
+        if f != "summary.json" {
+            assert!(x == y, "{what}: {f} differs");
+            continue;
+        }
+        let json = |v: &[u8]| {
+            let mut j: serde_json::Value = serde_json::from_slice(v).unwrap();
+            let o = j.as_object_mut().unwrap();
+            for k in ["inputs", "fingerprint", "timings_s"] {
+                o.remove(k);
+            }
+            j
+        };
+        assert_eq!(json(&x), json(&y), "{what}: summary.json");
+    }
+}
+
+/// A square robot given by a file (examples/tripod.toml: three anchors off centre and the
+/// leg) sweeps as the built-in robot does — its tension columns, sampled `--dirs` and
+/// `--refine` (refused for robots with more cables) — and its shards merge into the unsharded
+/// files byte for byte (the shard files carry the anchors; merge reads them as a square robot).
+#[test]
+fn a_square_file_robot_sweeps_and_merges_like_the_built_in_robot() {
+    let tripod = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/tripod.toml");
+    let tmp = tempfile::tempdir().unwrap();
+    let base = [
+        "sweep",
+        "--config",
+        tripod,
+        "--k",
+        "500..=3000",
+        "--k-num",
+        "6",
+        "--ls",
+        "0.4..=1.2",
+        "--ls-num",
+        "7",
+        "--grid",
+        "10",
+        "--dirs",
+        "32",
+        "--backend",
+        "cpu",
+        "--quiet",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        common::ok(&common::wsmap(&a, tmp.path()));
+    };
+    run(&["-o", "whole"]);
+    let header = std::fs::read_to_string(tmp.path().join("whole/sweep.csv")).unwrap();
+    assert_eq!(
+        header.lines().next(),
+        Some(wsmap::sweep::rows::SWEEP_HEADER)
+    );
+    for i in ["0", "1"] {
+        run(&["-o", "shards", "--shard-index", i, "--shard-count", "2"]);
+    }
+    common::ok(&common::wsmap(
+        &["merge", "shards", "-o", "merged", "--quiet"],
+        tmp.path(),
+    ));
+    for f in ["sweep.csv", "design_curve.csv", "t_max.png"] {
+        let a = std::fs::read(tmp.path().join("whole").join(f));
+        let b = std::fs::read(tmp.path().join("merged").join(f));
+        assert!(
+            a.is_ok() && a.ok() == b.ok(),
+            "{f}: merged differs from whole"
+        );
+    }
+    run(&["-o", "refined", "--refine"]);
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(tmp.path().join("refined/summary.json")).unwrap())
+            .unwrap();
+    assert!(s["refined"].is_object(), "{}", s["refined"]);
 }

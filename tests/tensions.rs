@@ -109,9 +109,12 @@ fn least_norm_tensions_are_exact_and_optimal() {
 }
 
 /// Three cables at the seed's winch points: the tensions are unique, so `traj` on
-/// examples/seed.toml must give the seed model's group tensions on the paper's path (its
-/// out-of-workspace stretch included, where a cable would push), the same workspace flags
-/// and the same forward-dynamics track.
+/// examples/seed.toml is the built-in robot's trajectory — the same closed form (a square
+/// robot), the same header and every column equal to 1e-9 — and the least-norm distribution
+/// of the redundant pipeline (`traj::general`, the QP with its active sets) run on the same
+/// three cables gives the seed model's group tensions on the paper's path (its out-of-workspace
+/// stretch included, where a cable would push), the same workspace flags and the same
+/// forward-dynamics track.
 #[test]
 fn three_cable_trajectory_equals_the_seed_model() {
     let dir = tempfile::tempdir().unwrap();
@@ -137,8 +140,41 @@ fn three_cable_trajectory_equals_the_seed_model() {
         (header, rows)
     };
     let (sh, seed) = run(&[], "seed");
-    let (gh, general) = run(&["--config", &ex("seed.toml")], "general");
-    assert_eq!(gh.join(","), wsmap::traj::general::header(3, true));
+    let (fh, file) = run(&["--config", &ex("seed.toml")], "file");
+    assert_eq!(fh, sh, "one robot, one header");
+    assert_eq!(file.len(), seed.len());
+    for (s, f) in seed.iter().zip(&file) {
+        for (c, (a, b)) in s.iter().zip(f).enumerate() {
+            let same = (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-9 * a.abs().max(1.0);
+            assert!(same, "t = {}, {}: {a} vs {b}", s[0], sh[c]);
+        }
+    }
+    let plan = wsmap::request::TrajRequest {
+        model: wsmap::request::ModelRequest {
+            config: Some(wsmap::request::ConfigSource::File(ex("seed.toml").into())),
+            ..Default::default()
+        },
+        k: None,
+        ls: None,
+        path: "paper".into(),
+        timing: Default::default(),
+        dt: 1e-3,
+        fd_dt: 1e-4,
+        leg_mass: 0.0,
+        output: None,
+        run: Default::default(),
+    }
+    .plan()
+    .unwrap();
+    let gh: Vec<String> = wsmap::traj::general::header(3, true)
+        .split(',')
+        .map(String::from)
+        .collect();
+    let general: Vec<Vec<f64>> = wsmap::traj::general::simulate(&plan)
+        .samples
+        .iter()
+        .map(|x| wsmap::traj::general::row_values(x, 3, &plan.cfg.requirements))
+        .collect();
     assert_eq!(seed.len(), general.len());
     let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
     let mut pushing = 0;

@@ -288,7 +288,7 @@ fn evaluate<'py>(
         let cfg = model.config(k, ls)?;
         let dirs = dirs.resolve()?;
         let mut be = backend::select(choice, true)?;
-        if !cfg.cables.is_seed() {
+        if !cfg.cables.is_square() {
             dirs.exact_for_general_robot("directions", "evaluated")?;
             let anchors = cfg.anchors();
             return Ok(Evaluated::General(be.evaluate_cables(
@@ -405,7 +405,7 @@ fn sweep<'py>(
     let swept = compute(py, move || {
         let plan = args.plan()?.plan;
         let mut be = backend::select(args.run.backend, true)?;
-        if !plan.cfg.cables.is_seed() {
+        if !plan.cfg.cables.is_square() {
             plan.dirs.exact_for_general_robot("directions", "swept")?;
             let s = wsmap::sweep::general::compute(
                 &plan,
@@ -606,7 +606,7 @@ fn map<'py>(
     let mapped = compute(py, move || {
         let plan = args.plan()?;
         let mut be = backend::select(plan.run.backend, true)?;
-        if !plan.config.cables.is_seed() {
+        if !plan.config.cables.is_square() {
             // A general cable robot: the exact capability and the flags (as its .npy files).
             let grid = plan.grid;
             return Ok(Mapped::General(wsmap::map::general::evaluate(
@@ -740,7 +740,8 @@ fn trajectory<'py>(
     let (header, columns, jumps) = compute(py, move || {
         let plan = args.plan()?;
         let req = plan.cfg.requirements;
-        let (header, rows, jumps): (String, Vec<Vec<f64>>, String) = if plan.cfg.cables.is_seed() {
+        let (header, rows, jumps): (String, Vec<Vec<f64>>, String) = if plan.cfg.cables.is_square()
+        {
             let data = wsmap::traj::simulate(&plan);
             let rows = data
                 .samples

@@ -119,7 +119,7 @@ impl MapPlan {
                 "--slice-res {slice_res}: must be between 8 and 2000"
             )));
         }
-        let general = !config.cables.is_seed();
+        let general = !config.cables.is_square();
         if general {
             dirs.exact_for_general_robot("--dirs", "mapped")?;
         }
@@ -140,9 +140,13 @@ impl MapPlan {
                 "bounding box of the spring range and swing limit",
             ),
         };
+        // A robot of the file's cable entries beside its sweep and trajectory (`…_<n>cables`),
+        // never into the built-in robot's folder.
         let target = match output {
             Some(o) => o,
-            None if general => format!("outputs/map_{}cables", config.cables.cables.len()).into(),
+            None if !config.cables.cables.is_empty() => {
+                format!("outputs/map_{}cables", config.cables.cables.len()).into()
+            }
             None => default_dir(&config.design),
         };
         let solids = solid::file_bytes(n, mesh, views);
@@ -412,7 +416,7 @@ fn seed_extras(plan: &MapPlan, c: &Cylinder) -> solid::Extras {
 /// Runs the map on `be` into `out` (the staged `plan.target`: all or nothing) and returns
 /// its summary.
 pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<MapSummary> {
-    if !plan.config.cables.is_seed() {
+    if !plan.config.cables.is_square() {
         return Err(Error::input(
             "internal: a general cable robot's map is general::run_on",
         ));
@@ -445,7 +449,7 @@ pub fn run(plan: &MapPlan) -> Result<()> {
     // The output folder is refused (exists, unwritable) before a GPU is sought.
     let out = OutputDir::create(&plan.target, plan.run.force)?;
     let mut be = backend::select_for(plan.run.backend, plan.run.quiet, &plan.config)?;
-    if !plan.config.cables.is_seed() {
+    if !plan.config.cables.is_square() {
         return general::run_on(plan, be.as_mut(), out).map(|_| ());
     }
     run_on(plan, be.as_mut(), out).map(|_| ())

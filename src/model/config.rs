@@ -4,7 +4,7 @@
 //! command line override the file. [`Config::validate`] runs before any work starts and names
 //! the offending parameter.
 
-use super::{Design, Mechanism, Requirements};
+use super::{Analysis, Design, Mechanism, Requirements};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -54,9 +54,36 @@ pub struct Cables {
 }
 
 impl Cables {
-    /// The seed robot: no cable entries (the three groups at 120°) and the leg.
-    pub fn is_seed(&self) -> bool {
-        self.cables.is_empty() && self.leg != Some(false)
+    /// The analysis of this robot: [`Analysis::Square`] for the built-in three groups (no
+    /// cable entries) and for three cable entries with the leg, else [`Analysis::Zonotope`].
+    pub fn analysis(&self) -> Analysis {
+        match (self.cables.len(), self.has_leg()) {
+            (0 | 3, true) => Analysis::Square,
+            _ => Analysis::Zonotope,
+        }
+    }
+
+    /// Whether the tensions are unique and the closed form applies ([`Analysis::Square`]).
+    pub fn is_square(&self) -> bool {
+        self.analysis() == Analysis::Square
+    }
+
+    /// The three anchors of a square robot given as cable entries (what
+    /// [`Mechanism::anchors`] holds); `None` for the built-in groups and for other robots.
+    pub fn square_anchors(&self) -> Option<[[f64; 3]; 3]> {
+        match self.cables.as_slice() {
+            [a, b, c] if self.has_leg() => Some([a.anchor, b.anchor, c.anchor]),
+            _ => None,
+        }
+    }
+
+    /// `mechanism` with this robot's square anchors in it ([`Mechanism::anchors`]): every
+    /// [`Config`] is built through here, so the two cannot disagree.
+    pub fn place(&self, mechanism: Mechanism) -> Mechanism {
+        Mechanism {
+            anchors: self.square_anchors(),
+            ..mechanism
+        }
     }
 
     /// Whether the spring leg is there.
@@ -101,12 +128,13 @@ impl TryFrom<RawConfig> for Config {
                     (`wsmap config` lists them), `cable` or `leg`"
             ));
         }
+        let cables = Cables {
+            cables: r.mechanism.cable,
+            leg: r.mechanism.leg,
+        };
         Ok(Config {
-            mechanism: r.mechanism.base,
-            cables: Cables {
-                cables: r.mechanism.cable,
-                leg: r.mechanism.leg,
-            },
+            mechanism: cables.place(r.mechanism.base),
+            cables,
             design: r.design,
             requirements: r.requirements,
             sweep: r.sweep,
@@ -265,17 +293,22 @@ impl Config {
 }
 
 impl Config {
-    /// Refuses a general cable robot in a command that only knows the three-group model
-    /// (rather than silently mapping the seed robot instead).
-    pub fn require_seed(&self, command: &str) -> Result<()> {
-        if self.cables.is_seed() {
+    /// Refuses a robot that is not [`Analysis::Square`] where a caller reached the closed
+    /// form's pipeline with it (the commands route by [`Cables::analysis`] first).
+    pub fn require_square(&self, command: &str) -> Result<()> {
+        if self.cables.is_square() {
             return Ok(());
         }
         Err(Error::input(format!(
-            "mechanism.cable: `wsmap {command}` models the three-group robot only so far; a \
-                general cable robot ({} cables{}) is evaluated by `wsmap eval`, mapped by `wsmap --config FILE` (exact capability by hyperplane shifting) run along paths by `wsmap traj --config FILE` and, with a leg, swept by `wsmap sweep --config FILE`",
+            "mechanism.cable: {command} is the closed form of three cables and the leg; this \
+                robot ({} cables{}) is analysed by hyperplane shifting (its command's zonotope \
+                pipeline)",
             self.cables.cables.len(),
-            if self.cables.has_leg() { ", with the leg" } else { "" }
+            if self.cables.has_leg() {
+                ", with the leg"
+            } else {
+                ", no leg"
+            }
         )))
     }
 
@@ -305,6 +338,12 @@ impl Config {
     /// (whether they span space depends on the pose: a coplanar pose is reported singular).
     fn validate_cables(&self) -> Result<()> {
         let c = &self.cables.cables;
+        if self.mechanism.anchors != self.cables.square_anchors() {
+            return Err(Error::input(
+                "internal: mechanism.anchors out of step with the cable entries (build the mechanism \
+                    with Cables::place)",
+            ));
+        }
         if c.is_empty() {
             if self.cables.leg == Some(false) {
                 return Err(Error::input(

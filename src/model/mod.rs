@@ -29,6 +29,12 @@ pub struct Mechanism {
     pub swing_limit_deg: f64,
     /// Largest spring compression as a fraction of its free length L_s (0.5 = 50 %).
     pub compression_limit: f64,
+    /// The three anchors of a square robot written as `[[mechanism.cable]]` entries (three
+    /// cables and the leg), m; `None`: the winch points on the base circle (eq. 3). Set from
+    /// the configuration's cables where a [`Config`](config::Config) is built (the file
+    /// writes them as cable entries, so serde skips this field).
+    #[serde(skip)]
+    pub anchors: Option<[[f64; 3]; 3]>,
 }
 
 impl Default for Mechanism {
@@ -41,6 +47,7 @@ impl Default for Mechanism {
             gravity: 9.81,
             swing_limit_deg: 45.0,
             compression_limit: 0.5,
+            anchors: None,
         }
     }
 }
@@ -107,4 +114,32 @@ impl Mechanism {
     pub fn swing_cos(&self) -> f64 {
         self.swing_limit_deg.to_radians().cos()
     }
+
+    /// Σ c_i of a file's three anchors where it is not zero, m: the spring shares'
+    /// correction (`physics::spring_shares`). `None` for the winch points on the base circle,
+    /// whose sum is zero by symmetry (eq. 3), and for anchors whose sum is zero to within the
+    /// rounding of adding three numbers (|Σ| ≤ 4ε Σ|c|: the winch points written out in f64,
+    /// as examples/seed.toml does, sum to ~10⁻¹⁷ m, not 0).
+    pub fn anchor_sum(&self) -> Option<[f64; 3]> {
+        let a = self.anchors?;
+        let s = [0, 1, 2].map(|k| a[0][k] + a[1][k] + a[2][k]);
+        let rounding =
+            |k: usize| 4.0 * f64::EPSILON * (a[0][k].abs() + a[1][k].abs() + a[2][k].abs());
+        (0..3).any(|k| s[k].abs() > rounding(k)).then_some(s)
+    }
+}
+
+/// How a robot's poses are analysed, chosen once per robot from its cables
+/// ([`config::Cables::analysis`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Analysis {
+    /// As many cables as the platform has degrees of freedom (three) and the spring leg: the
+    /// tensions are unique, T = U⁻¹(m a ε − m g − F_k p̂), and everything has a closed form —
+    /// tensions, their exact and sampled bounds, the capability, lines in k (docs/MODEL.md
+    /// §4–7). The built-in three-group robot is this case with its anchors at the winch points.
+    Square,
+    /// More cables than degrees of freedom, or no leg: the tensions are not unique (or carry
+    /// no spring), and the capability is hyperplane shifting over the zonotope of tensions in
+    /// [f_min, f_max] (docs/MODEL.md §10; for three cables without a leg it is exact too).
+    Zonotope,
 }

@@ -4,8 +4,12 @@ use super::Vec3;
 use crate::model::Mechanism;
 
 /// Winch points C_1..C_3 on the base (eq. 3): c_1 = (R, 0, 0), c_2 = Rz(−120°) c_1,
-/// c_3 = Rz(+120°) c_1, m.
+/// c_3 = Rz(+120°) c_1, m — or a square robot's three anchors where its file gives them
+/// ([`Mechanism::anchors`]).
 pub fn winch_points(mech: &Mechanism) -> [Vec3; 3] {
+    if let Some(a) = mech.anchors {
+        return a.map(Vec3::from);
+    }
     let r = mech.base_radius;
     let (s, c) = (120f64.to_radians().sin(), 120f64.to_radians().cos());
     [

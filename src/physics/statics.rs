@@ -140,8 +140,9 @@ impl Directions {
         match self {
             Directions::Exact => Ok(()),
             Directions::Sampled(_) => Err(crate::Error::input(format!(
-                "{flag}: a general cable robot is {verb} exactly (every direction); sampled \
-                    directions apply to the three-group model"
+                "{flag}: a cable robot with more cables than three, or no leg, is {verb} \
+                    exactly (every direction, hyperplane shifting); sampled directions apply \
+                    to three cables with the leg (unique tensions)"
             ))),
         }
     }
@@ -185,7 +186,8 @@ pub struct PoseTerms {
     pub leg: f64,
     /// Group lengths ρ_i, m.
     pub len: [f64; 3],
-    /// Spring share ρ_i / (3p) of group i: T_i gets F_k times this (eq. 19), 1.
+    /// Spring share −w_i · p̂ of group i (ρ_i / (3p) at the winch points): T_i gets F_k times
+    /// this (eq. 19, [`spring_shares`]), 1.
     pub share: [f64; 3],
     /// Weight term m w_i · g, N: T_i at rest gets minus this.
     pub weight: [f64; 3],
@@ -235,7 +237,7 @@ pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directi
     PoseTerms {
         leg: geom.leg,
         len: geom.len,
-        share: geom.len.map(|l| l / (3.0 * geom.leg)),
+        share: spring_shares(geom, mech.anchor_sum()),
         weight: [m * w[0].dot(&g), m * w[1].dot(&g), m * w[2].dot(&g)],
         lo,
         hi,
@@ -243,6 +245,25 @@ pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directi
         inv_hi: hi.map(reciprocal_rate),
         swing_ok: within_swing(mech, &geom.p, geom.leg),
         singular: geom.singular,
+    }
+}
+
+/// Spring shares −w_i · p̂ of the three cables: T_i gets F_k times share_i (eq. 19), 1.
+///
+/// From ρ_i = c_i − p, p = (Σc_j − Σρ_j)/3, and U⁻¹ρ_j = ρ_j e_j, so −w_i · p =
+/// (ρ_i − w_i · Σc_j)/3 and share_i = (ρ_i − w_i · Σc_j) / (3p). The winch points sum to zero
+/// (eq. 3), leaving the paper's ρ_i / (3p); `anchor_sum` is Σc_j where it is not zero
+/// ([`Mechanism::anchor_sum`]: a file's three anchors off centre).
+/// WGSL twin: `spring_shares` in `shaders/pose_terms.wgsl`.
+#[inline]
+pub fn spring_shares(geom: &PoseGeometry, anchor_sum: Option<[f64; 3]>) -> [f64; 3] {
+    let three_leg = 3.0 * geom.leg;
+    match anchor_sum {
+        None => geom.len.map(|l| l / three_leg),
+        Some(s) => {
+            let s = Vec3::from(s);
+            std::array::from_fn(|i| (geom.len[i] - geom.w[i].dot(&s)) / three_leg)
+        }
     }
 }
 
@@ -267,8 +288,9 @@ pub fn rest_tension(fk: f64, share_i: f64, weight_i: f64) -> f64 {
 pub fn tensions(mech: &Mechanism, design: &Design, geom: &PoseGeometry, accel: &Vec3) -> [f64; 3] {
     let fk = spring_force(mech, design, geom.leg);
     let (m, g) = (mech.mass, Vec3::from(mech.gravity_vector()));
+    let share = spring_shares(geom, mech.anchor_sum());
     std::array::from_fn(|i| {
-        let t0 = rest_tension(fk, geom.len[i] / (3.0 * geom.leg), m * geom.w[i].dot(&g));
+        let t0 = rest_tension(fk, share[i], m * geom.w[i].dot(&g));
         t0 + m * geom.w[i].dot(accel)
     })
 }

@@ -16,7 +16,8 @@ use std::path::PathBuf;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepInputs {
-    /// A general cable robot's anchors (with the leg); absent for the three-group robot.
+    /// The anchors of a robot given by cable entries (with the leg); absent for the built-in
+    /// three-group robot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cables: Option<Vec<[f64; 3]>>,
     /// `"exact"` or the unit vectors of the direction set.
@@ -52,7 +53,7 @@ fn vectors(v: &[[f64; 3]]) -> Vec<Vec3> {
 impl SweepInputs {
     pub fn of(plan: &SweepPlan) -> SweepInputs {
         SweepInputs {
-            cables: (!plan.cfg.cables.is_seed())
+            cables: (!plan.cfg.cables.cables.is_empty())
                 .then(|| plan.cfg.cables.cables.iter().map(|c| c.anchor).collect()),
             directions: match &plan.dirs {
                 Directions::Exact => DirectionsInput::Named("exact".into()),
@@ -72,6 +73,22 @@ impl SweepInputs {
         }
     }
 
+    /// The robot's cable entries (with the leg: a sweep designs it), none for the built-in
+    /// robot; their [`analysis`](crate::model::config::Cables::analysis) says which rows the
+    /// shards hold.
+    pub fn cables(&self) -> crate::model::config::Cables {
+        match &self.cables {
+            Some(a) => crate::model::config::Cables {
+                cables: a
+                    .iter()
+                    .map(|&anchor| crate::model::config::Cable { anchor })
+                    .collect(),
+                leg: Some(true),
+            },
+            None => Default::default(),
+        }
+    }
+
     /// The plan these inputs describe (what `merge` summarises).
     pub fn to_plan(&self) -> Result<SweepPlan> {
         let bad = |k: &str| Error::input(format!("shard inputs: bad `{k}`"));
@@ -85,20 +102,12 @@ impl SweepInputs {
             DirectionsInput::Named(_) => return Err(bad("directions")),
             DirectionsInput::Vectors(v) => Directions::Sampled(vectors(v)),
         };
+        let cables = self.cables();
         Ok(SweepPlan {
             cfg: Config {
-                mechanism: self.mechanism,
+                mechanism: cables.place(self.mechanism),
                 requirements: self.requirements,
-                cables: match &self.cables {
-                    Some(a) => crate::model::config::Cables {
-                        cables: a
-                            .iter()
-                            .map(|&anchor| crate::model::config::Cable { anchor })
-                            .collect(),
-                        leg: Some(true),
-                    },
-                    None => Default::default(),
-                },
+                cables,
                 ..Default::default()
             },
             dirs,

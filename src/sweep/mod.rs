@@ -124,7 +124,7 @@ impl SweepPlan {
         min_height: f64,
     ) -> Result<SweepPlan> {
         cfg.validate()?;
-        if !cfg.cables.is_seed() && !cfg.cables.has_leg() {
+        if !cfg.cables.has_leg() {
             return Err(Error::input(format!(
                 "mechanism.leg = false: this {}-cable robot has no spring leg, so there is no k \
                     or L_s to sweep; map its workspace with `wsmap --config FILE`",
@@ -372,7 +372,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     let mut be = backend::select_for(job.run.backend, job.run.quiet, &job.plan.cfg)?;
     let pb = crate::ui::progress_bar((c1 - c0) as u64, job.run.quiet, "candidates");
     let method = job.method.resolve(be.as_ref());
-    let rows = if plan.cfg.cables.is_seed() {
+    let rows = if plan.cfg.cables.is_square() {
         let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, job.method)?;
         (rows::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
     } else {
@@ -417,7 +417,7 @@ pub fn run(job: &SweepRun) -> Result<()> {
         })
         .map(|_| ());
     }
-    if !job.plan.cfg.cables.is_seed() {
+    if !job.plan.cfg.cables.is_square() {
         // A general cable robot with the leg (--refine, --dirs refused in check).
         general::check(job)?;
         if let Some(sel) = shard_selection(job)? {
@@ -444,7 +444,7 @@ pub fn run_on(
 ) -> Result<summary::SweepSummary> {
     let t_start = Instant::now();
     let plan = &job.plan;
-    plan.cfg.require_seed("sweep (three-group run_on)")?;
+    plan.cfg.require_square("sweep::run_on")?;
     let n = plan.n_candidates();
     let pb = crate::ui::progress_bar(n as u64, job.run.quiet, "candidates");
     let t = Instant::now();

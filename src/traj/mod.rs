@@ -439,7 +439,7 @@ impl TrajPlan {
         output: Option<PathBuf>,
         run: RunOptions,
     ) -> Result<TrajPlan> {
-        if !cfg.cables.is_seed() && !cfg.cables.has_leg() && leg_mass != 0.0 {
+        if !cfg.cables.has_leg() && leg_mass != 0.0 {
             return Err(Error::input(format!(
                 "--leg-mass {leg_mass}: this robot has no leg (mechanism.leg = false)"
             )));
@@ -477,7 +477,7 @@ impl TrajPlan {
 
 /// `outputs/traj_<path name>`, and for a general cable robot `outputs/traj_<path name>_<n>cables`.
 pub fn default_dir(cfg: &Config, path: &dyn Path) -> PathBuf {
-    if cfg.cables.is_seed() {
+    if cfg.cables.is_square() {
         format!("outputs/traj_{}", path.name()).into()
     } else {
         format!(
@@ -568,7 +568,7 @@ pub fn simulate(plan: &TrajPlan) -> TrajData {
 pub fn run(plan: &TrajPlan) -> Result<()> {
     let out = OutputDir::create(&plan.target, plan.run.force)?;
     let mut be = crate::backend::select_for(plan.run.backend, plan.run.quiet, &plan.cfg)?;
-    if !plan.cfg.cables.is_seed() {
+    if !plan.cfg.cables.is_square() {
         return general::run_on(plan, be.as_mut(), out).map(|_| ());
     }
     run_on(plan, be.as_mut(), out).map(|_| ())
@@ -577,8 +577,7 @@ pub fn run(plan: &TrajPlan) -> Result<()> {
 /// The trajectory computed (on the f64 reference) and written into `out` (staged: all or
 /// nothing), its workspace slices drawn on `be`; returns the summary.
 pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<TrajSummary> {
-    plan.cfg
-        .require_seed("traj (three-group run_on; general robots: traj::general::run_on)")?;
+    plan.cfg.require_square("traj::run_on")?;
     let TrajData {
         samples,
         jumps,

@@ -15,7 +15,7 @@ impl TrajInputs {
             fd_dt: plan.fd_dt,
             leg_mass: plan.leg_mass,
             timing: plan.timing,
-            leg_mass_note: if cables.is_seed() || cables.has_leg() {
+            leg_mass_note: if cables.has_leg() {
                 "eq. (42) as printed: inertia m + m_r/l (mixes kg and kg/m; eq. 29 has m + \
                     m_r/l²), weight m + m_r/2; default m_r = 0"
                     .into()

@@ -49,6 +49,7 @@ pub struct GpuParams {
     pub grid_step: [f32; 4],
     pub grid_dims: [u32; 4],
     pub mask_cylinder: [f32; 4],
+    pub anchor_sum: [f32; 4],
     pub gravity: f32,
     pub mass: f32,
     pub rod_length: f32,
@@ -123,7 +124,7 @@ pub struct GpuReducePartial {
     pub pad1: u32,
 }
 
-const _: () = assert!(std::mem::size_of::<GpuParams>() == 176);
+const _: () = assert!(std::mem::size_of::<GpuParams>() == 192);
 const _: () = assert!(std::mem::size_of::<GpuPoseTerms>() == 96);
 const _: () = assert!(std::mem::size_of::<GpuCandidate>() == 8);
 const _: () = assert!(std::mem::size_of::<GpuEvalOut>() == 48);

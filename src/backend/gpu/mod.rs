@@ -17,7 +17,7 @@ use super::{
 use crate::error::Error;
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::{winch_points, Directions, PoseEval, Singularity};
+use crate::physics::{winch_points, Directions, PoseEval, Singularity, Vec3};
 use context::{workgroups_2d, Context};
 use layout::*;
 
@@ -82,6 +82,7 @@ impl GpuBackend {
             winch0: v4(&w[0]),
             winch1: v4(&w[1]),
             winch2: v4(&w[2]),
+            anchor_sum: v4(&m.anchor_sum().map_or(Vec3::zeros(), Vec3::from)),
             gravity: m.gravity as f32,
             mass: m.mass as f32,
             rod_length: m.rod_length as f32,

@@ -182,7 +182,7 @@ pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Resu
         }
         return Err(Error::input(msg));
     }
-    let mut rows = if plan.cfg.cables.is_seed() {
+    let mut rows = if plan.cfg.cables.is_square() {
         ShardRows::Seed(Vec::with_capacity(n))
     } else {
         ShardRows::General(Vec::with_capacity(n))

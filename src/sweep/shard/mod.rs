@@ -97,7 +97,7 @@ pub fn read_shard(path: &Path) -> Result<(ShardFile, ShardRows)> {
             s.wsmap_shard
         )));
     }
-    let general = s.inputs.cables.is_some();
+    let general = !s.inputs.cables().is_square();
     let header = if general {
         super::rows::GENERAL_SWEEP_HEADER
     } else {
