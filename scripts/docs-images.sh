@@ -23,6 +23,12 @@ cp "$tmp/map/view_3d.png" "$dest/map_view_3d.png"
 run sweep --k 200..=6000 --k-num 59 --ls 0.3..=1.5 --ls-num 61 \
   --task cylinder:r=0.15,top=0.75,bottom=0.85 --grid 16 --min-height 0.05 -o "$tmp/sweep"
 cp "$tmp/sweep/t_min.png" "$dest/sweep_t_min.png"
+# The README's design-space study: base radius × mass × acceleration, small multiples and k_min.
+run sweep --k 200..=6000 --k-num 30 --ls 0.3..=1.5 --ls-num 25 \
+  --task cylinder:r=0.15,top=0.75,bottom=0.85 --grid 12 --min-height 0.05 \
+  --base-radius 0.26,0.31,0.36 --mass 0.4,0.8 --accel 3g,5g -o "$tmp/space"
+cp "$tmp/space/t_min.png" "$dest/space_t_min.png"
+cp "$tmp/space/k_min_base_radius.png" "$dest/space_k_min_base_radius.png"
 # The README's trajectory (eq. 44).
 run traj --path paper -o "$tmp/traj"
 cp "$tmp/traj/tensions.png" "$dest/traj_paper_tensions.png"

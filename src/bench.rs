@@ -717,6 +717,7 @@ fn design_bench(cfg: &Config, repeat: usize) -> Result<DesignBench> {
         task: crate::sweep::task::TaskSpec::Inscribed { height: None },
         grid,
         min_height: 0.25,
+        space: Default::default(),
     };
     let mut be = CpuBackend::new();
     let best = |f: &mut dyn FnMut() -> Result<()>| -> Result<f64> {

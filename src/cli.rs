@@ -158,6 +158,72 @@ impl CommonModelArgs {
     }
 }
 
+/// The sweep's mechanism and requirement flags: each takes what `--k` takes — one value, a
+/// comma list or `a..=b` with `--NAME-num`/`--NAME-step` — and several values make it an axis
+/// of the design space (`sweep::space`).
+macro_rules! sweep_model_args {
+    ($($param:ident: $field:ident, $num:ident, $step:ident, $flag:literal, $unit:literal, $help:literal;)*) => {
+        /// [`CommonModelArgs`] for `wsmap sweep`: every number may be several values.
+        #[derive(Debug, Clone, Args)]
+        pub struct SweepModelArgs {
+            /// TOML configuration file (see `wsmap config`).
+            #[arg(long, value_name = "FILE")]
+            pub config: Option<PathBuf>,
+            $(
+                #[doc = $help]
+                #[arg(long = $flag, value_name = $unit, allow_hyphen_values = true)]
+                pub $field: Option<String>,
+                #[doc = concat!("Points in the --", $flag, " range (ends included).")]
+                #[arg(long = concat!($flag, "-num"), value_name = "N")]
+                pub $num: Option<usize>,
+                #[doc = concat!("Step of the --", $flag, " range.")]
+                #[arg(long = concat!($flag, "-step"), value_name = $unit, allow_negative_numbers = true)]
+                pub $step: Option<f64>,
+            )*
+        }
+
+        impl SweepModelArgs {
+            /// The configuration file, and each flag given as an axis request (one value
+            /// included: the request layer sets it, several make an axis).
+            pub fn request(&self) -> (crate::request::ModelRequest, Vec<crate::request::AxisRequest>) {
+                let model = crate::request::ModelRequest {
+                    config: self.config.clone().map(crate::request::ConfigSource::File),
+                    ..Default::default()
+                };
+                let mut axes = Vec::new();
+                $(
+                    if self.$field.is_some() || self.$num.is_some() || self.$step.is_some() {
+                        axes.push(crate::request::AxisRequest {
+                            param: crate::model::param::Param::$param,
+                            values: self.$field.clone().map(crate::model::config::ValuesSpec::Text),
+                            num: self.$num,
+                            step: self.$step,
+                        });
+                    }
+                )*
+                (model, axes)
+            }
+        }
+    };
+}
+
+sweep_model_args! {
+    Accel: accel, accel_num, accel_step, "accel", "A",
+        "Acceleration magnitude required in every direction: `5g` or m/s²; `3g,5g` or `1g..=5g` sweep it [default 5g].";
+    Fmin: fmin, fmin_num, fmin_step, "fmin", "N", "Least group tension f_min, N [default 10].";
+    Fmax: fmax, fmax_num, fmax_step, "fmax", "N", "Largest group tension f_max, N [default: none].";
+    BaseRadius: base_radius, base_radius_num, base_radius_step, "base-radius", "m", "Base circle radius R, m [default 0.3].";
+    PlatformRadius: platform_radius, platform_radius_num, platform_radius_step, "platform-radius", "m", "Platform radius r, m [default 0.1].";
+    Mass: mass, mass_num, mass_step, "mass", "kg", "Platform mass m, kg [default 0.6].";
+    RodLength: rod_length, rod_length_num, rod_length_step, "rod-length", "m", "Guide rod length S, m [default 0.4].";
+    Gravity: gravity, gravity_num, gravity_step, "gravity", "m/s²", "Gravitational acceleration g, m/s² [default 9.81].";
+    SwingLimitDeg: swing_limit, swing_limit_num, swing_limit_step, "swing-limit", "deg", "Leg swing limit from the z axis, degrees [default 45].";
+    CompressionLimit: compression_limit, compression_limit_num, compression_limit_step, "compression-limit", "fraction", "Largest spring compression, fraction of L_s [default 0.5].";
+    AnchorScale: anchor_scale, anchor_scale_num, anchor_scale_step, "anchor-scale", "factor", "A mechanism file's anchors scaled about the base centre [default 1].";
+    AnchorScaleXy: anchor_scale_xy, anchor_scale_xy_num, anchor_scale_xy_step, "anchor-scale-xy", "factor", "A mechanism file's anchors scaled in x and y only [default 1].";
+    AnchorScaleZ: anchor_scale_z, anchor_scale_z_num, anchor_scale_z_step, "anchor-scale-z", "factor", "A mechanism file's anchors scaled in z only [default 1].";
+}
+
 /// `--backend`'s values, with the help `wsmap --help` shows for each.
 impl clap::ValueEnum for BackendChoice {
     fn value_variants<'a>() -> &'a [Self] {
@@ -224,8 +290,10 @@ impl MapArgs {
 
 impl SweepArgs {
     pub fn request(&self) -> crate::request::SweepRequest {
+        let (model, axes) = self.model.request();
         crate::request::SweepRequest {
-            model: self.model.request(),
+            model,
+            axes,
             dirs: self.dirs.request(),
             k: self.k.clone(),
             k_num: self.k_num,
@@ -492,7 +560,7 @@ pub struct SweepArgs {
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     #[command(flatten)]
-    pub model: CommonModelArgs,
+    pub model: SweepModelArgs,
     #[command(flatten)]
     pub dirs: DirArgs,
     #[command(flatten)]

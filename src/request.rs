@@ -234,6 +234,9 @@ impl EvalRequest {
 #[derive(Clone, Debug)]
 pub struct SweepRequest {
     pub model: ModelRequest,
+    /// Mechanism and requirement parameters as the sweep's flags give them (over `model` and
+    /// the file's `[sweep]` table): one value sets it, several make a design-space axis.
+    pub axes: Vec<AxisRequest>,
     pub dirs: DirectionsRequest,
     pub k: Option<String>,
     pub k_num: Option<usize>,
@@ -254,11 +257,108 @@ pub struct SweepRequest {
     pub run: RunOptions,
 }
 
+/// One parameter of a sweep as given: its values (`0.26,0.31,0.36`, `a..=b`, one value; for
+/// `accel` each may be written `3g`) and the count or step of a range.
+#[derive(Clone, Debug)]
+pub struct AxisRequest {
+    pub param: crate::model::param::Param,
+    pub values: Option<crate::model::config::ValuesSpec>,
+    pub num: Option<usize>,
+    pub step: Option<f64>,
+}
+
+/// The sweep's parameters resolved over `cfg`: the flag's values (`flags`), else the file's
+/// `[sweep]` table's; one value is set in `cfg` (an acceleration keeps how it was written),
+/// several become an axis of the returned space. A flag that changes nothing for this robot
+/// (`--base-radius` with cable entries) is said on stderr, as for the other commands.
+fn resolve_axes(cfg: &mut Config, flags: &[AxisRequest]) -> Result<crate::sweep::space::Space> {
+    use crate::model::config::ValuesSpec;
+    use crate::model::param::Param;
+    use crate::sweep::values::{expand_axis, AxisNames, Source};
+    let file = cfg.sweep.clone();
+    let mut axes = Vec::new();
+    for param in Param::ALL {
+        let (given, source) = match flags.iter().find(|a| a.param == param) {
+            Some(a) => ((a.values.clone(), a.num, a.step), Source::Flag),
+            None => (file.axis(param), Source::File),
+        };
+        let (values, num, step) = given;
+        let what = match source {
+            Source::Flag => param.flag(),
+            Source::File => param.name(),
+        };
+        let names = AxisNames {
+            what,
+            values: source,
+            count: source,
+        };
+        let Some(spec) = values else {
+            if num.is_some() || step.is_some() {
+                return Err(Error::input(format!(
+                    "{}: goes with a range {} a..=b",
+                    names.name(if num.is_some() { "num" } else { "step" }),
+                    names.name("")
+                )));
+            }
+            continue;
+        };
+        // An acceleration's values may carry `g`: read each as an `Accel`, then as m/s².
+        let mut accels = Vec::new();
+        let spec = match (param, &spec) {
+            (Param::Accel, ValuesSpec::Text(t)) => {
+                let bad = |m: String| Error::input(format!("{}: {m}", names.name("")));
+                let read = |t: &str| t.trim().parse::<Accel>().map_err(&bad);
+                match t.split_once("..") {
+                    Some((a, b)) => {
+                        let (b, inclusive) = (b.strip_prefix('=').unwrap_or(b), "..=");
+                        let (a, b) = (read(a)?.value, read(b)?.value);
+                        ValuesSpec::Text(format!(
+                            "{}{inclusive}{}",
+                            crate::io::num(a),
+                            crate::io::num(b)
+                        ))
+                    }
+                    None => {
+                        accels = t.split(',').map(read).collect::<Result<Vec<_>>>()?;
+                        ValuesSpec::List(accels.iter().map(|a| a.value).collect())
+                    }
+                }
+            }
+            _ => spec,
+        };
+        let values = expand_axis(&spec, num, step, names, param.allows_zero())?;
+        match values.as_slice() {
+            [v] => {
+                if let (Param::BaseRadius | Param::PlatformRadius, false) =
+                    (param, cfg.cables.cables.is_empty())
+                {
+                    eprintln!(
+                        "wsmap: warning: {}: this robot's cables are given by their anchors \
+                            (mechanism.cable) and meet at the platform centre, so it changes \
+                            nothing",
+                        names.name("")
+                    );
+                }
+                param.apply(cfg, *v);
+                if let [a] = accels.as_slice() {
+                    cfg.requirements.accel = *a;
+                }
+            }
+            _ => axes.push(crate::sweep::space::Axis {
+                name: param,
+                values,
+            }),
+        }
+    }
+    crate::sweep::space::Space::new(axes)
+}
+
 impl SweepRequest {
     /// Flags, then the config file's `[sweep]` table, then defaults.
     pub fn plan(&self) -> Result<crate::sweep::SweepRun> {
         use crate::model::config::ValuesSpec;
-        let cfg = self.model.load()?;
+        let mut cfg = self.model.load()?;
+        let space = resolve_axes(&mut cfg, &self.axes)?;
         cfg.validate()?;
         let f = &cfg.sweep;
         let spec =
@@ -306,7 +406,7 @@ impl SweepRequest {
             .unwrap_or_else(|| "inscribed".into());
         let grid = self.grid.or(f.grid).unwrap_or(24);
         let min_height = self.min_height.or(f.min_height).unwrap_or(0.25);
-        let plan = crate::sweep::SweepPlan::new(
+        let (plan, notes) = crate::sweep::SweepPlan::new(
             cfg,
             self.dirs.resolve()?,
             ks,
@@ -314,7 +414,11 @@ impl SweepRequest {
             task_text,
             grid,
             min_height,
-        )?;
+        )?
+        .with_space(space)?;
+        for n in notes {
+            eprintln!("wsmap: warning: {n}");
+        }
         // A general robot's sweep beside its map and trajectory (`…_<n>cables`), never into
         // the built-in robot's folder.
         let default_target = match plan.cfg.cables.cables.is_empty() {

@@ -43,6 +43,7 @@ fn plan(
         task_text: text,
         grid: 10,
         min_height: 0.0,
+        space: Default::default(),
     }
 }
 

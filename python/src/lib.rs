@@ -361,8 +361,24 @@ fn sweep<'py>(
     config: Option<Bound<'py, PyDict>>,
     mech: Option<Bound<'py, PyDict>>,
     backend: &str,
+    axes: Option<Bound<'py, PyDict>>,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
+    // Parameters given several values (the wrapper writes each array as the CLI's list).
+    let mut axis_requests = Vec::new();
+    for (key, value) in axes.iter().flat_map(|d| d.iter()) {
+        let name: String = key.extract()?;
+        let param = wsmap::model::param::Param::named(&name)
+            .filter(|p| p.name() == name)
+            .ok_or_else(|| PyValueError::new_err(format!("{name}=: not a parameter to sweep")))?;
+        axis_requests.push(wsmap::request::AxisRequest {
+            param,
+            values: Some(wsmap::model::config::ValuesSpec::Text(value.extract()?)),
+            num: None,
+            step: None,
+        });
+    }
     let args = SweepRequest {
+        axes: axis_requests,
         k: k.as_ref().map(list_text),
         k_num: None,
         k_step: None,
@@ -395,6 +411,7 @@ fn sweep<'py>(
             Vec<wsmap::sweep::rows::Row>,
             String,
             Vec<wsmap::sweep::design::CurvePoint>,
+            Box<wsmap::sweep::SweepPlan>,
         ),
         General(
             wsmap::sweep::general::GeneralSweep,
@@ -418,17 +435,28 @@ fn sweep<'py>(
             return Ok(Swept::General(s, opt, serde_json::json!(exact)));
         }
         let n = plan.n_candidates();
-        let rows = wsmap::sweep::evaluate(&plan, be.as_mut(), 0, n, &wsmap::progress::Silent)?;
+        let hidden = &wsmap::progress::Silent;
+        let method = wsmap::sweep::Method::Auto;
+        let rows = wsmap::sweep::rows_over_space(&plan, be.as_mut(), (0, n), hidden, method)?;
         let opt = wsmap::sweep::rows::optimum(&rows, plan.min_height);
-        let curve = wsmap::sweep::design::curve(&plan, be.as_mut())?;
+        let curve = wsmap::sweep::curve_over_space(&plan, be.as_mut())?;
+        let per = plan.per_geometry();
+        // A row as a dict, with its geometry's values where the sweep has axes.
+        let located = |i: usize| {
+            let mut j = row_json(&rows[i]);
+            for (a, v) in plan.space.axes.iter().zip(plan.space.point(i / per)) {
+                j[a.name.name()] = serde_json::json!(v);
+            }
+            j
+        };
         // What summary.json says of them: the rule's optimum on the grid and with k
         // continuous, the Pareto front, why nothing is feasible.
         let results = serde_json::json!({
-            "optimum": opt.map(|i| row_json(&rows[i])),
+            "optimum": opt.map(located),
             "optimum_exact": wsmap::sweep::output::exact_optimum(&plan, &curve),
-            "pareto_front": wsmap::sweep::rows::pareto(&rows)
-                .iter()
-                .map(|&i| row_json(&rows[i]))
+            "pareto_front": wsmap::sweep::rows::pareto_over_space(&rows, &plan.space, per)
+                .into_iter()
+                .map(located)
                 .collect::<Vec<_>>(),
             "no_feasible_design": opt.is_none().then(|| wsmap::sweep::output::diagnose(&plan, &rows)),
         });
@@ -436,13 +464,27 @@ fn sweep<'py>(
             rows,
             serde_json::to_string(&results).unwrap_or_else(|_| "null".into()),
             curve,
+            Box::new(plan),
         ))
     })?;
-    let (rows, optimum, curve) = match swept {
-        Swept::Seed(r, o, c) => (r, o, c),
+    let (rows, optimum, curve, plan) = match swept {
+        Swept::Seed(r, o, c, p) => (r, o, c, p),
         Swept::General(s, opt, exact) => return general_sweep(py, s, opt, exact),
     };
     let out = PyDict::new(py);
+    // The design-space axes: their values, and each row's and curve point's (sweep.csv's and
+    // design_curve.csv's leading columns).
+    let space = &plan.space;
+    let (per, nl) = (plan.per_geometry(), plan.lss.len());
+    let axes_out = PyDict::new(py);
+    for (a, axis) in space.axes.iter().enumerate() {
+        let name = axis.name.name();
+        axes_out.set_item(name, numpy::PyArray1::from_slice(py, &axis.values))?;
+        let of = |g: usize| space.point(g)[a];
+        let rows_col: Vec<f64> = (0..rows.len()).map(|i| of(i / per)).collect();
+        out.set_item(name, numpy::PyArray1::from_vec(py, rows_col))?;
+    }
+    out.set_item("axes", axes_out)?;
     let r = &rows;
     out.set_item("k", column(py, r, |r| r.k))?;
     out.set_item("ls", column(py, r, |r| r.ls))?;
@@ -467,6 +509,10 @@ fn sweep<'py>(
     // where no k works), and the reasons.
     let dc = PyDict::new(py);
     let c = &curve;
+    for (a, axis) in space.axes.iter().enumerate() {
+        let col: Vec<f64> = (0..c.len()).map(|j| space.point(j / nl)[a]).collect();
+        dc.set_item(axis.name.name(), numpy::PyArray1::from_vec(py, col))?;
+    }
     dc.set_item("ls", column(py, c, |p| p.ls))?;
     dc.set_item("k_min", column(py, c, |p| p.k_min))?;
     dc.set_item("k_max", column(py, c, |p| p.k_max))?;

@@ -248,6 +248,40 @@ def test_map_of_a_general_cable_robot_equals_the_npy_files(tmp_path):
         wsmap.map(1300, 0.6, grid=10, config=cfg, fmin=None, backend="cpu")
 
 
+def test_sweep_over_a_design_space_equals_sweep_csv(tmp_path):
+    """Arrays of mechanism and requirement parameters are the CLI's axes: the same columns
+    (the axes first), the same design curve, the optimum with its geometry, and "axes"."""
+    task = "cylinder:r=0.15,top=0.75,bottom=0.85"
+    cli("sweep", "--k", "200..=6000", "--k-num", 9, "--ls", "0.4..=1.2", "--ls-num", 5, "--task", task,
+        "--grid", 8, "--min-height", 0.05, "--base-radius", "0.26,0.36", "--mass", "0.4,0.8",
+        "--accel", "3g,5g", "--backend", "cpu", "--quiet", "-o", tmp_path / "s")
+    r = wsmap.sweep(np.linspace(200, 6000, 9), np.linspace(0.4, 1.2, 5), task=task, grid=8,
+                    min_height=0.05, base_radius=np.array([0.26, 0.36]), mass=[0.4, 0.8],
+                    accel=["3g", "5g"], backend="cpu")
+    header, rows = read_csv((tmp_path / "s" / "sweep.csv").read_text())
+    assert header[:5] == ["base_radius", "mass", "accel", "k", "ls"]
+    rows = np.array(rows)
+    for i, name in enumerate(header):
+        assert same(r[name], rows[:, i]), name
+    assert list(r["axes"]) == ["base_radius", "mass", "accel"]
+    assert same(r["axes"]["accel"], np.array([3 * 9.81, 5 * 9.81]))
+    cheader, crows = read_csv_blank((tmp_path / "s" / "design_curve.csv").read_text())
+    crows = np.array(crows)
+    for i, name in enumerate(cheader[:4]):
+        assert same(r["design_curve"][name], crows[:, i]), name
+    import json
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    opt = summary["optimum"]["candidate"]
+    assert r["optimum"]["k"] == opt["k"] and r["optimum"]["mass"] == opt["geometry"]["mass"]
+    assert r["optimum_exact"]["geometry"] == summary["optimum_exact"]["geometry"]
+    # A single value is no axis: the plain sweep's columns.
+    one = wsmap.sweep(np.linspace(200, 6000, 9), np.linspace(0.4, 1.2, 5), task=task, grid=8,
+                      min_height=0.05, mass=[0.6], backend="cpu")
+    assert "mass" not in one and dict(one["axes"]) == {}
+    with pytest.raises(ValueError, match="mass"):
+        wsmap.sweep([1000.0], [0.6], mass=[0.4, 0.4], backend="cpu")
+
+
 def test_sweep_of_a_general_cable_robot_equals_sweep_csv(tmp_path):
     cfg = str(ROOT / "examples" / "leg4.toml")
     task = "cylinder:r=0.1,top=0.75,bottom=0.85"

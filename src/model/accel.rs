@@ -32,6 +32,17 @@ impl Accel {
     pub fn from_mps2(value: f64) -> Self {
         Accel { value, in_g: None }
     }
+
+    /// A magnitude in m/s², shown as `n g` where it is exactly what `n g` reads as (n with at
+    /// most 6 decimals): a sweep axis's values, which are stored in m/s², keep the `3g` they
+    /// were typed as in titles, and read back from a shard the same.
+    pub fn from_value(value: f64) -> Self {
+        let n = (value / G_STANDARD * 1e6).round() / 1e6;
+        match Accel::from_g(n) {
+            a if a.value == value => a,
+            _ => Accel::from_mps2(value),
+        }
+    }
 }
 
 impl fmt::Display for Accel {

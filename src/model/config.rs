@@ -4,6 +4,7 @@
 //! command line override the file. [`Config::validate`] runs before any work starts and names
 //! the offending parameter.
 
+use super::param::Param;
 use super::{Analysis, Design, Mechanism, Requirements};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -128,6 +129,7 @@ impl TryFrom<RawConfig> for Config {
                     (`wsmap config` lists them), `cable` or `leg`"
             ));
         }
+        r.sweep.check_axes()?;
         let cables = Cables {
             cables: r.mechanism.cable,
             leg: r.mechanism.leg,
@@ -167,9 +169,12 @@ pub enum ValuesSpec {
     Text(String),
 }
 
-/// The `[sweep]` table of the configuration file.
+/// The `[sweep]` table of the configuration file. Beside k and L_s, any parameter of
+/// [`Param`] may be given several values (`base_radius = "0.26,0.31,0.36"`, with
+/// `base_radius_num` or `base_radius_step` for a range): the sweep's design-space axes. Other
+/// keys are refused when read ([`SweepFile::check_axes`]).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(default)]
 pub struct SweepFile {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub k: Option<ValuesSpec>,
@@ -189,11 +194,57 @@ pub struct SweepFile {
     pub grid: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_height: Option<f64>,
+    /// The design-space axes as written: `NAME`, `NAME_num`, `NAME_step` by key.
+    #[serde(flatten)]
+    pub axes: std::collections::BTreeMap<String, ValuesSpec>,
 }
 
 impl SweepFile {
     pub fn is_empty(&self) -> bool {
         *self == SweepFile::default()
+    }
+
+    /// Every axis key names a parameter (with `_num` a whole number, with `_step` a number).
+    fn check_axes(&self) -> std::result::Result<(), String> {
+        for (key, v) in &self.axes {
+            let (base, suffix) = match (key.strip_suffix("_num"), key.strip_suffix("_step")) {
+                (Some(b), _) => (b, "num"),
+                (_, Some(b)) => (b, "step"),
+                _ => (key.as_str(), ""),
+            };
+            if Param::named(base).is_none_or(|p| p.name() != base) {
+                let names: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
+                return Err(format!(
+                    "unknown field `{key}` in [sweep], expected k, ls (with _num or _step), \
+                        task, grid, min_height, or a parameter to sweep: {} (with _num or \
+                        _step)",
+                    names.join(", ")
+                ));
+            }
+            let whole = |x: f64| x >= 0.0 && x.fract() == 0.0 && x <= 1e9;
+            match (suffix, v) {
+                ("num", ValuesSpec::Number(x)) if whole(*x) => {}
+                ("num", _) => return Err(format!("[sweep] {key}: a whole number of values")),
+                ("step", ValuesSpec::Number(_)) => {}
+                ("step", _) => return Err(format!("[sweep] {key}: a number")),
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// What the file gives for `param`'s axis: its values, count and step.
+    pub fn axis(&self, param: Param) -> (Option<ValuesSpec>, Option<usize>, Option<f64>) {
+        let get = |suffix: &str| self.axes.get(&format!("{}{suffix}", param.name()));
+        let number = |v: Option<&ValuesSpec>| match v {
+            Some(ValuesSpec::Number(x)) => Some(*x),
+            _ => None,
+        };
+        (
+            get("").cloned(),
+            number(get("_num")).map(|x| x as usize),
+            number(get("_step")),
+        )
     }
 }
 

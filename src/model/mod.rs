@@ -5,6 +5,7 @@
 
 pub mod accel;
 pub mod config;
+pub mod param;
 
 pub use accel::Accel;
 pub use config::Config;

@@ -77,8 +77,18 @@ pub fn contact_sheet(
     cols: usize,
     title: &str,
 ) -> Result<(Vec<u8>, (u32, u32))> {
+    contact_sheet_scaled(images, size, cols, title, 3)
+}
+
+/// [`contact_sheet`] with thumbnails `scale` times smaller than the images (a box filter).
+pub fn contact_sheet_scaled(
+    images: &[(String, &[u8])],
+    size: (u32, u32),
+    cols: usize,
+    title: &str,
+    scale: u32,
+) -> Result<(Vec<u8>, (u32, u32))> {
     ensure_font();
-    let scale = 3u32;
     let (tw, th) = (size.0 / scale, size.1 / scale);
     let rows = images.len().div_ceil(cols.max(1)) as u32;
     let (w, h) = (tw * cols as u32 + 20, (th + 24) * rows + 60);

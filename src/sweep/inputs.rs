@@ -16,6 +16,10 @@ use std::path::PathBuf;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepInputs {
+    /// The design-space axes (`[{"name": "base_radius", "values": [...]}, …]`, SI units, in
+    /// the order of the columns); absent for a (k, L_s) sweep.
+    #[serde(default, skip_serializing_if = "super::space::Space::is_empty")]
+    pub axes: super::space::Space,
     /// The anchors of a robot given by cable entries (with the leg); absent for the built-in
     /// three-group robot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -53,6 +57,7 @@ fn vectors(v: &[[f64; 3]]) -> Vec<Vec3> {
 impl SweepInputs {
     pub fn of(plan: &SweepPlan) -> SweepInputs {
         SweepInputs {
+            axes: plan.space.clone(),
             cables: (!plan.cfg.cables.cables.is_empty())
                 .then(|| plan.cfg.cables.cables.iter().map(|c| c.anchor).collect()),
             directions: match &plan.dirs {
@@ -117,6 +122,7 @@ impl SweepInputs {
             task,
             grid: self.grid,
             min_height: self.min_height,
+            space: self.axes.clone(),
         })
     }
 

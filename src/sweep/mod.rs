@@ -10,11 +10,13 @@ pub mod design;
 pub mod general;
 pub mod inputs;
 pub mod lines;
+pub mod multiples;
 pub mod output;
 pub mod pass;
 pub mod plots;
 pub mod rows;
 pub mod shard;
+pub mod space;
 pub mod summary;
 pub mod task;
 pub mod values;
@@ -39,15 +41,35 @@ pub struct SweepPlan {
     pub task: TaskSpec,
     pub grid: usize,
     pub min_height: f64,
+    /// The mechanism and requirement parameters with several values (empty: a (k, L_s) sweep
+    /// of `cfg` alone). Each geometry's (k, L_s) sweep runs on [`SweepPlan::geometry`].
+    pub space: space::Space,
 }
 
 impl SweepPlan {
+    /// Candidates of the whole sweep: geometries × L_s × k.
     pub fn n_candidates(&self) -> usize {
+        self.space.len() * self.per_geometry()
+    }
+
+    /// Candidates of one geometry: L_s × k.
+    pub fn per_geometry(&self) -> usize {
         self.ks.len() * self.lss.len()
     }
 
-    /// Candidate c: L_s index c / n_k, k index c % n_k.
+    /// The (k, L_s) sweep of geometry `g`: its configuration, no axes.
+    pub fn geometry(&self, g: usize) -> SweepPlan {
+        SweepPlan {
+            cfg: self.space.config(&self.cfg, g),
+            space: space::Space::default(),
+            ..self.clone()
+        }
+    }
+
+    /// Candidate c of one geometry: L_s index c / n_k, k index c % n_k (of the whole sweep:
+    /// its place in its geometry, c % [`per_geometry`](Self::per_geometry)).
     pub fn design(&self, c: usize) -> Design {
+        let c = c % self.per_geometry();
         Design {
             k: self.ks[c % self.ks.len()],
             ls: self.lss[c / self.ks.len()],
@@ -143,7 +165,7 @@ impl SweepPlan {
             )));
         }
         let n = ks.len() * lss.len();
-        if n > 50_000_000 {
+        if n > MAX_CANDIDATES {
             return Err(Error::input(format!(
                 "{n} candidates: at most 50 000 000 per sweep (shard the range)"
             )));
@@ -157,9 +179,41 @@ impl SweepPlan {
             task,
             grid,
             min_height,
+            space: space::Space::default(),
         })
     }
+
+    /// This plan over the design space `space` (every geometry checked, the whole sweep's
+    /// size too); returns the notes of axes that change nothing.
+    pub fn with_space(mut self, space: space::Space) -> Result<(SweepPlan, Vec<String>)> {
+        if space.is_empty() {
+            return Ok((self, Vec::new()));
+        }
+        if !self.cfg.cables.is_square() {
+            return Err(Error::input(format!(
+                "{}: design-space axes apply to square robots (three cables and the leg, the \
+                    built-in robot included) so far; this robot's {} cables sweep over k and L_s",
+                space.describe(),
+                self.cfg.cables.cables.len()
+            )));
+        }
+        let notes = space.check(&self.cfg)?;
+        let n = (space.len() as u128) * (self.per_geometry() as u128);
+        if n > MAX_CANDIDATES as u128 {
+            return Err(Error::input(format!(
+                "{} × {} (k, L_s) candidates = {n} candidates: at most {MAX_CANDIDATES} per \
+                    sweep (fewer values, or several sweeps)",
+                space.describe(),
+                self.per_geometry()
+            )));
+        }
+        self.space = space;
+        Ok((self, notes))
+    }
 }
+
+/// The most candidates one sweep holds (its rows are kept in memory, ~200 B each).
+pub const MAX_CANDIDATES: usize = 50_000_000;
 
 /// How a sweep's rows are computed (`--method`; the flag's values are listed in `cli`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -373,7 +427,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     let pb = crate::ui::progress_bar((c1 - c0) as u64, job.run.quiet, "candidates");
     let method = job.method.resolve(be.as_ref());
     let rows = if plan.cfg.cables.is_square() {
-        let rows = evaluate_with(plan, be.as_mut(), c0, c1, &pb, job.method)?;
+        let rows = rows_over_space(plan, be.as_mut(), (c0, c1), &pb, job.method)?;
         (rows::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
     } else {
         let rows = general::rows_range(plan, be.as_mut(), job.method, (c0, c1), &pb)?;
@@ -447,28 +501,47 @@ pub fn run_on(
     plan.cfg.require_square("sweep::run_on")?;
     let n = plan.n_candidates();
     let pb = crate::ui::progress_bar(n as u64, job.run.quiet, "candidates");
-    let t = Instant::now();
     let method = job.method.resolve(be);
-    let (rows, curve, t_eval, t_curve) =
-        if method == Method::Lines && be.info().kind == backend::BackendKind::Cpu {
-            // One pass: each L_s's pose terms shared by its rows and its curve point.
-            let mut brute = |c0, c1| {
-                let hidden = crate::progress::Silent;
-                evaluate_with(plan, be, c0, c1, &hidden, Method::Brute)
-            };
-            let (rows, curve, (t_eval, t_curve)) = pass::rows_and_curve(plan, &pb, &mut brute)?;
-            pb.finish_and_clear();
-            (rows, curve, t_eval, t_curve)
-        } else {
-            let rows = evaluate_with(plan, be, 0, n, &pb, method)?;
-            pb.finish_and_clear();
-            let t_eval = t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            let curve = design::curve(plan, be)?;
-            (rows, curve, t_eval, t.elapsed().as_secs_f64())
-        };
+    let (mut rows, mut curve) = (Vec::with_capacity(n), Vec::new());
+    let (mut t_eval, mut t_curve) = (0.0, 0.0);
+    let by_lines = method == Method::Lines && be.info().kind == backend::BackendKind::Cpu;
+    if by_lines && plan.space.len() > 1 {
+        // The geometries' pose terms in parallel on the CPU (each geometry's L_s values in
+        // parallel inside it); an L_s that needs the brute force takes it on a CPU backend of
+        // its own geometry.
+        use rayon::prelude::*;
+        let t = Instant::now();
+        let done: Vec<_> = (0..plan.space.len())
+            .into_par_iter()
+            .map(|g| {
+                let mut cpu = crate::backend::cpu::CpuBackend::new();
+                geometry_rows_and_curve(&plan.geometry(g), &mut cpu, method, &pb)
+            })
+            .collect::<Result<_>>()?;
+        let (mut own_eval, mut own_curve) = (0.0, 0.0);
+        for (r, c, (te, tc)) in done {
+            rows.extend(r);
+            curve.extend(c);
+            own_eval += te;
+            own_curve += tc;
+        }
+        // The wall time split in proportion to the threads' time on each.
+        let wall = t.elapsed().as_secs_f64();
+        let share = own_eval / (own_eval + own_curve).max(f64::MIN_POSITIVE);
+        (t_eval, t_curve) = (wall * share, wall * (1.0 - share));
+    } else {
+        for g in 0..plan.space.len() {
+            let sub = plan.geometry(g);
+            let (r, c, (te, tc)) = geometry_rows_and_curve(&sub, be, method, &pb)?;
+            rows.extend(r);
+            curve.extend(c);
+            t_eval += te;
+            t_curve += tc;
+        }
+    }
+    pb.finish_and_clear();
     let refined = if job.refine {
-        Some(output::refine(plan, be, &rows, &curve)?)
+        Some(output::refine_over_space(plan, be, &rows, &curve)?)
     } else {
         None
     };
@@ -491,6 +564,69 @@ pub fn run_on(
         },
         &job.run,
     )
+}
+
+/// The rows and the exact design curve of one geometry's (k, L_s) sweep `plan` by `method`
+/// (resolved), and the seconds each took: on the CPU by lines, one pass in which each L_s's
+/// pose terms serve its rows and its curve point; else the rows on `be`, then the curve.
+fn geometry_rows_and_curve(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    method: Method,
+    pb: &dyn crate::progress::Progress,
+) -> Result<pass::RowsAndCurve> {
+    debug_assert!(plan.space.is_empty(), "one geometry at a time");
+    if method == Method::Lines && be.info().kind == backend::BackendKind::Cpu {
+        let mut brute = |c0, c1| {
+            let hidden = crate::progress::Silent;
+            evaluate_with(plan, be, c0, c1, &hidden, Method::Brute)
+        };
+        return pass::rows_and_curve(plan, pb, &mut brute);
+    }
+    let t = Instant::now();
+    let rows = evaluate_with(plan, be, 0, plan.n_candidates(), pb, method)?;
+    let t_eval = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let curve = design::curve(plan, be)?;
+    Ok((rows, curve, (t_eval, t.elapsed().as_secs_f64())))
+}
+
+/// The rows of candidates [c0, c1) of the whole sweep `plan` (every geometry they span) by
+/// `method`.
+pub fn rows_over_space(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    (c0, c1): (usize, usize),
+    progress: &dyn crate::progress::Progress,
+    method: Method,
+) -> Result<Vec<Row>> {
+    let per = plan.per_geometry();
+    let mut rows = Vec::with_capacity(c1 - c0);
+    let mut c = c0;
+    while c < c1 {
+        let g = c / per;
+        let end = ((g + 1) * per).min(c1);
+        let sub = plan.geometry(g);
+        rows.extend(evaluate_with(
+            &sub,
+            be,
+            c - g * per,
+            end - g * per,
+            progress,
+            method,
+        )?);
+        c = end;
+    }
+    Ok(rows)
+}
+
+/// The exact design curve of every geometry of `plan`, one after another (L_s inner).
+pub fn curve_over_space(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<design::CurvePoint>> {
+    let mut curve = Vec::with_capacity(plan.space.len() * plan.lss.len());
+    for g in 0..plan.space.len() {
+        curve.extend(design::curve(&plan.geometry(g), be)?);
+    }
+    Ok(curve)
 }
 
 /// Runs `wsmap merge DIR…`.

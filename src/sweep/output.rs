@@ -2,7 +2,7 @@
 //! shard files and their merge.
 
 use super::plots::{design_map_view, design_overlays, shown_range};
-use super::rows::{optimum, pareto, Row, SWEEP_HEADER};
+use super::rows::{optimum, Row, SWEEP_HEADER};
 use super::summary::{
     Candidate, CurveNote, DesignCurveRecord, ExactOptimum, GridOptimum, Margins, NoFeasibleDesign,
     Refined, SweepSummary, SweepTimings, WhyAtLargest,
@@ -28,6 +28,7 @@ pub fn exact_optimum(
     super::design::optimum(curve, plan.min_height).map(|i| {
         let p = &curve[i];
         ExactOptimum {
+            geometry: plan.space.geometry(i / plan.lss.len()),
             k: p.k_min,
             ls: p.ls,
             t_min: p.t_min,
@@ -42,53 +43,111 @@ pub fn exact_optimum(
 }
 
 /// Why no candidate meets the rule (`summary.json`'s `no_feasible_design`): how many fail each
-/// constraint, and the "why" at the candidate with the largest T_min.
+/// constraint (each geometry's candidates against its own requirements), and the "why" at the
+/// candidate with the largest T_min (in its geometry).
 pub fn diagnose(plan: &SweepPlan, rows: &[Row]) -> NoFeasibleDesign {
-    let req = &plan.cfg.requirements;
-    let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| f(r)).count();
+    let per = plan.per_geometry();
+    let mut d = NoFeasibleDesign {
+        candidates: rows.len(),
+        task_not_reachable: 0,
+        t_min_below_fmin: 0,
+        t_max_above_fmax: None,
+        height_below_min: 0,
+        feasible_but_too_low: 0,
+        largest_t_min: None,
+        why_at_largest_t_min: None,
+    };
+    for g in 0..plan.space.len() {
+        let sub = plan.geometry(g);
+        let req = &sub.cfg.requirements;
+        let rows = &rows[g * per..(g + 1) * per];
+        let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| f(r)).count();
+        d.task_not_reachable += count(&|r| !r.task_reachable);
+        d.t_min_below_fmin += count(&|r| r.t_min.is_nan() || r.t_min < req.fmin);
+        if let Some(f) = req.fmax {
+            *d.t_max_above_fmax.get_or_insert(0) += count(&|r| r.t_max > f);
+        }
+        d.height_below_min += count(&|r| r.task_height < plan.min_height);
+        d.feasible_but_too_low += count(&|r| r.feasible && r.task_height < plan.min_height);
+    }
     let best = rows
         .iter()
         .enumerate()
         .filter(|(_, r)| r.t_min.is_finite())
         .max_by(|a, b| a.1.t_min.total_cmp(&b.1.t_min))
         .map(|(i, _)| i);
-    let why = best.map(|i| {
-        let d = Design {
-            k: rows[i].k,
-            ls: rows[i].ls,
-        };
-        let cfg = crate::model::Config {
-            design: d,
-            ..plan.cfg.clone()
-        };
-        let tp = plan.task.poses(&cfg.mechanism, &d, plan.grid);
-        let job = crate::backend::EvalJob {
-            mech: &cfg.mechanism,
-            req,
-            dirs: &plan.dirs,
-            designs: &[d],
-            poses: tp.as_poses(),
-        };
-        match crate::backend::cpu::CpuBackend::new().reduce(&job) {
-            Ok(r) => WhyAtLargest::Found {
-                candidate: Candidate::of(&rows[i], i),
-                findings: crate::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &r[0]),
-            },
-            Err(e) => WhyAtLargest::Failed {
-                error: e.to_string(),
-            },
-        }
-    });
-    NoFeasibleDesign {
-        candidates: rows.len(),
-        task_not_reachable: count(&|r| !r.task_reachable),
-        t_min_below_fmin: count(&|r| r.t_min.is_nan() || r.t_min < req.fmin),
-        t_max_above_fmax: req.fmax.map(|f| count(&|r| r.t_max > f)),
-        height_below_min: count(&|r| r.task_height < plan.min_height),
-        feasible_but_too_low: count(&|r| r.feasible && r.task_height < plan.min_height),
-        largest_t_min: best.map(|i| Candidate::of(&rows[i], i)),
-        why_at_largest_t_min: why,
+    if let Some(i) = best {
+        let g = i / per;
+        d.largest_t_min = Some(located(plan, &rows[i], i));
+        d.why_at_largest_t_min = Some(why_at(&plan.geometry(g), &rows[i], i));
     }
+    d
+}
+
+/// The candidate `rows[i]` of the whole sweep as the summary lists it: with its geometry.
+pub fn located(plan: &SweepPlan, r: &Row, i: usize) -> Candidate {
+    Candidate {
+        geometry: plan.space.geometry(i / plan.per_geometry()),
+        ..Candidate::of(r, i)
+    }
+}
+
+/// What holds candidate `r` (index `i` of the whole sweep) back, on its geometry's plan.
+fn why_at(plan: &SweepPlan, r: &Row, i: usize) -> WhyAtLargest {
+    let d = Design { k: r.k, ls: r.ls };
+    let cfg = crate::model::Config {
+        design: d,
+        ..plan.cfg.clone()
+    };
+    let tp = plan.task.poses(&cfg.mechanism, &d, plan.grid);
+    let job = crate::backend::EvalJob {
+        mech: &cfg.mechanism,
+        req: &plan.cfg.requirements,
+        dirs: &plan.dirs,
+        designs: &[d],
+        poses: tp.as_poses(),
+    };
+    match crate::backend::cpu::CpuBackend::new().reduce(&job) {
+        Ok(red) => WhyAtLargest::Found {
+            candidate: Candidate {
+                geometry: None,
+                ..Candidate::of(r, i)
+            },
+            findings: crate::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &red[0]),
+        },
+        Err(e) => WhyAtLargest::Failed {
+            error: e.to_string(),
+        },
+    }
+}
+
+/// `--refine` over the whole sweep: [`refine`] on the geometry of the grid optimum (of the
+/// exact optimum when the grid has none; the first geometry when neither exists).
+pub fn refine_over_space(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    rows: &[Row],
+    curve: &[super::design::CurvePoint],
+) -> Result<Refined> {
+    if plan.space.is_empty() {
+        return refine(plan, be, rows, curve);
+    }
+    let (per, nl) = (plan.per_geometry(), plan.lss.len());
+    let g = optimum(rows, plan.min_height)
+        .map(|o| o / per)
+        .or_else(|| super::design::optimum(curve, plan.min_height).map(|j| j / nl))
+        .unwrap_or(0);
+    let sub = plan.geometry(g);
+    let mut r = refine(
+        &sub,
+        be,
+        &rows[g * per..(g + 1) * per],
+        &curve[g * nl..(g + 1) * nl],
+    )?;
+    if let Refined::Found { optimum, .. } = &mut r {
+        optimum.geometry = plan.space.geometry(g);
+    }
+    Ok(r)
 }
 
 /// Refines the optimum on a 9 × 9 local grid one original step either side, and searches
@@ -137,7 +196,7 @@ pub fn refine(
             grid: [sub.ks.len(), sub.lss.len()],
             k_range: [sub.ks[0], sub.ks[sub.ks.len() - 1]],
             ls_range: [sub.lss[0], sub.lss[sub.lss.len() - 1]],
-            optimum: Candidate::of(&sub_rows[i], i),
+            optimum: Box::new(Candidate::of(&sub_rows[i], i)),
             exact_ls_continuous,
         },
         None => Refined::Note {
@@ -156,7 +215,7 @@ fn contour_map(
     (opt, curve): (Option<usize>, &[super::design::CurvePoint]),
     path: &Path,
 ) -> Result<()> {
-    let (rgb, _) = contour_image(plan, rows, metric, (opt, curve))?;
+    let (rgb, _) = contour_image(plan, rows, metric, (opt, curve), "")?;
     save_png(path, &rgb, SLICE_SIZE)
 }
 
@@ -166,6 +225,7 @@ fn contour_image(
     rows: &[Row],
     metric: &str,
     (opt, curve): (Option<usize>, &[super::design::CurvePoint]),
+    title: &str,
 ) -> Result<(Vec<u8>, crate::render::PixelMap)> {
     let req = &plan.cfg.requirements;
     let (nu, nv) = (plan.ks.len(), plan.lss.len());
@@ -205,7 +265,7 @@ fn contour_image(
     let mut view = design_map_view(
         plan,
         format!(
-            "{} over the task workspace | a = {} | f_min = {} N | task: {}",
+            "{title}{} over the task workspace | a = {} | f_min = {} N | task: {}",
             if metric == "t_min" { "T_min" } else { "T_max" },
             req.accel,
             req.fmin,
@@ -334,41 +394,85 @@ fn write(
         refined,
     } = how;
     let req = &plan.cfg.requirements;
+    let space = &plan.space;
+    let (per, nl) = (plan.per_geometry(), plan.lss.len());
     let mut csv = String::with_capacity(rows.len() * 200);
+    csv.push_str(&space.header_prefix());
     csv.push_str(SWEEP_HEADER);
     csv.push('\n');
-    for r in rows {
+    for (i, r) in rows.iter().enumerate() {
+        if !space.is_empty() {
+            csv.push_str(&space.row_prefix(i / per));
+        }
         csv.push_str(&r.to_csv());
         csv.push('\n');
     }
     write_file(&out.file("sweep.csv"), csv.as_bytes())?;
-    write_file(
-        &out.file("design_curve.csv"),
-        super::design::to_csv(curve).as_bytes(),
-    )?;
+    let curve_csv = super::design::to_csv(curve);
+    let curve_csv = match space.is_empty() {
+        true => curve_csv,
+        // One row per (geometry, L_s): the geometry's values before the columns.
+        false => curve_csv
+            .lines()
+            .enumerate()
+            .map(|(j, line)| match j {
+                0 => format!("{}{line}\n", space.header_prefix()),
+                _ => format!("{}{line}\n", space.row_prefix((j - 1) / nl)),
+            })
+            .collect(),
+    };
+    write_file(&out.file("design_curve.csv"), curve_csv.as_bytes())?;
     let exact = exact_optimum(plan, curve);
     let curve_notes: Vec<CurveNote> = curve
         .iter()
-        .filter(|p| !p.feasible)
-        .map(|p| CurveNote {
+        .enumerate()
+        .filter(|(_, p)| !p.feasible)
+        .map(|(j, p)| CurveNote {
+            geometry: space.geometry(j / nl),
             ls: p.ls,
             reason: p.reason.clone(),
         })
         .collect();
     let opt = optimum(rows, plan.min_height);
-    let front = pareto(rows);
+    let front = super::rows::pareto_over_space(rows, space, per);
     let mut plots = Vec::new();
-    let mut notes = Vec::new();
-    if evenly_spaced(&plan.ks) && evenly_spaced(&plan.lss) {
-        for m in ["t_min", "t_max"] {
-            contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
-            plots.push(format!("{m}.png"));
-        }
-    } else {
+    let mut notes = space.check(&plan.cfg)?;
+    if !(evenly_spaced(&plan.ks) && evenly_spaced(&plan.lss)) {
         notes.push(
             "contour maps need at least two evenly spaced values of both k and L_s; none drawn"
                 .to_string(),
         );
+    } else if space.is_empty() {
+        for m in ["t_min", "t_max"] {
+            contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
+            plots.push(format!("{m}.png"));
+        }
+    } else if space.len() > super::multiples::MAX_PANELS {
+        notes.push(format!(
+            "contour maps: {} geometries, more than the {} panels one figure shows; none \
+                drawn (the rows are all in sweep.csv)",
+            space.len(),
+            super::multiples::MAX_PANELS
+        ));
+    } else {
+        for m in ["t_min", "t_max"] {
+            let panels = (0..space.len())
+                .map(|g| {
+                    let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
+                    let sub = plan.geometry(g);
+                    let title = format!("{} | ", space.label(g));
+                    contour_image(&sub, r, m, (optimum(r, plan.min_height), c), &title)
+                        .map(|(rgb, _)| rgb)
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let what = if m == "t_min" { "T_min" } else { "T_max" };
+            let path = out.file(&format!("{m}.png"));
+            super::multiples::save_panels(plan, &panels, SLICE_SIZE, what, &path)?;
+            plots.push(format!("{m}.png"));
+        }
+    }
+    if !space.is_empty() {
+        plots.extend(super::multiples::k_min_plots(plan, curve, out)?);
     }
     pareto_plot(plan, rows, &front, opt, &out.file("pareto.png"))?;
     plots.push("pareto.png".into());
@@ -379,8 +483,9 @@ fn write(
         "t_min, t_max, accel_min",
     ));
     // A grid optimum feasible at its task points may still fail between them.
-    if let Some(r) = opt.map(|i| &rows[i]) {
-        if let Some(c) = curve.iter().find(|c| c.ls == r.ls) {
+    if let Some(i) = opt {
+        let (r, g) = (&rows[i], i / per);
+        if let Some(c) = curve[g * nl..(g + 1) * nl].iter().find(|c| c.ls == r.ls) {
             let continuous = c.feasible.then_some((c.k_min, c.k_max, Some(c.k_min_at)));
             notes.extend(super::summary::off_continuous_note(
                 (r.k, r.ls),
@@ -391,8 +496,9 @@ fn write(
     }
     let optimum = opt.map(|i| {
         let r = &rows[i];
+        let req = space.config(&plan.cfg, i / per).requirements;
         GridOptimum {
-            candidate: Candidate::of(r, i),
+            candidate: located(plan, r, i),
             margins: Margins {
                 t_min_minus_fmin: r.t_min - req.fmin,
                 height_minus_min_height: r.task_height - plan.min_height,
@@ -430,7 +536,7 @@ fn write(
             infeasible: curve_notes,
         },
         no_feasible_design: opt.is_none().then(|| diagnose(plan, rows)),
-        pareto_front: front.iter().map(|&i| Candidate::of(&rows[i], i)).collect(),
+        pareto_front: front.iter().map(|&i| located(plan, &rows[i], i)).collect(),
         refined,
         plots,
         notes,
@@ -460,8 +566,13 @@ fn report(
         } else {
             format!("k = {} N/m", r(p.k_min))
         };
+        let at = match plan.space.is_empty() {
+            true => String::new(),
+            false => format!(", {}", plan.space.label(i / plan.lss.len())),
+        };
         let line = format!(
-            "exact optimum (k continuous, design_curve.csv): {k} at L_s = {} m (T_max = {} N)",
+            "exact optimum (k continuous, design_curve.csv): {k} at L_s = {} m{at} (T_max = {} \
+                N)",
             r(p.ls),
             r(p.t_max)
         );
@@ -475,9 +586,13 @@ fn report(
         (Some(o), _) => {
             let c = &o.candidate;
             let r = crate::io::readable;
+            let at = match plan.space.is_empty() {
+                true => String::new(),
+                false => format!(", {}", plan.space.label(c.index / plan.per_geometry())),
+            };
             log.info(format!(
-                "design rule optimum: k = {} N/m, L_s = {} m (T_min = {} N, T_max = {} N, task \
-                    height {} m)",
+                "design rule optimum: k = {} N/m, L_s = {} m{at} (T_min = {} N, T_max = {} N, \
+                    task height {} m)",
                 r(c.k),
                 r(c.ls),
                 r(c.t_min),
@@ -589,7 +704,7 @@ pub fn merge(plan: &MergePlan) -> Result<Option<SweepSummary>> {
         }
     };
     // The design curve from the shards' inputs, on the f64 CPU reference (merge has no GPU).
-    let curve = super::design::curve(&g.plan, &mut crate::backend::cpu::CpuBackend::new())?;
+    let curve = super::curve_over_space(&g.plan, &mut crate::backend::cpu::CpuBackend::new())?;
     finish(
         &g.plan,
         &rows,
@@ -628,6 +743,7 @@ mod tests {
             task: super::super::task::TaskSpec::parse(task).unwrap(),
             grid: 8,
             min_height: 0.05,
+            space: Default::default(),
         };
         let mut be = CpuBackend::new();
         let hidden = crate::progress::Silent;
@@ -642,7 +758,7 @@ mod tests {
         .unwrap();
         let curve = super::super::design::curve(&plan, &mut be).unwrap();
         let opt = optimum(&rows, plan.min_height);
-        let (rgb, map) = contour_image(&plan, &rows, "t_min", (opt, &curve)).unwrap();
+        let (rgb, map) = contour_image(&plan, &rows, "t_min", (opt, &curve), "").unwrap();
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("t_min.png");
         save_png(&path, &rgb, SLICE_SIZE).unwrap();

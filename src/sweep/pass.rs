@@ -21,18 +21,20 @@ struct Spent {
     curve: f64,
 }
 
+/// A geometry's rows, its design curve and the seconds spent on each.
+pub type RowsAndCurve = (Vec<Row>, Vec<CurvePoint>, (f64, f64));
+
 /// Every row of the plan (in candidate order) and its design curve, one L_s per task in
 /// parallel, each L_s's pose terms computed once for both (the CPU backend's sweep by the
 /// lines). An L_s whose terms are not all linear in k (sampled directions with a zero rate)
 /// takes its rows from `brute`. Returns the rows, the curve and the wall seconds of the pass
 /// split between rows and curve in proportion to the thread time each took (the pose terms
 /// shared in proportion too).
-#[allow(clippy::type_complexity)]
 pub fn rows_and_curve(
     plan: &SweepPlan,
     progress: &dyn crate::progress::Progress,
     brute: &mut dyn FnMut(usize, usize) -> Result<Vec<Row>>,
-) -> Result<(Vec<Row>, Vec<CurvePoint>, (f64, f64))> {
+) -> Result<RowsAndCurve> {
     let started = Instant::now();
     let nk = plan.ks.len();
     let done: Vec<(Option<Vec<Row>>, CurvePoint, Spent)> = plan

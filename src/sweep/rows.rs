@@ -161,6 +161,65 @@ pub fn pareto(rows: &[Row]) -> Vec<usize> {
     front
 }
 
+/// The Pareto front of a sweep over a design space: feasible candidates not dominated in
+/// (least T_max, largest task height) and in the varied parameters that are objectives (less
+/// of a cost — mass, radii, lengths, anchor scales —, more of a benefit — the required
+/// acceleration; `per` candidates a geometry). Without such axes, [`pareto`]. A candidate off
+/// its own geometry's 2-D front is dominated there, so only those fronts are compared.
+pub fn pareto_over_space(rows: &[Row], space: &super::space::Space, per: usize) -> Vec<usize> {
+    use super::space::Objective;
+    let objectives: Vec<(usize, Objective)> = (space.axes.iter().enumerate())
+        .map(|(i, a)| (i, a.name.objective()))
+        .filter(|(_, o)| *o != Objective::Neither)
+        .collect();
+    if objectives.is_empty() {
+        return pareto(rows);
+    }
+    // Each candidate's objectives, all to be minimised.
+    let key = |i: usize| -> Vec<f64> {
+        let p = space.point(i / per);
+        let mut k = vec![rows[i].t_max, -rows[i].task_height];
+        k.extend(objectives.iter().map(|&(a, o)| match o {
+            Objective::Benefit => -p[a],
+            _ => p[a],
+        }));
+        k
+    };
+    let mut fronts: Vec<usize> = Vec::new();
+    for g in 0..space.len() {
+        let local = pareto(&rows[g * per..(g + 1) * per]);
+        fronts.extend(local.into_iter().map(|i| g * per + i));
+    }
+    // In lexicographic order of the keys every dominator of a candidate comes before it, and
+    // a dominated dominator's own dominator dominates too: checking each candidate against
+    // the front accepted so far is exact, at a cost of candidates × front size.
+    let mut keyed: Vec<(Vec<f64>, usize)> = fronts.iter().map(|&i| (key(i), i)).collect();
+    keyed.sort_by(|a, b| {
+        (a.0.iter().zip(&b.0))
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.1.cmp(&b.1))
+    });
+    let dominates = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x <= y) && a != b;
+    let mut kept: Vec<(Vec<f64>, usize)> = Vec::new();
+    for (k, i) in keyed {
+        if !kept.iter().any(|(f, _)| dominates(f, &k)) {
+            kept.push((k, i));
+        }
+    }
+    let mut front: Vec<usize> = kept.into_iter().map(|(_, i)| i).collect();
+    // As the 2-D front lists it: by height, then T_max.
+    front.sort_by(|&a, &b| {
+        rows[b]
+            .task_height
+            .total_cmp(&rows[a].task_height)
+            .then(rows[a].t_max.total_cmp(&rows[b].t_max))
+            .then(a.cmp(&b))
+    });
+    front
+}
+
 /// The exact header of a general robot's `sweep.csv`.
 pub const GENERAL_SWEEP_HEADER: &str = "k,ls,task_height,accel_min,spring_force_max,n_points,n_reachable,n_feasible,feasible,accel_min_x,accel_min_y,accel_min_z";
 

@@ -22,7 +22,13 @@ pub struct Candidate {
     pub t_min_at: Option<[f64; 3]>,
     pub t_max_at: Option<[f64; 3]>,
     pub accel_min_at: Option<[f64; 3]>,
+    /// The values of the design-space axes at this candidate (absent without axes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<Geometry>,
 }
+
+/// A geometry's values, by parameter name (`base_radius`, `mass`, `accel` in m/s², …).
+pub type Geometry = std::collections::BTreeMap<String, f64>;
 
 impl Candidate {
     pub fn of(r: &Row, index: usize) -> Candidate {
@@ -40,6 +46,7 @@ impl Candidate {
             t_min_at: at(&r.at[0]),
             t_max_at: at(&r.at[1]),
             accel_min_at: at(&r.at[2]),
+            geometry: None,
         }
     }
 }
@@ -72,6 +79,9 @@ pub struct ExactOptimum {
     pub k_attained: bool,
     pub inside_requested_k_range: bool,
     pub binding: String,
+    /// The values of the design-space axes at this optimum (absent without axes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<Geometry>,
 }
 
 /// Where the exact optimum k (with the feasible interval [k_min, k_max] of its L_s) stands
@@ -174,6 +184,9 @@ pub fn off_continuous_note(
 /// An L_s of the design curve where no k works, and why.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CurveNote {
+    /// The geometry of the point (absent without design-space axes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<Geometry>,
     pub ls: f64,
     pub reason: String,
 }
@@ -240,7 +253,7 @@ pub enum Refined {
         grid: [usize; 2],
         k_range: [f64; 2],
         ls_range: [f64; 2],
-        optimum: Candidate,
+        optimum: Box<Candidate>,
         exact_ls_continuous: LsSearch,
     },
     Note {

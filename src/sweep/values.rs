@@ -47,7 +47,7 @@ impl AxisNames<'_> {
 
     /// The part `suffix` ("" for the values, "num", "step") as written: `--k-num`,
     /// `[sweep] k_num`.
-    fn name(&self, suffix: &str) -> String {
+    pub fn name(&self, suffix: &str) -> String {
         let source = if suffix.is_empty() {
             self.values
         } else {
@@ -92,6 +92,40 @@ pub fn expand_named(
     step: Option<f64>,
     default_num: usize,
     names: AxisNames,
+) -> Result<Vec<f64>> {
+    expand_checked(spec, num, step, default_num, names, false)
+}
+
+/// The values of a design-space axis (`--mass 0.4..=0.8 --mass-num 3`): as [`expand_named`],
+/// but a range needs its count or step (there is no default), and with `zero_ok` a value may
+/// be 0 (f_min, the required acceleration).
+pub fn expand_axis(
+    spec: &ValuesSpec,
+    num: Option<usize>,
+    step: Option<f64>,
+    names: AxisNames,
+    zero_ok: bool,
+) -> Result<Vec<f64>> {
+    if let ValuesSpec::Text(t) = spec {
+        if t.contains("..") && num.is_none() && step.is_none() {
+            return Err(Error::input(format!(
+                "{}: range `{t}` needs {} N or {} S",
+                names.name(""),
+                names.name("num"),
+                names.name("step")
+            )));
+        }
+    }
+    expand_checked(spec, num, step, 0, names, zero_ok)
+}
+
+fn expand_checked(
+    spec: &ValuesSpec,
+    num: Option<usize>,
+    step: Option<f64>,
+    default_num: usize,
+    names: AxisNames,
+    zero_ok: bool,
 ) -> Result<Vec<f64>> {
     let (num_name, step_name) = (names.name("num"), names.name("step"));
     let bad = |m: String| Error::input(format!("{}: {m}", names.name("")));
@@ -182,10 +216,12 @@ pub fn expand_named(
     if values.is_empty() {
         return Err(bad("no values".into()));
     }
-    if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+    let least_ok = |v: f64| if zero_ok { v >= 0.0 } else { v > 0.0 };
+    if let Some(v) = values.iter().find(|v| !(v.is_finite() && least_ok(**v))) {
         return Err(bad(format!(
-            "{} is not a finite value > 0",
-            crate::io::num(*v)
+            "{} is not a finite value {}",
+            crate::io::num(*v),
+            if zero_ok { "≥ 0" } else { "> 0" }
         )));
     }
     let limit = crate::model::config::MAGNITUDE_LIMIT;

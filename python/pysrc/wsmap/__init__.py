@@ -200,6 +200,15 @@ def sweep(k=None, ls=None, task=None, grid=None, accel=None, fmin=None, fmax=Non
     attained, k_min_x … t_max_z — and "reason"; k_max is inf without fmax). The curve's values
     are those of the continuous task cylinder, not only of its sample points.
 
+    Design space: accel, fmin, fmax and any mechanism parameter (base_radius, mass,
+    rod_length, gravity, swing_limit_deg, compression_limit, platform_radius; anchor_scale,
+    anchor_scale_xy, anchor_scale_z for a config with cable entries) may be an array of values,
+    as the CLI's ``--base-radius 0.26,0.31,0.36``: the rows then run over every combination
+    (the axes outermost in that fixed order, then L_s, then k), the result has one column per
+    varied parameter (its name, values in SI units, accel in m/s²) and "axes" (each varied
+    parameter's values), the design curve the same columns, and the optimum, the exact optimum
+    ("geometry") and the front are over the whole space.
+
     For a general cable robot with the leg (a config with ``[[mechanism.cable]]`` anchors and
     ``leg = true``) the columns are those of its sweep.csv (k, ls, task_height, accel_min,
     spring_force_max, n_points, n_reachable, n_feasible, feasible, accel_min_x … _z), the
@@ -210,11 +219,27 @@ def sweep(k=None, ls=None, task=None, grid=None, accel=None, fmin=None, fmax=Non
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)
+    # Arrays of accel, fmin, fmax or a mechanism parameter are axes of the design space,
+    # handed over as the CLI's comma lists (floats written to round-trip exactly).
+    axes = {}
+    def axis(name, v):
+        if name.startswith("anchor_scale") and v is not None and _np.ndim(v) == 0:
+            v = [v]  # a sweep-only parameter: one value is an axis of one value
+        if v is None or isinstance(v, (str, bytes)) or _np.ndim(v) == 0:
+            return v
+        items = _np.atleast_1d(_np.asarray(v, dtype=object if name == "accel" else _np.float64))
+        if items.ndim != 1:
+            raise ValueError(f"{name}=: expected a number or a 1-D array of values")
+        axes[name] = ",".join(str(x) if isinstance(x, str) else repr(float(x)) for x in items)
+        return None
+    accel, fmin, fmax = axis("accel", accel), axis("fmin", fmin), axis("fmax", fmax)
+    mechanism = {key: axis(key, v) for key, v in mechanism.items()}
     cols, results = _call(_native.sweep, None if k is None else _values(k, "k"),
                           None if ls is None else _values(ls, "ls"),
                           None if task is None else str(task), _count(grid, "grid", "must be between 2 and 512"),
                           _float(min_height, "min_height"), _accel(accel), _float(fmin, "fmin"),
-                          _float(fmax, "fmax"), n, d, cp, cd, mechanism, backend)
+                          _float(fmax, "fmax"), n, d, cp, cd,
+                          {key: v for key, v in mechanism.items() if v is not None}, backend, axes)
     cols.update(_json.loads(results))
     return cols
 

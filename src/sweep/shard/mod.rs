@@ -424,6 +424,7 @@ mod tests {
     #[test]
     fn fingerprint_survives_text_round_trip_of_awkward_floats() {
         let plan = |ks: Vec<f64>, lss: Vec<f64>| SweepInputs {
+            axes: Default::default(),
             cables: None,
             directions: DirectionsInput::Vectors(vec![[0.1 + 0.2, 1.0 / 3.0, 2f64.sqrt() / 7.0]]),
             grid: 24,
