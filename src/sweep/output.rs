@@ -215,17 +215,27 @@ fn contour_map(
     (opt, curve): (Option<usize>, &[super::design::CurvePoint]),
     path: &Path,
 ) -> Result<()> {
-    let (rgb, _) = contour_image(plan, rows, metric, (opt, curve), "")?;
+    let (rgb, _) = contour_image(plan, rows, metric, (opt, curve), ("", None))?;
     save_png(path, &rgb, SLICE_SIZE)
 }
 
-/// [`contour_map`]'s pixels, and where its data coordinates lie in them.
+/// The colour range of a contour map of `metric` over `rows`: that of the candidates whose task
+/// is reachable (of all where none is). Small multiples share the range of all their rows.
+fn metric_range(rows: &[Row], metric: &str) -> (f64, f64) {
+    let value = |r: &Row| if metric == "t_min" { r.t_min } else { r.t_max };
+    let values: Vec<f64> = rows.iter().map(value).collect();
+    let reachable: Vec<bool> = rows.iter().map(|r| r.task_reachable).collect();
+    shown_range(&values, &reachable)
+}
+
+/// [`contour_map`]'s pixels, and where its data coordinates lie in them; `title` goes before
+/// the title, `range` is the colour range (`None`: this map's own).
 fn contour_image(
     plan: &SweepPlan,
     rows: &[Row],
     metric: &str,
     (opt, curve): (Option<usize>, &[super::design::CurvePoint]),
-    title: &str,
+    (title, range): (&str, Option<(f64, f64)>),
 ) -> Result<(Vec<u8>, crate::render::PixelMap)> {
     let req = &plan.cfg.requirements;
     let (nu, nv) = (plan.ks.len(), plan.lss.len());
@@ -233,7 +243,7 @@ fn contour_image(
     let values: Vec<f64> = rows.iter().map(value).collect();
     let shown: Vec<bool> = values.iter().map(|v| v.is_finite()).collect();
     let reachable: Vec<bool> = rows.iter().map(|r| r.task_reachable).collect();
-    let (lo, hi) = shown_range(&values, &reachable);
+    let (lo, hi) = range.unwrap_or_else(|| metric_range(rows, metric));
     let tmin: Vec<f64> = rows.iter().map(|r| r.t_min).collect();
     let raster = Raster {
         nu,
@@ -456,13 +466,14 @@ fn write(
         ));
     } else {
         for m in ["t_min", "t_max"] {
+            let range = Some(metric_range(rows, m));
             let panels = (0..space.len())
                 .map(|g| {
                     let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
                     let sub = plan.geometry(g);
                     let title = format!("{} | ", space.label(g));
-                    contour_image(&sub, r, m, (optimum(r, plan.min_height), c), &title)
-                        .map(|(rgb, _)| rgb)
+                    let opt = optimum(r, plan.min_height);
+                    contour_image(&sub, r, m, (opt, c), (&title, range)).map(|(rgb, _)| rgb)
                 })
                 .collect::<Result<Vec<_>>>()?;
             let what = if m == "t_min" { "T_min" } else { "T_max" };
@@ -758,7 +769,7 @@ mod tests {
         .unwrap();
         let curve = super::super::design::curve(&plan, &mut be).unwrap();
         let opt = optimum(&rows, plan.min_height);
-        let (rgb, map) = contour_image(&plan, &rows, "t_min", (opt, &curve), "").unwrap();
+        let (rgb, map) = contour_image(&plan, &rows, "t_min", (opt, &curve), ("", None)).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("t_min.png");
         save_png(&path, &rgb, SLICE_SIZE).unwrap();
