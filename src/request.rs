@@ -329,15 +329,15 @@ fn resolve_axes(cfg: &mut Config, flags: &[AxisRequest]) -> Result<crate::sweep:
         let values = expand_axis(&spec, num, step, names, param.allows_zero())?;
         match values.as_slice() {
             [v] => {
-                if let (Param::BaseRadius | Param::PlatformRadius, false) =
-                    (param, cfg.cables.cables.is_empty())
-                {
-                    eprintln!(
-                        "wsmap: warning: {}: this robot's cables are given by their anchors \
-                            (mechanism.cable) and meet at the platform centre, so it changes \
-                            nothing",
-                        names.name("")
-                    );
+                // One value of a parameter this robot does not have: said as for the other
+                // commands (a radius of a cable list changes nothing), or refused (a scale of
+                // anchors the robot does not list).
+                match (param, param.applies_to(cfg)) {
+                    (Param::BaseRadius | Param::PlatformRadius, Err(m)) => {
+                        eprintln!("wsmap: warning: {}: {m}", names.name(""))
+                    }
+                    (_, Err(m)) => return Err(Error::input(format!("{}: {m}", names.name("")))),
+                    (_, Ok(_)) => {}
                 }
                 param.apply(cfg, *v);
                 if let [a] = accels.as_slice() {

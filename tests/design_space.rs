@@ -48,9 +48,16 @@ fn run(dir: &Path, extra: &[&str], out: &str) {
 /// sweep.csv's header and rows as text, the rows split into the axes' values and the rest.
 fn table(path: &Path) -> (String, Vec<(Vec<f64>, String)>) {
     let text = std::fs::read_to_string(path).unwrap();
+    let header = text.lines().next().unwrap();
+    let n_axes = header.split(',').count() - SWEEP_HEADER.split(',').count();
+    table_of(path, n_axes)
+}
+
+/// [`table`] for a sweep.csv with `n_axes` leading axis columns.
+fn table_of(path: &Path, n_axes: usize) -> (String, Vec<(Vec<f64>, String)>) {
+    let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().to_string();
-    let n_axes = header.split(',').count() - SWEEP_HEADER.split(',').count();
     let rows = lines
         .map(|l| {
             let mut parts = l.splitn(n_axes + 1, ',');
@@ -327,13 +334,115 @@ fn bad_axes_are_one_line_and_nothing_is_written() {
         refused(&common::wsmap(&a, dir.path()), needle);
         assert!(!dir.path().join("bad").exists(), "{flags:?} wrote output");
     }
-    // A robot with more cables than three: refused, named.
+    // A scale for the built-in robot's winch points, and the platform radius of a file.
     let leg4 = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/leg4.toml");
     refused(
         &common::wsmap(
-            &["sweep", "--config", leg4, "--mass", "0.4,0.6", "-o", "bad"],
+            &[
+                "sweep",
+                "--config",
+                leg4,
+                "--base-radius",
+                "0.3,0.4",
+                "-o",
+                "bad",
+            ],
             dir.path(),
         ),
-        "square robots",
+        "--anchor-scale",
     );
+}
+
+/// A robot with more cables than three (examples/leg4.toml: the zonotope pipeline) over a
+/// space of its anchors' scale and the platform's mass: every row equals its single-value run
+/// (the anchors scaled about the base centre as `--anchor-scale` with one value scales them),
+/// the optimum names its geometry, and shards merge byte for byte.
+#[test]
+fn a_cable_robots_space_equals_its_single_value_runs() {
+    let dir = setup();
+    let leg4 = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/leg4.toml");
+    let base = [
+        "sweep",
+        "--config",
+        leg4,
+        "--task",
+        "cylinder:r=0.1,top=0.75,bottom=0.85",
+        "--accel",
+        "1g",
+        "--fmax",
+        "200",
+        "--min-height",
+        "0.05",
+        "--k",
+        "200..=6000",
+        "--k-num",
+        "12",
+        "--ls",
+        "0.4..=1.2",
+        "--ls-num",
+        "7",
+        "--grid",
+        "8",
+        "--backend",
+        "cpu",
+        "--quiet",
+    ];
+    let go = |extra: &[&str], out: &str| {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        a.extend_from_slice(&["-o", out]);
+        ok(&common::wsmap(&a, dir.path()));
+    };
+    go(&["--mass", "0.4,0.6", "--anchor-scale", "0.9,1.2"], "space");
+    let (header, rows) = table_of(&dir.path().join("space/sweep.csv"), 2);
+    assert!(header.starts_with("mass,anchor_scale,k,ls,"), "{header}");
+    let per = 12 * 7;
+    assert_eq!(rows.len(), 4 * per);
+    let mut g = 0;
+    for m in ["0.4", "0.6"] {
+        for s in ["0.9", "1.2"] {
+            let out = format!("one_{g}");
+            go(&["--mass", m, "--anchor-scale", s], &out);
+            let (_, single) = table_of(&dir.path().join(&out).join("sweep.csv"), 0);
+            for (c, (axes, line)) in rows[g * per..(g + 1) * per].iter().enumerate() {
+                assert_eq!(axes, &vec![m.parse::<f64>().unwrap(), s.parse().unwrap()]);
+                assert_eq!(line, &single[c].1, "geometry {g}, candidate {c}");
+            }
+            g += 1;
+        }
+    }
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("space/summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        s["optimum_exact"]["geometry"].is_object(),
+        "{}",
+        s["optimum_exact"]
+    );
+    assert_eq!(s["axes"].as_array().unwrap().len(), 2);
+    for i in ["0", "1", "2"] {
+        let shard = ["--shard-index", i, "--shard-count", "3"];
+        go(
+            &[
+                &["--mass", "0.4,0.6", "--anchor-scale", "0.9,1.2"][..],
+                &shard,
+            ]
+            .concat(),
+            "shards",
+        );
+    }
+    ok(&common::wsmap(
+        &["merge", "shards", "-o", "merged", "--quiet"],
+        dir.path(),
+    ));
+    for f in [
+        "sweep.csv",
+        "design_curve.csv",
+        "accel_min.png",
+        "k_min_mass.png",
+    ] {
+        let a = std::fs::read(dir.path().join("space").join(f)).unwrap();
+        let b = std::fs::read(dir.path().join("merged").join(f)).unwrap();
+        assert!(a == b, "{f}: merged differs from whole");
+    }
 }

@@ -417,6 +417,7 @@ fn sweep<'py>(
             wsmap::sweep::general::GeneralSweep,
             Option<usize>,
             serde_json::Value,
+            Box<wsmap::sweep::SweepPlan>,
         ),
     }
     let swept = compute(py, move || {
@@ -424,7 +425,7 @@ fn sweep<'py>(
         let mut be = backend::select(args.run.backend, true)?;
         if !plan.cfg.cables.is_square() {
             plan.dirs.exact_for_general_robot("directions", "swept")?;
-            let s = wsmap::sweep::general::compute(
+            let s = wsmap::sweep::general::compute_over_space(
                 &plan,
                 be.as_mut(),
                 wsmap::sweep::Method::Auto,
@@ -432,7 +433,12 @@ fn sweep<'py>(
             )?;
             let opt = wsmap::sweep::general::grid_optimum(&s.rows, plan.min_height);
             let exact = wsmap::sweep::general::exact_optimum_record(&plan, &s.curve);
-            return Ok(Swept::General(s, opt, serde_json::json!(exact)));
+            return Ok(Swept::General(
+                s,
+                opt,
+                serde_json::json!(exact),
+                Box::new(plan),
+            ));
         }
         let n = plan.n_candidates();
         let hidden = &wsmap::progress::Silent;
@@ -469,22 +475,11 @@ fn sweep<'py>(
     })?;
     let (rows, optimum, curve, plan) = match swept {
         Swept::Seed(r, o, c, p) => (r, o, c, p),
-        Swept::General(s, opt, exact) => return general_sweep(py, s, opt, exact),
+        Swept::General(s, opt, exact, plan) => return general_sweep(py, s, opt, exact, &plan),
     };
     let out = PyDict::new(py);
-    // The design-space axes: their values, and each row's and curve point's (sweep.csv's and
-    // design_curve.csv's leading columns).
-    let space = &plan.space;
-    let (per, nl) = (plan.per_geometry(), plan.lss.len());
-    let axes_out = PyDict::new(py);
-    for (a, axis) in space.axes.iter().enumerate() {
-        let name = axis.name.name();
-        axes_out.set_item(name, numpy::PyArray1::from_slice(py, &axis.values))?;
-        let of = |g: usize| space.point(g)[a];
-        let rows_col: Vec<f64> = (0..rows.len()).map(|i| of(i / per)).collect();
-        out.set_item(name, numpy::PyArray1::from_vec(py, rows_col))?;
-    }
-    out.set_item("axes", axes_out)?;
+    let dc = PyDict::new(py);
+    set_axes(py, &plan, (&out, rows.len()), (&dc, curve.len()))?;
     let r = &rows;
     out.set_item("k", column(py, r, |r| r.k))?;
     out.set_item("ls", column(py, r, |r| r.ls))?;
@@ -507,12 +502,7 @@ fn sweep<'py>(
     }
     // The exact design curve (design_curve.csv's columns; k_max +inf without f_max, NaN
     // where no k works), and the reasons.
-    let dc = PyDict::new(py);
     let c = &curve;
-    for (a, axis) in space.axes.iter().enumerate() {
-        let col: Vec<f64> = (0..c.len()).map(|j| space.point(j / nl)[a]).collect();
-        dc.set_item(axis.name.name(), numpy::PyArray1::from_vec(py, col))?;
-    }
     dc.set_item("ls", column(py, c, |p| p.ls))?;
     dc.set_item("k_min", column(py, c, |p| p.k_min))?;
     dc.set_item("k_max", column(py, c, |p| p.k_max))?;
@@ -539,6 +529,30 @@ fn sweep<'py>(
     Ok((out, optimum))
 }
 
+/// The design-space axes of a sweep into its result: `"axes"` (each varied parameter's values)
+/// in `out`, and each row's (in `out`, `n_rows` of them) and each curve point's (in `curve`)
+/// values of them, as sweep.csv's and design_curve.csv's leading columns.
+fn set_axes(
+    py: Python<'_>,
+    plan: &wsmap::sweep::SweepPlan,
+    (out, n_rows): (&Bound<'_, PyDict>, usize),
+    (curve, n_curve): (&Bound<'_, PyDict>, usize),
+) -> PyResult<()> {
+    let space = &plan.space;
+    let (per, nl) = (plan.per_geometry(), plan.lss.len());
+    let axes = PyDict::new(py);
+    for (a, axis) in space.axes.iter().enumerate() {
+        let name = axis.name.name();
+        axes.set_item(name, numpy::PyArray1::from_slice(py, &axis.values))?;
+        let col = |n: usize, per: usize| -> Vec<f64> {
+            (0..n).map(|i| space.point(i / per)[a]).collect()
+        };
+        out.set_item(name, numpy::PyArray1::from_vec(py, col(n_rows, per)))?;
+        curve.set_item(name, numpy::PyArray1::from_vec(py, col(n_curve, nl)))?;
+    }
+    out.set_item("axes", axes)
+}
+
 /// A general robot's sweep: its sweep.csv columns, the optimum (a dict of them, JSON) and the
 /// design curve (design_curve.csv's columns, with "reason").
 fn general_sweep<'py>(
@@ -546,8 +560,11 @@ fn general_sweep<'py>(
     s: wsmap::sweep::general::GeneralSweep,
     opt: Option<usize>,
     exact: serde_json::Value,
+    plan: &wsmap::sweep::SweepPlan,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let out = PyDict::new(py);
+    let dc = PyDict::new(py);
+    set_axes(py, plan, (&out, s.rows.len()), (&dc, s.curve.len()))?;
     let r = &s.rows;
     out.set_item("k", column(py, r, |r| r.k))?;
     out.set_item("ls", column(py, r, |r| r.ls))?;
@@ -564,7 +581,6 @@ fn general_sweep<'py>(
             column(py, r, |r| r.accel_min_at[c]),
         )?;
     }
-    let dc = PyDict::new(py);
     let c = &s.curve;
     dc.set_item("ls", column(py, c, |p| p.ls))?;
     dc.set_item("k_min", column(py, c, |p| p.k_min))?;
@@ -585,7 +601,14 @@ fn general_sweep<'py>(
     // As summary.json: the grid's optimum and the exact one (a general robot's rule has no
     // Pareto front: one objective, the peak spring force).
     let results = serde_json::json!({
-        "optimum": opt.map(|i| &s.rows[i]),
+        "optimum": opt.map(|i| {
+            let mut j = serde_json::json!(&s.rows[i]);
+            let per = plan.per_geometry();
+            for (a, v) in plan.space.axes.iter().zip(plan.space.point(i / per)) {
+                j[a.name.name()] = serde_json::json!(v);
+            }
+            j
+        }),
         "optimum_exact": exact,
         "pareto_front": serde_json::Value::Null,
         "no_feasible_design": serde_json::Value::Null,

@@ -282,6 +282,26 @@ def test_sweep_over_a_design_space_equals_sweep_csv(tmp_path):
         wsmap.sweep([1000.0], [0.6], mass=[0.4, 0.4], backend="cpu")
 
 
+def test_sweep_of_a_cable_robot_over_a_design_space_equals_sweep_csv(tmp_path):
+    cfg = str(ROOT / "examples" / "leg4.toml")
+    task = "cylinder:r=0.1,top=0.75,bottom=0.85"
+    cli("sweep", "--config", cfg, "--task", task, "--accel", "1g", "--fmax", 200, "--min-height", 0.05,
+        "--k", "200..=6000", "--k-num", 9, "--ls", "0.4..=1.2", "--ls-num", 4, "--grid", 8,
+        "--mass", "0.4,0.6", "--anchor-scale", "0.9,1.2", "--backend", "cpu", "--quiet", "-o", tmp_path / "s")
+    r = wsmap.sweep(np.linspace(200, 6000, 9), np.linspace(0.4, 1.2, 4), task=task, grid=8,
+                    accel="1g", fmax=200, config=cfg, backend="cpu", min_height=0.05,
+                    mass=[0.4, 0.6], anchor_scale=[0.9, 1.2])
+    header, rows = read_csv((tmp_path / "s" / "sweep.csv").read_text())
+    assert header[:3] == ["mass", "anchor_scale", "k"]
+    rows = np.array(rows)
+    for i, name in enumerate(header):
+        assert same(r[name], rows[:, i]), name
+    assert list(r["axes"]) == ["mass", "anchor_scale"]
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert r["optimum"]["k"] == summary["optimum"]["k"]
+    assert r["optimum"]["mass"] == summary["optimum_geometry"]["mass"]
+
+
 def test_sweep_of_a_general_cable_robot_equals_sweep_csv(tmp_path):
     cfg = str(ROOT / "examples" / "leg4.toml")
     task = "cylinder:r=0.1,top=0.75,bottom=0.85"

@@ -189,14 +189,6 @@ impl SweepPlan {
         if space.is_empty() {
             return Ok((self, Vec::new()));
         }
-        if !self.cfg.cables.is_square() {
-            return Err(Error::input(format!(
-                "{}: design-space axes apply to square robots (three cables and the leg, the \
-                    built-in robot included) so far; this robot's {} cables sweep over k and L_s",
-                space.describe(),
-                self.cfg.cables.cables.len()
-            )));
-        }
         let notes = space.check(&self.cfg)?;
         let n = (space.len() as u128) * (self.per_geometry() as u128);
         if n > MAX_CANDIDATES as u128 {
@@ -430,7 +422,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
         let rows = rows_over_space(plan, be.as_mut(), (c0, c1), &pb, job.method)?;
         (rows::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
     } else {
-        let rows = general::rows_range(plan, be.as_mut(), job.method, (c0, c1), &pb)?;
+        let rows = general::rows_range_over_space(plan, be.as_mut(), job.method, (c0, c1), &pb)?;
         let lines = rows.iter().map(rows::GeneralRow::to_csv).collect();
         (rows::GENERAL_SWEEP_HEADER, lines)
     };

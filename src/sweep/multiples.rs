@@ -40,20 +40,31 @@ pub fn save_panels(
     save_png(path, &rgb, dims)
 }
 
-/// `k_min_<name>.png` for each varied parameter: k_min at each geometry's best L_s (the L_s
-/// of the rule's exact optimum within that geometry) against the parameter, one series per
-/// combination of the other axes' values (up to [`MAX_SERIES`]; beyond, the series through
-/// the whole sweep's exact optimum). Returns the file names.
+/// `k_min_<name>.png` for each varied parameter of a closed-form sweep: [`k_min_plots_of`]
+/// with each geometry's k_min at the L_s of its rule's exact optimum.
 pub fn k_min_plots(plan: &SweepPlan, curve: &[CurvePoint], out: &OutputDir) -> Result<Vec<String>> {
-    let space = &plan.space;
     let nl = plan.lss.len();
-    let best: Vec<Option<&CurvePoint>> = (0..space.len())
+    let best: Vec<Option<f64>> = (0..plan.space.len())
         .map(|g| {
             let c = &curve[g * nl..(g + 1) * nl];
-            super::design::optimum(c, plan.min_height).map(|j| &c[j])
+            super::design::optimum(c, plan.min_height).map(|j| c[j].k_min)
         })
         .collect();
     let overall = super::design::optimum(curve, plan.min_height).map(|j| j / nl);
+    k_min_plots_of(plan, &best, overall, out)
+}
+
+/// `k_min_<name>.png` for each varied parameter: `best[g]`, geometry g's k_min at its best
+/// L_s (`None`: no feasible L_s), against the parameter, one series per combination of the
+/// other axes' values (up to [`MAX_SERIES`]; beyond, the series through `overall`, the whole
+/// sweep's exact optimum's geometry). Returns the file names.
+pub fn k_min_plots_of(
+    plan: &SweepPlan,
+    best: &[Option<f64>],
+    overall: Option<usize>,
+    out: &OutputDir,
+) -> Result<Vec<String>> {
+    let space = &plan.space;
     let mut files = Vec::new();
     for (a, axis) in space.axes.iter().enumerate() {
         // Geometries by the values of the other axes: one series each.
@@ -85,7 +96,7 @@ pub fn k_min_plots(plan: &SweepPlan, curve: &[CurvePoint], out: &OutputDir) -> R
                 name: other_label(plan, a, gs[0]),
                 data: gs
                     .iter()
-                    .filter_map(|&g| best[g].map(|p| (space.point(g)[a], p.k_min)))
+                    .filter_map(|&g| best[g].map(|k| (space.point(g)[a], k)))
                     .collect(),
                 points_only: false,
             })

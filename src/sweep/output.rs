@@ -535,7 +535,7 @@ fn write(
         backend: backends,
         timings_s: timings,
         rule: format!("feasible (every task point reachable, T_min ≥ f_min = {} N{}) and task \
-            height ≥ {} m; least T_max", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height),
+            height ≥ {} m; least T_max{}", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height, space.rule_note()),
         candidates: rows.len(),
         feasible: rows.iter().filter(|r| r.feasible).count(),
         optimum,

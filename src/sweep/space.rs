@@ -119,6 +119,24 @@ impl Space {
             .join(", ")
     }
 
+    /// What a rule's text adds over a space whose axes change the requirements or the leg
+    /// (their values in the text are the base configuration's): empty otherwise.
+    pub fn rule_note(&self) -> &'static str {
+        let varies = self.axes.iter().any(|a| {
+            matches!(
+                a.name,
+                Param::Accel | Param::Fmin | Param::Fmax | Param::RodLength
+            )
+        });
+        match varies {
+            true => {
+                " (each geometry judged by its own a, f_min, f_max and leg: sweep.csv's \
+                leading columns)"
+            }
+            false => "",
+        }
+    }
+
     /// `--base-radius (3 values) × --mass (2 values)`.
     pub fn describe(&self) -> String {
         self.axes

@@ -741,6 +741,65 @@ pub fn rows_range(
     Ok(rows)
 }
 
+/// [`compute`] over every geometry of `plan`'s design space, one after another (rows: the
+/// geometries outermost; curve: one point per geometry and L_s).
+pub fn compute_over_space(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    method: Method,
+    progress: &dyn crate::progress::Progress,
+) -> Result<GeneralSweep> {
+    if plan.space.is_empty() {
+        return compute(plan, be, method, progress);
+    }
+    let mut all = GeneralSweep {
+        rows: Vec::with_capacity(plan.n_candidates()),
+        curve: Vec::new(),
+        method: method.resolve(be),
+    };
+    for g in 0..plan.space.len() {
+        let s = compute(&plan.geometry(g), be, method, progress)?;
+        all.rows.extend(s.rows);
+        all.curve.extend(s.curve);
+    }
+    Ok(all)
+}
+
+/// [`rows_range`] over the whole design space: candidates [c0, c1) of every geometry they
+/// span.
+pub fn rows_range_over_space(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    method: Method,
+    (c0, c1): (usize, usize),
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<GeneralRow>> {
+    let per = plan.per_geometry();
+    let mut rows = Vec::with_capacity(c1.saturating_sub(c0));
+    let mut c = c0;
+    while c < c1 {
+        let g = c / per;
+        let end = ((g + 1) * per).min(c1);
+        let sub = plan.geometry(g);
+        rows.extend(rows_range(
+            &sub,
+            be,
+            method,
+            (c - g * per, end - g * per),
+            progress,
+        )?);
+        c = end;
+    }
+    Ok(rows)
+}
+
+/// [`curve`] of every geometry, one after another.
+pub fn curve_over_space(plan: &SweepPlan) -> Vec<GeneralCurvePoint> {
+    (0..plan.space.len())
+        .flat_map(|g| curve(&plan.geometry(g)))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

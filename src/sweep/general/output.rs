@@ -51,6 +51,7 @@ pub fn exact_optimum_record(
             k_max: p.k_max.is_finite().then_some(p.k_max),
             task_height: p.task_height,
             inside_requested_k_range: plan.requests_k(p.k_min),
+            geometry: plan.space.geometry(i / plan.lss.len()),
         }
     })
 }
@@ -67,6 +68,10 @@ pub struct GeneralSweepSummary {
     pub config: crate::model::Config,
     pub ks: Vec<f64>,
     pub lss: Vec<f64>,
+    /// The design-space axes (absent for a (k, L_s) sweep), as the closed form's
+    /// `inputs.axes`.
+    #[serde(default, skip_serializing_if = "crate::sweep::space::Space::is_empty")]
+    pub axes: crate::sweep::space::Space,
     pub task: String,
     pub grid: usize,
     pub min_height: f64,
@@ -81,6 +86,9 @@ pub struct GeneralSweepSummary {
     pub candidates: usize,
     pub feasible: usize,
     pub optimum: Option<GeneralRow>,
+    /// The grid optimum's geometry (absent without axes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimum_geometry: Option<crate::sweep::summary::Geometry>,
     pub optimum_exact: Option<GeneralExactOptimum>,
     pub design_curve: Vec<GeneralCurvePoint>,
     pub plots: Vec<String>,
@@ -102,6 +110,9 @@ pub struct GeneralExactOptimum {
     pub k_max: Option<f64>,
     pub task_height: f64,
     pub inside_requested_k_range: bool,
+    /// The values of the design-space axes at this optimum (absent without axes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<crate::sweep::summary::Geometry>,
 }
 
 /// Refuses what a general robot's sweep does not do (rather than ignore it; a robot without
@@ -122,6 +133,29 @@ fn contour(
     (opt, curve): (Option<usize>, &[GeneralCurvePoint]),
     path: &std::path::Path,
 ) -> Result<()> {
+    let rgb = contour_image(plan, rows, (opt, curve), ("", None))?;
+    save_png(path, &rgb, SLICE_SIZE)
+}
+
+/// The colour range of the accel_min map over `rows`: that of the candidates whose every task
+/// point is reachable (small multiples share the range of all their rows).
+fn accel_range(rows: &[GeneralRow]) -> (f64, f64) {
+    let values: Vec<f64> = rows.iter().map(|r| r.accel_min).collect();
+    let reachable: Vec<bool> = rows
+        .iter()
+        .map(|r| r.n_points > 0 && r.n_reachable == r.n_points)
+        .collect();
+    crate::sweep::plots::shown_range(&values, &reachable)
+}
+
+/// [`contour`]'s pixels; `title` goes before the title, `range` is the colour range (`None`:
+/// this map's own).
+fn contour_image(
+    plan: &SweepPlan,
+    rows: &[GeneralRow],
+    (opt, curve): (Option<usize>, &[GeneralCurvePoint]),
+    (title, range): (&str, Option<(f64, f64)>),
+) -> Result<Vec<u8>> {
     let req = &plan.cfg.requirements;
     let (nu, nv) = (plan.ks.len(), plan.lss.len());
     let values: Vec<f64> = rows.iter().map(|r| r.accel_min).collect();
@@ -130,7 +164,7 @@ fn contour(
         .iter()
         .map(|r| r.n_points > 0 && r.n_reachable == r.n_points)
         .collect();
-    let (lo, hi) = crate::sweep::plots::shown_range(&values, &reachable);
+    let (lo, hi) = range.unwrap_or_else(|| accel_range(rows));
     let a = req.accel.value;
     let raster = Raster {
         nu,
@@ -167,7 +201,7 @@ fn contour(
     let mut view = crate::sweep::plots::design_map_view(
         plan,
         format!(
-            "least capability over the task | {} cables and the leg | a = {} | task: {}",
+            "{title}least capability over the task | {} cables and the leg | a = {} | task: {}",
             plan.cfg.anchors().len(),
             req.accel,
             plan.task_text
@@ -186,7 +220,7 @@ fn contour(
         },
         label: format!("accel_min (m/s²), white: a = {}", num(a)),
     };
-    save_png(path, &render_slice(&view, &raster, &legend)?, SLICE_SIZE)
+    render_slice(&view, &raster, &legend)
 }
 
 /// The whole sweep of a general robot into `out` (staged: all or nothing).
@@ -199,7 +233,7 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         rows,
         curve,
         method,
-    } = compute(plan, be, job.method, &pb)?;
+    } = compute_over_space(plan, be, job.method, &pb)?;
     pb.finish_and_clear();
     let how = HowRun {
         method: Some(method),
@@ -226,7 +260,7 @@ pub fn write_merged(
     run: &crate::ui::RunOptions,
 ) -> Result<GeneralSweepSummary> {
     let started = Instant::now();
-    let curve = curve(plan);
+    let curve = curve_over_space(plan);
     let how = HowRun {
         method: None,
         backends: m.backends,
@@ -253,26 +287,73 @@ fn write(
     run: &crate::ui::RunOptions,
 ) -> Result<GeneralSweepSummary> {
     let started = how.started;
-    let mut csv = String::from(GENERAL_SWEEP_HEADER);
+    let space = &plan.space;
+    let (per, nl) = (plan.per_geometry(), plan.lss.len());
+    let mut csv = space.header_prefix() + GENERAL_SWEEP_HEADER;
     csv.push('\n');
-    for r in rows {
+    for (i, r) in rows.iter().enumerate() {
+        if !space.is_empty() {
+            csv.push_str(&space.row_prefix(i / per));
+        }
         csv.push_str(&r.to_csv());
         csv.push('\n');
     }
     write_file(&out.file("sweep.csv"), csv.as_bytes())?;
-    write_file(&out.file("design_curve.csv"), curve_csv(&curve).as_bytes())?;
+    let curve_text = match space.is_empty() {
+        true => curve_csv(&curve),
+        // One row per (geometry, L_s): the geometry's values before the columns.
+        false => (curve_csv(&curve).lines().enumerate())
+            .map(|(j, line)| match j {
+                0 => format!("{}{line}\n", space.header_prefix()),
+                _ => format!("{}{line}\n", space.row_prefix((j - 1) / nl)),
+            })
+            .collect(),
+    };
+    write_file(&out.file("design_curve.csv"), curve_text.as_bytes())?;
     let opt = grid_optimum(rows, plan.min_height);
-    let (mut plots, mut notes) = (Vec::new(), Vec::new());
-    if crate::sweep::values::evenly_spaced(&plan.ks)
-        && crate::sweep::values::evenly_spaced(&plan.lss)
-    {
-        contour(plan, rows, (opt, &curve), &out.file("accel_min.png"))?;
-        plots.push("accel_min.png".to_string());
-    } else {
+    let (mut plots, mut notes) = (Vec::new(), space.check(&plan.cfg)?);
+    let even = crate::sweep::values::evenly_spaced(&plan.ks)
+        && crate::sweep::values::evenly_spaced(&plan.lss);
+    if !even {
         notes.push(
             "the contour map needs at least two evenly spaced values of both k and L_s; none drawn"
                 .to_string(),
         );
+    } else if space.is_empty() {
+        contour(plan, rows, (opt, &curve), &out.file("accel_min.png"))?;
+        plots.push("accel_min.png".to_string());
+    } else if space.len() > crate::sweep::multiples::MAX_PANELS {
+        notes.push(format!(
+            "contour maps: {} geometries, more than the {} panels one figure shows; none \
+                drawn (the rows are all in sweep.csv)",
+            space.len(),
+            crate::sweep::multiples::MAX_PANELS
+        ));
+    } else {
+        let range = Some(accel_range(rows));
+        let panels = (0..space.len())
+            .map(|g| {
+                let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
+                let title = format!("{} | ", space.label(g));
+                let opt = grid_optimum(r, plan.min_height);
+                contour_image(&plan.geometry(g), r, (opt, c), (&title, range))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let path = out.file("accel_min.png");
+        crate::sweep::multiples::save_panels(plan, &panels, SLICE_SIZE, "accel_min", &path)?;
+        plots.push("accel_min.png".to_string());
+    }
+    if !space.is_empty() {
+        let best: Vec<Option<f64>> = (0..space.len())
+            .map(|g| {
+                let c = &curve[g * nl..(g + 1) * nl];
+                exact_optimum(c, plan.min_height).map(|j| c[j].k_min)
+            })
+            .collect();
+        let overall = exact_optimum(&curve, plan.min_height).map(|j| j / nl);
+        plots.extend(crate::sweep::multiples::k_min_plots_of(
+            plan, &best, overall, &out,
+        )?);
     }
     let unusable = rows.iter().filter(|r| r.accel_min.is_nan()).count();
     notes.extend(crate::sweep::summary::no_usable_point_note(
@@ -281,8 +362,9 @@ fn write(
         "accel_min",
     ));
     // A grid optimum feasible at its task points may still fail between them.
-    if let Some(r) = opt.map(|i| &rows[i]) {
-        if let Some(c) = curve.iter().find(|c| c.ls == r.ls) {
+    if let Some(i) = opt {
+        let (r, g) = (&rows[i], i / per);
+        if let Some(c) = curve[g * nl..(g + 1) * nl].iter().find(|c| c.ls == r.ls) {
             let continuous = c.feasible.then_some((c.k_min, c.k_max, None));
             let reason = c.reason.as_deref().unwrap_or("");
             notes.extend(crate::sweep::summary::off_continuous_note(
@@ -306,6 +388,7 @@ fn write(
         config: cfg.clone(),
         ks: plan.ks.clone(),
         lss: plan.lss.clone(),
+        axes: space.clone(),
         task: plan.task.describe(),
         grid: plan.grid,
         min_height: plan.min_height,
@@ -314,15 +397,17 @@ fn write(
         shards: how.shards,
         rule: format!(
             "feasible (every task point inside the leg's limits with accel_max ≥ a = {} in \
-                every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force",
+                every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force{}",
             cfg.requirements.accel,
             cfg.requirements.fmin,
             cfg.requirements.fmax.map_or("∞".to_string(), num),
-            plan.min_height
+            plan.min_height,
+            space.rule_note()
         ),
         candidates: rows.len(),
         feasible: rows.iter().filter(|r| r.feasible).count(),
         optimum: opt.map(|i| rows[i].clone()),
+        optimum_geometry: opt.and_then(|i| space.geometry(i / per)),
         optimum_exact: exact,
         design_curve: curve,
         plots,
@@ -341,9 +426,19 @@ fn write(
         match &summary.optimum_exact {
             Some(e) => {
                 let r = crate::io::readable;
+                let at = match &e.geometry {
+                    Some(_) => format!(
+                        ", {}",
+                        space.label(
+                            exact_optimum(&summary.design_curve, plan.min_height)
+                                .map_or(0, |j| j / nl)
+                        )
+                    ),
+                    None => String::new(),
+                };
                 let line = format!(
-                    "exact optimum: k = {} N/m at L_s = {} m (peak spring force {} N; feasible \
-                        k up to {} N/m)",
+                    "exact optimum: k = {} N/m at L_s = {} m{at} (peak spring force {} N; \
+                        feasible k up to {} N/m)",
                     r(e.k),
                     r(e.ls),
                     r(e.spring_force_max),
