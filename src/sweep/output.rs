@@ -390,6 +390,60 @@ pub fn finish(
     Ok(summary)
 }
 
+/// The contour maps of a sweep (`t_min.png`, `t_max.png`: one map, or small multiples over a
+/// design space) and the k_min plots of its axes; returns the files and the notes.
+fn contour_maps(
+    plan: &SweepPlan,
+    rows: &[Row],
+    curve: &[super::design::CurvePoint],
+    opt: Option<usize>,
+    out: &OutputDir,
+) -> Result<(Vec<String>, Vec<String>)> {
+    let space = &plan.space;
+    let (per, nl) = (plan.per_geometry(), plan.lss.len());
+    let mut plots = Vec::new();
+    let mut notes = space.check(&plan.cfg)?;
+    if !(evenly_spaced(&plan.ks) && evenly_spaced(&plan.lss)) {
+        notes.push(
+            "contour maps need at least two evenly spaced values of both k and L_s; none drawn"
+                .to_string(),
+        );
+    } else if space.is_empty() {
+        for m in ["t_min", "t_max"] {
+            contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
+            plots.push(format!("{m}.png"));
+        }
+    } else if space.len() > super::multiples::MAX_PANELS {
+        notes.push(format!(
+            "contour maps: {} geometries, more than the {} panels one figure shows; none \
+                drawn (the rows are all in sweep.csv)",
+            space.len(),
+            super::multiples::MAX_PANELS
+        ));
+    } else {
+        for m in ["t_min", "t_max"] {
+            let range = Some(metric_range(rows, m));
+            let panels = (0..space.len())
+                .map(|g| {
+                    let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
+                    let sub = plan.geometry(g);
+                    let title = format!("{} | ", space.label(g));
+                    let opt = optimum(r, plan.min_height);
+                    contour_image(&sub, r, m, (opt, c), (&title, range)).map(|(rgb, _)| rgb)
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let what = if m == "t_min" { "T_min" } else { "T_max" };
+            let path = out.file(&format!("{m}.png"));
+            super::multiples::save_panels(plan, &panels, SLICE_SIZE, what, &path)?;
+            plots.push(format!("{m}.png"));
+        }
+    }
+    if !space.is_empty() {
+        plots.extend(super::multiples::k_min_plots(plan, curve, out)?);
+    }
+    Ok((plots, notes))
+}
+
 /// The files of a sweep and its summary.
 fn write(
     plan: &SweepPlan,
@@ -445,46 +499,7 @@ fn write(
         .collect();
     let opt = optimum(rows, plan.min_height);
     let front = super::rows::pareto_over_space(rows, space, per);
-    let mut plots = Vec::new();
-    let mut notes = space.check(&plan.cfg)?;
-    if !(evenly_spaced(&plan.ks) && evenly_spaced(&plan.lss)) {
-        notes.push(
-            "contour maps need at least two evenly spaced values of both k and L_s; none drawn"
-                .to_string(),
-        );
-    } else if space.is_empty() {
-        for m in ["t_min", "t_max"] {
-            contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
-            plots.push(format!("{m}.png"));
-        }
-    } else if space.len() > super::multiples::MAX_PANELS {
-        notes.push(format!(
-            "contour maps: {} geometries, more than the {} panels one figure shows; none \
-                drawn (the rows are all in sweep.csv)",
-            space.len(),
-            super::multiples::MAX_PANELS
-        ));
-    } else {
-        for m in ["t_min", "t_max"] {
-            let range = Some(metric_range(rows, m));
-            let panels = (0..space.len())
-                .map(|g| {
-                    let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
-                    let sub = plan.geometry(g);
-                    let title = format!("{} | ", space.label(g));
-                    let opt = optimum(r, plan.min_height);
-                    contour_image(&sub, r, m, (opt, c), (&title, range)).map(|(rgb, _)| rgb)
-                })
-                .collect::<Result<Vec<_>>>()?;
-            let what = if m == "t_min" { "T_min" } else { "T_max" };
-            let path = out.file(&format!("{m}.png"));
-            super::multiples::save_panels(plan, &panels, SLICE_SIZE, what, &path)?;
-            plots.push(format!("{m}.png"));
-        }
-    }
-    if !space.is_empty() {
-        plots.extend(super::multiples::k_min_plots(plan, curve, out)?);
-    }
+    let (mut plots, mut notes) = contour_maps(plan, rows, curve, opt, out)?;
     pareto_plot(plan, rows, &front, opt, &out.file("pareto.png"))?;
     plots.push("pareto.png".into());
     let unusable = rows.iter().filter(|r| r.no_usable_point()).count();

@@ -13,6 +13,10 @@ pub use crate::model::param::{Objective, Param};
 use crate::model::Config;
 use serde::{Deserialize, Serialize};
 
+/// A geometry's values, by parameter name (`base_radius`, `mass`, `accel` in m/s², …), as
+/// summaries list them.
+pub type Geometry = std::collections::BTreeMap<String, f64>;
+
 /// One varied parameter and its values (at least two, distinct, finite).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
@@ -99,7 +103,7 @@ impl Space {
     }
 
     /// Geometry `g` by parameter name, as summaries list it (`None` without axes).
-    pub fn geometry(&self, g: usize) -> Option<crate::sweep::summary::Geometry> {
+    pub fn geometry(&self, g: usize) -> Option<Geometry> {
         (!self.is_empty()).then(|| {
             self.axes
                 .iter()

@@ -27,8 +27,7 @@ pub struct Candidate {
     pub geometry: Option<Geometry>,
 }
 
-/// A geometry's values, by parameter name (`base_radius`, `mass`, `accel` in m/s², …).
-pub type Geometry = std::collections::BTreeMap<String, f64>;
+pub use super::space::Geometry;
 
 impl Candidate {
     pub fn of(r: &Row, index: usize) -> Candidate {

@@ -278,6 +278,64 @@ struct HowRun {
     started: Instant,
 }
 
+/// The accel_min map of a general robot's sweep (one map, or small multiples over a design
+/// space) and the k_min plots of its axes; returns the files and the notes.
+fn contour_maps(
+    plan: &SweepPlan,
+    rows: &[GeneralRow],
+    curve: &[GeneralCurvePoint],
+    opt: Option<usize>,
+    out: &OutputDir,
+) -> Result<(Vec<String>, Vec<String>)> {
+    let space = &plan.space;
+    let (per, nl) = (plan.per_geometry(), plan.lss.len());
+    let (mut plots, mut notes) = (Vec::new(), space.check(&plan.cfg)?);
+    let even = crate::sweep::values::evenly_spaced(&plan.ks)
+        && crate::sweep::values::evenly_spaced(&plan.lss);
+    if !even {
+        notes.push(
+            "the contour map needs at least two evenly spaced values of both k and L_s; none drawn"
+                .to_string(),
+        );
+    } else if space.is_empty() {
+        contour(plan, rows, (opt, curve), &out.file("accel_min.png"))?;
+        plots.push("accel_min.png".to_string());
+    } else if space.len() > crate::sweep::multiples::MAX_PANELS {
+        notes.push(format!(
+            "contour maps: {} geometries, more than the {} panels one figure shows; none \
+                drawn (the rows are all in sweep.csv)",
+            space.len(),
+            crate::sweep::multiples::MAX_PANELS
+        ));
+    } else {
+        let range = Some(accel_range(rows));
+        let panels = (0..space.len())
+            .map(|g| {
+                let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
+                let title = format!("{} | ", space.label(g));
+                let opt = grid_optimum(r, plan.min_height);
+                contour_image(&plan.geometry(g), r, (opt, c), (&title, range))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let path = out.file("accel_min.png");
+        crate::sweep::multiples::save_panels(plan, &panels, SLICE_SIZE, "accel_min", &path)?;
+        plots.push("accel_min.png".to_string());
+    }
+    if !space.is_empty() {
+        let best: Vec<Option<f64>> = (0..space.len())
+            .map(|g| {
+                let c = &curve[g * nl..(g + 1) * nl];
+                exact_optimum(c, plan.min_height).map(|j| c[j].k_min)
+            })
+            .collect();
+        let overall = exact_optimum(curve, plan.min_height).map(|j| j / nl);
+        plots.extend(crate::sweep::multiples::k_min_plots_of(
+            plan, &best, overall, out,
+        )?);
+    }
+    Ok((plots, notes))
+}
+
 /// The files of a general sweep from its rows and curve, and its summary.
 fn write(
     plan: &SweepPlan,
@@ -311,50 +369,7 @@ fn write(
     };
     write_file(&out.file("design_curve.csv"), curve_text.as_bytes())?;
     let opt = grid_optimum(rows, plan.min_height);
-    let (mut plots, mut notes) = (Vec::new(), space.check(&plan.cfg)?);
-    let even = crate::sweep::values::evenly_spaced(&plan.ks)
-        && crate::sweep::values::evenly_spaced(&plan.lss);
-    if !even {
-        notes.push(
-            "the contour map needs at least two evenly spaced values of both k and L_s; none drawn"
-                .to_string(),
-        );
-    } else if space.is_empty() {
-        contour(plan, rows, (opt, &curve), &out.file("accel_min.png"))?;
-        plots.push("accel_min.png".to_string());
-    } else if space.len() > crate::sweep::multiples::MAX_PANELS {
-        notes.push(format!(
-            "contour maps: {} geometries, more than the {} panels one figure shows; none \
-                drawn (the rows are all in sweep.csv)",
-            space.len(),
-            crate::sweep::multiples::MAX_PANELS
-        ));
-    } else {
-        let range = Some(accel_range(rows));
-        let panels = (0..space.len())
-            .map(|g| {
-                let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
-                let title = format!("{} | ", space.label(g));
-                let opt = grid_optimum(r, plan.min_height);
-                contour_image(&plan.geometry(g), r, (opt, c), (&title, range))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let path = out.file("accel_min.png");
-        crate::sweep::multiples::save_panels(plan, &panels, SLICE_SIZE, "accel_min", &path)?;
-        plots.push("accel_min.png".to_string());
-    }
-    if !space.is_empty() {
-        let best: Vec<Option<f64>> = (0..space.len())
-            .map(|g| {
-                let c = &curve[g * nl..(g + 1) * nl];
-                exact_optimum(c, plan.min_height).map(|j| c[j].k_min)
-            })
-            .collect();
-        let overall = exact_optimum(&curve, plan.min_height).map(|j| j / nl);
-        plots.extend(crate::sweep::multiples::k_min_plots_of(
-            plan, &best, overall, &out,
-        )?);
-    }
+    let (plots, mut notes) = contour_maps(plan, rows, &curve, opt, &out)?;
     let unusable = rows.iter().filter(|r| r.accel_min.is_nan()).count();
     notes.extend(crate::sweep::summary::no_usable_point_note(
         unusable,
