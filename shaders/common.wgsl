@@ -34,7 +34,8 @@ struct Params {
     n_dirs: u32,
     exact_dirs: u32,
     pose_offset: u32,
-    pad0: u32,
+    // Geometries of the batch (the binding holds one Params each; n_poses per geometry).
+    n_geometries: u32,
 }
 
 // Keep in sync with `GpuPoseTerms` (Rust twin of physics::PoseTerms; see its field docs).
@@ -56,6 +57,9 @@ struct PoseTerms {
 struct Candidate {
     k: f32,
     ls: f32,
+    // Which geometry of the batch (index into `geometries`; 0 for one geometry).
+    geometry: u32,
+    pad0: u32,
 }
 
 // Keep in sync with `GpuEvalOut` (Rust twin of physics::PoseEval).
@@ -71,7 +75,15 @@ struct EvalOut {
     flags: u32,
 }
 
-@group(0) @binding(0) var<uniform> params: Params;
+// One Params per geometry of a design-space batch (one element for a single robot); every
+// kernel first takes its geometry's into `params` (`use_geometry`), so every function below
+// reads the parameters of the pose or candidate at hand.
+@group(0) @binding(0) var<storage, read> geometries: array<Params>;
+var<private> params: Params;
+
+fn use_geometry(g: u32) {
+    params = geometries[g];
+}
 
 // Thread index over a 2-D dispatch (x up to 65 535 workgroups, then rows in y).
 fn linear_id(wid: vec3<u32>, lid: u32, nwg: vec3<u32>) -> u32 {

@@ -10,6 +10,7 @@
 @compute @workgroup_size(WG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
+    use_geometry(0u);
     let id = linear_id(wid, lid, nwg);
     if id >= params.n_poses * params.n_candidates {
         return;

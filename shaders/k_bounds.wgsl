@@ -122,6 +122,7 @@ fn take_tighter(a: f32, a_strict: bool, a_at: u32, b: f32, b_strict: bool, b_at:
 @compute @workgroup_size(RWG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
+    use_geometry(0u);
     let c = wid.y * RWG + lid;
     if c >= params.n_candidates {
         return;

@@ -18,10 +18,15 @@ fn spring_shares(len: vec3<f32>, w: array<vec3<f32>, 3>, leg: f32) -> vec3<f32> 
 @compute @workgroup_size(WG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
-    let j = linear_id(wid, lid, nwg);
-    if j >= params.n_poses {
+    // Pose j of the batch: pose j % n_poses of geometry j / n_poses (terms geometry-major).
+    use_geometry(0u);
+    let id = linear_id(wid, lid, nwg);
+    let n = params.n_poses;
+    if id >= n * max(params.n_geometries, 1u) {
         return;
     }
+    use_geometry(id / n);
+    let j = id % n;
     var p: vec3<f32>;
     var mask: bool;
     if params.grid_dims.w != 0u {
@@ -52,7 +57,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     }
     t.flags = flags;
     if (flags & SING_MASK) != 0u {
-        terms[j] = t;
+        terms[id] = t;
         return;
     }
     let w = array<vec3<f32>, 3>(inv.w0, inv.w1, inv.w2);
@@ -87,5 +92,5 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     t.hi = array<f32, 3>(m_hi.x, m_hi.y, m_hi.z);
     t.inv_lo = array<f32, 3>(inv_lo.x, inv_lo.y, inv_lo.z);
     t.inv_hi = array<f32, 3>(inv_hi.x, inv_hi.y, inv_hi.z);
-    terms[j] = t;
+    terms[id] = t;
 }

@@ -33,11 +33,15 @@ struct ReducePartial {
 @compute @workgroup_size(RWG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
+    use_geometry(0u);
     let c = wid.y * RWG + lid;
     if c >= params.n_candidates {
         return;
     }
     let cand = candidates[c];
+    // The candidate's geometry: its parameters, and its run of the batch's pose terms.
+    use_geometry(cand.geometry);
+    let base = cand.geometry * params.n_poses;
     var acc: ReducePartial;
     acc.t_min = params.inf;
     acc.t_max = -params.inf;
@@ -47,7 +51,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     acc.accel_min_at = NO_INDEX;
     let run = pose_run(wid.x, nwg.x);
     for (var j = run.x; j < run.y; j++) {
-        let t = terms[j];
+        let t = terms[base + j];
         if (t.flags & POSE_IN_MASK) == 0u {
             continue;
         }

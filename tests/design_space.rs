@@ -275,8 +275,9 @@ fn the_config_files_axes_equal_the_flags() {
     );
 }
 
-/// The GPU computes every geometry's rows (one batch of dispatches per geometry) within f32 of
-/// the CPU's.
+/// The GPU computes the geometries in batches (one pose-terms and one reduction dispatch per
+/// candidate group for all of them): every row equals that geometry's own GPU sweep byte for
+/// byte, and the CPU's within f32.
 #[test]
 fn the_gpu_agrees_with_the_cpu_over_the_space() {
     if common::gpu_or_skip("a design-space sweep on the GPU").is_none() {
@@ -285,6 +286,28 @@ fn the_gpu_agrees_with_the_cpu_over_the_space() {
     let dir = setup();
     run(dir.path(), &[AXES, &["--backend", "cpu"]].concat(), "cpu");
     run(dir.path(), &[AXES, &["--backend", "gpu"]].concat(), "gpu");
+    let (_, batched) = table(&dir.path().join("gpu/sweep.csv"));
+    let one = [
+        "--base-radius",
+        "0.31",
+        "--mass",
+        "0.8",
+        "--accel",
+        "5g",
+        "--backend",
+        "gpu",
+    ];
+    run(dir.path(), &one, "gpu_one");
+    let (_, single) = table(&dir.path().join("gpu_one/sweep.csv"));
+    // Geometry (0.31, 0.8, 5g) is the fourth of the second base radius: index 1·4 + 1·2 + 1.
+    let g = 7;
+    for (c, s) in single.iter().enumerate() {
+        assert_eq!(
+            batched[g * 9 + c].1,
+            s.1,
+            "candidate {c}: batched differs from alone"
+        );
+    }
     let (hc, c) = table(&dir.path().join("cpu/sweep.csv"));
     let (hg, g) = table(&dir.path().join("gpu/sweep.csv"));
     assert_eq!(hc, hg);

@@ -434,6 +434,107 @@ fn gpu_reduction_matches_cpu_reduction_with_a_mask() {
     }
 }
 
+/// A batch of geometries on the device (`reduce_space`: one pose-terms and one reduction
+/// dispatch per chunk for all of them) gives each geometry exactly what its own `reduce`
+/// gives, and the CPU's within f32: geometries of other base radii, masses, requirements and
+/// a square robot's off-centre anchors, on a masked grid and on points, with a binding small
+/// enough that the batch is split into several pose chunks.
+#[test]
+fn a_batch_of_geometries_equals_each_geometrys_reduction() {
+    if gpu().is_none() {
+        return;
+    }
+    let tripod = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/tripod.toml");
+    let tripod = wsmap::model::Config::from_file(std::path::Path::new(tripod)).unwrap();
+    let geometries: Vec<(Mechanism, Requirements)> = vec![
+        (Mechanism::default(), Requirements::default()),
+        (
+            Mechanism {
+                base_radius: 0.36,
+                mass: 0.9,
+                ..Default::default()
+            },
+            Requirements {
+                accel: Accel::from_g(3.0),
+                fmax: Some(250.0),
+                ..Default::default()
+            },
+        ),
+        (
+            Mechanism {
+                rod_length: 0.3,
+                gravity: 0.0,
+                ..Default::default()
+            },
+            Requirements {
+                fmin: 0.0,
+                ..Default::default()
+            },
+        ),
+        (tripod.mechanism, Requirements::default()),
+    ];
+    let mut rng = Rng::new(29);
+    let designs = candidates(&mut rng, 24);
+    let mut grid = Grid::spanning([-0.45, -0.45, 0.5], [0.45, 0.45, 1.2], [21, 21, 17]);
+    grid.mask = Some(Cylinder {
+        radius: 0.4,
+        top: 0.7,
+        bottom: 1.0,
+    });
+    let points: Vec<Vec3> = (0..3000)
+        .map(|_| {
+            Vec3::new(
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(0.4, 1.3),
+            )
+        })
+        .collect();
+    let dirs = Directions::Exact;
+    for poses in [
+        Poses::Grid(&grid),
+        Poses::Points {
+            points: &points,
+            mask: None,
+        },
+    ] {
+        let jobs: Vec<EvalJob> = geometries
+            .iter()
+            .map(|(mech, req)| EvalJob {
+                mech,
+                req,
+                dirs: &dirs,
+                designs: &designs,
+                poses,
+            })
+            .collect();
+        // Small bindings: the batch's terms (G × chunk) split the poses into several chunks.
+        let mut small = GpuBackend::new().unwrap().with_max_binding(600 * 96);
+        let batch = small.reduce_space(&jobs).unwrap();
+        let cpu = CpuBackend::new().reduce_space(&jobs).unwrap();
+        assert_eq!(batch.len(), jobs.len());
+        for (g, job) in jobs.iter().enumerate() {
+            let own = small.reduce(job).unwrap();
+            assert_eq!(
+                batch[g], own,
+                "geometry {g}: the batch differs from its own reduction"
+            );
+            for (a, b) in batch[g].iter().zip(&cpu[g]) {
+                assert_eq!(a.n_masked, b.n_masked);
+                let scale = |x: f64| x.abs().max(1.0);
+                assert!(
+                    (a.t_min - b.t_min).abs() <= 1e-3 * scale(b.t_min)
+                        && (a.t_max - b.t_max).abs() <= 1e-3 * scale(b.t_max),
+                    "geometry {g}: {a:?} vs {b:?}"
+                );
+            }
+        }
+        // The geometries differ: a batch that mixed them up could not pass the above.
+        assert_ne!(batch[0], batch[1]);
+        assert_ne!(batch[0], batch[3]);
+    }
+}
+
 #[test]
 fn eval_cli_gpu_matches_cpu_csv() {
     if gpu().is_none() {

@@ -83,7 +83,7 @@ fn shared_structs_match_their_rust_mirrors() {
             n_dirs,
             exact_dirs,
             pose_offset,
-            pad0,
+            n_geometries,
         ]
     );
     check_layout!(
@@ -92,7 +92,7 @@ fn shared_structs_match_their_rust_mirrors() {
         GpuPoseTerms,
         [leg, len, share, weight, lo, hi, inv_lo, inv_hi, flags, pad0]
     );
-    check_layout!(&m, "Candidate", GpuCandidate, [k, ls]);
+    check_layout!(&m, "Candidate", GpuCandidate, [k, ls, geometry, pad0]);
     check_layout!(
         &m,
         "EvalOut",

@@ -64,7 +64,7 @@ pub struct BackendInfo {
 }
 
 /// Where a batch's positions come from.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Poses<'a> {
     /// Arbitrary positions; `mask` (same length) selects those that count in reductions.
     Points {
@@ -174,6 +174,15 @@ pub trait Backend {
     /// Per design, the extremes and counts over the masked positions (pose indices are
     /// indices into `job.poses`).
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>>;
+
+    /// [`reduce`](Backend::reduce) for several geometries of a design space at once: `jobs`
+    /// share their poses, directions and designs and differ in the mechanism and requirements
+    /// (one job per geometry); returns each job's reductions. The GPU runs a batch in one
+    /// dispatch of the pose terms and one of the reduction per chunk (the geometry an index of
+    /// the candidates and of the terms); this default, one job at a time, is the CPU's.
+    fn reduce_space(&mut self, jobs: &[EvalJob]) -> Result<Vec<Vec<CandidateReduction>>> {
+        jobs.iter().map(|j| self.reduce(j)).collect()
+    }
 
     /// Per design (its k is ignored: the free length `ls` is what counts), the feasible k of
     /// the masked poses (docs/MODEL.md §7): a max-reduction of the per-pose lower ends and a

@@ -521,6 +521,25 @@ pub fn run_on(
         let wall = t.elapsed().as_secs_f64();
         let share = own_eval / (own_eval + own_curve).max(f64::MIN_POSITIVE);
         (t_eval, t_curve) = (wall * share, wall * (1.0 - share));
+    } else if method == Method::Brute && plan.space.len() > 1 {
+        // The brute force over a design space: batches of geometries, each candidate group
+        // of a batch one `reduce_space` (on a GPU one dispatch for the batch), then each
+        // geometry's design curve.
+        let all: Vec<usize> = (0..plan.space.len()).collect();
+        for batch in all.chunks(GEOMETRY_BATCH) {
+            let t = Instant::now();
+            rows.extend(
+                evaluate_geometries(plan, be, batch, &pb)?
+                    .into_iter()
+                    .flatten(),
+            );
+            t_eval += t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            for &g in batch {
+                curve.extend(design::curve(&plan.geometry(g), be)?);
+            }
+            t_curve += t.elapsed().as_secs_f64();
+        }
     } else {
         for g in 0..plan.space.len() {
             let sub = plan.geometry(g);
@@ -581,6 +600,70 @@ fn geometry_rows_and_curve(
     let t = Instant::now();
     let curve = design::curve(plan, be)?;
     Ok((rows, curve, (t_eval, t.elapsed().as_secs_f64())))
+}
+
+/// The most geometries one brute-force batch holds (their candidates and pose terms share
+/// one reduction per candidate group; the GPU chunks the poses to fit a binding).
+pub const GEOMETRY_BATCH: usize = 64;
+
+/// Every row of the geometries `batch` of `plan` by the brute force, one list per geometry
+/// (each in its candidate order): per candidate group (as [`evaluate_with`] groups them), the
+/// geometries whose task poses are the first one's reduced together by
+/// [`Backend::reduce_space`], any others one by one. The rows equal [`evaluate_with`]'s for
+/// each geometry (`tests/gpu.rs` holds the batch equal to each geometry's own reduction).
+pub fn evaluate_geometries(
+    plan: &SweepPlan,
+    be: &mut dyn Backend,
+    batch: &[usize],
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<Vec<Row>>> {
+    let subs: Vec<SweepPlan> = batch.iter().map(|&g| plan.geometry(g)).collect();
+    let (n, nk) = (plan.per_geometry(), plan.ks.len());
+    let mut rows: Vec<Vec<Row>> = subs.iter().map(|_| Vec::with_capacity(n)).collect();
+    let mut c = 0;
+    while c < n {
+        let end = if plan.task.depends_on_ls() {
+            ((c / nk + 1) * nk).min(n)
+        } else {
+            (c + 4096).min(n)
+        };
+        let designs: Vec<Design> = (c..end).map(|i| plan.design(i)).collect();
+        let tasks: Vec<(task::TaskPoses, f64)> =
+            subs.iter().map(|s| s.task_at(&designs[0])).collect();
+        let job = |i: usize| EvalJob {
+            mech: &subs[i].cfg.mechanism,
+            req: &subs[i].cfg.requirements,
+            dirs: &plan.dirs,
+            designs: &designs,
+            poses: tasks[i].0.as_poses(),
+        };
+        let (shared, own): (Vec<usize>, Vec<usize>) =
+            (0..subs.len()).partition(|&i| tasks[i].0 .0 == tasks[0].0 .0);
+        let jobs: Vec<EvalJob> = shared.iter().map(|&i| job(i)).collect();
+        let mut reds: Vec<(usize, Vec<backend::reduce::CandidateReduction>)> = shared
+            .iter()
+            .copied()
+            .zip(be.reduce_space(&jobs)?)
+            .collect();
+        for i in own {
+            reds.push((i, be.reduce(&job(i))?));
+        }
+        for (i, red) in reds {
+            let (poses, height) = (tasks[i].0.as_poses(), tasks[i].1);
+            let req = &subs[i].cfg.requirements;
+            let at = |j: u32| match j {
+                backend::reduce::NO_INDEX => Vec3::repeat(f64::NAN),
+                _ => poses.point(j as usize),
+            };
+            for (d, r) in designs.iter().zip(&red) {
+                let where_ = [at(r.t_min_at), at(r.t_max_at), at(r.accel_min_at)];
+                rows[i].push(Row::new(d, height, r, req, where_));
+            }
+        }
+        progress.inc(((end - c) * subs.len()) as u64);
+        c = end;
+    }
+    Ok(rows)
 }
 
 /// The rows of candidates [c0, c1) of the whole sweep `plan` (every geometry they span) by

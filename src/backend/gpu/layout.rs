@@ -65,7 +65,8 @@ pub struct GpuParams {
     pub n_dirs: u32,
     pub exact_dirs: u32,
     pub pose_offset: u32,
-    pub pad0: u32,
+    /// Geometries of a design-space batch (one `GpuParams` each in the binding).
+    pub n_geometries: u32,
 }
 
 /// Keep in sync with `PoseTerms` in shaders/common.wgsl (twin of `physics::PoseTerms`).
@@ -90,6 +91,9 @@ pub struct GpuPoseTerms {
 pub struct GpuCandidate {
     pub k: f32,
     pub ls: f32,
+    /// Which geometry of the batch (0 for one robot).
+    pub geometry: u32,
+    pub pad0: u32,
 }
 
 /// Keep in sync with `EvalOut` in shaders/common.wgsl (twin of `physics::PoseEval`).
@@ -126,7 +130,7 @@ pub struct GpuReducePartial {
 
 const _: () = assert!(std::mem::size_of::<GpuParams>() == 192);
 const _: () = assert!(std::mem::size_of::<GpuPoseTerms>() == 96);
-const _: () = assert!(std::mem::size_of::<GpuCandidate>() == 8);
+const _: () = assert!(std::mem::size_of::<GpuCandidate>() == 16);
 const _: () = assert!(std::mem::size_of::<GpuEvalOut>() == 48);
 const _: () = assert!(std::mem::size_of::<GpuReducePartial>() == 48);
 

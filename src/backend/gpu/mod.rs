@@ -127,17 +127,8 @@ impl GpuBackend {
             .storage_init("directions", bytemuck::cast_slice(&data))
     }
 
-    /// Records the pose-terms kernel for poses [offset, offset + count) and returns the
-    /// terms buffer.
-    fn pose_terms(
-        &self,
-        enc: &mut wgpu::CommandEncoder,
-        job: &EvalJob,
-        base: &GpuParams,
-        dirs: &wgpu::Buffer,
-        offset: usize,
-        count: usize,
-    ) -> wgpu::Buffer {
+    /// The positions [offset, offset + count) of `job` (xyz, w = mask), or a dummy for a grid.
+    fn points_buffer(&self, job: &EvalJob, offset: usize, count: usize) -> wgpu::Buffer {
         let points: Vec<[f32; 4]> = match job.poses {
             Poses::Points { points, .. } => (offset..offset + count)
                 .map(|j| {
@@ -152,9 +143,22 @@ impl GpuBackend {
                 .collect(),
             Poses::Grid(_) => Vec::new(),
         };
-        let points = self
-            .ctx
-            .storage_init("points", bytemuck::cast_slice(&points));
+        self.ctx
+            .storage_init("points", bytemuck::cast_slice(&points))
+    }
+
+    /// Records the pose-terms kernel for poses [offset, offset + count) and returns the
+    /// terms buffer.
+    fn pose_terms(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        job: &EvalJob,
+        base: &GpuParams,
+        dirs: &wgpu::Buffer,
+        offset: usize,
+        count: usize,
+    ) -> wgpu::Buffer {
+        let points = self.points_buffer(job, offset, count);
         let terms = self.ctx.storage_out(
             "pose terms",
             (count * std::mem::size_of::<GpuPoseTerms>()) as u64,
@@ -164,7 +168,7 @@ impl GpuBackend {
             pose_offset: offset as u32,
             ..*base
         };
-        let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+        let params = self.ctx.storage_init("params", bytemuck::bytes_of(&params));
         let wgs = workgroups_2d((count as u32).div_ceil(WG), self.max_wg());
         self.ctx.dispatch(
             enc,
@@ -189,7 +193,7 @@ impl GpuBackend {
             pose_offset: offset as u32,
             ..*base
         };
-        self.ctx.uniform(bytemuck::bytes_of(&p))
+        self.ctx.storage_init("params", bytemuck::bytes_of(&p))
     }
 
     /// A per-candidate reduction on the GPU (`reduce.wgsl`, `k_bounds.wgsl`): pose terms chunk
@@ -278,6 +282,7 @@ impl GpuBackend {
             .map(|d| GpuCandidate {
                 k: d.k as f32,
                 ls: d.ls as f32,
+                ..Default::default()
             })
             .collect()
     }
@@ -458,7 +463,7 @@ impl Backend for GpuBackend {
                 pose_offset: (c * chunk) as u32,
                 ..base
             };
-            let params = self.ctx.uniform(bytemuck::bytes_of(&params));
+            let params = self.ctx.storage_init("params", bytemuck::bytes_of(&params));
             let res = self.ctx.storage_out(
                 "cable results",
                 (pts.len() * std::mem::size_of::<GpuCableOut>()) as u64,
@@ -506,5 +511,117 @@ impl Backend for GpuBackend {
             from_partial,
             CandidateReduction::merge,
         )
+    }
+
+    fn reduce_space(&mut self, jobs: &[EvalJob]) -> Result<Vec<Vec<CandidateReduction>>> {
+        match jobs {
+            [] => Ok(Vec::new()),
+            [job] => Ok(vec![self.reduce(job)?]),
+            _ => self.reduce_batch(jobs),
+        }
+    }
+}
+
+impl GpuBackend {
+    /// [`Backend::reduce_space`] on the device: per chunk of poses, one pose-terms dispatch
+    /// for every geometry (terms geometry-major, G × chunk) and reduction dispatches whose
+    /// candidates carry their geometry; each geometry's `GpuParams` is one element of the
+    /// params binding. The jobs must share poses, directions and designs.
+    fn reduce_batch(&mut self, jobs: &[EvalJob]) -> Result<Vec<Vec<CandidateReduction>>> {
+        let first = &jobs[0];
+        first.check()?;
+        let same = |j: &EvalJob| {
+            j.designs == first.designs && j.dirs == first.dirs && j.poses == first.poses
+        };
+        if !jobs.iter().all(same) {
+            return Err(Error::gpu(
+                "internal: a batch of geometries must share its poses, directions and designs",
+            ));
+        }
+        let (g_n, n, nc) = (jobs.len(), first.poses.len(), first.designs.len());
+        let bases: Vec<GpuParams> = jobs.iter().map(Self::base_params).collect();
+        let dirs = self.directions_buffer(first.dirs);
+        let one = Self::candidates(first.designs);
+        let cands: Vec<GpuCandidate> = (0..g_n as u32)
+            .flat_map(|g| one.iter().map(move |c| GpuCandidate { geometry: g, ..*c }))
+            .collect();
+        let part_size = std::mem::size_of::<GpuReducePartial>() as u64;
+        let mut out = vec![vec![CandidateReduction::default(); nc]; g_n];
+        let chunk = (self.pose_chunk() / g_n).max(1);
+        let mut offset = 0;
+        while offset < n {
+            let count = chunk.min(n - offset);
+            let all = |n_candidates: usize| -> Vec<GpuParams> {
+                (bases.iter())
+                    .map(|b| GpuParams {
+                        n_poses: count as u32,
+                        n_candidates: n_candidates as u32,
+                        pose_offset: offset as u32,
+                        n_geometries: g_n as u32,
+                        ..*b
+                    })
+                    .collect()
+            };
+            let mut enc = self.ctx.encoder();
+            let terms = self.batch_terms(&mut enc, first, &all(0), &dirs, (offset, count));
+            self.ctx.queue.submit([enc.finish()]);
+            let total = cands.len();
+            let (gx, per) = self.reduction_shape(total, count, part_size);
+            for c0 in (0..total).step_by(per) {
+                let c1 = (c0 + per).min(total);
+                let parts = (c1 - c0) * gx as usize;
+                let mut enc = self.ctx.encoder();
+                let cand_buf = self
+                    .ctx
+                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
+                let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
+                let params = self
+                    .ctx
+                    .storage_init("params", bytemuck::cast_slice(&all(c1 - c0)));
+                self.ctx.dispatch(
+                    &mut enc,
+                    Kernel::Reduce,
+                    &[&params, &terms, &cand_buf, &part_buf],
+                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
+                );
+                let res: Vec<GpuReducePartial> = self.ctx.read_back(enc, &part_buf, parts)?;
+                for (k, p) in res.iter().enumerate() {
+                    let c = c0 + k / gx as usize;
+                    let (g, i) = (c / nc, c % nc);
+                    out[g][i] = CandidateReduction::merge(out[g][i], from_partial(p));
+                }
+            }
+            offset += count;
+        }
+        Ok(out)
+    }
+
+    /// The pose-terms dispatch of a batch: poses [offset, offset + count) of `job` for every
+    /// geometry of `params` (one element each), into one geometry-major terms buffer.
+    fn batch_terms(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        job: &EvalJob,
+        params: &[GpuParams],
+        dirs: &wgpu::Buffer,
+        (offset, count): (usize, usize),
+    ) -> wgpu::Buffer {
+        let points = self.points_buffer(job, offset, count);
+        let threads = (params.len() * count) as u32;
+        let terms = self.ctx.storage_out(
+            "pose terms",
+            u64::from(threads) * std::mem::size_of::<GpuPoseTerms>() as u64,
+        );
+        let params = self
+            .ctx
+            .storage_init("params", bytemuck::cast_slice(params));
+        let wgs = workgroups_2d(threads.div_ceil(WG), self.max_wg());
+        self.ctx.dispatch(
+            enc,
+            Kernel::PoseTerms,
+            &[&params, &points, dirs, &terms],
+            wgs,
+        );
+        terms
     }
 }
