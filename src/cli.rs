@@ -170,14 +170,28 @@ macro_rules! sweep_model_args {
             #[arg(long, value_name = "FILE")]
             pub config: Option<PathBuf>,
             $(
-                #[doc = $help]
-                #[arg(long = $flag, value_name = $unit, allow_hyphen_values = true)]
+                #[arg(
+                    long = $flag,
+                    value_name = $unit,
+                    allow_hyphen_values = true,
+                    help = concat!($help, " Several values (`a,b,c`, or `a..=b` with --", $flag,
+                        "-num/-step) make it an axis of the design space.")
+                )]
                 pub $field: Option<String>,
-                #[doc = concat!("Points in the --", $flag, " range (ends included).")]
-                #[arg(long = concat!($flag, "-num"), value_name = "N")]
+                #[arg(
+                    long = concat!($flag, "-num"),
+                    value_name = "N",
+                    hide_short_help = true,
+                    help = concat!("Points in the --", $flag, " range (ends included).")
+                )]
                 pub $num: Option<usize>,
-                #[doc = concat!("Step of the --", $flag, " range.")]
-                #[arg(long = concat!($flag, "-step"), value_name = $unit, allow_negative_numbers = true)]
+                #[arg(
+                    long = concat!($flag, "-step"),
+                    value_name = $unit,
+                    allow_negative_numbers = true,
+                    hide_short_help = true,
+                    help = concat!("Step of the --", $flag, " range.")
+                )]
                 pub $step: Option<f64>,
             )*
         }
