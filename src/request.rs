@@ -304,7 +304,7 @@ fn resolve_axes(cfg: &mut Config, flags: &[AxisRequest]) -> Result<crate::sweep:
         };
         // An acceleration's values may carry `g`: read each as an `Accel`, then as m/s².
         let mut accels = Vec::new();
-        let spec = match (param, &spec) {
+        let spec = match (param, &spec.joined()) {
             (Param::Accel, ValuesSpec::Text(t)) => {
                 let bad = |m: String| Error::input(format!("{}: {m}", names.name("")));
                 let read = |t: &str| t.trim().parse::<Accel>().map_err(&bad);
@@ -324,7 +324,7 @@ fn resolve_axes(cfg: &mut Config, flags: &[AxisRequest]) -> Result<crate::sweep:
                     }
                 }
             }
-            _ => spec,
+            (_, joined) => joined.clone(),
         };
         let values = expand_axis(&spec, num, step, names, param.allows_zero())?;
         match values.as_slice() {

@@ -160,13 +160,25 @@ impl From<Config> for RawConfig {
     }
 }
 
-/// A list of values as written in TOML: `"200..=6000"`, `"800,1000"`, `1300` or `[800, 1000]`.
+/// A list of values as written in TOML: `"200..=6000"`, `"800,1000"`, `1300`, `[800, 1000]`
+/// or a list of texts (`["3g", "5g"]`, read as the comma list `"3g,5g"`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum ValuesSpec {
     Number(f64),
     List(Vec<f64>),
+    Texts(Vec<String>),
     Text(String),
+}
+
+impl ValuesSpec {
+    /// A list of texts as the one comma list it stands for; the other forms as they are.
+    pub fn joined(&self) -> ValuesSpec {
+        match self {
+            ValuesSpec::Texts(v) => ValuesSpec::Text(v.join(",")),
+            other => other.clone(),
+        }
+    }
 }
 
 /// The `[sweep]` table of the configuration file. Beside k and L_s, any parameter of
@@ -270,8 +282,20 @@ impl Config {
 
     /// Parses TOML text; the error is a one-line message.
     pub fn from_toml(text: &str) -> std::result::Result<Config, String> {
-        let c: Config =
-            toml::from_str(text).map_err(|e| e.message().replace('\n', " ").to_string())?;
+        let c: Config = toml::from_str(text).map_err(|e| {
+            let m = e.message().replace('\n', " ");
+            // serde's words for a value none of ValuesSpec's forms reads, said for a user,
+            // with the line it stands on.
+            let m = m.replace(
+                "data did not match any variant of untagged enum ValuesSpec",
+                "values are a number, a text (\"200..=6000\", \"800,1000\", \"3g,5g\"), a list \
+                    of numbers ([0.4, 0.8]) or a list of texts ([\"3g\", \"5g\"]), not a mix",
+            );
+            match e.span() {
+                Some(span) => format!("line {}: {m}", text[..span.start].lines().count().max(1)),
+                None => m,
+            }
+        })?;
         // `cable = []` lists no cables: it would silently be the three-group robot.
         let raw: toml::Value = toml::from_str(text).map_err(|e| e.message().to_string())?;
         let empty = raw
@@ -542,6 +566,27 @@ mod tests {
         assert_eq!(c.requirements.accel.value, 20.0);
         assert_eq!(c.requirements.fmax, Some(300.0));
         assert!(Config::from_toml("[design]\nkk = 1.0").is_err());
+    }
+
+    #[test]
+    fn sweep_table_axes_take_every_form_and_unknown_keys_fail() {
+        let c = Config::from_toml(
+            "[sweep]\naccel = [\"3g\", \"5g\"]\nmass = \"0.4..=0.8\"\nmass_num = 3\n\
+            base_radius = [0.26, 0.36]",
+        )
+        .unwrap();
+        let texts = ValuesSpec::Texts(vec!["3g".into(), "5g".into()]);
+        assert_eq!(c.sweep.axis(Param::Accel).0, Some(texts.clone()));
+        assert_eq!(texts.joined(), ValuesSpec::Text("3g,5g".into()));
+        assert_eq!(c.sweep.axis(Param::Mass).1, Some(3));
+        for (bad, needle) in [
+            ("[sweep]\nbase_radus = 0.3", "unknown field `base_radus`"),
+            ("[sweep]\nmass_num = 2.5", "mass_num"),
+            ("[sweep]\nk = [\"800\", 3]", "not a mix"),
+        ] {
+            let e = Config::from_toml(bad).unwrap_err();
+            assert!(e.contains(needle), "{bad}: {e}");
+        }
     }
 
     #[test]

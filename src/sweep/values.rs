@@ -127,6 +127,7 @@ fn expand_checked(
     names: AxisNames,
     zero_ok: bool,
 ) -> Result<Vec<f64>> {
+    let spec = &spec.joined();
     let (num_name, step_name) = (names.name("num"), names.name("step"));
     let bad = |m: String| Error::input(format!("{}: {m}", names.name("")));
     let parse = |t: &str| -> Result<f64> {
@@ -137,6 +138,7 @@ fn expand_checked(
     let values = match spec {
         ValuesSpec::Number(v) => vec![*v],
         ValuesSpec::List(l) => l.clone(),
+        ValuesSpec::Texts(_) => unreachable!("joined above"),
         ValuesSpec::Text(t) if t.contains("..") => {
             let (a, b) = t.split_once("..").ok_or_else(|| bad(format!("`{t}`")))?;
             let b = b.strip_prefix('=').unwrap_or(b);
