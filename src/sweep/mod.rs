@@ -666,33 +666,38 @@ pub fn evaluate_geometries(
     Ok(rows)
 }
 
+/// Candidates [c0, c1) of the whole sweep `plan`, geometry by geometry: `part` gives the
+/// items of one geometry's plan for its local range [from, to) (a shard's block may span
+/// several geometries); the items in candidate order.
+pub fn over_space<T>(
+    plan: &SweepPlan,
+    (c0, c1): (usize, usize),
+    mut part: impl FnMut(&SweepPlan, (usize, usize)) -> Result<Vec<T>>,
+) -> Result<Vec<T>> {
+    let per = plan.per_geometry();
+    let mut out = Vec::with_capacity(c1.saturating_sub(c0));
+    let mut c = c0;
+    while c < c1 {
+        let g = c / per;
+        let end = ((g + 1) * per).min(c1);
+        out.extend(part(&plan.geometry(g), (c - g * per, end - g * per))?);
+        c = end;
+    }
+    Ok(out)
+}
+
 /// The rows of candidates [c0, c1) of the whole sweep `plan` (every geometry they span) by
 /// `method`.
 pub fn rows_over_space(
     plan: &SweepPlan,
     be: &mut dyn Backend,
-    (c0, c1): (usize, usize),
+    range: (usize, usize),
     progress: &dyn crate::progress::Progress,
     method: Method,
 ) -> Result<Vec<Row>> {
-    let per = plan.per_geometry();
-    let mut rows = Vec::with_capacity(c1 - c0);
-    let mut c = c0;
-    while c < c1 {
-        let g = c / per;
-        let end = ((g + 1) * per).min(c1);
-        let sub = plan.geometry(g);
-        rows.extend(evaluate_with(
-            &sub,
-            be,
-            c - g * per,
-            end - g * per,
-            progress,
-            method,
-        )?);
-        c = end;
-    }
-    Ok(rows)
+    over_space(plan, range, |sub, (from, to)| {
+        evaluate_with(sub, be, from, to, progress, method)
+    })
 }
 
 /// The exact design curve of every geometry of `plan`, one after another (L_s inner).

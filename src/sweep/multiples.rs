@@ -12,6 +12,39 @@ use std::path::Path;
 /// The most panels one small-multiples figure holds (6 × 6).
 pub const MAX_PANELS: usize = 36;
 
+/// The contour figure a sweep draws over (k, L_s).
+pub enum Figure {
+    /// None, and why (the values are not evenly spaced, or too many geometries).
+    Skip(String),
+    /// One map: a (k, L_s) sweep.
+    Single,
+    /// Small multiples, one panel per geometry.
+    Panels,
+}
+
+/// Which [`Figure`] `plan` gets: maps need at least two evenly spaced values of both k and
+/// L_s, and small multiples at most [`MAX_PANELS`] geometries.
+pub fn figure(plan: &SweepPlan) -> Figure {
+    let even = super::values::evenly_spaced(&plan.ks) && super::values::evenly_spaced(&plan.lss);
+    let space = &plan.space;
+    if !even {
+        Figure::Skip(
+            "contour maps need at least two evenly spaced values of both k and L_s; none drawn"
+                .into(),
+        )
+    } else if space.is_empty() {
+        Figure::Single
+    } else if space.len() > MAX_PANELS {
+        Figure::Skip(format!(
+            "contour maps: {} geometries, more than the {MAX_PANELS} panels one figure shows; \
+                none drawn (the rows are all in sweep.csv)",
+            space.len()
+        ))
+    } else {
+        Figure::Panels
+    }
+}
+
 /// The most series one k_min plot draws: one per combination of the other axes' values.
 const MAX_SERIES: usize = 8;
 

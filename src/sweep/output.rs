@@ -7,7 +7,7 @@ use super::summary::{
     Candidate, CurveNote, DesignCurveRecord, ExactOptimum, GridOptimum, Margins, NoFeasibleDesign,
     Refined, SweepSummary, SweepTimings, WhyAtLargest,
 };
-use super::{values::evenly_spaced, SweepPlan};
+use super::SweepPlan;
 use crate::backend::{Backend, BackendInfo};
 use crate::error::{Error, Result};
 use crate::io::outdir::{write_file, OutputDir};
@@ -403,39 +403,32 @@ fn contour_maps(
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
     let mut plots = Vec::new();
     let mut notes = space.check(&plan.cfg)?;
-    if !(evenly_spaced(&plan.ks) && evenly_spaced(&plan.lss)) {
-        notes.push(
-            "contour maps need at least two evenly spaced values of both k and L_s; none drawn"
-                .to_string(),
-        );
-    } else if space.is_empty() {
-        for m in ["t_min", "t_max"] {
-            contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
-            plots.push(format!("{m}.png"));
+    use super::multiples::{figure, save_panels, Figure};
+    match figure(plan) {
+        Figure::Skip(note) => notes.push(note),
+        Figure::Single => {
+            for m in ["t_min", "t_max"] {
+                contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
+                plots.push(format!("{m}.png"));
+            }
         }
-    } else if space.len() > super::multiples::MAX_PANELS {
-        notes.push(format!(
-            "contour maps: {} geometries, more than the {} panels one figure shows; none \
-                drawn (the rows are all in sweep.csv)",
-            space.len(),
-            super::multiples::MAX_PANELS
-        ));
-    } else {
-        for m in ["t_min", "t_max"] {
-            let range = Some(metric_range(rows, m));
-            let panels = (0..space.len())
-                .map(|g| {
-                    let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
-                    let sub = plan.geometry(g);
-                    let title = format!("{} | ", space.label(g));
-                    let opt = optimum(r, plan.min_height);
-                    contour_image(&sub, r, m, (opt, c), (&title, range)).map(|(rgb, _)| rgb)
-                })
-                .collect::<Result<Vec<_>>>()?;
-            let what = if m == "t_min" { "T_min" } else { "T_max" };
-            let path = out.file(&format!("{m}.png"));
-            super::multiples::save_panels(plan, &panels, SLICE_SIZE, what, &path)?;
-            plots.push(format!("{m}.png"));
+        Figure::Panels => {
+            for m in ["t_min", "t_max"] {
+                let range = Some(metric_range(rows, m));
+                let panels = (0..space.len())
+                    .map(|g| {
+                        let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
+                        let title = format!("{} | ", space.label(g));
+                        let opt = optimum(r, plan.min_height);
+                        contour_image(&plan.geometry(g), r, m, (opt, c), (&title, range))
+                            .map(|(rgb, _)| rgb)
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                let what = if m == "t_min" { "T_min" } else { "T_max" };
+                let path = out.file(&format!("{m}.png"));
+                save_panels(plan, &panels, SLICE_SIZE, what, &path)?;
+                plots.push(format!("{m}.png"));
+            }
         }
     }
     if !space.is_empty() {

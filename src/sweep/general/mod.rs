@@ -771,26 +771,12 @@ pub fn rows_range_over_space(
     plan: &SweepPlan,
     be: &mut dyn Backend,
     method: Method,
-    (c0, c1): (usize, usize),
+    range: (usize, usize),
     progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<GeneralRow>> {
-    let per = plan.per_geometry();
-    let mut rows = Vec::with_capacity(c1.saturating_sub(c0));
-    let mut c = c0;
-    while c < c1 {
-        let g = c / per;
-        let end = ((g + 1) * per).min(c1);
-        let sub = plan.geometry(g);
-        rows.extend(rows_range(
-            &sub,
-            be,
-            method,
-            (c - g * per, end - g * per),
-            progress,
-        )?);
-        c = end;
-    }
-    Ok(rows)
+    crate::sweep::over_space(plan, range, |sub, part| {
+        rows_range(sub, be, method, part, progress)
+    })
 }
 
 /// [`curve`] of every geometry, one after another.

@@ -290,36 +290,27 @@ fn contour_maps(
     let space = &plan.space;
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
     let (mut plots, mut notes) = (Vec::new(), space.check(&plan.cfg)?);
-    let even = crate::sweep::values::evenly_spaced(&plan.ks)
-        && crate::sweep::values::evenly_spaced(&plan.lss);
-    if !even {
-        notes.push(
-            "the contour map needs at least two evenly spaced values of both k and L_s; none drawn"
-                .to_string(),
-        );
-    } else if space.is_empty() {
-        contour(plan, rows, (opt, curve), &out.file("accel_min.png"))?;
-        plots.push("accel_min.png".to_string());
-    } else if space.len() > crate::sweep::multiples::MAX_PANELS {
-        notes.push(format!(
-            "contour maps: {} geometries, more than the {} panels one figure shows; none \
-                drawn (the rows are all in sweep.csv)",
-            space.len(),
-            crate::sweep::multiples::MAX_PANELS
-        ));
-    } else {
-        let range = Some(accel_range(rows));
-        let panels = (0..space.len())
-            .map(|g| {
-                let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
-                let title = format!("{} | ", space.label(g));
-                let opt = grid_optimum(r, plan.min_height);
-                contour_image(&plan.geometry(g), r, (opt, c), (&title, range))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let path = out.file("accel_min.png");
-        crate::sweep::multiples::save_panels(plan, &panels, SLICE_SIZE, "accel_min", &path)?;
-        plots.push("accel_min.png".to_string());
+    use crate::sweep::multiples::{figure, save_panels, Figure};
+    match figure(plan) {
+        Figure::Skip(note) => notes.push(note),
+        Figure::Single => {
+            contour(plan, rows, (opt, curve), &out.file("accel_min.png"))?;
+            plots.push("accel_min.png".to_string());
+        }
+        Figure::Panels => {
+            let range = Some(accel_range(rows));
+            let panels = (0..space.len())
+                .map(|g| {
+                    let (r, c) = (&rows[g * per..(g + 1) * per], &curve[g * nl..(g + 1) * nl]);
+                    let title = format!("{} | ", space.label(g));
+                    let opt = grid_optimum(r, plan.min_height);
+                    contour_image(&plan.geometry(g), r, (opt, c), (&title, range))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let path = out.file("accel_min.png");
+            save_panels(plan, &panels, SLICE_SIZE, "accel_min", &path)?;
+            plots.push("accel_min.png".to_string());
+        }
     }
     if !space.is_empty() {
         let best: Vec<Option<f64>> = (0..space.len())
