@@ -158,28 +158,15 @@ impl GpuBackend {
         offset: usize,
         count: usize,
     ) -> wgpu::Buffer {
-        let points = self.points_buffer(job, offset, count);
-        let terms = self.ctx.storage_out(
-            "pose terms",
-            (count * std::mem::size_of::<GpuPoseTerms>()) as u64,
-        );
         let params = GpuParams {
             n_poses: count as u32,
             pose_offset: offset as u32,
             ..*base
         };
-        let params = self.ctx.storage_init("params", bytemuck::bytes_of(&params));
-        let wgs = workgroups_2d((count as u32).div_ceil(WG), self.max_wg());
-        self.ctx.dispatch(
-            enc,
-            Kernel::PoseTerms,
-            &[&params, &points, dirs, &terms],
-            wgs,
-        );
-        terms
+        self.batch_terms(enc, job, &[params], dirs, (offset, count))
     }
 
-    /// The uniform of one (pose chunk, candidate chunk) dispatch.
+    /// The params of one (pose chunk, candidate chunk) dispatch.
     fn chunk_params(
         &self,
         base: &GpuParams,
@@ -196,50 +183,82 @@ impl GpuBackend {
         self.ctx.storage_init("params", bytemuck::bytes_of(&p))
     }
 
-    /// A per-candidate reduction on the GPU (`reduce.wgsl`, `k_bounds.wgsl`): pose terms chunk
-    /// by chunk, then `kernel` over rows of candidate lanes × pose runs, its partials `P`
-    /// read back, converted and merged on the host in f64.
+    /// A per-candidate reduction on the GPU (`reduce.wgsl`, `k_bounds.wgsl`) of one job or a
+    /// batch of a design space's geometries (`jobs` sharing poses, directions and designs):
+    /// per chunk of poses one pose-terms dispatch for every geometry (terms geometry-major,
+    /// each geometry's `GpuParams` one element of the params binding), then `kernel` over rows
+    /// of candidate lanes (each carrying its geometry) × pose runs; its partials `P` read back,
+    /// converted and merged on the host in f64. Returns each job's results.
     fn reduce_partials<P: bytemuck::Pod, R: Copy + Default>(
         &mut self,
-        job: &EvalJob,
+        jobs: &[EvalJob],
         kernel: Kernel,
         convert: fn(&P) -> R,
         merge: fn(R, R) -> R,
-    ) -> Result<Vec<R>> {
-        job.check()?;
-        let n = job.poses.len();
-        let nc = job.designs.len();
-        let mut out = vec![R::default(); nc];
-        let base = Self::base_params(job);
-        let dirs = self.directions_buffer(job.dirs);
-        let cands = Self::candidates(job.designs);
+    ) -> Result<Vec<Vec<R>>> {
+        let Some(first) = jobs.first() else {
+            return Ok(Vec::new());
+        };
+        first.check()?;
+        let same = |j: &EvalJob| {
+            j.designs == first.designs && j.dirs == first.dirs && j.poses == first.poses
+        };
+        if !jobs.iter().all(same) {
+            return Err(Error::gpu(
+                "internal: a batch of geometries must share its poses, directions and designs",
+            ));
+        }
+        let (g_n, n, nc) = (jobs.len(), first.poses.len(), first.designs.len());
+        let bases: Vec<GpuParams> = jobs.iter().map(Self::base_params).collect();
+        let dirs = self.directions_buffer(first.dirs);
+        let one = Self::candidates(first.designs);
+        let cands: Vec<GpuCandidate> = (0..g_n as u32)
+            .flat_map(|g| one.iter().map(move |c| GpuCandidate { geometry: g, ..*c }))
+            .collect();
         let part_size = std::mem::size_of::<P>() as u64;
+        let mut out = vec![vec![R::default(); nc]; g_n];
+        let chunk = (self.pose_chunk() / g_n).max(1);
         let mut offset = 0;
         while offset < n {
-            let count = self.pose_chunk().min(n - offset);
-            let (gx, per) = self.reduction_shape(nc, count, part_size);
+            let count = chunk.min(n - offset);
+            let all = |n_candidates: usize| -> Vec<GpuParams> {
+                (bases.iter())
+                    .map(|b| GpuParams {
+                        n_poses: count as u32,
+                        n_candidates: n_candidates as u32,
+                        pose_offset: offset as u32,
+                        n_geometries: g_n as u32,
+                        ..*b
+                    })
+                    .collect()
+            };
             let mut enc = self.ctx.encoder();
-            let terms_buf = self.pose_terms(&mut enc, job, &base, &dirs, offset, count);
+            let terms = self.batch_terms(&mut enc, first, &all(0), &dirs, (offset, count));
             self.ctx.queue.submit([enc.finish()]);
-            for c0 in (0..nc).step_by(per) {
-                let c1 = (c0 + per).min(nc);
+            let total = cands.len();
+            let (gx, per) = self.reduction_shape(total, count, part_size);
+            for c0 in (0..total).step_by(per) {
+                let c1 = (c0 + per).min(total);
                 let parts = (c1 - c0) * gx as usize;
                 let mut enc = self.ctx.encoder();
                 let cand_buf = self
                     .ctx
                     .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
                 let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
-                let params = self.chunk_params(&base, count, c1 - c0, offset);
+                let params = self
+                    .ctx
+                    .storage_init("params", bytemuck::cast_slice(&all(c1 - c0)));
                 self.ctx.dispatch(
                     &mut enc,
                     kernel,
-                    &[&params, &terms_buf, &cand_buf, &part_buf],
+                    &[&params, &terms, &cand_buf, &part_buf],
                     [gx, ((c1 - c0) as u32).div_ceil(RWG)],
                 );
                 let res: Vec<P> = self.ctx.read_back(enc, &part_buf, parts)?;
                 for (k, p) in res.iter().enumerate() {
                     let c = c0 + k / gx as usize;
-                    out[c] = merge(out[c], convert(p));
+                    let (g, i) = (c / nc, c % nc);
+                    out[g][i] = merge(out[g][i], convert(p));
                 }
             }
             offset += count;
@@ -501,101 +520,31 @@ impl Backend for GpuBackend {
     }
 
     fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {
-        self.reduce_partials::<GpuKPartial, _>(job, Kernel::KBounds, from_k_partial, KBounds::merge)
+        let jobs = std::slice::from_ref(job);
+        let mut r = self.reduce_partials::<GpuKPartial, _>(
+            jobs,
+            Kernel::KBounds,
+            from_k_partial,
+            KBounds::merge,
+        )?;
+        Ok(r.remove(0))
     }
 
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>> {
+        Ok(self.reduce_space(std::slice::from_ref(job))?.remove(0))
+    }
+
+    fn reduce_space(&mut self, jobs: &[EvalJob]) -> Result<Vec<Vec<CandidateReduction>>> {
         self.reduce_partials::<GpuReducePartial, _>(
-            job,
+            jobs,
             Kernel::Reduce,
             from_partial,
             CandidateReduction::merge,
         )
     }
-
-    fn reduce_space(&mut self, jobs: &[EvalJob]) -> Result<Vec<Vec<CandidateReduction>>> {
-        match jobs {
-            [] => Ok(Vec::new()),
-            [job] => Ok(vec![self.reduce(job)?]),
-            _ => self.reduce_batch(jobs),
-        }
-    }
 }
 
 impl GpuBackend {
-    /// [`Backend::reduce_space`] on the device: per chunk of poses, one pose-terms dispatch
-    /// for every geometry (terms geometry-major, G × chunk) and reduction dispatches whose
-    /// candidates carry their geometry; each geometry's `GpuParams` is one element of the
-    /// params binding. The jobs must share poses, directions and designs.
-    fn reduce_batch(&mut self, jobs: &[EvalJob]) -> Result<Vec<Vec<CandidateReduction>>> {
-        let first = &jobs[0];
-        first.check()?;
-        let same = |j: &EvalJob| {
-            j.designs == first.designs && j.dirs == first.dirs && j.poses == first.poses
-        };
-        if !jobs.iter().all(same) {
-            return Err(Error::gpu(
-                "internal: a batch of geometries must share its poses, directions and designs",
-            ));
-        }
-        let (g_n, n, nc) = (jobs.len(), first.poses.len(), first.designs.len());
-        let bases: Vec<GpuParams> = jobs.iter().map(Self::base_params).collect();
-        let dirs = self.directions_buffer(first.dirs);
-        let one = Self::candidates(first.designs);
-        let cands: Vec<GpuCandidate> = (0..g_n as u32)
-            .flat_map(|g| one.iter().map(move |c| GpuCandidate { geometry: g, ..*c }))
-            .collect();
-        let part_size = std::mem::size_of::<GpuReducePartial>() as u64;
-        let mut out = vec![vec![CandidateReduction::default(); nc]; g_n];
-        let chunk = (self.pose_chunk() / g_n).max(1);
-        let mut offset = 0;
-        while offset < n {
-            let count = chunk.min(n - offset);
-            let all = |n_candidates: usize| -> Vec<GpuParams> {
-                (bases.iter())
-                    .map(|b| GpuParams {
-                        n_poses: count as u32,
-                        n_candidates: n_candidates as u32,
-                        pose_offset: offset as u32,
-                        n_geometries: g_n as u32,
-                        ..*b
-                    })
-                    .collect()
-            };
-            let mut enc = self.ctx.encoder();
-            let terms = self.batch_terms(&mut enc, first, &all(0), &dirs, (offset, count));
-            self.ctx.queue.submit([enc.finish()]);
-            let total = cands.len();
-            let (gx, per) = self.reduction_shape(total, count, part_size);
-            for c0 in (0..total).step_by(per) {
-                let c1 = (c0 + per).min(total);
-                let parts = (c1 - c0) * gx as usize;
-                let mut enc = self.ctx.encoder();
-                let cand_buf = self
-                    .ctx
-                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
-                let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
-                let params = self
-                    .ctx
-                    .storage_init("params", bytemuck::cast_slice(&all(c1 - c0)));
-                self.ctx.dispatch(
-                    &mut enc,
-                    Kernel::Reduce,
-                    &[&params, &terms, &cand_buf, &part_buf],
-                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
-                );
-                let res: Vec<GpuReducePartial> = self.ctx.read_back(enc, &part_buf, parts)?;
-                for (k, p) in res.iter().enumerate() {
-                    let c = c0 + k / gx as usize;
-                    let (g, i) = (c / nc, c % nc);
-                    out[g][i] = CandidateReduction::merge(out[g][i], from_partial(p));
-                }
-            }
-            offset += count;
-        }
-        Ok(out)
-    }
-
     /// The pose-terms dispatch of a batch: poses [offset, offset + count) of `job` for every
     /// geometry of `params` (one element each), into one geometry-major terms buffer.
     fn batch_terms(
