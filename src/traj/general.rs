@@ -11,8 +11,8 @@
 //! model's unique tensions, so the forward check runs through such stretches as it does there).
 
 use super::{bound_lines, jump_lines, least_margin, report_tail, swing_margin_deg};
-use super::{forward_track, sample_times, Dynamics, ForwardCheck, Margin, TrajData};
 use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation};
+use super::{Dynamics, ForwardCheck, Margin, TrajData};
 use crate::backend::Backend;
 use crate::error::Result;
 use crate::io::num;
@@ -427,29 +427,29 @@ pub struct CableTrajSummary {
 /// The samples (inverse dynamics, the forward check filled in), the jumps and the
 /// forward-check stretches of a general robot.
 pub fn simulate(plan: &TrajPlan) -> TrajData<CableSample, CableJump> {
-    let cd = CableDynamics::new(plan);
-    let path = plan.path.as_ref();
-    let mut samples: Vec<CableSample> = sample_times(path, plan.dt)
-        .iter()
-        .map(|&t| inverse_sample(&cd, path.state(t)))
-        .collect();
-    let jumps = cable_jumps(&cd, path);
-    let vjumps: Vec<f64> = jumps
-        .iter()
-        .filter(|j| j.velocity_jump.is_some())
-        .map(|j| j.t)
-        .collect();
-    let states: Vec<State> = samples.iter().map(|x| x.s).collect();
-    let accel = |s: &State, q: &Vec3| cd.acceleration(q, &cd.tensions(&s.p, &s.a).tension);
-    let (fd, stretches) = forward_track(path, &states, plan.fd_dt, &vjumps, &accel);
-    for (x, q) in samples.iter_mut().zip(fd) {
-        x.fd = q;
+    super::simulate_model(&CableDynamics::new(plan), plan)
+}
+
+impl super::TrajModel for CableDynamics {
+    type Sample = CableSample;
+    type Jump = CableJump;
+    fn inverse_sample(&self, s: State) -> CableSample {
+        inverse_sample(self, s)
     }
-    TrajData {
-        samples,
-        jumps,
-        velocity_jumps: vjumps,
-        stretches,
+    fn jumps(&self, path: &dyn crate::workspace::path::Path) -> Vec<CableJump> {
+        cable_jumps(self, path)
+    }
+    fn velocity_jump_at(j: &CableJump) -> Option<f64> {
+        j.velocity_jump.map(|_| j.t)
+    }
+    fn acceleration(&self, s: &State, q: &Vec3) -> Vec3 {
+        CableDynamics::acceleration(self, q, &self.tensions(&s.p, &s.a).tension)
+    }
+    fn state(x: &CableSample) -> State {
+        x.s
+    }
+    fn set_forward(x: &mut CableSample, q: Vec3) {
+        x.fd = q;
     }
 }
 

@@ -192,21 +192,65 @@ pub fn inverse_sample(dy: &Dynamics, s: State) -> Sample {
     }
 }
 
+/// What a trajectory needs of a robot's dynamics — the three-group model's [`Dynamics`] and a
+/// cable robot's [`general::CableDynamics`] — so that one simulation ([`simulate_model`]) and
+/// one forward check serve both.
+pub trait TrajModel {
+    type Sample;
+    type Jump;
+    /// Inverse dynamics and kinematics at one state.
+    fn inverse_sample(&self, s: State) -> Self::Sample;
+    /// The path's discontinuities and what they do to the tensions.
+    fn jumps(&self, path: &dyn Path) -> Vec<Self::Jump>;
+    /// The time of a jump where the velocity jumps (`None`: only the acceleration does).
+    fn velocity_jump_at(j: &Self::Jump) -> Option<f64>;
+    /// The platform's acceleration at `q` under the tensions inverse dynamics gives for the
+    /// reference state `s`.
+    fn acceleration(&self, s: &State, q: &Vec3) -> Vec3;
+    fn state(x: &Self::Sample) -> State;
+    /// Records the forward-dynamics position of a sample.
+    fn set_forward(x: &mut Self::Sample, q: Vec3);
+}
+
+impl TrajModel for Dynamics {
+    type Sample = Sample;
+    type Jump = Jump;
+    fn inverse_sample(&self, s: State) -> Sample {
+        inverse_sample(self, s)
+    }
+    fn jumps(&self, path: &dyn Path) -> Vec<Jump> {
+        jumps(self, path)
+    }
+    fn velocity_jump_at(j: &Jump) -> Option<f64> {
+        j.velocity_jump.map(|_| j.t)
+    }
+    fn acceleration(&self, s: &State, q: &Vec3) -> Vec3 {
+        Dynamics::acceleration(self, q, &self.inverse(&s.p, &s.a).0)
+    }
+    fn state(x: &Sample) -> State {
+        x.s
+    }
+    fn set_forward(x: &mut Sample, q: Vec3) {
+        x.fd = q;
+    }
+}
+
 /// Forward dynamics driven by the inverse-dynamics tensions, sample to sample with RK4
 /// substeps of at most `h`; resynchronised to the trajectory at velocity jumps (finite
-/// tensions cannot follow them). Fills `fd` in the samples; returns per-stretch errors.
-pub fn forward_check(
-    dy: &Dynamics,
+/// tensions cannot follow them). Fills the samples' forward positions; returns per-stretch
+/// errors.
+pub fn forward_check<M: TrajModel>(
+    model: &M,
     path: &dyn Path,
-    samples: &mut [Sample],
+    samples: &mut [M::Sample],
     h: f64,
     velocity_jumps: &[f64],
 ) -> Vec<Stretch> {
-    let states: Vec<State> = samples.iter().map(|x| x.s).collect();
-    let accel = |s: &State, q: &Vec3| dy.acceleration(q, &dy.inverse(&s.p, &s.a).0);
+    let states: Vec<State> = samples.iter().map(M::state).collect();
+    let accel = |s: &State, q: &Vec3| model.acceleration(s, q);
     let (fd, stretches) = forward_track(path, &states, h, velocity_jumps, &accel);
     for (x, q) in samples.iter_mut().zip(fd) {
-        x.fd = q;
+        M::set_forward(x, q);
     }
     stretches
 }
@@ -394,7 +438,6 @@ fn path_projection(
     save_png(out, &rgb, SLICE_SIZE)
 }
 
-/// Runs `wsmap traj`.
 /// The most RK4 steps the forward-dynamics check takes (about a minute on one core).
 pub const FD_MAX_STEPS: f64 = 2e7;
 
@@ -543,19 +586,20 @@ impl TrajPlan {
 
 /// Samples, inverse dynamics, discontinuities and the forward-dynamics check.
 pub fn simulate(plan: &TrajPlan) -> TrajData {
-    let dy = plan.dynamics();
+    simulate_model(&plan.dynamics(), plan)
+}
+
+/// [`simulate`] for any robot's dynamics `model`: the samples every `plan.dt` (inverse
+/// dynamics, the forward check filled in), the jumps and the forward-check stretches.
+pub fn simulate_model<M: TrajModel>(model: &M, plan: &TrajPlan) -> TrajData<M::Sample, M::Jump> {
     let path = plan.path.as_ref();
-    let mut samples: Vec<Sample> = sample_times(path, plan.dt)
+    let mut samples: Vec<M::Sample> = sample_times(path, plan.dt)
         .iter()
-        .map(|&t| inverse_sample(&dy, path.state(t)))
+        .map(|&t| model.inverse_sample(path.state(t)))
         .collect();
-    let jumps = jumps(&dy, path);
-    let velocity_jumps: Vec<f64> = jumps
-        .iter()
-        .filter(|j| j.velocity_jump.is_some())
-        .map(|j| j.t)
-        .collect();
-    let stretches = forward_check(&dy, path, &mut samples, plan.fd_dt, &velocity_jumps);
+    let jumps = model.jumps(path);
+    let velocity_jumps: Vec<f64> = jumps.iter().filter_map(M::velocity_jump_at).collect();
+    let stretches = forward_check(model, path, &mut samples, plan.fd_dt, &velocity_jumps);
     TrajData {
         samples,
         jumps,
