@@ -85,6 +85,26 @@ impl ModelRequest {
         Ok(c)
     }
 
+    /// The parameters this request sets over the configuration.
+    pub fn params_set(&self) -> Vec<crate::model::param::Param> {
+        use crate::model::param::Param;
+        [
+            (Param::Accel, self.accel.is_some()),
+            (Param::Fmin, self.fmin.is_some()),
+            (Param::Fmax, self.fmax.is_some()),
+            (Param::BaseRadius, self.base_radius.is_some()),
+            (Param::PlatformRadius, self.platform_radius.is_some()),
+            (Param::Mass, self.mass.is_some()),
+            (Param::RodLength, self.rod_length.is_some()),
+            (Param::Gravity, self.gravity.is_some()),
+            (Param::SwingLimitDeg, self.swing_limit.is_some()),
+            (Param::CompressionLimit, self.compression_limit.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(p, set)| set.then_some(p))
+        .collect()
+    }
+
     /// The configuration with one spring design (`k`, `ls` over the configuration's),
     /// validated.
     pub fn config(&self, k: Option<f64>, ls: Option<f64>) -> Result<Config> {
@@ -271,7 +291,13 @@ pub struct AxisRequest {
 /// `[sweep]` table's; one value is set in `cfg` (an acceleration keeps how it was written),
 /// several become an axis of the returned space. A flag that changes nothing for this robot
 /// (`--base-radius` with cable entries) is said on stderr, as for the other commands.
-fn resolve_axes(cfg: &mut Config, flags: &[AxisRequest]) -> Result<crate::sweep::space::Space> {
+/// `set`: the parameters the model request already set (one value each, as the Python
+/// module's scalars): like a flag, they override the file's axis.
+fn resolve_axes(
+    cfg: &mut Config,
+    flags: &[AxisRequest],
+    set: &[crate::model::param::Param],
+) -> Result<crate::sweep::space::Space> {
     use crate::model::config::ValuesSpec;
     use crate::model::param::Param;
     use crate::sweep::values::{expand_axis, AxisNames, Source};
@@ -280,6 +306,7 @@ fn resolve_axes(cfg: &mut Config, flags: &[AxisRequest]) -> Result<crate::sweep:
     for param in Param::ALL {
         let (given, source) = match flags.iter().find(|a| a.param == param) {
             Some(a) => ((a.values.clone(), a.num, a.step), Source::Flag),
+            None if set.contains(&param) => continue,
             None => (file.axis(param), Source::File),
         };
         let (values, num, step) = given;
@@ -358,7 +385,7 @@ impl SweepRequest {
     pub fn plan(&self) -> Result<crate::sweep::SweepRun> {
         use crate::model::config::ValuesSpec;
         let mut cfg = self.model.load()?;
-        let space = resolve_axes(&mut cfg, &self.axes)?;
+        let space = resolve_axes(&mut cfg, &self.axes, &self.model.params_set())?;
         cfg.validate()?;
         let f = &cfg.sweep;
         let spec =

@@ -278,6 +278,11 @@ def test_sweep_over_a_design_space_equals_sweep_csv(tmp_path):
     one = wsmap.sweep(np.linspace(200, 6000, 9), np.linspace(0.4, 1.2, 5), task=task, grid=8,
                       min_height=0.05, mass=[0.6], backend="cpu")
     assert "mass" not in one and dict(one["axes"]) == {}
+    # An argument overrides the config's [sweep] axis, as a flag does: a scalar mass is no axis.
+    cfg = {"sweep": {"mass": "0.4,0.8", "base_radius": "0.26,0.36"}}
+    over = wsmap.sweep([1000.0], [0.6], task=task, grid=6, min_height=0.05, mass=0.5,
+                       config=cfg, backend="cpu")
+    assert list(over["axes"]) == ["base_radius"] and "mass" not in over
     with pytest.raises(ValueError, match="mass"):
         wsmap.sweep([1000.0], [0.6], mass=[0.4, 0.4], backend="cpu")
 
