@@ -222,17 +222,17 @@ macro_rules! sweep_model_args {
 }
 
 sweep_model_args! {
+    BaseRadius: base_radius, base_radius_num, base_radius_step, "base-radius", "m", "Base circle radius R, m [default 0.3].";
+    PlatformRadius: platform_radius, platform_radius_num, platform_radius_step, "platform-radius", "m", "Platform radius r, m [default 0.1].";
+    RodLength: rod_length, rod_length_num, rod_length_step, "rod-length", "m", "Guide rod length S, m [default 0.4].";
+    Mass: mass, mass_num, mass_step, "mass", "kg", "Platform mass m, kg [default 0.6].";
+    Gravity: gravity, gravity_num, gravity_step, "gravity", "m/s²", "Gravitational acceleration g, m/s² [default 9.81].";
+    SwingLimitDeg: swing_limit, swing_limit_num, swing_limit_step, "swing-limit", "deg", "Leg swing limit from the z axis, degrees [default 45].";
+    CompressionLimit: compression_limit, compression_limit_num, compression_limit_step, "compression-limit", "fraction", "Largest spring compression, fraction of L_s [default 0.5].";
     Accel: accel, accel_num, accel_step, "accel", "A",
         "Acceleration magnitude required in every direction: `5g` or m/s²; `3g,5g` or `1g..=5g` sweep it [default 5g].";
     Fmin: fmin, fmin_num, fmin_step, "fmin", "N", "Least group tension f_min, N [default 10].";
     Fmax: fmax, fmax_num, fmax_step, "fmax", "N", "Largest group tension f_max, N [default: none].";
-    BaseRadius: base_radius, base_radius_num, base_radius_step, "base-radius", "m", "Base circle radius R, m [default 0.3].";
-    PlatformRadius: platform_radius, platform_radius_num, platform_radius_step, "platform-radius", "m", "Platform radius r, m [default 0.1].";
-    Mass: mass, mass_num, mass_step, "mass", "kg", "Platform mass m, kg [default 0.6].";
-    RodLength: rod_length, rod_length_num, rod_length_step, "rod-length", "m", "Guide rod length S, m [default 0.4].";
-    Gravity: gravity, gravity_num, gravity_step, "gravity", "m/s²", "Gravitational acceleration g, m/s² [default 9.81].";
-    SwingLimitDeg: swing_limit, swing_limit_num, swing_limit_step, "swing-limit", "deg", "Leg swing limit from the z axis, degrees [default 45].";
-    CompressionLimit: compression_limit, compression_limit_num, compression_limit_step, "compression-limit", "fraction", "Largest spring compression, fraction of L_s [default 0.5].";
     AnchorScale: anchor_scale, anchor_scale_num, anchor_scale_step, "anchor-scale", "factor", "A mechanism file's anchors scaled about the base centre [default 1].";
     AnchorScaleXy: anchor_scale_xy, anchor_scale_xy_num, anchor_scale_xy_step, "anchor-scale-xy", "factor", "A mechanism file's anchors scaled in x and y only [default 1].";
     AnchorScaleZ: anchor_scale_z, anchor_scale_z_num, anchor_scale_z_step, "anchor-scale-z", "factor", "A mechanism file's anchors scaled in z only [default 1].";
