@@ -402,7 +402,7 @@ fn contour_maps(
     let space = &plan.space;
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
     let mut plots = Vec::new();
-    let mut notes = space.check(&plan.cfg)?;
+    let mut notes = space.notes(&plan.cfg)?;
     use super::multiples::{figure, save_panels, Figure};
     match figure(plan) {
         Figure::Skip(note) => notes.push(note),
@@ -453,31 +453,10 @@ fn write(
     let req = &plan.cfg.requirements;
     let space = &plan.space;
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
-    let mut csv = String::with_capacity(rows.len() * 200);
-    csv.push_str(&space.header_prefix());
-    csv.push_str(SWEEP_HEADER);
-    csv.push('\n');
-    for (i, r) in rows.iter().enumerate() {
-        if !space.is_empty() {
-            csv.push_str(&space.row_prefix(i / per));
-        }
-        csv.push_str(&r.to_csv());
-        csv.push('\n');
-    }
+    let csv = space.prefixed_csv(SWEEP_HEADER, rows.iter().map(Row::to_csv), per);
     write_file(&out.file("sweep.csv"), csv.as_bytes())?;
-    let curve_csv = super::design::to_csv(curve);
-    let curve_csv = match space.is_empty() {
-        true => curve_csv,
-        // One row per (geometry, L_s): the geometry's values before the columns.
-        false => curve_csv
-            .lines()
-            .enumerate()
-            .map(|(j, line)| match j {
-                0 => format!("{}{line}\n", space.header_prefix()),
-                _ => format!("{}{line}\n", space.row_prefix((j - 1) / nl)),
-            })
-            .collect(),
-    };
+    // One row per (geometry, L_s): the geometry's values before the columns.
+    let curve_csv = space.prefixed_text(&super::design::to_csv(curve), nl);
     write_file(&out.file("design_curve.csv"), curve_csv.as_bytes())?;
     let exact = exact_optimum(plan, curve);
     let curve_notes: Vec<CurveNote> = curve

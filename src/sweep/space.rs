@@ -150,10 +150,9 @@ impl Space {
             .join(" × ")
     }
 
-    /// Checks every geometry: each parameter applies to the robot, and every combination is a
-    /// valid configuration (the error names the geometry). Returns the notes of parameters
-    /// that apply but change nothing.
-    pub fn check(&self, base: &Config) -> Result<Vec<String>> {
+    /// The notes of the axes that apply to `base`'s robot but change nothing (the platform
+    /// radius); an axis that cannot apply is an error naming its flag.
+    pub fn notes(&self, base: &Config) -> Result<Vec<String>> {
         let mut notes = Vec::new();
         for a in &self.axes {
             let note = a
@@ -162,11 +161,53 @@ impl Space {
                 .map_err(|m| Error::input(format!("--{}: {m}", a.name.flag())))?;
             notes.extend(note);
         }
+        Ok(notes)
+    }
+
+    /// Checks every geometry before any work: each parameter applies to the robot
+    /// ([`notes`](Self::notes), which it returns), and every combination is a valid
+    /// configuration (the error names the geometry).
+    pub fn check(&self, base: &Config) -> Result<Vec<String>> {
+        let notes = self.notes(base)?;
         for g in 0..self.len() {
             self.config(base, g).validate().map_err(|e| {
                 Error::input(format!("the sweep's geometry {}: {e}", self.label(g)))
             })?;
         }
         Ok(notes)
+    }
+
+    /// A CSV table with the axes' columns first: `header`, then `lines` (each without its
+    /// newline), line i after the values of geometry i / `per`; without axes, the table as it
+    /// is. Each geometry's values are written once, not once per line.
+    pub fn prefixed_csv(
+        &self,
+        header: &str,
+        lines: impl IntoIterator<Item = String>,
+        per: usize,
+    ) -> String {
+        let mut csv = self.header_prefix() + header;
+        csv.push('\n');
+        let mut prefix = (usize::MAX, String::new());
+        for (i, line) in lines.into_iter().enumerate() {
+            if !self.is_empty() {
+                let g = i / per;
+                if prefix.0 != g {
+                    prefix = (g, self.row_prefix(g));
+                }
+                csv.push_str(&prefix.1);
+            }
+            csv.push_str(&line);
+            csv.push('\n');
+        }
+        csv
+    }
+
+    /// [`prefixed_csv`](Self::prefixed_csv) of a whole CSV text (header line first), `per`
+    /// lines a geometry.
+    pub fn prefixed_text(&self, text: &str, per: usize) -> String {
+        let mut lines = text.lines();
+        let header = lines.next().unwrap_or_default();
+        self.prefixed_csv(header, lines.map(String::from), per)
     }
 }

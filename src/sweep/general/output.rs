@@ -289,7 +289,7 @@ fn contour_maps(
 ) -> Result<(Vec<String>, Vec<String>)> {
     let space = &plan.space;
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
-    let (mut plots, mut notes) = (Vec::new(), space.check(&plan.cfg)?);
+    let (mut plots, mut notes) = (Vec::new(), space.notes(&plan.cfg)?);
     use crate::sweep::multiples::{figure, save_panels, Figure};
     match figure(plan) {
         Figure::Skip(note) => notes.push(note),
@@ -338,26 +338,14 @@ fn write(
     let started = how.started;
     let space = &plan.space;
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
-    let mut csv = space.header_prefix() + GENERAL_SWEEP_HEADER;
-    csv.push('\n');
-    for (i, r) in rows.iter().enumerate() {
-        if !space.is_empty() {
-            csv.push_str(&space.row_prefix(i / per));
-        }
-        csv.push_str(&r.to_csv());
-        csv.push('\n');
-    }
+    let csv = space.prefixed_csv(
+        GENERAL_SWEEP_HEADER,
+        rows.iter().map(GeneralRow::to_csv),
+        per,
+    );
     write_file(&out.file("sweep.csv"), csv.as_bytes())?;
-    let curve_text = match space.is_empty() {
-        true => curve_csv(&curve),
-        // One row per (geometry, L_s): the geometry's values before the columns.
-        false => (curve_csv(&curve).lines().enumerate())
-            .map(|(j, line)| match j {
-                0 => format!("{}{line}\n", space.header_prefix()),
-                _ => format!("{}{line}\n", space.row_prefix((j - 1) / nl)),
-            })
-            .collect(),
-    };
+    // One row per (geometry, L_s): the geometry's values before the columns.
+    let curve_text = space.prefixed_text(&curve_csv(&curve), nl);
     write_file(&out.file("design_curve.csv"), curve_text.as_bytes())?;
     let opt = grid_optimum(rows, plan.min_height);
     let (plots, mut notes) = contour_maps(plan, rows, &curve, opt, &out)?;
