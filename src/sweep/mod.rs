@@ -263,50 +263,8 @@ pub fn evaluate_with(
     if method.resolve(be) == Method::Lines {
         return evaluate_lines(plan, be, c0, c1, progress);
     }
-    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
-    let mut rows = Vec::with_capacity(c1 - c0);
-    // Groups of candidates that share their task positions: one L_s each for the inscribed
-    // task, everything at once otherwise (in blocks, to keep progress moving).
-    let nk = plan.ks.len();
-    let mut c = c0;
-    while c < c1 {
-        let end = if plan.task.depends_on_ls() {
-            ((c / nk + 1) * nk).min(c1)
-        } else {
-            (c + 4096).min(c1)
-        };
-        let designs: Vec<Design> = (c..end).map(|i| plan.design(i)).collect();
-        // The group shares its task, hence its height (one L_s, or a fixed task).
-        let (tp, height) = plan.task_at(&designs[0]);
-        let poses = tp.as_poses();
-        let job = EvalJob {
-            mech,
-            req,
-            dirs: &plan.dirs,
-            designs: &designs,
-            poses,
-        };
-        let reds = be.reduce(&job)?;
-        for (d, r) in designs.iter().zip(&reds) {
-            let at = |i: u32| {
-                if i == backend::reduce::NO_INDEX {
-                    Vec3::repeat(f64::NAN)
-                } else {
-                    poses.point(i as usize)
-                }
-            };
-            rows.push(Row::new(
-                d,
-                height,
-                r,
-                req,
-                [at(r.t_min_at), at(r.t_max_at), at(r.accel_min_at)],
-            ));
-        }
-        progress.inc((end - c) as u64);
-        c = end;
-    }
-    Ok(rows)
+    let mut rows = brute_rows(std::slice::from_ref(plan), be, (c0, c1), progress)?;
+    Ok(rows.remove(0))
 }
 
 /// [`Method::Lines`]: one L_s at a time from the per-position lines; an L_s whose terms are
@@ -607,9 +565,7 @@ fn geometry_rows_and_curve(
 pub const GEOMETRY_BATCH: usize = 64;
 
 /// Every row of the geometries `batch` of `plan` by the brute force, one list per geometry
-/// (each in its candidate order): per candidate group (as [`evaluate_with`] groups them), the
-/// geometries whose task poses are the first one's reduced together by
-/// [`Backend::reduce_space`], any others one by one. The rows equal [`evaluate_with`]'s for
+/// (each in its candidate order); see [`brute_rows`]. The rows equal [`evaluate_with`]'s for
 /// each geometry (`tests/gpu.rs` holds the batch equal to each geometry's own reduction).
 pub fn evaluate_geometries(
     plan: &SweepPlan,
@@ -618,16 +574,33 @@ pub fn evaluate_geometries(
     progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<Vec<Row>>> {
     let subs: Vec<SweepPlan> = batch.iter().map(|&g| plan.geometry(g)).collect();
-    let (n, nk) = (plan.per_geometry(), plan.ks.len());
-    let mut rows: Vec<Vec<Row>> = subs.iter().map(|_| Vec::with_capacity(n)).collect();
-    let mut c = 0;
-    while c < n {
+    brute_rows(&subs, be, (0, plan.per_geometry()), progress)
+}
+
+/// The brute force's rows of candidates [c0, c1) of each of `subs` (one geometry's plans,
+/// sharing their candidates, directions and task), one list per plan. Candidates go in
+/// groups that share their task positions — one L_s each for the inscribed task, blocks of
+/// 4096 otherwise (to keep progress moving) —; per group, the plans whose task positions
+/// are the first one's are reduced together by [`Backend::reduce_space`] (on a GPU one
+/// dispatch), any others one by one.
+fn brute_rows(
+    subs: &[SweepPlan],
+    be: &mut dyn Backend,
+    (c0, c1): (usize, usize),
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<Vec<Row>>> {
+    let plan = &subs[0];
+    let nk = plan.ks.len();
+    let mut rows: Vec<Vec<Row>> = subs.iter().map(|_| Vec::with_capacity(c1 - c0)).collect();
+    let mut c = c0;
+    while c < c1 {
         let end = if plan.task.depends_on_ls() {
-            ((c / nk + 1) * nk).min(n)
+            ((c / nk + 1) * nk).min(c1)
         } else {
-            (c + 4096).min(n)
+            (c + 4096).min(c1)
         };
         let designs: Vec<Design> = (c..end).map(|i| plan.design(i)).collect();
+        // A group shares its task, hence its height (one L_s, or a fixed task).
         let tasks: Vec<(task::TaskPoses, f64)> =
             subs.iter().map(|s| s.task_at(&designs[0])).collect();
         let job = |i: usize| EvalJob {
