@@ -610,6 +610,9 @@ fn cable_bench(be: &mut dyn Backend, grid: &Grid, repeat: usize) -> Result<Vec<C
             anchors: &anchors,
             leg: false,
             points: &points,
+            rigid: None,
+            orientations: crate::backend::Orientations::REFERENCE,
+            spatial: false,
         };
         let mut best = f64::INFINITY;
         for _ in 0..repeat {

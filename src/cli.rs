@@ -138,6 +138,14 @@ pub struct CommonModelArgs {
     /// Largest spring compression, fraction of L_s [default 0.5].
     #[arg(long, value_name = "fraction", allow_negative_numbers = true)]
     pub compression_limit: Option<f64>,
+    /// A rigid platform's angular acceleration required in every direction with the linear
+    /// one, rad/s² [default 0].
+    #[arg(long, value_name = "rad/s²", allow_negative_numbers = true)]
+    pub angular_accel: Option<f64>,
+    /// A rigid platform's least distance between two cable segments, m: closer poses count
+    /// as infeasible [default: not checked].
+    #[arg(long, value_name = "m", allow_negative_numbers = true)]
+    pub cable_clearance: Option<f64>,
 }
 
 impl CommonModelArgs {
@@ -154,6 +162,8 @@ impl CommonModelArgs {
             gravity: self.gravity,
             swing_limit: self.swing_limit,
             compression_limit: self.compression_limit,
+            angular_accel: self.angular_accel,
+            cable_clearance: self.cable_clearance,
         }
     }
 }
@@ -407,6 +417,7 @@ impl EvalArgs {
             dirs: self.dirs.request(),
             points: self.points.clone(),
             output: self.output.clone(),
+            orientation: self.orientation.clone(),
             run: self.run.options(),
         }
         .plan()
@@ -473,6 +484,10 @@ pub struct EvalArgs {
     /// Output CSV file (default, or `-`: standard output).
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// A rigid platform's orientation at every position, roll,pitch,yaw in degrees
+    /// (R = Rz(yaw)·Ry(pitch)·Rx(roll)) [default 0,0,0; or the file's roll,pitch,yaw columns].
+    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
+    pub orientation: Option<String>,
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]

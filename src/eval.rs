@@ -4,8 +4,9 @@
 
 use crate::backend;
 use crate::error::{Error, Result};
-use crate::io::{num, points::read_points, AtomicFile};
+use crate::io::{num, points::read_poses, points::Poses, AtomicFile};
 use crate::model::Config;
+use crate::physics::spatial::Orientation;
 use crate::physics::{Directions, PoseEval, Vec3};
 use crate::ui::RunOptions;
 use serde::Serialize;
@@ -56,6 +57,9 @@ pub struct EvalPlan {
     pub points: PathBuf,
     /// The output CSV; `None` is standard output.
     pub output: Option<PathBuf>,
+    /// `--orientation R,P,Y` (a rigid platform's orientation at every position that the file
+    /// does not give one).
+    pub orientation: Option<Orientation>,
     pub run: RunOptions,
 }
 
@@ -66,8 +70,12 @@ impl EvalPlan {
         dirs: Directions,
         points: PathBuf,
         output: Option<PathBuf>,
+        orientation: Option<Orientation>,
         run: RunOptions,
     ) -> Result<EvalPlan> {
+        if orientation.is_some() && !config.cables.is_spatial() {
+            return Err(not_rigid("--orientation"));
+        }
         let output = output.filter(|p| p.as_os_str() != "-");
         if run.json && output.is_none() {
             return Err(Error::input(
@@ -79,9 +87,55 @@ impl EvalPlan {
             dirs,
             points,
             output,
+            orientation,
             run,
         })
     }
+}
+
+/// The refusal of an orientation for a platform that only translates.
+pub fn not_rigid(what: &str) -> Error {
+    Error::input(format!(
+        "{what}: this robot's platform only translates (no cable has an attach point), so it \
+            has no orientation; orientations apply to a rigid platform (docs/MODEL.md §11)"
+    ))
+}
+
+/// The exact header of `eval`'s output for a rigid platform (docs/MODEL.md §11): the pose,
+/// the exact capability, the flags, the five 1-based cables of the limiting facet and the
+/// least distance between two cable segments; a six-cable robot (unique tensions) adds its
+/// tensions at rest, [`SQUARE_TENSIONS`].
+pub const SPATIAL_EVAL_HEADER: &str = "x,y,z,roll,pitch,yaw,accel_max,reachable,feasible,facet_1,facet_2,facet_3,facet_4,facet_5,clearance";
+
+/// The columns a six-cable rigid platform adds: its unique tensions at rest, N.
+pub const SQUARE_TENSIONS: &str = "t1,t2,t3,t4,t5,t6";
+
+/// One row of a rigid platform's output (no newline).
+pub fn format_spatial_row(
+    p: &Vec3,
+    o: &Orientation,
+    e: &crate::physics::cables::GeneralEval,
+    tensions: Option<&Option<[f64; 6]>>,
+) -> String {
+    let mut f: Vec<String> = [p.x, p.y, p.z]
+        .into_iter()
+        .chain(o.rpy_deg)
+        .map(num)
+        .collect();
+    f.push(num(e.accel_max));
+    f.push(u8::from(e.reachable).to_string());
+    f.push(u8::from(e.feasible).to_string());
+    let mut facet = e.facet.iter().flat_map(|f| f.cables());
+    f.extend((0..5).map(|_| facet.next().map_or(String::new(), |i| (i + 1).to_string())));
+    f.push(
+        e.clearance
+            .filter(|c| c.is_finite())
+            .map_or(String::new(), num),
+    );
+    if let Some(t) = tensions {
+        f.extend((0..6).map(|i| t.map_or(String::new(), |t| num(t[i]))));
+    }
+    f.join(",")
 }
 
 /// The exact header of `eval`'s output for a general cable robot (`[[mechanism.cable]]`):
@@ -95,14 +149,22 @@ pub struct EvalResult {
     pub evals: Vec<PoseEval>,
     /// For a general cable robot, the exact test at every position (`evals` is then empty).
     pub general: Option<Vec<crate::physics::cables::GeneralEval>>,
+    /// A rigid platform's orientation at every position (empty for other robots).
+    pub orientations: Vec<Orientation>,
+    /// A six-cable rigid platform's unique tensions at rest at every position (empty for
+    /// other robots; `None` where the cables do not span the wrench space).
+    pub tensions: Vec<Option<[f64; 6]>>,
     pub backend: crate::backend::BackendInfo,
 }
 
 /// One row of the general robot's output (no newline).
 pub fn format_general_row(p: &Vec3, e: &crate::physics::cables::GeneralEval) -> String {
-    let (i, j) = e.facet.map_or((String::new(), String::new()), |(i, j)| {
-        ((i + 1).to_string(), (j + 1).to_string())
-    });
+    let mut c = e
+        .facet
+        .iter()
+        .flat_map(|f| f.cables())
+        .map(|i| (i + 1).to_string());
+    let (i, j) = (c.next().unwrap_or_default(), c.next().unwrap_or_default());
     format!(
         "{},{},{},{},{},{},{i},{j}",
         num(p.x),
@@ -141,13 +203,77 @@ fn check(plan: &EvalPlan) -> Result<()> {
 
 /// Evaluates `points` (read from the plan's file) on `be` (a general cable robot: the
 /// hyperplane-shifting test, `Backend::evaluate_cables`).
+/// The positions with their orientations: a rigid platform's from the file's roll,pitch,yaw
+/// columns or `--orientation` (not both), the identity where neither is given; none for a
+/// platform that only translates (whose file must not orient it).
+pub fn resolve_poses(
+    plan: &EvalPlan,
+    (points, rpy): Poses,
+) -> Result<(Vec<Vec3>, Vec<Orientation>)> {
+    if !plan.config.cables.is_spatial() {
+        if rpy.is_some() {
+            return Err(not_rigid(&format!(
+                "the roll,pitch,yaw columns of {}",
+                plan.points.display()
+            )));
+        }
+        return Ok((points, Vec::new()));
+    }
+    let orientations = match (rpy, plan.orientation) {
+        (Some(_), Some(_)) => {
+            return Err(Error::input(format!(
+                "--orientation and the roll,pitch,yaw columns of {}: give one (the columns \
+                    orient each position, the flag every one)",
+                plan.points.display()
+            )))
+        }
+        (Some(r), None) => r
+            .into_iter()
+            .map(|rpy_deg| Orientation { rpy_deg })
+            .collect(),
+        (None, o) => vec![o.unwrap_or(Orientation::IDENTITY); points.len()],
+    };
+    Ok((points, orientations))
+}
+
+/// Evaluates the positions (and a rigid platform's orientations, [`resolve_poses`]) on `be`.
 pub fn compute(
     plan: &EvalPlan,
-    points: Vec<Vec3>,
+    (points, orientations): (Vec<Vec3>, Vec<Orientation>),
     be: &mut dyn backend::Backend,
 ) -> Result<EvalResult> {
     let cfg = &plan.config;
     check(plan)?;
+    if let Some(rigid) = cfg.cables.rigid() {
+        if orientations.len() != points.len() {
+            return Err(Error::input(
+                "internal: one orientation per position expected",
+            ));
+        }
+        let anchors = cfg.anchors();
+        let job = backend::CableJob::of(cfg, &anchors, &points)
+            .rigid(&rigid, backend::Orientations::Each(&orientations));
+        let general = be.evaluate_cables(&job)?;
+        let tensions = if anchors.len() == 6 {
+            points
+                .iter()
+                .zip(&orientations)
+                .map(|(p, o)| {
+                    crate::physics::spatial::rest_tensions(&cfg.mechanism, &anchors, &rigid, p, o)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        return Ok(EvalResult {
+            points,
+            evals: Vec::new(),
+            general: Some(general),
+            orientations,
+            tensions,
+            backend: be.info(),
+        });
+    }
     if !cfg.cables.is_square() {
         let anchors = cfg.anchors();
         let general = be.evaluate_cables(&backend::CableJob::of(cfg, &anchors, &points))?;
@@ -155,6 +281,8 @@ pub fn compute(
             points,
             evals: Vec::new(),
             general: Some(general),
+            orientations: Vec::new(),
+            tensions: Vec::new(),
             backend: be.info(),
         });
     }
@@ -169,6 +297,8 @@ pub fn compute(
         points,
         evals,
         general: None,
+        orientations: Vec::new(),
+        tensions: Vec::new(),
         backend: be.info(),
     })
 }
@@ -183,10 +313,22 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
     // The plan and the positions first: a refusal comes before the backend is chosen (and
     // before its one-line choice is printed).
     check(plan)?;
-    let points = read_points(&plan.points)?;
+    let poses = resolve_poses(plan, read_poses(&plan.points)?)?;
     let mut be = backend::select_for(plan.run.backend, plan.run.quiet, &plan.config)?;
-    let r = compute(plan, points, be.as_mut())?;
+    let r = compute(plan, poses, be.as_mut())?;
     let write = |w: &mut dyn Write| match &r.general {
+        Some(g) if !r.orientations.is_empty() => {
+            let square = !r.tensions.is_empty();
+            match square {
+                true => writeln!(w, "{SPATIAL_EVAL_HEADER},{SQUARE_TENSIONS}")?,
+                false => writeln!(w, "{SPATIAL_EVAL_HEADER}")?,
+            }
+            for (j, (p, e)) in r.points.iter().zip(g).enumerate() {
+                let row = format_spatial_row(p, &r.orientations[j], e, r.tensions.get(j));
+                writeln!(w, "{row}")?;
+            }
+            Ok(())
+        }
         Some(g) => {
             writeln!(w, "{GENERAL_EVAL_HEADER}")?;
             for (p, e) in r.points.iter().zip(g) {
@@ -215,6 +357,10 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
     };
     if singular > 0 {
         let why = match r.general {
+            Some(_) if !r.orientations.is_empty() => "an attach point on its anchor, or \
+                cable wrenches that do not span the six-dimensional wrench space; their \
+                accel_max is NaN"
+                .to_string(),
             Some(_) => "on an anchor, or every cable in one plane; their accel_max is \
                 NaN"
             .to_string(),

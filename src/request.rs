@@ -6,6 +6,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::{Accel, Config};
+use crate::physics::spatial::Orientation;
 use crate::physics::{Directions, Vec3};
 use crate::sweep::Method;
 use crate::ui::RunOptions;
@@ -37,6 +38,10 @@ pub struct ModelRequest {
     pub gravity: Option<f64>,
     pub swing_limit: Option<f64>,
     pub compression_limit: Option<f64>,
+    /// A rigid platform's required angular acceleration, rad/s².
+    pub angular_accel: Option<f64>,
+    /// A rigid platform's least cable clearance, m.
+    pub cable_clearance: Option<f64>,
 }
 
 fn set<T>(slot: &mut T, v: Option<T>) {
@@ -67,6 +72,10 @@ impl ModelRequest {
         set(&mut c.requirements.fmin, self.fmin);
         if self.fmax.is_some() {
             c.requirements.fmax = self.fmax;
+        }
+        set(&mut c.requirements.angular_accel, self.angular_accel);
+        if self.cable_clearance.is_some() {
+            c.requirements.cable_clearance = self.cable_clearance;
         }
         if !c.cables.cables.is_empty() {
             // A cable robot's geometry is its anchors; its cables meet at the platform centre.
@@ -234,6 +243,8 @@ pub struct EvalRequest {
     pub dirs: DirectionsRequest,
     pub points: PathBuf,
     pub output: Option<PathBuf>,
+    /// `--orientation R,P,Y`'s text.
+    pub orientation: Option<String>,
     pub run: RunOptions,
 }
 
@@ -244,9 +255,39 @@ impl EvalRequest {
             self.dirs.resolve()?,
             self.points.clone(),
             self.output.clone(),
+            self.orientation
+                .as_deref()
+                .map(|t| parse_orientation(t, "--orientation"))
+                .transpose()?,
             self.run,
         )
     }
+}
+
+/// `R,P,Y`: roll, pitch, yaw in degrees (R = Rz(yaw)·Ry(pitch)·Rx(roll)); `what` names the
+/// input in errors.
+pub fn parse_orientation(text: &str, what: &str) -> Result<Orientation> {
+    let bad = |why: &str| {
+        Error::input(format!(
+            "{what} `{text}`: {why} (write roll,pitch,yaw in degrees, e.g. 0,10,-30)"
+        ))
+    };
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|s| s.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| bad("not three numbers"))?;
+    let rpy_deg = <[f64; 3]>::try_from(v.as_slice()).map_err(|_| bad("not three numbers"))?;
+    if rpy_deg.iter().any(|a| !a.is_finite()) {
+        return Err(bad("an angle is not a finite number"));
+    }
+    if rpy_deg
+        .iter()
+        .any(|a| a.abs() > crate::io::points::MAX_ANGLE_DEG)
+    {
+        return Err(bad("an angle beyond 10000 degrees"));
+    }
+    Ok(Orientation { rpy_deg })
 }
 
 /// `wsmap sweep`: the candidates as `--k`/`--ls` values (`a..=b` with a count or step, a

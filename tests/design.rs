@@ -31,6 +31,7 @@ fn plan(
             accel: Accel::from_g(accel_g),
             fmin: 10.0,
             fmax,
+            ..Default::default()
         },
         ..Default::default()
     };

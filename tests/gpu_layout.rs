@@ -135,6 +135,20 @@ fn shared_structs_match_their_rust_mirrors() {
         GpuCableOut,
         [accel_max, facet, flags, rest_accel]
     );
+    let s = module(Kernel::Spatial);
+    check_layout!(
+        &s,
+        "SpatialInfo",
+        GpuSpatialInfo,
+        [n_cables, per_point, pad0, pad1, com, inertia0, inertia1, inertia2, angular]
+    );
+    check_layout!(&s, "Rotation", GpuRotation, [r0, r1, r2]);
+    check_layout!(
+        &s,
+        "SpatialOut",
+        GpuCableOut,
+        [accel_max, facet, flags, rest_accel]
+    );
     check_layout!(
         &module(Kernel::KBounds),
         "KPartial",

@@ -253,6 +253,7 @@ fn acceleration_capability_is_where_the_bound_meets_the_limit() {
                 accel: Accel::from_mps2(0.0),
                 fmin: 10.0,
                 fmax,
+                ..Default::default()
             };
             let cap = evaluate(&mech, &design, &req, &Directions::Exact, &p).accel_max;
             if !(cap > 0.0 && cap.is_finite()) {

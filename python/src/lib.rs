@@ -179,6 +179,7 @@ fn common(
         gravity: m[4],
         swing_limit: m[5],
         compression_limit: m[6],
+        ..Default::default()
     })
 }
 
@@ -311,14 +312,8 @@ fn evaluate<'py>(
             out.set_item("accel_max", column(py, &g, |e| e.accel_max))?;
             out.set_item("reachable", column(py, &g, |e| e.reachable))?;
             out.set_item("feasible", column(py, &g, |e| e.feasible))?;
-            out.set_item(
-                "facet_i",
-                column(py, &g, |e| e.facet.map_or(0, |f| f.0 as i64 + 1)),
-            )?;
-            out.set_item(
-                "facet_j",
-                column(py, &g, |e| e.facet.map_or(0, |f| f.1 as i64 + 1)),
-            )?;
+            out.set_item("facet_i", column(py, &g, |e| facet_cable(e, 0)))?;
+            out.set_item("facet_j", column(py, &g, |e| facet_cable(e, 1)))?;
             return Ok(out);
         }
     };
@@ -880,4 +875,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(devices_json, m)?)?;
     Ok(())
+}
+
+/// The 1-based `n`th cable of the facet limiting `e` (0: none).
+fn facet_cable(e: &wsmap::physics::cables::GeneralEval, n: usize) -> i64 {
+    e.facet
+        .and_then(|f| f.cables().nth(n))
+        .map_or(0, |i| i as i64 + 1)
 }

@@ -300,6 +300,10 @@ impl Backend for CpuBackend {
     }
 
     fn evaluate_cables(&mut self, job: &CableJob) -> Result<Vec<GeneralEval>> {
+        job.check()?;
+        if let Some(rigid) = job.rigid {
+            return Ok(evaluate_spatial_cpu(job, rigid));
+        }
         Ok(job
             .points
             .par_iter()
@@ -369,6 +373,36 @@ impl Backend for CpuBackend {
     }
 }
 
+/// A rigid platform's cables at every point (and orientation), then the clearances.
+fn evaluate_spatial_cpu(
+    job: &CableJob,
+    rigid: &crate::physics::spatial::Rigid,
+) -> Vec<GeneralEval> {
+    use crate::physics::spatial::{apply_clearance, combine, evaluate_spatial};
+    job.points
+        .par_iter()
+        .enumerate()
+        .map(|(j, p)| {
+            let os = job.orientations.of(j);
+            let mut e = os
+                .iter()
+                .map(|o| evaluate_spatial(job.mech, job.req, job.anchors, rigid, p, o))
+                .reduce(combine)
+                .unwrap_or_else(GeneralEval::singular);
+            if !e.singular {
+                apply_clearance(
+                    job.anchors,
+                    rigid,
+                    job.req,
+                    os.iter().map(|o| (*p, *o)),
+                    &mut e,
+                );
+            }
+            e
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -412,6 +446,7 @@ mod tests {
                 accel: Accel::from_g(3.0),
                 fmin: 10.0,
                 fmax,
+                ..Default::default()
             };
             let job = EvalJob {
                 mech: &mech,

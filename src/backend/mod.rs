@@ -138,7 +138,8 @@ impl EvalJob<'_> {
 }
 
 /// A general cable robot's evaluation: the mechanism's mass, gravity and (with `leg`) its
-/// leg limits, the design (the leg's spring), the requirements, the anchors, the points.
+/// leg limits, the design (the leg's spring), the requirements, the anchors, the points; for a
+/// rigid platform (docs/MODEL.md §11) also its attachment points, inertia and orientations.
 #[derive(Clone, Copy, Debug)]
 pub struct CableJob<'a> {
     pub mech: &'a Mechanism,
@@ -147,6 +148,36 @@ pub struct CableJob<'a> {
     pub anchors: &'a [Vec3],
     pub leg: bool,
     pub points: &'a [Vec3],
+    /// The rigid platform; `None`: a translating point mass.
+    pub rigid: Option<&'a Rigid>,
+    /// Its orientations (ignored without `rigid`).
+    pub orientations: Orientations<'a>,
+    /// Whether the configuration's platform is rigid: a job built for one without `rigid` is
+    /// refused rather than computed as a point mass.
+    pub spatial: bool,
+}
+
+/// The orientations of a rigid platform's poses.
+#[derive(Clone, Copy, Debug)]
+pub enum Orientations<'a> {
+    /// One per point.
+    Each(&'a [Orientation]),
+    /// Every point at each of them, combined (the total-orientation workspace:
+    /// [`crate::physics::spatial::combine`]).
+    Every(&'a [Orientation]),
+}
+
+impl Orientations<'_> {
+    /// The platform at its reference orientation (roll = pitch = yaw = 0).
+    pub const REFERENCE: Orientations<'static> = Orientations::Every(&[Orientation::IDENTITY]);
+
+    /// The orientations of point `j`.
+    pub fn of(&self, j: usize) -> &[Orientation] {
+        match *self {
+            Orientations::Each(o) => std::slice::from_ref(&o[j]),
+            Orientations::Every(o) => o,
+        }
+    }
 }
 
 impl<'a> CableJob<'a> {
@@ -159,9 +190,41 @@ impl<'a> CableJob<'a> {
             anchors,
             leg: cfg.cables.has_leg(),
             points,
+            rigid: None,
+            orientations: Orientations::REFERENCE,
+            spatial: cfg.cables.is_spatial(),
+        }
+    }
+
+    /// This job for the rigid platform `rigid` at `orientations`.
+    pub fn rigid(self, rigid: &'a Rigid, orientations: Orientations<'a>) -> Self {
+        CableJob {
+            rigid: Some(rigid),
+            orientations,
+            ..self
+        }
+    }
+
+    /// Refuses a rigid platform's job without its platform, orientations that do not match
+    /// the points, and an empty orientation set.
+    pub fn check(&self) -> Result<()> {
+        if self.spatial && self.rigid.is_none() {
+            return Err(Error::input(
+                "internal: a rigid platform's cables evaluated as a point mass (build the job \
+                    with CableJob::rigid)",
+            ));
+        }
+        match self.orientations {
+            Orientations::Each(o) if o.len() != self.points.len() => {
+                Err(Error::input("internal: one orientation per point expected"))
+            }
+            Orientations::Every([]) => Err(Error::input("no orientations to evaluate")),
+            _ => Ok(()),
         }
     }
 }
+
+use crate::physics::spatial::{Orientation, Rigid};
 
 /// A compute backend.
 pub trait Backend {
@@ -240,7 +303,10 @@ pub fn select_for(
     cfg: &crate::model::Config,
 ) -> Result<Box<dyn Backend>> {
     let cables = cfg.cables.cables.len();
-    let max = gpu::layout::MAX_CABLES as usize;
+    let max = match cfg.cables.is_spatial() {
+        true => gpu::layout::MAX_SPATIAL_CABLES as usize,
+        false => gpu::layout::MAX_CABLES as usize,
+    };
     match choice {
         BackendChoice::Cpu => Ok(Box::new(cpu::CpuBackend::new())),
         BackendChoice::Gpu => Ok(Box::new(gpu::GpuBackend::new()?)),

@@ -22,6 +22,72 @@ pub fn read_points(path: &Path) -> Result<Vec<Vec3>> {
     parse_points(reader, &name)
 }
 
+/// Positions and, where the file has `roll,pitch,yaw` columns (all three: degrees), the
+/// platform's orientation at each.
+pub type Poses = (Vec<Vec3>, Option<Vec<[f64; 3]>>);
+
+/// The most an angle may be, degrees (far beyond any turn; keeps sin and cos accurate).
+pub const MAX_ANGLE_DEG: f64 = 1e4;
+
+/// [`read_points`] with optional `roll,pitch,yaw` columns (all three or none).
+pub fn read_poses(path: &Path) -> Result<Poses> {
+    let name = if path.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    };
+    let reader: Box<dyn Read> = if path.as_os_str() == "-" {
+        Box::new(std::io::stdin().lock())
+    } else {
+        Box::new(std::fs::File::open(path).map_err(|e| Error::io(path, e))?)
+    };
+    let mut text = Vec::new();
+    BoundedLines {
+        inner: reader,
+        since_newline: 0,
+    }
+    .read_to_end(&mut text)
+    .map_err(|e| Error::input(format!("{name}: {e}")))?;
+    let first = text.split(|&b| b == b'\n').next().unwrap_or_default();
+    let header: Vec<String> = String::from_utf8_lossy(first)
+        .split(',')
+        .map(|h| h.trim().to_ascii_lowercase())
+        .collect();
+    let angles = ["roll", "pitch", "yaw"];
+    let present: Vec<&str> = angles
+        .into_iter()
+        .filter(|a| header.iter().any(|h| h == a))
+        .collect();
+    let points = parse_points(text.as_slice(), &name)?;
+    match present.len() {
+        0 => Ok((points, None)),
+        3 => {
+            let rpy = parse_columns(text.as_slice(), &name, angles)?;
+            if let Some(i) = rpy
+                .iter()
+                .position(|r| r.iter().any(|v| v.abs() > MAX_ANGLE_DEG))
+            {
+                return Err(Error::input(format!(
+                    "{name}: line {}: an angle beyond {MAX_ANGLE_DEG} degrees",
+                    i + 2
+                )));
+            }
+            Ok((points, Some(rpy)))
+        }
+        _ => Err(Error::input(format!(
+            "{name}: the header names {} but not {}: an orientation is all of roll,pitch,yaw \
+                (degrees), or none of them",
+            present.join(","),
+            angles
+                .iter()
+                .filter(|a| !present.contains(a))
+                .copied()
+                .collect::<Vec<_>>()
+                .join(",")
+        ))),
+    }
+}
+
 /// Parses position CSV from any reader; `name` is used in error messages.
 pub fn parse_points(reader: impl Read, name: &str) -> Result<Vec<Vec3>> {
     let rows = parse_columns(reader, name, ["x", "y", "z"])?;

@@ -24,13 +24,38 @@ pub struct Config {
     pub sweep: SweepFile,
 }
 
-/// One cable of a general robot: its anchor, m (base frame, z down). The cable runs from the
-/// platform centre to the anchor (all cable lines meet at the centre: pure translation).
+/// One cable of a general robot: its anchor, m (base frame, z down), and where it holds the
+/// platform. Without `attach` (or with `attach = [0, 0, 0]` on every cable) the cable runs
+/// from the platform centre to the anchor (all cable lines meet at the centre: pure
+/// translation); with attachment points the platform is a rigid body with six degrees of
+/// freedom (docs/MODEL.md §11).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Cable {
     #[serde(deserialize_with = "three_numbers")]
     pub anchor: [f64; 3],
+    /// The cable's point on the platform b_i, platform frame, m.
+    #[serde(
+        default,
+        deserialize_with = "three_numbers_some",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub attach: Option<[f64; 3]>,
+}
+
+impl Cable {
+    /// A cable to `anchor` from the platform centre.
+    pub fn to(anchor: [f64; 3]) -> Cable {
+        Cable {
+            anchor,
+            attach: None,
+        }
+    }
+
+    /// The attachment point b_i, m ([0, 0, 0] when not given).
+    pub fn attach_point(&self) -> [f64; 3] {
+        self.attach.unwrap_or([0.0; 3])
+    }
 }
 
 /// `[x, y, z]`: exactly three numbers (a fourth is refused, never dropped).
@@ -40,18 +65,82 @@ fn three_numbers<'de, D: serde::Deserializer<'de>>(
     let v: Vec<f64> = Deserialize::deserialize(d)?;
     <[f64; 3]>::try_from(v.as_slice()).map_err(|_| {
         serde::de::Error::custom(format!(
-            "anchor = {v:?}: an anchor is [x, y, z], three numbers in m, not {}",
+            "{v:?}: a point is [x, y, z], three numbers in m, not {}",
             v.len()
         ))
     })
 }
 
-/// `[[mechanism.cable]]` and `leg` of the `[mechanism]` table.
+fn three_numbers_some<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<[f64; 3]>, D::Error> {
+    three_numbers(d).map(Some)
+}
+
+/// `inertia = [Ixx, Iyy, Izz]` (principal moments) or a 3×3 table, kg·m².
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum InertiaSpec {
+    Principal([f64; 3]),
+    Table([[f64; 3]; 3]),
+}
+
+impl InertiaSpec {
+    /// The 3×3 inertia matrix about the centre of mass, platform frame, kg·m².
+    pub fn matrix(&self) -> [[f64; 3]; 3] {
+        match *self {
+            InertiaSpec::Principal([a, b, c]) => [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]],
+            InertiaSpec::Table(m) => m,
+        }
+    }
+}
+
+fn inertia_spec<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<InertiaSpec>, D::Error> {
+    let v = toml::Value::deserialize(d)?;
+    let numbers = |v: &toml::Value| -> Option<Vec<f64>> {
+        v.as_array()?
+            .iter()
+            .map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+            .collect()
+    };
+    let err = || {
+        serde::de::Error::custom(format!(
+            "inertia = {v}: write [Ixx, Iyy, Izz] (principal moments about the centre of                 mass, kg·m²) or a 3×3 table [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]"
+        ))
+    };
+    if let Some(p) = numbers(&v) {
+        return <[f64; 3]>::try_from(p.as_slice())
+            .map(|p| Some(InertiaSpec::Principal(p)))
+            .map_err(|_| err());
+    }
+    let rows: Vec<Vec<f64>> = v
+        .as_array()
+        .ok_or_else(err)?
+        .iter()
+        .map(|r| numbers(r).ok_or_else(err))
+        .collect::<std::result::Result<_, _>>()?;
+    let rows: Vec<[f64; 3]> = rows
+        .iter()
+        .map(|r| <[f64; 3]>::try_from(r.as_slice()).map_err(|_| err()))
+        .collect::<std::result::Result<_, _>>()?;
+    <[[f64; 3]; 3]>::try_from(rows.as_slice())
+        .map(|t| Some(InertiaSpec::Table(t)))
+        .map_err(|_| err())
+}
+
+/// `[[mechanism.cable]]`, `leg`, and a rigid platform's `inertia` and `com` of the
+/// `[mechanism]` table.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Cables {
     pub cables: Vec<Cable>,
     /// `leg = true|false`; unset: true without cable entries, false with them.
     pub leg: Option<bool>,
+    /// A rigid platform's inertia about its centre of mass (platform frame), kg·m².
+    pub inertia: Option<InertiaSpec>,
+    /// A rigid platform's centre of mass (platform frame), m; unset: the platform origin.
+    pub com: Option<[f64; 3]>,
 }
 
 impl Cables {
@@ -91,6 +180,43 @@ impl Cables {
     pub fn has_leg(&self) -> bool {
         self.leg.unwrap_or(self.cables.is_empty())
     }
+
+    /// Whether the platform is a rigid body with six degrees of freedom: some cable holds it
+    /// away from its origin (`attach` not [0, 0, 0]). Otherwise every cable line meets at the
+    /// centre and the platform only translates, whatever `attach = [0, 0, 0]` says.
+    pub fn is_spatial(&self) -> bool {
+        self.cables
+            .iter()
+            .any(|c| c.attach_point().iter().any(|&v| v != 0.0))
+    }
+
+    /// The rigid platform of a spatial robot ([`Cables::is_spatial`]): attachment points,
+    /// inertia about the centre of mass (zero when not given) and the centre of mass.
+    pub fn rigid(&self) -> Option<crate::physics::spatial::Rigid> {
+        self.is_spatial().then(|| crate::physics::spatial::Rigid {
+            attach: self
+                .cables
+                .iter()
+                .map(|c| crate::vec3::Vec3::from(c.attach_point()))
+                .collect(),
+            inertia: nalgebra::Matrix3::from(self.inertia.map_or([[0.0; 3]; 3], |i| i.matrix()))
+                .transpose(),
+            com: crate::vec3::Vec3::from(self.com.unwrap_or([0.0; 3])),
+        })
+    }
+
+    /// Refuses a rigid platform (cables with attachment points) where `command` models a
+    /// translating point mass only.
+    pub fn require_translational(&self, command: &str) -> Result<()> {
+        if !self.is_spatial() {
+            return Ok(());
+        }
+        Err(Error::input(format!(
+            "mechanism.cable.attach: this robot's platform is a rigid body with six degrees of \
+                freedom; {command} models a translating platform only (eval and the map take \
+                6-DOF robots)"
+        )))
+    }
 }
 
 /// The `[mechanism]` table as written: the seed parameters, and the cables and the leg.
@@ -103,6 +229,18 @@ struct RawMechanism {
     cable: Vec<Cable>,
     #[serde(skip_serializing_if = "Option::is_none")]
     leg: Option<bool>,
+    #[serde(
+        default,
+        deserialize_with = "inertia_spec",
+        skip_serializing_if = "Option::is_none"
+    )]
+    inertia: Option<InertiaSpec>,
+    #[serde(
+        default,
+        deserialize_with = "three_numbers_some",
+        skip_serializing_if = "Option::is_none"
+    )]
+    com: Option<[f64; 3]>,
     /// Keys neither the seed parameters nor `cable`/`leg` claim (a typo): refused when read.
     #[serde(flatten, skip_serializing)]
     unknown: std::collections::BTreeMap<String, serde::de::IgnoredAny>,
@@ -126,13 +264,15 @@ impl TryFrom<RawConfig> for Config {
         if let Some(key) = r.mechanism.unknown.keys().next() {
             return Err(format!(
                 "unknown field `{key}` in [mechanism], expected one of the mechanism parameters \
-                    (`wsmap config` lists them), `cable` or `leg`"
+                    (`wsmap config` lists them), `cable`, `leg`, `inertia` or `com`"
             ));
         }
         r.sweep.check_axes()?;
         let cables = Cables {
             cables: r.mechanism.cable,
             leg: r.mechanism.leg,
+            inertia: r.mechanism.inertia,
+            com: r.mechanism.com,
         };
         Ok(Config {
             mechanism: cables.place(r.mechanism.base),
@@ -151,6 +291,8 @@ impl From<Config> for RawConfig {
                 base: c.mechanism,
                 cable: c.cables.cables,
                 leg: c.cables.leg,
+                inertia: c.cables.inertia,
+                com: c.cables.com,
                 unknown: Default::default(),
             },
             design: c.design,
@@ -434,19 +576,118 @@ impl Config {
                 c.len()
             )));
         }
+        let spatial = self.cables.is_spatial();
         for (i, a) in c.iter().enumerate() {
             for v in a.anchor {
                 finite(&format!("mechanism.cable[{i}].anchor (m)"), v)?;
             }
-            if let Some(j) = c[..i].iter().position(|b| b.anchor == a.anchor) {
+            for v in a.attach_point() {
+                finite(&format!("mechanism.cable[{i}].attach (m)"), v)?;
+            }
+            let same = |b: &Cable| b.anchor == a.anchor && (!spatial || b.attach == a.attach);
+            if let Some(j) = c[..i].iter().position(same) {
                 return Err(Error::input(format!(
-                    "mechanism.cable[{i}].anchor {:?}: the same as mechanism.cable[{j}]'s",
-                    a.anchor
+                    "mechanism.cable[{i}]: anchor {:?}{}: the same as mechanism.cable[{j}]'s",
+                    a.anchor,
+                    if spatial { " and attach point" } else { "" }
                 )));
             }
         }
-        Ok(())
+        if spatial {
+            self.validate_rigid()
+        } else if self.cables.inertia.is_some() || self.cables.com.is_some() {
+            Err(Error::input(
+                "mechanism.inertia/com: every cable meets the platform at its origin (no \
+                    cable has an attach point), so the platform only translates and its \
+                    inertia changes nothing; give the cables' `attach = [x, y, z]` for a rigid \
+                    platform",
+            ))
+        } else if self.requirements.angular_accel > 0.0 {
+            Err(Error::input(
+                "--angular-accel (requirements.angular_accel): this platform only translates \
+                    (no cable has an attach point); angular accelerations apply to a rigid \
+                    platform",
+            ))
+        } else if self.requirements.cable_clearance.is_some() {
+            Err(Error::input(
+                "--cable-clearance (requirements.cable_clearance): every cable of this robot \
+                    meets the others at the platform centre; clearances apply to cables with \
+                    attach points",
+            ))
+        } else {
+            Ok(())
+        }
     }
+
+    /// A rigid platform: at least six cables, no leg, a symmetric positive-definite inertia
+    /// (needed when angular accelerations are required), a finite centre of mass.
+    fn validate_rigid(&self) -> Result<()> {
+        let n = self.cables.cables.len();
+        if n < 6 {
+            return Err(Error::input(format!(
+                "mechanism.cable: {n} cables with attach points; a rigid platform has six \
+                    degrees of freedom and needs at least 6 cables"
+            )));
+        }
+        if self.cables.has_leg() {
+            return Err(Error::input(
+                "mechanism.leg = true with attach points: the spring leg is modelled for a \
+                    translating platform only; set leg = false for a 6-DOF robot",
+            ));
+        }
+        if let Some(c) = self.cables.com {
+            for v in c {
+                finite("mechanism.com (m)", v)?;
+            }
+        }
+        let r = &self.requirements;
+        non_negative("angular_accel (rad/s²)", r.angular_accel)?;
+        finite("angular_accel (rad/s²)", r.angular_accel)?;
+        if let Some(d) = r.cable_clearance {
+            non_negative("cable_clearance (m)", d)?;
+            finite("cable_clearance (m)", d)?;
+        }
+        match self.cables.inertia {
+            None if r.angular_accel > 0.0 => Err(Error::input(
+                "--angular-accel needs the platform's inertia: give mechanism.inertia = [Ixx, \
+                    Iyy, Izz] (kg·m², about the centre of mass)",
+            )),
+            None => Ok(()),
+            Some(spec) => check_inertia(&spec.matrix()),
+        }
+    }
+}
+
+/// An inertia matrix: finite, symmetric (to 1e-9 of its largest entry) and positive definite.
+fn check_inertia(m: &[[f64; 3]; 3]) -> Result<()> {
+    let name = "mechanism.inertia (kg·m²)";
+    for v in m.iter().flatten() {
+        finite(name, *v)?;
+    }
+    let scale = m.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+        if (m[i][j] - m[j][i]).abs() > 1e-9 * scale {
+            return Err(Error::input(format!(
+                "invalid {name}: {m:?} is not symmetric (row {} column {} differs from row {} \
+                    column {})",
+                i + 1,
+                j + 1,
+                j + 1,
+                i + 1
+            )));
+        }
+    }
+    // Sylvester's criterion: every leading minor positive.
+    let d1 = m[0][0];
+    let d2 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    let d3 = nalgebra::Matrix3::from(*m).determinant();
+    if d1 <= 0.0 || d2 <= 0.0 || d3 <= 0.0 {
+        return Err(Error::input(format!(
+            "invalid {name}: {m:?} is not positive definite (a rigid body's inertia has \
+                positive principal moments)"
+        )));
+    }
+    Ok(())
 }
 
 /// Checks one design candidate (k > 0, L_s > 0, both finite).

@@ -92,6 +92,18 @@ pub struct Requirements {
     pub fmin: f64,
     /// Largest group tension f_max, N (`None`: no upper limit).
     pub fmax: Option<f64>,
+    /// A rigid platform's angular acceleration magnitude that must be possible in every
+    /// direction at once with the linear one, rad/s² (docs/MODEL.md §11; 0: none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub angular_accel: f64,
+    /// The least distance two cable segments of a rigid platform may come to, m; closer poses
+    /// count as infeasible (`None`: not checked).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cable_clearance: Option<f64>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Default for Requirements {
@@ -100,6 +112,8 @@ impl Default for Requirements {
             accel: Accel::from_g(5.0),
             fmin: 10.0,
             fmax: None,
+            angular_accel: 0.0,
+            cable_clearance: None,
         }
     }
 }

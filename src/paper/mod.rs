@@ -400,6 +400,7 @@ fn fig9_limits() -> (Requirements, Requirements) {
         accel: Accel::from_mps2(0.0),
         fmin: printed::T_MIN,
         fmax: None,
+        ..Default::default()
     };
     (
         base,

@@ -174,7 +174,9 @@ pub struct GeneralEval {
     /// taut at rest (reachable's condition on the cables); the continuous margin the
     /// reachable mesh is extracted from.
     pub rest_accel: f64,
-    pub facet: Option<(usize, usize)>,
+    /// The cables whose facet limits accel_max: a pair for a translating platform, five for
+    /// a rigid one (docs/MODEL.md §11).
+    pub facet: Option<Facet>,
     /// The platform can hang at rest with every cable taut (the rest wrench strictly inside
     /// the cone of tensions t_i ≥ 0, no upper limit: docs/MODEL.md §3) and, with a leg, inside
     /// its spring range and swing limit.
@@ -182,9 +184,56 @@ pub struct GeneralEval {
     /// Reachable, and accel_max ≥ the required acceleration.
     pub feasible: bool,
     pub singular: bool,
+    /// A rigid platform's least distance between two cable segments that share no end, m
+    /// (`None` for a translating platform, whose cables all meet at its centre).
+    pub clearance: Option<f64>,
+}
+
+/// The cables spanning a facet of the zonotope (0-based indices): two in 3-D, five in 6-D.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Facet {
+    len: u8,
+    cables: [u16; 5],
+}
+
+impl Facet {
+    /// The facet of cables `i` and `j` (a translating platform).
+    pub fn pair(i: usize, j: usize) -> Facet {
+        Facet::of(&[i, j])
+    }
+
+    /// The facet of `cables` (at most five, each below 65 536).
+    pub fn of(cables: &[usize]) -> Facet {
+        let mut c = [0u16; 5];
+        for (slot, &i) in c.iter_mut().zip(cables) {
+            *slot = i as u16;
+        }
+        Facet {
+            len: cables.len().min(5) as u8,
+            cables: c,
+        }
+    }
+
+    /// The cables, 0-based.
+    pub fn cables(&self) -> impl Iterator<Item = usize> + '_ {
+        self.cables[..self.len as usize].iter().map(|&i| i as usize)
+    }
 }
 
 impl GeneralEval {
+    /// A singular pose: on an anchor, or cables that do not span the wrench space.
+    pub fn singular() -> GeneralEval {
+        GeneralEval {
+            accel_max: f64::NAN,
+            rest_accel: f64::NAN,
+            facet: None,
+            reachable: false,
+            feasible: false,
+            singular: true,
+            clearance: None,
+        }
+    }
+
     /// What the pose is, for the category images.
     pub fn category(&self) -> super::Category {
         super::Category::from_flags(self.reachable, self.feasible)
@@ -241,14 +290,7 @@ pub fn evaluate_general(
     leg: bool,
     p: &Vec3,
 ) -> GeneralEval {
-    let singular = GeneralEval {
-        accel_max: f64::NAN,
-        rest_accel: f64::NAN,
-        facet: None,
-        reachable: false,
-        feasible: false,
-        singular: true,
-    };
+    let singular = GeneralEval::singular();
     let Some(u) = cable_units(anchors, p) else {
         return singular;
     };
@@ -271,9 +313,10 @@ pub fn evaluate_general(
     GeneralEval {
         accel_max: e.accel_max,
         rest_accel: rest.accel_max,
-        facet: e.facet,
+        facet: e.facet.map(|(i, j)| Facet::pair(i, j)),
         reachable,
         feasible: reachable && e.accel_max >= req.accel.value,
         singular: false,
+        clearance: None,
     }
 }

@@ -86,9 +86,10 @@ impl SweepInputs {
             Some(a) => crate::model::config::Cables {
                 cables: a
                     .iter()
-                    .map(|&anchor| crate::model::config::Cable { anchor })
+                    .map(|&anchor| crate::model::config::Cable::to(anchor))
                     .collect(),
                 leg: Some(true),
+                ..Default::default()
             },
             None => Default::default(),
         }

@@ -37,6 +37,15 @@ pub const MAX_CABLES: u32 = 16;
 /// unit vectors is ~1e-7, so the f64 reference's 1e-9 and 1e-12 would read noise as geometry.
 pub const CABLE_PARALLEL_EPS: f64 = 1e-5;
 pub const CABLE_IN_PLANE_EPS: f64 = 1e-6;
+/// Most cables `shaders/spatial.wgsl` holds per thread: C(12, 5) = 792 facet pairs per pose.
+pub const MAX_SPATIAL_CABLES: u32 = 12;
+/// The f32 twins of `physics::spatial::{RANK_EPS, IN_PLANE_EPS, FORCE_PART_EPS}`: the
+/// elimination of five f32 wrenches leaves ~1e-6 where the f64 one leaves 1e-15, so a pivot
+/// below 1e-4 counts as rank-deficient, a |ν·w| below 1e-5 as in the plane and a force part
+/// below 1e-4 as none.
+pub const SPATIAL_RANK_EPS: f64 = 1e-4;
+pub const SPATIAL_IN_PLANE_EPS: f64 = 1e-5;
+pub const SPATIAL_FORCE_EPS: f64 = 1e-4;
 
 /// Keep in sync with `Params` in shaders/common.wgsl (a uniform buffer).
 #[repr(C)]
@@ -160,6 +169,34 @@ pub struct GpuCableInfo {
     pub pad1: u32,
 }
 
+/// Keep in sync with `SpatialInfo` in shaders/spatial.wgsl (a uniform buffer).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuSpatialInfo {
+    pub n_cables: u32,
+    /// 1: one rotation per point; 0: the first for every point.
+    pub per_point: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+    /// The centre of mass (xyz, platform frame) and the moment scale L (w).
+    pub com: [f32; 4],
+    pub inertia0: [f32; 4],
+    pub inertia1: [f32; 4],
+    pub inertia2: [f32; 4],
+    /// x: the required angular acceleration, rad/s².
+    pub angular: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<GpuSpatialInfo>() == 96);
+
+/// Keep in sync with `Rotation` in shaders/spatial.wgsl: R by rows.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuRotation {
+    pub r0: [f32; 4],
+    pub r1: [f32; 4],
+    pub r2: [f32; 4],
+}
+
 /// Keep in sync with `CableOut` in shaders/cables.wgsl (twin of `physics::cables::GeneralEval`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -180,15 +217,17 @@ pub enum Kernel {
     Reduce,
     KBounds,
     Cables,
+    Spatial,
 }
 
 impl Kernel {
-    pub const ALL: [Kernel; 5] = [
+    pub const ALL: [Kernel; 6] = [
         Kernel::PoseTerms,
         Kernel::Evaluate,
         Kernel::Reduce,
         Kernel::KBounds,
         Kernel::Cables,
+        Kernel::Spatial,
     ];
 
     pub fn file(self) -> &'static str {
@@ -198,6 +237,7 @@ impl Kernel {
             Kernel::Reduce => "reduce.wgsl",
             Kernel::KBounds => "k_bounds.wgsl",
             Kernel::Cables => "cables.wgsl",
+            Kernel::Spatial => "spatial.wgsl",
         }
     }
 
@@ -208,6 +248,7 @@ impl Kernel {
             Kernel::Reduce => include_str!("../../../shaders/reduce.wgsl"),
             Kernel::KBounds => include_str!("../../../shaders/k_bounds.wgsl"),
             Kernel::Cables => include_str!("../../../shaders/cables.wgsl"),
+            Kernel::Spatial => include_str!("../../../shaders/spatial.wgsl"),
         }
     }
 }
@@ -244,6 +285,10 @@ pub fn constants_wgsl() -> String {
         u("MAX_CABLES", MAX_CABLES),
         f("CABLE_PARALLEL_EPS", CABLE_PARALLEL_EPS),
         f("CABLE_IN_PLANE_EPS", CABLE_IN_PLANE_EPS),
+        u("MAX_SPATIAL_CABLES", MAX_SPATIAL_CABLES),
+        f("SPATIAL_RANK_EPS", SPATIAL_RANK_EPS),
+        f("SPATIAL_IN_PLANE_EPS", SPATIAL_IN_PLANE_EPS),
+        f("SPATIAL_FORCE_EPS", SPATIAL_FORCE_EPS),
     ]
     .concat()
 }

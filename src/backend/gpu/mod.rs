@@ -17,6 +17,7 @@ use super::{
 use crate::error::Error;
 use crate::error::Result;
 use crate::model::Design;
+use crate::physics::cables::Facet;
 use crate::physics::{winch_points, Directions, PoseEval, Singularity, Vec3};
 use context::{workgroups_2d, Context};
 use layout::*;
@@ -368,6 +369,148 @@ fn from_k_partial(p: &GpuKPartial) -> KBounds {
     }
 }
 
+impl GpuBackend {
+    /// A rigid platform's cables (`shaders/spatial.wgsl`): one dispatch per chunk of points
+    /// and, for a set of orientations, per orientation (the results combined on the host as
+    /// the CPU combines them), then the clearances.
+    fn evaluate_spatial(
+        &mut self,
+        job: &CableJob,
+        rigid: &crate::physics::spatial::Rigid,
+    ) -> Result<Vec<GeneralEval>> {
+        use crate::backend::Orientations;
+        use crate::physics::spatial::{apply_clearance, combine};
+        let n_cables = job.anchors.len();
+        if n_cables > MAX_SPATIAL_CABLES as usize {
+            return Err(Error::input(format!(
+                "mechanism.cable: {n_cables} cables with attach points; the GPU's 6-DOF kernel \
+                    holds at most {MAX_SPATIAL_CABLES} (the CPU backend takes any number: \
+                    --backend cpu)"
+            )));
+        }
+        let v4 = |v: &Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0f32];
+        let anchors: Vec<[f32; 4]> = job.anchors.iter().map(v4).collect();
+        let anchors = self
+            .ctx
+            .storage_init("anchors", bytemuck::cast_slice(&anchors));
+        let attach: Vec<[f32; 4]> = rigid.attach.iter().map(v4).collect();
+        let attach = self
+            .ctx
+            .storage_init("attach", bytemuck::cast_slice(&attach));
+        let row = |m: &nalgebra::Matrix3<f64>, i: usize| {
+            [m[(i, 0)] as f32, m[(i, 1)] as f32, m[(i, 2)] as f32, 0.0]
+        };
+        let c = rigid.com;
+        let info = |per_point: bool| GpuSpatialInfo {
+            n_cables: n_cables as u32,
+            per_point: u32::from(per_point),
+            com: [
+                c.x as f32,
+                c.y as f32,
+                c.z as f32,
+                rigid.length_scale() as f32,
+            ],
+            inertia0: row(&rigid.inertia, 0),
+            inertia1: row(&rigid.inertia, 1),
+            inertia2: row(&rigid.inertia, 2),
+            angular: [job.req.angular_accel as f32, 0.0, 0.0, 0.0],
+            ..Default::default()
+        };
+        let rotation = |o: &crate::physics::spatial::Orientation| {
+            let m = o.matrix();
+            GpuRotation {
+                r0: row(&m, 0),
+                r1: row(&m, 1),
+                r2: row(&m, 2),
+            }
+        };
+        let eval = EvalJob {
+            mech: job.mech,
+            req: job.req,
+            dirs: &Directions::Exact,
+            designs: &[job.design],
+            poses: Poses::Points {
+                points: job.points,
+                mask: None,
+            },
+        };
+        let base = Self::base_params(&eval);
+        let chunk = (self.max_binding() / 48).max(1) as usize;
+        let passes: Vec<(bool, Vec<GpuRotation>)> = match job.orientations {
+            Orientations::Each(o) => vec![(true, o.iter().map(rotation).collect())],
+            Orientations::Every(o) => o.iter().map(|o| (false, vec![rotation(o)])).collect(),
+        };
+        let mut out: Vec<GeneralEval> = Vec::new();
+        for (pass, (per_point, rots)) in passes.iter().enumerate() {
+            let info = self.ctx.uniform(bytemuck::bytes_of(&info(*per_point)));
+            let mut got_all = Vec::with_capacity(job.points.len());
+            for (c, pts) in job.points.chunks(chunk).enumerate() {
+                let points: Vec<[f32; 4]> = pts.iter().map(v4).collect();
+                let points = self
+                    .ctx
+                    .storage_init("points", bytemuck::cast_slice(&points));
+                let r = match per_point {
+                    true => &rots[c * chunk..c * chunk + pts.len()],
+                    false => &rots[..],
+                };
+                let r = self.ctx.storage_init("rotations", bytemuck::cast_slice(r));
+                let params = GpuParams {
+                    n_poses: pts.len() as u32,
+                    pose_offset: (c * chunk) as u32,
+                    ..base
+                };
+                let params = self.ctx.storage_init("params", bytemuck::bytes_of(&params));
+                let res = self.ctx.storage_out(
+                    "spatial results",
+                    (pts.len() * std::mem::size_of::<GpuCableOut>()) as u64,
+                );
+                let mut enc = self.ctx.encoder();
+                self.ctx.dispatch(
+                    &mut enc,
+                    Kernel::Spatial,
+                    &[&params, &anchors, &attach, &points, &info, &r, &res],
+                    workgroups_2d((pts.len() as u32).div_ceil(WG), self.max_wg()),
+                );
+                let got: Vec<GpuCableOut> = self.ctx.read_back(enc, &res, pts.len())?;
+                got_all.extend(got.iter().map(from_spatial_out));
+            }
+            out = match pass {
+                0 => got_all,
+                _ => out
+                    .into_iter()
+                    .zip(got_all)
+                    .map(|(a, b)| combine(a, b))
+                    .collect(),
+            };
+        }
+        for (j, (p, e)) in job.points.iter().zip(out.iter_mut()).enumerate() {
+            if !e.singular {
+                let os = job.orientations.of(j);
+                apply_clearance(job.anchors, rigid, job.req, os.iter().map(|o| (*p, *o)), e);
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// A rigid platform's [`GeneralEval`] from `shaders/spatial.wgsl`'s output.
+fn from_spatial_out(o: &GpuCableOut) -> GeneralEval {
+    if o.flags & CABLE_SINGULAR != 0 {
+        return GeneralEval::singular();
+    }
+    let facet = (o.facet != crate::backend::reduce::NO_INDEX)
+        .then(|| Facet::of(&[0, 5, 10, 15, 20].map(|s| ((o.facet >> s) & 31) as usize)));
+    GeneralEval {
+        accel_max: f64::from(o.accel_max),
+        rest_accel: f64::from(o.rest_accel),
+        facet,
+        reachable: o.flags & CABLE_REACHABLE != 0,
+        feasible: o.flags & CABLE_FEASIBLE != 0,
+        singular: false,
+        clearance: None,
+    }
+}
+
 impl Backend for GpuBackend {
     fn rasterize_view(
         &mut self,
@@ -437,6 +580,10 @@ impl Backend for GpuBackend {
     }
 
     fn evaluate_cables(&mut self, job: &CableJob) -> Result<Vec<GeneralEval>> {
+        job.check()?;
+        if let Some(rigid) = job.rigid {
+            return self.evaluate_spatial(job, rigid);
+        }
         let n_cables = job.anchors.len();
         if n_cables > MAX_CABLES as usize {
             return Err(Error::input(format!(
@@ -508,11 +655,14 @@ impl Backend for GpuBackend {
                     } else {
                         f64::from(o.rest_accel)
                     },
-                    facet: (o.facet != crate::backend::reduce::NO_INDEX)
-                        .then_some(((o.facet >> 16) as usize, (o.facet & 0xffff) as usize)),
+                    facet: (o.facet != crate::backend::reduce::NO_INDEX).then_some(Facet::pair(
+                        (o.facet >> 16) as usize,
+                        (o.facet & 0xffff) as usize,
+                    )),
                     reachable: o.flags & CABLE_REACHABLE != 0,
                     feasible: o.flags & CABLE_FEASIBLE != 0,
                     singular,
+                    clearance: None,
                 }
             }));
         }

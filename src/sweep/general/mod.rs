@@ -633,6 +633,9 @@ impl LsModel {
                 anchors,
                 leg: true,
                 points: &self.points,
+                rigid: None,
+                orientations: crate::backend::Orientations::REFERENCE,
+                spatial: false,
             };
             let evals: Vec<PointEval> = be
                 .evaluate_cables(&job)?
