@@ -350,9 +350,18 @@ fn robot_bench(plan: &BenchPlan) -> Result<RobotBench> {
     let n = plan.grid;
     let grid = Grid::spanning(lo, hi, [n, n, n]);
     let points: Vec<crate::physics::Vec3> = (0..grid.len()).map(|i| grid.point(i)).collect();
+    let rigid = cfg.cables.rigid();
     let job = crate::backend::CableJob::of(cfg, &anchors, &points);
+    // A rigid platform at its reference orientation (the constant-orientation workspace).
+    let job = match &rigid {
+        Some(r) => job.rigid(r, crate::backend::Orientations::REFERENCE),
+        None => job,
+    };
     let (mut exact, mut skipped) = (Vec::new(), Vec::new());
-    let max = crate::backend::gpu::layout::MAX_CABLES as usize;
+    let max = match rigid {
+        Some(_) => crate::backend::gpu::layout::MAX_SPATIAL_CABLES as usize,
+        None => crate::backend::gpu::layout::MAX_CABLES as usize,
+    };
     for mut be in backends(&plan.run)? {
         if be.info().kind == crate::backend::BackendKind::Gpu && anchors.len() > max {
             skipped.push(format!(

@@ -304,6 +304,9 @@ impl MapArgs {
             output: self.output.clone(),
             mesh: self.mesh.clone(),
             views: self.views,
+            orientation: self.orientation.clone(),
+            orientations: self.orientations.clone(),
+            tilt: self.tilt,
             run: self.run.options(),
         }
     }
@@ -523,6 +526,18 @@ pub struct MapArgs {
     /// Orbiting 3-D views about the vertical axis besides `view_3d.png` (`view_3d_000.png` …).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub views: usize,
+    /// A rigid platform's orientation at every grid point, roll,pitch,yaw in degrees (the
+    /// constant-orientation workspace) [default 0,0,0].
+    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
+    pub orientation: Option<String>,
+    /// The total-orientation workspace over a CSV of roll,pitch,yaw rows (degrees): feasible
+    /// where every orientation is, accel_max the least.
+    #[arg(long, value_name = "FILE")]
+    pub orientations: Option<PathBuf>,
+    /// The total-orientation workspace over tilts up to DEG: 0, DEG/2 and DEG about eight
+    /// horizontal axes 45° apart, from --orientation.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub tilt: Option<f64>,
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]

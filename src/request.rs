@@ -210,11 +210,42 @@ pub struct MapRequest {
     /// `--mesh`'s text.
     pub mesh: String,
     pub views: usize,
+    /// A rigid platform's `--orientation R,P,Y` (the constant-orientation workspace, or the
+    /// base of `--tilt`).
+    pub orientation: Option<String>,
+    /// `--orientations FILE` (roll,pitch,yaw rows: the total-orientation workspace).
+    pub orientations: Option<PathBuf>,
+    /// `--tilt DEG` (the total-orientation workspace over the tilts up to DEG).
+    pub tilt: Option<f64>,
     pub run: RunOptions,
 }
 
 impl MapRequest {
     pub fn plan(&self) -> Result<crate::map::MapPlan> {
+        let plan = self.plan_one()?;
+        let base = self
+            .orientation
+            .as_deref()
+            .map(|t| parse_orientation(t, "--orientation"))
+            .transpose()?;
+        let set = match (&self.orientations, self.tilt, base) {
+            (None, None, None) => return Ok(plan),
+            (Some(_), _, Some(_)) | (Some(_), Some(_), _) => {
+                return Err(Error::input(
+                    "--orientations FILE lists every orientation: give it without \
+                        --orientation and --tilt",
+                ))
+            }
+            (Some(f), None, None) => crate::map::OrientationSet::file(f)?,
+            (None, Some(t), b) => {
+                crate::map::OrientationSet::tilt(t, b.unwrap_or(Orientation::IDENTITY))?
+            }
+            (None, None, Some(b)) => crate::map::OrientationSet::constant(b),
+        };
+        plan.with_orientations(set)
+    }
+
+    fn plan_one(&self) -> Result<crate::map::MapPlan> {
         crate::map::MapPlan::new(
             self.model.config(self.k, self.ls)?,
             self.dirs.resolve()?,
@@ -525,8 +556,10 @@ pub struct TrajRequest {
 
 impl TrajRequest {
     pub fn plan(&self) -> Result<crate::traj::TrajPlan> {
+        let config = self.model.config(self.k, self.ls)?;
+        config.cables.require_translational("traj")?;
         crate::traj::TrajPlan::new(
-            self.model.config(self.k, self.ls)?,
+            config,
             &self.path,
             self.timing,
             self.dt,

@@ -712,3 +712,104 @@ fn limits_and_the_inscribed_sweep_agree_between_backends() {
     assert!(!c.0.is_null(), "the CPU finds a design");
     assert_eq!(g, c);
 }
+
+/// The 6-DOF kernel (`shaders/spatial.wgsl`) against the f64 reference on IPAnema 1, CoGiRo
+/// (centre of mass off the origin, a full inertia table) and the six-cable robot, at random
+/// positions and orientations, with an angular acceleration, one orientation per point and a
+/// set of orientations combined: accel_max within f32's rounding of the capability scale, the
+/// flags equal except within that rounding of a threshold.
+#[test]
+fn gpu_matches_cpu_for_rigid_platforms() {
+    use wsmap::backend::{CableJob, Orientations};
+    use wsmap::physics::spatial::Orientation;
+    let Some(mut gpu) = gpu() else { return };
+    let mut cpu = CpuBackend::new();
+    let mut rng = Rng::new(29);
+    for (name, lo, hi) in [
+        ("ipanema1.toml", [-2.0, -1.5, -2.0], [2.0, 1.5, 0.0]),
+        ("cogiro.toml", [-6.0, -4.5, -5.0], [6.0, 4.5, -0.5]),
+        ("hexa6.toml", [-0.6, -0.6, 0.2], [0.6, 0.6, 1.6]),
+    ] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(name);
+        let mut cfg = wsmap::model::Config::from_file(&path).unwrap();
+        cfg.requirements.angular_accel = 0.5;
+        cfg.validate().unwrap();
+        let rigid = cfg.cables.rigid().unwrap();
+        let anchors = cfg.anchors();
+        let n = 3000;
+        let points: Vec<Vec3> = (0..n)
+            .map(|_| {
+                Vec3::new(
+                    rng.uniform(lo[0], hi[0]),
+                    rng.uniform(lo[1], hi[1]),
+                    rng.uniform(lo[2], hi[2]),
+                )
+            })
+            .collect();
+        let each: Vec<Orientation> = (0..n)
+            .map(|_| Orientation {
+                rpy_deg: [
+                    rng.uniform(-8.0, 8.0),
+                    rng.uniform(-8.0, 8.0),
+                    rng.uniform(-30.0, 30.0),
+                ],
+            })
+            .collect();
+        let set = [
+            Orientation::IDENTITY,
+            Orientation {
+                rpy_deg: [3.0, 0.0, 0.0],
+            },
+            Orientation {
+                rpy_deg: [0.0, -3.0, 2.0],
+            },
+        ];
+        for orientations in [Orientations::Each(&each), Orientations::Every(&set)] {
+            let job = CableJob::of(&cfg, &anchors, &points).rigid(&rigid, orientations);
+            let g = gpu.evaluate_cables(&job).unwrap();
+            let c = cpu.evaluate_cables(&job).unwrap();
+            let scale = cfg.requirements.fmax.unwrap() / cfg.mechanism.mass;
+            let (mut compared, mut excused, mut feasible) = (0, 0, 0);
+            for (j, (a, b)) in g.iter().zip(&c).enumerate() {
+                assert_eq!(a.singular, b.singular, "{name} {:?}", points[j]);
+                if b.singular {
+                    continue;
+                }
+                compared += 1;
+                feasible += usize::from(b.feasible);
+                // f32 rounding of the supports (sums of f_max ν·w) grows with how far the
+                // pose is from the facet: relative 1e-3 far outside, 1e-4 of f_max/m near.
+                let tol = 1e-4 * scale + 1e-3 * b.accel_max.abs();
+                assert!(
+                    (a.accel_max - b.accel_max).abs() <= tol || a.accel_max == b.accel_max,
+                    "{name} {:?} {:?}: GPU {} vs CPU {}",
+                    points[j],
+                    orientations.of(j),
+                    a.accel_max,
+                    b.accel_max
+                );
+                assert_eq!(a.clearance, b.clearance);
+                let near = (b.accel_max - cfg.requirements.accel.value).abs() <= tol
+                    || b.rest_accel.abs() <= tol;
+                if (a.reachable, a.feasible) != (b.reachable, b.feasible) {
+                    assert!(
+                        near,
+                        "{name} {:?}: flags differ away from a threshold",
+                        points[j]
+                    );
+                    excused += 1;
+                }
+            }
+            eprintln!(
+                "{name}: {compared} poses compared, {feasible} feasible, {excused} flags excused"
+            );
+            assert!(
+                compared > n / 2 && feasible > n / 100,
+                "{name}: {compared}, {feasible}"
+            );
+            assert!(excused < n / 100, "{name}: {excused} flag differences");
+        }
+    }
+}

@@ -654,3 +654,139 @@ fn bad_6dof_inputs_are_refused_in_one_line() {
         "cable_clearance",
     );
 }
+
+/// The maps of a rigid platform: the constant-orientation map at the reference orientation
+/// has IPAnema 1's mirror symmetries (x → −x, y → −y); the total-orientation map over tilts up
+/// to 4° is feasible only where the constant one is, its accel_max never above it and equal
+/// to the least of its orientations' maps; orientations are refused for a point mass.
+#[test]
+fn six_dof_maps_are_symmetric_and_the_total_orientation_map_is_the_least() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::copy(examples_dir().join("ipanema1.toml"), d.join("ipa.toml")).unwrap();
+    let map = |out: &str, extra: &[&str]| {
+        let mut a = vec![
+            "map",
+            "--config",
+            "ipa.toml",
+            "--grid",
+            "11",
+            "--slice-res",
+            "16",
+            "--mesh",
+            "none",
+            "-o",
+            out,
+            "--backend",
+            "cpu",
+            "--quiet",
+        ];
+        a.extend_from_slice(extra);
+        ok(&wsmap(&a, d));
+        let (_, shape, v) = common::read_npy::<f64>(&d.join(out).join("accel_max.npy"));
+        let (_, _, f) = common::read_npy::<u8>(&d.join(out).join("feasible.npy"));
+        assert_eq!(shape, vec![11, 11, 11]);
+        (v, f)
+    };
+    let (a0, f0) = map("const", &[]);
+    let at = |iz: usize, iy: usize, ix: usize| (iz * 11 + iy) * 11 + ix;
+    for iz in 0..11 {
+        for iy in 0..11 {
+            for ix in 0..11 {
+                let v = a0[at(iz, iy, ix)];
+                for w in [a0[at(iz, iy, 10 - ix)], a0[at(iz, 10 - iy, ix)]] {
+                    assert!(
+                        (v - w).abs() <= 1e-9 * (1.0 + v.abs()) || (v.is_nan() && w.is_nan()),
+                        "({ix}, {iy}, {iz}): {v} vs its mirror {w}"
+                    );
+                }
+            }
+        }
+    }
+    let (at_tilt, f_tilt) = map("tilt", &["--tilt", "4"]);
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("tilt/summary.json")).unwrap()).unwrap();
+    let rpy = summary["orientations"]["rpy_deg"].as_array().unwrap();
+    assert_eq!(rpy.len(), 17);
+    let mut least = a0.clone();
+    for (k, o) in rpy.iter().enumerate().skip(1) {
+        let o: Vec<String> = o
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.to_string())
+            .collect();
+        let (ak, _) = map(&format!("o{k}"), &["--orientation", &o.join(",")]);
+        for (l, v) in least.iter_mut().zip(ak) {
+            *l = l.min(v);
+        }
+    }
+    for j in 0..a0.len() {
+        assert!(
+            f_tilt[j] <= f0[j],
+            "point {j}: feasible at every tilt but not at 0"
+        );
+        if a0[j].is_nan() {
+            continue;
+        }
+        assert!(at_tilt[j] <= a0[j] + 1e-9 * a0[j].abs(), "point {j}");
+        assert!(
+            (at_tilt[j] - least[j]).abs() <= 1e-9 * (1.0 + least[j].abs()),
+            "point {j}: {} vs the least of the 17 maps {}",
+            at_tilt[j],
+            least[j]
+        );
+    }
+    assert!(f_tilt.iter().filter(|&&f| f == 1).count() > 10);
+    assert!(f_tilt.iter().filter(|&&f| f == 1).count() < f0.iter().filter(|&&f| f == 1).count());
+    std::fs::copy(examples_dir().join("box8.toml"), d.join("box8.toml")).unwrap();
+    refused(
+        &wsmap(
+            &[
+                "map",
+                "--config",
+                "box8.toml",
+                "--tilt",
+                "5",
+                "--backend",
+                "cpu",
+            ],
+            d,
+        ),
+        "only translates",
+    );
+    refused(
+        &wsmap(
+            &[
+                "map",
+                "--config",
+                "ipa.toml",
+                "--tilt",
+                "100",
+                "--backend",
+                "cpu",
+            ],
+            d,
+        ),
+        "--tilt",
+    );
+    refused(
+        &wsmap(
+            &[
+                "map",
+                "--config",
+                "ipa.toml",
+                "--orientations",
+                "none.csv",
+                "--backend",
+                "cpu",
+            ],
+            d,
+        ),
+        "none.csv",
+    );
+    refused(
+        &wsmap(&["traj", "--config", "ipa.toml", "--backend", "cpu"], d),
+        "traj",
+    );
+}

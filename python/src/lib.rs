@@ -650,6 +650,9 @@ fn map<'py>(
         output: None,
         mesh: "none".into(),
         views: 0,
+        orientation: None,
+        orientations: None,
+        tilt: None,
         model: common(
             accel,
             fmin,

@@ -53,6 +53,23 @@ impl GeneralFields {
     }
 }
 
+/// The cables of the plan's robot at `points`: a rigid platform at the plan's orientations.
+pub fn evaluate_at(
+    be: &mut dyn Backend,
+    plan: &MapPlan,
+    anchors: &[Vec3],
+    points: &[Vec3],
+) -> Result<Vec<GeneralEval>> {
+    let job = CableJob::of(&plan.config, anchors, points);
+    match plan.config.cables.rigid() {
+        Some(rigid) => {
+            let o = plan.orientations.list();
+            be.evaluate_cables(&job.rigid(&rigid, crate::backend::Orientations::Every(&o)))
+        }
+        None => be.evaluate_cables(&job),
+    }
+}
+
 /// Evaluates the robot at every point of `grid` on `be`, a slab of about a million points at a
 /// time.
 pub fn evaluate(be: &mut dyn Backend, plan: &MapPlan, grid: &Grid) -> Result<GeneralFields> {
@@ -65,7 +82,7 @@ pub fn evaluate(be: &mut dyn Backend, plan: &MapPlan, grid: &Grid) -> Result<Gen
         let points: Vec<Vec3> = (start..(start + slab).min(n))
             .map(|i| grid.point(i))
             .collect();
-        evals.extend(be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))?);
+        evals.extend(evaluate_at(be, plan, &anchors, &points)?);
     }
     Ok(GeneralFields { grid: *grid, evals })
 }
@@ -104,6 +121,9 @@ pub struct GeneralMapSummary {
     pub slices: Vec<GeneralSlice>,
     pub files: Vec<String>,
     pub seconds: f64,
+    /// A rigid platform's orientations (docs/MODEL.md §11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientations: Option<super::OrientationSet>,
     /// What a reader of the numbers must know (e.g. accel_max = inf without f_max).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
@@ -115,19 +135,18 @@ pub struct GeneralVolumes {
     pub feasible: f64,
 }
 
-/// The robot of `cfg` evaluated on `be` at `res` × `res` points of a plane through the box
+/// The plan's robot evaluated on `be` at `res` × `res` points of a plane through the box
 /// (`lo`, `hi`): axis `ua` fastest, then `va`, axis `fa` fixed at `at`.
 pub fn plane_evals(
     be: &mut dyn Backend,
-    cfg: &crate::model::Config,
+    plan: &MapPlan,
     (lo, hi): ([f64; 3], [f64; 3]),
     (ua, va, fa): (usize, usize, usize),
     at: f64,
     res: usize,
 ) -> Result<Vec<GeneralEval>> {
     let points = crate::workspace::grid::plane_points((lo, hi), (ua, va, fa), at, res);
-    let anchors = cfg.anchors();
-    be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))
+    evaluate_at(be, plan, &plan.config.anchors(), &points)
 }
 
 /// Three slices through the box centre: x–z (y = centre), y–z (x = centre), x–y (z = centre),
@@ -154,7 +173,7 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
     ];
     let mut records = Vec::new();
     for (name, plane, ua, va, fa) in planes {
-        let evals = plane_evals(be, cfg, (lo, hi), (ua, va, fa), mid[fa], res)?;
+        let evals = plane_evals(be, plan, (lo, hi), (ua, va, fa), mid[fa], res)?;
         let shown: Vec<bool> = evals.iter().map(|e| e.reachable).collect();
         let (a_lo, a_hi) = evals
             .iter()
@@ -327,7 +346,7 @@ fn stream(be: &mut dyn Backend, plan: &MapPlan, data: &super::DataFiles) -> Resu
     let pb = crate::ui::progress_bar(grid.dims[2] as u64, plan.run.quiet, "grid planes");
     for (z0, z1) in super::fields::slabs(grid) {
         let points: Vec<Vec3> = (z0 * plane..z1 * plane).map(|i| grid.point(i)).collect();
-        let evals = be.evaluate_cables(&CableJob::of(cfg, &anchors, &points))?;
+        let evals = evaluate_at(be, plan, &anchors, &points)?;
         let reachable: Vec<u8> = evals.iter().map(|e| u8::from(e.reachable)).collect();
         let feasible: Vec<u8> = evals.iter().map(|e| u8::from(e.feasible)).collect();
         let accel: Vec<f64> = evals.iter().map(|e| e.accel_max).collect();
@@ -384,16 +403,29 @@ pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         schema: crate::schema::MAP_CABLES.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         config: plan.config.clone(),
-        model: format!(
-            "general translational cable robot: {} cables{}; exact capability by hyperplane \
-                shifting (docs/MODEL.md §10)",
-            plan.config.cables.cables.len(),
-            if plan.config.cables.has_leg() {
-                " and the spring leg"
-            } else {
-                ", no leg"
-            }
-        ),
+        model: match plan.config.cables.is_spatial() {
+            true => format!(
+                "cable robot with a rigid platform: {} cables, six degrees of freedom; exact \
+                    capability by hyperplane shifting in the 6-D wrench space (docs/MODEL.md \
+                    §11)",
+                plan.config.cables.cables.len()
+            ),
+            false => format!(
+                "general translational cable robot: {} cables{}; exact capability by \
+                    hyperplane shifting (docs/MODEL.md §10)",
+                plan.config.cables.cables.len(),
+                if plan.config.cables.has_leg() {
+                    " and the spring leg"
+                } else {
+                    ", no leg"
+                }
+            ),
+        },
+        orientations: plan
+            .config
+            .cables
+            .is_spatial()
+            .then(|| plan.orientations.clone()),
         grid: super::GridRecord {
             points_per_axis: plan.points_per_axis,
             origin: grid.origin,

@@ -66,7 +66,105 @@ pub struct MapPlan {
     /// The boundary meshes' format (`--mesh`) and the orbiting views (`--views`).
     pub mesh: crate::mesh::MeshFormat,
     pub views: usize,
+    /// A rigid platform's orientations (docs/MODEL.md §11): one for the constant-orientation
+    /// workspace, several for the total-orientation workspace.
+    pub orientations: OrientationSet,
     pub run: RunOptions,
+}
+
+/// The orientations a rigid platform's map holds at every position, and the rule that made
+/// them (`summary.json`'s `orientations`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OrientationSet {
+    pub rule: String,
+    pub rpy_deg: Vec<[f64; 3]>,
+}
+
+/// The most orientations a total-orientation map takes (each multiplies the work).
+pub const MAX_ORIENTATIONS: usize = 10_000;
+
+impl Default for OrientationSet {
+    fn default() -> Self {
+        OrientationSet::constant(crate::physics::spatial::Orientation::IDENTITY)
+    }
+}
+
+impl OrientationSet {
+    /// The constant-orientation workspace at `o`.
+    pub fn constant(o: crate::physics::spatial::Orientation) -> OrientationSet {
+        let [r, p, y] = o.rpy_deg.map(crate::io::num);
+        OrientationSet {
+            rule: format!("constant orientation roll {r}°, pitch {p}°, yaw {y}°"),
+            rpy_deg: vec![o.rpy_deg],
+        }
+    }
+
+    /// `--tilt DEG` about `base`: the platform tilted by 0, DEG/2 and DEG about eight
+    /// horizontal axes 45° apart (17 orientations), each after `base`.
+    pub fn tilt(deg: f64, base: crate::physics::spatial::Orientation) -> Result<OrientationSet> {
+        use crate::physics::spatial::Orientation;
+        if !deg.is_finite() || !(0.0..=90.0).contains(&deg) {
+            return Err(Error::input(format!(
+                "--tilt {}: a tilt is between 0 and 90 degrees",
+                crate::io::num(deg)
+            )));
+        }
+        let b = base.matrix();
+        let mut rpy = vec![base.rpy_deg];
+        for t in [deg / 2.0, deg] {
+            for k in 0..8 {
+                let r = Orientation::tilt(t, 45.0 * k as f64).matrix() * b;
+                rpy.push(Orientation::of_matrix(&r).rpy_deg);
+            }
+        }
+        let [r, p, y] = base.rpy_deg.map(crate::io::num);
+        Ok(OrientationSet {
+            rule: format!(
+                "total-orientation workspace: every orientation tilted by 0, {h}° and {d}° about \
+                    8 horizontal axes 45° apart (17 orientations) from roll {r}°, pitch {p}°, \
+                    yaw {y}°; feasible where all are, accel_max the least",
+                h = crate::io::num(deg / 2.0),
+                d = crate::io::num(deg)
+            ),
+            rpy_deg: rpy,
+        })
+    }
+
+    /// `--orientations FILE`: a CSV of roll,pitch,yaw rows (degrees).
+    pub fn file(path: &std::path::Path) -> Result<OrientationSet> {
+        let name = path.display().to_string();
+        let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        let rows = crate::io::points::parse_columns(f, &name, ["roll", "pitch", "yaw"])?;
+        if rows.is_empty() || rows.len() > MAX_ORIENTATIONS {
+            return Err(Error::input(format!(
+                "--orientations {name}: {} orientations; give between 1 and {MAX_ORIENTATIONS}",
+                rows.len()
+            )));
+        }
+        let limit = crate::io::points::MAX_ANGLE_DEG;
+        if let Some(i) = rows.iter().position(|r| r.iter().any(|v| v.abs() > limit)) {
+            return Err(Error::input(format!(
+                "--orientations {name}: line {}: an angle beyond {limit} degrees",
+                i + 2
+            )));
+        }
+        Ok(OrientationSet {
+            rule: format!(
+                "total-orientation workspace over the {} orientations of {name}; feasible \
+                    where all are, accel_max the least",
+                rows.len()
+            ),
+            rpy_deg: rows,
+        })
+    }
+
+    /// The orientations.
+    pub fn list(&self) -> Vec<crate::physics::spatial::Orientation> {
+        self.rpy_deg
+            .iter()
+            .map(|&rpy_deg| crate::physics::spatial::Orientation { rpy_deg })
+            .collect()
+    }
 }
 
 /// What a map draws besides its fields: `--slice-res`, `--mesh` and `--views`.
@@ -163,7 +261,22 @@ impl MapPlan {
             slice_res,
             box_note,
             bounds: (lo, hi),
+            orientations: OrientationSet::default(),
             run,
+        })
+    }
+
+    /// This plan over a rigid platform's `orientations` (refused for a platform that only
+    /// translates); the memory check counts the work of each.
+    pub fn with_orientations(self, orientations: OrientationSet) -> Result<MapPlan> {
+        if !self.config.cables.is_spatial() {
+            return Err(crate::eval::not_rigid(
+                "--orientation/--orientations/--tilt",
+            ));
+        }
+        Ok(MapPlan {
+            orientations,
+            ..self
         })
     }
 }

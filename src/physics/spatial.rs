@@ -286,30 +286,48 @@ pub fn facet_accel(nu: &Wrench, h: f64, need: &Need, with_angular: bool) -> Opti
     }
 }
 
-/// Hyperplane shifting in 6-D: the least [`facet_accel`] over the facets with a finite
-/// support, the facet, and whether the pose is singular (no facet: the wrenches do not span
-/// the wrench space). `fmax` +∞ for none.
-pub fn spatial_shifting(
-    w: &[Wrench],
-    need: &Need,
-    fmin: f64,
-    fmax: f64,
-    with_angular: bool,
-) -> (f64, Option<[usize; 5]>, bool) {
-    let (mut best, mut facet, mut singular) = (f64::INFINITY, None, true);
+/// Hyperplane shifting in 6-D, both tests in one pass over the facets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shift {
+    /// The least [`facet_accel`] with the tension box [f_min, f_max] and the required angular
+    /// acceleration, m/s² (+∞ when no facet bounds it).
+    pub accel: f64,
+    /// The facet that gives it.
+    pub facet: Option<[usize; 5]>,
+    /// The least with tensions in [0, ∞) and no angular acceleration: positive exactly where
+    /// the platform can hang at rest with every cable taut.
+    pub rest: f64,
+    /// No facet: the wrenches do not span the wrench space.
+    pub singular: bool,
+}
+
+/// [`Shift`] of the wrenches `w` for `need`; `fmax` +∞ for none.
+/// WGSL twin: `spatial_shifting` in `shaders/spatial.wgsl`.
+pub fn spatial_shifting(w: &[Wrench], need: &Need, fmin: f64, fmax: f64) -> Shift {
+    let mut r = Shift {
+        accel: f64::INFINITY,
+        facet: None,
+        rest: f64::INFINITY,
+        singular: true,
+    };
     for (s, nu) in facet_normals(w) {
-        singular = false;
+        r.singular = false;
         let h = facet_support(w, &nu, &s, fmin, fmax);
-        if !h.is_finite() {
-            continue;
+        if h.is_finite() {
+            if let Some(a) = facet_accel(&nu, h, need, true) {
+                if a < r.accel {
+                    (r.accel, r.facet) = (a, Some(s));
+                }
+            }
         }
-        if let Some(a) = facet_accel(&nu, h, need, with_angular) {
-            if a < best {
-                (best, facet) = (a, Some(s));
+        let h0 = facet_support(w, &nu, &s, 0.0, f64::INFINITY);
+        if h0.is_finite() {
+            if let Some(a) = facet_accel(&nu, h0, need, false) {
+                r.rest = r.rest.min(a);
             }
         }
     }
-    (best, facet, singular)
+    r
 }
 
 /// The unique tensions of six cables making `wrench` (unscaled [force; moment]): t = W⁻¹ w;
@@ -342,18 +360,17 @@ pub fn evaluate_spatial(
     };
     let need = Need::at(rigid, &r, mech.mass, mech.gravity, req.angular_accel);
     let fmax = req.fmax.unwrap_or(f64::INFINITY);
-    let (accel, facet, sing) = spatial_shifting(&w, &need, req.fmin, fmax, true);
-    if sing {
+    let e = spatial_shifting(&w, &need, req.fmin, fmax);
+    if e.singular {
         return singular;
     }
-    let (rest, _, _) = spatial_shifting(&w, &need, 0.0, f64::INFINITY, false);
-    let reachable = rest > 0.0;
+    let reachable = e.rest > 0.0;
     GeneralEval {
-        accel_max: accel,
-        rest_accel: rest,
-        facet: facet.map(|s| Facet::of(&s)),
+        accel_max: e.accel,
+        rest_accel: e.rest,
+        facet: e.facet.map(|s| Facet::of(&s)),
         reachable,
-        feasible: reachable && accel >= req.accel.value,
+        feasible: reachable && e.accel >= req.accel.value,
         singular: false,
         clearance: None,
     }
