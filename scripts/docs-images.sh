@@ -35,4 +35,7 @@ cp "$tmp/traj/tensions.png" "$dest/traj_paper_tensions.png"
 # The README's cable camera map.
 run --config examples/cable_camera.toml --box=-2,2,-1.5,1.5,0.2,3 --grid 48 -o "$tmp/camera"
 cp "$tmp/camera/xz_mid_category.png" "$dest/cable_camera_xz_category.png"
+# The README's 6-DOF robot (IPAnema 1) at its reference orientation.
+run --config examples/ipanema1.toml --grid 40 --mesh none -o "$tmp/ipanema1"
+cp "$tmp/ipanema1/xz_mid_accel_max.png" "$dest/ipanema1_xz_accel_max.png"
 echo "docs images written to $dest"

@@ -41,5 +41,5 @@ fn docs_images_are_what_the_readme_commands_draw() {
         );
         compared += 1;
     }
-    assert_eq!(compared, 8, "every README image is redrawn");
+    assert_eq!(compared, 9, "every README image is redrawn");
 }

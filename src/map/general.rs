@@ -149,6 +149,24 @@ pub fn plane_evals(
     evaluate_at(be, plan, &plan.config.anchors(), &points)
 }
 
+/// A rigid platform's part of a figure title: 6-DOF, the angular acceleration and the
+/// orientation (or how many orientations the total-orientation map takes).
+fn rigid_label(plan: &MapPlan) -> String {
+    if !plan.config.cables.is_spatial() {
+        return String::new();
+    }
+    let r = &plan.config.requirements;
+    let ang = match r.angular_accel {
+        a if a > 0.0 => format!(", α = {} rad/s²", crate::io::num(a)),
+        _ => String::new(),
+    };
+    let o = match plan.orientations.rpy_deg.as_slice() {
+        [o] => format!("rpy {}°", o.map(crate::io::num).join("/")),
+        all => format!("all {} orientations", all.len()),
+    };
+    format!(" (6-DOF{ang}), {o}")
+}
+
 /// Three slices through the box centre: x–z (y = centre), y–z (x = centre), x–y (z = centre),
 /// each drawn as accel_max and as category, with the anchors marked.
 fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<GeneralSlice>> {
@@ -231,14 +249,15 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
         );
         let title = |what: &str| {
             format!(
-                "{what} | {} cables{}, a = {} | {plane}",
+                "{what} | {} cables{}, a = {}{} | {plane}",
                 anchors.len(),
                 if cfg.cables.has_leg() {
                     " and the leg"
                 } else {
                     ""
                 },
-                cfg.requirements.accel
+                cfg.requirements.accel,
+                rigid_label(plan)
             )
         };
         let mut images = Vec::new();
@@ -303,13 +322,14 @@ fn extras(plan: &MapPlan) -> super::solid::Extras {
         base_circle: None,
         frame: plan.bounds,
         title: format!(
-            "workspace in 3-D | {n} cables{}, a = {}",
+            "workspace in 3-D | {n} cables{}, a = {}{}",
             if cfg.cables.has_leg() {
                 " and the leg"
             } else {
                 ""
             },
-            cfg.requirements.accel
+            cfg.requirements.accel,
+            rigid_label(plan)
         ),
         accel: cfg.requirements.accel.to_string(),
     }
