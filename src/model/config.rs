@@ -107,7 +107,8 @@ fn inertia_spec<'de, D: serde::Deserializer<'de>>(
     };
     let err = || {
         serde::de::Error::custom(format!(
-            "inertia = {v}: write [Ixx, Iyy, Izz] (principal moments about the centre of                 mass, kg·m²) or a 3×3 table [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]"
+            "inertia = {v}: write [Ixx, Iyy, Izz] (principal moments about the centre of \
+                mass, kg·m²) or a 3×3 table [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]"
         ))
     };
     if let Some(p) = numbers(&v) {
