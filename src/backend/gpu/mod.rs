@@ -493,22 +493,28 @@ impl GpuBackend {
     }
 }
 
-/// A rigid platform's [`GeneralEval`] from `shaders/spatial.wgsl`'s output.
-fn from_spatial_out(o: &GpuCableOut) -> GeneralEval {
+/// A [`GeneralEval`] from the output of `shaders/cables.wgsl` or `shaders/spatial.wgsl`
+/// (`CableOut`, shared), `facet` unpacking the kernel's facet word.
+fn from_cable_out(o: &GpuCableOut, facet: impl Fn(u32) -> Facet) -> GeneralEval {
     if o.flags & CABLE_SINGULAR != 0 {
         return GeneralEval::singular();
     }
-    let facet = (o.facet != crate::backend::reduce::NO_INDEX)
-        .then(|| Facet::of(&[0, 5, 10, 15, 20].map(|s| ((o.facet >> s) & 31) as usize)));
     GeneralEval {
         accel_max: f64::from(o.accel_max),
         rest_accel: f64::from(o.rest_accel),
-        facet,
+        facet: (o.facet != crate::backend::reduce::NO_INDEX).then(|| facet(o.facet)),
         reachable: o.flags & CABLE_REACHABLE != 0,
         feasible: o.flags & CABLE_FEASIBLE != 0,
         singular: false,
         clearance: None,
     }
+}
+
+/// A rigid platform's [`GeneralEval`]: five cables of 5 bits each in the facet word.
+fn from_spatial_out(o: &GpuCableOut) -> GeneralEval {
+    from_cable_out(o, |f| {
+        Facet::of(&[0, 5, 10, 15, 20].map(|s| ((f >> s) & 31) as usize))
+    })
 }
 
 impl Backend for GpuBackend {
@@ -643,27 +649,9 @@ impl Backend for GpuBackend {
             );
             let got: Vec<GpuCableOut> = self.ctx.read_back(enc, &res, pts.len())?;
             out.extend(got.iter().map(|o| {
-                let singular = o.flags & CABLE_SINGULAR != 0;
-                GeneralEval {
-                    accel_max: if singular {
-                        f64::NAN
-                    } else {
-                        f64::from(o.accel_max)
-                    },
-                    rest_accel: if singular {
-                        f64::NAN
-                    } else {
-                        f64::from(o.rest_accel)
-                    },
-                    facet: (o.facet != crate::backend::reduce::NO_INDEX).then_some(Facet::pair(
-                        (o.facet >> 16) as usize,
-                        (o.facet & 0xffff) as usize,
-                    )),
-                    reachable: o.flags & CABLE_REACHABLE != 0,
-                    feasible: o.flags & CABLE_FEASIBLE != 0,
-                    singular,
-                    clearance: None,
-                }
+                from_cable_out(o, |f| {
+                    Facet::pair((f >> 16) as usize, (f & 0xffff) as usize)
+                })
             }));
         }
         Ok(out)
