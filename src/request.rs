@@ -557,7 +557,7 @@ pub struct TrajRequest {
 impl TrajRequest {
     pub fn plan(&self) -> Result<crate::traj::TrajPlan> {
         let config = self.model.config(self.k, self.ls)?;
-        config.cables.require_translational("traj")?;
+        config.cables.require_inertia("traj")?;
         crate::traj::TrajPlan::new(
             config,
             &self.path,

@@ -5,10 +5,7 @@
 
 mod common;
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
-};
+use common::program::{tension_program, Goal};
 use common::{refused, Rng};
 use wsmap::model::{Config, Design, Mechanism, Requirements};
 use wsmap::physics::cables::{
@@ -161,44 +158,9 @@ fn three_anchors_off_centre_equal_hyperplane_shifting() {
 /// The largest a along direction d by linear programming: maximise a subject to
 /// U T − m a d = c and f_min ≤ T ≤ f_max. `None` when even a = 0 is infeasible.
 fn lp_along(u: &[Vec3], c: &Vec3, m: f64, fmin: f64, fmax: f64, d: &Vec3) -> Option<f64> {
-    let n = u.len();
-    let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
-    for r in 0..3 {
-        for (k, uk) in u.iter().enumerate() {
-            rows.push(r);
-            cols.push(k);
-            vals.push(uk[r]);
-        }
-        rows.push(r);
-        cols.push(n);
-        vals.push(-m * d[r]);
-    }
-    let mut b = vec![c.x, c.y, c.z];
-    for k in 0..n {
-        // T_k ≤ f_max and −T_k ≤ −f_min.
-        rows.extend([3 + 2 * k, 4 + 2 * k]);
-        cols.extend([k, k]);
-        vals.extend([1.0, -1.0]);
-        b.extend([fmax, -fmin]);
-    }
-    let a = CscMatrix::new_from_triplets(3 + 2 * n, n + 1, rows, cols, vals);
-    let p = CscMatrix::zeros((n + 1, n + 1));
-    let mut q = vec![0.0; n + 1];
-    q[n] = -1.0;
-    let cones = [ZeroConeT(3), NonnegativeConeT(2 * n)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .tol_gap_abs(1e-10)
-        .tol_gap_rel(1e-10)
-        .tol_feas(1e-10)
-        .build()
-        .unwrap();
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).unwrap();
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Some(solver.solution.x[n]),
-        _ => None,
-    }
+    let cols: Vec<Vec<f64>> = u.iter().map(|x| x.as_slice().to_vec()).collect();
+    let extra = (d * m).as_slice().to_vec();
+    tension_program(&cols, c.as_slice(), fmin, fmax, Goal::Maximise(&extra)).map(|x| x[u.len()])
 }
 
 /// Hyperplane shifting against the LP on random poses of the cable camera and the 8-cable

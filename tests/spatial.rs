@@ -5,16 +5,14 @@
 
 mod common;
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
-};
+use common::program::{tension_program, Goal};
 use common::{ok, refused, text, wsmap, Rng};
 use wsmap::model::Config;
 use wsmap::physics::spatial::{
     evaluate_spatial, facet_normal, rest_tensions, unit_wrenches, Need, Orientation, Rigid,
 };
 use wsmap::physics::Vec3;
+use wsmap::workspace::path::Attitude;
 
 fn example(name: &str) -> Config {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -47,43 +45,8 @@ fn wrenches(cfg: &Config, rigid: &Rigid, p: &Vec3, o: &Orientation) -> Vec<[f64;
 /// The largest a with Σ t_k w_k = a m [e; r × e] + c + [0; q], f_min ≤ t ≤ f_max, by linear
 /// programming (`q` the angular part I_w α). `None` when even a = 0 is infeasible.
 fn lp_along(w: &[[f64; 6]], lin: &[f64; 6], rhs: &[f64; 6], fmin: f64, fmax: f64) -> Option<f64> {
-    let n = w.len();
-    let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
-    for r in 0..6 {
-        for (k, wk) in w.iter().enumerate() {
-            rows.push(r);
-            cols.push(k);
-            vals.push(wk[r]);
-        }
-        rows.push(r);
-        cols.push(n);
-        vals.push(-lin[r]);
-    }
-    let mut b = rhs.to_vec();
-    for k in 0..n {
-        rows.extend([6 + 2 * k, 7 + 2 * k]);
-        cols.extend([k, k]);
-        vals.extend([1.0, -1.0]);
-        b.extend([fmax, -fmin]);
-    }
-    let a = CscMatrix::new_from_triplets(6 + 2 * n, n + 1, rows, cols, vals);
-    let p = CscMatrix::zeros((n + 1, n + 1));
-    let mut q = vec![0.0; n + 1];
-    q[n] = -1.0;
-    let cones = [ZeroConeT(6), NonnegativeConeT(2 * n)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .tol_gap_abs(1e-10)
-        .tol_gap_rel(1e-10)
-        .tol_feas(1e-10)
-        .build()
-        .unwrap();
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).unwrap();
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Some(solver.solution.x[n]),
-        _ => None,
-    }
+    let cols: Vec<Vec<f64>> = w.iter().map(|c| c.to_vec()).collect();
+    tension_program(&cols, rhs, fmin, fmax, Goal::Maximise(lin)).map(|x| x[w.len()])
 }
 
 /// The LP's right-hand sides for linear direction `e` and angular direction `al`.
@@ -222,35 +185,8 @@ fn the_6d_capability_agrees_with_a_linear_program_per_direction() {
 
 /// Whether some tensions in [f_min, f_max] make `rhs` (a feasibility LP, objective 0).
 fn holds_still(w: &[[f64; 6]], rhs: &[f64; 6], fmin: f64, fmax: f64) -> bool {
-    let n = w.len();
-    let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
-    for r in 0..6 {
-        for (k, wk) in w.iter().enumerate() {
-            rows.push(r);
-            cols.push(k);
-            vals.push(wk[r]);
-        }
-    }
-    let mut b = rhs.to_vec();
-    for k in 0..n {
-        rows.extend([6 + 2 * k, 7 + 2 * k]);
-        cols.extend([k, k]);
-        vals.extend([1.0, -1.0]);
-        b.extend([fmax, -fmin]);
-    }
-    let a = CscMatrix::new_from_triplets(6 + 2 * n, n, rows, cols, vals);
-    let p = CscMatrix::zeros((n, n));
-    let cones = [ZeroConeT(6), NonnegativeConeT(2 * n)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .unwrap();
-    let mut solver = DefaultSolver::new(&p, &vec![0.0; n], &a, &b, &cones, settings).unwrap();
-    solver.solve();
-    matches!(
-        solver.solution.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    )
+    let cols: Vec<Vec<f64>> = w.iter().map(|c| c.to_vec()).collect();
+    tension_program(&cols, rhs, fmin, fmax, Goal::Feasible).is_some()
 }
 
 /// accel_max < 0 exactly where no tensions in the box hold the platform still (the LP at
@@ -785,8 +721,342 @@ fn six_dof_maps_are_symmetric_and_the_total_orientation_map_is_the_least() {
         ),
         "none.csv",
     );
-    refused(
-        &wsmap(&["traj", "--config", "ipa.toml", "--backend", "cpu"], d),
-        "traj",
+}
+
+/// The angle rates' angular velocity and acceleration ([`Attitude`]) are those of the
+/// rotation itself: ω from the skew part of Ṙ Rᵀ and α from ω's change, by central
+/// differences of R(t) along a quadratic in roll, pitch, yaw; and `rates_for` inverts them.
+#[test]
+fn angle_rates_give_the_rotations_angular_velocity_and_acceleration() {
+    let mut rng = Rng::new(41);
+    for _ in 0..200 {
+        let v = |rng: &mut Rng, s: f64| {
+            Vec3::new(rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s))
+        };
+        let (rpy, rate, accel) = (v(&mut rng, 60.0), v(&mut rng, 90.0), v(&mut rng, 200.0));
+        let at = |t: f64| Attitude {
+            rpy: rpy + rate * t + accel * (t * t / 2.0),
+            rate: rate + accel * t,
+            accel,
+        };
+        let r = |t: f64| at(t).orientation().matrix();
+        let omega_fd = |t: f64| {
+            let h = 1e-5;
+            let w = (r(t + h) - r(t - h)) / (2.0 * h) * r(t).transpose();
+            Vec3::new(
+                w[(2, 1)] - w[(1, 2)],
+                w[(0, 2)] - w[(2, 0)],
+                w[(1, 0)] - w[(0, 1)],
+            ) / 2.0
+        };
+        let o = at(0.0);
+        let omega = o.angular_velocity();
+        assert!(
+            (omega - omega_fd(0.0)).norm() < 1e-6 * (1.0 + omega.norm()),
+            "{o:?}: {omega:?} vs {:?}",
+            omega_fd(0.0)
+        );
+        let h = 1e-4;
+        let alpha_fd = (omega_fd(h) - omega_fd(-h)) / (2.0 * h);
+        let alpha = o.angular_acceleration();
+        assert!(
+            (alpha - alpha_fd).norm() < 1e-4 * (1.0 + alpha.norm()),
+            "{o:?}: {alpha:?} vs {alpha_fd:?}"
+        );
+        let (rate_back, accel_back) = o.rates_for(&omega, &alpha).unwrap();
+        assert!((rate_back - rate).norm() < 1e-9 * (1.0 + rate.norm()));
+        assert!((accel_back - accel).norm() < 1e-9 * (1.0 + accel.norm()));
+    }
+    // Gimbal lock: no angle rates make a general ω at pitch 90°.
+    let locked = Attitude {
+        rpy: Vec3::new(0.0, 90.0, 0.0),
+        ..Attitude::LEVEL
+    };
+    assert!(locked.rates_for(&Vec3::x(), &Vec3::zeros()).is_none());
+}
+
+/// The columns of a CSV file by name.
+fn csv_columns(path: &std::path::Path) -> std::collections::HashMap<String, Vec<f64>> {
+    let body = std::fs::read_to_string(path).unwrap();
+    let mut lines = body.lines();
+    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut cols: std::collections::HashMap<String, Vec<f64>> =
+        names.iter().map(|n| (n.clone(), Vec::new())).collect();
+    for l in lines {
+        for (n, v) in names.iter().zip(l.split(',')) {
+            cols.get_mut(n).unwrap().push(v.parse().unwrap());
+        }
+    }
+    cols
+}
+
+/// `wsmap traj` of a rigid platform along a turning path, checked from its traj.csv alone:
+/// the angular velocity and acceleration columns are the path's rotation differenced row to
+/// row; the tensions make the Newton–Euler wrench of the platform (centre of mass off the
+/// origin, a full inertia table) computed here from the columns; they are the least-norm
+/// tensions in the box (clarabel's QP here; for six cables W⁻¹ w); the cable lengths are the
+/// geometry's; the rest sample's accel margin is `eval`'s accel_max there; the forward
+/// check follows the path within its tolerances.
+#[test]
+fn six_dof_trajectories_satisfy_newton_euler() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let hexa = std::fs::read_to_string(examples_dir().join("hexa6.toml"))
+        .unwrap()
+        .replace(
+            "inertia = [0.2, 0.2, 0.3]",
+            "inertia = [[0.2, 0.01, -0.02], [0.01, 0.25, 0.015], [-0.02, 0.015, 0.3]]\n\
+             com = [0.02, -0.01, 0.05]",
+        );
+    std::fs::write(d.join("hexa.toml"), &hexa).unwrap();
+    std::fs::write(
+        d.join("hexa.csv"),
+        "t,x,y,z,roll,pitch,yaw\n0,0,0,1,0,0,0\n1,0.1,0,1,0,0,10\n2,0.1,0.1,0.9,5,-5,10\n\
+         3,0,0,1,0,0,0\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("ipa.csv"),
+        "t,x,y,z,roll,pitch,yaw\n0,0,0,-1,0,0,0\n1.5,0.3,0,-1,0,0,8\n3,0.3,0.3,-1.2,4,-4,8\n\
+         4.5,0,0,-1,0,0,0\n",
+    )
+    .unwrap();
+    let ipa = examples_dir().join("ipanema1.toml");
+    let hexa = d.join("hexa.toml");
+    for (cfg_path, path, name, seg) in [(&hexa, "hexa.csv", "h", 1.0), (&ipa, "ipa.csv", "i", 1.5)]
+    {
+        let cfg = Config::from_file(cfg_path).unwrap();
+        let rigid = cfg.cables.rigid().unwrap();
+        let args = [
+            "traj",
+            "--config",
+            cfg_path.to_str().unwrap(),
+            "--path",
+            &format!("waypoints:{path}"),
+            "--dt",
+            "0.01",
+            "--backend",
+            "cpu",
+            "-o",
+            name,
+        ];
+        let o = wsmap(&args, d);
+        ok(&o);
+        let c = csv_columns(&d.join(name).join("traj.csv"));
+        let col = |n: &str, i: usize| c[n][i];
+        let v3 = |names: [&str; 3], i: usize| {
+            Vec3::new(col(names[0], i), col(names[1], i), col(names[2], i))
+        };
+        let rows = c["t"].len();
+        let (m, g) = (cfg.mechanism.mass, cfg.mechanism.gravity);
+        let (fmin, fmax) = (cfg.requirements.fmin, cfg.requirements.fmax.unwrap());
+        let anchors = cfg.anchors();
+        let rot = |i: usize| {
+            Orientation {
+                rpy_deg: v3(["roll", "pitch", "yaw"], i).into(),
+            }
+            .matrix()
+        };
+        let (mut within, mut turning) = (0, 0);
+        // Central differences over 2 dt err by about dt²/6 of the third derivative: bounded
+        // here by a share of the path's peak rates.
+        let peak = |names: [&str; 3]| (0..rows).map(|i| v3(names, i).norm()).fold(0.0, f64::max);
+        let (peak_w, peak_a) = (
+            peak(["omega_x", "omega_y", "omega_z"]),
+            peak(["alpha_x", "alpha_y", "alpha_z"]),
+        );
+        for i in 1..rows - 1 {
+            let p = v3(["x", "y", "z"], i);
+            let r = rot(i);
+            // ω and α against the rotations of the neighbouring rows (dt = 0.01 s apart).
+            let dt = col("t", i + 1) - col("t", i - 1);
+            let skew = (rot(i + 1) - rot(i - 1)) / dt * r.transpose();
+            let omega_fd = Vec3::new(
+                skew[(2, 1)] - skew[(1, 2)],
+                skew[(0, 2)] - skew[(2, 0)],
+                skew[(1, 0)] - skew[(0, 1)],
+            ) / 2.0;
+            let omega = v3(["omega_x", "omega_y", "omega_z"], i);
+            let alpha = v3(["alpha_x", "alpha_y", "alpha_z"], i);
+            // (Not across a waypoint, where the turn changes axis.)
+            let corner = (col("t", i) / seg - (col("t", i) / seg).round()).abs() < 1e-9;
+            assert!(
+                corner || (omega - omega_fd).norm() < 2e-3 * peak_w,
+                "{name} row {i}: ω {omega:?} vs {omega_fd:?}"
+            );
+            let dw = v3(["omega_x", "omega_y", "omega_z"], i + 1)
+                - v3(["omega_x", "omega_y", "omega_z"], i - 1);
+            assert!(
+                corner || (alpha - dw / dt).norm() < 5e-3 * peak_a,
+                "{name} row {i}: α {alpha:?} vs {:?}",
+                dw / dt
+            );
+            turning += usize::from(omega.norm() > 1e-3);
+            // Newton–Euler from the columns.
+            let a = v3(["ax", "ay", "az"], i);
+            let rc = r * rigid.com;
+            let iw = r * rigid.inertia * r.transpose();
+            let f = (a + alpha.cross(&rc) + omega.cross(&omega.cross(&rc))
+                - Vec3::new(0.0, 0.0, g))
+                * m;
+            let mo = iw * alpha + omega.cross(&(iw * omega)) + rc.cross(&f);
+            let need = [f.x, f.y, f.z, mo.x, mo.y, mo.z];
+            let w: Vec<[f64; 6]> = anchors
+                .iter()
+                .zip(&rigid.attach)
+                .map(|(an, b)| {
+                    let rb = r * b;
+                    let u = (an - p - rb).normalize();
+                    let mu = rb.cross(&u);
+                    [u.x, u.y, u.z, mu.x, mu.y, mu.z]
+                })
+                .collect();
+            for (k, (an, b)) in anchors.iter().zip(&rigid.attach).enumerate() {
+                let len = (an - p - r * b).norm();
+                assert!((len - col(&format!("length{}", k + 1), i)).abs() < 1e-12);
+            }
+            if col("within_bounds", i) != 1.0 {
+                continue;
+            }
+            within += 1;
+            let t: Vec<f64> = (1..=w.len())
+                .map(|k| col(&format!("tension{k}"), i))
+                .collect();
+            let scale = 1.0 + t.iter().map(|v| v.abs()).sum::<f64>();
+            for r6 in 0..6 {
+                let made: f64 = w.iter().zip(&t).map(|(wk, tk)| wk[r6] * tk).sum();
+                assert!(
+                    (made - need[r6]).abs() < 1e-9 * scale,
+                    "{name} row {i}: wrench {r6}: {made} vs {}",
+                    need[r6]
+                );
+            }
+            assert!(
+                t.iter().all(|&v| v >= fmin - 1e-9 && v <= fmax + 1e-9),
+                "{t:?}"
+            );
+            let best = if w.len() == 6 {
+                let wm = nalgebra::Matrix6::from_fn(|r6, k| w[k][r6]);
+                let x = wm.lu().solve(&nalgebra::Vector6::from(need)).unwrap();
+                x.iter().copied().collect::<Vec<f64>>()
+            } else {
+                {
+                    let cols: Vec<Vec<f64>> = w.iter().map(|c| c.to_vec()).collect();
+                    tension_program(&cols, &need, fmin, fmax, Goal::LeastNorm).unwrap()
+                }
+            };
+            for (a, b) in t.iter().zip(&best) {
+                assert!(
+                    (a - b).abs() < 1e-5 * scale,
+                    "{name} row {i}: {t:?} vs {best:?}"
+                );
+            }
+        }
+        assert!(
+            within > rows / 3 && turning > rows / 4,
+            "{name}: {within} within, {turning} turning"
+        );
+        // At rest at the start, the margin is eval's capability there.
+        let start = format!("x,y,z\n{},{},{}\n", col("x", 0), col("y", 0), col("z", 0));
+        std::fs::write(d.join("start.csv"), start).unwrap();
+        let e = wsmap(
+            &[
+                "eval",
+                "--config",
+                cfg_path.to_str().unwrap(),
+                "--points",
+                "start.csv",
+                "--backend",
+                "cpu",
+            ],
+            d,
+        );
+        ok(&e);
+        let accel: f64 = text(&e.stdout)
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .nth(6)
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            (accel - col("accel_margin", 0)).abs() < 1e-12 * accel.abs(),
+            "{accel} vs {}",
+            col("accel_margin", 0)
+        );
+        // The forward check follows position and orientation.
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join(name).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        let fd = &s["forward_dynamics"];
+        assert_eq!(fd["smooth_stretches_within_tolerance"], true, "{fd}");
+        assert!(
+            fd["stretches"][0]["max_angle_error_deg"].as_f64().unwrap() < 1e-4,
+            "{fd}"
+        );
+        assert!(s["model"].as_str().unwrap().contains("6-DOF"));
+    }
+}
+
+/// What a 6-DOF trajectory refuses, in one line each: orientations for a point mass, a rigid
+/// platform without its inertia, turning waypoints without their times, partial or NaN angle
+/// columns.
+#[test]
+fn bad_6dof_paths_are_refused_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let write = |name: &str, body: &str| std::fs::write(d.join(name), body).unwrap();
+    write(
+        "turn.csv",
+        "t,x,y,z,roll,pitch,yaw\n0,0,0,-1,0,0,0\n1,0,0,-1,0,0,5\n",
     );
+    let cfg = examples_dir().join("ipanema1.toml");
+    let cfg = cfg.to_str().unwrap();
+    let traj = |cfg: &str, path: &str| {
+        wsmap(
+            &[
+                "traj",
+                "--config",
+                cfg,
+                "--path",
+                path,
+                "--dt",
+                "0.01",
+                "--backend",
+                "cpu",
+                "-o",
+                "o",
+            ],
+            d,
+        )
+    };
+    write(
+        "seed.toml",
+        &std::fs::read_to_string(examples_dir().join("seed.toml")).unwrap(),
+    );
+    refused(&traj("seed.toml", "waypoints:turn.csv"), "only translates");
+    let no_inertia: String = std::fs::read_to_string(cfg)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("inertia"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    write("noi.toml", &no_inertia);
+    refused(&traj("noi.toml", "waypoints:turn.csv"), "mechanism.inertia");
+    write(
+        "untimed.csv",
+        "x,y,z,roll,pitch,yaw\n0,0,-1,0,0,0\n0.1,0,-1,0,0,5\n",
+    );
+    refused(&traj(cfg, "waypoints:untimed.csv"), "need a t column");
+    write("part.csv", "t,x,y,z,roll,yaw\n0,0,0,-1,0,0\n1,0,0,-1,0,5\n");
+    refused(&traj(cfg, "waypoints:part.csv"), "roll,pitch,yaw");
+    write(
+        "nan.csv",
+        "t,x,y,z,roll,pitch,yaw\n0,0,0,-1,0,NaN,0\n0.5,0,0,-1,0,0,0\n1,0,0,-1,0,0,5\n",
+    );
+    refused(&traj(cfg, "nan.csv"), "nan.csv");
+    assert!(!d.join("o").exists());
 }

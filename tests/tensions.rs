@@ -166,14 +166,14 @@ fn three_cable_trajectory_equals_the_seed_model() {
     }
     .plan()
     .unwrap();
-    let gh: Vec<String> = wsmap::traj::general::header(3, true)
+    let gh: Vec<String> = wsmap::traj::general::header(&plan.cfg)
         .split(',')
         .map(String::from)
         .collect();
     let general: Vec<Vec<f64>> = wsmap::traj::general::simulate(&plan)
         .samples
         .iter()
-        .map(|x| wsmap::traj::general::row_values(x, 3, &plan.cfg.requirements))
+        .map(|x| wsmap::traj::general::row_values(x, &plan.cfg))
         .collect();
     assert_eq!(seed.len(), general.len());
     let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
@@ -256,7 +256,7 @@ fn general_trajectories_through_the_cli() {
         let text = std::fs::read_to_string(d.join("traj.csv")).unwrap();
         let mut lines = text.lines();
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-        assert_eq!(header.join(","), wsmap::traj::general::header(n, false));
+        assert_eq!(header.join(","), wsmap::traj::general::header(&cfg));
         let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
         let (m, g) = (cfg.mechanism.mass, cfg.mechanism.gravity);
         let (fmin, fmax) = (cfg.requirements.fmin, cfg.requirements.fmax.unwrap());

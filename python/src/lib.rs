@@ -14,6 +14,7 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
 use wsmap::backend::{self, BackendChoice};
+use wsmap::physics::spatial::Orientation;
 use wsmap::physics::Vec3;
 use wsmap::request::{
     ConfigSource, DirectionsRequest, MapRequest, ModelRequest, SweepRequest, TrajRequest,
@@ -253,6 +254,20 @@ fn list_text(v: &PyReadonlyArray1<'_, f64>) -> String {
         .join(",")
 }
 
+/// An (N, 3) array of roll, pitch, yaw (degrees), refused where an angle is not finite or
+/// beyond the CLI's bound, as `--orientation` is.
+fn angles(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Orientation>> {
+    rows3(a, what)?
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let text = format!("{},{},{}", r.x, r.y, r.z);
+            wsmap::request::parse_orientation(&text, &format!("{what}[{i}]"))
+                .map_err(|e| PyValueError::new_err(e.to_string()))
+        })
+        .collect()
+}
+
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn evaluate<'py>(
@@ -269,8 +284,17 @@ fn evaluate<'py>(
     config: Option<Bound<'py, PyDict>>,
     mech: Option<Bound<'py, PyDict>>,
     backend: &str,
+    orientations: Option<PyReadonlyArray2<'py, f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = positions(&points, "points")?;
+    let orientations = orientations
+        .map(|o| angles(&o, "orientation"))
+        .transpose()?;
+    if orientations.as_ref().is_some_and(|o| o.len() != pts.len()) {
+        return Err(PyValueError::new_err(
+            "orientation: expected one roll, pitch, yaw row per point (or one for all)",
+        ));
+    }
     let model = common(
         accel,
         fmin,
@@ -281,44 +305,61 @@ fn evaluate<'py>(
     )?;
     let dirs = directions(dirs_n, dirs)?;
     let choice = backend_choice(backend)?;
-    enum Evaluated {
-        Seed(Vec<wsmap::physics::PoseEval>),
-        General(Vec<wsmap::backend::GeneralEval>),
-    }
-    let evaluated = compute(py, move || {
+    // `wsmap eval`'s computation: its plan, its checks, its one pipeline (eval::compute).
+    let result = compute(py, move || {
         let cfg = model.config(k, ls)?;
-        let dirs = dirs.resolve()?;
-        let mut be = backend::select(choice, true)?;
-        if !cfg.cables.is_square() {
-            dirs.exact_for_general_robot("directions", "evaluated")?;
-            let anchors = cfg.anchors();
-            return Ok(Evaluated::General(be.evaluate_cables(
-                &wsmap::backend::CableJob::of(&cfg, &anchors, &pts),
-            )?));
+        let rigid = cfg.cables.is_spatial();
+        if orientations.is_some() && !rigid {
+            return Err(wsmap::eval::not_rigid("orientation="));
         }
-        Ok(Evaluated::Seed(be.evaluate_points(
-            &cfg.mechanism,
-            &cfg.requirements,
-            &dirs,
-            cfg.design,
-            &pts,
-        )?))
+        let plan = wsmap::eval::EvalPlan::new(
+            cfg,
+            dirs.resolve()?,
+            "points".into(),
+            None,
+            None,
+            run_args(choice),
+        )?;
+        let o = match (rigid, orientations) {
+            (true, Some(o)) => o,
+            (true, None) => vec![Orientation::IDENTITY; pts.len()],
+            (false, _) => Vec::new(),
+        };
+        let mut be = backend::select_for(choice, true, &plan.config)?;
+        wsmap::eval::compute(&plan, (pts, o), be.as_mut())
     })?;
-    let evals = match evaluated {
-        Evaluated::Seed(e) => e,
-        Evaluated::General(g) => {
-            // The columns of `wsmap eval` for a general robot (facet cables 1-based, 0: none).
-            let out = PyDict::new(py);
-            out.set_item("accel_max", column(py, &g, |e| e.accel_max))?;
-            out.set_item("reachable", column(py, &g, |e| e.reachable))?;
-            out.set_item("feasible", column(py, &g, |e| e.feasible))?;
-            out.set_item("facet_i", column(py, &g, |e| facet_cable(e, 0)))?;
-            out.set_item("facet_j", column(py, &g, |e| facet_cable(e, 1)))?;
+    let out = PyDict::new(py);
+    if let Some(g) = &result.general {
+        // The columns of `wsmap eval` for a cable robot (facet cables 1-based, 0: none).
+        out.set_item("accel_max", column(py, g, |e| e.accel_max))?;
+        out.set_item("reachable", column(py, g, |e| e.reachable))?;
+        out.set_item("feasible", column(py, g, |e| e.feasible))?;
+        if result.orientations.is_empty() {
+            out.set_item("facet_i", column(py, g, |e| facet_cable(e, 0)))?;
+            out.set_item("facet_j", column(py, g, |e| facet_cable(e, 1)))?;
             return Ok(out);
         }
-    };
-    let out = PyDict::new(py);
-    let e = &evals;
+        for n in 0..5 {
+            out.set_item(
+                format!("facet_{}", n + 1),
+                column(py, g, |e| facet_cable(e, n)),
+            )?;
+        }
+        out.set_item(
+            "clearance",
+            column(py, g, |e| e.clearance.unwrap_or(f64::NAN)),
+        )?;
+        if !result.tensions.is_empty() {
+            for i in 0..6 {
+                out.set_item(
+                    format!("t{}", i + 1),
+                    column(py, &result.tensions, |t| t.map_or(f64::NAN, |t| t[i])),
+                )?;
+            }
+        }
+        return Ok(out);
+    }
+    let e = &result.evals;
     out.set_item("leg_length", column(py, e, |e| e.leg))?;
     out.set_item("spring_force", column(py, e, |e| e.spring_force))?;
     for i in 0..3 {
@@ -642,6 +683,9 @@ fn map<'py>(
     mech: Option<Bound<'py, PyDict>>,
     backend: &str,
     bbox: Option<String>,
+    orientation: Option<String>,
+    orientations: Option<String>,
+    tilt: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let args = MapRequest {
         grid,
@@ -650,9 +694,9 @@ fn map<'py>(
         output: None,
         mesh: "none".into(),
         views: 0,
-        orientation: None,
-        orientations: None,
-        tilt: None,
+        orientation,
+        orientations: orientations.map(PathBuf::from),
+        tilt,
         model: common(
             accel,
             fmin,
@@ -672,7 +716,7 @@ fn map<'py>(
     }
     let mapped = compute(py, move || {
         let plan = args.plan()?;
-        let mut be = backend::select(plan.run.backend, true)?;
+        let mut be = backend::select_for(plan.run.backend, true, &plan.config)?;
         if !plan.config.cables.is_square() {
             // A general cable robot: the exact capability and the flags (as its .npy files).
             let grid = plan.grid;
@@ -819,15 +863,14 @@ fn trajectory<'py>(
             (wsmap::traj::TRAJ_HEADER.to_string(), rows, jumps)
         } else {
             // A general cable robot: traj.csv's columns for its n cables (least-norm tensions).
-            let n = plan.cfg.cables.cables.len();
             let wsmap::traj::TrajData { samples, jumps, .. } =
                 wsmap::traj::general::simulate(&plan);
             let rows = samples
                 .iter()
-                .map(|s| wsmap::traj::general::row_values(s, n, &req))
+                .map(|s| wsmap::traj::general::row_values(s, &plan.cfg))
                 .collect();
             let jumps = serde_json::to_string(&jumps).unwrap_or_else(|_| "[]".into());
-            let header = wsmap::traj::general::header(n, plan.cfg.cables.has_leg());
+            let header = wsmap::traj::general::header(&plan.cfg);
             (header, rows, jumps)
         };
         let width = header.split(',').count();

@@ -469,3 +469,64 @@ def test_the_examples_run(name, tmp_path):
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip(), "the example prints its results"
+
+
+def test_a_rigid_platform_s_evaluate_map_and_trajectory_equal_the_cli(tmp_path):
+    """6-DOF robots (docs/MODEL.md §11) from Python: orientations per point or for all, the
+    constant- and total-orientation maps, a turning trajectory — the CLI's numbers."""
+    cfg = str(ROOT / "examples" / "hexa6.toml")
+    pts = np.array([[0.0, 0.0, 1.0], [0.2, -0.1, 0.8], [0.1, 0.3, 1.2], [0.0, 0.0, 0.0]])
+    rpy = np.array([[0.0, 0.0, 0.0], [5.0, -3.0, 20.0], [-10.0, 4.0, 0.5], [0.0, 0.0, 0.0]])
+    f = tmp_path / "poses.csv"
+    f.write_text("x,y,z,roll,pitch,yaw\n" + "\n".join(
+        ",".join(repr(float(v)) for v in np.concatenate([p, o])) for p, o in zip(pts, rpy)) + "\n")
+    header, rows = read_csv_blank(cli("eval", "--config", cfg, "--points", f, "--backend", "cpu").stdout)
+    rows = np.array(rows)
+    r = wsmap.evaluate(pts, config=cfg, orientation=rpy)
+    assert set(r) == set(header[6:])
+    for i, name in enumerate(header[6:], start=6):
+        # The CSV leaves a facet cable empty where there is none (a singular pose); Python 0.
+        want = np.nan_to_num(rows[:, i]) if name.startswith("facet") else rows[:, i]
+        assert same(r[name], want), name
+    assert r["facet_1"][3] == 0 and np.isnan(r["accel_max"][3])
+    # One orientation for every point is --orientation.
+    plain = tmp_path / "p.csv"
+    plain.write_text("x,y,z\n" + "\n".join(",".join(repr(float(v)) for v in p) for p in pts) + "\n")
+    header, rows = read_csv_blank(cli("eval", "--config", cfg, "--points", plain, "--orientation",
+                                      "5,-3,20", "--backend", "cpu").stdout)
+    one = wsmap.evaluate(pts, config=cfg, orientation=(5, -3, 20))
+    assert same(one["accel_max"], np.array(rows)[:, 6])
+    # Maps: --orientation and --tilt.
+    box = (-0.4, 0.4, -0.4, 0.4, 0.5, 1.4)
+    for flags, kw in [(["--orientation", "0,5,10"], {"orientation": (0, 5, 10)}),
+                      (["--tilt", "8"], {"tilt": 8})]:
+        out = tmp_path / ("m" + flags[0])
+        cli("--config", cfg, "--box=" + ",".join(map(str, box)), "--grid", 6, "--slice-res", 16,
+            "--backend", "cpu", "--quiet", *flags, "-o", out)
+        m = wsmap.map(grid=6, config=cfg, backend="cpu", box=box, **kw)
+        for name in ["accel_max", "reachable", "feasible"]:
+            assert same(m[name], np.load(out / f"{name}.npy")), (flags, name)
+    # An orientation set as an array: the least over its maps.
+    s = np.array([[0, 0, 0], [0, 5, 10]], dtype=float)
+    both = wsmap.map(grid=6, config=cfg, backend="cpu", box=box, orientations=s)
+    a = wsmap.map(grid=6, config=cfg, backend="cpu", box=box)["accel_max"]
+    b = wsmap.map(grid=6, config=cfg, backend="cpu", box=box, orientation=(0, 5, 10))["accel_max"]
+    assert same(both["accel_max"], np.fmin(a, b))
+    # A turning trajectory from an (N, 7) array equals traj.csv of the same samples.
+    t = np.linspace(0, 2, 201)
+    path = np.column_stack([t, 0.1 * np.sin(t), 0.05 * np.cos(2 * t), 1.0 + 0.02 * t,
+                            5 * np.sin(3 * t), 3 * np.cos(t), 10 * t])
+    pf = tmp_path / "turn.csv"
+    np.savetxt(pf, path, delimiter=",", header="t,x,y,z,roll,pitch,yaw", comments="", fmt="%.17g")
+    cli("traj", "--config", cfg, "--path", pf, "--quiet", "--backend", "cpu", "-o", tmp_path / "t")
+    header, rows = read_csv((tmp_path / "t" / "traj.csv").read_text())
+    assert header[4:7] == ["roll", "pitch", "yaw"] and "fd_angle_error" in header
+    rows = np.array(rows)
+    tr = wsmap.trajectory(path=path, config=cfg)
+    for i, name in enumerate(header):
+        assert same(tr[name], rows[:, i]), name
+    # Orientations for a platform that only translates are refused.
+    with pytest.raises(ValueError, match="orientation="):
+        wsmap.evaluate(pts, config=str(ROOT / "examples" / "cable_camera.toml"), orientation=(0, 0, 5))
+    with pytest.raises(ValueError, match="orientation"):
+        wsmap.evaluate(pts, config=cfg, orientation=rpy[:2])

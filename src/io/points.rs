@@ -31,6 +31,21 @@ pub const MAX_ANGLE_DEG: f64 = 1e4;
 
 /// [`read_points`] with optional `roll,pitch,yaw` columns (all three or none).
 pub fn read_poses(path: &Path) -> Result<Poses> {
+    let (name, text) = read_text(path)?;
+    let points = parse_points(text.as_slice(), &name)?;
+    Ok((points, angles_of(&text, &name)?))
+}
+
+/// The `roll,pitch,yaw` columns (degrees) of the CSV file at `path`, if its header names them
+/// (all three or none), checked as [`read_poses`] checks them.
+pub fn read_angles(path: &Path) -> Result<Option<Vec<[f64; 3]>>> {
+    let (name, text) = read_text(path)?;
+    angles_of(&text, &name)
+}
+
+/// The whole text of `path` (`-` is standard input) with its name for messages, its lines
+/// bounded as every CSV reader here bounds them.
+fn read_text(path: &Path) -> Result<(String, Vec<u8>)> {
     let name = if path.as_os_str() == "-" {
         "<stdin>".to_string()
     } else {
@@ -48,6 +63,12 @@ pub fn read_poses(path: &Path) -> Result<Poses> {
     }
     .read_to_end(&mut text)
     .map_err(|e| Error::input(format!("{name}: {e}")))?;
+    Ok((name, text))
+}
+
+/// The `roll,pitch,yaw` columns of CSV `text`: `None` where the header names none of them,
+/// refused where it names some but not all, or an angle is beyond [`MAX_ANGLE_DEG`].
+fn angles_of(text: &[u8], name: &str) -> Result<Option<Vec<[f64; 3]>>> {
     let first = text.split(|&b| b == b'\n').next().unwrap_or_default();
     let header: Vec<String> = String::from_utf8_lossy(first)
         .split(',')
@@ -58,11 +79,10 @@ pub fn read_poses(path: &Path) -> Result<Poses> {
         .into_iter()
         .filter(|a| header.iter().any(|h| h == a))
         .collect();
-    let points = parse_points(text.as_slice(), &name)?;
     match present.len() {
-        0 => Ok((points, None)),
+        0 => Ok(None),
         3 => {
-            let rpy = parse_columns(text.as_slice(), &name, angles)?;
+            let rpy = parse_columns(text, name, angles)?;
             if let Some(i) = rpy
                 .iter()
                 .position(|r| r.iter().any(|v| v.abs() > MAX_ANGLE_DEG))
@@ -72,7 +92,7 @@ pub fn read_poses(path: &Path) -> Result<Poses> {
                     i + 2
                 )));
             }
-            Ok((points, Some(rpy)))
+            Ok(Some(rpy))
         }
         _ => Err(Error::input(format!(
             "{name}: the header names {} but not {}: an orientation is all of roll,pitch,yaw \

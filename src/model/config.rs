@@ -206,16 +206,16 @@ impl Cables {
         })
     }
 
-    /// Refuses a rigid platform (cables with attachment points) where `command` models a
-    /// translating point mass only.
-    pub fn require_translational(&self, command: &str) -> Result<()> {
-        if !self.is_spatial() {
+    /// Refuses a rigid platform without its inertia where `command` needs its dynamics
+    /// (Newton–Euler turns it: the inertia is not optional there).
+    pub fn require_inertia(&self, command: &str) -> Result<()> {
+        if !self.is_spatial() || self.inertia.is_some() {
             return Ok(());
         }
         Err(Error::input(format!(
-            "mechanism.cable.attach: this robot's platform is a rigid body with six degrees of \
-                freedom; {command} models a translating platform only (eval and the map take \
-                6-DOF robots)"
+            "mechanism.inertia: {command} moves this rigid platform by Newton–Euler, which needs \
+                its inertia: give inertia = [Ixx, Iyy, Izz] (kg·m², about the centre of mass) \
+                or a 3×3 table in [mechanism]"
         )))
     }
 }

@@ -7,22 +7,24 @@
 //! ```
 //!
 //! a strictly convex QP, so the answer is unique and continuous along a trajectory. Its KKT
-//! conditions say T = clamp(Uᵀλ, f_min, f_max) for a multiplier λ ∈ R³: each cable is free
+//! conditions say T = clamp(Uᵀλ, f_min, f_max) for a multiplier λ ∈ R^D: each cable is free
 //! (T_i = u_i·λ), at f_min (u_i·λ ≤ f_min) or at f_max (u_i·λ ≥ f_max). Given which cables
-//! are at a bound (the active set), λ solves the 3 × 3 system Σ_free u_i u_iᵀ λ = w − Σ_bound
-//! u_i T_i, and the conditions can be checked exactly. [`least_norm`] tries the active set
+//! are at a bound (the active set), λ solves the D × D system Σ_free u_i u_iᵀ λ = w − Σ_bound
+//! u_i T_i, and the conditions can be checked exactly. D is the wrench space's dimension: 3
+//! for a translating platform (u_i the unit cable directions, `Vec3`), 6 for a rigid one (u_i
+//! its cables' scaled unit wrenches, docs/MODEL.md §11) — one solver for both. [`least_norm`] tries the active set
 //! it is given (a trajectory's previous sample), else solves the QP with the interior-point
 //! solver `clarabel`, reads the active set off its answer and solves that exactly
 //! ("polishing": U T = w then holds to rounding, which the forward-dynamics check needs).
 //! Whether any T exists at all is the hyperplane-shifting test ([`super::cables`]): w inside the
 //! zonotope of the box.
 
-use super::Vec3;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
     SupportedConeT, ZeroConeT,
 };
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 /// Where one cable's tension sits in the least-norm solution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,7 +62,7 @@ const MAX_FENCE: usize = 10;
 /// The relative tolerance of the KKT checks (of the size of the wrench and the bounds).
 const KKT_REL: f64 = 1e-9;
 
-fn scale(w: &Vec3, fmin: f64, fmax: f64) -> f64 {
+fn scale<const D: usize>(w: &SVector<f64, D>, fmin: f64, fmax: f64) -> f64 {
     let mut s = w.norm().max(fmin).max(1.0);
     if fmax.is_finite() {
         s = s.max(fmax);
@@ -72,15 +74,15 @@ fn scale(w: &Vec3, fmin: f64, fmax: f64) -> f64 {
 /// λ from Σ_free u_i u_iᵀ λ = w − Σ_bound u_i T_i; every free tension inside the box, every
 /// bound one on the right side of u_i·λ. `None` when a condition fails or the free cables
 /// span less than a plane.
-pub fn solve_active_set(
-    u: &[Vec3],
-    w: &Vec3,
+pub fn solve_active_set<const D: usize>(
+    u: &[SVector<f64, D>],
+    w: &SVector<f64, D>,
     fmin: f64,
     fmax: f64,
     bounds: &[Bound],
 ) -> Option<Vec<f64>> {
     let tol = KKT_REL * scale(w, fmin, fmax);
-    let mut m = nalgebra::Matrix3::<f64>::zeros();
+    let mut m = SMatrix::<f64, D, D>::from_element(0.0);
     let mut r = *w;
     for (uk, b) in u.iter().zip(bounds) {
         match b {
@@ -115,7 +117,12 @@ pub fn solve_active_set(
 /// reference [`least_norm`] is held to in the tests (exponential in n: for a few cables).
 /// Each point found gives the same tensions (the QP is strictly convex; a cable exactly at a
 /// bound may pass both ways).
-pub fn all_kkt_points(u: &[Vec3], w: &Vec3, fmin: f64, fmax: f64) -> Vec<Vec<f64>> {
+pub fn all_kkt_points<const D: usize>(
+    u: &[SVector<f64, D>],
+    w: &SVector<f64, D>,
+    fmin: f64,
+    fmax: f64,
+) -> Vec<Vec<f64>> {
     let n = u.len();
     (0..3usize.pow(n as u32))
         .filter_map(|code| {
@@ -132,38 +139,47 @@ pub fn all_kkt_points(u: &[Vec3], w: &Vec3, fmin: f64, fmax: f64) -> Vec<Vec<f64
 }
 
 /// The KKT multiplier λ for the active set: the solution of M λ = r (M = Σ_free u_i u_iᵀ)
-/// when the free cables span space. When they span a plane (normal n: two free cables, or
-/// coplanar ones), r must lie in it and λ = λ₀ + s n for any s that puts every bound cable on
-/// its side (u_i·λ ≤ f_min at f_min, ≥ f_max at f_max): a 1-D interval, checked here; the free
-/// tensions u_i·λ do not depend on s. `None` otherwise.
-fn multiplier(
-    m: &nalgebra::Matrix3<f64>,
-    r: &Vec3,
-    u: &[Vec3],
+/// when the free cables span the wrench space. When they span a hyperplane (normal n: in 3-D
+/// two free cables, or coplanar ones), r must lie in it and λ = λ₀ + s n for any s that puts
+/// every bound cable on its side (u_i·λ ≤ f_min at f_min, ≥ f_max at f_max): a 1-D interval,
+/// checked here; the free tensions u_i·λ do not depend on s. `None` otherwise (a lower span:
+/// the interior point's tensions then stand, `Found::InteriorPoint`).
+fn multiplier<const D: usize>(
+    m: &SMatrix<f64, D, D>,
+    r: &SVector<f64, D>,
+    u: &[SVector<f64, D>],
     bounds: &[Bound],
     fmin: f64,
     fmax: f64,
     tol: f64,
-) -> Option<Vec3> {
-    let eig = m.symmetric_eigen();
-    let mut order = [0usize, 1, 2];
+) -> Option<SVector<f64, D>> {
+    // The eigen-decomposition of the D × D matrix (nalgebra's is the same algorithm for any
+    // size; dynamic storage spares the type-level dimension arithmetic).
+    let md = DMatrix::from_column_slice(D, D, m.as_slice());
+    let eig = md.clone().symmetric_eigen();
+    let mut order: [usize; D] = std::array::from_fn(|k| k);
     order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
     let e = order.map(|k| eig.eigenvalues[k]);
-    let v = order.map(|k| Vec3::from(eig.eigenvectors.column(k)));
-    if e[2].is_nan() || e[2] <= 0.0 {
+    let v =
+        order.map(|k| SVector::<f64, D>::from_iterator(eig.eigenvectors.column(k).iter().copied()));
+    let top = e[D - 1];
+    if top.is_nan() || top <= 0.0 {
         return None;
     }
-    if e[0] > 1e-10 * e[2] {
-        return Some(m.cholesky()?.solve(r));
+    if e[0] > 1e-10 * top {
+        let x = md
+            .cholesky()?
+            .solve(&DVector::from_column_slice(r.as_slice()));
+        return Some(SVector::from_iterator(x.iter().copied()));
     }
-    if e[1].is_nan() || e[1] <= 1e-10 * e[2] {
+    if e[1].is_nan() || e[1] <= 1e-10 * top {
         return None;
     }
     let n = v[0];
     if r.dot(&n).abs() > tol {
         return None;
     }
-    let lambda0 = v[1] * (v[1].dot(r) / e[1]) + v[2] * (v[2].dot(r) / e[2]);
+    let lambda0: SVector<f64, D> = (1..D).map(|k| v[k] * (v[k].dot(r) / e[k])).sum();
     // s in [lo, hi] from the bound cables' conditions a + s b ≤ c (or ≥).
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
     for (uk, b) in u.iter().zip(bounds) {
@@ -202,9 +218,9 @@ fn multiplier(
 /// The least 2-norm tensions in [`fmin`, `fmax`] (`fmax` +∞ for none) with U T = `w`, `u` the
 /// unit cable directions; `guess` an active set to try first. `None` when no tensions in the
 /// box make `w` (the QP is infeasible).
-pub fn least_norm(
-    u: &[Vec3],
-    w: &Vec3,
+pub fn least_norm<const D: usize>(
+    u: &[SVector<f64, D>],
+    w: &SVector<f64, D>,
     fmin: f64,
     fmax: f64,
     guess: Option<&[Bound]>,
@@ -262,30 +278,42 @@ pub fn least_norm(
 
 /// The least 2-norm tensions with U T = `w` and no bounds, T = Uᵀ (U Uᵀ)⁻¹ w (for three
 /// cables the unique T = U⁻¹ w); `None` when the cables do not span space.
-pub fn least_norm_unbounded(u: &[Vec3], w: &Vec3) -> Option<Vec<f64>> {
-    let m: nalgebra::Matrix3<f64> = u.iter().map(|uk| uk * uk.transpose()).sum();
-    let e = m.symmetric_eigenvalues();
+pub fn least_norm_unbounded<const D: usize>(
+    u: &[SVector<f64, D>],
+    w: &SVector<f64, D>,
+) -> Option<Vec<f64>> {
+    let m: SMatrix<f64, D, D> = u.iter().map(|uk| uk * uk.transpose()).sum();
+    let md = DMatrix::from_column_slice(D, D, m.as_slice());
+    let e = md.clone().symmetric_eigenvalues();
     if e.min().is_nan() || e.min() <= 1e-10 * e.max() {
         return None;
     }
-    let lambda = m.cholesky()?.solve(w);
+    let x = md
+        .cholesky()?
+        .solve(&DVector::from_column_slice(w.as_slice()));
+    let lambda = SVector::<f64, D>::from_iterator(x.iter().copied());
     Some(u.iter().map(|uk| uk.dot(&lambda)).collect())
 }
 
 /// The QP by clarabel: variables T (n), cost ½ TᵀT, cones: U T = w (zero cone), then
 /// T ≤ f_max (if finite) and −T ≤ −f_min (non-negative cone on b − A T).
-fn interior_point(u: &[Vec3], w: &Vec3, fmin: f64, fmax: f64) -> Option<Vec<f64>> {
+fn interior_point<const D: usize>(
+    u: &[SVector<f64, D>],
+    w: &SVector<f64, D>,
+    fmin: f64,
+    fmax: f64,
+) -> Option<Vec<f64>> {
     let n = u.len();
     let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
-    for r in 0..3 {
+    for r in 0..D {
         for (k, uk) in u.iter().enumerate() {
             rows.push(r);
             cols.push(k);
             vals.push(uk[r]);
         }
     }
-    let mut b = vec![w.x, w.y, w.z];
-    let mut row = 3;
+    let mut b: Vec<f64> = w.iter().copied().collect();
+    let mut row = D;
     for k in 0..n {
         if fmax.is_finite() {
             rows.push(row);
@@ -303,7 +331,7 @@ fn interior_point(u: &[Vec3], w: &Vec3, fmin: f64, fmax: f64) -> Option<Vec<f64>
     let a = CscMatrix::new_from_triplets(row, n, rows, cols, vals);
     let p = CscMatrix::new_from_triplets(n, n, (0..n).collect(), (0..n).collect(), vec![1.0; n]);
     let q = vec![0.0; n];
-    let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(3), NonnegativeConeT(row - 3)];
+    let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(D), NonnegativeConeT(row - D)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .tol_gap_abs(1e-10)
@@ -322,6 +350,7 @@ fn interior_point(u: &[Vec3], w: &Vec3, fmin: f64, fmax: f64) -> Option<Vec<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::Vec3;
 
     /// Every active set (3ⁿ of them) against the KKT check: each that passes gives the same
     /// tensions (the QP is strictly convex; a cable exactly at a bound may pass both ways),

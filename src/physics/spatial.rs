@@ -106,6 +106,105 @@ impl Orientation {
     }
 }
 
+/// A rigid platform's orientation along a path: roll, pitch, yaw in degrees
+/// (R = Rz(yaw)·Ry(pitch)·Rx(roll), docs/MODEL.md §11) and their first and second time
+/// derivatives, deg/s and deg/s² (the world-frame angular velocity and acceleration follow,
+/// [`Attitude::angular_velocity`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attitude {
+    pub rpy: Vec3,
+    pub rate: Vec3,
+    pub accel: Vec3,
+}
+
+impl Attitude {
+    /// Level and still: roll = pitch = yaw = 0.
+    pub const LEVEL: Attitude = Attitude {
+        rpy: Vec3::new(0.0, 0.0, 0.0),
+        rate: Vec3::new(0.0, 0.0, 0.0),
+        accel: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    /// The same attitude with no rates (the platform held still at it).
+    pub fn at_rest(self) -> Attitude {
+        Attitude {
+            rpy: self.rpy,
+            ..Attitude::LEVEL
+        }
+    }
+
+    /// Whether the attitude moves: a rate or an angular acceleration.
+    pub fn turns(&self) -> bool {
+        self.rate != Vec3::zeros() || self.accel != Vec3::zeros()
+    }
+
+    /// The orientation it holds.
+    pub fn orientation(&self) -> Orientation {
+        Orientation {
+            rpy_deg: self.rpy.into(),
+        }
+    }
+
+    /// The axes the three angles turn about, in the base frame: roll about R's own x axis
+    /// Rz(ψ)Ry(θ) e_x, pitch about Rz(ψ) e_y, yaw about e_z; ω = Σ axis_k · rate_k.
+    fn axes(&self) -> [Vec3; 3] {
+        let [_, pitch, yaw] = [self.rpy.x, self.rpy.y, self.rpy.z].map(f64::to_radians);
+        let (sp, cp) = pitch.sin_cos();
+        let (sy, cy) = yaw.sin_cos();
+        [
+            Vec3::new(cy * cp, sy * cp, -sp),
+            Vec3::new(-sy, cy, 0.0),
+            Vec3::z(),
+        ]
+    }
+
+    /// The rates in rad/s.
+    fn rate_rad(&self) -> Vec3 {
+        self.rate.map(f64::to_radians)
+    }
+
+    /// The part of the angular acceleration the rates make as the axes turn (Ė ṙ): the roll
+    /// axis turns with the pitch and yaw rates, the pitch axis with the yaw rate, rad/s².
+    fn axes_turning(&self) -> Vec3 {
+        let [roll, pitch, yaw] = self.axes();
+        let r = self.rate_rad();
+        (yaw * r.z + pitch * r.y).cross(&roll) * r.x + yaw.cross(&pitch) * (r.y * r.z)
+    }
+
+    /// ω = E(rpy) ṙ, the angular velocity in the base frame, rad/s.
+    pub fn angular_velocity(&self) -> Vec3 {
+        let [roll, pitch, yaw] = self.axes();
+        let r = self.rate_rad();
+        roll * r.x + pitch * r.y + yaw * r.z
+    }
+
+    /// α = E(rpy) r̈ + Ė ṙ, the angular acceleration in the base frame, rad/s².
+    pub fn angular_acceleration(&self) -> Vec3 {
+        let [roll, pitch, yaw] = self.axes();
+        let a = self.accel.map(f64::to_radians);
+        roll * a.x + pitch * a.y + yaw * a.z + self.axes_turning()
+    }
+
+    /// The angle rates (deg/s) that make the angular velocity `omega`, and the angle
+    /// accelerations (deg/s²) that make `alpha` at those rates: r = E⁻¹ ω, r̈ = E⁻¹ (α − Ė ṙ).
+    /// `None` at pitch ±90° (gimbal lock: E is singular there).
+    pub fn rates_for(&self, omega: &Vec3, alpha: &Vec3) -> Option<(Vec3, Vec3)> {
+        let [roll, pitch, yaw] = self.axes();
+        let e = Matrix3::from_columns(&[roll, pitch, yaw]);
+        if e.determinant().abs() < 1e-9 {
+            return None;
+        }
+        let lu = e.lu();
+        let rate = lu.solve(omega)?;
+        let with_rate = Attitude {
+            rate: rate.map(f64::to_degrees),
+            ..*self
+        };
+        let accel = lu.solve(&(alpha - with_rate.axes_turning()))?;
+        Some((with_rate.rate, accel.map(f64::to_degrees)))
+    }
+}
+
 /// Scaled unit wrenches of the cables at position `p` and rotation `r`, or `None` when an
 /// attachment point is on its anchor.
 pub fn unit_wrenches(

@@ -66,15 +66,32 @@ impl Dynamics {
     }
 }
 
-/// One classical Runge–Kutta step of q̈ = f(t, q) for the state (q, q̇) over `h`.
-pub fn rk4_step(f: &dyn Fn(f64, &Vec3) -> Vec3, t: f64, q: Vec3, v: Vec3, h: f64) -> (Vec3, Vec3) {
-    let a1 = f(t, &q);
+/// The forward check's configuration (or its rate): position (m) and roll, pitch, yaw
+/// (degrees) of the platform — velocity (m/s) and angle rates (deg/s) for the rate. A platform
+/// that only translates keeps its angles at 0.
+pub type Coords = nalgebra::Vector6<f64>;
+
+/// The configuration of a path state, and its rate.
+pub fn coords_of(s: &crate::workspace::path::State) -> (Coords, Coords) {
+    let join = |a: &Vec3, b: &Vec3| Coords::new(a.x, a.y, a.z, b.x, b.y, b.z);
+    (join(&s.p, &s.o.rpy), join(&s.v, &s.o.rate))
+}
+
+/// One classical Runge–Kutta step of q̈ = f(t, q, q̇) for the state (q, q̇) over `h`.
+pub fn rk4_step(
+    f: &dyn Fn(f64, &Coords, &Coords) -> Coords,
+    t: f64,
+    q: Coords,
+    v: Coords,
+    h: f64,
+) -> (Coords, Coords) {
+    let a1 = f(t, &q, &v);
     let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
-    let a2 = f(t + h / 2.0, &q2);
+    let a2 = f(t + h / 2.0, &q2, &v2);
     let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
-    let a3 = f(t + h / 2.0, &q3);
+    let a3 = f(t + h / 2.0, &q3, &v3);
     let (q4, v4) = (q + v3 * h, v + a3 * h);
-    let a4 = f(t + h, &q4);
+    let a4 = f(t + h, &q4, &v4);
     (
         q + (v + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0),
         v + (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0),

@@ -10,49 +10,69 @@
 //! cable would have to push: outside the workspace; for three cables these are the seed
 //! model's unique tensions, so the forward check runs through such stretches as it does there).
 
+use super::dynamics::Coords;
 use super::{bound_lines, jump_lines, least_margin, report_tail, swing_margin_deg};
 use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation};
 use super::{Dynamics, ForwardCheck, Margin, TrajData};
+
+/// A rigid platform's scaled unit wrench as a vector (`physics::spatial::Wrench`).
+type Wrench6 = SVector<f64, 6>;
 use crate::backend::Backend;
 use crate::error::Result;
 use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
 use crate::physics::cables::{cable_units, hyperplane_shifting};
 use crate::physics::distribution::{least_norm, least_norm_unbounded, Bound, Distribution, Found};
+use crate::physics::spatial::{spatial_shifting, unit_wrenches, Need, Rigid};
 use crate::physics::{in_spring_range, within_swing, Vec3};
 use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
-use crate::workspace::path::{Path, State};
+use crate::workspace::path::{Attitude, Path, State};
+use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 
-/// The columns of a general robot's `traj.csv` for `n` cables (`leg`: with the leg's two).
-pub fn header(n: usize, leg: bool) -> String {
-    let mut h: Vec<String> = "t,x,y,z,vx,vy,vz,ax,ay,az"
-        .split(',')
-        .map(String::from)
-        .collect();
+/// The columns of a general robot's `traj.csv`: for `n` cables, with the leg's two where it
+/// has a leg; a rigid platform's (docs/MODEL.md §11) add its orientation (roll, pitch, yaw,
+/// degrees), angular velocity and acceleration (base frame, rad/s and rad/s²) and the forward
+/// check's orientation and its error (degrees).
+pub fn header(cfg: &crate::model::Config) -> String {
+    let n = cfg.cables.cables.len();
+    let rigid = cfg.cables.is_spatial();
+    let mut h: Vec<String> = match rigid {
+        true => "t,x,y,z,roll,pitch,yaw,vx,vy,vz,omega_x,omega_y,omega_z,ax,ay,az,alpha_x,alpha_y,alpha_z",
+        false => "t,x,y,z,vx,vy,vz,ax,ay,az",
+    }
+    .split(',')
+    .map(String::from)
+    .collect();
     h.extend((1..=n).map(|i| format!("length{i}")));
     h.extend((1..=n).map(|i| format!("length{i}_rate")));
     h.extend((1..=n).map(|i| format!("tension{i}")));
-    if leg {
+    if cfg.cables.has_leg() {
         h.extend(["leg_length".into(), "spring_force".into()]);
     }
     h.extend(
-        "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,fd_x,fd_y,fd_z,fd_error"
-            .split(',')
-            .map(String::from),
+        match rigid {
+            true => "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,fd_x,fd_y,fd_z,fd_roll,fd_pitch,fd_yaw,fd_error,fd_angle_error",
+            false => "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,fd_x,fd_y,fd_z,fd_error",
+        }
+        .split(',')
+        .map(String::from),
     );
     h.join(",")
 }
 
 /// The dynamics of a general robot: the cables at `anchors`, the leg (eq. 42 with its m_r)
-/// where there is one, the tension box.
+/// where there is one, a rigid platform's attach points and inertia (Newton–Euler) where it
+/// has them, the tension box.
 pub struct CableDynamics {
     /// The leg's model (its spring term, inertia and weight coefficients) and the mass.
     pub dy: Dynamics,
     pub anchors: Vec<Vec3>,
     pub leg: bool,
+    /// The rigid platform; `None`: a point mass that only translates.
+    pub rigid: Option<Rigid>,
     pub fmin: f64,
     /// +∞ for none.
     pub fmax: f64,
@@ -76,6 +96,17 @@ pub struct Tensions {
     pub found: Option<Found>,
 }
 
+impl Tensions {
+    /// At a singular pose: no tensions.
+    pub const NONE: Tensions = Tensions {
+        tension: Vec::new(),
+        within_bounds: false,
+        taut: false,
+        accel_margin: f64::NAN,
+        found: None,
+    };
+}
+
 impl CableDynamics {
     pub fn new(plan: &TrajPlan) -> CableDynamics {
         let cfg = &plan.cfg;
@@ -83,6 +114,7 @@ impl CableDynamics {
             dy: plan.dynamics(),
             anchors: cfg.anchors(),
             leg: cfg.cables.has_leg(),
+            rigid: cfg.cables.rigid(),
             fmin: cfg.requirements.fmin,
             fmax: cfg.requirements.fmax.unwrap_or(f64::INFINITY),
             last: RefCell::new(None),
@@ -109,25 +141,79 @@ impl CableDynamics {
     }
 
     /// Inverse dynamics: the least-norm tensions for the state (see the module docs).
-    pub fn tensions(&self, q: &Vec3, qdd: &Vec3) -> Tensions {
-        let none = Tensions {
-            tension: Vec::new(),
-            within_bounds: false,
-            taut: false,
-            accel_margin: f64::NAN,
-            found: None,
-        };
-        let Some(u) = cable_units(&self.anchors, q) else {
-            return none;
-        };
-        let w = self.cable_force(q, qdd);
-        let e = hyperplane_shifting(&u, &w, self.inertia(), self.fmin, self.fmax);
-        if e.singular {
-            return none;
+    pub fn tensions(&self, s: &State) -> Tensions {
+        match &self.rigid {
+            None => {
+                let Some(u) = cable_units(&self.anchors, &s.p) else {
+                    return Tensions::NONE;
+                };
+                let w = self.cable_force(&s.p, &s.a);
+                let e = hyperplane_shifting(&u, &w, self.inertia(), self.fmin, self.fmax);
+                if e.singular {
+                    return Tensions::NONE;
+                }
+                // Taut cables at all: the wrench inside the cone of the cables (the zonotope
+                // of [0, ∞)), exactly by hyperplane shifting.
+                let taut =
+                    || hyperplane_shifting(&u, &w, self.inertia(), 0.0, f64::INFINITY).accel_max;
+                self.distribute(&u, &w, e.accel_max, taut)
+            }
+            Some(rigid) => {
+                let rot = s.o.orientation().matrix();
+                let Some(wr) = unit_wrenches(&self.anchors, rigid, &s.p, &rot) else {
+                    return Tensions::NONE;
+                };
+                let need = self.newton_euler(rigid, &rot, s);
+                let e = spatial_shifting(&wr, &need, self.fmin, self.fmax);
+                if e.singular {
+                    return Tensions::NONE;
+                }
+                let u: Vec<Wrench6> = wr.iter().map(|w| Wrench6::from(*w)).collect();
+                let c = need.rest;
+                let scaled = Wrench6::from([
+                    c[0],
+                    c[1],
+                    c[2],
+                    c[3] / need.scale,
+                    c[4] / need.scale,
+                    c[5] / need.scale,
+                ]);
+                self.distribute(&u, &scaled, e.accel, || e.rest)
+            }
         }
+    }
+
+    /// The wrench a rigid platform's cables must make at state `s` (Newton–Euler about the
+    /// platform origin, at rotation `rot`), as the [`Need`] whose rest wrench it is:
+    /// F = m (a_c − g e_z) with the centre of mass's acceleration a_c = a + α × r + ω × (ω × r),
+    /// M = I_w α + ω × I_w ω + r × F (r = R com, I_w = R I Rᵀ; docs/MODEL.md §11).
+    pub fn newton_euler(&self, rigid: &Rigid, rot: &nalgebra::Matrix3<f64>, s: &State) -> Need {
+        let mech = &self.dy.mech;
+        let need = Need::at(rigid, rot, mech.mass, mech.gravity, 0.0);
+        let (omega, alpha) = (s.o.angular_velocity(), s.o.angular_acceleration());
+        let r = need.com;
+        let a_c = s.a + alpha.cross(&r) + omega.cross(&omega.cross(&r));
+        let f = (a_c - Vec3::new(0.0, 0.0, mech.gravity)) * mech.mass;
+        let m = need.inertia * alpha + omega.cross(&(need.inertia * omega)) + r.cross(&f);
+        Need {
+            rest: [f.x, f.y, f.z, m.x, m.y, m.z],
+            ..need
+        }
+    }
+
+    /// The least-norm tensions making `w` with the cables' (scaled) unit wrenches `u`, given
+    /// how far inside the box's zonotope `w` lies (`margin`, by hyperplane shifting) and, when
+    /// asked, how far inside the cables' cone (`taut`).
+    fn distribute<const D: usize>(
+        &self,
+        u: &[SVector<f64, D>],
+        w: &SVector<f64, D>,
+        margin: f64,
+        taut: impl Fn() -> f64,
+    ) -> Tensions {
         let guess = self.last.borrow().clone();
         let solve = |lo: f64, hi: f64| {
-            let d = least_norm(&u, &w, lo, hi, guess.as_deref())?;
+            let d = least_norm(u, w, lo, hi, guess.as_deref())?;
             *self.last.borrow_mut() = Some(d.bounds.clone());
             Some(d)
         };
@@ -135,51 +221,93 @@ impl CableDynamics {
             tension: d.tension,
             within_bounds,
             taut: true,
-            accel_margin: e.accel_max,
+            accel_margin: margin,
             found: Some(d.found),
         };
-        if e.accel_max >= 0.0 {
+        if margin >= 0.0 {
             if let Some(d) = solve(self.fmin, self.fmax) {
                 return found(d, true);
             }
         }
-        // Taut cables at all: the wrench inside the cone of the cables (the zonotope of
-        // [0, ∞)), exactly by hyperplane shifting.
-        let taut = hyperplane_shifting(&u, &w, self.inertia(), 0.0, f64::INFINITY);
-        if taut.accel_max >= 0.0 {
+        if taut() >= 0.0 {
             if let Some(d) = solve(0.0, f64::INFINITY) {
                 return found(d, false);
             }
         }
         // Some cable would have to push: the least-norm tensions without bounds.
-        match least_norm_unbounded(&u, &w) {
+        match least_norm_unbounded(u, w) {
             Some(tension) => Tensions {
                 tension,
                 within_bounds: false,
                 taut: false,
-                accel_margin: e.accel_max,
+                accel_margin: margin,
                 found: Some(Found::Unbounded),
             },
-            None => none,
+            None => Tensions::NONE,
         }
     }
 
-    /// Forward dynamics: q̈ = [U(q) T − k (1 − l/|q|) q (with the leg) + weight · g e_z] /
-    /// inertia, m/s² (NaN without tensions).
-    pub fn acceleration(&self, q: &Vec3, t: &[f64]) -> Vec3 {
-        let Some(u) = cable_units(&self.anchors, q) else {
-            return Vec3::repeat(f64::NAN);
+    /// Forward dynamics: the acceleration ([`Coords`]) of the platform at configuration `q`
+    /// moving at `v` under tensions `t` (NaN without them). A point mass:
+    /// q̈ = [U(q) T − k (1 − l/|q|) q (with the leg) + weight · g e_z] / inertia. A rigid
+    /// platform: Newton–Euler solved for the accelerations, α = I_w⁻¹ (M − r × F − ω × I_w ω)
+    /// about the centre of mass and a = F/m + g e_z − α × r − ω × (ω × r), then the angles'
+    /// accelerations that make α ([`Attitude::rates_for`]).
+    pub fn acceleration(&self, q: &Coords, v: &Coords, t: &[f64]) -> Coords {
+        let nan = Coords::repeat(f64::NAN);
+        let p: Vec3 = q.fixed_rows::<3>(0).into();
+        let Some(rigid) = &self.rigid else {
+            let Some(u) = cable_units(&self.anchors, &p) else {
+                return nan;
+            };
+            if t.len() != u.len() {
+                return nan;
+            }
+            let ut: Vec3 = u.iter().zip(t).map(|(uk, tk)| uk * *tk).sum();
+            let (spring, weight) = if self.leg {
+                (self.dy.spring_term(&p), self.dy.weight_mass())
+            } else {
+                (Vec3::zeros(), self.dy.mech.mass)
+            };
+            let a =
+                (ut - spring + Vec3::new(0.0, 0.0, weight * self.dy.mech.gravity)) / self.inertia();
+            return Coords::new(a.x, a.y, a.z, 0.0, 0.0, 0.0);
         };
-        if t.len() != u.len() {
-            return Vec3::repeat(f64::NAN);
+        let o = Attitude {
+            rpy: q.fixed_rows::<3>(3).into(),
+            rate: v.fixed_rows::<3>(3).into(),
+            accel: Vec3::zeros(),
+        };
+        let rot = o.orientation().matrix();
+        let Some(wr) = unit_wrenches(&self.anchors, rigid, &p, &rot) else {
+            return nan;
+        };
+        if t.len() != wr.len() {
+            return nan;
         }
-        let ut: Vec3 = u.iter().zip(t).map(|(uk, tk)| uk * *tk).sum();
-        let (spring, weight) = if self.leg {
-            (self.dy.spring_term(q), self.dy.weight_mass())
-        } else {
-            (Vec3::zeros(), self.dy.mech.mass)
+        let scale = rigid.length_scale();
+        let (mut f, mut m) = (Vec3::zeros(), Vec3::zeros());
+        for (w, tk) in wr.iter().zip(t) {
+            f += Vec3::new(w[0], w[1], w[2]) * *tk;
+            m += Vec3::new(w[3], w[4], w[5]) * (*tk * scale);
+        }
+        let mech = &self.dy.mech;
+        let need = Need::at(rigid, &rot, mech.mass, mech.gravity, 0.0);
+        let (r, iw) = (need.com, need.inertia);
+        let omega = o.angular_velocity();
+        let Some(alpha) = iw
+            .lu()
+            .solve(&(m - r.cross(&f) - omega.cross(&(iw * omega))))
+        else {
+            return nan;
         };
-        (ut - spring + Vec3::new(0.0, 0.0, weight * self.dy.mech.gravity)) / self.inertia()
+        let a = f / mech.mass + Vec3::new(0.0, 0.0, mech.gravity)
+            - alpha.cross(&r)
+            - omega.cross(&omega.cross(&r));
+        let Some((_, angles)) = o.rates_for(&omega, &alpha) else {
+            return nan;
+        };
+        Coords::new(a.x, a.y, a.z, angles.x, angles.y, angles.z)
     }
 }
 
@@ -193,7 +321,9 @@ pub struct CableSample {
     /// The leg's length and spring force, with a leg.
     pub leg: Option<(f64, f64)>,
     pub in_workspace: bool,
+    /// The forward check's position, and a rigid platform's roll, pitch, yaw (degrees).
     pub fd: Vec3,
+    pub fd_rpy: Vec3,
 }
 
 impl CableSample {
@@ -207,15 +337,31 @@ impl CableSample {
 
 /// Inverse dynamics and kinematics at one state.
 pub fn inverse_sample(cd: &CableDynamics, s: State) -> CableSample {
-    let d: Vec<Vec3> = cd.anchors.iter().map(|a| a - s.p).collect();
+    // Where each cable holds the platform (p + R b_i) and how fast that point moves
+    // (v + ω × R b_i); the point itself for a point mass.
+    let held: Vec<(Vec3, Vec3)> = match &cd.rigid {
+        None => vec![(s.p, s.v); cd.anchors.len()],
+        Some(r) => {
+            let (rot, omega) = (s.o.orientation().matrix(), s.o.angular_velocity());
+            r.attach
+                .iter()
+                .map(|b| {
+                    let rb = rot * b;
+                    (s.p + rb, s.v + omega.cross(&rb))
+                })
+                .collect()
+        }
+    };
+    let d: Vec<Vec3> = cd.anchors.iter().zip(&held).map(|(a, h)| a - h.0).collect();
     let length: Vec<f64> = d.iter().map(|di| di.norm()).collect();
-    // dρ/dt = −u·v (the cable shortens as the platform moves towards its anchor).
+    // dρ/dt = −u·v (the cable shortens as its end moves towards its anchor).
     let rate = d
         .iter()
         .zip(&length)
-        .map(|(di, l)| -(di / *l).dot(&s.v))
+        .zip(&held)
+        .map(|((di, l), h)| -(di / *l).dot(&h.1))
         .collect();
-    let t = cd.tensions(&s.p, &s.a);
+    let t = cd.tensions(&s);
     let mech = &cd.dy.mech;
     let leg = cd.leg.then(|| {
         let l = s.p.norm();
@@ -232,6 +378,7 @@ pub fn inverse_sample(cd: &CableDynamics, s: State) -> CableSample {
         t,
         leg,
         fd: Vec3::repeat(f64::NAN),
+        fd_rpy: Vec3::repeat(f64::NAN),
     }
 }
 
@@ -248,7 +395,10 @@ pub struct CableJump {
     pub tension_jump: Vec<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_jump: Option<[f64; 3]>,
-    /// N·s (the platform's: the split among the cables is not unique).
+    /// A rigid platform's angular velocity jump (base frame), rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angular_velocity_jump: Option<[f64; 3]>,
+    /// N·s (the platform's linear impulse: the split among the cables is not unique).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub impulse: Option<f64>,
     pub meaning: String,
@@ -259,21 +409,23 @@ fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<CableJump> {
         .into_iter()
         .map(|(b, before, after)| {
             let (dv, da) = (after.v - before.v, after.a - before.a);
-            let (t0, t1) = (
-                cd.tensions(&before.p, &before.a).tension,
-                cd.tensions(&after.p, &after.a).tension,
-            );
+            let dw = after.o.angular_velocity() - before.o.angular_velocity();
+            let (t0, t1) = (cd.tensions(&before).tension, cd.tensions(&after).tension);
             let tension_jump: Vec<f64> = if t0.len() == t1.len() {
                 t1.iter().zip(&t0).map(|(a, b)| a - b).collect()
             } else {
                 Vec::new()
             };
             let worst = tension_jump.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let moving = dv.norm() >= 1e-9;
-            let meaning = if moving {
+            let (moving, turning) = (dv.norm() >= 1e-9, dw.norm() >= 1e-9);
+            let meaning = if moving || turning {
+                let turn = match turning {
+                    true => format!(" and an angular velocity jump of {:.4} rad/s", dw.norm()),
+                    false => String::new(),
+                };
                 format!(
-                    "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s: unbounded \
-                        tension for an instant",
+                    "a velocity jump of {:.4} m/s{turn} needs an impulse of {:.4} N·s: \
+                        unbounded tension for an instant",
                     dv.norm(),
                     dv.norm() * cd.inertia()
                 )
@@ -290,8 +442,9 @@ fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<CableJump> {
                 accel_jump: da.into(),
                 accel_jump_norm: da.norm(),
                 tension_jump,
-                velocity_jump: moving.then(|| dv.into()),
-                impulse: moving.then(|| dv.norm() * cd.inertia()),
+                velocity_jump: (moving || turning).then(|| dv.into()),
+                angular_velocity_jump: turning.then(|| dw.into()),
+                impulse: (moving || turning).then(|| dv.norm() * cd.inertia()),
                 meaning,
             }
         })
@@ -442,23 +595,34 @@ impl super::TrajModel for CableDynamics {
     fn velocity_jump_at(j: &CableJump) -> Option<f64> {
         j.velocity_jump.map(|_| j.t)
     }
-    fn acceleration(&self, s: &State, q: &Vec3) -> Vec3 {
-        CableDynamics::acceleration(self, q, &self.tensions(&s.p, &s.a).tension)
+    fn acceleration(&self, s: &State, q: &Coords, v: &Coords) -> Coords {
+        CableDynamics::acceleration(self, q, v, &self.tensions(s).tension)
+    }
+    fn rotates(&self) -> bool {
+        self.rigid.is_some()
     }
     fn state(x: &CableSample) -> State {
         x.s
     }
-    fn set_forward(x: &mut CableSample, q: Vec3) {
-        x.fd = q;
+    fn set_forward(x: &mut CableSample, q: Coords) {
+        x.fd = q.fixed_rows::<3>(0).into();
+        x.fd_rpy = q.fixed_rows::<3>(3).into();
     }
 }
 
-/// One sample's `traj.csv` values in [`header`] order (flags as 0 or 1) for `n` cables.
-pub fn row_values(x: &CableSample, n: usize, req: &crate::model::Requirements) -> Vec<f64> {
+/// One sample's `traj.csv` values in [`header`] order (flags as 0 or 1) for the robot of
+/// `cfg`.
+pub fn row_values(x: &CableSample, cfg: &crate::model::Config) -> Vec<f64> {
+    let (n, rigid) = (cfg.cables.cables.len(), cfg.cables.is_spatial());
+    let req = &cfg.requirements;
     let s = &x.s;
     let mut f: Vec<f64> = vec![s.t];
-    for v in [s.p, s.v, s.a] {
+    let turning = [s.o.rpy, s.o.angular_velocity(), s.o.angular_acceleration()];
+    for (k, v) in [s.p, s.v, s.a].into_iter().enumerate() {
         f.extend([v.x, v.y, v.z]);
+        if rigid {
+            f.extend(turning[k].iter());
+        }
     }
     f.extend(&x.length);
     f.extend(&x.rate);
@@ -479,13 +643,19 @@ pub fn row_values(x: &CableSample, n: usize, req: &crate::model::Requirements) -
         x.fd.x,
         x.fd.y,
         x.fd.z,
-        (x.fd - s.p).norm(),
     ]);
+    if rigid {
+        f.extend(x.fd_rpy.iter());
+    }
+    f.push((x.fd - s.p).norm());
+    if rigid {
+        f.push(super::rotation_error_deg(&x.fd_rpy, &s.o.rpy));
+    }
     f
 }
 
-fn row(x: &CableSample, n: usize, req: &crate::model::Requirements) -> String {
-    row_values(x, n, req)
+fn row(x: &CableSample, cfg: &crate::model::Config) -> String {
+    row_values(x, cfg)
         .iter()
         .map(|&v| num(v))
         .collect::<Vec<_>>()
@@ -519,7 +689,15 @@ fn path_projection(
     let (ua, va, fa) = if xz { (0, 2, 1) } else { (0, 1, 2) };
     let points = crate::workspace::grid::plane_points((lo, hi), (ua, va, fa), at, res);
     let anchors = cfg.anchors();
-    let evals = be.evaluate_cables(&crate::backend::CableJob::of(cfg, &anchors, &points))?;
+    let job = crate::backend::CableJob::of(cfg, &anchors, &points);
+    // A rigid platform's slice at the orientation it holds mid-path.
+    let rigid = cfg.cables.rigid();
+    let mid = [samples[samples.len() / 2].s.o.orientation()];
+    let job = match &rigid {
+        Some(r) => job.rigid(r, crate::backend::Orientations::Every(&mid)),
+        None => job,
+    };
+    let evals = be.evaluate_cables(&job)?;
     let raster = Raster {
         nu: res,
         nv: res,
@@ -529,12 +707,19 @@ fn path_projection(
     let axis = ["x (m)", "y (m)", "z (m, down)"];
     let view = SliceView {
         title: format!(
-            "path over the {} slice at {} = {:.3} m ({} cables, a = {})",
+            "path over the {} slice at {} = {:.3} m ({} cables, a = {}{})",
             if xz { "x–z" } else { "x–y" },
             ["x", "y", "z"][fa],
             at,
             cfg.anchors().len(),
-            cfg.requirements.accel
+            cfg.requirements.accel,
+            match rigid {
+                Some(_) => {
+                    let [r, p, y] = mid[0].rpy_deg;
+                    format!(", 6-DOF at roll, pitch, yaw = {r:.1}°, {p:.1}°, {y:.1}°")
+                }
+                None => String::new(),
+            }
         ),
         u_label: axis[ua].into(),
         v_label: axis[va].into(),
@@ -586,10 +771,10 @@ fn write_series(
     let cfg = &plan.cfg;
     let req = &cfg.requirements;
     let n = cfg.anchors().len();
-    let mut csv = header(n, cfg.cables.has_leg());
+    let mut csv = header(cfg);
     csv.push('\n');
     for x in samples {
-        csv.push_str(&row(x, n, req));
+        csv.push_str(&row(x, cfg));
         csv.push('\n');
     }
     write_file(&out.file("traj.csv"), csv.as_bytes())?;
@@ -682,10 +867,16 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
         schema: crate::schema::TRAJ_CABLES.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         threads: rayon::current_num_threads(),
-        model: format!(
-            "general translational cable robot: {n} cables{} (docs/MODEL.md §10)",
-            if cfg.cables.has_leg() { " and the spring leg (eq. 42)" } else { ", no leg" }
-        ),
+        model: match cfg.cables.is_spatial() {
+            true => format!(
+                "cable robot with a rigid platform (6-DOF): {n} cables, Newton–Euler with the \
+                    platform's inertia about its centre of mass (docs/MODEL.md §11)"
+            ),
+            false => format!(
+                "general translational cable robot: {n} cables{} (docs/MODEL.md §10)",
+                if cfg.cables.has_leg() { " and the spring leg (eq. 42)" } else { ", no leg" }
+            ),
+        },
         tension_method: "least 2-norm tensions with U T = the required wrench and f_min ≤ T ≤ \
             f_max (a strictly convex QP: unique, continuous along the path), by the previous sample's active set or clarabel's interior point, polished to U T = w on its active set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without bounds, some negative (a cable would push: outside the workspace)".into(),
         inputs: TrajInputs::of(plan),
@@ -699,8 +890,12 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
         peak_tension: extreme(CableSample::largest_tension, true),
         least_tension: extreme(CableSample::least_tension, false),
         forward_dynamics: ForwardCheck::new(
-            "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints; \
-                tensions re-solved at every stage",
+            match cfg.cables.is_spatial() {
+                true => "classical RK4 in position and roll, pitch, yaw, fixed step ≤ fd_dt, \
+                    steps aligned with samples and breakpoints; tensions re-solved at every stage",
+                false => "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and \
+                    breakpoints; tensions re-solved at every stage",
+            },
             stretches,
             vjumps,
         ),

@@ -30,6 +30,9 @@ pub struct Stretch {
     pub t0: f64,
     pub t1: f64,
     pub max_error_m: f64,
+    /// A rigid platform's largest orientation error, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_angle_error_deg: Option<f64>,
     pub within_tolerance: bool,
 }
 
@@ -40,10 +43,12 @@ pub fn breakpoint_jumps(path: &dyn Path) -> Vec<(f64, State, State)> {
     let mut out = Vec::new();
     for b in path.breakpoints() {
         let after = if b >= t1 {
+            let end = path.state_before(b);
             State {
                 v: Vec3::zeros(),
                 a: Vec3::zeros(),
-                ..path.state_before(b)
+                o: end.o.at_rest(),
+                ..end
             }
         } else {
             path.state(b)
@@ -52,12 +57,18 @@ pub fn breakpoint_jumps(path: &dyn Path) -> Vec<(f64, State, State)> {
             State {
                 v: Vec3::zeros(),
                 a: Vec3::zeros(),
+                o: after.o.at_rest(),
                 ..after
             }
         } else {
             path.state_before(b)
         };
-        if (after.v - before.v).norm() < 1e-9 && (after.a - before.a).norm() < 1e-9 {
+        let still = |a: Vec3, b: Vec3| (a - b).norm() < 1e-9;
+        if still(after.v, before.v)
+            && still(after.a, before.a)
+            && still(after.o.rate, before.o.rate)
+            && still(after.o.accel, before.o.accel)
+        {
             continue;
         }
         out.push((b, before, after));

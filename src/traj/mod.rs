@@ -20,7 +20,7 @@ use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
 use crate::ui::RunOptions;
 use crate::workspace::path::{door_points, PaperPath, Path, State, Waypoints};
-use dynamics::{rk4_step, Dynamics};
+use dynamics::{coords_of, rk4_step, Coords, Dynamics};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -29,6 +29,9 @@ pub const TRAJ_HEADER: &str = "t,x,y,z,vx,vy,vz,ax,ay,az,rho1,rho2,rho3,rho1_rat
 
 /// Tracking tolerance of the forward-dynamics check on smooth stretches, m.
 pub const FD_TOLERANCE: f64 = 1e-6;
+
+/// The same for a rigid platform's orientation, degrees (1.7 µm at 1 m from its centre).
+pub const FD_ANGLE_TOLERANCE_DEG: f64 = 1e-4;
 
 /// How a waypoint path is timed: `--duration`, or `--vmax` with `--amax` (none: 2 s).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -93,11 +96,26 @@ pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
                         .file_stem()
                         .map(|s| s.to_string_lossy().into_owned())
                         .unwrap_or_else(|| "waypoints".into());
+                    // A rigid platform's orientations turn the short way round.
+                    let angles = crate::io::points::read_angles(file)?.map(|a| {
+                        sampled::unwrap_degrees(&a)
+                            .into_iter()
+                            .map(Vec3::from)
+                            .collect()
+                    });
                     return Ok(Box::new(Waypoints {
                         name: stem,
                         points: rows.iter().map(|r| Vec3::new(r[1], r[2], r[3])).collect(),
                         times: rows.iter().map(|r| r[0]).collect(),
+                        angles,
                     }));
+                }
+                if crate::io::points::read_angles(file)?.is_some() {
+                    return Err(Error::input(format!(
+                        "--path {p}: waypoints with roll,pitch,yaw need a t column (their \
+                            arrival times): timing by --duration or --vmax/--amax shares time by \
+                            distance, which gives a pure turn no time"
+                    )));
                 }
                 let pts = crate::io::points::read_points(file)?;
                 if pts.len() < 2 {
@@ -204,12 +222,16 @@ pub trait TrajModel {
     fn jumps(&self, path: &dyn Path) -> Vec<Self::Jump>;
     /// The time of a jump where the velocity jumps (`None`: only the acceleration does).
     fn velocity_jump_at(j: &Self::Jump) -> Option<f64>;
-    /// The platform's acceleration at `q` under the tensions inverse dynamics gives for the
-    /// reference state `s`.
-    fn acceleration(&self, s: &State, q: &Vec3) -> Vec3;
+    /// The platform's acceleration at configuration `q` moving at `v` under the tensions
+    /// inverse dynamics gives for the reference state `s`.
+    fn acceleration(&self, s: &State, q: &Coords, v: &Coords) -> Coords;
+    /// Whether the platform turns (a rigid one), so that the check follows its orientation.
+    fn rotates(&self) -> bool {
+        false
+    }
     fn state(x: &Self::Sample) -> State;
-    /// Records the forward-dynamics position of a sample.
-    fn set_forward(x: &mut Self::Sample, q: Vec3);
+    /// Records the forward-dynamics configuration of a sample.
+    fn set_forward(x: &mut Self::Sample, q: Coords);
 }
 
 impl TrajModel for Dynamics {
@@ -224,14 +246,19 @@ impl TrajModel for Dynamics {
     fn velocity_jump_at(j: &Jump) -> Option<f64> {
         j.velocity_jump.map(|_| j.t)
     }
-    fn acceleration(&self, s: &State, q: &Vec3) -> Vec3 {
-        Dynamics::acceleration(self, q, &self.inverse(&s.p, &s.a).0)
+    fn acceleration(&self, s: &State, q: &Coords, _: &Coords) -> Coords {
+        let a = Dynamics::acceleration(
+            self,
+            &q.fixed_rows::<3>(0).into(),
+            &self.inverse(&s.p, &s.a).0,
+        );
+        Coords::new(a.x, a.y, a.z, 0.0, 0.0, 0.0)
     }
     fn state(x: &Sample) -> State {
         x.s
     }
-    fn set_forward(x: &mut Sample, q: Vec3) {
-        x.fd = q;
+    fn set_forward(x: &mut Sample, q: Coords) {
+        x.fd = q.fixed_rows::<3>(0).into();
     }
 }
 
@@ -247,44 +274,65 @@ pub fn forward_check<M: TrajModel>(
     velocity_jumps: &[f64],
 ) -> Vec<Stretch> {
     let states: Vec<State> = samples.iter().map(M::state).collect();
-    let accel = |s: &State, q: &Vec3| model.acceleration(s, q);
-    let (fd, stretches) = forward_track(path, &states, h, velocity_jumps, &accel);
+    let accel = |s: &State, q: &Coords, v: &Coords| model.acceleration(s, q, v);
+    let rotates = model.rotates();
+    let (fd, stretches) = forward_track(path, &states, h, velocity_jumps, rotates, &accel);
     for (x, q) in samples.iter_mut().zip(fd) {
         M::set_forward(x, q);
     }
     stretches
 }
 
-/// The forward-dynamics integration behind [`forward_check`], for any robot: `accel(s, q)` is
-/// the platform's acceleration at position `q` under the tensions that inverse dynamics gives
-/// for the reference state `s`. Returns the integrated position at every sample state and the
-/// per-stretch errors (a stretch where the integration went NaN is not within tolerance).
+/// The angle between the rotations of two roll, pitch, yaw triples, degrees: 2 asin(‖R − R'‖_F
+/// / 2√2), accurate for small angles (where acos of the trace is not).
+pub fn rotation_error_deg(a: &Vec3, b: &Vec3) -> f64 {
+    let r = |x: &Vec3| {
+        crate::physics::spatial::Orientation {
+            rpy_deg: (*x).into(),
+        }
+        .matrix()
+    };
+    let d = (r(a) - r(b)).norm() / (2.0 * std::f64::consts::SQRT_2);
+    (2.0 * d.min(1.0).asin()).to_degrees()
+}
+
+/// The forward-dynamics integration behind [`forward_check`], for any robot: `accel(s, q, v)`
+/// is the platform's acceleration ([`Coords`]) at configuration `q` moving at `v` under the
+/// tensions that inverse dynamics gives for the reference state `s`. Returns the integrated
+/// configuration at every sample state and the per-stretch errors (a stretch where the
+/// integration went NaN is not within tolerance); `rotates`: the platform turns, and its
+/// orientation error counts too.
 pub fn forward_track(
     path: &dyn Path,
     states: &[State],
     h: f64,
     velocity_jumps: &[f64],
-    accel: &dyn Fn(&State, &Vec3) -> Vec3,
-) -> (Vec<Vec3>, Vec<Stretch>) {
-    let mut q = states[0].p;
-    let mut v = states[0].v;
+    rotates: bool,
+    accel: &dyn Fn(&State, &Coords, &Coords) -> Coords,
+) -> (Vec<Coords>, Vec<Stretch>) {
+    let (mut q, mut v) = coords_of(&states[0]);
     let mut fd = vec![q];
     let mut stretches = Vec::new();
     let mut start = states[0].t;
-    let mut worst = 0.0f64;
+    let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
     let mut lost = false;
     for i in 1..states.len() {
         let (ta, tb) = (states[i - 1].t, states[i].t);
         let n = ((tb - ta) / h).ceil().max(1.0) as usize;
         let step = (tb - ta) / n as f64;
-        let f = |t: f64, q: &Vec3| accel(&state_in(path, t, tb), q);
+        let f = |t: f64, q: &Coords, v: &Coords| accel(&state_in(path, t, tb), q, v);
         for k in 0..n {
             (q, v) = rk4_step(&f, ta + k as f64 * step, q, v, step);
         }
         fd.push(q);
-        let e = (q - states[i].p).norm();
+        let e = (q.fixed_rows::<3>(0) - states[i].p).norm();
         lost |= e.is_nan();
         worst = worst.max(e);
+        if rotates {
+            let angle = rotation_error_deg(&q.fixed_rows::<3>(3).into(), &states[i].o.rpy);
+            lost |= angle.is_nan();
+            worst_angle = worst_angle.max(angle);
+        }
         let at_jump =
             velocity_jumps.iter().any(|&j| (j - tb).abs() < 1e-12) && i + 1 < states.len();
         if at_jump || i + 1 == states.len() {
@@ -292,14 +340,16 @@ pub fn forward_track(
                 t0: start,
                 t1: tb,
                 max_error_m: if lost { f64::NAN } else { worst },
-                within_tolerance: !lost && worst <= FD_TOLERANCE,
+                max_angle_error_deg: rotates.then_some(if lost { f64::NAN } else { worst_angle }),
+                within_tolerance: !lost
+                    && worst <= FD_TOLERANCE
+                    && worst_angle <= FD_ANGLE_TOLERANCE_DEG,
             });
             if at_jump {
                 // Resynchronise after the velocity jump.
-                q = path.state(tb).p;
-                v = path.state(tb).v;
+                (q, v) = coords_of(&path.state(tb));
                 start = tb;
-                worst = 0.0;
+                (worst, worst_angle) = (0.0, 0.0);
                 lost = false;
             }
         }
@@ -502,6 +552,11 @@ impl TrajPlan {
             )));
         }
         let path = make_path(path_text, timing)?;
+        if path.oriented() && !cfg.cables.is_spatial() {
+            return Err(crate::eval::not_rigid(&format!(
+                "--path {path_text}: its roll,pitch,yaw columns"
+            )));
+        }
         check_sampling(path.as_ref(), dt, fd_dt)?;
         let target = output.unwrap_or_else(|| default_dir(&cfg, path.as_ref()));
         Ok(TrajPlan {

@@ -1,10 +1,12 @@
-//! Paths from CSV samples `t,x,y,z`: velocities and accelerations by a Savitzky–Golay
-//! differentiator (a least-squares quadratic in t over the 2W + 1 samples around each one,
-//! W = 3, fewer at the ends), then linear interpolation between samples.
+//! Paths from CSV samples `t,x,y,z` (and a rigid platform's `roll,pitch,yaw`, degrees):
+//! velocities and accelerations by a Savitzky–Golay differentiator (a least-squares quadratic
+//! in t over the 2W + 1 samples around each one, W = 3, fewer at the ends), then linear
+//! interpolation between samples. Angles are unwrapped first (a step of more than 180°
+//! between samples is read as the shorter turn the other way: yaw 179° then −179° is a 2° turn).
 
 use crate::error::{Error, Result};
 use crate::physics::Vec3;
-use crate::workspace::path::{Path, State};
+use crate::workspace::path::{Attitude, Path, State};
 
 /// Half-width W of the smoothing window, samples.
 pub const SG_HALF_WIDTH: usize = 3;
@@ -13,6 +15,8 @@ pub const SG_HALF_WIDTH: usize = 3;
 pub struct SampledPath {
     pub name: String,
     pub states: Vec<State>,
+    /// The samples carry roll, pitch, yaw ([`SampledPath::turn`]).
+    pub oriented: bool,
 }
 
 /// Least-squares quadratic p(t) ≈ c0 + c1 (t − t_i) + c2 (t − t_i)² over the window; returns
@@ -39,9 +43,11 @@ fn quadratic_fit(ts: &[f64], ys: &[f64], ti: f64) -> (f64, f64, f64) {
 }
 
 impl SampledPath {
-    /// Reads `t,x,y,z` samples (see [`read_txyz`]; at least 3 rows).
+    /// Reads `t,x,y,z` samples (see [`read_txyz`]; at least 3 rows) and, where the header
+    /// names them, `roll,pitch,yaw`.
     pub fn from_csv(path: &std::path::Path) -> Result<SampledPath> {
         let rows = read_txyz(path)?;
+        let angles = crate::io::points::read_angles(path)?;
         if rows.len() < 3 {
             return Err(Error::input(format!(
                 "{}: need at least 3 samples",
@@ -52,37 +58,82 @@ impl SampledPath {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "file".into());
-        Ok(SampledPath::from_samples(&stem, &rows))
+        let mut path = SampledPath::from_samples(&stem, &rows);
+        if let Some(a) = angles {
+            path.turn(&a);
+        }
+        Ok(path)
+    }
+
+    /// The derivatives of `ys[c]` (rows of samples) at sample `i` by the differentiator.
+    fn derivatives(ts: &[f64], ys: &[[f64; 3]], i: usize) -> (Vec3, Vec3) {
+        let n = ts.len();
+        let lo = i.saturating_sub(SG_HALF_WIDTH);
+        let hi = (i + SG_HALF_WIDTH + 1).min(n);
+        let mut v = [0.0; 3];
+        let mut a = [0.0; 3];
+        for c in 0..3 {
+            let col: Vec<f64> = ys[lo..hi].iter().map(|r| r[c]).collect();
+            (_, v[c], a[c]) = quadratic_fit(&ts[lo..hi], &col, ts[i]);
+        }
+        (Vec3::from(v), Vec3::from(a))
     }
 
     pub fn from_samples(name: &str, rows: &[[f64; 4]]) -> SampledPath {
-        let n = rows.len();
-        let states = (0..n)
+        let ts: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+        let ps: Vec<[f64; 3]> = rows.iter().map(|r| [r[1], r[2], r[3]]).collect();
+        let states = (0..rows.len())
             .map(|i| {
-                let lo = i.saturating_sub(SG_HALF_WIDTH);
-                let hi = (i + SG_HALF_WIDTH + 1).min(n);
-                let ts: Vec<f64> = rows[lo..hi].iter().map(|r| r[0]).collect();
-                let mut p = [0.0; 3];
-                let mut v = [0.0; 3];
-                let mut a = [0.0; 3];
-                for c in 0..3 {
-                    let ys: Vec<f64> = rows[lo..hi].iter().map(|r| r[c + 1]).collect();
-                    (p[c], v[c], a[c]) = quadratic_fit(&ts, &ys, rows[i][0]);
-                }
                 // Keep the measured position; the fit supplies the derivatives.
+                let (v, a) = Self::derivatives(&ts, &ps, i);
                 State {
-                    t: rows[i][0],
-                    p: Vec3::new(rows[i][1], rows[i][2], rows[i][3]),
-                    v: Vec3::from(v),
-                    a: Vec3::from(a),
+                    t: ts[i],
+                    p: Vec3::from(ps[i]),
+                    v,
+                    a,
+                    o: Attitude::LEVEL,
                 }
             })
             .collect();
         SampledPath {
             name: name.into(),
             states,
+            oriented: false,
         }
     }
+
+    /// Gives the samples the orientations `rpy` (degrees, one per sample): unwrapped
+    /// ([`unwrap_degrees`]), kept as measured, differentiated as the positions are.
+    pub fn turn(&mut self, rpy: &[[f64; 3]]) {
+        let ts: Vec<f64> = self.states.iter().map(|s| s.t).collect();
+        let rpy = unwrap_degrees(rpy);
+        self.oriented = true;
+        for (i, s) in self.states.iter_mut().enumerate() {
+            let (rate, accel) = Self::derivatives(&ts, &rpy, i);
+            s.o = Attitude {
+                rpy: Vec3::from(rpy[i]),
+                rate,
+                accel,
+            };
+        }
+    }
+}
+
+/// Angles (degrees) with every step between neighbours brought within ±180° by whole turns:
+/// the shorter way round, so that they can be differentiated.
+pub fn unwrap_degrees(rpy: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let mut out: Vec<[f64; 3]> = Vec::with_capacity(rpy.len());
+    for r in rpy {
+        let mut u = *r;
+        if let Some(prev) = out.last() {
+            for c in 0..3 {
+                let turns = ((u[c] - prev[c]) / 360.0).round();
+                u[c] -= 360.0 * turns;
+            }
+        }
+        out.push(u);
+    }
+    out
 }
 
 /// Whether the CSV file's header names a column `name` (case-insensitive).
@@ -144,15 +195,24 @@ impl Path for SampledPath {
         let i = s.partition_point(|x| x.t <= t).clamp(1, s.len() - 1);
         let (a, b) = (&s[i - 1], &s[i]);
         let f = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
+        let lerp = |x: Vec3, y: Vec3| x + (y - x) * f;
         State {
             t,
-            p: a.p + (b.p - a.p) * f,
-            v: a.v + (b.v - a.v) * f,
-            a: a.a + (b.a - a.a) * f,
+            p: lerp(a.p, b.p),
+            v: lerp(a.v, b.v),
+            a: lerp(a.a, b.a),
+            o: Attitude {
+                rpy: lerp(a.o.rpy, b.o.rpy),
+                rate: lerp(a.o.rate, b.o.rate),
+                accel: lerp(a.o.accel, b.o.accel),
+            },
         }
     }
     fn breakpoints(&self) -> Vec<f64> {
         vec![self.span().0, self.span().1]
+    }
+    fn oriented(&self) -> bool {
+        self.oriented
     }
 }
 

@@ -32,6 +32,10 @@ impl ForwardCheck {
         ForwardCheck {
             integrator: integrator.into(),
             tolerance_m: FD_TOLERANCE,
+            tolerance_deg: stretches
+                .iter()
+                .any(|s| s.max_angle_error_deg.is_some())
+                .then_some(FD_ANGLE_TOLERANCE_DEG),
             smooth_stretches_within_tolerance: stretches.iter().all(|s| s.within_tolerance),
             stretches,
             resynchronised_at_velocity_jumps: velocity_jumps,
@@ -120,6 +124,9 @@ pub struct TrajBackends {
 pub struct ForwardCheck {
     pub integrator: String,
     pub tolerance_m: f64,
+    /// A rigid platform's orientation tolerance, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance_deg: Option<f64>,
     pub stretches: Vec<Stretch>,
     pub smooth_stretches_within_tolerance: bool,
     pub resynchronised_at_velocity_jumps: Vec<f64>,

@@ -1,17 +1,22 @@
 //! Trajectories: the paper's eq. (44), waypoint paths timed by a quintic (minimum-jerk) law
 //! such as the pick-and-place "door" path of Table 2, and sampled paths from CSV. Positions,
 //! velocities and accelerations are analytic wherever the path is (no finite differences).
+//! A rigid platform's path also turns it ([`Attitude`]: roll, pitch, yaw and their rates);
+//! the paths that only translate keep it level.
 
+pub use crate::physics::spatial::Attitude;
 use crate::physics::Vec3;
 use std::f64::consts::PI;
 
-/// Position (m), velocity (m/s) and acceleration (m/s²) at time t (s).
+/// Position (m), velocity (m/s) and acceleration (m/s²) at time t (s), and the platform's
+/// attitude (level on a path that only translates).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State {
     pub t: f64,
     pub p: Vec3,
     pub v: Vec3,
     pub a: Vec3,
+    pub o: Attitude,
 }
 
 /// A timed path.
@@ -28,6 +33,10 @@ pub trait Path {
     }
     /// Times where segments meet (where jumps may be), including both ends.
     fn breakpoints(&self) -> Vec<f64>;
+    /// Whether the path gives the platform an orientation (roll, pitch, yaw).
+    fn oriented(&self) -> bool {
+        false
+    }
 }
 
 /// The paper's eq. (44) (docs/MODEL.md §9): a rise from z = 0.95 to 0.8 m in 0.1 s, a dwell, a move
@@ -72,7 +81,13 @@ impl PaperPath {
                 )
             }
         };
-        State { t, p, v, a }
+        State {
+            t,
+            p,
+            v,
+            a,
+            o: Attitude::LEVEL,
+        }
     }
 
     fn segment_at(t: f64) -> usize {
@@ -120,13 +135,16 @@ pub const QUINTIC_PEAK_VEL: f64 = 1.875;
 pub const QUINTIC_PEAK_ACC: f64 = 5.773_502_691_896_258;
 
 /// Straight segments between waypoints, each timed by the quintic law (the platform stops at
-/// every waypoint; velocity and acceleration are continuous everywhere).
+/// every waypoint; velocity and acceleration are continuous everywhere). A rigid platform's
+/// waypoints may carry an orientation: roll, pitch and yaw then move by the same law.
 #[derive(Clone, Debug)]
 pub struct Waypoints {
     pub name: String,
     pub points: Vec<Vec3>,
     /// Arrival time at each point (strictly increasing, first = start).
     pub times: Vec<f64>,
+    /// Roll, pitch, yaw (degrees) at each point; `None`: level throughout.
+    pub angles: Option<Vec<Vec3>>,
 }
 
 impl Waypoints {
@@ -147,6 +165,7 @@ impl Waypoints {
             name: name.into(),
             points,
             times,
+            angles: None,
         }
     }
 
@@ -163,6 +182,7 @@ impl Waypoints {
             name: name.into(),
             points,
             times,
+            angles: None,
         }
     }
 
@@ -201,15 +221,30 @@ impl Path for Waypoints {
         let d = t1 - t0;
         let (s, ds, dds) = quintic((t - t0) / d);
         let delta = self.points[i + 1] - self.points[i];
+        let o = match &self.angles {
+            Some(r) => {
+                let turn = r[i + 1] - r[i];
+                Attitude {
+                    rpy: r[i] + turn * s,
+                    rate: turn * (ds / d),
+                    accel: turn * (dds / (d * d)),
+                }
+            }
+            None => Attitude::LEVEL,
+        };
         State {
             t,
             p: self.points[i] + delta * s,
             v: delta * (ds / d),
             a: delta * (dds / (d * d)),
+            o,
         }
     }
     fn breakpoints(&self) -> Vec<f64> {
         self.times.clone()
+    }
+    fn oriented(&self) -> bool {
+        self.angles.is_some()
     }
 }
 

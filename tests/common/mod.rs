@@ -1,6 +1,8 @@
 //! Shared helpers for the integration tests: a small deterministic PRNG and position samplers.
 #![allow(dead_code)]
 
+pub mod program;
+
 use wsmap::model::{Design, Mechanism};
 use wsmap::physics::Vec3;
 

@@ -39,7 +39,8 @@ import re as _re
 _ARGS = {"k": "k", "ls": "ls", "grid": "grid", "task": "task", "path": "path", "dirs": "directions",
          "box": "box", "fmin": "fmin", "fmax": "fmax", "accel": "accel", "min-height": "min_height",
          "duration": "duration", "vmax": "vmax", "amax": "amax", "dt": "dt", "fd-dt": "fd_dt",
-         "leg-mass": "leg_mass", "config": "config", "backend": "backend"}
+         "leg-mass": "leg_mass", "config": "config", "backend": "backend",
+         "orientation": "orientation", "orientations": "orientations", "tilt": "tilt"}
 _FLAG = _re.compile(r"--([a-z][a-z-]*)(?: (`[^`]*`|[^\s:,;]+))?")
 
 
@@ -134,8 +135,22 @@ def _float(v, name):
         raise ValueError(f"invalid {name}: {v!r} (must be a number)") from None
 
 
+def _orientations(orientation, n):
+    """`orientation` for the native call: None, or an (n, 3) float64 array of roll, pitch, yaw
+    (degrees) from one triple (every point) or one row per point."""
+    if orientation is None:
+        return None
+    o = _np.asarray(orientation, dtype=_np.float64)
+    if o.shape == (3,):
+        o = _np.tile(o, (n, 1))
+    if o.ndim != 2 or o.shape != (n, 3):
+        raise ValueError(f"orientation: expected roll, pitch, yaw (degrees) or an ({n}, 3) array, "
+                         f"one row per point; got shape {o.shape}")
+    return _np.ascontiguousarray(o)
+
+
 def evaluate(points, k=None, ls=None, accel=None, fmin=None, fmax=None, directions=None, config=None,
-             backend="cpu", **mechanism):
+             backend="cpu", orientation=None, **mechanism):
     """Tensions, acceleration capability and flags at positions, as ``wsmap eval``.
 
     points: (N, 3) array of platform positions, m (finite). k: spring stiffness, N/m; ls: free
@@ -149,15 +164,23 @@ def evaluate(points, k=None, ls=None, accel=None, fmin=None, fmax=None, directio
     feasible (bool). For a general cable robot (a config with ``[[mechanism.cable]]`` anchors,
     docs/MODEL.md §10): accel_max (exact, hyperplane shifting), reachable, feasible and
     facet_i, facet_j (the 1-based cables of the limiting facet, 0 where none).
+
+    For a rigid platform (cables with ``attach`` points, 6-DOF, docs/MODEL.md §11):
+    orientation is roll, pitch, yaw in degrees (R = Rz(yaw)·Ry(pitch)·Rx(roll)) for every
+    point, or an (N, 3) array of one per point (default level); the result has accel_max,
+    reachable, feasible, facet_1 … facet_5 (the limiting facet's 1-based cables, 0 where
+    none), clearance (the least distance between two cable segments, m; NaN where there is
+    none) and, for six cables, their unique tensions at rest t1 … t6.
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)
     pts = _np.ascontiguousarray(points, dtype=_np.float64)
     if pts.ndim != 2:
         raise ValueError(f"points: expected an (N, 3) array, got {pts.ndim} dimension(s)")
+    orient = _orientations(orientation, len(pts))
     rest = (_accel(accel), _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, mechanism, backend)
     if _np.ndim(k) == 0 and _np.ndim(ls) == 0:
-        return _call(_native.evaluate, pts, _float(k, "k"), _float(ls, "ls"), *rest)
+        return _call(_native.evaluate, pts, _float(k, "k"), _float(ls, "ls"), *rest, orient)
     # One design per point: k and ls broadcast against the points, each design evaluated once.
     ks, lss = _designs(k, "k", len(pts)), _designs(ls, "ls", len(pts))
     pairs = _np.column_stack([ks if ks is not None else _np.zeros(len(pts)),
@@ -167,7 +190,8 @@ def evaluate(points, k=None, ls=None, accel=None, fmin=None, fmax=None, directio
     for j, (kj, lj) in enumerate(designs):
         at = _np.flatnonzero(which.ravel() == j)
         r = _call(_native.evaluate, pts[at], None if ks is None else float(kj),
-                  None if lss is None else float(lj), *rest)
+                  None if lss is None else float(lj), *rest,
+                  None if orient is None else _np.ascontiguousarray(orient[at]))
         if out is None:
             out = {c: _np.empty(len(pts), dtype=v.dtype) for c, v in r.items()}
         for c, v in r.items():
@@ -245,7 +269,8 @@ def sweep(k=None, ls=None, task=None, grid=None, accel=None, fmin=None, fmax=Non
 
 
 def map(k=None, ls=None, grid=128, accel=None, fmin=None, fmax=None, directions=None, config=None,
-        backend="auto", box=None, masked=False, **mechanism):
+        backend="auto", box=None, masked=False, orientation=None, orientations=None, tilt=None,
+        **mechanism):
     """One design over the dense 3-D grid of its reachable box, as ``wsmap --k … --ls …``.
 
     Returns a dict with the fields t_min, t_max, accel_max (float64, NaN at singular
@@ -258,6 +283,12 @@ def map(k=None, ls=None, grid=128, accel=None, fmin=None, fmax=None, directions=
     those of its map: accel_max (exact, hyperplane shifting), reachable and feasible, over the
     anchors' bounding box (the leg's range with a leg) or ``box``; "volumes" has reachable and
     feasible.
+
+    For a rigid platform (6-DOF): orientation=(roll, pitch, yaw) degrees gives the
+    constant-orientation workspace (default level), as ``--orientation``; orientations=(M, 3)
+    array of roll, pitch, yaw rows, or tilt=DEG (17 orientations up to DEG, the CLI's rule,
+    around ``orientation``), the total-orientation workspace: feasible where every orientation
+    is, accel_max the least over them, as ``--orientations FILE`` and ``--tilt``.
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)
@@ -266,9 +297,24 @@ def map(k=None, ls=None, grid=128, accel=None, fmin=None, fmax=None, directions=
         if len(b) != 6:
             raise ValueError(f"box: expected 6 numbers x0, x1, y0, y1, z0, z1 (m), got {len(b)}")
         box = ",".join(repr(v) for v in b)
-    m = _call(_native.map, _float(k, "k"), _float(ls, "ls"),
-              _count(grid, "grid", "need at least 2 points per axis"), _accel(accel),
-              _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, mechanism, backend, box)
+    if orientation is not None:
+        o = [float(v) for v in orientation]
+        if len(o) != 3:
+            raise ValueError(f"orientation: expected roll, pitch, yaw (degrees), got {len(o)} numbers")
+        orientation = ",".join(repr(v) for v in o)
+    with _tempfile.TemporaryDirectory() as tmp:
+        if orientations is not None:
+            a = _np.asarray(orientations, dtype=_np.float64)
+            if a.ndim != 2 or a.shape[1] != 3 or len(a) == 0:
+                raise ValueError(f"orientations: expected an (M, 3) array of roll, pitch, yaw rows "
+                                 f"(degrees), got shape {a.shape}")
+            f = _os.path.join(tmp, "orientations.csv")
+            _np.savetxt(f, a, delimiter=",", header="roll,pitch,yaw", comments="", fmt="%.17g")
+            orientations = f
+        m = _call(_native.map, _float(k, "k"), _float(ls, "ls"),
+                  _count(grid, "grid", "need at least 2 points per axis"), _accel(accel),
+                  _float(fmin, "fmin"), _float(fmax, "fmax"), n, d, cp, cd, mechanism, backend, box,
+                  orientation, orientations, _float(tilt, "tilt"))
     if masked:
         for name in ("t_min", "t_max", "accel_max"):
             if name in m:
@@ -281,13 +327,16 @@ def trajectory(path="paper", k=None, ls=None, dt=1e-3, fd_dt=1e-4, leg_mass=0.0,
     """A trajectory's inverse and forward dynamics, as ``wsmap traj``.
 
     path: "paper" (eq. 44), "door" (Table 2), a CSV file of t,x,y,z samples, "waypoints:FILE.csv",
-    or an array: (N, 3) waypoints x, y, z (m, joined by quintic segments as ``waypoints:``) or
-    (N, 4) samples t, x, y, z (s, m). Returns a dict of arrays with traj.csv's columns (t, x, y,
+    or an array: (N, 3) waypoints x, y, z (m, joined by quintic segments as ``waypoints:``),
+    (N, 4) samples t, x, y, z (s, m) or, for a rigid platform, (N, 7) samples t, x, y, z,
+    roll, pitch, yaw (degrees). Returns a dict of arrays with traj.csv's columns (t, x, y,
     z, vx … fd_error; in_workspace as bool), "tensions": the tensions as one (N, n) array (the
     columns tension1…n), and "jumps": the detected discontinuities, a list of dicts.
     For a general cable robot (a config with ``[[mechanism.cable]]`` anchors) the columns are
     those of its traj.csv: length1…n, length1_rate…n, the least 2-norm tensions tension1…n,
     margin_fmin, margin_fmax, accel_margin, within_bounds and in_workspace (bool), fd_x … fd_error.
+    A rigid platform's (6-DOF, Newton–Euler with its inertia) add roll, pitch, yaw, omega_x …
+    omega_z, alpha_x … alpha_z, fd_roll … fd_yaw and fd_angle_error.
     """
     cp, cd = _config(config)
     with _tempfile.TemporaryDirectory() as tmp:
@@ -308,14 +357,14 @@ def _path(path, tmp):
     if isinstance(path, (str, _os.PathLike)):
         return str(path)
     a = _np.asarray(path, dtype=_np.float64)
-    if a.ndim != 2 or a.shape[1] not in (3, 4) or len(a) < 2:
-        raise ValueError(f"path: expected a name, a file, or an (N, 3) or (N, 4) array with N ≥ 2, "
-                         f"got an array of shape {a.shape}")
+    if a.ndim != 2 or a.shape[1] not in (3, 4, 7) or len(a) < 2:
+        raise ValueError(f"path: expected a name, a file, or an (N, 3), (N, 4) or (N, 7) array "
+                         f"with N ≥ 2, got an array of shape {a.shape}")
     if not _np.isfinite(a).all():
         i = int(_np.argwhere(~_np.isfinite(a))[0][0])
         raise ValueError(f"path[{i}]: not a finite number")
     f = _os.path.join(tmp, "path.csv")
-    head = "x,y,z" if a.shape[1] == 3 else "t,x,y,z"
+    head = {3: "x,y,z", 4: "t,x,y,z", 7: "t,x,y,z,roll,pitch,yaw"}[a.shape[1]]
     _np.savetxt(f, a, delimiter=",", header=head, comments="", fmt="%.17g")
     return f"waypoints:{f}" if a.shape[1] == 3 else f
 

@@ -31,12 +31,16 @@ def evaluate(
     directions: Directions = None,
     config: Config = None,
     backend: Backend = "cpu",
+    orientation: Optional[npt.ArrayLike] = None,
     **mechanism: Optional[float],
 ) -> dict[str, np.ndarray]:
     """Tensions, acceleration capability and flags at (N, 3) positions, as `wsmap eval`.
 
     Keys (1-D arrays, the eval CSV's columns): leg_length, spring_force, rho1..rho3,
     t1_min..t3_min, t1_max..t3_max, t_min, t_max, accel_max (float64), reachable, feasible (bool).
+    A rigid platform (6-DOF): orientation = roll, pitch, yaw degrees for every point or an
+    (N, 3) array; keys accel_max, reachable, feasible, facet_1..facet_5, clearance (t1..t6 for
+    six cables).
     """
 
 def sweep(
@@ -78,6 +82,9 @@ def map(
     backend: Backend = "auto",
     box: Optional[Sequence[float]] = None,
     masked: bool = False,
+    orientation: Optional[Sequence[float]] = None,
+    orientations: Optional[npt.ArrayLike] = None,
+    tilt: Optional[float] = None,
     **mechanism: Optional[float],
 ) -> dict[str, Any]:
     """One design on the dense grid of its reachable box, as `wsmap --k … --ls …`.
@@ -86,6 +93,9 @@ def map(
     shape (nz, ny, nx) as the .npy files; the axes x, y, z (m); "volumes" (m³): reachable,
     static_feasible, feasible. box: (x0, x1, y0, y1, z0, z1) m, as `--box`. For a general cable
     robot's config: accel_max, reachable, feasible, the axes and "volumes" (reachable, feasible).
+    A rigid platform (6-DOF): orientation (roll, pitch, yaw degrees; the constant-orientation
+    workspace), orientations ((M, 3) rows) or tilt (degrees; 17 orientations): the
+    total-orientation workspace, as `--orientation`, `--orientations FILE`, `--tilt`.
     """
 
 def trajectory(
@@ -105,7 +115,8 @@ def trajectory(
     **mechanism: Optional[float],
 ) -> dict[str, Any]:
     """Inverse and forward dynamics along a path ("paper", "door", FILE.csv, "waypoints:FILE.csv",
-    an (N, 3) array of waypoints or an (N, 4) array t, x, y, z), as `wsmap traj`. Keys: traj.csv's
+    an (N, 3) array of waypoints, an (N, 4) array t, x, y, z or, for a rigid platform, an (N, 7)
+    array t, x, y, z, roll, pitch, yaw), as `wsmap traj`. Keys: traj.csv's
     columns as arrays (in_workspace bool), "tensions" ((N, n) array) and "jumps": the detected
     discontinuities (list of dicts)."""
 
