@@ -424,17 +424,6 @@ impl GpuBackend {
                 r2: row(&m, 2),
             }
         };
-        let eval = EvalJob {
-            mech: job.mech,
-            req: job.req,
-            dirs: &Directions::Exact,
-            designs: &[job.design],
-            poses: Poses::Points {
-                points: job.points,
-                mask: None,
-            },
-        };
-        let base = Self::base_params(&eval);
         let chunk = (self.max_binding() / 48).max(1) as usize;
         let passes: Vec<(bool, Vec<GpuRotation>)> = match job.orientations {
             Orientations::Each(o) => vec![(true, o.iter().map(rotation).collect())],
@@ -443,37 +432,28 @@ impl GpuBackend {
         let mut out: Vec<GeneralEval> = Vec::new();
         for (pass, (per_point, rots)) in passes.iter().enumerate() {
             let info = self.ctx.uniform(bytemuck::bytes_of(&info(*per_point)));
-            let mut got_all = Vec::with_capacity(job.points.len());
-            for (c, pts) in job.points.chunks(chunk).enumerate() {
-                let points: Vec<[f32; 4]> = pts.iter().map(v4).collect();
-                let points = self
-                    .ctx
-                    .storage_init("points", bytemuck::cast_slice(&points));
-                let r = match per_point {
-                    true => &rots[c * chunk..c * chunk + pts.len()],
-                    false => &rots[..],
-                };
-                let r = self.ctx.storage_init("rotations", bytemuck::cast_slice(r));
-                let params = GpuParams {
-                    n_poses: pts.len() as u32,
-                    pose_offset: (c * chunk) as u32,
-                    ..base
-                };
-                let params = self.ctx.storage_init("params", bytemuck::bytes_of(&params));
-                let res = self.ctx.storage_out(
-                    "spatial results",
-                    (pts.len() * std::mem::size_of::<GpuCableOut>()) as u64,
-                );
-                let mut enc = self.ctx.encoder();
-                self.ctx.dispatch(
-                    &mut enc,
-                    Kernel::Spatial,
-                    &[&params, &anchors, &attach, &points, &info, &r, &res],
-                    workgroups_2d((pts.len() as u32).div_ceil(WG), self.max_wg()),
-                );
-                let got: Vec<GpuCableOut> = self.ctx.read_back(enc, &res, pts.len())?;
-                got_all.extend(got.iter().map(from_spatial_out));
-            }
+            let got = self.cable_chunks(
+                job,
+                Kernel::Spatial,
+                chunk,
+                |ctx, [params, points, res], start, len| {
+                    let r = match per_point {
+                        true => &rots[start..start + len],
+                        false => &rots[..],
+                    };
+                    let r = ctx.storage_init("rotations", bytemuck::cast_slice(r));
+                    vec![
+                        params,
+                        anchors.clone(),
+                        attach.clone(),
+                        points,
+                        info.clone(),
+                        r,
+                        res,
+                    ]
+                },
+            )?;
+            let got_all: Vec<GeneralEval> = got.iter().map(from_spatial_out).collect();
             out = match pass {
                 0 => got_all,
                 _ => out
@@ -488,6 +468,65 @@ impl GpuBackend {
                 let os = job.orientations.of(j);
                 apply_clearance(job.anchors, rigid, job.req, os.iter().map(|o| (*p, *o)), e);
             }
+        }
+        Ok(out)
+    }
+}
+
+impl GpuBackend {
+    /// A cable kernel (`cables.wgsl` or `spatial.wgsl`) over the points of `job`, in chunks
+    /// of at most `chunk`: per chunk the points and the params (its offset among the points)
+    /// uploaded and a results buffer made, `bindings(ctx, [params, points, results], start,
+    /// len)` the kernel's buffers in binding order, one dispatch, the results read back.
+    fn cable_chunks(
+        &mut self,
+        job: &CableJob,
+        kernel: Kernel,
+        chunk: usize,
+        mut bindings: impl FnMut(&Context, [wgpu::Buffer; 3], usize, usize) -> Vec<wgpu::Buffer>,
+    ) -> Result<Vec<GpuCableOut>> {
+        let eval = EvalJob {
+            mech: job.mech,
+            req: job.req,
+            dirs: &Directions::Exact,
+            designs: &[job.design],
+            poses: Poses::Points {
+                points: job.points,
+                mask: None,
+            },
+        };
+        let base = Self::base_params(&eval);
+        let mut out = Vec::with_capacity(job.points.len());
+        for (c, pts) in job.points.chunks(chunk).enumerate() {
+            let v4 = |v: &Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0f32];
+            let points: Vec<[f32; 4]> = pts.iter().map(v4).collect();
+            let points = self
+                .ctx
+                .storage_init("points", bytemuck::cast_slice(&points));
+            let params = GpuParams {
+                n_poses: pts.len() as u32,
+                pose_offset: (c * chunk) as u32,
+                ..base
+            };
+            let params = self.ctx.storage_init("params", bytemuck::bytes_of(&params));
+            let res = self.ctx.storage_out(
+                "cable results",
+                (pts.len() * std::mem::size_of::<GpuCableOut>()) as u64,
+            );
+            let buffers = bindings(
+                &self.ctx,
+                [params, points, res.clone()],
+                c * chunk,
+                pts.len(),
+            );
+            let mut enc = self.ctx.encoder();
+            self.ctx.dispatch(
+                &mut enc,
+                kernel,
+                &buffers.iter().collect::<Vec<_>>(),
+                workgroups_2d((pts.len() as u32).div_ceil(WG), self.max_wg()),
+            );
+            out.extend(self.ctx.read_back::<GpuCableOut>(enc, &res, pts.len())?);
         }
         Ok(out)
     }
@@ -612,49 +651,30 @@ impl Backend for GpuBackend {
             ..Default::default()
         };
         let info = self.ctx.uniform(bytemuck::bytes_of(&info));
-        let eval = EvalJob {
-            mech: job.mech,
-            req: job.req,
-            dirs: &Directions::Exact,
-            designs: &[job.design],
-            poses: Poses::Points {
-                points: job.points,
-                mask: None,
-            },
-        };
-        let base = Self::base_params(&eval);
         let chunk = (self.max_binding() / 16).max(1) as usize;
-        let mut out = Vec::with_capacity(job.points.len());
-        for (c, pts) in job.points.chunks(chunk).enumerate() {
-            let points: Vec<[f32; 4]> = pts.iter().map(v4).collect();
-            let points = self
-                .ctx
-                .storage_init("points", bytemuck::cast_slice(&points));
-            let params = GpuParams {
-                n_poses: pts.len() as u32,
-                pose_offset: (c * chunk) as u32,
-                ..base
-            };
-            let params = self.ctx.storage_init("params", bytemuck::bytes_of(&params));
-            let res = self.ctx.storage_out(
-                "cable results",
-                (pts.len() * std::mem::size_of::<GpuCableOut>()) as u64,
-            );
-            let mut enc = self.ctx.encoder();
-            self.ctx.dispatch(
-                &mut enc,
-                Kernel::Cables,
-                &[&params, &anchors, &points, &cand, &info, &res],
-                workgroups_2d((pts.len() as u32).div_ceil(WG), self.max_wg()),
-            );
-            let got: Vec<GpuCableOut> = self.ctx.read_back(enc, &res, pts.len())?;
-            out.extend(got.iter().map(|o| {
+        let got = self.cable_chunks(
+            job,
+            Kernel::Cables,
+            chunk,
+            |_, [params, points, res], _, _| {
+                vec![
+                    params,
+                    anchors.clone(),
+                    points,
+                    cand.clone(),
+                    info.clone(),
+                    res,
+                ]
+            },
+        )?;
+        Ok(got
+            .iter()
+            .map(|o| {
                 from_cable_out(o, |f| {
                     Facet::pair((f >> 16) as usize, (f & 0xffff) as usize)
                 })
-            }));
-        }
-        Ok(out)
+            })
+            .collect())
     }
 
     fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {
