@@ -11,7 +11,7 @@
 //! model's unique tensions, so the forward check runs through such stretches as it does there).
 
 use super::dynamics::Coords;
-use super::{bound_lines, jump_lines, least_margin, report_tail, swing_margin_deg};
+use super::{least_margin, swing_margin_deg};
 use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation};
 use super::{Dynamics, ForwardCheck, Margin, TrajData};
 
@@ -19,14 +19,12 @@ use super::{Dynamics, ForwardCheck, Margin, TrajData};
 type Wrench6 = SVector<f64, 6>;
 use crate::backend::Backend;
 use crate::error::Result;
-use crate::io::num;
-use crate::io::outdir::{write_file, OutputDir};
+use crate::io::outdir::OutputDir;
 use crate::physics::cables::{cable_units, hyperplane_shifting};
 use crate::physics::distribution::{least_norm, least_norm_unbounded, Bound, Distribution, Found};
 use crate::physics::spatial::{spatial_shifting, unit_wrenches, Need, Rigid};
 use crate::physics::{in_spring_range, within_swing, Vec3};
-use crate::render::lines::{render_lines, LinePlot, Series};
-use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::render::Raster;
 use crate::workspace::path::{Attitude, Path, State};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -654,14 +652,6 @@ pub fn row_values(x: &CableSample, cfg: &crate::model::Config) -> Vec<f64> {
     f
 }
 
-fn row(x: &CableSample, cfg: &crate::model::Config) -> String {
-    row_values(x, cfg)
-        .iter()
-        .map(|&v| num(v))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
 /// The path drawn over a slice of the robot's feasibility categories: x–z at y = `at` or
 /// x–y at z = `at`, over the box of the path and the anchors.
 fn path_projection(
@@ -698,14 +688,7 @@ fn path_projection(
         None => job,
     };
     let evals = be.evaluate_cables(&job)?;
-    let raster = Raster {
-        nu: res,
-        nv: res,
-        values: evals.iter().map(|e| e.category().raster_value()).collect(),
-        shown: vec![true; res * res],
-    };
-    let axis = ["x (m)", "y (m)", "z (m, down)"];
-    let view = SliceView {
+    let view = super::write::PathView {
         title: format!(
             "path over the {} slice at {} = {:.3} m ({} cables, a = {}{})",
             if xz { "x–z" } else { "x–y" },
@@ -721,43 +704,33 @@ fn path_projection(
                 None => String::new(),
             }
         ),
-        u_label: axis[ua].into(),
-        v_label: axis[va].into(),
+        xz,
         u_range: (lo[ua], hi[ua]),
         v_range: (lo[va], hi[va]),
-        v_down: xz,
-        boundary: Vec::new(),
-        outlines: Vec::new(),
+        raster: Raster {
+            nu: res,
+            nv: res,
+            values: evals.iter().map(|e| e.category().raster_value()).collect(),
+            shown: vec![true; res * res],
+        },
+        track: samples.iter().map(|x| (x.s.p[ua], x.s.p[va])).collect(),
+        ok: samples
+            .iter()
+            .map(|x| x.in_workspace && x.t.within_bounds)
+            .collect(),
         markers: cfg
             .anchors()
             .iter()
             .enumerate()
             .map(|(i, a)| ((a[ua], a[va]), format!("A{}", i + 1)))
             .collect(),
-        boundary_label: String::new(),
         markers_label: "anchors (projected)".into(),
-        outlines_label: String::new(),
-        equal_aspect: true,
-        extras: crate::render::path_overlays(
-            &samples
-                .iter()
-                .map(|x| (x.s.p[ua], x.s.p[va]))
-                .collect::<Vec<_>>(),
-            &samples
-                .iter()
-                .map(|x| x.in_workspace && x.t.within_bounds)
-                .collect::<Vec<_>>(),
-            format!(
-                "categories at a = {} in every direction",
-                cfg.requirements.accel
-            ),
+        background: format!(
+            "categories at a = {} in every direction",
+            cfg.requirements.accel
         ),
     };
-    save_png(
-        out,
-        &render_slice(&view, &raster, &Legend::Categories)?,
-        SLICE_SIZE,
-    )
+    super::write::save_path_view(view, out)
 }
 
 /// `traj.csv`, the tension and length plots and the two path projections.
@@ -769,59 +742,41 @@ fn write_series(
     out: &OutputDir,
 ) -> Result<()> {
     let cfg = &plan.cfg;
-    let req = &cfg.requirements;
     let n = cfg.anchors().len();
-    let mut csv = header(cfg);
-    csv.push('\n');
-    for x in samples {
-        csv.push_str(&row(x, cfg));
-        csv.push('\n');
-    }
-    write_file(&out.file("traj.csv"), csv.as_bytes())?;
-
-    let vlines = jump_lines(jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())));
-    let series = |f: &dyn Fn(&CableSample, usize) -> f64, name: &dyn Fn(usize) -> String| {
-        (0..n)
-            .map(|i| Series {
-                name: name(i),
-                data: samples.iter().map(|x| (x.s.t, f(x, i))).collect(),
-                points_only: false,
-            })
-            .collect::<Vec<_>>()
-    };
-    let size = (1000, 620);
-    let tensions = LinePlot {
-        title: format!(
-            "cable tensions along the {} path (least 2-norm in [f_min, f_max], {n} cables)",
-            plan.path.name()
-        ),
-        x_label: "t (s)".into(),
-        y_label: "cable tension T_i (N)".into(),
-        series: series(
-            &|x, i| x.t.tension.get(i).copied().unwrap_or(f64::NAN),
-            &|i| format!("T{}", i + 1),
-        ),
-        hlines: bound_lines(req),
-        vlines: vlines.clone(),
-        ..Default::default()
-    };
-    save_png(
-        &out.file("tensions.png"),
-        &render_lines(&tensions, size)?,
-        size,
-    )?;
-    let lengths = LinePlot {
-        title: format!("cable lengths along the {} path", plan.path.name()),
-        x_label: "t (s)".into(),
-        y_label: "cable length (m)".into(),
-        series: series(&|x, i| x.length[i], &|i| format!("cable {}", i + 1)),
-        vlines,
-        ..Default::default()
-    };
-    save_png(
-        &out.file("lengths.png"),
-        &render_lines(&lengths, size)?,
-        size,
+    let rows = samples.iter().map(|x| row_values(x, cfg));
+    super::write::write_table(out, &header(cfg), rows)?;
+    let time = |x: &CableSample| x.s.t;
+    super::write::write_plots(
+        plan,
+        out,
+        jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())),
+        super::write::Curves {
+            title: format!(
+                "cable tensions along the {} path (least 2-norm in [f_min, f_max], {n} cables)",
+                plan.path.name()
+            ),
+            y_label: "cable tension T_i (N)".into(),
+            series: super::write::curves(
+                samples,
+                time,
+                n,
+                |i| format!("T{}", i + 1),
+                |x, i| x.t.tension.get(i).copied().unwrap_or(f64::NAN),
+            ),
+            bounds: true,
+        },
+        super::write::Curves {
+            title: format!("cable lengths along the {} path", plan.path.name()),
+            y_label: "cable length (m)".into(),
+            series: super::write::curves(
+                samples,
+                time,
+                n,
+                |i| format!("cable {}", i + 1),
+                |x, i| x.length[i],
+            ),
+            bounds: false,
+        },
     )?;
     let mid = samples[samples.len() / 2].s.p;
     path_projection(be, plan, samples, true, mid.y, &out.file("path_xz.png"))?;
@@ -904,19 +859,17 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
             .map(String::from)
             .to_vec(),
     };
-    crate::ui::finish(out, &summary, &plan.run, |log, _| {
-        log.info(format!(
-            "{} samples of the {} path ({n} cables) written to {}",
-            summary.samples,
-            plan.path.name(),
-            plan.target.display()
-        ));
-        report_tail(
-            log,
-            summary.jumps.iter().map(|j| (j.t, j.meaning.as_str())),
-            summary.limits.first_violation.as_ref(),
-            &summary.forward_dynamics,
-        );
-    })?;
+    let report = super::write::Report {
+        samples: summary.samples,
+        robot: format!(" ({n} cables)"),
+        jumps: summary
+            .jumps
+            .iter()
+            .map(|j| (j.t, j.meaning.as_str()))
+            .collect(),
+        first_violation: summary.limits.first_violation.as_ref(),
+        fd: &summary.forward_dynamics,
+    };
+    super::write::finish(plan, out, &summary, report)?;
     Ok(summary)
 }

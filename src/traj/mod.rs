@@ -6,18 +6,18 @@ pub mod general;
 mod jumps;
 pub mod sampled;
 mod summary;
+mod write;
 
 pub use jumps::*;
 pub use summary::*;
 
 use crate::backend::Backend;
 use crate::error::{Error, Result};
-use crate::io::num;
-use crate::io::outdir::{write_file, OutputDir};
+use crate::io::outdir::OutputDir;
 use crate::model::Config;
 use crate::physics::{cable_rates, in_spring_range, Directions, Vec3};
 use crate::render::lines::{render_lines, LinePlot, Series};
-use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
+use crate::render::{save_png, Raster};
 use crate::ui::RunOptions;
 use crate::workspace::path::{door_points, PaperPath, Path, State, Waypoints};
 use dynamics::{coords_of, rk4_step, Coords, Dynamics};
@@ -384,14 +384,6 @@ pub fn row_values(x: &Sample, fmin: f64, fmax: Option<f64>) -> [f64; TRAJ_COLUMN
     f.try_into().expect("TRAJ_COLUMNS values")
 }
 
-fn line(x: &Sample, fmin: f64, fmax: Option<f64>) -> String {
-    row_values(x, fmin, fmax)
-        .iter()
-        .map(|&v| num(v))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
 /// The path drawn over the feasibility categories of a slice (x–z at y = y0 or x–y at z = z0),
 /// the slice evaluated on the chosen backend.
 fn path_projection(
@@ -426,28 +418,7 @@ fn path_projection(
         .iter()
         .map(|e| crate::physics::Category::of(e).raster_value())
         .collect();
-    let raster = Raster {
-        nu: res,
-        nv: res,
-        values,
-        shown: vec![true; res * res],
-    };
-    // Each sample by its own limits (those the summary's first violation is found by).
-    let ok: Vec<bool> = samples
-        .iter()
-        .map(|x| violation(req, x).is_none())
-        .collect();
-    let track: Vec<(f64, f64)> = samples
-        .iter()
-        .map(|s| {
-            if xz {
-                (s.s.p.x, s.s.p.z)
-            } else {
-                (s.s.p.x, s.s.p.y)
-            }
-        })
-        .collect();
-    let view = SliceView {
+    let view = write::PathView {
         title: format!(
             "path over the {} (k = {} N/m, L_s = {} m, a = {})",
             if xz {
@@ -459,33 +430,32 @@ fn path_projection(
             design.ls,
             req.accel
         ),
-        u_label: "x (m)".into(),
-        v_label: if xz {
-            "z (m, down)".into()
-        } else {
-            "y (m)".into()
-        },
+        xz,
         u_range: ur,
         v_range: vr,
-        v_down: xz,
-        boundary: Vec::new(),
-        outlines: Vec::new(),
+        raster: Raster {
+            nu: res,
+            nv: res,
+            values,
+            shown: vec![true; res * res],
+        },
+        track: samples
+            .iter()
+            .map(|s| (s.s.p.x, if xz { s.s.p.z } else { s.s.p.y }))
+            .collect(),
+        // Each sample by its own limits (those the summary's first violation is found by).
+        ok: samples
+            .iter()
+            .map(|x| violation(req, x).is_none())
+            .collect(),
         markers: Vec::new(),
-        boundary_label: String::new(),
         markers_label: String::new(),
-        outlines_label: String::new(),
-        equal_aspect: true,
-        extras: crate::render::path_overlays(
-            &track,
-            &ok,
-            format!(
-                "categories at rest and a = {} in every direction",
-                req.accel
-            ),
+        background: format!(
+            "categories at rest and a = {} in every direction",
+            req.accel
         ),
     };
-    let rgb = render_slice(&view, &raster, &Legend::Categories)?;
-    save_png(out, &rgb, SLICE_SIZE)
+    write::save_path_view(view, out)
 }
 
 /// The most RK4 steps the forward-dynamics check takes (about a minute on one core).
@@ -683,7 +653,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         velocity_jumps: vjumps,
         stretches,
     } = simulate(plan);
-    let (cfg, path) = (&plan.cfg, &plan.path);
+    let cfg = &plan.cfg;
     let (tmin, tmax) = (Sample::least_tension, Sample::largest_tension);
 
     write_series(plan, &samples, &jumps, be, &out)?;
@@ -728,20 +698,18 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         .map(String::from)
         .to_vec(),
     };
-    crate::ui::finish(out, &summary, &plan.run, |log, _| {
-        log.info(format!(
-            "{} samples of the {} path written to {}",
-            summary.samples,
-            path.name(),
-            plan.target.display()
-        ));
-        report_tail(
-            log,
-            summary.jumps.iter().map(|j| (j.t, j.meaning.as_str())),
-            summary.limits.first_violation.as_ref(),
-            &summary.forward_dynamics,
-        );
-    })?;
+    let report = write::Report {
+        samples: summary.samples,
+        robot: String::new(),
+        jumps: summary
+            .jumps
+            .iter()
+            .map(|j| (j.t, j.meaning.as_str()))
+            .collect(),
+        first_violation: summary.limits.first_violation.as_ref(),
+        fd: &summary.forward_dynamics,
+    };
+    write::finish(plan, out, &summary, report)?;
     Ok(summary)
 }
 
@@ -801,69 +769,42 @@ fn write_series(
 ) -> Result<()> {
     let (cfg, path) = (&plan.cfg, &plan.path);
     let req = cfg.requirements;
-    // traj.csv
-    let mut csv = String::from(TRAJ_HEADER);
-    csv.push('\n');
-    for x in samples {
-        csv.push_str(&line(x, req.fmin, req.fmax));
-        csv.push('\n');
-    }
-    write_file(&out.file("traj.csv"), csv.as_bytes())?;
-
-    // Plots.
-    let vlines = jump_lines(jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())));
-    let ts = |f: &dyn Fn(&Sample) -> f64| samples.iter().map(|x| (x.s.t, f(x))).collect::<Vec<_>>();
-    let size = (1000, 620);
-    let tension_plot = LinePlot {
-        title: format!(
-            "group tensions along the {} path (inverse dynamics, k = {} N/m, L_s = {} m)",
-            path.name(),
-            cfg.design.k,
-            cfg.design.ls
-        ),
-        x_label: "t (s)".into(),
-        y_label: "group tension T_i (N)".into(),
-        series: (0..3)
-            .map(|i| Series {
-                name: format!("T{}", i + 1),
-                data: ts(&|x| x.tension[i]),
-                points_only: false,
-            })
-            .collect(),
-        hlines: bound_lines(&req),
-        vlines: vlines.clone(),
-        ..Default::default()
-    };
-    save_png(
-        &out.file("tensions.png"),
-        &render_lines(&tension_plot, size)?,
-        size,
-    )?;
-    let length_plot = LinePlot {
-        title: format!("cable group lengths along the {} path", path.name()),
-        x_label: "t (s)".into(),
-        y_label: "group length ρ_i (m)".into(),
-        series: (0..3)
-            .map(|i| Series {
-                name: format!("ρ{}", i + 1),
-                data: ts(&|x| x.len[i]),
-                points_only: false,
-            })
-            .collect(),
-        hlines: Vec::new(),
-        vlines,
-        ..Default::default()
-    };
-    save_png(
-        &out.file("lengths.png"),
-        &render_lines(&length_plot, size)?,
-        size,
+    let rows = samples
+        .iter()
+        .map(|x| row_values(x, req.fmin, req.fmax).to_vec());
+    write::write_table(out, TRAJ_HEADER, rows)?;
+    let time = |x: &Sample| x.s.t;
+    write::write_plots(
+        plan,
+        out,
+        jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())),
+        write::Curves {
+            title: format!(
+                "group tensions along the {} path (inverse dynamics, k = {} N/m, L_s = {} m)",
+                path.name(),
+                cfg.design.k,
+                cfg.design.ls
+            ),
+            y_label: "group tension T_i (N)".into(),
+            series: write::curves(
+                samples,
+                time,
+                3,
+                |i| format!("T{}", i + 1),
+                |x, i| x.tension[i],
+            ),
+            bounds: true,
+        },
+        write::Curves {
+            title: format!("cable group lengths along the {} path", path.name()),
+            y_label: "group length ρ_i (m)".into(),
+            series: write::curves(samples, time, 3, |i| format!("ρ{}", i + 1), |x, i| x.len[i]),
+            bounds: false,
+        },
     )?;
     let mid_z = samples[samples.len() / 2].s.p.z;
     path_projection(be, cfg, samples, true, 0.0, &out.file("path_xz.png"))?;
-    path_projection(be, cfg, samples, false, mid_z, &out.file("path_xy.png"))?;
-
-    Ok(())
+    path_projection(be, cfg, samples, false, mid_z, &out.file("path_xy.png"))
 }
 
 /// The group lengths at the waypoints of a waypoint path (Table 2 / Fig. 13 for the door
