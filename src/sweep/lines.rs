@@ -29,10 +29,14 @@ struct Line {
 
 /// The lines of one lower envelope (min over lines) over the k range [a, b], collected with the
 /// least lines at a, at b and at the middle (the judges of the pruning in [`Envelope::at`]).
+/// A line at or above a judge at both ends of the range (ties: a higher pose index) is never
+/// the least one there, now or once more lines came: it is not kept at all.
 struct Envelope {
     lines: Vec<Line>,
     ends: [f64; 3],
     judges: [Option<(f64, Line)>; 3],
+    /// Each judge's values at a and at b, and its pose.
+    judged: [(f64, f64, u32); 3],
 }
 
 impl Envelope {
@@ -46,21 +50,31 @@ impl Envelope {
             lines: Vec::with_capacity(capacity),
             ends: [a, b, 0.5 * a + 0.5 * b],
             judges: [None; 3],
+            judged: [(f64::INFINITY, f64::INFINITY, u32::MAX); 3],
         }
     }
 
     /// Adds a line (finite: singular poses have none), keeping the least at each judge's k
-    /// (ties: the lower pose index).
+    /// (ties: the lower pose index); a line a judge dominates is dropped.
     #[inline]
     fn push(&mut self, l: Line) {
-        for (j, k) in self.judges.iter_mut().zip(self.ends) {
-            let v = l.slope * k + l.icpt;
+        let v = self.ends.map(|k| l.slope * k + l.icpt);
+        for (n, j) in self.judges.iter_mut().enumerate() {
             match j {
-                Some((least, at)) if v > *least || (v == *least && l.at >= at.at) => {}
-                _ => *j = Some((v, l)),
+                Some((least, at)) if v[n] > *least || (v[n] == *least && l.at >= at.at) => {}
+                _ => {
+                    *j = Some((v[n], l));
+                    self.judged[n] = (v[0], v[1], l.at);
+                }
             }
         }
-        self.lines.push(l);
+        let dominated = self
+            .judged
+            .iter()
+            .any(|&(ja, jb, at)| v[0] >= ja && v[1] >= jb && (v[0] > ja || v[1] > jb || l.at > at));
+        if !dominated {
+            self.lines.push(l);
+        }
     }
 
     /// The pose of the least line at each of the ascending `ks` (the k range of [`Envelope::new`]).
@@ -123,6 +137,56 @@ fn lower_envelope(lines: &mut Vec<Line>, judges: [Line; 3], ks: &[f64]) -> Vec<u
         .collect()
 }
 
+/// Where a value falls among ascending k values: by their spacing when they are evenly
+/// spaced (a `linspace` range: the index computed, then corrected by a step or two against
+/// the values themselves), else by binary search. The same index as `partition_point` either
+/// way.
+struct Search<'a> {
+    ks: &'a [f64],
+    /// k₀ and the spacing, for evenly spaced values.
+    even: Option<(f64, f64)>,
+}
+
+impl<'a> Search<'a> {
+    fn of(ks: &'a [f64]) -> Search<'a> {
+        let even = match ks {
+            [a, .., b] if b > a => {
+                let step = (b - a) / (ks.len() - 1) as f64;
+                let close = ks
+                    .iter()
+                    .enumerate()
+                    .all(|(i, &k)| (k - (a + step * i as f64)).abs() <= 0.25 * step);
+                close.then_some((*a, step))
+            }
+            _ => None,
+        };
+        Search { ks, even }
+    }
+
+    /// The first index whose value fails `before` (`before` true on a prefix: k below or at
+    /// `v`), as `partition_point(before)`.
+    #[inline]
+    fn first(&self, v: f64, before: impl Fn(f64) -> bool) -> usize {
+        let ks = self.ks;
+        let Some((k0, step)) = self.even else {
+            return ks.partition_point(|&k| before(k));
+        };
+        let guess = ((v - k0) / step).floor() + 1.0;
+        let mut i = if guess.is_nan() {
+            0
+        } else {
+            guess.clamp(0.0, ks.len() as f64) as usize
+        };
+        while i > 0 && !before(ks[i - 1]) {
+            i -= 1;
+        }
+        while i < ks.len() && before(ks[i]) {
+            i += 1;
+        }
+        i
+    }
+}
+
 /// How many of the poses' k intervals contain each of the ascending `ks`: each interval adds
 /// one over the run of k values it contains (two binary searches), summed once over the runs'
 /// ends. An interval's ends are computed ((f − β)/α), and a pose's tensions at a k value on an
@@ -130,6 +194,7 @@ fn lower_envelope(lines: &mut Vec<Line>, judges: [Line; 3], ks: &[f64]) -> Vec<u
 /// force's own test), so the counts equal the brute force's there too.
 fn count(intervals: &[(KInterval, u32)], ks: &[f64], exact: &dyn Fn(u32, f64) -> bool) -> Vec<u64> {
     let mut steps = vec![0i64; ks.len() + 1];
+    let search = Search::of(ks);
     let (first, last) = match ks {
         [] => return Vec::new(),
         [a, .., b] => (*a, *b),
@@ -150,12 +215,12 @@ fn count(intervals: &[(KInterval, u32)], ks: &[f64], exact: &dyn Fn(u32, f64) ->
         // The first k past the lower end (lo < k open, lo ≤ k closed) and the first past the
         // upper end (hi ≤ k open, hi < k closed).
         let from = match e.lo_strict {
-            true => ks.partition_point(|&k| k <= e.lo),
-            false => ks.partition_point(|&k| k < e.lo),
+            true => search.first(e.lo, |k| k <= e.lo),
+            false => search.first(e.lo, |k| k < e.lo),
         };
         let to = match e.hi_strict {
-            true => ks.partition_point(|&k| k < e.hi),
-            false => ks.partition_point(|&k| k <= e.hi),
+            true => search.first(e.hi, |k| k < e.hi),
+            false => search.first(e.hi, |k| k <= e.hi),
         };
         if from < to {
             steps[from] += 1;
@@ -210,12 +275,11 @@ pub fn rows_for_ls(
     let fmax = req.fmax.unwrap_or(f64::INFINITY);
     let unit = Design { k: 1.0, ls };
     let n = poses.len();
-    let caps = if req.fmax.is_some() { 6 } else { 3 };
     // The envelopes over the plan's k range (ascending below).
     let mut sorted: Vec<f64> = ks.to_vec();
     sorted.sort_by(f64::total_cmp);
-    let (mut t_lo, mut t_hi_neg) = (Envelope::new(&sorted, 3 * n), Envelope::new(&sorted, 3 * n));
-    let mut cap = Envelope::new(&sorted, caps * n);
+    let (mut t_lo, mut t_hi_neg) = (Envelope::new(&sorted, 256), Envelope::new(&sorted, 256));
+    let mut cap = Envelope::new(&sorted, 256);
     let (mut reach, mut feas) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let (mut n_masked, mut n_singular) = (0u64, 0u64);
     for (j, t) in terms.terms.iter().enumerate() {
@@ -340,4 +404,44 @@ pub fn rows_for_ls(
             .map(|r| r.expect("every k has a row"))
             .collect(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The spacing's index is `partition_point`'s, for values on, beside and between the k
+    /// values of even ranges (17-digit linspace points), uneven lists and one value.
+    #[test]
+    fn search_by_spacing_is_partition_point() {
+        let linspace = |a: f64, b: f64, n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                .collect()
+        };
+        let lists = [
+            linspace(200.0, 6000.0, 64),
+            linspace(0.3, 1.5, 7),
+            vec![200.0, 300.0, 1000.0, 1001.0, 6000.0],
+            vec![42.0],
+            vec![1.0, 1.0, 2.0],
+        ];
+        for ks in &lists {
+            let s = Search::of(ks);
+            let mut probes: Vec<f64> = vec![f64::NEG_INFINITY, f64::INFINITY, f64::NAN, 0.0];
+            for &k in ks.iter() {
+                probes.extend([k, k.next_up(), k.next_down(), k * (1.0 + 1e-9), k + 17.3]);
+            }
+            for v in probes {
+                for strict in [false, true] {
+                    let before = |k: f64| if strict { k <= v } else { k < v };
+                    assert_eq!(
+                        s.first(v, before),
+                        ks.partition_point(|&k| before(k)),
+                        "{ks:?} at {v} (strict {strict})"
+                    );
+                }
+            }
+        }
+    }
 }
