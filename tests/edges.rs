@@ -68,7 +68,7 @@ fn the_summary_records_the_box_that_was_mapped() {
     let cube = examples("box8.toml");
     let o = wsmap(&["--config", &cube, "--grid", "3", "-o", "c"], d.path());
     ok(&o);
-    let g = &json(&d.path().join("c/summary.json"))["grid"];
+    let g = &json(&d.path().join("c/summary.json"))["inputs"]["grid"];
     assert!(g["note"]
         .as_str()
         .unwrap()
@@ -86,7 +86,7 @@ fn the_summary_records_the_box_that_was_mapped() {
         d.path(),
     );
     ok(&o);
-    let g = &json(&d.path().join("e/summary.json"))["grid"];
+    let g = &json(&d.path().join("e/summary.json"))["inputs"]["grid"];
     assert_eq!(g["box"]["hi"], serde_json::json!([0.5, 0.5, 1.5]));
 }
 
@@ -185,7 +185,10 @@ fn unbounded_capability_is_said_in_eval_and_map() {
     ok(&o);
     assert!(text(&o.stderr).contains("positions have accel_max = inf"));
     let s = json(&d.path().join("m/summary.json"));
-    assert!(s["notes"][0].as_str().unwrap().contains("accel_max = inf"));
+    assert!(s["results"]["notes"][0]
+        .as_str()
+        .unwrap()
+        .contains("accel_max = inf"));
     // With f_max the same cube has a finite capability and no note.
     let o = wsmap(
         &["--config", &examples("box8.toml"), "--grid", "6", "-o", "f"],
@@ -193,7 +196,7 @@ fn unbounded_capability_is_said_in_eval_and_map() {
     );
     ok(&o);
     assert!(!text(&o.stderr).contains("accel_max = inf"));
-    assert!(json(&d.path().join("f/summary.json"))
+    assert!(json(&d.path().join("f/summary.json"))["results"]
         .get("notes")
         .is_none());
 }

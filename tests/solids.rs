@@ -255,11 +255,11 @@ fn a_general_robot_map_has_meshes_and_a_view() {
     let dir = tmp.path().join("g");
     let s = summary(&dir);
     for name in ["reachable", "feasible"] {
-        let m = &s["meshes"][name];
+        let m = &s["results"]["meshes"][name];
         let read = stl_triangles(&dir.join(format!("{name}.stl")));
         assert_eq!(read.faces.len() as u64, m["triangles"].as_u64().unwrap());
-        let voxel = s["volumes_m3"][name].as_f64().unwrap();
-        let mesh = s["mesh_volumes_m3"][name].as_f64().unwrap();
+        let voxel = s["results"]["volumes_m3"][name].as_f64().unwrap();
+        let mesh = s["results"]["mesh_volumes_m3"][name].as_f64().unwrap();
         assert!(
             ((mesh - voxel) / voxel).abs() < 0.1,
             "{name}: {mesh} {voxel}"

@@ -642,7 +642,9 @@ fn six_dof_maps_are_symmetric_and_the_total_orientation_map_is_the_least() {
     let (at_tilt, f_tilt) = map("tilt", &["--tilt", "4"]);
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(d.join("tilt/summary.json")).unwrap()).unwrap();
-    let rpy = summary["orientations"]["rpy_deg"].as_array().unwrap();
+    let rpy = summary["results"]["orientations"]["rpy_deg"]
+        .as_array()
+        .unwrap();
     assert_eq!(rpy.len(), 17);
     let mut least = a0.clone();
     for (k, o) in rpy.iter().enumerate().skip(1) {

@@ -242,7 +242,7 @@ def test_map_of_a_general_cable_robot_equals_the_npy_files(tmp_path):
         f = np.load(tmp_path / "m" / f"{name}.npy")
         assert same(m[name], f), name
     import json
-    vols = json.loads((tmp_path / "m" / "summary.json").read_text())["volumes_m3"]
+    vols = json.loads((tmp_path / "m" / "summary.json").read_text())["results"]["volumes_m3"]
     assert m["volumes"] == vols
     with pytest.raises(ValueError, match="box="):
         wsmap.map(1300, 0.6, grid=10, config=cfg, fmin=None, backend="cpu")

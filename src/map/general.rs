@@ -4,7 +4,8 @@
 //! centre, `.npy` / `.vti` fields and `summary.json`. The seed robot's task cylinder and tension
 //! fields have no counterpart here (for n > 3 the tensions are not unique).
 
-use super::MapPlan;
+use super::slices::SliceRecord;
+use super::{MapInputs, MapPlan, MapResults, MapSummary, MapTimings, Volumes};
 use crate::backend::{Backend, CableJob, GeneralEval};
 use crate::error::{Error, Result};
 use crate::io::outdir::OutputDir;
@@ -13,7 +14,6 @@ use crate::render::colormap::ColorScale;
 use crate::render::contour::boundary_segments;
 use crate::render::{render_slice, save_png, Legend, Overlays, Raster, SliceView};
 use crate::workspace::grid::Grid;
-use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// The default box of a general robot: the anchors' bounding box (the leg's reachable box
@@ -87,54 +87,6 @@ pub fn evaluate(be: &mut dyn Backend, plan: &MapPlan, grid: &Grid) -> Result<Gen
     Ok(GeneralFields { grid: *grid, evals })
 }
 
-/// One slice as `summary.json` records it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GeneralSlice {
-    pub name: String,
-    pub plane: String,
-    pub resolution: [usize; 2],
-    pub reachable_fraction: f64,
-    pub accel_max_range: [f64; 2],
-    pub images: Vec<String>,
-}
-
-/// `summary.json` of a general robot's map.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GeneralMapSummary {
-    pub command: String,
-    /// Which summary this is, and its version ([`crate::schema`]).
-    #[serde(default)]
-    pub schema: String,
-    pub wsmap_version: String,
-    pub config: crate::model::Config,
-    pub model: String,
-    pub grid: super::GridRecord,
-    pub backend: crate::backend::BackendInfo,
-    pub threads: usize,
-    pub volumes_m3: GeneralVolumes,
-    /// The boundary meshes' enclosed volumes (divergence theorem), beside the voxel volumes.
-    #[serde(default)]
-    pub mesh_volumes_m3: Option<super::solid::MeshVolumes>,
-    /// The meshes and the 3-D views.
-    #[serde(default)]
-    pub meshes: Option<super::solid::SolidRecord>,
-    pub slices: Vec<GeneralSlice>,
-    pub files: Vec<String>,
-    pub seconds: f64,
-    /// A rigid platform's orientations (docs/MODEL.md §11).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub orientations: Option<super::OrientationSet>,
-    /// What a reader of the numbers must know (e.g. accel_max = inf without f_max).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GeneralVolumes {
-    pub reachable: f64,
-    pub feasible: f64,
-}
-
 /// The plan's robot evaluated on `be` at `res` × `res` points of a plane through the box
 /// (`lo`, `hi`): axis `ua` fastest, then `va`, axis `fa` fixed at `at`.
 pub fn plane_evals(
@@ -169,7 +121,7 @@ fn rigid_label(plan: &MapPlan) -> String {
 
 /// Three slices through the box centre: x–z (y = centre), y–z (x = centre), x–y (z = centre),
 /// each drawn as accel_max and as category, with the anchors marked.
-fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<GeneralSlice>> {
+fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<SliceRecord>> {
     let cfg = &plan.config;
     let (lo, hi) = plan.bounds;
     // The box centre (exactly 0 where the box is symmetric: no "-0.000" in the titles).
@@ -293,10 +245,15 @@ fn slices(be: &mut dyn Backend, plan: &MapPlan, out: &OutputDir) -> Result<Vec<G
             )?;
             images.push(file);
         }
-        records.push(GeneralSlice {
+        records.push(SliceRecord {
             name: name.into(),
+            what: "accel_max and the feasibility categories".into(),
             plane,
             resolution: [res, res],
+            u_range: [lo[ua], hi[ua]],
+            v_range: [lo[va], hi[va]],
+            t_min_range: None,
+            t_max_range: None,
             reachable_fraction: shown.iter().filter(|&&s| s).count() as f64 / (res * res) as f64,
             accel_max_range: [a_lo, a_hi],
             images,
@@ -400,84 +357,95 @@ fn stream(be: &mut dyn Backend, plan: &MapPlan, data: &super::DataFiles) -> Resu
 
 /// The whole map of a general robot into `out` (staged: all or nothing): the grid streamed
 /// into its files and meshes, then the slices, meshes and views.
-pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<GeneralMapSummary> {
+pub fn run_on(plan: &MapPlan, be: &mut dyn Backend, out: OutputDir) -> Result<MapSummary> {
     let started = Instant::now();
     let grid = &plan.grid;
     let data = super::DataFiles::start_fields(&out, grid, &GENERAL_FLAGS, &GENERAL_VALUES)?;
     let streamed = stream(be, plan, &data)?;
     data.finish()?;
-    let files: Vec<String> = ["accel_max.npy", "reachable.npy", "feasible.npy"]
-        .into_iter()
-        .map(String::from)
-        .chain(super::axis_files(grid).into_iter().map(|(name, _)| name))
-        .chain(["workspace.vti".to_string()])
-        .collect();
+    let t_grid = started.elapsed().as_secs_f64();
+    let t = Instant::now();
     let slice_records = slices(be, plan, &out)?;
+    let t_slices = t.elapsed().as_secs_f64();
+    let t = Instant::now();
     let meshes = streamed.meshes;
     let (solids, mesh_volumes) =
         super::solid::write(be, &out, plan.mesh, plan.views, &meshes, &extras(plan))?;
     let (lo, hi) = plan.bounds;
     let cell: f64 = grid.step.iter().product();
-    let summary = GeneralMapSummary {
+    let cables = &plan.config.cables;
+    let summary = MapSummary {
         command: "map".into(),
-        schema: crate::schema::MAP_CABLES.into(),
+        schema: crate::schema::MAP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
-        config: plan.config.clone(),
-        model: match plan.config.cables.is_spatial() {
+        model: match cables.is_spatial() {
             true => format!(
                 "cable robot with a rigid platform: {} cables, six degrees of freedom; exact \
                     capability by hyperplane shifting in the 6-D wrench space (docs/MODEL.md \
                     §11)",
-                plan.config.cables.cables.len()
+                cables.cables.len()
             ),
             false => format!(
                 "general translational cable robot: {} cables{}; exact capability by \
                     hyperplane shifting (docs/MODEL.md §10)",
-                plan.config.cables.cables.len(),
-                if plan.config.cables.has_leg() {
+                cables.cables.len(),
+                if cables.has_leg() {
                     " and the spring leg"
                 } else {
                     ", no leg"
                 }
             ),
         },
-        orientations: plan
-            .config
-            .cables
-            .is_spatial()
-            .then(|| plan.orientations.clone()),
-        grid: super::GridRecord {
-            points_per_axis: plan.points_per_axis,
-            origin: grid.origin,
-            step: grid.step,
-            dims: grid.dims,
-            bounds: super::BoxRecord { lo, hi },
-            note: format!("{}; arrays are indexed [iz][iy][ix]", plan.box_note),
+        inputs: MapInputs {
+            config: plan.config.clone(),
+            directions: super::slices::directions_label(&plan.dirs),
+            grid: super::GridRecord {
+                points_per_axis: plan.points_per_axis,
+                origin: grid.origin,
+                step: grid.step,
+                dims: grid.dims,
+                bounds: super::BoxRecord { lo, hi },
+                note: format!("{}; arrays are indexed [iz][iy][ix]", plan.box_note),
+            },
+            slice_resolution: plan.slice_res,
+            memory_estimate_bytes: plan.memory,
         },
         backend: be.info(),
         threads: rayon::current_num_threads(),
-        volumes_m3: GeneralVolumes {
-            reachable: streamed.reachable as f64 * cell,
-            feasible: streamed.feasible as f64 * cell,
+        timings_s: MapTimings {
+            grid: t_grid,
+            task: 0.0,
+            slices: t_slices,
+            write: t.elapsed().as_secs_f64(),
+            total: started.elapsed().as_secs_f64(),
         },
-        mesh_volumes_m3: Some(mesh_volumes),
-        meshes: Some(solids),
+        results: MapResults {
+            volumes_m3: Volumes {
+                reachable: streamed.reachable as f64 * cell,
+                static_feasible: None,
+                feasible: streamed.feasible as f64 * cell,
+            },
+            mesh_volumes_m3: Some(mesh_volumes),
+            meshes: Some(solids),
+            task_cylinder: None,
+            why: Vec::new(),
+            orientations: cables.is_spatial().then(|| plan.orientations.clone()),
+            notes: crate::physics::cables::unbounded_note(streamed.unbounded, grid.len())
+                .into_iter()
+                .collect(),
+        },
         slices: slice_records,
-        files,
-        seconds: started.elapsed().as_secs_f64(),
-        notes: crate::physics::cables::unbounded_note(streamed.unbounded, grid.len())
-            .into_iter()
-            .collect(),
     };
     crate::ui::finish(out, &summary, &plan.run, |log, files| {
+        let v = &summary.results.volumes_m3;
         log.info(format!(
             "wrote {} files to {} (general cable robot: reachable {:.4} m³, feasible {:.4} m³)",
             files.len(),
             plan.target.display(),
-            summary.volumes_m3.reachable,
-            summary.volumes_m3.feasible
+            v.reachable,
+            v.feasible
         ));
-        for n in &summary.notes {
+        for n in &summary.results.notes {
             log.warn(n);
         }
     })?;

@@ -429,7 +429,7 @@ pub fn compute(
     Ok(MapResult {
         volumes_m3: Volumes {
             reachable,
-            static_feasible,
+            static_feasible: Some(static_feasible),
             feasible,
         },
         cylinder,
@@ -473,6 +473,9 @@ pub fn write(
         command: "map".into(),
         schema: crate::schema::MAP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        model: "three cable groups (or three anchors) and the spring leg: the square case, \
+            unique tensions in closed form, exact and sampled bounds (docs/MODEL.md §2–7)"
+            .into(),
         inputs: MapInputs {
             config: cfg.clone(),
             directions: slices::directions_label(&plan.dirs),
@@ -494,8 +497,10 @@ pub fn write(
             volumes_m3: r.volumes_m3,
             mesh_volumes_m3: Some(mesh_volumes),
             meshes: Some(solids),
-            task_cylinder: r.task.clone(),
+            task_cylinder: Some(r.task.clone()),
             why: r.why.clone(),
+            orientations: None,
+            notes: Vec::new(),
         },
         slices: records,
     })

@@ -199,8 +199,11 @@ pub struct SliceRecord {
     pub u_range: [f64; 2],
     pub v_range: [f64; 2],
     pub reachable_fraction: f64,
-    pub t_min_range: [f64; 2],
-    pub t_max_range: [f64; 2],
+    /// The three-group model's group tensions (a cable robot's maps show accel_max only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_min_range: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_max_range: Option<[f64; 2]>,
     pub accel_max_range: [f64; 2],
     /// The PNG files drawn of it.
     pub images: Vec<String>,
@@ -456,8 +459,8 @@ fn slice_images(
         u_range: [spec.u_range.0, spec.u_range.1],
         v_range: [spec.v_range.0, spec.v_range.1],
         reachable_fraction: reachable_count as f64 / (nu * nv) as f64,
-        t_min_range: [tmin_lo, tmin_hi],
-        t_max_range: [tmax_lo, tmax_hi],
+        t_min_range: Some([tmin_lo, tmin_hi]),
+        t_max_range: Some([tmax_lo, tmax_hi]),
         accel_max_range: [acc_lo, acc_hi],
         images: files,
     };

@@ -1,4 +1,5 @@
-//! `summary.json` of the seed robot's map, typed: [`MapSummary`] and its parts.
+//! `summary.json` of a map, typed: [`MapSummary`] and its parts — one shape for every robot
+//! (the three-group model's adds its task cylinder, `why` and the statically feasible volume).
 
 use super::{slices, solid};
 use crate::backend;
@@ -78,7 +79,9 @@ pub struct MapInputs {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Volumes {
     pub reachable: f64,
-    pub static_feasible: f64,
+    /// The three-group model's: f_min ≤ T_i at rest.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_feasible: Option<f64>,
     pub feasible: f64,
 }
 
@@ -91,8 +94,18 @@ pub struct MapResults {
     /// The meshes and the 3-D views.
     #[serde(default)]
     pub meshes: Option<solid::SolidRecord>,
-    pub task_cylinder: TaskCylinderResult,
+    /// The three-group model's task cylinder (eq. 11–13) and what the map found over it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_cylinder: Option<TaskCylinderResult>,
+    /// Where the task cylinder fails and why (empty for a cable robot: no task cylinder).
+    #[serde(default)]
     pub why: Vec<Finding>,
+    /// A rigid platform's orientations (docs/MODEL.md §11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientations: Option<super::OrientationSet>,
+    /// What a reader of the numbers must know (e.g. accel_max = inf without f_max).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// `summary.json` of a map.
@@ -103,6 +116,9 @@ pub struct MapSummary {
     #[serde(default)]
     pub schema: String,
     pub wsmap_version: String,
+    /// The robot and the analysis its poses get, in words.
+    #[serde(default)]
+    pub model: String,
     pub inputs: MapInputs,
     pub backend: crate::backend::BackendInfo,
     pub threads: usize,

@@ -381,7 +381,7 @@ pub(super) fn run_rows(r: &mut Report, parts: &Parts, n: usize) {
     }
     let vols = &map.results.volumes_m3;
     r.row("reachable workspace (Fig. \
-        4–5)", "shape only".into(), format!("{:.4} m³ reachable, {:.4} m³ statically feasible, {:.4} m³ feasible at 5 g (grid {n}³)", vols.reachable, vols.static_feasible, vols.feasible), "—".into(), "spring range, ±45° swing and T_i > 0 at rest (docs/MODEL.md §3)");
+        4–5)", "shape only".into(), format!("{:.4} m³ reachable, {:.4} m³ statically feasible, {:.4} m³ feasible at 5 g (grid {n}³)", vols.reachable, vols.static_feasible.unwrap_or(f64::NAN), vols.feasible), "—".into(), "spring range, ±45° swing and T_i > 0 at rest (docs/MODEL.md §3)");
 }
 
 /// Stage 4: The misprints the table does not list, what the requirements admit, the figures.

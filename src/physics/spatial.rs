@@ -133,11 +133,6 @@ impl Attitude {
         }
     }
 
-    /// Whether the attitude moves: a rate or an angular acceleration.
-    pub fn turns(&self) -> bool {
-        self.rate != Vec3::zeros() || self.accel != Vec3::zeros()
-    }
-
     /// The orientation it holds.
     pub fn orientation(&self) -> Orientation {
         Orientation {

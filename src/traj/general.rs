@@ -1,7 +1,7 @@
-//! `wsmap traj` for a general translational cable robot (`[[mechanism.cable]]`,
-//! docs/MODEL.md §10.4): per sample the cable lengths and rates, the least 2-norm tensions in
-//! [f_min, f_max] (`physics::distribution`), how far the required wrench lies inside the
-//! cables' zonotope (the acceleration margin, by hyperplane shifting), the leg's limits where
+//! `wsmap traj` for a cable robot (`[[mechanism.cable]]`, docs/MODEL.md §10.4; a rigid
+//! platform's Newton–Euler, §11): per sample the cable lengths and rates, the least 2-norm
+//! tensions in [f_min, f_max] (`physics::distribution`), how far the required wrench lies
+//! inside the cables' zonotope (the acceleration margin, by hyperplane shifting), the leg's limits where
 //! there is a leg, and the forward-dynamics check driven by those tensions.
 //!
 //! Where no tensions in [f_min, f_max] make the required wrench, the sample takes the least
@@ -14,9 +14,6 @@ use super::dynamics::Coords;
 use super::{least_margin, swing_margin_deg};
 use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation};
 use super::{Dynamics, ForwardCheck, Margin, TrajData};
-
-/// A rigid platform's scaled unit wrench as a vector (`physics::spatial::Wrench`).
-type Wrench6 = SVector<f64, 6>;
 use crate::backend::Backend;
 use crate::error::Result;
 use crate::io::outdir::OutputDir;
@@ -29,6 +26,9 @@ use crate::workspace::path::{Attitude, Path, State};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
+
+/// A rigid platform's scaled unit wrench as a vector (`physics::spatial::Wrench`).
+type Wrench6 = SVector<f64, 6>;
 
 /// The columns of a general robot's `traj.csv`: for `n` cables, with the leg's two where it
 /// has a leg; a rigid platform's (docs/MODEL.md §11) add its orientation (roll, pitch, yaw,
