@@ -563,3 +563,143 @@ fn a_square_file_robot_sweeps_and_merges_like_the_built_in_robot() {
             .unwrap();
     assert!(s["refined"].is_object(), "{}", s["refined"]);
 }
+
+/// Every key path of a JSON value (`a.b`, arrays as `a[]` through their first element).
+fn key_paths(v: &serde_json::Value, at: &str, out: &mut std::collections::BTreeSet<String>) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                let p = if at.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{at}.{k}")
+                };
+                out.insert(p.clone());
+                key_paths(x, &p, out);
+            }
+        }
+        serde_json::Value::Array(a) => {
+            if let Some(x) = a.first() {
+                key_paths(x, &format!("{at}[]"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// One `summary.json` shape per command for every robot (schemas `wsmap.map/2` and
+/// `wsmap.traj/2`): the built-in robot's summary and a cable robot's (translational, and a
+/// rigid platform's) carry the same schema and the same keys, but for each robot's own parts
+/// (the three-group model's task cylinder and statically feasible volume; a cable robot's
+/// notes, orientations, acceleration margins, distribution counts and the config's cable list).
+#[test]
+fn one_summary_shape_per_command_for_every_robot() {
+    let d = tempfile::tempdir().unwrap();
+    let ex = |f: &str| format!("{}/examples/{f}", env!("CARGO_MANIFEST_DIR"));
+    let run = |args: &[&str]| {
+        let o = common::wsmap(args, d.path());
+        common::ok(&o);
+    };
+    let keys = |dir: &str| {
+        let text = std::fs::read_to_string(d.path().join(dir).join("summary.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let mut k = std::collections::BTreeSet::new();
+        key_paths(&v, "", &mut k);
+        (v["schema"].as_str().unwrap().to_string(), k)
+    };
+    let cpu = [
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--grid",
+        "8",
+        "--slice-res",
+        "16",
+        "--mesh",
+        "none",
+        "--views",
+        "0",
+    ];
+    run(&[&["--k", "1300", "--ls", "0.6", "-o", "m0"], &cpu[..]].concat());
+    run(&[&["--config", &ex("box8.toml"), "-o", "m1"], &cpu[..]].concat());
+    run(&[
+        &[
+            "--config",
+            &ex("hexa6.toml"),
+            "--tilt",
+            "4",
+            "--box=-0.4,0.4,-0.4,0.4,0.5,1.4",
+            "-o",
+            "m2",
+        ],
+        &cpu[..],
+    ]
+    .concat());
+    let traj = ["traj", "--backend", "cpu", "--quiet", "--dt", "0.01"];
+    run(&[&traj[..], &["--path", "door", "-o", "t0"]].concat());
+    run(&[
+        &traj[..],
+        &[
+            "--config",
+            &ex("cable_camera.toml"),
+            "--path",
+            &format!("waypoints:{}", ex("cable_camera_path.csv")),
+            "--duration",
+            "12",
+            "-o",
+            "t1",
+        ],
+    ]
+    .concat());
+    run(&[
+        &traj[..],
+        &["--config", &ex("hexa6.toml"), "--path", "door", "-o", "t2"],
+    ]
+    .concat());
+    let own = |k: &str| {
+        // A margin is null where the robot has no such limit: its value's keys are content.
+        let margin_value = k.starts_with("limits.worst_margin_") && k.matches('.').count() > 1;
+        margin_value
+            || k.starts_with("inputs.config.")
+            || [
+                "results.task_cylinder",
+                "results.why[]",
+                "results.meshes.reachable.note",
+                "results.meshes.feasible.note",
+                "slices[].t_min_range",
+                "slices[].t_max_range",
+                "results.volumes_m3.static_feasible",
+                "results.notes",
+                "results.orientations",
+                "limits.worst_accel_margin",
+                "limits.samples_outside_bounds",
+                "tensions_found",
+                "jumps[].group_impulses",
+                "jumps[].velocity_jump",
+                "jumps[].velocity_jump_norm",
+                "jumps[].impulse",
+                "forward_dynamics.tolerance_deg",
+                "forward_dynamics.stretches[].max_angle_error_deg",
+                "waypoint_lengths[]",
+            ]
+            .iter()
+            .any(|o| k.starts_with(o))
+    };
+    for (group, schema) in [
+        (["m0", "m1", "m2"], "wsmap.map/2"),
+        (["t0", "t1", "t2"], "wsmap.traj/2"),
+    ] {
+        let (s0, k0) = keys(group[0]);
+        assert_eq!(s0, schema);
+        for other in &group[1..] {
+            let (s, k) = keys(other);
+            assert_eq!(s, schema, "{other}");
+            let only: Vec<&String> = k.symmetric_difference(&k0).filter(|p| !own(p)).collect();
+            assert!(
+                only.is_empty(),
+                "{} vs {other}: keys in one only: {only:?}",
+                group[0]
+            );
+        }
+    }
+}

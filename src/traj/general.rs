@@ -12,8 +12,10 @@
 
 use super::dynamics::Coords;
 use super::{least_margin, swing_margin_deg};
-use super::{AtTime, TrajBackends, TrajInputs, TrajPlan, Violation};
-use super::{Dynamics, ForwardCheck, Margin, TrajData};
+use super::{
+    AtTime, FoundCounts, Jump, Limits, TrajBackends, TrajInputs, TrajPlan, TrajSummary, Violation,
+};
+use super::{Dynamics, ForwardCheck, TrajData};
 use crate::backend::Backend;
 use crate::error::Result;
 use crate::io::outdir::OutputDir;
@@ -24,7 +26,6 @@ use crate::physics::{in_spring_range, within_swing, Vec3};
 use crate::render::Raster;
 use crate::workspace::path::{Attitude, Path, State};
 use nalgebra::SVector;
-use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 
 /// A rigid platform's scaled unit wrench as a vector (`physics::spatial::Wrench`).
@@ -380,29 +381,7 @@ pub fn inverse_sample(cd: &CableDynamics, s: State) -> CableSample {
     }
 }
 
-/// A discontinuity at a breakpoint and what it asks of the cables (least-norm tensions on
-/// both sides).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CableJump {
-    pub t: f64,
-    pub at: [f64; 3],
-    pub accel_jump: [f64; 3],
-    pub accel_jump_norm: f64,
-    /// The change of the least-norm tensions across the breakpoint, N (empty where either
-    /// side has none).
-    pub tension_jump: Vec<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub velocity_jump: Option<[f64; 3]>,
-    /// A rigid platform's angular velocity jump (base frame), rad/s.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub angular_velocity_jump: Option<[f64; 3]>,
-    /// N·s (the platform's linear impulse: the split among the cables is not unique).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub impulse: Option<f64>,
-    pub meaning: String,
-}
-
-fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<CableJump> {
+fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<Jump> {
     super::breakpoint_jumps(path)
         .into_iter()
         .map(|(b, before, after)| {
@@ -434,41 +413,24 @@ fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<CableJump> {
                     da.norm()
                 )
             };
-            CableJump {
+            Jump {
                 t: b,
                 at: after.p.into(),
                 accel_jump: da.into(),
                 accel_jump_norm: da.norm(),
                 tension_jump,
                 velocity_jump: (moving || turning).then(|| dv.into()),
+                velocity_jump_norm: (moving || turning).then(|| dv.norm()),
                 angular_velocity_jump: turning.then(|| dw.into()),
                 impulse: (moving || turning).then(|| dv.norm() * cd.inertia()),
+                group_impulses: None,
                 meaning,
             }
         })
         .collect()
 }
 
-/// The limits along a general robot's path.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CableLimits {
-    pub first_violation: Option<Violation>,
-    /// The least acceleration margin (how far inside the zonotope the wrench stays), m/s².
-    pub worst_accel_margin: Option<Margin>,
-    pub worst_margin_fmin: Option<Margin>,
-    pub worst_margin_fmax: Option<Margin>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub worst_margin_leg_min: Option<Margin>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub worst_margin_leg_max: Option<Margin>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub worst_margin_swing_deg: Option<Margin>,
-    pub samples_outside_workspace: usize,
-    /// Samples whose tensions break [f_min, f_max] (inside the workspace).
-    pub samples_outside_bounds: usize,
-}
-
-fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
+fn limits(plan: &TrajPlan, samples: &[CableSample]) -> Limits {
     let (cfg, req) = (&plan.cfg, &plan.cfg.requirements);
     // NaN margins (a singular pose, no leg) are left out.
     let worst = |f: &dyn Fn(&CableSample) -> f64| {
@@ -518,7 +480,7 @@ fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
     let (mech, design) = (&cfg.mechanism, &cfg.design);
     let leg = cfg.cables.has_leg();
     let leg_len = |x: &CableSample| x.leg.map_or(f64::NAN, |(l, _)| l);
-    CableLimits {
+    Limits {
         first_violation: first,
         worst_accel_margin: worst(&|x| x.t.accel_margin),
         worst_margin_fmin: worst(&|x| x.least_tension() - req.fmin),
@@ -533,64 +495,31 @@ fn limits(plan: &TrajPlan, samples: &[CableSample]) -> CableLimits {
             .then(|| worst(&|x| swing_margin_deg(mech, &x.s.p, leg_len(x))))
             .flatten(),
         samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
-        samples_outside_bounds: samples
-            .iter()
-            .filter(|x| x.in_workspace && !x.t.within_bounds)
-            .count(),
+        samples_outside_bounds: Some(
+            samples
+                .iter()
+                .filter(|x| x.in_workspace && !x.t.within_bounds)
+                .count(),
+        ),
     }
-}
-
-/// How many samples' tensions each route found (see `physics::distribution`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct FoundCounts {
-    pub previous_active_set: usize,
-    pub qp_polished: usize,
-    pub qp_unpolished: usize,
-    /// Least-norm without bounds (a cable would push).
-    pub unbounded: usize,
-    /// Singular poses.
-    pub none: usize,
-}
-
-/// `summary.json` of a general robot's trajectory.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CableTrajSummary {
-    pub command: String,
-    /// Which summary this is, and its version ([`crate::schema`]).
-    #[serde(default)]
-    pub schema: String,
-    pub wsmap_version: String,
-    pub threads: usize,
-    pub model: String,
-    pub tension_method: String,
-    pub inputs: TrajInputs,
-    pub samples: usize,
-    pub backend: TrajBackends,
-    pub tensions_found: FoundCounts,
-    pub jumps: Vec<CableJump>,
-    pub limits: CableLimits,
-    pub peak_tension: Option<AtTime>,
-    pub least_tension: Option<AtTime>,
-    pub forward_dynamics: ForwardCheck,
-    pub files: Vec<String>,
 }
 
 /// The samples (inverse dynamics, the forward check filled in), the jumps and the
 /// forward-check stretches of a general robot.
-pub fn simulate(plan: &TrajPlan) -> TrajData<CableSample, CableJump> {
+pub fn simulate(plan: &TrajPlan) -> TrajData<CableSample, Jump> {
     super::simulate_model(&CableDynamics::new(plan), plan)
 }
 
 impl super::TrajModel for CableDynamics {
     type Sample = CableSample;
-    type Jump = CableJump;
+    type Jump = Jump;
     fn inverse_sample(&self, s: State) -> CableSample {
         inverse_sample(self, s)
     }
-    fn jumps(&self, path: &dyn crate::workspace::path::Path) -> Vec<CableJump> {
+    fn jumps(&self, path: &dyn crate::workspace::path::Path) -> Vec<Jump> {
         cable_jumps(self, path)
     }
-    fn velocity_jump_at(j: &CableJump) -> Option<f64> {
+    fn velocity_jump_at(j: &Jump) -> Option<f64> {
         j.velocity_jump.map(|_| j.t)
     }
     fn acceleration(&self, s: &State, q: &Coords, v: &Coords) -> Coords {
@@ -737,7 +666,7 @@ fn path_projection(
 fn write_series(
     plan: &TrajPlan,
     samples: &[CableSample],
-    jumps: &[CableJump],
+    jumps: &[Jump],
     be: &mut dyn Backend,
     out: &OutputDir,
 ) -> Result<()> {
@@ -785,7 +714,7 @@ fn write_series(
 
 /// A general robot's trajectory written into `out` (staged: all or nothing), its slices
 /// evaluated on `be`.
-pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<CableTrajSummary> {
+pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<TrajSummary> {
     let TrajData {
         samples,
         jumps,
@@ -817,9 +746,9 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
         }
     };
     let n = cfg.anchors().len();
-    let summary = CableTrajSummary {
+    let summary = TrajSummary {
         command: "traj".into(),
-        schema: crate::schema::TRAJ_CABLES.into(),
+        schema: crate::schema::TRAJ.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         threads: rayon::current_num_threads(),
         model: match cfg.cables.is_spatial() {
@@ -840,7 +769,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
             dynamics: "f64 CPU reference (per sample)".into(),
             workspace_slices: be.info(),
         },
-        tensions_found: found,
+        tensions_found: Some(found),
         limits: limits(plan, &samples),
         peak_tension: extreme(CableSample::largest_tension, true),
         least_tension: extreme(CableSample::least_tension, false),
@@ -855,6 +784,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<C
             vjumps,
         ),
         jumps,
+        waypoint_lengths: None,
         files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"]
             .map(String::from)
             .to_vec(),

@@ -4,19 +4,25 @@
 use super::*;
 
 /// A discontinuity of the path at a breakpoint (from rest before the start, to rest after
-/// the end) and what it asks of the cables.
+/// the end) and what it asks of the cables — for every robot.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Jump {
     pub t: f64,
     pub at: [f64; 3],
     pub accel_jump: [f64; 3],
     pub accel_jump_norm: f64,
-    pub tension_jump: [f64; 3],
+    /// How the tensions change across it, N: the three groups' (the square case's unique
+    /// tensions), or a cable robot's least-norm ones (empty where either side has none).
+    pub tension_jump: Vec<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_jump: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_jump_norm: Option<f64>,
-    /// N·s, of the whole platform and per group.
+    /// A rigid platform's angular velocity jump (base frame), rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angular_velocity_jump: Option<[f64; 3]>,
+    /// N·s, of the whole platform (its linear impulse) and, for the three groups, per group
+    /// (a cable robot's split among its cables is not unique).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub impulse: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -88,9 +94,10 @@ pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Jump> {
             at: [after.p.x, after.p.y, after.p.z],
             accel_jump: [da.x, da.y, da.z],
             accel_jump_norm: da.norm(),
-            tension_jump: w(da * dy.inertia()),
+            tension_jump: w(da * dy.inertia()).to_vec(),
             velocity_jump: None,
             velocity_jump_norm: None,
+            angular_velocity_jump: None,
             impulse: None,
             group_impulses: None,
             meaning: String::new(),

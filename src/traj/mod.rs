@@ -480,7 +480,7 @@ pub struct TrajPlan {
 
 /// What `traj` computes before it writes anything: the samples (inverse dynamics, limits, the
 /// forward-dynamics check filled in), the discontinuities and the forward-check stretches; for
-/// a general cable robot `TrajData<general::CableSample, general::CableJump>`.
+/// a general cable robot `TrajData<general::CableSample>`.
 pub struct TrajData<S = Sample, J = Jump> {
     pub samples: Vec<S>,
     pub jumps: Vec<J>,
@@ -664,6 +664,13 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         schema: crate::schema::TRAJ.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         threads: rayon::current_num_threads(),
+        model: "three cable groups (or three anchors) and the spring leg: the square case, \
+            eq. (42)'s inverse dynamics (docs/MODEL.md §8)"
+            .into(),
+        tension_method: "unique: T = U⁻¹ [(m + m_r/l) q̈ + k (1 − l/|q|) q − (m + m_r/2) g e_z] \
+            (eq. 42), each group's two parallel cables at T/2"
+            .into(),
+        tensions_found: None,
         inputs: TrajInputs::of(plan),
         samples: samples.len(),
         backend: TrajBackends {
@@ -750,12 +757,14 @@ fn limits(cfg: &Config, samples: &[Sample]) -> Limits {
 
     Limits {
         first_violation: first,
+        worst_accel_margin: None,
         worst_margin_fmin: worst(&|x| tmin(x) - req.fmin),
         worst_margin_fmax: req.fmax.and_then(|f| worst(&|x| f - tmax(x))),
         worst_margin_leg_min: worst(&|x| x.leg - pmin),
         worst_margin_leg_max: worst(&|x| pmax - x.leg),
         worst_margin_swing_deg: worst(&|x| swing_margin_deg(&cfg.mechanism, &x.s.p, x.leg)),
         samples_outside_workspace: samples.iter().filter(|x| !x.in_workspace).count(),
+        samples_outside_bounds: None,
     }
 }
 

@@ -90,15 +90,37 @@ pub struct Violation {
     pub what: String,
 }
 
+/// The limits along a path: the first sample that breaks one, the least margins (`null`
+/// where the robot has no such limit: no f_max, no leg).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Limits {
     pub first_violation: Option<Violation>,
+    /// A cable robot's least acceleration margin (how far inside the zonotope the wrench
+    /// stays), m/s².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_accel_margin: Option<Margin>,
     pub worst_margin_fmin: Option<Margin>,
     pub worst_margin_fmax: Option<Margin>,
     pub worst_margin_leg_min: Option<Margin>,
     pub worst_margin_leg_max: Option<Margin>,
     pub worst_margin_swing_deg: Option<Margin>,
     pub samples_outside_workspace: usize,
+    /// A cable robot's samples whose tensions break [f_min, f_max] inside the workspace.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples_outside_bounds: Option<usize>,
+}
+
+/// How many samples' tensions each route found (a cable robot's least-norm distribution,
+/// `physics::distribution`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FoundCounts {
+    pub previous_active_set: usize,
+    pub qp_polished: usize,
+    pub qp_unpolished: usize,
+    /// Least-norm without bounds (a cable would push).
+    pub unbounded: usize,
+    /// Singular poses.
+    pub none: usize,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -149,9 +171,18 @@ pub struct TrajSummary {
     pub schema: String,
     pub wsmap_version: String,
     pub threads: usize,
+    /// The robot and its dynamics, in words.
+    #[serde(default)]
+    pub model: String,
+    /// How the tensions are found.
+    #[serde(default)]
+    pub tension_method: String,
     pub inputs: TrajInputs,
     pub samples: usize,
     pub backend: TrajBackends,
+    /// A cable robot's: how many samples' tensions each route found.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tensions_found: Option<FoundCounts>,
     pub jumps: Vec<Jump>,
     pub limits: Limits,
     pub peak_tension: Option<AtTime>,
