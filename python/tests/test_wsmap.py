@@ -463,7 +463,7 @@ def test_mechanism_parameters_are_keyword_arguments(tmp_path):
         wsmap.evaluate(pts, 1300, 0.6, mass=-1)
 
 
-@pytest.mark.parametrize("name", ["design.py", "evaluate.py", "map_and_path.py"])
+@pytest.mark.parametrize("name", ["design.py", "evaluate.py", "map_and_path.py", "rigid_platform.py"])
 def test_the_examples_run(name, tmp_path):
     p = subprocess.run([sys.executable, str(ROOT / "python" / "examples" / name)], cwd=tmp_path,
                        capture_output=True, text=True, timeout=300)
