@@ -903,16 +903,10 @@ fn six_dof_trajectories_satisfy_newton_euler() {
                 * m;
             let mo = iw * alpha + omega.cross(&(iw * omega)) + rc.cross(&f);
             let need = [f.x, f.y, f.z, mo.x, mo.y, mo.z];
-            let w: Vec<[f64; 6]> = anchors
-                .iter()
-                .zip(&rigid.attach)
-                .map(|(an, b)| {
-                    let rb = r * b;
-                    let u = (an - p - rb).normalize();
-                    let mu = rb.cross(&u);
-                    [u.x, u.y, u.z, mu.x, mu.y, mu.z]
-                })
-                .collect();
+            let o = Orientation {
+                rpy_deg: v3(["roll", "pitch", "yaw"], i).into(),
+            };
+            let w = wrenches(&cfg, &rigid, &p, &o);
             for (k, (an, b)) in anchors.iter().zip(&rigid.attach).enumerate() {
                 let len = (an - p - r * b).norm();
                 assert!((len - col(&format!("length{}", k + 1), i)).abs() < 1e-12);

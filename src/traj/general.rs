@@ -789,17 +789,6 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             .map(String::from)
             .to_vec(),
     };
-    let report = super::write::Report {
-        samples: summary.samples,
-        robot: format!(" ({n} cables)"),
-        jumps: summary
-            .jumps
-            .iter()
-            .map(|j| (j.t, j.meaning.as_str()))
-            .collect(),
-        first_violation: summary.limits.first_violation.as_ref(),
-        fd: &summary.forward_dynamics,
-    };
-    super::write::finish(plan, out, &summary, report)?;
+    super::write::finish(plan, out, &summary, &format!(" ({n} cables)"))?;
     Ok(summary)
 }

@@ -705,18 +705,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         .map(String::from)
         .to_vec(),
     };
-    let report = write::Report {
-        samples: summary.samples,
-        robot: String::new(),
-        jumps: summary
-            .jumps
-            .iter()
-            .map(|j| (j.t, j.meaning.as_str()))
-            .collect(),
-        first_violation: summary.limits.first_violation.as_ref(),
-        fd: &summary.forward_dynamics,
-    };
-    write::finish(plan, out, &summary, report)?;
+    write::finish(plan, out, &summary, "")?;
     Ok(summary)
 }
 

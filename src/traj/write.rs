@@ -3,12 +3,11 @@
 //! of the workspace's feasibility categories, and the run's report. Each robot says what its
 //! curves and its slice are; drawing and saving them is written once here.
 
-use super::{jump_lines, report_tail, ForwardCheck, TrajPlan, Violation};
+use super::{jump_lines, report_tail, TrajPlan, TrajSummary};
 use crate::error::Result;
 use crate::io::outdir::OutputDir;
 use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::{render_slice, save_png, Legend, Raster, SliceView, SLICE_SIZE};
-use serde::Serialize;
 
 /// `traj.csv`: the `header` line, then one line of shortest round-trip numbers per row.
 pub(crate) fn write_table(
@@ -126,32 +125,27 @@ pub(crate) fn save_path_view(v: PathView, file: &std::path::Path) -> Result<()> 
     )
 }
 
-/// What a trajectory's report says after writing: how many samples, the words after the
-/// path's name for the robot (e.g. " (4 cables)"), each discontinuity (time, meaning), the
-/// first limit violation, the forward check.
-pub(crate) struct Report<'a> {
-    pub samples: usize,
-    pub robot: String,
-    pub jumps: Vec<(f64, &'a str)>,
-    pub first_violation: Option<&'a Violation>,
-    pub fd: &'a ForwardCheck,
-}
-
-/// Writes `summary` and commits `out`, then reports `r`.
-pub(crate) fn finish<S: Serialize>(
+/// Writes `summary` and commits `out`, then reports: how many samples of which path (`robot`:
+/// the words after the path's name, e.g. " (4 cables)") went where, each discontinuity, the
+/// first limit violation, a forward check that left the path.
+pub(crate) fn finish(
     plan: &TrajPlan,
     out: OutputDir,
-    summary: &S,
-    r: Report,
+    summary: &TrajSummary,
+    robot: &str,
 ) -> Result<()> {
     crate::ui::finish(out, summary, &plan.run, |log, _| {
         log.info(format!(
-            "{} samples of the {} path{} written to {}",
-            r.samples,
+            "{} samples of the {} path{robot} written to {}",
+            summary.samples,
             plan.path.name(),
-            r.robot,
             plan.target.display()
         ));
-        report_tail(log, r.jumps.iter().copied(), r.first_violation, r.fd);
+        report_tail(
+            log,
+            summary.jumps.iter().map(|j| (j.t, j.meaning.as_str())),
+            summary.limits.first_violation.as_ref(),
+            &summary.forward_dynamics,
+        );
     })
 }
