@@ -3,8 +3,8 @@
 //! shape for every robot (`wsmap.map/2`, `wsmap.traj/2`: the keys of the three-group robot's
 //! `…three-groups/1`, a cable robot's in the same places, each robot's own parts optional);
 //! the built-in three-group robot and a general cable robot (`[[mechanism.cable]]`) still
-//! write sweep summaries of different shapes, and the name says which. A version changes when a key is
-//! renamed, removed or changes meaning (new keys do not change it).
+//! write sweep summaries of different shapes, and the name says which. A version changes when
+//! a key is renamed, removed or changes meaning (new keys do not change it).
 
 pub const MAP: &str = "wsmap.map/2";
 pub const SWEEP: &str = "wsmap.sweep.three-groups/1";

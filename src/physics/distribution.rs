@@ -12,8 +12,9 @@
 //! are at a bound (the active set), λ solves the D × D system Σ_free u_i u_iᵀ λ = w − Σ_bound
 //! u_i T_i, and the conditions can be checked exactly. D is the wrench space's dimension: 3
 //! for a translating platform (u_i the unit cable directions, `Vec3`), 6 for a rigid one (u_i
-//! its cables' scaled unit wrenches, docs/MODEL.md §11) — one solver for both. [`least_norm`] tries the active set
-//! it is given (a trajectory's previous sample), else solves the QP with the interior-point
+//! its cables' scaled unit wrenches, docs/MODEL.md §11) — one solver for both.
+//! [`least_norm`] tries the active set it is given (a trajectory's previous sample), else
+//! solves the QP with the interior-point
 //! solver `clarabel`, reads the active set off its answer and solves that exactly
 //! ("polishing": U T = w then holds to rounding, which the forward-dynamics check needs).
 //! Whether any T exists at all is the hyperplane-shifting test ([`super::cables`]): w inside the

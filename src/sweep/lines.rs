@@ -114,8 +114,9 @@ fn lower_envelope(lines: &mut Vec<Line>, judges: [Line; 3], ks: &[f64]) -> Vec<u
             .then(a.icpt.total_cmp(&b.icpt))
             .then(a.at.cmp(&b.at))
     });
-    lines.dedup_by(|b, a| a.slope == b.slope); // keeps the first: least intercept, lowest index
-                                               // `b` is useless between `a` and `c` when c overtakes a no later than b does.
+    // Keeps the first of equal slopes: the least intercept, the lowest index.
+    lines.dedup_by(|b, a| a.slope == b.slope);
+    // `b` is useless between `a` and `c` when c overtakes a no later than b does.
     let useless = |a: &Line, b: &Line, c: &Line| {
         (c.icpt - a.icpt) * (a.slope - b.slope) <= (b.icpt - a.icpt) * (a.slope - c.slope)
     };

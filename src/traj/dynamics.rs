@@ -41,7 +41,8 @@ impl Dynamics {
         q * (self.design.k * (1.0 - self.l() / q.norm()))
     }
 
-    /// The force the cables must supply, U T = (m + m_r/l) q̈ + k (1 − l/|q|) q − (m + m_r/2) g e_z, N.
+    /// The force the cables must supply, N:
+    /// U T = (m + m_r/l) q̈ + k (1 − l/|q|) q − (m + m_r/2) g e_z.
     pub fn cable_force(&self, q: &Vec3, qdd: &Vec3) -> Vec3 {
         qdd * self.inertia() + self.spring_term(q)
             - Vec3::new(0.0, 0.0, self.weight_mass() * self.mech.gravity)

@@ -1,8 +1,8 @@
 //! `wsmap traj` for a cable robot (`[[mechanism.cable]]`, docs/MODEL.md §10.4; a rigid
 //! platform's Newton–Euler, §11): per sample the cable lengths and rates, the least 2-norm
 //! tensions in [f_min, f_max] (`physics::distribution`), how far the required wrench lies
-//! inside the cables' zonotope (the acceleration margin, by hyperplane shifting), the leg's limits where
-//! there is a leg, and the forward-dynamics check driven by those tensions.
+//! inside the cables' zonotope (the acceleration margin, by hyperplane shifting), the leg's
+//! limits where there is a leg, and the forward-dynamics check driven by those tensions.
 //!
 //! Where no tensions in [f_min, f_max] make the required wrench, the sample takes the least
 //! 2-norm tensions in [0, ∞) (the cables stay taut but break a bound: `within_bounds` = 0);
@@ -38,27 +38,31 @@ type Wrench6 = SVector<f64, 6>;
 pub fn header(cfg: &crate::model::Config) -> String {
     let n = cfg.cables.cables.len();
     let rigid = cfg.cables.is_spatial();
-    let mut h: Vec<String> = match rigid {
-        true => "t,x,y,z,roll,pitch,yaw,vx,vy,vz,omega_x,omega_y,omega_z,ax,ay,az,alpha_x,alpha_y,alpha_z",
+    let lead = match rigid {
+        true => concat!(
+            "t,x,y,z,roll,pitch,yaw,vx,vy,vz,omega_x,omega_y,omega_z,",
+            "ax,ay,az,alpha_x,alpha_y,alpha_z"
+        ),
         false => "t,x,y,z,vx,vy,vz,ax,ay,az",
-    }
-    .split(',')
-    .map(String::from)
-    .collect();
+    };
+    let mut h: Vec<String> = lead.split(',').map(String::from).collect();
     h.extend((1..=n).map(|i| format!("length{i}")));
     h.extend((1..=n).map(|i| format!("length{i}_rate")));
     h.extend((1..=n).map(|i| format!("tension{i}")));
     if cfg.cables.has_leg() {
         h.extend(["leg_length".into(), "spring_force".into()]);
     }
-    h.extend(
-        match rigid {
-            true => "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,fd_x,fd_y,fd_z,fd_roll,fd_pitch,fd_yaw,fd_error,fd_angle_error",
-            false => "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,fd_x,fd_y,fd_z,fd_error",
-        }
-        .split(',')
-        .map(String::from),
-    );
+    let tail = match rigid {
+        true => concat!(
+            "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,",
+            "fd_x,fd_y,fd_z,fd_roll,fd_pitch,fd_yaw,fd_error,fd_angle_error"
+        ),
+        false => concat!(
+            "margin_fmin,margin_fmax,accel_margin,within_bounds,in_workspace,",
+            "fd_x,fd_y,fd_z,fd_error"
+        ),
+    };
+    h.extend(tail.split(',').map(String::from));
     h.join(",")
 }
 
@@ -758,11 +762,20 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             ),
             false => format!(
                 "general translational cable robot: {n} cables{} (docs/MODEL.md §10)",
-                if cfg.cables.has_leg() { " and the spring leg (eq. 42)" } else { ", no leg" }
+                if cfg.cables.has_leg() {
+                    " and the spring leg (eq. 42)"
+                } else {
+                    ", no leg"
+                }
             ),
         },
         tension_method: "least 2-norm tensions with U T = the required wrench and f_min ≤ T ≤ \
-            f_max (a strictly convex QP: unique, continuous along the path), by the previous sample's active set or clarabel's interior point, polished to U T = w on its active set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without bounds, some negative (a cable would push: outside the workspace)".into(),
+            f_max (a strictly convex QP: unique, continuous along the path), by the previous \
+            sample's active set or clarabel's interior point, polished to U T = w on its active \
+            set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 \
+            (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without \
+            bounds, some negative (a cable would push: outside the workspace)"
+            .into(),
         inputs: TrajInputs::of(plan),
         samples: samples.len(),
         backend: TrajBackends {
@@ -775,19 +788,29 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         least_tension: extreme(CableSample::least_tension, false),
         forward_dynamics: ForwardCheck::new(
             match cfg.cables.is_spatial() {
-                true => "classical RK4 in position and roll, pitch, yaw, fixed step ≤ fd_dt, \
-                    steps aligned with samples and breakpoints; tensions re-solved at every stage",
-                false => "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and \
-                    breakpoints; tensions re-solved at every stage",
+                true => {
+                    "classical RK4 in position and roll, pitch, yaw, fixed step ≤ fd_dt, \
+                    steps aligned with samples and breakpoints; tensions re-solved at every stage"
+                }
+                false => {
+                    "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and \
+                    breakpoints; tensions re-solved at every stage"
+                }
             },
             stretches,
             vjumps,
         ),
         jumps,
         waypoint_lengths: None,
-        files: ["traj.csv", "tensions.png", "lengths.png", "path_xz.png", "path_xy.png"]
-            .map(String::from)
-            .to_vec(),
+        files: [
+            "traj.csv",
+            "tensions.png",
+            "lengths.png",
+            "path_xz.png",
+            "path_xy.png",
+        ]
+        .map(String::from)
+        .to_vec(),
     };
     super::write::finish(plan, out, &summary, &format!(" ({n} cables)"))?;
     Ok(summary)

@@ -108,10 +108,17 @@ pub fn jumps(dy: &Dynamics, path: &dyn Path) -> Vec<Jump> {
             j.velocity_jump_norm = Some(dv.norm());
             j.impulse = Some(dv.norm() * dy.inertia());
             j.group_impulses = Some(imp);
+            let worst = imp.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             j.meaning = format!(
                 "a velocity jump of {:.4} m/s needs an impulse of {:.4} N·s (groups: {:.4}, \
-                    {:.4}, {:.4} N·s): unbounded tension for an instant; spread over 10 ms it still needs about {:.0} N extra in the worst group",
-                dv.norm(), dv.norm() * dy.inertia(), imp[0], imp[1], imp[2], imp.iter().fold(0.0f64, |m, v| m.max(v.abs())) / 0.01
+                    {:.4}, {:.4} N·s): unbounded tension for an instant; spread over 10 ms it \
+                    still needs about {:.0} N extra in the worst group",
+                dv.norm(),
+                dv.norm() * dy.inertia(),
+                imp[0],
+                imp[1],
+                imp[2],
+                worst / 0.01
             );
         } else {
             let tj = w(da * dy.inertia());
