@@ -14,8 +14,8 @@
 //! for a translating platform (u_i the unit cable directions, `Vec3`), 6 for a rigid one (u_i
 //! its cables' scaled unit wrenches, docs/MODEL.md §11) — one solver for both.
 //! [`least_norm`] tries the active set it is given (a trajectory's previous sample), else
-//! solves the QP with the interior-point
-//! solver `clarabel`, reads the active set off its answer and solves that exactly
+//! solves the QP with the interior-point solver `clarabel`, reads the active set off its
+//! answer and solves that exactly
 //! ("polishing": U T = w then holds to rounding, which the forward-dynamics check needs).
 //! Whether any T exists at all is the hyperplane-shifting test ([`super::cables`]): w inside the
 //! zonotope of the box.
@@ -384,6 +384,44 @@ mod tests {
             }
             let made: Vec3 = u.iter().zip(&d.tension).map(|(uk, t)| uk * *t).sum();
             assert!((made - w).norm() < 1e-12 * w.norm(), "{made:?} vs {w:?}");
+        }
+    }
+
+    /// The same in the 6-D wrench space of a rigid platform (eight cables): every KKT point of
+    /// the 3⁸ active sets gives `least_norm`'s tensions, which make the wrench.
+    #[test]
+    fn least_norm_in_six_dimensions_is_the_one_kkt_point() {
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for case in 0..4 {
+            let u: Vec<SVector<f64, 6>> = (0..8)
+                .map(|_| {
+                    let mut v = SVector::<f64, 6>::from_fn(|_, _| next());
+                    v[2] -= 1.5; // cables pulling up, as a hanging platform's
+                    v.normalize()
+                })
+                .collect();
+            // A wrench the cables make with tensions inside the box.
+            let t0: Vec<f64> = (0..8).map(|_| 20.0 + 10.0 * next()).collect();
+            let w: SVector<f64, 6> = u.iter().zip(&t0).map(|(uk, t)| uk * *t).sum();
+            let (fmin, fmax) = (5.0, if case % 2 == 0 { 40.0 } else { f64::INFINITY });
+            let d = least_norm(&u, &w, fmin, fmax, None).unwrap();
+            let made: SVector<f64, 6> = u.iter().zip(&d.tension).map(|(uk, t)| uk * *t).sum();
+            assert!((made - w).norm() < 1e-10 * w.norm(), "{made:?} vs {w:?}");
+            let passing = all_kkt_points(&u, &w, fmin, fmax);
+            assert!(!passing.is_empty());
+            for t in &passing {
+                for (a, b) in t.iter().zip(&d.tension) {
+                    assert!((a - b).abs() < 1e-8, "{t:?} vs {:?}", d.tension);
+                }
+            }
+            let norm = |t: &[f64]| t.iter().map(|v| v * v).sum::<f64>();
+            assert!(norm(&d.tension) <= norm(&t0) + 1e-9);
         }
     }
 }
