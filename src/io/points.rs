@@ -9,17 +9,17 @@ use std::path::Path;
 /// `x`, `y` and `z` (in any order; other columns are ignored). Every value must be a finite
 /// number; the error names the file, line and column.
 pub fn read_points(path: &Path) -> Result<Vec<Vec3>> {
-    let name = if path.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        path.display().to_string()
-    };
-    let reader: Box<dyn Read> = if path.as_os_str() == "-" {
-        Box::new(std::io::stdin().lock())
-    } else {
-        Box::new(std::fs::File::open(path).map_err(|e| Error::io(path, e))?)
-    };
+    let (name, reader) = open(path)?;
     parse_points(reader, &name)
+}
+
+/// The reader of `path` (`-` is standard input) and the name its messages use.
+fn open(path: &Path) -> Result<(String, Box<dyn Read>)> {
+    if path.as_os_str() == "-" {
+        return Ok(("<stdin>".into(), Box::new(std::io::stdin().lock())));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    Ok((path.display().to_string(), Box::new(file)))
 }
 
 /// Positions and, where the file has `roll,pitch,yaw` columns (all three: degrees), the
@@ -45,17 +45,8 @@ pub fn read_angles(path: &Path) -> Result<Option<Vec<[f64; 3]>>> {
 
 /// The whole text of `path` (`-` is standard input) with its name for messages, its lines
 /// bounded as every CSV reader here bounds them.
-fn read_text(path: &Path) -> Result<(String, Vec<u8>)> {
-    let name = if path.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        path.display().to_string()
-    };
-    let reader: Box<dyn Read> = if path.as_os_str() == "-" {
-        Box::new(std::io::stdin().lock())
-    } else {
-        Box::new(std::fs::File::open(path).map_err(|e| Error::io(path, e))?)
-    };
+pub fn read_text(path: &Path) -> Result<(String, Vec<u8>)> {
+    let (name, reader) = open(path)?;
     let mut text = Vec::new();
     BoundedLines {
         inner: reader,
@@ -68,7 +59,7 @@ fn read_text(path: &Path) -> Result<(String, Vec<u8>)> {
 
 /// The `roll,pitch,yaw` columns of CSV `text`: `None` where the header names none of them,
 /// refused where it names some but not all, or an angle is beyond [`MAX_ANGLE_DEG`].
-fn angles_of(text: &[u8], name: &str) -> Result<Option<Vec<[f64; 3]>>> {
+pub fn angles_of(text: &[u8], name: &str) -> Result<Option<Vec<[f64; 3]>>> {
     let first = text.split(|&b| b == b'\n').next().unwrap_or_default();
     let header: Vec<String> = String::from_utf8_lossy(first)
         .split(',')

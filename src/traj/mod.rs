@@ -86,7 +86,7 @@ pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
                 let file = std::path::Path::new(f);
                 if sampled::has_column(file, "t")? {
                     // Waypoints with their own arrival times.
-                    let rows = sampled::read_txyz(file)?;
+                    let (rows, angles) = sampled::read_txyz(file)?;
                     if rows.len() < 2 {
                         return Err(Error::input(format!(
                             "--path {p}: need at least 2 waypoints"
@@ -97,7 +97,7 @@ pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
                         .map(|s| s.to_string_lossy().into_owned())
                         .unwrap_or_else(|| "waypoints".into());
                     // A rigid platform's orientations turn the short way round.
-                    let angles = crate::io::points::read_angles(file)?.map(|a| {
+                    let angles = angles.map(|a| {
                         sampled::unwrap_degrees(&a)
                             .into_iter()
                             .map(Vec3::from)

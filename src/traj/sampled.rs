@@ -46,8 +46,7 @@ impl SampledPath {
     /// Reads `t,x,y,z` samples (see [`read_txyz`]; at least 3 rows) and, where the header
     /// names them, `roll,pitch,yaw`.
     pub fn from_csv(path: &std::path::Path) -> Result<SampledPath> {
-        let rows = read_txyz(path)?;
-        let angles = crate::io::points::read_angles(path)?;
+        let (rows, angles) = read_txyz(path)?;
         if rows.len() < 3 {
             return Err(Error::input(format!(
                 "{}: need at least 3 samples",
@@ -151,12 +150,16 @@ pub fn has_column(path: &std::path::Path, name: &str) -> Result<bool> {
 /// The largest acceleration error the differentiator may add by rounding, m/s².
 pub const MAX_DIFF_NOISE: f64 = 1e-3;
 
+/// A path file's rows `t,x,y,z` and, where its header names them, its `roll,pitch,yaw`.
+pub type Timed = (Vec<[f64; 4]>, Option<Vec<[f64; 3]>>);
+
 /// Reads rows `t,x,y,z` (header required, columns in any order; every value finite; t
-/// strictly increasing). The error names the file, line and column.
-pub fn read_txyz(path: &std::path::Path) -> Result<Vec<[f64; 4]>> {
-    let name = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let rows = crate::io::points::parse_columns(file, &name, ["t", "x", "y", "z"])?;
+/// strictly increasing) and the optional `roll,pitch,yaw` columns, in one read of the file.
+/// The error names the file, line and column.
+pub fn read_txyz(path: &std::path::Path) -> Result<Timed> {
+    use crate::io::points::{angles_of, parse_columns, read_text};
+    let (name, text) = read_text(path)?;
+    let rows = parse_columns(text.as_slice(), &name, ["t", "x", "y", "z"])?;
     if let Some(i) = rows.windows(2).position(|w| w[1][0] <= w[0][0]) {
         return Err(Error::input(format!(
             "{name}: row {}: t = {} does not increase",
@@ -180,7 +183,7 @@ pub fn read_txyz(path: &std::path::Path) -> Result<Vec<[f64; 4]>> {
             crate::io::num(h_min)
         )));
     }
-    Ok(rows)
+    Ok((rows, angles_of(&text, &name)?))
 }
 
 impl Path for SampledPath {
