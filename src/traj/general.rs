@@ -802,15 +802,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         ),
         jumps,
         waypoint_lengths: None,
-        files: [
-            "traj.csv",
-            "tensions.png",
-            "lengths.png",
-            "path_xz.png",
-            "path_xy.png",
-        ]
-        .map(String::from)
-        .to_vec(),
+        files: super::write::FILES.map(String::from).to_vec(),
     };
     super::write::finish(plan, out, &summary, &format!(" ({n} cables)"))?;
     Ok(summary)

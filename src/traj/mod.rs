@@ -695,15 +695,7 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         ),
         jumps,
         waypoint_lengths,
-        files: [
-            "traj.csv",
-            "tensions.png",
-            "lengths.png",
-            "path_xz.png",
-            "path_xy.png",
-        ]
-        .map(String::from)
-        .to_vec(),
+        files: write::FILES.map(String::from).to_vec(),
     };
     write::finish(plan, out, &summary, "")?;
     Ok(summary)

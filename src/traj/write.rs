@@ -24,6 +24,16 @@ pub(crate) fn write_table(
     crate::io::outdir::write_file(&out.file("traj.csv"), csv.as_bytes())
 }
 
+/// The files every trajectory writes, as its summary's `files` lists them (the three-group
+/// model's waypoint paths also draw `waypoint_lengths.png`).
+pub(crate) const FILES: [&str; 5] = [
+    "traj.csv",
+    "tensions.png",
+    "lengths.png",
+    "path_xz.png",
+    "path_xy.png",
+];
+
 /// The size of the line plots, pixels.
 pub(crate) const PLOT_SIZE: (u32, u32) = (1000, 620);
 
