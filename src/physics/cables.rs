@@ -63,7 +63,7 @@ pub fn zonotope_support(u: &[Vec3], nu: &Vec3, fmin: f64, fmax: f64) -> f64 {
 
 /// One generator's share of the support: max(f_min d, f_max d) for d = ν·u_k, 0 in the
 /// plane (|d| ≤ [`IN_PLANE_EPS`]).
-fn support_term(d: f64, fmin: f64, fmax: f64) -> f64 {
+pub(crate) fn support_term(d: f64, fmin: f64, fmax: f64) -> f64 {
     if d.abs() <= IN_PLANE_EPS {
         0.0
     } else if d > 0.0 {

@@ -29,8 +29,9 @@ pub type Wrench = [f64; 6];
 pub const RANK_EPS: f64 = 1e-9;
 
 /// Below this |ν·w_k| a wrench lies in the facet's hyperplane (rounding): no share of the
-/// support, even with no f_max.
-pub const IN_PLANE_EPS: f64 = 1e-12;
+/// support, even with no f_max — the 3-D test's threshold, applied by the same support term
+/// (`cables::support_term`).
+pub const IN_PLANE_EPS: f64 = super::cables::IN_PLANE_EPS;
 
 /// |ν_f + ν_m × r| below this: the facet has no force part (a pure moment facet).
 pub const FORCE_PART_EPS: f64 = 1e-9;
@@ -305,16 +306,7 @@ pub fn facet_support(w: &[Wrench], nu: &Wrench, s: &[usize; 5], fmin: f64, fmax:
     w.iter()
         .enumerate()
         .filter(|(k, _)| !s.contains(k))
-        .map(|(_, wk)| {
-            let d = dot(nu, wk);
-            if d.abs() <= IN_PLANE_EPS {
-                0.0
-            } else if d > 0.0 {
-                fmax * d
-            } else {
-                fmin * d
-            }
-        })
+        .map(|(_, wk)| super::cables::support_term(dot(nu, wk), fmin, fmax))
         .sum()
 }
 
