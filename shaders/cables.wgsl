@@ -45,18 +45,11 @@ fn facet_support(nu: vec3<f32>, i: u32, j: u32, fmin: f32, with_fmax: bool) -> f
         if k == i || k == j {
             continue;
         }
-        let d = dot(nu, units[k]);
-        if abs(d) <= CABLE_IN_PLANE_EPS {
-            continue;
+        let s = support_term(dot(nu, units[k]), CABLE_IN_PLANE_EPS, fmin, with_fmax);
+        if s == params.inf {
+            return params.inf;
         }
-        if d > 0.0 {
-            if params.has_fmax == 0u || !with_fmax {
-                return params.inf;
-            }
-            h += params.fmax * d;
-        } else {
-            h += fmin * d;
-        }
+        h += s;
     }
     return h;
 }

@@ -191,6 +191,22 @@ fn tension_bounds(t0: vec3<f32>, accel: f32, m_lo: vec3<f32>, m_hi: vec3<f32>) -
     return Bounds(t0 + accel * m_lo, t0 + accel * m_hi);
 }
 
+// Twin of `support_term`: one generator's share max(f_min d, f_max d) of a zonotope's support,
+// 0 in the plane (|d| ≤ `in_plane`, the kernel's f32 threshold), params.inf where d > 0 and
+// there is no f_max (or `with_fmax` is false: tensions in [0, ∞)).
+fn support_term(d: f32, in_plane: f32, fmin: f32, with_fmax: bool) -> f32 {
+    if abs(d) <= in_plane {
+        return 0.0;
+    }
+    if d > 0.0 {
+        if params.has_fmax == 0u || !with_fmax {
+            return params.inf;
+        }
+        return params.fmax * d;
+    }
+    return fmin * d;
+}
+
 // Twin of `capability_term`: margin / rate, or ±∞ when no direction approaches the limit.
 fn capability_term(margin: vec3<f32>, inv_rate: vec3<f32>) -> vec3<f32> {
     let never = select(vec3<f32>(-params.inf), vec3<f32>(params.inf), margin >= vec3<f32>(0.0));

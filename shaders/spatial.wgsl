@@ -151,18 +151,11 @@ fn facet_support(d: array<f32, MAX_SPATIAL_CABLES>, sign: f32, s: array<u32, 5>,
         if in_subset(k, s) {
             continue;
         }
-        let dk = sign * d[k];
-        if abs(dk) <= SPATIAL_IN_PLANE_EPS {
-            continue;
+        let s = support_term(sign * d[k], SPATIAL_IN_PLANE_EPS, fmin, with_fmax);
+        if s == params.inf {
+            return params.inf;
         }
-        if dk > 0.0 {
-            if params.has_fmax == 0u || !with_fmax {
-                return params.inf;
-            }
-            h += params.fmax * dk;
-        } else {
-            h += fmin * dk;
-        }
+        h += s;
     }
     return h;
 }

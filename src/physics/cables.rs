@@ -62,7 +62,8 @@ pub fn zonotope_support(u: &[Vec3], nu: &Vec3, fmin: f64, fmax: f64) -> f64 {
 }
 
 /// One generator's share of the support: max(f_min d, f_max d) for d = ν·u_k, 0 in the
-/// plane (|d| ≤ [`IN_PLANE_EPS`]).
+/// plane (|d| ≤ [`IN_PLANE_EPS`]); the 6-D facets' too (`spatial::facet_support`).
+/// WGSL twin: `support_term` in `shaders/common.wgsl` (both kernels').
 pub(crate) fn support_term(d: f64, fmin: f64, fmax: f64) -> f64 {
     if d.abs() <= IN_PLANE_EPS {
         0.0
