@@ -27,6 +27,18 @@ fn examples_dir() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples")
 }
 
+/// A random pose: the position uniform in the box `lo`..`hi`, then roll, pitch and yaw uniform
+/// in ±`spread` degrees (a spread of 0 draws nothing: that angle is 0).
+fn random_pose(rng: &mut Rng, lo: [f64; 3], hi: [f64; 3], spread: [f64; 3]) -> (Vec3, Orientation) {
+    let p = Vec3::new(
+        rng.uniform(lo[0], hi[0]),
+        rng.uniform(lo[1], hi[1]),
+        rng.uniform(lo[2], hi[2]),
+    );
+    let rpy_deg = spread.map(|s| if s == 0.0 { 0.0 } else { rng.uniform(-s, s) });
+    (p, Orientation { rpy_deg })
+}
+
 /// The cables' wrenches [u; (R b) × u] at a pose, computed here from the geometry (unscaled).
 fn wrenches(cfg: &Config, rigid: &Rigid, p: &Vec3, o: &Orientation) -> Vec<[f64; 6]> {
     let r = o.matrix();
@@ -117,18 +129,7 @@ fn the_6d_capability_agrees_with_a_linear_program_per_direction() {
             let mut tries = 0;
             while tested < 12 && tries < 400 {
                 tries += 1;
-                let p = Vec3::new(
-                    rng.uniform(lo[0], hi[0]),
-                    rng.uniform(lo[1], hi[1]),
-                    rng.uniform(lo[2], hi[2]),
-                );
-                let o = Orientation {
-                    rpy_deg: [
-                        rng.uniform(-15.0, 15.0),
-                        rng.uniform(-15.0, 15.0),
-                        rng.uniform(-30.0, 30.0),
-                    ],
-                };
+                let (p, o) = random_pose(&mut rng, lo, hi, [15.0, 15.0, 30.0]);
                 let e = evaluate_spatial(
                     &cfg.mechanism,
                     &cfg.requirements,
@@ -198,14 +199,12 @@ fn the_sign_of_accel_max_says_whether_the_platform_can_hold_still() {
     let mut rng = Rng::new(5);
     let (mut inside, mut outside) = (0, 0);
     for _ in 0..300 {
-        let p = Vec3::new(
-            rng.uniform(-2.0, 2.0),
-            rng.uniform(-1.5, 1.5),
-            rng.uniform(-2.0, 0.0),
+        let (p, o) = random_pose(
+            &mut rng,
+            [-2.0, -1.5, -2.0],
+            [2.0, 1.5, 0.0],
+            [20.0, 20.0, 0.0],
         );
-        let o = Orientation {
-            rpy_deg: [rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0), 0.0],
-        };
         let e = evaluate_spatial(
             &cfg.mechanism,
             &cfg.requirements,
@@ -248,18 +247,12 @@ fn six_cables_have_unique_tensions_that_balance_the_platform() {
     let mut rng = Rng::new(3);
     let mut checked = 0;
     for _ in 0..200 {
-        let p = Vec3::new(
-            rng.uniform(-0.4, 0.4),
-            rng.uniform(-0.4, 0.4),
-            rng.uniform(0.3, 1.5),
+        let (p, o) = random_pose(
+            &mut rng,
+            [-0.4, -0.4, 0.3],
+            [0.4, 0.4, 1.5],
+            [10.0, 10.0, 20.0],
         );
-        let o = Orientation {
-            rpy_deg: [
-                rng.uniform(-10.0, 10.0),
-                rng.uniform(-10.0, 10.0),
-                rng.uniform(-20.0, 20.0),
-            ],
-        };
         let Some(t) = rest_tensions(&cfg.mechanism, &cfg.anchors(), &rigid, &p, &o) else {
             continue;
         };
@@ -389,18 +382,13 @@ fn a_symmetric_robot_has_its_symmetry() {
     let rigid = cfg.cables.rigid().unwrap();
     let mut rng = Rng::new(17);
     for _ in 0..200 {
-        let p = Vec3::new(
-            rng.uniform(-0.5, 0.5),
-            rng.uniform(-0.5, 0.5),
-            rng.uniform(0.2, 1.5),
+        let (p, o) = random_pose(
+            &mut rng,
+            [-0.5, -0.5, 0.2],
+            [0.5, 0.5, 1.5],
+            [10.0, 10.0, 20.0],
         );
-        let rpy = [
-            rng.uniform(-10.0, 10.0),
-            rng.uniform(-10.0, 10.0),
-            rng.uniform(-20.0, 20.0),
-        ];
         let turn = nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), 120f64.to_radians());
-        let o = Orientation { rpy_deg: rpy };
         // The pose turned: p → T p and R → T R Tᵀ, so that the platform point T b is where
         // b was, turned (the cables map onto each other, b_j → T b_j with A_i → T A_i).
         let r2 = turn.matrix() * o.matrix() * turn.matrix().transpose();
@@ -419,7 +407,8 @@ fn a_symmetric_robot_has_its_symmetry() {
         let (a, b) = (ev(&p, &o), ev(&p2, &o2));
         assert!(
             (a.accel_max - b.accel_max).abs() <= 1e-9 * (1.0 + a.accel_max.abs()),
-            "{p:?} {rpy:?}: {} vs {}",
+            "{p:?} {:?}: {} vs {}",
+            o.rpy_deg,
             a.accel_max,
             b.accel_max
         );
