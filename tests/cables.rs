@@ -502,39 +502,8 @@ fn the_map_of_a_square_camera_is_four_fold_symmetric() {
 /// holding `examples/`): each succeeds and writes its output folder.
 #[test]
 fn the_readme_mechanism_examples_run() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let start = readme
-        .find("## Any translational cable robot")
-        .expect("README section");
-    let section = &readme[start..];
-    let section = &section[..section[3..].find("\n## ").map_or(section.len(), |i| i + 3)];
     let dir = tempfile::tempdir().unwrap();
-    std::os::unix::fs::symlink(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/examples"),
-        dir.path().join("examples"),
-    )
-    .unwrap();
-    let mut ran = 0;
-    let mut in_block = false;
-    for line in section.lines() {
-        if line.starts_with("```") {
-            in_block = !in_block;
-            continue;
-        }
-        let Some(cmd) = line.strip_prefix("wsmap ").filter(|_| in_block) else {
-            continue;
-        };
-        let cmd = cmd.split(" #").next().unwrap();
-        let args: Vec<&str> = cmd.split_whitespace().collect();
-        let o = common::wsmap(&args, dir.path());
-        assert!(
-            o.status.success(),
-            "wsmap {cmd}: {}",
-            common::text(&o.stderr)
-        );
-        ran += 1;
-    }
+    let ran = common::run_readme_section("## Any translational cable robot", dir.path());
     assert!(ran >= 8, "{ran} README commands run");
     let outputs = common::entries(&dir.path().join("outputs"));
     // Every default folder its own: a general robot's sweep beside its map (`…_4cables`).

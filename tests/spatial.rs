@@ -1045,3 +1045,21 @@ fn bad_6dof_paths_are_refused_in_one_line() {
     refused(&traj(cfg, "nan.csv"), "nan.csv");
     assert!(!d.join("o").exists());
 }
+
+/// The README's 6-DOF commands run as a user types them, one after the other, each into its
+/// own folder.
+#[test]
+fn the_readme_6dof_examples_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let ran = common::run_readme_section("## Cable robots with a rigid platform", dir.path());
+    assert_eq!(ran, 5, "README commands run");
+    let outputs = common::entries(&dir.path().join("outputs"));
+    for d in [
+        "map_8cables",
+        "ipanema1_pitch5",
+        "ipanema1_tilt4",
+        "traj_hexa6_turn_6cables",
+    ] {
+        assert!(outputs.iter().any(|o| o == d), "{d} in {outputs:?}");
+    }
+}

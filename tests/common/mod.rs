@@ -215,3 +215,36 @@ pub fn backends(what: &str) -> Vec<(&'static str, Box<dyn wsmap::backend::Backen
     }
     v
 }
+
+/// Runs every `wsmap …` line of the README's code blocks under `heading` (up to the next
+/// `## `) in `dir`, where `examples` links to the project's examples, as a user would type them
+/// (a trailing ` # comment` dropped); each must succeed. Returns how many ran.
+pub fn run_readme_section(heading: &str, dir: &Path) -> usize {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = readme.find(heading).expect("README section");
+    let section = &readme[start..];
+    let section = &section[..section[3..].find("\n## ").map_or(section.len(), |i| i + 3)];
+    std::os::unix::fs::symlink(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/examples"),
+        dir.join("examples"),
+    )
+    .unwrap();
+    let mut ran = 0;
+    let mut in_block = false;
+    for line in section.lines() {
+        if line.starts_with("```") {
+            in_block = !in_block;
+            continue;
+        }
+        let Some(cmd) = line.strip_prefix("wsmap ").filter(|_| in_block) else {
+            continue;
+        };
+        let cmd = cmd.split(" #").next().unwrap();
+        let args: Vec<&str> = cmd.split_whitespace().collect();
+        let o = wsmap(&args, dir);
+        assert!(o.status.success(), "wsmap {cmd}: {}", text(&o.stderr));
+        ran += 1;
+    }
+    ran
+}
