@@ -1,15 +1,7 @@
 // cables.wgsl: a general translational cable robot (docs/MODEL.md §10) at every point, one
 // thread each: the exact acceleration capability by hyperplane shifting, and the flags.
-// Rust twins: `evaluate_general`, `hyperplane_shifting` and `facet_support`
-// (src/physics/cables.rs).
-
-// Keep in sync with `GpuCableInfo` in src/backend/gpu/layout.rs.
-struct CableInfo {
-    n_cables: u32,
-    leg: u32,
-    pad0: u32,
-    pad1: u32,
-}
+// Rust twins: `evaluate_general` and `hyperplane_shifting` (src/physics/cables.rs); the
+// facets come from facets.wgsl.
 
 // Keep in sync with `GpuCableOut` (twin of physics::cables::GeneralEval).
 struct CableOut {
@@ -34,26 +26,6 @@ struct Shift {
 @group(0) @binding(4) var<uniform> info: CableInfo;
 @group(0) @binding(5) var<storage, read_write> out: array<CableOut>;
 
-var<private> units: array<vec3<f32>, MAX_CABLES>;
-
-// Twin of `facet_support`: Σ over the other cables of max(f_min ν·u_k, f_max ν·u_k); +∞
-// (returned as params.inf) when some ν·u_k > 0 and there is no f_max (or `with_fmax` is false:
-// the reachability test, tensions in [0, ∞)).
-fn facet_support(nu: vec3<f32>, i: u32, j: u32, fmin: f32, with_fmax: bool) -> f32 {
-    var h = 0.0;
-    for (var k = 0u; k < info.n_cables; k++) {
-        if k == i || k == j {
-            continue;
-        }
-        let s = support_term(dot(nu, units[k]), CABLE_IN_PLANE_EPS, fmin, with_fmax);
-        if s == params.inf {
-            return params.inf;
-        }
-        h += s;
-    }
-    return h;
-}
-
 // Twin of `hyperplane_shifting`.
 fn hyperplane_shifting(c: vec3<f32>, fmin: f32, with_fmax: bool) -> Shift {
     var s: Shift;
@@ -63,25 +35,12 @@ fn hyperplane_shifting(c: vec3<f32>, fmin: f32, with_fmax: bool) -> Shift {
     let n = info.n_cables;
     for (var i = 0u; i < n; i++) {
         for (var j = i + 1u; j < n; j++) {
-            let x = cross(units[i], units[j]);
-            let len = length(x);
-            if len < CABLE_PARALLEL_EPS {
-                continue;
-            }
             for (var sign = 0u; sign < 2u; sign++) {
-                var nu = x / len;
-                if sign == 1u {
-                    nu = -nu;
-                }
-                var off = false;
-                for (var k = 0u; k < n; k++) {
-                    if abs(dot(nu, units[k])) >= CABLE_PARALLEL_EPS {
-                        off = true;
-                    }
-                }
-                if !off {
+                let f = facet_normal(i, j, sign);
+                if !f.ok {
                     continue;
                 }
+                let nu = f.nu;
                 s.singular = false;
                 let h = facet_support(nu, i, j, fmin, with_fmax);
                 if h >= params.inf {
@@ -135,6 +94,11 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     var force = 0.0;
     var leg_ok = true;
     if info.leg != 0u {
+        // |p| = 0 is singular with the leg: it has no direction (twin of the f64 test).
+        if len <= LENGTH_EPS {
+            out[id] = o;
+            return;
+        }
         let cand = candidates[0];
         leg_ok = in_spring_range(cand.ls, len) && within_swing(p, len);
         force = spring_force(cand.k, cand.ls, len);

@@ -62,6 +62,23 @@ struct Candidate {
     pad0: u32,
 }
 
+// Keep in sync with `GpuReducePartial` in src/backend/gpu/layout.rs: one candidate's
+// extremes and counts over a run of poses (reduce.wgsl, cable_reduce.wgsl).
+struct ReducePartial {
+    t_min: f32,
+    t_min_at: u32,
+    t_max: f32,
+    t_max_at: u32,
+    accel_min: f32,
+    accel_min_at: u32,
+    n_masked: u32,
+    n_reachable: u32,
+    n_feasible: u32,
+    n_singular: u32,
+    pad0: u32,
+    pad1: u32,
+}
+
 // Keep in sync with `GpuEvalOut` (Rust twin of physics::PoseEval).
 struct EvalOut {
     t_lo: array<f32, 3>,

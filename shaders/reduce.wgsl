@@ -6,22 +6,6 @@
 // candidate, which the host merges (`CandidateReduction::merge`, ties to the lower index).
 // Rust twin: `CandidateReduction::fold` (src/backend/reduce.rs).
 
-// Keep in sync with `GpuReducePartial` in src/backend/gpu/layout.rs.
-struct ReducePartial {
-    t_min: f32,
-    t_min_at: u32,
-    t_max: f32,
-    t_max_at: u32,
-    accel_min: f32,
-    accel_min_at: u32,
-    n_masked: u32,
-    n_reachable: u32,
-    n_feasible: u32,
-    n_singular: u32,
-    pad0: u32,
-    pad1: u32,
-}
-
 @group(0) @binding(1) var<storage, read> terms: array<PoseTerms>;
 @group(0) @binding(2) var<storage, read> candidates: array<Candidate>;
 @group(0) @binding(3) var<storage, read_write> partials: array<ReducePartial>;

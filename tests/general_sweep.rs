@@ -362,7 +362,6 @@ fn a_pose_s_lines_at_k_equal_the_exact_test() {
         let mut cfg = example("leg4.toml");
         cfg.requirements.fmax = fmax;
         let anchors = cfg.anchors();
-        let p = plan(cfg.clone(), vec![1300.0], vec![0.6], "inscribed", 6);
         let mut compared = 0;
         for _ in 0..3000 {
             let ls = rng.uniform(0.3, 1.3);
@@ -372,7 +371,12 @@ fn a_pose_s_lines_at_k_equal_the_exact_test() {
                 rng.uniform(-0.5, 0.5),
                 rng.uniform(0.3, 1.5),
             );
-            let lines = wsmap::sweep::general::PoseLines::at(&p, &anchors, ls, &pt);
+            let lines = wsmap::physics::lines::PoseLines::at(
+                (&cfg.mechanism, &cfg.requirements),
+                &anchors,
+                ls,
+                &pt,
+            );
             let (m, a) = (cfg.mechanism.mass, cfg.requirements.accel.value);
             let got = lines.at_k(k, m, a);
             let d = Design { k, ls };
@@ -396,5 +400,121 @@ fn a_pose_s_lines_at_k_equal_the_exact_test() {
             compared += 1;
         }
         assert!(compared > 2500, "{compared}");
+    }
+}
+
+/// `Backend::reduce_cables` (each point's facets found once as lines in k, every candidate
+/// judged from them and reduced on the backend) against the exact test run at every candidate
+/// and point (`evaluate_general`, folded here by hand): the least capability and where, the
+/// counts of points, reachable, feasible and singular ones. Four cables with and without
+/// f_max and eight cables, singular points (the base centre, on an anchor) among random
+/// ones, more candidates than one row of lanes; on the CPU to rounding, on the GPU within f32,
+/// also with its points and candidates split over many dispatches.
+#[test]
+fn reduce_cables_equals_the_exact_test_at_every_candidate_on_every_backend() {
+    use wsmap::backend::{CableJob, Orientations};
+    let mut rng = common::Rng::new(23);
+    let mut robots = Vec::new();
+    for fmax in [None, Some(200.0)] {
+        let mut cfg = example("leg4.toml");
+        cfg.requirements.fmax = fmax;
+        cfg.requirements.accel.value = 4.0;
+        robots.push(("leg4", cfg));
+    }
+    let mut box8 = example("box8.toml");
+    box8.cables.leg = Some(true);
+    box8.requirements.accel.value = 2.0;
+    robots.push(("box8 with the leg", box8));
+    let mut backends = common::backends("reduce_cables");
+    if let Some(g) = common::gpu_or_skip("reduce_cables in small dispatches") {
+        backends.push(("gpu, 8 KiB bindings", Box::new(g.with_max_binding(8 << 10))));
+    }
+    for (name, cfg) in &robots {
+        let anchors = cfg.anchors();
+        let ls = 0.7;
+        let mut points: Vec<wsmap::physics::Vec3> = (0..400)
+            .map(|_| {
+                let r = rng.uniform(0.0, 0.45);
+                let t = rng.uniform(0.0, std::f64::consts::TAU);
+                wsmap::physics::Vec3::new(r * t.cos(), r * t.sin(), rng.uniform(0.4, 1.4))
+            })
+            .collect();
+        points.insert(7, wsmap::physics::Vec3::zeros());
+        points.insert(100, anchors[1]);
+        let ks: Vec<f64> = (0..70).map(|i| 100.0 + 90.0 * i as f64).collect();
+        let a = cfg.requirements.accel.value;
+        // The truth: every (k, point) through the exact test, the first least value's point.
+        let want: Vec<(f64, Option<usize>, [usize; 3])> = ks
+            .iter()
+            .map(|&k| {
+                let d = Design { k, ls };
+                let (mut least, mut at, mut n) = (f64::NAN, None, [0usize; 3]);
+                for (j, p) in points.iter().enumerate() {
+                    let e =
+                        evaluate_general(&cfg.mechanism, &d, &cfg.requirements, &anchors, true, p);
+                    if e.singular {
+                        n[2] += 1;
+                        continue;
+                    }
+                    if at.is_none() || e.accel_max < least {
+                        (least, at) = (e.accel_max, Some(j));
+                    }
+                    n[0] += usize::from(e.reachable);
+                    n[1] += usize::from(e.reachable && e.accel_max >= a);
+                }
+                (least, at, n)
+            })
+            .collect();
+        assert!(
+            want.iter().any(|w| w.2[1] > 0) && want.iter().any(|w| w.2[1] < 300),
+            "{name}"
+        );
+        for (be_name, be) in backends.iter_mut() {
+            let job = CableJob {
+                mech: &cfg.mechanism,
+                design: Design { k: 1.0, ls },
+                req: &cfg.requirements,
+                anchors: &anchors,
+                leg: true,
+                points: &points,
+                rigid: None,
+                orientations: Orientations::REFERENCE,
+                spatial: false,
+            };
+            let got = be.reduce_cables(&job, &ks, None).unwrap();
+            assert_eq!(got.len(), ks.len());
+            let f32_ = be_name.starts_with("gpu");
+            for ((k, w), g) in ks.iter().zip(&want).zip(&got) {
+                let what = format!("{name}, {be_name}, k = {k}: {g:?} vs {w:?}");
+                assert_eq!(g.n_masked as usize, points.len(), "{what}");
+                assert_eq!(g.n_singular as usize, w.2[2], "{what}");
+                let tol = if f32_ { 1e-4 } else { 1e-12 };
+                assert!(
+                    (g.accel_min - w.0).abs() <= tol * w.0.abs().max(10.0) || g.accel_min == w.0,
+                    "{what}"
+                );
+                let at = g.accel_min_at as usize;
+                let e = evaluate_general(
+                    &cfg.mechanism,
+                    &Design { k: *k, ls },
+                    &cfg.requirements,
+                    &anchors,
+                    true,
+                    &points[at],
+                );
+                assert!(
+                    (e.accel_max - w.0).abs() <= tol * w.0.abs().max(10.0) || e.accel_max == w.0,
+                    "{what}: the least capability is not at point {at}"
+                );
+                let counts = [g.n_reachable as usize, g.n_feasible as usize];
+                if f32_ {
+                    for (c, wc) in counts.iter().zip(&w.2) {
+                        assert!(c.abs_diff(*wc) <= 2, "{what}");
+                    }
+                } else {
+                    assert_eq!(counts, [w.2[0], w.2[1]], "{what}");
+                }
+            }
+        }
     }
 }

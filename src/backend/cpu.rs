@@ -10,6 +10,7 @@
 use super::{Backend, BackendInfo, CableJob, CandidateReduction, EvalJob, GeneralEval, KBounds};
 use crate::error::Result;
 use crate::model::{Design, Mechanism, Requirements};
+use crate::physics::lines::PoseLines;
 use crate::physics::{
     candidate_tensions, classify, evaluate_candidate, in_spring_range, pose_k, pose_terms,
     spring_force, winch_points, PoseEval, PoseTerms,
@@ -316,6 +317,35 @@ impl Backend for CpuBackend {
                     job.leg,
                     p,
                 )
+            })
+            .collect())
+    }
+
+    fn reduce_cables(
+        &mut self,
+        job: &CableJob,
+        ks: &[f64],
+        lines: Option<&[PoseLines]>,
+    ) -> Result<Vec<CandidateReduction>> {
+        job.check_lines()?;
+        let ls = job.design.ls;
+        let own: Vec<PoseLines>;
+        let lines = match lines {
+            Some(l) if l.len() == job.points.len() => l,
+            _ => {
+                own = (job.points.par_iter())
+                    .map(|p| PoseLines::at((job.mech, job.req), job.anchors, ls, p))
+                    .collect();
+                &own
+            }
+        };
+        let (m, a) = (job.mech.mass, job.req.accel.value);
+        Ok(ks
+            .par_iter()
+            .map(|&k| {
+                (lines.iter().enumerate()).fold(CandidateReduction::default(), |r, (j, l)| {
+                    r.fold_point(j as u32, &l.at_k(k, m, a))
+                })
             })
             .collect())
     }

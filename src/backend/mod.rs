@@ -205,6 +205,19 @@ impl<'a> CableJob<'a> {
         }
     }
 
+    /// Refuses what [`Backend::reduce_cables`] does not take: a rigid platform or a robot
+    /// without the leg (no k to sweep).
+    pub fn check_lines(&self) -> Result<()> {
+        self.check()?;
+        if self.rigid.is_some() || self.spatial || !self.leg {
+            return Err(Error::input(
+                "internal: the candidates' lines in k are those of a translating platform with \
+                    the leg",
+            ));
+        }
+        Ok(())
+    }
+
     /// Refuses a rigid platform's job without its platform, orientations that do not match
     /// the points, and an empty orientation set.
     pub fn check(&self) -> Result<()> {
@@ -255,6 +268,21 @@ pub trait Backend {
     /// A general translational cable robot (docs/MODEL.md §10) at every one of `points`: the
     /// exact capability by hyperplane shifting and the flags.
     fn evaluate_cables(&mut self, job: &CableJob) -> Result<Vec<GeneralEval>>;
+
+    /// A translating platform with the leg at every stiffness of `ks` at the free length
+    /// `job.design.ls` (its k is ignored), over `job.points`: per candidate the least
+    /// capability (and where) and the counts of reachable, feasible and singular points
+    /// (t_min, t_max unset: a redundant robot's tensions are not unique). Each point's facets
+    /// are found once, as lines in k ([`PoseLines`](crate::physics::lines::PoseLines)), and
+    /// shared by every candidate: the zonotope case's brute-force sweep. `lines`: the points'
+    /// lines where the caller has them already (the CPU judges from them; a GPU finds its own
+    /// on the device).
+    fn reduce_cables(
+        &mut self,
+        job: &CableJob,
+        ks: &[f64],
+        lines: Option<&[crate::physics::lines::PoseLines]>,
+    ) -> Result<Vec<CandidateReduction>>;
 
     /// Rasterizes the 3-D view's surfaces with wgpu's render pipeline offscreen
     /// (`shaders/view3d.wgsl`); `None` where the backend has no device, and the CPU rasterizer

@@ -2,6 +2,7 @@
 //! candidates × poses values. CPU twin of `shaders/reduce.wgsl` (same tie rule: on equal
 //! values the lower pose index wins, so results do not depend on how the work was split).
 
+use crate::physics::lines::PointEval;
 use crate::physics::PoseEval;
 use serde::Serialize;
 
@@ -67,6 +68,22 @@ impl CandidateReduction {
         }
         (self.t_min, self.t_min_at) = better((self.t_min, self.t_min_at), (e.t_min, at), true);
         (self.t_max, self.t_max_at) = better((self.t_max, self.t_max_at), (e.t_max, at), false);
+        (self.accel_min, self.accel_min_at) =
+            better((self.accel_min, self.accel_min_at), (e.accel_max, at), true);
+        self.n_reachable += u64::from(e.reachable);
+        self.n_feasible += u64::from(e.feasible);
+        self
+    }
+
+    /// Adds point `at` of a general robot's candidate (its [`PointEval`]: NaN capability for
+    /// a singular point); t_min and t_max stay unset (a redundant robot's tensions are not
+    /// unique). Twin of `shaders/cable_reduce.wgsl`.
+    pub fn fold_point(mut self, at: u32, e: &PointEval) -> Self {
+        self.n_masked += 1;
+        if e.accel_max.is_nan() {
+            self.n_singular += 1;
+            return self;
+        }
         (self.accel_min, self.accel_min_at) =
             better((self.accel_min, self.accel_min_at), (e.accel_max, at), true);
         self.n_reachable += u64::from(e.reachable);

@@ -292,10 +292,12 @@ pub fn evaluate_general(
     p: &Vec3,
 ) -> GeneralEval {
     let singular = GeneralEval::singular();
-    let Some(u) = cable_units(anchors, p) else {
+    let len = p.norm();
+    // With the leg, |p| = 0 is singular: the leg has no direction (as the three-group
+    // model's LegZero).
+    let Some(u) = cable_units(anchors, p).filter(|_| !leg || len > super::LENGTH_EPS) else {
         return singular;
     };
-    let len = p.norm();
     let (force, leg_ok) = if leg {
         let ok = super::in_spring_range(mech, design, len) && super::within_swing(mech, p, len);
         (super::spring_force(mech, design, len), ok)

@@ -6,6 +6,7 @@
 pub mod cables;
 pub mod distribution;
 pub mod kinematics;
+pub mod lines;
 pub mod spatial;
 pub mod statics;
 

@@ -217,16 +217,20 @@ pub enum Kernel {
     Reduce,
     KBounds,
     Cables,
+    CableLines,
+    CableReduce,
     Spatial,
 }
 
 impl Kernel {
-    pub const ALL: [Kernel; 6] = [
+    pub const ALL: [Kernel; 8] = [
         Kernel::PoseTerms,
         Kernel::Evaluate,
         Kernel::Reduce,
         Kernel::KBounds,
         Kernel::Cables,
+        Kernel::CableLines,
+        Kernel::CableReduce,
         Kernel::Spatial,
     ];
 
@@ -237,20 +241,37 @@ impl Kernel {
             Kernel::Reduce => "reduce.wgsl",
             Kernel::KBounds => "k_bounds.wgsl",
             Kernel::Cables => "cables.wgsl",
+            Kernel::CableLines => "cable_lines.wgsl",
+            Kernel::CableReduce => "cable_reduce.wgsl",
             Kernel::Spatial => "spatial.wgsl",
         }
     }
 
-    fn body(self) -> &'static str {
+    /// The kernel's WGSL after common.wgsl: the files it shares with other kernels, then its
+    /// own.
+    fn body(self) -> Vec<&'static str> {
+        const FACETS: &str = include_str!("../../../shaders/facets.wgsl");
         match self {
-            Kernel::PoseTerms => include_str!("../../../shaders/pose_terms.wgsl"),
-            Kernel::Evaluate => include_str!("../../../shaders/evaluate.wgsl"),
-            Kernel::Reduce => include_str!("../../../shaders/reduce.wgsl"),
-            Kernel::KBounds => include_str!("../../../shaders/k_bounds.wgsl"),
-            Kernel::Cables => include_str!("../../../shaders/cables.wgsl"),
-            Kernel::Spatial => include_str!("../../../shaders/spatial.wgsl"),
+            Kernel::PoseTerms => vec![include_str!("../../../shaders/pose_terms.wgsl")],
+            Kernel::Evaluate => vec![include_str!("../../../shaders/evaluate.wgsl")],
+            Kernel::Reduce => vec![include_str!("../../../shaders/reduce.wgsl")],
+            Kernel::KBounds => vec![include_str!("../../../shaders/k_bounds.wgsl")],
+            Kernel::Cables => vec![FACETS, include_str!("../../../shaders/cables.wgsl")],
+            Kernel::CableLines => {
+                vec![FACETS, include_str!("../../../shaders/cable_lines.wgsl")]
+            }
+            Kernel::CableReduce => {
+                vec![FACETS, include_str!("../../../shaders/cable_reduce.wgsl")]
+            }
+            Kernel::Spatial => vec![include_str!("../../../shaders/spatial.wgsl")],
         }
     }
+}
+
+/// The vec4s one point's lines take in `cable_lines.wgsl` (its `lines_stride`): a header and
+/// one slot per facet of `n_cables` cables (each pair, both signs).
+pub fn cable_lines_stride(n_cables: usize) -> usize {
+    1 + n_cables * n_cables.saturating_sub(1)
 }
 
 /// The shared WGSL (`shaders/common.wgsl`).
@@ -295,5 +316,10 @@ pub fn constants_wgsl() -> String {
 
 /// Full source of one kernel: constants, common.wgsl, the kernel file.
 pub fn shader_source(kernel: Kernel) -> String {
-    format!("{}\n{}\n{}", constants_wgsl(), COMMON_WGSL, kernel.body())
+    format!(
+        "{}\n{}\n{}",
+        constants_wgsl(),
+        COMMON_WGSL,
+        kernel.body().join("\n")
+    )
 }

@@ -216,7 +216,6 @@ impl GpuBackend {
         let cands: Vec<GpuCandidate> = (0..g_n as u32)
             .flat_map(|g| one.iter().map(move |c| GpuCandidate { geometry: g, ..*c }))
             .collect();
-        let part_size = std::mem::size_of::<P>() as u64;
         let mut out = vec![vec![R::default(); nc]; g_n];
         let chunk = (self.pose_chunk() / g_n).max(1);
         let mut offset = 0;
@@ -236,35 +235,53 @@ impl GpuBackend {
             let mut enc = self.ctx.encoder();
             let terms = self.batch_terms(&mut enc, first, &all(0), &dirs, (offset, count));
             self.ctx.queue.submit([enc.finish()]);
-            let total = cands.len();
-            let (gx, per) = self.reduction_shape(total, count, part_size);
-            for c0 in (0..total).step_by(per) {
-                let c1 = (c0 + per).min(total);
-                let parts = (c1 - c0) * gx as usize;
-                let mut enc = self.ctx.encoder();
-                let cand_buf = self
-                    .ctx
-                    .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
-                let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
-                let params = self
-                    .ctx
-                    .storage_init("params", bytemuck::cast_slice(&all(c1 - c0)));
-                self.ctx.dispatch(
-                    &mut enc,
-                    kernel,
-                    &[&params, &terms, &cand_buf, &part_buf],
-                    [gx, ((c1 - c0) as u32).div_ceil(RWG)],
-                );
-                let res: Vec<P> = self.ctx.read_back(enc, &part_buf, parts)?;
-                for (k, p) in res.iter().enumerate() {
-                    let c = c0 + k / gx as usize;
-                    let (g, i) = (c / nc, c % nc);
-                    out[g][i] = merge(out[g][i], convert(p));
-                }
-            }
+            let params = |n| {
+                self.ctx
+                    .storage_init("params", bytemuck::cast_slice(&all(n)))
+            };
+            self.reduce_chunk::<P>(kernel, (&cands, count), &params, (&terms, &[]), |c, p| {
+                let (g, i) = (c / nc, c % nc);
+                out[g][i] = merge(out[g][i], convert(p));
+            })?;
             offset += count;
         }
         Ok(out)
+    }
+
+    /// One chunk of `count` poses reduced per candidate: `kernel` bound to [params, `data`,
+    /// candidates, partials, `extra`…] (`params(n)`: the params of a dispatch of n candidates)
+    /// over rows of RWG candidate lanes × pose runs, in as many dispatches as the partials'
+    /// binding needs; `put(candidate, partial)` takes each partial read back.
+    fn reduce_chunk<P: bytemuck::Pod>(
+        &self,
+        kernel: Kernel,
+        (cands, count): (&[GpuCandidate], usize),
+        params: &dyn Fn(usize) -> wgpu::Buffer,
+        (data, extra): (&wgpu::Buffer, &[&wgpu::Buffer]),
+        mut put: impl FnMut(usize, &P),
+    ) -> Result<()> {
+        let part_size = std::mem::size_of::<P>() as u64;
+        let total = cands.len();
+        let (gx, per) = self.reduction_shape(total, count, part_size);
+        for c0 in (0..total).step_by(per) {
+            let c1 = (c0 + per).min(total);
+            let parts = (c1 - c0) * gx as usize;
+            let mut enc = self.ctx.encoder();
+            let cand_buf = self
+                .ctx
+                .storage_init("candidates", bytemuck::cast_slice(&cands[c0..c1]));
+            let part_buf = self.ctx.storage_out("partials", parts as u64 * part_size);
+            let params = params(c1 - c0);
+            let mut buffers = vec![&params, data, &cand_buf, &part_buf];
+            buffers.extend_from_slice(extra);
+            let rows = ((c1 - c0) as u32).div_ceil(RWG);
+            self.ctx.dispatch(&mut enc, kernel, &buffers, [gx, rows]);
+            let res: Vec<P> = self.ctx.read_back(enc, &part_buf, parts)?;
+            for (k, p) in res.iter().enumerate() {
+                put(c0 + k / gx as usize, p);
+            }
+        }
+        Ok(())
     }
 
     /// The shape of a per-candidate reduction over `count` poses: x workgroups (pose runs) and
@@ -388,15 +405,8 @@ impl GpuBackend {
                     --backend cpu)"
             )));
         }
-        let v4 = |v: &Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0f32];
-        let anchors: Vec<[f32; 4]> = job.anchors.iter().map(v4).collect();
-        let anchors = self
-            .ctx
-            .storage_init("anchors", bytemuck::cast_slice(&anchors));
-        let attach: Vec<[f32; 4]> = rigid.attach.iter().map(v4).collect();
-        let attach = self
-            .ctx
-            .storage_init("attach", bytemuck::cast_slice(&attach));
+        let anchors = self.vec4_buffer("anchors", job.anchors);
+        let attach = self.vec4_buffer("attach", &rigid.attach);
         let row = |m: &nalgebra::Matrix3<f64>, i: usize| {
             [m[(i, 0)] as f32, m[(i, 1)] as f32, m[(i, 2)] as f32, 0.0]
         };
@@ -485,24 +495,10 @@ impl GpuBackend {
         chunk: usize,
         mut bindings: impl FnMut(&Context, [wgpu::Buffer; 3], usize, usize) -> Vec<wgpu::Buffer>,
     ) -> Result<Vec<GpuCableOut>> {
-        let eval = EvalJob {
-            mech: job.mech,
-            req: job.req,
-            dirs: &Directions::Exact,
-            designs: &[job.design],
-            poses: Poses::Points {
-                points: job.points,
-                mask: None,
-            },
-        };
-        let base = Self::base_params(&eval);
+        let base = Self::cable_params(job);
         let mut out = Vec::with_capacity(job.points.len());
         for (c, pts) in job.points.chunks(chunk).enumerate() {
-            let v4 = |v: &Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0f32];
-            let points: Vec<[f32; 4]> = pts.iter().map(v4).collect();
-            let points = self
-                .ctx
-                .storage_init("points", bytemuck::cast_slice(&points));
+            let points = self.vec4_buffer("points", pts);
             let params = GpuParams {
                 n_poses: pts.len() as u32,
                 pose_offset: (c * chunk) as u32,
@@ -529,6 +525,43 @@ impl GpuBackend {
             out.extend(self.ctx.read_back::<GpuCableOut>(enc, &res, pts.len())?);
         }
         Ok(out)
+    }
+}
+
+impl GpuBackend {
+    /// The params every cable kernel reads of `job` (mechanism, requirements, exact
+    /// directions; the pose counts are the chunk's).
+    fn cable_params(job: &CableJob) -> GpuParams {
+        Self::base_params(&EvalJob {
+            mech: job.mech,
+            req: job.req,
+            dirs: &Directions::Exact,
+            designs: &[job.design],
+            poses: Poses::Points {
+                points: job.points,
+                mask: None,
+            },
+        })
+    }
+
+    /// Vectors as a storage buffer of vec4<f32> (w = 0): positions, anchors.
+    fn vec4_buffer(&self, label: &str, v: &[Vec3]) -> wgpu::Buffer {
+        let data: Vec<[f32; 4]> = v
+            .iter()
+            .map(|v| [v.x as f32, v.y as f32, v.z as f32, 0.0])
+            .collect();
+        self.ctx.storage_init(label, bytemuck::cast_slice(&data))
+    }
+
+    /// Refuses more cables than the translational kernels hold.
+    fn check_cable_count(n_cables: usize) -> Result<()> {
+        if n_cables > MAX_CABLES as usize {
+            return Err(Error::input(format!(
+                "mechanism.cable: {n_cables} cables; the GPU kernel holds at most {MAX_CABLES} \
+                    (use --backend cpu)"
+            )));
+        }
+        Ok(())
     }
 }
 
@@ -630,17 +663,8 @@ impl Backend for GpuBackend {
             return self.evaluate_spatial(job, rigid);
         }
         let n_cables = job.anchors.len();
-        if n_cables > MAX_CABLES as usize {
-            return Err(Error::input(format!(
-                "mechanism.cable: {n_cables} cables; the GPU kernel holds at most {MAX_CABLES} \
-                    (use --backend cpu)"
-            )));
-        }
-        let v4 = |v: &crate::physics::Vec3| [v.x as f32, v.y as f32, v.z as f32, 0.0f32];
-        let anchors: Vec<[f32; 4]> = job.anchors.iter().map(v4).collect();
-        let anchors = self
-            .ctx
-            .storage_init("anchors", bytemuck::cast_slice(&anchors));
+        Self::check_cable_count(n_cables)?;
+        let anchors = self.vec4_buffer("anchors", job.anchors);
         let cand = self.ctx.storage_init(
             "design",
             bytemuck::cast_slice(&Self::candidates(&[job.design])),
@@ -675,6 +699,67 @@ impl Backend for GpuBackend {
                 })
             })
             .collect())
+    }
+
+    fn reduce_cables(
+        &mut self,
+        job: &CableJob,
+        ks: &[f64],
+        _lines: Option<&[crate::physics::lines::PoseLines]>,
+    ) -> Result<Vec<CandidateReduction>> {
+        job.check_lines()?;
+        let n_cables = job.anchors.len();
+        Self::check_cable_count(n_cables)?;
+        let anchors = self.vec4_buffer("anchors", job.anchors);
+        let info = GpuCableInfo {
+            n_cables: n_cables as u32,
+            leg: 1,
+            ..Default::default()
+        };
+        let info = self.ctx.uniform(bytemuck::bytes_of(&info));
+        let ls = job.design.ls;
+        let designs: Vec<Design> = ks.iter().map(|&k| Design { k, ls }).collect();
+        let cands = Self::candidates(&designs);
+        let base = Self::cable_params(job);
+        // Each point's lines once per chunk (a chunk's lines fill at most one binding), then
+        // every candidate from them.
+        let stride = (cable_lines_stride(n_cables) * 16) as u64;
+        let chunk = (self.max_binding() / stride).max(1) as usize;
+        let mut out = vec![CandidateReduction::default(); ks.len()];
+        for (c, pts) in job.points.chunks(chunk).enumerate() {
+            let at = |n: usize| GpuParams {
+                n_poses: pts.len() as u32,
+                n_candidates: n as u32,
+                pose_offset: (c * chunk) as u32,
+                ..base
+            };
+            let points = self.vec4_buffer("points", pts);
+            let lines = self
+                .ctx
+                .storage_out("cable lines", pts.len() as u64 * stride);
+            let mut enc = self.ctx.encoder();
+            let params = self.ctx.storage_init("params", bytemuck::bytes_of(&at(0)));
+            self.ctx.dispatch(
+                &mut enc,
+                Kernel::CableLines,
+                &[&params, &anchors, &points, &info, &lines],
+                workgroups_2d((pts.len() as u32).div_ceil(WG), self.max_wg()),
+            );
+            self.ctx.queue.submit([enc.finish()]);
+            let params = |n| self.ctx.storage_init("params", bytemuck::bytes_of(&at(n)));
+            let data = (&lines, &[&info][..]);
+            let cands = (&cands[..], pts.len());
+            self.reduce_chunk::<GpuReducePartial>(
+                Kernel::CableReduce,
+                cands,
+                &params,
+                data,
+                |i, p| {
+                    out[i] = out[i].merge(from_partial(p));
+                },
+            )?;
+        }
+        Ok(out)
     }
 
     fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {

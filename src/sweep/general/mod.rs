@@ -19,13 +19,13 @@ pub use output::*;
 use super::continuous::refine;
 use super::rows::{GeneralRow, GENERAL_SWEEP_HEADER};
 use super::{Method, SweepPlan, SweepRun};
-use crate::backend::{Backend, BackendInfo, CableJob};
+use crate::backend::{Backend, BackendInfo, CableJob, CandidateReduction};
 use crate::error::{Error, Result};
 use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
 use crate::model::Design;
-use crate::physics::cables::{cable_units, capability_lines};
-use crate::physics::{in_spring_range, within_swing, Vec3};
+pub use crate::physics::lines::{Lines, PointEval, PoseLines};
+use crate::physics::{in_spring_range, Vec3};
 use crate::render::colormap::ColorScale;
 use crate::render::contour::level_segments;
 use crate::render::{render_slice, save_png, Legend, Raster, SLICE_SIZE};
@@ -38,150 +38,29 @@ pub const GENERAL_CURVE_HEADER: &str =
     "ls,k_min,k_max,spring_force_max,k_best,accel_best,task_height,feasible,n_points";
 
 impl GeneralRow {
+    /// The row of candidate `d` from its reduction over the task's `points` (at most `height`
+    /// high, the spring compressed at most `compression` per unit k): the least capability
+    /// and where (the first point on ties), the counts.
     fn of(
         d: &Design,
         (height, compression): (f64, f64),
         points: &[Vec3],
-        evals: &[PointEval],
+        r: &CandidateReduction,
     ) -> GeneralRow {
-        let (mut amin, mut at) = (f64::NAN, [f64::NAN; 3]);
-        for (p, e) in points.iter().zip(evals) {
-            // The first point in task order wins ties (so both methods name the same one).
-            if !e.accel_max.is_nan() && (amin.is_nan() || e.accel_max < amin) {
-                (amin, at) = (e.accel_max, (*p).into());
-            }
-        }
-        let n_feasible = evals.iter().filter(|e| e.feasible).count();
+        let at = points.get(r.accel_min_at as usize);
+        let n_feasible = r.n_feasible as usize;
         GeneralRow {
             k: d.k,
             ls: d.ls,
             task_height: height,
-            accel_min: amin,
+            accel_min: at.map_or(f64::NAN, |_| r.accel_min),
             spring_force_max: d.k * compression,
             n_points: points.len(),
-            n_reachable: evals.iter().filter(|e| e.reachable).count(),
+            n_reachable: r.n_reachable as usize,
             n_feasible,
             feasible: !points.is_empty() && n_feasible == points.len(),
-            accel_min_at: at,
+            accel_min_at: at.map_or([f64::NAN; 3], |&p| p.into()),
         }
-    }
-}
-
-/// What one task point gives at one candidate (as `GeneralEval`, without the facet).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PointEval {
-    pub accel_max: f64,
-    pub reachable: bool,
-    pub feasible: bool,
-}
-
-/// One task point at one L_s as lines in k: the capability with [f_min, f_max] and with
-/// [0, ∞) (reachability), and whether the leg's limits hold there.
-#[derive(Clone, Debug)]
-pub struct PoseLines {
-    pub leg_ok: bool,
-    /// `None`: a singular pose.
-    pub accel: Option<Vec<(f64, f64)>>,
-    pub rest: Option<Vec<(f64, f64)>>,
-    /// At and beyond the spring's free length the lines take the spring as free
-    /// ([`spring_extension`](crate::physics::spring_extension)); the exact test's linear law
-    /// F_k = k (L_s + S − |p|) there, as (accel, rest) lines, for [`PoseLines::at_k`].
-    pub linear: Option<(Lines, Lines)>,
-}
-
-/// Lines (α, β) in k: the capability (α + β k)/m of one facet each.
-pub type Lines = Vec<(f64, f64)>;
-
-impl PoseLines {
-    pub fn at(plan: &SweepPlan, anchors: &[Vec3], ls: f64, p: &Vec3) -> PoseLines {
-        let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
-        let design = Design { k: 1.0, ls };
-        let len = p.norm();
-        let leg_ok = in_spring_range(mech, &design, len) && within_swing(mech, p, len);
-        let Some(u) = cable_units(anchors, p).filter(|_| len > crate::physics::LENGTH_EPS) else {
-            return PoseLines {
-                leg_ok,
-                accel: None,
-                rest: None,
-                linear: None,
-            };
-        };
-        let p_hat = p / len;
-        // The spring's compression per unit k, zero where it is free to rounding (FREE_TOL).
-        let compression = crate::physics::spring_extension(mech, ls, len);
-        let fmax = req.fmax.unwrap_or(f64::INFINITY);
-        let mg = (mech.mass, mech.gravity);
-        let lines = |c: f64| {
-            (
-                capability_lines(&u, &p_hat, c, mg, req.fmin, fmax),
-                // Reachable: every cable taut at rest, no upper limit (docs/MODEL.md §3).
-                capability_lines(&u, &p_hat, c, mg, 0.0, f64::INFINITY),
-            )
-        };
-        let (accel, rest) = lines(compression);
-        let free = ls + mech.rod_length - len;
-        let linear = (free != compression).then(|| {
-            let (a, r) = lines(free);
-            (a.unwrap_or_default(), r.unwrap_or_default())
-        });
-        PoseLines {
-            leg_ok,
-            accel,
-            rest,
-            linear,
-        }
-    }
-
-    /// What the point is at stiffness `k`: the least of its capability lines (+∞ without one:
-    /// no f_max bounds it), reachable where its rest lines are all > 0 inside the leg's
-    /// limits, feasible where moreover the capability reaches `accel` (NaN and neither for a
-    /// singular pose). The brute force's evaluation of one candidate from the pose's lines:
-    /// equal to [`evaluate_general`](crate::physics::cables::evaluate_general) at that k to
-    /// rounding (its facets' distances, regrouped as lines in k; with its linear spring law
-    /// beyond the free length).
-    pub fn at_k(&self, k: f64, mass: f64, accel: f64) -> PointEval {
-        let least = |lines: &[(f64, f64)]| {
-            lines
-                .iter()
-                .map(|&(al, be)| (al + be * k) / mass)
-                .fold(f64::INFINITY, f64::min)
-        };
-        let (Some(acc), Some(rest)) = (&self.accel, &self.rest) else {
-            return PointEval {
-                accel_max: f64::NAN,
-                reachable: false,
-                feasible: false,
-            };
-        };
-        let (acc, rest) = match &self.linear {
-            Some((a, r)) => (a, r),
-            None => (acc, rest),
-        };
-        let accel_max = least(acc);
-        let reachable = self.leg_ok && least(rest) > 0.0;
-        PointEval {
-            accel_max,
-            reachable,
-            feasible: reachable && accel_max >= accel,
-        }
-    }
-
-    /// The closed interval of k where the point is reachable: inside the leg's limits, every
-    /// rest line ≥ 0 (the test itself is strict; its end is a single k). None: no k.
-    pub fn reach_interval(&self) -> Option<(f64, f64)> {
-        if !self.leg_ok {
-            return None;
-        }
-        interval_of(self.rest.as_deref()?, 0.0)
-    }
-
-    /// The closed interval of k ≥ 0 where the point is feasible: reachable and every accel
-    /// line ≥ m a. None: no k.
-    pub fn k_interval(&self, mass: f64, accel: f64) -> Option<(f64, f64)> {
-        let (r0, r1) = self.reach_interval()?;
-        let (f0, f1) = interval_of(self.accel.as_deref()?, mass * accel)?;
-        let (lo, hi) = (r0.max(f0).max(0.0), r1.min(f1));
-        (lo <= hi).then_some((lo, hi))
     }
 }
 
@@ -322,7 +201,15 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
     if let Some(c) = plan.task.cylinder(&plan.cfg.mechanism, &d0) {
         let anchors = plan.cfg.anchors();
         let a = plan.cfg.requirements.accel.value;
-        let iv = |p: &Vec3| PoseLines::at(plan, &anchors, ls, p).k_interval(m, a);
+        let iv = |p: &Vec3| {
+            PoseLines::at(
+                (&plan.cfg.mechanism, &plan.cfg.requirements),
+                &anchors,
+                ls,
+                p,
+            )
+            .k_interval(m, a)
+        };
         // Every point's interval is known (a point without one returned above): the searches
         // start from them.
         let ends = |end: fn((f64, f64)) -> f64| -> Vec<f64> {
@@ -489,22 +376,6 @@ impl Intervals {
     }
 }
 
-/// The k interval where every line a + b k (shifted by `shift`) is ≥ 0 (None: empty).
-fn interval_of(lines: &[(f64, f64)], shift: f64) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    for &(al, be) in lines {
-        let al = al - shift;
-        if be > 0.0 {
-            lo = lo.max(-al / be);
-        } else if be < 0.0 {
-            hi = hi.min(-al / be);
-        } else if al < 0.0 {
-            return None;
-        }
-    }
-    (lo <= hi).then_some((lo, hi))
-}
-
 /// [`Method::Lines`]: every k of one L_s from the task's lines at once — accel_min from the
 /// lower envelope of every point's facet lines, the reachable and feasible counts from the
 /// points' k intervals — in O(L log L + K log P) for L lines, P points, K values of k (flat
@@ -575,7 +446,14 @@ impl LsModel {
         let (points, shape) = task_points(plan, ls);
         let lines: Vec<PoseLines> = points
             .par_iter()
-            .map(|p| PoseLines::at(plan, anchors, ls, p))
+            .map(|p| {
+                PoseLines::at(
+                    (&plan.cfg.mechanism, &plan.cfg.requirements),
+                    anchors,
+                    ls,
+                    p,
+                )
+            })
             .collect();
         let envelope = task_envelope(&lines);
         let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
@@ -598,9 +476,9 @@ impl LsModel {
         rows_from_lines(plan, self)
     }
 
-    /// Candidates `ks` of this L_s, each evaluated at every task point: on the CPU from each
-    /// point's lines in k (its facets, computed once for every candidate: [`PoseLines::at_k`]),
-    /// on a GPU by the backend's exact test per candidate.
+    /// Candidates `ks` of this L_s, each evaluated at every task point by the backend from
+    /// the point's lines in k (its facets found once for every candidate,
+    /// [`Backend::reduce_cables`]) and reduced there.
     fn brute_rows(
         &self,
         plan: &SweepPlan,
@@ -609,47 +487,27 @@ impl LsModel {
         ks: &[f64],
         progress: &dyn crate::progress::Progress,
     ) -> Result<Vec<GeneralRow>> {
-        if be.info().kind == crate::backend::BackendKind::Cpu {
-            use rayon::prelude::*;
-            let (m, a) = (plan.cfg.mechanism.mass, plan.cfg.requirements.accel.value);
-            let rows = ks
-                .par_iter()
-                .map(|&k| {
-                    let evals: Vec<PointEval> =
-                        self.lines.iter().map(|l| l.at_k(k, m, a)).collect();
-                    GeneralRow::of(&Design { k, ls: self.ls }, self.shape, &self.points, &evals)
-                })
-                .collect();
-            progress.inc(ks.len() as u64);
-            return Ok(rows);
-        }
-        let mut rows = Vec::with_capacity(ks.len());
-        for &k in ks {
-            let d = Design { k, ls: self.ls };
-            let job = CableJob {
-                mech: &plan.cfg.mechanism,
-                design: d,
-                req: &plan.cfg.requirements,
-                anchors,
-                leg: true,
-                points: &self.points,
-                rigid: None,
-                orientations: crate::backend::Orientations::REFERENCE,
-                spatial: false,
-            };
-            let evals: Vec<PointEval> = be
-                .evaluate_cables(&job)?
-                .iter()
-                .map(|e| PointEval {
-                    accel_max: e.accel_max,
-                    reachable: e.reachable,
-                    feasible: e.feasible,
-                })
-                .collect();
-            rows.push(GeneralRow::of(&d, self.shape, &self.points, &evals));
-            progress.inc(1);
-        }
-        Ok(rows)
+        let job = CableJob {
+            mech: &plan.cfg.mechanism,
+            design: Design {
+                k: 1.0,
+                ls: self.ls,
+            },
+            req: &plan.cfg.requirements,
+            anchors,
+            leg: true,
+            points: &self.points,
+            rigid: None,
+            orientations: crate::backend::Orientations::REFERENCE,
+            spatial: false,
+        };
+        let reduced = be.reduce_cables(&job, ks, Some(&self.lines))?;
+        progress.inc(ks.len() as u64);
+        Ok(ks
+            .iter()
+            .zip(&reduced)
+            .map(|(&k, r)| GeneralRow::of(&Design { k, ls: self.ls }, self.shape, &self.points, r))
+            .collect())
     }
 }
 
