@@ -442,7 +442,7 @@ fn a_cable_robots_space_equals_its_single_value_runs() {
         "{}",
         s["optimum_exact"]
     );
-    assert_eq!(s["axes"].as_array().unwrap().len(), 2);
+    assert_eq!(s["inputs"]["axes"].as_array().unwrap().len(), 2);
     for i in ["0", "1", "2"] {
         let shard = ["--shard-index", i, "--shard-count", "3"];
         go(

@@ -287,8 +287,18 @@ fn general_sweep_through_the_cli() {
     assert_eq!(curve.lines().next(), Some(GENERAL_CURVE_HEADER));
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["schema"], "wsmap.sweep/2");
     let e = &s["optimum_exact"];
-    let g = &s["optimum"];
+    let g = &s["optimum"]["candidate"];
+    // Inside the rule's limits: the capability's margin is the grid optimum's accel_min − a.
+    let m = &s["optimum"]["margins"];
+    assert_eq!(s["inputs"]["requirements"]["accel"], "1g");
+    let a = 9.81;
+    let margin = g["accel_min"].as_f64().unwrap() - a;
+    assert!(
+        margin >= 0.0 && m["accel_min_minus_a"].as_f64() == Some(margin),
+        "{m}"
+    );
     assert!(e["k"].as_f64().unwrap() > 0.0, "{s}");
     // The grid optimum is feasible, so its k is at least the exact k_min at its L_s.
     assert!(g["feasible"].as_bool().unwrap());
@@ -328,7 +338,7 @@ fn general_sweep_through_the_cli() {
     .unwrap();
     assert_eq!(m["optimum"], s["optimum"]);
     assert_eq!(m["optimum_exact"], s["optimum_exact"]);
-    assert_eq!(m["shards"], 3);
+    assert_eq!(m["timings_s"]["shards"], 3);
     for (extra, needle) in [
         (vec!["--refine"], "--refine"),
         (vec!["--dirs", "64"], "--dirs"),

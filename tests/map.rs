@@ -587,11 +587,14 @@ fn key_paths(v: &serde_json::Value, at: &str, out: &mut std::collections::BTreeS
     }
 }
 
-/// One `summary.json` shape per command for every robot (schemas `wsmap.map/2` and
-/// `wsmap.traj/2`): the built-in robot's summary and a cable robot's (translational, and a
-/// rigid platform's) carry the same schema and the same keys, but for each robot's own parts
-/// (the three-group model's task cylinder and statically feasible volume; a cable robot's
-/// notes, orientations, acceleration margins, distribution counts and the config's cable list).
+/// One `summary.json` shape per command for every robot (schemas `wsmap.map/2`,
+/// `wsmap.sweep/2` and `wsmap.traj/2`): the built-in robot's summary and a cable robot's
+/// (translational, and a rigid platform's; for the sweep three anchors off centre — the square
+/// case — and four cables with the leg — the redundant one) carry the same schema and the same
+/// keys, but for each robot's own parts (the three-group model's task cylinder and statically
+/// feasible volume, the square case's tensions and Pareto front; a cable robot's notes,
+/// orientations, acceleration margins, distribution counts and the config's cable list, a
+/// redundant robot's peak spring force and best capability).
 #[test]
 fn one_summary_shape_per_command_for_every_robot() {
     let d = tempfile::tempdir().unwrap();
@@ -635,6 +638,35 @@ fn one_summary_shape_per_command_for_every_robot() {
         &cpu[..],
     ]
     .concat());
+    let sweep = [
+        "sweep",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--grid",
+        "8",
+        "--k-num",
+        "8",
+        "--ls-num",
+        "6",
+        "--task",
+        "inscribed:h=0.08",
+        "--ls",
+        "0.4..=1.2",
+        "--min-height",
+        "0",
+    ];
+    run(&[&sweep[..], &["-o", "s0"]].concat());
+    run(&[&sweep[..], &["--config", &ex("tripod.toml"), "-o", "s1"]].concat());
+    let leg4 = [
+        "--config",
+        &ex("leg4.toml"),
+        "--fmax",
+        "200",
+        "--accel",
+        "9.81",
+    ];
+    run(&[&sweep[..], &leg4[..], &["-o", "s2"]].concat());
     let traj = ["traj", "--backend", "cpu", "--quiet", "--dt", "0.01"];
     run(&[&traj[..], &["--path", "door", "-o", "t0"]].concat());
     run(&[
@@ -681,12 +713,23 @@ fn one_summary_shape_per_command_for_every_robot() {
                 "forward_dynamics.tolerance_deg",
                 "forward_dynamics.stretches[].max_angle_error_deg",
                 "waypoint_lengths[]",
+                "inputs.cables",
+                "optimum.candidate.t_m",
+                "optimum.candidate.spring_force_max",
+                "optimum.margins.",
+                "optimum_exact.t_m",
+                "optimum_exact.spring_force_max",
+                "optimum_exact.best_capability",
+                "optimum_exact.k_attained",
+                "optimum_exact.binding",
+                "pareto_front",
             ]
             .iter()
             .any(|o| k.starts_with(o))
     };
     for (group, schema) in [
         (["m0", "m1", "m2"], "wsmap.map/2"),
+        (["s0", "s1", "s2"], "wsmap.sweep/2"),
         (["t0", "t1", "t2"], "wsmap.traj/2"),
     ] {
         let (s0, k0) = keys(group[0]);

@@ -468,13 +468,12 @@ fn sweep<'py>(
                 &wsmap::progress::Silent,
             )?;
             let opt = wsmap::sweep::general::grid_optimum(&s.rows, plan.min_height);
-            let exact = wsmap::sweep::general::exact_optimum_record(&plan, &s.curve);
-            return Ok(Swept::General(
-                s,
-                opt,
-                serde_json::json!(exact),
-                Box::new(plan),
-            ));
+            let r = wsmap::sweep::general::results(&plan, &s.rows, &s.curve);
+            let results = serde_json::json!({
+                "optimum_exact": r.optimum_exact,
+                "no_feasible_design": r.no_feasible_design,
+            });
+            return Ok(Swept::General(s, opt, results, Box::new(plan)));
         }
         let n = plan.n_candidates();
         let hidden = &wsmap::progress::Silent;
@@ -589,13 +588,14 @@ fn set_axes(
     out.set_item("axes", axes)
 }
 
-/// A general robot's sweep: its sweep.csv columns, the optimum (a dict of them, JSON) and the
-/// design curve (design_curve.csv's columns, with "reason").
+/// A general robot's sweep: its sweep.csv columns, the optimum (a dict of them, JSON) with
+/// summary.json's exact optimum and diagnosis (`results`), and the design curve
+/// (design_curve.csv's columns, with "reason").
 fn general_sweep<'py>(
     py: Python<'py>,
     s: wsmap::sweep::general::GeneralSweep,
     opt: Option<usize>,
-    exact: serde_json::Value,
+    results: serde_json::Value,
     plan: &wsmap::sweep::SweepPlan,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let out = PyDict::new(py);
@@ -634,8 +634,8 @@ fn general_sweep<'py>(
             .collect::<Vec<String>>(),
     )?;
     out.set_item("design_curve", dc)?;
-    // As summary.json: the grid's optimum and the exact one (a general robot's rule has no
-    // Pareto front: one objective, the peak spring force).
+    // As summary.json: the grid's optimum, the exact one, why none is feasible (a general
+    // robot's rule has no Pareto front: one objective, the peak spring force).
     let results = serde_json::json!({
         "optimum": opt.map(|i| {
             let mut j = serde_json::json!(&s.rows[i]);
@@ -645,9 +645,9 @@ fn general_sweep<'py>(
             }
             j
         }),
-        "optimum_exact": exact,
+        "optimum_exact": results["optimum_exact"],
         "pareto_front": serde_json::Value::Null,
-        "no_feasible_design": serde_json::Value::Null,
+        "no_feasible_design": results["no_feasible_design"],
     });
     Ok((
         out,

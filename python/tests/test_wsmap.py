@@ -303,8 +303,10 @@ def test_sweep_of_a_cable_robot_over_a_design_space_equals_sweep_csv(tmp_path):
         assert same(r[name], rows[:, i]), name
     assert list(r["axes"]) == ["mass", "anchor_scale"]
     summary = json.loads((tmp_path / "s" / "summary.json").read_text())
-    assert r["optimum"]["k"] == summary["optimum"]["k"]
-    assert r["optimum"]["mass"] == summary["optimum_geometry"]["mass"]
+    opt = summary["optimum"]["candidate"]
+    assert r["optimum"]["k"] == opt["k"]
+    assert r["optimum"]["mass"] == opt["geometry"]["mass"]
+    assert r["optimum_exact"] == summary["optimum_exact"]
 
 
 def test_sweep_of_a_general_cable_robot_equals_sweep_csv(tmp_path):
@@ -327,8 +329,13 @@ def test_sweep_of_a_general_cable_robot_equals_sweep_csv(tmp_path):
             want = np.where(np.isnan(want) & (crows[:, 7] == 1), np.inf, want)
         assert same(r["design_curve"][name], want), name
     import json
-    opt = json.loads((tmp_path / "s" / "summary.json").read_text())["optimum"]
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert summary["schema"] == "wsmap.sweep/2"
+    opt = summary["optimum"]["candidate"]
     assert r["optimum"]["k"] == opt["k"] and r["optimum"]["ls"] == opt["ls"]
+    assert r["optimum"]["spring_force_max"] == opt["spring_force_max"]
+    assert r["optimum_exact"] == summary["optimum_exact"]
+    assert r["no_feasible_design"] == summary["no_feasible_design"]
 
 
 def test_evaluate_a_general_cable_robot_equals_the_eval_csv():

@@ -265,15 +265,17 @@ fn opt(s: &SweepSummary) -> String {
                 m)",
                 jnum(c.k),
                 jnum(c.ls),
-                c.t_min,
-                c.t_max,
+                c.t_min.unwrap_or(f64::NAN),
+                c.t_max.unwrap_or(f64::NAN),
                 c.task_height
             )
         }
         (None, Some(d)) => format!(
             "none feasible: {} of {} candidates have T_min < f_min, {} \
             leave task points unreachable",
-            d.t_min_below_fmin, s.candidates, d.task_not_reachable
+            d.t_min_below_fmin.unwrap_or(0),
+            s.candidates,
+            d.task_not_reachable
         ),
         (None, None) => "none feasible".into(),
     };
@@ -283,7 +285,7 @@ fn opt(s: &SweepSummary) -> String {
             "; exact (k continuous): k = {:.1} N/m at L_s = {} m (T_max {:.2} N{})",
             e.k,
             jnum(e.ls),
-            e.t_max,
+            e.t_max.unwrap_or(f64::NAN),
             if e.inside_requested_k_range {
                 ""
             } else {

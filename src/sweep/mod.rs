@@ -439,6 +439,13 @@ pub fn run(job: &SweepRun) -> Result<()> {
     run_on(job, be.as_mut(), out).map(|_| ())
 }
 
+/// A wall time spent on rows and curve in parallel, split in proportion to the threads' own
+/// time on each: (evaluate, design_curve) of `timings_s`.
+pub(crate) fn split_wall(wall: f64, (own_eval, own_curve): (f64, f64)) -> (f64, f64) {
+    let share = own_eval / (own_eval + own_curve).max(f64::MIN_POSITIVE);
+    (wall * share, wall * (1.0 - share))
+}
+
 /// The whole sweep on `be` into `out` (staged: all or nothing): the rows, the exact design
 /// curve, `--refine`, the files; returns the summary.
 pub fn run_on(
@@ -475,10 +482,7 @@ pub fn run_on(
             own_eval += te;
             own_curve += tc;
         }
-        // The wall time split in proportion to the threads' time on each.
-        let wall = t.elapsed().as_secs_f64();
-        let share = own_eval / (own_eval + own_curve).max(f64::MIN_POSITIVE);
-        (t_eval, t_curve) = (wall * share, wall * (1.0 - share));
+        (t_eval, t_curve) = split_wall(t.elapsed().as_secs_f64(), (own_eval, own_curve));
     } else if method == Method::Brute && plan.space.len() > 1 {
         // The brute force over a design space: batches of geometries, each candidate group
         // of a batch one `reduce_space` (on a GPU one dispatch for the batch), then each

@@ -31,13 +31,15 @@ pub fn exact_optimum(
             geometry: plan.space.geometry(i / plan.lss.len()),
             k: p.k_min,
             ls: p.ls,
-            t_min: p.t_min,
-            t_max: p.t_max,
+            t_min: Some(p.t_min),
+            t_max: Some(p.t_max),
+            spring_force_max: None,
+            best_capability: None,
             task_height: p.task_height,
             k_max: p.k_max.is_finite().then_some(p.k_max),
-            k_attained: p.k_min_attained,
+            k_attained: Some(p.k_min_attained),
             inside_requested_k_range: plan.requests_k(p.k_min),
-            binding: p.reason.clone(),
+            binding: Some(p.reason.clone()),
         }
     })
 }
@@ -50,8 +52,9 @@ pub fn diagnose(plan: &SweepPlan, rows: &[Row]) -> NoFeasibleDesign {
     let mut d = NoFeasibleDesign {
         candidates: rows.len(),
         task_not_reachable: 0,
-        t_min_below_fmin: 0,
+        t_min_below_fmin: Some(0),
         t_max_above_fmax: None,
+        accel_below_a: None,
         height_below_min: 0,
         feasible_but_too_low: 0,
         largest_t_min: None,
@@ -63,7 +66,7 @@ pub fn diagnose(plan: &SweepPlan, rows: &[Row]) -> NoFeasibleDesign {
         let rows = &rows[g * per..(g + 1) * per];
         let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| f(r)).count();
         d.task_not_reachable += count(&|r| !r.task_reachable);
-        d.t_min_below_fmin += count(&|r| r.t_min.is_nan() || r.t_min < req.fmin);
+        *d.t_min_below_fmin.get_or_insert(0) += count(&|r| r.t_min.is_nan() || r.t_min < req.fmin);
         if let Some(f) = req.fmax {
             *d.t_max_above_fmax.get_or_insert(0) += count(&|r| r.t_max > f);
         }
@@ -109,10 +112,10 @@ fn why_at(plan: &SweepPlan, r: &Row, i: usize) -> WhyAtLargest {
     };
     match crate::backend::cpu::CpuBackend::new().reduce(&job) {
         Ok(red) => WhyAtLargest::Found {
-            candidate: Candidate {
+            candidate: Box::new(Candidate {
                 geometry: None,
                 ..Candidate::of(r, i)
-            },
+            }),
             findings: crate::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &red[0]),
         },
         Err(e) => WhyAtLargest::Failed {
@@ -497,26 +500,22 @@ fn write(
         let req = space.config(&plan.cfg, i / per).requirements;
         GridOptimum {
             candidate: located(plan, r, i),
-            margins: Margins {
+            margins: Margins::Tensions {
                 t_min_minus_fmin: r.t_min - req.fmin,
                 height_minus_min_height: r.task_height - plan.min_height,
                 fmax_minus_t_max: req.fmax.map(|f| f - r.t_max),
             },
         }
     });
-    // The threads that computed the rows: a merge's are its shards' (the most any ran on).
-    let threads = match &timings {
-        SweepTimings::Merged {
-            threads_per_shard, ..
-        } => threads_per_shard.iter().copied().max().unwrap_or(0),
-        _ => rayon::current_num_threads(),
-    };
     Ok(SweepSummary {
         command: "sweep".into(),
         schema: crate::schema::SWEEP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
+        model: "three cable groups (or three anchors) and the spring leg: the square case, \
+            unique tensions linear in k (docs/MODEL.md §4–7)"
+            .into(),
         inputs: plan.inputs(),
-        threads,
+        threads: timings.threads(),
         task: plan.task.describe(),
         fingerprint: plan.fingerprint(),
         backend: backends,
@@ -534,7 +533,7 @@ fn write(
             infeasible: curve_notes,
         },
         no_feasible_design: opt.is_none().then(|| diagnose(plan, rows)),
-        pareto_front: front.iter().map(|&i| located(plan, &rows[i], i)).collect(),
+        pareto_front: Some(front.iter().map(|&i| located(plan, &rows[i], i)).collect()),
         refined,
         plots,
         notes,
@@ -593,8 +592,8 @@ fn report(
                     task height {} m)",
                 r(c.k),
                 r(c.ls),
-                r(c.t_min),
-                r(c.t_max),
+                r(c.t_min.unwrap_or(f64::NAN)),
+                r(c.t_max.unwrap_or(f64::NAN)),
                 r(c.task_height)
             ))
         }
@@ -602,7 +601,7 @@ fn report(
             log.info(format!(
                 "no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points \
                     unreachable, {} have task height < {} m{}",
-                d.t_min_below_fmin,
+                d.t_min_below_fmin.unwrap_or(0),
                 s.candidates,
                 d.task_not_reachable,
                 d.height_below_min,
@@ -679,9 +678,8 @@ pub struct MergePlan {
 }
 
 /// `wsmap merge DIR…`: every shard of one sweep, checked and combined.
-/// Merges the shards into one sweep's files; returns the summary (`None` for a general cable
-/// robot's sweep, whose summary is `general::GeneralSweepSummary`).
-pub fn merge(plan: &MergePlan) -> Result<Option<SweepSummary>> {
+/// Merges the shards into one sweep's files; returns the summary.
+pub fn merge(plan: &MergePlan) -> Result<SweepSummary> {
     let g = super::shard::gather(&plan.dirs, plan.expect.as_deref(), plan.allow_mixed)?;
     let target = plan
         .output
@@ -695,10 +693,10 @@ pub fn merge(plan: &MergePlan) -> Result<Option<SweepSummary>> {
             // A general cable robot's shards: its files from the rows, the curve recomputed.
             let how = super::general::Merged {
                 shards: g.count,
+                threads_per_shard: g.threads,
                 backends: g.backends,
             };
-            super::general::write_merged(&g.plan, r, how, out, &plan.run)?;
-            return Ok(None);
+            return super::general::write_merged(&g.plan, r, how, out, &plan.run);
         }
     };
     // The design curve from the shards' inputs, on the f64 CPU reference (merge has no GPU).
@@ -718,7 +716,6 @@ pub fn merge(plan: &MergePlan) -> Result<Option<SweepSummary>> {
         },
         &plan.run,
     )
-    .map(Some)
 }
 
 #[cfg(test)]

@@ -6,20 +6,30 @@ use crate::backend::BackendInfo;
 use crate::physics::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// One candidate as the summary lists it (its index is its row in `sweep.csv`).
+/// One candidate as the summary lists it (its index is its row in `sweep.csv`). The square
+/// case's unique tensions give T_min and T_max (absent for a redundant robot, whose tensions
+/// are not unique); a redundant robot's rule measures the leg's peak push instead.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Candidate {
     pub index: usize,
     pub k: f64,
     pub ls: f64,
     pub task_height: f64,
-    pub t_min: f64,
-    pub t_max: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_min: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_max: Option<f64>,
+    /// The leg's largest push over the task, N (a redundant robot's rule measure).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring_force_max: Option<f64>,
     pub accel_min: f64,
     pub task_reachable: bool,
     pub feasible: bool,
-    /// Where T_min, T_max and the least acceleration occur (`null` when no point counts).
+    /// Where T_min, T_max and the least acceleration occur (absent or `null` when no point
+    /// counts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub t_min_at: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub t_max_at: Option<[f64; 3]>,
     pub accel_min_at: Option<[f64; 3]>,
     /// The values of the design-space axes at this candidate (absent without axes).
@@ -37,8 +47,9 @@ impl Candidate {
             k: r.k,
             ls: r.ls,
             task_height: r.task_height,
-            t_min: r.t_min,
-            t_max: r.t_max,
+            t_min: Some(r.t_min),
+            t_max: Some(r.t_max),
+            spring_force_max: None,
             accel_min: r.accel_min,
             task_reachable: r.task_reachable,
             feasible: r.feasible,
@@ -48,14 +59,44 @@ impl Candidate {
             geometry: None,
         }
     }
+
+    /// A redundant robot's row `r` (index `index` in `sweep.csv`).
+    pub fn of_general(r: &super::rows::GeneralRow, index: usize) -> Candidate {
+        let at = r.accel_min_at;
+        Candidate {
+            index,
+            k: r.k,
+            ls: r.ls,
+            task_height: r.task_height,
+            t_min: None,
+            t_max: None,
+            spring_force_max: Some(r.spring_force_max),
+            accel_min: r.accel_min,
+            task_reachable: r.n_points > 0 && r.n_reachable == r.n_points,
+            feasible: r.feasible,
+            t_min_at: None,
+            t_max_at: None,
+            accel_min_at: (!at[0].is_nan()).then_some(at),
+            geometry: None,
+        }
+    }
 }
 
-/// How far the chosen design is inside each limit of the rule.
+/// How far the chosen design is inside each limit of its robot's rule.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Margins {
-    pub t_min_minus_fmin: f64,
-    pub height_minus_min_height: f64,
-    pub fmax_minus_t_max: Option<f64>,
+#[serde(untagged)]
+pub enum Margins {
+    /// The square case: T_min ≥ f_min, T_max ≤ f_max (`null`: no f_max), the task height.
+    Tensions {
+        t_min_minus_fmin: f64,
+        height_minus_min_height: f64,
+        fmax_minus_t_max: Option<f64>,
+    },
+    /// A redundant robot: the least capability ≥ a, the task height.
+    Capability {
+        accel_min_minus_a: f64,
+        height_minus_min_height: f64,
+    },
 }
 
 /// The rule's optimum among the grid's candidates.
@@ -65,22 +106,44 @@ pub struct GridOptimum {
     pub margins: Margins,
 }
 
-/// The rule's optimum with k continuous: k_min of the L_s (of the grid) with the least T_max.
+/// The rule's optimum with k continuous: k_min of the L_s (of the grid) with the least T_max
+/// (the square case) or the least peak spring force (a redundant robot).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExactOptimum {
     pub k: f64,
     pub ls: f64,
-    pub t_min: f64,
-    pub t_max: f64,
+    /// The infimum and supremum of the tensions over the task at k (the square case).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_min: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_max: Option<f64>,
+    /// The leg's largest push over the task at k, N (a redundant robot's rule measure).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring_force_max: Option<f64>,
+    /// The stiffness in [k_min, k_max] with the largest guaranteed capability at that L_s,
+    /// and that capability (a redundant robot; `null`: it grows without bound, no f_max).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_capability: Option<BestCapability>,
     pub task_height: f64,
     /// `null` when no upper bound limits k.
     pub k_max: Option<f64>,
-    pub k_attained: bool,
+    /// Whether k_min itself is feasible and what binds it (the square case's curve records
+    /// both).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_attained: Option<bool>,
     pub inside_requested_k_range: bool,
-    pub binding: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub binding: Option<String>,
     /// The values of the design-space axes at this optimum (absent without axes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub geometry: Option<Geometry>,
+}
+
+/// A redundant robot's exact optimum: the k of the largest least capability and that value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BestCapability {
+    pub k: Option<f64>,
+    pub accel: Option<f64>,
 }
 
 /// Where the exact optimum k (with the feasible interval [k_min, k_max] of its L_s) stands
@@ -202,7 +265,7 @@ pub struct DesignCurveRecord {
 #[serde(untagged)]
 pub enum WhyAtLargest {
     Found {
-        candidate: Candidate,
+        candidate: Box<Candidate>,
         findings: Vec<crate::why::Finding>,
     },
     Failed {
@@ -215,8 +278,14 @@ pub enum WhyAtLargest {
 pub struct NoFeasibleDesign {
     pub candidates: usize,
     pub task_not_reachable: usize,
-    pub t_min_below_fmin: usize,
+    /// The square case's tension limits (`t_max_above_fmax` `null`: no f_max).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_min_below_fmin: Option<usize>,
     pub t_max_above_fmax: Option<usize>,
+    /// A redundant robot: candidates whose task is reachable but whose least capability is
+    /// below a.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accel_below_a: Option<usize>,
     pub height_below_min: usize,
     pub feasible_but_too_low: usize,
     pub largest_t_min: Option<Candidate>,
@@ -278,7 +347,22 @@ pub enum SweepTimings {
     },
 }
 
-/// `summary.json` of a sweep (or of a merge of its shards).
+impl SweepTimings {
+    /// The threads that computed the rows: this process's, or for a merge its shards' (the
+    /// most any ran on).
+    pub fn threads(&self) -> usize {
+        match self {
+            SweepTimings::Merged {
+                threads_per_shard, ..
+            } => threads_per_shard.iter().copied().max().unwrap_or(0),
+            SweepTimings::Run { .. } => rayon::current_num_threads(),
+        }
+    }
+}
+
+/// `summary.json` of a sweep (or of a merge of its shards), one shape for every robot: the
+/// square case's tensions, Pareto front and refinement, a redundant robot's peak spring force
+/// and best capability, each present where the robot has it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepSummary {
     pub command: String,
@@ -286,6 +370,9 @@ pub struct SweepSummary {
     #[serde(default)]
     pub schema: String,
     pub wsmap_version: String,
+    /// The robot and its analysis, in words.
+    #[serde(default)]
+    pub model: String,
     pub inputs: super::inputs::SweepInputs,
     pub threads: usize,
     pub task: String,
@@ -299,7 +386,10 @@ pub struct SweepSummary {
     pub optimum_exact: Option<ExactOptimum>,
     pub design_curve: DesignCurveRecord,
     pub no_feasible_design: Option<NoFeasibleDesign>,
-    pub pareto_front: Vec<Candidate>,
+    /// The square case's feasible candidates not dominated in (least T_max, largest task
+    /// height); absent for a redundant robot (one objective).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pareto_front: Option<Vec<Candidate>>,
     pub refined: Option<Refined>,
     pub plots: Vec<String>,
     pub notes: Vec<String>,

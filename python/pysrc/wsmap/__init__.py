@@ -236,10 +236,12 @@ def sweep(k=None, ls=None, task=None, grid=None, accel=None, fmin=None, fmax=Non
     For a general cable robot with the leg (a config with ``[[mechanism.cable]]`` anchors and
     ``leg = true``) the columns are those of its sweep.csv (k, ls, task_height, accel_min,
     spring_force_max, n_points, n_reachable, n_feasible, feasible, accel_min_x … _z), the
-    optimum is its rule's (least peak spring force), "optimum_exact" its exact one,
-    "pareto_front" and "no_feasible_design" None (one objective), and "design_curve" has ls,
-    k_min, k_max, spring_force_max, k_best, accel_best, task_height, feasible, n_points and
-    "reason".
+    optimum is its rule's (least peak spring force), "optimum_exact" its exact one
+    (summary.json's: k, ls, spring_force_max, best_capability {k, accel}, task_height, k_max,
+    inside_requested_k_range), "no_feasible_design" summary.json's counts (task_not_reachable,
+    accel_below_a, height_below_min, …) or None, "pareto_front" None (one objective), and
+    "design_curve" has ls, k_min, k_max, spring_force_max, k_best, accel_best, task_height,
+    feasible, n_points and "reason".
     """
     n, d = _dirs(directions)
     cp, cd = _config(config)

@@ -426,6 +426,9 @@ pub struct GeneralSweep {
     pub rows: Vec<GeneralRow>,
     pub curve: Vec<GeneralCurvePoint>,
     pub method: Method,
+    /// The wall seconds on the rows (with the task's lines) and on the curve
+    /// ([`split_wall`](crate::sweep::split_wall) where both ran in parallel).
+    pub seconds: (f64, f64),
 }
 
 /// One L_s of the task: its positions, (height, largest compression), every point's lines in
@@ -534,32 +537,43 @@ pub fn compute(
     let method = method.resolve(be);
     let mut rows = Vec::with_capacity(plan.n_candidates());
     let mut curve = Vec::with_capacity(plan.lss.len());
+    let secs = |t: Instant| t.elapsed().as_secs_f64();
+    let started = Instant::now();
+    let (mut own_rows, mut own_curve) = (0.0, 0.0);
     if method != Method::Brute {
         // The L_s values in parallel, each flat in the number of k values.
         let done: Vec<_> = plan
             .lss
             .par_iter()
             .map(|&ls| {
+                let t = Instant::now();
                 let m = LsModel::new(plan, &anchors, ls);
+                let r = m.rows(plan);
+                let (t_rows, t) = (secs(t), Instant::now());
                 progress.inc(plan.ks.len() as u64);
-                (m.curve_point(plan), m.rows(plan))
+                (m.curve_point(plan), r, (t_rows, secs(t)))
             })
             .collect();
-        for (point, r) in done {
+        for (point, r, (tr, tc)) in done {
             curve.push(point);
             rows.extend(r);
+            (own_rows, own_curve) = (own_rows + tr, own_curve + tc);
         }
     } else {
         for &ls in &plan.lss {
+            let t = Instant::now();
             let m = LsModel::new(plan, &anchors, ls);
-            curve.push(m.curve_point(plan));
             rows.extend(m.brute_rows(plan, be, &anchors, &plan.ks, progress)?);
+            let (t_rows, t) = (secs(t), Instant::now());
+            curve.push(m.curve_point(plan));
+            (own_rows, own_curve) = (own_rows + t_rows, own_curve + secs(t));
         }
     }
     Ok(GeneralSweep {
         rows,
         curve,
         method,
+        seconds: crate::sweep::split_wall(secs(started), (own_rows, own_curve)),
     })
 }
 
@@ -617,11 +631,13 @@ pub fn compute_over_space(
         rows: Vec::with_capacity(plan.n_candidates()),
         curve: Vec::new(),
         method: method.resolve(be),
+        seconds: (0.0, 0.0),
     };
     for g in 0..plan.space.len() {
         let s = compute(&plan.geometry(g), be, method, progress)?;
         all.rows.extend(s.rows);
         all.curve.extend(s.curve);
+        all.seconds = (all.seconds.0 + s.seconds.0, all.seconds.1 + s.seconds.1);
     }
     Ok(all)
 }

@@ -1,7 +1,12 @@
-//! A general robot's sweep written: the optima (grid and exact), `summary.json`
-//! ([`GeneralSweepSummary`]), the contour map, and the merge of its shards.
+//! A general robot's sweep written: the optima (grid and exact), `summary.json` (the one
+//! [`SweepSummary`] shape, with a redundant robot's parts), the contour map, and the merge of
+//! its shards.
 
 use super::*;
+use crate::sweep::summary::{
+    BestCapability, Candidate, CurveNote, DesignCurveRecord, ExactOptimum, GridOptimum, Margins,
+    NoFeasibleDesign, SweepSummary, SweepTimings,
+};
 /// The rule's choice among the rows: feasible, task height ≥ `min_height`, the least peak
 /// spring force (the load the cables must hold; for three cables the paper's least T_max
 /// picks the same k at each L_s, k_min); ties: the larger accel_min, then the first in
@@ -36,83 +41,77 @@ pub fn exact_optimum(curve: &[GeneralCurvePoint], min_height: f64) -> Option<usi
 }
 
 /// `summary.json`'s `optimum_exact`: [`exact_optimum`] with its numbers.
-pub fn exact_optimum_record(
-    plan: &SweepPlan,
-    curve: &[GeneralCurvePoint],
-) -> Option<GeneralExactOptimum> {
+pub fn exact_optimum_record(plan: &SweepPlan, curve: &[GeneralCurvePoint]) -> Option<ExactOptimum> {
     exact_optimum(curve, plan.min_height).map(|i| {
         let p = &curve[i];
-        GeneralExactOptimum {
+        let finite = |v: f64| v.is_finite().then_some(v);
+        ExactOptimum {
             k: p.k_min,
             ls: p.ls,
-            spring_force_max: p.spring_force_max,
-            k_best: p.k_best.is_finite().then_some(p.k_best),
-            accel_best: p.accel_best.is_finite().then_some(p.accel_best),
-            k_max: p.k_max.is_finite().then_some(p.k_max),
+            t_min: None,
+            t_max: None,
+            spring_force_max: Some(p.spring_force_max),
+            best_capability: Some(BestCapability {
+                k: finite(p.k_best),
+                accel: finite(p.accel_best),
+            }),
             task_height: p.task_height,
+            k_max: finite(p.k_max),
+            k_attained: None,
             inside_requested_k_range: plan.requests_k(p.k_min),
+            binding: None,
             geometry: plan.space.geometry(i / plan.lss.len()),
         }
     })
 }
 
-/// `summary.json` of a general robot's sweep.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GeneralSweepSummary {
-    pub command: String,
-    /// Which summary this is, and its version ([`crate::schema`]).
-    #[serde(default)]
-    pub schema: String,
-    pub wsmap_version: String,
-    pub model: String,
-    pub config: crate::model::Config,
-    pub ks: Vec<f64>,
-    pub lss: Vec<f64>,
-    /// The design-space axes (absent for a (k, L_s) sweep), as the closed form's
-    /// `inputs.axes`.
-    #[serde(default, skip_serializing_if = "crate::sweep::space::Space::is_empty")]
-    pub axes: crate::sweep::space::Space,
-    pub task: String,
-    pub grid: usize,
-    pub min_height: f64,
-    /// How the rows were computed (`None` for a merge: each shard chose).
-    pub method: Option<Method>,
-    /// What ran them (one per shard for a merge).
-    pub backends: Vec<BackendInfo>,
-    /// The number of shards merged, if any.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shards: Option<usize>,
-    pub rule: String,
-    pub candidates: usize,
-    pub feasible: usize,
-    pub optimum: Option<GeneralRow>,
-    /// The grid optimum's geometry (absent without axes).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub optimum_geometry: Option<crate::sweep::summary::Geometry>,
-    pub optimum_exact: Option<GeneralExactOptimum>,
-    pub design_curve: Vec<GeneralCurvePoint>,
-    pub plots: Vec<String>,
-    pub notes: Vec<String>,
-    pub seconds: f64,
+/// What `summary.json` says of a redundant robot's rows and curve (and what the Python
+/// module returns): the rule's optimum on the grid with its margins, the exact optimum, and
+/// why no candidate meets the rule when none does.
+pub struct Results {
+    pub optimum: Option<GridOptimum>,
+    pub optimum_exact: Option<ExactOptimum>,
+    pub no_feasible_design: Option<NoFeasibleDesign>,
 }
 
-/// The rule's optimum with k continuous: k = k_min at the best L_s.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GeneralExactOptimum {
-    pub k: f64,
-    pub ls: f64,
-    pub spring_force_max: f64,
-    /// The stiffness with the largest guaranteed capability at that L_s and the capability
-    /// (`None`: it grows without bound, no f_max).
-    pub k_best: Option<f64>,
-    pub accel_best: Option<f64>,
-    /// `None`: unbounded.
-    pub k_max: Option<f64>,
-    pub task_height: f64,
-    pub inside_requested_k_range: bool,
-    /// The values of the design-space axes at this optimum (absent without axes).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub geometry: Option<crate::sweep::summary::Geometry>,
+/// [`Results`] of `rows` and `curve` (each geometry's candidates against its own
+/// requirements).
+pub fn results(plan: &SweepPlan, rows: &[GeneralRow], curve: &[GeneralCurvePoint]) -> Results {
+    let per = plan.per_geometry();
+    let space = &plan.space;
+    let accel = |g: usize| space.config(&plan.cfg, g).requirements.accel.value;
+    let opt = grid_optimum(rows, plan.min_height);
+    let optimum = opt.map(|i| {
+        let r = &rows[i];
+        GridOptimum {
+            candidate: Candidate {
+                geometry: space.geometry(i / per),
+                ..Candidate::of_general(r, i)
+            },
+            margins: Margins::Capability {
+                accel_min_minus_a: r.accel_min - accel(i / per),
+                height_minus_min_height: r.task_height - plan.min_height,
+            },
+        }
+    });
+    let reachable = |r: &GeneralRow| r.n_points > 0 && r.n_reachable == r.n_points;
+    let count = |f: &dyn Fn(&GeneralRow) -> bool| rows.iter().filter(|r| f(r)).count();
+    let no_feasible_design = opt.is_none().then(|| NoFeasibleDesign {
+        candidates: rows.len(),
+        task_not_reachable: count(&|r| !reachable(r)),
+        t_min_below_fmin: None,
+        t_max_above_fmax: None,
+        accel_below_a: Some(count(&|r| reachable(r) && !r.feasible)),
+        height_below_min: count(&|r| r.task_height < plan.min_height),
+        feasible_but_too_low: count(&|r| r.feasible && r.task_height < plan.min_height),
+        largest_t_min: None,
+        why_at_largest_t_min: None,
+    });
+    Results {
+        optimum,
+        optimum_exact: exact_optimum_record(plan, curve),
+        no_feasible_design,
+    }
 }
 
 /// Refuses what a general robot's sweep does not do (rather than ignore it; a robot without
@@ -224,7 +223,7 @@ fn contour_image(
 }
 
 /// The whole sweep of a general robot into `out` (staged: all or nothing).
-pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<GeneralSweepSummary> {
+pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<SweepSummary> {
     check(job)?;
     let started = Instant::now();
     let plan = &job.plan;
@@ -233,12 +232,19 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
         rows,
         curve,
         method,
+        seconds: (evaluate, design_curve),
     } = compute_over_space(plan, be, job.method, &pb)?;
     pb.finish_and_clear();
     let how = HowRun {
-        method: Some(method),
         backends: vec![be.info()],
-        shards: None,
+        timings: SweepTimings::Run {
+            method,
+            evaluate,
+            design_curve,
+            total: 0.0,
+            candidate_positions_per_s: rows.iter().map(|r| r.n_points as f64).sum::<f64>()
+                / evaluate,
+        },
         started,
     };
     write(plan, (&rows, curve), how, out, &job.run)
@@ -247,6 +253,7 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Ge
 /// What the shards of a merged sweep record.
 pub struct Merged {
     pub shards: usize,
+    pub threads_per_shard: Vec<usize>,
     pub backends: Vec<BackendInfo>,
 }
 
@@ -258,23 +265,24 @@ pub fn write_merged(
     m: Merged,
     out: OutputDir,
     run: &crate::ui::RunOptions,
-) -> Result<GeneralSweepSummary> {
+) -> Result<SweepSummary> {
     let started = Instant::now();
     let curve = curve_over_space(plan);
     let how = HowRun {
-        method: None,
         backends: m.backends,
-        shards: Some(m.shards),
+        timings: SweepTimings::Merged {
+            shards: m.shards,
+            threads_per_shard: m.threads_per_shard,
+        },
         started,
     };
     write(plan, (&rows, curve), how, out, run)
 }
 
-/// How the rows were made, for the summary.
+/// How the rows were made, for the summary (a run's `total` is filled in at the end).
 struct HowRun {
-    method: Option<Method>,
     backends: Vec<BackendInfo>,
-    shards: Option<usize>,
+    timings: SweepTimings,
     started: Instant,
 }
 
@@ -334,8 +342,7 @@ fn write(
     how: HowRun,
     out: OutputDir,
     run: &crate::ui::RunOptions,
-) -> Result<GeneralSweepSummary> {
-    let started = how.started;
+) -> Result<SweepSummary> {
     let space = &plan.space;
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
     let csv = space.prefixed_csv(
@@ -368,27 +375,39 @@ fn write(
             ));
         }
     }
-    let exact = exact_optimum_record(plan, &curve);
+    let Results {
+        optimum,
+        optimum_exact,
+        no_feasible_design,
+    } = results(plan, rows, &curve);
+    let infeasible = (curve.iter().enumerate())
+        .filter(|(_, p)| !p.feasible)
+        .map(|(j, p)| CurveNote {
+            geometry: space.geometry(j / nl),
+            ls: p.ls,
+            reason: p.reason.clone().unwrap_or_default(),
+        })
+        .collect();
     let cfg = &plan.cfg;
-    let summary = GeneralSweepSummary {
+    let mut timings = how.timings;
+    if let SweepTimings::Run { total, .. } = &mut timings {
+        *total = how.started.elapsed().as_secs_f64();
+    }
+    let summary = SweepSummary {
         command: "sweep".into(),
-        schema: crate::schema::SWEEP_CABLES.into(),
+        schema: crate::schema::SWEEP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         model: format!(
-            "general translational cable robot: {} cables and the spring leg; exact capability \
-                by hyperplane shifting, linear in k per facet (docs/MODEL.md §10.5)",
+            "{} cables and the spring leg: a redundant robot, exact capability by hyperplane \
+                shifting, linear in k per facet (docs/MODEL.md §10.5)",
             cfg.cables.cables.len()
         ),
-        config: cfg.clone(),
-        ks: plan.ks.clone(),
-        lss: plan.lss.clone(),
-        axes: space.clone(),
+        inputs: plan.inputs(),
+        threads: timings.threads(),
         task: plan.task.describe(),
-        grid: plan.grid,
-        min_height: plan.min_height,
-        method: how.method,
-        backends: how.backends,
-        shards: how.shards,
+        fingerprint: plan.fingerprint(),
+        backend: how.backends,
+        timings_s: timings,
         rule: format!(
             "feasible (every task point inside the leg's limits with accel_max ≥ a = {} in \
                 every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force{}",
@@ -400,63 +419,76 @@ fn write(
         ),
         candidates: rows.len(),
         feasible: rows.iter().filter(|r| r.feasible).count(),
-        optimum: opt.map(|i| rows[i].clone()),
-        optimum_geometry: opt.and_then(|i| space.geometry(i / per)),
-        optimum_exact: exact,
-        design_curve: curve,
+        optimum,
+        optimum_exact,
+        design_curve: DesignCurveRecord {
+            file: "design_curve.csv".into(),
+            method: "k_min(L_s), k_max(L_s): the intersection over the task of each position's \
+                feasible k interval (every facet's capability is a line in k, docs/MODEL.md §10.5), the ends refined on the continuous cylinder's faces, rim and interior from the best points; spring_force_max the leg's peak push at k_min; k_best, accel_best the peak of the concave least capability on [k_min, k_max]; the optimum with k continuous is k_min at the L_s with the least peak force".into(),
+            infeasible,
+        },
+        no_feasible_design,
+        pareto_front: None,
+        refined: None,
         plots,
         notes,
-        seconds: started.elapsed().as_secs_f64(),
     };
     let target = out.target().to_path_buf();
     crate::ui::finish(out, &summary, run, |log, _| {
-        log.info(format!(
-            "{} candidates ({} feasible) of the {}-cable robot written to {}",
-            summary.candidates,
-            summary.feasible,
-            cfg.cables.cables.len(),
-            target.display()
-        ));
-        match &summary.optimum_exact {
-            Some(e) => {
-                let r = crate::io::readable;
-                let at = match &e.geometry {
-                    Some(_) => format!(
-                        ", {}",
-                        space.label(
-                            exact_optimum(&summary.design_curve, plan.min_height)
-                                .map_or(0, |j| j / nl)
-                        )
-                    ),
-                    None => String::new(),
-                };
-                let line = format!(
-                    "exact optimum: k = {} N/m at L_s = {} m{at} (peak spring force {} N; \
-                        feasible k up to {} N/m)",
-                    r(e.k),
-                    r(e.ls),
-                    r(e.spring_force_max),
-                    e.k_max.map_or("∞".into(), r)
-                );
-                let k_max = e.k_max.unwrap_or(f64::INFINITY);
-                match crate::sweep::summary::k_range_note(e.k, k_max, &plan.ks) {
-                    Some((true, note)) => log.warn(format!("{line}, {note}")),
-                    Some((false, note)) => log.info(format!("{line}, {note}")),
-                    None => log.info(line),
-                }
-            }
-            None => log.warn(
-                "no L_s value has a stiffness that makes every task point feasible \
-                (design_curve.csv and summary.json say why for each)",
-            ),
-        }
-        for n in summary
-            .notes
-            .iter()
-            .filter(|n| crate::sweep::summary::is_warning(n))
-        {
-            log.warn(n);
-        }
+        report(log, plan, &curve, &summary, &target)
     })?;
     Ok(summary)
+}
+
+/// The lines a general robot's sweep prints on stderr: where it went, the exact optimum or
+/// that there is none, the warnings among the notes.
+fn report(
+    log: &crate::ui::Log,
+    plan: &SweepPlan,
+    curve: &[GeneralCurvePoint],
+    s: &SweepSummary,
+    target: &std::path::Path,
+) {
+    let space = &plan.space;
+    log.info(format!(
+        "{} candidates ({} feasible) of the {}-cable robot written to {}",
+        s.candidates,
+        s.feasible,
+        plan.cfg.cables.cables.len(),
+        target.display()
+    ));
+    match (&s.optimum_exact, exact_optimum(curve, plan.min_height)) {
+        (Some(e), Some(j)) => {
+            let r = crate::io::readable;
+            let at = match &e.geometry {
+                Some(_) => format!(", {}", space.label(j / plan.lss.len())),
+                None => String::new(),
+            };
+            let line = format!(
+                "exact optimum: k = {} N/m at L_s = {} m{at} (peak spring force {} N; feasible \
+                    k up to {} N/m)",
+                r(e.k),
+                r(e.ls),
+                r(e.spring_force_max.unwrap_or(f64::NAN)),
+                e.k_max.map_or("∞".into(), r)
+            );
+            let k_max = e.k_max.unwrap_or(f64::INFINITY);
+            match crate::sweep::summary::k_range_note(e.k, k_max, &plan.ks) {
+                Some((true, note)) => log.warn(format!("{line}, {note}")),
+                Some((false, note)) => log.info(format!("{line}, {note}")),
+                None => log.info(line),
+            }
+        }
+        _ => log.warn(
+            "no L_s value has a stiffness that makes every task point feasible \
+            (design_curve.csv and summary.json say why for each)",
+        ),
+    }
+    for n in s
+        .notes
+        .iter()
+        .filter(|n| crate::sweep::summary::is_warning(n))
+    {
+        log.warn(n);
+    }
 }
