@@ -23,7 +23,6 @@ use crate::physics::cables::{cable_units, hyperplane_shifting};
 use crate::physics::distribution::{least_norm, least_norm_unbounded, Bound, Distribution, Found};
 use crate::physics::spatial::{spatial_shifting, unit_wrenches, Need, Rigid};
 use crate::physics::{in_spring_range, within_swing, Vec3};
-use crate::render::Raster;
 use crate::workspace::path::{Attitude, Path, State};
 use nalgebra::SVector;
 use std::cell::RefCell;
@@ -608,9 +607,8 @@ fn path_projection(
         let pad = 0.05 * (hi[a] - lo[a]).max(0.2);
         (lo[a], hi[a]) = (lo[a] - pad, hi[a] + pad);
     }
-    let res = 150;
-    let (ua, va, fa) = if xz { (0, 2, 1) } else { (0, 1, 2) };
-    let points = crate::workspace::grid::plane_points((lo, hi), (ua, va, fa), at, res);
+    let slice = super::write::PathSlice { lo, hi, xz, at };
+    let points = slice.points();
     let anchors = cfg.anchors();
     let job = crate::backend::CableJob::of(cfg, &anchors, &points);
     // A rigid platform's slice at the orientation it holds mid-path.
@@ -625,9 +623,9 @@ fn path_projection(
         title: format!(
             "path over the {} slice at {} = {:.3} m ({} cables, a = {}{})",
             if xz { "x–z" } else { "x–y" },
-            ["x", "y", "z"][fa],
+            if xz { "y" } else { "z" },
             at,
-            cfg.anchors().len(),
+            anchors.len(),
             cfg.requirements.accel,
             match rigid {
                 Some(_) => {
@@ -637,25 +635,15 @@ fn path_projection(
                 None => String::new(),
             }
         ),
-        xz,
-        u_range: (lo[ua], hi[ua]),
-        v_range: (lo[va], hi[va]),
-        raster: Raster {
-            nu: res,
-            nv: res,
-            values: evals.iter().map(|e| e.category().raster_value()).collect(),
-            shown: vec![true; res * res],
-        },
-        track: samples.iter().map(|x| (x.s.p[ua], x.s.p[va])).collect(),
+        slice,
+        values: evals.iter().map(|e| e.category().raster_value()).collect(),
+        track: samples.iter().map(|x| x.s.p).collect(),
         ok: samples
             .iter()
             .map(|x| x.in_workspace && x.t.within_bounds)
             .collect(),
-        markers: cfg
-            .anchors()
-            .iter()
-            .enumerate()
-            .map(|(i, a)| ((a[ua], a[va]), format!("A{}", i + 1)))
+        markers: (anchors.iter().enumerate())
+            .map(|(i, a)| (*a, format!("A{}", i + 1)))
             .collect(),
         markers_label: "anchors (projected)".into(),
         background: format!(

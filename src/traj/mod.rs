@@ -17,7 +17,7 @@ use crate::io::outdir::OutputDir;
 use crate::model::Config;
 use crate::physics::{cable_rates, in_spring_range, Directions, Vec3};
 use crate::render::lines::{render_lines, LinePlot, Series};
-use crate::render::{save_png, Raster};
+use crate::render::save_png;
 use crate::ui::RunOptions;
 use crate::workspace::path::{door_points, PaperPath, Path, State, Waypoints};
 use dynamics::{coords_of, rk4_step, Coords, Dynamics};
@@ -384,8 +384,8 @@ pub fn row_values(x: &Sample, fmin: f64, fmax: Option<f64>) -> [f64; TRAJ_COLUMN
     f.try_into().expect("TRAJ_COLUMNS values")
 }
 
-/// The path drawn over the feasibility categories of a slice (x–z at y = y0 or x–y at z = z0),
-/// the slice evaluated on the chosen backend.
+/// The path drawn over the feasibility categories of a slice (x–z at y = y0 or x–y at z = z0)
+/// across the reachable box (z from at most 0.5 m), the slice evaluated on the chosen backend.
 fn path_projection(
     be: &mut dyn crate::backend::Backend,
     cfg: &Config,
@@ -395,26 +395,13 @@ fn path_projection(
     out: &std::path::Path,
 ) -> Result<()> {
     let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
-    let (lo, hi) = crate::workspace::grid::reachable_box(mech, design);
-    let res = 150;
-    let (ur, vr) = if xz {
-        ((lo[0], hi[0]), (lo[2].min(0.5), hi[2]))
-    } else {
-        ((lo[0], hi[0]), (lo[1], hi[1]))
-    };
-    let pt = |u: f64, v: f64| {
-        if xz {
-            Vec3::new(u, at, v)
-        } else {
-            Vec3::new(u, v, at)
-        }
-    };
-    let coord = |i: usize, r: (f64, f64)| r.0 + (r.1 - r.0) * i as f64 / (res - 1) as f64;
-    let points: Vec<Vec3> = (0..res * res)
-        .map(|k| pt(coord(k % res, ur), coord(k / res, vr)))
-        .collect();
+    let (mut lo, hi) = crate::workspace::grid::reachable_box(mech, design);
+    if xz {
+        lo[2] = lo[2].min(0.5);
+    }
+    let slice = write::PathSlice { lo, hi, xz, at };
     let values: Vec<f64> = be
-        .evaluate_points(mech, req, &Directions::Exact, *design, &points)?
+        .evaluate_points(mech, req, &Directions::Exact, *design, &slice.points())?
         .iter()
         .map(|e| crate::physics::Category::of(e).raster_value())
         .collect();
@@ -430,19 +417,9 @@ fn path_projection(
             design.ls,
             req.accel
         ),
-        xz,
-        u_range: ur,
-        v_range: vr,
-        raster: Raster {
-            nu: res,
-            nv: res,
-            values,
-            shown: vec![true; res * res],
-        },
-        track: samples
-            .iter()
-            .map(|s| (s.s.p.x, if xz { s.s.p.z } else { s.s.p.y }))
-            .collect(),
+        slice,
+        values,
+        track: samples.iter().map(|s| s.s.p).collect(),
         // Each sample by its own limits (those the summary's first violation is found by).
         ok: samples
             .iter()

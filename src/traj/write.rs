@@ -91,46 +91,87 @@ pub(crate) fn write_plots(
     Ok(())
 }
 
-/// The path over one slice: the slice (x–z when `xz`, else x–y) over `u_range` × `v_range`,
-/// its categories `raster`, the path's projection `track` with each sample within its limits
-/// or not (`ok`), labelled markers, and the words for the categories' key.
+/// The slice a path is drawn over: x–z at y = `at` (`xz`) or x–y at z = `at`, across the box
+/// (`lo`, `hi`), sampled on a `RES` × `RES` grid.
+pub(crate) struct PathSlice {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    pub xz: bool,
+    pub at: f64,
+}
+
+impl PathSlice {
+    pub const RES: usize = 150;
+
+    /// The (u, v, fixed) axes.
+    fn axes(&self) -> (usize, usize, usize) {
+        if self.xz {
+            (0, 2, 1)
+        } else {
+            (0, 1, 2)
+        }
+    }
+
+    /// The grid's positions, u fastest (the raster's order), for the robot to evaluate.
+    pub fn points(&self) -> Vec<crate::physics::Vec3> {
+        let res = Self::RES;
+        crate::workspace::grid::plane_points((self.lo, self.hi), self.axes(), self.at, res)
+    }
+}
+
+/// The path over one slice: its categories `values` (one raster value per point of
+/// [`PathSlice::points`]), the path's positions `track` with each sample within its limits or
+/// not (`ok`), labelled markers (positions, projected), and the words for the categories' key.
 pub(crate) struct PathView {
     pub title: String,
-    pub xz: bool,
-    pub u_range: (f64, f64),
-    pub v_range: (f64, f64),
-    pub raster: Raster,
-    pub track: Vec<(f64, f64)>,
+    pub slice: PathSlice,
+    pub values: Vec<f64>,
+    pub track: Vec<crate::physics::Vec3>,
     pub ok: Vec<bool>,
-    pub markers: Vec<((f64, f64), String)>,
+    pub markers: Vec<(crate::physics::Vec3, String)>,
     pub markers_label: String,
     pub background: String,
 }
 
 /// Draws `v` into the PNG file `file`.
 pub(crate) fn save_path_view(v: PathView, file: &std::path::Path) -> Result<()> {
+    let (ua, va, _) = v.slice.axes();
+    let (lo, hi, xz) = (v.slice.lo, v.slice.hi, v.slice.xz);
+    let project = |p: &crate::physics::Vec3| (p[ua], p[va]);
+    let track: Vec<(f64, f64)> = v.track.iter().map(project).collect();
+    let res = PathSlice::RES;
+    let raster = Raster {
+        nu: res,
+        nv: res,
+        shown: vec![true; v.values.len()],
+        values: v.values,
+    };
     let view = SliceView {
         title: v.title,
         u_label: "x (m)".into(),
-        v_label: match v.xz {
+        v_label: match xz {
             true => "z (m, down)".into(),
             false => "y (m)".into(),
         },
-        u_range: v.u_range,
-        v_range: v.v_range,
-        v_down: v.xz,
+        u_range: (lo[ua], hi[ua]),
+        v_range: (lo[va], hi[va]),
+        v_down: xz,
         boundary: Vec::new(),
         outlines: Vec::new(),
-        markers: v.markers,
+        markers: v
+            .markers
+            .iter()
+            .map(|(p, l)| (project(p), l.clone()))
+            .collect(),
         boundary_label: String::new(),
         markers_label: v.markers_label,
         outlines_label: String::new(),
         equal_aspect: true,
-        extras: crate::render::path_overlays(&v.track, &v.ok, v.background),
+        extras: crate::render::path_overlays(&track, &v.ok, v.background),
     };
     save_png(
         file,
-        &render_slice(&view, &v.raster, &Legend::Categories)?,
+        &render_slice(&view, &raster, &Legend::Categories)?,
         SLICE_SIZE,
     )
 }
