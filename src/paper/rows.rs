@@ -35,14 +35,59 @@ pub(super) fn model_rows(r: &mut Report, n: usize) {
         "0".into(),
         "the closed form reproduced as printed",
     );
-    r.row("task height H by eq. (11), L_s = 0.6 \
-        m", format!("{h12:.4} m (eq. 12 claims to solve eq. 11)"), format!("{h11:.4} m"), rel(h11, h12), &format!("eq. (12) does not follow from eq. (9) and (11): solving (p_min + H)² + 4H² = p_max² exactly gives H = (−p_min + √(5 p_max² − 4 p_min²))/5. Even with S = 0 it gives {:.4} L_s, not {:.4} L_s: the printed closed form is wrong for every S", task_height(&Mechanism { rod_length: 0.0, ..mech }, &Design { k: 1.0, ls: 1.0 }), (30f64.sqrt() - 1.0) / 10.0));
-    r.row("task height \
-        used", format!("{} m", printed::H_CHOSEN), format!("{h11:.4} m (eq. 11)"), rel(h11, printed::H_CHOSEN), "the paper requires H ≥ 0.25 m and then uses H = 0.25 m, which neither eq. (11) nor eq. (12) gives at L_s = 0.6 m");
-    r.row("L_s needed for H ≥ 0.25 \
-        m", format!("{} m", printed::LS_MIN_FOR_H), format!("{ls11:.4} m by eq. (11) ({ls12:.4} m by eq. 12)"), rel(ls11, printed::LS_MIN_FOR_H), "0.56 m follows from the wrong eq. (12); with eq. (11) solved exactly L_s must be larger, so L_s = 0.6 m does not meet the paper's own H ≥ 0.25 m");
-    r.row("initial height h = p_min + H (eq. \
-        13)", format!("{} m", printed::H_INITIAL), format!("{:.4} m (H by eq. 11)", pmin + h11), rel(pmin + h11, printed::H_INITIAL), &format!("h = p_min + 0.25 = {:.4} m: uses the chosen H, not the one of eq. (11) or of eq. (12) (which gives {:.4} m)", pmin + printed::H_CHOSEN, pmin + h12));
+    r.row(
+        "task height H by eq. (11), L_s = 0.6 \
+        m",
+        format!("{h12:.4} m (eq. 12 claims to solve eq. 11)"),
+        format!("{h11:.4} m"),
+        rel(h11, h12),
+        &format!(
+            "eq. (12) does not follow from eq. (9) and (11): solving (p_min + \
+            H)² + 4H² = p_max² exactly gives H = (−p_min + √(5 p_max² − 4 \
+            p_min²))/5. Even with S = 0 it gives {:.4} L_s, not {:.4} L_s: \
+            the printed closed form is wrong for every S",
+            task_height(
+                &Mechanism {
+                    rod_length: 0.0,
+                    ..mech
+                },
+                &Design { k: 1.0, ls: 1.0 }
+            ),
+            (30f64.sqrt() - 1.0) / 10.0
+        ),
+    );
+    r.row(
+        "task height \
+        used",
+        format!("{} m", printed::H_CHOSEN),
+        format!("{h11:.4} m (eq. 11)"),
+        rel(h11, printed::H_CHOSEN),
+        "the paper requires H ≥ 0.25 m and then uses H = 0.25 m, which \
+            neither eq. (11) nor eq. (12) gives at L_s = 0.6 m",
+    );
+    r.row(
+        "L_s needed for H ≥ 0.25 \
+        m",
+        format!("{} m", printed::LS_MIN_FOR_H),
+        format!("{ls11:.4} m by eq. (11) ({ls12:.4} m by eq. 12)"),
+        rel(ls11, printed::LS_MIN_FOR_H),
+        "0.56 m follows from the wrong eq. (12); with eq. (11) solved \
+            exactly L_s must be larger, so L_s = 0.6 m does not meet the \
+            paper's own H ≥ 0.25 m",
+    );
+    r.row(
+        "initial height h = p_min + H (eq. \
+        13)",
+        format!("{} m", printed::H_INITIAL),
+        format!("{:.4} m (H by eq. 11)", pmin + h11),
+        rel(pmin + h11, printed::H_INITIAL),
+        &format!(
+            "h = p_min + 0.25 = {:.4} m: uses the chosen H, not the one of eq. \
+            (11) or of eq. (12) (which gives {:.4} m)",
+            pmin + printed::H_CHOSEN,
+            pmin + h12
+        ),
+    );
     let model = Model {
         mech,
         d,
@@ -114,20 +159,65 @@ fn tension_rows(r: &mut Report, m: &Model) {
             Vec3::new(1.25 * hh, 1.25 * 2f64.sqrt() * hh, pmin + hh),
         ),
     ];
-    r.row("T_min over the task workspace, k = 1300, L_s = 0.6, 5 \
-        g", format!("{} N (Fig. 7)", printed::T_MIN), format!("{:.3} N at {} (eq. 11 cylinder); {:.3} N at {} (H = 0.25 m cylinder)", tmin11.min.0, p3(&tmin11.min.1), tmin25.min.0, p3(&tmin25.min.1)), rel(tmin11.min.0, printed::T_MIN), &format!("physically impossible as printed: the eq. (11) cylinder's bottom rim lies on |p| = p_max where F_k = 0, so every cable pulls upwards and no downward acceleration above g can be made; the H = 0.25 m cylinder's rim (|p| = {rim25:.3} m) lies beyond p_max = {pmax} m, outside the spring range altogether"));
-    r.row("T_max over the task workspace, k = 1300, L_s = 0.6, 5 \
-        g", format!("{} N (Fig. 7)", printed::T_MAX), format!("{:.3} N at {} (eq. 11); {:.3} N at {} (H = 0.25 m)", tmax11.max.0, p3(&tmax11.max.1), tmax25.max.0, p3(&tmax25.max.1)), rel(tmax11.max.0, printed::T_MAX), "no set of the paper's definitions reproduces 280 N with eq. (14); the paper's value came from a 'boundary search' at a few positions (eq. 23), whose printed positions are themselves inconsistent (rows below)");
+    r.row(
+        "T_min over the task workspace, k = 1300, L_s = 0.6, 5 \
+        g",
+        format!("{} N (Fig. 7)", printed::T_MIN),
+        format!(
+            "{:.3} N at {} (eq. 11 cylinder); {:.3} N at {} (H = 0.25 m cylinder)",
+            tmin11.min.0,
+            p3(&tmin11.min.1),
+            tmin25.min.0,
+            p3(&tmin25.min.1)
+        ),
+        rel(tmin11.min.0, printed::T_MIN),
+        &format!(
+            "physically impossible as printed: the eq. (11) cylinder's bottom \
+            rim lies on |p| = p_max where F_k = 0, so every cable pulls \
+            upwards and no downward acceleration above g can be made; the H = \
+            0.25 m cylinder's rim (|p| = {rim25:.3} m) lies beyond p_max = \
+            {pmax} m, outside the spring range altogether"
+        ),
+    );
+    r.row(
+        "T_max over the task workspace, k = 1300, L_s = 0.6, 5 \
+        g",
+        format!("{} N (Fig. 7)", printed::T_MAX),
+        format!(
+            "{:.3} N at {} (eq. 11); {:.3} N at {} (H = 0.25 m)",
+            tmax11.max.0,
+            p3(&tmax11.max.1),
+            tmax25.max.0,
+            p3(&tmax25.max.1)
+        ),
+        rel(tmax11.max.0, printed::T_MAX),
+        "no set of the paper's definitions reproduces 280 N with eq. (14); \
+            the paper's value came from a 'boundary search' at a few \
+            positions (eq. 23), whose printed positions are themselves \
+            inconsistent (rows below)",
+    );
     for (k, (name, p)) in eq23.iter().enumerate() {
         let e = ev(p, &req);
         let inside = cyl25.contains(p);
         let why = match k {
-            0 => "the top face's centre: where the spring is most compressed, so all three T_i \
-                are largest there (wsmap agrees: see the T_i rows below)".to_string(),
-            1 => format!("on the bottom face at {:.3} H from the axis; wsmap's least T_1 lies \
-                on the bottom rim (row below)", (p.x * p.x + p.y * p.y).sqrt() / hh),
-            _ => format!("printed as (1,25H, ∓1,25√2H): read as 1.25H and 1.25√2H. That is \
-                {:.3} H from the axis, outside the 2H cylinder, and not s_n^1 turned by ±120° (which would be ({:.4}, {:+.4}) m), as the 120° symmetry of the groups requires", (p.x * p.x + p.y * p.y).sqrt() / hh, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).x, crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).y),
+            0 => "the top face's centre: where the spring is most compressed, so \
+                all three T_i \
+                are largest there (wsmap agrees: see the T_i rows below)"
+                .to_string(),
+            1 => format!(
+                "on the bottom face at {:.3} H from the axis; wsmap's least T_1 lies \
+                on the bottom rim (row below)",
+                (p.x * p.x + p.y * p.y).sqrt() / hh
+            ),
+            _ => format!(
+                "printed as (1,25H, ∓1,25√2H): read as 1.25H and 1.25√2H. That is \
+                {:.3} H from the axis, outside the 2H cylinder, and not s_n^1 \
+                turned by ±120° (which would be ({:.4}, {:+.4}) m), as the 120° \
+                symmetry of the groups requires",
+                (p.x * p.x + p.y * p.y).sqrt() / hh,
+                crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).x,
+                crate::physics::rotate_z(&eq23[1].1, if k == 2 { -120.0 } else { 120.0 }).y
+            ),
         };
         r.row(
             &format!("eq. (23) position {name} (H = 0.25 m)"),
@@ -152,12 +242,31 @@ fn tension_rows(r: &mut Report, m: &Model) {
     }
     let azimuth = |v: &Vec3| v.y.atan2(v.x).to_degrees();
     for i in 0..3 {
-        r.row(&format!("where T_{} is least / largest (H = 0.25 m \
-            cylinder)", i + 1), "s_n^i / s_m of eq. (23)".into(),
-            format!("least {:.3} N at {} (azimuth {:.1}°); largest {:.3} N at \
-                {}", group_min[i].min.0, p3(&group_min[i].min.1), azimuth(&group_min[i].min.1), group_max[i].max.0, p3(&group_max[i].max.1)), "—".into(),
-            "computed at the cylinder grid's points only: T_2 and T_3 mirror each other (y → \
-                −y), as the groups' mirror symmetry about the x axis requires; the 120° rotation symmetry holds for the equations (tests/physics.rs) but the square grid does not share it, and T_i varies slowly along the rim, so the grid minima need not sit 120° apart");
+        r.row(
+            &format!(
+                "where T_{} is least / largest (H = 0.25 m \
+            cylinder)",
+                i + 1
+            ),
+            "s_n^i / s_m of eq. (23)".into(),
+            format!(
+                "least {:.3} N at {} (azimuth {:.1}°); largest {:.3} N at \
+                {}",
+                group_min[i].min.0,
+                p3(&group_min[i].min.1),
+                azimuth(&group_min[i].min.1),
+                group_max[i].max.0,
+                p3(&group_max[i].max.1)
+            ),
+            "—".into(),
+            "computed at the cylinder grid's points only: T_2 and T_3 mirror \
+                each other (y → \
+                −y), as the groups' mirror symmetry about the x axis requires; \
+                the 120° rotation symmetry holds for the equations \
+                (tests/physics.rs) but the square grid does not share it, and T_i \
+                varies slowly along the rim, so the grid minima need not sit 120° \
+                apart",
+        );
     }
 }
 
@@ -226,10 +335,41 @@ fn accel_rows(r: &mut Report, m: &Model) {
             .fold(f64::NEG_INFINITY, f64::max)
     });
 
-    r.row("largest acceleration over the task, f_min = 10 N (Fig. \
-        9)", format!("{} m/s²", printed::A_MAX_FMIN), format!("{:.1} m/s² (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)", an25.max.0, an11.max.0, an_safe.max.0), rel(an25.max.0, printed::A_MAX_FMIN), &format!("eq. (24)–(27) evaluated exactly over reachable task points; taking the largest a_i^n over the groups instead of the least gives {:.1} m/s², still far from the printed value: no reading of the task or of eq. (27) tried reproduces it (the paper states neither its grid nor its task for Fig. 9)", an25_any.max.0));
-    r.row("least acceleration over the task, f_min = 10 N (Fig. \
-        9)", format!("{} m/s²", printed::A_MIN_FMIN), format!("{:.1} m/s² at {} (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)", an25.min.0, p3(&an25.min.1), an11.min.0, an_safe.min.0), rel(an25.min.0, printed::A_MIN_FMIN), "near p_max the spring force vanishes and the capability falls below g (negative where rest already violates f_min), so a positive least value of 50.4 m/s² ≈ 5.1 g cannot hold over a task that reaches p_max");
+    r.row(
+        "largest acceleration over the task, f_min = 10 N (Fig. \
+        9)",
+        format!("{} m/s²", printed::A_MAX_FMIN),
+        format!(
+            "{:.1} m/s² (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)",
+            an25.max.0, an11.max.0, an_safe.max.0
+        ),
+        rel(an25.max.0, printed::A_MAX_FMIN),
+        &format!(
+            "eq. (24)–(27) evaluated exactly over reachable task points; \
+            taking the largest a_i^n over the groups instead of the least \
+            gives {:.1} m/s², still far from the printed value: no reading of \
+            the task or of eq. (27) tried reproduces it (the paper states \
+            neither its grid nor its task for Fig. 9)",
+            an25_any.max.0
+        ),
+    );
+    r.row(
+        "least acceleration over the task, f_min = 10 N (Fig. \
+        9)",
+        format!("{} m/s²", printed::A_MIN_FMIN),
+        format!(
+            "{:.1} m/s² at {} (H = 0.25 m), {:.1} (eq. 11), {:.1} (clear of p_max)",
+            an25.min.0,
+            p3(&an25.min.1),
+            an11.min.0,
+            an_safe.min.0
+        ),
+        rel(an25.min.0, printed::A_MIN_FMIN),
+        "near p_max the spring force vanishes and the capability falls \
+            below g (negative where rest already violates f_min), so a \
+            positive least value of 50.4 m/s² ≈ 5.1 g cannot hold over a task \
+            that reaches p_max",
+    );
     r.row(
         "largest acceleration over the task, f_max = 280 N (Fig. 9)",
         format!("{} m/s²", printed::A_MAX_FMAX),
@@ -307,12 +447,37 @@ pub(super) fn run_rows(r: &mut Report, parts: &Parts, n: usize) {
         &parts.map,
     );
 
-    r.row("design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least \
-        T_max)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), format!("eq. (11) task: {}", opt(&sw[0])), "—".into(), "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 g: the task always touches p_max (docs/MODEL.md §7), where the spring share α = (L_s + S − |p|) ρ_i/3|p| vanishes: on the bottom rim, a task point on every grid, no k changes the tensions, so the design curve has no k for any L_s (optimum_exact is null; design_curve.csv gives the reason per L_s)");
-    r.row("design, H = 0.25 m task (the paper's final \
-        task)", format!("k = {} N/m, L_s = {} m", printed::K, printed::LS), opt(&sw[1]), "—".into(), "the same placement with the paper's fixed H: its rim reaches or passes p_max for small L_s; the sweep reports what remains");
-    r.row("design, envelope of the eq. (44) \
-        trajectory", "—".into(), opt(&sw[2]), "—".into(), "positions of eq. (44) as the task; the least T_max design that keeps T_min ≥ 10 N at 5 g in every direction along the path");
+    r.row(
+        "design (rule: T_min ≥ 10 N, H ≥ 0.25 m, least \
+        T_max)",
+        format!("k = {} N/m, L_s = {} m", printed::K, printed::LS),
+        format!("eq. (11) task: {}", opt(&sw[0])),
+        "—".into(),
+        "with the task of eq. (11) no spring can meet T_min ≥ f_min at 5 \
+            g: the task always touches p_max (docs/MODEL.md §7), where the \
+            spring share α = (L_s + S − |p|) ρ_i/3|p| vanishes: on the bottom \
+            rim, a task point on every grid, no k changes the tensions, so \
+            the design curve has no k for any L_s (optimum_exact is null; \
+            design_curve.csv gives the reason per L_s)",
+    );
+    r.row(
+        "design, H = 0.25 m task (the paper's final \
+        task)",
+        format!("k = {} N/m, L_s = {} m", printed::K, printed::LS),
+        opt(&sw[1]),
+        "—".into(),
+        "the same placement with the paper's fixed H: its rim reaches or \
+            passes p_max for small L_s; the sweep reports what remains",
+    );
+    r.row(
+        "design, envelope of the eq. (44) \
+        trajectory",
+        "—".into(),
+        opt(&sw[2]),
+        "—".into(),
+        "positions of eq. (44) as the task; the least T_max design that \
+            keeps T_min ≥ 10 N at 5 g in every direction along the path",
+    );
     let circle = match tp.jumps.iter().find(|x| x.velocity_jump.is_some()) {
         Some(vj) => format!(
             "velocity jump of {:.4} m/s at t = {} s (impulse {:.3} N·s)",
@@ -322,8 +487,15 @@ pub(super) fn run_rows(r: &mut Report, parts: &Parts, n: usize) {
         ),
         None => "no velocity jump".into(),
     };
-    r.row("eq. (44): circle \
-        start", "from rest at t = 0.6 s (implied)".into(), circle, "—".into(), "x = 0.2 cos(5π(t−0.6)/2), y = 0.2 sin(…) starts at 0.2 · 5π/2 m/s; finite cable tensions cannot make it");
+    r.row(
+        "eq. (44): circle \
+        start",
+        "from rest at t = 0.6 s (implied)".into(),
+        circle,
+        "—".into(),
+        "x = 0.2 cos(5π(t−0.6)/2), y = 0.2 sin(…) starts at 0.2 · 5π/2 \
+            m/s; finite cable tensions cannot make it",
+    );
     let peak_a = tp
         .jumps
         .iter()
@@ -337,7 +509,8 @@ pub(super) fn run_rows(r: &mut Report, parts: &Parts, n: usize) {
             peak_a / 9.81
         ),
         rel(peak_a, 49.05),
-        "0.1 (10π)² = 98.7 m/s²: the paper's test trajectory asks twice its design acceleration",
+        "0.1 (10π)² = 98.7 m/s²: the paper's test trajectory asks twice \
+            its design acceleration",
     );
     r.row(
         "eq. (44): cable driving forces (Fig. 10)",
@@ -359,13 +532,15 @@ pub(super) fn run_rows(r: &mut Report, parts: &Parts, n: usize) {
                 .as_ref()
                 .map_or("null".into(), |f| jnum(f.t));
             format!(
-                "least {:.2} N at t = {:.3} s, largest {:.2} N at t = {:.3} s; first violation \
+                "least {:.2} N at t = {:.3} s, largest {:.2} N at t = {:.3} s; \
+                    first violation \
             of f_min at t = {first} s",
                 least.value, least.t, peak.value, peak.t
             )
         },
         "—".into(),
-        "inverse dynamics of eq. (42) with m_r = 0; forward dynamics reproduces the \
+        "inverse dynamics of eq. (42) with m_r = 0; forward dynamics \
+            reproduces the \
         path to < 1e-6 m on each smooth stretch",
     );
     if let Some(rows) = &td.waypoint_lengths {
@@ -378,12 +553,31 @@ pub(super) fn run_rows(r: &mut Report, parts: &Parts, n: usize) {
                 )
             })
             .collect();
-        r.row("group lengths ρ_1..3 at N0…N6 (Fig. \
-            13)", "plotted only, no numbers".into(), l.join("; ") + " m", "—".into(), "inverse kinematics eq. (5); Table 2 says six points N_h (h = 1…6) but lists seven, N0…N6");
+        r.row(
+            "group lengths ρ_1..3 at N0…N6 (Fig. \
+            13)",
+            "plotted only, no numbers".into(),
+            l.join("; ") + " m",
+            "—".into(),
+            "inverse kinematics eq. (5); Table 2 says six points N_h (h = 1…6) \
+                but lists seven, N0…N6",
+        );
     }
     let vols = &map.results.volumes_m3;
-    r.row("reachable workspace (Fig. \
-        4–5)", "shape only".into(), format!("{:.4} m³ reachable, {:.4} m³ statically feasible, {:.4} m³ feasible at 5 g (grid {n}³)", vols.reachable, vols.static_feasible.unwrap_or(f64::NAN), vols.feasible), "—".into(), "spring range, ±45° swing and T_i > 0 at rest (docs/MODEL.md §3)");
+    r.row(
+        "reachable workspace (Fig. \
+        4–5)",
+        "shape only".into(),
+        format!(
+            "{:.4} m³ reachable, {:.4} m³ statically feasible, {:.4} m³ \
+            feasible at 5 g (grid {n}³)",
+            vols.reachable,
+            vols.static_feasible.unwrap_or(f64::NAN),
+            vols.feasible
+        ),
+        "—".into(),
+        "spring range, ±45° swing and T_i > 0 at rest (docs/MODEL.md §3)",
+    );
 }
 
 /// Stage 4: The misprints the table does not list, what the requirements admit, the figures.
@@ -392,21 +586,34 @@ pub(super) fn closing_sections(r: &mut Report, parts: &Parts) {
 
     let _ = writeln!(r.text, "\n## Other misprints and inconsistencies found\n");
     for line in [
-        "eq. (18) divides by 6p and halves U⁻¹(maε − mg) — the tension of one cable t = T_i/2 — \
-            while eq. (19) and everything after use the group tension T_i with 3p; eq. (19) also has the wrong sign in front of its last term (docs/MODEL.md §4).",
-        "eq. (20), second line: the largest tension has `mg` where `ma` belongs (docs/MODEL.md \
+        "eq. (18) divides by 6p and halves U⁻¹(maε − mg) — the tension of \
+            one cable t = T_i/2 — \
+            while eq. (19) and everything after use the group tension T_i \
+            with 3p; eq. (19) also has the wrong sign in front of its last \
+            term (docs/MODEL.md §4).",
+        "eq. (20), second line: the largest tension has `mg` where `ma` \
+            belongs (docs/MODEL.md \
             §4).",
-        "eq. (29) gives the kinetic energy (m + m_r/l²) v²/2 but eq. (31) and (42) use m + \
-            m_r/l; neither is dimensionally a mass unless m_r is a moment of inertia about O (kg·m²), while eq. (30) uses m_r as a mass. No value of m_r is given; wsmap defaults to m_r = 0.",
-        "eq. (34): the virtual work of the cables is written T_1δx + T_2δx + T_3δx; it is Σ T_i \
+        "eq. (29) gives the kinetic energy (m + m_r/l²) v²/2 but eq. (31) \
+            and (42) use m + \
+            m_r/l; neither is dimensionally a mass unless m_r is a moment of \
+            inertia about O (kg·m²), while eq. (30) uses m_r as a mass. No \
+            value of m_r is given; wsmap defaults to m_r = 0.",
+        "eq. (34): the virtual work of the cables is written T_1δx + T_2δx \
+            + T_3δx; it is Σ T_i \
             u_i · δq, which is what eq. (36)–(40) then use (U_j T).",
         "eq. (40) divides by δy and writes U_2 T; it is δz and U_3 T.",
-        "eq. (41): the lower bound N_l = −l cos(π/4)[1 1 1]ᵀ allows z down to −0.71 l, i.e. \
-            above the base; the swing and spring limits give p_min cos 45° ≤ z ≤ p_max.",
-        "eq. (23) places s_n^2 and s_n^3 outside the task cylinder and breaks the groups' 120° \
+        "eq. (41): the lower bound N_l = −l cos(π/4)[1 1 1]ᵀ allows z down \
+            to −0.71 l, i.e. \
+            above the base; the swing and spring limits give p_min cos 45° ≤ \
+            z ≤ p_max.",
+        "eq. (23) places s_n^2 and s_n^3 outside the task cylinder and \
+            breaks the groups' 120° \
             symmetry (table above).",
-        "The chosen design's T_min = 10 N at 5 g contradicts eq. (14) at any task point with \
-            |p| = p_max, which the task of eq. (11) always contains (docs/MODEL.md §7).",
+        "The chosen design's T_min = 10 N at 5 g contradicts eq. (14) at \
+            any task point with \
+            |p| = p_max, which the task of eq. (11) always contains \
+            (docs/MODEL.md §7).",
     ] {
         let _ = writeln!(r.text, "- {line}");
     }
@@ -417,7 +624,8 @@ pub(super) fn closing_sections(r: &mut Report, parts: &Parts) {
     let _ = writeln!(
         r.text,
         "\nEach sweep folder holds `sweep.csv`, `summary.json` and the \
-        contour maps; the \"why\" of an infeasible task is in `map/summary.json`.\n"
+        contour maps; the \"why\" of an infeasible task is in \
+            `map/summary.json`.\n"
     );
     let _ = writeln!(r.text, "## Figures\n");
     for (fig, what, file) in [
