@@ -74,8 +74,10 @@ impl BenchPlan {
         }
         if repeat > BENCH_MAX_REPEAT {
             return Err(Error::input(format!(
-                "bench: --repeat {repeat}: at most {BENCH_MAX_REPEAT} (each repeat runs every \
-                    sub-benchmark; the best of {BENCH_MAX_REPEAT} is as good as a timing gets)"
+                "bench: --repeat {repeat}: at most {BENCH_MAX_REPEAT} (each repeat \
+                    runs every \
+                    sub-benchmark; the best of {BENCH_MAX_REPEAT} is as good as a \
+                    timing gets)"
             )));
         }
         // Exact and sampled bounds on each of two backends, then the fixed sub-benchmarks.
@@ -83,8 +85,10 @@ impl BenchPlan {
         let work = per_repeat * repeat as f64;
         if work > BENCH_MAX_WORK {
             return Err(Error::input(format!(
-                "bench: --candidates {candidates} × --grid {grid}³ × --repeat {repeat}: {} \
-                    candidate-positions with both backends and the fixed sub-benchmarks, at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)",
+                "bench: --candidates {candidates} × --grid {grid}³ × --repeat \
+                    {repeat}: {} \
+                    candidate-positions with both backends and the fixed \
+                    sub-benchmarks, at most {BENCH_MAX_WORK:e} (minutes on a fast GPU)",
                 crate::io::readable(work)
             )));
         }
@@ -365,7 +369,8 @@ fn robot_bench(plan: &BenchPlan) -> Result<RobotBench> {
     for mut be in backends(&plan.run)? {
         if be.info().kind == crate::backend::BackendKind::Gpu && anchors.len() > max {
             skipped.push(format!(
-                "{}: skipped, its kernel holds at most {max} cables and this robot has {}",
+                "{}: skipped, its kernel holds at most {max} cables and this robot \
+                    has {}",
                 be.info().name,
                 anchors.len()
             ));
@@ -449,7 +454,8 @@ fn robot_sweep_bench(cfg: &Config, repeat: usize) -> Result<RobotSweepBench> {
 /// The lines `wsmap bench --config FILE` prints for a general robot.
 fn print_robot(r: &RobotBench) -> Result<()> {
     crate::ui::stdout(format!(
-        "general robot from the config: {} cables{}, {} poses over the box [{:.3}, {:.3}] x \
+        "general robot from the config: {} cables{}, {} poses over the box \
+            [{:.3}, {:.3}] x \
             [{:.3}, {:.3}] x [{:.3}, {:.3}] m",
         r.cables,
         if r.leg { " and the leg" } else { "" },
@@ -472,10 +478,18 @@ fn print_robot(r: &RobotBench) -> Result<()> {
     }
     if let Some(s) = &r.sweep {
         crate::ui::stdout(format!(
-            "leg design sweep (CPU, {} task, grid {}, {} L_s values): rows from the lines at 64 \
-                / 4096 k values {:.4} / {:.4} s (ratio {:.2}); brute force at 64 k values {:.4} s ({:.1}x the lines)",
-            s.task, s.grid, s.ls_values, s.lines_seconds[0], s.lines_seconds[1], s.lines_ratio,
-            s.brute_seconds_at_64, s.brute_seconds_at_64 / s.lines_seconds[0]
+            "leg design sweep (CPU, {} task, grid {}, {} L_s values): rows \
+                from the lines at 64 \
+                / 4096 k values {:.4} / {:.4} s (ratio {:.2}); brute force at 64 \
+                k values {:.4} s ({:.1}x the lines)",
+            s.task,
+            s.grid,
+            s.ls_values,
+            s.lines_seconds[0],
+            s.lines_seconds[1],
+            s.lines_ratio,
+            s.brute_seconds_at_64,
+            s.brute_seconds_at_64 / s.lines_seconds[0]
         ))?;
     }
     Ok(())
@@ -522,7 +536,8 @@ const CUBE: [(f64, f64, f64); 8] = [
 ];
 
 /// The tension distribution of the camera (2 kg, f ∈ [5, 400] N, as examples/cable_camera.toml)
-/// and the cube (1 kg, f ∈ [10, 150] N, as examples/box8.toml) along a horizontal circle of radius 0.4 m at z = 1 m, one turn in 4 s (0.99 m/s² inwards), 2000
+/// and the cube (1 kg, f ∈ [10, 150] N, as examples/box8.toml) along a horizontal circle of radius
+/// 0.4 m at z = 1 m, one turn in 4 s (0.99 m/s² inwards), 2000
 /// samples.
 fn tension_bench(repeat: usize) -> Vec<TensionBench> {
     use crate::physics::cables::cable_units;
@@ -644,7 +659,8 @@ fn cable_bench(be: &mut dyn Backend, grid: &Grid, repeat: usize) -> Result<Vec<C
 fn print_table(s: &BenchSummary) -> Result<()> {
     let (w, design, rows) = (&s.workload, &s.design, &s.results);
     crate::ui::stdout(format!(
-        "workload: {} candidates x {} positions ({}^3 grid), exact bounds and {} sampled \
+        "workload: {} candidates x {} positions ({}^3 grid), exact bounds \
+            and {} sampled \
             directions, best of {}",
         w.candidates, w.positions, w.grid[0], w.sampled_directions, w.repeat
     ))?;
@@ -675,24 +691,44 @@ fn print_table(s: &BenchSummary) -> Result<()> {
         ))?;
     }
     crate::ui::stdout(format!(
-        "design (CPU, inscribed task, grid {}, {} L_s values): exact curve {:.4} s ({:.2} ms \
-            per L_s, {:.3e} task positions/s); sweep rows at {} / {} k values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} s (ratio {:.2})",
-        design.grid, design.ls_values, design.curve_seconds, 1e3 * design.curve_seconds_per_ls,
-        design.curve_positions_per_s, design.k_values[0], design.k_values[1],
-        design.lines_seconds[0], design.lines_seconds[1], design.lines_ratio,
-        design.brute_seconds[0], design.brute_seconds[1], design.brute_ratio,
+        "design (CPU, inscribed task, grid {}, {} L_s values): exact curve \
+            {:.4} s ({:.2} ms \
+            per L_s, {:.3e} task positions/s); sweep rows at {} / {} k \
+            values: lines {:.4} / {:.4} s (ratio {:.2}), brute {:.4} / {:.4} \
+            s (ratio {:.2})",
+        design.grid,
+        design.ls_values,
+        design.curve_seconds,
+        1e3 * design.curve_seconds_per_ls,
+        design.curve_positions_per_s,
+        design.k_values[0],
+        design.k_values[1],
+        design.lines_seconds[0],
+        design.lines_seconds[1],
+        design.lines_ratio,
+        design.brute_seconds[0],
+        design.brute_seconds[1],
+        design.brute_ratio,
     ))?;
     for t in &s.tensions {
         crate::ui::stdout(format!(
-            "general robot, {} cables, least 2-norm tensions along a circle (f64 CPU, {} of {} \
-                samples solvable): {:.3e} samples/s with the previous active set ({} hit), {:.3e} samples/s with a QP at every sample ({:.0}x)",
-            t.cables, t.solved, t.samples, t.warm_start_per_s, t.warm_start_hits, t.qp_every_sample_per_s,
+            "general robot, {} cables, least 2-norm tensions along a circle \
+                (f64 CPU, {} of {} \
+                samples solvable): {:.3e} samples/s with the previous active set \
+                ({} hit), {:.3e} samples/s with a QP at every sample ({:.0}x)",
+            t.cables,
+            t.solved,
+            t.samples,
+            t.warm_start_per_s,
+            t.warm_start_hits,
+            t.qp_every_sample_per_s,
             t.warm_start_per_s / t.qp_every_sample_per_s
         ))?;
     }
     for c in &s.cables {
         crate::ui::stdout(format!(
-            "general robot, {} cables, exact test (hyperplane shifting), {}: {} poses in {:.4} \
+            "general robot, {} cables, exact test (hyperplane shifting), {}: \
+                {} poses in {:.4} \
                 s = {:.3e} poses/s",
             c.cables, c.backend, c.poses, c.seconds, c.poses_per_s
         ))?;
@@ -790,8 +826,10 @@ pub fn devices(json_out: bool) -> Result<()> {
     }
     for a in &list {
         crate::ui::stdout(format!(
-            "{}\n  backend {}, type {}, driver {} {}\n  shader_f64 {}, max storage binding {} \
-                B, max buffer {} B, max workgroups/dim {}, max invocations/workgroup {}",
+            "{}\n  backend {}, type {}, driver {} {}\n  shader_f64 {}, max \
+                storage binding {} \
+                B, max buffer {} B, max workgroups/dim {}, max \
+                invocations/workgroup {}",
             a["name"].as_str().unwrap_or("?"),
             a["backend"].as_str().unwrap_or("?"),
             a["device_type"].as_str().unwrap_or("?"),

@@ -18,7 +18,8 @@ use std::path::PathBuf;
 #[command(
     name = "wsmap",
     version,
-    about = "Workspace maps and spring design for the 3T cable-driven parallel robot of ZHU et \
+    about = "Workspace maps and spring design for the 3T cable-driven parallel \
+        robot of ZHU et \
         al. 2021",
     args_conflicts_with_subcommands = true
 )]
@@ -33,7 +34,8 @@ pub struct Cli {
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Map one design's workspace (the default command): PNG slices, .npy/.vti fields, summary.json.
+    /// Map one design's workspace (the default command): PNG slices, .npy/.vti fields,
+    /// summary.json.
     Map(MapArgs),
     /// Evaluate tensions, acceleration capability and flags at positions read from a CSV file.
     Eval(EvalArgs),
@@ -172,7 +174,8 @@ impl CommonModelArgs {
 /// comma list or `a..=b` with `--NAME-num`/`--NAME-step` — and several values make it an axis
 /// of the design space (`sweep::space`).
 macro_rules! sweep_model_args {
-    ($($param:ident: $field:ident, $num:ident, $step:ident, $flag:literal, $unit:literal, $help:literal;)*) => {
+    ($($param:ident: $field:ident, $num:ident, $step:ident, $flag:literal, $unit:literal,
+        $help:literal;)*) => {
         /// [`CommonModelArgs`] for `wsmap sweep`: every number may be several values.
         #[derive(Debug, Clone, Args)]
         pub struct SweepModelArgs {
@@ -209,7 +212,9 @@ macro_rules! sweep_model_args {
         impl SweepModelArgs {
             /// The configuration file, and each flag given as an axis request (one value
             /// included: the request layer sets it, several make an axis).
-            pub fn request(&self) -> (crate::request::ModelRequest, Vec<crate::request::AxisRequest>) {
+            pub fn request(
+                &self,
+            ) -> (crate::request::ModelRequest, Vec<crate::request::AxisRequest>) {
                 let model = crate::request::ModelRequest {
                     config: self.config.clone().map(crate::request::ConfigSource::File),
                     ..Default::default()
@@ -232,20 +237,34 @@ macro_rules! sweep_model_args {
 }
 
 sweep_model_args! {
-    BaseRadius: base_radius, base_radius_num, base_radius_step, "base-radius", "m", "Base circle radius R, m [default 0.3].";
-    PlatformRadius: platform_radius, platform_radius_num, platform_radius_step, "platform-radius", "m", "Platform radius r, m [default 0.1].";
-    RodLength: rod_length, rod_length_num, rod_length_step, "rod-length", "m", "Guide rod length S, m [default 0.4].";
+    BaseRadius: base_radius, base_radius_num, base_radius_step, "base-radius", "m",
+        "Base circle radius R, m [default 0.3].";
+    PlatformRadius: platform_radius, platform_radius_num, platform_radius_step,
+        "platform-radius", "m",
+        "Platform radius r, m [default 0.1].";
+    RodLength: rod_length, rod_length_num, rod_length_step, "rod-length", "m",
+        "Guide rod length S, m [default 0.4].";
     Mass: mass, mass_num, mass_step, "mass", "kg", "Platform mass m, kg [default 0.6].";
-    Gravity: gravity, gravity_num, gravity_step, "gravity", "m/s²", "Gravitational acceleration g, m/s² [default 9.81].";
-    SwingLimitDeg: swing_limit, swing_limit_num, swing_limit_step, "swing-limit", "deg", "Leg swing limit from the z axis, degrees [default 45].";
-    CompressionLimit: compression_limit, compression_limit_num, compression_limit_step, "compression-limit", "fraction", "Largest spring compression, fraction of L_s [default 0.5].";
+    Gravity: gravity, gravity_num, gravity_step, "gravity", "m/s²",
+        "Gravitational acceleration g, m/s² [default 9.81].";
+    SwingLimitDeg: swing_limit, swing_limit_num, swing_limit_step, "swing-limit", "deg",
+        "Leg swing limit from the z axis, degrees [default 45].";
+    CompressionLimit: compression_limit, compression_limit_num, compression_limit_step,
+        "compression-limit", "fraction",
+        "Largest spring compression, fraction of L_s [default 0.5].";
     Accel: accel, accel_num, accel_step, "accel", "A",
-        "Acceleration magnitude required in every direction: `5g` or m/s²; `3g,5g` or `1g..=5g` sweep it [default 5g].";
+        "Acceleration magnitude required in every direction: `5g` or m/s²; \
+            `3g,5g` or `1g..=5g` sweep it [default 5g].";
     Fmin: fmin, fmin_num, fmin_step, "fmin", "N", "Least group tension f_min, N [default 10].";
     Fmax: fmax, fmax_num, fmax_step, "fmax", "N", "Largest group tension f_max, N [default: none].";
-    AnchorScale: anchor_scale, anchor_scale_num, anchor_scale_step, "anchor-scale", "factor", "A mechanism file's anchors scaled about the base centre [default 1].";
-    AnchorScaleXy: anchor_scale_xy, anchor_scale_xy_num, anchor_scale_xy_step, "anchor-scale-xy", "factor", "A mechanism file's anchors scaled in x and y only [default 1].";
-    AnchorScaleZ: anchor_scale_z, anchor_scale_z_num, anchor_scale_z_step, "anchor-scale-z", "factor", "A mechanism file's anchors scaled in z only [default 1].";
+    AnchorScale: anchor_scale, anchor_scale_num, anchor_scale_step, "anchor-scale", "factor",
+        "A mechanism file's anchors scaled about the base centre [default 1].";
+    AnchorScaleXy: anchor_scale_xy, anchor_scale_xy_num, anchor_scale_xy_step,
+        "anchor-scale-xy", "factor",
+        "A mechanism file's anchors scaled in x and y only [default 1].";
+    AnchorScaleZ: anchor_scale_z, anchor_scale_z_num, anchor_scale_z_step,
+        "anchor-scale-z", "factor",
+        "A mechanism file's anchors scaled in z only [default 1].";
 }
 
 /// `--backend`'s values, with the help `wsmap --help` shows for each.
@@ -282,7 +301,8 @@ impl clap::ValueEnum for Method {
         Some(match self {
             Method::Auto => V::new("auto").help("`lines` on the CPU backend, `brute` on the GPU"),
             Method::Lines => V::new("lines").help(
-                "From the per-position lines in k: cost flat in the number of k values (f64, host)",
+                "From the per-position lines in k: cost flat in the number of k \
+                    values (f64, host)",
             ),
             Method::Brute => {
                 V::new("brute").help("Every (k, L_s) pair evaluated and reduced on the backend")

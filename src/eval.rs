@@ -96,8 +96,10 @@ impl EvalPlan {
 /// The refusal of an orientation for a platform that only translates.
 pub fn not_rigid(what: &str) -> Error {
     Error::input(format!(
-        "{what}: this robot's platform only translates (no cable has an attach point), so it \
-            has no orientation; orientations apply to a rigid platform (docs/MODEL.md §11)"
+        "{what}: this robot's platform only translates (no cable has an \
+            attach point), so it \
+            has no orientation; orientations apply to a rigid platform \
+            (docs/MODEL.md §11)"
     ))
 }
 
@@ -222,7 +224,8 @@ pub fn resolve_poses(
     let orientations = match (rpy, plan.orientation) {
         (Some(_), Some(_)) => {
             return Err(Error::input(format!(
-                "--orientation and the roll,pitch,yaw columns of {}: give one (the columns \
+                "--orientation and the roll,pitch,yaw columns of {}: give one (the \
+                    columns \
                     orient each position, the flag every one)",
                 plan.points.display()
             )))
@@ -358,14 +361,16 @@ pub fn run(plan: &EvalPlan) -> Result<()> {
     if singular > 0 {
         let why = match r.general {
             Some(_) if !r.orientations.is_empty() => "an attach point on its anchor, or \
-                cable wrenches that do not span the six-dimensional wrench space; their \
+                cable wrenches that do not span the six-dimensional wrench space; \
+                their \
                 accel_max is NaN"
                 .to_string(),
             Some(_) => "on an anchor, or every cable in one plane; their accel_max is \
                 NaN"
             .to_string(),
             None => format!(
-                "|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, e.g. on the \
+                "|p| = 0, on a winch point, or |det U| < {:e}: cables coplanar, \
+                    e.g. on the \
                     base plane z = 0; their tension fields are NaN",
                 crate::physics::DET_EPS
             ),

@@ -85,8 +85,10 @@ impl ModelRequest {
             ] {
                 if given {
                     eprintln!(
-                        "wsmap: warning: {flag}: this robot's cables are given by their anchors \
-                            (mechanism.cable) and meet at the platform centre, so {flag} changes nothing"
+                        "wsmap: warning: {flag}: this robot's cables are given by their \
+                            anchors \
+                            (mechanism.cable) and meet at the platform centre, so {flag} \
+                            changes nothing"
                     );
                 }
             }
@@ -123,7 +125,8 @@ impl ModelRequest {
         c.validate()?;
         if !c.cables.has_leg() && (k.is_some() || ls.is_some()) {
             eprintln!(
-                "wsmap: warning: --k/--ls: this robot has no leg (mechanism.leg = false), so \
+                "wsmap: warning: --k/--ls: this robot has no leg (mechanism.leg = \
+                    false), so \
                     the spring design changes nothing"
             );
         }
@@ -155,7 +158,8 @@ impl DirectionsRequest {
         let capped = |d: Vec<Vec3>, what: String| {
             if d.len() > MAX_DIRECTIONS {
                 return Err(Error::input(format!(
-                    "{what}: {} directions, more than the {MAX_DIRECTIONS} a run takes (exact \
+                    "{what}: {} directions, more than the {MAX_DIRECTIONS} a run takes \
+                        (exact \
                         bounds need none: --dirs exact)",
                     d.len()
                 )));
@@ -182,8 +186,10 @@ impl DirectionsRequest {
 fn fibonacci(n: usize, text: &str) -> Result<Directions> {
     if n > MAX_DIRECTIONS {
         return Err(Error::input(format!(
-            "--dirs {n}: the directions alone would need {:.1} GiB of memory, and every \
-                position would take {n} dot products; at most {MAX_DIRECTIONS} (exact bounds need none: --dirs exact)",
+            "--dirs {n}: the directions alone would need {:.1} GiB of memory, \
+                and every \
+                position would take {n} dot products; at most {MAX_DIRECTIONS} \
+                (exact bounds need none: --dirs exact)",
             n as f64 * 40.0 / (1u64 << 30) as f64
         )));
     }
@@ -300,7 +306,8 @@ impl EvalRequest {
 pub fn parse_orientation(text: &str, what: &str) -> Result<Orientation> {
     let bad = |why: &str| {
         Error::input(format!(
-            "{what} `{text}`: {why} (write roll,pitch,yaw in degrees, e.g. 0,10,-30)"
+            "{what} `{text}`: {why} (write roll,pitch,yaw in degrees, e.g. \
+                0,10,-30)"
         ))
     };
     let v: Vec<f64> = text
@@ -589,8 +596,10 @@ impl BenchRequest {
         let config = self.model.config(self.k, self.ls)?;
         if !config.cables.is_square() && (self.candidates.is_some() || self.dirs.is_some()) {
             return Err(Error::input(
-                "--candidates/--dirs: they size the three-group workload; a general cable \
-                    robot's bench times its exact test over --grid³ poses (and, with a leg, its design sweep)",
+                "--candidates/--dirs: they size the three-group workload; a \
+                    general cable \
+                    robot's bench times its exact test over --grid³ poses (and, with \
+                    a leg, its design sweep)",
             ));
         }
         crate::bench::BenchPlan::new(

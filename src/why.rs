@@ -81,7 +81,8 @@ pub fn unreachable_reason(cfg: &Config, p: &Vec3) -> String {
     }
     if !in_spring_range(m, d, e.leg) {
         return format!(
-            "leg |p| = {:.4} m is longer than p_max = L_s + S = {pmax:.4} m (spring \
+            "leg |p| = {:.4} m is longer than p_max = L_s + S = {pmax:.4} m \
+                (spring \
             would be stretched)",
             e.leg
         );
@@ -125,14 +126,27 @@ fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Find
     let (pmin, pmax) = (design.leg_min(mech), design.leg_max(mech));
     let mut reason = if lower {
         format!(
-            "group {} would need T = {:.3} N < f_min = {} N: at rest it carries {t0:.3} N \
-                (spring share {:.3} N of F_k = {fk:.3} N, weight term {:.3} N), and accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) removes {:.3} N",
-            i + 1, vals[i], req.fmin, fk * terms.share[i], -terms.weight[i], eps.x, eps.y, eps.z, -inertial
+            "group {} would need T = {:.3} N < f_min = {} N: at rest it \
+                carries {t0:.3} N \
+                (spring share {:.3} N of F_k = {fk:.3} N, weight term {:.3} N), \
+                and accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) \
+                removes {:.3} N",
+            i + 1,
+            vals[i],
+            req.fmin,
+            fk * terms.share[i],
+            -terms.weight[i],
+            eps.x,
+            eps.y,
+            eps.z,
+            -inertial
         )
     } else {
         format!(
-            "group {} would need T = {:.3} N > f_max = {} N: at rest it carries {t0:.3} N and \
-                accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) adds {:.3} N",
+            "group {} would need T = {:.3} N > f_max = {} N: at rest it \
+                carries {t0:.3} N and \
+                accelerating at {a:.4} m/s² along ε = ({:.3}, {:.3}, {:.3}) adds \
+                {:.3} N",
             i + 1,
             vals[i],
             req.fmax.unwrap_or(f64::NAN),
@@ -145,16 +159,27 @@ fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Find
     if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) && a <= mech.gravity {
         // No acceleration beyond g is asked: the limit is the rest tension itself.
         reason.push_str(&format!(
-            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = \
-                {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push the cables only hold up the platform's weight (m g = {:.3} N shared by the three groups), so a group's tension cannot reach f_min = {} N there, whatever the acceleration a = {a:.4} m/s² ≤ g asks",
+            ". Physical limit: |p| = {:.4} m is at or near the spring's free \
+                length p_max = \
+                {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the \
+                spring's push the cables only hold up the platform's weight (m g \
+                = {:.3} N shared by the three groups), so a group's tension \
+                cannot reach f_min = {} N there, whatever the acceleration a = \
+                {a:.4} m/s² ≤ g asks",
             geom.leg,
             mech.mass * mech.gravity,
             req.fmin
         ));
     } else if lower && pmax - geom.leg <= 0.05 * (pmax - pmin) {
         reason.push_str(&format!(
-            ". Physical limit: |p| = {:.4} m is at or near the spring's free length p_max = \
-                {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the spring's push every cable pulls towards the base (upwards) and only gravity pulls down, so no downward acceleration larger than g = {} m/s² can be produced there (a = {a:.4} m/s² is asked in every direction); the task cylinder of eq. (11) touches p_max at its bottom rim",
+            ". Physical limit: |p| = {:.4} m is at or near the spring's free \
+                length p_max = \
+                {pmax:.4} m, where F_k = k (p_max − |p|) ≈ 0. Without the \
+                spring's push every cable pulls towards the base (upwards) and \
+                only gravity pulls down, so no downward acceleration larger than \
+                g = {} m/s² can be produced there (a = {a:.4} m/s² is asked in \
+                every direction); the task cylinder of eq. (11) touches p_max at \
+                its bottom rim",
             geom.leg, mech.gravity
         ));
     }

@@ -120,8 +120,10 @@ impl OrientationSet {
         let [r, p, y] = base.rpy_deg.map(crate::io::num);
         Ok(OrientationSet {
             rule: format!(
-                "total-orientation workspace: every orientation tilted by 0, {h}° and {d}° about \
-                    8 horizontal axes 45° apart (17 orientations) from roll {r}°, pitch {p}°, \
+                "total-orientation workspace: every orientation tilted by 0, {h}° \
+                    and {d}° about \
+                    8 horizontal axes 45° apart (17 orientations) from roll {r}°, \
+                    pitch {p}°, \
                     yaw {y}°; feasible where all are, accel_max the least",
                 h = crate::io::num(deg / 2.0),
                 d = crate::io::num(deg)
@@ -137,7 +139,8 @@ impl OrientationSet {
         let rows = crate::io::points::parse_columns(f, &name, ["roll", "pitch", "yaw"])?;
         if rows.is_empty() || rows.len() > MAX_ORIENTATIONS {
             return Err(Error::input(format!(
-                "--orientations {name}: {} orientations; give between 1 and {MAX_ORIENTATIONS}",
+                "--orientations {name}: {} orientations; give between 1 and \
+                    {MAX_ORIENTATIONS}",
                 rows.len()
             )));
         }
@@ -150,7 +153,8 @@ impl OrientationSet {
         }
         Ok(OrientationSet {
             rule: format!(
-                "total-orientation workspace over the {} orientations of {name}; feasible \
+                "total-orientation workspace over the {} orientations of {name}; \
+                    feasible \
                     where all are, accel_max the least",
                 rows.len()
             ),
@@ -295,8 +299,10 @@ fn coarse_box_warning(
     if let Some(a) = coarse {
         let r = crate::io::readable;
         crate::ui::Log::new(run.quiet).warn(format!(
-            "--box with --grid {n}: grid points {} m apart along {}, more than the robot's own \
-                box spans ({} m): the volumes and slices count a handful of points; use a smaller box or more points",
+            "--box with --grid {n}: grid points {} m apart along {}, more than \
+                the robot's own \
+                box spans ({} m): the volumes and slices count a handful of \
+                points; use a smaller box or more points",
             r((hi[a] - lo[a]) / (n - 1) as f64),
             ["x", "y", "z"][a],
             r(rhi[a] - rlo[a])
@@ -334,7 +340,8 @@ pub fn parse_box(text: &str) -> Result<([f64; 3], [f64; 3])> {
     for (k, name) in ["x", "y", "z"].iter().enumerate() {
         if v[2 * k + 1] <= v[2 * k] {
             return Err(Error::input(format!(
-                "--box `{text}`: {name} from {} to {} is empty (the second must be larger)",
+                "--box `{text}`: {name} from {} to {} is empty (the second must be \
+                    larger)",
                 v[2 * k],
                 v[2 * k + 1]
             )));
@@ -343,7 +350,8 @@ pub fn parse_box(text: &str) -> Result<([f64; 3], [f64; 3])> {
     let volume = (v[1] - v[0]) * (v[3] - v[2]) * (v[5] - v[4]);
     if volume > BOX_MAX_VOLUME {
         return Err(Error::input(format!(
-            "--box `{text}`: spans {} m³, more than {BOX_MAX_VOLUME:e} m³ (a cube 1 km on a \
+            "--box `{text}`: spans {} m³, more than {BOX_MAX_VOLUME:e} m³ (a \
+                cube 1 km on a \
                 side, beyond any cable robot); give the region to map",
             crate::io::readable(volume)
         )));
@@ -473,8 +481,10 @@ pub fn write(
         command: "map".into(),
         schema: crate::schema::MAP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
-        model: "three cable groups (or three anchors) and the spring leg: the square case, \
-            unique tensions in closed form, exact and sampled bounds (docs/MODEL.md §2–7)"
+        model: "three cable groups (or three anchors) and the spring leg: the \
+            square case, \
+            unique tensions in closed form, exact and sampled bounds \
+            (docs/MODEL.md §2–7)"
             .into(),
         inputs: MapInputs {
             config: cfg.clone(),

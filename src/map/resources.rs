@@ -78,12 +78,16 @@ pub fn check_resources(
     if let Some((dir, free)) = dir.and_then(|d| free_space(d).map(|f| (d, f))) {
         if files > free {
             return Err(Error::input(format!(
-                "--grid {n}: the map's files need about {} (the meshes and 3-D views {} of it; \
-                    --mesh none leaves the meshes out) and only {} is free on the file system of {}",
+                "--grid {n}: the map's files need about {} (the meshes and 3-D \
+                    views {} of it; \
+                    --mesh none leaves the meshes out) and only {} is free on the \
+                    file system of {}",
                 crate::io::size(files as f64),
                 crate::io::size(solids as f64),
                 crate::io::size(free as f64),
-                std::fs::canonicalize(dir).unwrap_or(dir.to_path_buf()).display()
+                std::fs::canonicalize(dir)
+                    .unwrap_or(dir.to_path_buf())
+                    .display()
             )));
         }
     }

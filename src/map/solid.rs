@@ -170,8 +170,14 @@ pub fn write(
             views: files,
             view_azimuths_deg: azimuths,
             view_renderer: renderer,
-            note: "the isosurfaces of the continuous margins (docs/MODEL.md §3), between grid \
-                points where a margin crosses zero; closed (capped on the faces of the grid's cells where a workspace meets the box), outward, one connected component after another; metres, wsmap's frame (z down): (x, y, z) → (x, −y, −z) turns it z up; volume_m3 by the divergence theorem, voxel_volume_m3 = points inside × cell volume".into(),
+            note: "the isosurfaces of the continuous margins (docs/MODEL.md §3), \
+                between grid \
+                points where a margin crosses zero; closed (capped on the faces \
+                of the grid's cells where a workspace meets the box), outward, \
+                one connected component after another; metres, wsmap's frame (z \
+                down): (x, y, z) → (x, −y, −z) turns it z up; volume_m3 by the \
+                divergence theorem, voxel_volume_m3 = points inside × cell volume"
+                .into(),
         },
         volumes,
     ))

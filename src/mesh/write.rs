@@ -80,8 +80,12 @@ pub fn stl(out: &mut impl Write, mesh: &Mesh, name: &str) -> std::io::Result<()>
 pub fn ply(out: &mut impl Write, mesh: &Mesh, name: &str) -> std::io::Result<()> {
     let tris = mesh.sorted_triangles();
     let head = format!(
-        "ply\nformat binary_little_endian 1.0\ncomment wsmap {name} workspace, metres, z down, \
-            {} connected components\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        "ply\nformat binary_little_endian 1.0\ncomment wsmap {name} \
+            workspace, metres, z down, \
+            {} connected components\nelement vertex {}\nproperty float \
+            x\nproperty float y\nproperty float z\nproperty float \
+            nx\nproperty float ny\nproperty float nz\nelement face \
+            {}\nproperty list uchar int vertex_indices\nend_header\n",
         mesh.components,
         mesh.vertices.len(),
         tris.len()
@@ -164,7 +168,8 @@ pub fn glb(mesh: &Mesh, name: &str, scene: &Scene) -> Vec<u8> {
     let mut children = Vec::new();
     let materials = json!([
         {"name": format!("{name} workspace"), "pbrMetallicRoughness":
-            {"baseColorFactor": [0.2, 0.55, 0.85, 1.0], "metallicFactor": 0.0}, "doubleSided": false},
+            {"baseColorFactor": [0.2, 0.55, 0.85, 1.0], "metallicFactor": 0.0},
+            "doubleSided": false},
         {"name": "task cylinder", "pbrMetallicRoughness":
             {"baseColorFactor": [0.95, 0.6, 0.1, 0.5], "metallicFactor": 0.0},
             "alphaMode": "BLEND", "doubleSided": true},

@@ -558,8 +558,8 @@ impl Config {
         let c = &self.cables.cables;
         if self.mechanism.anchors != self.cables.square_anchors() {
             return Err(Error::input(
-                "internal: mechanism.anchors out of step with the cable entries (build the mechanism \
-                    with Cables::place)",
+                "internal: mechanism.anchors out of step with the cable entries (build the \
+                    mechanism with Cables::place)",
             ));
         }
         if c.is_empty() {

@@ -274,8 +274,11 @@ pub fn general_margins(
 pub fn unbounded_note(n: usize, total: usize) -> Option<String> {
     (n > 0).then(|| {
         format!(
-            "{n} of {total} positions have accel_max = inf: with no f_max the cables there \
-                surround the platform and balance any force, so every acceleration is feasible; give --fmax (fmax in the config) for a finite capability"
+            "{n} of {total} positions have accel_max = inf: with no f_max the \
+                cables there \
+                surround the platform and balance any force, so every \
+                acceleration is feasible; give --fmax (fmax in the config) for a \
+                finite capability"
         )
     })
 }

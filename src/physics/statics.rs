@@ -140,8 +140,10 @@ impl Directions {
         match self {
             Directions::Exact => Ok(()),
             Directions::Sampled(_) => Err(crate::Error::input(format!(
-                "{flag}: a cable robot with more cables than three, or no leg, is {verb} \
-                    exactly (every direction, hyperplane shifting); sampled directions apply \
+                "{flag}: a cable robot with more cables than three, or no leg, is \
+                    {verb} \
+                    exactly (every direction, hyperplane shifting); sampled \
+                    directions apply \
                     to three cables with the leg (unique tensions)"
             ))),
         }

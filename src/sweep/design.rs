@@ -209,7 +209,8 @@ impl TaskBound {
             Moved::Hi => self.hi_why = why(),
             Moved::Emptied if self.never.is_none() => {
                 self.never = Some(format!(
-                    "{}: the spring is free there (|p| = p_max within 1e-12, α = 0), so no k \
+                    "{}: the spring is free there (|p| = p_max within 1e-12, α = 0), \
+                        so no k \
                         changes it",
                     why()
                 ));
@@ -237,7 +238,8 @@ fn pose_reasons(plan: &SweepPlan, ls: f64, p: &Vec3) -> TaskBound {
     }
     if !in_spring_range(mech, &design, t.leg) {
         b.never = Some(format!(
-            "task point {} has |p| = {:.4} m outside the spring range [{:.4}, {:.4}] m of L_s = \
+            "task point {} has |p| = {:.4} m outside the spring range [{:.4}, \
+                {:.4}] m of L_s = \
                 {ls} m",
             at(p),
             t.leg,
@@ -434,7 +436,8 @@ fn point_over(
     };
     if k_min > k_max || (k_min == k_max && (lo_strict || hi_strict)) {
         pt.reason = format!(
-            "no k works: the lower bound {} N/m ({why_lo}) exceeds the upper bound {} N/m \
+            "no k works: the lower bound {} N/m ({why_lo}) exceeds the upper \
+                bound {} N/m \
                 ({why_hi})",
             crate::io::num(k_min),
             crate::io::num(k_max),

@@ -359,8 +359,10 @@ fn pareto_plot(
         )],
         x_categories: None,
         empty_message: format!(
-            "no feasible design: none of the {} candidates keeps T_min ≥ f_min\nwith every task \
-                point reachable, so there is nothing to plot\n(why: no_feasible_design in summary.json)",
+            "no feasible design: none of the {} candidates keeps T_min ≥ \
+                f_min\nwith every task \
+                point reachable, so there is nothing to plot\n(why: \
+                no_feasible_design in summary.json)",
             rows.len()
         ),
     };
@@ -511,7 +513,8 @@ fn write(
         command: "sweep".into(),
         schema: crate::schema::SWEEP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
-        model: "three cable groups (or three anchors) and the spring leg: the square case, \
+        model: "three cable groups (or three anchors) and the spring leg: the \
+            square case, \
             unique tensions linear in k (docs/MODEL.md §4–7)"
             .into(),
         inputs: plan.inputs(),
@@ -520,8 +523,16 @@ fn write(
         fingerprint: plan.fingerprint(),
         backend: backends,
         timings_s: timings,
-        rule: format!("feasible (every task point reachable, T_min ≥ f_min = {} N{}) and task \
-            height ≥ {} m; least T_max{}", req.fmin, req.fmax.map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")), plan.min_height, space.rule_note()),
+        rule: format!(
+            "feasible (every task point reachable, T_min ≥ f_min = {} N{}) and \
+            task \
+            height ≥ {} m; least T_max{}",
+            req.fmin,
+            req.fmax
+                .map_or(String::new(), |f| format!(", T_max ≤ f_max = {f} N")),
+            plan.min_height,
+            space.rule_note()
+        ),
         candidates: rows.len(),
         feasible: rows.iter().filter(|r| r.feasible).count(),
         optimum,
@@ -529,7 +540,14 @@ fn write(
         design_curve: DesignCurveRecord {
             file: "design_curve.csv".into(),
             method: "k_min(L_s) = the supremum over the continuous task of each position's \
-                least feasible k (tensions are linear in k, docs/MODEL.md §7): the task points' max-reduction (k_min_points, on the backend), then local searches in f64 on the cylinder's faces, rim and interior from the best points; k_max the infimum of the upper ends, t_min and t_max the infimum and supremum over the task at k_min, each with where it is attained; the optimum with k continuous is at k_min of the L_s with the least t_max".into(),
+                least feasible k (tensions are linear in k, docs/MODEL.md §7): \
+                the task points' max-reduction (k_min_points, on the backend), \
+                then local searches in f64 on the cylinder's faces, rim and \
+                interior from the best points; k_max the infimum of the upper \
+                ends, t_min and t_max the infimum and supremum over the task at \
+                k_min, each with where it is attained; the optimum with k \
+                continuous is at k_min of the L_s with the least t_max"
+                .into(),
             infeasible: curve_notes,
         },
         no_feasible_design: opt.is_none().then(|| diagnose(plan, rows)),
@@ -568,7 +586,8 @@ fn report(
             false => format!(", {}", plan.space.label(i / plan.lss.len())),
         };
         let line = format!(
-            "exact optimum (k continuous, design_curve.csv): {k} at L_s = {} m{at} (T_max = {} \
+            "exact optimum (k continuous, design_curve.csv): {k} at L_s = {} \
+                m{at} (T_max = {} \
                 N)",
             r(p.ls),
             r(p.t_max)
@@ -588,7 +607,8 @@ fn report(
                 false => format!(", {}", plan.space.label(c.index / plan.per_geometry())),
             };
             log.info(format!(
-                "design rule optimum: k = {} N/m, L_s = {} m{at} (T_min = {} N, T_max = {} N, \
+                "design rule optimum: k = {} N/m, L_s = {} m{at} (T_min = {} N, \
+                    T_max = {} N, \
                     task height {} m)",
                 r(c.k),
                 r(c.ls),
@@ -599,7 +619,8 @@ fn report(
         }
         (None, Some(d)) => {
             log.info(format!(
-                "no candidate meets the rule: {} of {} have T_min < f_min, {} leave task points \
+                "no candidate meets the rule: {} of {} have T_min < f_min, {} \
+                    leave task points \
                     unreachable, {} have task height < {} m{}",
                 d.t_min_below_fmin.unwrap_or(0),
                 s.candidates,

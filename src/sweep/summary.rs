@@ -161,7 +161,8 @@ pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)
         Some((
             true,
             format!(
-                "outside {range}: no spring in that range meets the requirements (the softest \
+                "outside {range}: no spring in that range meets the requirements \
+                    (the softest \
                     that does is {} N/m)",
                 r(k_min)
             ),
@@ -170,7 +171,8 @@ pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)
         Some((
             true,
             format!(
-                "outside {range}: no spring in that range meets the requirements (the stiffest \
+                "outside {range}: no spring in that range meets the requirements \
+                    (the stiffest \
                     that does is {} N/m)",
                 r(k_max)
             ),
@@ -179,7 +181,8 @@ pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)
         Some((
             false,
             format!(
-                "below {range}: its softest spring {} N/m also works, with a larger T_max",
+                "below {range}: its softest spring {} N/m also works, with a \
+                    larger T_max",
                 r(lo)
             ),
         ))
@@ -193,8 +196,11 @@ pub fn k_range_note(k_min: f64, k_max: f64, ks: &[f64]) -> Option<(bool, String)
 pub fn no_usable_point_note(n: usize, total: usize, columns: &str) -> Option<String> {
     (n > 0).then(|| {
         format!(
-            "{NO_USABLE} {n} of {total} rows: every task point is singular there (|p| = 0, on a \
-                winch point or anchor, or the cables coplanar, e.g. on the base plane z = 0), so {columns} and where they occur are empty in sweep.csv"
+            "{NO_USABLE} {n} of {total} rows: every task point is singular \
+                there (|p| = 0, on a \
+                winch point or anchor, or the cables coplanar, e.g. on the base \
+                plane z = 0), so {columns} and where they occur are empty in \
+                sweep.csv"
         )
     })
 }
@@ -218,7 +224,8 @@ pub fn off_continuous_note(
     let head = format!("the grid optimum k = {} N/m at L_s = {} m", r(k), r(ls));
     let Some((k_min, k_max, at)) = continuous else {
         return Some(format!(
-            "{head} meets the rule at the task points, but no k works on the continuous task: \
+            "{head} meets the rule at the task points, but no k works on the \
+                continuous task: \
                 {reason}"
         ));
     };

@@ -411,7 +411,8 @@ fn cable_jumps(cd: &CableDynamics, path: &dyn Path) -> Vec<Jump> {
                 )
             } else {
                 format!(
-                    "an acceleration jump of {:.3} m/s² changes the least-norm tensions by up \
+                    "an acceleration jump of {:.3} m/s² changes the least-norm \
+                        tensions by up \
                         to {worst:.3} N instantly",
                     da.norm()
                 )
@@ -450,7 +451,8 @@ fn limits(plan: &TrajPlan, samples: &[CableSample]) -> Limits {
         }
         if !x.t.taut {
             return Some(format!(
-                "a cable would have to push (least-norm tensions {:.3}..{:.3} N; the wrench \
+                "a cable would have to push (least-norm tensions {:.3}..{:.3} N; \
+                    the wrench \
                     lies {:.4} m/s² outside the cables' reach in [f_min, f_max])",
                 x.least_tension(),
                 x.largest_tension(),
@@ -465,7 +467,8 @@ fn limits(plan: &TrajPlan, samples: &[CableSample]) -> Limits {
         }
         (!x.t.within_bounds).then(|| {
             format!(
-                "no tensions in [f_min, f_max] make the required wrench (accel margin {:.4} \
+                "no tensions in [f_min, f_max] make the required wrench (accel \
+                    margin {:.4} \
                     m/s²); least-norm tensions ≥ 0 span {:.3}..{:.3} N",
                 x.t.accel_margin,
                 x.least_tension(),
@@ -673,7 +676,8 @@ fn write_series(
         jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())),
         super::write::Curves {
             title: format!(
-                "cable tensions along the {} path (least 2-norm in [f_min, f_max], {n} cables)",
+                "cable tensions along the {} path (least 2-norm in [f_min, f_max], \
+                    {n} cables)",
                 plan.path.name()
             ),
             y_label: "cable tension T_i (N)".into(),
@@ -745,7 +749,8 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         threads: rayon::current_num_threads(),
         model: match cfg.cables.is_spatial() {
             true => format!(
-                "cable robot with a rigid platform (6-DOF): {n} cables, Newton–Euler with the \
+                "cable robot with a rigid platform (6-DOF): {n} cables, \
+                    Newton–Euler with the \
                     platform's inertia about its centre of mass (docs/MODEL.md §11)"
             ),
             false => format!(
@@ -758,10 +763,14 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             ),
         },
         tension_method: "least 2-norm tensions with U T = the required wrench and f_min ≤ T ≤ \
-            f_max (a strictly convex QP: unique, continuous along the path), by the previous \
-            sample's active set or clarabel's interior point, polished to U T = w on its active \
-            set; where no tensions in [f_min, f_max] exist, the least 2-norm tensions ≥ 0 \
-            (within_bounds = 0); where none ≥ 0 exist, the least 2-norm tensions without \
+            f_max (a strictly convex QP: unique, continuous along the path), \
+            by the previous \
+            sample's active set or clarabel's interior point, polished to U T \
+            = w on its active \
+            set; where no tensions in [f_min, f_max] exist, the least 2-norm \
+            tensions ≥ 0 \
+            (within_bounds = 0); where none ≥ 0 exist, the least 2-norm \
+            tensions without \
             bounds, some negative (a cable would push: outside the workspace)"
             .into(),
         inputs: TrajInputs::of(plan),
@@ -778,7 +787,8 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             match cfg.cables.is_spatial() {
                 true => {
                     "classical RK4 in position and roll, pitch, yaw, fixed step ≤ fd_dt, \
-                    steps aligned with samples and breakpoints; tensions re-solved at every stage"
+                    steps aligned with samples and breakpoints; tensions re-solved at \
+                        every stage"
                 }
                 false => {
                     "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and \

@@ -62,20 +62,23 @@ pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
                 "--vmax {v} --amax {a}: both must be finite and > 0"
             ))),
             _ => Err(Error::input(
-                "--duration S, or --vmax V with --amax A: one way of timing a path, not both",
+                "--duration S, or --vmax V with --amax A: one way of timing a \
+                    path, not both",
             )),
         }
     };
     let timed = timing != Timing::default();
     if timed && (p == "paper" || (p.ends_with(".csv") && !p.starts_with("waypoints:"))) {
         return Err(Error::input(format!(
-            "--path {p}: carries its own timing; --duration, --vmax and --amax apply to door \
+            "--path {p}: carries its own timing; --duration, --vmax and --amax \
+                apply to door \
                 and waypoints:FILE paths"
         )));
     }
     if p == "waypoints:" {
         return Err(Error::input(
-            "--path waypoints:: name the CSV file of x,y,z waypoints (waypoints:FILE.csv)",
+            "--path waypoints:: name the CSV file of x,y,z waypoints \
+                (waypoints:FILE.csv)",
         ));
     }
     match p {
@@ -547,7 +550,8 @@ fn check_sampling(path: &dyn Path, dt: f64, fd_dt: f64) -> Result<()> {
     // RK4 steps of the forward check: refuse what would run for minutes with no word.
     if ((t1 - t0) / fd_dt) > FD_MAX_STEPS {
         return Err(Error::input(format!(
-            "--fd-dt {}: {:.0} RK4 steps over {} s is too many (at most {FD_MAX_STEPS:e}; the \
+            "--fd-dt {}: {:.0} RK4 steps over {} s is too many (at most \
+                {FD_MAX_STEPS:e}; the \
                 check needs no step below 1e-6 s)",
             crate::io::num(fd_dt),
             (t1 - t0) / fd_dt,
@@ -564,8 +568,10 @@ fn check_sampling(path: &dyn Path, dt: f64, fd_dt: f64) -> Result<()> {
     {
         if dt > shortest / SAMPLES_PER_SEGMENT {
             return Err(Error::input(format!(
-                "--dt {}: the shortest segment of the {} path lasts {} s; use --dt ≤ {} s \
-                    ({SAMPLES_PER_SEGMENT} samples per segment) so the limits are checked inside every segment",
+                "--dt {}: the shortest segment of the {} path lasts {} s; use --dt \
+                    ≤ {} s \
+                    ({SAMPLES_PER_SEGMENT} samples per segment) so the limits are \
+                    checked inside every segment",
                 crate::io::num(dt),
                 path.name(),
                 crate::io::num(shortest),
@@ -641,10 +647,12 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
         schema: crate::schema::TRAJ.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         threads: rayon::current_num_threads(),
-        model: "three cable groups (or three anchors) and the spring leg: the square case, \
+        model: "three cable groups (or three anchors) and the spring leg: the \
+            square case, \
             eq. (42)'s inverse dynamics (docs/MODEL.md §8)"
             .into(),
-        tension_method: "unique: T = U⁻¹ [(m + m_r/l) q̈ + k (1 − l/|q|) q − (m + m_r/2) g e_z] \
+        tension_method: "unique: T = U⁻¹ [(m + m_r/l) q̈ + k (1 − l/|q|) q − (m + m_r/2) g \
+            e_z] \
             (eq. 42), each group's two parallel cables at T/2"
             .into(),
         tensions_found: None,
@@ -666,7 +674,8 @@ pub fn run_on(plan: &TrajPlan, be: &mut dyn Backend, out: OutputDir) -> Result<T
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .map(at_time),
         forward_dynamics: ForwardCheck::new(
-            "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and breakpoints",
+            "classical RK4, fixed step ≤ fd_dt, steps aligned with samples and \
+                breakpoints",
             stretches,
             vjumps,
         ),
@@ -747,7 +756,8 @@ fn write_series(
         jumps.iter().map(|j| (j.t, j.velocity_jump.is_some())),
         write::Curves {
             title: format!(
-                "group tensions along the {} path (inverse dynamics, k = {} N/m, L_s = {} m)",
+                "group tensions along the {} path (inverse dynamics, k = {} N/m, \
+                    L_s = {} m)",
                 path.name(),
                 cfg.design.k,
                 cfg.design.ls
@@ -798,7 +808,8 @@ fn waypoint_lengths(plan: &TrajPlan, out: &OutputDir) -> Result<Option<Vec<Waypo
             .collect();
         let plot = LinePlot {
             title: format!(
-                "group lengths at the waypoints of the {} path (inverse kinematics, eq. 5)",
+                "group lengths at the waypoints of the {} path (inverse \
+                    kinematics, eq. 5)",
                 path.name()
             ),
             x_label: "waypoint N_h".into(),

@@ -176,8 +176,10 @@ pub fn read_txyz(path: &std::path::Path) -> Result<Timed> {
     let h_min = (f64::EPSILON * p_max / MAX_DIFF_NOISE).sqrt();
     if let Some(i) = rows.windows(2).position(|w| w[1][0] - w[0][0] < h_min) {
         return Err(Error::input(format!(
-            "{name}: row {}: samples {} s apart; f64 positions cannot be differenced at \
-                spacings below {} s (acceleration error ε|p|/Δt² > {MAX_DIFF_NOISE} m/s²)",
+            "{name}: row {}: samples {} s apart; f64 positions cannot be \
+                differenced at \
+                spacings below {} s (acceleration error ε|p|/Δt² > \
+                {MAX_DIFF_NOISE} m/s²)",
             i + 2,
             crate::io::num(rows[i + 1][0] - rows[i][0]),
             crate::io::num(h_min)

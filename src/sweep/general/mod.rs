@@ -116,7 +116,8 @@ fn leg_limit_reason(plan: &SweepPlan, ls: f64, p: &Vec3) -> String {
     let r = crate::io::readable;
     if !in_spring_range(mech, &d, len) {
         format!(
-            "the task point {at} has |p| = {} m, outside the spring range [{}, {}] m of L_s = \
+            "the task point {at} has |p| = {} m, outside the spring range [{}, \
+                {}] m of L_s = \
                 {} m (stroke {} m)",
             r(len),
             r(lo),
@@ -127,7 +128,8 @@ fn leg_limit_reason(plan: &SweepPlan, ls: f64, p: &Vec3) -> String {
     } else {
         let angle = (p.z / len).clamp(-1.0, 1.0).acos().to_degrees();
         format!(
-            "the task point {at} needs the leg at {}° from the vertical, beyond the swing limit \
+            "the task point {at} needs the leg at {}° from the vertical, \
+                beyond the swing limit \
                 of {}°",
             r(angle),
             r(mech.swing_limit_deg)
@@ -170,7 +172,8 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
             Some(leg_limit_reason(plan, ls, p))
         } else if l.accel.is_none() {
             Some(format!(
-                "the task point {} is singular (on an anchor, or every cable in one plane)",
+                "the task point {} is singular (on an anchor, or every cable in \
+                    one plane)",
                 at()
             ))
         } else {
@@ -187,7 +190,8 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
             }
             None => {
                 none.reason = Some(format!(
-                    "no stiffness gives the task point {} a capability of {} in every direction",
+                    "no stiffness gives the task point {} a capability of {} in every \
+                        direction",
                     at(),
                     plan.cfg.requirements.accel
                 ));
@@ -229,7 +233,8 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
             if k_lo.value == f64::INFINITY {
                 let p = k_lo.at;
                 none.reason = Some(format!(
-                    "no stiffness gives the task point ({:.4}, {:.4}, {:.4}) m (between the \
+                    "no stiffness gives the task point ({:.4}, {:.4}, {:.4}) m \
+                        (between the \
                         task points) a capability of {} in every direction",
                     p.x, p.y, p.z, plan.cfg.requirements.accel
                 ));
@@ -241,7 +246,8 @@ fn curve_point(plan: &SweepPlan, model: &LsModel) -> GeneralCurvePoint {
     }
     if lo > hi {
         none.reason = Some(format!(
-            "the task points' feasible stiffness intervals do not overlap (k ≥ {} N/m at one, ≤ \
+            "the task points' feasible stiffness intervals do not overlap (k ≥ \
+                {} N/m at one, ≤ \
                 {} N/m at another)",
             num(lo),
             num(hi)

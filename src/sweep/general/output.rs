@@ -119,8 +119,11 @@ pub fn results(plan: &SweepPlan, rows: &[GeneralRow], curve: &[GeneralCurvePoint
 pub fn check(job: &SweepRun) -> Result<()> {
     job.plan.dirs.exact_for_general_robot("--dirs", "swept")?;
     if job.refine {
-        return Err(Error::input("--refine: a general cable robot's design curve is exact in k \
-            already (design_curve.csv: k_min, k_max, k_best per L_s); refining L_s continuously applies to the three-group model so far"));
+        return Err(Error::input(
+            "--refine: a general cable robot's design curve is exact in k \
+            already (design_curve.csv: k_min, k_max, k_best per L_s); \
+            refining L_s continuously applies to the three-group model so far",
+        ));
     }
     Ok(())
 }
@@ -200,7 +203,8 @@ fn contour_image(
     let mut view = crate::sweep::plots::design_map_view(
         plan,
         format!(
-            "{title}least capability over the task | {} cables and the leg | a = {} | task: {}",
+            "{title}least capability over the task | {} cables and the leg | a \
+                = {} | task: {}",
             plan.cfg.anchors().len(),
             req.accel,
             plan.task_text
@@ -398,7 +402,8 @@ fn write(
         schema: crate::schema::SWEEP.into(),
         wsmap_version: env!("CARGO_PKG_VERSION").into(),
         model: format!(
-            "{} cables and the spring leg: a redundant robot, exact capability by hyperplane \
+            "{} cables and the spring leg: a redundant robot, exact capability \
+                by hyperplane \
                 shifting, linear in k per facet (docs/MODEL.md §10.5)",
             cfg.cables.cables.len()
         ),
@@ -409,8 +414,13 @@ fn write(
         backend: how.backends,
         timings_s: timings,
         rule: format!(
-            "feasible (every task point inside the leg's limits with accel_max ≥ a = {} in \
-                every direction, tensions in [{}, {}] N) and task height ≥ {} m; the least peak spring force k (L_s + S − min |p|) over the task, which the cables must hold (ties: the larger accel_min, then the first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at the L_s with the least peak force{}",
+            "feasible (every task point inside the leg's limits with accel_max \
+                ≥ a = {} in \
+                every direction, tensions in [{}, {}] N) and task height ≥ {} m; \
+                the least peak spring force k (L_s + S − min |p|) over the task, \
+                which the cables must hold (ties: the larger accel_min, then the \
+                first candidate, L_s outer, k inner); exactly: k = k_min(L_s) at \
+                the L_s with the least peak force{}",
             cfg.requirements.accel,
             cfg.requirements.fmin,
             cfg.requirements.fmax.map_or("∞".to_string(), num),
@@ -423,8 +433,16 @@ fn write(
         optimum_exact,
         design_curve: DesignCurveRecord {
             file: "design_curve.csv".into(),
-            method: "k_min(L_s), k_max(L_s): the intersection over the task of each position's \
-                feasible k interval (every facet's capability is a line in k, docs/MODEL.md §10.5), the ends refined on the continuous cylinder's faces, rim and interior from the best points; spring_force_max the leg's peak push at k_min; k_best, accel_best the peak of the concave least capability on [k_min, k_max]; the optimum with k continuous is k_min at the L_s with the least peak force".into(),
+            method: "k_min(L_s), k_max(L_s): the intersection over the task of each \
+                position's \
+                feasible k interval (every facet's capability is a line in k, \
+                docs/MODEL.md §10.5), the ends refined on the continuous \
+                cylinder's faces, rim and interior from the best points; \
+                spring_force_max the leg's peak push at k_min; k_best, accel_best \
+                the peak of the concave least capability on [k_min, k_max]; the \
+                optimum with k continuous is k_min at the L_s with the least peak \
+                force"
+                .into(),
             infeasible,
         },
         no_feasible_design,
@@ -465,7 +483,8 @@ fn report(
                 None => String::new(),
             };
             let line = format!(
-                "exact optimum: k = {} N/m at L_s = {} m{at} (peak spring force {} N; feasible \
+                "exact optimum: k = {} N/m at L_s = {} m{at} (peak spring force {} \
+                    N; feasible \
                     k up to {} N/m)",
                 r(e.k),
                 r(e.ls),

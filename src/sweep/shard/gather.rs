@@ -1,4 +1,5 @@
-//! The shards of one sweep gathered for a merge ([`gather`]): only this sweep's, all of them, computed one way.
+//! The shards of one sweep gathered for a merge ([`gather`]): only this sweep's, all of them,
+//! computed one way.
 
 use super::*;
 
@@ -30,8 +31,10 @@ fn only_this_sweep(
     if let Some(p) = other.first() {
         let mine = good.len() - other.len();
         return Err(Error::input(format!(
-            "merge: {} belongs to another sweep ({} of the {} shard files there do; {mine} are \
-                this sweep's, fingerprint {want}); refusing to merge: use a folder of this sweep's own",
+            "merge: {} belongs to another sweep ({} of the {} shard files \
+                there do; {mine} are \
+                this sweep's, fingerprint {want}); refusing to merge: use a \
+                folder of this sweep's own",
             p.display(),
             other.len(),
             good.len()
@@ -57,8 +60,10 @@ fn one_way(good: &[ReadShard]) -> Result<()> {
     };
     match good.iter().find(|(_, s, _)| how(s) != how(first)) {
         Some((p, s, _)) => Err(Error::input(format!(
-            "merge: {} was computed as {} and {} as {}: their rows can differ in the last \
-                digits; rerun the shards one way, or --allow-mixed to merge them anyway",
+            "merge: {} was computed as {} and {} as {}: their rows can differ \
+                in the last \
+                digits; rerun the shards one way, or --allow-mixed to merge them \
+                anyway",
             p0.display(),
             how(first),
             p.display(),
@@ -100,7 +105,8 @@ pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Resu
     let (fp, count) = (first.fingerprint.clone(), first.shard_count);
     if let Some((p, s, _)) = good.iter().find(|(_, s, _)| s.fingerprint != fp) {
         return Err(Error::input(format!(
-            "merge: {} comes from other inputs (fingerprint {} where the others have {fp}); \
+            "merge: {} comes from other inputs (fingerprint {} where the \
+                others have {fp}); \
                 refusing to combine them",
             p.display(),
             s.fingerprint
@@ -165,14 +171,16 @@ pub fn gather(dirs: &[PathBuf], expect: Option<&str>, allow_mixed: bool) -> Resu
             // named beside the indices (a 1-based array's ID 6 computes shard 5).
             match good.iter().find_map(|(_, s, _)| s.array) {
                 Some(g) => msg.push_str(&format!(
-                    " = array task {} {}; rerun them with sbatch --array={} and the same script \
+                    " = array task {} {}; rerun them with sbatch --array={} and the \
+                        same script \
                         and -o folder",
                     word(missing.len(), "ID", "IDs"),
                     join(&|i| g.min + i as u64 * g.step),
                     join(&|i| g.min + i as u64 * g.step)
                 )),
                 None => msg.push_str(
-                    "; rerun them with --shard-index I --shard-count N into the same -o folder",
+                    "; rerun them with --shard-index I --shard-count N into the same \
+                        -o folder",
                 ),
             }
             msg.push(')');

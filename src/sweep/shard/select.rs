@@ -1,4 +1,5 @@
-//! Which shard a run computes: from the flags, the job array's variables or the folder's fixed count ([`select`]), and its block of rows ([`block`]).
+//! Which shard a run computes: from the flags, the job array's variables or the folder's fixed
+//! count ([`select`]), and its block of rows ([`block`]).
 
 use super::*;
 
@@ -19,7 +20,8 @@ pub fn fixed_by_folder(dir: &Path, fingerprint: &str, force: bool) -> Result<Opt
     counts.dedup();
     if counts.len() > 1 && !force {
         return Err(Error::input(format!(
-            "{}: holds shards of {} different shard counts ({counts:?}); use another -o folder",
+            "{}: holds shards of {} different shard counts ({counts:?}); use \
+                another -o folder",
             dir.display(),
             counts.len()
         )));
@@ -82,7 +84,8 @@ pub fn select(
     if let (Some(n), Some(f)) = (count_flag, fixed) {
         if n != f.count {
             return Err(Error::input(format!(
-                "--shard-count {n}: the output folder already holds shards of {} for these inputs",
+                "--shard-count {n}: the output folder already holds shards of {} \
+                    for these inputs",
                 f.count
             )));
         }
@@ -102,7 +105,9 @@ pub fn select(
         if let Some(n) = step_tasks {
             return Err(Error::input(format!(
                 "SLURM_STEP_NUM_TASKS={n}: array element {id} runs {n} tasks (srun \
-                    --ntasks={n}), and every one would compute its one shard; run one task per element (no srun, or srun --ntasks=1), or drop the array and let the {n} tasks be the shards"
+                    --ntasks={n}), and every one would compute its one shard; run one \
+                    task per element (no srun, or srun --ntasks=1), or drop the array \
+                    and let the {n} tasks be the shards"
             )));
         }
         return array_element(id, env, fixed, fixed_count);
@@ -123,7 +128,8 @@ pub fn select(
         })?;
         if let Some(f) = fixed_count.filter(|&f| f as u64 != n) {
             return Err(Error::input(format!(
-                "SLURM_STEP_NUM_TASKS={n}: the step's tasks are the shards, but the output \
+                "SLURM_STEP_NUM_TASKS={n}: the step's tasks are the shards, but \
+                    the output \
                     folder or --shard-count says {f}; run {f} tasks (srun --ntasks={f})"
             )));
         }
@@ -131,7 +137,8 @@ pub fn select(
     }
     if count_flag.is_some() {
         return Err(Error::input(
-            "--shard-count needs --shard-index, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX",
+            "--shard-count needs --shard-index, SLURM_ARRAY_TASK_ID or \
+                JOB_COMPLETION_INDEX",
         ));
     }
     Ok(None)
@@ -223,7 +230,9 @@ fn array_element(
             if n_env == 1 && id > 0 {
                 return Err(Error::input(format!(
                     "SLURM_ARRAY_TASK_ID={id} is the only element of its array (a \
-                        resubmitted element?) and the output folder holds no shards of this sweep to fix the shard count: give --shard-count N, the original array's count"
+                        resubmitted element?) and the output folder holds no shards of \
+                        this sweep to fix the shard count: give --shard-count N, the \
+                        original array's count"
                 )));
             }
             n_env as usize
@@ -231,7 +240,8 @@ fn array_element(
     };
     if id < geometry.min || !(id - geometry.min).is_multiple_of(geometry.step) {
         return Err(Error::input(format!(
-            "SLURM_ARRAY_TASK_ID={id} is not an element of the original array (IDs {}, {}, \
+            "SLURM_ARRAY_TASK_ID={id} is not an element of the original array \
+                (IDs {}, {}, \
                 … step {}) that wrote this folder's shards",
             geometry.min,
             geometry.min + geometry.step,
