@@ -536,9 +536,8 @@ const CUBE: [(f64, f64, f64); 8] = [
 ];
 
 /// The tension distribution of the camera (2 kg, f ∈ [5, 400] N, as examples/cable_camera.toml)
-/// and the cube (1 kg, f ∈ [10, 150] N, as examples/box8.toml) along a horizontal circle of radius
-/// 0.4 m at z = 1 m, one turn in 4 s (0.99 m/s² inwards), 2000
-/// samples.
+/// and the cube (1 kg, f ∈ [10, 150] N, as examples/box8.toml) along a horizontal circle of
+/// radius 0.4 m at z = 1 m, one turn in 4 s (0.99 m/s² inwards), 2000 samples.
 fn tension_bench(repeat: usize) -> Vec<TensionBench> {
     use crate::physics::cables::cable_units;
     use crate::physics::distribution::least_norm;

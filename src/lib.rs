@@ -6,7 +6,7 @@
 //! - [`workspace`]: direction sets, grids, the task workspace, paths and the "why" diagnosis;
 //! - [`backend`]: CPU (rayon) and GPU (wgpu) batch evaluation;
 //! - [`map`], [`sweep`], [`traj`], [`eval`]: the commands, each plan → compute → write; [`paper`]
-//! composes them;
+//!   composes them;
 //! - [`cli`]: flags (the only module that sees clap), [`ui`]: messages and the shared output tail.
 //!
 //! See `docs/ARCHITECTURE.md`.

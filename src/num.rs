@@ -14,9 +14,8 @@ pub fn num(v: f64) -> String {
 /// [`num`] appended to `out` (no allocation of its own: for the CSV writers' hot loops).
 ///
 /// The digits are the standard library's (`{v}`: the shortest string that reads back as the
-/// value, the closest such string to it). `ryu` finds the same string three times faster except
-/// where
-/// two shortest strings are equally close, which it breaks the other way
+/// value, the closest such string to it). `ryu` finds the same string three times faster
+/// except where two shortest strings are equally close, which it breaks the other way
 /// (2621015684861.03125: std `…861.0313`, ryu `…861.0312`); so it is used only where no tie
 /// can occur: a tie (or a string on the edge of the rounding interval) needs an exact decimal
 /// expansion of at most 18 significant digits, and a value of at least 1e-5 with 24 or more

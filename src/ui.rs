@@ -29,9 +29,9 @@ impl Default for RunOptions {
 
 /// The end of every command that writes a folder: `summary.json` (pretty, keys in sorted
 /// order) into the staged folder, the folder committed (all or nothing), then `report`'s
-/// lines (given the files written), then the summary on stdout with `--json`. A summary that cannot
-/// be serialised
-/// fails before anything is committed, so no empty or partial file is ever left.
+/// lines (given the files written), then the summary on stdout with `--json`. A summary that
+/// cannot be serialised fails before anything is committed, so no empty or partial file is
+/// ever left.
 pub fn finish<S: Serialize>(
     out: OutputDir,
     summary: &S,

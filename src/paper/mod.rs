@@ -326,8 +326,8 @@ fn run_parts(
         )
     };
 
-    // 1. Runs: the map (Fig. 4–6), the sweeps (Fig. 7 and the design), the trajectories (Fig. 10,
-    // 13).
+    // 1. Runs: the map (Fig. 4–6), the sweeps (Fig. 7 and the design), the trajectories
+    // (Fig. 10, 13).
     let paper_design = Config {
         design: Design { k: 1300.0, ls: 0.6 },
         ..Config::default()

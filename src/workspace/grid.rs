@@ -28,8 +28,8 @@ impl Cylinder {
     }
 }
 
-/// Points origin + (ix, iy, iz) ∘ step for ix < nx, iy < ny, iz < nz; index g = ix + nx (iy + ny
-/// iz).
+/// Points origin + (ix, iy, iz) ∘ step for ix < nx, iy < ny, iz < nz; index
+/// g = ix + nx (iy + ny iz).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Grid {
     pub origin: [f64; 3],
