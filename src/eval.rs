@@ -73,8 +73,8 @@ impl EvalPlan {
         orientation: Option<Orientation>,
         run: RunOptions,
     ) -> Result<EvalPlan> {
-        if orientation.is_some() && !config.cables.is_spatial() {
-            return Err(not_rigid("--orientation"));
+        if orientation.is_some() {
+            config.cables.require_spatial("--orientation")?;
         }
         let output = output.filter(|p| p.as_os_str() != "-");
         if run.json && output.is_none() {
@@ -91,16 +91,6 @@ impl EvalPlan {
             run,
         })
     }
-}
-
-/// The refusal of an orientation for a platform that only translates.
-pub fn not_rigid(what: &str) -> Error {
-    Error::input(format!(
-        "{what}: this robot's platform only translates (no cable has an \
-            attach point), so it \
-            has no orientation; orientations apply to a rigid platform \
-            (docs/MODEL.md §11)"
-    ))
 }
 
 /// The exact header of `eval`'s output for a rigid platform (docs/MODEL.md §11): the pose,
@@ -214,10 +204,8 @@ pub fn resolve_poses(
 ) -> Result<(Vec<Vec3>, Vec<Orientation>)> {
     if !plan.config.cables.is_spatial() {
         if rpy.is_some() {
-            return Err(not_rigid(&format!(
-                "the roll,pitch,yaw columns of {}",
-                plan.points.display()
-            )));
+            let what = format!("the roll,pitch,yaw columns of {}", plan.points.display());
+            plan.config.cables.require_spatial(&what)?;
         }
         return Ok((points, Vec::new()));
     }

@@ -309,8 +309,8 @@ fn evaluate<'py>(
     let result = compute(py, move || {
         let cfg = model.config(k, ls)?;
         let rigid = cfg.cables.is_spatial();
-        if orientations.is_some() && !rigid {
-            return Err(wsmap::eval::not_rigid("orientation="));
+        if orientations.is_some() {
+            cfg.cables.require_spatial("orientation=")?;
         }
         let plan = wsmap::eval::EvalPlan::new(
             cfg,

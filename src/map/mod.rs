@@ -273,11 +273,7 @@ impl MapPlan {
     /// This plan over a rigid platform's `orientations` (refused for a platform that only
     /// translates); the memory check counts the work of each.
     pub fn with_orientations(self, orientations: OrientationSet) -> Result<MapPlan> {
-        if !self.config.cables.is_spatial() {
-            return Err(crate::eval::not_rigid(
-                "--orientation/--orientations/--tilt",
-            ));
-        }
+        (self.config.cables).require_spatial("--orientation/--orientations/--tilt")?;
         Ok(MapPlan {
             orientations,
             ..self

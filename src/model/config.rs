@@ -191,6 +191,18 @@ impl Cables {
             .any(|c| c.attach_point().iter().any(|&v| v != 0.0))
     }
 
+    /// Refuses `what` (an orientation, given for a pose or a path) unless the platform is
+    /// rigid ([`Cables::is_spatial`]): a platform that only translates has no orientation.
+    pub fn require_spatial(&self, what: &str) -> Result<()> {
+        if self.is_spatial() {
+            return Ok(());
+        }
+        Err(Error::input(format!(
+            "{what}: this robot's platform only translates (no cable has an attach point), so \
+                it has no orientation; orientations apply to a rigid platform (docs/MODEL.md §11)"
+        )))
+    }
+
     /// The rigid platform of a spatial robot ([`Cables::is_spatial`]): attachment points,
     /// inertia about the centre of mass (zero when not given) and the centre of mass.
     pub fn rigid(&self) -> Option<crate::physics::spatial::Rigid> {

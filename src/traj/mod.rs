@@ -502,10 +502,9 @@ impl TrajPlan {
             )));
         }
         let path = make_path(path_text, timing)?;
-        if path.oriented() && !cfg.cables.is_spatial() {
-            return Err(crate::eval::not_rigid(&format!(
-                "--path {path_text}: its roll,pitch,yaw columns"
-            )));
+        if path.oriented() {
+            (cfg.cables)
+                .require_spatial(&format!("--path {path_text}: its roll,pitch,yaw columns"))?;
         }
         check_sampling(path.as_ref(), dt, fd_dt)?;
         let target = output.unwrap_or_else(|| default_dir(&cfg, path.as_ref()));
