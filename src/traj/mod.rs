@@ -4,25 +4,25 @@
 pub mod dynamics;
 pub mod general;
 mod jumps;
+mod plan;
 pub mod sampled;
 mod summary;
 mod write;
 
 pub use jumps::*;
+pub use plan::*;
 pub use summary::*;
 
 use crate::backend::Backend;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::io::outdir::OutputDir;
 use crate::model::Config;
 use crate::physics::{cable_rates, in_spring_range, Directions, Vec3};
 use crate::render::lines::{render_lines, LinePlot, Series};
 use crate::render::save_png;
-use crate::ui::RunOptions;
-use crate::workspace::path::{door_points, PaperPath, Path, State, Waypoints};
+use crate::workspace::path::{Path, State};
 use dynamics::{coords_of, rk4_step, Coords, Dynamics};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
 
 /// The exact leading columns of `traj.csv`.
 pub const TRAJ_HEADER: &str = "t,x,y,z,vx,vy,vz,ax,ay,az,rho1,rho2,rho3,rho1_rate,rho2_rate,rho3_rate,tension1,tension2,tension3,leg_length,spring_force,cable_tension1,cable_tension2,cable_tension3,margin_fmin,margin_fmax,in_workspace,fd_x,fd_y,fd_z,fd_error";
@@ -32,118 +32,6 @@ pub const FD_TOLERANCE: f64 = 1e-6;
 
 /// The same for a rigid platform's orientation, degrees (1.7 µm at 1 m from its centre).
 pub const FD_ANGLE_TOLERANCE_DEG: f64 = 1e-4;
-
-/// How a waypoint path is timed: `--duration`, or `--vmax` with `--amax` (none: 2 s).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Timing {
-    pub duration: Option<f64>,
-    pub vmax: Option<f64>,
-    pub amax: Option<f64>,
-}
-
-/// Builds the path named by `--path` (`paper`, `door`, `FILE.csv`, `waypoints:FILE.csv`).
-pub fn make_path(p: &str, timing: Timing) -> Result<Box<dyn Path>> {
-    let door_timed = |name: &str, pts: Vec<Vec3>| -> Result<Waypoints> {
-        match (timing.duration, timing.vmax, timing.amax) {
-            (Some(d), None, None) if d > 0.0 && d.is_finite() => {
-                Ok(Waypoints::with_duration(name, pts, d))
-            }
-            (None, Some(v), Some(a)) if v > 0.0 && a > 0.0 && v.is_finite() && a.is_finite() => {
-                Ok(Waypoints::with_limits(name, pts, v, a))
-            }
-            (None, None, None) => Ok(Waypoints::with_duration(name, pts, 2.0)),
-            (Some(d), None, None) => Err(Error::input(format!(
-                "--duration {d}: must be a finite number of seconds > 0"
-            ))),
-            (None, Some(_), None) | (None, None, Some(_)) => Err(Error::input(
-                "--vmax and --amax time a path together: give both (or --duration S)",
-            )),
-            (None, Some(v), Some(a)) => Err(Error::input(format!(
-                "--vmax {v} --amax {a}: both must be finite and > 0"
-            ))),
-            _ => Err(Error::input(
-                "--duration S, or --vmax V with --amax A: one way of timing a \
-                    path, not both",
-            )),
-        }
-    };
-    let timed = timing != Timing::default();
-    if timed && (p == "paper" || (p.ends_with(".csv") && !p.starts_with("waypoints:"))) {
-        return Err(Error::input(format!(
-            "--path {p}: carries its own timing; --duration, --vmax and --amax \
-                apply to door \
-                and waypoints:FILE paths"
-        )));
-    }
-    if p == "waypoints:" {
-        return Err(Error::input(
-            "--path waypoints:: name the CSV file of x,y,z waypoints \
-                (waypoints:FILE.csv)",
-        ));
-    }
-    match p {
-        "paper" => Ok(Box::new(PaperPath)),
-        "door" => Ok(Box::new(door_timed("door", door_points())?)),
-        _ => {
-            if let Some(f) = p.strip_prefix("waypoints:") {
-                let file = std::path::Path::new(f);
-                if sampled::has_column(file, "t")? {
-                    // Waypoints with their own arrival times.
-                    let (rows, angles) = sampled::read_txyz(file)?;
-                    if rows.len() < 2 {
-                        return Err(Error::input(format!(
-                            "--path {p}: need at least 2 waypoints"
-                        )));
-                    }
-                    let stem = file
-                        .file_stem()
-                        .map(|s| s.to_string_lossy().into_owned())
-                        .unwrap_or_else(|| "waypoints".into());
-                    // A rigid platform's orientations turn the short way round.
-                    let angles = angles.map(|a| {
-                        sampled::unwrap_degrees(&a)
-                            .into_iter()
-                            .map(Vec3::from)
-                            .collect()
-                    });
-                    return Ok(Box::new(Waypoints {
-                        name: stem,
-                        points: rows.iter().map(|r| Vec3::new(r[1], r[2], r[3])).collect(),
-                        times: rows.iter().map(|r| r[0]).collect(),
-                        angles,
-                    }));
-                }
-                if crate::io::points::read_angles(file)?.is_some() {
-                    return Err(Error::input(format!(
-                        "--path {p}: waypoints with roll,pitch,yaw need a t column (their \
-                            arrival times): timing by --duration or --vmax/--amax shares time by \
-                            distance, which gives a pure turn no time"
-                    )));
-                }
-                let pts = crate::io::points::read_points(file)?;
-                if pts.len() < 2 {
-                    return Err(Error::input(format!(
-                        "--path {p}: need at least 2 waypoints"
-                    )));
-                }
-                let stem = std::path::Path::new(f)
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_else(|| "waypoints".into());
-                Ok(Box::new(door_timed(&stem, pts)?))
-            } else if p.ends_with(".csv") {
-                Ok(Box::new(sampled::SampledPath::from_csv(
-                    std::path::Path::new(p),
-                )?))
-            } else {
-                Err(Error::input(format!(
-                    "--path `{p}`: expected paper, door, FILE.csv (t,x,y,z \
-                    samples) or waypoints:FILE.csv"
-                )))
-            }
-        }
-    }
-}
 
 /// Sample times: a uniform grid of step `dt` plus every breakpoint (so no integration step
 /// straddles a segment boundary).
@@ -438,26 +326,6 @@ fn path_projection(
     write::save_path_view(view, out)
 }
 
-/// The most RK4 steps the forward-dynamics check takes (about a minute on one core).
-pub const FD_MAX_STEPS: f64 = 2e7;
-
-/// The least number of samples in every segment between breakpoints.
-pub const SAMPLES_PER_SEGMENT: f64 = 10.0;
-
-/// A trajectory's inputs, checked: the configuration, the path and how to run and write it.
-pub struct TrajPlan {
-    pub cfg: crate::model::Config,
-    /// `--path` as given, and the path it names.
-    pub path_text: String,
-    pub timing: Timing,
-    pub path: Box<dyn Path>,
-    pub dt: f64,
-    pub fd_dt: f64,
-    pub leg_mass: f64,
-    pub target: PathBuf,
-    pub run: RunOptions,
-}
-
 /// What `traj` computes before it writes anything: the samples (inverse dynamics, limits, the
 /// forward-dynamics check filled in), the discontinuities and the forward-check stretches; for
 /// a general cable robot `TrajData<general::CableSample>`.
@@ -466,129 +334,6 @@ pub struct TrajData<S = Sample, J = Jump> {
     pub jumps: Vec<J>,
     pub velocity_jumps: Vec<f64>,
     pub stretches: Vec<Stretch>,
-}
-
-impl TrajPlan {
-    /// Checks every input (before any work or output); `output` `None` is
-    /// `outputs/traj_<path name>`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        cfg: crate::model::Config,
-        path_text: &str,
-        timing: Timing,
-        dt: f64,
-        fd_dt: f64,
-        leg_mass: f64,
-        output: Option<PathBuf>,
-        run: RunOptions,
-    ) -> Result<TrajPlan> {
-        if !cfg.cables.has_leg() && leg_mass != 0.0 {
-            return Err(Error::input(format!(
-                "--leg-mass {leg_mass}: this robot has no leg (mechanism.leg = false)"
-            )));
-        }
-        let positive = |v: f64| v > 0.0 && v.is_finite();
-        if !positive(dt) || !positive(fd_dt) {
-            return Err(Error::input("--dt and --fd-dt must be > 0"));
-        }
-        if !(leg_mass >= 0.0 && leg_mass.is_finite()) {
-            return Err(Error::input(format!(
-                "--leg-mass {leg_mass}: must be a finite number ≥ 0 (kg)"
-            )));
-        }
-        if leg_mass > crate::model::config::MAGNITUDE_LIMIT {
-            return Err(Error::input(format!(
-                "--leg-mass {leg_mass}: beyond 1e9 in SI units; results would overflow"
-            )));
-        }
-        let path = make_path(path_text, timing)?;
-        if path.oriented() {
-            (cfg.cables)
-                .require_spatial(&format!("--path {path_text}: its roll,pitch,yaw columns"))?;
-        }
-        check_sampling(path.as_ref(), dt, fd_dt)?;
-        let target = output.unwrap_or_else(|| default_dir(&cfg, path.as_ref()));
-        Ok(TrajPlan {
-            cfg,
-            path_text: path_text.to_string(),
-            timing,
-            target,
-            path,
-            dt,
-            fd_dt,
-            leg_mass,
-            run,
-        })
-    }
-}
-
-/// `outputs/traj_<path name>`, and for a general cable robot `outputs/traj_<path name>_<n>cables`.
-pub fn default_dir(cfg: &Config, path: &dyn Path) -> PathBuf {
-    if cfg.cables.is_square() {
-        format!("outputs/traj_{}", path.name()).into()
-    } else {
-        format!(
-            "outputs/traj_{}_{}cables",
-            path.name(),
-            cfg.cables.cables.len()
-        )
-        .into()
-    }
-}
-
-/// Refuses steps that would sample too much, integrate for minutes, or miss a segment.
-fn check_sampling(path: &dyn Path, dt: f64, fd_dt: f64) -> Result<()> {
-    let (t0, t1) = path.span();
-    if ((t1 - t0) / dt) > 5e6 {
-        return Err(Error::input(format!(
-            "--dt {}: {:.0} samples is too many",
-            crate::io::num(dt),
-            (t1 - t0) / dt
-        )));
-    }
-    // RK4 steps of the forward check: refuse what would run for minutes with no word.
-    if ((t1 - t0) / fd_dt) > FD_MAX_STEPS {
-        return Err(Error::input(format!(
-            "--fd-dt {}: {:.0} RK4 steps over {} s is too many (at most \
-                {FD_MAX_STEPS:e}; the \
-                check needs no step below 1e-6 s)",
-            crate::io::num(fd_dt),
-            (t1 - t0) / fd_dt,
-            crate::io::num(t1 - t0)
-        )));
-    }
-    // Every segment must be sampled inside, or a violation between its ends goes unseen.
-    let breaks = path.breakpoints();
-    if let Some(shortest) = breaks
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .filter(|d| *d > 0.0)
-        .min_by(f64::total_cmp)
-    {
-        if dt > shortest / SAMPLES_PER_SEGMENT {
-            return Err(Error::input(format!(
-                "--dt {}: the shortest segment of the {} path lasts {} s; use --dt \
-                    ≤ {} s \
-                    ({SAMPLES_PER_SEGMENT} samples per segment) so the limits are \
-                    checked inside every segment",
-                crate::io::num(dt),
-                path.name(),
-                crate::io::num(shortest),
-                crate::io::num(shortest / SAMPLES_PER_SEGMENT)
-            )));
-        }
-    }
-    Ok(())
-}
-
-impl TrajPlan {
-    pub fn dynamics(&self) -> Dynamics {
-        Dynamics {
-            mech: self.cfg.mechanism,
-            design: self.cfg.design,
-            leg_mass: self.leg_mass,
-        }
-    }
 }
 
 /// Samples, inverse dynamics, discontinuities and the forward-dynamics check.
