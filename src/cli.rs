@@ -368,8 +368,8 @@ impl SweepArgs {
 }
 
 impl MergeArgs {
-    pub fn plan(&self) -> crate::sweep::output::MergePlan {
-        crate::sweep::output::MergePlan {
+    pub fn plan(&self) -> crate::sweep::merge::MergePlan {
+        crate::sweep::merge::MergePlan {
             dirs: self.dirs.clone(),
             output: self.output.clone(),
             expect: None,

@@ -10,6 +10,7 @@ pub mod design;
 pub mod general;
 pub mod inputs;
 pub mod lines;
+pub mod merge;
 pub mod multiples;
 pub mod output;
 pub mod pass;
@@ -385,7 +386,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
         (rows::GENERAL_SWEEP_HEADER, lines)
     };
     pb.finish_and_clear();
-    output::write_shard(
+    merge::write_shard(
         file,
         plan,
         sel,
@@ -412,7 +413,7 @@ pub fn run(job: &SweepRun) -> Result<()> {
                     --shard-index/--shard-count",
             ));
         }
-        return output::merge(&output::MergePlan {
+        return merge::merge(&merge::MergePlan {
             dirs: vec![job.target.clone()],
             output: Some(out.clone()),
             expect: Some(job.plan.fingerprint()),
@@ -687,6 +688,6 @@ pub fn curve_over_space(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<de
 }
 
 /// Runs `wsmap merge DIR…`.
-pub fn merge(plan: &output::MergePlan) -> Result<()> {
-    output::merge(plan).map(|_| ())
+pub fn merge(plan: &merge::MergePlan) -> Result<()> {
+    merge::merge(plan).map(|_| ())
 }
