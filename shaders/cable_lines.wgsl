@@ -35,14 +35,9 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
         lines[base] = vec4<f32>(len, swing, 1.0, 0.0);
         return;
     }
-    for (var k = 0u; k < info.n_cables; k++) {
-        let d = anchors[k].xyz - p;
-        let l = length(d);
-        if l <= LENGTH_EPS {
-            lines[base] = vec4<f32>(len, swing, 1.0, 0.0);
-            return;
-        }
-        units[k] = d / l;
+    if !fill_units(p) {
+        lines[base] = vec4<f32>(len, swing, 1.0, 0.0);
+        return;
     }
     let p_hat = p / len;
     let mg = params.mass * params.gravity;

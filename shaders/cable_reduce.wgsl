@@ -23,13 +23,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     let cand = candidates[c];
     let n_facets = info.n_cables * (info.n_cables - 1u);
     let stride = 1u + n_facets;
-    var acc: ReducePartial;
-    acc.t_min = params.inf;
-    acc.t_max = -params.inf;
-    acc.accel_min = params.inf;
-    acc.t_min_at = NO_INDEX;
-    acc.t_max_at = NO_INDEX;
-    acc.accel_min_at = NO_INDEX;
+    var acc = empty_partial();
     let run = pose_run(wid.x, nwg.x);
     for (var j = run.x; j < run.y; j++) {
         let head = lines[j * stride];

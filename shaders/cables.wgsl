@@ -81,14 +81,9 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     o.flags = CABLE_SINGULAR;
     o.accel_max = 0.0;
     o.rest_accel = 0.0;
-    for (var k = 0u; k < info.n_cables; k++) {
-        let d = anchors[k].xyz - p;
-        let l = length(d);
-        if l <= LENGTH_EPS {
-            out[id] = o;
-            return;
-        }
-        units[k] = d / l;
+    if !fill_units(p) {
+        out[id] = o;
+        return;
     }
     let len = length(p);
     var force = 0.0;

@@ -79,6 +79,27 @@ struct ReducePartial {
     pad1: u32,
 }
 
+// Keep in sync with `GpuCableInfo` in src/backend/gpu/layout.rs: the cable kernels' robot
+// (cables.wgsl, cable_lines.wgsl, cable_reduce.wgsl).
+struct CableInfo {
+    n_cables: u32,
+    leg: u32,
+    pad0: u32,
+    pad1: u32,
+}
+
+// A partial of no pose yet: +∞ / −∞ extremes at no index, zero counts.
+fn empty_partial() -> ReducePartial {
+    var acc: ReducePartial;
+    acc.t_min = params.inf;
+    acc.t_max = -params.inf;
+    acc.accel_min = params.inf;
+    acc.t_min_at = NO_INDEX;
+    acc.t_max_at = NO_INDEX;
+    acc.accel_min_at = NO_INDEX;
+    return acc;
+}
+
 // Keep in sync with `GpuEvalOut` (Rust twin of physics::PoseEval).
 struct EvalOut {
     t_lo: array<f32, 3>,

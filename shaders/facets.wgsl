@@ -1,18 +1,25 @@
 // facets.wgsl: the facets of a translating platform's tension zonotope, shared by
 // cables.wgsl (the exact test at one candidate) and cable_lines.wgsl (every candidate's
-// lines in k). Each kernel declares its `info` binding and fills `units` first.
+// lines in k). Each kernel declares its `info` and `anchors` bindings and fills `units` first
+// (`fill_units`).
 // Rust twins: `facet_normals` and `facet_support` (src/physics/cables.rs).
-
-// Keep in sync with `GpuCableInfo` in src/backend/gpu/layout.rs.
-struct CableInfo {
-    n_cables: u32,
-    leg: u32,
-    pad0: u32,
-    pad1: u32,
-}
 
 // The cables' unit vectors from the point at hand towards their anchors.
 var<private> units: array<vec3<f32>, MAX_CABLES>;
+
+// Twin of `cable_units`: the unit vectors from `p` towards the anchors into `units`; false
+// (singular) when `p` is on an anchor. Each kernel binds its `anchors`.
+fn fill_units(p: vec3<f32>) -> bool {
+    for (var k = 0u; k < info.n_cables; k++) {
+        let d = anchors[k].xyz - p;
+        let l = length(d);
+        if l <= LENGTH_EPS {
+            return false;
+        }
+        units[k] = d / l;
+    }
+    return true;
+}
 
 // Twin of `facet_support`: Σ over the other cables of max(f_min ν·u_k, f_max ν·u_k); +∞
 // (returned as params.inf) when some ν·u_k > 0 and there is no f_max (or `with_fmax` is false:

@@ -26,13 +26,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     // The candidate's geometry: its parameters, and its run of the batch's pose terms.
     use_geometry(cand.geometry);
     let base = cand.geometry * params.n_poses;
-    var acc: ReducePartial;
-    acc.t_min = params.inf;
-    acc.t_max = -params.inf;
-    acc.accel_min = params.inf;
-    acc.t_min_at = NO_INDEX;
-    acc.t_max_at = NO_INDEX;
-    acc.accel_min_at = NO_INDEX;
+    var acc = empty_partial();
     let run = pose_run(wid.x, nwg.x);
     for (var j = run.x; j < run.y; j++) {
         let t = terms[base + j];

@@ -260,9 +260,7 @@ impl Kernel {
             Kernel::CableLines => {
                 vec![FACETS, include_str!("../../../shaders/cable_lines.wgsl")]
             }
-            Kernel::CableReduce => {
-                vec![FACETS, include_str!("../../../shaders/cable_reduce.wgsl")]
-            }
+            Kernel::CableReduce => vec![include_str!("../../../shaders/cable_reduce.wgsl")],
             Kernel::Spatial => vec![include_str!("../../../shaders/spatial.wgsl")],
         }
     }
