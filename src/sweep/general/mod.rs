@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::io::num;
 use crate::io::outdir::{write_file, OutputDir};
 use crate::model::Design;
-pub use crate::physics::lines::{Lines, PointEval, PoseLines};
+use crate::physics::lines::PoseLines;
 use crate::physics::{in_spring_range, Vec3};
 use crate::render::colormap::ColorScale;
 use crate::render::contour::level_segments;
