@@ -13,11 +13,6 @@
 @group(0) @binding(3) var<uniform> info: CableInfo;
 @group(0) @binding(4) var<storage, read_write> lines: array<vec4<f32>>;
 
-// The vec4s one point's lines take (`cable_lines_stride` in src/backend/gpu/layout.rs).
-fn lines_stride() -> u32 {
-    return 1u + info.n_cables * (info.n_cables - 1u);
-}
-
 @compute @workgroup_size(WG)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -26,7 +21,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
     if id >= params.n_poses {
         return;
     }
-    let base = id * lines_stride();
+    let base = id * cable_lines_stride(info.n_cables);
     let p = points[id].xyz;
     let len = length(p);
     let swing = select(0.0, 1.0, within_swing(p, len));

@@ -21,8 +21,8 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(local_invocation_index) 
         return;
     }
     let cand = candidates[c];
-    let n_facets = info.n_cables * (info.n_cables - 1u);
-    let stride = 1u + n_facets;
+    let stride = cable_lines_stride(info.n_cables);
+    let n_facets = stride - 1u;
     var acc = empty_partial();
     let run = pose_run(wid.x, nwg.x);
     for (var j = run.x; j < run.y; j++) {

@@ -88,6 +88,12 @@ struct CableInfo {
     pad1: u32,
 }
 
+// The vec4s one point's lines take in cable_lines.wgsl: a header and one slot per facet (each
+// pair of cables, both signs). Twin of `cable_lines_stride` (src/backend/gpu/layout.rs).
+fn cable_lines_stride(n_cables: u32) -> u32 {
+    return 1u + n_cables * (n_cables - 1u);
+}
+
 // A partial of no pose yet: +∞ / −∞ extremes at no index, zero counts.
 fn empty_partial() -> ReducePartial {
     var acc: ReducePartial;

@@ -266,8 +266,8 @@ impl Kernel {
     }
 }
 
-/// The vec4s one point's lines take in `cable_lines.wgsl` (its `lines_stride`): a header and
-/// one slot per facet of `n_cables` cables (each pair, both signs).
+/// The vec4s one point's lines take in `cable_lines.wgsl`: a header and one slot per facet of
+/// `n_cables` cables (each pair, both signs). WGSL twin: `cable_lines_stride` in common.wgsl.
 pub fn cable_lines_stride(n_cables: usize) -> usize {
     1 + n_cables * n_cables.saturating_sub(1)
 }

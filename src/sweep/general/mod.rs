@@ -497,18 +497,11 @@ impl LsModel {
         progress: &dyn crate::progress::Progress,
     ) -> Result<Vec<GeneralRow>> {
         let job = CableJob {
-            mech: &plan.cfg.mechanism,
             design: Design {
                 k: 1.0,
                 ls: self.ls,
             },
-            req: &plan.cfg.requirements,
-            anchors,
-            leg: true,
-            points: &self.points,
-            rigid: None,
-            orientations: crate::backend::Orientations::REFERENCE,
-            spatial: false,
+            ..CableJob::of(&plan.cfg, anchors, &self.points)
         };
         let reduced = be.reduce_cables(&job, ks, Some(&self.lines))?;
         progress.inc(ks.len() as u64);
