@@ -3,6 +3,7 @@
 //! its shards.
 
 use super::*;
+use crate::sweep::output::HowRun;
 use crate::sweep::summary::{
     BestCapability, Candidate, CurveNote, DesignCurveRecord, ExactOptimum, GridOptimum, Margins,
     NoFeasibleDesign, SweepSummary, SweepTimings,
@@ -245,11 +246,12 @@ pub fn run_on(job: &SweepRun, be: &mut dyn Backend, out: OutputDir) -> Result<Sw
             method,
             evaluate,
             design_curve,
-            total: 0.0,
+            // As the square case's: the computation's, before any file is written.
+            total: started.elapsed().as_secs_f64(),
             candidate_positions_per_s: rows.iter().map(|r| r.n_points as f64).sum::<f64>()
                 / evaluate,
         },
-        started,
+        refined: None,
     };
     write(plan, (&rows, curve), how, out, &job.run)
 }
@@ -270,7 +272,6 @@ pub fn write_merged(
     out: OutputDir,
     run: &crate::ui::RunOptions,
 ) -> Result<SweepSummary> {
-    let started = Instant::now();
     let curve = curve_over_space(plan);
     let how = HowRun {
         backends: m.backends,
@@ -278,16 +279,9 @@ pub fn write_merged(
             shards: m.shards,
             threads_per_shard: m.threads_per_shard,
         },
-        started,
+        refined: None,
     };
     write(plan, (&rows, curve), how, out, run)
-}
-
-/// How the rows were made, for the summary (a run's `total` is filled in at the end).
-struct HowRun {
-    backends: Vec<BackendInfo>,
-    timings: SweepTimings,
-    started: Instant,
 }
 
 /// The accel_min map of a general robot's sweep (one map, or small multiples over a design
@@ -393,10 +387,7 @@ fn write(
         })
         .collect();
     let cfg = &plan.cfg;
-    let mut timings = how.timings;
-    if let SweepTimings::Run { total, .. } = &mut timings {
-        *total = how.started.elapsed().as_secs_f64();
-    }
+    let timings = how.timings;
     let summary = SweepSummary {
         command: "sweep".into(),
         schema: crate::schema::SWEEP.into(),
@@ -447,7 +438,7 @@ fn write(
         },
         no_feasible_design,
         pareto_front: None,
-        refined: None,
+        refined: how.refined,
         plots,
         notes,
     };
