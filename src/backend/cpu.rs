@@ -12,8 +12,8 @@ use crate::error::Result;
 use crate::model::{Design, Mechanism, Requirements};
 use crate::physics::lines::PoseLines;
 use crate::physics::{
-    candidate_tensions, classify, evaluate_candidate, in_spring_range, pose_k, pose_terms,
-    spring_force, winch_points, PoseEval, PoseTerms,
+    candidate_tensions, classify, evaluate_candidate, in_spring_range, pose_k, spring_force,
+    PoseEval, PoseTerms, RobotTerms,
 };
 use rayon::prelude::*;
 
@@ -29,10 +29,10 @@ impl CpuBackend {
 
 /// Design-independent terms of every position of `job`, in parallel.
 pub fn all_pose_terms(job: &EvalJob) -> Vec<PoseTerms> {
-    let winches = winch_points(job.mech);
+    let robot = RobotTerms::of(job.mech);
     (0..job.poses.len())
         .into_par_iter()
-        .map(|j| pose_terms(job.mech, &winches, job.dirs, &job.poses.point(j)))
+        .map(|j| robot.at(job.dirs, &job.poses.point(j)))
         .collect()
 }
 
@@ -59,12 +59,7 @@ struct Block {
 
 impl Block {
     /// The pose terms of poses [start, end) of `job`, computed straight into the block.
-    fn compute(
-        job: &EvalJob,
-        winches: &[crate::physics::Vec3; 3],
-        start: usize,
-        end: usize,
-    ) -> Block {
+    fn compute(job: &EvalJob, robot: &RobotTerms, start: usize, end: usize) -> Block {
         let n = end - start;
         let v = || Vec::with_capacity(n);
         let v3 = || {
@@ -90,7 +85,7 @@ impl Block {
             n_singular: 0,
         };
         for j in start..end {
-            let t = pose_terms(job.mech, winches, job.dirs, &job.poses.point(j));
+            let t = robot.at(job.dirs, &job.poses.point(j));
             let m = job.poses.masked(j);
             b.leg.push(t.leg);
             for i in 0..3 {
@@ -352,14 +347,14 @@ impl Backend for CpuBackend {
 
     fn k_bounds(&mut self, job: &EvalJob) -> Result<Vec<KBounds>> {
         job.check()?;
-        let winches = winch_points(job.mech);
+        let robot = RobotTerms::of(job.mech);
         let nd = job.designs.len();
         let empty = || vec![KBounds::default(); nd];
         Ok((0..job.poses.len())
             .into_par_iter()
             .filter(|&j| job.poses.masked(j))
             .fold(empty, |mut acc, j| {
-                let t = pose_terms(job.mech, &winches, job.dirs, &job.poses.point(j));
+                let t = robot.at(job.dirs, &job.poses.point(j));
                 for (a, d) in acc.iter_mut().zip(job.designs) {
                     *a = a.fold(&pose_k(job.mech, d.ls, &t, job.req), j as u32);
                 }
@@ -372,7 +367,7 @@ impl Backend for CpuBackend {
 
     fn reduce(&mut self, job: &EvalJob) -> Result<Vec<CandidateReduction>> {
         job.check()?;
-        let winches = winch_points(job.mech);
+        let robot = RobotTerms::of(job.mech);
         let n = job.poses.len();
         // Runs of blocks in parallel, every candidate per block (its terms stay in cache);
         // each run folds its blocks in pose order, and runs merge with the lower index
@@ -389,7 +384,7 @@ impl Backend for CpuBackend {
                     )
                 },
                 |(mut acc, mut scratch), k| {
-                    let block = Block::compute(job, &winches, k * BLOCK, ((k + 1) * BLOCK).min(n));
+                    let block = Block::compute(job, &robot, k * BLOCK, ((k + 1) * BLOCK).min(n));
                     for (a, d) in acc.iter_mut().zip(job.designs) {
                         *a = reduce_block(&block, job.mech, d, job.req, &mut scratch, *a);
                     }

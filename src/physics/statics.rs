@@ -206,7 +206,8 @@ pub struct PoseTerms {
     pub singular: Option<Singularity>,
 }
 
-/// Terms of position `p` for the direction set `dirs`.
+/// Terms of position `p` for the direction set `dirs` (one position; loops over many take
+/// [`RobotTerms`], which reads the robot once).
 #[inline(always)]
 pub fn pose_terms(mech: &Mechanism, winches: &[Vec3; 3], dirs: &Directions, p: &Vec3) -> PoseTerms {
     let geom = pose_geometry(winches, p);
@@ -227,26 +228,62 @@ pub fn reciprocal_rate(rate: f64) -> f64 {
 /// WGSL twin: the body of `shaders/pose_terms.wgsl`.
 #[inline(always)]
 pub fn terms_from_geometry(mech: &Mechanism, geom: &PoseGeometry, dirs: &Directions) -> PoseTerms {
-    let g = Vec3::from(mech.gravity_vector());
-    let m = mech.mass;
-    let w = &geom.w;
-    let support = match dirs {
-        Directions::Exact => exact_support(w),
-        Directions::Sampled(e) => sampled_support(w, e),
-    };
-    let lo = support.lo.map(|v| m * v);
-    let hi = support.hi.map(|v| m * v);
-    PoseTerms {
-        leg: geom.leg,
-        len: geom.len,
-        share: spring_shares(geom, mech.anchor_sum()),
-        weight: [m * w[0].dot(&g), m * w[1].dot(&g), m * w[2].dot(&g)],
-        lo,
-        hi,
-        inv_lo: lo.map(|v| reciprocal_rate(-v)),
-        inv_hi: hi.map(reciprocal_rate),
-        swing_ok: within_swing(mech, &geom.p, geom.leg),
-        singular: geom.singular,
+    RobotTerms::of(mech).from_geometry(geom, dirs)
+}
+
+/// What [`pose_terms`] reads of the robot besides the position — winch points, mass, gravity,
+/// the anchors' sum and the swing limit's cosine (a `cos` per call otherwise) — read once, for
+/// loops over many positions. The same arithmetic as [`pose_terms`], bit for bit.
+#[derive(Clone, Copy, Debug)]
+pub struct RobotTerms {
+    pub winches: [Vec3; 3],
+    mass: f64,
+    gravity: Vec3,
+    anchor_sum: Option<[f64; 3]>,
+    /// [`swing_floor`]: [`within_swing`]'s bound.
+    swing_floor: f64,
+}
+
+impl RobotTerms {
+    pub fn of(mech: &Mechanism) -> RobotTerms {
+        RobotTerms {
+            winches: super::winch_points(mech),
+            mass: mech.mass,
+            gravity: Vec3::from(mech.gravity_vector()),
+            anchor_sum: mech.anchor_sum(),
+            swing_floor: swing_floor(mech),
+        }
+    }
+
+    /// [`pose_terms`] of position `p`.
+    #[inline(always)]
+    pub fn at(&self, dirs: &Directions, p: &Vec3) -> PoseTerms {
+        self.from_geometry(&pose_geometry(&self.winches, p), dirs)
+    }
+
+    /// [`terms_from_geometry`].
+    #[inline(always)]
+    pub fn from_geometry(&self, geom: &PoseGeometry, dirs: &Directions) -> PoseTerms {
+        let (m, g) = (self.mass, self.gravity);
+        let w = &geom.w;
+        let support = match dirs {
+            Directions::Exact => exact_support(w),
+            Directions::Sampled(e) => sampled_support(w, e),
+        };
+        let lo = support.lo.map(|v| m * v);
+        let hi = support.hi.map(|v| m * v);
+        PoseTerms {
+            leg: geom.leg,
+            len: geom.len,
+            share: spring_shares(geom, self.anchor_sum),
+            weight: [m * w[0].dot(&g), m * w[1].dot(&g), m * w[2].dot(&g)],
+            lo,
+            hi,
+            inv_lo: lo.map(|v| reciprocal_rate(-v)),
+            inv_hi: hi.map(reciprocal_rate),
+            swing_ok: swing_cos(&geom.p, geom.leg) >= self.swing_floor,
+            singular: geom.singular,
+        }
     }
 }
 
@@ -650,7 +687,13 @@ pub fn in_spring_range(mech: &Mechanism, design: &Design, leg: f64) -> bool {
 /// WGSL twin: `within_swing` in `shaders/common.wgsl`.
 #[inline]
 pub fn within_swing(mech: &Mechanism, p: &Vec3, leg: f64) -> bool {
-    swing_cos(p, leg) >= mech.swing_cos() - LIMIT_TOL
+    swing_cos(p, leg) >= swing_floor(mech)
+}
+
+/// The least z / |p| within the swing limit: cos(limit) − [`LIMIT_TOL`].
+#[inline]
+pub fn swing_floor(mech: &Mechanism) -> f64 {
+    mech.swing_cos() - LIMIT_TOL
 }
 
 /// Everything `eval` reports about one position for one design.

@@ -49,29 +49,77 @@ pub fn refine(
     values: &[f64],
     f: &(dyn Fn(&Vec3) -> f64 + Sync),
 ) -> Option<Attained> {
-    let values: Vec<f64> = values
-        .iter()
-        .map(|&v| if v.is_nan() { f64::NEG_INFINITY } else { v })
-        .collect();
-    // The STARTS best points, best first (ties: the lower index): selected, then sorted.
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    let by_value = |&a: &usize, &b: &usize| values[b].total_cmp(&values[a]).then(a.cmp(&b));
-    if order.len() > STARTS {
-        order.select_nth_unstable_by(STARTS - 1, by_value);
-        order.truncate(STARTS);
+    refine_from(c, n, points, &Starts::of_values(values), f)
+}
+
+/// What the task points say of one value before any search: its [`STARTS`] largest (best
+/// first; ties: the lower index; NaN as −∞, compared by `total_cmp`) and its first largest by
+/// `>` ([`sup_of_values`]'s choice). Gathered one point at a time ([`Starts::push`]), so no
+/// pass keeps a value per point.
+#[derive(Clone, Debug, Default)]
+pub struct Starts {
+    best: Vec<(f64, usize)>,
+    first_max: Option<(f64, usize)>,
+}
+
+impl Starts {
+    /// The starts of `values` (at the points of the same indices).
+    pub fn of_values(values: &[f64]) -> Starts {
+        let mut s = Starts::default();
+        for (i, &v) in values.iter().enumerate() {
+            s.push(v, i);
+        }
+        s
     }
-    order.sort_unstable_by(by_value);
+
+    /// Adds the value `v` at point `i`; points come in ascending order.
+    #[inline]
+    pub fn push(&mut self, v: f64, i: usize) {
+        let v = if v.is_nan() { f64::NEG_INFINITY } else { v };
+        if self.first_max.is_none_or(|(m, _)| v > m) {
+            self.first_max = Some((v, i));
+        }
+        // Earlier points win ties: a value goes before the first one it exceeds.
+        let full = self.best.len() == STARTS;
+        if full && v.total_cmp(&self.best[STARTS - 1].0).is_le() {
+            return;
+        }
+        let at = self.best.partition_point(|&(b, _)| v.total_cmp(&b).is_le());
+        if full {
+            self.best.pop();
+        }
+        self.best.insert(at, (v, i));
+    }
+
+    /// The first largest value and its point ([`sup_of_values`]); None without points.
+    pub fn first_max(&self, points: &[Vec3]) -> Option<Attained> {
+        self.first_max.map(|(value, i)| Attained {
+            value,
+            at: points[i],
+        })
+    }
+}
+
+/// [`refine`] from the points' [`Starts`].
+pub fn refine_from(
+    c: &Cylinder,
+    n: usize,
+    points: &[Vec3],
+    starts: &Starts,
+    f: &(dyn Fn(&Vec3) -> f64 + Sync),
+) -> Option<Attained> {
+    let &(value, i0) = starts.best.first()?;
     let best = Attained {
-        value: values[*order.first()?],
-        at: points[order[0]],
+        value,
+        at: points[i0],
     };
     if best.value == f64::INFINITY {
         return Some(best);
     }
-    let climbs: Vec<Attained> = order
+    let climbs: Vec<Attained> = starts
+        .best
         .par_iter()
-        .take(STARTS)
-        .map(|&i| climb(c, n, points[i], f))
+        .map(|&(_, i)| climb(c, n, points[i], f))
         .collect();
     Some(
         climbs

@@ -15,16 +15,17 @@
 //! (`physics::classify`): spring range, swing limit and no singularity (independent of k);
 //! T⁰_i > 0 (strict); T_i^lo ≥ f_min; T_i^hi ≤ f_max when given; and k > 0.
 
-use super::continuous::{refine, sup_over_cylinder, sup_over_points, Attained};
+use super::continuous::{refine_from, sup_over_cylinder, sup_over_points, Attained, Starts};
 use super::rows::Row;
 use super::task::TaskPoses;
 use super::SweepPlan;
-use crate::backend::reduce::NO_INDEX;
+use crate::backend::reduce::{KBounds, NO_INDEX};
 use crate::backend::{Backend, EvalJob};
 use crate::error::Result;
 use crate::model::Design;
 use crate::physics::{
-    evaluate_candidate, in_spring_range, pose_k, pose_terms, spring_extension, winch_points, Vec3,
+    candidate_tensions, evaluate_candidate, in_spring_range, pose_k, pose_terms, spring_extension,
+    spring_force, winch_points, PoseK, PoseTerms, Vec3,
 };
 use serde::Serialize;
 
@@ -144,6 +145,18 @@ pub(crate) struct Constraint {
     pub what: Requirement,
 }
 
+/// T⁰ = α k − m w·g > 0, the first of [`group_constraints`]: the cable taut at rest.
+#[inline]
+pub(crate) fn rest_constraint(alpha: f64, weight: f64) -> Constraint {
+    Constraint {
+        slope: alpha,
+        icpt: -weight,
+        f: 0.0,
+        strict: true,
+        what: Requirement::Rest,
+    }
+}
+
 /// The requirements of one group at one pose as half-lines in k (docs/MODEL.md §7), from the
 /// group's spring slope α = (L_s + S − p) ρ_i / (3p), its weight term m w_i·g and the
 /// mass-scaled direction support [m lo_i, m hi_i]: T⁰ = α k − m w·g > 0,
@@ -159,13 +172,7 @@ pub(crate) fn group_constraints(
 ) -> impl Iterator<Item = Constraint> {
     let rest = -weight;
     [
-        Some(Constraint {
-            slope: alpha,
-            icpt: rest,
-            f: 0.0,
-            strict: true,
-            what: Requirement::Rest,
-        }),
+        Some(rest_constraint(alpha, weight)),
         Some(Constraint {
             slope: alpha,
             icpt: rest + accel * m_lo,
@@ -306,20 +313,20 @@ pub fn curve(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<CurvePoint>> 
 }
 
 /// The supremum of `f` over the task: over the continuous cylinder for cylinder tasks
-/// ([`super::continuous`]), over the points for `path:`/`points:` tasks. `known`: f at the
-/// points already (NaN as −∞), so only the searches between them evaluate `f`.
+/// ([`super::continuous`]), over the points for `path:`/`points:` tasks. `known`: what the
+/// points already say of `f` (its [`Starts`]), so only the searches between them evaluate `f`.
 fn sup_over_task(
     plan: &SweepPlan,
     ls: f64,
     points: &[Vec3],
-    known: Option<&[f64]>,
+    known: Option<&Starts>,
     f: &(dyn Fn(&Vec3) -> f64 + Sync),
 ) -> Option<Attained> {
     let d0 = Design { k: 1.0, ls };
     match (plan.task.cylinder(&plan.cfg.mechanism, &d0), known) {
-        (Some(c), Some(v)) => refine(&c, plan.grid, points, v, f),
+        (Some(c), Some(s)) => refine_from(&c, plan.grid, points, s, f),
         (Some(c), None) => sup_over_cylinder(&c, plan.grid, points, f),
-        (None, Some(v)) => super::continuous::sup_of_values(points, v),
+        (None, Some(s)) => s.first_max(points),
         (None, None) => sup_over_points(points, f),
     }
 }
@@ -334,49 +341,106 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     Ok(point_over(plan, ls, &tp.0, task_height, reduced, None))
 }
 
-/// [`point`] from the task points' pose terms, computed once for the rows too
-/// ([`super::terms`]): the points' reduction is the CPU backend's ([`Backend::k_bounds`] folds
-/// the same [`pose_k`] of the same terms), and the searches start from the points' values
-/// without evaluating them again.
-pub fn point_from_terms(
-    plan: &SweepPlan,
-    ls: f64,
-    points: &[Vec3],
-    task_height: f64,
-    terms: &super::task::TaskTerms,
-) -> CurvePoint {
-    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
-    let ks: Vec<crate::physics::PoseK> = terms
-        .terms
-        .iter()
-        .map(|t| pose_k(mech, ls, t, req))
-        .collect();
-    let kb = ks
-        .iter()
-        .enumerate()
-        .fold(crate::backend::reduce::KBounds::default(), |b, (j, k)| {
-            b.fold(k, j as u32)
-        });
-    let k_min_points = if kb.never_at != NO_INDEX {
-        f64::NAN
-    } else {
-        kb.lo
-    };
-    let known = Known { terms, ks: &ks };
-    point_over(
-        plan,
-        ls,
-        points,
-        task_height,
-        (k_min_points, kb.n_masked),
-        Some(&known),
-    )
+/// [`point`] gathered one task point at a time in the sweep's single pass over the points
+/// ([`super::pass`]), from the terms and [`pose_k`] the rows use too: the points' reduction
+/// is the CPU backend's ([`Backend::k_bounds`] folds the same [`pose_k`] of the same terms),
+/// and the searches start from the points' [`Starts`] without evaluating them again.
+pub struct CurvePass {
+    kb: KBounds,
+    /// Each point's least feasible k (+∞ where none) and its largest, negated.
+    lo: Starts,
+    neg_hi: Starts,
+    /// What T_min and T_max at the curve's k_min need of each point (its terms' leg, shares,
+    /// weight terms and supports; NaN leg where singular), one array per term.
+    tensions: [Vec<f64>; 13],
 }
 
-/// What [`point_from_terms`] already knows at the task points.
-struct Known<'a> {
-    terms: &'a super::task::TaskTerms,
-    ks: &'a [crate::physics::PoseK],
+impl CurvePass {
+    pub fn new(n: usize) -> CurvePass {
+        CurvePass {
+            kb: KBounds::default(),
+            lo: Starts::default(),
+            neg_hi: Starts::default(),
+            tensions: std::array::from_fn(|_| Vec::with_capacity(n)),
+        }
+    }
+
+    /// Adds task point `j` (every point in ascending order): its terms `t` and [`pose_k`].
+    #[inline]
+    pub fn add(&mut self, j: usize, t: &PoseTerms, pk: &PoseK) {
+        self.kb = self.kb.fold(pk, j as u32);
+        self.lo
+            .push(if pk.never { f64::INFINITY } else { pk.lo }, j);
+        self.neg_hi.push(-pk.hi, j);
+        let leg = if t.singular.is_some() {
+            f64::NAN
+        } else {
+            t.leg
+        };
+        let v = &mut self.tensions;
+        v[0].push(leg);
+        for i in 0..3 {
+            v[1 + i].push(t.share[i]);
+            v[4 + i].push(t.weight[i]);
+            v[7 + i].push(t.lo[i]);
+            v[10 + i].push(t.hi[i]);
+        }
+    }
+
+    /// T_max and −T_min of every point at stiffness `k` ([`evaluate_candidate`]'s, NaN where
+    /// singular), as the searches' [`Starts`].
+    fn at_k(&self, plan: &SweepPlan, ls: f64, k: f64) -> (Starts, Starts) {
+        let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+        let design = Design { k, ls };
+        let (a, fmin) = (req.accel.value, req.fmin);
+        let fmax = req.fmax.unwrap_or(f64::INFINITY);
+        let v = &self.tensions;
+        let (mut t_max, mut neg_t_min) = (Starts::default(), Starts::default());
+        for j in 0..v[0].len() {
+            let leg = v[0][j];
+            let (hi, neg_lo) = if leg.is_nan() {
+                (f64::NAN, f64::NAN)
+            } else {
+                let g = |o: usize| [v[o][j], v[o + 1][j], v[o + 2][j]];
+                let fk = spring_force(mech, &design, leg);
+                let zero = [0.0; 3];
+                let c = candidate_tensions::<false>(
+                    fk,
+                    g(1),
+                    g(4),
+                    g(7),
+                    g(10),
+                    zero,
+                    zero,
+                    a,
+                    fmin,
+                    fmax,
+                );
+                (c.t_max, -c.t_min)
+            };
+            t_max.push(hi, j);
+            neg_t_min.push(neg_lo, j);
+        }
+        (t_max, neg_t_min)
+    }
+
+    /// The curve point at `ls` over the task `points` (those [`CurvePass::add`] saw).
+    pub fn point(self, plan: &SweepPlan, ls: f64, points: &[Vec3], task_height: f64) -> CurvePoint {
+        let kb = self.kb;
+        let k_min_points = if kb.never_at != NO_INDEX {
+            f64::NAN
+        } else {
+            kb.lo
+        };
+        point_over(
+            plan,
+            ls,
+            points,
+            task_height,
+            (k_min_points, kb.n_masked),
+            Some(&self),
+        )
+    }
 }
 
 /// The curve point at `ls` over the task `points` with the points' reduction `reduced`
@@ -387,7 +451,7 @@ fn point_over(
     points: &[Vec3],
     task_height: f64,
     (k_min_points, n): (f64, u64),
-    known: Option<&Known>,
+    known: Option<&CurvePass>,
 ) -> CurvePoint {
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let nan = f64::NAN;
@@ -412,8 +476,7 @@ fn point_over(
     let lo_of = |b: &crate::physics::PoseK| if b.never { f64::INFINITY } else { b.lo };
     let lo = |p: &Vec3| lo_of(&bounds(p));
     // The points' values from what is known (None: the searches evaluate them too).
-    let known_lo: Option<Vec<f64>> = known.map(|k| k.ks.iter().map(lo_of).collect());
-    let Some(k_lo) = sup_over_task(plan, ls, points, known_lo.as_deref(), &lo) else {
+    let Some(k_lo) = sup_over_task(plan, ls, points, known.map(|k| &k.lo), &lo) else {
         pt.reason = "the task has no points".into();
         return pt;
     };
@@ -424,8 +487,7 @@ fn point_over(
         return pt;
     }
     let neg_hi = |p: &Vec3| -bounds(p).hi;
-    let known_hi: Option<Vec<f64>> = known.map(|k| k.ks.iter().map(|b| -b.hi).collect());
-    let k_hi = sup_over_task(plan, ls, points, known_hi.as_deref(), &neg_hi).expect("points");
+    let k_hi = sup_over_task(plan, ls, points, known.map(|k| &k.neg_hi), &neg_hi).expect("points");
     let (k_min, k_max) = (k_lo.value, -k_hi.value);
     let (lo_strict, hi_strict) = (bounds(&k_lo.at).lo_strict, bounds(&k_hi.at).hi_strict);
     let why_lo = pose_reasons(plan, ls, &k_lo.at).lo_why;
@@ -445,19 +507,18 @@ fn point_over(
         return pt;
     }
     let design = Design { k: k_min, ls };
-    let at_terms = |t: &crate::physics::PoseTerms| evaluate_candidate(mech, &design, req, t);
-    let eval = |p: &Vec3| at_terms(&pose_terms(mech, &winches, &plan.dirs, p));
-    let known_evals: Option<Vec<_>> = known.map(|k| k.terms.terms.iter().map(at_terms).collect());
-    let of = |f: fn(&crate::physics::PoseEval) -> f64| -> Option<Vec<f64>> {
-        known_evals.as_ref().map(|e| e.iter().map(f).collect())
+    let eval = |p: &Vec3| {
+        evaluate_candidate(
+            mech,
+            &design,
+            req,
+            &pose_terms(mech, &winches, &plan.dirs, p),
+        )
     };
-    let (known_t_max, known_t_min) = (of(|e| e.t_max), of(|e| -e.t_min));
-    let t_max = sup_over_task(plan, ls, points, known_t_max.as_deref(), &|p| eval(p).t_max)
-        .expect("points");
-    let t_min = sup_over_task(plan, ls, points, known_t_min.as_deref(), &|p| {
-        -eval(p).t_min
-    })
-    .expect("points");
+    let at_k = known.map(|k| k.at_k(plan, ls, k_min));
+    let (known_t_max, known_t_min) = (at_k.as_ref().map(|s| &s.0), at_k.as_ref().map(|s| &s.1));
+    let t_max = sup_over_task(plan, ls, points, known_t_max, &|p| eval(p).t_max).expect("points");
+    let t_min = sup_over_task(plan, ls, points, known_t_min, &|p| -eval(p).t_min).expect("points");
     let xyz = |p: &Vec3| [p.x, p.y, p.z];
     pt.k_min = k_min;
     pt.k_max = k_max;

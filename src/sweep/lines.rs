@@ -12,12 +12,15 @@
 //! sign of the margin, possible with sampled direction sets) the L_s falls back to the brute
 //! force. Test: tests/design.rs holds both equal on random grids.
 
-use super::design::{group_constraints, KInterval, Requirement};
+use super::design::{group_constraints, rest_constraint, KInterval};
 use super::rows::Row;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
-use crate::physics::{candidate_tensions, classify, in_spring_range, spring_force, Vec3};
+use crate::physics::{
+    candidate_tensions, classify, in_spring_range, pose_k, spring_extension, spring_force, PoseK,
+    PoseTerms, RobotTerms, Vec3,
+};
 
 /// A line v(k) = slope k + icpt of pose `at` (its index in the task's poses).
 #[derive(Clone, Copy, Debug)]
@@ -30,11 +33,14 @@ struct Line {
 /// The lines of one lower envelope (min over lines) over the k range [a, b], collected with the
 /// least lines at a, at b and at the middle (the judges of the pruning in [`Envelope::at`]).
 /// A line at or above a judge at both ends of the range (ties: a higher pose index) is never
-/// the least one there, now or once more lines came: it is not kept at all.
+/// the least one there, now or once more lines came: it is not kept at all. Lines come in
+/// ascending pose order ([`LsLines::add`]).
 struct Envelope {
     lines: Vec<Line>,
     ends: [f64; 3],
-    judges: [Option<(f64, Line)>; 3],
+    /// The least value at each end so far (+∞ before the first line) and its line.
+    least: [f64; 3],
+    judges: [Option<Line>; 3],
     /// Each judge's values at a and at b, and its pose.
     judged: [(f64, f64, u32); 3],
 }
@@ -49,29 +55,33 @@ impl Envelope {
         Envelope {
             lines: Vec::with_capacity(capacity),
             ends: [a, b, 0.5 * a + 0.5 * b],
+            least: [f64::INFINITY; 3],
             judges: [None; 3],
             judged: [(f64::INFINITY, f64::INFINITY, u32::MAX); 3],
         }
     }
 
     /// Adds a line (finite: singular poses have none), keeping the least at each judge's k
-    /// (ties: the lower pose index); a line a judge dominates is dropped.
-    #[inline]
-    fn push(&mut self, l: Line) {
-        let v = self.ends.map(|k| l.slope * k + l.icpt);
-        for (n, j) in self.judges.iter_mut().enumerate() {
-            match j {
-                Some((least, at)) if v[n] > *least || (v[n] == *least && l.at >= at.at) => {}
-                _ => {
-                    *j = Some((v[n], l));
-                    self.judged[n] = (v[0], v[1], l.at);
+    /// (ties: the lower pose index, which came first); a line a judge dominates is dropped.
+    #[inline(always)]
+    fn push(&mut self, slope: f64, icpt: f64, at: u32) {
+        let l = Line { slope, icpt, at };
+        let v = self.ends.map(|k| slope * k + icpt);
+        // Most lines are above every judge (no judge changes) and dominated by one of them.
+        if !(v[0] >= self.least[0] && v[1] >= self.least[1] && v[2] >= self.least[2]) {
+            for n in 0..3 {
+                // Poses come in ascending order: a tie keeps the earlier judge.
+                if v[n] < self.least[n] {
+                    self.least[n] = v[n];
+                    self.judges[n] = Some(l);
+                    self.judged[n] = (v[0], v[1], at);
                 }
             }
         }
         let dominated = self
             .judged
             .iter()
-            .any(|&(ja, jb, at)| v[0] >= ja && v[1] >= jb && (v[0] > ja || v[1] > jb || l.at > at));
+            .any(|&(ja, jb, j)| v[0] >= ja && v[1] >= jb && (v[0] > ja || v[1] > jb || at > j));
         if !dominated {
             self.lines.push(l);
         }
@@ -85,7 +95,7 @@ impl Envelope {
         if lines.is_empty() || ks.is_empty() {
             return vec![NO_INDEX; ks.len()];
         }
-        lower_envelope(&mut lines, judges.map(|j| j.expect("a line").1), ks)
+        lower_envelope(&mut lines, judges.map(|j| j.expect("a line")), ks)
     }
 }
 
@@ -142,14 +152,14 @@ fn lower_envelope(lines: &mut Vec<Line>, judges: [Line; 3], ks: &[f64]) -> Vec<u
 /// spaced (a `linspace` range: the index computed, then corrected by a step or two against
 /// the values themselves), else by binary search. The same index as `partition_point` either
 /// way.
-struct Search<'a> {
-    ks: &'a [f64],
+struct Search {
+    ks: Vec<f64>,
     /// k₀ and the spacing, for evenly spaced values.
     even: Option<(f64, f64)>,
 }
 
-impl<'a> Search<'a> {
-    fn of(ks: &'a [f64]) -> Search<'a> {
+impl Search {
+    fn of(ks: &[f64]) -> Search {
         let even = match ks {
             [a, .., b] if b > a => {
                 let step = (b - a) / (ks.len() - 1) as f64;
@@ -161,14 +171,17 @@ impl<'a> Search<'a> {
             }
             _ => None,
         };
-        Search { ks, even }
+        Search {
+            ks: ks.to_vec(),
+            even,
+        }
     }
 
     /// The first index whose value fails `before` (`before` true on a prefix: k below or at
     /// `v`), as `partition_point(before)`.
     #[inline]
     fn first(&self, v: f64, before: impl Fn(f64) -> bool) -> usize {
-        let ks = self.ks;
+        let ks = &self.ks;
         let Some((k0, step)) = self.even else {
             return ks.partition_point(|&k| before(k));
         };
@@ -188,31 +201,50 @@ impl<'a> Search<'a> {
     }
 }
 
-/// How many of the poses' k intervals contain each of the ascending `ks`: each interval adds
-/// one over the run of k values it contains (two binary searches), summed once over the runs'
-/// ends. An interval's ends are computed ((f − β)/α), and a pose's tensions at a k value on an
-/// end round either way: a k within 10⁻⁹ of an end is decided by `exact(pose, k)` (the brute
-/// force's own test), so the counts equal the brute force's there too.
-fn count(intervals: &[(KInterval, u32)], ks: &[f64], exact: &dyn Fn(u32, f64) -> bool) -> Vec<u64> {
-    let mut steps = vec![0i64; ks.len() + 1];
-    let search = Search::of(ks);
-    let (first, last) = match ks {
-        [] => return Vec::new(),
-        [a, .., b] => (*a, *b),
-        [a] => (*a, *a),
-    };
+/// How many of the poses' k intervals contain each of the ascending k values: each interval
+/// adds one over the run of k values it contains (two searches), summed once over the runs'
+/// ends ([`Counter::counts`]). An interval's ends are computed ((f − β)/α), and a pose's
+/// tensions at a k value on an end round either way: a k within 10⁻⁹ of an end is decided by
+/// the brute force's own test (`exact`), so the counts equal the brute force's there too.
+struct Counter {
+    search: Search,
+    steps: Vec<i64>,
+    /// The least and the largest k value.
+    first: f64,
+    last: f64,
+}
+
+impl Counter {
     const TOL: f64 = 1e-9;
-    let near = |k: f64, end: f64| (k - end).abs() <= TOL * k.abs().max(end.abs());
-    for &(e, at) in intervals {
+
+    fn new(ks: &[f64]) -> Counter {
+        let (first, last) = match ks {
+            [] => (f64::NAN, f64::NAN),
+            [a, .., b] => (*a, *b),
+            [a] => (*a, *a),
+        };
+        Counter {
+            search: Search::of(ks),
+            steps: vec![0; ks.len() + 1],
+            first,
+            last,
+        }
+    }
+
+    /// Counts interval `e` of one pose; `exact(k)`: the brute force's test of that pose at k.
+    #[inline]
+    fn add(&mut self, e: KInterval, exact: impl Fn(f64) -> bool) {
+        let (first, last, tol) = (self.first, self.last, Self::TOL);
         // Most intervals hold every k value or none, away from their ends: no search for those
-        // (the k values are positive).
-        if e.lo > last * (1.0 + TOL) || e.hi < first * (1.0 - TOL) || e.lo > e.hi {
-            continue;
+        // (the k values are positive). No k value: nothing to count.
+        if e.lo > last * (1.0 + tol) || e.hi < first * (1.0 - tol) || e.lo > e.hi {
+            return;
         }
-        if e.lo < first * (1.0 - TOL) && e.hi > last * (1.0 + TOL) {
-            steps[0] += 1;
-            continue;
+        if e.lo < first * (1.0 - tol) && e.hi > last * (1.0 + tol) {
+            self.steps[0] += 1;
+            return;
         }
+        let (ks, search) = (&self.search.ks, &self.search);
         // The first k past the lower end (lo < k open, lo ≤ k closed) and the first past the
         // upper end (hi ≤ k open, hi < k closed).
         let from = match e.lo_strict {
@@ -224,10 +256,11 @@ fn count(intervals: &[(KInterval, u32)], ks: &[f64], exact: &dyn Fn(u32, f64) ->
             false => search.first(e.hi, |k| k <= e.hi),
         };
         if from < to {
-            steps[from] += 1;
-            steps[to] -= 1;
+            self.steps[from] += 1;
+            self.steps[to] -= 1;
         }
         // The k values beside each end, decided by the brute force's test where they are on it.
+        let near = |k: f64, end: f64| (k - end).abs() <= tol * k.abs().max(end.abs());
         let beside = [
             (from.wrapping_sub(1), e.lo),
             (from, e.lo),
@@ -239,172 +272,243 @@ fn count(intervals: &[(KInterval, u32)], ks: &[f64], exact: &dyn Fn(u32, f64) ->
                 continue;
             }
             let counted = from <= i && i < to;
-            let truth = exact(at, ks[i]);
+            let truth = exact(ks[i]);
             if truth != counted {
                 let d = if truth { 1 } else { -1 };
-                steps[i] += d;
-                steps[i + 1] -= d;
+                self.steps[i] += d;
+                self.steps[i + 1] -= d;
             }
         }
     }
-    let mut live = 0i64;
-    steps[..ks.len()]
-        .iter()
-        .map(|&d| {
-            live += d;
-            live as u64
-        })
-        .collect()
+
+    /// The count at each k value, ascending.
+    fn counts(&self) -> Vec<u64> {
+        let mut live = 0i64;
+        self.steps[..self.search.ks.len()]
+            .iter()
+            .map(|&d| {
+                live += d;
+                live as u64
+            })
+            .collect()
+    }
 }
 
-/// Rows of the candidates with free length `ls` and the given `ks` (in the plan's order) over
-/// `poses` (the task at this L_s, its pose terms `terms`), or `None` when a term is not linear
-/// in k (use the brute force then).
-///
-/// Long on purpose: the lines, their envelopes and the interval counts share the per-position
-/// terms of this L_s; split, each stage would recompute or pass them all along.
-pub fn rows_for_ls(
-    plan: &SweepPlan,
+/// The rows of one L_s from its task points' lines, gathered one pose at a time in task order
+/// ([`LsLines::add`]), then read at every k ([`LsLines::rows`]).
+pub struct LsLines<'a> {
+    plan: &'a SweepPlan,
     ls: f64,
-    ks: &[f64],
-    poses: &crate::backend::Poses,
-    height: f64,
-    terms: &super::task::TaskTerms,
-) -> Option<Vec<Row>> {
-    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
-    let (a, fmin) = (req.accel.value, req.fmin);
-    let fmax = req.fmax.unwrap_or(f64::INFINITY);
-    let unit = Design { k: 1.0, ls };
-    let n = poses.len();
-    // The envelopes over the plan's k range (ascending below).
-    let mut sorted: Vec<f64> = ks.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let (mut t_lo, mut t_hi_neg) = (Envelope::new(&sorted, 256), Envelope::new(&sorted, 256));
-    let mut cap = Envelope::new(&sorted, 256);
-    let (mut reach, mut feas) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    let (mut n_masked, mut n_singular) = (0u64, 0u64);
-    for (j, t) in terms.terms.iter().enumerate() {
-        if !poses.masked(j) {
-            continue;
+    /// The plan's k values ascending, and each one's place in the plan's order.
+    sorted: Vec<f64>,
+    order: Vec<usize>,
+    t_lo: Envelope,
+    t_hi_neg: Envelope,
+    cap: Envelope,
+    reach: Counter,
+    feas: Counter,
+    n_masked: u64,
+    n_singular: u64,
+    /// A capability term is not a line in k (its rate is 0): the brute force's L_s.
+    nonlinear: bool,
+}
+
+impl<'a> LsLines<'a> {
+    pub fn new(plan: &'a SweepPlan, ls: f64) -> LsLines<'a> {
+        let ks = &plan.ks;
+        let mut order: Vec<usize> = (0..ks.len()).collect();
+        order.sort_by(|&x, &y| ks[x].total_cmp(&ks[y]));
+        let sorted: Vec<f64> = order.iter().map(|&i| ks[i]).collect();
+        LsLines {
+            plan,
+            ls,
+            t_lo: Envelope::new(&sorted, 256),
+            t_hi_neg: Envelope::new(&sorted, 256),
+            cap: Envelope::new(&sorted, 256),
+            reach: Counter::new(&sorted),
+            feas: Counter::new(&sorted),
+            sorted,
+            order,
+            n_masked: 0,
+            n_singular: 0,
+            nonlinear: false,
         }
-        n_masked += 1;
+    }
+
+    /// Adds task pose `at` (poses in ascending order, masked ones only): its terms `t` and
+    /// its [`pose_k`] `pk` (the feasible k interval the curve folds too).
+    #[inline]
+    pub fn add(&mut self, at: u32, t: &PoseTerms, pk: &PoseK) {
+        self.n_masked += 1;
         if t.singular.is_some() {
-            n_singular += 1;
-            continue;
+            self.n_singular += 1;
+            return;
         }
-        let at = j as u32;
+        if self.nonlinear {
+            return;
+        }
+        let (mech, req) = (&self.plan.cfg.mechanism, &self.plan.cfg.requirements);
+        let (a, fmin) = (req.accel.value, req.fmin);
+        let fmax = req.fmax.unwrap_or(f64::INFINITY);
+        let ls = self.ls;
+        let unit = Design { k: 1.0, ls };
+        // The brute force's spring force per unit k (not clamped at the free length).
         let ext = spring_force(mech, &unit, t.leg);
         let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
-        let (mut r, mut f) = if geom_ok {
-            (KInterval::positive(), KInterval::positive())
+        let mut r = if geom_ok {
+            KInterval::positive()
         } else {
-            (KInterval::empty(), KInterval::empty())
+            KInterval::empty()
         };
         for i in 0..3 {
             let alpha = ext * t.share[i];
             let rest = -t.weight[i];
-            t_lo.push(Line {
-                slope: alpha,
-                icpt: rest + a * t.lo[i],
-                at,
-            });
-            t_hi_neg.push(Line {
-                slope: -alpha,
-                icpt: -(rest + a * t.hi[i]),
-                at,
-            });
+            self.t_lo.push(alpha, rest + a * t.lo[i], at);
+            self.t_hi_neg.push(-alpha, -(rest + a * t.hi[i]), at);
             if t.inv_lo[i] == 0.0 || (req.fmax.is_some() && t.inv_hi[i] == 0.0) {
-                return None;
+                self.nonlinear = true;
+                return;
             }
-            cap.push(Line {
-                slope: alpha * t.inv_lo[i],
-                icpt: (rest - fmin) * t.inv_lo[i],
-                at,
-            });
+            self.cap
+                .push(alpha * t.inv_lo[i], (rest - fmin) * t.inv_lo[i], at);
             if req.fmax.is_some() {
-                cap.push(Line {
-                    slope: -alpha * t.inv_hi[i],
-                    icpt: (fmax - rest) * t.inv_hi[i],
-                    at,
-                });
+                self.cap
+                    .push(-alpha * t.inv_hi[i], (fmax - rest) * t.inv_hi[i], at);
             }
-            // Reachable: T⁰ > 0 for every group; feasible: every requirement.
-            for c in group_constraints(alpha, t.weight[i], (t.lo[i], t.hi[i]), a, fmin, req.fmax) {
-                if c.what == Requirement::Rest {
-                    r.and(&c);
-                }
-                f.and(&c);
-            }
+            // Reachable: T⁰ > 0 for every group.
+            r.and(&rest_constraint(alpha, t.weight[i]));
         }
-        reach.push((r, at));
-        feas.push((f, at));
-    }
-    // Ascending k, remembering each value's place in the plan's order.
-    let mut order: Vec<usize> = (0..ks.len()).collect();
-    order.sort_by(|&x, &y| ks[x].total_cmp(&ks[y]));
-    let (at_min, at_max, at_cap) = (t_lo.at(&sorted), t_hi_neg.at(&sorted), cap.at(&sorted));
-    // The brute force's flags of pose j at k (for k values on an interval's end).
-    let flags = |j: u32, k: f64| {
-        let t = &terms.terms[j as usize];
-        let fk = spring_force(mech, &Design { k, ls }, t.leg);
-        let c = candidate_tensions::<true>(
-            fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
-        );
-        let (r, _, f) = classify(
-            in_spring_range(mech, &unit, t.leg),
-            t.swing_ok,
-            &c,
-            fmin,
-            fmax,
-        );
-        (r, f)
-    };
-    let n_reach = count(&reach, &sorted, &|j, k| flags(j, k).0);
-    let n_feas = count(&feas, &sorted, &|j, k| flags(j, k).1);
-    // The brute force's values at the chosen poses.
-    let eval = |j: u32, k: f64| {
-        let t = &terms.terms[j as usize];
-        let fk = spring_force(mech, &Design { k, ls }, t.leg);
-        candidate_tensions::<true>(
-            fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
-        )
-    };
-    let point = |j: u32| {
-        if j == NO_INDEX {
-            Vec3::repeat(f64::NAN)
+        // Feasible: every requirement. `pose_k`'s interval is the same intersection where its
+        // spring extension is this one (everywhere but within 10⁻¹² of the free length, where
+        // it is clamped to 0); there, intersect again.
+        let f = if spring_extension(mech, ls, t.leg) == ext {
+            match pk.never {
+                true => KInterval::empty(),
+                false => KInterval {
+                    lo: pk.lo,
+                    lo_strict: pk.lo_strict,
+                    hi: pk.hi,
+                    hi_strict: pk.hi_strict,
+                },
+            }
         } else {
-            poses.point(j as usize)
-        }
-    };
-    let mut rows: Vec<Option<Row>> = vec![None; ks.len()];
-    for (s, &i) in order.iter().enumerate() {
-        let k = ks[i];
-        let mut red = CandidateReduction {
-            n_masked,
-            n_singular,
-            n_reachable: n_reach[s],
-            n_feasible: n_feas[s],
-            ..Default::default()
+            let mut f = if geom_ok {
+                KInterval::positive()
+            } else {
+                KInterval::empty()
+            };
+            for i in 0..3 {
+                let alpha = ext * t.share[i];
+                for c in
+                    group_constraints(alpha, t.weight[i], (t.lo[i], t.hi[i]), a, fmin, req.fmax)
+                {
+                    f.and(&c);
+                }
+            }
+            f
         };
-        if at_min[s] != NO_INDEX {
-            (red.t_min, red.t_min_at) = (eval(at_min[s], k).t_min, at_min[s]);
-            (red.t_max, red.t_max_at) = (eval(at_max[s], k).t_max, at_max[s]);
-            // With fmax = +∞ the upper terms are +∞ and change no minimum: the same value as
-            // the brute force's f_max-free loop.
-            (red.accel_min, red.accel_min_at) = (eval(at_cap[s], k).accel_max, at_cap[s]);
-        }
-        let at = [
-            point(red.t_min_at),
-            point(red.t_max_at),
-            point(red.accel_min_at),
-        ];
-        rows[i] = Some(Row::new(&Design { k, ls }, height, &red, req, at));
+        // The brute force's flags of this pose at k (for k values on an interval's end).
+        let flags = |k: f64| {
+            let fk = spring_force(mech, &Design { k, ls }, t.leg);
+            let c = candidate_tensions::<true>(
+                fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
+            );
+            let (r, _, f) = classify(
+                in_spring_range(mech, &unit, t.leg),
+                t.swing_ok,
+                &c,
+                fmin,
+                fmax,
+            );
+            (r, f)
+        };
+        self.reach.add(r, |k| flags(k).0);
+        self.feas.add(f, |k| flags(k).1);
     }
-    Some(
-        rows.into_iter()
-            .map(|r| r.expect("every k has a row"))
-            .collect(),
-    )
+
+    /// The rows (in the plan's k order) over the task `poses` (those [`LsLines::add`] saw), or
+    /// `None` when a term is not linear in k (use the brute force then).
+    pub fn rows(self, poses: &crate::backend::Poses, height: f64) -> Option<Vec<Row>> {
+        if self.nonlinear {
+            return None;
+        }
+        let (plan, ls, sorted) = (self.plan, self.ls, &self.sorted);
+        let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+        let (a, fmin) = (req.accel.value, req.fmin);
+        let fmax = req.fmax.unwrap_or(f64::INFINITY);
+        let (at_min, at_max, at_cap) = (
+            self.t_lo.at(sorted),
+            self.t_hi_neg.at(sorted),
+            self.cap.at(sorted),
+        );
+        let (n_reach, n_feas) = (self.reach.counts(), self.feas.counts());
+        // The brute force's values at the chosen poses (their terms again: the same bits).
+        let robot = RobotTerms::of(mech);
+        let eval = |j: u32, k: f64| {
+            let t = robot.at(&plan.dirs, &poses.point(j as usize));
+            let fk = spring_force(mech, &Design { k, ls }, t.leg);
+            candidate_tensions::<true>(
+                fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
+            )
+        };
+        let point = |j: u32| {
+            if j == NO_INDEX {
+                Vec3::repeat(f64::NAN)
+            } else {
+                poses.point(j as usize)
+            }
+        };
+        let mut rows: Vec<Option<Row>> = vec![None; sorted.len()];
+        for (s, &i) in self.order.iter().enumerate() {
+            let k = plan.ks[i];
+            let mut red = CandidateReduction {
+                n_masked: self.n_masked,
+                n_singular: self.n_singular,
+                n_reachable: n_reach[s],
+                n_feasible: n_feas[s],
+                ..Default::default()
+            };
+            if at_min[s] != NO_INDEX {
+                (red.t_min, red.t_min_at) = (eval(at_min[s], k).t_min, at_min[s]);
+                (red.t_max, red.t_max_at) = (eval(at_max[s], k).t_max, at_max[s]);
+                // With fmax = +∞ the upper terms are +∞ and change no minimum: the same value as
+                // the brute force's f_max-free loop.
+                (red.accel_min, red.accel_min_at) = (eval(at_cap[s], k).accel_max, at_cap[s]);
+            }
+            let at = [
+                point(red.t_min_at),
+                point(red.t_max_at),
+                point(red.accel_min_at),
+            ];
+            rows[i] = Some(Row::new(&Design { k, ls }, height, &red, req, at));
+        }
+        Some(
+            rows.into_iter()
+                .map(|r| r.expect("every k has a row"))
+                .collect(),
+        )
+    }
+}
+
+/// The rows of the candidates with free length `ls` and every k of the plan (in the plan's
+/// order) over `poses` (the task at this L_s), or `None` when a term is not linear in k (use
+/// the brute force then).
+pub fn rows_for_ls(
+    plan: &SweepPlan,
+    ls: f64,
+    poses: &crate::backend::Poses,
+    height: f64,
+) -> Option<Vec<Row>> {
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+    let robot = RobotTerms::of(mech);
+    let mut lines = LsLines::new(plan, ls);
+    for j in 0..poses.len() {
+        if poses.masked(j) {
+            let t = robot.at(&plan.dirs, &poses.point(j));
+            lines.add(j as u32, &t, &pose_k(mech, ls, &t, req));
+        }
+    }
+    lines.rows(poses, height)
 }
 
 #[cfg(test)]

@@ -299,8 +299,7 @@ fn evaluate_lines(
             let (tp, height) = plan.task_at(&d0);
             // Always every k of this L_s (then the block's part): the envelopes, and so the
             // last bits of near-ties, must not depend on how shards split the k values.
-            let terms = task::TaskTerms::of(&plan.cfg.mechanism, &plan.dirs, &tp.0);
-            let r = lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height, &terms)
+            let r = lines::rows_for_ls(plan, ls, &tp.as_poses(), height)
                 .map(|all| all[k_from..k_from + (end - c)].to_vec());
             progress.inc((end - c) as u64);
             r

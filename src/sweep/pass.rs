@@ -1,20 +1,22 @@
-//! The CPU sweep in one pass over the L_s values ([`rows_and_curve`]): each L_s's pose terms
-//! ([`super::task::TaskTerms`], everything at a pose that does not depend on k, docs/MODEL.md
-//! §7) are computed once and shared by its rows (the lines in k, [`super::lines`]) and its
-//! design-curve point ([`super::design::point_from_terms`]), instead of once for the rows and
-//! five times for the curve.
+//! The CPU sweep in one pass over the L_s values ([`rows_and_curve`]), and over each L_s's task
+//! points once ([`one_ls`]): a point's pose terms (everything at a pose that does not depend on
+//! k, docs/MODEL.md §7) and its feasible k interval ([`pose_k`]) are computed once and handed
+//! to its rows (the lines in k, [`super::lines::LsLines`]) and its design-curve point
+//! ([`super::design::CurvePass`]) as they come, so no array of terms is kept; the curve keeps
+//! the few numbers per point its tensions at k_min need.
 
-use super::design::CurvePoint;
+use super::design::{CurvePass, CurvePoint};
+use super::lines::LsLines;
 use super::rows::Row;
-use super::task::TaskTerms;
 use super::SweepPlan;
 use crate::error::Result;
 use crate::model::Design;
+use crate::physics::{pose_k, RobotTerms};
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// What one L_s took, thread seconds: its rows and its curve point (the task and its pose
-/// terms, shared by both, are split between them in the same proportion).
+/// What one L_s took, thread seconds: its rows (with the pass over the points, which both
+/// share) and its curve point's own work.
 #[derive(Clone, Copy, Default)]
 struct Spent {
     rows: f64,
@@ -28,8 +30,7 @@ pub type RowsAndCurve = (Vec<Row>, Vec<CurvePoint>, (f64, f64));
 /// parallel, each L_s's pose terms computed once for both (the CPU backend's sweep by the
 /// lines). An L_s whose terms are not all linear in k (sampled directions with a zero rate)
 /// takes its rows from `brute`. Returns the rows, the curve and the wall seconds of the pass
-/// split between rows and curve in proportion to the thread time each took (the pose terms
-/// shared in proportion too).
+/// split between rows and curve in proportion to the thread time each took ([`one_ls`]).
 pub fn rows_and_curve(
     plan: &SweepPlan,
     progress: &dyn crate::progress::Progress,
@@ -41,18 +42,9 @@ pub fn rows_and_curve(
         .lss
         .par_iter()
         .map(|&ls| {
-            let (tp, height) = plan.task_at(&Design { k: plan.ks[0], ls });
-            let terms = TaskTerms::of(&plan.cfg.mechanism, &plan.dirs, &tp.0);
-            let mut spent = Spent::default();
-            let t = Instant::now();
-            let rows =
-                super::lines::rows_for_ls(plan, ls, &plan.ks, &tp.as_poses(), height, &terms);
-            spent.rows = t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            let point = super::design::point_from_terms(plan, ls, &tp.0, height, &terms);
-            spent.curve = t.elapsed().as_secs_f64();
+            let r = one_ls(plan, ls);
             progress.inc(nk as u64);
-            (rows, point, spent)
+            r
         })
         .collect();
     let mut rows = Vec::with_capacity(plan.n_candidates());
@@ -77,4 +69,32 @@ pub fn rows_and_curve(
     let rows_share = if own > 0.0 { spent.rows / own } else { 0.5 };
     let t_rows = wall * rows_share;
     Ok((rows, curve, (t_rows + t_brute, wall - t_rows)))
+}
+
+/// One L_s in one pass over its task points: each point's terms and [`pose_k`] once, handed
+/// to its rows' lines ([`LsLines`]) and its curve point ([`CurvePass`]); then the rows at every
+/// k and the curve's searches. Its seconds: the pass and the rows count as the rows', the
+/// curve's searches and its tensions at k_min as the curve's.
+fn one_ls(plan: &SweepPlan, ls: f64) -> (Option<Vec<Row>>, CurvePoint, Spent) {
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+    let (tp, height) = plan.task_at(&Design { k: plan.ks[0], ls });
+    let robot = RobotTerms::of(mech);
+    let mut lines = LsLines::new(plan, ls);
+    let mut curve = CurvePass::new(tp.0.len());
+    let t = Instant::now();
+    for (j, p) in tp.0.iter().enumerate() {
+        let t = robot.at(&plan.dirs, p);
+        let pk = pose_k(mech, ls, &t, req);
+        lines.add(j as u32, &t, &pk);
+        curve.add(j, &t, &pk);
+    }
+    let rows = lines.rows(&tp.as_poses(), height);
+    let rows_s = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let point = curve.point(plan, ls, &tp.0, height);
+    let spent = Spent {
+        rows: rows_s,
+        curve: t.elapsed().as_secs_f64(),
+    };
+    (rows, point, spent)
 }

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::{Design, Mechanism};
-use crate::physics::{pose_terms, winch_points, Directions, PoseTerms, Vec3};
+use crate::physics::Vec3;
 use crate::workspace::grid::Cylinder;
 use crate::workspace::path::{sample, PaperPath};
 use crate::workspace::task::{task_cylinder, task_points};
@@ -186,25 +186,5 @@ impl TaskPoses {
             points: &self.0,
             mask: None,
         }
-    }
-}
-
-/// The terms of every task point of one L_s, in task order (singular points included, with
-/// their `singular` set).
-pub struct TaskTerms {
-    pub terms: Vec<PoseTerms>,
-}
-
-impl TaskTerms {
-    /// The terms of `points` for the robot `mech` and the direction set `dirs`, in parallel.
-    pub fn of(mech: &Mechanism, dirs: &Directions, points: &[Vec3]) -> TaskTerms {
-        use rayon::prelude::*;
-        let winches = winch_points(mech);
-        let terms = points
-            .par_iter()
-            .with_min_len(1024)
-            .map(|p| pose_terms(mech, &winches, dirs, p))
-            .collect();
-        TaskTerms { terms }
     }
 }
