@@ -27,6 +27,7 @@ pub mod progress;
 pub mod render;
 pub mod request;
 pub mod schema;
+mod simd;
 pub mod sweep;
 pub mod threads;
 pub mod traj;

@@ -3,6 +3,7 @@
 //! These functions are the single source of truth that the WGSL kernels in `shaders/` are
 //! tested against (each kernel names its Rust twin here).
 
+pub mod block;
 pub mod cables;
 pub mod distribution;
 pub mod kinematics;

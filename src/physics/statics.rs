@@ -553,7 +553,7 @@ pub fn workspace_margins(
 /// in k. `lo` (> with `lo_strict`) and `hi` (< with `hi_strict`) bound the interval; `never`
 /// when no k works here (singular, outside the spring range or the swing limit, or a
 /// requirement with α_i = 0 that fails).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PoseK {
     pub lo: f64,
     pub lo_strict: bool,
@@ -568,6 +568,66 @@ pub struct PoseK {
 /// WGSL twin: `pose_k` in `shaders/k_bounds.wgsl`.
 #[inline]
 pub fn pose_k(mech: &Mechanism, ls: f64, t: &PoseTerms, req: &Requirements) -> PoseK {
+    pose_k_and_rest(mech, ls, t, req).0
+}
+
+/// [`pose_k`], and the same intersection of the rest requirements T⁰ > 0 alone (the k for which
+/// the pose is reachable), from the same divisions.
+#[inline(always)]
+pub fn pose_k_and_rest(
+    mech: &Mechanism,
+    ls: f64,
+    t: &PoseTerms,
+    req: &Requirements,
+) -> (PoseK, PoseK) {
+    pose_k_from(mech, ls, t, req, &half_lines(mech, ls, t, req))
+}
+
+/// The half-lines slope k + intercept ≥ bound of one pose's requirements (docs/MODEL.md §7),
+/// group by group — T⁰ > 0, T^lo ≥ f_min, with f_max −T^hi ≥ −f_max — and the k at which each
+/// line meets its bound, (bound − intercept) / slope: all of [`pose_k`]'s arithmetic, no
+/// branch, so a loop over positions runs it several at a time.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HalfLines {
+    /// Per group: the slope α_i of T⁰ and T^lo (−α_i is that of −T^hi).
+    pub alpha: [f64; 3],
+    /// Per group: the meeting k of T⁰ > 0, T^lo ≥ f_min and −T^hi ≥ −f_max.
+    pub k: [[f64; 3]; 3],
+    /// Per group: the intercepts of the same three lines.
+    pub icpt: [[f64; 3]; 3],
+}
+
+/// [`HalfLines`] of pose terms `t` at free length `ls` (the spring extension clamped at the free
+/// length, [`spring_extension`]).
+#[inline(always)]
+pub fn half_lines(mech: &Mechanism, ls: f64, t: &PoseTerms, req: &Requirements) -> HalfLines {
+    let ext = spring_extension(mech, ls, t.leg);
+    let a = req.accel.value;
+    let fmax = req.fmax.unwrap_or(f64::INFINITY);
+    let mut h = HalfLines::default();
+    for i in 0..3 {
+        let alpha = ext * t.share[i];
+        let rest = -t.weight[i];
+        h.alpha[i] = alpha;
+        h.icpt[i] = [rest, rest + a * t.lo[i], -(rest + a * t.hi[i])];
+        h.k[i] = [
+            (0.0 - h.icpt[i][0]) / alpha,
+            (req.fmin - h.icpt[i][1]) / alpha,
+            (-fmax - h.icpt[i][2]) / -alpha,
+        ];
+    }
+    h
+}
+
+/// [`pose_k_and_rest`] from the pose's [`HalfLines`] `h`: the intersections, in order.
+#[inline(always)]
+pub fn pose_k_from(
+    mech: &Mechanism,
+    ls: f64,
+    t: &PoseTerms,
+    req: &Requirements,
+    h: &HalfLines,
+) -> (PoseK, PoseK) {
     let design = Design { k: 1.0, ls };
     let mut out = PoseK {
         lo: 0.0,
@@ -578,43 +638,33 @@ pub fn pose_k(mech: &Mechanism, ls: f64, t: &PoseTerms, req: &Requirements) -> P
     };
     if t.singular.is_some() || !in_spring_range(mech, &design, t.leg) || !t.swing_ok {
         out.never = true;
-        return out;
+        return (out, out);
     }
-    let ext = spring_extension(mech, ls, t.leg);
-    let a = req.accel.value;
+    let mut rest_only = out;
+    // slope k + intercept ≥ bound (> when strict), meeting it at k, into `out`.
+    let and = |out: &mut PoseK, slope: f64, icpt: f64, f: f64, strict: bool, k: f64| {
+        if slope > 0.0 {
+            if k > out.lo || (k == out.lo && strict && !out.lo_strict) {
+                (out.lo, out.lo_strict) = (k, strict);
+            }
+        } else if slope < 0.0 {
+            if k < out.hi || (k == out.hi && strict && !out.hi_strict) {
+                (out.hi, out.hi_strict) = (k, strict);
+            }
+        } else if !(icpt > f || (!strict && icpt == f)) {
+            out.never = true;
+        }
+    };
     for i in 0..3 {
-        let alpha = ext * t.share[i];
-        let rest = -t.weight[i];
-        // (slope, intercept, bound, strict): slope k + intercept ≥ bound (> when strict).
-        let mut half_lines = [
-            (alpha, rest, 0.0, true),
-            (alpha, rest + a * t.lo[i], req.fmin, false),
-            (0.0, 0.0, 0.0, false),
-        ];
-        let n = match req.fmax {
-            Some(fmax) => {
-                half_lines[2] = (-alpha, -(rest + a * t.hi[i]), -fmax, false);
-                3
-            }
-            None => 2,
-        };
-        for &(slope, icpt, f, strict) in &half_lines[..n] {
-            if slope > 0.0 {
-                let k = (f - icpt) / slope;
-                if k > out.lo || (k == out.lo && strict && !out.lo_strict) {
-                    (out.lo, out.lo_strict) = (k, strict);
-                }
-            } else if slope < 0.0 {
-                let k = (f - icpt) / slope;
-                if k < out.hi || (k == out.hi && strict && !out.hi_strict) {
-                    (out.hi, out.hi_strict) = (k, strict);
-                }
-            } else if !(icpt > f || (!strict && icpt == f)) {
-                out.never = true;
-            }
+        let (alpha, icpt, k) = (h.alpha[i], h.icpt[i], h.k[i]);
+        and(&mut out, alpha, icpt[0], 0.0, true, k[0]);
+        and(&mut rest_only, alpha, icpt[0], 0.0, true, k[0]);
+        and(&mut out, alpha, icpt[1], req.fmin, false, k[1]);
+        if let Some(fmax) = req.fmax {
+            and(&mut out, -alpha, icpt[2], -fmax, false, k[2]);
         }
     }
-    out
+    (out, rest_only)
 }
 
 /// What a position is for one design: the categories of the map's category images.

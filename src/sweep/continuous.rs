@@ -91,6 +91,11 @@ impl Starts {
         self.best.insert(at, (v, i));
     }
 
+    /// The best values and their points' indices, best first (at most [`STARTS`]).
+    pub fn best(&self) -> &[(f64, usize)] {
+        &self.best
+    }
+
     /// The first largest value and its point ([`sup_of_values`]); None without points.
     pub fn first_max(&self, points: &[Vec3]) -> Option<Attained> {
         self.first_max.map(|(value, i)| Attained {

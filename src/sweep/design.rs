@@ -83,6 +83,19 @@ pub(crate) enum Moved {
 }
 
 impl KInterval {
+    /// A pose's interval from [`pose_k`]'s form (empty where it says `never`).
+    pub fn of(k: &PoseK) -> KInterval {
+        match k.never {
+            true => KInterval::empty(),
+            false => KInterval {
+                lo: k.lo,
+                lo_strict: k.lo_strict,
+                hi: k.hi,
+                hi_strict: k.hi_strict,
+            },
+        }
+    }
+
     /// k > 0: every spring.
     pub fn positive() -> KInterval {
         KInterval {

@@ -18,8 +18,8 @@ use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
 use crate::physics::{
-    candidate_tensions, classify, in_spring_range, pose_k, spring_extension, spring_force, PoseK,
-    PoseTerms, RobotTerms, Vec3,
+    candidate_tensions, classify, in_spring_range, pose_k_and_rest, spring_extension, spring_force,
+    PoseK, PoseTerms, RobotTerms, Vec3,
 };
 
 /// A line v(k) = slope k + icpt of pose `at` (its index in the task's poses).
@@ -185,7 +185,9 @@ impl Search {
         let Some((k0, step)) = self.even else {
             return ks.partition_point(|&k| before(k));
         };
-        let guess = ((v - k0) / step).floor() + 1.0;
+        // Any start gives the same index (the steps below correct it); truncating a
+        // non-negative guess is its floor.
+        let guess = (v - k0) / step + 1.0;
         let mut i = if guess.is_nan() {
             0
         } else {
@@ -335,10 +337,11 @@ impl<'a> LsLines<'a> {
         }
     }
 
-    /// Adds task pose `at` (poses in ascending order, masked ones only): its terms `t` and
-    /// its [`pose_k`] `pk` (the feasible k interval the curve folds too).
+    /// Adds task pose `at` (poses in ascending order, masked ones only): its terms `t`, its
+    /// [`pose_k`](crate::physics::pose_k) `pk` (the feasible k interval the curve folds too)
+    /// and `rest`, the same of its rest requirements alone ([`pose_k_and_rest`]).
     #[inline]
-    pub fn add(&mut self, at: u32, t: &PoseTerms, pk: &PoseK) {
+    pub fn add(&mut self, at: u32, t: &PoseTerms, (pk, rest): &(PoseK, PoseK)) {
         self.n_masked += 1;
         if t.singular.is_some() {
             self.n_singular += 1;
@@ -355,11 +358,6 @@ impl<'a> LsLines<'a> {
         // The brute force's spring force per unit k (not clamped at the free length).
         let ext = spring_force(mech, &unit, t.leg);
         let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
-        let mut r = if geom_ok {
-            KInterval::positive()
-        } else {
-            KInterval::empty()
-        };
         for i in 0..3 {
             let alpha = ext * t.share[i];
             let rest = -t.weight[i];
@@ -375,37 +373,28 @@ impl<'a> LsLines<'a> {
                 self.cap
                     .push(-alpha * t.inv_hi[i], (fmax - rest) * t.inv_hi[i], at);
             }
-            // Reachable: T⁰ > 0 for every group.
-            r.and(&rest_constraint(alpha, t.weight[i]));
         }
-        // Feasible: every requirement. `pose_k`'s interval is the same intersection where its
-        // spring extension is this one (everywhere but within 10⁻¹² of the free length, where
-        // it is clamped to 0); there, intersect again.
-        let f = if spring_extension(mech, ls, t.leg) == ext {
-            match pk.never {
-                true => KInterval::empty(),
-                false => KInterval {
-                    lo: pk.lo,
-                    lo_strict: pk.lo_strict,
-                    hi: pk.hi,
-                    hi_strict: pk.hi_strict,
-                },
-            }
+        // Reachable: T⁰ > 0 for every group; feasible: every requirement. `pose_k`'s intervals
+        // are these intersections where its spring extension is this one (everywhere but
+        // within 10⁻¹² of the free length, where it is clamped to 0); there, intersect again.
+        let (r, f) = if spring_extension(mech, ls, t.leg) == ext {
+            (KInterval::of(rest), KInterval::of(pk))
         } else {
-            let mut f = if geom_ok {
-                KInterval::positive()
-            } else {
-                KInterval::empty()
+            let start = match geom_ok {
+                true => KInterval::positive(),
+                false => KInterval::empty(),
             };
+            let (mut r, mut f) = (start, start);
             for i in 0..3 {
                 let alpha = ext * t.share[i];
+                r.and(&rest_constraint(alpha, t.weight[i]));
                 for c in
                     group_constraints(alpha, t.weight[i], (t.lo[i], t.hi[i]), a, fmin, req.fmax)
                 {
                     f.and(&c);
                 }
             }
-            f
+            (r, f)
         };
         // The brute force's flags of this pose at k (for k values on an interval's end).
         let flags = |k: f64| {
@@ -505,7 +494,7 @@ pub fn rows_for_ls(
     for j in 0..poses.len() {
         if poses.masked(j) {
             let t = robot.at(&plan.dirs, &poses.point(j));
-            lines.add(j as u32, &t, &pose_k(mech, ls, &t, req));
+            lines.add(j as u32, &t, &pose_k_and_rest(mech, ls, &t, req));
         }
     }
     lines.rows(poses, height)

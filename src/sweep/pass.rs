@@ -1,6 +1,6 @@
 //! The CPU sweep in one pass over the L_s values ([`rows_and_curve`]), and over each L_s's task
 //! points once ([`one_ls`]): a point's pose terms (everything at a pose that does not depend on
-//! k, docs/MODEL.md §7) and its feasible k interval ([`pose_k`]) are computed once and handed
+//! k, docs/MODEL.md §7) and its feasible k interval ([`crate::physics::pose_k`]) are computed once and handed
 //! to its rows (the lines in k, [`super::lines::LsLines`]) and its design-curve point
 //! ([`super::design::CurvePass`]) as they come, so no array of terms is kept; the curve keeps
 //! the few numbers per point its tensions at k_min need.
@@ -11,7 +11,8 @@ use super::rows::Row;
 use super::SweepPlan;
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::{pose_k, RobotTerms};
+use crate::physics::block::{TermsBlock, LANES};
+use crate::physics::RobotTerms;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -71,7 +72,8 @@ pub fn rows_and_curve(
     Ok((rows, curve, (t_rows + t_brute, wall - t_rows)))
 }
 
-/// One L_s in one pass over its task points: each point's terms and [`pose_k`] once, handed
+/// One L_s in one pass over its task points: each point's terms and
+/// [`crate::physics::pose_k_and_rest`] once (a block of points at a time), handed
 /// to its rows' lines ([`LsLines`]) and its curve point ([`CurvePass`]); then the rows at every
 /// k and the curve's searches. Its seconds: the pass and the rows count as the rows', the
 /// curve's searches and its tensions at k_min as the curve's.
@@ -82,11 +84,15 @@ fn one_ls(plan: &SweepPlan, ls: f64) -> (Option<Vec<Row>>, CurvePoint, Spent) {
     let mut lines = LsLines::new(plan, ls);
     let mut curve = CurvePass::new(tp.0.len());
     let t = Instant::now();
-    for (j, p) in tp.0.iter().enumerate() {
-        let t = robot.at(&plan.dirs, p);
-        let pk = pose_k(mech, ls, &t, req);
-        lines.add(j as u32, &t, &pk);
-        curve.add(j, &t, &pk);
+    let mut block = TermsBlock::default();
+    for (b, points) in tp.0.chunks(LANES).enumerate() {
+        block.fill(&robot, &plan.dirs, points);
+        block.fill_k(mech, ls, req);
+        for i in 0..block.len() {
+            let (j, terms, k) = (b * LANES + i, block.get(i), block.k(i));
+            lines.add(j as u32, &terms, k);
+            curve.add(j, &terms, &k.0);
+        }
     }
     let rows = lines.rows(&tp.as_poses(), height);
     let rows_s = t.elapsed().as_secs_f64();

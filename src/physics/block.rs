@@ -1,0 +1,168 @@
+//! Pose terms of a block of positions at once, one array per term ([`TermsBlock`]): the same
+//! arithmetic as [`RobotTerms::at`], bit for bit, run over many positions per instruction
+//! where the CPU has wide vector units ([`crate::simd`]).
+
+use super::{
+    half_lines, pose_k_from, Directions, HalfLines, PoseK, PoseTerms, RobotTerms, Singularity, Vec3,
+};
+use crate::model::{Mechanism, Requirements};
+use crate::simd::{dispatch, entries};
+
+/// Positions per block.
+pub const LANES: usize = 64;
+
+/// The [`PoseTerms`] of up to [`LANES`] positions, term by term.
+#[derive(Clone)]
+pub struct TermsBlock {
+    n: usize,
+    leg: [f64; LANES],
+    len: [[f64; LANES]; 3],
+    share: [[f64; LANES]; 3],
+    weight: [[f64; LANES]; 3],
+    lo: [[f64; LANES]; 3],
+    hi: [[f64; LANES]; 3],
+    inv_lo: [[f64; LANES]; 3],
+    inv_hi: [[f64; LANES]; 3],
+    swing_ok: [bool; LANES],
+    singular: [Option<Singularity>; LANES],
+    /// [`pose_k_and_rest`](super::pose_k_and_rest) of each position ([`TermsBlock::fill_k`]).
+    k: [(PoseK, PoseK); LANES],
+}
+
+impl Default for TermsBlock {
+    fn default() -> Self {
+        let z = [[0.0; LANES]; 3];
+        TermsBlock {
+            n: 0,
+            leg: [0.0; LANES],
+            len: z,
+            share: z,
+            weight: z,
+            lo: z,
+            hi: z,
+            inv_lo: z,
+            inv_hi: z,
+            swing_ok: [false; LANES],
+            singular: [None; LANES],
+            k: [(PoseK::default(), PoseK::default()); LANES],
+        }
+    }
+}
+
+entries!(fill_body(b: &mut TermsBlock, robot: &RobotTerms, points: &[Vec3]) => fill_generic, fill_avx512, fill_avx2);
+entries!(fill_k_body(
+    b: &mut TermsBlock,
+    mech: &Mechanism,
+    ls: f64,
+    req: &Requirements,
+    h: &mut [HalfLines; LANES]
+) => k_generic, k_avx512, k_avx2);
+
+/// The exact-direction terms of `points` into `b`, position by position in one loop the
+/// compiler vectorises (no call, no early exit in [`RobotTerms::at`]).
+#[inline(always)]
+fn fill_body(b: &mut TermsBlock, robot: &RobotTerms, points: &[Vec3]) {
+    for (j, p) in points.iter().enumerate() {
+        b.set(j, &robot.at(&Directions::Exact, p));
+    }
+}
+
+/// The [`HalfLines`] of the block's positions at free length `ls` (the loop that vectorises:
+/// the divisions), into `h`.
+#[inline(always)]
+fn fill_k_body(
+    b: &mut TermsBlock,
+    mech: &Mechanism,
+    ls: f64,
+    req: &Requirements,
+    h: &mut [HalfLines; LANES],
+) {
+    for (j, h) in h.iter_mut().enumerate().take(b.n) {
+        *h = half_lines(mech, ls, &b.get(j), req);
+    }
+}
+
+impl TermsBlock {
+    /// The terms of `points` (at most [`LANES`]) for the direction set `dirs`.
+    pub fn fill(&mut self, robot: &RobotTerms, dirs: &Directions, points: &[Vec3]) {
+        assert!(points.len() <= LANES, "a block holds {LANES} positions");
+        self.n = points.len();
+        if let Directions::Sampled(_) = dirs {
+            // The direction loop does not vectorise over positions: one at a time.
+            for (j, p) in points.iter().enumerate() {
+                self.set(j, &robot.at(dirs, p));
+            }
+            return;
+        }
+        dispatch!(fill_generic, fill_avx512, fill_avx2, self, robot, points)
+    }
+
+    /// [`pose_k_and_rest`] of every position of the block (after [`TermsBlock::fill`]) at free
+    /// length `ls`: see [`TermsBlock::k`].
+    pub fn fill_k(&mut self, mech: &Mechanism, ls: f64, req: &Requirements) {
+        let mut h = [HalfLines::default(); LANES];
+        self.half_lines(mech, ls, req, &mut h);
+        for (j, h) in h.iter().enumerate().take(self.n) {
+            self.k[j] = pose_k_from(mech, ls, &self.get(j), req, h);
+        }
+    }
+
+    fn half_lines(
+        &mut self,
+        mech: &Mechanism,
+        ls: f64,
+        req: &Requirements,
+        h: &mut [HalfLines; LANES],
+    ) {
+        dispatch!(k_generic, k_avx512, k_avx2, self, mech, ls, req, h)
+    }
+
+    /// [`pose_k`](super::pose_k) of position `j` and its rest requirements' interval.
+    #[inline(always)]
+    pub fn k(&self, j: usize) -> &(PoseK, PoseK) {
+        &self.k[j]
+    }
+
+    #[inline(always)]
+    fn set(&mut self, j: usize, t: &PoseTerms) {
+        self.leg[j] = t.leg;
+        for i in 0..3 {
+            self.len[i][j] = t.len[i];
+            self.share[i][j] = t.share[i];
+            self.weight[i][j] = t.weight[i];
+            self.lo[i][j] = t.lo[i];
+            self.hi[i][j] = t.hi[i];
+            self.inv_lo[i][j] = t.inv_lo[i];
+            self.inv_hi[i][j] = t.inv_hi[i];
+        }
+        self.swing_ok[j] = t.swing_ok;
+        self.singular[j] = t.singular;
+    }
+
+    /// How many positions the block holds.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The terms of the block's position `j`.
+    #[inline(always)]
+    pub fn get(&self, j: usize) -> PoseTerms {
+        let g = |a: &[[f64; LANES]; 3]| [a[0][j], a[1][j], a[2][j]];
+        PoseTerms {
+            leg: self.leg[j],
+            len: g(&self.len),
+            share: g(&self.share),
+            weight: g(&self.weight),
+            lo: g(&self.lo),
+            hi: g(&self.hi),
+            inv_lo: g(&self.inv_lo),
+            inv_hi: g(&self.inv_hi),
+            swing_ok: self.swing_ok[j],
+            singular: self.singular[j],
+        }
+    }
+}
