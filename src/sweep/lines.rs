@@ -238,7 +238,7 @@ impl Counter {
     fn add(&mut self, e: KInterval, exact: impl Fn(f64) -> bool) {
         let (first, last, tol) = (self.first, self.last, Self::TOL);
         // Most intervals hold every k value or none, away from their ends: no search for those
-        // (the k values are positive). No k value: nothing to count.
+        // (the k values are positive).
         if e.lo > last * (1.0 + tol) || e.hi < first * (1.0 - tol) || e.lo > e.hi {
             return;
         }
