@@ -15,6 +15,7 @@ use crate::physics::{
     candidate_tensions, classify, evaluate_candidate, in_spring_range, pose_k, spring_force,
     PoseEval, PoseTerms, RobotTerms,
 };
+use crate::simd::{dispatch, entries};
 use rayon::prelude::*;
 
 /// f64 reference on a rayon thread pool.
@@ -205,29 +206,16 @@ fn reduce_block_body<const UPPER: bool>(
     acc
 }
 
-/// One entry point per instruction set, each a copy of [`reduce_block_body`] compiled with
-/// those target features (`unsafe`: the caller must have detected them).
-macro_rules! block_entry {
-    ($name:ident $(, $unsafety:ident $features:literal)?) => {
-        $(#[target_feature(enable = $features)])?
-        $($unsafety)? fn $name<const UPPER: bool>(
-            b: &Block,
-            mech: &Mechanism,
-            d: &Design,
-            req: &Requirements,
-            s: &mut [Vec<f64>; 3],
-            acc: CandidateReduction,
-        ) -> CandidateReduction {
-            reduce_block_body::<UPPER>(b, mech, d, req, s, acc)
-        }
-    };
-}
-
-block_entry!(reduce_block_generic);
-#[cfg(target_arch = "x86_64")]
-block_entry!(reduce_block_avx512, unsafe "avx512f,avx512dq,avx2,fma");
-#[cfg(target_arch = "x86_64")]
-block_entry!(reduce_block_avx2, unsafe "avx2,fma");
+// One entry point per instruction set, each a copy of [`reduce_block_body`] compiled with
+// those target features.
+entries!(reduce_block_body<const UPPER: bool>(
+    b: &Block,
+    mech: &Mechanism,
+    d: &Design,
+    req: &Requirements,
+    s: &mut [Vec<f64>; 3],
+    acc: CandidateReduction
+) -> CandidateReduction => reduce_block_generic, reduce_block_avx512, reduce_block_avx2);
 
 fn reduce_block(
     b: &Block,
@@ -252,19 +240,17 @@ fn reduce_block_dispatch<const UPPER: bool>(
     s: &mut [Vec<f64>; 3],
     acc: CandidateReduction,
 ) -> CandidateReduction {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f")
-        && std::arch::is_x86_feature_detected!("avx512dq")
-    {
-        // SAFETY: the features were just detected.
-        return unsafe { reduce_block_avx512::<UPPER>(b, mech, d, req, s, acc) };
-    }
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the features were just detected.
-        return unsafe { reduce_block_avx2::<UPPER>(b, mech, d, req, s, acc) };
-    }
-    reduce_block_generic::<UPPER>(b, mech, d, req, s, acc)
+    dispatch!(
+        reduce_block_generic::<UPPER>,
+        reduce_block_avx512::<UPPER>,
+        reduce_block_avx2::<UPPER>,
+        b,
+        mech,
+        d,
+        req,
+        s,
+        acc
+    )
 }
 
 impl Backend for CpuBackend {

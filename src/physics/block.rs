@@ -166,3 +166,23 @@ impl TermsBlock {
         }
     }
 }
+
+/// Every position of `points` in order with its terms and
+/// [`pose_k_and_rest`](super::pose_k_and_rest) at free length `ls` — `f(index, terms, k)` —
+/// computed a block at a time.
+pub fn for_each_pose(
+    robot: &RobotTerms,
+    dirs: &Directions,
+    (mech, ls, req): (&Mechanism, f64, &Requirements),
+    points: &[Vec3],
+    mut f: impl FnMut(usize, &PoseTerms, &(PoseK, PoseK)),
+) {
+    let mut block = TermsBlock::default();
+    for (b, chunk) in points.chunks(LANES).enumerate() {
+        block.fill(robot, dirs, chunk);
+        block.fill_k(mech, ls, req);
+        for i in 0..block.len() {
+            f(b * LANES + i, &block.get(i), block.k(i));
+        }
+    }
+}

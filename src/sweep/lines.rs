@@ -14,12 +14,14 @@
 
 use super::design::{group_constraints, rest_constraint, KInterval};
 use super::rows::Row;
+use super::task::TaskPoses;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
+use crate::physics::block::for_each_pose;
 use crate::physics::{
-    candidate_tensions, classify, in_spring_range, pose_k_and_rest, spring_extension, spring_force,
-    PoseK, PoseTerms, RobotTerms, Vec3,
+    candidate_tensions, classify, in_spring_range, spring_extension, spring_force, PoseK,
+    PoseTerms, RobotTerms, Vec3,
 };
 
 /// A line v(k) = slope k + icpt of pose `at` (its index in the task's poses).
@@ -339,7 +341,8 @@ impl<'a> LsLines<'a> {
 
     /// Adds task pose `at` (poses in ascending order, masked ones only): its terms `t`, its
     /// [`pose_k`](crate::physics::pose_k) `pk` (the feasible k interval the curve folds too)
-    /// and `rest`, the same of its rest requirements alone ([`pose_k_and_rest`]).
+    /// and `rest`, the same of its rest requirements alone
+    /// ([`pose_k_and_rest`](crate::physics::pose_k_and_rest)).
     #[inline]
     pub fn add(&mut self, at: u32, t: &PoseTerms, (pk, rest): &(PoseK, PoseK)) {
         self.n_masked += 1;
@@ -480,24 +483,16 @@ impl<'a> LsLines<'a> {
 }
 
 /// The rows of the candidates with free length `ls` and every k of the plan (in the plan's
-/// order) over `poses` (the task at this L_s), or `None` when a term is not linear in k (use
-/// the brute force then).
-pub fn rows_for_ls(
-    plan: &SweepPlan,
-    ls: f64,
-    poses: &crate::backend::Poses,
-    height: f64,
-) -> Option<Vec<Row>> {
+/// order) over `task` (the task at this L_s, every point of which counts), or `None` when a
+/// term is not linear in k (use the brute force then).
+pub fn rows_for_ls(plan: &SweepPlan, ls: f64, task: &TaskPoses, height: f64) -> Option<Vec<Row>> {
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
-    let robot = RobotTerms::of(mech);
     let mut lines = LsLines::new(plan, ls);
-    for j in 0..poses.len() {
-        if poses.masked(j) {
-            let t = robot.at(&plan.dirs, &poses.point(j));
-            lines.add(j as u32, &t, &pose_k_and_rest(mech, ls, &t, req));
-        }
-    }
-    lines.rows(poses, height)
+    let robot = RobotTerms::of(mech);
+    for_each_pose(&robot, &plan.dirs, (mech, ls, req), &task.0, |j, t, k| {
+        lines.add(j as u32, t, k)
+    });
+    lines.rows(&task.as_poses(), height)
 }
 
 #[cfg(test)]

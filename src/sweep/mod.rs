@@ -299,7 +299,7 @@ fn evaluate_lines(
             let (tp, height) = plan.task_at(&d0);
             // Always every k of this L_s (then the block's part): the envelopes, and so the
             // last bits of near-ties, must not depend on how shards split the k values.
-            let r = lines::rows_for_ls(plan, ls, &tp.as_poses(), height)
+            let r = lines::rows_for_ls(plan, ls, &tp, height)
                 .map(|all| all[k_from..k_from + (end - c)].to_vec());
             progress.inc((end - c) as u64);
             r

@@ -1,9 +1,10 @@
 //! The CPU sweep in one pass over the L_s values ([`rows_and_curve`]), and over each L_s's task
-//! points once ([`one_ls`]): a point's pose terms (everything at a pose that does not depend on
-//! k, docs/MODEL.md §7) and its feasible k interval ([`crate::physics::pose_k`]) are computed once and handed
-//! to its rows (the lines in k, [`super::lines::LsLines`]) and its design-curve point
-//! ([`super::design::CurvePass`]) as they come, so no array of terms is kept; the curve keeps
-//! the few numbers per point its tensions at k_min need.
+//! points once ([`one_ls`]): a point's pose terms (everything at a pose that does not depend
+//! on k, docs/MODEL.md §7) and its feasible k interval ([`crate::physics::pose_k`]) are
+//! computed once, a block of points at a time, and handed to its rows (the lines in k,
+//! [`super::lines::LsLines`]) and its design-curve point ([`super::design::CurvePass`]) as they
+//! come, so no array of terms is kept; the curve keeps the few numbers per point its tensions
+//! at k_min need.
 
 use super::design::{CurvePass, CurvePoint};
 use super::lines::LsLines;
@@ -11,7 +12,7 @@ use super::rows::Row;
 use super::SweepPlan;
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::block::{TermsBlock, LANES};
+use crate::physics::block::for_each_pose;
 use crate::physics::RobotTerms;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -84,16 +85,10 @@ fn one_ls(plan: &SweepPlan, ls: f64) -> (Option<Vec<Row>>, CurvePoint, Spent) {
     let mut lines = LsLines::new(plan, ls);
     let mut curve = CurvePass::new(tp.0.len());
     let t = Instant::now();
-    let mut block = TermsBlock::default();
-    for (b, points) in tp.0.chunks(LANES).enumerate() {
-        block.fill(&robot, &plan.dirs, points);
-        block.fill_k(mech, ls, req);
-        for i in 0..block.len() {
-            let (j, terms, k) = (b * LANES + i, block.get(i), block.k(i));
-            lines.add(j as u32, &terms, k);
-            curve.add(j, &terms, &k.0);
-        }
-    }
+    for_each_pose(&robot, &plan.dirs, (mech, ls, req), &tp.0, |j, terms, k| {
+        lines.add(j as u32, terms, k);
+        curve.add(j, terms, &k.0);
+    });
     let rows = lines.rows(&tp.as_poses(), height);
     let rows_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
