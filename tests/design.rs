@@ -319,9 +319,9 @@ fn gpu_and_cpu_design_curves_agree() {
     }
 }
 
-/// Rows from the per-position lines equal the brute force on random (k, L_s) grids: values to
-/// rounding (the last bit when the same pose is chosen), counts and flags exactly, positions
-/// exactly unless another pose ties to rounding.
+/// Rows from the per-position lines equal the brute force on random (k, L_s) grids, byte for
+/// byte: values, positions (the brute force's choice among poses that tie to rounding, as the
+/// mirror-image poses of the symmetric tasks do), counts and flags.
 #[test]
 fn envelope_rows_equal_the_brute_force_on_random_grids() {
     use wsmap::sweep::{evaluate_with, Method};
@@ -340,7 +340,7 @@ fn envelope_rows_equal_the_brute_force_on_random_grids() {
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
     let mut be = CpuBackend::new();
-    let (mut compared, mut same_bits, mut near_ties) = (0usize, 0usize, 0usize);
+    let mut compared = 0usize;
     let cases: Vec<(String, f64, Option<f64>, Directions)> = vec![
         ("inscribed".into(), 5.0, None, Directions::Exact),
         ("inscribed:h=0.1".into(), 1.0, None, Directions::Exact),
@@ -371,51 +371,52 @@ fn envelope_rows_equal_the_brute_force_on_random_grids() {
         ),
     ];
     for (task, g, fmax, dirs) in cases {
-        let mut p = plan(&task, g, fmax, dirs, None);
-        // Random, unsorted k and L_s values (17-digit floats), as users' lists.
-        p.ks = (0..23).map(|_| 100.0 + 8000.0 * rnd()).collect();
-        p.lss = (0..5).map(|_| 0.3 + 1.2 * rnd()).collect();
-        p.grid = 8;
-        let n = p.n_candidates();
-        let hidden = indicatif::ProgressBar::hidden();
-        let lines = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Lines).unwrap();
-        let brute = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Brute).unwrap();
-        for (a, b) in lines.iter().zip(&brute) {
-            compared += 1;
-            assert_eq!(
-                (a.k, a.ls, a.n_points, a.n_reachable, a.n_feasible),
-                (b.k, b.ls, b.n_points, b.n_reachable, b.n_feasible),
-                "{task}"
-            );
-            assert_eq!(
-                (a.task_reachable, a.feasible),
-                (b.task_reachable, b.feasible),
-                "{task} k = {} L_s = {}",
-                b.k,
-                b.ls
-            );
-            let close = |x: f64, y: f64| x == y || (x - y).abs() <= 1e-12 * y.abs().max(1.0);
-            for (x, y, j) in [
-                (a.t_min, b.t_min, 0),
-                (a.t_max, b.t_max, 1),
-                (a.accel_min, b.accel_min, 2),
-            ] {
-                assert!(close(x, y), "{task} k = {} L_s = {}: {x} vs {y}", b.k, b.ls);
-                if x.to_bits() == y.to_bits() {
-                    same_bits += 1;
-                } else {
-                    near_ties += 1;
-                }
-                if a.at[j] != b.at[j] && !(a.at[j].x.is_nan() && b.at[j].x.is_nan()) {
-                    assert!(close(x, y), "{task}: a different pose without a tie");
-                }
+        for grid in [8, 13] {
+            let mut p = plan(&task, g, fmax, dirs.clone(), None);
+            // Random, unsorted k and L_s values (17-digit floats), as users' lists.
+            p.ks = (0..23).map(|_| 100.0 + 8000.0 * rnd()).collect();
+            p.lss = (0..5).map(|_| 0.3 + 1.2 * rnd()).collect();
+            p.grid = grid;
+            let n = p.n_candidates();
+            let hidden = indicatif::ProgressBar::hidden();
+            let lines = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Lines).unwrap();
+            let brute = evaluate_with(&p, &mut be, 0, n, &hidden, Method::Brute).unwrap();
+            for (a, b) in lines.iter().zip(&brute) {
+                compared += 1;
+                let at =
+                    |r: &wsmap::sweep::rows::Row| r.at.map(|p| [p.x, p.y, p.z].map(f64::to_bits));
+                assert_eq!(
+                    (a.k, a.ls, a.n_points, a.n_reachable, a.n_feasible),
+                    (b.k, b.ls, b.n_points, b.n_reachable, b.n_feasible),
+                    "{task}"
+                );
+                assert_eq!(
+                    (a.task_reachable, a.feasible),
+                    (b.task_reachable, b.feasible),
+                    "{task} k = {} L_s = {}",
+                    b.k,
+                    b.ls
+                );
+                assert_eq!(
+                    [a.t_min, a.t_max, a.accel_min].map(f64::to_bits),
+                    [b.t_min, b.t_max, b.accel_min].map(f64::to_bits),
+                    "{task} grid {grid} k = {} L_s = {}: {:?} vs {:?}",
+                    b.k,
+                    b.ls,
+                    [a.t_min, a.t_max, a.accel_min],
+                    [b.t_min, b.t_max, b.accel_min]
+                );
+                assert_eq!(
+                    at(a),
+                    at(b),
+                    "{task} grid {grid} k = {} L_s = {}",
+                    b.k,
+                    b.ls
+                );
             }
         }
     }
-    eprintln!(
-        "{compared} rows compared: {same_bits} values bit-identical, {near_ties} equal to rounding"
-    );
-    assert!(compared > 700);
+    assert!(compared > 1400);
 }
 
 /// `--refine` also searches L_s continuously: inside the requested range, no worse than the

@@ -14,19 +14,19 @@ pub const LANES: usize = 64;
 /// The [`PoseTerms`] of up to [`LANES`] positions, term by term.
 #[derive(Clone)]
 pub struct TermsBlock {
-    n: usize,
-    leg: [f64; LANES],
-    len: [[f64; LANES]; 3],
-    share: [[f64; LANES]; 3],
-    weight: [[f64; LANES]; 3],
-    lo: [[f64; LANES]; 3],
-    hi: [[f64; LANES]; 3],
-    inv_lo: [[f64; LANES]; 3],
-    inv_hi: [[f64; LANES]; 3],
-    swing_ok: [bool; LANES],
-    singular: [Option<Singularity>; LANES],
+    pub(crate) n: usize,
+    pub(crate) leg: [f64; LANES],
+    pub(crate) len: [[f64; LANES]; 3],
+    pub(crate) share: [[f64; LANES]; 3],
+    pub(crate) weight: [[f64; LANES]; 3],
+    pub(crate) lo: [[f64; LANES]; 3],
+    pub(crate) hi: [[f64; LANES]; 3],
+    pub(crate) inv_lo: [[f64; LANES]; 3],
+    pub(crate) inv_hi: [[f64; LANES]; 3],
+    pub(crate) swing_ok: [bool; LANES],
+    pub(crate) singular: [Option<Singularity>; LANES],
     /// [`pose_k_and_rest`](super::pose_k_and_rest) of each position ([`TermsBlock::fill_k`]).
-    k: [(PoseK, PoseK); LANES],
+    pub(crate) k: [(PoseK, PoseK); LANES],
 }
 
 impl Default for TermsBlock {
@@ -167,22 +167,20 @@ impl TermsBlock {
     }
 }
 
-/// Every position of `points` in order with its terms and
-/// [`pose_k_and_rest`](super::pose_k_and_rest) at free length `ls` — `f(index, terms, k)` —
-/// computed a block at a time.
-pub fn for_each_pose(
+/// Every block of `points` in order, filled with its terms and
+/// [`pose_k_and_rest`](super::pose_k_and_rest) at free length `ls` — `f(index of the block's
+/// first position, block)`.
+pub fn for_each_block(
     robot: &RobotTerms,
     dirs: &Directions,
     (mech, ls, req): (&Mechanism, f64, &Requirements),
     points: &[Vec3],
-    mut f: impl FnMut(usize, &PoseTerms, &(PoseK, PoseK)),
+    mut f: impl FnMut(usize, &TermsBlock),
 ) {
     let mut block = TermsBlock::default();
     for (b, chunk) in points.chunks(LANES).enumerate() {
         block.fill(robot, dirs, chunk);
         block.fill_k(mech, ls, req);
-        for i in 0..block.len() {
-            f(b * LANES + i, &block.get(i), block.k(i));
-        }
+        f(b * LANES, &block);
     }
 }

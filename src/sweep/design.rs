@@ -19,13 +19,15 @@ use super::continuous::{refine_from, sup_over_cylinder, sup_over_points, Attaine
 use super::rows::Row;
 use super::task::TaskPoses;
 use super::SweepPlan;
+
 use crate::backend::reduce::{KBounds, NO_INDEX};
 use crate::backend::{Backend, EvalJob};
 use crate::error::Result;
 use crate::model::Design;
+use crate::physics::block::TermsBlock;
 use crate::physics::{
     candidate_tensions, evaluate_candidate, in_spring_range, pose_k, pose_terms, spring_extension,
-    spring_force, winch_points, PoseK, PoseTerms, Vec3,
+    spring_force, winch_points, PoseK, Vec3,
 };
 use serde::Serialize;
 
@@ -378,25 +380,28 @@ impl CurvePass {
         }
     }
 
-    /// Adds task point `j` (every point in ascending order): its terms `t` and [`pose_k`].
-    #[inline]
-    pub fn add(&mut self, j: usize, t: &PoseTerms, pk: &PoseK) {
-        self.kb = self.kb.fold(pk, j as u32);
-        self.lo
-            .push(if pk.never { f64::INFINITY } else { pk.lo }, j);
-        self.neg_hi.push(-pk.hi, j);
-        let leg = if t.singular.is_some() {
-            f64::NAN
-        } else {
-            t.leg
-        };
+    /// Adds the points of block `b` (every point, blocks in ascending order), the first of
+    /// them task point `base`: each point's [`pose_k`] and its terms' leg (NaN where singular),
+    /// shares, weight terms and supports.
+    pub fn add_block(&mut self, base: usize, b: &TermsBlock) {
+        let n = b.len();
+        for j in 0..n {
+            let pk = &b.k(j).0;
+            self.kb = self.kb.fold(pk, (base + j) as u32);
+            self.lo
+                .push(if pk.never { f64::INFINITY } else { pk.lo }, base + j);
+            self.neg_hi.push(-pk.hi, base + j);
+        }
         let v = &mut self.tensions;
-        v[0].push(leg);
+        v[0].extend((0..n).map(|j| match b.singular[j] {
+            Some(_) => f64::NAN,
+            None => b.leg[j],
+        }));
         for i in 0..3 {
-            v[1 + i].push(t.share[i]);
-            v[4 + i].push(t.weight[i]);
-            v[7 + i].push(t.lo[i]);
-            v[10 + i].push(t.hi[i]);
+            v[1 + i].extend_from_slice(&b.share[i][..n]);
+            v[4 + i].extend_from_slice(&b.weight[i][..n]);
+            v[7 + i].extend_from_slice(&b.lo[i][..n]);
+            v[10 + i].extend_from_slice(&b.hi[i][..n]);
         }
     }
 
@@ -437,7 +442,7 @@ impl CurvePass {
         (t_max, neg_t_min)
     }
 
-    /// The curve point at `ls` over the task `points` (those [`CurvePass::add`] saw).
+    /// The curve point at `ls` over the task `points` (those [`CurvePass::add_block`] saw).
     pub fn point(self, plan: &SweepPlan, ls: f64, points: &[Vec3], task_height: f64) -> CurvePoint {
         let kb = self.kb;
         let k_min_points = if kb.never_at != NO_INDEX {

@@ -2,15 +2,18 @@
 //! L_s every group's T_lo, T_hi and capability term is a line in k, so over the task
 //! T_min(k) is the lower envelope of lines, T_max(k) the upper envelope and accel_min(k) the
 //! lower envelope of the capability lines, and the counts of reachable and feasible points are
-//! counts of intervals containing k. One L_s with P task points and K values of k costs
-//! O(P log P + K log P) instead of the brute force's O(P · K).
+//! counts of intervals containing k. One L_s with P task points and K values of k costs about
+//! P tests of a few comparisons (the lines that cannot be least anywhere, [`Envelope`]) plus K
+//! per line that can, and the interval counts, instead of the brute force's P · K evaluations.
 //!
-//! The envelope only chooses *which* pose is extreme at each k; its value is then computed by
-//! the brute force's own formula at that pose (`physics::candidate_tensions`), so values agree
-//! with the brute force to the last bit whenever the same pose is chosen, and to rounding on
-//! near-ties. Where a quantity is not a line (a capability term whose rate is 0: ±∞ by the
-//! sign of the margin, possible with sampled direction sets) the L_s falls back to the brute
-//! force. Test: tests/design.rs holds both equal on random grids.
+//! The envelope only chooses *which* poses can be extreme at each k: the least line's and the
+//! few within a rounding slack of it. Their values are then computed by the brute force's own
+//! formula (`physics::candidate_tensions`) and the brute force's choice among them kept, so
+//! rows equal the brute force's to the last bit, values and positions, ties included (the
+//! mirror-image poses of a symmetric task tie to rounding). Where a quantity is not a line (a
+//! capability term whose rate is 0: ±∞ by the sign of the margin, possible with sampled
+//! direction sets) the L_s falls back to the brute force. Test: tests/design.rs holds both
+//! equal, byte for byte, on random grids.
 
 use super::design::{group_constraints, rest_constraint, KInterval};
 use super::rows::Row;
@@ -18,136 +21,336 @@ use super::task::TaskPoses;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
-use crate::physics::block::for_each_pose;
+use crate::physics::block::{for_each_block, TermsBlock, LANES};
 use crate::physics::{
-    candidate_tensions, classify, in_spring_range, spring_extension, spring_force, PoseK,
-    PoseTerms, RobotTerms, Vec3,
+    candidate_tensions, classify, in_spring_range, spring_extension, spring_force, RobotTerms, Vec3,
 };
+use crate::simd::{dispatch, entries};
 
-/// A line v(k) = slope k + icpt of pose `at` (its index in the task's poses).
-#[derive(Clone, Copy, Debug)]
-struct Line {
-    slope: f64,
-    icpt: f64,
-    at: u32,
-}
-
-/// The lines of one lower envelope (min over lines) over the k range [a, b], collected with the
-/// least lines at a, at b and at the middle (the judges of the pruning in [`Envelope::at`]).
-/// A line at or above a judge at both ends of the range (ties: a higher pose index) is never
-/// the least one there, now or once more lines came: it is not kept at all. Lines come in
-/// ascending pose order ([`LsLines::add`]).
+/// The least of many lines v(k) = slope k + icpt at each of the ascending k values: the pose
+/// of the least line there and of the few lines within a rounding slack of it (lines come in
+/// ascending pose order, [`LsLines::add_block`]). The rows evaluate these candidates by the
+/// brute force's own formula and keep the brute force's choice among them ([`Envelope::poses`]):
+/// the same pose, so the same bits, unless more than [`NEAR`] other poses come that close.
+///
+/// A line is evaluated at every k only when it may come within the slack of the least values
+/// somewhere: the judges, the least lines at [`JUDGES`] evenly placed k values, bound the least
+/// values from above by their own lower envelope U(k) (each judge is one of the lines), and a
+/// line more than the slack above U at the ends of the k range and at U's corners (where two
+/// judges cross) is so everywhere between (a line minus a concave polyline is convex: its least
+/// is at a corner or an end). On a task nearly every line falls so, after a handful of
+/// comparisons, a whole block of lines at a time ([`Envelope::push_block`]).
 struct Envelope {
-    lines: Vec<Line>,
-    ends: [f64; 3],
-    /// The least value at each end so far (+∞ before the first line) and its line.
-    least: [f64; 3],
-    judges: [Option<Line>; 3],
-    /// Each judge's values at a and at b, and its pose.
-    judged: [(f64, f64, u32); 3],
+    ks: Vec<f64>,
+    least: Vec<f64>,
+    at: Vec<u32>,
+    /// Other poses whose lines came within the slack of the least value at each k, and their
+    /// values ((+∞, [`NO_INDEX`]) where none).
+    near: Vec<[(f64, u32); NEAR]>,
+    /// The judges' lines (slope, intercept), where any.
+    judges: [Option<(f64, f64)>; JUDGES],
+    /// Where U is tested and its value there: the ends and the crossings of two judges within
+    /// the range (unused places repeat the first).
+    test_k: [f64; TESTS],
+    test_u: [f64; TESTS],
+    /// How far above U a line may be and still count: [`TIE`] times U's largest magnitude.
+    slack: f64,
 }
+
+/// The judges of an [`Envelope`], and the places U is tested (both ends and every crossing).
+const JUDGES: usize = 3;
+const TESTS: usize = 2 + JUDGES * (JUDGES - 1) / 2;
+/// Poses kept beside the least one at each k, and how close (relative to the values) their
+/// lines must come: far wider than the rounding of a line or of the brute force's formula
+/// (a few units in the last place), far narrower than any real difference.
+const NEAR: usize = 3;
+const TIE: f64 = 1e-12;
 
 impl Envelope {
-    fn new(ks: &[f64], capacity: usize) -> Envelope {
-        let (a, b) = match ks {
-            [] => (0.0, 0.0),
-            [a, .., b] => (*a, *b),
-            [a] => (*a, *a),
-        };
+    fn new(ks: &[f64]) -> Envelope {
         Envelope {
-            lines: Vec::with_capacity(capacity),
-            ends: [a, b, 0.5 * a + 0.5 * b],
-            least: [f64::INFINITY; 3],
-            judges: [None; 3],
-            judged: [(f64::INFINITY, f64::INFINITY, u32::MAX); 3],
+            ks: ks.to_vec(),
+            least: vec![f64::INFINITY; ks.len()],
+            at: vec![NO_INDEX; ks.len()],
+            near: vec![[(f64::INFINITY, NO_INDEX); NEAR]; ks.len()],
+            judges: [None; JUDGES],
+            // No line yet: none is rejected.
+            test_k: [ks.first().copied().unwrap_or(0.0); TESTS],
+            test_u: [f64::INFINITY; TESTS],
+            slack: 0.0,
         }
     }
 
-    /// Adds a line (finite: singular poses have none), keeping the least at each judge's k
-    /// (ties: the lower pose index, which came first); a line a judge dominates is dropped.
+    /// Whether the line may come within the slack of the least value at some k (it is not
+    /// more than the slack above U everywhere).
+    #[inline(always)]
+    fn may_lower(&self, slope: f64, icpt: f64) -> bool {
+        let mut above = true;
+        for (&k, &u) in self.test_k.iter().zip(&self.test_u) {
+            above &= slope * k + icpt > u + self.slack;
+        }
+        !above
+    }
+
+    /// Adds a line of pose `at` (finite: singular poses have none).
     #[inline(always)]
     fn push(&mut self, slope: f64, icpt: f64, at: u32) {
-        let l = Line { slope, icpt, at };
-        let v = self.ends.map(|k| slope * k + icpt);
-        // Most lines are above every judge (no judge changes) and dominated by one of them.
-        if !(v[0] >= self.least[0] && v[1] >= self.least[1] && v[2] >= self.least[2]) {
-            for n in 0..3 {
-                // Poses come in ascending order: a tie keeps the earlier judge.
-                if v[n] < self.least[n] {
-                    self.least[n] = v[n];
-                    self.judges[n] = Some(l);
-                    self.judged[n] = (v[0], v[1], at);
+        if self.may_lower(slope, icpt) {
+            self.take(slope, icpt, at);
+        }
+    }
+
+    /// The line at every k; a judge where it is the least line at the judge's k.
+    #[inline(never)]
+    fn take(&mut self, slope: f64, icpt: f64, at: u32) {
+        let n = self.ks.len();
+        if n == 0 {
+            return;
+        }
+        let places: [usize; JUDGES] = std::array::from_fn(|j| j * (n - 1) / (JUDGES - 1));
+        let before = places.map(|i| self.least[i]);
+        let slack = self.slack;
+        for i in 0..n {
+            let v = slope * self.ks[i] + icpt;
+            let (least, pose, near) = (&mut self.least[i], &mut self.at[i], &mut self.near[i]);
+            if v < *least {
+                // The old least stays a candidate if it is still within the slack.
+                let old = (*least, *pose);
+                (*least, *pose) = (v, at);
+                for c in near.iter_mut() {
+                    if c.0 > v + slack || c.1 == at {
+                        *c = (f64::INFINITY, NO_INDEX);
+                    }
+                }
+                if old.1 != NO_INDEX && old.1 != at && old.0 <= v + slack {
+                    keep_near(near, old);
+                }
+            } else if v <= *least + slack && at != *pose {
+                keep_near(near, (v, at));
+            }
+        }
+        let mut changed = false;
+        for (n, &i) in places.iter().enumerate() {
+            if self.least[i] < before[n] {
+                self.judges[n] = Some((slope, icpt));
+                changed = true;
+            }
+        }
+        if changed {
+            self.retest();
+        }
+    }
+
+    /// U's test places and values, and the slack, from the judges.
+    fn retest(&mut self) {
+        let (a, b) = (self.ks[0], self.ks[self.ks.len() - 1]);
+        let judges: Vec<(f64, f64)> = self.judges.iter().flatten().copied().collect();
+        let u = |k: f64| {
+            judges
+                .iter()
+                .map(|&(s, c)| s * k + c)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut places = vec![a, b];
+        for (x, &(s1, c1)) in judges.iter().enumerate() {
+            for &(s2, c2) in &judges[x + 1..] {
+                let k = (c2 - c1) / (s1 - s2);
+                if k > a && k < b {
+                    places.push(k);
                 }
             }
         }
-        let dominated = self
-            .judged
-            .iter()
-            .any(|&(ja, jb, j)| v[0] >= ja && v[1] >= jb && (v[0] > ja || v[1] > jb || at > j));
-        if !dominated {
-            self.lines.push(l);
+        self.test_k = [a; TESTS];
+        self.test_u = [u(a); TESTS];
+        for (n, k) in places.into_iter().enumerate() {
+            self.test_k[n] = k;
+            self.test_u[n] = u(k);
+        }
+        let scale = self.test_u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+        self.slack = TIE * scale;
+    }
+
+    /// Adds the first `rows` lines (in that order) of each pose of a block, the first of them
+    /// pose `base`; `live`: the poses that have lines. The test against U runs over the whole
+    /// block at once with U and the slack as the block found them (a U bounds the least values
+    /// from above for good), then again, line by line, for the few that pass.
+    fn push_block(&mut self, lines: &BlockLines, rows: usize, live: &[bool; LANES], base: u32) {
+        let mut may = [0u8; LANES];
+        let (k, u) = (&self.test_k, &self.test_u);
+        may_lower_block(lines, rows, k, u, self.slack, &mut may);
+        for (j, (&m, &l)) in may.iter().zip(live).enumerate() {
+            if m == 0 || !l {
+                continue;
+            }
+            for r in 0..rows {
+                if m & (1 << r) != 0 {
+                    self.push(lines.slope[r][j], lines.icpt[r][j], base + j as u32);
+                }
+            }
         }
     }
 
-    /// The pose of the least line at each of the ascending `ks` (the k range of [`Envelope::new`]).
-    fn at(self, ks: &[f64]) -> Vec<u32> {
-        let Envelope {
-            mut lines, judges, ..
-        } = self;
-        if lines.is_empty() || ks.is_empty() {
-            return vec![NO_INDEX; ks.len()];
-        }
-        lower_envelope(&mut lines, judges.map(|j| j.expect("a line")), ks)
+    /// The candidate poses at each k (the ascending k values of [`Envelope::new`]): the least
+    /// line's first, then the near ones ([`NO_INDEX`] where none).
+    fn poses(self) -> Vec<[u32; 1 + NEAR]> {
+        self.at
+            .iter()
+            .zip(&self.near)
+            .map(|(&at, near)| {
+                let mut c = [NO_INDEX; 1 + NEAR];
+                c[0] = at;
+                for (c, n) in c[1..].iter_mut().zip(near) {
+                    *c = n.1;
+                }
+                c
+            })
+            .collect()
     }
 }
 
-/// The lower envelope of `lines` (min over lines), queried at ascending `ks`: the pose of the
-/// least line at each k (ties: the lower pose index). `judges`: the least lines at the two ends
-/// of the range and at its middle.
-fn lower_envelope(lines: &mut Vec<Line>, judges: [Line; 3], ks: &[f64]) -> Vec<u32> {
-    // Prune before sorting: a line at or above another one at both ends of the queried range
-    // is at or above it everywhere between (both are lines), so it is never the least one.
-    // Test each line against the least lines at the two ends and at the middle: on a task most
-    // lines fall away, and the sort below sees only the few that can matter.
-    let (a, b) = (ks[0], ks[ks.len() - 1]);
-    let value = |l: &Line, k: f64| l.slope * k + l.icpt;
-    let ends = judges.map(|j| (value(&j, a), value(&j, b), j.at));
-    let dominated = |l: &Line| {
-        let (la, lb) = (value(l, a), value(l, b));
-        ends.iter()
-            .any(|&(ja, jb, at)| la >= ja && lb >= jb && (la > ja || lb > jb || l.at > at))
-    };
-    lines.retain(|l| !dominated(l));
-    // Slopes descending (the least line at small k has the largest slope), then intercepts
-    // ascending, then pose index ascending.
-    lines.sort_unstable_by(|a, b| {
-        b.slope
-            .total_cmp(&a.slope)
-            .then(a.icpt.total_cmp(&b.icpt))
-            .then(a.at.cmp(&b.at))
-    });
-    // Keeps the first of equal slopes: the least intercept, the lowest index.
-    lines.dedup_by(|b, a| a.slope == b.slope);
-    // `b` is useless between `a` and `c` when c overtakes a no later than b does.
-    let useless = |a: &Line, b: &Line, c: &Line| {
-        (c.icpt - a.icpt) * (a.slope - b.slope) <= (b.icpt - a.icpt) * (a.slope - c.slope)
-    };
-    let mut hull: Vec<Line> = Vec::with_capacity(lines.len());
-    for &l in lines.iter() {
-        while hull.len() >= 2 && useless(&hull[hull.len() - 2], &hull[hull.len() - 1], &l) {
-            hull.pop();
-        }
-        hull.push(l);
+/// Keeps candidate `c` among the near ones of a k: in a free place, else in place of the one
+/// with the largest value if `c`'s is smaller.
+fn keep_near(near: &mut [(f64, u32); NEAR], c: (f64, u32)) {
+    if near.iter().any(|n| n.1 == c.1) {
+        return;
     }
-    let mut i = 0;
-    ks.iter()
-        .map(|&k| {
-            while i + 1 < hull.len() && value(&hull[i + 1], k) <= value(&hull[i], k) {
-                i += 1;
+    let worst = (0..NEAR)
+        .max_by(|&x, &y| near[x].0.total_cmp(&near[y].0))
+        .expect("NEAR > 0");
+    if c.0 < near[worst].0 {
+        near[worst] = c;
+    }
+}
+
+/// Up to six lines of each pose of a block, line by line ([`block_lines`]).
+#[derive(Clone, Copy)]
+struct BlockLines {
+    slope: [[f64; LANES]; 6],
+    icpt: [[f64; LANES]; 6],
+}
+
+impl Default for BlockLines {
+    fn default() -> Self {
+        BlockLines {
+            slope: [[0.0; LANES]; 6],
+            icpt: [[0.0; LANES]; 6],
+        }
+    }
+}
+
+entries!(block_lines_body(
+    cfg: &crate::model::Config,
+    ls: f64,
+    b: &TermsBlock,
+    out: &mut [BlockLines; 3]
+) => block_lines_generic, block_lines_avx512, block_lines_avx2);
+
+entries!(may_lower_body(
+    lines: &BlockLines,
+    rows: usize,
+    k: &[f64; TESTS],
+    u: &[f64; TESTS],
+    slack: f64,
+    out: &mut [u8; LANES]
+) => may_lower_generic, may_lower_avx512, may_lower_avx2);
+
+/// The lines in k of every pose of block `b` at free length `ls` (garbage past its length
+/// and where singular), in the order [`LsLines`] takes them, group by group: T^lo_i (row i of
+/// `out[0]`), −T^hi_i (row i of `out[1]`) and the capability terms (`out[2]`: from f_min, and
+/// with f_max from it too, rows 2i and 2i + 1; rows i without f_max).
+fn block_lines(cfg: &crate::model::Config, ls: f64, b: &TermsBlock, out: &mut [BlockLines; 3]) {
+    dispatch!(
+        block_lines_generic,
+        block_lines_avx512,
+        block_lines_avx2,
+        cfg,
+        ls,
+        b,
+        out
+    )
+}
+
+#[inline(always)]
+fn block_lines_body(
+    cfg: &crate::model::Config,
+    ls: f64,
+    b: &TermsBlock,
+    out: &mut [BlockLines; 3],
+) {
+    let (mech, req) = (&cfg.mechanism, &cfg.requirements);
+    let (a, fmin) = (req.accel.value, req.fmin);
+    let unit = Design { k: 1.0, ls };
+    let [lo, hi, cap] = out;
+    let per_group = if req.fmax.is_some() { 2 } else { 1 };
+    for i in 0..3 {
+        let c = per_group * i;
+        for j in 0..LANES {
+            // The brute force's spring force per unit k (not clamped at the free length).
+            let alpha = spring_force(mech, &unit, b.leg[j]) * b.share[i][j];
+            let rest = -b.weight[i][j];
+            lo.slope[i][j] = alpha;
+            lo.icpt[i][j] = rest + a * b.lo[i][j];
+            hi.slope[i][j] = -alpha;
+            hi.icpt[i][j] = -(rest + a * b.hi[i][j]);
+            cap.slope[c][j] = alpha * b.inv_lo[i][j];
+            cap.icpt[c][j] = (rest - fmin) * b.inv_lo[i][j];
+        }
+        if let Some(fmax) = req.fmax {
+            for j in 0..LANES {
+                let alpha = spring_force(mech, &unit, b.leg[j]) * b.share[i][j];
+                let rest = -b.weight[i][j];
+                cap.slope[c + 1][j] = -alpha * b.inv_hi[i][j];
+                cap.icpt[c + 1][j] = (fmax - rest) * b.inv_hi[i][j];
             }
-            hull[i].at
-        })
-        .collect()
+        }
+    }
+}
+
+/// [`may_lower_body`] in the widest build the CPU runs.
+fn may_lower_block(
+    lines: &BlockLines,
+    rows: usize,
+    k: &[f64; TESTS],
+    u: &[f64; TESTS],
+    slack: f64,
+    out: &mut [u8; LANES],
+) {
+    dispatch!(
+        may_lower_generic,
+        may_lower_avx512,
+        may_lower_avx2,
+        lines,
+        rows,
+        k,
+        u,
+        slack,
+        out
+    )
+}
+
+/// Bit r of `out[j]`: line r (of the first `rows`) of pose j may be below U somewhere
+/// ([`Envelope::may_lower`]), U tested at `k` with values `u`.
+#[inline(always)]
+fn may_lower_body(
+    lines: &BlockLines,
+    rows: usize,
+    k: &[f64; TESTS],
+    u: &[f64; TESTS],
+    slack: f64,
+    out: &mut [u8; LANES],
+) {
+    *out = [0; LANES];
+    for r in 0..rows {
+        let mut above = [true; LANES];
+        for (&k, &u) in k.iter().zip(u) {
+            for (j, above) in above.iter_mut().enumerate() {
+                *above &= lines.slope[r][j] * k + lines.icpt[r][j] > u + slack;
+            }
+        }
+        for (o, &above) in out.iter_mut().zip(&above) {
+            *o |= u8::from(!above) << r;
+        }
+    }
 }
 
 /// Where a value falls among ascending k values: by their spacing when they are evenly
@@ -264,7 +467,9 @@ impl Counter {
             self.steps[to] -= 1;
         }
         // The k values beside each end, decided by the brute force's test where they are on it.
-        let near = |k: f64, end: f64| (k - end).abs() <= tol * k.abs().max(end.abs());
+        // (An infinite end is near no k: ∞ − k ≤ tol ∞ would say it is.)
+        let near =
+            |k: f64, end: f64| end.is_finite() && (k - end).abs() <= tol * k.abs().max(end.abs());
         let beside = [
             (from.wrapping_sub(1), e.lo),
             (from, e.lo),
@@ -315,6 +520,8 @@ pub struct LsLines<'a> {
     n_singular: u64,
     /// A capability term is not a line in k (its rate is 0): the brute force's L_s.
     nonlinear: bool,
+    /// The lines of the block at hand.
+    scratch: Box<[BlockLines; 3]>,
 }
 
 impl<'a> LsLines<'a> {
@@ -326,9 +533,9 @@ impl<'a> LsLines<'a> {
         LsLines {
             plan,
             ls,
-            t_lo: Envelope::new(&sorted, 256),
-            t_hi_neg: Envelope::new(&sorted, 256),
-            cap: Envelope::new(&sorted, 256),
+            t_lo: Envelope::new(&sorted),
+            t_hi_neg: Envelope::new(&sorted),
+            cap: Envelope::new(&sorted),
             reach: Counter::new(&sorted),
             feas: Counter::new(&sorted),
             sorted,
@@ -336,53 +543,65 @@ impl<'a> LsLines<'a> {
             n_masked: 0,
             n_singular: 0,
             nonlinear: false,
+            scratch: Box::new([BlockLines::default(); 3]),
         }
     }
 
-    /// Adds task pose `at` (poses in ascending order, masked ones only): its terms `t`, its
-    /// [`pose_k`](crate::physics::pose_k) `pk` (the feasible k interval the curve folds too)
-    /// and `rest`, the same of its rest requirements alone
+    /// Adds the poses of block `b` (blocks in ascending order, masked poses only), the first
+    /// of them task pose `base`: their terms, their [`pose_k`](crate::physics::pose_k) (the
+    /// feasible k interval the curve folds too) and the same of their rest requirements alone
     /// ([`pose_k_and_rest`](crate::physics::pose_k_and_rest)).
-    #[inline]
-    pub fn add(&mut self, at: u32, t: &PoseTerms, (pk, rest): &(PoseK, PoseK)) {
-        self.n_masked += 1;
-        if t.singular.is_some() {
-            self.n_singular += 1;
-            return;
-        }
+    pub fn add_block(&mut self, base: usize, b: &TermsBlock) {
+        let n = b.len();
+        self.n_masked += n as u64;
+        let live: [bool; LANES] = std::array::from_fn(|j| j < n && b.singular[j].is_none());
+        self.n_singular += live[..n].iter().filter(|&&l| !l).count() as u64;
+        let req = &self.plan.cfg.requirements;
+        // A capability term whose rate is 0 is not a line in k: the brute force's L_s.
+        self.nonlinear |= (0..n).any(|j| {
+            live[j]
+                && (0..3)
+                    .any(|i| b.inv_lo[i][j] == 0.0 || (req.fmax.is_some() && b.inv_hi[i][j] == 0.0))
+        });
         if self.nonlinear {
             return;
         }
+        let lines = &mut self.scratch;
+        block_lines(&self.plan.cfg, self.ls, b, lines);
+        let cap_rows = if req.fmax.is_some() { 6 } else { 3 };
+        for (env, (lines, rows)) in [&mut self.t_lo, &mut self.t_hi_neg, &mut self.cap]
+            .into_iter()
+            .zip(lines.iter().zip([3, 3, cap_rows]))
+        {
+            env.push_block(lines, rows, &live, base as u32);
+        }
+        for (j, &l) in live.iter().enumerate() {
+            if l {
+                self.count(b, j);
+            }
+        }
+    }
+
+    /// Counts pose `j` of block `b` among the reachable and the feasible poses at each k.
+    /// Reachable: T⁰ > 0 for every group; feasible: every requirement. `pose_k`'s intervals
+    /// are these intersections where its spring extension is this one (everywhere but within
+    /// 10⁻¹² of the free length, where it is clamped to 0); there, intersect again.
+    #[inline]
+    fn count(&mut self, b: &TermsBlock, j: usize) {
         let (mech, req) = (&self.plan.cfg.mechanism, &self.plan.cfg.requirements);
         let (a, fmin) = (req.accel.value, req.fmin);
         let fmax = req.fmax.unwrap_or(f64::INFINITY);
         let ls = self.ls;
         let unit = Design { k: 1.0, ls };
+        let leg = b.leg[j];
         // The brute force's spring force per unit k (not clamped at the free length).
-        let ext = spring_force(mech, &unit, t.leg);
-        let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
-        for i in 0..3 {
-            let alpha = ext * t.share[i];
-            let rest = -t.weight[i];
-            self.t_lo.push(alpha, rest + a * t.lo[i], at);
-            self.t_hi_neg.push(-alpha, -(rest + a * t.hi[i]), at);
-            if t.inv_lo[i] == 0.0 || (req.fmax.is_some() && t.inv_hi[i] == 0.0) {
-                self.nonlinear = true;
-                return;
-            }
-            self.cap
-                .push(alpha * t.inv_lo[i], (rest - fmin) * t.inv_lo[i], at);
-            if req.fmax.is_some() {
-                self.cap
-                    .push(-alpha * t.inv_hi[i], (fmax - rest) * t.inv_hi[i], at);
-            }
-        }
-        // Reachable: T⁰ > 0 for every group; feasible: every requirement. `pose_k`'s intervals
-        // are these intersections where its spring extension is this one (everywhere but
-        // within 10⁻¹² of the free length, where it is clamped to 0); there, intersect again.
-        let (r, f) = if spring_extension(mech, ls, t.leg) == ext {
+        let ext = spring_force(mech, &unit, leg);
+        let (pk, rest) = b.k(j);
+        let (r, f) = if spring_extension(mech, ls, leg) == ext {
             (KInterval::of(rest), KInterval::of(pk))
         } else {
+            let t = b.get(j);
+            let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
             let start = match geom_ok {
                 true => KInterval::positive(),
                 false => KInterval::empty(),
@@ -401,6 +620,7 @@ impl<'a> LsLines<'a> {
         };
         // The brute force's flags of this pose at k (for k values on an interval's end).
         let flags = |k: f64| {
+            let t = b.get(j);
             let fk = spring_force(mech, &Design { k, ls }, t.leg);
             let c = candidate_tensions::<true>(
                 fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
@@ -428,11 +648,7 @@ impl<'a> LsLines<'a> {
         let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
         let (a, fmin) = (req.accel.value, req.fmin);
         let fmax = req.fmax.unwrap_or(f64::INFINITY);
-        let (at_min, at_max, at_cap) = (
-            self.t_lo.at(sorted),
-            self.t_hi_neg.at(sorted),
-            self.cap.at(sorted),
-        );
+        let (at_min, at_max, at_cap) = (self.t_lo.poses(), self.t_hi_neg.poses(), self.cap.poses());
         let (n_reach, n_feas) = (self.reach.counts(), self.feas.counts());
         // The brute force's values at the chosen poses (their terms again: the same bits).
         let robot = RobotTerms::of(mech);
@@ -460,12 +676,30 @@ impl<'a> LsLines<'a> {
                 n_feasible: n_feas[s],
                 ..Default::default()
             };
-            if at_min[s] != NO_INDEX {
-                (red.t_min, red.t_min_at) = (eval(at_min[s], k).t_min, at_min[s]);
-                (red.t_max, red.t_max_at) = (eval(at_max[s], k).t_max, at_max[s]);
+            if at_min[s][0] != NO_INDEX {
+                // The brute force's choice among the candidates: the least value (the largest
+                // T_max), ties to the lower pose index.
+                let pick = |cands: &[u32; 1 + NEAR], value: &dyn Fn(u32) -> f64, less: bool| {
+                    cands
+                        .iter()
+                        .filter(|&&c| c != NO_INDEX)
+                        .map(|&c| (value(c), c))
+                        .reduce(|x, y| {
+                            let wins = if less { y.0 < x.0 } else { y.0 > x.0 };
+                            if wins || (y.0 == x.0 && y.1 < x.1) {
+                                y
+                            } else {
+                                x
+                            }
+                        })
+                        .expect("a candidate")
+                };
+                (red.t_min, red.t_min_at) = pick(&at_min[s], &|c| eval(c, k).t_min, true);
+                (red.t_max, red.t_max_at) = pick(&at_max[s], &|c| eval(c, k).t_max, false);
                 // With fmax = +∞ the upper terms are +∞ and change no minimum: the same value as
                 // the brute force's f_max-free loop.
-                (red.accel_min, red.accel_min_at) = (eval(at_cap[s], k).accel_max, at_cap[s]);
+                (red.accel_min, red.accel_min_at) =
+                    pick(&at_cap[s], &|c| eval(c, k).accel_max, true);
             }
             let at = [
                 point(red.t_min_at),
@@ -489,8 +723,8 @@ pub fn rows_for_ls(plan: &SweepPlan, ls: f64, task: &TaskPoses, height: f64) -> 
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let mut lines = LsLines::new(plan, ls);
     let robot = RobotTerms::of(mech);
-    for_each_pose(&robot, &plan.dirs, (mech, ls, req), &task.0, |j, t, k| {
-        lines.add(j as u32, t, k)
+    for_each_block(&robot, &plan.dirs, (mech, ls, req), &task.0, |j, b| {
+        lines.add_block(j, b)
     });
     lines.rows(&task.as_poses(), height)
 }

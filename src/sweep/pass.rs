@@ -12,7 +12,7 @@ use super::rows::Row;
 use super::SweepPlan;
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::block::for_each_pose;
+use crate::physics::block::for_each_block;
 use crate::physics::RobotTerms;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -85,9 +85,9 @@ fn one_ls(plan: &SweepPlan, ls: f64) -> (Option<Vec<Row>>, CurvePoint, Spent) {
     let mut lines = LsLines::new(plan, ls);
     let mut curve = CurvePass::new(tp.0.len());
     let t = Instant::now();
-    for_each_pose(&robot, &plan.dirs, (mech, ls, req), &tp.0, |j, terms, k| {
-        lines.add(j as u32, terms, k);
-        curve.add(j, terms, &k.0);
+    for_each_block(&robot, &plan.dirs, (mech, ls, req), &tp.0, |j, b| {
+        lines.add_block(j, b);
+        curve.add_block(j, b);
     });
     let rows = lines.rows(&tp.as_poses(), height);
     let rows_s = t.elapsed().as_secs_f64();
