@@ -138,7 +138,7 @@ fn the_rest_interval_is_where_the_brute_force_reaches() {
     );
 }
 
-/// Streamed starts are the sort's first eight (value descending by `total_cmp`, ties the lower
+/// Streamed starts, one value or a block of values at a time, are the sort's first eight (value descending by `total_cmp`, ties the lower
 /// index, NaN as −∞) and the first largest by `>`, on values with ties, ±0, ±∞ and NaN.
 #[test]
 fn streamed_starts_equal_a_sort_of_every_value() {
@@ -179,5 +179,40 @@ fn streamed_starts_equal_a_sort_of_every_value() {
             a.map(|x| (x.value.to_bits(), x.at)),
             b.map(|x| (x.value.to_bits(), x.at))
         );
+        // The same values a block at a time (blocks of uneven sizes, as a task's last block).
+        let mut blocks = Starts::default();
+        let mut base = 0;
+        for size in [3usize, LANES, 1, 17].into_iter().cycle() {
+            if base >= n {
+                break;
+            }
+            let end = (base + size).min(n);
+            blocks.push_block(&values[base..end], base);
+            base = end;
+        }
+        let by_blocks: Vec<(u64, usize)> = blocks
+            .best()
+            .iter()
+            .map(|&(x, i)| (x.to_bits(), i))
+            .collect();
+        assert_eq!(by_blocks, want, "{n} values in blocks");
+        assert_eq!(
+            blocks.first_max(&points).map(|x| (x.value.to_bits(), x.at)),
+            b.map(|x| (x.value.to_bits(), x.at))
+        );
     }
+    // +0 after eight −0: equal as floats, above them in total order, so it enters.
+    let mut values = vec![-0.0; 8];
+    values.push(0.0);
+    let mut blocks = Starts::default();
+    blocks.push_block(&values, 0);
+    assert_eq!(blocks.best()[0].1, 8);
+    assert_eq!(
+        blocks.best().iter().map(|b| b.1).collect::<Vec<_>>(),
+        Starts::of_values(&values)
+            .best()
+            .iter()
+            .map(|b| b.1)
+            .collect::<Vec<_>>()
+    );
 }

@@ -91,6 +91,21 @@ impl Starts {
         self.best.insert(at, (v, i));
     }
 
+    /// Adds the values of points `base`, `base + 1`, … ([`Starts::push`] of each). Once [`STARTS`]
+    /// values are held, a value below the last of them (as floats: then below it in total
+    /// order too, and below the first largest) changes nothing and is passed over with one
+    /// comparison.
+    #[inline]
+    pub fn push_block(&mut self, values: &[f64], base: usize) {
+        for (j, &v) in values.iter().enumerate() {
+            let v = if v.is_nan() { f64::NEG_INFINITY } else { v };
+            if self.best.len() == STARTS && v < self.best[STARTS - 1].0 {
+                continue;
+            }
+            self.push(v, base + j);
+        }
+    }
+
     /// The best values and their points' indices, best first (at most [`STARTS`]).
     pub fn best(&self) -> &[(f64, usize)] {
         &self.best

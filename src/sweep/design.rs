@@ -24,7 +24,7 @@ use crate::backend::reduce::{KBounds, NO_INDEX};
 use crate::backend::{Backend, EvalJob};
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::block::TermsBlock;
+use crate::physics::block::{TermsBlock, LANES};
 use crate::physics::{
     candidate_tensions, evaluate_candidate, in_spring_range, pose_k, pose_terms, spring_extension,
     spring_force, winch_points, PoseK, Vec3,
@@ -385,13 +385,15 @@ impl CurvePass {
     /// shares, weight terms and supports.
     pub fn add_block(&mut self, base: usize, b: &TermsBlock) {
         let n = b.len();
+        let (mut lo, mut neg_hi) = ([0.0; LANES], [0.0; LANES]);
         for j in 0..n {
             let pk = &b.k(j).0;
             self.kb = self.kb.fold(pk, (base + j) as u32);
-            self.lo
-                .push(if pk.never { f64::INFINITY } else { pk.lo }, base + j);
-            self.neg_hi.push(-pk.hi, base + j);
+            lo[j] = if pk.never { f64::INFINITY } else { pk.lo };
+            neg_hi[j] = -pk.hi;
         }
+        self.lo.push_block(&lo[..n], base);
+        self.neg_hi.push_block(&neg_hi[..n], base);
         let v = &mut self.tensions;
         v[0].extend((0..n).map(|j| match b.singular[j] {
             Some(_) => f64::NAN,

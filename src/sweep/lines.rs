@@ -359,7 +359,7 @@ fn may_lower_body(
 /// way.
 struct Search {
     ks: Vec<f64>,
-    /// k₀ and the spacing, for evenly spaced values.
+    /// k₀ and the reciprocal of the spacing, for evenly spaced values.
     even: Option<(f64, f64)>,
 }
 
@@ -372,7 +372,7 @@ impl Search {
                     .iter()
                     .enumerate()
                     .all(|(i, &k)| (k - (a + step * i as f64)).abs() <= 0.25 * step);
-                close.then_some((*a, step))
+                close.then_some((*a, 1.0 / step))
             }
             _ => None,
         };
@@ -387,12 +387,12 @@ impl Search {
     #[inline]
     fn first(&self, v: f64, before: impl Fn(f64) -> bool) -> usize {
         let ks = &self.ks;
-        let Some((k0, step)) = self.even else {
+        let Some((k0, per_step)) = self.even else {
             return ks.partition_point(|&k| before(k));
         };
         // Any start gives the same index (the steps below correct it); truncating a
         // non-negative guess is its floor.
-        let guess = (v - k0) / step + 1.0;
+        let guess = (v - k0) * per_step + 1.0;
         let mut i = if guess.is_nan() {
             0
         } else {
