@@ -412,10 +412,14 @@ fn contour_maps(
     match figure(plan) {
         Figure::Skip(note) => notes.push(note),
         Figure::Single => {
-            for m in ["t_min", "t_max"] {
-                contour_map(plan, rows, m, (opt, curve), &out.file(&format!("{m}.png")))?;
-                plots.push(format!("{m}.png"));
-            }
+            // Both maps at once (their drawing and PNG encoding are most of a small sweep).
+            let (a, b) = rayon::join(
+                || contour_map(plan, rows, "t_min", (opt, curve), &out.file("t_min.png")),
+                || contour_map(plan, rows, "t_max", (opt, curve), &out.file("t_max.png")),
+            );
+            a?;
+            b?;
+            plots.extend(["t_min.png".to_string(), "t_max.png".to_string()]);
         }
         Figure::Panels => {
             for m in ["t_min", "t_max"] {
@@ -458,11 +462,27 @@ fn write(
     let req = &plan.cfg.requirements;
     let space = &plan.space;
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
-    let csv = space.prefixed_csv(SWEEP_HEADER, rows.iter().map(Row::to_csv), per);
-    write_file(&out.file("sweep.csv"), csv.as_bytes())?;
-    // One row per (geometry, L_s): the geometry's values before the columns.
-    let curve_csv = space.prefixed_text(&super::design::to_csv(curve), nl);
-    write_file(&out.file("design_curve.csv"), curve_csv.as_bytes())?;
+    let opt = optimum(rows, plan.min_height);
+    let front = super::rows::pareto_over_space(rows, space, per);
+    // The data files beside the figures (each figure's drawing and encoding is one thread's).
+    let (data, figures) = rayon::join(
+        || -> Result<()> {
+            let csv = space.prefixed_csv(SWEEP_HEADER, rows.iter().map(Row::to_csv), per);
+            write_file(&out.file("sweep.csv"), csv.as_bytes())?;
+            // One row per (geometry, L_s): the geometry's values before the columns.
+            let curve_csv = space.prefixed_text(&super::design::to_csv(curve), nl);
+            write_file(&out.file("design_curve.csv"), curve_csv.as_bytes())
+        },
+        || {
+            rayon::join(
+                || contour_maps(plan, rows, curve, opt, out),
+                || pareto_plot(plan, rows, &front, opt, &out.file("pareto.png")),
+            )
+        },
+    );
+    data?;
+    let ((mut plots, mut notes), ()) = (figures.0?, figures.1?);
+    plots.push("pareto.png".into());
     let exact = exact_optimum(plan, curve);
     let curve_notes: Vec<CurveNote> = curve
         .iter()
@@ -474,11 +494,6 @@ fn write(
             reason: p.reason.clone(),
         })
         .collect();
-    let opt = optimum(rows, plan.min_height);
-    let front = super::rows::pareto_over_space(rows, space, per);
-    let (mut plots, mut notes) = contour_maps(plan, rows, curve, opt, out)?;
-    pareto_plot(plan, rows, &front, opt, &out.file("pareto.png"))?;
-    plots.push("pareto.png".into());
     let unusable = rows.iter().filter(|r| r.no_usable_point()).count();
     notes.extend(super::summary::no_usable_point_note(
         unusable,
