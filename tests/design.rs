@@ -373,8 +373,10 @@ fn envelope_rows_equal_the_brute_force_on_random_grids() {
     for (task, g, fmax, dirs) in cases {
         for grid in [8, 13] {
             let mut p = plan(&task, g, fmax, dirs.clone(), None);
-            // Random, unsorted k and L_s values (17-digit floats), as users' lists.
-            p.ks = (0..23).map(|_| 100.0 + 8000.0 * rnd()).collect();
+            // Random, unsorted k and L_s values (17-digit floats), as users' lists; more k
+            // values than the envelopes' chunk of 64 on the larger grid.
+            let nk = if grid == 8 { 23 } else { 150 };
+            p.ks = (0..nk).map(|_| 100.0 + 8000.0 * rnd()).collect();
             p.lss = (0..5).map(|_| 0.3 + 1.2 * rnd()).collect();
             p.grid = grid;
             let n = p.n_candidates();
@@ -416,7 +418,7 @@ fn envelope_rows_equal_the_brute_force_on_random_grids() {
             }
         }
     }
-    assert!(compared > 1400);
+    assert!(compared > 5000);
 }
 
 /// `--refine` also searches L_s continuously: inside the requested range, no worse than the

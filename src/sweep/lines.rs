@@ -110,23 +110,34 @@ impl Envelope {
         let places: [usize; JUDGES] = std::array::from_fn(|j| j * (n - 1) / (JUDGES - 1));
         let before = places.map(|i| self.least[i]);
         let slack = self.slack;
-        for i in 0..n {
-            let v = slope * self.ks[i] + icpt;
-            let (least, pose, near) = (&mut self.least[i], &mut self.at[i], &mut self.near[i]);
-            if v < *least {
-                // The old least stays a candidate if it is still within the slack.
-                let old = (*least, *pose);
-                (*least, *pose) = (v, at);
-                for c in near.iter_mut() {
-                    if c.0 > v + slack || c.1 == at {
-                        *c = (f64::INFINITY, NO_INDEX);
+        // Which k the line comes within the slack of (one comparison each, without branches),
+        // a chunk at a time; the candidates' bookkeeping only there.
+        const CHUNK: usize = 64;
+        for from in (0..n).step_by(CHUNK) {
+            let to = (from + CHUNK).min(n);
+            let mut hit = [false; CHUNK];
+            let (ks, least) = (&self.ks[from..to], &self.least[from..to]);
+            if !within_slack(ks, least, (slope, icpt, slack), &mut hit) {
+                continue;
+            }
+            for i in (from..to).filter(|&i| hit[i - from]) {
+                let v = slope * self.ks[i] + icpt;
+                let (least, pose, near) = (&mut self.least[i], &mut self.at[i], &mut self.near[i]);
+                if v < *least {
+                    // The old least stays a candidate if it is still within the slack.
+                    let old = (*least, *pose);
+                    (*least, *pose) = (v, at);
+                    for c in near.iter_mut() {
+                        if c.0 > v + slack || c.1 == at {
+                            *c = (f64::INFINITY, NO_INDEX);
+                        }
                     }
+                    if old.1 != NO_INDEX && old.1 != at && old.0 <= v + slack {
+                        keep_near(near, old);
+                    }
+                } else if at != *pose {
+                    keep_near(near, (v, at));
                 }
-                if old.1 != NO_INDEX && old.1 != at && old.0 <= v + slack {
-                    keep_near(near, old);
-                }
-            } else if v <= *least + slack && at != *pose {
-                keep_near(near, (v, at));
             }
         }
         let mut changed = false;
@@ -206,6 +217,42 @@ impl Envelope {
             })
             .collect()
     }
+}
+
+entries!(within_slack_body(
+    ks: &[f64],
+    least: &[f64],
+    line: (f64, f64, f64),
+    hit: &mut [bool; 64]
+) -> bool => within_slack_generic, within_slack_avx512, within_slack_avx2);
+
+/// Whether the line (slope, intercept) comes within `slack` of `least` at `ks` (at most 64 of
+/// them), and where: `hit`. In the widest build the CPU runs.
+fn within_slack(ks: &[f64], least: &[f64], line: (f64, f64, f64), hit: &mut [bool; 64]) -> bool {
+    dispatch!(
+        within_slack_generic,
+        within_slack_avx512,
+        within_slack_avx2,
+        ks,
+        least,
+        line,
+        hit
+    )
+}
+
+#[inline(always)]
+fn within_slack_body(
+    ks: &[f64],
+    least: &[f64],
+    (slope, icpt, slack): (f64, f64, f64),
+    hit: &mut [bool; 64],
+) -> bool {
+    let mut any = false;
+    for ((h, &k), &l) in hit.iter_mut().zip(ks).zip(least) {
+        *h = slope * k + icpt <= l + slack;
+        any |= *h;
+    }
+    any
 }
 
 /// Keeps candidate `c` among the near ones of a k: in a free place, else in place of the one
