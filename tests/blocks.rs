@@ -138,8 +138,9 @@ fn the_rest_interval_is_where_the_brute_force_reaches() {
     );
 }
 
-/// Streamed starts, one value or a block of values at a time, are the sort's first eight (value descending by `total_cmp`, ties the lower
-/// index, NaN as −∞) and the first largest by `>`, on values with ties, ±0, ±∞ and NaN.
+/// Streamed starts, one value or a block of values at a time, are the sort's first eight (value
+/// descending by `total_cmp`, ties the lower index, NaN as −∞) and the first largest by `>`, on
+/// values with ties, ±0, ±∞ and NaN.
 #[test]
 fn streamed_starts_equal_a_sort_of_every_value() {
     let mut rng = Rng::new(3);

@@ -550,8 +550,8 @@ impl Counter {
     }
 }
 
-/// The rows of one L_s from its task points' lines, gathered one pose at a time in task order
-/// ([`LsLines::add`]), then read at every k ([`LsLines::rows`]).
+/// The rows of one L_s from its task points' lines, gathered a block of poses at a time in task
+/// order ([`LsLines::add_block`]), then read at every k ([`LsLines::rows`]).
 pub struct LsLines<'a> {
     plan: &'a SweepPlan,
     ls: f64,
@@ -685,8 +685,8 @@ impl<'a> LsLines<'a> {
         self.feas.add(f, |k| flags(k).1);
     }
 
-    /// The rows (in the plan's k order) over the task `poses` (those [`LsLines::add`] saw), or
-    /// `None` when a term is not linear in k (use the brute force then).
+    /// The rows (in the plan's k order) over the task `poses` (those [`LsLines::add_block`]
+    /// saw), or `None` when a term is not linear in k (use the brute force then).
     pub fn rows(self, poses: &crate::backend::Poses, height: f64) -> Option<Vec<Row>> {
         if self.nonlinear {
             return None;
