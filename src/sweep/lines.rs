@@ -85,11 +85,7 @@ impl Envelope {
     /// more than the slack above U everywhere).
     #[inline(always)]
     fn may_lower(&self, slope: f64, icpt: f64) -> bool {
-        let mut above = true;
-        for (&k, &u) in self.test_k.iter().zip(&self.test_u) {
-            above &= slope * k + icpt > u + self.slack;
-        }
-        !above
+        !above_u((slope, icpt), &self.test_k, &self.test_u, self.slack)
     }
 
     /// Adds a line of pose `at` (finite: singular poses have none).
@@ -341,16 +337,23 @@ fn block_lines_body(
             hi.icpt[i][j] = -(rest + a * b.hi[i][j]);
             cap.slope[c][j] = alpha * b.inv_lo[i][j];
             cap.icpt[c][j] = (rest - fmin) * b.inv_lo[i][j];
-        }
-        if let Some(fmax) = req.fmax {
-            for j in 0..LANES {
-                let alpha = spring_force(mech, &unit, b.leg[j]) * b.share[i][j];
-                let rest = -b.weight[i][j];
+            if let Some(fmax) = req.fmax {
                 cap.slope[c + 1][j] = -alpha * b.inv_hi[i][j];
                 cap.icpt[c + 1][j] = (fmax - rest) * b.inv_hi[i][j];
             }
         }
     }
+}
+
+/// Whether the line (slope, intercept) is more than `slack` above U at every test place `k`
+/// (U's values `u` there): then it is so everywhere in the range ([`Envelope`]).
+#[inline(always)]
+fn above_u((slope, icpt): (f64, f64), k: &[f64; TESTS], u: &[f64; TESTS], slack: f64) -> bool {
+    let mut above = true;
+    for (&k, &u) in k.iter().zip(u) {
+        above &= slope * k + icpt > u + slack;
+    }
+    above
 }
 
 /// [`may_lower_body`] in the widest build the CPU runs.
@@ -388,14 +391,9 @@ fn may_lower_body(
 ) {
     *out = [0; LANES];
     for r in 0..rows {
-        let mut above = [true; LANES];
-        for (&k, &u) in k.iter().zip(u) {
-            for (j, above) in above.iter_mut().enumerate() {
-                *above &= lines.slope[r][j] * k + lines.icpt[r][j] > u + slack;
-            }
-        }
-        for (o, &above) in out.iter_mut().zip(&above) {
-            *o |= u8::from(!above) << r;
+        for (j, o) in out.iter_mut().enumerate() {
+            let line = (lines.slope[r][j], lines.icpt[r][j]);
+            *o |= u8::from(!above_u(line, k, u, slack)) << r;
         }
     }
 }
