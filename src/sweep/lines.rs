@@ -53,6 +53,8 @@ struct Envelope {
     /// the range (unused places repeat the first).
     test_k: [f64; TESTS],
     test_u: [f64; TESTS],
+    /// How many of the test places are U's own (the first; the others repeat the first).
+    n_tests: usize,
     /// How far above U a line may be and still count: [`TIE`] times U's largest magnitude.
     slack: f64,
 }
@@ -77,6 +79,7 @@ impl Envelope {
             // No line yet: none is rejected.
             test_k: [ks.first().copied().unwrap_or(0.0); TESTS],
             test_u: [f64::INFINITY; TESTS],
+            n_tests: 1,
             slack: 0.0,
         }
     }
@@ -85,7 +88,7 @@ impl Envelope {
     /// more than the slack above U everywhere).
     #[inline(always)]
     fn may_lower(&self, slope: f64, icpt: f64) -> bool {
-        !above_u((slope, icpt), &self.test_k, &self.test_u, self.slack)
+        !above_u::<TESTS>((slope, icpt), &self.test_k, &self.test_u, self.slack)
     }
 
     /// Adds a line of pose `at` (finite: singular poses have none).
@@ -169,6 +172,7 @@ impl Envelope {
         }
         self.test_k = [a; TESTS];
         self.test_u = [u(a); TESTS];
+        self.n_tests = places.len();
         for (n, k) in places.into_iter().enumerate() {
             self.test_k[n] = k;
             self.test_u[n] = u(k);
@@ -184,7 +188,7 @@ impl Envelope {
     fn push_block(&mut self, lines: &BlockLines, rows: usize, live: &[bool; LANES], base: u32) {
         let mut may = [0u8; LANES];
         let (k, u) = (&self.test_k, &self.test_u);
-        may_lower_block(lines, rows, k, u, self.slack, &mut may);
+        may_lower_block(lines, rows, (k, u, self.n_tests), self.slack, &mut may);
         for (j, (&m, &l)) in may.iter().zip(live).enumerate() {
             if m == 0 || !l {
                 continue;
@@ -288,7 +292,7 @@ entries!(block_lines_body(
     out: &mut [BlockLines; 3]
 ) => block_lines_generic, block_lines_avx512, block_lines_avx2);
 
-entries!(may_lower_body(
+entries!(may_lower_body<const T: usize>(
     lines: &BlockLines,
     rows: usize,
     k: &[f64; TESTS],
@@ -345,19 +349,43 @@ fn block_lines_body(
     }
 }
 
-/// Whether the line (slope, intercept) is more than `slack` above U at every test place `k`
-/// (U's values `u` there): then it is so everywhere in the range ([`Envelope`]).
+/// Whether the line (slope, intercept) is more than `slack` above U at each of the first `T`
+/// test places `k` (U's values `u` there): then it is so everywhere in the range
+/// ([`Envelope`]; the places past U's own repeat the first).
 #[inline(always)]
-fn above_u((slope, icpt): (f64, f64), k: &[f64; TESTS], u: &[f64; TESTS], slack: f64) -> bool {
+fn above_u<const T: usize>(
+    (slope, icpt): (f64, f64),
+    k: &[f64; TESTS],
+    u: &[f64; TESTS],
+    slack: f64,
+) -> bool {
     let mut above = true;
-    for (&k, &u) in k.iter().zip(u) {
+    for (&k, &u) in k[..T].iter().zip(&u[..T]) {
         above &= slope * k + icpt > u + slack;
     }
     above
 }
 
-/// [`may_lower_body`] in the widest build the CPU runs.
+/// [`may_lower_body`] in the widest build the CPU runs, over U's own test places (`n` of
+/// them) only.
 fn may_lower_block(
+    lines: &BlockLines,
+    rows: usize,
+    (k, u, n): (&[f64; TESTS], &[f64; TESTS], usize),
+    slack: f64,
+    out: &mut [u8; LANES],
+) {
+    const { assert!(TESTS == 5, "one arm per count of places") };
+    match n {
+        1 => may_lower_tests::<1>(lines, rows, k, u, slack, out),
+        2 => may_lower_tests::<2>(lines, rows, k, u, slack, out),
+        3 => may_lower_tests::<3>(lines, rows, k, u, slack, out),
+        4 => may_lower_tests::<4>(lines, rows, k, u, slack, out),
+        _ => may_lower_tests::<5>(lines, rows, k, u, slack, out),
+    }
+}
+
+fn may_lower_tests<const T: usize>(
     lines: &BlockLines,
     rows: usize,
     k: &[f64; TESTS],
@@ -366,9 +394,9 @@ fn may_lower_block(
     out: &mut [u8; LANES],
 ) {
     dispatch!(
-        may_lower_generic,
-        may_lower_avx512,
-        may_lower_avx2,
+        may_lower_generic::<T>,
+        may_lower_avx512::<T>,
+        may_lower_avx2::<T>,
         lines,
         rows,
         k,
@@ -379,9 +407,9 @@ fn may_lower_block(
 }
 
 /// Bit r of `out[j]`: line r (of the first `rows`) of pose j may be below U somewhere
-/// ([`Envelope::may_lower`]), U tested at `k` with values `u`.
+/// ([`Envelope::may_lower`]), U tested at the first `T` places `k` with values `u`.
 #[inline(always)]
-fn may_lower_body(
+fn may_lower_body<const T: usize>(
     lines: &BlockLines,
     rows: usize,
     k: &[f64; TESTS],
@@ -393,7 +421,7 @@ fn may_lower_body(
     for r in 0..rows {
         for (j, o) in out.iter_mut().enumerate() {
             let line = (lines.slope[r][j], lines.icpt[r][j]);
-            *o |= u8::from(!above_u(line, k, u, slack)) << r;
+            *o |= u8::from(!above_u::<T>(line, k, u, slack)) << r;
         }
     }
 }
@@ -498,33 +526,40 @@ impl Counter {
         }
         let (ks, search) = (&self.search.ks, &self.search);
         // The first k past the lower end (lo < k open, lo ≤ k closed) and the first past the
-        // upper end (hi ≤ k open, hi < k closed).
-        let from = match e.lo_strict {
-            true => search.first(e.lo, |k| k <= e.lo),
-            false => search.first(e.lo, |k| k < e.lo),
+        // upper end (hi ≤ k open, hi < k closed); an end beyond every k value as above (near
+        // none: no search, no exact test).
+        let (lo_beyond, hi_beyond) = (e.lo < first * (1.0 - tol), e.hi > last * (1.0 + tol));
+        let from = match (lo_beyond, e.lo_strict) {
+            (true, _) => 0,
+            (false, true) => search.first(e.lo, |k| k <= e.lo),
+            (false, false) => search.first(e.lo, |k| k < e.lo),
         };
-        let to = match e.hi_strict {
-            true => search.first(e.hi, |k| k < e.hi),
-            false => search.first(e.hi, |k| k <= e.hi),
+        let to = match (hi_beyond, e.hi_strict) {
+            (true, _) => ks.len(),
+            (false, true) => search.first(e.hi, |k| k < e.hi),
+            (false, false) => search.first(e.hi, |k| k <= e.hi),
         };
         if from < to {
             self.steps[from] += 1;
             self.steps[to] -= 1;
         }
-        // The k values beside each end, decided by the brute force's test where they are on it.
-        // (An infinite end is near no k: ∞ − k ≤ tol ∞ would say it is.)
+        // The k values beside each end, decided by the brute force's test where they are on it,
+        // each k once. (An infinite end is near no k: ∞ − k ≤ tol ∞ would say it is.)
         let near =
             |k: f64, end: f64| end.is_finite() && (k - end).abs() <= tol * k.abs().max(end.abs());
-        let beside = [
-            (from.wrapping_sub(1), e.lo),
-            (from, e.lo),
-            (to.wrapping_sub(1), e.hi),
-            (to, e.hi),
-        ];
+        let mut beside = [(usize::MAX, 0.0); 4];
+        if !lo_beyond {
+            beside[..2].copy_from_slice(&[(from.wrapping_sub(1), e.lo), (from, e.lo)]);
+        }
+        if !hi_beyond {
+            beside[2..].copy_from_slice(&[(to.wrapping_sub(1), e.hi), (to, e.hi)]);
+        }
+        let mut decided = [usize::MAX; 4];
         for (n, &(i, end)) in beside.iter().enumerate() {
-            if i >= ks.len() || !near(ks[i], end) || beside[..n].iter().any(|b| b.0 == i) {
+            if i >= ks.len() || !near(ks[i], end) || decided.contains(&i) {
                 continue;
             }
+            decided[n] = i;
             let counted = from <= i && i < to;
             let truth = exact(ks[i]);
             if truth != counted {
@@ -777,6 +812,38 @@ pub fn rows_for_ls(plan: &SweepPlan, ls: f64, task: &TaskPoses, height: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A k value beside both ends of a narrow interval, on its upper end only, is decided by
+    /// the exact test (it was passed over once the lower end had listed it, not being on that
+    /// end), and a k value on both ends is decided once.
+    #[test]
+    fn a_k_beside_both_ends_is_decided_by_the_exact_test_once() {
+        let ks: Vec<f64> = (0..8).map(|i| 100.0 * (i + 1) as f64).collect();
+        let interval = |lo: f64, hi: f64| KInterval {
+            lo,
+            lo_strict: false,
+            hi,
+            hi_strict: false,
+        };
+        // [310, 400·(1 + 1e-12)]: holds k = 400 as computed, the exact test says it does not.
+        let mut c = Counter::new(&ks);
+        c.add(interval(310.0, 400.0 * (1.0 + 1e-12)), |k| k != 400.0);
+        assert_eq!(c.counts(), vec![0; 8]);
+        // [400·(1 − 1e-12), 400·(1 + 1e-12)]: k = 400 on both ends, truly in: counted once.
+        let mut c = Counter::new(&ks);
+        c.add(
+            interval(400.0 * (1.0 - 1e-12), 400.0 * (1.0 + 1e-12)),
+            |k| k == 400.0,
+        );
+        assert_eq!(c.counts(), vec![0, 0, 0, 1, 0, 0, 0, 0]);
+        // The same two, with the exact test agreeing with the computed ends.
+        let mut c = Counter::new(&ks);
+        c.add(interval(310.0, 400.0 * (1.0 + 1e-12)), |k| k == 400.0);
+        c.add(interval(50.0, 1e9), |_| {
+            panic!("no k value is near either end")
+        });
+        assert_eq!(c.counts(), vec![1, 1, 1, 2, 1, 1, 1, 1]);
+    }
 
     /// The spacing's index is `partition_point`'s, for values on, beside and between the k
     /// values of even ranges (17-digit linspace points), uneven lists and one value.
