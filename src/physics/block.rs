@@ -27,6 +27,8 @@ pub struct TermsBlock {
     pub(crate) singular: [Option<Singularity>; LANES],
     /// [`pose_k_and_rest`](super::pose_k_and_rest) of each position ([`TermsBlock::fill_k`]).
     pub(crate) k: [(PoseK, PoseK); LANES],
+    /// [`TermsBlock::fill_k`]'s scratch, kept between blocks (not set up again each time).
+    half: Option<Box<[HalfLines; LANES]>>,
 }
 
 impl Default for TermsBlock {
@@ -45,6 +47,7 @@ impl Default for TermsBlock {
             swing_ok: [false; LANES],
             singular: [None; LANES],
             k: [(PoseK::default(), PoseK::default()); LANES],
+            half: None,
         }
     }
 }
@@ -100,11 +103,12 @@ impl TermsBlock {
     /// [`pose_k_and_rest`] of every position of the block (after [`TermsBlock::fill`]) at free
     /// length `ls`: see [`TermsBlock::k`].
     pub fn fill_k(&mut self, mech: &Mechanism, ls: f64, req: &Requirements) {
-        let mut h = [HalfLines::default(); LANES];
+        let mut h = (self.half.take()).unwrap_or_else(|| Box::new([HalfLines::default(); LANES]));
         self.half_lines(mech, ls, req, &mut h);
         for (j, h) in h.iter().enumerate().take(self.n) {
             self.k[j] = pose_k_from(mech, ls, &self.get(j), req, h);
         }
+        self.half = Some(h);
     }
 
     fn half_lines(

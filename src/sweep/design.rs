@@ -368,6 +368,8 @@ pub struct CurvePass {
     /// What T_min and T_max at the curve's k_min need of each point (its terms' leg, shares,
     /// weight terms and supports; NaN leg where singular), one array per term.
     tensions: [Vec<f64>; 13],
+    /// The tensions are no longer kept: the curve cannot need them.
+    let_go: bool,
 }
 
 impl CurvePass {
@@ -377,6 +379,7 @@ impl CurvePass {
             lo: Starts::default(),
             neg_hi: Starts::default(),
             tensions: std::array::from_fn(|_| Vec::with_capacity(n)),
+            let_go: false,
         }
     }
 
@@ -394,6 +397,13 @@ impl CurvePass {
         }
         self.lo.push_block(&lo[..n], base);
         self.neg_hi.push_block(&neg_hi[..n], base);
+        if self.let_go || !self.may_need_tensions() {
+            if !self.let_go {
+                self.tensions.iter_mut().for_each(|v| *v = Vec::new());
+                self.let_go = true;
+            }
+            return;
+        }
         let v = &mut self.tensions;
         v[0].extend((0..n).map(|j| match b.singular[j] {
             Some(_) => f64::NAN,
@@ -407,9 +417,23 @@ impl CurvePass {
         }
     }
 
+    /// Whether the curve may still need the tensions at k_min: not once no k works at some
+    /// point (k_min = +∞) or the points' least feasible k exceeds their largest (k_min >
+    /// k_max): [`point_over`] then says why without them.
+    fn may_need_tensions(&self) -> bool {
+        let (Some(lo), Some(neg_hi)) = (self.lo.best().first(), self.neg_hi.best().first()) else {
+            return true;
+        };
+        !(lo.0 == f64::INFINITY || lo.0 > -neg_hi.0)
+    }
+
     /// T_max and −T_min of every point at stiffness `k` ([`evaluate_candidate`]'s, NaN where
-    /// singular), as the searches' [`Starts`].
-    fn at_k(&self, plan: &SweepPlan, ls: f64, k: f64) -> (Starts, Starts) {
+    /// singular), as the searches' [`Starts`]; None where the terms were let go
+    /// ([`CurvePass::may_need_tensions`]: then the searches evaluate the points themselves).
+    fn at_k(&self, plan: &SweepPlan, ls: f64, k: f64) -> Option<(Starts, Starts)> {
+        if self.let_go {
+            return None;
+        }
         let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
         let design = Design { k, ls };
         let (a, fmin) = (req.accel.value, req.fmin);
@@ -441,7 +465,7 @@ impl CurvePass {
             t_max.push(hi, j);
             neg_t_min.push(neg_lo, j);
         }
-        (t_max, neg_t_min)
+        Some((t_max, neg_t_min))
     }
 
     /// The curve point at `ls` over the task `points` (those [`CurvePass::add_block`] saw).
@@ -535,7 +559,7 @@ fn point_over(
             &pose_terms(mech, &winches, &plan.dirs, p),
         )
     };
-    let at_k = known.map(|k| k.at_k(plan, ls, k_min));
+    let at_k = known.and_then(|k| k.at_k(plan, ls, k_min));
     let (known_t_max, known_t_min) = (at_k.as_ref().map(|s| &s.0), at_k.as_ref().map(|s| &s.1));
     let t_max = sup_over_task(plan, ls, points, known_t_max, &|p| eval(p).t_max).expect("points");
     let t_min = sup_over_task(plan, ls, points, known_t_min, &|p| -eval(p).t_min).expect("points");
