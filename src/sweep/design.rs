@@ -397,11 +397,11 @@ impl CurvePass {
         }
         self.lo.push_block(&lo[..n], base);
         self.neg_hi.push_block(&neg_hi[..n], base);
-        if self.let_go || !self.may_need_tensions() {
-            if !self.let_go {
-                self.tensions.iter_mut().for_each(|v| *v = Vec::new());
-                self.let_go = true;
-            }
+        if !self.let_go && !self.may_need_tensions() {
+            self.tensions.iter_mut().for_each(|v| *v = Vec::new());
+            self.let_go = true;
+        }
+        if self.let_go {
             return;
         }
         let v = &mut self.tensions;

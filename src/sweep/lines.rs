@@ -520,15 +520,15 @@ impl Counter {
         if e.lo > last * (1.0 + tol) || e.hi < first * (1.0 - tol) || e.lo > e.hi {
             return;
         }
-        if e.lo < first * (1.0 - tol) && e.hi > last * (1.0 + tol) {
+        // An end beyond every k value (near none: no search, no exact test for it).
+        let (lo_beyond, hi_beyond) = (e.lo < first * (1.0 - tol), e.hi > last * (1.0 + tol));
+        if lo_beyond && hi_beyond {
             self.steps[0] += 1;
             return;
         }
         let (ks, search) = (&self.search.ks, &self.search);
         // The first k past the lower end (lo < k open, lo ≤ k closed) and the first past the
-        // upper end (hi ≤ k open, hi < k closed); an end beyond every k value as above (near
-        // none: no search, no exact test).
-        let (lo_beyond, hi_beyond) = (e.lo < first * (1.0 - tol), e.hi > last * (1.0 + tol));
+        // upper end (hi ≤ k open, hi < k closed).
         let from = match (lo_beyond, e.lo_strict) {
             (true, _) => 0,
             (false, true) => search.first(e.lo, |k| k <= e.lo),
