@@ -177,7 +177,7 @@ fn inverse_rows(rho0: vec3<f32>, rho1: vec3<f32>, rho2: vec3<f32>, len: vec3<f32
     r.w0 = c0 * (len.x / det_p);
     r.w1 = c1 * (len.y / det_p);
     r.w2 = c2 * (len.z / det_p);
-    r.det_u = det_p / (len.x * len.y * len.z);
+    r.det_u = det_p / (len.x * (len.y * len.z));
     return r;
 }
 

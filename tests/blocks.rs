@@ -188,7 +188,7 @@ fn streamed_starts_equal_a_sort_of_every_value() {
                 break;
             }
             let end = (base + size).min(n);
-            blocks.push_block(&values[base..end], base);
+            blocks.push_block(&values[base..end], base..end);
             base = end;
         }
         let by_blocks: Vec<(u64, usize)> = blocks
@@ -201,12 +201,33 @@ fn streamed_starts_equal_a_sort_of_every_value() {
             blocks.first_max(&points).map(|x| (x.value.to_bits(), x.at)),
             b.map(|x| (x.value.to_bits(), x.at))
         );
+        // In any order (a pass over one of each pair of mirror images pushes each pair's second
+        // point early): ties go by index, not by arrival.
+        let mut shuffled: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            shuffled.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+        }
+        let mut any_order = Starts::default();
+        let picked: Vec<f64> = shuffled.iter().map(|&i| values[i]).collect();
+        any_order.push_block(&picked, shuffled.iter().copied());
+        let got: Vec<(u64, usize)> = any_order
+            .best()
+            .iter()
+            .map(|&(x, i)| (x.to_bits(), i))
+            .collect();
+        assert_eq!(got, want, "{n} values in any order");
+        assert_eq!(
+            any_order
+                .first_max(&points)
+                .map(|x| (x.value.to_bits(), x.at)),
+            b.map(|x| (x.value.to_bits(), x.at))
+        );
     }
     // +0 after eight −0: equal as floats, above them in total order, so it enters.
     let mut values = vec![-0.0; 8];
     values.push(0.0);
     let mut blocks = Starts::default();
-    blocks.push_block(&values, 0);
+    blocks.push_block(&values, 0..9);
     assert_eq!(blocks.best()[0].1, 8);
     assert_eq!(
         blocks.best().iter().map(|b| b.1).collect::<Vec<_>>(),
@@ -216,4 +237,93 @@ fn streamed_starts_equal_a_sort_of_every_value() {
             .map(|b| b.1)
             .collect::<Vec<_>>()
     );
+}
+
+/// The seed robot is its own mirror image in the plane y = 0 (groups 2 and 3 swapped), to the
+/// bit: the terms of (x, −y, z) are those of (x, y, z) with groups 2 and 3 swapped, one
+/// position at a time and a block at a time, and so are its k intervals (the sweep's pass
+/// evaluates one of each pair of images, `sweep::pass::PassPoints`). A robot whose anchors
+/// are not symmetric, or a sampled direction set, is not taken for one.
+#[test]
+fn a_mirror_image_pose_has_the_swapped_terms_bit_for_bit() {
+    let mut rng = Rng::new(23);
+    let mech = Mechanism::default();
+    let robot = RobotTerms::of(&mech);
+    assert!(robot.mirror_symmetric(&Directions::Exact));
+    assert!(!robot.mirror_symmetric(&Directions::Sampled(fibonacci_sphere(26))));
+    let tilted = Mechanism {
+        anchors: Some([[0.3, 0.0, 0.0], [-0.15, -0.26, 0.0], [-0.15, 0.27, 0.0]]),
+        ..Mechanism::default()
+    };
+    assert!(!RobotTerms::of(&tilted).mirror_symmetric(&Directions::Exact));
+    let req = Requirements {
+        fmax: Some(350.0),
+        ..Requirements::default()
+    };
+    let swap = |t: &PoseTerms| {
+        let s = |a: [f64; 3]| [a[0], a[2], a[1]];
+        PoseTerms {
+            len: s(t.len),
+            share: s(t.share),
+            weight: s(t.weight),
+            lo: s(t.lo),
+            hi: s(t.hi),
+            inv_lo: s(t.inv_lo),
+            inv_hi: s(t.inv_hi),
+            ..*t
+        }
+    };
+    let points = positions(&mech, &mut rng);
+    let images: Vec<Vec3> = points.iter().map(|p| Vec3::new(p.x, -p.y, p.z)).collect();
+    let (mut a, mut b) = (TermsBlock::default(), TermsBlock::default());
+    for (chunk, image) in points.chunks(LANES).zip(images.chunks(LANES)) {
+        a.fill(&robot, &Directions::Exact, chunk);
+        b.fill(&robot, &Directions::Exact, image);
+        a.fill_k(&mech, 0.9, &req);
+        b.fill_k(&mech, 0.9, &req);
+        for (i, (p, q)) in chunk.iter().zip(image).enumerate() {
+            let (tp, tq) = (
+                robot.at(&Directions::Exact, p),
+                robot.at(&Directions::Exact, q),
+            );
+            assert_eq!(bits(&tq), bits(&swap(&tp)), "{p:?}");
+            assert_eq!(bits(&b.get(i)), bits(&swap(&a.get(i))), "{p:?} in a block");
+            assert_eq!(b.k(i), a.k(i), "{p:?}: the k intervals");
+        }
+    }
+}
+
+/// The sweep's pass over a cylinder task evaluates one point of each pair of mirror images for
+/// the seed robot with the exact directions (the task's points on the plane y = 0 alone), and
+/// every point otherwise.
+#[test]
+fn the_pass_takes_one_point_of_each_pair_of_images() {
+    use wsmap::sweep::pass::PassPoints;
+    use wsmap::sweep::task::TaskSpec;
+    let mech = Mechanism::default();
+    let robot = RobotTerms::of(&mech);
+    for grid in [8usize, 9, 41] {
+        let task =
+            TaskSpec::Inscribed { height: None }.poses(&mech, &Design { k: 1.0, ls: 0.7 }, grid);
+        let n = task.points.len();
+        let on_plane = task.points.iter().filter(|p| p.y == 0.0).count();
+        assert_eq!(
+            PassPoints::of(&task, &robot, &Directions::Exact).len(),
+            (n + on_plane) / 2
+        );
+        let sampled = Directions::Sampled(fibonacci_sphere(26));
+        assert_eq!(
+            PassPoints::of(&task, &robot, &sampled).len(),
+            n,
+            "grid {grid}"
+        );
+        // A task whose images are off by a bit is passed over whole.
+        let mut off = task.clone();
+        off.points[0].y = f64::from_bits(off.points[0].y.to_bits() + 1);
+        assert_eq!(
+            PassPoints::of(&off, &robot, &Directions::Exact).len(),
+            n,
+            "grid {grid}"
+        );
+    }
 }

@@ -69,7 +69,8 @@ pub fn inverse_rows(rho: &[Vec3; 3], len: &[f64; 3]) -> ([Vec3; 3], f64) {
         c1 * (len[1] / det_p),
         c2 * (len[2] / det_p),
     ];
-    let det_u = det_p / (len[0] * len[1] * len[2]);
+    // ρ_1 (ρ_2 ρ_3): the same bits with groups 2 and 3 swapped ([`RobotTerms::mirror_symmetric`]).
+    let det_u = det_p / (len[0] * (len[1] * len[2]));
     (w, det_u)
 }
 
@@ -253,6 +254,28 @@ impl RobotTerms {
             anchor_sum: mech.anchor_sum(),
             swing_floor: swing_floor(mech),
         }
+    }
+
+    /// Whether the robot is its own mirror image in the plane y = 0, groups 2 and 3 swapped, to
+    /// the bit (the seed robot: winch 1 on the x axis, winches 2 and 3 at ±120°, gravity along
+    /// z), with the exact direction set. Then the terms of a position's image (x, −y, z) are
+    /// its own with groups 2 and 3 swapped, bit for bit — IEEE arithmetic is symmetric in sign
+    /// (a − b = −(b − a), (−a) b = −(a b)), every cross product and dot product of
+    /// [`pose_geometry`] maps onto its twin, and no sum runs over the groups in an order
+    /// the swap changes — so everything a pose decides (its k interval, its tensions at a k,
+    /// its category) is its image's too. The sweep's pass evaluates one of each pair of a
+    /// task that is its own image ([`crate::sweep::pass`]; test: tests/blocks.rs).
+    pub fn mirror_symmetric(&self, dirs: &Directions) -> bool {
+        let [c1, c2, c3] = self.winches;
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        matches!(dirs, Directions::Exact)
+            && self.anchor_sum.is_none()
+            && c1.y == 0.0
+            && same(c2.x, c3.x)
+            && same(c2.y, -c3.y)
+            && same(c2.z, c3.z)
+            && self.gravity.x == 0.0
+            && self.gravity.y == 0.0
     }
 
     /// [`pose_terms`] of position `p`.

@@ -54,8 +54,9 @@ pub fn refine(
 
 /// What the task points say of one value before any search: its [`STARTS`] largest (best
 /// first; ties: the lower index; NaN as −∞, compared by `total_cmp`) and its first largest by
-/// `>` ([`sup_of_values`]'s choice). Gathered one point at a time ([`Starts::push`]), so no
-/// pass keeps a value per point.
+/// `>` ([`sup_of_values`]'s choice: of the largest, the lowest index). Gathered one point at a
+/// time in any order ([`Starts::push`]: ties go by index, not by arrival), so no pass keeps a
+/// value per point.
 #[derive(Clone, Debug, Default)]
 pub struct Starts {
     best: Vec<(f64, usize)>,
@@ -72,37 +73,47 @@ impl Starts {
         s
     }
 
-    /// Adds the value `v` at point `i`; points come in ascending order.
+    /// Adds the value `v` at point `i` (points in any order, each once).
     #[inline]
     pub fn push(&mut self, v: f64, i: usize) {
         let v = if v.is_nan() { f64::NEG_INFINITY } else { v };
-        if self.first_max.is_none_or(|(m, _)| v > m) {
+        if self
+            .first_max
+            .is_none_or(|(m, at)| v > m || (v == m && i < at))
+        {
             self.first_max = Some((v, i));
         }
-        // Earlier points win ties: a value goes before the first one it exceeds.
+        // Lower indices win ties: (v, i) goes after every entry at least as good.
+        let ahead = |&(b, at): &(f64, usize)| match b.total_cmp(&v) {
+            std::cmp::Ordering::Greater => true,
+            std::cmp::Ordering::Equal => at < i,
+            std::cmp::Ordering::Less => false,
+        };
         let full = self.best.len() == STARTS;
-        if full && v.total_cmp(&self.best[STARTS - 1].0).is_le() {
+        if full && ahead(&self.best[STARTS - 1]) {
             return;
         }
-        let at = self.best.partition_point(|&(b, _)| v.total_cmp(&b).is_le());
+        let at = self.best.partition_point(ahead);
         if full {
             self.best.pop();
         }
         self.best.insert(at, (v, i));
     }
 
-    /// Adds the values of points `base`, `base + 1`, … ([`Starts::push`] of each). Once [`STARTS`]
-    /// values are held, a value below the last of them (as floats: then below it in total
-    /// order too, and below the first largest) changes nothing and is passed over with one
-    /// comparison.
+    /// Adds the values of points `at[0]`, `at[1]`, … ([`Starts::push`] of each). Once
+    /// [`STARTS`] values are held, a value below the last of them (as floats: then below it in
+    /// total order too, and below the first largest), or the same bits at a larger index,
+    /// changes nothing and is passed over with a comparison or two.
     #[inline]
-    pub fn push_block(&mut self, values: &[f64], base: usize) {
-        for (j, &v) in values.iter().enumerate() {
+    pub fn push_block(&mut self, values: &[f64], at: impl IntoIterator<Item = usize>) {
+        for (&v, i) in values.iter().zip(at) {
             let v = if v.is_nan() { f64::NEG_INFINITY } else { v };
-            if self.best.len() == STARTS && v < self.best[STARTS - 1].0 {
-                continue;
+            if let Some(&(last, last_at)) = self.best.get(STARTS - 1) {
+                if v < last || (v.to_bits() == last.to_bits() && last_at < i) {
+                    continue;
+                }
             }
-            self.push(v, base + j);
+            self.push(v, i);
         }
     }
 

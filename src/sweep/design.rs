@@ -353,7 +353,7 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     let d0 = Design { k: 1.0, ls };
     let (tp, task_height) = plan.task_at(&d0);
     let reduced = points_k_min(plan, be, ls, &tp)?;
-    Ok(point_over(plan, ls, &tp.0, task_height, reduced, None))
+    Ok(point_over(plan, ls, &tp.points, task_height, reduced, None))
 }
 
 /// [`point`] gathered one task point at a time in the sweep's single pass over the points
@@ -365,9 +365,12 @@ pub struct CurvePass {
     /// Each point's least feasible k (+∞ where none) and its largest, negated.
     lo: Starts,
     neg_hi: Starts,
-    /// What T_min and T_max at the curve's k_min need of each point (its terms' leg, shares,
-    /// weight terms and supports; NaN leg where singular), one array per term.
+    /// What T_min and T_max at the curve's k_min need of each position of the pass (its terms'
+    /// leg, shares, weight terms and supports; NaN leg where singular), one array per term, and
+    /// the task points it stands for (itself and its mirror image, the same where equal).
     tensions: [Vec<f64>; 13],
+    at: Vec<u32>,
+    twin: Vec<u32>,
     /// The tensions are no longer kept: the curve cannot need them.
     let_go: bool,
 }
@@ -379,31 +382,46 @@ impl CurvePass {
             lo: Starts::default(),
             neg_hi: Starts::default(),
             tensions: std::array::from_fn(|_| Vec::with_capacity(n)),
+            at: Vec::with_capacity(n),
+            twin: Vec::with_capacity(n),
             let_go: false,
         }
     }
 
-    /// Adds the points of block `b` (every point, blocks in ascending order), the first of
-    /// them task point `base`: each point's [`pose_k`] and its terms' leg (NaN where singular),
-    /// shares, weight terms and supports.
-    pub fn add_block(&mut self, base: usize, b: &TermsBlock) {
+    /// Adds the points of block `b` (every point, blocks in ascending order): position j is
+    /// task point `at[j]` and its mirror image `twin[j]` (the same point where equal:
+    /// [`super::pass::PassPoints`]), with its [`pose_k`] and its terms' leg (NaN where
+    /// singular), shares, weight terms and supports.
+    pub fn add_block(&mut self, at: &[u32], twin: &[u32], b: &TermsBlock) {
         let n = b.len();
         let (mut lo, mut neg_hi) = ([0.0; LANES], [0.0; LANES]);
         for j in 0..n {
             let pk = &b.k(j).0;
-            self.kb = self.kb.fold(pk, (base + j) as u32);
+            self.kb = self.kb.fold(pk, at[j]);
+            if twin[j] != at[j] {
+                // The image: the same interval at a larger index, so it binds nowhere its point
+                // does not (ties go to the lower index): only the count changes.
+                self.kb.n_masked += 1;
+            }
             lo[j] = if pk.never { f64::INFINITY } else { pk.lo };
             neg_hi[j] = -pk.hi;
         }
-        self.lo.push_block(&lo[..n], base);
-        self.neg_hi.push_block(&neg_hi[..n], base);
+        for (starts, values) in [(&mut self.lo, &lo), (&mut self.neg_hi, &neg_hi)] {
+            starts.push_block(&values[..n], at[..n].iter().map(|&i| i as usize));
+            for j in (0..n).filter(|&j| twin[j] != at[j]) {
+                starts.push_block(&values[j..=j], [twin[j] as usize]);
+            }
+        }
         if !self.let_go && !self.may_need_tensions() {
             self.tensions.iter_mut().for_each(|v| *v = Vec::new());
+            (self.at, self.twin) = (Vec::new(), Vec::new());
             self.let_go = true;
         }
         if self.let_go {
             return;
         }
+        self.at.extend_from_slice(&at[..n]);
+        self.twin.extend_from_slice(&twin[..n]);
         let v = &mut self.tensions;
         v[0].extend((0..n).map(|j| match b.singular[j] {
             Some(_) => f64::NAN,
@@ -462,8 +480,13 @@ impl CurvePass {
                 );
                 (c.t_max, -c.t_min)
             };
-            t_max.push(hi, j);
-            neg_t_min.push(neg_lo, j);
+            for i in [self.at[j], self.twin[j]] {
+                t_max.push(hi, i as usize);
+                neg_t_min.push(neg_lo, i as usize);
+                if self.twin[j] == self.at[j] {
+                    break;
+                }
+            }
         }
         Some((t_max, neg_t_min))
     }

@@ -21,7 +21,7 @@ use super::task::TaskPoses;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
-use crate::physics::block::{for_each_block, TermsBlock, LANES};
+use crate::physics::block::{TermsBlock, LANES};
 use crate::physics::{
     candidate_tensions, classify, in_spring_range, spring_extension, spring_force, RobotTerms, Vec3,
 };
@@ -181,11 +181,11 @@ impl Envelope {
         self.slack = TIE * scale;
     }
 
-    /// Adds the first `rows` lines (in that order) of each pose of a block, the first of them
-    /// pose `base`; `live`: the poses that have lines. The test against U runs over the whole
+    /// Adds the first `rows` lines (in that order) of each pose of a block, pose `at[j]` its
+    /// j-th (ascending); `live`: the poses that have lines. The test against U runs over the whole
     /// block at once with U and the slack as the block found them (a U bounds the least values
     /// from above for good), then again, line by line, for the few that pass.
-    fn push_block(&mut self, lines: &BlockLines, rows: usize, live: &[bool; LANES], base: u32) {
+    fn push_block(&mut self, lines: &BlockLines, rows: usize, live: &[bool; LANES], at: &[u32]) {
         let mut may = [0u8; LANES];
         let (k, u) = (&self.test_k, &self.test_u);
         may_lower_block(lines, rows, (k, u, self.n_tests), self.slack, &mut may);
@@ -195,7 +195,7 @@ impl Envelope {
             }
             for r in 0..rows {
                 if m & (1 << r) != 0 {
-                    self.push(lines.slope[r][j], lines.icpt[r][j], base + j as u32);
+                    self.push(lines.slope[r][j], lines.icpt[r][j], at[j]);
                 }
             }
         }
@@ -511,9 +511,10 @@ impl Counter {
         }
     }
 
-    /// Counts interval `e` of one pose; `exact(k)`: the brute force's test of that pose at k.
+    /// Counts interval `e` of `weight` poses (a pose, or a pose and its mirror image: the same
+    /// interval); `exact(k)`: the brute force's test of that pose at k.
     #[inline]
-    fn add(&mut self, e: KInterval, exact: impl Fn(f64) -> bool) {
+    fn add(&mut self, e: KInterval, weight: i64, exact: impl Fn(f64) -> bool) {
         let (first, last, tol) = (self.first, self.last, Self::TOL);
         // Most intervals hold every k value or none, away from their ends: no search for those
         // (the k values are positive).
@@ -523,7 +524,7 @@ impl Counter {
         // An end beyond every k value (near none: no search, no exact test for it).
         let (lo_beyond, hi_beyond) = (e.lo < first * (1.0 - tol), e.hi > last * (1.0 + tol));
         if lo_beyond && hi_beyond {
-            self.steps[0] += 1;
+            self.steps[0] += weight;
             return;
         }
         let (ks, search) = (&self.search.ks, &self.search);
@@ -540,8 +541,8 @@ impl Counter {
             (false, false) => search.first(e.hi, |k| k <= e.hi),
         };
         if from < to {
-            self.steps[from] += 1;
-            self.steps[to] -= 1;
+            self.steps[from] += weight;
+            self.steps[to] -= weight;
         }
         // The k values beside each end, decided by the brute force's test where they are on it,
         // each k once. (An infinite end is near no k: ∞ − k ≤ tol ∞ would say it is.)
@@ -563,7 +564,7 @@ impl Counter {
             let counted = from <= i && i < to;
             let truth = exact(ks[i]);
             if truth != counted {
-                let d = if truth { 1 } else { -1 };
+                let d = if truth { weight } else { -weight };
                 self.steps[i] += d;
                 self.steps[i + 1] -= d;
             }
@@ -627,15 +628,20 @@ impl<'a> LsLines<'a> {
         }
     }
 
-    /// Adds the poses of block `b` (blocks in ascending order, masked poses only), the first
-    /// of them task pose `base`: their terms, their [`pose_k`](crate::physics::pose_k) (the
-    /// feasible k interval the curve folds too) and the same of their rest requirements alone
-    /// ([`pose_k_and_rest`](crate::physics::pose_k_and_rest)).
-    pub fn add_block(&mut self, base: usize, b: &TermsBlock) {
+    /// Adds the poses of block `b` (blocks in ascending order, masked poses only): position j
+    /// is task pose `at[j]` and its mirror image `twin[j]` (the same pose where equal:
+    /// [`super::pass::PassPoints`]), with their terms, their [`pose_k`](crate::physics::pose_k)
+    /// (the feasible k interval the curve folds too) and the same of their rest requirements
+    /// alone ([`pose_k_and_rest`](crate::physics::pose_k_and_rest)).
+    pub fn add_block(&mut self, at: &[u32], twin: &[u32], b: &TermsBlock) {
         let n = b.len();
-        self.n_masked += n as u64;
+        let weight: [u64; LANES] = std::array::from_fn(|j| match j < n {
+            true => 1 + u64::from(twin[j] != at[j]),
+            false => 0,
+        });
+        self.n_masked += weight.iter().sum::<u64>();
         let live: [bool; LANES] = std::array::from_fn(|j| j < n && b.singular[j].is_none());
-        self.n_singular += live[..n].iter().filter(|&&l| !l).count() as u64;
+        self.n_singular += (0..n).filter(|&j| !live[j]).map(|j| weight[j]).sum::<u64>();
         let req = &self.plan.cfg.requirements;
         // A capability term whose rate is 0 is not a line in k: the brute force's L_s.
         self.nonlinear |= (0..n).any(|j| {
@@ -653,21 +659,22 @@ impl<'a> LsLines<'a> {
             .into_iter()
             .zip(lines.iter().zip([3, 3, cap_rows]))
         {
-            env.push_block(lines, rows, &live, base as u32);
+            env.push_block(lines, rows, &live, at);
         }
         for (j, &l) in live.iter().enumerate() {
             if l {
-                self.count(b, j);
+                self.count(b, j, weight[j] as i64);
             }
         }
     }
 
-    /// Counts pose `j` of block `b` among the reachable and the feasible poses at each k.
+    /// Counts pose `j` of block `b`, `weight` times, among the reachable and the feasible poses
+    /// at each k.
     /// Reachable: T⁰ > 0 for every group; feasible: every requirement. `pose_k`'s intervals
     /// are these intersections where its spring extension is this one (everywhere but within
     /// 10⁻¹² of the free length, where it is clamped to 0); there, intersect again.
     #[inline]
-    fn count(&mut self, b: &TermsBlock, j: usize) {
+    fn count(&mut self, b: &TermsBlock, j: usize, weight: i64) {
         let (mech, req) = (&self.plan.cfg.mechanism, &self.plan.cfg.requirements);
         let (a, fmin) = (req.accel.value, req.fmin);
         let fmax = req.fmax.unwrap_or(f64::INFINITY);
@@ -714,8 +721,8 @@ impl<'a> LsLines<'a> {
             );
             (r, f)
         };
-        self.reach.add(r, |k| flags(k).0);
-        self.feas.add(f, |k| flags(k).1);
+        self.reach.add(r, weight, |k| flags(k).0);
+        self.feas.add(f, weight, |k| flags(k).1);
     }
 
     /// The rows (in the plan's k order) over the task `poses` (those [`LsLines::add_block`]
@@ -803,8 +810,9 @@ pub fn rows_for_ls(plan: &SweepPlan, ls: f64, task: &TaskPoses, height: f64) -> 
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let mut lines = LsLines::new(plan, ls);
     let robot = RobotTerms::of(mech);
-    for_each_block(&robot, &plan.dirs, (mech, ls, req), &task.0, |j, b| {
-        lines.add_block(j, b)
+    let pass = super::pass::PassPoints::of(task, &robot, &plan.dirs);
+    pass.for_each_block(&robot, &plan.dirs, (mech, ls, req), |at, twin, b| {
+        lines.add_block(at, twin, b)
     });
     lines.rows(&task.as_poses(), height)
 }
@@ -827,19 +835,21 @@ mod tests {
         };
         // [310, 400·(1 + 1e-12)]: holds k = 400 as computed, the exact test says it does not.
         let mut c = Counter::new(&ks);
-        c.add(interval(310.0, 400.0 * (1.0 + 1e-12)), |k| k != 400.0);
+        c.add(interval(310.0, 400.0 * (1.0 + 1e-12)), 1, |k| k != 400.0);
         assert_eq!(c.counts(), vec![0; 8]);
-        // [400·(1 − 1e-12), 400·(1 + 1e-12)]: k = 400 on both ends, truly in: counted once.
+        // [400·(1 − 1e-12), 400·(1 + 1e-12)]: k = 400 on both ends, truly in: counted once (for
+        // a pose and its mirror image, twice).
         let mut c = Counter::new(&ks);
         c.add(
             interval(400.0 * (1.0 - 1e-12), 400.0 * (1.0 + 1e-12)),
+            2,
             |k| k == 400.0,
         );
-        assert_eq!(c.counts(), vec![0, 0, 0, 1, 0, 0, 0, 0]);
+        assert_eq!(c.counts(), vec![0, 0, 0, 2, 0, 0, 0, 0]);
         // The same two, with the exact test agreeing with the computed ends.
         let mut c = Counter::new(&ks);
-        c.add(interval(310.0, 400.0 * (1.0 + 1e-12)), |k| k == 400.0);
-        c.add(interval(50.0, 1e9), |_| {
+        c.add(interval(310.0, 400.0 * (1.0 + 1e-12)), 1, |k| k == 400.0);
+        c.add(interval(50.0, 1e9), 1, |_| {
             panic!("no k value is near either end")
         });
         assert_eq!(c.counts(), vec![1, 1, 1, 2, 1, 1, 1, 1]);

@@ -4,18 +4,120 @@
 //! computed once, a block of points at a time, and handed to its rows (the lines in k,
 //! [`super::lines::LsLines`]) and its design-curve point ([`super::design::CurvePass`]) as they
 //! come, so no array of terms is kept; the curve keeps the few numbers per point its tensions
-//! at k_min need.
+//! at k_min need. A task that is its own mirror image, for a robot that is too, is passed over
+//! one point of each pair of images ([`PassPoints`]).
 
 use super::design::{CurvePass, CurvePoint};
 use super::lines::LsLines;
 use super::rows::Row;
+use super::task::TaskPoses;
 use super::SweepPlan;
 use crate::error::Result;
-use crate::model::Design;
-use crate::physics::block::for_each_block;
-use crate::physics::RobotTerms;
+use crate::model::{Design, Mechanism, Requirements};
+use crate::physics::block::{for_each_block, TermsBlock};
+use crate::physics::{Directions, RobotTerms, Vec3};
 use rayon::prelude::*;
+use std::borrow::Cow;
 use std::time::Instant;
+
+/// The positions a pass over a task evaluates and the task points each stands for: every
+/// point for itself, or — where the robot and the task are their own mirror image in the plane
+/// y = 0 ([`RobotTerms::mirror_symmetric`], [`TaskPoses::mirror`]) — one point of each pair of
+/// images (the one of lower index) for both. An image's terms are the point's with groups 2
+/// and 3 swapped, bit for bit, so its k interval, its lines in k and its tensions at every k
+/// are the point's: the rows count it with the point (ties of value go to the lower index,
+/// the point's, as in the brute force), and the curve folds and keeps it by its own index.
+/// Half the work on the seed robot's cylinder tasks; tests/design.rs holds the rows and the
+/// curve equal to the brute force's and to a pass over every point, bit for bit.
+pub struct PassPoints<'a> {
+    points: Cow<'a, [Vec3]>,
+    /// Each position's task index (ascending) and its image's (the same where it stands for
+    /// itself alone).
+    at: Vec<u32>,
+    twin: Vec<u32>,
+}
+
+impl<'a> PassPoints<'a> {
+    /// The positions of `task` for `robot` with direction set `dirs`: one of each pair of
+    /// images where both are symmetric (the task's images checked to the bit: else every
+    /// point).
+    pub fn of(task: &'a TaskPoses, robot: &RobotTerms, dirs: &Directions) -> PassPoints<'a> {
+        let p = &task.points;
+        match task.mirror.as_ref() {
+            Some(image) if robot.mirror_symmetric(dirs) => Self::halves(p, image),
+            _ => None,
+        }
+        .unwrap_or_else(|| Self::every(p))
+    }
+
+    /// Every point for itself.
+    pub fn every(p: &'a [Vec3]) -> PassPoints<'a> {
+        let at: Vec<u32> = (0..p.len() as u32).collect();
+        PassPoints {
+            points: Cow::Borrowed(p),
+            twin: at.clone(),
+            at,
+        }
+    }
+
+    /// One point of each pair of images, `image[j]` the image of point j; None where a pair is
+    /// not one of images to the bit.
+    fn halves(p: &[Vec3], image: &[u32]) -> Option<PassPoints<'a>> {
+        let half = p.len() / 2 + 1;
+        let (mut points, mut at, mut twin) = (
+            Vec::with_capacity(half),
+            Vec::with_capacity(half),
+            Vec::with_capacity(half),
+        );
+        for (j, &m) in image.iter().enumerate() {
+            let m = m as usize;
+            if m < j {
+                continue;
+            }
+            let (a, b) = (p[j], *p.get(m)?);
+            let same = |u: f64, v: f64| u.to_bits() == v.to_bits();
+            let imaged = match m == j {
+                true => a.y == 0.0,
+                false => same(a.y, -b.y) && image[m] as usize == j,
+            };
+            if !(imaged && same(a.x, b.x) && same(a.z, b.z)) {
+                return None;
+            }
+            points.push(a);
+            at.push(j as u32);
+            twin.push(m as u32);
+        }
+        Some(PassPoints {
+            points: Cow::Owned(points),
+            at,
+            twin,
+        })
+    }
+
+    /// How many positions the pass evaluates.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Every block of the positions in order, with its terms and k intervals at free length
+    /// `ls` ([`for_each_block`]): `f(task indices, their images' indices, block)`.
+    pub fn for_each_block(
+        &self,
+        robot: &RobotTerms,
+        dirs: &Directions,
+        (mech, ls, req): (&Mechanism, f64, &Requirements),
+        mut f: impl FnMut(&[u32], &[u32], &TermsBlock),
+    ) {
+        for_each_block(robot, dirs, (mech, ls, req), &self.points, |base, b| {
+            let end = base + b.len();
+            f(&self.at[base..end], &self.twin[base..end], b)
+        });
+    }
+}
 
 /// What one L_s took, thread seconds: its rows (with the pass over the points, which both
 /// share) and its curve point's own work.
@@ -83,16 +185,17 @@ fn one_ls(plan: &SweepPlan, ls: f64) -> (Option<Vec<Row>>, CurvePoint, Spent) {
     let (tp, height) = plan.task_at(&Design { k: plan.ks[0], ls });
     let robot = RobotTerms::of(mech);
     let mut lines = LsLines::new(plan, ls);
-    let mut curve = CurvePass::new(tp.0.len());
     let t = Instant::now();
-    for_each_block(&robot, &plan.dirs, (mech, ls, req), &tp.0, |j, b| {
-        lines.add_block(j, b);
-        curve.add_block(j, b);
+    let pass = PassPoints::of(&tp, &robot, &plan.dirs);
+    let mut curve = CurvePass::new(pass.len());
+    pass.for_each_block(&robot, &plan.dirs, (mech, ls, req), |at, twin, b| {
+        lines.add_block(at, twin, b);
+        curve.add_block(at, twin, b);
     });
     let rows = lines.rows(&tp.as_poses(), height);
     let rows_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let point = curve.point(plan, ls, &tp.0, height);
+    let point = curve.point(plan, ls, &tp.points, height);
     let spent = Spent {
         rows: rows_s,
         curve: t.elapsed().as_secs_f64(),

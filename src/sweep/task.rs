@@ -6,7 +6,7 @@ use crate::model::{Design, Mechanism};
 use crate::physics::Vec3;
 use crate::workspace::grid::Cylinder;
 use crate::workspace::path::{sample, PaperPath};
-use crate::workspace::task::{task_cylinder, task_points};
+use crate::workspace::task::{task_cylinder, task_points_mirrored};
 use std::path::PathBuf;
 
 /// A parsed `--task` value.
@@ -129,13 +129,17 @@ impl TaskSpec {
     pub fn poses(&self, mech: &Mechanism, design: &Design, grid: usize) -> TaskPoses {
         match self {
             TaskSpec::PaperPath => {
-                TaskPoses(sample(&PaperPath, 1e-3).iter().map(|s| s.p).collect())
+                TaskPoses::of(sample(&PaperPath, 1e-3).iter().map(|s| s.p).collect())
             }
-            TaskSpec::Points(_, p) => TaskPoses(p.clone()),
-            _ => TaskPoses(task_points(
-                &self.cylinder(mech, design).expect("cylinder task"),
-                grid,
-            )),
+            TaskSpec::Points(_, p) => TaskPoses::of(p.clone()),
+            _ => {
+                let c = self.cylinder(mech, design).expect("cylinder task");
+                let (points, image) = task_points_mirrored(&c, grid);
+                TaskPoses {
+                    points,
+                    mirror: Some(image),
+                }
+            }
         }
     }
 
@@ -145,11 +149,12 @@ impl TaskSpec {
         match self.cylinder(mech, design) {
             Some(c) => c.bottom - c.top,
             None => {
-                let (lo, hi) =
-                    tp.0.iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
-                            (a.min(q.z), b.max(q.z))
-                        });
+                let (lo, hi) = tp
+                    .points
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                        (a.min(q.z), b.max(q.z))
+                    });
                 hi - lo
             }
         }
@@ -178,12 +183,25 @@ impl TaskSpec {
 
 /// Task positions, every one of which counts.
 #[derive(Clone, Debug)]
-pub struct TaskPoses(pub Vec<Vec3>);
+pub struct TaskPoses {
+    pub points: Vec<Vec3>,
+    /// Each point's mirror image (x, −y, z) among them, to the bit, where the task is its own
+    /// image (the cylinder tasks, [`task_points_mirrored`]).
+    pub mirror: Option<Vec<u32>>,
+}
 
 impl TaskPoses {
+    /// Positions with no known symmetry.
+    pub fn of(points: Vec<Vec3>) -> TaskPoses {
+        TaskPoses {
+            points,
+            mirror: None,
+        }
+    }
+
     pub fn as_poses(&self) -> crate::backend::Poses<'_> {
         crate::backend::Poses::Points {
-            points: &self.0,
+            points: &self.points,
             mask: None,
         }
     }

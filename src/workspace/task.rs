@@ -54,47 +54,103 @@ pub fn task_grid(c: &Cylinder, n: usize) -> Grid {
 /// left out: odd grids have the four axis crossings), then the axis point (0, 0, z) when the
 /// grid has none (even n). An even grid has no point on the rim or the axis, so the grid alone
 /// misses the extremes that sit there (the bottom rim reaches p_max on the inscribed task).
+///
+/// The points are their own mirror image in the plane y = 0, to the bit ([`task_points_mirrored`]).
 pub fn task_points(c: &Cylinder, n: usize) -> Vec<Vec3> {
+    task_points_mirrored(c, n).0
+}
+
+/// [`task_points`] and the index of each point's mirror image (x, −y, z) among them (its own
+/// on the plane y = 0). The y values of the grid and of the rim are computed on the half
+/// y < 0 (the grid's −r + i·step, the rim's r sin θ_j for θ_j ≤ π) and negated on the other,
+/// the middle ones 0, so the image of every point is one of the points to the bit — the task
+/// is as symmetric as the cylinder, and a sweep over a robot that is its own mirror image
+/// evaluates one point of each pair ([`crate::physics::RobotTerms::mirror_symmetric`]).
+pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Vec<u32>) {
     let g = task_grid(c, n);
     let [nx, ny, nz] = g.dims;
     let n_rim = 4 * n.saturating_sub(1);
-    let mut out = Vec::with_capacity(g.len() + nz * (n_rim + 1));
     let r = c.radius;
+    // Row iy's y: the lower half's grid value, negated for the upper half, 0 in the middle.
+    let y_at = |iy: usize| {
+        let m = ny - 1 - iy;
+        match iy.cmp(&m) {
+            std::cmp::Ordering::Less => g.origin[1] + iy as f64 * g.step[1],
+            std::cmp::Ordering::Equal => 0.0,
+            std::cmp::Ordering::Greater => -(g.origin[1] + m as f64 * g.step[1]),
+        }
+    };
+    let x_at = |ix: usize| g.origin[0] + ix as f64 * g.step[0];
     // The grid point nearest to (x, y) on one level, as a distance.
     let off_grid = |x: f64, y: f64| {
-        let near = |v: f64, a: usize, len: usize| {
-            let i = ((v - g.origin[a]) / g.step[a])
+        let nearest = |v: f64, a: usize, len: usize| {
+            ((v - g.origin[a]) / g.step[a])
                 .round()
-                .clamp(0.0, (len - 1) as f64);
-            (g.origin[a] + i * g.step[a] - v).abs()
+                .clamp(0.0, (len - 1) as f64) as usize
         };
-        near(x, 0, nx).hypot(near(y, 1, ny)) > 1e-12 * r
+        let dx = x_at(nearest(x, 0, nx)) - x;
+        let dy = y_at(nearest(y, 1, ny)) - y;
+        dx.hypot(dy) > 1e-12 * r
     };
     // What repeats on every level, computed once: the grid's (x, y) inside the cylinder (the
-    // mask's radial test; its z test per level) and the rim points off the grid.
-    let first: Vec<Vec3> = (0..nx * ny)
-        .map(|j| g.point(j))
-        .filter(|p| c.contains(&Vec3::new(p.x, p.y, c.top)))
-        .collect();
-    let rim: Vec<(f64, f64)> = (0..n_rim)
-        .map(|j| {
-            let th = std::f64::consts::TAU * j as f64 / n_rim as f64;
-            (r * th.cos(), r * th.sin())
-        })
-        .filter(|&(x, y)| n < 2 || off_grid(x, y))
-        .collect();
-    let axis = n >= 2 && off_grid(0.0, 0.0);
-    for iz in 0..nz {
-        let z = g.origin[2] + iz as f64 * g.step[2];
-        if c.contains(&Vec3::new(0.0, 0.0, z)) {
-            out.extend(first.iter().map(|p| Vec3::new(p.x, p.y, z)));
-        }
-        out.extend(rim.iter().map(|&(x, y)| Vec3::new(x, y, z)));
-        if axis {
-            out.push(Vec3::new(0.0, 0.0, z));
+    // mask's radial test; its z test per level) with each one's image, and the rim points off
+    // the grid with theirs.
+    let mut place = vec![u32::MAX; nx * ny];
+    let mut first: Vec<(f64, f64, usize)> = Vec::new();
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let (x, y) = (x_at(ix), y_at(iy));
+            if c.contains(&Vec3::new(x, y, c.top)) {
+                place[ix + nx * iy] = first.len() as u32;
+                first.push((x, y, ix + nx * (ny - 1 - iy)));
+            }
         }
     }
-    out
+    let first_image: Vec<u32> = first.iter().map(|&(_, _, m)| place[m]).collect();
+    let half = n_rim / 2;
+    let on_rim = |j: usize| {
+        let th = std::f64::consts::TAU * j as f64 / n_rim as f64;
+        let (x, y) = (r * th.cos(), r * th.sin());
+        if j == 0 || j == half {
+            (x, 0.0)
+        } else {
+            (x, y)
+        }
+    };
+    let mut rim_place = vec![u32::MAX; n_rim];
+    let mut rim: Vec<(f64, f64, usize)> = Vec::new();
+    for j in 0..n_rim {
+        let (x, y) = if j <= half {
+            on_rim(j)
+        } else {
+            let (x, y) = on_rim(n_rim - j);
+            (x, -y)
+        };
+        if n < 2 || off_grid(x, y) {
+            rim_place[j] = rim.len() as u32;
+            rim.push((x, y, (n_rim - j) % n_rim));
+        }
+    }
+    let rim_image: Vec<u32> = rim.iter().map(|&(_, _, m)| rim_place[m]).collect();
+    let axis = n >= 2 && off_grid(0.0, 0.0);
+    let mut out = Vec::with_capacity(first.len() * nz + nz * (n_rim + 1));
+    let mut image = Vec::with_capacity(out.capacity());
+    for iz in 0..nz {
+        let z = g.origin[2] + iz as f64 * g.step[2];
+        let mut level = |pts: &[(f64, f64, usize)], images: &[u32]| {
+            let base = out.len() as u32;
+            out.extend(pts.iter().map(|&(x, y, _)| Vec3::new(x, y, z)));
+            image.extend(images.iter().map(|&m| base + m));
+        };
+        if c.contains(&Vec3::new(0.0, 0.0, z)) {
+            level(&first, &first_image);
+        }
+        level(&rim, &rim_image);
+        if axis {
+            level(&[(0.0, 0.0, 0)], &[0]);
+        }
+    }
+    (out, image)
 }
 
 #[cfg(test)]
@@ -138,6 +194,44 @@ mod tests {
                 n * (n_rim + 1)
             };
             assert_eq!(pts.len(), kept + added, "n = {n}");
+        }
+    }
+
+    /// Every point's image (x, −y, z) is the point its index names, to the bit (a point on the
+    /// plane its own image), and the points are the grid's and the rim's values to rounding.
+    #[test]
+    fn task_points_are_their_own_mirror_image_to_the_bit() {
+        let c = Cylinder {
+            radius: 0.1734567891234567,
+            top: 0.7512345678901234,
+            bottom: 0.9,
+        };
+        for n in [1usize, 2, 3, 8, 9, 24, 41] {
+            let (pts, image) = task_points_mirrored(&c, n);
+            assert_eq!(pts, task_points(&c, n));
+            assert_eq!(image.len(), pts.len());
+            for (j, p) in pts.iter().enumerate() {
+                let m = image[j] as usize;
+                let q = pts[m];
+                assert_eq!(image[m] as usize, j, "n = {n}: an involution");
+                assert_eq!(q.x.to_bits(), p.x.to_bits(), "n = {n}, point {j}");
+                assert_eq!(q.z.to_bits(), p.z.to_bits(), "n = {n}, point {j}");
+                if m == j {
+                    assert_eq!(p.y, 0.0, "n = {n}, point {j} is on the plane");
+                } else {
+                    assert_eq!(q.y.to_bits(), (-p.y).to_bits(), "n = {n}, point {j}");
+                    assert!(p.y != 0.0);
+                }
+            }
+            // Within rounding of the grid's own values and of r (cos θ, sin θ).
+            let g = task_grid(&c, n);
+            for p in &pts {
+                let on_grid =
+                    (0..g.dims[1]).any(|i| (g.point(i * g.dims[0]).y - p.y).abs() < 1e-15);
+                let on_rim = (p.x.hypot(p.y) - c.radius).abs() < 1e-15;
+                let axis = p.x == 0.0 && p.y == 0.0;
+                assert!(on_grid || on_rim || axis || n < 2, "n = {n}: {p:?}");
+            }
         }
     }
 
