@@ -45,12 +45,17 @@ def task_points(ls, n):
     h = (-pmin + np.sqrt(5 * pmax**2 - 4 * pmin**2)) / 5
     rad, top = 2 * h, pmin
     u = np.linspace(-rad, rad, n)
+    # wsmap's y values are their own mirror image: the lower half's, negated, 0 in the middle.
+    uy = np.where(np.arange(n) < (n - 1) / 2, u, -u[::-1])
+    uy[np.arange(n) == (n - 1) / 2] = 0.0
     zs = np.linspace(top, top + h, n)
-    x, y = np.meshgrid(u, u, indexing="xy")
+    x, y = np.meshgrid(u, uy, indexing="xy")
     inside = x**2 + y**2 <= rad**2 * (1 + 1e-6)          # wsmap's CYLINDER_TOL
     n_rim = 4 * (n - 1)
     th = 2 * np.pi * np.arange(n_rim) / n_rim
     rim = np.stack([rad * np.cos(th), rad * np.sin(th)], axis=1)
+    rim[[0, n_rim // 2], 1] = 0.0                         # and so is the rim (θ ≤ π mirrored)
+    rim[n_rim // 2 + 1:] = rim[n_rim // 2 - 1:0:-1] * [1.0, -1.0]
     near = lambda v: np.abs(np.round((v + rad) / (u[1] - u[0])) * (u[1] - u[0]) - rad - v)
     off = np.hypot(near(rim[:, 0]), near(rim[:, 1])) > 1e-12 * rad
     ring = [rim[off]] + ([np.zeros((1, 2))] if n % 2 == 0 else [])
