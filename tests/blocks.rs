@@ -317,13 +317,80 @@ fn the_pass_takes_one_point_of_each_pair_of_images() {
             n,
             "grid {grid}"
         );
-        // A task whose images are off by a bit is passed over whole.
-        let mut off = task.clone();
-        off.points[0].y = f64::from_bits(off.points[0].y.to_bits() + 1);
+        // Points with no known symmetry are passed over whole.
+        let plain = wsmap::sweep::task::TaskPoses::of(task.points.clone());
         assert_eq!(
-            PassPoints::of(&off, &robot, &Directions::Exact).len(),
+            PassPoints::of(&plain, &robot, &Directions::Exact).len(),
             n,
             "grid {grid}"
         );
+    }
+}
+
+/// The starts of a point and its mirror image pushed together (`Starts::push_pairs`, the
+/// sweep's pass over one of each pair) are the starts of every point pushed in order: ties
+/// (equal values, NaN as −∞, ±0) go by index, blocks of any size, pairs or single points.
+#[test]
+fn starts_of_pairs_are_the_starts_of_every_point() {
+    let mut rng = Rng::new(41);
+    let pool = [
+        f64::NAN,
+        f64::NEG_INFINITY,
+        -0.0,
+        0.0,
+        1.5,
+        2.0,
+        f64::INFINITY,
+    ];
+    for n in [1usize, 2, 9, 64, 65, 300, 1000] {
+        for _ in 0..20 {
+            let mut values: Vec<f64> = (0..n)
+                .map(|_| match rng.next_u64() % 3 {
+                    0 => pool[(rng.next_u64() % pool.len() as u64) as usize],
+                    _ => rng.uniform(-3.0, 3.0).round(),
+                })
+                .collect();
+            // Pair points at random (the lower index first), the image taking its point's value.
+            let mut order: Vec<usize> = (0..n).collect();
+            for i in (1..n).rev() {
+                order.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+            }
+            let mut pairs: Vec<(u32, u32)> = Vec::new();
+            for two in order.chunks(2) {
+                match *two {
+                    [p, q] if !rng.next_u64().is_multiple_of(4) => {
+                        let (p, q) = (p.min(q), p.max(q));
+                        values[q] = values[p];
+                        pairs.push((p as u32, q as u32));
+                    }
+                    _ => pairs.extend(two.iter().map(|&p| (p as u32, p as u32))),
+                }
+            }
+            pairs.sort();
+            let want = Starts::of_values(&values);
+            let mut got = Starts::default();
+            let mut from = 0;
+            for size in [5usize, LANES, 1, 17].into_iter().cycle() {
+                if from >= pairs.len() {
+                    break;
+                }
+                let to = (from + size).min(pairs.len());
+                let at: Vec<u32> = pairs[from..to].iter().map(|p| p.0).collect();
+                let twin: Vec<u32> = pairs[from..to].iter().map(|p| p.1).collect();
+                let v: Vec<f64> = at.iter().map(|&i| values[i as usize]).collect();
+                got.push_pairs(&v, &at, &twin);
+                from = to;
+            }
+            let bits = |s: &Starts| -> Vec<(u64, usize)> {
+                s.best().iter().map(|&(x, i)| (x.to_bits(), i)).collect()
+            };
+            assert_eq!(bits(&got), bits(&want), "{n} values");
+            let points: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
+            assert_eq!(
+                got.first_max(&points).map(|x| (x.value.to_bits(), x.at)),
+                want.first_max(&points).map(|x| (x.value.to_bits(), x.at)),
+                "{n} values: the first largest"
+            );
+        }
     }
 }

@@ -117,6 +117,52 @@ impl Starts {
         }
     }
 
+    /// Adds the values of points `at[j]` and, where it differs, `twin[j]` (a point and its mirror
+    /// image, the same value: [`super::pass::PassPoints`]). Once [`STARTS`] values are held, a
+    /// block none of whose values can enter — each below the last held (as floats: then in
+    /// total order too), or its bits at larger indices — is passed over in one loop without
+    /// branches.
+    pub fn push_pairs(&mut self, values: &[f64], at: &[u32], twin: &[u32]) {
+        let nan_low = |v: f64| if v.is_nan() { f64::NEG_INFINITY } else { v };
+        if let Some(&(last, last_at)) = self.best.get(STARTS - 1) {
+            // The block's largest value (eight lanes at a time): mostly below the last held.
+            let mut top = [f64::NEG_INFINITY; 8];
+            let chunks = values.chunks_exact(8);
+            let rest = chunks.remainder();
+            for c in chunks {
+                for (t, &v) in top.iter_mut().zip(c) {
+                    let v = nan_low(v);
+                    *t = if v > *t { v } else { *t };
+                }
+            }
+            let top = rest
+                .iter()
+                .chain(&top)
+                .fold(f64::NEG_INFINITY, |t, &v| t.max(nan_low(v)));
+            if top < last {
+                return;
+            }
+            // At most equal to a last held that is not zero (so of the same bits): only a lower
+            // index enters.
+            if top == last && last != 0.0 {
+                let lower = values
+                    .iter()
+                    .zip(at)
+                    .zip(twin)
+                    .any(|((&v, &a), &t)| nan_low(v) == last && (a.min(t) as usize) < last_at);
+                if !lower {
+                    return;
+                }
+            }
+        }
+        for ((&v, &a), &t) in values.iter().zip(at).zip(twin) {
+            self.push_block(&[v], [a as usize]);
+            if t != a {
+                self.push_block(&[v], [t as usize]);
+            }
+        }
+    }
+
     /// The best values and their points' indices, best first (at most [`STARTS`]).
     pub fn best(&self) -> &[(f64, usize)] {
         &self.best

@@ -369,6 +369,8 @@ pub struct CurvePass {
     /// leg, shares, weight terms and supports; NaN leg where singular), one array per term, and
     /// the task points it stands for (itself and its mirror image, the same where equal).
     tensions: [Vec<f64>; 13],
+    /// The direction set is exact: m lo = −m hi to the bit, and the lo arrays stay empty.
+    lo_is_minus_hi: bool,
     at: Vec<u32>,
     twin: Vec<u32>,
     /// The tensions are no longer kept: the curve cannot need them.
@@ -376,12 +378,18 @@ pub struct CurvePass {
 }
 
 impl CurvePass {
-    pub fn new(n: usize) -> CurvePass {
+    /// For `n` positions with the direction set `dirs`.
+    pub fn new(n: usize, dirs: &crate::physics::Directions) -> CurvePass {
+        let exact = matches!(dirs, crate::physics::Directions::Exact);
         CurvePass {
             kb: KBounds::default(),
             lo: Starts::default(),
             neg_hi: Starts::default(),
-            tensions: std::array::from_fn(|_| Vec::with_capacity(n)),
+            tensions: std::array::from_fn(|i| match exact && (7..10).contains(&i) {
+                true => Vec::new(),
+                false => Vec::with_capacity(n),
+            }),
+            lo_is_minus_hi: exact,
             at: Vec::with_capacity(n),
             twin: Vec::with_capacity(n),
             let_go: false,
@@ -406,12 +414,8 @@ impl CurvePass {
             lo[j] = if pk.never { f64::INFINITY } else { pk.lo };
             neg_hi[j] = -pk.hi;
         }
-        for (starts, values) in [(&mut self.lo, &lo), (&mut self.neg_hi, &neg_hi)] {
-            starts.push_block(&values[..n], at[..n].iter().map(|&i| i as usize));
-            for j in (0..n).filter(|&j| twin[j] != at[j]) {
-                starts.push_block(&values[j..=j], [twin[j] as usize]);
-            }
-        }
+        self.lo.push_pairs(&lo[..n], at, twin);
+        self.neg_hi.push_pairs(&neg_hi[..n], at, twin);
         if !self.let_go && !self.may_need_tensions() {
             self.tensions.iter_mut().for_each(|v| *v = Vec::new());
             (self.at, self.twin) = (Vec::new(), Vec::new());
@@ -430,7 +434,9 @@ impl CurvePass {
         for i in 0..3 {
             v[1 + i].extend_from_slice(&b.share[i][..n]);
             v[4 + i].extend_from_slice(&b.weight[i][..n]);
-            v[7 + i].extend_from_slice(&b.lo[i][..n]);
+            if !self.lo_is_minus_hi {
+                v[7 + i].extend_from_slice(&b.lo[i][..n]);
+            }
             v[10 + i].extend_from_slice(&b.hi[i][..n]);
         }
     }
@@ -458,35 +464,33 @@ impl CurvePass {
         let fmax = req.fmax.unwrap_or(f64::INFINITY);
         let v = &self.tensions;
         let (mut t_max, mut neg_t_min) = (Starts::default(), Starts::default());
-        for j in 0..v[0].len() {
+        let tensions = |j: usize| {
             let leg = v[0][j];
-            let (hi, neg_lo) = if leg.is_nan() {
-                (f64::NAN, f64::NAN)
-            } else {
-                let g = |o: usize| [v[o][j], v[o + 1][j], v[o + 2][j]];
-                let fk = spring_force(mech, &design, leg);
-                let zero = [0.0; 3];
-                let c = candidate_tensions::<false>(
-                    fk,
-                    g(1),
-                    g(4),
-                    g(7),
-                    g(10),
-                    zero,
-                    zero,
-                    a,
-                    fmin,
-                    fmax,
-                );
-                (c.t_max, -c.t_min)
-            };
-            for i in [self.at[j], self.twin[j]] {
-                t_max.push(hi, i as usize);
-                neg_t_min.push(neg_lo, i as usize);
-                if self.twin[j] == self.at[j] {
-                    break;
-                }
+            if leg.is_nan() {
+                return (f64::NAN, f64::NAN);
             }
+            let g = |o: usize| [v[o][j], v[o + 1][j], v[o + 2][j]];
+            let hi = g(10);
+            // The exact directions' supports are symmetric, lo = −hi to the bit (not kept).
+            let lo = if self.lo_is_minus_hi {
+                hi.map(|h| -h)
+            } else {
+                g(7)
+            };
+            let fk = spring_force(mech, &design, leg);
+            let zero = [0.0; 3];
+            let c = candidate_tensions::<false>(fk, g(1), g(4), lo, hi, zero, zero, a, fmin, fmax);
+            (c.t_max, -c.t_min)
+        };
+        for from in (0..v[0].len()).step_by(LANES) {
+            let to = (from + LANES).min(v[0].len());
+            let (mut hi, mut neg_lo) = ([0.0; LANES], [0.0; LANES]);
+            for j in from..to {
+                (hi[j - from], neg_lo[j - from]) = tensions(j);
+            }
+            let (at, twin) = (&self.at[from..to], &self.twin[from..to]);
+            t_max.push_pairs(&hi[..to - from], at, twin);
+            neg_t_min.push_pairs(&neg_lo[..to - from], at, twin);
         }
         Some((t_max, neg_t_min))
     }

@@ -189,14 +189,25 @@ impl Envelope {
         let mut may = [0u8; LANES];
         let (k, u) = (&self.test_k, &self.test_u);
         may_lower_block(lines, rows, (k, u, self.n_tests), self.slack, &mut may);
-        for (j, (&m, &l)) in may.iter().zip(live).enumerate() {
-            if m == 0 || !l {
+        // The poses with a line that may lower (eight at a time: mostly none), then those.
+        for (j, &l) in live.iter().enumerate() {
+            may[j] &= 0u8.wrapping_sub(u8::from(l));
+        }
+        for (c, eight) in may.chunks_exact(8).enumerate() {
+            if u64::from_ne_bytes(eight.try_into().expect("eight bytes")) == 0 {
                 continue;
             }
-            for r in 0..rows {
-                if m & (1 << r) != 0 {
-                    self.push(lines.slope[r][j], lines.icpt[r][j], at[j]);
-                }
+            for (j, &m) in (8 * c..).zip(eight).filter(|(_, &m)| m != 0) {
+                self.push_lines(lines, rows, j, m, at[j]);
+            }
+        }
+    }
+
+    /// Pushes the lines r of pose `at` (its place `j` in the block) whose bit r of `m` is set.
+    fn push_lines(&mut self, lines: &BlockLines, rows: usize, j: usize, m: u8, at: u32) {
+        for r in 0..rows {
+            if m & (1 << r) != 0 {
+                self.push(lines.slope[r][j], lines.icpt[r][j], at);
             }
         }
     }
@@ -464,13 +475,9 @@ impl Search {
             return ks.partition_point(|&k| before(k));
         };
         // Any start gives the same index (the steps below correct it); truncating a
-        // non-negative guess is its floor.
+        // non-negative guess is its floor (`as` takes NaN and negatives to 0).
         let guess = (v - k0) * per_step + 1.0;
-        let mut i = if guess.is_nan() {
-            0
-        } else {
-            guess.clamp(0.0, ks.len() as f64) as usize
-        };
+        let mut i = (guess as usize).min(ks.len());
         while i > 0 && !before(ks[i - 1]) {
             i -= 1;
         }
@@ -635,19 +642,18 @@ impl<'a> LsLines<'a> {
     /// alone ([`pose_k_and_rest`](crate::physics::pose_k_and_rest)).
     pub fn add_block(&mut self, at: &[u32], twin: &[u32], b: &TermsBlock) {
         let n = b.len();
-        let weight: [u64; LANES] = std::array::from_fn(|j| match j < n {
-            true => 1 + u64::from(twin[j] != at[j]),
-            false => 0,
-        });
+        let mut weight = [0u64; LANES];
+        for ((w, &a), &t) in weight.iter_mut().zip(&at[..n]).zip(&twin[..n]) {
+            *w = 1 + u64::from(a != t);
+        }
         self.n_masked += weight.iter().sum::<u64>();
         let live: [bool; LANES] = std::array::from_fn(|j| j < n && b.singular[j].is_none());
         self.n_singular += (0..n).filter(|&j| !live[j]).map(|j| weight[j]).sum::<u64>();
         let req = &self.plan.cfg.requirements;
         // A capability term whose rate is 0 is not a line in k: the brute force's L_s.
+        let upper = req.fmax.is_some();
         self.nonlinear |= (0..n).any(|j| {
-            live[j]
-                && (0..3)
-                    .any(|i| b.inv_lo[i][j] == 0.0 || (req.fmax.is_some() && b.inv_hi[i][j] == 0.0))
+            live[j] && (0..3).any(|i| b.inv_lo[i][j] == 0.0 || (upper && b.inv_hi[i][j] == 0.0))
         });
         if self.nonlinear {
             return;

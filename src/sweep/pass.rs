@@ -28,70 +28,37 @@ use std::time::Instant;
 /// are the point's: the rows count it with the point (ties of value go to the lower index,
 /// the point's, as in the brute force), and the curve folds and keeps it by its own index.
 /// Half the work on the seed robot's cylinder tasks; tests/design.rs holds the rows and the
-/// curve equal to the brute force's and to a pass over every point, bit for bit.
+/// curve equal to the brute force's bit for bit.
 pub struct PassPoints<'a> {
-    points: Cow<'a, [Vec3]>,
+    points: &'a [Vec3],
     /// Each position's task index (ascending) and its image's (the same where it stands for
     /// itself alone).
-    at: Vec<u32>,
-    twin: Vec<u32>,
+    at: Cow<'a, [u32]>,
+    twin: Cow<'a, [u32]>,
 }
 
 impl<'a> PassPoints<'a> {
     /// The positions of `task` for `robot` with direction set `dirs`: one of each pair of
-    /// images where both are symmetric (the task's images checked to the bit: else every
-    /// point).
+    /// images where both are symmetric, else every point.
     pub fn of(task: &'a TaskPoses, robot: &RobotTerms, dirs: &Directions) -> PassPoints<'a> {
-        let p = &task.points;
-        match task.mirror.as_ref() {
-            Some(image) if robot.mirror_symmetric(dirs) => Self::halves(p, image),
-            _ => None,
+        match &task.mirror {
+            Some(h) if robot.mirror_symmetric(dirs) => PassPoints {
+                points: &h.points,
+                at: Cow::Borrowed(&h.at),
+                twin: Cow::Borrowed(&h.twin),
+            },
+            _ => Self::every(&task.points),
         }
-        .unwrap_or_else(|| Self::every(p))
     }
 
     /// Every point for itself.
     pub fn every(p: &'a [Vec3]) -> PassPoints<'a> {
         let at: Vec<u32> = (0..p.len() as u32).collect();
         PassPoints {
-            points: Cow::Borrowed(p),
-            twin: at.clone(),
-            at,
+            points: p,
+            twin: Cow::Owned(at.clone()),
+            at: Cow::Owned(at),
         }
-    }
-
-    /// One point of each pair of images, `image[j]` the image of point j; None where a pair is
-    /// not one of images to the bit.
-    fn halves(p: &[Vec3], image: &[u32]) -> Option<PassPoints<'a>> {
-        let half = p.len() / 2 + 1;
-        let (mut points, mut at, mut twin) = (
-            Vec::with_capacity(half),
-            Vec::with_capacity(half),
-            Vec::with_capacity(half),
-        );
-        for (j, &m) in image.iter().enumerate() {
-            let m = m as usize;
-            if m < j {
-                continue;
-            }
-            let (a, b) = (p[j], *p.get(m)?);
-            let same = |u: f64, v: f64| u.to_bits() == v.to_bits();
-            let imaged = match m == j {
-                true => a.y == 0.0,
-                false => same(a.y, -b.y) && image[m] as usize == j,
-            };
-            if !(imaged && same(a.x, b.x) && same(a.z, b.z)) {
-                return None;
-            }
-            points.push(a);
-            at.push(j as u32);
-            twin.push(m as u32);
-        }
-        Some(PassPoints {
-            points: Cow::Owned(points),
-            at,
-            twin,
-        })
     }
 
     /// How many positions the pass evaluates.
@@ -112,7 +79,7 @@ impl<'a> PassPoints<'a> {
         (mech, ls, req): (&Mechanism, f64, &Requirements),
         mut f: impl FnMut(&[u32], &[u32], &TermsBlock),
     ) {
-        for_each_block(robot, dirs, (mech, ls, req), &self.points, |base, b| {
+        for_each_block(robot, dirs, (mech, ls, req), self.points, |base, b| {
             let end = base + b.len();
             f(&self.at[base..end], &self.twin[base..end], b)
         });
@@ -187,7 +154,7 @@ fn one_ls(plan: &SweepPlan, ls: f64) -> (Option<Vec<Row>>, CurvePoint, Spent) {
     let mut lines = LsLines::new(plan, ls);
     let t = Instant::now();
     let pass = PassPoints::of(&tp, &robot, &plan.dirs);
-    let mut curve = CurvePass::new(pass.len());
+    let mut curve = CurvePass::new(pass.len(), &plan.dirs);
     pass.for_each_block(&robot, &plan.dirs, (mech, ls, req), |at, twin, b| {
         lines.add_block(at, twin, b);
         curve.add_block(at, twin, b);

@@ -6,7 +6,7 @@ use crate::model::{Design, Mechanism};
 use crate::physics::Vec3;
 use crate::workspace::grid::Cylinder;
 use crate::workspace::path::{sample, PaperPath};
-use crate::workspace::task::{task_cylinder, task_points_mirrored};
+use crate::workspace::task::{task_cylinder, task_points_mirrored, Halves};
 use std::path::PathBuf;
 
 /// A parsed `--task` value.
@@ -134,11 +134,8 @@ impl TaskSpec {
             TaskSpec::Points(_, p) => TaskPoses::of(p.clone()),
             _ => {
                 let c = self.cylinder(mech, design).expect("cylinder task");
-                let (points, image) = task_points_mirrored(&c, grid);
-                TaskPoses {
-                    points,
-                    mirror: Some(image),
-                }
+                let (points, mirror) = task_points_mirrored(&c, grid);
+                TaskPoses { points, mirror }
             }
         }
     }
@@ -185,9 +182,9 @@ impl TaskSpec {
 #[derive(Clone, Debug)]
 pub struct TaskPoses {
     pub points: Vec<Vec3>,
-    /// Each point's mirror image (x, −y, z) among them, to the bit, where the task is its own
-    /// image (the cylinder tasks, [`task_points_mirrored`]).
-    pub mirror: Option<Vec<u32>>,
+    /// One point of each pair of mirror images (x, ±y, z), to the bit, where the task is its
+    /// own image (the cylinder tasks, [`task_points_mirrored`]).
+    pub mirror: Option<Halves>,
 }
 
 impl TaskPoses {

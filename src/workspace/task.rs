@@ -60,13 +60,23 @@ pub fn task_points(c: &Cylinder, n: usize) -> Vec<Vec3> {
     task_points_mirrored(c, n).0
 }
 
-/// [`task_points`] and the index of each point's mirror image (x, −y, z) among them (its own
-/// on the plane y = 0). The y values of the grid and of the rim are computed on the half
-/// y < 0 (the grid's −r + i·step, the rim's r sin θ_j for θ_j ≤ π) and negated on the other,
-/// the middle ones 0, so the image of every point is one of the points to the bit — the task
-/// is as symmetric as the cylinder, and a sweep over a robot that is its own mirror image
-/// evaluates one point of each pair ([`crate::physics::RobotTerms::mirror_symmetric`]).
-pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Vec<u32>) {
+/// One point of each pair of mirror images (x, ±y, z) of a task's points, the one of lower
+/// index, with its image's index (its own on the plane y = 0): the positions a sweep over a
+/// robot that is its own mirror image evaluates ([`crate::sweep::pass::PassPoints`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Halves {
+    pub points: Vec<Vec3>,
+    /// Each point's task index, ascending, and its image's.
+    pub at: Vec<u32>,
+    pub twin: Vec<u32>,
+}
+
+/// [`task_points`] and their [`Halves`]. The y values of the grid and of the rim are computed
+/// on the half y < 0 (the grid's −r + i·step, the rim's r sin θ_j for θ_j ≤ π) and negated on
+/// the other, the middle ones 0, so the image of every point is one of the points to the bit —
+/// the task is as symmetric as the cylinder. Each level repeats one pattern of (x, y), whose
+/// images are checked to the bit (None if one were not: no halves then).
+pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Option<Halves>) {
     let g = task_grid(c, n);
     let [nx, ny, nz] = g.dims;
     let n_rim = 4 * n.saturating_sub(1);
@@ -92,21 +102,21 @@ pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Vec<u32>) {
         let dy = y_at(nearest(y, 1, ny)) - y;
         dx.hypot(dy) > 1e-12 * r
     };
-    // What repeats on every level, computed once: the grid's (x, y) inside the cylinder (the
-    // mask's radial test; its z test per level) with each one's image, and the rim points off
-    // the grid with theirs.
+    // What repeats on every level, computed once, each (x, y) with its image's place: the
+    // grid's points inside the cylinder (the mask's radial test; its z test per level), the
+    // rim points off the grid, the axis point where the grid has none.
     let mut place = vec![u32::MAX; nx * ny];
-    let mut first: Vec<(f64, f64, usize)> = Vec::new();
+    let mut grid: Vec<(f64, f64, usize)> = Vec::new();
     for iy in 0..ny {
         for ix in 0..nx {
             let (x, y) = (x_at(ix), y_at(iy));
             if c.contains(&Vec3::new(x, y, c.top)) {
-                place[ix + nx * iy] = first.len() as u32;
-                first.push((x, y, ix + nx * (ny - 1 - iy)));
+                place[ix + nx * iy] = grid.len() as u32;
+                grid.push((x, y, ix + nx * (ny - 1 - iy)));
             }
         }
     }
-    let first_image: Vec<u32> = first.iter().map(|&(_, _, m)| place[m]).collect();
+    let grid: Vec<(f64, f64, u32)> = grid.iter().map(|&(x, y, m)| (x, y, place[m])).collect();
     let half = n_rim / 2;
     let on_rim = |j: usize| {
         let th = std::f64::consts::TAU * j as f64 / n_rim as f64;
@@ -131,26 +141,57 @@ pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Vec<u32>) {
             rim.push((x, y, (n_rim - j) % n_rim));
         }
     }
-    let rim_image: Vec<u32> = rim.iter().map(|&(_, _, m)| rim_place[m]).collect();
-    let axis = n >= 2 && off_grid(0.0, 0.0);
-    let mut out = Vec::with_capacity(first.len() * nz + nz * (n_rim + 1));
-    let mut image = Vec::with_capacity(out.capacity());
+    let rim: Vec<(f64, f64, u32)> = rim.iter().map(|&(x, y, m)| (x, y, rim_place[m])).collect();
+    let axis: Vec<(f64, f64, u32)> = match n >= 2 && off_grid(0.0, 0.0) {
+        true => vec![(0.0, 0.0, 0)],
+        false => Vec::new(),
+    };
+    let symmetric = [&grid, &rim, &axis].iter().all(|p| mirrored(p));
+    // Each pattern's points of lower index than their images (or their own), with their places.
+    let firsts = |p: &[(f64, f64, u32)]| -> Vec<(f64, f64, u32, u32)> {
+        let q = 0u32..;
+        q.zip(p)
+            .filter(|(q, p)| p.2 >= *q)
+            .map(|(q, &(x, y, m))| (x, y, q, m))
+            .collect()
+    };
+    let patterns = [
+        (&grid, firsts(&grid)),
+        (&rim, firsts(&rim)),
+        (&axis, firsts(&axis)),
+    ];
+    let mut out = Vec::with_capacity(grid.len() * nz + nz * (n_rim + 1));
+    let mut halves = Halves::default();
     for iz in 0..nz {
         let z = g.origin[2] + iz as f64 * g.step[2];
-        let mut level = |pts: &[(f64, f64, usize)], images: &[u32]| {
+        let with_grid = c.contains(&Vec3::new(0.0, 0.0, z));
+        for (pts, first) in patterns.iter().skip(usize::from(!with_grid)) {
             let base = out.len() as u32;
             out.extend(pts.iter().map(|&(x, y, _)| Vec3::new(x, y, z)));
-            image.extend(images.iter().map(|&m| base + m));
-        };
-        if c.contains(&Vec3::new(0.0, 0.0, z)) {
-            level(&first, &first_image);
-        }
-        level(&rim, &rim_image);
-        if axis {
-            level(&[(0.0, 0.0, 0)], &[0]);
+            let h = &mut halves;
+            h.points
+                .extend(first.iter().map(|&(x, y, _, _)| Vec3::new(x, y, z)));
+            h.at.extend(first.iter().map(|&(_, _, q, _)| base + q));
+            h.twin.extend(first.iter().map(|&(_, _, _, m)| base + m));
         }
     }
-    (out, image)
+    (out, symmetric.then_some(halves))
+}
+
+/// Whether each (x, y, image) of a level's pattern names its mirror image (x, −y) to the bit,
+/// images pairing up (itself on y = 0).
+fn mirrored(pattern: &[(f64, f64, u32)]) -> bool {
+    pattern.iter().enumerate().all(|(q, &(x, y, m))| {
+        let Some(&(xm, ym, back)) = pattern.get(m as usize) else {
+            return false;
+        };
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let y_ok = match m as usize == q {
+            true => y == 0.0,
+            false => same(ym, -y),
+        };
+        back as usize == q && same(x, xm) && y_ok
+    })
 }
 
 #[cfg(test)]
@@ -197,8 +238,9 @@ mod tests {
         }
     }
 
-    /// Every point's image (x, −y, z) is the point its index names, to the bit (a point on the
-    /// plane its own image), and the points are the grid's and the rim's values to rounding.
+    /// The halves hold every point once, as itself or as the image of one, and each pair is
+    /// one of mirror images (x, ±y, z) to the bit (a point on the plane its own image); the
+    /// points are the grid's and the rim's values to rounding.
     #[test]
     fn task_points_are_their_own_mirror_image_to_the_bit() {
         let c = Cylinder {
@@ -207,22 +249,27 @@ mod tests {
             bottom: 0.9,
         };
         for n in [1usize, 2, 3, 8, 9, 24, 41] {
-            let (pts, image) = task_points_mirrored(&c, n);
+            let (pts, halves) = task_points_mirrored(&c, n);
+            let h = halves.expect("a cylinder's points are their own image");
             assert_eq!(pts, task_points(&c, n));
-            assert_eq!(image.len(), pts.len());
-            for (j, p) in pts.iter().enumerate() {
-                let m = image[j] as usize;
+            let mut seen = vec![0; pts.len()];
+            assert!(h.at.windows(2).all(|w| w[0] < w[1]), "n = {n}: ascending");
+            for ((p, &j), &m) in h.points.iter().zip(&h.at).zip(&h.twin) {
+                let (j, m) = (j as usize, m as usize);
+                assert_eq!(*p, pts[j]);
+                seen[j] += 1;
                 let q = pts[m];
-                assert_eq!(image[m] as usize, j, "n = {n}: an involution");
                 assert_eq!(q.x.to_bits(), p.x.to_bits(), "n = {n}, point {j}");
                 assert_eq!(q.z.to_bits(), p.z.to_bits(), "n = {n}, point {j}");
                 if m == j {
                     assert_eq!(p.y, 0.0, "n = {n}, point {j} is on the plane");
                 } else {
+                    seen[m] += 1;
+                    assert!(m > j && p.y != 0.0, "n = {n}, point {j}");
                     assert_eq!(q.y.to_bits(), (-p.y).to_bits(), "n = {n}, point {j}");
-                    assert!(p.y != 0.0);
                 }
             }
+            assert!(seen.iter().all(|&s| s == 1), "n = {n}: every point once");
             // Within rounding of the grid's own values and of r (cos θ, sin θ).
             let g = task_grid(&c, n);
             for p in &pts {
@@ -233,6 +280,11 @@ mod tests {
                 assert!(on_grid || on_rim || axis || n < 2, "n = {n}: {p:?}");
             }
         }
+        // A pattern whose images are off by a bit has none.
+        assert!(mirrored(&[(0.1, 0.2, 1), (0.1, -0.2, 0), (0.3, 0.0, 2)]));
+        assert!(!mirrored(&[(0.1, 0.2, 1), (0.1, -0.2000000000000001, 0)]));
+        assert!(!mirrored(&[(0.1, 0.2, 1), (0.1, -0.2, 1)]));
+        assert!(!mirrored(&[(0.3, 1e-300, 0)]));
     }
 
     #[test]
