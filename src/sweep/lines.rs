@@ -266,6 +266,18 @@ fn within_slack_body(
     any
 }
 
+/// The least of `v` where `live` (+∞ where none), eight lanes at a time.
+fn least_where(live: &[bool; LANES], v: &[f64; LANES]) -> f64 {
+    let mut least = [f64::INFINITY; 8];
+    for (l8, v8) in live.chunks_exact(8).zip(v.chunks_exact(8)) {
+        for ((m, &l), &x) in least.iter_mut().zip(l8).zip(v8) {
+            let x = if l { x } else { f64::INFINITY };
+            *m = if x < *m { x } else { *m };
+        }
+    }
+    least.iter().fold(f64::INFINITY, |m, &x| m.min(x))
+}
+
 /// Keeps candidate `c` among the near ones of a k: in a free place, else in place of the one
 /// with the largest value if `c`'s is smaller.
 fn keep_near(near: &mut [(f64, u32); NEAR], c: (f64, u32)) {
@@ -496,9 +508,11 @@ impl Search {
 struct Counter {
     search: Search,
     steps: Vec<i64>,
-    /// The least and the largest k value.
-    first: f64,
-    last: f64,
+    /// The k values' largest magnitude, and the bounds beyond which an end is near no k value
+    /// (the least times 1 − tol, the largest times 1 + tol).
+    k_abs: f64,
+    below: f64,
+    above: f64,
 }
 
 impl Counter {
@@ -513,8 +527,9 @@ impl Counter {
         Counter {
             search: Search::of(ks),
             steps: vec![0; ks.len() + 1],
-            first,
-            last,
+            k_abs: first.abs().max(last.abs()),
+            below: first * (1.0 - Self::TOL),
+            above: last * (1.0 + Self::TOL),
         }
     }
 
@@ -522,14 +537,14 @@ impl Counter {
     /// interval); `exact(k)`: the brute force's test of that pose at k.
     #[inline]
     fn add(&mut self, e: KInterval, weight: i64, exact: impl Fn(f64) -> bool) {
-        let (first, last, tol) = (self.first, self.last, Self::TOL);
+        let (below, above, tol) = (self.below, self.above, Self::TOL);
         // Most intervals hold every k value or none, away from their ends: no search for those
         // (the k values are positive).
-        if e.lo > last * (1.0 + tol) || e.hi < first * (1.0 - tol) || e.lo > e.hi {
+        if e.lo > above || e.hi < below || e.lo > e.hi {
             return;
         }
         // An end beyond every k value (near none: no search, no exact test for it).
-        let (lo_beyond, hi_beyond) = (e.lo < first * (1.0 - tol), e.hi > last * (1.0 + tol));
+        let (lo_beyond, hi_beyond) = (e.lo < below, e.hi > above);
         if lo_beyond && hi_beyond {
             self.steps[0] += weight;
             return;
@@ -555,6 +570,24 @@ impl Counter {
         // each k once. (An infinite end is near no k: ∞ − k ≤ tol ∞ would say it is.)
         let near =
             |k: f64, end: f64| end.is_finite() && (k - end).abs() <= tol * k.abs().max(end.abs());
+        // Mostly an end is near neither k value beside it: both ruled out at once, each farther
+        // than tol times the largest magnitude there is (|k − end| as `near` computes it).
+        let clear = |end: f64, i: usize| {
+            let before = if i > 0 {
+                (end - ks[i - 1]).abs()
+            } else {
+                f64::INFINITY
+            };
+            let after = if i < ks.len() {
+                (ks[i] - end).abs()
+            } else {
+                f64::INFINITY
+            };
+            before.min(after) > tol * self.k_abs.max(end.abs())
+        };
+        if (lo_beyond || clear(e.lo, from)) && (hi_beyond || clear(e.hi, to)) {
+            return;
+        }
         let mut beside = [(usize::MAX, 0.0); 4];
         if !lo_beyond {
             beside[..2].copy_from_slice(&[(from.wrapping_sub(1), e.lo), (from, e.lo)]);
@@ -650,11 +683,10 @@ impl<'a> LsLines<'a> {
         let live: [bool; LANES] = std::array::from_fn(|j| j < n && b.singular[j].is_none());
         self.n_singular += (0..n).filter(|&j| !live[j]).map(|j| weight[j]).sum::<u64>();
         let req = &self.plan.cfg.requirements;
-        // A capability term whose rate is 0 is not a line in k: the brute force's L_s.
-        let upper = req.fmax.is_some();
-        self.nonlinear |= (0..n).any(|j| {
-            live[j] && (0..3).any(|i| b.inv_lo[i][j] == 0.0 || (upper && b.inv_hi[i][j] == 0.0))
-        });
+        // A capability term whose rate is 0 is not a line in k: the brute force's L_s. (The
+        // reciprocal rates are 0 or positive: their least over the live poses says.)
+        let flat = |rates: &[[f64; LANES]; 3]| rates.iter().any(|r| least_where(&live, r) == 0.0);
+        self.nonlinear |= flat(&b.inv_lo) || (req.fmax.is_some() && flat(&b.inv_hi));
         if self.nonlinear {
             return;
         }
