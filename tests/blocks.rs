@@ -242,7 +242,7 @@ fn streamed_starts_equal_a_sort_of_every_value() {
 /// The seed robot is its own mirror image in the plane y = 0 (groups 2 and 3 swapped), to the
 /// bit: the terms of (x, −y, z) are those of (x, y, z) with groups 2 and 3 swapped, one
 /// position at a time and a block at a time, and so are its k intervals (the sweep's pass
-/// evaluates one of each pair of images, `sweep::pass::PassPoints`). A robot whose anchors
+/// evaluates one of each pair of images, `sweep::task::PassPoints`). A robot whose anchors
 /// are not symmetric, or a sampled direction set, is not taken for one.
 #[test]
 fn a_mirror_image_pose_has_the_swapped_terms_bit_for_bit() {
@@ -298,7 +298,7 @@ fn a_mirror_image_pose_has_the_swapped_terms_bit_for_bit() {
 /// every point otherwise.
 #[test]
 fn the_pass_takes_one_point_of_each_pair_of_images() {
-    use wsmap::sweep::pass::PassPoints;
+    use wsmap::sweep::task::PassPoints;
     use wsmap::sweep::task::TaskSpec;
     let mech = Mechanism::default();
     let robot = RobotTerms::of(&mech);

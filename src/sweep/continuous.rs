@@ -118,7 +118,7 @@ impl Starts {
     }
 
     /// Adds the values of points `at[j]` and, where it differs, `twin[j]` (a point and its mirror
-    /// image, the same value: [`super::pass::PassPoints`]). Once [`STARTS`] values are held, a
+    /// image, the same value: [`super::task::PassPoints`]). Once [`STARTS`] values are held, a
     /// block none of whose values can enter — each below the last held (as floats: then in
     /// total order too), or its bits at larger indices — is passed over in one loop without
     /// branches.

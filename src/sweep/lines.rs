@@ -670,7 +670,7 @@ impl<'a> LsLines<'a> {
 
     /// Adds the poses of block `b` (blocks in ascending order, masked poses only): position j
     /// is task pose `at[j]` and its mirror image `twin[j]` (the same pose where equal:
-    /// [`super::pass::PassPoints`]), with their terms, their [`pose_k`](crate::physics::pose_k)
+    /// [`super::task::PassPoints`]), with their terms, their [`pose_k`](crate::physics::pose_k)
     /// (the feasible k interval the curve folds too) and the same of their rest requirements
     /// alone ([`pose_k_and_rest`](crate::physics::pose_k_and_rest)).
     pub fn add_block(&mut self, at: &[u32], twin: &[u32], b: &TermsBlock) {
@@ -848,7 +848,7 @@ pub fn rows_for_ls(plan: &SweepPlan, ls: f64, task: &TaskPoses, height: f64) -> 
     let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
     let mut lines = LsLines::new(plan, ls);
     let robot = RobotTerms::of(mech);
-    let pass = super::pass::PassPoints::of(task, &robot, &plan.dirs);
+    let pass = super::task::PassPoints::of(task, &robot, &plan.dirs);
     pass.for_each_block(&robot, &plan.dirs, (mech, ls, req), |at, twin, b| {
         lines.add_block(at, twin, b)
     });

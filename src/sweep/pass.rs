@@ -10,81 +10,13 @@
 use super::design::{CurvePass, CurvePoint};
 use super::lines::LsLines;
 use super::rows::Row;
-use super::task::TaskPoses;
+use super::task::PassPoints;
 use super::SweepPlan;
 use crate::error::Result;
-use crate::model::{Design, Mechanism, Requirements};
-use crate::physics::block::{for_each_block, TermsBlock};
-use crate::physics::{Directions, RobotTerms, Vec3};
+use crate::model::Design;
+use crate::physics::RobotTerms;
 use rayon::prelude::*;
-use std::borrow::Cow;
 use std::time::Instant;
-
-/// The positions a pass over a task evaluates and the task points each stands for: every
-/// point for itself, or — where the robot and the task are their own mirror image in the plane
-/// y = 0 ([`RobotTerms::mirror_symmetric`], [`TaskPoses::mirror`]) — one point of each pair of
-/// images (the one of lower index) for both. An image's terms are the point's with groups 2
-/// and 3 swapped, bit for bit, so its k interval, its lines in k and its tensions at every k
-/// are the point's: the rows count it with the point (ties of value go to the lower index,
-/// the point's, as in the brute force), and the curve folds and keeps it by its own index.
-/// Half the work on the seed robot's cylinder tasks; tests/design.rs holds the rows and the
-/// curve equal to the brute force's bit for bit.
-pub struct PassPoints<'a> {
-    points: &'a [Vec3],
-    /// Each position's task index (ascending) and its image's (the same where it stands for
-    /// itself alone).
-    at: Cow<'a, [u32]>,
-    twin: Cow<'a, [u32]>,
-}
-
-impl<'a> PassPoints<'a> {
-    /// The positions of `task` for `robot` with direction set `dirs`: one of each pair of
-    /// images where both are symmetric, else every point.
-    pub fn of(task: &'a TaskPoses, robot: &RobotTerms, dirs: &Directions) -> PassPoints<'a> {
-        match &task.mirror {
-            Some(h) if robot.mirror_symmetric(dirs) => PassPoints {
-                points: &h.points,
-                at: Cow::Borrowed(&h.at),
-                twin: Cow::Borrowed(&h.twin),
-            },
-            _ => Self::every(&task.points),
-        }
-    }
-
-    /// Every point for itself.
-    pub fn every(p: &'a [Vec3]) -> PassPoints<'a> {
-        let at: Vec<u32> = (0..p.len() as u32).collect();
-        PassPoints {
-            points: p,
-            twin: Cow::Owned(at.clone()),
-            at: Cow::Owned(at),
-        }
-    }
-
-    /// How many positions the pass evaluates.
-    pub fn len(&self) -> usize {
-        self.points.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
-    }
-
-    /// Every block of the positions in order, with its terms and k intervals at free length
-    /// `ls` ([`for_each_block`]): `f(task indices, their images' indices, block)`.
-    pub fn for_each_block(
-        &self,
-        robot: &RobotTerms,
-        dirs: &Directions,
-        (mech, ls, req): (&Mechanism, f64, &Requirements),
-        mut f: impl FnMut(&[u32], &[u32], &TermsBlock),
-    ) {
-        for_each_block(robot, dirs, (mech, ls, req), self.points, |base, b| {
-            let end = base + b.len();
-            f(&self.at[base..end], &self.twin[base..end], b)
-        });
-    }
-}
 
 /// What one L_s took, thread seconds: its rows (with the pass over the points, which both
 /// share) and its curve point's own work.

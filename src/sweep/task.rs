@@ -1,12 +1,16 @@
 //! Task workspaces of a sweep (`--task`): the paper's inscribed cylinder (changes with L_s),
-//! the same with a fixed height, a fixed cylinder, the eq. (44) path, or points from a file.
+//! the same with a fixed height, a fixed cylinder, the eq. (44) path, or points from a file;
+//! and the positions a pass over a task evaluates ([`PassPoints`]: one of each pair of mirror
+//! images where the robot and the task are symmetric).
 
 use crate::error::{Error, Result};
-use crate::model::{Design, Mechanism};
-use crate::physics::Vec3;
+use crate::model::{Design, Mechanism, Requirements};
+use crate::physics::block::{for_each_block, TermsBlock};
+use crate::physics::{Directions, RobotTerms, Vec3};
 use crate::workspace::grid::Cylinder;
 use crate::workspace::path::{sample, PaperPath};
 use crate::workspace::task::{task_cylinder, task_points_mirrored, Halves};
+use std::borrow::Cow;
 use std::path::PathBuf;
 
 /// A parsed `--task` value.
@@ -124,8 +128,9 @@ impl TaskSpec {
         }
     }
 
-    /// The task's positions for `design`: a cylinder's [`task_points`] (its grid, rim and axis at
-    /// `grid` levels), the path's or the file's positions otherwise.
+    /// The task's positions for `design`: a cylinder's
+    /// [`task_points`](crate::workspace::task::task_points) (its grid, rim and axis at `grid`
+    /// levels, with their [`Halves`]), the path's or the file's positions otherwise.
     pub fn poses(&self, mech: &Mechanism, design: &Design, grid: usize) -> TaskPoses {
         match self {
             TaskSpec::PaperPath => {
@@ -201,5 +206,71 @@ impl TaskPoses {
             points: &self.points,
             mask: None,
         }
+    }
+}
+
+/// The positions a pass over a task evaluates and the task points each stands for: every
+/// point for itself, or — where the robot and the task are their own mirror image in the plane
+/// y = 0 ([`RobotTerms::mirror_symmetric`], [`TaskPoses::mirror`]) — one point of each pair of
+/// images (the one of lower index) for both. An image's terms are the point's with groups 2
+/// and 3 swapped, bit for bit, so its k interval, its lines in k and its tensions at every k
+/// are the point's: the rows count it with the point (ties of value go to the lower index,
+/// the point's, as in the brute force), and the curve folds and keeps it by its own index.
+/// Half the work on the seed robot's cylinder tasks; tests/design.rs holds the rows and the
+/// curve equal to the brute force's bit for bit.
+pub struct PassPoints<'a> {
+    points: &'a [Vec3],
+    /// Each position's task index (ascending) and its image's (the same where it stands for
+    /// itself alone).
+    at: Cow<'a, [u32]>,
+    twin: Cow<'a, [u32]>,
+}
+
+impl<'a> PassPoints<'a> {
+    /// The positions of `task` for `robot` with direction set `dirs`: one of each pair of
+    /// images where both are symmetric, else every point.
+    pub fn of(task: &'a TaskPoses, robot: &RobotTerms, dirs: &Directions) -> PassPoints<'a> {
+        match &task.mirror {
+            Some(h) if robot.mirror_symmetric(dirs) => PassPoints {
+                points: &h.points,
+                at: Cow::Borrowed(&h.at),
+                twin: Cow::Borrowed(&h.twin),
+            },
+            _ => Self::every(&task.points),
+        }
+    }
+
+    /// Every point for itself.
+    pub fn every(p: &'a [Vec3]) -> PassPoints<'a> {
+        let at: Vec<u32> = (0..p.len() as u32).collect();
+        PassPoints {
+            points: p,
+            twin: Cow::Owned(at.clone()),
+            at: Cow::Owned(at),
+        }
+    }
+
+    /// How many positions the pass evaluates.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Every block of the positions in order, with its terms and k intervals at free length
+    /// `ls` ([`for_each_block`]): `f(task indices, their images' indices, block)`.
+    pub fn for_each_block(
+        &self,
+        robot: &RobotTerms,
+        dirs: &Directions,
+        (mech, ls, req): (&Mechanism, f64, &Requirements),
+        mut f: impl FnMut(&[u32], &[u32], &TermsBlock),
+    ) {
+        for_each_block(robot, dirs, (mech, ls, req), self.points, |base, b| {
+            let end = base + b.len();
+            f(&self.at[base..end], &self.twin[base..end], b)
+        });
     }
 }

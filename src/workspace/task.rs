@@ -62,7 +62,7 @@ pub fn task_points(c: &Cylinder, n: usize) -> Vec<Vec3> {
 
 /// One point of each pair of mirror images (x, ±y, z) of a task's points, the one of lower
 /// index, with its image's index (its own on the plane y = 0): the positions a sweep over a
-/// robot that is its own mirror image evaluates ([`crate::sweep::pass::PassPoints`]).
+/// robot that is its own mirror image evaluates ([`crate::sweep::task::PassPoints`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Halves {
     pub points: Vec<Vec3>,
