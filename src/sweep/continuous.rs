@@ -120,8 +120,8 @@ impl Starts {
     /// Adds the values of points `at[j]` and, where it differs, `twin[j]` (a point and its mirror
     /// image, the same value: [`super::task::PassPoints`]). Once [`STARTS`] values are held, a
     /// block none of whose values can enter — each below the last held (as floats: then in
-    /// total order too), or its bits at larger indices — is passed over in one loop without
-    /// branches.
+    /// total order too), or its bits at larger indices — is passed over after one loop for its
+    /// largest value.
     pub fn push_pairs(&mut self, values: &[f64], at: &[u32], twin: &[u32]) {
         let nan_low = |v: f64| if v.is_nan() { f64::NEG_INFINITY } else { v };
         if let Some(&(last, last_at)) = self.best.get(STARTS - 1) {

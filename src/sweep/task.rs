@@ -188,8 +188,9 @@ impl TaskSpec {
 pub struct TaskPoses {
     pub points: Vec<Vec3>,
     /// One point of each pair of mirror images (x, ±y, z), to the bit, where the task is its
-    /// own image (the cylinder tasks, [`task_points_mirrored`]).
-    pub mirror: Option<Halves>,
+    /// own image (the cylinder tasks, [`task_points_mirrored`], whose images are checked; set
+    /// nowhere else, as [`PassPoints`] trusts it).
+    mirror: Option<Halves>,
 }
 
 impl TaskPoses {
