@@ -25,6 +25,25 @@ fn bits(t: &PoseTerms) -> Vec<u64> {
     v
 }
 
+/// The starts' best values (their bits) and indices.
+fn best_bits(s: &Starts) -> Vec<(u64, usize)> {
+    s.best().iter().map(|&(x, i)| (x.to_bits(), i)).collect()
+}
+
+/// A first largest value's bits and position.
+fn max_bits(a: Option<wsmap::sweep::continuous::Attained>) -> Option<(u64, Vec3)> {
+    a.map(|x| (x.value.to_bits(), x.at))
+}
+
+/// 0 … n − 1 in a random order.
+fn shuffled(n: usize, rng: &mut Rng) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        order.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+    }
+    order
+}
+
 /// Positions a sweep meets, and its edges: the base centre, the base plane, a winch point, the
 /// spring's free length, the swing limit; a count that is not a multiple of the block.
 fn positions(mech: &Mechanism, rng: &mut Rng) -> Vec<Vec3> {
@@ -172,14 +191,10 @@ fn streamed_starts_equal_a_sort_of_every_value() {
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| v(b).total_cmp(&v(a)).then(a.cmp(&b)));
         let want: Vec<(u64, usize)> = order.iter().take(8).map(|&i| (v(i).to_bits(), i)).collect();
-        let got: Vec<(u64, usize)> = s.best().iter().map(|&(x, i)| (x.to_bits(), i)).collect();
-        assert_eq!(got, want, "{n} values");
+        assert_eq!(best_bits(&s), want, "{n} values");
         let points: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
         let (a, b) = (s.first_max(&points), sup_of_values(&points, &values));
-        assert_eq!(
-            a.map(|x| (x.value.to_bits(), x.at)),
-            b.map(|x| (x.value.to_bits(), x.at))
-        );
+        assert_eq!(max_bits(a), max_bits(b));
         // The same values a block at a time (blocks of uneven sizes, as a task's last block).
         let mut blocks = Starts::default();
         let mut base = 0;
@@ -191,37 +206,16 @@ fn streamed_starts_equal_a_sort_of_every_value() {
             blocks.push_block(&values[base..end], base..end);
             base = end;
         }
-        let by_blocks: Vec<(u64, usize)> = blocks
-            .best()
-            .iter()
-            .map(|&(x, i)| (x.to_bits(), i))
-            .collect();
-        assert_eq!(by_blocks, want, "{n} values in blocks");
-        assert_eq!(
-            blocks.first_max(&points).map(|x| (x.value.to_bits(), x.at)),
-            b.map(|x| (x.value.to_bits(), x.at))
-        );
+        assert_eq!(best_bits(&blocks), want, "{n} values in blocks");
+        assert_eq!(max_bits(blocks.first_max(&points)), max_bits(b));
         // In any order (a pass over one of each pair of mirror images pushes each pair's second
         // point early): ties go by index, not by arrival.
-        let mut shuffled: Vec<usize> = (0..n).collect();
-        for i in (1..n).rev() {
-            shuffled.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
-        }
+        let order = shuffled(n, &mut rng);
         let mut any_order = Starts::default();
-        let picked: Vec<f64> = shuffled.iter().map(|&i| values[i]).collect();
-        any_order.push_block(&picked, shuffled.iter().copied());
-        let got: Vec<(u64, usize)> = any_order
-            .best()
-            .iter()
-            .map(|&(x, i)| (x.to_bits(), i))
-            .collect();
-        assert_eq!(got, want, "{n} values in any order");
-        assert_eq!(
-            any_order
-                .first_max(&points)
-                .map(|x| (x.value.to_bits(), x.at)),
-            b.map(|x| (x.value.to_bits(), x.at))
-        );
+        let picked: Vec<f64> = order.iter().map(|&i| values[i]).collect();
+        any_order.push_block(&picked, order.iter().copied());
+        assert_eq!(best_bits(&any_order), want, "{n} values in any order");
+        assert_eq!(max_bits(any_order.first_max(&points)), max_bits(b));
     }
     // +0 after eight −0: equal as floats, above them in total order, so it enters.
     let mut values = vec![-0.0; 8];
@@ -351,10 +345,7 @@ fn starts_of_pairs_are_the_starts_of_every_point() {
                 })
                 .collect();
             // Pair points at random (the lower index first), the image taking its point's value.
-            let mut order: Vec<usize> = (0..n).collect();
-            for i in (1..n).rev() {
-                order.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
-            }
+            let order = shuffled(n, &mut rng);
             let mut pairs: Vec<(u32, u32)> = Vec::new();
             for two in order.chunks(2) {
                 match *two {
@@ -381,14 +372,11 @@ fn starts_of_pairs_are_the_starts_of_every_point() {
                 got.push_pairs(&v, &at, &twin);
                 from = to;
             }
-            let bits = |s: &Starts| -> Vec<(u64, usize)> {
-                s.best().iter().map(|&(x, i)| (x.to_bits(), i)).collect()
-            };
-            assert_eq!(bits(&got), bits(&want), "{n} values");
+            assert_eq!(best_bits(&got), best_bits(&want), "{n} values");
             let points: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
             assert_eq!(
-                got.first_max(&points).map(|x| (x.value.to_bits(), x.at)),
-                want.first_max(&points).map(|x| (x.value.to_bits(), x.at)),
+                max_bits(got.first_max(&points)),
+                max_bits(want.first_max(&points)),
                 "{n} values: the first largest"
             );
         }
