@@ -171,9 +171,11 @@ impl TermsBlock {
     }
 }
 
-/// Every block of `points` in order, filled with its terms and
+/// Every block of `points`, filled with its terms and
 /// [`pose_k_and_rest`](super::pose_k_and_rest) at free length `ls` — `f(index of the block's
-/// first position, block)`.
+/// first position, block)` — in [`spread_order`]: the reductions over the blocks do not depend
+/// on their order, and the envelopes of the sweep's lines see their least lines sooner, so
+/// fewer lines pass their filter (`sweep::lines`).
 pub fn for_each_block(
     robot: &RobotTerms,
     dirs: &Directions,
@@ -182,9 +184,52 @@ pub fn for_each_block(
     mut f: impl FnMut(usize, &TermsBlock),
 ) {
     let mut block = TermsBlock::default();
-    for (b, chunk) in points.chunks(LANES).enumerate() {
+    for b in spread_order(points.len().div_ceil(LANES)) {
+        let chunk = &points[b * LANES..((b + 1) * LANES).min(points.len())];
         block.fill(robot, dirs, chunk);
         block.fill_k(mech, ls, req);
         f(b * LANES, &block);
+    }
+}
+
+/// The numbers 0 … n − 1, each once, coarse to fine: n − 1 − r(i) for i = 0, 1, 2, … where
+/// r reverses the bits of i (the van der Corput order), those below n kept — the last, then
+/// one halfway, then the quarters, …: every stretch of the order spreads over the whole range.
+pub fn spread_order(n: usize) -> impl Iterator<Item = usize> {
+    let bits = usize::BITS - n.saturating_sub(1).leading_zeros();
+    (0..1usize << bits)
+        .map(move |i| match bits {
+            0 => i,
+            _ => i.reverse_bits() >> (usize::BITS - bits),
+        })
+        .filter(move |&r| r < n)
+        .map(move |r| n - 1 - r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::spread_order;
+
+    /// Every number once; the last first; any first 2^j of the order fall one in each of 2^j
+    /// equal stretches of a power-of-two range (the order spreads from the start).
+    #[test]
+    fn the_spread_order_visits_each_block_once_coarse_to_fine() {
+        for n in 0..300 {
+            let mut seen: Vec<usize> = spread_order(n).collect();
+            assert_eq!(seen.first().copied(), n.checked_sub(1), "n = {n}");
+            seen.sort_unstable();
+            assert_eq!(seen, (0..n).collect::<Vec<_>>(), "n = {n}");
+        }
+        let order: Vec<usize> = spread_order(256).collect();
+        for j in 0..=8 {
+            let mut stretches: Vec<usize> = order[..1 << j].iter().map(|b| b >> (8 - j)).collect();
+            stretches.sort_unstable();
+            assert_eq!(
+                stretches,
+                (0..1 << j).collect::<Vec<_>>(),
+                "first {}",
+                1 << j
+            );
+        }
     }
 }

@@ -396,8 +396,8 @@ impl CurvePass {
         }
     }
 
-    /// Adds the points of block `b` (every point, blocks in ascending order): position j is
-    /// task point `at[j]` and its mirror image `twin[j]` (the same point where equal:
+    /// Adds the points of block `b` (every point, blocks in any order, each once): position
+    /// j is task point `at[j]` and its mirror image `twin[j]` (the same point where equal:
     /// [`super::task::PassPoints`]), with its [`pose_k`] and its terms' leg (NaN where
     /// singular), shares, weight terms and supports.
     pub fn add_block(&mut self, at: &[u32], twin: &[u32], b: &TermsBlock) {

@@ -29,7 +29,7 @@ use crate::simd::{dispatch, entries};
 
 /// The least of many lines v(k) = slope k + icpt at each of the ascending k values: the pose
 /// of the least line there and of the few lines within a rounding slack of it (lines come in
-/// ascending pose order, [`LsLines::add_block`]). The rows evaluate these candidates by the
+/// any pose order, [`LsLines::add_block`]). The rows evaluate these candidates by the
 /// brute force's own formula and keep the brute force's choice among them ([`Envelope::poses`]):
 /// the same pose, so the same bits, unless more than [`NEAR`] other poses come that close.
 ///
@@ -154,29 +154,34 @@ impl Envelope {
     /// U's test places and values, and the slack, from the judges.
     fn retest(&mut self) {
         let (a, b) = (self.ks[0], self.ks[self.ks.len() - 1]);
-        let judges: Vec<(f64, f64)> = self.judges.iter().flatten().copied().collect();
+        let judges = self.judges;
         let u = |k: f64| {
             judges
                 .iter()
+                .flatten()
                 .map(|&(s, c)| s * k + c)
                 .fold(f64::INFINITY, f64::min)
         };
-        let mut places = vec![a, b];
-        for (x, &(s1, c1)) in judges.iter().enumerate() {
-            for &(s2, c2) in &judges[x + 1..] {
+        // The ends, then every crossing of two judges within the range (at most TESTS places).
+        let mut places = [a; TESTS];
+        places[1] = b;
+        let mut n_places = 2;
+        for (x, &(s1, c1)) in judges
+            .iter()
+            .enumerate()
+            .filter_map(|(x, j)| Some((x, j.as_ref()?)))
+        {
+            for &(s2, c2) in judges[x + 1..].iter().flatten() {
                 let k = (c2 - c1) / (s1 - s2);
                 if k > a && k < b {
-                    places.push(k);
+                    places[n_places] = k;
+                    n_places += 1;
                 }
             }
         }
-        self.test_k = [a; TESTS];
-        self.test_u = [u(a); TESTS];
-        self.n_tests = places.len();
-        for (n, k) in places.into_iter().enumerate() {
-            self.test_k[n] = k;
-            self.test_u[n] = u(k);
-        }
+        self.test_k = places;
+        self.test_u = places.map(u);
+        self.n_tests = n_places;
         let scale = self.test_u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
         self.slack = TIE * scale;
     }
@@ -668,8 +673,8 @@ impl<'a> LsLines<'a> {
         }
     }
 
-    /// Adds the poses of block `b` (blocks in ascending order, masked poses only): position j
-    /// is task pose `at[j]` and its mirror image `twin[j]` (the same pose where equal:
+    /// Adds the poses of block `b` (blocks in any order, each once; masked poses only):
+    /// position j is task pose `at[j]` and its mirror image `twin[j]` (the same pose where equal:
     /// [`super::task::PassPoints`]), with their terms, their [`pose_k`](crate::physics::pose_k)
     /// (the feasible k interval the curve folds too) and the same of their rest requirements
     /// alone ([`pose_k_and_rest`](crate::physics::pose_k_and_rest)).

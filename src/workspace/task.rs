@@ -161,7 +161,12 @@ pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Option<Halves
         (&axis, firsts(&axis)),
     ];
     let mut out = Vec::with_capacity(grid.len() * nz + nz * (n_rim + 1));
-    let mut halves = Halves::default();
+    let per_level: usize = patterns.iter().map(|(_, f)| f.len()).sum();
+    let mut halves = Halves {
+        points: Vec::with_capacity(per_level * nz),
+        at: Vec::with_capacity(per_level * nz),
+        twin: Vec::with_capacity(per_level * nz),
+    };
     for iz in 0..nz {
         let z = g.origin[2] + iz as f64 * g.step[2];
         let with_grid = c.contains(&Vec3::new(0.0, 0.0, z));
