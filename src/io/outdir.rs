@@ -179,12 +179,21 @@ impl OutputDir {
         if !self.inside {
             std::fs::set_permissions(&self.stage, std::fs::Permissions::from_mode(dir_mode()))
                 .map_err(|e| Error::io(&self.stage, e))?;
-            // Flush the staged files' data before they become visible under the target.
-            for n in &names {
-                if let Ok(f) = std::fs::File::open(self.stage.join(n)) {
-                    let _ = f.sync_all();
+            // Flush the staged files' data before they become visible under the target, several
+            // at once (waits on the disk, not work: the file system writes them out together).
+            const AT_ONCE: usize = 8;
+            std::thread::scope(|s| {
+                for first in 0..AT_ONCE.min(names.len()) {
+                    let (names, stage) = (&names, &self.stage);
+                    s.spawn(move || {
+                        for n in names.iter().skip(first).step_by(AT_ONCE) {
+                            if let Ok(f) = std::fs::File::open(stage.join(n)) {
+                                let _ = f.sync_all();
+                            }
+                        }
+                    });
                 }
-            }
+            });
         }
         staging::committing(&self.target, || {
             if self.inside {

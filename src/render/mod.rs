@@ -64,10 +64,21 @@ fn tick_decimals(span: f64) -> usize {
     }
 }
 
-/// Writes an RGB buffer as PNG.
+/// Writes an RGB buffer as PNG: the fast deflate and one filter (Paeth) for every row, which
+/// on our figures (flat fills, smooth ramps, text) compresses about as well as choosing a
+/// filter per row, at a fraction of the encoding time.
 pub fn save_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<()> {
-    image::save_buffer(path, rgb, w, h, image::ColorType::Rgb8)
-        .map_err(|e| Error::render(format!("{}: cannot write PNG: {e}", path.display())))
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let failed = |e: &dyn std::fmt::Display| {
+        Error::render(format!("{}: cannot write PNG: {e}", path.display()))
+    };
+    let file = std::fs::File::create(path).map_err(|e| failed(&e))?;
+    let mut out = std::io::BufWriter::new(file);
+    PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Paeth)
+        .write_image(rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| failed(&e))?;
+    std::io::Write::flush(&mut out).map_err(|e| failed(&e))
 }
 
 /// A contact sheet: thumbnails of `images` (each `size`), `cols` per row, with captions.

@@ -271,16 +271,13 @@ fn within_slack_body(
     any
 }
 
-/// The least of `v` where `live` (+∞ where none), eight lanes at a time.
-fn least_where(live: &[bool; LANES], v: &[f64; LANES]) -> f64 {
-    let mut least = [f64::INFINITY; 8];
-    for (l8, v8) in live.chunks_exact(8).zip(v.chunks_exact(8)) {
-        for ((m, &l), &x) in least.iter_mut().zip(l8).zip(v8) {
-            let x = if l { x } else { f64::INFINITY };
-            *m = if x < *m { x } else { *m };
-        }
+/// Whether `v` is zero (either sign) at some place where `live`, in one pass without branches.
+fn zero_where(live: &[bool; LANES], v: &[f64; LANES]) -> bool {
+    let mut any = false;
+    for (&l, &x) in live.iter().zip(v) {
+        any |= l & (x == 0.0);
     }
-    least.iter().fold(f64::INFINITY, |m, &x| m.min(x))
+    any
 }
 
 /// Keeps candidate `c` among the near ones of a k: in a free place, else in place of the one
@@ -492,9 +489,9 @@ impl Search {
             return ks.partition_point(|&k| before(k));
         };
         // Any start gives the same index (the steps below correct it); truncating a
-        // non-negative guess is its floor (`as` takes NaN and negatives to 0).
+        // non-negative guess is its floor (`as` takes NaN to 0).
         let guess = (v - k0) * per_step + 1.0;
-        let mut i = (guess as usize).min(ks.len());
+        let mut i = (guess as i64).clamp(0, ks.len() as i64) as usize;
         while i > 0 && !before(ks[i - 1]) {
             i -= 1;
         }
@@ -688,9 +685,8 @@ impl<'a> LsLines<'a> {
         let live: [bool; LANES] = std::array::from_fn(|j| j < n && b.singular[j].is_none());
         self.n_singular += (0..n).filter(|&j| !live[j]).map(|j| weight[j]).sum::<u64>();
         let req = &self.plan.cfg.requirements;
-        // A capability term whose rate is 0 is not a line in k: the brute force's L_s. (The
-        // reciprocal rates are 0 or positive: their least over the live poses says.)
-        let flat = |rates: &[[f64; LANES]; 3]| rates.iter().any(|r| least_where(&live, r) == 0.0);
+        // A capability term whose rate is 0 is not a line in k: the brute force's L_s.
+        let flat = |rates: &[[f64; LANES]; 3]| rates.iter().any(|r| zero_where(&live, r));
         self.nonlinear |= flat(&b.inv_lo) || (req.fmax.is_some() && flat(&b.inv_hi));
         if self.nonlinear {
             return;
@@ -720,7 +716,6 @@ impl<'a> LsLines<'a> {
     fn count(&mut self, b: &TermsBlock, j: usize, weight: i64) {
         let (mech, req) = (&self.plan.cfg.mechanism, &self.plan.cfg.requirements);
         let (a, fmin) = (req.accel.value, req.fmin);
-        let fmax = req.fmax.unwrap_or(f64::INFINITY);
         let ls = self.ls;
         let unit = Design { k: 1.0, ls };
         let leg = b.leg[j];
@@ -749,21 +744,7 @@ impl<'a> LsLines<'a> {
             (r, f)
         };
         // The brute force's flags of this pose at k (for k values on an interval's end).
-        let flags = |k: f64| {
-            let t = b.get(j);
-            let fk = spring_force(mech, &Design { k, ls }, t.leg);
-            let c = candidate_tensions::<true>(
-                fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
-            );
-            let (r, _, f) = classify(
-                in_spring_range(mech, &unit, t.leg),
-                t.swing_ok,
-                &c,
-                fmin,
-                fmax,
-            );
-            (r, f)
-        };
+        let flags = |k: f64| exact_flags(self.plan, ls, b, j, k);
         self.reach.add(r, weight, |k| flags(k).0);
         self.feas.add(f, weight, |k| flags(k).1);
     }
@@ -844,6 +825,30 @@ impl<'a> LsLines<'a> {
                 .collect(),
         )
     }
+}
+
+/// The brute force's flags (reachable, feasible) of pose `j` of block `b` at stiffness `k`:
+/// its test for the k values on an interval's end (rare, so out of the counting loop).
+#[cold]
+#[inline(never)]
+fn exact_flags(plan: &SweepPlan, ls: f64, b: &TermsBlock, j: usize, k: f64) -> (bool, bool) {
+    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
+    let (a, fmin) = (req.accel.value, req.fmin);
+    let fmax = req.fmax.unwrap_or(f64::INFINITY);
+    let t = b.get(j);
+    let fk = spring_force(mech, &Design { k, ls }, t.leg);
+    let c = candidate_tensions::<true>(
+        fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
+    );
+    let unit = Design { k: 1.0, ls };
+    let (r, _, f) = classify(
+        in_spring_range(mech, &unit, t.leg),
+        t.swing_ok,
+        &c,
+        fmin,
+        fmax,
+    );
+    (r, f)
 }
 
 /// The rows of the candidates with free length `ls` and every k of the plan (in the plan's

@@ -68,27 +68,36 @@ impl Row {
     /// The CSV line (no newline), numbers in shortest round-trip form; the extremes and their
     /// positions empty where no task point has defined tensions ([`Row::no_usable_point`]).
     pub fn to_csv(&self) -> String {
+        use std::fmt::Write;
         let none = self.no_usable_point();
-        let x = |v: f64| if none { String::new() } else { num(v) };
-        let mut f = vec![
-            num(self.k),
-            num(self.ls),
-            num(self.task_height),
-            x(self.t_min),
-            x(self.t_max),
-            x(self.accel_min),
-        ];
-        f.push(u8::from(self.task_reachable).to_string());
-        f.push(u8::from(self.feasible).to_string());
-        f.extend([
-            self.n_points.to_string(),
-            self.n_reachable.to_string(),
-            self.n_feasible.to_string(),
-        ]);
-        for p in &self.at {
-            f.extend([x(p.x), x(p.y), x(p.z)]);
+        let mut line = String::with_capacity(320);
+        let x = |v: f64, line: &mut String| {
+            if !none {
+                crate::num::push_num(line, v);
+            }
+            line.push(',');
+        };
+        for v in [self.k, self.ls, self.task_height] {
+            crate::num::push_num(&mut line, v);
+            line.push(',');
         }
-        f.join(",")
+        for v in [self.t_min, self.t_max, self.accel_min] {
+            x(v, &mut line);
+        }
+        let flags = [self.task_reachable, self.feasible].map(u64::from);
+        for n in flags
+            .into_iter()
+            .chain([self.n_points, self.n_reachable, self.n_feasible])
+        {
+            let _ = write!(line, "{n},");
+        }
+        for p in &self.at {
+            for v in [p.x, p.y, p.z] {
+                x(v, &mut line);
+            }
+        }
+        line.pop();
+        line
     }
 
     /// Parses a line written by [`Row::to_csv`] (exact: shortest round-trip numbers; a row
