@@ -403,17 +403,21 @@ impl CurvePass {
     pub fn add_block(&mut self, at: &[u32], twin: &[u32], b: &TermsBlock) {
         let n = b.len();
         let (mut lo, mut neg_hi) = ([0.0; LANES], [0.0; LANES]);
+        // Each point and its image count; an image has the same interval at a larger index,
+        // so it binds nowhere its point does not (ties go to the lower index).
+        let images = (0..n).filter(|&j| twin[j] != at[j]).count();
+        let masked = self.kb.n_masked + (n + images) as u64;
         for j in 0..n {
             let pk = &b.k(j).0;
-            self.kb = self.kb.fold(pk, at[j]);
-            if twin[j] != at[j] {
-                // The image: the same interval at a larger index, so it binds nowhere its point
-                // does not (ties go to the lower index): only the count changes.
-                self.kb.n_masked += 1;
+            // Only a point where no k works, or with an end at least as tight as the bounds so
+            // far, changes them (they only tighten): the others pass with a comparison or two.
+            if pk.never || pk.lo >= self.kb.lo || pk.hi <= self.kb.hi {
+                self.kb = self.kb.fold(pk, at[j]);
             }
             lo[j] = if pk.never { f64::INFINITY } else { pk.lo };
             neg_hi[j] = -pk.hi;
         }
+        self.kb.n_masked = masked;
         self.lo.push_pairs(&lo[..n], at, twin);
         self.neg_hi.push_pairs(&neg_hi[..n], at, twin);
         if !self.let_go && !self.may_need_tensions() {
