@@ -271,13 +271,14 @@ fn within_slack_body(
     any
 }
 
-/// Whether `v` is zero (either sign) at some place where `live`, in one pass without branches.
+/// Whether `v` is zero (either sign) at some place where `live`: first whether it is anywhere
+/// (one pass the compiler vectorises; mostly not), then where.
 fn zero_where(live: &[bool; LANES], v: &[f64; LANES]) -> bool {
-    let mut any = false;
-    for (&l, &x) in live.iter().zip(v) {
-        any |= l & (x == 0.0);
+    let mut anywhere = false;
+    for &x in v {
+        anywhere |= x == 0.0;
     }
-    any
+    anywhere && live.iter().zip(v).any(|(&l, &x)| l && x == 0.0)
 }
 
 /// Keeps candidate `c` among the near ones of a k: in a free place, else in place of the one
