@@ -302,3 +302,55 @@ impl GeneralRow {
         f.join(",")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::num::num;
+
+    /// The line field by field as written before it was built in one string (each number's
+    /// `num`, the flags 0/1, the counts, the positions), and back by `from_csv`: a row with
+    /// every kind of number, and one without a usable point (extremes and positions empty).
+    #[test]
+    fn a_csv_line_is_its_fields_joined_and_reads_back() {
+        let row = Row {
+            k: 1300.0,
+            ls: 0.4000000000000001,
+            task_height: 2.5e-12,
+            t_min: -83.38611234567891,
+            t_max: f64::INFINITY,
+            accel_min: 1e300,
+            task_reachable: true,
+            feasible: false,
+            n_points: 54321,
+            n_reachable: 0,
+            n_feasible: u64::MAX,
+            at: [
+                Vec3::new(-0.4174, 0.0, 0.9087),
+                Vec3::new(f64::NAN, -0.0, 1e-7),
+                Vec3::new(1.0, 2.0, 3.0),
+            ],
+        };
+        let none = Row {
+            t_min: f64::INFINITY,
+            t_max: f64::NEG_INFINITY,
+            accel_min: f64::INFINITY,
+            at: [Vec3::repeat(f64::NAN); 3],
+            ..row.clone()
+        };
+        for (r, empty) in [(&row, false), (&none, true)] {
+            let x = |v: f64| if empty { String::new() } else { num(v) };
+            let mut fields = vec![num(r.k), num(r.ls), num(r.task_height)];
+            fields.extend([x(r.t_min), x(r.t_max), x(r.accel_min)]);
+            fields
+                .extend([u8::from(r.task_reachable), u8::from(r.feasible)].map(|b| b.to_string()));
+            fields.extend([r.n_points, r.n_reachable, r.n_feasible].map(|n| n.to_string()));
+            fields.extend(r.at.iter().flat_map(|p| [x(p.x), x(p.y), x(p.z)]));
+            let line = r.to_csv();
+            assert_eq!(line, fields.join(","));
+            assert_eq!(line.split(',').count(), SWEEP_HEADER.split(',').count());
+            let back = Row::from_csv(&line).expect("reads back");
+            assert_eq!(back.to_csv(), line);
+        }
+    }
+}
