@@ -181,17 +181,23 @@ impl OutputDir {
                 .map_err(|e| Error::io(&self.stage, e))?;
             // Flush the staged files' data before they become visible under the target, several
             // at once (waits on the disk, not work: the file system writes them out together).
+            // (Where no thread can be started, this one flushes that share.)
             const AT_ONCE: usize = 8;
+            let flush = |first: usize| {
+                for n in names.iter().skip(first).step_by(AT_ONCE) {
+                    if let Ok(f) = std::fs::File::open(self.stage.join(n)) {
+                        let _ = f.sync_all();
+                    }
+                }
+            };
             std::thread::scope(|s| {
                 for first in 0..AT_ONCE.min(names.len()) {
-                    let (names, stage) = (&names, &self.stage);
-                    s.spawn(move || {
-                        for n in names.iter().skip(first).step_by(AT_ONCE) {
-                            if let Ok(f) = std::fs::File::open(stage.join(n)) {
-                                let _ = f.sync_all();
-                            }
-                        }
-                    });
+                    if std::thread::Builder::new()
+                        .spawn_scoped(s, move || flush(first))
+                        .is_err()
+                    {
+                        flush(first);
+                    }
                 }
             });
         }
