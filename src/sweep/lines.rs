@@ -23,7 +23,8 @@ use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
 use crate::physics::block::{TermsBlock, LANES};
 use crate::physics::{
-    candidate_tensions, classify, in_spring_range, spring_extension, spring_force, RobotTerms, Vec3,
+    candidate_tensions, evaluate_candidate, in_spring_range, spring_extension, spring_force,
+    RobotTerms, Vec3,
 };
 use crate::simd::{dispatch, entries};
 
@@ -829,27 +830,14 @@ impl<'a> LsLines<'a> {
 }
 
 /// The brute force's flags (reachable, feasible) of pose `j` of block `b` at stiffness `k`:
-/// its test for the k values on an interval's end (rare, so out of the counting loop).
+/// its own test ([`evaluate_candidate`]) for the k values on an interval's end (rare, so out of
+/// the counting loop).
 #[cold]
 #[inline(never)]
 fn exact_flags(plan: &SweepPlan, ls: f64, b: &TermsBlock, j: usize, k: f64) -> (bool, bool) {
-    let (mech, req) = (&plan.cfg.mechanism, &plan.cfg.requirements);
-    let (a, fmin) = (req.accel.value, req.fmin);
-    let fmax = req.fmax.unwrap_or(f64::INFINITY);
-    let t = b.get(j);
-    let fk = spring_force(mech, &Design { k, ls }, t.leg);
-    let c = candidate_tensions::<true>(
-        fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
-    );
-    let unit = Design { k: 1.0, ls };
-    let (r, _, f) = classify(
-        in_spring_range(mech, &unit, t.leg),
-        t.swing_ok,
-        &c,
-        fmin,
-        fmax,
-    );
-    (r, f)
+    let req = &plan.cfg.requirements;
+    let e = evaluate_candidate(&plan.cfg.mechanism, &Design { k, ls }, req, &b.get(j));
+    (e.reachable, e.feasible)
 }
 
 /// The rows of the candidates with free length `ls` and every k of the plan (in the plan's
