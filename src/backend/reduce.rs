@@ -199,6 +199,17 @@ impl KBounds {
         self
     }
 
+    /// Whether folding interval `k` (at any pose index) may change more than the count: no k
+    /// works there, or an end at least as tight as the bound so far — an equal upper end only
+    /// where a pose set the bound or the end is strict ([`tighter`]'s rule: most poses' upper
+    /// end is +∞, non-strict, as the bound's before any pose). A cheap test before [`fold`]
+    /// (`Self::fold`), never false where the fold would change a bound.
+    #[inline]
+    pub fn may_change(&self, k: &crate::physics::PoseK) -> bool {
+        let hi = k.hi < self.hi || (k.hi == self.hi && (self.hi_at != NO_INDEX || k.hi_strict));
+        k.never || k.lo >= self.lo || hi
+    }
+
     /// Combines the bounds of two disjoint pose sets.
     pub fn merge(self, b: Self) -> Self {
         let (lo, lo_strict, lo_at) = tighter(
@@ -268,5 +279,48 @@ mod tests {
             assert_eq!(part(0..cut).merge(part(cut..40)), whole);
             assert_eq!(part(cut..40).merge(part(0..cut)), whole);
         }
+    }
+
+    /// Where `may_change` says no, folding the interval (at any index) changes only the
+    /// count; and it says yes for some poses of every draw (the test tests something).
+    #[test]
+    fn may_change_is_false_only_where_a_fold_changes_nothing_but_the_count() {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = |m: u64| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x % m
+        };
+        let (mut skipped, mut kept) = (0, 0);
+        for _ in 0..500 {
+            let mut kb = KBounds::default();
+            for _ in 0..30 {
+                let k = PoseK {
+                    lo: [0.0, 1.0, 2.0, 3.0][next(4) as usize],
+                    lo_strict: next(2) == 0,
+                    hi: [3.0, 4.0, f64::INFINITY][next(3) as usize],
+                    hi_strict: next(2) == 0,
+                    never: next(20) == 0,
+                };
+                let at = next(40) as u32;
+                let folded = kb.fold(&k, at);
+                if kb.may_change(&k) {
+                    kept += 1;
+                } else {
+                    skipped += 1;
+                    let counted = KBounds {
+                        n_masked: kb.n_masked + 1,
+                        ..kb
+                    };
+                    assert_eq!(folded, counted, "{k:?} at {at} into {kb:?}");
+                }
+                kb = folded;
+            }
+        }
+        assert!(
+            skipped > 1000 && kept > 1000,
+            "skipped {skipped}, kept {kept}"
+        );
     }
 }

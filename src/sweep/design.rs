@@ -409,14 +409,8 @@ impl CurvePass {
         let masked = self.kb.n_masked + (n + images) as u64;
         for j in 0..n {
             let pk = &b.k(j).0;
-            // Only a point where no k works, or with an end at least as tight as the bounds so
-            // far, changes them (they only tighten): the others pass with a comparison or two.
-            // (An equal upper end changes only a bound some pose set, or by being strict: most
-            // points have none, +∞, like the bound before any pose.)
-            let kb = &self.kb;
-            let hi_may =
-                pk.hi < kb.hi || (pk.hi == kb.hi && (kb.hi_at != NO_INDEX || pk.hi_strict));
-            if pk.never || pk.lo >= kb.lo || hi_may {
+            // Most points change nothing but the count (set after the loop).
+            if self.kb.may_change(pk) {
                 self.kb = self.kb.fold(pk, at[j]);
             }
             lo[j] = if pk.never { f64::INFINITY } else { pk.lo };
