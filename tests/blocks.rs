@@ -8,8 +8,8 @@ use common::Rng;
 use wsmap::model::{Accel, Design, Mechanism, Requirements};
 use wsmap::physics::block::{TermsBlock, LANES};
 use wsmap::physics::{
-    candidate_tensions, classify, in_spring_range, pose_k, pose_terms, spring_force, winch_points,
-    Directions, PoseTerms, RobotTerms, Vec3,
+    candidate_tensions, classify, in_spring_range, pose_k, pose_k_and_rest, pose_terms,
+    spring_extension, spring_force, winch_points, Directions, PoseK, PoseTerms, RobotTerms, Vec3,
 };
 use wsmap::sweep::continuous::{sup_of_values, Starts};
 use wsmap::workspace::directions::fibonacci_sphere;
@@ -379,6 +379,164 @@ fn starts_of_pairs_are_the_starts_of_every_point() {
                 max_bits(want.first_max(&points)),
                 "{n} values: the first largest"
             );
+        }
+    }
+}
+
+/// `pose_k_and_rest` as the rule reads (docs/MODEL.md §7), one requirement after another with
+/// branches: per group T⁰ > 0 (into both), T^lo ≥ f_min and, with f_max, −T^hi ≥ −f_max; a
+/// tie keeps the earlier bound unless the later one is strict; a zero or NaN slope rules
+/// every k out where its intercept fails; nothing where the geometry fails.
+fn pose_k_in_order(mech: &Mechanism, ls: f64, t: &PoseTerms, req: &Requirements) -> [PoseK; 2] {
+    let start = PoseK {
+        lo: 0.0,
+        lo_strict: true,
+        hi: f64::INFINITY,
+        hi_strict: false,
+        never: false,
+    };
+    let unit = Design { k: 1.0, ls };
+    if t.singular.is_some() || !in_spring_range(mech, &unit, t.leg) || !t.swing_ok {
+        let never = PoseK {
+            never: true,
+            ..start
+        };
+        return [never, never];
+    }
+    let and = |out: &mut PoseK, slope: f64, icpt: f64, f: f64, strict: bool| {
+        let k = (f - icpt) / slope;
+        if slope > 0.0 {
+            if k > out.lo || (k == out.lo && strict && !out.lo_strict) {
+                (out.lo, out.lo_strict) = (k, strict);
+            }
+        } else if slope < 0.0 {
+            if k < out.hi || (k == out.hi && strict && !out.hi_strict) {
+                (out.hi, out.hi_strict) = (k, strict);
+            }
+        } else if !(icpt > f || (!strict && icpt == f)) {
+            out.never = true;
+        }
+    };
+    let (mut out, mut rest) = (start, start);
+    let (ext, a) = (spring_extension(mech, ls, t.leg), req.accel.value);
+    for i in 0..3 {
+        let (alpha, beta) = (ext * t.share[i], -t.weight[i]);
+        and(&mut out, alpha, beta, 0.0, true);
+        and(&mut rest, alpha, beta, 0.0, true);
+        and(&mut out, alpha, beta + a * t.lo[i], req.fmin, false);
+        if let Some(fmax) = req.fmax {
+            and(&mut out, -alpha, -(beta + a * t.hi[i]), -fmax, false);
+        }
+    }
+    [out, rest]
+}
+
+/// A [`PoseK`]'s bits (the sign of a zero bound included).
+fn k_bits(k: &PoseK) -> (u64, bool, u64, bool, bool) {
+    (
+        k.lo.to_bits(),
+        k.lo_strict,
+        k.hi.to_bits(),
+        k.hi_strict,
+        k.never,
+    )
+}
+
+/// The branch-free fold of `pose_k_and_rest` (one pose, and a block's lanes at once) is the rule
+/// in order, bit for bit, on terms drawn from values that make ties (groups alike, f_min = 0,
+/// bounds at ±0, at ±∞) and undefined lines (zero, NaN and infinite slopes and intercepts).
+#[test]
+fn the_branch_free_k_interval_is_the_rule_in_order_bit_for_bit() {
+    let mut rng = Rng::new(29);
+    let mech = Mechanism::default();
+    let ls = 0.9;
+    let unit = Design { k: 1.0, ls };
+    let legs = [
+        unit.leg_min(&mech),
+        unit.leg_max(&mech),
+        0.5 * (unit.leg_min(&mech) + unit.leg_max(&mech)),
+        unit.leg_max(&mech) * (1.0 + 1e-13),
+        unit.leg_max(&mech) * 1.1,
+        f64::NAN,
+    ];
+    let values = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        2.5,
+        -0.4,
+        1e-300,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    let pick = |v: &[f64], rng: &mut Rng| match rng.next_u64() % 4 {
+        0 => rng.uniform(-3.0, 3.0),
+        _ => v[(rng.next_u64() % v.len() as u64) as usize],
+    };
+    let reqs: Vec<Requirements> = (0..36)
+        .map(|r| Requirements {
+            accel: Accel::from_g([0.0, 1.0, 2.0][r % 3]),
+            fmin: [0.0, 5.0, -0.0][(r / 3) % 3],
+            fmax: [None, Some(0.0), Some(40.0), Some(-0.0)][(r / 9) % 4],
+            ..Requirements::default()
+        })
+        .collect();
+    let mut lanes: Vec<Vec<(PoseTerms, [PoseK; 2])>> = vec![Vec::new(); reqs.len()];
+    let mut seen_strict_tie = 0;
+    for case in 0..60_000 {
+        let req = &reqs[case % reqs.len()];
+        let mut g = || {
+            [
+                pick(&values, &mut rng),
+                pick(&values, &mut rng),
+                pick(&values, &mut rng),
+                pick(&values, &mut rng),
+            ]
+        };
+        let mut groups = [g(), g(), g()];
+        // Groups alike make the same line twice: a tie between a strict and a loose bound.
+        if case % 5 == 0 {
+            groups[1] = groups[0];
+            groups[2][3] = 0.0;
+        }
+        let t = PoseTerms {
+            leg: legs[case % legs.len()],
+            len: [1.0; 3],
+            share: groups.map(|g| g[0]),
+            weight: groups.map(|g| g[1]),
+            lo: groups.map(|g| g[2]),
+            hi: groups.map(|g| g[3]),
+            inv_lo: [1.0; 3],
+            inv_hi: [1.0; 3],
+            swing_ok: case % 7 != 0,
+            singular: None,
+        };
+        let want = pose_k_in_order(&mech, ls, &t, req);
+        let got = pose_k_and_rest(&mech, ls, &t, req);
+        for (w, g) in want.iter().zip([got.0, got.1]) {
+            assert_eq!(k_bits(&g), k_bits(w), "{t:?} {req:?}");
+        }
+        seen_strict_tie += usize::from(want[0].lo_strict && want[0].lo > 0.0);
+        lanes[case % reqs.len()].push((t, want));
+    }
+    assert!(
+        seen_strict_tie > 100,
+        "strict lower ends met: {seen_strict_tie}"
+    );
+    // The block's loop over its lanes: the same numbers.
+    let mut block = TermsBlock::default();
+    for (req, lanes) in reqs.iter().zip(&lanes) {
+        for chunk in lanes.chunks(LANES) {
+            let terms: Vec<PoseTerms> = chunk.iter().map(|(t, _)| *t).collect();
+            block.fill_from(&terms);
+            block.fill_k(&mech, ls, req);
+            for (j, (t, want)) in chunk.iter().enumerate() {
+                let (k, rest) = block.k(j);
+                assert_eq!(k_bits(&k), k_bits(&want[0]), "{t:?} {req:?}");
+                assert_eq!(k_bits(&rest), k_bits(&want[1]), "{t:?} {req:?}");
+            }
         }
     }
 }

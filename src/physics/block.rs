@@ -3,7 +3,7 @@
 //! where the CPU has wide vector units ([`crate::simd`]).
 
 use super::{
-    half_lines, pose_k_from, Directions, HalfLines, PoseK, PoseTerms, RobotTerms, Singularity, Vec3,
+    pose_k_fold, Directions, KConstants, KFold, PoseK, PoseTerms, RobotTerms, Singularity, Vec3,
 };
 use crate::model::{Mechanism, Requirements};
 use crate::simd::{dispatch, entries};
@@ -25,10 +25,50 @@ pub struct TermsBlock {
     pub(crate) inv_hi: [[f64; LANES]; 3],
     pub(crate) swing_ok: [bool; LANES],
     pub(crate) singular: [Option<Singularity>; LANES],
-    /// [`pose_k_and_rest`](super::pose_k_and_rest) of each position ([`TermsBlock::fill_k`]).
-    pub(crate) k: [(PoseK, PoseK); LANES],
-    /// [`TermsBlock::fill_k`]'s scratch, kept between blocks (not set up again each time).
-    half: Option<Box<[HalfLines; LANES]>>,
+    /// [`pose_k_and_rest`](super::pose_k_and_rest) of each position, its [`PoseK`] and then
+    /// that of its rest requirements ([`TermsBlock::fill_k`], [`TermsBlock::k`]).
+    k: [KLanes; 2],
+}
+
+/// The [`KFold`]s of a block's positions, field by field.
+#[derive(Clone, Copy)]
+struct KLanes {
+    lo: [f64; LANES],
+    lo_strict: [f64; LANES],
+    hi: [f64; LANES],
+    hi_strict: [f64; LANES],
+    never: [f64; LANES],
+}
+
+impl KLanes {
+    const ZERO: KLanes = KLanes {
+        lo: [0.0; LANES],
+        lo_strict: [0.0; LANES],
+        hi: [0.0; LANES],
+        hi_strict: [0.0; LANES],
+        never: [0.0; LANES],
+    };
+
+    #[inline(always)]
+    fn set(&mut self, j: usize, k: KFold) {
+        self.lo[j] = k.lo;
+        self.lo_strict[j] = k.lo_strict;
+        self.hi[j] = k.hi;
+        self.hi_strict[j] = k.hi_strict;
+        self.never[j] = k.never;
+    }
+
+    #[inline(always)]
+    fn get(&self, j: usize) -> PoseK {
+        KFold {
+            lo: self.lo[j],
+            lo_strict: self.lo_strict[j],
+            hi: self.hi[j],
+            hi_strict: self.hi_strict[j],
+            never: self.never[j],
+        }
+        .pose_k()
+    }
 }
 
 impl Default for TermsBlock {
@@ -46,20 +86,13 @@ impl Default for TermsBlock {
             inv_hi: z,
             swing_ok: [false; LANES],
             singular: [None; LANES],
-            k: [(PoseK::default(), PoseK::default()); LANES],
-            half: None,
+            k: [KLanes::ZERO; 2],
         }
     }
 }
 
 entries!(fill_body(b: &mut TermsBlock, robot: &RobotTerms, points: &[Vec3]) => fill_generic, fill_avx512, fill_avx2);
-entries!(fill_k_body(
-    b: &mut TermsBlock,
-    mech: &Mechanism,
-    ls: f64,
-    req: &Requirements,
-    h: &mut [HalfLines; LANES]
-) => k_generic, k_avx512, k_avx2);
+entries!(fill_k_body(b: &mut TermsBlock, c: &KConstants) => k_generic, k_avx512, k_avx2);
 
 /// The exact-direction terms of `points` into `b`, position by position in one loop the
 /// compiler vectorises (no call, no early exit in [`RobotTerms::at`]).
@@ -70,18 +103,14 @@ fn fill_body(b: &mut TermsBlock, robot: &RobotTerms, points: &[Vec3]) {
     }
 }
 
-/// The [`HalfLines`] of the block's positions at free length `ls` (the loop that vectorises:
-/// the divisions), into `h`.
+/// [`pose_k_fold`] of every lane of the block with constants `c`, in one loop the compiler
+/// vectorises (no branch in it); lanes past the block's positions hold numbers of no use.
 #[inline(always)]
-fn fill_k_body(
-    b: &mut TermsBlock,
-    mech: &Mechanism,
-    ls: f64,
-    req: &Requirements,
-    h: &mut [HalfLines; LANES],
-) {
-    for (j, h) in h.iter_mut().enumerate().take(b.n) {
-        *h = half_lines(mech, ls, &b.get(j), req);
+fn fill_k_body(b: &mut TermsBlock, c: &KConstants) {
+    for j in 0..LANES {
+        let (k, rest) = pose_k_fold(c, &b.get(j));
+        b.k[0].set(j, k);
+        b.k[1].set(j, rest);
     }
 }
 
@@ -100,31 +129,26 @@ impl TermsBlock {
         dispatch!(fill_generic, fill_avx512, fill_avx2, self, robot, points)
     }
 
+    /// Terms computed elsewhere (at most [`LANES`]), as [`TermsBlock::fill`] would hold them.
+    pub fn fill_from(&mut self, terms: &[PoseTerms]) {
+        assert!(terms.len() <= LANES, "a block holds {LANES} positions");
+        self.n = terms.len();
+        for (j, t) in terms.iter().enumerate() {
+            self.set(j, t);
+        }
+    }
+
     /// [`pose_k_and_rest`] of every position of the block (after [`TermsBlock::fill`]) at free
     /// length `ls`: see [`TermsBlock::k`].
     pub fn fill_k(&mut self, mech: &Mechanism, ls: f64, req: &Requirements) {
-        let mut h = (self.half.take()).unwrap_or_else(|| Box::new([HalfLines::default(); LANES]));
-        self.half_lines(mech, ls, req, &mut h);
-        for (j, h) in h.iter().enumerate().take(self.n) {
-            self.k[j] = pose_k_from(mech, ls, &self.get(j), req, h);
-        }
-        self.half = Some(h);
-    }
-
-    fn half_lines(
-        &mut self,
-        mech: &Mechanism,
-        ls: f64,
-        req: &Requirements,
-        h: &mut [HalfLines; LANES],
-    ) {
-        dispatch!(k_generic, k_avx512, k_avx2, self, mech, ls, req, h)
+        let c = KConstants::of(mech, ls, req);
+        dispatch!(k_generic, k_avx512, k_avx2, self, &c)
     }
 
     /// [`pose_k`](super::pose_k) of position `j` and its rest requirements' interval.
     #[inline(always)]
-    pub fn k(&self, j: usize) -> &(PoseK, PoseK) {
-        &self.k[j]
+    pub fn k(&self, j: usize) -> (PoseK, PoseK) {
+        (self.k[0].get(j), self.k[1].get(j))
     }
 
     #[inline(always)]

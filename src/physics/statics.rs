@@ -603,91 +603,149 @@ pub fn pose_k_and_rest(
     t: &PoseTerms,
     req: &Requirements,
 ) -> (PoseK, PoseK) {
-    pose_k_from(mech, ls, t, req, &half_lines(mech, ls, t, req))
+    pose_k_at(&KConstants::of(mech, ls, req), t)
 }
 
-/// The half-lines slope k + intercept ≥ bound of one pose's requirements (docs/MODEL.md §7),
-/// group by group — T⁰ > 0, T^lo ≥ f_min, with f_max −T^hi ≥ −f_max — and the k at which each
-/// line meets its bound, (bound − intercept) / slope: all of [`pose_k`]'s arithmetic, no
-/// branch, so a loop over positions runs it several at a time.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct HalfLines {
-    /// Per group: the slope α_i of T⁰ and T^lo (−α_i is that of −T^hi).
-    pub alpha: [f64; 3],
-    /// Per group: the meeting k of T⁰ > 0, T^lo ≥ f_min and −T^hi ≥ −f_max.
-    pub k: [[f64; 3]; 3],
-    /// Per group: the intercepts of the same three lines.
-    pub icpt: [[f64; 3]; 3],
+/// What [`pose_k_and_rest`] takes of the mechanism, the free length and the requirements: the
+/// same numbers for every pose of one L_s, computed once.
+#[derive(Clone, Copy, Debug)]
+pub struct KConstants {
+    /// L_s + S, and the leg length from which the spring counts as free ([`spring_extension`]).
+    free: f64,
+    free_from: f64,
+    /// The spring range's ends with its boundary rule ([`in_spring_range`]).
+    leg_from: f64,
+    leg_to: f64,
+    accel: f64,
+    fmin: f64,
+    fmax: Option<f64>,
 }
 
-/// [`HalfLines`] of pose terms `t` at free length `ls` (the spring extension clamped at the free
-/// length, [`spring_extension`]).
+impl KConstants {
+    pub fn of(mech: &Mechanism, ls: f64, req: &Requirements) -> KConstants {
+        let design = Design { k: 1.0, ls };
+        let free = ls + mech.rod_length;
+        KConstants {
+            free,
+            free_from: free * (1.0 - FREE_TOL),
+            leg_from: design.leg_min(mech) * (1.0 - LIMIT_TOL),
+            leg_to: design.leg_max(mech) * (1.0 + LIMIT_TOL),
+            accel: req.accel.value,
+            fmin: req.fmin,
+            fmax: req.fmax,
+        }
+    }
+}
+
+/// A [`PoseK`] while its half-lines are folded in, its flags as 1 or 0 (true or false): a
+/// loop over positions then keeps every lane's bounds and flags in the same wide registers.
+#[derive(Clone, Copy, Debug)]
+pub struct KFold {
+    pub lo: f64,
+    pub lo_strict: f64,
+    pub hi: f64,
+    pub hi_strict: f64,
+    pub never: f64,
+}
+
+impl KFold {
+    /// Where every pose's intersection starts: k > 0.
+    const POSITIVE: KFold = KFold {
+        lo: 0.0,
+        lo_strict: 1.0,
+        hi: f64::INFINITY,
+        hi_strict: 0.0,
+        never: 0.0,
+    };
+
+    /// The same where no k works.
+    const NEVER: KFold = KFold {
+        never: 1.0,
+        ..KFold::POSITIVE
+    };
+
+    /// `self` and the half-line slope k + icpt ≥ f (> when `strict`), which meets f at `k`:
+    /// a positive slope may raise the lower end, a negative one lower the upper end (at a tie
+    /// the later bound wins only when it is strict and the earlier one is not), a zero (or NaN)
+    /// slope rules every k out when the intercept fails. No branch, so a loop over positions
+    /// runs it several at a time ([`crate::physics::block::TermsBlock::fill_k`]).
+    #[inline(always)]
+    fn and(self, slope: f64, icpt: f64, f: f64, strict: bool, k: f64) -> KFold {
+        let (up, down) = (slope > 0.0, slope < 0.0);
+        let raise = up & ((k > self.lo) | (strict & (k == self.lo) & (self.lo_strict == 0.0)));
+        let lower = down & ((k < self.hi) | (strict & (k == self.hi) & (self.hi_strict == 0.0)));
+        let holds = (icpt > f) | (!strict & (icpt == f));
+        let flag = if strict { 1.0 } else { 0.0 };
+        KFold {
+            lo: if raise { k } else { self.lo },
+            lo_strict: if raise { flag } else { self.lo_strict },
+            hi: if lower { k } else { self.hi },
+            hi_strict: if lower { flag } else { self.hi_strict },
+            never: if !up & !down & !holds {
+                1.0
+            } else {
+                self.never
+            },
+        }
+    }
+
+    /// Where `ok`, `self`, else [`KFold::NEVER`].
+    #[inline(always)]
+    fn or_never(self, ok: bool) -> KFold {
+        let n = KFold::NEVER;
+        KFold {
+            lo: if ok { self.lo } else { n.lo },
+            lo_strict: if ok { self.lo_strict } else { n.lo_strict },
+            hi: if ok { self.hi } else { n.hi },
+            hi_strict: if ok { self.hi_strict } else { n.hi_strict },
+            never: if ok { self.never } else { n.never },
+        }
+    }
+
+    #[inline(always)]
+    pub fn pose_k(&self) -> PoseK {
+        PoseK {
+            lo: self.lo,
+            lo_strict: self.lo_strict != 0.0,
+            hi: self.hi,
+            hi_strict: self.hi_strict != 0.0,
+            never: self.never != 0.0,
+        }
+    }
+}
+
+/// [`pose_k_and_rest`] with its constants `c` ([`pose_k_fold`]).
 #[inline(always)]
-pub fn half_lines(mech: &Mechanism, ls: f64, t: &PoseTerms, req: &Requirements) -> HalfLines {
-    let ext = spring_extension(mech, ls, t.leg);
-    let a = req.accel.value;
-    let fmax = req.fmax.unwrap_or(f64::INFINITY);
-    let mut h = HalfLines::default();
+pub fn pose_k_at(c: &KConstants, t: &PoseTerms) -> (PoseK, PoseK) {
+    let (k, rest) = pose_k_fold(c, t);
+    (k.pose_k(), rest.pose_k())
+}
+
+/// [`pose_k_and_rest`] with its constants `c`, as [`KFold`]s: per group i, with α_i = e ρ_i /
+/// (3p) (e the spring extension clamped at the free length, [`spring_extension`]) and β_i =
+/// −m w_i · g, the half-lines T⁰ = α_i k + β_i > 0, T^lo = T⁰ + a m lo_i ≥ f_min and, with
+/// f_max, −T^hi ≥ −f_max, each meeting its bound at (bound − intercept) / slope, folded in that
+/// order group by group ([`KFold::and`]); no k where the pose is singular, outside the spring
+/// range or the swing limit.
+#[inline(always)]
+pub fn pose_k_fold(c: &KConstants, t: &PoseTerms) -> (KFold, KFold) {
+    let ext = free_extension(c.free, c.free_from, t.leg);
+    let (mut out, mut rest) = (KFold::POSITIVE, KFold::POSITIVE);
     for i in 0..3 {
         let alpha = ext * t.share[i];
-        let rest = -t.weight[i];
-        h.alpha[i] = alpha;
-        h.icpt[i] = [rest, rest + a * t.lo[i], -(rest + a * t.hi[i])];
-        h.k[i] = [
-            (0.0 - h.icpt[i][0]) / alpha,
-            (req.fmin - h.icpt[i][1]) / alpha,
-            (-fmax - h.icpt[i][2]) / -alpha,
-        ];
-    }
-    h
-}
-
-/// [`pose_k_and_rest`] from the pose's [`HalfLines`] `h`: the intersections, in order.
-#[inline(always)]
-pub fn pose_k_from(
-    mech: &Mechanism,
-    ls: f64,
-    t: &PoseTerms,
-    req: &Requirements,
-    h: &HalfLines,
-) -> (PoseK, PoseK) {
-    let design = Design { k: 1.0, ls };
-    let mut out = PoseK {
-        lo: 0.0,
-        lo_strict: true,
-        hi: f64::INFINITY,
-        hi_strict: false,
-        never: false,
-    };
-    if t.singular.is_some() || !in_spring_range(mech, &design, t.leg) || !t.swing_ok {
-        out.never = true;
-        return (out, out);
-    }
-    let mut rest_only = out;
-    // slope k + intercept ≥ bound (> when strict), meeting it at k, into `out`.
-    let and = |out: &mut PoseK, slope: f64, icpt: f64, f: f64, strict: bool, k: f64| {
-        if slope > 0.0 {
-            if k > out.lo || (k == out.lo && strict && !out.lo_strict) {
-                (out.lo, out.lo_strict) = (k, strict);
-            }
-        } else if slope < 0.0 {
-            if k < out.hi || (k == out.hi && strict && !out.hi_strict) {
-                (out.hi, out.hi_strict) = (k, strict);
-            }
-        } else if !(icpt > f || (!strict && icpt == f)) {
-            out.never = true;
-        }
-    };
-    for i in 0..3 {
-        let (alpha, icpt, k) = (h.alpha[i], h.icpt[i], h.k[i]);
-        and(&mut out, alpha, icpt[0], 0.0, true, k[0]);
-        and(&mut rest_only, alpha, icpt[0], 0.0, true, k[0]);
-        and(&mut out, alpha, icpt[1], req.fmin, false, k[1]);
-        if let Some(fmax) = req.fmax {
-            and(&mut out, -alpha, icpt[2], -fmax, false, k[2]);
+        let beta = -t.weight[i];
+        let (t_lo, neg_t_hi) = (beta + c.accel * t.lo[i], -(beta + c.accel * t.hi[i]));
+        let k_rest = (0.0 - beta) / alpha;
+        out = out.and(alpha, beta, 0.0, true, k_rest);
+        rest = rest.and(alpha, beta, 0.0, true, k_rest);
+        out = out.and(alpha, t_lo, c.fmin, false, (c.fmin - t_lo) / alpha);
+        if let Some(fmax) = c.fmax {
+            out = out.and(-alpha, neg_t_hi, -fmax, false, (-fmax - neg_t_hi) / -alpha);
         }
     }
-    (out, rest_only)
+    let in_range = (t.leg >= c.leg_from) & (t.leg <= c.leg_to);
+    let ok = t.singular.is_none() & in_range & t.swing_ok;
+    (out.or_never(ok), rest.or_never(ok))
 }
 
 /// What a position is for one design: the categories of the map's category images.
@@ -741,7 +799,14 @@ pub const FREE_TOL: f64 = 1e-12;
 #[inline]
 pub fn spring_extension(mech: &Mechanism, ls: f64, leg: f64) -> f64 {
     let free = ls + mech.rod_length;
-    if leg >= free * (1.0 - FREE_TOL) {
+    free_extension(free, free * (1.0 - FREE_TOL), leg)
+}
+
+/// [`spring_extension`] from the free leg length `free` = L_s + S and `free_from` = `free`
+/// (1 − [`FREE_TOL`]).
+#[inline(always)]
+fn free_extension(free: f64, free_from: f64, leg: f64) -> f64 {
+    if leg >= free_from {
         0.0
     } else {
         free - leg

@@ -725,7 +725,7 @@ impl<'a> LsLines<'a> {
         let ext = spring_force(mech, &unit, leg);
         let (pk, rest) = b.k(j);
         let (r, f) = if spring_extension(mech, ls, leg) == ext {
-            (KInterval::of(rest), KInterval::of(pk))
+            (KInterval::of(&rest), KInterval::of(&pk))
         } else {
             let t = b.get(j);
             let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
