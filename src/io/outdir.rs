@@ -372,9 +372,14 @@ pub fn start_writeback(file: &std::fs::File) {
     }
 }
 
-/// Writes `bytes` to `path` (inside a staging folder), naming the file on error.
+/// Writes `bytes` to `path` (inside a staging folder), naming the file on error, and starts
+/// its write-back ([`start_writeback`]: the commit's flush then waits on less).
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
-    std::fs::write(path, bytes).map_err(|e| Error::io(path, e))
+    use std::io::Write;
+    let mut file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+    file.write_all(bytes).map_err(|e| Error::io(path, e))?;
+    start_writeback(&file);
+    Ok(())
 }
 
 #[cfg(test)]

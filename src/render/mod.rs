@@ -78,7 +78,9 @@ pub fn save_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<()> {
     PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Paeth)
         .write_image(rgb, w, h, image::ColorType::Rgb8)
         .map_err(|e| failed(&e))?;
-    std::io::Write::flush(&mut out).map_err(|e| failed(&e))
+    let file = out.into_inner().map_err(|e| failed(&e.into_error()))?;
+    crate::io::outdir::start_writeback(&file);
+    Ok(())
 }
 
 /// A contact sheet: thumbnails of `images` (each `size`), `cols` per row, with captions.
