@@ -32,12 +32,12 @@ pub struct TermsBlock {
 
 /// The [`KFold`]s of a block's positions, field by field.
 #[derive(Clone, Copy)]
-struct KLanes {
-    lo: [f64; LANES],
-    lo_strict: [f64; LANES],
-    hi: [f64; LANES],
-    hi_strict: [f64; LANES],
-    never: [f64; LANES],
+pub(crate) struct KLanes {
+    pub lo: [f64; LANES],
+    pub lo_strict: [f64; LANES],
+    pub hi: [f64; LANES],
+    pub hi_strict: [f64; LANES],
+    pub never: [f64; LANES],
 }
 
 impl KLanes {
@@ -149,6 +149,13 @@ impl TermsBlock {
     #[inline(always)]
     pub fn k(&self, j: usize) -> (PoseK, PoseK) {
         (self.k[0].get(j), self.k[1].get(j))
+    }
+
+    /// The same of every lane, field by field: the [`pose_k`](super::pose_k) lanes, then the
+    /// rest requirements'.
+    #[inline(always)]
+    pub(crate) fn k_lanes(&self) -> &[KLanes; 2] {
+        &self.k
     }
 
     #[inline(always)]

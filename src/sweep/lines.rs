@@ -21,7 +21,7 @@ use super::task::TaskPoses;
 use super::SweepPlan;
 use crate::backend::reduce::{CandidateReduction, NO_INDEX};
 use crate::model::Design;
-use crate::physics::block::{TermsBlock, LANES};
+use crate::physics::block::{KLanes, TermsBlock, LANES};
 use crate::physics::{
     candidate_tensions, evaluate_candidate, in_spring_range, spring_extension, spring_force,
     RobotTerms, Vec3,
@@ -512,11 +512,109 @@ impl Search {
 struct Counter {
     search: Search,
     steps: Vec<i64>,
+    /// For evenly spaced k values: −∞, the k values, +∞ ([`Counter::add_lanes`]).
+    padded: Option<Vec<f64>>,
     /// The k values' largest magnitude, and the bounds beyond which an end is near no k value
     /// (the least times 1 − tol, the largest times 1 + tol).
     k_abs: f64,
     below: f64,
     above: f64,
+}
+
+/// What [`run_lanes`] takes of a [`Counter`]: its bounds beyond which an end is near no k
+/// value, the k values' k₀ and reciprocal spacing, the nearness tolerance and the largest |k|.
+struct RunConstants {
+    below: f64,
+    above: f64,
+    k0: f64,
+    per_step: f64,
+    tol: f64,
+    k_abs: f64,
+}
+
+/// Per lane, the run of k values an interval holds, `from..to` (`from` = `to` where none),
+/// and 1 in `left` where [`Counter::add`] must count it instead (then `from` = `to` = 0).
+struct Runs {
+    from: [u32; LANES],
+    to: [u32; LANES],
+    left: [u64; LANES],
+}
+
+entries!(run_lanes_body(
+    k: &KLanes,
+    take: &[u64; LANES],
+    c: &RunConstants,
+    padded: &[f64],
+    out: &mut Runs
+) => runs_generic, runs_avx512, runs_avx2);
+
+fn run_lanes(k: &KLanes, take: &[u64; LANES], c: &RunConstants, padded: &[f64], out: &mut Runs) {
+    dispatch!(
+        runs_generic,
+        runs_avx512,
+        runs_avx2,
+        k,
+        take,
+        c,
+        padded,
+        out
+    )
+}
+
+/// [`Counter::add`] of every lane at once, up to its exact tests: the same tests (an interval
+/// with no k value, one with every k value, each end's first k value past it from
+/// [`Search::first`]'s guess, kept only where the k values beside it, `padded`'s −∞, ks, +∞,
+/// confirm it and the end is clear of them), without a branch; a lane where any of that
+/// does not hold is left to `add`.
+#[inline(always)]
+fn run_lanes_body(
+    k: &KLanes,
+    take: &[u64; LANES],
+    c: &RunConstants,
+    padded: &[f64],
+    out: &mut Runs,
+) {
+    let n = padded.len() - 2;
+    assert!(n <= i32::MAX as usize, "k values in the guesses' range");
+    // The first index i with ks[i] ≥ v from a guess: the guess, and whether ks[i − 1] and
+    // ks[i] confirm it and v is clear of both (farther than tol times the largest magnitude
+    // there is). An end on a k value is never clear of it, so where the lanes count, an open
+    // and a closed end have this same index ([`Counter::add`]'s `k <= lo` against `k < lo`).
+    let first = |v: f64| {
+        let guess = (v - c.k0) * c.per_step + 1.0;
+        // Clamped to [0, n] (NaN to 0) and truncated: `Search::first`'s start, (guess as
+        // i64).clamp(0, n), in the conversion that vectorises.
+        let guess = if guess > 0.0 { guess } else { 0.0 };
+        let guess = if guess < n as f64 { guess } else { n as f64 };
+        // SAFETY: 0 ≤ guess ≤ n ≤ i32::MAX (the assert above): in range of i32.
+        let i = unsafe { guess.to_int_unchecked::<i32>() } as u32 as usize;
+        // SAFETY: 0 ≤ i ≤ n = padded.len() − 2, so i and i + 1 index `padded` (unchecked: a
+        // checked index stops the loop from vectorising).
+        let (a, b) = unsafe { (*padded.get_unchecked(i), *padded.get_unchecked(i + 1)) };
+        let confirmed = (a < v) & (b >= v);
+        let clear = (v - a).abs().min((b - v).abs()) > c.tol * c.k_abs.max(v.abs());
+        (i as u32, confirmed & clear)
+    };
+    for j in 0..LANES {
+        // KInterval::of: empty where never.
+        let never = k.never[j] != 0.0;
+        let lo = if never { f64::INFINITY } else { k.lo[j] };
+        let hi = if never { f64::NEG_INFINITY } else { k.hi[j] };
+        let none = (lo > c.above) | (hi < c.below) | (lo > hi);
+        let (lo_beyond, hi_beyond) = (lo < c.below, hi > c.above);
+        // The first k past the lower end and the first past the upper end.
+        let (from, from_ok) = first(lo);
+        let (to, to_ok) = first(hi);
+        let from = if lo_beyond { 0 } else { from };
+        let to = if hi_beyond { n as u32 } else { to };
+        let sure = (lo_beyond | from_ok) & (hi_beyond | to_ok);
+        let left = (take[j] != 0) & !none & !sure;
+        let count = (take[j] != 0) & !none & sure;
+        out.from[j] = if count { from } else { 0 };
+        // (from ≤ to where both ends are clear of the k values and lo ≤ hi: `max` only guards.)
+        out.to[j] = if count { to.max(from) } else { 0 };
+        out.left[j] = u64::from(left);
+    }
 }
 
 impl Counter {
@@ -528,13 +626,60 @@ impl Counter {
             [a, .., b] => (*a, *b),
             [a] => (*a, *a),
         };
+        let search = Search::of(ks);
+        let padded = search.even.map(|_| {
+            let mut p = Vec::with_capacity(ks.len() + 2);
+            p.push(f64::NEG_INFINITY);
+            p.extend_from_slice(ks);
+            p.push(f64::INFINITY);
+            p
+        });
         Counter {
-            search: Search::of(ks),
+            search,
             steps: vec![0; ks.len() + 1],
+            padded,
             k_abs: first.abs().max(last.abs()),
             below: first * (1.0 - Self::TOL),
             above: last * (1.0 + Self::TOL),
         }
+    }
+
+    /// [`Counter::add`] of the intervals of a block's lanes `k` (a block's
+    /// [`PoseK`](crate::physics::PoseK)s) where `take` is 1, each `weight` times, a block at a
+    /// time where the k values are evenly spaced: each end's first k value past it from its
+    /// spacing, checked against the k values beside it ([`run_lanes`], vectorised); returns 1
+    /// at the lanes left for [`Counter::add`] (a guess that does not check, an end near a k
+    /// value, any lane where the k values are not evenly spaced).
+    #[inline]
+    fn add_lanes(
+        &mut self,
+        k: &KLanes,
+        weight: &[u64; LANES],
+        take: &[u64; LANES],
+    ) -> [u64; LANES] {
+        let (Some((k0, per_step)), Some(padded)) = (self.search.even, &self.padded) else {
+            return *take;
+        };
+        let c = RunConstants {
+            below: self.below,
+            above: self.above,
+            k0,
+            per_step,
+            tol: Self::TOL,
+            k_abs: self.k_abs,
+        };
+        let mut runs = Runs {
+            from: [0; LANES],
+            to: [0; LANES],
+            left: [0; LANES],
+        };
+        run_lanes(k, take, &c, padded, &mut runs);
+        for j in 0..LANES {
+            let w = (weight[j] & take[j].wrapping_neg() & runs.left[j].wrapping_sub(1)) as i64;
+            self.steps[runs.from[j] as usize] += w;
+            self.steps[runs.to[j] as usize] -= w;
+        }
+        runs.left
     }
 
     /// Counts interval `e` of `weight` poses (a pose, or a pose and its mirror image: the same
@@ -702,49 +847,70 @@ impl<'a> LsLines<'a> {
         {
             env.push_block(lines, rows, &live, at);
         }
-        for (j, &l) in live.iter().enumerate() {
-            if l {
-                self.count(b, j, weight[j] as i64);
+        self.count_block(b, &live, &weight);
+    }
+
+    /// Counts the live poses of block `b` (`live`), each `weight` times, among the reachable
+    /// and the feasible poses at each k: a block at a time ([`Counter::add_lanes`]), the lanes
+    /// that leaves one by one ([`Counter::add`]).
+    /// Reachable: T⁰ > 0 for every group; feasible: every requirement. `pose_k`'s intervals
+    /// are these intersections where its spring extension is this one (everywhere but within
+    /// 10⁻¹² of the free length, where it is clamped to 0); there, intersect again
+    /// ([`LsLines::count_clamped`]).
+    fn count_block(&mut self, b: &TermsBlock, live: &[bool; LANES], weight: &[u64; LANES]) {
+        let (mech, ls) = (&self.plan.cfg.mechanism, self.ls);
+        let unit = Design { k: 1.0, ls };
+        // The brute force's spring force per unit k (not clamped at the free length) is the
+        // intervals' extension but near the free length.
+        let clamped: [bool; LANES] = std::array::from_fn(|j| {
+            spring_extension(mech, ls, b.leg[j]) != spring_force(mech, &unit, b.leg[j])
+        });
+        let take: [u64; LANES] = std::array::from_fn(|j| u64::from(live[j] & !clamped[j]));
+        let [pk, rest] = b.k_lanes();
+        let reach_left = self.reach.add_lanes(rest, weight, &take);
+        let feas_left = self.feas.add_lanes(pk, weight, &take);
+        for j in 0..b.len() {
+            let w = weight[j] as i64;
+            if live[j] && clamped[j] {
+                self.count_clamped(b, j, w);
+            }
+            if reach_left[j] | feas_left[j] == 0 {
+                continue;
+            }
+            let (pk, rest) = b.k(j);
+            let flags = |k: f64| exact_flags(self.plan, self.ls, b, j, k);
+            if reach_left[j] != 0 {
+                self.reach.add(KInterval::of(&rest), w, |k| flags(k).0);
+            }
+            if feas_left[j] != 0 {
+                self.feas.add(KInterval::of(&pk), w, |k| flags(k).1);
             }
         }
     }
 
-    /// Counts pose `j` of block `b`, `weight` times, among the reachable and the feasible poses
-    /// at each k.
-    /// Reachable: T⁰ > 0 for every group; feasible: every requirement. `pose_k`'s intervals
-    /// are these intersections where its spring extension is this one (everywhere but within
-    /// 10⁻¹² of the free length, where it is clamped to 0); there, intersect again.
-    #[inline]
-    fn count(&mut self, b: &TermsBlock, j: usize, weight: i64) {
+    /// [`LsLines::count_block`] of pose `j` of block `b` where the intervals' spring extension
+    /// is clamped at the free length: the intersections again with the brute force's.
+    #[cold]
+    fn count_clamped(&mut self, b: &TermsBlock, j: usize, weight: i64) {
         let (mech, req) = (&self.plan.cfg.mechanism, &self.plan.cfg.requirements);
         let (a, fmin) = (req.accel.value, req.fmin);
         let ls = self.ls;
         let unit = Design { k: 1.0, ls };
-        let leg = b.leg[j];
-        // The brute force's spring force per unit k (not clamped at the free length).
-        let ext = spring_force(mech, &unit, leg);
-        let (pk, rest) = b.k(j);
-        let (r, f) = if spring_extension(mech, ls, leg) == ext {
-            (KInterval::of(&rest), KInterval::of(&pk))
-        } else {
-            let t = b.get(j);
-            let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
-            let start = match geom_ok {
-                true => KInterval::positive(),
-                false => KInterval::empty(),
-            };
-            let (mut r, mut f) = (start, start);
-            for i in 0..3 {
-                let alpha = ext * t.share[i];
-                r.and(&rest_constraint(alpha, t.weight[i]));
-                for c in
-                    group_constraints(alpha, t.weight[i], (t.lo[i], t.hi[i]), a, fmin, req.fmax)
-                {
-                    f.and(&c);
-                }
-            }
-            (r, f)
+        let t = b.get(j);
+        let ext = spring_force(mech, &unit, t.leg);
+        let geom_ok = in_spring_range(mech, &unit, t.leg) && t.swing_ok;
+        let start = match geom_ok {
+            true => KInterval::positive(),
+            false => KInterval::empty(),
         };
+        let (mut r, mut f) = (start, start);
+        for i in 0..3 {
+            let alpha = ext * t.share[i];
+            r.and(&rest_constraint(alpha, t.weight[i]));
+            for c in group_constraints(alpha, t.weight[i], (t.lo[i], t.hi[i]), a, fmin, req.fmax) {
+                f.and(&c);
+            }
+        }
         // The brute force's flags of this pose at k (for k values on an interval's end).
         let flags = |k: f64| exact_flags(self.plan, ls, b, j, k);
         self.reach.add(r, weight, |k| flags(k).0);
@@ -923,6 +1089,116 @@ mod tests {
                         "{ks:?} at {v} (strict {strict})"
                     );
                 }
+            }
+        }
+    }
+
+    /// A block's intervals counted a block at a time ([`Counter::add_lanes`], then
+    /// [`Counter::add`] for the lanes it leaves) give [`Counter::add`]'s counts of each interval:
+    /// ends on, one ulp beside, within and beyond the nearness tolerance of the k values,
+    /// between them, beyond all of them, infinite and NaN; open and closed ends; empty
+    /// (`never`) and reversed intervals; lanes not taken; even ranges (17-digit linspace
+    /// points, where the lanes count most) and lists that are not.
+    #[test]
+    fn a_block_of_intervals_counts_as_each_interval_does() {
+        let linspace = |a: f64, b: f64, n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                .collect()
+        };
+        let lists = [
+            linspace(200.0, 6000.0, 64),
+            linspace(0.3, 1.5, 7),
+            // Evenly spaced to within a fifth of a step: guesses off by one.
+            vec![100.0, 220.0, 300.0, 380.0, 500.0, 600.0, 720.0, 800.0],
+            vec![200.0, 300.0, 1000.0, 1001.0, 6000.0],
+            vec![42.0],
+        ];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for ks in &lists {
+            let mut ends = vec![f64::NEG_INFINITY, f64::INFINITY, f64::NAN, 0.0, -5.0, 1e12];
+            for &k in ks {
+                ends.extend([
+                    k,
+                    k.next_up(),
+                    k.next_down(),
+                    k * (1.0 + 3e-10),
+                    k * (1.0 - 3e-10),
+                ]);
+                ends.extend([k * (1.0 + 3e-9), k * (1.0 - 3e-9), k + 17.3, 0.5 * k]);
+            }
+            let (mut left_over, mut taken) = (0, 0);
+            for round in 0..400 {
+                let mut lanes = KLanes {
+                    lo: [0.0; LANES],
+                    lo_strict: [0.0; LANES],
+                    hi: [0.0; LANES],
+                    hi_strict: [0.0; LANES],
+                    never: [0.0; LANES],
+                };
+                let (mut weight, mut take) = ([0u64; LANES], [0u64; LANES]);
+                for j in 0..LANES {
+                    let mut pick = || ends[(next() % ends.len() as u64) as usize];
+                    let (a, b) = (pick(), pick());
+                    // Mostly ordered ends; some reversed.
+                    let (lo, hi) = if next() % 8 == 0 || a.is_nan() || b.is_nan() {
+                        (a, b)
+                    } else {
+                        (a.min(b), a.max(b))
+                    };
+                    lanes.lo[j] = lo;
+                    lanes.hi[j] = hi;
+                    lanes.lo_strict[j] = (next() % 2) as f64;
+                    lanes.hi_strict[j] = (next() % 2) as f64;
+                    lanes.never[j] = f64::from(next() % 16 == 0);
+                    weight[j] = 1 + next() % 2;
+                    take[j] = u64::from(next() % 8 != 0);
+                }
+                // The exact test: any fixed answer per lane and k (here from their bits).
+                let exact = |j: usize, k: f64| (k.to_bits() >> 7 ^ j as u64 ^ round) & 1 == 0;
+                let pose_k = |j: usize| KInterval {
+                    lo: if lanes.never[j] != 0.0 {
+                        f64::INFINITY
+                    } else {
+                        lanes.lo[j]
+                    },
+                    lo_strict: lanes.never[j] != 0.0 || lanes.lo_strict[j] != 0.0,
+                    hi: if lanes.never[j] != 0.0 {
+                        f64::NEG_INFINITY
+                    } else {
+                        lanes.hi[j]
+                    },
+                    hi_strict: lanes.never[j] != 0.0 || lanes.hi_strict[j] != 0.0,
+                };
+                let mut each = Counter::new(ks);
+                for j in (0..LANES).filter(|&j| take[j] != 0) {
+                    each.add(pose_k(j), weight[j] as i64, |k| exact(j, k));
+                }
+                let mut block = Counter::new(ks);
+                let left = block.add_lanes(&lanes, &weight, &take);
+                for j in (0..LANES).filter(|&j| left[j] != 0) {
+                    assert!(take[j] != 0, "a lane not taken is left");
+                    block.add(pose_k(j), weight[j] as i64, |k| exact(j, k));
+                }
+                assert_eq!(block.counts(), each.counts(), "{ks:?} round {round}");
+                taken += take.iter().filter(|&&t| t != 0).count();
+                left_over += left.iter().filter(|&&l| l != 0).count();
+            }
+            if Search::of(ks).even.is_some() {
+                // The lanes count intervals of an even range themselves (those with ends clear
+                // of every k value: a quarter of these, most of a sweep's).
+                assert!(
+                    left_over * 10 < taken * 9,
+                    "{ks:?}: {left_over} of {taken} left"
+                );
+            } else {
+                assert_eq!(left_over, taken, "{ks:?}: every lane left where not even");
             }
         }
     }
