@@ -537,23 +537,34 @@ struct RunConstants {
 struct Runs {
     from: [u32; LANES],
     to: [u32; LANES],
+    /// The lane's weight where it counts here, else 0.
+    weight: [i64; LANES],
     left: [u64; LANES],
 }
 
 entries!(run_lanes_body(
     k: &KLanes,
+    weight: &[u64; LANES],
     take: &[u64; LANES],
     c: &RunConstants,
     padded: &[f64],
     out: &mut Runs
 ) => runs_generic, runs_avx512, runs_avx2);
 
-fn run_lanes(k: &KLanes, take: &[u64; LANES], c: &RunConstants, padded: &[f64], out: &mut Runs) {
+fn run_lanes(
+    k: &KLanes,
+    weight: &[u64; LANES],
+    take: &[u64; LANES],
+    c: &RunConstants,
+    padded: &[f64],
+    out: &mut Runs,
+) {
     dispatch!(
         runs_generic,
         runs_avx512,
         runs_avx2,
         k,
+        weight,
         take,
         c,
         padded,
@@ -569,6 +580,7 @@ fn run_lanes(k: &KLanes, take: &[u64; LANES], c: &RunConstants, padded: &[f64], 
 #[inline(always)]
 fn run_lanes_body(
     k: &KLanes,
+    weight: &[u64; LANES],
     take: &[u64; LANES],
     c: &RunConstants,
     padded: &[f64],
@@ -613,6 +625,7 @@ fn run_lanes_body(
         out.from[j] = if count { from } else { 0 };
         // (from ≤ to where both ends are clear of the k values and lo ≤ hi: `max` only guards.)
         out.to[j] = if count { to.max(from) } else { 0 };
+        out.weight[j] = if count { weight[j] as i64 } else { 0 };
         out.left[j] = u64::from(left);
     }
 }
@@ -671,13 +684,14 @@ impl Counter {
         let mut runs = Runs {
             from: [0; LANES],
             to: [0; LANES],
+            weight: [0; LANES],
             left: [0; LANES],
         };
-        run_lanes(k, take, &c, padded, &mut runs);
-        for j in 0..LANES {
-            let w = (weight[j] & take[j].wrapping_neg() & runs.left[j].wrapping_sub(1)) as i64;
-            self.steps[runs.from[j] as usize] += w;
-            self.steps[runs.to[j] as usize] -= w;
+        run_lanes(k, weight, take, &c, padded, &mut runs);
+        let steps = &mut self.steps[..padded.len() - 1];
+        for ((&from, &to), &w) in runs.from.iter().zip(&runs.to).zip(&runs.weight) {
+            steps[from as usize] += w;
+            steps[to as usize] -= w;
         }
         runs.left
     }
