@@ -145,11 +145,10 @@ impl Starts {
             // At most equal to a last held that is not zero (so of the same bits): only a lower
             // index enters.
             if top == last && last != 0.0 {
-                let lower = values
-                    .iter()
-                    .zip(at)
-                    .zip(twin)
-                    .any(|((&v, &a), &t)| nan_low(v) == last && (a.min(t) as usize) < last_at);
+                // (Every lane, no early exit: the loop runs several lanes at a time.)
+                let lower = values.iter().zip(at).zip(twin).fold(false, |any, ((&v, &a), &t)| {
+                    any | ((nan_low(v) == last) & ((a.min(t) as usize) < last_at))
+                });
                 if !lower {
                     return;
                 }
