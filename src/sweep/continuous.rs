@@ -146,9 +146,13 @@ impl Starts {
             // index enters.
             if top == last && last != 0.0 {
                 // (Every lane, no early exit: the loop runs several lanes at a time.)
-                let lower = values.iter().zip(at).zip(twin).fold(false, |any, ((&v, &a), &t)| {
-                    any | ((nan_low(v) == last) & ((a.min(t) as usize) < last_at))
-                });
+                let lower = values
+                    .iter()
+                    .zip(at)
+                    .zip(twin)
+                    .fold(false, |any, ((&v, &a), &t)| {
+                        any | ((nan_low(v) == last) & ((a.min(t) as usize) < last_at))
+                    });
                 if !lower {
                     return;
                 }

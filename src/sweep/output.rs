@@ -464,14 +464,17 @@ fn write(
     let (per, nl) = (plan.per_geometry(), plan.lss.len());
     let opt = optimum(rows, plan.min_height);
     let front = super::rows::pareto_over_space(rows, space, per);
-    // The data files beside the figures (each figure's drawing and encoding is one thread's).
+    // The data files beside the figures (each figure's drawing and encoding is one thread's),
+    // then, where no candidate is feasible, why (it evaluates a candidate again: while the
+    // figures are still drawn).
     let (data, figures) = rayon::join(
-        || -> Result<()> {
+        || -> Result<Option<NoFeasibleDesign>> {
             let csv = space.prefixed_csv(SWEEP_HEADER, rows.iter().map(Row::to_csv), per);
             write_file(&out.file("sweep.csv"), csv.as_bytes())?;
             // One row per (geometry, L_s): the geometry's values before the columns.
             let curve_csv = space.prefixed_text(&super::design::to_csv(curve), nl);
-            write_file(&out.file("design_curve.csv"), curve_csv.as_bytes())
+            write_file(&out.file("design_curve.csv"), curve_csv.as_bytes())?;
+            Ok(opt.is_none().then(|| diagnose(plan, rows)))
         },
         || {
             rayon::join(
@@ -480,7 +483,7 @@ fn write(
             )
         },
     );
-    data?;
+    let no_feasible_design = data?;
     let ((mut plots, mut notes), ()) = (figures.0?, figures.1?);
     plots.push("pareto.png".into());
     let exact = exact_optimum(plan, curve);
@@ -565,7 +568,7 @@ fn write(
                 .into(),
             infeasible: curve_notes,
         },
-        no_feasible_design: opt.is_none().then(|| diagnose(plan, rows)),
+        no_feasible_design,
         pareto_front: Some(front.iter().map(|&i| located(plan, &rows[i], i)).collect()),
         refined,
         plots,
