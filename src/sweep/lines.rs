@@ -877,15 +877,22 @@ impl<'a> LsLines<'a> {
         // The brute force's spring force per unit k (not clamped at the free length) is the
         // intervals' extension but near the free length.
         let clamped: [bool; LANES] = std::array::from_fn(|j| {
-            spring_extension(mech, ls, b.leg[j]) != spring_force(mech, &unit, b.leg[j])
+            live[j] && spring_extension(mech, ls, b.leg[j]) != spring_force(mech, &unit, b.leg[j])
         });
         let take: [u64; LANES] = std::array::from_fn(|j| u64::from(live[j] & !clamped[j]));
         let [pk, rest] = b.k_lanes();
         let reach_left = self.reach.add_lanes(rest, weight, &take);
         let feas_left = self.feas.add_lanes(pk, weight, &take);
+        // Mostly every lane is counted by now (one loop over the lanes to say so).
+        let rest_to_do = (0..LANES).fold(0, |any, j| {
+            any | reach_left[j] | feas_left[j] | u64::from(clamped[j])
+        });
+        if rest_to_do == 0 {
+            return;
+        }
         for j in 0..b.len() {
             let w = weight[j] as i64;
-            if live[j] && clamped[j] {
+            if clamped[j] {
                 self.count_clamped(b, j, w);
             }
             if reach_left[j] | feas_left[j] == 0 {
