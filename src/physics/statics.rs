@@ -623,13 +623,13 @@ pub struct KConstants {
 
 impl KConstants {
     pub fn of(mech: &Mechanism, ls: f64, req: &Requirements) -> KConstants {
-        let design = Design { k: 1.0, ls };
         let free = ls + mech.rod_length;
+        let (leg_from, leg_to) = spring_range(mech, &Design { k: 1.0, ls });
         KConstants {
             free,
-            free_from: free * (1.0 - FREE_TOL),
-            leg_from: design.leg_min(mech) * (1.0 - LIMIT_TOL),
-            leg_to: design.leg_max(mech) * (1.0 + LIMIT_TOL),
+            free_from: free_from(free),
+            leg_from,
+            leg_to,
             accel: req.accel.value,
             fmin: req.fmin,
             fmax: req.fmax,
@@ -799,11 +799,16 @@ pub const FREE_TOL: f64 = 1e-12;
 #[inline]
 pub fn spring_extension(mech: &Mechanism, ls: f64, leg: f64) -> f64 {
     let free = ls + mech.rod_length;
-    free_extension(free, free * (1.0 - FREE_TOL), leg)
+    free_extension(free, free_from(free), leg)
 }
 
-/// [`spring_extension`] from the free leg length `free` = L_s + S and `free_from` = `free`
-/// (1 − [`FREE_TOL`]).
+/// The leg length from which the spring counts as free: `free` = L_s + S times 1 − [`FREE_TOL`].
+#[inline(always)]
+fn free_from(free: f64) -> f64 {
+    free * (1.0 - FREE_TOL)
+}
+
+/// [`spring_extension`] from the free leg length `free` = L_s + S and [`free_from`]'s.
 #[inline(always)]
 fn free_extension(free: f64, free_from: f64, leg: f64) -> f64 {
     if leg >= free_from {
@@ -817,8 +822,18 @@ fn free_extension(free: f64, free_from: f64, leg: f64) -> f64 {
 /// WGSL twin: `in_spring_range` in `shaders/common.wgsl`.
 #[inline]
 pub fn in_spring_range(mech: &Mechanism, design: &Design, leg: f64) -> bool {
-    leg >= design.leg_min(mech) * (1.0 - LIMIT_TOL)
-        && leg <= design.leg_max(mech) * (1.0 + LIMIT_TOL)
+    let (from, to) = spring_range(mech, design);
+    leg >= from && leg <= to
+}
+
+/// The least and the largest leg length [`in_spring_range`] lets pass (p_min and p_max with the
+/// boundary rule).
+#[inline]
+pub fn spring_range(mech: &Mechanism, design: &Design) -> (f64, f64) {
+    (
+        design.leg_min(mech) * (1.0 - LIMIT_TOL),
+        design.leg_max(mech) * (1.0 + LIMIT_TOL),
+    )
 }
 
 /// Swing limit: z / |p| ≥ cos(limit), with the boundary rule of [`LIMIT_TOL`].
