@@ -29,6 +29,8 @@ pub mod request;
 pub mod schema;
 mod simd;
 pub mod sweep;
+#[cfg(test)]
+mod testing;
 pub mod threads;
 pub mod traj;
 pub mod ui;

@@ -153,13 +153,8 @@ mod tests {
                 format!("{v:e}")
             }
         }
-        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
+        let mut rng = crate::testing::XorShift::new(0x9E37_79B9_7F4A_7C15);
+        let mut next = || rng.next_u64();
         assert_eq!(
             super::num(2621015684861.0 + 1.0 / 32.0),
             "2621015684861.0313"

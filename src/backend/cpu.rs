@@ -427,13 +427,8 @@ mod tests {
     #[test]
     fn block_reduction_equals_the_scalar_fold() {
         let mech = Mechanism::default();
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut r = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::testing::XorShift::new(0x2545_f491_4f6c_dd1d);
+        let mut r = || rng.uniform(0.0, 1.0);
         let mut points: Vec<Vec3> = (0..5000)
             .map(|_| Vec3::new(r() - 0.5, r() - 0.5, 1.3 * r() - 0.1))
             .collect();

@@ -246,33 +246,31 @@ impl KBounds {
 mod tests {
     use super::*;
     use crate::physics::PoseK;
+    use crate::testing::XorShift;
+
+    /// A pose's interval from a few levels of each end, so that folds tie often.
+    fn draw(rng: &mut XorShift) -> PoseK {
+        PoseK {
+            lo: [0.0, 1.0, 2.0, 3.0][rng.below(4) as usize],
+            lo_strict: rng.below(2) == 0,
+            hi: [3.0, 4.0, f64::INFINITY][rng.below(3) as usize],
+            hi_strict: rng.below(2) == 0,
+            never: rng.below(20) == 0,
+        }
+    }
 
     /// Folding the poses in order and merging folds of any split give the same bounds and
     /// the same indices, ties included (values drawn from a few levels so they tie often).
     #[test]
     fn k_bounds_do_not_depend_on_the_split() {
-        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        let mut next = |m: u64| {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x % m
-        };
+        let mut rng = XorShift::new(0x2545_F491_4F6C_DD1D);
         for _ in 0..200 {
-            let poses: Vec<PoseK> = (0..40)
-                .map(|_| PoseK {
-                    lo: [0.0, 1.0, 2.0, 3.0][next(4) as usize],
-                    lo_strict: next(2) == 0,
-                    hi: [3.0, 4.0, f64::INFINITY][next(3) as usize],
-                    hi_strict: next(2) == 0,
-                    never: next(20) == 0,
-                })
-                .collect();
+            let poses: Vec<PoseK> = (0..40).map(|_| draw(&mut rng)).collect();
             let whole = poses
                 .iter()
                 .enumerate()
                 .fold(KBounds::default(), |a, (j, k)| a.fold(k, j as u32));
-            let cut = next(41) as usize;
+            let cut = rng.below(41) as usize;
             let part = |r: std::ops::Range<usize>| {
                 r.fold(KBounds::default(), |a, j| a.fold(&poses[j], j as u32))
             };
@@ -285,25 +283,13 @@ mod tests {
     /// count; and it says yes for some poses of every draw (the test tests something).
     #[test]
     fn may_change_is_false_only_where_a_fold_changes_nothing_but_the_count() {
-        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut next = |m: u64| {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x % m
-        };
+        let mut rng = XorShift::new(0x9E37_79B9_7F4A_7C15);
         let (mut skipped, mut kept) = (0, 0);
         for _ in 0..500 {
             let mut kb = KBounds::default();
             for _ in 0..30 {
-                let k = PoseK {
-                    lo: [0.0, 1.0, 2.0, 3.0][next(4) as usize],
-                    lo_strict: next(2) == 0,
-                    hi: [3.0, 4.0, f64::INFINITY][next(3) as usize],
-                    hi_strict: next(2) == 0,
-                    never: next(20) == 0,
-                };
-                let at = next(40) as u32;
+                let k = draw(&mut rng);
+                let at = rng.below(40) as u32;
                 let folded = kb.fold(&k, at);
                 if kb.may_change(&k) {
                     kept += 1;

@@ -1044,6 +1044,14 @@ pub fn rows_for_ls(plan: &SweepPlan, ls: f64, task: &TaskPoses, height: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::XorShift;
+
+    /// n evenly spaced values from a to b, as a linspace computes them (17-digit points).
+    fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
 
     /// A k value beside both ends of a narrow interval, on its upper end only, is decided by
     /// the exact test (it was passed over once the lower end had listed it, not being on that
@@ -1083,11 +1091,6 @@ mod tests {
     /// values of even ranges (17-digit linspace points), uneven lists and one value.
     #[test]
     fn search_by_spacing_is_partition_point() {
-        let linspace = |a: f64, b: f64, n: usize| -> Vec<f64> {
-            (0..n)
-                .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
-                .collect()
-        };
         let lists = [
             linspace(200.0, 6000.0, 64),
             linspace(0.3, 1.5, 7),
@@ -1122,11 +1125,6 @@ mod tests {
     /// points, where the lanes count most) and lists that are not.
     #[test]
     fn a_block_of_intervals_counts_as_each_interval_does() {
-        let linspace = |a: f64, b: f64, n: usize| -> Vec<f64> {
-            (0..n)
-                .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
-                .collect()
-        };
         let lists = [
             linspace(200.0, 6000.0, 64),
             linspace(0.3, 1.5, 7),
@@ -1135,13 +1133,8 @@ mod tests {
             vec![200.0, 300.0, 1000.0, 1001.0, 6000.0],
             vec![42.0],
         ];
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut rng = XorShift::new(0x9e37_79b9_7f4a_7c15);
+        let mut next = move || rng.next_u64();
         for ks in &lists {
             let mut ends = vec![f64::NEG_INFINITY, f64::INFINITY, f64::NAN, 0.0, -5.0, 1e12];
             for &k in ks {

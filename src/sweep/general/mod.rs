@@ -670,13 +670,8 @@ mod tests {
     /// queries exactly at vertices included), and the interval counts against a direct count.
     #[test]
     fn envelope_and_intervals_equal_the_direct_minimum_and_count() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = |lo: f64, hi: f64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::testing::XorShift::new(0x2545_f491_4f6c_dd1d);
+        let mut uniform = |lo: f64, hi: f64| rng.uniform(lo, hi);
         for round in 0..50 {
             let n = 1 + round * 7;
             let lines: Vec<(f64, f64, usize)> = (0..n)
