@@ -202,36 +202,62 @@ fn bound_failure(cfg: &Config, dirs: &Directions, p: &Vec3, lower: bool) -> Find
     }
 }
 
-/// Findings (possibly empty) explaining why the task's masked poses are not all feasible.
-pub fn explain(
-    cfg: &Config,
-    dirs: &Directions,
-    grid: &Poses,
-    red: &CandidateReduction,
-) -> Vec<Finding> {
+/// What [`explain`] reads of a candidate's evaluation over its task: the counts, and each
+/// tension bound with the position where it occurs (`None`: no task point has one).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    pub n_masked: u64,
+    pub n_reachable: u64,
+    pub t_min: (f64, Option<Vec3>),
+    pub t_max: (f64, Option<Vec3>),
+}
+
+impl Outcome {
+    /// A backend's reduction over `grid`, its indices as positions.
+    pub fn of(red: &CandidateReduction, grid: &Poses) -> Outcome {
+        let at = |j: u32| (j != NO_INDEX).then(|| grid.point(j as usize));
+        Outcome {
+            n_masked: red.n_masked,
+            n_reachable: red.n_reachable,
+            t_min: (red.t_min, at(red.t_min_at)),
+            t_max: (red.t_max, at(red.t_max_at)),
+        }
+    }
+}
+
+/// The first of `grid`'s masked positions (in index order) that is not reachable for `cfg`'s
+/// design: [`evaluate`]'s verdict, from the pose terms of a block of positions at a time
+/// ([`TermsBlock`], the same bits as [`pose_terms`]) and the blocks in parallel.
+pub fn first_unreachable(cfg: &Config, grid: &Poses) -> Option<usize> {
+    use rayon::prelude::*;
+    let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+    let robot = RobotTerms::of(mech);
+    let blocks = grid.len().div_ceil(block::LANES);
+    (0..blocks).into_par_iter().find_map_first(|b| {
+        let js = b * block::LANES..((b + 1) * block::LANES).min(grid.len());
+        let points: Vec<Vec3> = js.clone().map(|j| grid.point(j)).collect();
+        let mut terms = block::TermsBlock::default();
+        terms.fill(&robot, &Directions::Exact, &points);
+        js.enumerate().find_map(|(q, j)| {
+            let reachable = evaluate_candidate(mech, design, req, &terms.get(q)).reachable;
+            (grid.masked(j) && !reachable).then_some(j)
+        })
+    })
+}
+
+/// Findings (possibly empty) explaining why the task's masked poses `grid` are not all
+/// feasible, given the candidate's `outcome` over them.
+pub fn explain(cfg: &Config, dirs: &Directions, grid: &Poses, outcome: &Outcome) -> Vec<Finding> {
     let req = &cfg.requirements;
     let mut out = Vec::new();
-    if red.n_masked > red.n_reachable {
-        // The first unreachable task point, searched in parallel (the same point as a scan).
-        use rayon::prelude::*;
-        let first = (0..grid.len()).into_par_iter().find_first(|&j| {
-            grid.masked(j)
-                && !evaluate(
-                    &cfg.mechanism,
-                    &cfg.design,
-                    req,
-                    &Directions::Exact,
-                    &grid.point(j),
-                )
-                .reachable
-        });
-        if let Some(j) = first {
+    if outcome.n_masked > outcome.n_reachable {
+        if let Some(j) = first_unreachable(cfg, grid) {
             let p = grid.point(j);
             out.push(Finding {
                 kind: "unreachable task points".into(),
                 at: v3(&p),
-                count: Some(red.n_masked - red.n_reachable),
-                of: Some(red.n_masked),
+                count: Some(outcome.n_masked - outcome.n_reachable),
+                of: Some(outcome.n_masked),
                 group: None,
                 tension: None,
                 direction: None,
@@ -241,23 +267,92 @@ pub fn explain(
             });
         }
     }
-    if red.t_min_at != NO_INDEX && red.t_min < req.fmin {
-        out.push(bound_failure(
-            cfg,
-            dirs,
-            &grid.point(red.t_min_at as usize),
-            true,
-        ));
+    if let (t, Some(p)) = outcome.t_min {
+        if t < req.fmin {
+            out.push(bound_failure(cfg, dirs, &p, true));
+        }
     }
     if let Some(fmax) = req.fmax {
-        if red.t_max_at != NO_INDEX && red.t_max > fmax {
-            out.push(bound_failure(
-                cfg,
-                dirs,
-                &grid.point(red.t_max_at as usize),
-                false,
-            ));
+        if let (t, Some(p)) = outcome.t_max {
+            if t > fmax {
+                out.push(bound_failure(cfg, dirs, &p, false));
+            }
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Design;
+    use crate::testing::XorShift;
+
+    /// The first masked position [`evaluate`] finds unreachable, one position after another.
+    fn first_unreachable_by_scan(cfg: &Config, grid: &Poses) -> Option<usize> {
+        let (m, d, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
+        (0..grid.len()).find(|&j| {
+            grid.masked(j) && !evaluate(m, d, req, &Directions::Exact, &grid.point(j)).reachable
+        })
+    }
+
+    /// The block scan finds the point the position-by-position scan finds: over positions in
+    /// and around the workspace, on the spring's limits |p| = p_min and p_max to the bit, at
+    /// the winch points and the base centre (singular), with masks that hide the first ones,
+    /// and for tasks that are all reachable (no point).
+    #[test]
+    fn the_first_unreachable_point_is_the_scans() {
+        let mut rng = XorShift::new(0x5eed_f00d);
+        for case in 0..24 {
+            let cfg = Config {
+                design: Design {
+                    k: rng.uniform(100.0, 6000.0),
+                    ls: rng.uniform(0.3, 1.5),
+                },
+                ..Config::default()
+            };
+            let (m, d) = (&cfg.mechanism, &cfg.design);
+            let (pmin, pmax) = (d.leg_min(m), d.leg_max(m));
+            let winches = winch_points(m);
+            let n = 1 + rng.below(700) as usize;
+            let mut points: Vec<Vec3> = (0..n)
+                .map(|_| match rng.below(5) {
+                    // On the limits' spheres, near the axis: |p| is the limit or next to it.
+                    0 | 1 => {
+                        let r = if rng.below(2) == 0 { pmin } else { pmax };
+                        let e = Vec3::new(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), 1.0);
+                        e * (r / e.norm())
+                    }
+                    2 => winches[rng.below(3) as usize],
+                    _ => Vec3::new(
+                        rng.uniform(-0.3, 0.3),
+                        rng.uniform(-0.3, 0.3),
+                        rng.uniform(0.0, 1.6 * pmax),
+                    ),
+                })
+                .collect();
+            if case % 6 == 0 {
+                points[0] = Vec3::zeros();
+            }
+            // Every third case keeps only the reachable points: nothing to find.
+            if case % 3 == 2 {
+                let (req, dirs) = (&cfg.requirements, &Directions::Exact);
+                points.retain(|p| evaluate(m, d, req, dirs, p).reachable);
+            }
+            let mask: Vec<bool> = (0..points.len())
+                .map(|j| j > n / 3 || rng.below(2) == 0)
+                .collect();
+            for mask in [None, Some(&mask[..])] {
+                let grid = Poses::Points {
+                    points: &points,
+                    mask,
+                };
+                let want = first_unreachable_by_scan(&cfg, &grid);
+                assert_eq!(first_unreachable(&cfg, &grid), want, "case {case}");
+                if case % 3 == 2 {
+                    assert_eq!(want, None, "case {case}");
+                }
+            }
+        }
+    }
 }

@@ -402,7 +402,7 @@ pub fn compute(
         poses: tposes,
     };
     let red: CandidateReduction = be.reduce(&job)?[0];
-    let why = crate::why::explain(cfg, dirs, &tposes, &red);
+    let why = crate::why::explain(cfg, dirs, &tposes, &crate::why::Outcome::of(&red, &tposes));
     let h = task_height(mech, design);
     let task = TaskCylinderResult {
         height_eq11: h,

@@ -95,7 +95,8 @@ pub fn located(plan: &SweepPlan, r: &Row, i: usize) -> Candidate {
     }
 }
 
-/// What holds candidate `r` (index `i` of the whole sweep) back, on its geometry's plan.
+/// What holds candidate `r` (index `i` of the whole sweep) back, on its geometry's plan: its
+/// row's own counts and extremes ([`crate::why::Outcome`]), explained at their positions.
 fn why_at(plan: &SweepPlan, r: &Row, i: usize) -> WhyAtLargest {
     let d = Design { k: r.k, ls: r.ls };
     let cfg = crate::model::Config {
@@ -103,24 +104,19 @@ fn why_at(plan: &SweepPlan, r: &Row, i: usize) -> WhyAtLargest {
         ..plan.cfg.clone()
     };
     let tp = plan.task.poses(&cfg.mechanism, &d, plan.grid);
-    let job = crate::backend::EvalJob {
-        mech: &cfg.mechanism,
-        req: &plan.cfg.requirements,
-        dirs: &plan.dirs,
-        designs: &[d],
-        poses: tp.as_poses(),
+    let found = |v: &crate::vec3::Vec3| (!v.x.is_nan()).then_some(*v);
+    let outcome = crate::why::Outcome {
+        n_masked: r.n_points,
+        n_reachable: r.n_reachable,
+        t_min: (r.t_min, found(&r.at[0])),
+        t_max: (r.t_max, found(&r.at[1])),
     };
-    match crate::backend::cpu::CpuBackend::new().reduce(&job) {
-        Ok(red) => WhyAtLargest::Found {
-            candidate: Box::new(Candidate {
-                geometry: None,
-                ..Candidate::of(r, i)
-            }),
-            findings: crate::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &red[0]),
-        },
-        Err(e) => WhyAtLargest::Failed {
-            error: e.to_string(),
-        },
+    WhyAtLargest {
+        candidate: Box::new(Candidate {
+            geometry: None,
+            ..Candidate::of(r, i)
+        }),
+        findings: crate::why::explain(&cfg, &plan.dirs, &tp.as_poses(), &outcome),
     }
 }
 
@@ -465,8 +461,8 @@ fn write(
     let opt = optimum(rows, plan.min_height);
     let front = super::rows::pareto_over_space(rows, space, per);
     // The data files beside the figures (each figure's drawing and encoding is one thread's),
-    // then, where no candidate is feasible, why (it evaluates a candidate again: while the
-    // figures are still drawn).
+    // then, where no candidate is feasible, why (the task points of one candidate again, and
+    // its unreachable ones sought: while the figures are still drawn).
     let (data, figures) = rayon::join(
         || -> Result<Option<NoFeasibleDesign>> {
             let csv = space.prefixed_csv(SWEEP_HEADER, rows.iter().map(Row::to_csv), per);
@@ -648,7 +644,7 @@ fn report(
                 d.t_max_above_fmax
                     .map_or(String::new(), |n| format!(", {n} have T_max > f_max"))
             ));
-            if let Some(WhyAtLargest::Found { findings, .. }) = &d.why_at_largest_t_min {
+            if let Some(WhyAtLargest { findings, .. }) = &d.why_at_largest_t_min {
                 for f in findings {
                     log.info(format!(
                         "at the candidate with the largest T_min: {}",

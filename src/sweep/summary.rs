@@ -269,15 +269,9 @@ pub struct DesignCurveRecord {
 
 /// The diagnosis at the candidate with the largest T_min when no candidate meets the rule.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum WhyAtLargest {
-    Found {
-        candidate: Box<Candidate>,
-        findings: Vec<crate::why::Finding>,
-    },
-    Failed {
-        error: String,
-    },
+pub struct WhyAtLargest {
+    pub candidate: Box<Candidate>,
+    pub findings: Vec<crate::why::Finding>,
 }
 
 /// Why no candidate meets the rule: how many fail each constraint.
