@@ -630,6 +630,57 @@ fn run_lanes_body(
     }
 }
 
+entries!(every_or_none_body(
+    k: &KLanes,
+    weight: &[u64; LANES],
+    take: &[u64; LANES],
+    bounds: (f64, f64)
+) -> Option<i64> => every_or_none_generic, every_or_none_avx512, every_or_none_avx2);
+
+/// Whether every lane [`run_lanes`] would count holds every k value (both ends beyond
+/// `bounds`, a [`Counter`]'s below and above) or none, and then the weight of those that
+/// hold every one: what `run_lanes` would add at the first run end and take at the last,
+/// with nothing left. In the widest build the CPU runs.
+fn every_or_none(
+    k: &KLanes,
+    weight: &[u64; LANES],
+    take: &[u64; LANES],
+    bounds: (f64, f64),
+) -> Option<i64> {
+    dispatch!(
+        every_or_none_generic,
+        every_or_none_avx512,
+        every_or_none_avx2,
+        k,
+        weight,
+        take,
+        bounds
+    )
+}
+
+/// [`every_or_none`]: [`run_lanes_body`]'s `none` and its ends beyond the bounds, without the
+/// searches, in one loop that vectorises.
+#[inline(always)]
+fn every_or_none_body(
+    k: &KLanes,
+    weight: &[u64; LANES],
+    take: &[u64; LANES],
+    (below, above): (f64, f64),
+) -> Option<i64> {
+    let (mut other, mut every) = (0u64, 0u64);
+    for j in 0..LANES {
+        let never = k.never[j] != 0.0;
+        let lo = if never { f64::INFINITY } else { k.lo[j] };
+        let hi = if never { f64::NEG_INFINITY } else { k.hi[j] };
+        let none = (lo > above) | (hi < below) | (lo > hi);
+        let all = !none & (lo < below) & (hi > above);
+        let counted = take[j] != 0;
+        other |= u64::from(counted & !none & !all);
+        every += if counted & all { weight[j] } else { 0 };
+    }
+    (other == 0).then_some(every as i64)
+}
+
 impl Counter {
     const TOL: f64 = 1e-9;
 
@@ -673,6 +724,13 @@ impl Counter {
         let (Some((k0, per_step)), Some(padded)) = (self.search.even, &self.padded) else {
             return *take;
         };
+        // Mostly every lane's interval holds every k value or none: then no search.
+        let n = padded.len() - 2;
+        if let Some(w) = every_or_none(k, weight, take, (self.below, self.above)) {
+            self.steps[0] += w;
+            self.steps[n] -= w;
+            return [0; LANES];
+        }
         let c = RunConstants {
             below: self.below,
             above: self.above,
@@ -1147,6 +1205,17 @@ mod tests {
                 ]);
                 ends.extend([k * (1.0 + 3e-9), k * (1.0 - 3e-9), k + 17.3, 0.5 * k]);
             }
+            // Ends that put an interval around every k value or beside all of them: every
+            // fourth block has only such intervals (most of a sweep's blocks: no search).
+            let (first, last) = (ks[0], ks[ks.len() - 1]);
+            let outer_lo = [
+                f64::NEG_INFINITY,
+                -5.0,
+                0.0,
+                0.5 * first,
+                first * (1.0 - 3e-9),
+            ];
+            let outer_hi = [f64::INFINITY, 1e12, last * (1.0 + 3e-9), 2.0 * last];
             let (mut left_over, mut taken) = (0, 0);
             for round in 0..400 {
                 let mut lanes = KLanes {
@@ -1158,8 +1227,16 @@ mod tests {
                 };
                 let (mut weight, mut take) = ([0u64; LANES], [0u64; LANES]);
                 for j in 0..LANES {
-                    let mut pick = || ends[(next() % ends.len() as u64) as usize];
-                    let (a, b) = (pick(), pick());
+                    let how = next() % 4;
+                    let mut pick = |from: &[f64]| from[(next() % from.len() as u64) as usize];
+                    let (a, b) = match round % 4 {
+                        3 => match how {
+                            0 => (pick(&outer_hi), pick(&outer_hi)),
+                            1 => (pick(&outer_lo), pick(&outer_lo)),
+                            _ => (pick(&outer_lo), pick(&outer_hi)),
+                        },
+                        _ => (pick(&ends), pick(&ends)),
+                    };
                     // Mostly ordered ends; some reversed.
                     let (lo, hi) = if next() % 8 == 0 || a.is_nan() || b.is_nan() {
                         (a, b)
@@ -1201,6 +1278,9 @@ mod tests {
                     block.add(pose_k(j), weight[j] as i64, |k| exact(j, k));
                 }
                 assert_eq!(block.counts(), each.counts(), "{ks:?} round {round}");
+                if round % 4 == 3 && Search::of(ks).even.is_some() {
+                    assert!(left.iter().all(|&l| l == 0), "{ks:?} round {round}: left");
+                }
                 taken += take.iter().filter(|&&t| t != 0).count();
                 left_over += left.iter().filter(|&&l| l != 0).count();
             }
