@@ -233,16 +233,21 @@ pub fn first_unreachable(cfg: &Config, grid: &Poses) -> Option<usize> {
     let (mech, design, req) = (&cfg.mechanism, &cfg.design, &cfg.requirements);
     let robot = RobotTerms::of(mech);
     let blocks = grid.len().div_ceil(block::LANES);
-    (0..blocks).into_par_iter().find_map_first(|b| {
-        let js = b * block::LANES..((b + 1) * block::LANES).min(grid.len());
-        let points: Vec<Vec3> = js.clone().map(|j| grid.point(j)).collect();
-        let mut terms = block::TermsBlock::default();
-        terms.fill(&robot, &Directions::Exact, &points);
-        js.enumerate().find_map(|(q, j)| {
-            let reachable = evaluate_candidate(mech, design, req, &terms.get(q)).reachable;
-            (grid.masked(j) && !reachable).then_some(j)
+    // One block and one list of positions per task of the pool, not per block.
+    let scratch = || (Box::<block::TermsBlock>::default(), Vec::with_capacity(block::LANES));
+    (0..blocks)
+        .into_par_iter()
+        .map_init(scratch, |(terms, points), b| {
+            let js = b * block::LANES..((b + 1) * block::LANES).min(grid.len());
+            points.clear();
+            points.extend(js.clone().map(|j| grid.point(j)));
+            terms.fill(&robot, &Directions::Exact, points);
+            js.enumerate().find_map(|(q, j)| {
+                let reachable = evaluate_candidate(mech, design, req, &terms.get(q)).reachable;
+                (grid.masked(j) && !reachable).then_some(j)
+            })
         })
-    })
+        .find_map_first(|j| j)
 }
 
 /// Findings (possibly empty) explaining why the task's masked poses `grid` are not all
