@@ -234,7 +234,12 @@ pub fn first_unreachable(cfg: &Config, grid: &Poses) -> Option<usize> {
     let robot = RobotTerms::of(mech);
     let blocks = grid.len().div_ceil(block::LANES);
     // One block and one list of positions per task of the pool, not per block.
-    let scratch = || (Box::<block::TermsBlock>::default(), Vec::with_capacity(block::LANES));
+    let scratch = || {
+        (
+            Box::<block::TermsBlock>::default(),
+            Vec::with_capacity(block::LANES),
+        )
+    };
     (0..blocks)
         .into_par_iter()
         .map_init(scratch, |(terms, points), b| {

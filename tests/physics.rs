@@ -340,3 +340,88 @@ fn singular_poses_are_flagged_never_returned_as_numbers() {
         r.norm()
     );
 }
+
+/// The singularity rule in its order (|p|, then every ρ_i, then det U; NaN fails each test)
+/// on values on, beside and across the thresholds, and NaN in every place.
+#[test]
+fn the_singularity_rule_goes_in_order_and_fails_nan() {
+    let in_order = |leg: f64, len: &[f64; 3], det: f64| {
+        if leg.is_nan() || leg < LENGTH_EPS {
+            Some(Singularity::LegZero)
+        } else if len.iter().any(|&l| l.is_nan() || l < LENGTH_EPS) {
+            Some(Singularity::AtWinch)
+        } else if det.is_nan() || det.abs() < DET_EPS {
+            Some(Singularity::Coplanar)
+        } else {
+            None
+        }
+    };
+    let e = LENGTH_EPS;
+    let lengths = [
+        f64::NAN,
+        -1.0,
+        0.0,
+        e.next_down(),
+        e,
+        e.next_up(),
+        0.3,
+        f64::INFINITY,
+    ];
+    let d = DET_EPS;
+    let dets = [
+        f64::NAN,
+        -1.0,
+        -d,
+        (-d).next_up(),
+        0.0,
+        -0.0,
+        d.next_down(),
+        d,
+        2.0,
+    ];
+    let mut seen = std::collections::HashSet::new();
+    for &leg in &lengths {
+        for (x, &a) in lengths.iter().enumerate() {
+            for &b in &lengths[x % 3..] {
+                for &c in &lengths[(x + 2) % 5..] {
+                    for len in [[a, b, c], [c, a, b], [b, c, a]] {
+                        for &det in &dets {
+                            let want = in_order(leg, &len, det);
+                            assert_eq!(singularity(leg, &len, det), want, "{leg} {len:?} {det}");
+                            seen.insert(format!("{want:?}"));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(seen.len(), 4, "every outcome: {seen:?}");
+}
+
+/// Over every direction a pose's −lo is its hi to the bit, so its terms' two reciprocal rates
+/// are one number: `inv_lo` is the reciprocal rate of −lo as defined, at regular, singular
+/// and far positions.
+#[test]
+fn the_exact_directions_reciprocal_rates_are_those_of_minus_lo_and_hi() {
+    let (mut mech, _, _) = setup();
+    let mut rng = Rng::new(7);
+    for case in 0..4000 {
+        mech.mass = [1.0, 0.37, 1e-6, 1e9][case % 4];
+        let winches = winch_points(&mech);
+        let p = match case % 5 {
+            0 => winches[case % 3],
+            1 => Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.0),
+            _ => Vec3::new(
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-0.5, 2.0),
+            ),
+        };
+        let t = pose_terms(&mech, &winches, &Directions::Exact, &p);
+        for i in 0..3 {
+            let want = reciprocal_rate(-t.lo[i]);
+            assert_eq!(t.inv_lo[i].to_bits(), want.to_bits(), "{p} group {i}");
+            assert_eq!(t.inv_hi[i].to_bits(), reciprocal_rate(t.hi[i]).to_bits());
+        }
+    }
+}

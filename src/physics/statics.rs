@@ -79,14 +79,17 @@ pub fn inverse_rows(rho: &[Vec3; 3], len: &[f64; 3]) -> ([Vec3; 3], f64) {
 /// WGSL twin: `singularity` in `shaders/common.wgsl`.
 #[inline]
 pub fn singularity(leg: f64, len: &[f64; 3], det_u: f64) -> Option<Singularity> {
-    if leg.is_nan() || leg < LENGTH_EPS {
-        Some(Singularity::LegZero)
-    } else if len.iter().any(|&l| l.is_nan() || l < LENGTH_EPS) {
-        Some(Singularity::AtWinch)
-    } else if det_u.is_nan() || det_u.abs() < DET_EPS {
-        Some(Singularity::Coplanar)
-    } else {
-        None
+    // Each test fails for NaN. Selects, last rule first, not branches: a loop over positions
+    // runs the rule several at a time (`block::TermsBlock::fill`).
+    let short = |l: f64| !(l >= LENGTH_EPS);
+    let at_winch = short(len[0]) | short(len[1]) | short(len[2]);
+    let rule = if !(det_u.abs() >= DET_EPS) { 2u8 } else { 3 };
+    let rule = if at_winch { 1 } else { rule };
+    match if short(leg) { 0 } else { rule } {
+        0 => Some(Singularity::LegZero),
+        1 => Some(Singularity::AtWinch),
+        2 => Some(Singularity::Coplanar),
+        _ => None,
     }
 }
 
@@ -295,6 +298,13 @@ impl RobotTerms {
         };
         let lo = support.lo.map(|v| m * v);
         let hi = support.hi.map(|v| m * v);
+        let inv_hi = hi.map(reciprocal_rate);
+        // Over every direction lo = m (−|w|) = −hi to the bit (IEEE products are symmetric in
+        // sign), so −lo's reciprocal rate is hi's (NaN's too: 0).
+        let inv_lo = match dirs {
+            Directions::Exact => inv_hi,
+            Directions::Sampled(_) => lo.map(|v| reciprocal_rate(-v)),
+        };
         PoseTerms {
             leg: geom.leg,
             len: geom.len,
@@ -302,8 +312,8 @@ impl RobotTerms {
             weight: [m * w[0].dot(&g), m * w[1].dot(&g), m * w[2].dot(&g)],
             lo,
             hi,
-            inv_lo: lo.map(|v| reciprocal_rate(-v)),
-            inv_hi: hi.map(reciprocal_rate),
+            inv_lo,
+            inv_hi,
             swing_ok: swing_cos(&geom.p, geom.leg) >= self.swing_floor,
             singular: geom.singular,
         }
