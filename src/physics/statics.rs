@@ -79,11 +79,14 @@ pub fn inverse_rows(rho: &[Vec3; 3], len: &[f64; 3]) -> ([Vec3; 3], f64) {
 /// WGSL twin: `singularity` in `shaders/common.wgsl`.
 #[inline]
 pub fn singularity(leg: f64, len: &[f64; 3], det_u: f64) -> Option<Singularity> {
-    // Each test fails for NaN. Selects, last rule first, not branches: a loop over positions
-    // runs the rule several at a time (`block::TermsBlock::fill`).
-    let short = |l: f64| !(l >= LENGTH_EPS);
+    // Selects, last rule first, not branches: a loop over positions runs the rule several at
+    // a time (`block::TermsBlock::fill`). Each test is one comparison NaN fails: `!(x ≥ ε)`
+    // is `x < ε or NaN` (is_nan | < compiles to two).
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    let below = |x: f64, eps: f64| !(x >= eps);
+    let short = |l: f64| below(l, LENGTH_EPS);
     let at_winch = short(len[0]) | short(len[1]) | short(len[2]);
-    let rule = if !(det_u.abs() >= DET_EPS) { 2u8 } else { 3 };
+    let rule = if below(det_u.abs(), DET_EPS) { 2u8 } else { 3 };
     let rule = if at_winch { 1 } else { rule };
     match if short(leg) { 0 } else { rule } {
         0 => Some(Singularity::LegZero),
