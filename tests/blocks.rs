@@ -193,7 +193,7 @@ fn streamed_starts_equal_a_sort_of_every_value() {
         let want: Vec<(u64, usize)> = order.iter().take(8).map(|&i| (v(i).to_bits(), i)).collect();
         assert_eq!(best_bits(&s), want, "{n} values");
         let points: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
-        let (a, b) = (s.first_max(&points), sup_of_values(&points, &values));
+        let (a, b) = (s.first_max(&|i| points[i]), sup_of_values(&points, &values));
         assert_eq!(max_bits(a), max_bits(b));
         // The same values a block at a time (blocks of uneven sizes, as a task's last block).
         let mut blocks = Starts::default();
@@ -207,7 +207,7 @@ fn streamed_starts_equal_a_sort_of_every_value() {
             base = end;
         }
         assert_eq!(best_bits(&blocks), want, "{n} values in blocks");
-        assert_eq!(max_bits(blocks.first_max(&points)), max_bits(b));
+        assert_eq!(max_bits(blocks.first_max(&|i| points[i])), max_bits(b));
         // In any order (a pass over one of each pair of mirror images pushes each pair's second
         // point early): ties go by index, not by arrival.
         let order = shuffled(n, &mut rng);
@@ -215,7 +215,7 @@ fn streamed_starts_equal_a_sort_of_every_value() {
         let picked: Vec<f64> = order.iter().map(|&i| values[i]).collect();
         any_order.push_block(&picked, order.iter().copied());
         assert_eq!(best_bits(&any_order), want, "{n} values in any order");
-        assert_eq!(max_bits(any_order.first_max(&points)), max_bits(b));
+        assert_eq!(max_bits(any_order.first_max(&|i| points[i])), max_bits(b));
     }
     // +0 after eight −0: equal as floats, above them in total order, so it enters.
     let mut values = vec![-0.0; 8];
@@ -299,8 +299,8 @@ fn the_pass_takes_one_point_of_each_pair_of_images() {
     for grid in [8usize, 9, 41] {
         let task =
             TaskSpec::Inscribed { height: None }.poses(&mech, &Design { k: 1.0, ls: 0.7 }, grid);
-        let n = task.points.len();
-        let on_plane = task.points.iter().filter(|p| p.y == 0.0).count();
+        let n = task.len();
+        let on_plane = task.points().iter().filter(|p| p.y == 0.0).count();
         assert_eq!(
             PassPoints::of(&task, &robot, &Directions::Exact).len(),
             (n + on_plane) / 2
@@ -312,7 +312,7 @@ fn the_pass_takes_one_point_of_each_pair_of_images() {
             "grid {grid}"
         );
         // Points with no known symmetry are passed over whole.
-        let plain = wsmap::sweep::task::TaskPoses::of(task.points.clone());
+        let plain = wsmap::sweep::task::TaskPoses::of(task.points().to_vec());
         assert_eq!(
             PassPoints::of(&plain, &robot, &Directions::Exact).len(),
             n,
@@ -375,8 +375,8 @@ fn starts_of_pairs_are_the_starts_of_every_point() {
             assert_eq!(best_bits(&got), best_bits(&want), "{n} values");
             let points: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
             assert_eq!(
-                max_bits(got.first_max(&points)),
-                max_bits(want.first_max(&points)),
+                max_bits(got.first_max(&|i| points[i])),
+                max_bits(want.first_max(&|i| points[i])),
                 "{n} values: the first largest"
             );
         }

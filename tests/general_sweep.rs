@@ -104,7 +104,7 @@ fn design_curve_matches_bisection_and_the_peak_is_a_peak() {
         let mut points = p
             .task
             .poses(&cfg.mechanism, &Design { k: 1.0, ls: c.ls }, 10)
-            .points;
+            .into_points();
         let n_task = points.len();
         let mut rng = common::Rng::new(23);
         for _ in 0..20_000 {

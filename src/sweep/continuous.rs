@@ -49,7 +49,7 @@ pub fn refine(
     values: &[f64],
     f: &(dyn Fn(&Vec3) -> f64 + Sync),
 ) -> Option<Attained> {
-    refine_from(c, n, points, &Starts::of_values(values), f)
+    refine_from(c, n, &|i| points[i], &Starts::of_values(values), f)
 }
 
 /// What the task points say of one value before any search: its [`STARTS`] largest (best
@@ -171,27 +171,28 @@ impl Starts {
         &self.best
     }
 
-    /// The first largest value and its point ([`sup_of_values`]); None without points.
-    pub fn first_max(&self, points: &[Vec3]) -> Option<Attained> {
+    /// The first largest value and its point (`point` of its index: [`sup_of_values`]); None
+    /// without points.
+    pub fn first_max(&self, point: &dyn Fn(usize) -> Vec3) -> Option<Attained> {
         self.first_max.map(|(value, i)| Attained {
             value,
-            at: points[i],
+            at: point(i),
         })
     }
 }
 
-/// [`refine`] from the points' [`Starts`].
+/// [`refine`] from the points' [`Starts`], the points by index `point`.
 pub fn refine_from(
     c: &Cylinder,
     n: usize,
-    points: &[Vec3],
+    point: &(dyn Fn(usize) -> Vec3 + Sync),
     starts: &Starts,
     f: &(dyn Fn(&Vec3) -> f64 + Sync),
 ) -> Option<Attained> {
     let &(value, i0) = starts.best.first()?;
     let best = Attained {
         value,
-        at: points[i0],
+        at: point(i0),
     };
     if best.value == f64::INFINITY {
         return Some(best);
@@ -199,7 +200,7 @@ pub fn refine_from(
     let climbs: Vec<Attained> = starts
         .best
         .par_iter()
-        .map(|&(_, i)| climb(c, n, points[i], f))
+        .map(|&(_, i)| climb(c, n, point(i), f))
         .collect();
     Some(
         climbs

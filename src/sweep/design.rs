@@ -333,16 +333,17 @@ pub fn curve(plan: &SweepPlan, be: &mut dyn Backend) -> Result<Vec<CurvePoint>> 
 fn sup_over_task(
     plan: &SweepPlan,
     ls: f64,
-    points: &[Vec3],
+    task: &TaskPoses,
     known: Option<&Starts>,
     f: &(dyn Fn(&Vec3) -> f64 + Sync),
 ) -> Option<Attained> {
     let d0 = Design { k: 1.0, ls };
+    let point = |j: usize| task.point(j);
     match (plan.task.cylinder(&plan.cfg.mechanism, &d0), known) {
-        (Some(c), Some(s)) => refine_from(&c, plan.grid, points, s, f),
-        (Some(c), None) => sup_over_cylinder(&c, plan.grid, points, f),
-        (None, Some(s)) => s.first_max(points),
-        (None, None) => sup_over_points(points, f),
+        (Some(c), Some(s)) => refine_from(&c, plan.grid, &point, s, f),
+        (Some(c), None) => sup_over_cylinder(&c, plan.grid, task.points(), f),
+        (None, Some(s)) => s.first_max(&point),
+        (None, None) => sup_over_points(task.points(), f),
     }
 }
 
@@ -353,7 +354,7 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     let d0 = Design { k: 1.0, ls };
     let (tp, task_height) = plan.task_at(&d0);
     let reduced = points_k_min(plan, be, ls, &tp)?;
-    Ok(point_over(plan, ls, &tp.points, task_height, reduced, None))
+    Ok(point_over(plan, ls, &tp, task_height, reduced, None))
 }
 
 /// [`point`] gathered one task point at a time in the sweep's single pass over the points
@@ -499,7 +500,13 @@ impl CurvePass {
     }
 
     /// The curve point at `ls` over the task `points` (those [`CurvePass::add_block`] saw).
-    pub fn point(self, plan: &SweepPlan, ls: f64, points: &[Vec3], task_height: f64) -> CurvePoint {
+    pub fn point(
+        self,
+        plan: &SweepPlan,
+        ls: f64,
+        task: &TaskPoses,
+        task_height: f64,
+    ) -> CurvePoint {
         let kb = self.kb;
         let k_min_points = if kb.never_at != NO_INDEX {
             f64::NAN
@@ -509,7 +516,7 @@ impl CurvePass {
         point_over(
             plan,
             ls,
-            points,
+            task,
             task_height,
             (k_min_points, kb.n_masked),
             Some(&self),
@@ -517,12 +524,12 @@ impl CurvePass {
     }
 }
 
-/// The curve point at `ls` over the task `points` with the points' reduction `reduced`
+/// The curve point at `ls` over the task `task` with the points' reduction `reduced`
 /// (k_min_points and the number of points) and, when `known`, the points' terms.
 fn point_over(
     plan: &SweepPlan,
     ls: f64,
-    points: &[Vec3],
+    task: &TaskPoses,
     task_height: f64,
     (k_min_points, n): (f64, u64),
     known: Option<&CurvePass>,
@@ -550,7 +557,7 @@ fn point_over(
     let lo_of = |b: &crate::physics::PoseK| if b.never { f64::INFINITY } else { b.lo };
     let lo = |p: &Vec3| lo_of(&bounds(p));
     // The points' values from what is known (None: the searches evaluate them too).
-    let Some(k_lo) = sup_over_task(plan, ls, points, known.map(|k| &k.lo), &lo) else {
+    let Some(k_lo) = sup_over_task(plan, ls, task, known.map(|k| &k.lo), &lo) else {
         pt.reason = "the task has no points".into();
         return pt;
     };
@@ -561,7 +568,7 @@ fn point_over(
         return pt;
     }
     let neg_hi = |p: &Vec3| -bounds(p).hi;
-    let k_hi = sup_over_task(plan, ls, points, known.map(|k| &k.neg_hi), &neg_hi).expect("points");
+    let k_hi = sup_over_task(plan, ls, task, known.map(|k| &k.neg_hi), &neg_hi).expect("points");
     let (k_min, k_max) = (k_lo.value, -k_hi.value);
     let (lo_strict, hi_strict) = (bounds(&k_lo.at).lo_strict, bounds(&k_hi.at).hi_strict);
     let why_lo = pose_reasons(plan, ls, &k_lo.at).lo_why;
@@ -591,8 +598,8 @@ fn point_over(
     };
     let at_k = known.and_then(|k| k.at_k(plan, ls, k_min));
     let (known_t_max, known_t_min) = (at_k.as_ref().map(|s| &s.0), at_k.as_ref().map(|s| &s.1));
-    let t_max = sup_over_task(plan, ls, points, known_t_max, &|p| eval(p).t_max).expect("points");
-    let t_min = sup_over_task(plan, ls, points, known_t_min, &|p| -eval(p).t_min).expect("points");
+    let t_max = sup_over_task(plan, ls, task, known_t_max, &|p| eval(p).t_max).expect("points");
+    let t_min = sup_over_task(plan, ls, task, known_t_min, &|p| -eval(p).t_min).expect("points");
     let xyz = |p: &Vec3| [p.x, p.y, p.z];
     pt.k_min = k_min;
     pt.k_max = k_max;

@@ -996,9 +996,10 @@ impl<'a> LsLines<'a> {
         self.feas.add(f, weight, |k| flags(k).1);
     }
 
-    /// The rows (in the plan's k order) over the task `poses` (those [`LsLines::add_block`]
-    /// saw), or `None` when a term is not linear in k (use the brute force then).
-    pub fn rows(self, poses: &crate::backend::Poses, height: f64) -> Option<Vec<Row>> {
+    /// The rows (in the plan's k order) over the task whose positions by index are `point`
+    /// (those [`LsLines::add_block`] saw), or `None` when a term is not linear in k (use the
+    /// brute force then).
+    pub fn rows(self, point: &dyn Fn(usize) -> Vec3, height: f64) -> Option<Vec<Row>> {
         if self.nonlinear {
             return None;
         }
@@ -1011,7 +1012,7 @@ impl<'a> LsLines<'a> {
         // The brute force's values at the chosen poses (their terms again: the same bits).
         let robot = RobotTerms::of(mech);
         let eval = |j: u32, k: f64| {
-            let t = robot.at(&plan.dirs, &poses.point(j as usize));
+            let t = robot.at(&plan.dirs, &point(j as usize));
             let fk = spring_force(mech, &Design { k, ls }, t.leg);
             candidate_tensions::<true>(
                 fk, t.share, t.weight, t.lo, t.hi, t.inv_lo, t.inv_hi, a, fmin, fmax,
@@ -1021,7 +1022,7 @@ impl<'a> LsLines<'a> {
             if j == NO_INDEX {
                 Vec3::repeat(f64::NAN)
             } else {
-                poses.point(j as usize)
+                point(j as usize)
             }
         };
         let mut rows: Vec<Option<Row>> = vec![None; sorted.len()];
@@ -1096,7 +1097,7 @@ pub fn rows_for_ls(plan: &SweepPlan, ls: f64, task: &TaskPoses, height: f64) -> 
     pass.for_each_block(&robot, &plan.dirs, (mech, ls, req), |at, twin, b| {
         lines.add_block(at, twin, b)
     });
-    lines.rows(&task.as_poses(), height)
+    lines.rows(&|j| task.point(j), height)
 }
 
 #[cfg(test)]

@@ -615,7 +615,7 @@ fn brute_rows(
             poses: tasks[i].0.as_poses(),
         };
         let (shared, own): (Vec<usize>, Vec<usize>) =
-            (0..subs.len()).partition(|&i| tasks[i].0.points == tasks[0].0.points);
+            (0..subs.len()).partition(|&i| tasks[i].0.points() == tasks[0].0.points());
         let jobs: Vec<EvalJob> = shared.iter().map(|&i| job(i)).collect();
         let mut reds: Vec<(usize, Vec<backend::reduce::CandidateReduction>)> = shared
             .iter()

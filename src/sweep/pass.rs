@@ -91,10 +91,10 @@ fn one_ls(plan: &SweepPlan, ls: f64) -> (Option<Vec<Row>>, CurvePoint, Spent) {
         lines.add_block(at, twin, b);
         curve.add_block(at, twin, b);
     });
-    let rows = lines.rows(&tp.as_poses(), height);
+    let rows = lines.rows(&|j| tp.point(j), height);
     let rows_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let point = curve.point(plan, ls, &tp.points, height);
+    let point = curve.point(plan, ls, &tp, height);
     let spent = Spent {
         rows: rows_s,
         curve: t.elapsed().as_secs_f64(),

@@ -9,9 +9,10 @@ use crate::physics::block::{for_each_block, TermsBlock};
 use crate::physics::{Directions, RobotTerms, Vec3};
 use crate::workspace::grid::Cylinder;
 use crate::workspace::path::{sample, PaperPath};
-use crate::workspace::task::{task_cylinder, task_points_mirrored, Halves};
+use crate::workspace::task::{task_cylinder, task_points_mirrored, Halves, TaskLevels};
 use std::borrow::Cow;
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 /// A parsed `--task` value.
 #[derive(Clone, Debug, PartialEq)]
@@ -139,8 +140,12 @@ impl TaskSpec {
             TaskSpec::Points(_, p) => TaskPoses::of(p.clone()),
             _ => {
                 let c = self.cylinder(mech, design).expect("cylinder task");
-                let (points, mirror) = task_points_mirrored(&c, grid);
-                TaskPoses { points, mirror }
+                let (levels, mirror) = task_points_mirrored(&c, grid);
+                TaskPoses {
+                    points: OnceLock::new(),
+                    levels: Some(levels),
+                    mirror,
+                }
             }
         }
     }
@@ -152,7 +157,7 @@ impl TaskSpec {
             Some(c) => c.bottom - c.top,
             None => {
                 let (lo, hi) = tp
-                    .points
+                    .points()
                     .iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
                         (a.min(q.z), b.max(q.z))
@@ -183,10 +188,14 @@ impl TaskSpec {
     }
 }
 
-/// Task positions, every one of which counts.
+/// Task positions, every one of which counts. A cylinder task's are listed only when a caller
+/// needs the list ([`TaskPoses::points`]); the sweep's pass reads one of each pair of images
+/// and a few points by index ([`TaskPoses::point`]), so it never lists them.
 #[derive(Clone, Debug)]
 pub struct TaskPoses {
-    pub points: Vec<Vec3>,
+    points: OnceLock<Vec<Vec3>>,
+    /// A cylinder task's points level by level (None: `points` holds them from the start).
+    levels: Option<TaskLevels>,
     /// One point of each pair of mirror images (x, ±y, z), to the bit, where the task is its
     /// own image (the cylinder tasks, [`task_points_mirrored`], whose images are checked; set
     /// nowhere else, as [`PassPoints`] trusts it).
@@ -197,14 +206,49 @@ impl TaskPoses {
     /// Positions with no known symmetry.
     pub fn of(points: Vec<Vec3>) -> TaskPoses {
         TaskPoses {
-            points,
+            points: OnceLock::from(points),
+            levels: None,
             mirror: None,
         }
     }
 
+    /// Every position, in order (listed at the first call).
+    pub fn points(&self) -> &[Vec3] {
+        self.points.get_or_init(|| {
+            self.levels
+                .as_ref()
+                .map_or_else(Vec::new, TaskLevels::points)
+        })
+    }
+
+    /// Position `j`, without listing them all.
+    pub fn point(&self, j: usize) -> Vec3 {
+        match (self.points.get(), &self.levels) {
+            (None, Some(levels)) => levels.point(j),
+            _ => self.points()[j],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        match (self.points.get(), &self.levels) {
+            (None, Some(levels)) => levels.len(),
+            _ => self.points().len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The positions as a list.
+    pub fn into_points(self) -> Vec<Vec3> {
+        self.points();
+        self.points.into_inner().unwrap_or_default()
+    }
+
     pub fn as_poses(&self) -> crate::backend::Poses<'_> {
         crate::backend::Poses::Points {
-            points: &self.points,
+            points: self.points(),
             mask: None,
         }
     }
@@ -237,7 +281,7 @@ impl<'a> PassPoints<'a> {
                 at: Cow::Borrowed(&h.at),
                 twin: Cow::Borrowed(&h.twin),
             },
-            _ => Self::every(&task.points),
+            _ => Self::every(task.points()),
         }
     }
 

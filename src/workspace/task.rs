@@ -57,7 +57,61 @@ pub fn task_grid(c: &Cylinder, n: usize) -> Grid {
 ///
 /// The points are their own mirror image in the plane y = 0, to the bit ([`task_points_mirrored`]).
 pub fn task_points(c: &Cylinder, n: usize) -> Vec<Vec3> {
-    task_points_mirrored(c, n).0
+    task_points_mirrored(c, n).0.points()
+}
+
+/// A cylinder task's points ([`task_points`]) without the list of them: the patterns of
+/// (x, y) each level repeats — the grid's inside the cylinder on the levels it reaches, then
+/// the rim's and the axis point's — and each level's z and first index. Any point by its
+/// index ([`TaskLevels::point`]), or all of them ([`TaskLevels::points`]), the same bits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskLevels {
+    grid: Vec<(f64, f64)>,
+    rim_and_axis: Vec<(f64, f64)>,
+    /// Each level's z, its first point's index (ascending) and whether the grid's pattern is
+    /// on it.
+    levels: Vec<(f64, usize, bool)>,
+    len: usize,
+}
+
+impl TaskLevels {
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Point `j` (< [`TaskLevels::len`]).
+    pub fn point(&self, j: usize) -> Vec3 {
+        assert!(j < self.len, "task point {j} of {}", self.len);
+        // The last level starting at or before j (a level with no points starts where the
+        // next one does).
+        let l = self.levels.partition_point(|&(_, start, _)| start <= j) - 1;
+        let (z, start, with_grid) = self.levels[l];
+        let q = j - start;
+        let (x, y) = match with_grid {
+            true if q < self.grid.len() => self.grid[q],
+            true => self.rim_and_axis[q - self.grid.len()],
+            false => self.rim_and_axis[q],
+        };
+        Vec3::new(x, y, z)
+    }
+
+    /// Every point, in index order.
+    pub fn points(&self) -> Vec<Vec3> {
+        let mut out = Vec::with_capacity(self.len);
+        for &(z, _, with_grid) in &self.levels {
+            let grid = if with_grid { &self.grid[..] } else { &[] };
+            out.extend(
+                grid.iter()
+                    .chain(&self.rim_and_axis)
+                    .map(|&(x, y)| Vec3::new(x, y, z)),
+            );
+        }
+        out
+    }
 }
 
 /// One point of each pair of mirror images (x, ±y, z) of a task's points, the one of lower
@@ -76,7 +130,7 @@ pub struct Halves {
 /// the other, the middle ones 0, so the image of every point is one of the points to the bit —
 /// the task is as symmetric as the cylinder. Each level repeats one pattern of (x, y), whose
 /// images are checked to the bit (None if one were not: no halves then).
-pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Option<Halves>) {
+pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (TaskLevels, Option<Halves>) {
     let g = task_grid(c, n);
     let [nx, ny, nz] = g.dims;
     let n_rim = 4 * n.saturating_sub(1);
@@ -160,7 +214,8 @@ pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Option<Halves
         (&rim, firsts(&rim)),
         (&axis, firsts(&axis)),
     ];
-    let mut out = Vec::with_capacity(grid.len() * nz + nz * (n_rim + 1));
+    let mut levels = Vec::with_capacity(nz);
+    let mut len = 0;
     let per_level: usize = patterns.iter().map(|(_, f)| f.len()).sum();
     let mut halves = Halves {
         points: Vec::with_capacity(per_level * nz),
@@ -170,9 +225,10 @@ pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Option<Halves
     for iz in 0..nz {
         let z = g.origin[2] + iz as f64 * g.step[2];
         let with_grid = c.contains(&Vec3::new(0.0, 0.0, z));
+        levels.push((z, len, with_grid));
         for (pts, first) in patterns.iter().skip(usize::from(!with_grid)) {
-            let base = out.len() as u32;
-            out.extend(pts.iter().map(|&(x, y, _)| Vec3::new(x, y, z)));
+            let base = len as u32;
+            len += pts.len();
             let h = &mut halves;
             h.points
                 .extend(first.iter().map(|&(x, y, _, _)| Vec3::new(x, y, z)));
@@ -180,7 +236,14 @@ pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (Vec<Vec3>, Option<Halves
             h.twin.extend(first.iter().map(|&(_, _, _, m)| base + m));
         }
     }
-    (out, symmetric.then_some(halves))
+    let xy = |p: &[(f64, f64, u32)]| p.iter().map(|&(x, y, _)| (x, y)).collect::<Vec<_>>();
+    let task = TaskLevels {
+        grid: xy(&grid),
+        rim_and_axis: [xy(&rim), xy(&axis)].concat(),
+        levels,
+        len,
+    };
+    (task, symmetric.then_some(halves))
 }
 
 /// Whether each (x, y, image) of a level's pattern names its mirror image (x, −y) to the bit,
@@ -245,7 +308,8 @@ mod tests {
 
     /// The halves hold every point once, as itself or as the image of one, and each pair is
     /// one of mirror images (x, ±y, z) to the bit (a point on the plane its own image); the
-    /// points are the grid's and the rim's values to rounding.
+    /// points are the grid's and the rim's values to rounding, and each point by its index is
+    /// the list's, to the bit.
     #[test]
     fn task_points_are_their_own_mirror_image_to_the_bit() {
         let c = Cylinder {
@@ -254,7 +318,16 @@ mod tests {
             bottom: 0.9,
         };
         for n in [1usize, 2, 3, 8, 9, 24, 41] {
-            let (pts, halves) = task_points_mirrored(&c, n);
+            let (task, halves) = task_points_mirrored(&c, n);
+            let pts = task.points();
+            assert_eq!(task.len(), pts.len());
+            for (j, p) in pts.iter().enumerate() {
+                let q = task.point(j);
+                assert_eq!(
+                    [q.x, q.y, q.z].map(f64::to_bits),
+                    [p.x, p.y, p.z].map(f64::to_bits)
+                );
+            }
             let h = halves.expect("a cylinder's points are their own image");
             assert_eq!(pts, task_points(&c, n));
             let mut seen = vec![0; pts.len()];

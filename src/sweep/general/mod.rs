@@ -295,7 +295,7 @@ fn curve_csv(curve: &[GeneralCurvePoint]) -> String {
 fn task_points(plan: &SweepPlan, ls: f64) -> (Vec<Vec3>, (f64, f64)) {
     let d = Design { k: plan.ks[0], ls };
     let (tp, height) = plan.task_at(&d);
-    let points = tp.points;
+    let points = tp.into_points();
     let nearest = points
         .iter()
         .map(|p| p.norm())
