@@ -58,8 +58,9 @@ impl KLanes {
         self.never[j] = k.never;
     }
 
+    /// Lane `j`'s [`PoseK`].
     #[inline(always)]
-    fn get(&self, j: usize) -> PoseK {
+    pub(crate) fn get(&self, j: usize) -> PoseK {
         KFold {
             lo: self.lo[j],
             lo_strict: self.lo_strict[j],

@@ -86,13 +86,21 @@ pub fn singularity(leg: f64, len: &[f64; 3], det_u: f64) -> Option<Singularity> 
     let below = |x: f64, eps: f64| !(x >= eps);
     let short = |l: f64| below(l, LENGTH_EPS);
     let at_winch = short(len[0]) | short(len[1]) | short(len[2]);
-    let rule = if below(det_u.abs(), DET_EPS) { 2u8 } else { 3 };
-    let rule = if at_winch { 1 } else { rule };
-    match if short(leg) { 0 } else { rule } {
-        0 => Some(Singularity::LegZero),
-        1 => Some(Singularity::AtWinch),
-        2 => Some(Singularity::Coplanar),
-        _ => None,
+    let coplanar = below(det_u.abs(), DET_EPS);
+    let rule = if coplanar {
+        Some(Singularity::Coplanar)
+    } else {
+        None
+    };
+    let rule = if at_winch {
+        Some(Singularity::AtWinch)
+    } else {
+        rule
+    };
+    if short(leg) {
+        Some(Singularity::LegZero)
+    } else {
+        rule
     }
 }
 

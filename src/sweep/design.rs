@@ -24,7 +24,7 @@ use crate::backend::reduce::{KBounds, NO_INDEX};
 use crate::backend::{Backend, EvalJob};
 use crate::error::Result;
 use crate::model::Design;
-use crate::physics::block::{TermsBlock, LANES};
+use crate::physics::block::{KLanes, TermsBlock, LANES};
 use crate::physics::{
     candidate_tensions, evaluate_candidate, in_spring_range, pose_k, pose_terms, spring_extension,
     spring_force, winch_points, PoseK, Vec3,
@@ -357,6 +357,44 @@ pub fn point(plan: &SweepPlan, be: &mut dyn Backend, ls: f64) -> Result<CurvePoi
     Ok(point_over(plan, ls, &tp, task_height, reduced, None))
 }
 
+/// `kb` with the [`pose_k`]s `k` of a block's positions `at` folded in order ([`KBounds::fold`],
+/// but the count), and each lane's least feasible k and largest, negated ([`may_change_lanes`]).
+fn fold_block(
+    mut kb: KBounds,
+    k: &KLanes,
+    at: &[u32],
+    (lo, neg_hi): (&mut [f64; LANES], &mut [f64; LANES]),
+) -> KBounds {
+    let may = may_change_lanes(&kb, k, lo, neg_hi);
+    for (j, &at) in at.iter().enumerate().filter(|&(j, _)| may[j]) {
+        let pk = &k.get(j);
+        if kb.may_change(pk) {
+            kb = kb.fold(pk, at);
+        }
+    }
+    kb
+}
+
+/// [`KBounds::may_change`] of every lane of a block's [`pose_k`]s `k` with the bounds `kb`, and
+/// each lane's least feasible k (+∞ where none: `lo`) and its largest, negated (`neg_hi`), in
+/// one loop that vectorises.
+fn may_change_lanes(
+    kb: &KBounds,
+    k: &KLanes,
+    lo: &mut [f64; LANES],
+    neg_hi: &mut [f64; LANES],
+) -> [bool; LANES] {
+    let set_hi = kb.hi_at != NO_INDEX;
+    std::array::from_fn(|j| {
+        let never = k.never[j] != 0.0;
+        lo[j] = if never { f64::INFINITY } else { k.lo[j] };
+        neg_hi[j] = -k.hi[j];
+        let hi_strict = k.hi_strict[j] != 0.0;
+        let hi = (k.hi[j] < kb.hi) | ((k.hi[j] == kb.hi) & (set_hi | hi_strict));
+        never | (k.lo[j] >= kb.lo) | hi
+    })
+}
+
 /// [`point`] gathered one task point at a time in the sweep's single pass over the points
 /// ([`super::pass`]), from the terms and [`pose_k`] the rows use too: the points' reduction
 /// is the CPU backend's ([`Backend::k_bounds`] folds the same [`pose_k`] of the same terms),
@@ -408,15 +446,12 @@ impl CurvePass {
         // so it binds nowhere its point does not (ties go to the lower index).
         let images = (0..n).filter(|&j| twin[j] != at[j]).count();
         let masked = self.kb.n_masked + (n + images) as u64;
-        for j in 0..n {
-            let pk = &b.k(j).0;
-            // Most points change nothing but the count (set after the loop).
-            if self.kb.may_change(pk) {
-                self.kb = self.kb.fold(pk, at[j]);
-            }
-            lo[j] = if pk.never { f64::INFINITY } else { pk.lo };
-            neg_hi[j] = -pk.hi;
-        }
+        // Most points change nothing but the count (set after the loop): those the bounds as
+        // the block found them rule out ([`KBounds::may_change`]; the bounds only tighten, and
+        // an upper end equal to one no pose set changes nothing unless strict, so a point they
+        // rule out changes nothing later in the block either), tested a block at a time; the
+        // others folded in order as one by one.
+        self.kb = fold_block(self.kb, &b.k_lanes()[0], &at[..n], (&mut lo, &mut neg_hi));
         self.kb.n_masked = masked;
         self.lo.push_pairs(&lo[..n], at, twin);
         self.neg_hi.push_pairs(&neg_hi[..n], at, twin);
@@ -756,4 +791,74 @@ pub fn refine_ls(
         constraint_boundary: below.or(above),
         binding: p.reason,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::PoseK;
+    use crate::testing::XorShift;
+
+    /// Blocks of intervals folded a block at a time — the lanes the bounds as the block found
+    /// them rule out passed over — give the bounds of folding every interval one by one, in
+    /// the same order: on ends drawn from a few levels (ties, equal upper ends of +∞ that no
+    /// pose set, strict and not), points where no k works, and positions in no order across
+    /// blocks (the pass's spread order), ascending within each.
+    #[test]
+    fn a_block_of_intervals_folds_as_each_interval_does() {
+        let mut rng = XorShift::new(0x2545_f491_4f6c_dd1d);
+        let levels = [0.0, 150.0, 900.0, 900.0, 2500.0, f64::INFINITY];
+        let mut changed = 0;
+        for case in 0..400 {
+            let blocks = 1 + rng.below(12) as usize;
+            let mut order: Vec<u32> = (0..(blocks * LANES) as u32).collect();
+            for i in (1..order.len()).rev() {
+                order.swap(i, rng.below(i as u64 + 1) as usize);
+            }
+            let (mut each, mut block) = (KBounds::default(), KBounds::default());
+            for b in 0..blocks {
+                let n = 1 + rng.below(LANES as u64) as usize;
+                let mut at = order[b * LANES..b * LANES + n].to_vec();
+                at.sort_unstable();
+                let mut k = KLanes {
+                    lo: [0.0; LANES],
+                    lo_strict: [0.0; LANES],
+                    hi: [0.0; LANES],
+                    hi_strict: [0.0; LANES],
+                    never: [0.0; LANES],
+                };
+                for j in 0..LANES {
+                    let a = levels[rng.below(levels.len() as u64 - 1) as usize];
+                    // Mostly no upper end (+∞, not strict), as at most points of a task.
+                    let h = match rng.below(3) {
+                        0 => levels[1 + rng.below(levels.len() as u64 - 1) as usize],
+                        _ => f64::INFINITY,
+                    };
+                    k.lo[j] = a.min(h);
+                    k.hi[j] = h;
+                    k.lo_strict[j] = (rng.below(2)) as f64;
+                    k.hi_strict[j] = u8::from(case % 2 == 0 && rng.below(4) == 0) as f64;
+                    k.never[j] = u8::from(rng.below(40) == 0) as f64;
+                }
+                for (j, &a) in at.iter().enumerate() {
+                    each = each.fold(&k.get(j), a);
+                }
+                let before = block;
+                let (mut lo, mut neg_hi) = ([0.0; LANES], [0.0; LANES]);
+                block = fold_block(block, &k, &at, (&mut lo, &mut neg_hi));
+                changed += usize::from(block != before);
+                for (j, p) in (0..n).map(|j| (j, k.get(j))) {
+                    let want: PoseK = p;
+                    assert_eq!(
+                        lo[j].to_bits(),
+                        if want.never { f64::INFINITY } else { want.lo }.to_bits()
+                    );
+                    assert_eq!(neg_hi[j].to_bits(), (-want.hi).to_bits());
+                }
+            }
+            let strip = |kb: KBounds| KBounds { n_masked: 0, ..kb };
+            assert_eq!(strip(block), strip(each), "case {case}");
+        }
+        assert!(changed > 400, "blocks that changed the bounds: {changed}");
+    }
 }
