@@ -6,7 +6,7 @@ mod common;
 
 use common::Rng;
 use wsmap::model::{Accel, Design, Mechanism, Requirements};
-use wsmap::physics::block::{TermsBlock, LANES};
+use wsmap::physics::block::{spread_order, TermsBlock, LANES};
 use wsmap::physics::{
     candidate_tensions, classify, in_spring_range, pose_k, pose_k_and_rest, pose_terms,
     spring_extension, spring_force, winch_points, Directions, PoseK, PoseTerms, RobotTerms, Vec3,
@@ -359,7 +359,7 @@ fn starts_of_pairs_are_the_starts_of_every_point() {
             }
             pairs.sort();
             let want = Starts::of_values(&values);
-            let mut got = Starts::default();
+            let mut blocks = Vec::new();
             let mut from = 0;
             for size in [5usize, LANES, 1, 17].into_iter().cycle() {
                 if from >= pairs.len() {
@@ -369,16 +369,26 @@ fn starts_of_pairs_are_the_starts_of_every_point() {
                 let at: Vec<u32> = pairs[from..to].iter().map(|p| p.0).collect();
                 let twin: Vec<u32> = pairs[from..to].iter().map(|p| p.1).collect();
                 let v: Vec<f64> = at.iter().map(|&i| values[i as usize]).collect();
-                got.push_pairs(&v, &at, &twin);
+                blocks.push((v, at, twin));
                 from = to;
             }
-            assert_eq!(best_bits(&got), best_bits(&want), "{n} values");
-            let points: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
-            assert_eq!(
-                max_bits(got.first_max(&|i| points[i])),
-                max_bits(want.first_max(&|i| points[i])),
-                "{n} values: the first largest"
-            );
+            // The blocks in order, and in the order a pass takes them (later blocks first:
+            // lower indices arrive after higher ones).
+            let spread: Vec<usize> = spread_order(blocks.len()).collect();
+            for order in [(0..blocks.len()).collect::<Vec<_>>(), spread] {
+                let mut got = Starts::default();
+                for &b in &order {
+                    let (v, at, twin) = &blocks[b];
+                    got.push_pairs(v, at, twin);
+                }
+                assert_eq!(best_bits(&got), best_bits(&want), "{n} values");
+                let points: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
+                assert_eq!(
+                    max_bits(got.first_max(&|i| points[i])),
+                    max_bits(want.first_max(&|i| points[i])),
+                    "{n} values: the first largest"
+                );
+            }
         }
     }
 }

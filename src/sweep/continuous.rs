@@ -145,6 +145,12 @@ impl Starts {
             // At most equal to a last held that is not zero (so of the same bits): only a lower
             // index enters.
             if top == last && last != 0.0 {
+                // Mostly every index is past the last held one's (blocks come in index order
+                // within a pass): then none enters, whatever its value.
+                let least = at.iter().chain(twin).fold(u32::MAX, |m, &i| m.min(i));
+                if least as usize >= last_at {
+                    return;
+                }
                 // (Every lane, no early exit: the loop runs several lanes at a time.)
                 let lower = values
                     .iter()
