@@ -319,9 +319,8 @@ entries!(block_lines_body(
     out: &mut [BlockLines; 3]
 ) => block_lines_generic, block_lines_avx512, block_lines_avx2);
 
-entries!(may_lower_body<const T: usize>(
+entries!(may_lower_body<const T: usize, const R: usize>(
     lines: &BlockLines,
-    rows: usize,
     k: &[f64; TESTS],
     u: &[f64; TESTS],
     slack: f64,
@@ -403,29 +402,37 @@ fn may_lower_block(
     out: &mut [u8; LANES],
 ) {
     const { assert!(TESTS == 5, "one arm per count of places") };
+    // Each count of places and of rows (three lines a pose, six with f_max) its own loop.
+    macro_rules! rows {
+        ($t:literal) => {
+            match rows {
+                3 => may_lower_tests::<$t, 3>(lines, k, u, slack, out),
+                6 => may_lower_tests::<$t, 6>(lines, k, u, slack, out),
+                _ => unreachable!("three or six lines a pose, not {rows}"),
+            }
+        };
+    }
     match n {
-        1 => may_lower_tests::<1>(lines, rows, k, u, slack, out),
-        2 => may_lower_tests::<2>(lines, rows, k, u, slack, out),
-        3 => may_lower_tests::<3>(lines, rows, k, u, slack, out),
-        4 => may_lower_tests::<4>(lines, rows, k, u, slack, out),
-        _ => may_lower_tests::<5>(lines, rows, k, u, slack, out),
+        1 => rows!(1),
+        2 => rows!(2),
+        3 => rows!(3),
+        4 => rows!(4),
+        _ => rows!(5),
     }
 }
 
-fn may_lower_tests<const T: usize>(
+fn may_lower_tests<const T: usize, const R: usize>(
     lines: &BlockLines,
-    rows: usize,
     k: &[f64; TESTS],
     u: &[f64; TESTS],
     slack: f64,
     out: &mut [u8; LANES],
 ) {
     dispatch!(
-        may_lower_generic::<T>,
-        may_lower_avx512::<T>,
-        may_lower_avx2::<T>,
+        may_lower_generic::<T, R>,
+        may_lower_avx512::<T, R>,
+        may_lower_avx2::<T, R>,
         lines,
-        rows,
         k,
         u,
         slack,
@@ -433,23 +440,24 @@ fn may_lower_tests<const T: usize>(
     )
 }
 
-/// Bit r of `out[j]`: line r (of the first `rows`) of pose j may be below U somewhere
-/// ([`Envelope::may_lower`]), U tested at the first `T` places `k` with values `u`.
+/// Bit r of `out[j]`: line r (of the first `R`) of pose j may be below U somewhere
+/// ([`Envelope::may_lower`]), U tested at the first `T` places `k` with values `u`; each lane's
+/// bits gathered before it is stored.
 #[inline(always)]
-fn may_lower_body<const T: usize>(
+fn may_lower_body<const T: usize, const R: usize>(
     lines: &BlockLines,
-    rows: usize,
     k: &[f64; TESTS],
     u: &[f64; TESTS],
     slack: f64,
     out: &mut [u8; LANES],
 ) {
-    *out = [0; LANES];
-    for r in 0..rows {
-        for (j, o) in out.iter_mut().enumerate() {
+    for (j, o) in out.iter_mut().enumerate() {
+        let mut bits = 0u8;
+        for r in 0..R {
             let line = (lines.slope[r][j], lines.icpt[r][j]);
-            *o |= u8::from(!above_u::<T>(line, k, u, slack)) << r;
+            bits |= u8::from(!above_u::<T>(line, k, u, slack)) << r;
         }
+        *o = bits;
     }
 }
 
