@@ -527,6 +527,8 @@ struct Counter {
     k_abs: f64,
     below: f64,
     above: f64,
+    /// [`run_lanes`]' output, every lane written at each block (kept: no zeroing per block).
+    runs: Box<Runs>,
 }
 
 /// What [`run_lanes`] takes of a [`Counter`]: its bounds beyond which an end is near no k
@@ -713,6 +715,12 @@ impl Counter {
             k_abs: first.abs().max(last.abs()),
             below: first * (1.0 - Self::TOL),
             above: last * (1.0 + Self::TOL),
+            runs: Box::new(Runs {
+                from: [0; LANES],
+                to: [0; LANES],
+                weight: [0; LANES],
+                left: [0; LANES],
+            }),
         }
     }
 
@@ -747,13 +755,8 @@ impl Counter {
             tol: Self::TOL,
             k_abs: self.k_abs,
         };
-        let mut runs = Runs {
-            from: [0; LANES],
-            to: [0; LANES],
-            weight: [0; LANES],
-            left: [0; LANES],
-        };
-        run_lanes(k, weight, take, &c, padded, &mut runs);
+        let runs = &mut self.runs;
+        run_lanes(k, weight, take, &c, padded, runs);
         let steps = &mut self.steps[..padded.len() - 1];
         for ((&from, &to), &w) in runs.from.iter().zip(&runs.to).zip(&runs.weight) {
             steps[from as usize] += w;
