@@ -946,7 +946,7 @@ impl<'a> LsLines<'a> {
         // The brute force's spring force per unit k (not clamped at the free length) is the
         // intervals' extension but near the free length.
         let clamped: [bool; LANES] = std::array::from_fn(|j| {
-            live[j] && spring_extension(mech, ls, b.leg[j]) != spring_force(mech, &unit, b.leg[j])
+            live[j] & (spring_extension(mech, ls, b.leg[j]) != spring_force(mech, &unit, b.leg[j]))
         });
         let take: [u64; LANES] = std::array::from_fn(|j| u64::from(live[j] & !clamped[j]));
         let [pk, rest] = b.k_lanes();
