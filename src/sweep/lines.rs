@@ -912,7 +912,7 @@ impl<'a> LsLines<'a> {
             *w = 1 + u64::from(a != t);
         }
         self.n_masked += weight.iter().sum::<u64>();
-        let live: [bool; LANES] = std::array::from_fn(|j| j < n && b.singular[j].is_none());
+        let live: [bool; LANES] = std::array::from_fn(|j| (j < n) & b.singular[j].is_none());
         self.n_singular += (0..n).filter(|&j| !live[j]).map(|j| weight[j]).sum::<u64>();
         let req = &self.plan.cfg.requirements;
         // A capability term whose rate is 0 is not a line in k: the brute force's L_s.
