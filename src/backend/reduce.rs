@@ -206,8 +206,16 @@ impl KBounds {
     /// (`Self::fold`), never false where the fold would change a bound.
     #[inline]
     pub fn may_change(&self, k: &crate::physics::PoseK) -> bool {
-        let hi = k.hi < self.hi || (k.hi == self.hi && (self.hi_at != NO_INDEX || k.hi_strict));
-        k.never || k.lo >= self.lo || hi
+        self.may_change_by(k.lo, (k.hi, k.hi_strict), k.never)
+    }
+
+    /// [`KBounds::may_change`] of an interval's lower end, upper end and its strictness, and
+    /// whether no k works, without a branch (a loop over lanes runs it several at a time).
+    #[inline(always)]
+    pub fn may_change_by(&self, lo: f64, (hi, hi_strict): (f64, bool), never: bool) -> bool {
+        let tighter_hi =
+            (hi < self.hi) | ((hi == self.hi) & ((self.hi_at != NO_INDEX) | hi_strict));
+        never | (lo >= self.lo) | tighter_hi
     }
 
     /// Combines the bounds of two disjoint pose sets.

@@ -41,7 +41,8 @@ pub(crate) struct KLanes {
 }
 
 impl KLanes {
-    const ZERO: KLanes = KLanes {
+    /// Every lane 0.
+    pub(crate) const ZERO: KLanes = KLanes {
         lo: [0.0; LANES],
         lo_strict: [0.0; LANES],
         hi: [0.0; LANES],

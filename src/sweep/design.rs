@@ -384,14 +384,11 @@ fn may_change_lanes(
     lo: &mut [f64; LANES],
     neg_hi: &mut [f64; LANES],
 ) -> [bool; LANES] {
-    let set_hi = kb.hi_at != NO_INDEX;
     std::array::from_fn(|j| {
-        let never = k.never[j] != 0.0;
+        let (never, hi_strict) = (k.never[j] != 0.0, k.hi_strict[j] != 0.0);
         lo[j] = if never { f64::INFINITY } else { k.lo[j] };
         neg_hi[j] = -k.hi[j];
-        let hi_strict = k.hi_strict[j] != 0.0;
-        let hi = (k.hi[j] < kb.hi) | ((k.hi[j] == kb.hi) & (set_hi | hi_strict));
-        never | (k.lo[j] >= kb.lo) | hi
+        kb.may_change_by(k.lo[j], (k.hi[j], hi_strict), never)
     })
 }
 
@@ -820,13 +817,7 @@ mod tests {
                 let n = 1 + rng.below(LANES as u64) as usize;
                 let mut at = order[b * LANES..b * LANES + n].to_vec();
                 at.sort_unstable();
-                let mut k = KLanes {
-                    lo: [0.0; LANES],
-                    lo_strict: [0.0; LANES],
-                    hi: [0.0; LANES],
-                    hi_strict: [0.0; LANES],
-                    never: [0.0; LANES],
-                };
+                let mut k = KLanes::ZERO;
                 for j in 0..LANES {
                     let a = levels[rng.below(levels.len() as u64 - 1) as usize];
                     // Mostly no upper end (+∞, not strict), as at most points of a task.

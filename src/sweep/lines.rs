@@ -618,12 +618,13 @@ fn run_lanes_body(
         (i as u32, confirmed & clear)
     };
     for j in 0..LANES {
-        // KInterval::of: empty where never.
-        let never = k.never[j] != 0.0;
-        let lo = if never { f64::INFINITY } else { k.lo[j] };
-        let hi = if never { f64::NEG_INFINITY } else { k.hi[j] };
-        let none = (lo > c.above) | (hi < c.below) | (lo > hi);
-        let (lo_beyond, hi_beyond) = (lo < c.below, hi > c.above);
+        let Lane {
+            lo,
+            hi,
+            none,
+            lo_beyond,
+            hi_beyond,
+        } = Lane::of(k, j, (c.below, c.above));
         // The first k past the lower end and the first past the upper end.
         let (from, from_ok) = first(lo);
         let (to, to_ok) = first(hi);
@@ -637,6 +638,33 @@ fn run_lanes_body(
         out.to[j] = if count { to.max(from) } else { 0 };
         out.weight[j] = if count { weight[j] as i64 } else { 0 };
         out.left[j] = u64::from(left);
+    }
+}
+
+/// Lane `j`'s interval of a block's [`KLanes`] as the counts see it, against a
+/// [`Counter`]'s bounds (below, above): its ends (`KInterval::of`: empty where no k works),
+/// whether it holds no k value, and which ends lie beyond the k values.
+struct Lane {
+    lo: f64,
+    hi: f64,
+    none: bool,
+    lo_beyond: bool,
+    hi_beyond: bool,
+}
+
+impl Lane {
+    #[inline(always)]
+    fn of(k: &KLanes, j: usize, (below, above): (f64, f64)) -> Lane {
+        let never = k.never[j] != 0.0;
+        let lo = if never { f64::INFINITY } else { k.lo[j] };
+        let hi = if never { f64::NEG_INFINITY } else { k.hi[j] };
+        Lane {
+            lo,
+            hi,
+            none: (lo > above) | (hi < below) | (lo > hi),
+            lo_beyond: lo < below,
+            hi_beyond: hi > above,
+        }
     }
 }
 
@@ -679,11 +707,8 @@ fn every_or_none_body(
 ) -> Option<i64> {
     let (mut other, mut every) = (0u64, 0u64);
     for j in 0..LANES {
-        let never = k.never[j] != 0.0;
-        let lo = if never { f64::INFINITY } else { k.lo[j] };
-        let hi = if never { f64::NEG_INFINITY } else { k.hi[j] };
-        let none = (lo > above) | (hi < below) | (lo > hi);
-        let all = !none & (lo < below) & (hi > above);
+        let l = Lane::of(k, j, (below, above));
+        let (none, all) = (l.none, !l.none & l.lo_beyond & l.hi_beyond);
         let counted = take[j] != 0;
         other |= u64::from(counted & !none & !all);
         every += if counted & all { weight[j] } else { 0 };
@@ -1230,13 +1255,7 @@ mod tests {
             let outer_hi = [f64::INFINITY, 1e12, last * (1.0 + 3e-9), 2.0 * last];
             let (mut left_over, mut taken) = (0, 0);
             for round in 0..400 {
-                let mut lanes = KLanes {
-                    lo: [0.0; LANES],
-                    lo_strict: [0.0; LANES],
-                    hi: [0.0; LANES],
-                    hi_strict: [0.0; LANES],
-                    never: [0.0; LANES],
-                };
+                let mut lanes = KLanes::ZERO;
                 let (mut weight, mut take) = ([0u64; LANES], [0u64; LANES]);
                 for j in 0..LANES {
                     let how = next() % 4;
