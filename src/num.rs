@@ -36,6 +36,50 @@ pub fn push_num(out: &mut String, v: f64) {
     };
 }
 
+/// [`push_num`] with a memory of the values it wrote: a table indexed by a hash of a value's
+/// bits keeps the text last written from its slot; a value whose bits are its slot's is copied
+/// from there, any other formatted and kept in its place. The text is push_num's whatever the
+/// values; fast where values recur (a sweep's k values, its L_s, the task points where the
+/// extremes lie: most of `sweep.csv`'s numbers).
+pub struct NumCache {
+    /// Each slot's value bits and text (empty: the slot holds nothing yet).
+    slots: Vec<(u64, String)>,
+}
+
+impl NumCache {
+    /// Slots in the table (a power of two): room for a few thousand recurring values.
+    const SLOTS: usize = 2048;
+
+    pub fn new() -> NumCache {
+        NumCache {
+            slots: vec![(0, String::new()); Self::SLOTS],
+        }
+    }
+
+    /// [`push_num`]`(out, v)`.
+    pub fn push(&mut self, out: &mut String, v: f64) {
+        let bits = v.to_bits();
+        // Fibonacci hashing: the top bits of the product depend on every bit of the value.
+        let i = (bits.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 53) as usize & (Self::SLOTS - 1);
+        let (slot_bits, text) = &mut self.slots[i];
+        if !text.is_empty() && *slot_bits == bits {
+            out.push_str(text);
+            return;
+        }
+        let start = out.len();
+        push_num(out, v);
+        *slot_bits = bits;
+        text.clear();
+        text.push_str(&out[start..]);
+    }
+}
+
+impl Default for NumCache {
+    fn default() -> Self {
+        NumCache::new()
+    }
+}
+
 /// A size in bytes for people: `3.2 GiB`, `64 MiB`, `12 kiB` (never "0.0 GiB").
 pub fn size(bytes: f64) -> String {
     let (kib, mib, gib) = (1024.0, 1024.0 * 1024.0, 1024.0 * 1024.0 * 1024.0);
@@ -138,6 +182,48 @@ mod tests {
             }
         }
         assert!(super::num(f64::MAX).len() < 30);
+    }
+
+    /// The cache writes push_num's text: values that recur (hits), values whose slots collide
+    /// (the same slot, other bits: misses that replace), NaN payloads, signed zeros and long texts.
+    #[test]
+    fn the_cache_writes_what_push_num_writes() {
+        let mut cache = super::NumCache::new();
+        let mut rng = crate::testing::XorShift::new(0x2545_F491_4F6C_DD1D);
+        let recurring: Vec<f64> = (0..300)
+            .map(|i| 200.0 + 92.063_492_063_492_06 * i as f64)
+            .collect();
+        let odd = [
+            f64::NAN,
+            f64::from_bits(0x7ff8_0000_0000_0001),
+            -0.0,
+            0.0,
+            f64::INFINITY,
+            -2.2250738585072014e-308,
+            -1.2345678901234567e-300,
+            -0.000012345678901234567,
+        ];
+        let (mut hits, mut writes) = (0, 0);
+        for i in 0..200_000u64 {
+            let r = rng.next_u64();
+            let v = match i % 4 {
+                0 | 1 => recurring[(r % 300) as usize],
+                2 => f64::from_bits(r),
+                _ => odd[(r % odd.len() as u64) as usize],
+            };
+            let (mut a, mut b) = (String::from("x,"), String::from("x,"));
+            let before = cache
+                .slots
+                .iter()
+                .filter(|s| !s.1.is_empty() && s.0 == v.to_bits())
+                .count();
+            cache.push(&mut a, v);
+            super::push_num(&mut b, v);
+            assert_eq!(a, b, "{v:e} ({:#x})", v.to_bits());
+            hits += before;
+            writes += 1;
+        }
+        assert!(hits > writes / 3, "{hits} hits of {writes}");
     }
 
     /// The fast path gives the standard library's text: random bit patterns, values spread

@@ -104,14 +104,10 @@ pub fn render_slice_mapped(
             .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(draw_err)?;
-        // Every cell's colour, once: for the cells and for the hatching's ink over them.
-        let colors: Vec<RGBColor> = (0..raster.values.len())
-            .map(|k| cell_color(raster, legend, k))
-            .collect();
-        chart
-            .draw_series(cells(view, raster, &colors, du, dv))
-            .map_err(draw_err)?;
-        draw_overlays(&mut chart, view, (du, dv, raster.nu), &colors)?;
+        if let Some(cells) = cell_pixels(&chart, view, raster, legend, (du, dv), (w, h)) {
+            root.draw(&cells).map_err(draw_err)?;
+        }
+        draw_overlays(&mut chart, view)?;
         draw_legend(&side, legend)?;
         map = PixelMap {
             data: [(u0, v0), (u1, v1)],
@@ -172,37 +168,156 @@ fn ink_on(c: RGBColor) -> RGBColor {
     }
 }
 
-/// The raster as rectangles: one per run of equal colour along a row (grey outside the
-/// workspace, and the 8-bit colours of a smooth field, come in long runs): the same pixels as
-/// one rectangle per cell, a fraction of the drawing calls.
-fn cells(
+/// The raster's cells and the hatching over them as one bitmap over the cells' pixels, for
+/// one blit under the overlays: per row of cells, each run of equal colour filled as plotters
+/// fills a rectangle with corners at the run's cell edges (the pixels from the lesser corner
+/// up to, not including, the greater), then each hatched cell struck through from its lower
+/// left corner to its upper right ([`stroke`], in [`ink_on`] its colour). Drawn as plotters
+/// elements, the strokes cost ~4000 instructions each (a blended `draw_pixel` per pixel).
+/// `None` where no cell covers a pixel of the `size` image.
+fn cell_pixels(
+    chart: &SliceChart,
     view: &SliceView,
     raster: &Raster,
-    colors: &[RGBColor],
-    du: f64,
-    dv: f64,
-) -> Vec<Rectangle<(f64, f64)>> {
-    let color_of = |k: usize| colors[k];
-    let mut cells = Vec::new();
-    for iv in 0..raster.nv {
-        let v = view.v_range.0 + iv as f64 * dv;
-        let (pa, pb) = (view.pv(v - dv / 2.0), view.pv(v + dv / 2.0));
+    legend: &Legend,
+    (du, dv): (f64, f64),
+    size: (u32, u32),
+) -> Option<BitMapElement<'static, (i32, i32)>> {
+    let (nu, nv) = (raster.nu, raster.nv);
+    let u = |iu: usize| view.u_range.0 + iu as f64 * du;
+    let v = |iv: usize| view.v_range.0 + iv as f64 * dv;
+    let x = |u: f64| chart.backend_coord(&(u, 0.0)).0;
+    let y = |v: f64| chart.backend_coord(&(0.0, view.pv(v))).1;
+    // Each cell's column edges (left, right) and row edges (bottom, top) in pixels.
+    let cols: Vec<(i32, i32)> = (0..nu)
+        .map(|iu| (x(u(iu) - du / 2.0), x(u(iu) + du / 2.0)))
+        .collect();
+    let rows: Vec<(i32, i32)> = (0..nv)
+        .map(|iv| (y(v(iv) - dv / 2.0), y(v(iv) + dv / 2.0)))
+        .collect();
+    let span = |e: &[(i32, i32)], limit: u32| {
+        let lo = e.iter().map(|p| p.0.min(p.1)).min()?.max(0);
+        let hi = e.iter().map(|p| p.0.max(p.1)).max()?.min(limit as i32);
+        (lo < hi).then_some((lo, hi))
+    };
+    let ((x0, x1), (y0, y1)) = (span(&cols, size.0)?, span(&rows, size.1)?);
+    let mut px = Pixels {
+        origin: (x0, y0),
+        size: ((x1 - x0) as usize, (y1 - y0) as usize),
+        rgb: vec![255; (x1 - x0) as usize * (y1 - y0) as usize * 3],
+    };
+    let colors: Vec<RGBColor> = (0..raster.values.len())
+        .map(|k| cell_color(raster, legend, k))
+        .collect();
+    for (iv, &(ya, yb)) in rows.iter().enumerate() {
+        let color = |iu: usize| colors[iv * nu + iu];
         let mut iu = 0;
-        while iu < raster.nu {
-            let c = color_of(iv * raster.nu + iu);
+        while iu < nu {
             let start = iu;
-            while iu + 1 < raster.nu && color_of(iv * raster.nu + iu + 1) == c {
+            while iu + 1 < nu && color(iu + 1) == color(start) {
                 iu += 1;
             }
-            let (ua, ub) = (
-                view.u_range.0 + start as f64 * du - du / 2.0,
-                view.u_range.0 + iu as f64 * du + du / 2.0,
+            let (xa, xb) = (cols[start].0, cols[iu].1);
+            px.fill(
+                (xa.min(xb), ya.min(yb)),
+                (xa.max(xb), ya.max(yb)),
+                color(start),
             );
-            cells.push(Rectangle::new([(ua, pa), (ub, pb)], c.filled()));
             iu += 1;
         }
     }
-    cells
+    if let Some((hatched, _)) = &view.extras.hatched {
+        for (k, _) in hatched.iter().enumerate().filter(|(_, &h)| h) {
+            let ((xa, xb), (ya, yb)) = (cols[k % nu], rows[k / nu]);
+            stroke(&mut px, (xa, ya), (xb, yb), ink_on(colors[k]));
+        }
+    }
+    BitMapElement::with_owned_buffer(
+        (x0, y0),
+        (x1 as u32 - x0 as u32, y1 as u32 - y0 as u32),
+        px.rgb,
+    )
+}
+
+/// An RGB bitmap placed at `origin` of a larger image (pixel coordinates of that image).
+struct Pixels {
+    origin: (i32, i32),
+    size: (usize, usize),
+    rgb: Vec<u8>,
+}
+
+impl Pixels {
+    /// The pixels from `a` up to, not including, `b` in colour `c` (clipped to the bitmap).
+    fn fill(&mut self, a: (i32, i32), b: (i32, i32), c: RGBColor) {
+        let clip = |p: i32, o: i32, n: usize| (p - o).clamp(0, n as i32) as usize;
+        let (xa, xb) = (
+            clip(a.0, self.origin.0, self.size.0),
+            clip(b.0, self.origin.0, self.size.0),
+        );
+        let (ya, yb) = (
+            clip(a.1, self.origin.1, self.size.1),
+            clip(b.1, self.origin.1, self.size.1),
+        );
+        if xa >= xb {
+            return;
+        }
+        let line: Vec<u8> = [c.0, c.1, c.2].repeat(xb - xa);
+        for row in ya..yb {
+            let at = (row * self.size.0 + xa) * 3;
+            self.rgb[at..at + line.len()].copy_from_slice(&line);
+        }
+    }
+
+    /// Pixel `p` blended towards `c` by `a`/256 (`a` ≤ 256); nothing outside the bitmap.
+    fn blend(&mut self, p: (i32, i32), c: RGBColor, a: u32) {
+        let (x, y) = (p.0 - self.origin.0, p.1 - self.origin.1);
+        if x < 0 || y < 0 || x as usize >= self.size.0 || y as usize >= self.size.1 {
+            return;
+        }
+        let i = (y as usize * self.size.0 + x as usize) * 3;
+        for (old, new) in self.rgb[i..i + 3].iter_mut().zip([c.0, c.1, c.2]) {
+            *old = ((u32::from(*old) * (256 - a) + u32::from(new) * a + 128) >> 8) as u8;
+        }
+    }
+}
+
+/// A one-pixel antialiased line from pixel `from` to pixel `to` in colour `c`: a pixel a step
+/// along the longer axis, the line's exact place across it (a fraction of a pixel, in
+/// integers) sharing the ink between the two pixels it falls between (Wu's line).
+fn stroke(px: &mut Pixels, from: (i32, i32), to: (i32, i32), c: RGBColor) {
+    let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+    let n = dx.abs().max(dy.abs());
+    let steep = dy.abs() > dx.abs();
+    let (major, minor, d_major, d_minor) = if steep {
+        (from.1, from.0, dy.signum(), dx)
+    } else {
+        (from.0, from.1, dx.signum(), dy)
+    };
+    for i in 0..=n {
+        // The minor coordinate at step i: minor + i d_minor / n, whole pixels and a remainder.
+        let (q, r) = if n == 0 {
+            (0, 0)
+        } else {
+            ((i * d_minor).div_euclid(n), (i * d_minor).rem_euclid(n))
+        };
+        let at = |m: i32| {
+            let a = major + i * d_major;
+            if steep {
+                (m, a)
+            } else {
+                (a, m)
+            }
+        };
+        let share = if n == 0 {
+            0
+        } else {
+            (r as u32 * 256) / n as u32
+        };
+        px.blend(at(minor + q), c, 256 - share);
+        if share > 0 {
+            px.blend(at(minor + q + 1), c, share);
+        }
+    }
 }
 
 /// A chart with f64 axes drawn into an RGB buffer (slices and line plots).
@@ -381,38 +496,11 @@ fn wrap_title(
     lines
 }
 
-/// The boundary, the task outlines, the markers, the hatched cells, the extra lines and
-/// points (their key is drawn apart, by [`draw_keys`]); `hatch_grid` (cell sizes and columns)
-/// places the hatched cells.
-fn draw_overlays<'a>(
-    chart: &mut SliceChart<'a, 'a>,
-    view: &SliceView,
-    hatch_grid: (f64, f64, usize),
-    cell_colors: &[RGBColor],
-) -> Result<()> {
+/// The boundary, the task outlines, the markers, the extra lines and points over the cells
+/// (their key is drawn apart, by [`draw_keys`]; the hatching is the cells', [`cell_pixels`]).
+fn draw_overlays<'a>(chart: &mut SliceChart<'a, 'a>, view: &SliceView) -> Result<()> {
     let pv = |p: &(f64, f64)| (p.0, view.pv(p.1));
     let x = &view.extras;
-    if let Some((cells, _)) = &x.hatched {
-        let (du, dv, nu) = hatch_grid;
-        let u0 = view.u_range.0;
-        let strokes: Vec<PathElement<(f64, f64)>> = cells
-            .iter()
-            .enumerate()
-            .filter(|(_, &h)| h)
-            .map(|(k, _)| {
-                let (iu, iv) = ((k % nu) as f64, (k / nu) as f64);
-                let (u, v) = (u0 + iu * du, view.v_range.0 + iv * dv);
-                PathElement::new(
-                    vec![
-                        (u - du / 2.0, view.pv(v - dv / 2.0)),
-                        (u + du / 2.0, view.pv(v + dv / 2.0)),
-                    ],
-                    ink_on(cell_colors[k]).stroke_width(1),
-                )
-            })
-            .collect();
-        chart.draw_series(strokes).map_err(draw_err)?;
-    }
     chart
         .draw_series(
             view.boundary
@@ -592,4 +680,104 @@ fn draw_legend(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{stroke, Pixels, RGBColor};
+
+    fn white(origin: (i32, i32), size: (usize, usize)) -> Pixels {
+        Pixels {
+            origin,
+            size,
+            rgb: vec![255; size.0 * size.1 * 3],
+        }
+    }
+
+    /// Darkness (255 − red) of each pixel, row by row, in the bitmap's own coordinates.
+    fn ink(px: &Pixels) -> Vec<Vec<i32>> {
+        (0..px.size.1)
+            .map(|y| {
+                (0..px.size.0)
+                    .map(|x| 255 - i32::from(px.rgb[(y * px.size.0 + x) * 3]))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// A fill covers the pixels from the lesser corner up to, not including, the greater,
+    /// clipped to the bitmap (placed off the image's origin).
+    #[test]
+    fn a_fill_is_half_open_and_clipped() {
+        let mut px = white((10, 20), (6, 4));
+        px.fill((12, 21), (14, 23), RGBColor(0, 0, 0));
+        px.fill((5, 23), (11, 99), RGBColor(0, 0, 0));
+        let got = ink(&px);
+        for (y, row) in got.iter().enumerate() {
+            for (x, &d) in row.iter().enumerate() {
+                let inside = (2..4).contains(&x) && (1..3).contains(&y) || x == 0 && y == 3;
+                assert_eq!(d, if inside { 255 } else { 0 }, "({x}, {y})");
+            }
+        }
+    }
+
+    /// Wu's line: a pixel a step along the longer axis, the ink of each step (all but the
+    /// rounding) shared by the two pixels about the exact line, nearer pixel darker; both
+    /// ends drawn, nothing beyond them; parts outside the bitmap dropped.
+    #[test]
+    fn a_stroke_shares_each_steps_ink_between_the_pixels_about_the_line() {
+        for (from, to) in [
+            ((0, 0), (10, 4)),
+            ((1, 9), (5, 0)),
+            ((0, 3), (9, 3)),
+            ((2, 2), (2, 2)),
+        ] {
+            let mut px = white((0, 0), (12, 12));
+            stroke(&mut px, from, to, RGBColor(0, 0, 0));
+            let got = ink(&px);
+            let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+            let steep = dy.abs() > dx.abs();
+            let n = dx.abs().max(dy.abs());
+            for i in 0..=n {
+                let t = if n == 0 {
+                    0.0
+                } else {
+                    f64::from(i) / f64::from(n)
+                };
+                let (x, y) = (
+                    f64::from(from.0) + t * f64::from(dx),
+                    f64::from(from.1) + t * f64::from(dy),
+                );
+                // The step's pixels across the line, and the exact place across it.
+                let (across, exact): (Vec<i32>, f64) = if steep {
+                    (got[y as usize].clone(), x)
+                } else {
+                    ((0..12).map(|r| got[r][x as usize]).collect(), y)
+                };
+                let total: i32 = across.iter().sum();
+                assert!(
+                    (total - 255).abs() <= 1,
+                    "{from:?}->{to:?} step {i}: {across:?}"
+                );
+                let darkest = (0..12).max_by_key(|&j| across[j]).unwrap();
+                assert!(
+                    (darkest as f64 - exact).abs() <= 0.5,
+                    "{from:?}->{to:?} step {i}"
+                );
+            }
+            let (x0, x1) = (from.0.min(to.0), from.0.max(to.0));
+            let (y0, y1) = (from.1.min(to.1), from.1.max(to.1));
+            for (y, row) in got.iter().enumerate() {
+                for (x, &d) in row.iter().enumerate() {
+                    let (x, y) = (x as i32, y as i32);
+                    let near = (x0 - 1..=x1 + 1).contains(&x) && (y0 - 1..=y1 + 1).contains(&y);
+                    assert!(near || d == 0, "{from:?}->{to:?}: ink at ({x}, {y})");
+                }
+            }
+        }
+        let mut px = white((5, 5), (4, 4));
+        stroke(&mut px, (0, 0), (20, 20), RGBColor(0, 0, 0));
+        let got = ink(&px);
+        assert!((0..4).all(|i| got[i][i] == 255), "{got:?}");
+    }
 }

@@ -378,7 +378,7 @@ fn run_shard(job: &SweepRun, sel: shard::Selection, t_start: Instant) -> Result<
     let method = job.method.resolve(be.as_ref());
     let rows = if plan.cfg.cables.is_square() {
         let rows = rows_over_space(plan, be.as_mut(), (c0, c1), &pb, job.method)?;
-        (rows::SWEEP_HEADER, rows.iter().map(Row::to_csv).collect())
+        (rows::SWEEP_HEADER, Row::csv_lines(&rows).collect())
     } else {
         let rows = general::rows_range_over_space(plan, be.as_mut(), job.method, (c0, c1), &pb)?;
         let lines = rows.iter().map(rows::GeneralRow::to_csv).collect();

@@ -465,7 +465,7 @@ fn write(
     // its unreachable ones sought: while the figures are still drawn).
     let (data, figures) = rayon::join(
         || -> Result<Option<NoFeasibleDesign>> {
-            let csv = space.prefixed_csv(SWEEP_HEADER, rows.iter().map(Row::to_csv), per);
+            let csv = space.prefixed_csv(SWEEP_HEADER, Row::csv_lines(rows), per);
             write_file(&out.file("sweep.csv"), csv.as_bytes())?;
             // One row per (geometry, L_s): the geometry's values before the columns.
             let curve_csv = space.prefixed_text(&super::design::to_csv(curve), nl);

@@ -6,6 +6,7 @@
 use crate::backend::CandidateReduction;
 use crate::io::num;
 use crate::model::{Design, Requirements};
+use crate::num::NumCache;
 use crate::physics::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -68,21 +69,40 @@ impl Row {
     /// The CSV line (no newline), numbers in shortest round-trip form; the extremes and their
     /// positions empty where no task point has defined tensions ([`Row::no_usable_point`]).
     pub fn to_csv(&self) -> String {
+        let mut line = String::with_capacity(320);
+        self.push_csv(&mut line, &mut crate::num::push_num);
+        line
+    }
+
+    /// The CSV lines of `rows` ([`Row::to_csv`] each), their numbers through one [`NumCache`]
+    /// (most of them recur from row to row).
+    pub fn csv_lines(rows: &[Row]) -> impl Iterator<Item = String> + '_ {
+        let mut cache = NumCache::new();
+        rows.iter().map(move |r| {
+            let mut line = String::with_capacity(320);
+            r.push_csv(&mut line, &mut |out: &mut String, v: f64| {
+                cache.push(out, v)
+            });
+            line
+        })
+    }
+
+    /// [`Row::to_csv`] onto `line`, each number written by `num` (push_num's text).
+    fn push_csv(&self, line: &mut String, num: &mut dyn FnMut(&mut String, f64)) {
         use std::fmt::Write;
         let none = self.no_usable_point();
-        let mut line = String::with_capacity(320);
-        let x = |v: f64, line: &mut String| {
+        for v in [self.k, self.ls, self.task_height] {
+            num(line, v);
+            line.push(',');
+        }
+        let mut x = |v: f64, line: &mut String| {
             if !none {
-                crate::num::push_num(line, v);
+                num(line, v);
             }
             line.push(',');
         };
-        for v in [self.k, self.ls, self.task_height] {
-            crate::num::push_num(&mut line, v);
-            line.push(',');
-        }
         for v in [self.t_min, self.t_max, self.accel_min] {
-            x(v, &mut line);
+            x(v, line);
         }
         let flags = [self.task_reachable, self.feasible].map(u64::from);
         for n in flags
@@ -93,11 +113,10 @@ impl Row {
         }
         for p in &self.at {
             for v in [p.x, p.y, p.z] {
-                x(v, &mut line);
+                x(v, line);
             }
         }
         line.pop();
-        line
     }
 
     /// Parses a line written by [`Row::to_csv`] (exact: shortest round-trip numbers; a row
