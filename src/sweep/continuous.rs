@@ -126,19 +126,19 @@ impl Starts {
         let nan_low = |v: f64| if v.is_nan() { f64::NEG_INFINITY } else { v };
         if let Some(&(last, last_at)) = self.best.get(STARTS - 1) {
             // The block's largest value (eight lanes at a time): mostly below the last held.
+            // NaN is −∞ here: `v > t` is false for it, and f64::max passes it over.
             let mut top = [f64::NEG_INFINITY; 8];
             let chunks = values.chunks_exact(8);
             let rest = chunks.remainder();
             for c in chunks {
                 for (t, &v) in top.iter_mut().zip(c) {
-                    let v = nan_low(v);
                     *t = if v > *t { v } else { *t };
                 }
             }
             let top = rest
                 .iter()
                 .chain(&top)
-                .fold(f64::NEG_INFINITY, |t, &v| t.max(nan_low(v)));
+                .fold(f64::NEG_INFINITY, |t, &v| t.max(v));
             if top < last {
                 return;
             }
@@ -146,8 +146,10 @@ impl Starts {
             // index enters.
             if top == last && last != 0.0 {
                 // Mostly every index is past the last held one's (blocks come in index order
-                // within a pass): then none enters, whatever its value.
-                let least = at.iter().chain(twin).fold(u32::MAX, |m, &i| m.min(i));
+                // within a pass): then none enters, whatever its value. (Each slice's least on
+                // its own: a loop that runs several lanes at a time.)
+                let least_of = |s: &[u32]| s.iter().fold(u32::MAX, |m, &i| m.min(i));
+                let least = least_of(at).min(least_of(twin));
                 if least as usize >= last_at {
                     return;
                 }
