@@ -361,19 +361,53 @@ impl Drop for OutputDir {
     }
 }
 
-/// Asks the kernel to start writing `file`'s dirty pages to disk without waiting for them
-/// (`sync_file_range(SYNC_FILE_RANGE_WRITE)`): the commit's `sync_all` then waits only for
-/// what is still in flight. A hint only; where it is not supported nothing happens.
+/// Starts making `file` durable without waiting for it: a handle to it goes to one
+/// background thread that syncs the files it is given one after another ([`sync_soon`]), so
+/// that the commit's flush, which syncs every staged file and waits for each, finds most
+/// already on disk. (An fsync waits until the device holds what it was given: on the bench
+/// sweep's 2.5 MB about 4 ms when all of it is left to the commit, about 0.5 ms when only the
+/// summary is.) Where no handle or thread can be had, the kernel is asked to start the
+/// writeback (`sync_file_range(SYNC_FILE_RANGE_WRITE)`). A hint only: the commit syncs every
+/// file itself.
 pub fn start_writeback(file: &std::fs::File) {
     use std::os::fd::AsRawFd;
+    if file.try_clone().is_ok_and(sync_soon) {
+        return;
+    }
     // SAFETY: a valid open descriptor and a whole-file range; the call only schedules I/O.
     unsafe {
         libc::sync_file_range(file.as_raw_fd(), 0, 0, libc::SYNC_FILE_RANGE_WRITE);
     }
 }
 
+/// Hands `file` to the background thread that syncs files' data (started on first use, for
+/// the life of the process); false where that thread cannot be started, has gone, or has
+/// [`SYNC_QUEUE`] files waiting (a process forked from one that started it has the queue but
+/// not the thread: it keeps at most that many handles).
+fn sync_soon(file: std::fs::File) -> bool {
+    use std::sync::mpsc::{sync_channel, SyncSender};
+    use std::sync::OnceLock;
+    static SYNCER: OnceLock<Option<SyncSender<std::fs::File>>> = OnceLock::new();
+    let syncer = SYNCER.get_or_init(|| {
+        let (tx, rx) = sync_channel::<std::fs::File>(SYNC_QUEUE);
+        std::thread::Builder::new()
+            .name("wsmap-sync".into())
+            .spawn(move || {
+                for f in rx {
+                    let _ = f.sync_data();
+                }
+            })
+            .ok()
+            .map(|_| tx)
+    });
+    syncer.as_ref().is_some_and(|tx| tx.try_send(file).is_ok())
+}
+
+/// Files [`sync_soon`] holds for its thread at most.
+const SYNC_QUEUE: usize = 16;
+
 /// Writes `bytes` to `path` (inside a staging folder), naming the file on error, and starts
-/// its write-back ([`start_writeback`]: the commit's flush then waits on less).
+/// its flush ([`start_writeback`]: the commit's then waits on less).
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
     use std::io::Write;
     let mut file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
