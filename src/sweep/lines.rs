@@ -520,8 +520,10 @@ impl Search {
 struct Counter {
     search: Search,
     steps: Vec<i64>,
-    /// For evenly spaced k values: −∞, the k values, +∞ ([`Counter::add_lanes`]).
-    padded: Option<Vec<f64>>,
+    /// For k values evenly spaced to within a small part of a step: how far an end must lie
+    /// from the nearest place of the even spacing, in steps, to be clear of the k values
+    /// beside it ([`Counter::add_lanes`]; None: every lane is left to [`Counter::add`]).
+    margin: Option<f64>,
     /// The k values' largest magnitude, and the bounds beyond which an end is near no k value
     /// (the least times 1 − tol, the largest times 1 + tol).
     k_abs: f64,
@@ -532,14 +534,14 @@ struct Counter {
 }
 
 /// What [`run_lanes`] takes of a [`Counter`]: its bounds beyond which an end is near no k
-/// value, the k values' k₀ and reciprocal spacing, the nearness tolerance and the largest |k|.
+/// value, the k values' k₀, reciprocal spacing and count, and its margin in steps.
 struct RunConstants {
     below: f64,
     above: f64,
     k0: f64,
     per_step: f64,
-    tol: f64,
-    k_abs: f64,
+    n: usize,
+    margin: f64,
 }
 
 /// Per lane, the run of k values an interval holds, `from..to` (`from` = `to` where none),
@@ -557,7 +559,6 @@ entries!(run_lanes_body(
     weight: &[u64; LANES],
     take: &[u64; LANES],
     c: &RunConstants,
-    padded: &[f64],
     out: &mut Runs
 ) => runs_generic, runs_avx512, runs_avx2);
 
@@ -566,7 +567,6 @@ fn run_lanes(
     weight: &[u64; LANES],
     take: &[u64; LANES],
     c: &RunConstants,
-    padded: &[f64],
     out: &mut Runs,
 ) {
     dispatch!(
@@ -577,15 +577,16 @@ fn run_lanes(
         weight,
         take,
         c,
-        padded,
         out
     )
 }
 
 /// [`Counter::add`] of every lane at once, up to its exact tests: the same tests (an interval
-/// with no k value, one with every k value, each end's first k value past it from
-/// [`Search::first`]'s guess, kept only where the k values beside it, `padded`'s −∞, ks, +∞,
-/// confirm it and the end is clear of them), without a branch; a lane where any of that
+/// with no k value, one with every k value, each end's first k value past it) without a
+/// branch or a look at the k values: an end's place on the even spacing, (v − k₀)/step + 1,
+/// is that index where it lies farther than the margin from the places of a whole number
+/// (then the k values beside it, within the spacing's deviation of those places, confirm
+/// the index and lie farther than the nearness tolerance from the end); a lane where that
 /// does not hold is left to `add`.
 #[inline(always)]
 fn run_lanes_body(
@@ -593,29 +594,25 @@ fn run_lanes_body(
     weight: &[u64; LANES],
     take: &[u64; LANES],
     c: &RunConstants,
-    padded: &[f64],
     out: &mut Runs,
 ) {
-    let n = padded.len() - 2;
+    let n = c.n;
     assert!(n <= i32::MAX as usize, "k values in the guesses' range");
-    // The first index i with ks[i] ≥ v from a guess: the guess, and whether ks[i − 1] and
-    // ks[i] confirm it and v is clear of both (farther than tol times the largest magnitude
-    // there is). An end on a k value is never clear of it, so where the lanes count, an open
-    // and a closed end have this same index ([`Counter::add`]'s `k <= lo` against `k < lo`).
+    // The first index i with ks[i] ≥ v, and whether v is clear of ks[i − 1] and ks[i] (there
+    // is no k before 0 or from n on). An end on a k value is never clear of it, so where the
+    // lanes count, an open and a closed end have this same index ([`Counter::add`]'s `k <= lo`
+    // against `k < lo`).
     let first = |v: f64| {
-        let guess = (v - c.k0) * c.per_step + 1.0;
-        // Clamped to [0, n] (NaN to 0) and truncated: `Search::first`'s start, (guess as
-        // i64).clamp(0, n), in the conversion that vectorises.
-        let guess = if guess > 0.0 { guess } else { 0.0 };
-        let guess = if guess < n as f64 { guess } else { n as f64 };
-        // SAFETY: 0 ≤ guess ≤ n ≤ i32::MAX (the assert above): in range of i32.
-        let i = unsafe { guess.to_int_unchecked::<i32>() } as u32 as usize;
-        // SAFETY: 0 ≤ i ≤ n = padded.len() − 2, so i and i + 1 index `padded` (unchecked: a
-        // checked index stops the loop from vectorising).
-        let (a, b) = unsafe { (*padded.get_unchecked(i), *padded.get_unchecked(i + 1)) };
-        let confirmed = (a < v) & (b >= v);
-        let clear = (v - a).abs().min((b - v).abs()) > c.tol * c.k_abs.max(v.abs());
-        (i as u32, confirmed & clear)
+        let place = (v - c.k0) * c.per_step + 1.0;
+        // Clamped to [0, n] (NaN to 0) and truncated: `Search::first`'s start, (place as
+        // i64).clamp(0, n), in the conversion that vectorises; its fraction exact.
+        let place = if place > 0.0 { place } else { 0.0 };
+        let place = if place < n as f64 { place } else { n as f64 };
+        // SAFETY: 0 ≤ place ≤ n ≤ i32::MAX (the assert above): in range of i32.
+        let i = unsafe { place.to_int_unchecked::<i32>() };
+        let frac = place - f64::from(i);
+        let clear = ((i == 0) | (frac > c.margin)) & ((i == n as i32) | (frac < 1.0 - c.margin));
+        (i as u32, clear)
     };
     for j in 0..LANES {
         let Lane {
@@ -726,18 +723,29 @@ impl Counter {
             [a] => (*a, *a),
         };
         let search = Search::of(ks);
-        let padded = search.even.map(|_| {
-            let mut p = Vec::with_capacity(ks.len() + 2);
-            p.push(f64::NEG_INFINITY);
-            p.extend_from_slice(ks);
-            p.push(f64::INFINITY);
-            p
+        let k_abs = first.abs().max(last.abs());
+        // How far the k values lie from the even spacing's places k₀ + i step (a bound: the
+        // largest computed distance and the rounding of computing the places, 4 ε |k|), and
+        // the margin that covers it, the nearness tolerance (at most tol times the largest
+        // |k| the counted ends can have, about k_abs) and the rounding of an end's place, both
+        // twice over; none where it is not well inside half a step.
+        let margin = search.even.and_then(|(k0, per_step)| {
+            let step = (last - first) / (ks.len() - 1) as f64;
+            let off = ks
+                .iter()
+                .enumerate()
+                .map(|(i, &k)| (k - (k0 + step * i as f64)).abs())
+                .fold(0.0, f64::max);
+            let off = off + 4.0 * f64::EPSILON * k_abs;
+            let place_error = 8.0 * f64::EPSILON * (ks.len() + 2) as f64;
+            let m = 2.0 * ((off + Self::TOL * k_abs) * per_step + place_error);
+            (m < 0.25).then_some(m)
         });
         Counter {
             search,
             steps: vec![0; ks.len() + 1],
-            padded,
-            k_abs: first.abs().max(last.abs()),
+            margin,
+            k_abs,
             below: first * (1.0 - Self::TOL),
             above: last * (1.0 + Self::TOL),
             runs: Box::new(Runs {
@@ -762,27 +770,30 @@ impl Counter {
         weight: &[u64; LANES],
         take: &[u64; LANES],
     ) -> [u64; LANES] {
-        let (Some((k0, per_step)), Some(padded)) = (self.search.even, &self.padded) else {
+        let Some((k0, per_step)) = self.search.even else {
             return *take;
         };
         // Mostly every lane's interval holds every k value or none: then no search.
-        let n = padded.len() - 2;
+        let n = self.search.ks.len();
         if let Some(w) = every_or_none(k, weight, take, (self.below, self.above)) {
             self.steps[0] += w;
             self.steps[n] -= w;
             return [0; LANES];
         }
+        let Some(margin) = self.margin else {
+            return *take;
+        };
         let c = RunConstants {
             below: self.below,
             above: self.above,
             k0,
             per_step,
-            tol: Self::TOL,
-            k_abs: self.k_abs,
+            n,
+            margin,
         };
         let runs = &mut self.runs;
-        run_lanes(k, weight, take, &c, padded, runs);
-        let steps = &mut self.steps[..padded.len() - 1];
+        run_lanes(k, weight, take, &c, runs);
+        let steps = &mut self.steps[..n + 1];
         for ((&from, &to), &w) in runs.from.iter().zip(&runs.to).zip(&runs.weight) {
             steps[from as usize] += w;
             steps[to as usize] -= w;
@@ -1312,10 +1323,12 @@ mod tests {
                 if round % 4 == 3 && Search::of(ks).even.is_some() {
                     assert!(left.iter().all(|&l| l == 0), "{ks:?} round {round}: left");
                 }
-                taken += take.iter().filter(|&&t| t != 0).count();
-                left_over += left.iter().filter(|&&l| l != 0).count();
+                if round % 4 != 3 {
+                    taken += take.iter().filter(|&&t| t != 0).count();
+                    left_over += left.iter().filter(|&&l| l != 0).count();
+                }
             }
-            if Search::of(ks).even.is_some() {
+            if Counter::new(ks).margin.is_some() {
                 // The lanes count intervals of an even range themselves (those with ends clear
                 // of every k value: a quarter of these, most of a sweep's).
                 assert!(
@@ -1323,7 +1336,9 @@ mod tests {
                     "{ks:?}: {left_over} of {taken} left"
                 );
             } else {
-                assert_eq!(left_over, taken, "{ks:?}: every lane left where not even");
+                // Not even, or even only to within a fifth of a step (no place on the
+                // spacing says where an end lies): every lane that needs a search is left.
+                assert_eq!(left_over, taken, "{ks:?}: every lane left");
             }
         }
     }
