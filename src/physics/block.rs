@@ -204,24 +204,29 @@ impl TermsBlock {
     }
 }
 
-/// Every block of `points`, filled with its terms and
+/// Every block of `n` positions, filled with its terms and
 /// [`pose_k_and_rest`](super::pose_k_and_rest) at free length `ls` — `f(index of the block's
 /// first position, block)` — in [`spread_order`]: the reductions over the blocks do not depend
 /// on their order, and the envelopes of the sweep's lines see their least lines sooner, so
-/// fewer lines pass their filter (`sweep::lines`).
-pub fn for_each_block(
+/// fewer lines pass their filter (`sweep::lines`). `positions(state, first, out)` writes
+/// positions `first`, `first + 1`, … into `out` (as many as it holds, at most [`LANES`]);
+/// `state` goes to both (what the positions' source says of a block beside them).
+pub fn for_each_block<S>(
     robot: &RobotTerms,
     dirs: &Directions,
     (mech, ls, req): (&Mechanism, f64, &Requirements),
-    points: &[Vec3],
-    mut f: impl FnMut(usize, &TermsBlock),
+    (n, state): (usize, &mut S),
+    positions: impl Fn(&mut S, usize, &mut [Vec3]),
+    mut f: impl FnMut(&mut S, usize, &TermsBlock),
 ) {
     let mut block = TermsBlock::default();
-    for b in spread_order(points.len().div_ceil(LANES)) {
-        let chunk = &points[b * LANES..((b + 1) * LANES).min(points.len())];
+    let mut points = [Vec3::zeros(); LANES];
+    for b in spread_order(n.div_ceil(LANES)) {
+        let chunk = &mut points[..LANES.min(n - b * LANES)];
+        positions(state, b * LANES, chunk);
         block.fill(robot, dirs, chunk);
         block.fill_k(mech, ls, req);
-        f(b * LANES, &block);
+        f(state, b * LANES, &block);
     }
 }
 

@@ -5,12 +5,11 @@
 
 use crate::error::{Error, Result};
 use crate::model::{Design, Mechanism, Requirements};
-use crate::physics::block::{for_each_block, TermsBlock};
+use crate::physics::block::{for_each_block, TermsBlock, LANES};
 use crate::physics::{Directions, RobotTerms, Vec3};
 use crate::workspace::grid::Cylinder;
 use crate::workspace::path::{sample, PaperPath};
 use crate::workspace::task::{task_cylinder, task_points_mirrored, Halves, TaskLevels};
-use std::borrow::Cow;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -263,12 +262,11 @@ impl TaskPoses {
 /// the point's, as in the brute force), and the curve folds and keeps it by its own index.
 /// Half the work on the seed robot's cylinder tasks; tests/design.rs holds the rows and the
 /// curve equal to the brute force's bit for bit.
-pub struct PassPoints<'a> {
-    points: &'a [Vec3],
-    /// Each position's task index (ascending) and its image's (the same where it stands for
-    /// itself alone).
-    at: Cow<'a, [u32]>,
-    twin: Cow<'a, [u32]>,
+pub enum PassPoints<'a> {
+    /// Every point for itself.
+    Every(&'a [Vec3]),
+    /// One point of each pair of images.
+    Halves(&'a Halves),
 }
 
 impl<'a> PassPoints<'a> {
@@ -276,46 +274,53 @@ impl<'a> PassPoints<'a> {
     /// images where both are symmetric, else every point.
     pub fn of(task: &'a TaskPoses, robot: &RobotTerms, dirs: &Directions) -> PassPoints<'a> {
         match &task.mirror {
-            Some(h) if robot.mirror_symmetric(dirs) => PassPoints {
-                points: &h.points,
-                at: Cow::Borrowed(&h.at),
-                twin: Cow::Borrowed(&h.twin),
-            },
-            _ => Self::every(task.points()),
-        }
-    }
-
-    /// Every point for itself.
-    pub fn every(p: &'a [Vec3]) -> PassPoints<'a> {
-        let at: Vec<u32> = (0..p.len() as u32).collect();
-        PassPoints {
-            points: p,
-            twin: Cow::Owned(at.clone()),
-            at: Cow::Owned(at),
+            Some(h) if robot.mirror_symmetric(dirs) => PassPoints::Halves(h),
+            _ => PassPoints::Every(task.points()),
         }
     }
 
     /// How many positions the pass evaluates.
     pub fn len(&self) -> usize {
-        self.points.len()
+        match self {
+            PassPoints::Every(p) => p.len(),
+            PassPoints::Halves(h) => h.len(),
+        }
     }
 
     pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
+        self.len() == 0
     }
 
-    /// Every block of the positions in order, with its terms and k intervals at free length
-    /// `ls` ([`for_each_block`]): `f(task indices, their images' indices, block)`.
+    /// Every block of the positions, with its terms and k intervals at free length `ls`
+    /// ([`for_each_block`]): `f(task indices, their images' indices, block)`. The halves'
+    /// positions are listed a block at a time ([`Halves::fill`]), never all at once.
     pub fn for_each_block(
         &self,
         robot: &RobotTerms,
         dirs: &Directions,
-        (mech, ls, req): (&Mechanism, f64, &Requirements),
+        consts: (&Mechanism, f64, &Requirements),
         mut f: impl FnMut(&[u32], &[u32], &TermsBlock),
     ) {
-        for_each_block(robot, dirs, (mech, ls, req), self.points, |base, b| {
-            let end = base + b.len();
-            f(&self.at[base..end], &self.twin[base..end], b)
-        });
+        // Each block's task indices and its images' (the block's own, beside its positions).
+        let mut ids = ([0u32; LANES], [0u32; LANES]);
+        for_each_block(
+            robot,
+            dirs,
+            consts,
+            (self.len(), &mut ids),
+            |(at, twin), first, out| {
+                let (at, twin) = (&mut at[..out.len()], &mut twin[..out.len()]);
+                match self {
+                    PassPoints::Every(p) => {
+                        out.copy_from_slice(&p[first..first + out.len()]);
+                        for (j, (a, t)) in at.iter_mut().zip(twin).enumerate() {
+                            (*a, *t) = ((first + j) as u32, (first + j) as u32);
+                        }
+                    }
+                    PassPoints::Halves(h) => h.fill(first, out, at, twin),
+                }
+            },
+            |(at, twin), _, b| f(&at[..b.len()], &twin[..b.len()], b),
+        );
     }
 }

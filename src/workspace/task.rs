@@ -119,10 +119,69 @@ impl TaskLevels {
 /// robot that is its own mirror image evaluates ([`crate::sweep::task::PassPoints`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Halves {
-    pub points: Vec<Vec3>,
-    /// Each point's task index, ascending, and its image's.
-    pub at: Vec<u32>,
-    pub twin: Vec<u32>,
+    /// Each level's run of each pattern's halves, in task order (none empty).
+    runs: Vec<HalfRun>,
+    /// Each pattern's points of lower index than their images (or their own): (x, y, place in
+    /// the pattern, its image's place). The grid's, the rim's and the axis's.
+    patterns: [Vec<(f64, f64, u32, u32)>; 3],
+    len: usize,
+}
+
+/// One level's halves of one pattern: the level's z, the task index of the pattern's first
+/// point there, which pattern, and the run's first half.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct HalfRun {
+    z: f64,
+    base: u32,
+    pattern: usize,
+    start: usize,
+}
+
+impl Halves {
+    /// How many halves (positions a pass evaluates).
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Halves `first`, `first + 1`, … (as many as `points` holds, from `first` < `len`): each
+    /// position, its task index (ascending) and its image's (its own on the plane y = 0).
+    pub fn fill(&self, first: usize, points: &mut [Vec3], at: &mut [u32], twin: &mut [u32]) {
+        let mut r = self.runs.partition_point(|run| run.start <= first) - 1;
+        let mut h = first;
+        let mut j = 0;
+        while j < points.len() {
+            let run = self.runs[r];
+            let pattern = &self.patterns[run.pattern];
+            let from = h - run.start;
+            let take = (pattern.len() - from).min(points.len() - j);
+            let out = points[j..j + take]
+                .iter_mut()
+                .zip(&mut at[j..j + take])
+                .zip(&mut twin[j..j + take]);
+            for (((p, a), t), &(x, y, q, m)) in out.zip(&pattern[from..from + take]) {
+                *p = Vec3::new(x, y, run.z);
+                (*a, *t) = (run.base + q, run.base + m);
+            }
+            (j, h, r) = (j + take, h + take, r + 1);
+        }
+    }
+
+    /// Every half: positions, task indices, images' indices.
+    pub fn list(&self) -> (Vec<Vec3>, Vec<u32>, Vec<u32>) {
+        let (mut p, mut a, mut t) = (
+            vec![Vec3::zeros(); self.len],
+            vec![0; self.len],
+            vec![0; self.len],
+        );
+        if self.len > 0 {
+            self.fill(0, &mut p, &mut a, &mut t);
+        }
+        (p, a, t)
+    }
 }
 
 /// [`task_points`] and their [`Halves`]. The y values of the grid and of the rim are computed
@@ -216,26 +275,25 @@ pub fn task_points_mirrored(c: &Cylinder, n: usize) -> (TaskLevels, Option<Halve
     ];
     let mut levels = Vec::with_capacity(nz);
     let mut len = 0;
-    let per_level: usize = patterns.iter().map(|(_, f)| f.len()).sum();
-    let mut halves = Halves {
-        points: Vec::with_capacity(per_level * nz),
-        at: Vec::with_capacity(per_level * nz),
-        twin: Vec::with_capacity(per_level * nz),
-    };
+    let mut halves = Halves::default();
     for iz in 0..nz {
         let z = g.origin[2] + iz as f64 * g.step[2];
         let with_grid = c.contains(&Vec3::new(0.0, 0.0, z));
         levels.push((z, len, with_grid));
-        for (pts, first) in patterns.iter().skip(usize::from(!with_grid)) {
-            let base = len as u32;
+        for (pattern, (pts, first)) in patterns.iter().enumerate().skip(usize::from(!with_grid)) {
+            if !first.is_empty() {
+                halves.runs.push(HalfRun {
+                    z,
+                    base: len as u32,
+                    pattern,
+                    start: halves.len,
+                });
+                halves.len += first.len();
+            }
             len += pts.len();
-            let h = &mut halves;
-            h.points
-                .extend(first.iter().map(|&(x, y, _, _)| Vec3::new(x, y, z)));
-            h.at.extend(first.iter().map(|&(_, _, q, _)| base + q));
-            h.twin.extend(first.iter().map(|&(_, _, _, m)| base + m));
         }
     }
+    halves.patterns = patterns.map(|(_, first)| first);
     let xy = |p: &[(f64, f64, u32)]| p.iter().map(|&(x, y, _)| (x, y)).collect::<Vec<_>>();
     let task = TaskLevels {
         grid: xy(&grid),
@@ -330,9 +388,24 @@ mod tests {
             }
             let h = halves.expect("a cylinder's points are their own image");
             assert_eq!(pts, task_points(&c, n));
+            let (points, at, twin) = h.list();
+            // Filled a stretch at a time from any first half: the same.
+            for first in (0..h.len()).step_by(7) {
+                let k = 13.min(h.len() - first);
+                let (mut p, mut a, mut t) = (vec![Vec3::zeros(); k], vec![0; k], vec![0; k]);
+                h.fill(first, &mut p, &mut a, &mut t);
+                assert_eq!(p, points[first..first + k], "n = {n}, from {first}");
+                assert_eq!(
+                    (a, t),
+                    (
+                        at[first..first + k].to_vec(),
+                        twin[first..first + k].to_vec()
+                    )
+                );
+            }
             let mut seen = vec![0; pts.len()];
-            assert!(h.at.windows(2).all(|w| w[0] < w[1]), "n = {n}: ascending");
-            for ((p, &j), &m) in h.points.iter().zip(&h.at).zip(&h.twin) {
+            assert!(at.windows(2).all(|w| w[0] < w[1]), "n = {n}: ascending");
+            for ((p, &j), &m) in points.iter().zip(&at).zip(&twin) {
                 let (j, m) = (j as usize, m as usize);
                 assert_eq!(*p, pts[j]);
                 seen[j] += 1;
