@@ -365,8 +365,8 @@ impl Drop for OutputDir {
 /// background thread that syncs the files it is given one after another ([`sync_soon`]), so
 /// that the commit's flush, which syncs every staged file and waits for each, finds most
 /// already on disk. (An fsync waits until the device holds what it was given: on the bench
-/// sweep's 2.5 MB about 4 ms when all of it is left to the commit, about 0.5 ms when only the
-/// summary is.) Where no handle or thread can be had, the kernel is asked to start the
+/// sweep's 2.5 MB the commit's flush took 4–5 ms with all of it left to it, 1.2–2.8 ms now.)
+/// Where no handle or thread can be had, the kernel is asked to start the
 /// writeback (`sync_file_range(SYNC_FILE_RANGE_WRITE)`). A hint only: the commit syncs every
 /// file itself.
 pub fn start_writeback(file: &std::fs::File) {
