@@ -169,19 +169,6 @@ impl Halves {
             (j, h, r) = (j + take, h + take, r + 1);
         }
     }
-
-    /// Every half: positions, task indices, images' indices.
-    pub fn list(&self) -> (Vec<Vec3>, Vec<u32>, Vec<u32>) {
-        let (mut p, mut a, mut t) = (
-            vec![Vec3::zeros(); self.len],
-            vec![0; self.len],
-            vec![0; self.len],
-        );
-        if self.len > 0 {
-            self.fill(0, &mut p, &mut a, &mut t);
-        }
-        (p, a, t)
-    }
 }
 
 /// [`task_points`] and their [`Halves`]. The y values of the grid and of the rim are computed
@@ -388,7 +375,13 @@ mod tests {
             }
             let h = halves.expect("a cylinder's points are their own image");
             assert_eq!(pts, task_points(&c, n));
-            let (points, at, twin) = h.list();
+            // Every half at once: positions, task indices, images' indices.
+            let n_h = h.len();
+            let (mut points, mut at, mut twin) =
+                (vec![Vec3::zeros(); n_h], vec![0; n_h], vec![0; n_h]);
+            if n_h > 0 {
+                h.fill(0, &mut points, &mut at, &mut twin);
+            }
             // Filled a stretch at a time from any first half: the same.
             for first in (0..h.len()).step_by(7) {
                 let k = 13.min(h.len() - first);
